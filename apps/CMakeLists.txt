@@ -1,0 +1,13 @@
+# The `hapnav` command line.
+find_program(HAPNAV_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT HAPNAV_PYTHON)
+  find_program(HAPNAV_PYTHON NAMES python3 REQUIRED)
+endif()
+
+file(GLOB HAPNAV_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_executable(hapnav ${HAPNAV_APP_SOURCES})
+target_link_libraries(hapnav PRIVATE hapnav_sim CLI11::CLI11 fmt::fmt hapnav_warnings)
+target_compile_definitions(hapnav PRIVATE
+  HAPNAV_PYTHON="${HAPNAV_PYTHON}"
+  HAPNAV_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_forces.py"
+  HAPNAV_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,36 @@
+// hapnav: a simulator of haptic navigation for master–slave robotic surgery.
+
+#include <CLI/CLI.hpp>
+
+#include <exception>
+#include <iostream>
+
+#include "apps/curve_command.h"
+#include "apps/usage_error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hapnav — haptic navigation for master-slave robotic surgery (Nakao, Kuroda, Oyama)"};
+  app.set_version_flag("--version", HAPNAV_VERSION);
+  app.require_subcommand(1);
+  int exit_code = 0;
+  hapnav::apps::AddCurveCommand(app, &exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "hapnav: " << e.what() << "\nRun with --help for usage.\n";
+    return hapnav::apps::kExitUsage;
+  } catch (const hapnav::apps::UsageError& e) {
+    std::cerr << "hapnav: " << e.what() << '\n';
+    return hapnav::apps::kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "hapnav: error: " << e.what() << '\n';
+    return 1;
+  }
+  return exit_code;
+}

@@ -1,0 +1,17 @@
+#pragma once
+// Runs one of the repo's plotting scripts (Debian's python3 with matplotlib) without a shell.
+
+#include <string>
+#include <vector>
+
+namespace hapnav::apps {
+
+/// Runs `python3 SCRIPT ARGS...`; python3 is the one found at configure time unless the
+/// environment variable HAPNAV_PYTHON names another. Returns the exit status (127 when it could
+/// not be started).
+int RunPythonScript(const std::string& script, const std::vector<std::string>& args);
+
+/// Path of scripts/plot_forces.py in the source tree (HAPNAV_PLOT_SCRIPT overrides it).
+std::string PlotForcesScript();
+
+}  // namespace hapnav::apps

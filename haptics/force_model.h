@@ -1,0 +1,131 @@
+#pragma once
+// Force models: satellite distances → one force and torque on the tool (paper §3-3, Fig. 4(b);
+// DESIGN §4). Every model reads the same kind of satellites and the same field, so that they can
+// be compared on one trajectory.
+
+#include <array>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "haptics/distance_field.h"
+#include "haptics/mapping_function.h"
+#include "haptics/satellite_layout.h"
+
+namespace hapnav::haptics {
+
+/// The force models of DESIGN §4.
+enum class ForceModelKind {
+  kMaxNormal,    ///< the paper's: F = max_i|f_i| · Σf_i/|Σf_i| (net-limited, see ForceModel)
+  kSum,          ///< Voxmap-PointShell (McNeely et al. 1999): F = Σf_i
+  kVps10,        ///< VPS averaging: F = Σf_i / max(1, N_c/10)
+  kMean,         ///< normalised by contacts (Renz et al. 2001): F = Σf_i / N_c
+  kSurfaceSum,   ///< as kSum on points of the tool surface (aura 0, margin 0)
+  kSurfaceMean,  ///< as kMean on points of the tool surface (aura 0, margin 0)
+  kTipProbe,     ///< one point at the tool tip (Ruspini et al. 1997)
+};
+
+std::string_view ToString(ForceModelKind kind);
+std::optional<ForceModelKind> ParseForceModelKind(std::string_view name);
+/// All seven, in the order above.
+const std::array<ForceModelKind, 7>& AllForceModels();
+
+/// The per-satellite state of the last update, in world coordinates.
+struct SatelliteState {
+  Vec3 p_W = Vec3::Zero();
+  double penetration_m = 0.0;   ///< x_i = max(0, m − φ(p_i)), or its crossed-medial replacement
+  Vec3 normal_W = Vec3::Zero(); ///< n_i (unit, out of the region), zero when not in contact
+  Vec3 force_W = Vec3::Zero();  ///< f_i = g(x_i) n_i
+  bool crossed = false;         ///< the thin-structure rule replaced this satellite's reading
+  bool in_bounds = true;        ///< false where φ was a field's lower bound
+};
+
+/// The result of one update.
+struct ForceResult {
+  Vec3 force_W = Vec3::Zero();   ///< N, on the tool, world coordinates
+  Vec3 torque_W = Vec3::Zero();  ///< N·m about the tool frame origin (the tip), world coordinates
+  int contacts = 0;              ///< N_c: satellites with x_i > 0
+  double max_satellite_force_N = 0.0;  ///< max_i |f_i|
+  double net_force_N = 0.0;            ///< |Σ f_i|
+  bool opposed = false;    ///< |Σf_i| < max_i|f_i|: contributions oppose (tool between regions)
+  int crossed = 0;         ///< satellites handled by the thin-structure rule
+  int out_of_bounds = 0;   ///< satellites that read a field's lower bound
+  bool fault = false;      ///< a non-finite pose or reading: the force was set to zero
+};
+
+/// One force model with its own satellites. Construction allocates; Evaluate does not.
+///
+/// Rules for the hard cases of DESIGN §4:
+///  - Opposed contacts: the paper's max-normal magnitude is limited to the net force,
+///    |F| = min(max_i|f_i|, |Σf_i|), along Σf_i. Where contributions cancel (a tool centred between
+///    two nerves), the force fades continuously to zero instead of taking a full magnitude along an
+///    ill-conditioned direction; `opposed` reports the case.
+///  - Thin structures: a satellite whose field normal points the same way as its own aura
+///    normal (c_i = n_i·s_i > 0) has the region *behind* it as seen from the tool: it crossed the
+///    region's medial axis, or passed right through a structure thinner than the aura. Its direct
+///    reading would pull the tool into the region, or lose the region altogether. For such a
+///    satellite (inside, or outside within m + δ of the region) the reading from its stalk — the
+///    segment from its root on the tool surface out to it — is taken as well: the first point
+///    where the ray root + t·s_i reaches the level φ = m (sphere tracing, at most
+///    kStalkTraceSteps steps) gives x_stalk = (δ − t_hit)·(−n_hit·s_i), which equals the direct
+///    reading on a flat face, grows monotonically while the tool pushes on through a thin nerve,
+///    and fades to zero at grazing incidence (no jump); a root already inside gives
+///    x_stalk = m − φ(root) + δ|n_root·s_i|. The stalk is read for every satellite inside the
+///    region and for those outside with the region behind them (c_i > 0, within m + δ), and
+///    x_i = max(x_direct, x_stalk) — continuous, since the two agree where the rule starts to
+///    apply. Normal: with the region behind (c_i > 0) the stalk's normal, the face that meets the
+///    tool (the direct normal reflected, n_i − 2c_i s_i, if the stalk finds nothing); otherwise the
+///    direct normal turning to the stalk's as x_stalk − x_direct grows from 0 to kStalkBlend_m
+///    (near a medial axis the direct normal is ill-defined while the stalk's is not).
+///    Satellites outside the region and facing it (the approach) pay nothing.
+///  - Leaving a field: fields return a lower bound ≥ their padding outside their boxes, so
+///    x_i = 0 there and nothing jumps at the border.
+class ForceModel {
+ public:
+  /// Sphere-tracing steps along a satellite's stalk (thin-structure rule).
+  static constexpr int kStalkTraceSteps = 12;
+  /// Depth difference over which a satellite's normal turns from the direct to the stalk reading.
+  static constexpr double kStalkBlend_m = 0.1e-3;
+
+  /// `margin_m` ≥ 0 is the field margin m. Surface and tip models force aura and margin to 0 by
+  /// the satellites they are given. Throws std::invalid_argument for an empty satellite set or a
+  /// bad margin.
+  ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunction mapping, double margin_m);
+
+  /// Evaluates at tool pose X_WT against `field`. noexcept; allocates nothing; a non-finite pose
+  /// or field reading yields zero force with `fault` set.
+  ForceResult Evaluate(const Pose& X_WT, const DistanceField& field) noexcept;
+
+  ForceModelKind kind() const { return kind_; }
+  const SatelliteSet& satellites() const { return satellites_; }
+  const MappingFunction& mapping() const { return mapping_; }
+  double margin_m() const { return margin_m_; }
+  /// Per-satellite states of the last Evaluate, same order as satellites().points.
+  std::span<const SatelliteState> satellite_states() const { return states_; }
+
+ private:
+  // x_stalk of the thin-structure rule and its normal (see the class comment).
+  double StalkReading(const DistanceField& field, const Vec3& root_W, const Vec3& s_W, Vec3* normal_W) const noexcept;
+
+  ForceModelKind kind_;
+  SatelliteSet satellites_;
+  MappingFunction mapping_;
+  double margin_m_;
+  std::vector<SatelliteState> states_;
+};
+
+/// What every model of a comparison shares: the tool, the main layout, the mapping and margin.
+struct HapticsConfig {
+  ToolShape tool;
+  LayoutOptions layout;
+  MappingFunction mapping;
+  double margin_m = 0.0;
+};
+
+/// The model `kind` for `config`: the satellite models use config.layout; the surface models use
+/// a kSurface layout with as many points as config.layout gives; kTipProbe one tip point with no
+/// aura. Surface and tip models get margin 0 (no pre-contact force, DESIGN §4).
+ForceModel MakeForceModel(ForceModelKind kind, const HapticsConfig& config);
+
+}  // namespace hapnav::haptics

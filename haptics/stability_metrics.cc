@@ -1,0 +1,32 @@
+#include "haptics/stability_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace hapnav::haptics {
+
+RunMetrics ComputeRunMetrics(std::span<const RunSample> samples) {
+  RunMetrics m;
+  constexpr double kMinStep_mm = 1e-9;  // below this the tool did not move
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const RunSample& s = samples[k];
+    const double mag = s.force_W.norm();
+    m.peak_N = std::max(m.peak_N, mag);
+    if (!m.onset_mm && mag > kOnsetThreshold_N) m.onset_mm = s.tool_distance_m * 1e3;
+    if (k == 0) continue;
+    const RunSample& prev = samples[k - 1];
+    const double step_mm = (s.p_WTo - prev.p_WTo).norm() * 1e3;
+    if (step_mm < kMinStep_mm) continue;
+    m.jump_N_per_mm = std::max(m.jump_N_per_mm, (s.force_W - prev.force_W).norm() / step_mm);
+    const double prev_mag = prev.force_W.norm();
+    if (mag > kOnsetThreshold_N && prev_mag > kOnsetThreshold_N) {
+      const double cosang = std::clamp(s.force_W.dot(prev.force_W) / (mag * prev_mag), -1.0, 1.0);
+      const double deg = std::acos(cosang) * 180.0 / std::numbers::pi;
+      m.jitter_deg_per_mm = std::max(m.jitter_deg_per_mm, deg / step_mm);
+    }
+  }
+  return m;
+}
+
+}  // namespace hapnav::haptics

@@ -1,0 +1,38 @@
+#pragma once
+// Force-stability metrics of a recorded run (DESIGN §7): jump, direction jitter, onset.
+// The probe metrics (count spread, shape spread, ripple, loop energy) are in stability_probes.h.
+
+#include <optional>
+#include <span>
+
+#include "haptics/geometry_types.h"
+
+namespace hapnav::haptics {
+
+/// One sample of a run for one force model.
+struct RunSample {
+  double t_s = 0.0;
+  Vec3 p_WTo = Vec3::Zero();    ///< tool frame origin (m)
+  Vec3 force_W = Vec3::Zero();  ///< the model's force (N)
+  double tool_distance_m = 0.0; ///< signed distance from the tool's surface to the region (m)
+};
+
+struct RunMetrics {
+  /// max over steps of |F(k+1) − F(k)| / |p(k+1) − p(k)|, in N/mm (steps without motion skipped).
+  double jump_N_per_mm = 0.0;
+  /// max over steps of the angle between consecutive force directions divided by the step's
+  /// travel, in degrees per mm, over steps where both forces exceed the onset threshold.
+  double jitter_deg_per_mm = 0.0;
+  /// Tool-surface distance to the region when |F| first exceeds the threshold (mm); empty when it
+  /// never does.
+  std::optional<double> onset_mm;
+  double peak_N = 0.0;  ///< max |F|
+};
+
+/// The force above which a model "feels" the region (DESIGN §7 onset: 0.01 N).
+inline constexpr double kOnsetThreshold_N = 0.01;
+
+/// Computes the run metrics. Samples must be in time order; needs no minimum length.
+RunMetrics ComputeRunMetrics(std::span<const RunSample> samples);
+
+}  // namespace hapnav::haptics

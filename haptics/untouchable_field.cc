@@ -1,0 +1,88 @@
+#include "haptics/untouchable_field.h"
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace hapnav::haptics {
+
+int UntouchableField::AddObject(std::shared_ptr<const DistanceField> field, std::string name) {
+  if (!field) throw std::invalid_argument("UntouchableField::AddObject: field of '" + name + "' is null");
+  // Reserve first so that a failure leaves the field unchanged; the push_backs cannot throw.
+  const std::size_t n = fields_.size() + 1;
+  fields_.reserve(n);
+  names_.reserve(n);
+  slot_of_.reserve(n);
+  marked_.reserve(n);
+  fields_.push_back(std::move(field));
+  names_.push_back(std::move(name));
+  slot_of_.push_back(-1);
+  marked_.push_back(-1);  // capacity for every object marked at once
+  return static_cast<int>(fields_.size()) - 1;
+}
+
+void UntouchableField::CheckIndex(const char* function, int index) const {
+  if (index < 0 || index >= object_count()) {
+    throw std::out_of_range(std::string("UntouchableField::") + function + ": object index " +
+                            std::to_string(index) + " is out of range (object count " +
+                            std::to_string(object_count()) + ")");
+  }
+}
+
+void UntouchableField::Mark(int index) {
+  CheckIndex("Mark", index);
+  if (slot_of_[index] >= 0) return;
+  slot_of_[index] = marked_count_;
+  marked_[marked_count_++] = index;
+}
+
+void UntouchableField::Release(int index) {
+  CheckIndex("Release", index);
+  const int slot = slot_of_[index];
+  if (slot < 0) return;
+  const int last = marked_[--marked_count_];
+  marked_[slot] = last;
+  slot_of_[last] = slot;
+  slot_of_[index] = -1;
+}
+
+bool UntouchableField::Toggle(int index) {
+  CheckIndex("Toggle", index);
+  if (slot_of_[index] >= 0) {
+    Release(index);
+    return false;
+  }
+  Mark(index);
+  return true;
+}
+
+bool UntouchableField::IsMarked(int index) const {
+  CheckIndex("IsMarked", index);
+  return slot_of_[index] >= 0;
+}
+
+const std::string& UntouchableField::name(int index) const {
+  CheckIndex("name", index);
+  return names_[index];
+}
+
+const DistanceField& UntouchableField::field(int index) const {
+  CheckIndex("field", index);
+  return *fields_[index];
+}
+
+FieldSample UntouchableField::Evaluate(const Vec3& p_W) const noexcept {
+  FieldSample best{std::numeric_limits<double>::infinity(), Vec3::Zero(), true};
+  int best_index = std::numeric_limits<int>::max();
+  for (int s = 0; s < marked_count_; ++s) {
+    const int index = marked_[s];
+    const FieldSample sample = fields_[index]->Evaluate(p_W);
+    if (sample.phi_m < best.phi_m || (sample.phi_m == best.phi_m && index < best_index)) {
+      best = sample;
+      best_index = index;
+    }
+  }
+  return best;
+}
+
+}  // namespace hapnav::haptics

@@ -1,0 +1,62 @@
+#pragma once
+// The untouchable region U as a set of per-object fields, each marked or not (DESIGN §4, §5;
+// paper §2: one click on a region marks its object untouchable, a second click releases it).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "haptics/distance_field.h"
+
+namespace hapnav::haptics {
+
+/// Signed distance to the union of the *marked* objects.
+///
+/// Evaluate(p_W) = the sample of the marked object with the least φ (its normal and in_bounds);
+/// ties go to the lowest object index, so the result depends only on the set of marked objects,
+/// never on the order they were marked in. With nothing marked, U is empty: φ = +∞ (the
+/// distance to the empty set), normal zero, in_bounds true; force models see no contact.
+///
+/// Mark / Release / Toggle are O(1) and allocation free: a dense array of the marked object
+/// indices plus each object's slot in it (swap-remove on release), reserved by AddObject.
+/// Evaluate is O(marked count), noexcept and allocation free.
+///
+/// Threads: unlike the immutable fields, this one changes. Evaluate may run on several threads
+/// at once, but AddObject / Mark / Release / Toggle must not run concurrently with anything
+/// else on the same instance; the caller serialises them (e.g. between two haptic ticks).
+class UntouchableField final : public DistanceField {
+ public:
+  UntouchableField() = default;
+
+  /// Adds an (unmarked) object and returns its 0-based index. Not for the hot path: it may
+  /// allocate. Throws std::invalid_argument for a null field.
+  int AddObject(std::shared_ptr<const DistanceField> field, std::string name);
+
+  /// Mark / release object `index`; marking a marked object or releasing an unmarked one does
+  /// nothing. Toggle flips it and returns whether it is marked now.
+  /// All throw std::out_of_range (naming the index and the object count) for a bad index.
+  void Mark(int index);
+  void Release(int index);
+  bool Toggle(int index);
+  bool IsMarked(int index) const;
+
+  int marked_count() const { return marked_count_; }
+  int object_count() const { return static_cast<int>(fields_.size()); }
+  /// The name given to AddObject. Throws std::out_of_range for a bad index.
+  const std::string& name(int index) const;
+  /// The field of object `index`. Throws std::out_of_range for a bad index.
+  const DistanceField& field(int index) const;
+
+  FieldSample Evaluate(const Vec3& p_W) const noexcept override;
+
+ private:
+  void CheckIndex(const char* function, int index) const;
+
+  std::vector<std::shared_ptr<const DistanceField>> fields_;
+  std::vector<std::string> names_;
+  std::vector<int> slot_of_;  // position in marked_, −1 when unmarked
+  std::vector<int> marked_;   // marked_[0 .. marked_count_) are the marked indices; size = object count
+  int marked_count_ = 0;
+};
+
+}  // namespace hapnav::haptics

@@ -1,0 +1,127 @@
+#pragma once
+// Sampled signed distance field of one object of a label volume (DESIGN §4, §5).
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <new>
+#include <vector>
+
+#include "haptics/connected_objects.h"
+#include "haptics/distance_field.h"
+#include "haptics/label_volume.h"
+
+namespace hapnav::haptics {
+
+struct VoxelFieldOptions {
+  /// How far (m) the samples reach beyond the object's voxels: the largest aura + margin that
+  /// will query this field (DESIGN §5). Finite and ≥ 0.
+  double padding_m = 3e-3;
+  /// Passes of the separable [1 2 1]/4 filter applied to φ before the gradients are taken.
+  /// Each pass reproduces a linear field exactly (the sample-box faces are held fixed, which is
+  /// the same as extrapolating linearly), so it only removes the staircase of a binary mask;
+  /// on a curved surface it moves the zero level by O(h²·curvature) per pass. ≥ 0.
+  int smoothing_passes = 0;
+};
+
+/// Signed distance to one object, sampled on the volume's own index lattice.
+///
+/// Samples: the voxel centres of the *sample box*, the object's voxel bounding box (voxel cubes,
+/// i.e. centres ± half a spacing) grown by padding_m on every side plus one extra voxel, in
+/// lattice indices (it may reach outside the volume; voxels there are outside the object).
+/// φ at a sample is SignedDistanceFromMask (exact EDT, zero level half-way between inside and
+/// outside centres, h = min spacing); optionally smoothed; then the central-difference gradient
+/// of φ in index units (one-sided on the sample-box faces) is stored beside it.
+/// Memory per voxel of the sample box: 16 bytes, interleaved float {φ, gx, gy, gz}.
+///
+/// Evaluate(p_W), frames: p_W is in the world; the volume's direction matrix and X_WV are
+/// folded into one world → index affine ijk = A p_W + b (LabelVolume::WorldToIndexAffine).
+///  - Inside the sample box: φ trilinear in the 8 corner samples; the normal is the trilinear
+///    blend of the 8 corner gradients, taken to the world by the chain rule (∇_W φ = Aᵀ ∇_ijk φ)
+///    and normalised, so it is continuous across cell borders. Where the blend is ~0 (|∇_W φ| <
+///    1e-6, e.g. on a medial plane) the normal falls back to that of the signed distance to the
+///    object's box (below). `in_bounds` = true.
+///  - Outside it: φ = the Euclidean distance (m) from p to the object's voxel box (an oriented
+///    box in the world; exact, since the lattice axes are orthogonal), normal = unit direction
+///    from the box's closest point to p, `in_bounds` = false. This is a lower bound of the
+///    distance to the object, ≥ padding_m + half a spacing, so no force arises there. It equals
+///    the sampled φ across a sample-box face in front of a flat object face; elsewhere φ drops
+///    from the sampled value to this lower bound at the border, both ≥ padding_m.
+/// p_W must be finite (a non-finite point gives a non-finite φ). Evaluate is noexcept and
+/// allocation free; the field is immutable and safe to query from several threads.
+///
+/// Lattice: the index axes must be orthogonal in the world (direction columns orthogonal,
+/// |cos| ≤ 1e-6; any signs, any rotation X_WV). A sheared lattice (e.g. CT gantry tilt) has no
+/// separable exact EDT; resample it first. Build throws std::invalid_argument for it.
+class VoxelDistanceField final : public DistanceField {
+ public:
+  static constexpr std::size_t kBytesPerSample = 4 * sizeof(float);
+
+  /// The field of object `object_id` (1-based, see ObjectMap) of `volume`.
+  /// Throws std::invalid_argument when the id does not exist, the map does not match the
+  /// volume, the object has no voxel, the options are invalid or the lattice is sheared.
+  static VoxelDistanceField FromObject(const LabelVolume& volume, const ObjectMap& objects, int object_id,
+                                       const VoxelFieldOptions& options = {});
+
+  /// The field of the voxels where `inside` is non-zero; `inside` is in the storage order of
+  /// `geometry` (x-fastest) with geometry.voxel_count() entries; only the geometry of `geometry`
+  /// is used, not its labels. Throws std::invalid_argument for a mask of the wrong size, an
+  /// empty mask, invalid options or a sheared lattice.
+  static VoxelDistanceField FromMask(const LabelVolume& geometry, const std::vector<std::uint8_t>& inside,
+                                     const VoxelFieldOptions& options = {});
+
+  FieldSample Evaluate(const Vec3& p_W) const noexcept override;
+
+  /// Number of samples per axis of the sample box.
+  const Index3& sample_dims() const { return dims_; }
+  /// Lattice index of sample (0, 0, 0).
+  const Index3& sample_origin_index() const { return origin_index_; }
+  /// Inclusive lattice index bounds of the object's voxels.
+  const Index3& object_min_index() const { return object_min_; }
+  const Index3& object_max_index() const { return object_max_; }
+  /// World-axis-aligned bounds (m) of the object's voxel box (cubes, centres ± half spacing).
+  const Box3& object_bounds_W() const { return object_bounds_W_; }
+  /// Voxel spacing of the lattice (m), per index axis.
+  const Vec3& spacing() const { return spacing_m_; }
+  double padding_m() const { return padding_m_; }
+  /// Bytes held by the samples (kBytesPerSample per sample) plus the object itself.
+  std::size_t memory_bytes() const { return samples_.size() * sizeof(float) + sizeof(*this); }
+
+ private:
+  VoxelDistanceField() = default;
+  template <typename InsideFn>
+  static VoxelDistanceField Build(const char* function, const LabelVolume& geometry, const Index3& object_min,
+                                  const Index3& object_max, InsideFn inside, const VoxelFieldOptions& options);
+  // The signed distance to the object's box (index coordinates r relative to the sample box)
+  // and its normal; used outside the sample box and as the normal of last resort.
+  void BoxDistance(const Vec3& r, double* phi_m, Vec3* normal_W) const noexcept;
+
+  Index3 dims_ = Index3::Zero();
+  Index3 origin_index_ = Index3::Zero();
+  Index3 object_min_ = Index3::Zero();
+  Index3 object_max_ = Index3::Zero();
+  Box3 object_bounds_W_;
+  Vec3 spacing_m_ = Vec3::Ones();
+  double padding_m_ = 0.0;
+  Mat3 A_ = Mat3::Identity();         // world → index, linear part
+  Vec3 b_ = Vec3::Zero();             // world → sample-box-relative index, offset
+  Mat3 M_ = Mat3::Identity();         // index → world, linear part (A⁻¹)
+  Vec3 face_normal_scale_ = Vec3::Ones();  // |row a of A|: index units per metre across face a
+  Vec3 upper_ = Vec3::Zero();         // dims − 1
+  Vec3 box_lo_ = Vec3::Zero();        // object's voxel box, sample-box-relative index
+  Vec3 box_hi_ = Vec3::Zero();
+  std::array<std::size_t, 8> corner_offset_{};  // sample offsets of the 8 cell corners
+  // resize() without zero-filling: every sample is written by Build.
+  template <typename T>
+  struct DefaultInitAllocator : std::allocator<T> {
+    using std::allocator<T>::allocator;
+    template <typename U>
+    void construct(U* p) noexcept {
+      ::new (static_cast<void*>(p)) U;
+    }
+  };
+  std::vector<float, DefaultInitAllocator<float>> samples_;  // {φ, gx, gy, gz} per sample, x-fastest
+};
+
+}  // namespace hapnav::haptics

@@ -1,0 +1,38 @@
+include(GoogleTest)
+
+# One test executable per folder; every TEST becomes its own ctest test.
+function(hapnav_add_test_folder name folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  # Allocation-counting tests replace the global operator new: they get executables of their own.
+  list(FILTER sources EXCLUDE REGEX "_alloc_test\\.cc$")
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources} ${ARGN})
+  target_link_libraries(${name} PRIVATE hapnav_haptics hapnav_test_support GTest::gtest GTest::gtest_main hapnav_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+endfunction()
+
+add_library(hapnav_test_support INTERFACE)
+target_include_directories(hapnav_test_support INTERFACE ${PROJECT_SOURCE_DIR})
+# Real files written elsewhere (../shared/data/real); tests using them skip when it is absent.
+target_compile_definitions(hapnav_test_support INTERFACE
+  HAPNAV_REAL_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/real"
+  HAPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+hapnav_add_test_folder(hapnav_haptics_tests haptics)
+hapnav_add_test_folder(hapnav_stability_tests stability)
+hapnav_add_test_folder(hapnav_integration_tests integration)
+
+file(GLOB alloc_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_alloc_test.cc)
+foreach(src ${alloc_tests})
+  get_filename_component(stem ${src} NAME_WE)
+  add_executable(${stem} ${src})
+  target_link_libraries(${stem} PRIVATE hapnav_haptics hapnav_test_support GTest::gtest GTest::gtest_main hapnav_warnings)
+  gtest_discover_tests(${stem} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS alloc)
+endforeach()
+
+# Command-line tests drive the built `hapnav` executable.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
+  add_subdirectory(apps)
+endif()

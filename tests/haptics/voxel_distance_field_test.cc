@@ -1,0 +1,534 @@
+#include "haptics/voxel_distance_field.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "haptics/connected_objects.h"
+#include "haptics/distance_transform.h"
+
+namespace hapnav::haptics {
+namespace {
+
+const double kSqrt3 = std::sqrt(3.0);
+
+// An orthonormal direction with negative entries and det −1 (a reflected, rotated lattice).
+Mat3 OddDirection() {
+  return Eigen::AngleAxisd(0.7, Vec3(1, -2, 0.5).normalized()).toRotationMatrix() * Vec3(-1, 1, 1).asDiagonal();
+}
+Pose SomePose() {
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::AngleAxisd(-1.1, Vec3(0.3, 0.4, -0.8).normalized()).toRotationMatrix();
+  X.translation() = Vec3(0.12, -0.05, 0.31);
+  return X;
+}
+
+std::vector<std::uint8_t> SphereMask(const LabelVolume& v, const Vec3& c_W, double R) {
+  std::vector<std::uint8_t> mask(v.voxel_count());
+  const Index3& d = v.dims();
+  std::size_t n = 0;
+  for (int k = 0; k < d.z(); ++k)
+    for (int j = 0; j < d.y(); ++j)
+      for (int i = 0; i < d.x(); ++i, ++n) mask[n] = (v.IndexToWorld(Vec3(i, j, k)) - c_W).norm() <= R;
+  return mask;
+}
+
+// Voxels with lo ≤ ijk ≤ hi.
+std::vector<std::uint8_t> CuboidMask(const LabelVolume& v, const Index3& lo, const Index3& hi) {
+  std::vector<std::uint8_t> mask(v.voxel_count());
+  const Index3& d = v.dims();
+  std::size_t n = 0;
+  for (int k = 0; k < d.z(); ++k)
+    for (int j = 0; j < d.y(); ++j)
+      for (int i = 0; i < d.x(); ++i, ++n)
+        mask[n] = (Index3(i, j, k).array() >= lo.array()).all() && (Index3(i, j, k).array() <= hi.array()).all();
+  return mask;
+}
+
+double Angle(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+Vec3 FiniteDifferenceGradient(const DistanceField& f, const Vec3& p, double eps) {
+  Vec3 g;
+  for (int a = 0; a < 3; ++a) {
+    const Vec3 e = eps * Vec3::Unit(a);
+    g[a] = (f.Evaluate(p + e).phi_m - f.Evaluate(p - e).phi_m) / (2 * eps);
+  }
+  return g;
+}
+
+bool InSampleBox(const VoxelDistanceField& f, const LabelVolume& v, const Vec3& p_W) {
+  const Vec3 r = v.WorldToIndex(p_W) - f.sample_origin_index().cast<double>();
+  return (r.array() >= 0).all() && (r.array() <= (f.sample_dims() - Index3::Ones()).cast<double>().array()).all();
+}
+
+// ψ = |p − c0| − R of the analytic sphere the mask voxelises.
+struct SphereCase {
+  LabelVolume volume;
+  Vec3 c0;
+  double R;
+};
+
+std::vector<SphereCase> SphereCases() {
+  std::vector<SphereCase> cases;
+  // Axis aligned, isotropic 1 mm.
+  cases.push_back({LabelVolume(Index3(32, 32, 32), Vec3(-16e-3, -16e-3, -16e-3), Vec3::Constant(1e-3)),
+                   Vec3(0.31e-3, -0.44e-3, 0.12e-3), 9.6e-3});
+  // Rotated and reflected lattice, anisotropic, placed by a non-identity X_WV.
+  const Pose X_WV = SomePose();
+  LabelVolume rotated(Index3(36, 44, 30), Vec3(0.01, 0.02, -0.015), Vec3(1.0e-3, 0.8e-3, 1.2e-3), OddDirection(), X_WV);
+  cases.push_back({rotated, rotated.IndexToWorld(Vec3(17.3, 21.6, 14.2)), 9.6e-3});
+  return cases;
+}
+
+TEST(VoxelDistanceField, VoxelisedSphereMatchesAnalyticWithinStaircaseBound) {
+  // Samples (see distance_transform_test, VoxelisedSphereWithinStaircaseBounds, with the
+  // lattice's covering radius |s|/2 in place of √3h/2): outside, ψ − h/2 ≤ φ ≤ ψ + |s| − h/2;
+  // inside, ψ − (|s| − h/2) ≤ φ ≤ ψ + h/2 (h = min spacing). Between samples φ is the
+  // trilinear blend, so |φ − I ψ| ≤ B = |s| − h/2, and trilinear interpolation of ψ errs by
+  // ≤ Σ_a s_a²/8 · max|∂²ψ/∂x_a²| ≤ |s|²/(8 r_min), |∇²ψ| ≤ 1/r, r_min ≥ |p − c0| − |s|.
+  // Float storage adds ≤ 2^-24 |φ| < 1e-9 m.
+  std::mt19937 rng(10);
+  for (const SphereCase& c : SphereCases()) {
+    const auto field = VoxelDistanceField::FromMask(c.volume, SphereMask(c.volume, c.c0, c.R));
+    const Vec3 s = c.volume.spacing();
+    const double h = s.minCoeff(), B = s.norm() - h / 2;
+    std::normal_distribution<double> gauss;
+    std::uniform_real_distribution<double> band(-2 * s.maxCoeff(), 2 * s.maxCoeff());
+    for (int n = 0; n < 3000; ++n) {
+      const Vec3 u = Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+      const double psi = band(rng);
+      const Vec3 p = c.c0 + (c.R + psi) * u;
+      const FieldSample f = field.Evaluate(p);
+      ASSERT_TRUE(f.in_bounds);
+      const double r_min = c.R + psi - s.norm();
+      ASSERT_NEAR(f.phi_m, psi, B + s.squaredNorm() / (8 * r_min) + 1e-9);
+      ASSERT_NEAR(f.normal_W.norm(), 1.0, 1e-12);
+    }
+    // At the lattice centres the one-sided bounds are tight (no interpolation; the affine's
+    // rounding moves r by ~1e-14 index units, far below the 1e-9 m slack). The outermost layer
+    // is skipped: rounding may put it just outside the sample box, where φ is the lower bound.
+    const Index3 o = field.sample_origin_index(), d = field.sample_dims();
+    for (int k = 1; k < d.z() - 1; ++k)
+      for (int j = 1; j < d.y() - 1; ++j)
+        for (int i = 1; i < d.x() - 1; ++i) {
+          const Vec3 p = c.volume.IndexToWorld((o + Index3(i, j, k)).cast<double>());
+          const double psi = (p - c.c0).norm() - c.R;
+          const double err = field.Evaluate(p).phi_m - psi;
+          if (psi > 0) {
+            ASSERT_GE(err, -h / 2 - 1e-9);
+          } else {
+            ASSERT_LE(err, h / 2 + 1e-9);
+          }
+        }
+  }
+}
+
+TEST(VoxelDistanceField, RotatedVolumeGivesTheSameWorldFieldAsTheAxisAlignedOne) {
+  // The same index mask placed by two lattices that differ by an isometry T (here with a
+  // reflection): both store the same samples (identical EDT input; the metric spacings agree
+  // to 1 ulp, so floats differ by ≤ 1 ulp of |φ| ≤ 0.05 m, 6e-9 m), and the world → index
+  // maps agree to ~1e-14 index units. Hence φ₂(T p) = φ₁(p) within 1e-8 m and n₂ = L n₁
+  // within 1e-5 (normalised float gradients, ulp-level differences).
+  const Index3 dims(28, 30, 26);
+  const Vec3 s(1.0e-3, 0.8e-3, 1.2e-3);
+  const LabelVolume axis(dims, Vec3(-14e-3, -12e-3, -15e-3), s);
+  const LabelVolume rotated(dims, Vec3(0.02, -0.01, 0.03), s, OddDirection(), SomePose());
+  const auto mask = SphereMask(axis, Vec3(0.4e-3, 0.3e-3, -0.2e-3), 8.3e-3);
+  const auto f1 = VoxelDistanceField::FromMask(axis, mask);
+  const auto f2 = VoxelDistanceField::FromMask(rotated, mask);
+  const Mat3 lin = SomePose().linear() * OddDirection();  // T's linear part (axis: D = I, X_WV = I)
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> coord(-0.03, 0.03);  // inside and outside the sample box
+  int outside = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const Vec3 p1(coord(rng), coord(rng), coord(rng));
+    const Vec3 p2 = rotated.IndexToWorld(axis.WorldToIndex(p1));
+    const FieldSample a = f1.Evaluate(p1), b = f2.Evaluate(p2);
+    ASSERT_NEAR(a.phi_m, b.phi_m, 1e-8);
+    ASSERT_EQ(a.in_bounds, b.in_bounds);
+    ASSERT_LT((b.normal_W - lin * a.normal_W).norm(), 1e-5);
+    outside += !a.in_bounds;
+  }
+  EXPECT_GT(outside, 100);
+}
+
+TEST(VoxelDistanceField, NormalIsContinuousAcrossCellBorders) {
+  // Inside a cell the blended index gradient g = Σ w_c G_c is trilinear, so |∂g/∂r_a| ≤ L =
+  // max edge |G_{c+e_a} − G_c|. The samples are 1-Lipschitz along the axes (also across the
+  // surface: neighbours read ±h/2), so each central difference has |G_a| ≤ h and L ≤ 2√3 h.
+  // A step δ (world, isotropic h) moves r by δ/h, so |Δg| ≤ √3 L δ/h = 6δ and, in the world,
+  // |Δg_W| = |Δg|/h. With |n₁ − n₂| ≤ 2|Δg_W|/|g_W| and angle ≤ (π/2)|n₁ − n₂|:
+  //   angle per step ≤ 6π δ / g_lo,   g_lo = a lower bound of |g| on the cell.
+  // g_lo: g is a convex combination of the corner G_c, so |g| ≥ min_c û·G_c for the unit mean
+  // û of the corners; computed here from the samples (recomputed from the mask as documented).
+  // 1e-6 rad covers float rounding of the stored gradients.
+  const double h = 1e-3;
+  const LabelVolume volume(Index3(32, 32, 32), Vec3(-16e-3, -16e-3, -16e-3), Vec3::Constant(h),
+                           OddDirection(), SomePose());
+  const Vec3 c0 = volume.IndexToWorld(Vec3(15.7, 16.2, 15.9));
+  const double R = 9.3e-3;
+  const auto mask = SphereMask(volume, c0, R);
+  const auto field = VoxelDistanceField::FromMask(volume, mask);
+
+  const Index3 o = field.sample_origin_index(), d = field.sample_dims();
+  std::vector<std::uint8_t> box_mask(static_cast<std::size_t>(d.prod()), 0);
+  auto lin = [&](const Index3& ijk) {
+    return static_cast<std::size_t>(ijk.x()) + static_cast<std::size_t>(d.x()) * (ijk.y() + static_cast<std::size_t>(d.y()) * ijk.z());
+  };
+  for (int k = 0; k < d.z(); ++k)
+    for (int j = 0; j < d.y(); ++j)
+      for (int i = 0; i < d.x(); ++i) {
+        const Index3 v = o + Index3(i, j, k);
+        if (volume.Contains(v)) box_mask[lin(Index3(i, j, k))] = mask[volume.LinearIndex(v)];
+      }
+  const auto phi = SignedDistanceFromMask(box_mask, d, volume.spacing());
+  auto G = [&](const Index3& c) {
+    Vec3 g;
+    for (int a = 0; a < 3; ++a) {
+      const Index3 e = Index3::Unit(a);
+      if (c[a] == 0) g[a] = phi[lin(c + e)] - phi[lin(c)];
+      else if (c[a] == d[a] - 1) g[a] = phi[lin(c)] - phi[lin(c - e)];
+      else g[a] = 0.5 * (double(phi[lin(c + e)]) - phi[lin(c - e)]);
+    }
+    return g;
+  };
+  auto g_lo = [&](const Vec3& r) {
+    const Index3 c = r.array().floor().cast<int>().matrix().cwiseMin(d - 2 * Index3::Ones());
+    Vec3 mean = Vec3::Zero();
+    for (int q = 0; q < 8; ++q) mean += G(c + Index3(q & 1, (q >> 1) & 1, (q >> 2) & 1));
+    const Vec3 u = mean.normalized();
+    double lo = 1e9;
+    for (int q = 0; q < 8; ++q) lo = std::min(lo, u.dot(G(c + Index3(q & 1, (q >> 1) & 1, (q >> 2) & 1))));
+    return lo;
+  };
+
+  // Lines near the surface, oblique to the lattice: one tangential at ψ ≈ 1.3h, one crossing
+  // the surface obliquely, 12h each.
+  const Vec3 radial = Vec3(0.3, -0.5, 0.8).normalized();
+  const Vec3 tangent = radial.cross(Vec3(0.2, 0.9, -0.1)).normalized();
+  const struct { Vec3 start, dir; } lines[] = {
+      {c0 + (R + 1.3 * h) * radial - 6 * h * tangent, tangent},
+      {c0 + (R - 3 * h) * radial - 5 * h * tangent, (0.4 * radial + tangent).normalized()},
+  };
+  const double delta = h / 4000;
+  for (const auto& line : lines) {
+    FieldSample prev = field.Evaluate(line.start);
+    Index3 prev_cell = volume.WorldToIndex(line.start).array().floor().cast<int>().matrix();
+    int borders = 0;
+    for (int step = 1; step <= 48000; ++step) {  // 12 h
+      const Vec3 p = line.start + step * delta * line.dir;
+      const FieldSample cur = field.Evaluate(p);
+      ASSERT_TRUE(cur.in_bounds);
+      const double lo = g_lo(volume.WorldToIndex(p - delta * line.dir) - o.cast<double>());
+      ASSERT_GT(lo, 0.2 * h) << "the bound needs a gradient bounded away from 0 at step " << step;
+      ASSERT_LE(Angle(prev.normal_W, cur.normal_W), 6 * M_PI * delta / lo + 1e-6) << "step " << step;
+      const Index3 cell = volume.WorldToIndex(p).array().floor().cast<int>().matrix();
+      borders += (cell != prev_cell);
+      prev_cell = cell;
+      prev = cur;
+    }
+    EXPECT_GE(borders, 10);
+  }
+}
+
+TEST(VoxelDistanceField, NormalMatchesTheGradientOfPhi) {
+  const Vec3 s(1.0e-3, 0.8e-3, 1.2e-3);
+  const LabelVolume volume(Index3(20, 20, 20), Vec3(0.01, 0.0, -0.02), s, OddDirection(), SomePose());
+  const Index3 lo(6, 9, 6), hi(13, 11, 13);
+  VoxelFieldOptions options;
+  options.padding_m = 0.055;
+  const auto field = VoxelDistanceField::FromMask(volume, CuboidMask(volume, lo, hi), options);
+  const Vec3 origin_W = volume.IndexToWorld(Vec3::Zero());
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> off(30.0, 40.0), mid(1.0, 6.0);
+
+  // (a) In front of the +y face the samples are exactly linear, (j − j_max) s_y − h/2 (for
+  // i, k ∈ [lo, hi]; cells with r_x, r_z ∈ [lo + 1, hi − 1] keep their stencil there): φ and
+  // its trilinear interpolant are that linear function, and the normal is the world +y index
+  // axis. Float samples (|φ| ≤ 0.05 m, ulp 4e-9 m) give gradient noise ≤ 2·4e-9/s_min = 1e-5.
+  const Vec3 y_axis = (volume.IndexToWorld(Vec3::UnitY()) - origin_W).normalized();
+  for (int n = 0; n < 200; ++n) {
+    const Vec3 p = volume.IndexToWorld(Vec3(lo.x() + mid(rng), hi.y() + off(rng), lo.z() + mid(rng)));
+    const FieldSample f = field.Evaluate(p);
+    ASSERT_LT((f.normal_W - y_axis).norm(), 1e-5);
+    ASSERT_LT((FiniteDifferenceGradient(field, p, 1e-5) - y_axis).norm(), 1e-4);
+  }
+
+  // (b) Beyond the corner the nearest inside centre is the corner centre q for the whole
+  // stencil, so the samples are f(x) = |x − q| − h/2, with |∇²f| ≤ 1/r. Each blended component
+  // is Σ w_c ∂_a f(ξ_c), ξ_c on [c − e_a, c + e_a], |ξ_c − p| ≤ 2|s|: its error ≤ √6 |s|/r_min
+  // (vector); the trilinear gradient is Σ w ∂_a f(ξ) on cell edges, |ξ − p| ≤ |s|: error
+  // ≤ √3 |s|/r_min; r_min = |p − q| − 2|s|. Each is an angle ≤ asin(error) from ∇f = unit
+  // (p − q); float noise as in (a) adds 1e-4.
+  const Vec3 q = volume.IndexToWorld(hi.cast<double>());
+  for (int n = 0; n < 300; ++n) {
+    const Vec3 p = volume.IndexToWorld(hi.cast<double>() + Vec3(off(rng), off(rng), off(rng)));
+    const double r_min = (p - q).norm() - 2 * s.norm();
+    const double e_blend = std::sqrt(6.0) * s.norm() / r_min, e_tri = kSqrt3 * s.norm() / r_min;
+    const FieldSample f = field.Evaluate(p);
+    ASSERT_TRUE(f.in_bounds);
+    const Vec3 fd = FiniteDifferenceGradient(field, p, 1e-5);
+    ASSERT_LE(Angle(f.normal_W, p - q), std::asin(e_blend) + 1e-4);
+    ASSERT_LE(Angle(f.normal_W, fd), std::asin(e_blend) + std::asin(e_tri) + 1e-4);
+    ASSERT_NEAR(fd.norm(), 1.0, e_tri + 1e-4);
+  }
+}
+
+TEST(VoxelDistanceField, OutsideTheSampleBoxPhiIsTheDistanceToTheObjectBox) {
+  const Vec3 s(1.0e-3, 0.8e-3, 1.2e-3);
+  const LabelVolume volume(Index3(30, 36, 26), Vec3(-0.01, 0.02, 0.0), s, OddDirection(), SomePose());
+  const Vec3 c0 = volume.IndexToWorld(Vec3(14.6, 17.2, 12.9));
+  const auto mask = SphereMask(volume, c0, 7.5e-3);
+  VoxelFieldOptions options;
+  options.padding_m = 2e-3;
+  const auto field = VoxelDistanceField::FromMask(volume, mask, options);
+  const Vec3 box_lo = field.object_min_index().cast<double>() - Vec3::Constant(0.5);
+  const Vec3 box_hi = field.object_max_index().cast<double>() + Vec3::Constant(0.5);
+  std::vector<Vec3> centres;
+  for (int k = 0; k < volume.dims().z(); ++k)
+    for (int j = 0; j < volume.dims().y(); ++j)
+      for (int i = 0; i < volume.dims().x(); ++i)
+        if (mask[volume.LinearIndex(Index3(i, j, k))]) centres.push_back(Vec3(i, j, k));
+
+  std::mt19937 rng(13);
+  std::normal_distribution<double> gauss;
+  std::uniform_real_distribution<double> dist(0.0, 0.03);
+  int tested = 0;
+  for (int n = 0; n < 3000 && tested < 400; ++n) {
+    const Vec3 p = c0 + (10e-3 + dist(rng)) * Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+    if (InSampleBox(field, volume, p)) continue;
+    ++tested;
+    const FieldSample f = field.Evaluate(p);
+    EXPECT_FALSE(f.in_bounds);
+    // The same distance computed through the public geometry: clamp in index space (the lattice
+    // is orthogonal, so that is the world closest point); rounding ~1e-16 of 0.05 m.
+    const Vec3 closest = volume.IndexToWorld(volume.WorldToIndex(p).cwiseMax(box_lo).cwiseMin(box_hi));
+    ASSERT_NEAR(f.phi_m, (p - closest).norm(), 1e-12);
+    ASSERT_LT((f.normal_W - (p - closest).normalized()).norm(), 1e-9);
+    // A lower bound: every inside centre c lies ≥ s_a/2 ≥ h/2 inside the box along each axis,
+    // so d(p, box) ≤ d(p, c) − h/2 (the field's own definition), and the box holds every
+    // voxel cube, so d(p, box) ≤ the distance to the voxelised object.
+    double to_centres = 1e9, to_cubes = 1e9;
+    const Vec3 r = volume.WorldToIndex(p);
+    for (const Vec3& c : centres) {
+      to_centres = std::min(to_centres, (p - volume.IndexToWorld(c)).norm());
+      const Vec3 in_cube = r.cwiseMax(c - Vec3::Constant(0.5)).cwiseMin(c + Vec3::Constant(0.5));
+      to_cubes = std::min(to_cubes, (p - volume.IndexToWorld(in_cube)).norm());
+    }
+    ASSERT_LE(f.phi_m, to_centres - s.minCoeff() / 2 + 1e-12);
+    ASSERT_LE(f.phi_m, to_cubes + 1e-12);
+    // Outside the sample box the distance to the object box exceeds the padding by ≥ half a
+    // voxel (the box is grown by ceil(padding/s_a) + 1 voxels).
+    ASSERT_GE(f.phi_m, options.padding_m + s.minCoeff() / 2 - 1e-12);
+  }
+  EXPECT_EQ(tested, 400);
+}
+
+TEST(VoxelDistanceField, PhiIsContinuousAcrossTheSampleBoxBorderInFrontOfAFace) {
+  // In front of a flat face of a cuboid the samples are exactly (i − i_max) h − h/2, which is
+  // also the distance to the object box; trilinear interpolation reproduces it, so the two
+  // sides of the border differ only by float rounding (≤ 1e-9 m at |φ| ≤ 0.01 m) and the step
+  // across the border (2e-6 index units, ≤ 2.4e-9 m). The normals are both the face's axis
+  // (float gradients normalised: 1e-5).
+  const double h = 0.6e-3;
+  const LabelVolume volume(Index3(16, 16, 16), Vec3(0.01, 0.02, 0.03), Vec3::Constant(h), OddDirection(), SomePose());
+  const Index3 lo(5, 4, 6), hi(10, 11, 9);
+  const auto field = VoxelDistanceField::FromMask(volume, CuboidMask(volume, lo, hi));
+  const double border = field.sample_origin_index().x() + field.sample_dims().x() - 1;
+  for (double j : {5.0, 7.3, 9.9}) {  // cells whose y stencil stays in front of the face
+    const Vec3 in = volume.IndexToWorld(Vec3(border - 1e-6, j, 7.5));
+    const Vec3 out = volume.IndexToWorld(Vec3(border + 1e-6, j, 7.5));
+    const FieldSample a = field.Evaluate(in), b = field.Evaluate(out);
+    EXPECT_TRUE(a.in_bounds);
+    EXPECT_FALSE(b.in_bounds);
+    EXPECT_NEAR(a.phi_m, b.phi_m, 4e-9);
+    EXPECT_NEAR(b.phi_m, (border - hi.x() - 0.5) * h, 4e-9);
+    EXPECT_LT((a.normal_W - b.normal_W).norm(), 1e-5);
+  }
+}
+
+TEST(VoxelDistanceField, PhiStaysAbovePaddingOnBothSidesOfTheBorder) {
+  // Isotropic h. A border sample is ≥ n h from every inside centre (n = ceil(padding/h) + 1
+  // voxels of padding), so φ ≥ n h − h/2 ≥ padding + h/2 there; the next layer has
+  // φ ≥ padding − h/2. The last in-bounds point of a ray marched in steps of 0.1h lies within
+  // 0.1 index units of the exit face, so its trilinear φ ≥ 0.9(padding + h/2) +
+  // 0.1(padding − h/2) = padding + 0.4h. Outside, φ = the box distance ≥ padding + h/2. So,
+  // whatever the jump in between, no force (margin + aura ≤ padding) arises on either side.
+  const double h = 1e-3;
+  const LabelVolume volume(Index3(30, 30, 30), Vec3::Zero(), Vec3::Constant(h));
+  const Vec3 c0(15.2e-3, 14.9e-3, 15.1e-3);
+  const auto mask = SphereMask(volume, c0, 8e-3);
+  VoxelFieldOptions options;
+  options.padding_m = 2.5e-3;
+  const auto field = VoxelDistanceField::FromMask(volume, mask, options);
+  std::mt19937 rng(14);
+  std::normal_distribution<double> gauss;
+  for (int n = 0; n < 2000; ++n) {
+    const Vec3 u = Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+    double last_in = -1.0;
+    bool left = false;
+    for (double t = 8e-3; t < 30e-3 && !left; t += 0.1 * h) {
+      const FieldSample f = field.Evaluate(c0 + t * u);
+      if (f.in_bounds) {
+        last_in = f.phi_m;
+        continue;
+      }
+      ASSERT_GE(last_in, options.padding_m + 0.4 * h - 1e-9);
+      ASSERT_GE(f.phi_m, options.padding_m + 0.5 * h - 1e-12);
+      left = true;
+    }
+    ASSERT_TRUE(left);
+  }
+}
+
+TEST(VoxelDistanceField, SmoothingPreservesALinearFieldExactly) {
+  // Mask i ≤ 9 over the whole volume, x the finest axis (h = s_x): samples with i ≥ 5 and
+  // j, k ∈ [6, 23] are exactly (i − 9.5) h (their nearest outside/inside centre is across the
+  // x face: ≤ 4 mm versus ≥ 7 mm to the y and z sides). n passes of the 3-tap filter reach n
+  // samples; the trilinear cell and its central differences reach one more on each side, so
+  // r_x ≥ 6 + n, r_y,z ∈ [7 + n, 22 − n] is exact (the held sample-box faces extrapolate
+  // linearly). Float rounding: ≤ 2^-24·0.012 m per stored value, ≤ 10 roundings → 1e-8 m.
+  const Vec3 s(0.8e-3, 1.0e-3, 1.2e-3);
+  const LabelVolume volume(Index3(30, 30, 30), Vec3(-0.01, 0.0, 0.01), s, OddDirection(), SomePose());
+  const auto mask = CuboidMask(volume, Index3(0, 0, 0), Index3(9, 29, 29));
+  const Vec3 x_axis = (volume.IndexToWorld(Vec3::UnitX()) - volume.IndexToWorld(Vec3::Zero())).normalized();
+  for (int passes : {0, 1, 3}) {
+    VoxelFieldOptions options;
+    options.smoothing_passes = passes;
+    const auto field = VoxelDistanceField::FromMask(volume, mask, options);
+    const double x_end = field.sample_origin_index().x() + field.sample_dims().x() - 1;
+    std::mt19937 rng(15);
+    std::uniform_real_distribution<double> rx(6.0 + passes, x_end), ryz(7.0 + passes, 22.0 - passes);
+    for (int n = 0; n < 500; ++n) {
+      const Vec3 r(rx(rng), ryz(rng), ryz(rng));
+      const FieldSample f = field.Evaluate(volume.IndexToWorld(r));
+      ASSERT_NEAR(f.phi_m, (r.x() - 9.5) * s.x(), 1e-8) << passes;
+      ASSERT_LT((f.normal_W - x_axis).norm(), 1e-6);
+    }
+  }
+  // On a curved surface smoothing does act: the values change.
+  const LabelVolume iso(Index3(24, 24, 24), Vec3::Zero(), Vec3::Constant(1e-3));
+  const auto sphere = SphereMask(iso, Vec3(12.2e-3, 11.7e-3, 12.4e-3), 6.3e-3);
+  VoxelFieldOptions smooth;
+  smooth.smoothing_passes = 2;
+  const auto raw = VoxelDistanceField::FromMask(iso, sphere), smoothed = VoxelDistanceField::FromMask(iso, sphere, smooth);
+  double change = 0;
+  for (int i = 0; i < 24; ++i) change += std::abs(raw.Evaluate(Vec3(i, 12.5, 12) * 1e-3).phi_m - smoothed.Evaluate(Vec3(i, 12.5, 12) * 1e-3).phi_m);
+  EXPECT_GT(change, 0.0);
+}
+
+TEST(VoxelDistanceField, NormalIsUnitAndFiniteEverywhereIncludingMedialPoints) {
+  // A sphere centred on a lattice point: at the centre every central difference cancels, the
+  // blend is exactly 0 and the normal falls back to the box's nearest face.
+  const LabelVolume volume(Index3(21, 21, 21), Vec3::Zero(), Vec3::Constant(1e-3));
+  const Vec3 c = Vec3::Constant(10e-3);
+  const auto field = VoxelDistanceField::FromMask(volume, SphereMask(volume, c, 6e-3));
+  const FieldSample at_centre = field.Evaluate(c);
+  EXPECT_TRUE(at_centre.normal_W.allFinite());
+  EXPECT_NEAR(at_centre.normal_W.norm(), 1.0, 1e-12);
+  EXPECT_LT(at_centre.phi_m, 0);
+  std::mt19937 rng(16);
+  std::uniform_real_distribution<double> coord(-0.02, 0.04);
+  for (int n = 0; n < 5000; ++n) {
+    const FieldSample f = field.Evaluate(Vec3(coord(rng), coord(rng), coord(rng)));
+    ASSERT_TRUE(std::isfinite(f.phi_m));
+    ASSERT_NEAR(f.normal_W.norm(), 1.0, 1e-12);
+  }
+}
+
+TEST(VoxelDistanceField, FromObjectMatchesFromMaskAndReportsItsGeometry) {
+  const Vec3 s(1e-3, 0.5e-3, 2e-3);
+  LabelVolume volume(Index3(20, 24, 12), Vec3(0.1, 0.2, 0.3), s);
+  for (int k = 2; k <= 5; ++k)
+    for (int j = 3; j <= 9; ++j)
+      for (int i = 1; i <= 4; ++i) volume.set(Index3(i, j, k), 7);
+  for (int k = 6; k <= 8; ++k)
+    for (int j = 14; j <= 20; ++j)
+      for (int i = 10; i <= 17; ++i) volume.set(Index3(i, j, k), 7);
+  const ObjectMap objects = FindObjects(volume);
+  ASSERT_EQ(objects.objects.size(), 2u);
+  const int second = objects.object_of_voxel[volume.LinearIndex(Index3(12, 15, 7))];
+  VoxelFieldOptions options;
+  options.padding_m = 2.2e-3;
+  const auto from_object = VoxelDistanceField::FromObject(volume, objects, second, options);
+  std::vector<std::uint8_t> mask(volume.voxel_count());
+  for (std::size_t v = 0; v < mask.size(); ++v) mask[v] = objects.object_of_voxel[v] == second;
+  const auto from_mask = VoxelDistanceField::FromMask(volume, mask, options);
+
+  // Geometry: the voxel box grown by ceil(padding/s_a) + 1 voxels per side.
+  EXPECT_EQ(from_object.object_min_index(), Index3(10, 14, 6));
+  EXPECT_EQ(from_object.object_max_index(), Index3(17, 20, 8));
+  const Index3 pad(4, 6, 3);  // ceil(2.2/1) + 1, ceil(2.2/0.5) + 1, ceil(2.2/2) + 1
+  EXPECT_EQ(from_object.sample_dims(), Index3(8, 7, 3) + 2 * pad);
+  EXPECT_EQ(from_object.sample_origin_index(), Index3(10, 14, 6) - pad);
+  EXPECT_EQ(from_object.memory_bytes(),
+            VoxelDistanceField::kBytesPerSample * static_cast<std::size_t>(from_object.sample_dims().prod()) +
+                sizeof(VoxelDistanceField));
+  EXPECT_EQ(from_object.spacing(), s);
+  EXPECT_DOUBLE_EQ(from_object.padding_m(), 2.2e-3);
+  const Vec3 lo_W = Vec3(0.1, 0.2, 0.3) + (Vec3(10, 14, 6) - Vec3::Constant(0.5)).cwiseProduct(s);
+  const Vec3 hi_W = Vec3(0.1, 0.2, 0.3) + (Vec3(17, 20, 8) + Vec3::Constant(0.5)).cwiseProduct(s);
+  EXPECT_LT((from_object.object_bounds_W().lo - lo_W).norm(), 1e-12);
+  EXPECT_LT((from_object.object_bounds_W().hi - hi_W).norm(), 1e-12);
+
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> coord(0.0, 1.0);
+  for (int n = 0; n < 1000; ++n) {
+    const Vec3 p = volume.IndexToWorld(Vec3(coord(rng) * 30 - 5, coord(rng) * 34 - 5, coord(rng) * 22 - 5));
+    const FieldSample a = from_object.Evaluate(p), b = from_mask.Evaluate(p);
+    ASSERT_EQ(a.phi_m, b.phi_m);
+    ASSERT_EQ(a.normal_W, b.normal_W);
+  }
+}
+
+std::string ThrowMessage(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "<no throw>";
+}
+
+TEST(VoxelDistanceField, BuildRejectsBadInputWithAClearMessage) {
+  LabelVolume volume(Index3(6, 6, 6), Vec3::Zero(), Vec3::Constant(1e-3));
+  volume.set(Index3(2, 2, 2), 1);
+  const ObjectMap objects = FindObjects(volume);
+  std::vector<std::uint8_t> mask(volume.voxel_count(), 0);
+  mask[volume.LinearIndex(Index3(2, 2, 2))] = 1;
+  auto contains = [](const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+  };
+  EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromObject(volume, objects, 2); }), "object id 2"));
+  EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromObject(volume, objects, 0); }), "object id 0"));
+  EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromMask(volume, std::vector<std::uint8_t>(5, 1)); }),
+                       "mask has 5 entries"));
+  EXPECT_TRUE(contains(
+      ThrowMessage([&] { VoxelDistanceField::FromMask(volume, std::vector<std::uint8_t>(volume.voxel_count(), 0)); }),
+      "empty"));
+  for (double bad : {-1e-3, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    VoxelFieldOptions options;
+    options.padding_m = bad;
+    EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromMask(volume, mask, options); }), "padding_m"));
+  }
+  VoxelFieldOptions negative_passes;
+  negative_passes.smoothing_passes = -1;
+  EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromMask(volume, mask, negative_passes); }),
+                       "smoothing_passes"));
+  Mat3 shear = Mat3::Identity();
+  shear.col(2) = Vec3(0.0, 0.2, 1.0).normalized();  // gantry tilt: axes 1 and 2 not orthogonal
+  const LabelVolume tilted(Index3(6, 6, 6), Vec3::Zero(), Vec3::Constant(1e-3), shear);
+  EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromMask(tilted, mask); }), "not orthogonal"));
+  EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromMask(volume, mask); }), "<no throw>"));
+}
+
+}  // namespace
+}  // namespace hapnav::haptics

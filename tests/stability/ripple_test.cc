@@ -1,0 +1,37 @@
+// Sliding along a wall at constant depth, the force should not ripple (DESIGN §7 ripple).
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "tests/stability/stability_fixtures.h"
+
+namespace hapnav::haptics::stability {
+namespace {
+
+// On the exact plane every satellite keeps its depth while sliding parallel to it, so the
+// max-normal force is constant: ripple 0 up to rounding.
+TEST(RippleStability, MaxNormalHasNoRippleOnAnExactWall) {
+  RegionOptions base;
+  base.voxelised = false;
+  EXPECT_LT(Ripple(ForceModelKind::kMaxNormal, PaperConfig(), MakeProbeRegions(base)), 1e-9);
+}
+
+// On a voxelised wall that is not aligned with the grid, the staircase of the binary voxels
+// shows through the distance field; hapnav's requirement is ≤ 2 % for the paper's model at the
+// default voxel size. The other models are reported, not bounded.
+TEST(RippleStability, MaxNormalRippleOnAnObliqueVoxelWallIsAtMostTwoPercent) {
+  RegionOptions base;
+  base.voxel_size_m = kVoxel;
+  const ProbeRegions regions = MakeProbeRegions(base);
+  const double ripple = Ripple(ForceModelKind::kMaxNormal, PaperConfig(), regions);
+  EXPECT_LE(ripple, 0.02);
+  for (ForceModelKind kind : AllForceModels()) {
+    const double r = Ripple(kind, PaperConfig(), regions);
+    std::cout << "ripple on the oblique voxel wall: " << ToString(kind) << " " << r << '\n';
+    ::testing::Test::RecordProperty(std::string("ripple_") + std::string(ToString(kind)), std::to_string(r));
+  }
+}
+
+}  // namespace
+}  // namespace hapnav::haptics::stability

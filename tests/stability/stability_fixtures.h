@@ -1,0 +1,48 @@
+#pragma once
+// Shared settings of the force-stability suite: the paper's setting (DESIGN §4) and helpers.
+
+#include <cmath>
+#include <numbers>
+
+#include "haptics/force_model.h"
+#include "haptics/region_library.h"
+#include "haptics/stability_probes.h"
+
+namespace hapnav::haptics::stability {
+
+inline constexpr double mm = 1e-3;
+inline constexpr double kStiffness = 350.0;  // N/m, the paper's y = 0.35 x [N, mm]
+inline constexpr double kVoxel = 0.25e-3;    // the default voxel size
+/// Staircase error of a distance field computed from binary voxels: the true surface lies within
+/// half a voxel diagonal of the half-way zero level.
+inline const double kVoxelError = 0.5 * std::sqrt(3.0) * kVoxel;
+
+/// The paper's setting: cylinder tool r = 1 mm, 26 satellites (cube26) on a 2 mm aura, k = 350 N/m.
+inline HapticsConfig PaperConfig() {
+  HapticsConfig c;
+  c.tool = {ToolShapeKind::kCylinder, 1 * mm, 10 * mm};
+  c.layout.kind = LayoutKind::kCube26;
+  c.layout.aura_m = 2 * mm;
+  c.mapping = MappingFunction::Linear(kStiffness);
+  return c;
+}
+
+inline Region MakeTestRegion(RegionShape shape, bool voxelised) {
+  RegionOptions o;
+  o.shape = shape;
+  o.voxelised = voxelised;
+  o.voxel_size_m = kVoxel;
+  o.padding_m = 3 * mm;
+  return MakeRegion(o);
+}
+
+inline Pose TipAt(const Vec3& p, const Mat3& R = Mat3::Identity()) {
+  Pose X = Pose::Identity();
+  X.linear() = R;
+  X.translation() = p;
+  return X;
+}
+
+inline double Degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
+
+}  // namespace hapnav::haptics::stability
