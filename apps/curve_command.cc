@@ -26,7 +26,8 @@ struct CurveFlags {
   double tool_radius = 1e-3;
   double tool_length = 10e-3;
   std::string layout = "cube26";
-  int satellites = 0;  // 0 = the layout's default
+  int satellites = 26;
+  bool satellites_given = false;
   int rings = 3;
   int per_ring = 8;
   double aura = 2e-3;
@@ -71,7 +72,7 @@ sim::CurveConfig ToConfig(const CurveFlags& f) {
   const auto layout = haptics::ParseLayoutKind(f.layout);
   if (!layout) throw UsageError("--layout: unknown layout '" + f.layout + "' (cube26, rings, fibonacci, surface, tip)");
   c.haptics.layout.kind = *layout;
-  if (f.satellites != 0) {
+  if (f.satellites_given) {
     if (*layout != haptics::LayoutKind::kFibonacci && *layout != haptics::LayoutKind::kSurface) {
       throw UsageError(fmt::format("--satellites: the {} layout has a fixed number of points; use --layout fibonacci "
                                    "(or --rings/--per-ring for rings), got {}", f.layout, f.satellites));
@@ -206,7 +207,9 @@ void AddCurveCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--tool-length", flags->tool_length, "tool length along its axis (m)")->capture_default_str();
   cmd->add_option("--layout", flags->layout, "satellite layout: cube26 | rings | fibonacci | surface | tip")
       ->capture_default_str();
-  cmd->add_option("--satellites", flags->satellites, "number of satellites N (fibonacci and surface layouts)");
+  CLI::Option* satellites =
+      cmd->add_option("--satellites", flags->satellites, "number of satellites N (fibonacci and surface layouts)")
+          ->capture_default_str();
   cmd->add_option("--rings", flags->rings, "rings layout: rings along the side")->capture_default_str();
   cmd->add_option("--per-ring", flags->per_ring, "rings layout: points per ring")->capture_default_str();
   cmd->add_option("--aura", flags->aura, "aura offset δ of the satellites from the tool surface (m)")->capture_default_str();
@@ -226,7 +229,10 @@ void AddCurveCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--rate", flags->rate, "sample rate (Hz)")->capture_default_str();
   cmd->add_option("--out", flags->out, "output directory (created if missing)")->capture_default_str();
   cmd->add_flag("--no-plot", flags->no_plot, "write the CSV files only");
-  cmd->callback([flags, exit_code] { *exit_code = RunCurveCommand(*flags); });
+  cmd->callback([flags, exit_code, satellites] {
+    flags->satellites_given = satellites->count() > 0;
+    *exit_code = RunCurveCommand(*flags);
+  });
 }
 
 }  // namespace hapnav::apps

@@ -25,13 +25,16 @@ struct SphereVolume {
 // A ball of radius 0.45 n voxels centred in an n³ grid of 0.5 mm voxels (≈ 38 % of the grid
 // inside, its bounding box 90 % of each axis).
 SphereVolume MakeSphere(int n) {
-  SphereVolume s{LabelVolume(Index3(n, n, n), Vec3::Zero(), Vec3::Constant(kSpacing)), {}, Vec3::Constant(0.5 * (n - 1) * kSpacing + 0.1e-3),
+  SphereVolume s{LabelVolume(Index3(n, n, n), Vec3::Zero(), Vec3::Constant(kSpacing)),
+                 {},
+                 Vec3::Constant(0.5 * (n - 1) * kSpacing + 0.1e-3),
                  0.45 * n * kSpacing};
   s.mask.resize(s.volume.voxel_count());
   std::size_t v = 0;
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i, ++v) s.mask[v] = (s.volume.IndexToWorld(Vec3(i, j, k)) - s.centre).norm() <= s.radius;
+      for (int i = 0; i < n; ++i, ++v)
+        s.mask[v] = (s.volume.IndexToWorld(Vec3(i, j, k)) - s.centre).norm() <= s.radius;
   return s;
 }
 

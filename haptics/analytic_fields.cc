@@ -96,8 +96,8 @@ BoxField::BoxField(const Pose& X_WB, const Vec3& half_extents_m) : X_WB_(X_WB), 
   const double error = (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff();
   if (!(error <= 1e-9) || !(R.determinant() > 0.0)) {
     std::ostringstream msg;
-    msg << "X_WB rotation must be orthonormal with det +1 (|RᵀR − I| = " << error
-        << ", det = " << R.determinant() << ")";
+    msg << "X_WB rotation must be orthonormal with det +1 (|RᵀR − I| = " << error << ", det = " << R.determinant()
+        << ")";
     Fail("BoxField", msg.str());
   }
   for (int a = 0; a < 3; ++a) {
@@ -138,6 +138,7 @@ FieldSample UnionField::Evaluate(const Vec3& p_W) const noexcept {
   for (const auto& member : members_) {
     const FieldSample s = member->Evaluate(p_W);
     if (s.phi_m < best.phi_m) best = s;
+    if (std::isnan(s.phi_m)) return s;  // propagate a non-finite query
   }
   return best;
 }

@@ -5,7 +5,7 @@
 //
 // At points where the distance has no gradient (medial points: a sphere's centre, a capsule's
 // axis, a box's inner medial planes), each class picks a documented deterministic unit normal;
-// no class ever returns NaN for a finite query point.
+// no class ever returns NaN for a finite query point (a non-finite one gives φ = NaN).
 
 #include <memory>
 #include <vector>
@@ -61,9 +61,9 @@ class CapsuleField final : public DistanceField {
   Vec3 a_W_;
   Vec3 b_W_;
   double radius_m_;
-  Vec3 axis_;               // b − a
-  double inv_length2_;      // 1/|b − a|² (0 when a = b)
-  Vec3 axis_normal_W_;      // the normal used on the axis
+  Vec3 axis_;           // b − a
+  double inv_length2_;  // 1/|b − a|² (0 when a = b)
+  Vec3 axis_normal_W_;  // the normal used on the axis
 };
 
 /// Solid box of half extents h in frame B, placed by X_WB (rigid). In B with q = |p_B| − h
@@ -87,7 +87,8 @@ class BoxField final : public DistanceField {
 
 /// Union of regions: φ = min over members, with the normal and in_bounds of the minimiser
 /// (ties: the first member). An empty union is the empty region: φ = +∞, normal zero,
-/// in_bounds true. Throws std::invalid_argument for a null member.
+/// in_bounds true. A member's NaN φ (a non-finite query point) is returned as it is.
+/// Throws std::invalid_argument for a null member.
 class UnionField final : public DistanceField {
  public:
   explicit UnionField(std::vector<std::shared_ptr<const DistanceField>> members);

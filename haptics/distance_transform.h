@@ -20,8 +20,8 @@ namespace hapnav::haptics {
 /// `is_feature` is non-zero on features and holds dims.x·dims.y·dims.z entries.
 /// Throws std::invalid_argument when a dimension is < 1, a spacing is not finite and positive,
 /// or is_feature has the wrong size.
-std::vector<double> SquaredDistanceToFeatures(const std::vector<std::uint8_t>& is_feature,
-                                              const Index3& dims, const Vec3& spacing_m);
+std::vector<double> SquaredDistanceToFeatures(const std::vector<std::uint8_t>& is_feature, const Index3& dims,
+                                              const Vec3& spacing_m);
 
 /// Signed distance φ (m) at voxel centres, negative inside, whose zero level lies half-way
 /// between inside and outside voxel centres:

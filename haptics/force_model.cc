@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -57,32 +58,61 @@ ForceModel::ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunc
     throw std::invalid_argument(msg.str());
   }
   states_.resize(satellites_.points.size());
+  // Reference points for culling, spread along the tool axis so that each covers a stretch
+  // about as long as the aura is wide; small sets gain nothing from them.
+  if (satellites_.points.size() >= kMinPointsForCulling) {
+    double z_lo = 0.0, z_hi = 0.0, radius = 0.0;
+    for (const Satellite& s : satellites_.points) {
+      z_lo = std::min(z_lo, s.p_T.z());
+      z_hi = std::max(z_hi, s.p_T.z());
+      radius = std::max(radius, std::hypot(s.p_T.x(), s.p_T.y()));
+    }
+    const double span = z_hi - z_lo;
+    const int count = std::clamp(static_cast<int>(std::ceil(span / std::max(2.0 * radius, 1e-9))), 1,
+                                 static_cast<int>(kMaxReferences));
+    for (int r = 0; r < count; ++r) {
+      references_T_.push_back(Vec3(0, 0, z_lo + span * (r + 0.5) / count));
+    }
+    for (const Satellite& s : satellites_.points) {
+      for (const Vec3& ref : references_T_) reach_.push_back((s.p_T - ref).norm());
+    }
+  }
 }
 
 double ForceModel::StalkReading(const DistanceField& field, const Vec3& root_W, const Vec3& s_W,
-                                Vec3* normal_W) const noexcept {
+                                Vec3* normal_W, int* queries) const noexcept {
   const double aura = satellites_.aura_m;
   const FieldSample root = field.Evaluate(root_W);
+  ++*queries;
   if (root.phi_m <= margin_m_) {
     // The tool's own surface is inside the margin band: extrapolate the root's depth outward.
     const double cr = root.normal_W.dot(s_W);
     *normal_W = cr > 0.0 ? Vec3(root.normal_W - 2.0 * cr * s_W) : root.normal_W;
     return margin_m_ - root.phi_m + aura * std::abs(cr);
   }
-  // Sphere tracing: φ is 1-Lipschitz, so a step of φ − m never jumps over the level φ = m.
-  constexpr double kHitTolerance_m = 1e-7;
-  double t = root.phi_m - margin_m_;
-  for (int step = 0; step < kStalkTraceSteps && t < aura; ++step) {
+  // Ray march from the root to the level φ = m. Each step goes to where the ray meets the tangent
+  // plane of the nearest surface point (gap / cos of incidence). For a convex region that plane
+  // separates the ray point from the region, so the march never overshoots and converges in one
+  // step on a flat face; elsewhere the step is capped at 1/kMinCosine sphere-tracing steps, and a
+  // step that lands inside comes back the same way.
+  constexpr double kHitTolerance_m = 1e-8;
+  constexpr double kMinCosine = 0.25;
+  double t = 0.0;
+  double gap = root.phi_m - margin_m_;
+  double cos_in = -root.normal_W.dot(s_W);
+  for (int step = 0; step < kStalkTraceSteps; ++step) {
+    // Outside and not heading for the nearest surface: the ray misses (exact for convex regions).
+    if (gap > 0.0 && cos_in <= 0.0) return 0.0;
+    t += gap / std::max(cos_in, kMinCosine);
+    if (t >= aura + kHitTolerance_m) return 0.0;  // the crossing lies beyond the satellite
     const FieldSample q = field.Evaluate(root_W + t * s_W);
-    const double gap = q.phi_m - margin_m_;
-    if (gap <= kHitTolerance_m) {
-      // Finish with one Newton step along the ray, exact for a flat face.
-      const double cos_in = -q.normal_W.dot(s_W);
-      if (cos_in > 0.1) t += gap / cos_in;
+    ++*queries;
+    gap = q.phi_m - margin_m_;
+    cos_in = -q.normal_W.dot(s_W);
+    if (std::abs(gap) <= kHitTolerance_m) {
       *normal_W = q.normal_W;
       return std::max(0.0, aura - t) * std::max(0.0, cos_in);
     }
-    t += gap;
   }
   return 0.0;  // the stalk does not reach the region (or the trace did not converge: no reading)
 }
@@ -100,14 +130,36 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
   Vec3 torque = Vec3::Zero();
   double max_f = 0.0;
 
+  // Culling: φ is 1-Lipschitz, so φ(p_i) ≥ φ(ref) − |p_i − ref| for every reference point on the
+  // tool axis. A satellite whose bound reaches m + δ can neither touch nor need its stalk.
+  std::array<double, kMaxReferences> phi_ref{};
+  const std::size_t refs = references_T_.size();
+  for (std::size_t r = 0; r < refs; ++r) {
+    phi_ref[r] = field.Evaluate(X_WT * references_T_[r]).phi_m;
+    ++out.field_queries;
+  }
+  const double cull_at = margin_m_ + aura;
+
   for (std::size_t i = 0; i < satellites_.points.size(); ++i) {
     const Satellite& sat = satellites_.points[i];
     SatelliteState& st = states_[i];
     st.p_W = X_WT * sat.p_T;
+    st.crossed = false;
+    st.in_bounds = true;
+    if (refs > 0) {
+      double bound = -std::numeric_limits<double>::infinity();
+      for (std::size_t r = 0; r < refs; ++r) bound = std::max(bound, phi_ref[r] - reach_[i * refs + r]);
+      if (bound >= cull_at) {
+        st.penetration_m = 0.0;
+        st.normal_W.setZero();
+        st.force_W.setZero();
+        continue;
+      }
+    }
     const Vec3 s_W = R_WT * sat.n_T;
     const FieldSample at = field.Evaluate(st.p_W);
+    ++out.field_queries;
     st.in_bounds = at.in_bounds;
-    st.crossed = false;
     if (!at.in_bounds) ++out.out_of_bounds;
 
     double x = margin_m_ - at.phi_m;
@@ -115,9 +167,13 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     const double c = n.dot(s_W);
     // Thin-structure rule (see the header): read the stalk too where the direct reading may be
     // short — inside the region, or with the region behind the satellite.
-    if (x > 0.0 || (c > 0.0 && x > -aura)) {
+    // Outside with the region behind: the stalk can only meet the region if it crosses the
+    // tangent plane at the nearest surface point, i.e. if φ(p) − δc < m (exact for convex regions).
+    const bool stalk_may_hit = c > 0.0 && x > -aura && at.phi_m - aura * c < margin_m_;
+    if (x > 0.0 || stalk_may_hit) {
       Vec3 n_stalk = Vec3::Zero();
-      const double x_stalk = aura > 0.0 ? StalkReading(field, X_WT * sat.root_T, s_W, &n_stalk) : 0.0;
+      const double x_stalk =
+          aura > 0.0 ? StalkReading(field, X_WT * sat.root_T, s_W, &n_stalk, &out.field_queries) : 0.0;
       const double extra = std::max(0.0, x_stalk - x);
       if (c > 0.0) {
         // The region is behind the satellite: only the stalk knows which face meets the tool.

@@ -52,6 +52,7 @@ struct ForceResult {
   int crossed = 0;         ///< satellites handled by the thin-structure rule
   int out_of_bounds = 0;   ///< satellites that read a field's lower bound
   bool fault = false;      ///< a non-finite pose or reading: the force was set to zero
+  int field_queries = 0;   ///< distance-field evaluations this update took
 };
 
 /// One force model with its own satellites. Construction allocates; Evaluate does not.
@@ -67,18 +68,23 @@ struct ForceResult {
 ///    reading would pull the tool into the region, or lose the region altogether. For such a
 ///    satellite (inside, or outside within m + δ of the region) the reading from its stalk — the
 ///    segment from its root on the tool surface out to it — is taken as well: the first point
-///    where the ray root + t·s_i reaches the level φ = m (sphere tracing, at most
-///    kStalkTraceSteps steps) gives x_stalk = (δ − t_hit)·(−n_hit·s_i), which equals the direct
+///    where the ray root + t·s_i reaches the level φ = m (a march whose steps follow the local
+///    tangent plane, at most kStalkTraceSteps of them, giving up once the ray moves away from the
+///    surface — past its closest approach, exact for convex regions) gives x_stalk = (δ − t_hit)·(−n_hit·s_i), which equals the direct
 ///    reading on a flat face, grows monotonically while the tool pushes on through a thin nerve,
 ///    and fades to zero at grazing incidence (no jump); a root already inside gives
 ///    x_stalk = m − φ(root) + δ|n_root·s_i|. The stalk is read for every satellite inside the
-///    region and for those outside with the region behind them (c_i > 0, within m + δ), and
+///    region and for those outside with the region behind them (c_i > 0) whose stalk reaches the
+///    tangent plane at their nearest surface point (φ(p_i) − δc_i < m; exact for convex regions), and
 ///    x_i = max(x_direct, x_stalk) — continuous, since the two agree where the rule starts to
 ///    apply. Normal: with the region behind (c_i > 0) the stalk's normal, the face that meets the
 ///    tool (the direct normal reflected, n_i − 2c_i s_i, if the stalk finds nothing); otherwise the
 ///    direct normal turning to the stalk's as x_stalk − x_direct grows from 0 to kStalkBlend_m
 ///    (near a medial axis the direct normal is ill-defined while the stalk's is not).
 ///    Satellites outside the region and facing it (the approach) pay nothing.
+///  - Culling (exact): φ at a few reference points on the tool axis bounds φ at every satellite
+///    (1-Lipschitz); satellites that cannot reach m + δ are not evaluated and read as no contact,
+///    with `in_bounds` true.
 ///  - Leaving a field: fields return a lower bound ≥ their padding outside their boxes, so
 ///    x_i = 0 there and nothing jumps at the border.
 class ForceModel {
@@ -106,13 +112,19 @@ class ForceModel {
 
  private:
   // x_stalk of the thin-structure rule and its normal (see the class comment).
-  double StalkReading(const DistanceField& field, const Vec3& root_W, const Vec3& s_W, Vec3* normal_W) const noexcept;
+  double StalkReading(const DistanceField& field, const Vec3& root_W, const Vec3& s_W, Vec3* normal_W,
+                      int* queries) const noexcept;
+
+  static constexpr std::size_t kMaxReferences = 8;
+  static constexpr std::size_t kMinPointsForCulling = 8;
 
   ForceModelKind kind_;
   SatelliteSet satellites_;
   MappingFunction mapping_;
   double margin_m_;
   std::vector<SatelliteState> states_;
+  std::vector<Vec3> references_T_;  // culling reference points on the tool axis
+  std::vector<double> reach_;       // |p_i − ref_r|, satellite-major
 };
 
 /// What every model of a comparison shares: the tool, the main layout, the mapping and margin.

@@ -1,5 +1,6 @@
 #include "haptics/untouchable_field.h"
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -77,6 +78,7 @@ FieldSample UntouchableField::Evaluate(const Vec3& p_W) const noexcept {
   for (int s = 0; s < marked_count_; ++s) {
     const int index = marked_[s];
     const FieldSample sample = fields_[index]->Evaluate(p_W);
+    if (std::isnan(sample.phi_m)) return sample;  // propagate a non-finite query
     if (sample.phi_m < best.phi_m || (sample.phi_m == best.phi_m && index < best_index)) {
       best = sample;
       best_index = index;

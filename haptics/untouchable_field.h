@@ -16,6 +16,7 @@ namespace hapnav::haptics {
 /// ties go to the lowest object index, so the result depends only on the set of marked objects,
 /// never on the order they were marked in. With nothing marked, U is empty: φ = +∞ (the
 /// distance to the empty set), normal zero, in_bounds true; force models see no contact.
+/// A marked object's NaN φ (a non-finite query point) is returned as it is, never hidden.
 ///
 /// Mark / Release / Toggle are O(1) and allocation free: a dense array of the marked object
 /// indices plus each object's slot in it (swap-remove on release), reserved by AddObject.

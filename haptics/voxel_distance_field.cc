@@ -77,7 +77,7 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
       }
     }
   }
-  // Metric spacing along each index axis and across each pair of faces.
+  // Metric spacing along each index axis; index units per metre across each pair of faces.
   const Vec3 metric_spacing = gram.diagonal().cwiseSqrt();
   for (int a = 0; a < 3; ++a) field.face_normal_scale_[a] = field.A_.row(a).norm();
 
@@ -207,7 +207,8 @@ VoxelDistanceField VoxelDistanceField::FromObject(const LabelVolume& volume, con
       options);
 }
 
-VoxelDistanceField VoxelDistanceField::FromMask(const LabelVolume& geometry, const std::vector<std::uint8_t>& inside,
+VoxelDistanceField VoxelDistanceField::FromMask(const LabelVolume& geometry,
+                                                const std::vector<std::uint8_t>& inside,
                                                 const VoxelFieldOptions& options) {
   constexpr const char* kFunction = "VoxelDistanceField::FromMask";
   if (inside.size() != geometry.voxel_count()) {
@@ -229,7 +230,8 @@ VoxelDistanceField VoxelDistanceField::FromMask(const LabelVolume& geometry, con
     }
   }
   if (hi.x() < 0) Fail(kFunction, "the mask is empty (no inside voxel)");
-  return Build(kFunction, geometry, lo, hi, [&](std::size_t w) { return inside[w] != 0; }, options);
+  return Build(
+      kFunction, geometry, lo, hi, [&](std::size_t w) { return inside[w] != 0; }, options);
 }
 
 void VoxelDistanceField::BoxDistance(const Vec3& r, double* phi_m, Vec3* normal_W) const noexcept {
@@ -264,19 +266,18 @@ FieldSample VoxelDistanceField::Evaluate(const Vec3& p_W) const noexcept {
     const int j = std::min(static_cast<int>(r.y()), dims_.y() - 2);
     const int k = std::min(static_cast<int>(r.z()), dims_.z() - 2);
     const double tx = r.x() - i, ty = r.y() - j, tz = r.z() - k;
-    const float* base = samples_.data() + 4 * (static_cast<std::size_t>(i) +
-                                               static_cast<std::size_t>(dims_.x()) *
-                                                   (static_cast<std::size_t>(j) +
-                                                    static_cast<std::size_t>(dims_.y()) * k));
-    double acc[4] = {0.0, 0.0, 0.0, 0.0};
+    const float* base =
+        samples_.data() + 4 * (static_cast<std::size_t>(i) +
+                               static_cast<std::size_t>(dims_.x()) *
+                                   (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_.y()) * k));
+    // Trilinear blend of the 8 corners' (φ, ∇φ), four channels at a time, in double precision.
+    const double wx[2] = {1.0 - tx, tx}, wy[2] = {1.0 - ty, ty}, wz[2] = {1.0 - tz, tz};
+    Eigen::Array4d acc4 = Eigen::Array4d::Zero();
     for (int c = 0; c < 8; ++c) {
-      const double w = (c & 1 ? tx : 1.0 - tx) * (c & 2 ? ty : 1.0 - ty) * (c & 4 ? tz : 1.0 - tz);
-      const float* s = base + 4 * corner_offset_[c];
-      acc[0] += w * s[0];
-      acc[1] += w * s[1];
-      acc[2] += w * s[2];
-      acc[3] += w * s[3];
+      const double w = wx[c & 1] * wy[(c >> 1) & 1] * wz[(c >> 2) & 1];
+      acc4 += w * Eigen::Map<const Eigen::Array4f>(base + 4 * corner_offset_[c]).cast<double>();
     }
+    const double acc[4] = {acc4[0], acc4[1], acc4[2], acc4[3]};
     out.phi_m = acc[0];
     const Vec3 g_W = A_.transpose() * Vec3(acc[1], acc[2], acc[3]);
     const double norm = g_W.norm();
@@ -289,8 +290,12 @@ FieldSample VoxelDistanceField::Evaluate(const Vec3& p_W) const noexcept {
     out.in_bounds = true;
     return out;
   }
-  BoxDistance(r, &out.phi_m, &out.normal_W);
   out.in_bounds = false;
+  if (!r.allFinite()) {  // a non-finite query: say so rather than invent a distance
+    out.phi_m = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  BoxDistance(r, &out.phi_m, &out.normal_W);
   return out;
 }
 

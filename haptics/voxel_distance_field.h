@@ -21,7 +21,9 @@ struct VoxelFieldOptions {
   /// Passes of the separable [1 2 1]/4 filter applied to φ before the gradients are taken.
   /// Each pass reproduces a linear field exactly (the sample-box faces are held fixed, which is
   /// the same as extrapolating linearly), so it only removes the staircase of a binary mask;
-  /// on a curved surface it moves the zero level by O(h²·curvature) per pass. ≥ 0.
+  /// on a curved surface it moves the zero level by O(h²·curvature) per pass. The raw staircase
+  /// also tilts the normal near the surface of an oblique or curved object; smoothing reduces
+  /// that tilt. ≥ 0.
   int smoothing_passes = 0;
 };
 
@@ -45,10 +47,11 @@ struct VoxelFieldOptions {
 ///  - Outside it: φ = the Euclidean distance (m) from p to the object's voxel box (an oriented
 ///    box in the world; exact, since the lattice axes are orthogonal), normal = unit direction
 ///    from the box's closest point to p, `in_bounds` = false. This is a lower bound of the
-///    distance to the object, ≥ padding_m + half a spacing, so no force arises there. It equals
-///    the sampled φ across a sample-box face in front of a flat object face; elsewhere φ drops
-///    from the sampled value to this lower bound at the border, both ≥ padding_m.
-/// p_W must be finite (a non-finite point gives a non-finite φ). Evaluate is noexcept and
+///    distance to the object, ≥ padding_m + half the smallest spacing, so no force arises
+///    there. It equals the sampled φ across a sample-box face in front of a flat object face;
+///    elsewhere φ drops from the sampled value to this lower bound at the border, both
+///    ≥ padding_m.
+/// A non-finite p_W gives φ = NaN (normal zero, in_bounds false). Evaluate is noexcept and
 /// allocation free; the field is immutable and safe to query from several threads.
 ///
 /// Lattice: the index axes must be orthogonal in the world (direction columns orthogonal,
@@ -104,12 +107,12 @@ class VoxelDistanceField final : public DistanceField {
   Box3 object_bounds_W_;
   Vec3 spacing_m_ = Vec3::Ones();
   double padding_m_ = 0.0;
-  Mat3 A_ = Mat3::Identity();         // world → index, linear part
-  Vec3 b_ = Vec3::Zero();             // world → sample-box-relative index, offset
-  Mat3 M_ = Mat3::Identity();         // index → world, linear part (A⁻¹)
+  Mat3 A_ = Mat3::Identity();              // world → index, linear part
+  Vec3 b_ = Vec3::Zero();                  // world → sample-box-relative index, offset
+  Mat3 M_ = Mat3::Identity();              // index → world, linear part (A⁻¹)
   Vec3 face_normal_scale_ = Vec3::Ones();  // |row a of A|: index units per metre across face a
-  Vec3 upper_ = Vec3::Zero();         // dims − 1
-  Vec3 box_lo_ = Vec3::Zero();        // object's voxel box, sample-box-relative index
+  Vec3 upper_ = Vec3::Zero();              // dims − 1
+  Vec3 box_lo_ = Vec3::Zero();             // object's voxel box, sample-box-relative index
   Vec3 box_hi_ = Vec3::Zero();
   std::array<std::size_t, 8> corner_offset_{};  // sample offsets of the 8 cell corners
   // resize() without zero-filling: every sample is written by Build.

@@ -32,9 +32,13 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 echo "setup: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
-# Refresh the package lists when they are missing or older than a day.
+# Refresh the package lists when they are missing or older than a day, and once more if an
+# install from stale lists fails.
 if [ -z "$(find /var/lib/apt/lists -maxdepth 1 -name '*Packages*' -mtime -1 2>/dev/null | head -1)" ]; then
   $SUDO apt-get update
 fi
-$SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+if ! $SUDO apt-get install -y --no-install-recommends "${missing[@]}"; then
+  $SUDO apt-get update
+  $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+fi
 echo "setup: done"

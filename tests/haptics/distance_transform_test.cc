@@ -15,7 +15,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::size_t Lin(const Index3& d, int i, int j, int k) {
-  return static_cast<std::size_t>(i) + static_cast<std::size_t>(d.x()) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(d.y()) * k);
+  return static_cast<std::size_t>(i) +
+         static_cast<std::size_t>(d.x()) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(d.y()) * k);
 }
 
 // min over voxels with (mask != 0) == value of Σ (s_a Δ_a)², by brute force.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <random>
@@ -83,8 +84,14 @@ TEST(UntouchableField, ResultDependsOnlyOnTheMarkedSet) {
   for (int n = 0; n < 3000; ++n) {
     const int i = pick(rng);
     switch (op(rng)) {
-      case 0: scene.field.Mark(i); model.insert(i); break;
-      case 1: scene.field.Release(i); model.erase(i); break;
+      case 0:
+        scene.field.Mark(i);
+        model.insert(i);
+        break;
+      case 1:
+        scene.field.Release(i);
+        model.erase(i);
+        break;
       default: {
         const bool now = scene.field.Toggle(i);
         ASSERT_EQ(now, model.count(i) == 0);
@@ -120,6 +127,17 @@ TEST(UntouchableField, TiesGoToTheLowestObjectIndex) {
     scene.field.Release(6);
     EXPECT_LT((scene.field.Evaluate(on_both).normal_W - Vec3(0, 1, 1).normalized()).norm(), 1e-15);
   }
+}
+
+TEST(UntouchableField, NonFiniteQueryPropagatesNaN) {
+  // A NaN from any marked object must reach the force path (which faults to zero force on
+  // it) instead of being dropped by the min.
+  Scene scene;
+  scene.field.Mark(1);
+  scene.field.Mark(4);
+  EXPECT_TRUE(std::isnan(scene.field.Evaluate(Vec3(std::nan(""), 0, 0)).phi_m));
+  const UnionField u(scene.members);
+  EXPECT_TRUE(std::isnan(u.Evaluate(Vec3(0, std::nan(""), 0)).phi_m));
 }
 
 TEST(UntouchableField, BadIndicesThrowOutOfRangeNamingIndexAndCount) {

@@ -51,9 +51,7 @@ std::vector<std::uint8_t> CuboidMask(const LabelVolume& v, const Index3& lo, con
   return mask;
 }
 
-double Angle(const Vec3& a, const Vec3& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
+double Angle(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
 Vec3 FiniteDifferenceGradient(const DistanceField& f, const Vec3& p, double eps) {
   Vec3 g;
@@ -83,7 +81,8 @@ std::vector<SphereCase> SphereCases() {
                    Vec3(0.31e-3, -0.44e-3, 0.12e-3), 9.6e-3});
   // Rotated and reflected lattice, anisotropic, placed by a non-identity X_WV.
   const Pose X_WV = SomePose();
-  LabelVolume rotated(Index3(36, 44, 30), Vec3(0.01, 0.02, -0.015), Vec3(1.0e-3, 0.8e-3, 1.2e-3), OddDirection(), X_WV);
+  LabelVolume rotated(Index3(36, 44, 30), Vec3(0.01, 0.02, -0.015), Vec3(1.0e-3, 0.8e-3, 1.2e-3), OddDirection(),
+                      X_WV);
   cases.push_back({rotated, rotated.IndexToWorld(Vec3(17.3, 21.6, 14.2)), 9.6e-3});
   return cases;
 }
@@ -171,8 +170,8 @@ TEST(VoxelDistanceField, NormalIsContinuousAcrossCellBorders) {
   // û of the corners; computed here from the samples (recomputed from the mask as documented).
   // 1e-6 rad covers float rounding of the stored gradients.
   const double h = 1e-3;
-  const LabelVolume volume(Index3(32, 32, 32), Vec3(-16e-3, -16e-3, -16e-3), Vec3::Constant(h),
-                           OddDirection(), SomePose());
+  const LabelVolume volume(Index3(32, 32, 32), Vec3(-16e-3, -16e-3, -16e-3), Vec3::Constant(h), OddDirection(),
+                           SomePose());
   const Vec3 c0 = volume.IndexToWorld(Vec3(15.7, 16.2, 15.9));
   const double R = 9.3e-3;
   const auto mask = SphereMask(volume, c0, R);
@@ -181,7 +180,8 @@ TEST(VoxelDistanceField, NormalIsContinuousAcrossCellBorders) {
   const Index3 o = field.sample_origin_index(), d = field.sample_dims();
   std::vector<std::uint8_t> box_mask(static_cast<std::size_t>(d.prod()), 0);
   auto lin = [&](const Index3& ijk) {
-    return static_cast<std::size_t>(ijk.x()) + static_cast<std::size_t>(d.x()) * (ijk.y() + static_cast<std::size_t>(d.y()) * ijk.z());
+    return static_cast<std::size_t>(ijk.x()) +
+           static_cast<std::size_t>(d.x()) * (ijk.y() + static_cast<std::size_t>(d.y()) * ijk.z());
   };
   for (int k = 0; k < d.z(); ++k)
     for (int j = 0; j < d.y(); ++j)
@@ -194,9 +194,12 @@ TEST(VoxelDistanceField, NormalIsContinuousAcrossCellBorders) {
     Vec3 g;
     for (int a = 0; a < 3; ++a) {
       const Index3 e = Index3::Unit(a);
-      if (c[a] == 0) g[a] = phi[lin(c + e)] - phi[lin(c)];
-      else if (c[a] == d[a] - 1) g[a] = phi[lin(c)] - phi[lin(c - e)];
-      else g[a] = 0.5 * (double(phi[lin(c + e)]) - phi[lin(c - e)]);
+      if (c[a] == 0)
+        g[a] = phi[lin(c + e)] - phi[lin(c)];
+      else if (c[a] == d[a] - 1)
+        g[a] = phi[lin(c)] - phi[lin(c - e)];
+      else
+        g[a] = 0.5 * (double(phi[lin(c + e)]) - phi[lin(c - e)]);
     }
     return g;
   };
@@ -214,7 +217,9 @@ TEST(VoxelDistanceField, NormalIsContinuousAcrossCellBorders) {
   // the surface obliquely, 12h each.
   const Vec3 radial = Vec3(0.3, -0.5, 0.8).normalized();
   const Vec3 tangent = radial.cross(Vec3(0.2, 0.9, -0.1)).normalized();
-  const struct { Vec3 start, dir; } lines[] = {
+  const struct {
+    Vec3 start, dir;
+  } lines[] = {
       {c0 + (R + 1.3 * h) * radial - 6 * h * tangent, tangent},
       {c0 + (R - 3 * h) * radial - 5 * h * tangent, (0.4 * radial + tangent).normalized()},
   };
@@ -339,7 +344,8 @@ TEST(VoxelDistanceField, PhiIsContinuousAcrossTheSampleBoxBorderInFrontOfAFace) 
   // across the border (2e-6 index units, ≤ 2.4e-9 m). The normals are both the face's axis
   // (float gradients normalised: 1e-5).
   const double h = 0.6e-3;
-  const LabelVolume volume(Index3(16, 16, 16), Vec3(0.01, 0.02, 0.03), Vec3::Constant(h), OddDirection(), SomePose());
+  const LabelVolume volume(Index3(16, 16, 16), Vec3(0.01, 0.02, 0.03), Vec3::Constant(h), OddDirection(),
+                           SomePose());
   const Index3 lo(5, 4, 6), hi(10, 11, 9);
   const auto field = VoxelDistanceField::FromMask(volume, CuboidMask(volume, lo, hi));
   const double border = field.sample_origin_index().x() + field.sample_dims().x() - 1;
@@ -419,9 +425,12 @@ TEST(VoxelDistanceField, SmoothingPreservesALinearFieldExactly) {
   const auto sphere = SphereMask(iso, Vec3(12.2e-3, 11.7e-3, 12.4e-3), 6.3e-3);
   VoxelFieldOptions smooth;
   smooth.smoothing_passes = 2;
-  const auto raw = VoxelDistanceField::FromMask(iso, sphere), smoothed = VoxelDistanceField::FromMask(iso, sphere, smooth);
+  const auto raw = VoxelDistanceField::FromMask(iso, sphere),
+             smoothed = VoxelDistanceField::FromMask(iso, sphere, smooth);
   double change = 0;
-  for (int i = 0; i < 24; ++i) change += std::abs(raw.Evaluate(Vec3(i, 12.5, 12) * 1e-3).phi_m - smoothed.Evaluate(Vec3(i, 12.5, 12) * 1e-3).phi_m);
+  for (int i = 0; i < 24; ++i)
+    change +=
+        std::abs(raw.Evaluate(Vec3(i, 12.5, 12) * 1e-3).phi_m - smoothed.Evaluate(Vec3(i, 12.5, 12) * 1e-3).phi_m);
   EXPECT_GT(change, 0.0);
 }
 
@@ -435,6 +444,11 @@ TEST(VoxelDistanceField, NormalIsUnitAndFiniteEverywhereIncludingMedialPoints) {
   EXPECT_TRUE(at_centre.normal_W.allFinite());
   EXPECT_NEAR(at_centre.normal_W.norm(), 1.0, 1e-12);
   EXPECT_LT(at_centre.phi_m, 0);
+  // A non-finite query says so: φ = NaN, never a made-up distance.
+  const FieldSample nan_query = field.Evaluate(Vec3(std::nan(""), 0.0, 0.0));
+  EXPECT_TRUE(std::isnan(nan_query.phi_m));
+  EXPECT_FALSE(nan_query.in_bounds);
+  EXPECT_TRUE(std::isnan(field.Evaluate(Vec3(0.0, std::numeric_limits<double>::infinity(), 0.0)).phi_m));
   std::mt19937 rng(16);
   std::uniform_real_distribution<double> coord(-0.02, 0.04);
   for (int n = 0; n < 5000; ++n) {
@@ -511,9 +525,10 @@ TEST(VoxelDistanceField, BuildRejectsBadInputWithAClearMessage) {
   EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromObject(volume, objects, 0); }), "object id 0"));
   EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromMask(volume, std::vector<std::uint8_t>(5, 1)); }),
                        "mask has 5 entries"));
-  EXPECT_TRUE(contains(
-      ThrowMessage([&] { VoxelDistanceField::FromMask(volume, std::vector<std::uint8_t>(volume.voxel_count(), 0)); }),
-      "empty"));
+  EXPECT_TRUE(contains(ThrowMessage([&] {
+                         VoxelDistanceField::FromMask(volume, std::vector<std::uint8_t>(volume.voxel_count(), 0));
+                       }),
+                       "empty"));
   for (double bad : {-1e-3, std::nan(""), std::numeric_limits<double>::infinity()}) {
     VoxelFieldOptions options;
     options.padding_m = bad;

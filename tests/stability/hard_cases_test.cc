@@ -95,9 +95,10 @@ TEST(ThinStructures, NoForcePullsTheToolIntoTheNerve) {
 
 // --- Leaving a field's bounds --------------------------------------------------------------------
 
-// A voxel sphere whose field reaches just past the aura: on the way in, the satellites start
-// outside the field's box (lower bound), cross its border and then touch. The lower bound is
-// ≥ the padding there, so those satellites read no force, and nothing jumps at the border.
+// A voxel sphere whose field reaches only 1 mm out, less than the 2 mm aura: on the way in,
+// satellites that the culling bound cannot rule out read the field's lower bound, cross its
+// border and then touch. The lower bound is ≥ the padding (> m = 0) there, so they read no force,
+// and nothing jumps at the border.
 TEST(LeavingTheField, NoForceJumpsWhereSatellitesCrossTheFieldBorder) {
   const double h = kVoxel;
   const double radius = 2 * mm;
@@ -109,7 +110,7 @@ TEST(LeavingTheField, NoForceJumpsWhereSatellitesCrossTheFieldBorder) {
         if (volume.IndexToWorld(Vec3(i, j, k)).norm() < radius) volume.set({i, j, k}, 1);
   const ObjectMap objects = FindObjects(volume);
   VoxelFieldOptions options;
-  options.padding_m = 2.1 * mm;  // just over the aura
+  options.padding_m = 1.0 * mm;
   const VoxelDistanceField field = VoxelDistanceField::FromObject(volume, objects, 1, options);
 
   ForceModel model = MakeForceModel(ForceModelKind::kMaxNormal, PaperConfig());

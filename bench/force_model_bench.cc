@@ -1,0 +1,63 @@
+// Force update cost per model and satellite count (DESIGN §9: max_normal at 26 satellites
+// ≤ 1 µs; ≤ 10 ns per point at 10 000 points). The tool hovers over the voxelised 1 mm nerve with
+// its aura 1.5 mm into it, the paper's approach-detection state; items/s counts satellites.
+
+#include <benchmark/benchmark.h>
+
+#include "haptics/force_model.h"
+#include "haptics/region_library.h"
+
+namespace hapnav::haptics {
+namespace {
+
+const Region& Nerve(bool voxelised) {
+  static const Region voxel = [] {
+    RegionOptions o;
+    o.shape = RegionShape::kCylinder;
+    return MakeRegion(o);
+  }();
+  static const Region exact = [] {
+    RegionOptions o;
+    o.shape = RegionShape::kCylinder;
+    o.voxelised = false;
+    return MakeRegion(o);
+  }();
+  return voxelised ? voxel : exact;
+}
+
+void BM_ForceUpdate(benchmark::State& state) {
+  const auto kind = static_cast<ForceModelKind>(state.range(0));
+  const int count = static_cast<int>(state.range(1));
+  const bool voxelised = state.range(2) != 0;
+  HapticsConfig config;
+  if (count != 26) {
+    config.layout.kind = LayoutKind::kFibonacci;
+    config.layout.count = count;
+  }
+  ForceModel model = MakeForceModel(kind, config);
+  const Region& nerve = Nerve(voxelised);
+  Pose X = Pose::Identity();
+  X.translation() = Vec3(0.1e-3, 0.05e-3, 0.5e-3);
+  for (auto _ : state) {
+    // Tiny motion each update so that nothing is hoisted out of the loop.
+    X.translation().z() += 1e-12;
+    benchmark::DoNotOptimize(model.Evaluate(X, *nerve.field));
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(model.satellites().points.size()));
+  state.SetLabel(std::string(ToString(kind)) + (voxelised ? " voxel" : " analytic"));
+}
+
+void Args(benchmark::internal::Benchmark* b) {
+  for (ForceModelKind kind : AllForceModels()) {
+    for (int n : {26, 386, 10000}) {
+      if (kind == ForceModelKind::kTipProbe && n != 26) continue;  // always one point
+      b->Args({static_cast<int>(kind), n, 1});
+    }
+  }
+  b->Args({static_cast<int>(ForceModelKind::kMaxNormal), 26, 0});
+}
+
+BENCHMARK(BM_ForceUpdate)->Apply(Args)->Unit(benchmark::kNanosecond);
+
+}  // namespace
+}  // namespace hapnav::haptics
