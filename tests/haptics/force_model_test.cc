@@ -15,14 +15,9 @@ namespace {
 constexpr double mm = 1e-3;
 constexpr double k = 350.0;
 
-HapticsConfig PaperConfig() {
-  HapticsConfig c;
-  c.tool = {ToolShapeKind::kCylinder, 1 * mm, 10 * mm};
-  c.layout.kind = LayoutKind::kCube26;
-  c.layout.aura_m = 2 * mm;
-  c.mapping = MappingFunction::Linear(k);
-  return c;
-}
+// The defaults of HapticsConfig are the paper's setting: cylinder tool r = 1 mm, cube26 on a 2 mm
+// aura, k = 350 N/m, margin 0.
+HapticsConfig PaperConfig() { return HapticsConfig{}; }
 
 Pose TipAt(const Vec3& p) {
   Pose X = Pose::Identity();

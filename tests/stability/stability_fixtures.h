@@ -17,15 +17,9 @@ inline constexpr double kVoxel = 0.25e-3;    // the default voxel size
 /// half a voxel diagonal of the half-way zero level.
 inline const double kVoxelError = 0.5 * std::sqrt(3.0) * kVoxel;
 
-/// The paper's setting: cylinder tool r = 1 mm, 26 satellites (cube26) on a 2 mm aura, k = 350 N/m.
-inline HapticsConfig PaperConfig() {
-  HapticsConfig c;
-  c.tool = {ToolShapeKind::kCylinder, 1 * mm, 10 * mm};
-  c.layout.kind = LayoutKind::kCube26;
-  c.layout.aura_m = 2 * mm;
-  c.mapping = MappingFunction::Linear(kStiffness);
-  return c;
-}
+/// The paper's setting (HapticsConfig's defaults): cylinder tool r = 1 mm, 26 satellites (cube26)
+/// on a 2 mm aura, k = 350 N/m, margin 0.
+inline HapticsConfig PaperConfig() { return HapticsConfig{}; }
 
 inline Region MakeTestRegion(RegionShape shape, bool voxelised) {
   RegionOptions o;
