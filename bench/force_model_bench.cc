@@ -1,6 +1,7 @@
 // Force update cost per model and satellite count (DESIGN §9: max_normal at 26 satellites
-// ≤ 1 µs; ≤ 10 ns per point at 10 000 points). The tool hovers over the voxelised 1 mm nerve with
-// its aura 1.5 mm into it, the paper's approach-detection state; items/s counts satellites.
+// ≤ 1 µs; ≤ 10 ns per point at 10 000 points), over the voxelised 1 mm nerve (or its exact
+// field), in contact and on the approach. Args: model, N, voxelised, contact; items/s counts
+// satellites.
 
 #include <benchmark/benchmark.h>
 
@@ -37,24 +38,30 @@ void BM_ForceUpdate(benchmark::State& state) {
   ForceModel model = MakeForceModel(kind, config);
   const Region& nerve = Nerve(voxelised);
   Pose X = Pose::Identity();
-  X.translation() = Vec3(0.1e-3, 0.05e-3, 0.5e-3);
+  // Contact: the tip 0.5 mm above the nerve, aura 1.5 mm into it. Approach: the tip 3 mm above,
+  // the aura 1 mm short of the nerve (what most ticks of a run look like).
+  const bool contact = state.range(3) != 0;
+  X.translation() = Vec3(0.1e-3, 0.05e-3, contact ? 0.5e-3 : 3e-3);
   for (auto _ : state) {
     // Tiny motion each update so that nothing is hoisted out of the loop.
     X.translation().z() += 1e-12;
     benchmark::DoNotOptimize(model.Evaluate(X, *nerve.field));
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(model.satellites().points.size()));
-  state.SetLabel(std::string(ToString(kind)) + (voxelised ? " voxel" : " analytic"));
+  state.SetLabel(std::string(ToString(kind)) + (voxelised ? " voxel" : " analytic") +
+                 (contact ? " contact" : " approach"));
 }
 
 void Args(benchmark::internal::Benchmark* b) {
   for (ForceModelKind kind : AllForceModels()) {
     for (int n : {26, 386, 10000}) {
       if (kind == ForceModelKind::kTipProbe && n != 26) continue;  // always one point
-      b->Args({static_cast<int>(kind), n, 1});
+      b->Args({static_cast<int>(kind), n, 1, 1});
     }
   }
-  b->Args({static_cast<int>(ForceModelKind::kMaxNormal), 26, 0});
+  b->Args({static_cast<int>(ForceModelKind::kMaxNormal), 26, 0, 1});
+  b->Args({static_cast<int>(ForceModelKind::kMaxNormal), 26, 1, 0});
+  b->Args({static_cast<int>(ForceModelKind::kMaxNormal), 10000, 1, 0});
 }
 
 BENCHMARK(BM_ForceUpdate)->Apply(Args)->Unit(benchmark::kNanosecond);

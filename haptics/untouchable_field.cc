@@ -73,6 +73,7 @@ const DistanceField& UntouchableField::field(int index) const {
 }
 
 FieldSample UntouchableField::Evaluate(const Vec3& p_W) const noexcept {
+  if (marked_count_ == 1) return fields_[marked_[0]]->Evaluate(p_W);  // the common case, no copies
   FieldSample best{std::numeric_limits<double>::infinity(), Vec3::Zero(), true};
   int best_index = std::numeric_limits<int>::max();
   for (int s = 0; s < marked_count_; ++s) {

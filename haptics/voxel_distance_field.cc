@@ -270,14 +270,19 @@ FieldSample VoxelDistanceField::Evaluate(const Vec3& p_W) const noexcept {
         samples_.data() + 4 * (static_cast<std::size_t>(i) +
                                static_cast<std::size_t>(dims_.x()) *
                                    (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_.y()) * k));
-    // Trilinear blend of the 8 corners' (φ, ∇φ), four channels at a time, in double precision.
-    const double wx[2] = {1.0 - tx, tx}, wy[2] = {1.0 - ty, ty}, wz[2] = {1.0 - tz, tz};
-    Eigen::Array4d acc4 = Eigen::Array4d::Zero();
-    for (int c = 0; c < 8; ++c) {
-      const double w = wx[c & 1] * wy[(c >> 1) & 1] * wz[(c >> 2) & 1];
-      acc4 += w * Eigen::Map<const Eigen::Array4f>(base + 4 * corner_offset_[c]).cast<double>();
+    // Trilinear blend of the 8 corners' (φ, ∇φ): along x, then y, then z, per channel.
+    const float* c[8];
+    for (int n = 0; n < 8; ++n) c[n] = base + 4 * corner_offset_[n];
+    double acc[4];
+    for (int ch = 0; ch < 4; ++ch) {
+      const double x00 = c[0][ch] + tx * (c[1][ch] - c[0][ch]);
+      const double x10 = c[2][ch] + tx * (c[3][ch] - c[2][ch]);
+      const double x01 = c[4][ch] + tx * (c[5][ch] - c[4][ch]);
+      const double x11 = c[6][ch] + tx * (c[7][ch] - c[6][ch]);
+      const double y0 = x00 + ty * (x10 - x00);
+      const double y1 = x01 + ty * (x11 - x01);
+      acc[ch] = y0 + tz * (y1 - y0);
     }
-    const double acc[4] = {acc4[0], acc4[1], acc4[2], acc4[3]};
     out.phi_m = acc[0];
     const Vec3 g_W = A_.transpose() * Vec3(acc[1], acc[2], acc[3]);
     const double norm = g_W.norm();
