@@ -5,7 +5,9 @@
 #include <exception>
 #include <iostream>
 
+#include "apps/check_command.h"
 #include "apps/curve_command.h"
+#include "apps/make_anatomy_command.h"
 #include "apps/usage_error.h"
 
 int main(int argc, char** argv) {
@@ -14,6 +16,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = 0;
   hapnav::apps::AddCurveCommand(app, &exit_code);
+  hapnav::apps::AddMakeAnatomyCommand(app, &exit_code);
+  hapnav::apps::AddCheckCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -2,5 +2,5 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc
 foreach(src ${bench_sources})
   get_filename_component(stem ${src} NAME_WE)
   add_executable(${stem} ${src})
-  target_link_libraries(${stem} PRIVATE hapnav_haptics benchmark::benchmark benchmark::benchmark_main hapnav_warnings)
+  target_link_libraries(${stem} PRIVATE hapnav_sim benchmark::benchmark benchmark::benchmark_main hapnav_warnings)
 endforeach()

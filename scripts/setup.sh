@@ -10,6 +10,8 @@ PACKAGES=(
   libeigen3-dev
   # command line
   libcli11-dev libfmt-dev
+  # slave robot, tissue and files: physics, URDF, meshes, scenarios, medical volumes
+  libbullet-dev liburdfdom-dev libassimp-dev libyaml-cpp-dev libinsighttoolkit5-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots (Debian's python, not a user's pyenv)

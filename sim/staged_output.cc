@@ -38,8 +38,17 @@ std::ofstream& StagedOutput::Open(const std::string& name) {
   return *files_.back().stream;
 }
 
+std::filesystem::path StagedOutput::Reserve(const std::string& name) {
+  files_.push_back(File{name, dir_ / ("." + name + ".partial"), nullptr});
+  return files_.back().partial;
+}
+
 void StagedOutput::Commit() {
   for (File& f : files_) {
+    if (!f.stream) {
+      if (!fs::exists(f.partial)) throw OutputError("nothing was written to " + f.partial.string());
+      continue;
+    }
     f.stream->flush();
     if (!*f.stream) throw OutputError("writing " + f.partial.string() + " failed");
     f.stream->close();

@@ -28,6 +28,9 @@ class StagedOutput {
 
   /// A stream for file `name` inside the directory. Throws OutputError when it cannot be opened.
   std::ofstream& Open(const std::string& name);
+  /// A path for file `name` that a writer of its own (e.g. ITK's) fills; renamed into place by
+  /// Commit() like the streams.
+  std::filesystem::path Reserve(const std::string& name);
   /// Flushes, closes and renames every opened file into place. Throws OutputError on failure.
   void Commit();
 

@@ -9,7 +9,7 @@ function(hapnav_add_test_folder name folder)
     return()
   endif()
   add_executable(${name} ${sources} ${ARGN})
-  target_link_libraries(${name} PRIVATE hapnav_haptics hapnav_test_support GTest::gtest GTest::gtest_main hapnav_warnings)
+  target_link_libraries(${name} PRIVATE hapnav_sim hapnav_test_support GTest::gtest GTest::gtest_main hapnav_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
 endfunction()
 
@@ -21,6 +21,7 @@ target_compile_definitions(hapnav_test_support INTERFACE
   HAPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 hapnav_add_test_folder(hapnav_haptics_tests haptics)
+hapnav_add_test_folder(hapnav_sim_tests sim)
 hapnav_add_test_folder(hapnav_stability_tests stability)
 hapnav_add_test_folder(hapnav_integration_tests integration)
 

@@ -11,3 +11,15 @@ foreach(case ${cases})
            COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/curve_cli_test.py $<TARGET_FILE:hapnav> ${case})
   set_tests_properties(cli.curve.${case} PROPERTIES LABELS cli TIMEOUT 300)
 endforeach()
+
+# make-anatomy: deterministic, and the committed models/anatomy files are what it writes.
+add_test(NAME cli.make_anatomy.matches_committed_models
+         COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/make_anatomy_cli_test.py $<TARGET_FILE:hapnav>
+                 ${PROJECT_SOURCE_DIR}/models/anatomy)
+set_tests_properties(cli.make_anatomy.matches_committed_models PROPERTIES LABELS cli TIMEOUT 300)
+
+# check: every bundled scenario validates; a broken copy exits 2 naming file, line and key.
+add_test(NAME cli.check.bundled_and_broken_scenarios
+         COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_test.py $<TARGET_FILE:hapnav>
+                 ${PROJECT_SOURCE_DIR}/scenarios)
+set_tests_properties(cli.check.bundled_and_broken_scenarios PROPERTIES LABELS cli TIMEOUT 300)

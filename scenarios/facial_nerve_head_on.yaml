@@ -1,0 +1,38 @@
+# Head-on approach of the tool tip to the facial nerve of the synthetic cerebellopontine angle
+# (paper Fig. 5/6). Lengths in metres, angles in radians. Keys: docs/scenarios.md.
+world:
+  robot:
+    urdf: ../models/robot/microsurgery_arm.urdf
+    tool_link: tool_link
+    base: {xyz: [0.02, -0.25, -0.15]}
+    # The tip is the far end of the 45 mm tool link; hapnav's tool frame points back up the shaft.
+    tool_frame: {xyz: [0, 0, 0.045], rpy: [3.141592653589793, 0, 0]}
+  tool: {shape: cylinder, radius: 0.001, length: 0.045}
+  anatomy:
+    meshes:
+      - {file: ../models/anatomy/brainstem.obj, label: brainstem}
+      - {file: ../models/anatomy/facial_nerve.obj, label: facial_nerve}
+      - {file: ../models/anatomy/vestibulocochlear_nerve.obj, label: vestibulocochlear_nerve}
+      - {file: ../models/anatomy/trigeminal_nerve.obj, label: trigeminal_nerve}
+      - {file: ../models/anatomy/vessel.obj, label: vessel}
+      - {file: ../models/anatomy/tumour.obj, label: tumour}
+    volume:
+      file: ../models/anatomy/cpa_labels.nrrd
+      label_table: ../models/anatomy/cpa_labels.yaml
+untouchable:
+  labels: [facial_nerve, vestibulocochlear_nerve, trigeminal_nerve, vessel]
+haptics:
+  layout: cube26
+  aura: 0.002
+  margin: 0
+  mapping: {kind: linear, stiffness: 350}
+  models: [max_normal, sum, vps10, mean, surface_sum, surface_mean, tip_probe]
+trajectory:
+  kind: approach
+  # Over the facial nerve at x = 23 mm (its top at z = 4.25 mm): from 6.25 mm above it to 0.5 mm in.
+  from: [0.023, 0.0035, 0.0105]
+  to: [0.023, 0.0035, 0.00375]
+  speed: 0.005
+  tool_axis: [0, 0, 1]
+run: {seed: 1, rate: 1000}
+output: {dir: out/facial_nerve_head_on}

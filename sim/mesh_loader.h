@@ -1,0 +1,39 @@
+#pragma once
+// Surface meshes from files (STL, OBJ, PLY, DAE and the other formats assimp reads), for tissue
+// colliders, robot link geometry and rendering.
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "haptics/triangle_mesh.h"
+
+namespace hapnav::sim {
+
+/// A file that cannot be loaded: what() names the file and the reason.
+class MeshLoadError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct MeshLoadOptions {
+  /// Multiplies every coordinate after loading: the file's unit in metres (1 for SI files such
+  /// as URDF meshes, 1e-3 for meshes in millimetres). Per axis, as URDF's <mesh scale>.
+  haptics::Vec3 scale = haptics::Vec3::Ones();
+  /// Vertices closer than this after scaling (m) are welded into one (STL is a triangle soup).
+  double weld_tolerance_m = 1e-9;
+};
+
+struct LoadedMesh {
+  haptics::TriangleMesh mesh;        ///< all of the file's meshes merged, in the file's frame, scaled (m)
+  haptics::MeshTopology topology;    ///< after welding; a non-watertight mesh is reported, not hidden
+  std::size_t file_vertices = 0;     ///< vertex count as stored in the file, before welding
+  std::string format;                ///< the file's extension, lower case
+};
+
+/// Loads and welds a mesh. Throws MeshLoadError naming the file for a missing or unreadable
+/// file, an unsupported format, a file without triangles, non-finite coordinates, or a scale that
+/// is not finite and positive.
+LoadedMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& options = {});
+
+}  // namespace hapnav::sim

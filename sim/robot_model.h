@@ -1,0 +1,105 @@
+#pragma once
+// A plain, engine-free description of a robot loaded from URDF (through urdfdom), and its forward
+// kinematics. SI units (m, kg, rad); frames as in DESIGN §3: X_PJ is the pose of frame J in P.
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "haptics/geometry_types.h"
+
+namespace hapnav::sim {
+
+using haptics::Mat3;
+using haptics::Pose;
+using haptics::Vec3;
+
+/// A URDF that cannot be used: what() names the file and the element (link, joint, mesh).
+class RobotModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One <collision> or <visual> geometry of a link.
+struct RobotGeometry {
+  enum Kind { kBox, kCylinder, kSphere, kMesh };
+  Kind kind = kBox;
+  /// kBox: full extents (x, y, z); kCylinder: (radius, length, 0), axis along the geometry's z;
+  /// kSphere: (radius, 0, 0); kMesh: unused (zero). Metres.
+  Vec3 size = Vec3::Zero();
+  std::filesystem::path mesh_path;  ///< kMesh: resolved, existing file (absolute or as found)
+  Vec3 mesh_scale = Vec3::Ones();   ///< kMesh: per-axis scale from <mesh scale>
+  Pose X_LG = Pose::Identity();     ///< the geometry's <origin> in the link frame L
+};
+
+struct RobotLink {
+  std::string name;
+  double mass = 0;            ///< kg
+  Vec3 com_L = Vec3::Zero();  ///< centre of mass in the link frame, m
+  /// Inertia about the centre of mass, expressed in the link frame (the URDF tensor rotated by the
+  /// <inertial><origin rpy>), kg·m².
+  Mat3 inertia = Mat3::Zero();
+  std::vector<RobotGeometry> collisions, visuals;
+  int parent_joint = -1;  ///< index into RobotModel::joints; −1 for the root
+};
+
+struct RobotJoint {
+  enum Type { kFixed, kRevolute, kContinuous, kPrismatic };
+  std::string name;
+  Type type = kFixed;
+  int parent_link = -1, child_link = -1;  ///< indices into RobotModel::links
+  /// Joint frame J in the parent link frame at q = 0. The child link frame coincides with J
+  /// displaced by the joint motion (URDF convention).
+  Pose X_PJ = Pose::Identity();
+  Vec3 axis_J = Vec3::UnitX();  ///< unit axis in J (rotation or translation); unused for kFixed
+  /// Limits: position (rad or m), velocity (rad/s or m/s), effort (N·m or N). Continuous joints
+  /// have lower = −inf, upper = +inf; velocity/effort are +inf when the URDF gives no <limit>.
+  /// Fixed joints have all four zero.
+  double lower = 0, upper = 0, velocity = 0, effort = 0;
+  /// Mimic: q = multiplier · q[mimic_joint] + offset. Chains (a mimic of a mimic) are resolved on
+  /// load, so mimic_joint / mimic_master always name a joint that is not itself a mimic.
+  bool has_mimic = false;
+  std::string mimic_joint;
+  int mimic_master = -1;  ///< index of mimic_joint in RobotModel::joints, −1 without mimic
+  double multiplier = 1, offset = 0;
+};
+
+/// Links and joints in depth-first order from the root (children in urdfdom's order, i.e. by
+/// joint name): links[0] is the root and joints[j].child_link == j + 1, so a parent always comes
+/// before its children.
+struct RobotModel {
+  std::string name;
+  std::vector<RobotLink> links;
+  std::vector<RobotJoint> joints;
+  int root_link = 0;
+  int FindLink(const std::string& link_name) const;    ///< −1 if absent
+  int FindJoint(const std::string& joint_name) const;  ///< −1 if absent
+};
+
+/// Loads `urdf`. Mesh filenames resolve as: relative → against the URDF's folder; absolute or
+/// `file://` → as given; `package://NAME/rest` → `<entry>/NAME/rest` for the first entry of
+/// `package_search_path` holding a folder NAME, then the URDF's folder and each of its parents
+/// (a folder NAME inside them, or the folder itself when it is named NAME).
+/// Checks (throws RobotModelError naming the file and the element): the file exists and parses
+/// (urdfdom's message is included); joints are fixed, revolute, continuous or prismatic (floating
+/// and planar are refused); movable joints have a non-zero axis and lower ≤ upper; every mesh
+/// exists; non-root links have finite mass ≥ 0, zero inertia when the mass is zero, and a
+/// symmetric positive semi-definite inertia satisfying the triangle inequality (the root's
+/// inertial is not checked: a fixed base's inertia never enters, and arms such as the KUKA iiwa
+/// file give the base zero mass); a mimic names an existing movable joint and mimic chains have
+/// no cycle; a mimic joint is movable.
+RobotModel LoadRobotModel(const std::filesystem::path& urdf,
+                          const std::vector<std::filesystem::path>& package_search_path = {});
+
+/// Forward kinematics: X_WL for every link (indexed like model.links), the root at identity.
+/// `q` has one entry per joint (model.joints order): rad for revolute/continuous, m for
+/// prismatic. Entries of fixed joints and of mimic joints are ignored (a mimic joint takes
+/// multiplier · q[master] + offset). Limits are not enforced. Throws std::invalid_argument when
+/// q.size() != model.joints.size() or an entry used is not finite.
+std::vector<Pose> LinkPoses(const RobotModel& model, const std::vector<double>& q);
+
+/// The joint displacement of joint `j` for the configuration q (mimic rule applied, 0 for fixed).
+double EffectiveJointPosition(const RobotModel& model, const std::vector<double>& q, int j);
+
+}  // namespace hapnav::sim

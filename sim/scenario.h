@@ -1,0 +1,82 @@
+#pragma once
+// Scenario files (YAML): the world (robot, tool, anatomy and its registration, tissue motion),
+// which tissue is untouchable, the haptics, the tool's trajectory, the run and its output.
+// Every key, its unit and default: docs/scenarios.md. SI units throughout (m, s, N, rad).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "haptics/force_model.h"
+#include "sim/yaml_reader.h"
+
+namespace hapnav::sim {
+
+/// A pose written as {xyz: [x, y, z] (m), rpy: [roll, pitch, yaw] (rad, URDF's fixed-axis
+/// X-Y-Z convention)}; both optional (zero).
+haptics::Pose ReadPose(const YamlMap& map);
+
+struct RobotSpec {
+  std::filesystem::path urdf;                       ///< resolved against the scenario's folder
+  std::string tool_link;                            ///< the link that carries the tool
+  std::vector<std::filesystem::path> package_path;  ///< where package:// URIs are searched
+  haptics::Pose X_WB = haptics::Pose::Identity();  ///< robot base in the world
+  haptics::Pose X_LT = haptics::Pose::Identity();  ///< tool frame (tip) in the tool link's frame
+};
+
+struct AnatomyMeshSpec {
+  std::filesystem::path file;
+  std::string label;   ///< the tissue's name, as untouchable.labels refers to it
+  double scale = 1.0;  ///< the file's unit in metres (1e-3 for a mesh in millimetres)
+};
+
+struct AnatomyVolumeSpec {
+  std::filesystem::path file;                       ///< empty: no volume
+  std::filesystem::path label_table;                ///< optional YAML of {id, name, color}
+  haptics::Pose X_WV = haptics::Pose::Identity();  ///< registration of the volume in the world
+};
+
+struct TissueMotionSpec {
+  std::string kind = "none";               ///< none | pulsation
+  std::vector<std::string> labels;         ///< tissue that moves
+  haptics::Vec3 direction = haptics::Vec3::UnitZ();
+  double amplitude_m = 0.0;
+  double frequency_hz = 1.0;
+};
+
+struct UntouchableSpec {
+  std::vector<std::string> labels;  ///< by label name
+  std::vector<int> objects;         ///< by object id of the label volume
+};
+
+struct TrajectorySpec {
+  std::string kind = "approach";          ///< approach | waypoints
+  std::vector<haptics::Vec3> points_W;    ///< approach: from, to; waypoints: the tip positions
+  std::vector<double> times_s;            ///< waypoints only: when each point is reached
+  double speed_m_per_s = 5e-3;            ///< approach only
+  haptics::Vec3 tool_axis_W = haptics::Vec3::UnitZ();
+};
+
+struct Scenario {
+  std::filesystem::path file;
+  RobotSpec robot;
+  haptics::ToolShape tool;
+  std::vector<AnatomyMeshSpec> meshes;
+  AnatomyVolumeSpec volume;
+  TissueMotionSpec tissue_motion;
+  UntouchableSpec untouchable;
+  haptics::HapticsConfig haptics;
+  std::vector<haptics::ForceModelKind> models;  ///< all seven when the file lists none
+  TrajectorySpec trajectory;
+  double duration_s = 0.0;  ///< 0 = until the trajectory ends
+  unsigned seed = 1;
+  double rate_hz = 1000.0;
+  std::filesystem::path output_dir;
+  bool plots = true;
+};
+
+/// Reads and checks a scenario: keys, types, ranges, names and that every referenced file
+/// exists. Throws ConfigError "FILE:LINE:COL: KEY: reason".
+Scenario LoadScenario(const std::filesystem::path& file);
+
+}  // namespace hapnav::sim

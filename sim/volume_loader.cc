@@ -1,0 +1,278 @@
+#include "sim/volume_loader.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+// ITK 5.2 (Debian) bundles its own Eigen 3.3 under the same include guards as the system Eigen
+// 3.4 that hapnav's headers include first; make ITK use the system Eigen in this file.
+#define ITK_USE_SYSTEM_EIGEN
+#include "itkImageIOBase.h"
+#include "itkMetaDataObject.h"
+#include "itkMetaImageIO.h"
+#include "itkNiftiImageIO.h"
+#include "itkNrrdImageIO.h"
+
+namespace hapnav::sim {
+namespace {
+
+using haptics::Label;
+
+[[noreturn]] void Fail(const std::filesystem::path& path, const std::string& reason) {
+  throw VolumeLoadError(path, reason);
+}
+
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+// The ITK reader that recognises the file (by content and extension), or null.
+itk::ImageIOBase::Pointer FindReader(const std::filesystem::path& path, std::string* format) {
+  const std::string name = path.string();
+  const std::pair<itk::ImageIOBase::Pointer, const char*> candidates[] = {
+      {itk::NrrdImageIO::New().GetPointer(), "nrrd"},
+      {itk::NiftiImageIO::New().GetPointer(), "nifti"},
+      {itk::MetaImageIO::New().GetPointer(), "metaimage"},
+  };
+  for (const auto& [io, fmt] : candidates) {
+    if (io->CanReadFile(name.c_str())) {
+      *format = fmt;
+      return io;
+    }
+  }
+  return nullptr;
+}
+
+std::string DictString(const itk::MetaDataDictionary& dict, const std::string& key) {
+  std::string value;
+  itk::ExposeMetaData<std::string>(dict, key, value);
+  return value;
+}
+
+// Metres per unit for a spatial unit name, or 0 when unknown.
+double MetresPerUnit(const std::string& unit) {
+  const std::string u = Lower(unit);
+  if (u == "mm" || u == "millimeter" || u == "millimetre") return 1e-3;
+  if (u == "m" || u == "meter" || u == "metre") return 1.0;
+  if (u == "cm") return 1e-2;
+  if (u == "um" || u == "micron" || u == "\xC2\xB5m") return 1e-6;
+  return 0.0;
+}
+
+// NRRD `space units` (ITK's NrrdImageIO drops the field). Scans only the header's field lines
+// for that one field; ITK reads everything else. Returns metres per unit of ITK's numbers.
+double NrrdMetresPerUnit(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (int n = 0; n < 4096 && std::getline(in, line) && !line.empty() && line != "\r"; ++n) {
+    if (line.rfind("space units:", 0) != 0) continue;
+    std::set<std::string> units;
+    static const std::regex quoted("\"([^\"]*)\"");
+    for (std::sregex_iterator it(line.begin(), line.end(), quoted), end; it != end; ++it) units.insert((*it)[1]);
+    if (units.size() != 1) Fail(path, "NRRD 'space units' must name one unit for every axis: '" + line + "'");
+    const double m = MetresPerUnit(*units.begin());
+    if (m == 0.0) Fail(path, "NRRD 'space units' \"" + *units.begin() + "\" is not a length unit (m, cm, mm, um)");
+    return m;
+  }
+  return 1e-3;  // NRRD convention for medical volumes: mm
+}
+
+// Metres per unit of the origin ITK reports for a NIfTI file. ITK 5.2 converts pixdim to mm by
+// xyzt_units but leaves qoffset/srow (the origin) in the file's unit.
+double NiftiOriginMetresPerUnit(const itk::MetaDataDictionary& dict) {
+  const std::string units = DictString(dict, "xyzt_units");
+  const int code = units.empty() ? 0 : (std::stoi(units) & 0x07);
+  switch (code) {
+    case 1: return 1.0;   // NIFTI_UNITS_METER
+    case 3: return 1e-6;  // NIFTI_UNITS_MICRON
+    default: return 1e-3; // NIFTI_UNITS_MM or unknown: mm
+  }
+}
+
+template <typename T>
+void ConvertLabels(const std::vector<char>& buffer, std::vector<Label>& out, const std::filesystem::path& path) {
+  const T* src = reinterpret_cast<const T*>(buffer.data());
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    const T value = src[v];
+    if constexpr (std::cmp_greater(std::numeric_limits<T>::max(), std::numeric_limits<Label>::max()) ||
+                  std::cmp_less(std::numeric_limits<T>::min(), std::numeric_limits<Label>::min())) {
+      if (std::cmp_greater(value, std::numeric_limits<Label>::max()) ||
+          std::cmp_less(value, std::numeric_limits<Label>::min())) {
+        Fail(path, "label value " + std::to_string(value) + " at voxel " + std::to_string(v) +
+                       " does not fit in int32");
+      }
+    }
+    out[v] = static_cast<Label>(value);
+  }
+}
+
+void ConvertBuffer(itk::IOComponentEnum type, const std::vector<char>& buffer, std::vector<Label>& out,
+                   const std::filesystem::path& path) {
+  using C = itk::IOComponentEnum;
+  switch (type) {
+    case C::UCHAR: return ConvertLabels<unsigned char>(buffer, out, path);
+    case C::CHAR: return ConvertLabels<signed char>(buffer, out, path);
+    case C::USHORT: return ConvertLabels<unsigned short>(buffer, out, path);
+    case C::SHORT: return ConvertLabels<short>(buffer, out, path);
+    case C::UINT: return ConvertLabels<unsigned int>(buffer, out, path);
+    case C::INT: return ConvertLabels<int>(buffer, out, path);
+    case C::ULONG: return ConvertLabels<unsigned long>(buffer, out, path);
+    case C::LONG: return ConvertLabels<long>(buffer, out, path);
+    case C::ULONGLONG: return ConvertLabels<unsigned long long>(buffer, out, path);
+    case C::LONGLONG: return ConvertLabels<long long>(buffer, out, path);
+    default:
+      Fail(path, "pixel type '" + itk::ImageIOBase::GetComponentTypeAsString(type) +
+                     "' is not an integer type: labels must be integers");
+  }
+}
+
+// 3D Slicer segment metadata (SegmentN_Name/_Color/_LabelValue/_Layer) → label table.
+haptics::LabelTable SegmentTable(const itk::MetaDataDictionary& dict, const std::filesystem::path& path) {
+  static const std::regex key_re("^Segment([0-9]+)_");
+  std::set<int> segments;
+  for (const std::string& key : dict.GetKeys()) {
+    std::smatch m;
+    if (std::regex_search(key, m, key_re)) segments.insert(std::stoi(m[1]));
+  }
+  haptics::LabelTable table;
+  std::set<std::string> layers;
+  for (const int s : segments) {
+    const std::string prefix = "Segment" + std::to_string(s) + "_";
+    const std::string name = DictString(dict, prefix + "Name");
+    const std::string value_text = DictString(dict, prefix + "LabelValue");
+    const std::string layer = DictString(dict, prefix + "Layer");
+    layers.insert(layer.empty() ? "0" : layer);
+    if (value_text.empty()) Fail(path, "segment " + std::to_string(s) + " has no " + prefix + "LabelValue");
+    haptics::LabelInfo info;
+    std::size_t used = 0;
+    try {
+      const long long value = std::stoll(value_text, &used);
+      if (used != value_text.size() || value < 1 || value > std::numeric_limits<Label>::max()) throw std::out_of_range("");
+      info.id = static_cast<Label>(value);
+    } catch (const std::exception&) {
+      Fail(path, prefix + "LabelValue '" + value_text + "' is not a positive int32 label");
+    }
+    info.name = name.empty() ? "segment_" + std::to_string(s) : name;
+    const std::string colour = DictString(dict, prefix + "Color");
+    if (!colour.empty()) {
+      std::istringstream in(colour);
+      for (auto& c : info.rgb) {
+        double f = -1.0;
+        if (!(in >> f) || !(f >= 0.0 && f <= 1.0)) Fail(path, prefix + "Color '" + colour + "' is not three floats in 0..1");
+        c = static_cast<std::uint8_t>(std::lround(f * 255.0));
+      }
+    }
+    try {
+      table.Add(info);
+    } catch (const std::invalid_argument& e) {
+      Fail(path, std::string("bad segment table: ") + e.what());
+    }
+  }
+  if (layers.size() > 1) {
+    Fail(path, "segmentation has " + std::to_string(layers.size()) +
+                   " layers (overlapping segments); only single-layer .seg.nrrd files are supported");
+  }
+  return table;
+}
+
+}  // namespace
+
+VolumeLoadError::VolumeLoadError(const std::filesystem::path& file, const std::string& reason)
+    : std::runtime_error("LoadLabelVolume: " + file.string() + ": " + reason), file_(file) {}
+
+LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) Fail(path, "no such file");
+  if (std::filesystem::file_size(path, ec) == 0) Fail(path, "file is empty");
+
+  std::string format;
+  itk::ImageIOBase::Pointer io = FindReader(path, &format);
+  if (!io) {
+    Fail(path, "not a volume that ITK can read (supported: .nrrd, .nhdr, .seg.nrrd, .nii, .nii.gz, .mha, .mhd)");
+  }
+  io->SetFileName(path.string());
+  try {
+    io->ReadImageInformation();
+  } catch (const itk::ExceptionObject& e) {
+    Fail(path, std::string("cannot read the header: ") + e.GetDescription());
+  }
+  const itk::MetaDataDictionary& dict = io->GetMetaDataDictionary();
+  const haptics::LabelTable labels = SegmentTable(dict, path);  // refuses multi-layer files first
+  const unsigned dim = io->GetNumberOfDimensions();
+  if (dim != 3) Fail(path, "image has " + std::to_string(dim) + " dimensions; a label volume must be 3D");
+  if (io->GetNumberOfComponents() != 1 || io->GetPixelType() != itk::IOPixelEnum::SCALAR) {
+    Fail(path, "pixels have " + std::to_string(io->GetNumberOfComponents()) + " component(s) of kind '" +
+                   itk::ImageIOBase::GetPixelTypeAsString(io->GetPixelType()) +
+                   "'; labels must be integers, one per voxel");
+  }
+  const itk::IOComponentEnum component = io->GetComponentType();
+  const std::string pixel_type = itk::ImageIOBase::GetComponentTypeAsString(component);
+  if (component == itk::IOComponentEnum::FLOAT || component == itk::IOComponentEnum::DOUBLE ||
+      component == itk::IOComponentEnum::LDOUBLE) {
+    Fail(path, "pixel type '" + pixel_type + "' is floating point: labels must be integers" +
+                   (format == "nifti" ? " (a NIfTI scl_slope/scl_inter also makes ITK report float)" : ""));
+  }
+
+  // Geometry: ITK's numbers in the file's unit (mm unless the file says otherwise), LPS.
+  double spacing_m_per_unit = 1e-3;
+  double origin_m_per_unit = 1e-3;
+  if (format == "nrrd") {
+    spacing_m_per_unit = origin_m_per_unit = NrrdMetresPerUnit(path);
+  } else if (format == "nifti") {
+    origin_m_per_unit = NiftiOriginMetresPerUnit(dict);  // spacing already converted to mm by ITK
+  }
+  haptics::Index3 dims;
+  haptics::Vec3 origin, spacing;
+  haptics::Mat3 direction;
+  for (unsigned a = 0; a < 3; ++a) {
+    const itk::SizeValueType n = io->GetDimensions(a);
+    if (n < 1 || n > static_cast<itk::SizeValueType>(std::numeric_limits<int>::max())) {
+      Fail(path, "axis " + std::to_string(a) + " has " + std::to_string(n) + " voxels");
+    }
+    dims[a] = static_cast<int>(n);
+    origin[a] = io->GetOrigin(a) * origin_m_per_unit;
+    spacing[a] = io->GetSpacing(a) * spacing_m_per_unit;
+    const std::vector<double> column = io->GetDirection(a);
+    for (unsigned r = 0; r < 3; ++r) direction(r, a) = column.at(r);
+  }
+  const std::size_t voxels = static_cast<std::size_t>(dims.x()) * dims.y() * dims.z();
+  if (voxels > (std::size_t{1} << 31)) Fail(path, "volume has " + std::to_string(voxels) + " voxels (limit 2^31)");
+
+  std::vector<char> buffer;
+  try {
+    itk::ImageIORegion region(3);
+    for (unsigned a = 0; a < 3; ++a) {
+      region.SetIndex(a, 0);
+      region.SetSize(a, io->GetDimensions(a));
+    }
+    io->SetIORegion(region);
+    buffer.resize(static_cast<std::size_t>(io->GetImageSizeInBytes()));
+    if (buffer.size() != voxels * io->GetComponentSize()) Fail(path, "inconsistent image size");
+    io->Read(buffer.data());
+  } catch (const itk::ExceptionObject& e) {
+    Fail(path, std::string("cannot read the voxel data (truncated or corrupt?): ") + e.GetDescription());
+  }
+
+  std::optional<haptics::LabelVolume> volume;
+  try {
+    volume.emplace(dims, origin, spacing, direction);
+  } catch (const std::invalid_argument& e) {
+    Fail(path, std::string("invalid geometry: ") + e.what());
+  }
+  ConvertBuffer(component, buffer, volume->mutable_labels(), path);
+  return LoadedVolume{std::move(*volume), labels, format, pixel_type};
+}
+
+}  // namespace hapnav::sim

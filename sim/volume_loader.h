@@ -1,0 +1,56 @@
+#pragma once
+// Loads a label volume from a medical image file through ITK's image IO (DESIGN §2, §3, §10).
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "haptics/label_table.h"
+#include "haptics/label_volume.h"
+
+namespace hapnav::sim {
+
+/// Thrown by LoadLabelVolume; `what()` is "LoadLabelVolume: <file>: <reason>".
+class VolumeLoadError : public std::runtime_error {
+ public:
+  VolumeLoadError(const std::filesystem::path& file, const std::string& reason);
+  const std::filesystem::path& file() const { return file_; }
+
+ private:
+  std::filesystem::path file_;
+};
+
+/// A label volume as read from a file.
+struct LoadedVolume {
+  haptics::LabelVolume volume;
+  /// Names and colours of the labels when the file has them (3D Slicer `.seg.nrrd` segments:
+  /// `SegmentN_Name`, `SegmentN_Color` as floats 0..1, `SegmentN_LabelValue`), else empty.
+  haptics::LabelTable labels;
+  std::string format;      ///< "nrrd", "nifti" or "metaimage"
+  std::string pixel_type;  ///< the file's component type as ITK names it, e.g. "unsigned_char"
+};
+
+/// Reads a 3D integer label image: NRRD (.nrrd, .nhdr, .seg.nrrd; raw or gzip), NIfTI-1 (.nii,
+/// .nii.gz; either byte order; qform/sform chosen as ITK 5.2 resolves them) or MetaImage
+/// (.mha, .mhd). NIfTI-2 is not read by ITK 5.2 and is refused like an unknown format.
+///
+/// Frames: the volume frame V of the result is the file's physical frame as ITK reports it,
+/// which is always LPS (x to the patient's left, y posterior, z superior), in metres. RAS files
+/// (every NIfTI file, NRRD with `space: right-anterior-superior`) are converted by ITK to LPS
+/// (x and y flipped in origin and direction). The result has X_WV = identity; the scenario
+/// (registration) sets X_WV to place V in the world.
+///
+/// Units: ITK reports millimetres; the loader converts to metres. A file's own unit is honoured:
+/// NIfTI `xyzt_units` (metre, mm, micron; ITK 5.2 scales the spacing but not the origin, the
+/// loader scales the origin too) and NRRD `space units` ("m", "cm", "mm", "um"; read with ITK's
+/// bundled NrrdIO since ITK's image IO drops it). No unit field (MetaImage, unset): mm.
+///
+/// Pixels: any integer component type (int8 … uint64) becomes int32 labels (x-fastest storage,
+/// as ITK's). Throws VolumeLoadError (naming the file and the reason) when the file is missing,
+/// empty or unreadable by every reader, the data are truncated or corrupt, the image is not
+/// 3D, pixels are floating point or have several components ("labels must be integers"), a
+/// value does not fit in int32, a unit is unknown, the geometry is invalid, a `.seg.nrrd` has
+/// several layers (overlapping segments; not supported yet) or its segment metadata are bad.
+LoadedVolume LoadLabelVolume(const std::filesystem::path& path);
+
+}  // namespace hapnav::sim

@@ -1,0 +1,185 @@
+#include "sim/yaml_reader.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace hapnav::sim {
+namespace {
+
+std::string Where(const std::string& file, const YAML::Mark& mark) {
+  std::ostringstream out;
+  out << file;
+  if (!mark.is_null()) out << ':' << mark.line + 1 << ':' << mark.column + 1;
+  return out.str();
+}
+
+}  // namespace
+
+YamlMap YamlMap::LoadFile(const std::filesystem::path& file) {
+  auto name = std::make_shared<const std::string>(file.string());
+  std::ifstream in(file);
+  if (!in) throw ConfigError(*name + ": cannot open file");
+  YAML::Node root;
+  try {
+    root = YAML::Load(in);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(Where(*name, e.mark) + ": YAML syntax error: " + e.msg);
+  }
+  if (!root.IsMap()) throw ConfigError(*name + ": the file must hold a map of sections at its top level");
+  return YamlMap(root, "", name);
+}
+
+YamlMap::YamlMap(YAML::Node node, std::string path, std::shared_ptr<const std::string> file)
+    : node_(std::move(node)), path_(std::move(path)), file_(std::move(file)) {}
+
+std::string YamlMap::KeyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+void YamlMap::FailAt(const YAML::Node& node, const std::string& key, const std::string& reason) const {
+  throw ConfigError(Where(*file_, node.Mark()) + ": " + KeyPath(key) + ": " + reason);
+}
+
+void YamlMap::Fail(const std::string& key, const std::string& reason) const {
+  const YAML::Node at = !key.empty() && node_[key] ? node_[key] : node_;
+  FailAt(at, key, reason);
+}
+
+bool YamlMap::Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+
+YAML::Node YamlMap::Get(const std::string& key) const {
+  const YAML::Node n = node_[key];
+  if (!n) FailAt(node_, key, "missing (required)");
+  read_.insert(key);
+  return n;
+}
+
+double YamlMap::ToNumber(const YAML::Node& n, const std::string& key) const {
+  if (!n.IsScalar()) FailAt(n, key, "expected a number");
+  const std::string text = n.Scalar();
+  for (const char* special : {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF", "-.inf", "-.Inf", "-.INF", "+.inf"}) {
+    if (text == special) FailAt(n, key, "must be a finite number, got '" + text + "'");
+  }
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
+    FailAt(n, key, "expected a number, got '" + text + "'");
+  }
+  if (!std::isfinite(v)) FailAt(n, key, "must be a finite number, got '" + text + "'");
+  return v;
+}
+
+double YamlMap::Number(const std::string& key) const { return ToNumber(Get(key), key); }
+
+double YamlMap::Number(const std::string& key, double fallback) const {
+  return Has(key) ? Number(key) : fallback;
+}
+
+int YamlMap::Integer(const std::string& key) const {
+  const YAML::Node n = Get(key);
+  const double v = ToNumber(n, key);
+  if (v != std::floor(v) || std::abs(v) > std::numeric_limits<int>::max()) {
+    FailAt(n, key, "expected an integer, got '" + n.Scalar() + "'");
+  }
+  return static_cast<int>(v);
+}
+
+int YamlMap::Integer(const std::string& key, int fallback) const { return Has(key) ? Integer(key) : fallback; }
+
+bool YamlMap::Boolean(const std::string& key, bool fallback) const {
+  if (!Has(key)) return fallback;
+  const YAML::Node n = Get(key);
+  if (n.IsScalar()) {
+    const std::string t = n.Scalar();
+    if (t == "true") return true;
+    if (t == "false") return false;
+  }
+  FailAt(n, key, "expected true or false");
+}
+
+std::string YamlMap::String(const std::string& key) const {
+  const YAML::Node n = Get(key);
+  if (!n.IsScalar() || n.Scalar().empty()) FailAt(n, key, "expected a non-empty string");
+  return n.Scalar();
+}
+
+std::string YamlMap::String(const std::string& key, const std::string& fallback) const {
+  return Has(key) ? String(key) : fallback;
+}
+
+haptics::Vec3 YamlMap::Vector3(const std::string& key) const {
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence() || n.size() != 3) FailAt(n, key, "expected a list of 3 numbers [x, y, z]");
+  return {ToNumber(n[0], key), ToNumber(n[1], key), ToNumber(n[2], key)};
+}
+
+haptics::Vec3 YamlMap::Vector3(const std::string& key, const haptics::Vec3& fallback) const {
+  return Has(key) ? Vector3(key) : fallback;
+}
+
+std::vector<std::string> YamlMap::Strings(const std::string& key) const {
+  std::vector<std::string> out;
+  if (!Has(key)) return out;
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence()) FailAt(n, key, "expected a list of names");
+  for (const YAML::Node& item : n) {
+    if (!item.IsScalar() || item.Scalar().empty()) FailAt(item, key, "expected a name");
+    out.push_back(item.Scalar());
+  }
+  return out;
+}
+
+std::vector<int> YamlMap::Integers(const std::string& key) const {
+  std::vector<int> out;
+  if (!Has(key)) return out;
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence()) FailAt(n, key, "expected a list of integers");
+  for (const YAML::Node& item : n) {
+    const double v = ToNumber(item, key);
+    if (v != std::floor(v)) FailAt(item, key, "expected an integer, got '" + item.Scalar() + "'");
+    out.push_back(static_cast<int>(v));
+  }
+  return out;
+}
+
+YamlMap YamlMap::Map(const std::string& key) const {
+  const YAML::Node n = Get(key);
+  if (!n.IsMap()) FailAt(n, key, "expected a map of keys");
+  return YamlMap(n, KeyPath(key), file_);
+}
+
+std::vector<YamlMap> YamlMap::Maps(const std::string& key) const {
+  std::vector<YamlMap> out;
+  if (!Has(key)) return out;
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence()) FailAt(n, key, "expected a list");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsMap()) FailAt(n[i], key, "element " + std::to_string(i) + " must be a map");
+    out.emplace_back(n[i], KeyPath(key) + "[" + std::to_string(i) + "]", file_);
+  }
+  return out;
+}
+
+std::vector<haptics::Vec3> YamlMap::Vectors3(const std::string& key) const {
+  std::vector<haptics::Vec3> out;
+  if (!Has(key)) return out;
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence()) FailAt(n, key, "expected a list of [x, y, z] points");
+  for (const YAML::Node& p : n) {
+    if (!p.IsSequence() || p.size() != 3) FailAt(p, key, "expected [x, y, z]");
+    out.emplace_back(ToNumber(p[0], key), ToNumber(p[1], key), ToNumber(p[2], key));
+  }
+  return out;
+}
+
+void YamlMap::Finish() const {
+  for (const auto& item : node_) {
+    const std::string key = item.first.Scalar();
+    if (!read_.count(key)) FailAt(item.first, key, "unknown key");
+  }
+}
+
+}  // namespace hapnav::sim

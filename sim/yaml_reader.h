@@ -1,0 +1,72 @@
+#pragma once
+// Strict reading of YAML configuration (yaml-cpp): every value is type-checked, numbers must be
+// finite, and keys a reader does not consume are errors. Every error names the file, the line and
+// the key path, e.g. "scenarios/a.yaml:12:9: haptics.aura: expected a number, got 'two'".
+
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "haptics/geometry_types.h"
+
+namespace hapnav::sim {
+
+/// Bad configuration; what() is "FILE:LINE:COLUMN: KEY: reason".
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A map node with its key path. Read keys with the typed getters, then call Finish() to reject
+/// any key that was not read.
+class YamlMap {
+ public:
+  /// Parses `file` (throws ConfigError for a missing file or a syntax error, with its line) and
+  /// returns its root, which must be a map.
+  static YamlMap LoadFile(const std::filesystem::path& file);
+
+  YamlMap(YAML::Node node, std::string path, std::shared_ptr<const std::string> file);
+
+  bool Has(const std::string& key) const;
+  double Number(const std::string& key) const;
+  double Number(const std::string& key, double fallback) const;
+  int Integer(const std::string& key) const;
+  int Integer(const std::string& key, int fallback) const;
+  bool Boolean(const std::string& key, bool fallback) const;
+  std::string String(const std::string& key) const;
+  std::string String(const std::string& key, const std::string& fallback) const;
+  haptics::Vec3 Vector3(const std::string& key) const;
+  haptics::Vec3 Vector3(const std::string& key, const haptics::Vec3& fallback) const;
+  std::vector<std::string> Strings(const std::string& key) const;  ///< absent → empty
+  std::vector<int> Integers(const std::string& key) const;         ///< absent → empty
+  YamlMap Map(const std::string& key) const;
+  /// The elements of a list of maps (absent → empty).
+  std::vector<YamlMap> Maps(const std::string& key) const;
+  /// A list of 3-vectors (absent → empty).
+  std::vector<haptics::Vec3> Vectors3(const std::string& key) const;
+
+  /// Throws for the first key of this map that no getter read.
+  void Finish() const;
+
+  /// An error located at this map (or at `key` within it).
+  [[noreturn]] void Fail(const std::string& key, const std::string& reason) const;
+  const std::string& path() const { return path_; }
+  const std::string& file() const { return *file_; }
+
+ private:
+  YAML::Node Get(const std::string& key) const;  // marks the key as read; throws if absent
+  std::string KeyPath(const std::string& key) const;
+  [[noreturn]] void FailAt(const YAML::Node& node, const std::string& key, const std::string& reason) const;
+  double ToNumber(const YAML::Node& node, const std::string& key) const;
+
+  YAML::Node node_;
+  std::string path_;
+  std::shared_ptr<const std::string> file_;
+  mutable std::set<std::string> read_;
+};
+
+}  // namespace hapnav::sim
