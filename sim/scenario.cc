@@ -116,9 +116,7 @@ void ReadHaptics(const YamlMap& m, Scenario* s) {
       } else if (mk == "saturating") {
         h.mapping = haptics::MappingFunction::SaturatingLinear(k, Positive(g, "max_force", 1.0));
       } else if (mk == "table") {
-        std::vector<std::pair<double, double>> table;
-        for (const Vec3& p : g.Vectors3("points")) table.emplace_back(p.x(), p.y());
-        h.mapping = haptics::MappingFunction::Table(table);
+        h.mapping = haptics::MappingFunction::Table(g.Pairs("points"));
       } else {
         g.Fail("kind", "unknown mapping '" + mk + "' (linear, saturating, table)");
       }

@@ -9,7 +9,6 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -79,8 +78,13 @@ double NrrdMetresPerUnit(const std::filesystem::path& path) {
   for (int n = 0; n < 4096 && std::getline(in, line) && !line.empty() && line != "\r"; ++n) {
     if (line.rfind("space units:", 0) != 0) continue;
     std::set<std::string> units;
-    static const std::regex quoted("\"([^\"]*)\"");
-    for (std::sregex_iterator it(line.begin(), line.end(), quoted), end; it != end; ++it) units.insert((*it)[1]);
+    // Every "quoted" token of the line.
+    for (std::size_t open = line.find('"'); open != std::string::npos;) {
+      const std::size_t close = line.find('"', open + 1);
+      if (close == std::string::npos) break;
+      units.insert(line.substr(open + 1, close - open - 1));
+      open = line.find('"', close + 1);
+    }
     if (units.size() != 1) Fail(path, "NRRD 'space units' must name one unit for every axis: '" + line + "'");
     const double m = MetresPerUnit(*units.begin());
     if (m == 0.0) Fail(path, "NRRD 'space units' \"" + *units.begin() + "\" is not a length unit (m, cm, mm, um)");
@@ -140,11 +144,13 @@ void ConvertBuffer(itk::IOComponentEnum type, const std::vector<char>& buffer, s
 
 // 3D Slicer segment metadata (SegmentN_Name/_Color/_LabelValue/_Layer) → label table.
 haptics::LabelTable SegmentTable(const itk::MetaDataDictionary& dict, const std::filesystem::path& path) {
-  static const std::regex key_re("^Segment([0-9]+)_");
+  // Keys "Segment<digits>_...".
   std::set<int> segments;
   for (const std::string& key : dict.GetKeys()) {
-    std::smatch m;
-    if (std::regex_search(key, m, key_re)) segments.insert(std::stoi(m[1]));
+    if (key.rfind("Segment", 0) != 0) continue;
+    std::size_t end = 7;
+    while (end < key.size() && std::isdigit(static_cast<unsigned char>(key[end]))) ++end;
+    if (end > 7 && end < key.size() && key[end] == '_' && end - 7 < 9) segments.insert(std::stoi(key.substr(7, end - 7)));
   }
   haptics::LabelTable table;
   std::set<std::string> layers;

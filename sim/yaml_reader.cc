@@ -175,6 +175,18 @@ std::vector<haptics::Vec3> YamlMap::Vectors3(const std::string& key) const {
   return out;
 }
 
+std::vector<std::pair<double, double>> YamlMap::Pairs(const std::string& key) const {
+  std::vector<std::pair<double, double>> out;
+  if (!Has(key)) return out;
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence()) FailAt(n, key, "expected a list of [a, b] pairs");
+  for (const YAML::Node& p : n) {
+    if (!p.IsSequence() || p.size() != 2) FailAt(p, key, "expected [a, b]");
+    out.emplace_back(ToNumber(p[0], key), ToNumber(p[1], key));
+  }
+  return out;
+}
+
 void YamlMap::Finish() const {
   for (const auto& item : node_) {
     const std::string key = item.first.Scalar();

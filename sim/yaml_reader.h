@@ -46,6 +46,8 @@ class YamlMap {
   YamlMap Map(const std::string& key) const;
   /// The elements of a list of maps (absent → empty).
   std::vector<YamlMap> Maps(const std::string& key) const;
+  /// A list of [a, b] number pairs (absent → empty).
+  std::vector<std::pair<double, double>> Pairs(const std::string& key) const;
   /// A list of 3-vectors (absent → empty).
   std::vector<haptics::Vec3> Vectors3(const std::string& key) const;
 

@@ -1,0 +1,181 @@
+#pragma once
+// The slave side of the simulator (DESIGN §2 "one tick"): a Bullet world holding the slave arm,
+// the tissue colliders, the tool's own collision shape and the satellite spheres, stepped at a
+// fixed 1 ms, with a contact monitor that counts the tool's contacts with tissue.
+//
+// Bullet settings and why:
+//  - World: btDefaultCollisionConfiguration, btCollisionDispatcher, btDbvtBroadphase,
+//    btMultiBodyConstraintSolver, btMultiBodyDynamicsWorld, gravity (0, 0, −9.81) m/s².
+//    Step() = robot.ApplyJointControl(); stepSimulation(1e-3, 0): maxSubSteps = 0 makes exactly
+//    one internal step of 1 ms (no interpolation, no accumulator), so runs are deterministic
+//    (DESIGN §2: same steps → same bytes). btScalar is float (the packaged single-precision
+//    build): positions Bullet holds are float-rounded (≈ 6e-8 relative).
+//  - Collision filters (groups below). The paper's slave is position controlled: its "errors"
+//    are the contacts we count, not a physical response, and tissue is static. So no pair of
+//    {robot link, tissue, tool object, satellite} ever reaches the constraint solver:
+//      tissue      group kTissueGroup,    mask kToolGroup | kSatelliteGroup
+//      tool object group kToolGroup,      mask 0
+//      satellites  group kSatelliteGroup, mask 0
+//    A broadphase pair needs (g_a & m_b) && (g_b & m_a); the robot's link colliders (group
+//    DefaultFilter, base StaticFilter; sim/bullet_robot.h) are outside the tissue mask and the
+//    tool and satellites have empty masks, so the world never makes a contact between them —
+//    the robot may pass through tissue and is never pushed. The tissue mask still admits
+//    explicit queries (contactTest with a callback in kToolGroup / kSatelliteGroup, e.g. a
+//    benchmark of satellite spheres against the tissue, DESIGN §9). Tool and satellite objects
+//    are also kinematic with CF_NO_CONTACT_RESPONSE, as a second guard.
+//  - Margins (DESIGN §12: Bullet's 0.04 m default is larger than a nerve): tissue meshes get
+//    kTissueMarginM = 0.1 mm (Bullet grows each triangle by it); the tool cylinder gets
+//    kToolMarginM = 0.1 mm, which btCylinderShape keeps inside its extents (only the rims are
+//    rounded by it); a capsule's margin is its radius (Bullet's convention), exact as well.
+//  - Contact monitor: after each step, btCollisionWorld::contactPairTest(tool, tissue) per
+//    tissue, callback m_closestDistanceThreshold = 0 (contactPairTest bypasses the broadphase
+//    filters). The penetration of a step is max(0, max over reported points of −distance): the
+//    depth into the tissue *grown by its margin*, i.e. a conservative reading (contact is counted
+//    up to 0.1 mm before the true surface). Near points Bullet reports up to its (relative)
+//    contact breaking threshold have distance > 0 and are discarded, so that threshold does not
+//    change what is counted. Accuracy, measured and bounded in tests/sim/slave_world_test.cc:
+//    GJK on the cores within the sum of margins, EPA beyond, which stops within EPA_ACCURACY =
+//    1e-4 m (btGjkEpa2.cpp): |reading − true depth| ≤ kTissueMarginM + 1e-4 m = 0.2 mm (seen:
+//    ≤ 0.1 mm on a 0.5 mm contact). Subtracting the margin does not make it exact (the GJK/EPA
+//    error has either sign), so it is not done. Bullet's triangle meshes are shells: a tool
+//    wholly inside a closed mesh without crossing a triangle reads 0, and each triangle gives
+//    the minimum translation out of *that triangle*, so the depth is the face depth only where
+//    the contact lies inside a face by more than the depth (fine tessellations read less).
+//  - Tissue: one btBvhTriangleMeshShape per mesh (float copy of the vertices, quantised BVH),
+//    a static collision object; SetTissuePose makes it kinematic (CF_KINEMATIC_OBJECT, never
+//    deactivated) and moves it. Concave meshes may not be dynamic in Bullet, and need not be.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "haptics/satellite_layout.h"
+#include "haptics/tool_shape.h"
+#include "haptics/triangle_mesh.h"
+#include "sim/bullet_robot.h"
+#include "sim/robot_model.h"
+
+class btDefaultCollisionConfiguration;
+class btCollisionDispatcher;
+class btDbvtBroadphase;
+class btMultiBodyConstraintSolver;
+class btCollisionObject;
+class btStridingMeshInterface;
+
+namespace hapnav::sim {
+
+/// One contact of the tool with one tissue object: from the first step with penetration > 0 to
+/// the first step without (or Finish()). Times are the world time after the step, s.
+struct ContactEvent {
+  std::string tissue;     ///< the name given to AddTissue
+  double start_s = 0.0;   ///< time of the first step in contact
+  double end_s = 0.0;     ///< time of the first step out of contact, or of Finish()
+  double deepest_m = 0.0; ///< largest penetration into the tissue's mesh during the event, m
+};
+
+struct SlaveWorldConfig {
+  Pose X_WB = Pose::Identity();  ///< pose of the robot's root link in the world
+  std::string tool_link;         ///< URDF link carrying the tool
+  Pose X_LT = Pose::Identity();  ///< tool frame T in that link: origin at the tip, +z up the shaft
+  haptics::ToolShape tool;       ///< the tool's real geometry, in T (haptics/tool_shape.h)
+  /// Radius of the satellite display spheres, m (they never collide; only drawn / queried).
+  double satellite_radius_m = 0.25e-3;
+  double gravity_z_m_per_s2 = -9.81;
+};
+
+class SlaveWorld {
+ public:
+  static constexpr double kStepS = 1e-3;          ///< fixed physics step, s (DESIGN §2)
+  static constexpr double kTissueMarginM = 1e-4;  ///< margin of tissue meshes, m
+  static constexpr double kToolMarginM = 1e-4;    ///< margin of the tool cylinder, m
+  static constexpr int kTissueGroup = 64;         ///< collision filter groups (custom bits)
+  static constexpr int kToolGroup = 128;
+  static constexpr int kSatelliteGroup = 256;
+
+  /// Builds the world, the robot (BulletRobot of `model` at config.X_WB), the tool object and
+  /// one sphere per satellite of `satellites` (positions in T), all placed at the robot's
+  /// initial state. Throws std::invalid_argument when config.tool_link is not a link of the
+  /// model, the tool shape is invalid (haptics::ValidateToolShape), X_WB / X_LT are not finite,
+  /// the satellite radius is not finite and > 0, or a satellite position is not finite; and
+  /// what BulletRobot's constructor throws.
+  SlaveWorld(const RobotModel& model, const SlaveWorldConfig& config, const haptics::SatelliteSet& satellites = {});
+  ~SlaveWorld();
+  SlaveWorld(const SlaveWorld&) = delete;
+  SlaveWorld& operator=(const SlaveWorld&) = delete;
+
+  BulletRobot& robot() { return *robot_; }
+  const BulletRobot& robot() const { return *robot_; }
+  btMultiBodyDynamicsWorld* world() const { return world_.get(); }
+  const SlaveWorldConfig& config() const { return config_; }
+
+  /// Adds a tissue collider. `mesh_O` is in the object's own frame O, which starts at
+  /// X_WO = identity (so a mesh given in world coordinates stays where it is until
+  /// SetTissuePose). Returns its 0-based id. Not for the 1 kHz path (builds a BVH).
+  /// Throws std::invalid_argument for an empty name, a name already used, a mesh without
+  /// triangles, or an invalid mesh (haptics::ValidateMesh).
+  int AddTissue(std::string name, const haptics::TriangleMesh& mesh_O);
+  /// Scripted tissue motion: places object `id` at X_WO (rigid). The first call makes it
+  /// kinematic. Takes effect for the contact reading of the next Step() (or Refresh()).
+  /// Throws std::out_of_range for a bad id, std::invalid_argument for a non-finite pose.
+  void SetTissuePose(int id, const Pose& X_WO);
+  /// The tissue's pose as Bullet holds it (float-rounded). Throws std::out_of_range.
+  Pose TissuePose(int id) const;
+  int tissue_count() const { return static_cast<int>(tissues_.size()); }
+  /// Throws std::out_of_range for a bad id.
+  const std::string& tissue_name(int id) const;
+
+  /// One 1 ms tick: ApplyJointControl, one Bullet step, then the tool object and satellite
+  /// spheres are moved to ToolPose() and the contact monitor reads every tissue at the new time.
+  void Step();
+  /// Moves the tool and satellite objects to the current ToolPose() and re-reads contacts at the
+  /// current time without stepping (after robot().SetJointPositions or SetTissuePose).
+  void Refresh();
+  /// Closes the open contact events at the current time (end of a run). Idempotent.
+  void Finish();
+
+  /// World time: steps taken × kStepS, s.
+  double time_s() const { return static_cast<double>(steps_) * kStepS; }
+  long steps() const { return steps_; }
+
+  /// X_WT = LinkPose(tool_link) · X_LT, from Bullet's current state.
+  Pose ToolPose() const;
+  /// World positions of the satellite spheres as Bullet holds them (float), in layout order.
+  std::vector<haptics::Vec3> SatellitePositions() const;
+  /// The pose of the tool's collision object as Bullet holds it: X_WT · (0, 0, L/2) (the
+  /// shape's centre).
+  Pose ToolObjectPose() const;
+
+  /// Penetration of the tool into tissue `id` at the last reading, m (0 without contact).
+  /// Throws std::out_of_range for a bad id.
+  double CurrentPenetration(int id) const;
+  /// Events so far, in the order they opened (events still open have end_s = their start
+  /// until they close).
+  const std::vector<ContactEvent>& contacts() const { return events_; }
+
+ private:
+  struct Tissue;
+  void CheckTissue(int id, const char* function) const;
+  void PlaceToolObjects();
+  void ReadContacts();
+
+  SlaveWorldConfig config_;
+  int tool_link_ = -1;
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btDbvtBroadphase> broadphase_;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver_;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+  std::unique_ptr<BulletRobot> robot_;
+
+  std::unique_ptr<btCollisionShape> tool_shape_;
+  std::unique_ptr<btCollisionObject> tool_object_;
+  std::unique_ptr<btCollisionShape> satellite_shape_;
+  std::vector<haptics::Vec3> satellites_T_;
+  std::vector<std::unique_ptr<btCollisionObject>> satellite_objects_;
+  std::vector<std::unique_ptr<Tissue>> tissues_;
+
+  std::vector<ContactEvent> events_;
+  long steps_ = 0;
+};
+
+}  // namespace hapnav::sim
