@@ -1,0 +1,34 @@
+# The 2 mm-wide tool descends into the 2 mm gap between the facial (above) and vestibulocochlear (below)
+# nerves: satellites touch both sides at once (opposed contacts, DESIGN §4).
+# Lengths in metres, angles in radians. Keys: docs/scenarios.md.
+world:
+  robot:
+    urdf: ../models/robot/microsurgery_arm.urdf
+    tool_link: tool_link
+    base: {xyz: [-0.227, 0.0035, -0.043]}
+    # The tip is the far end of the 45 mm tool link; hapnav's tool frame points back up the shaft.
+    tool_frame: {xyz: [0, 0, 0.045], rpy: [3.141592653589793, 0, 0]}
+  tool: {shape: cylinder, radius: 0.001, length: 0.045}
+  anatomy:
+    meshes:
+      - {file: ../models/anatomy/brainstem.obj, label: brainstem}
+      - {file: ../models/anatomy/facial_nerve.obj, label: facial_nerve}
+      - {file: ../models/anatomy/vestibulocochlear_nerve.obj, label: vestibulocochlear_nerve}
+      - {file: ../models/anatomy/trigeminal_nerve.obj, label: trigeminal_nerve}
+      - {file: ../models/anatomy/vessel.obj, label: vessel}
+      - {file: ../models/anatomy/tumour.obj, label: tumour}
+    volume:
+      file: ../models/anatomy/cpa_labels.nrrd
+      label_table: ../models/anatomy/cpa_labels.yaml
+untouchable:
+  labels: [facial_nerve, vestibulocochlear_nerve, trigeminal_nerve, vessel]
+haptics:
+  layout: cube26
+  aura: 0.002
+  mapping: {kind: linear, stiffness: 350}
+trajectory:
+  kind: approach
+  from: [0.023, 0.00175, 0.0100]
+  to: [0.023, 0.00175, 0.0015]
+  speed: 0.004
+run: {seed: 1}

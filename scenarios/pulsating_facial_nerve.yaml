@@ -1,0 +1,37 @@
+# The tool holds 1 mm above the pulsating facial nerve: the untouchable field moves with its
+# collider, and the satellites' force follows the pulse (aura 2 mm: 1 ± 0.4 mm of penetration).
+# Lengths in metres, angles in radians. Keys: docs/scenarios.md.
+world:
+  robot:
+    urdf: ../models/robot/microsurgery_arm.urdf
+    tool_link: tool_link
+    base: {xyz: [-0.227, 0.0035, -0.043]}
+    # The tip is the far end of the 45 mm tool link; hapnav's tool frame points back up the shaft.
+    tool_frame: {xyz: [0, 0, 0.045], rpy: [3.141592653589793, 0, 0]}
+  tool: {shape: cylinder, radius: 0.001, length: 0.045}
+  anatomy:
+    meshes:
+      - {file: ../models/anatomy/brainstem.obj, label: brainstem}
+      - {file: ../models/anatomy/facial_nerve.obj, label: facial_nerve}
+      - {file: ../models/anatomy/vestibulocochlear_nerve.obj, label: vestibulocochlear_nerve}
+      - {file: ../models/anatomy/trigeminal_nerve.obj, label: trigeminal_nerve}
+      - {file: ../models/anatomy/vessel.obj, label: vessel}
+      - {file: ../models/anatomy/tumour.obj, label: tumour}
+    volume:
+      file: ../models/anatomy/cpa_labels.nrrd
+      label_table: ../models/anatomy/cpa_labels.yaml
+  # The facial nerve rides on a pulsating vessel: 0.4 mm up and down at 1.2 Hz.
+  tissue_motion: {kind: pulsation, labels: [facial_nerve], direction: [0, 0, 1], amplitude: 0.0004, frequency: 1.2}
+untouchable:
+  labels: [facial_nerve, vestibulocochlear_nerve, trigeminal_nerve, vessel]
+haptics:
+  layout: cube26
+  aura: 0.002
+  mapping: {kind: linear, stiffness: 350}
+trajectory:
+  kind: waypoints
+  points:
+    - {t: 0.0, tip: [0.023, 0.0035, 0.0080]}
+    - {t: 0.6, tip: [0.023, 0.0035, 0.00525]}
+    - {t: 3.0, tip: [0.023, 0.0035, 0.00525]}
+run: {seed: 1}

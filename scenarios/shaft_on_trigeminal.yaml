@@ -1,0 +1,37 @@
+# The tool lies horizontally along +y and is lowered onto the trigeminal nerve: the shaft, not the
+# tip, meets the nerve (the tool's 3D shape matters, paper §3-1 (b)). Rings cover the shaft.
+# Lengths in metres, angles in radians. Keys: docs/scenarios.md.
+world:
+  robot:
+    urdf: ../models/robot/microsurgery_arm.urdf
+    tool_link: tool_link
+    base: {xyz: [-0.227, 0.0035, -0.043]}
+    # The tip is the far end of the 45 mm tool link; hapnav's tool frame points back up the shaft.
+    tool_frame: {xyz: [0, 0, 0.045], rpy: [3.141592653589793, 0, 0]}
+  tool: {shape: cylinder, radius: 0.001, length: 0.045}
+  anatomy:
+    meshes:
+      - {file: ../models/anatomy/brainstem.obj, label: brainstem}
+      - {file: ../models/anatomy/facial_nerve.obj, label: facial_nerve}
+      - {file: ../models/anatomy/vestibulocochlear_nerve.obj, label: vestibulocochlear_nerve}
+      - {file: ../models/anatomy/trigeminal_nerve.obj, label: trigeminal_nerve}
+      - {file: ../models/anatomy/vessel.obj, label: vessel}
+      - {file: ../models/anatomy/tumour.obj, label: tumour}
+    volume:
+      file: ../models/anatomy/cpa_labels.nrrd
+      label_table: ../models/anatomy/cpa_labels.yaml
+untouchable:
+  labels: [facial_nerve, vestibulocochlear_nerve, trigeminal_nerve, vessel]
+haptics:
+  layout: rings
+  rings: 12
+  per_ring: 8
+  aura: 0.002
+  mapping: {kind: linear, stiffness: 350}
+trajectory:
+  kind: approach
+  tool_axis: [0, 1, 0]
+  from: [0.016, -0.010, 0.0205]
+  to: [0.016, -0.010, 0.0140]
+  speed: 0.004
+run: {seed: 1}

@@ -1,0 +1,104 @@
+#pragma once
+// Runs a scenario file in the Bullet world (DESIGN §2 "one tick"): the slave arm follows the
+// scenario's tool trajectory through inverse kinematics and joint PD control, and every selected
+// force model reads the untouchable field at the tool pose Bullet reports, tick by tick at 1 kHz.
+// Behind `hapnav run` and `hapnav compare`; written out by sim/run_report.h.
+//
+// What is built from a Scenario (docs/scenarios.md):
+//  - the robot (LoadRobotModel) in a SlaveWorld at world.robot.base, carrying the scenario's
+//    tool at robot.tool_frame in robot.tool_link, with the satellites of the haptics layout;
+//  - tissue colliders: one per anatomy mesh (named by its label), or, without meshes, one per
+//    object of the label volume (ExtractObjectSurface; named by its label, "label#id" when a label
+//    has several objects, "label_N" for a label value the table does not name);
+//  - the untouchable field: one object per untouchable region — every volume object carrying an
+//    untouchable label and every object listed by id (VoxelDistanceField::FromObject with padding
+//    = aura + margin + 1 mm, the volume placed at X_WV = volume.registration); a label the volume
+//    does not name (or with no volume) is voxelised from its mesh at 0.25 mm (VoxelizeMesh) and
+//    built with FromMask. Each is wrapped in a MovingField and marked;
+//  - tissue motion: `pulsation` places every collider and field of the moving labels at the pure
+//    translation X_WO(t) = amplitude · sin(2π f t) · direction, so collider and field move as one.
+//
+// One tick k = 1 … N (h = 1 ms, world time t_k = k h after the step):
+//   target tip p*(t_k) (approach: constant speed from `from` to `to`, then hold; waypoints:
+//   linear interpolation in time, held before the first and after the last) → target pose with
+//   z = trajectory.tool_axis and x = the previous solution's tool x projected onto the plane ⟂ z
+//   (the tool is axisymmetric, so its roll is free; this keeps the roll continuous) → SolveIk
+//   from the previous solution → joint targets q* = q_ik + (2/ω) q̇_ik (the velocity
+//   feed-forward that makes the PD law τ = kp(q* − q) − kd q̇ equal kp(q_ik − q) + kd(q̇_ik − q̇),
+//   since kd/kp = 2/ω; q̇_ik by the backward difference of the IK solutions) → tissue poses
+//   at t_k → SlaveWorld::Step → X_WT = ToolPose() → every model's Evaluate on the untouchable
+//   field → record.
+// Gains, fixed for the run from the initial posture q0: kp_j = I_j ω², kd_j = 2 I_j ω with
+// ω = kControlOmega and I_j the composite inertia of the subtree beyond joint j about its axis
+// (critically damped, time constant 1/ω ≈ 33 ms; kd h / I = 0.06 < 2 and kp h² / I = 9e-4 ≪ 1,
+// the stability rule of sim/bullet_robot.h, for every joint).
+// Initial state: q0 = SolveIk(first target) from q = 0 (up to 500 iterations), set at rest.
+//
+// Deterministic: no clocks, threads or unordered containers; the same scenario gives the same
+// bits (Bullet steps exactly once per tick, sim/slave_world.h).
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "haptics/force_model.h"
+#include "haptics/stability_metrics.h"
+#include "sim/scenario.h"
+#include "sim/slave_world.h"
+
+namespace hapnav::sim {
+
+/// One tick of a run.
+struct TickRecord {
+  double t_s = 0.0;                ///< world time after the step, s
+  std::vector<double> q;           ///< joint positions from Bullet, one per RobotModel joint
+  haptics::Vec3 target_W = haptics::Vec3::Zero();  ///< trajectory tip target, m
+  haptics::Vec3 tip_W = haptics::Vec3::Zero();     ///< the tool tip Bullet reports, m
+  double tracking_error_m = 0.0;   ///< |tip − target|, m
+  double tool_distance_m = 0.0;    ///< exact tool-surface distance to the untouchable region, m
+  std::vector<double> penetration_m;  ///< contact monitor, per tissue collider (SlaveWorld ids), m
+};
+
+/// One force model over the run.
+struct ModelRun {
+  haptics::ForceModelKind kind = haptics::ForceModelKind::kMaxNormal;
+  std::vector<haptics::ForceResult> results;  ///< one per tick, same order as RunOutput::ticks
+  haptics::RunMetrics metrics;                ///< DESIGN §7 jump, jitter, onset, peak
+};
+
+struct TrackingStats {
+  double max_m = 0.0;  ///< max over ticks of |tip − target|, m
+  double rms_m = 0.0;  ///< root mean square over ticks, m
+};
+
+struct RunOutput {
+  std::string scenario_name;              ///< the scenario file's stem
+  std::vector<std::string> joint_names;   ///< RobotModel joint order (TickRecord::q)
+  std::vector<std::string> tissue_names;  ///< collider order (TickRecord::penetration_m)
+  std::vector<TickRecord> ticks;
+  std::vector<ModelRun> models;           ///< Scenario::models order
+  std::vector<ContactEvent> contacts;     ///< the contact monitor's events, in opening order
+  TrackingStats tracking;
+  double duration_s = 0.0;                ///< simulated time, s
+};
+
+/// Natural frequency of the joint PD loops, rad/s (see the file comment).
+inline constexpr double kControlOmega = 30.0;
+/// Voxel size for untouchable labels given only as meshes, m.
+inline constexpr double kMeshVoxelSizeM = 0.25e-3;
+
+/// Runs `scenario` (as LoadScenario returns it). Duration: run.duration, or the trajectory's end
+/// plus 0.1 s when it is 0. `progress`, when set, is called with the fraction done (0 < f ≤ 1)
+/// about every 1 % of the ticks and at the end.
+/// Throws std::invalid_argument naming the scenario file and key when run.rate is not 1000 Hz
+/// (the slave world steps at a fixed 1 ms) or a trajectory is degenerate, std::runtime_error
+/// when the first target cannot be reached (IK does not converge), and what the loaders and
+/// SlaveWorld throw for files that changed since LoadScenario checked them.
+RunOutput RunScenario(const Scenario& scenario, const std::function<void(double fraction)>& progress = {});
+
+/// The trajectory's tip target at time t (see the file comment), m.
+haptics::Vec3 TrajectoryTarget(const TrajectorySpec& trajectory, double t_s);
+/// When the trajectory ends (approach: |to − from| / speed; waypoints: the last time), s.
+double TrajectoryEnd(const TrajectorySpec& trajectory);
+
+}  // namespace hapnav::sim
