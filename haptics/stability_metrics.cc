@@ -8,7 +8,9 @@ namespace hapnav::haptics {
 
 RunMetrics ComputeRunMetrics(std::span<const RunSample> samples) {
   RunMetrics m;
-  constexpr double kMinStep_mm = 1e-9;  // below this the tool did not move
+  // Steps shorter than this (0.1 µm; a 1 kHz run at 5 mm/s moves 5 µm) do not count for jump and
+  // jitter: dividing by float noise while the tool holds still would give meaningless rates.
+  constexpr double kMinStep_mm = 1e-4;
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const RunSample& s = samples[k];
     const double mag = s.force_W.norm();

@@ -18,7 +18,8 @@ struct RunSample {
 };
 
 struct RunMetrics {
-  /// max over steps of |F(k+1) − F(k)| / |p(k+1) − p(k)|, in N/mm (steps without motion skipped).
+  /// max over steps of |F(k+1) − F(k)| / |p(k+1) − p(k)|, in N/mm; steps shorter than 0.1 µm
+  /// (the tool holding still) are skipped, here and for the jitter.
   double jump_N_per_mm = 0.0;
   /// max over steps of the angle between consecutive force directions divided by the step's
   /// travel, in degrees per mm, over steps where both forces exceed the onset threshold.

@@ -4,7 +4,9 @@ world:
   robot:
     urdf: ../models/robot/microsurgery_arm.urdf
     tool_link: tool_link
-    base: {xyz: [0.02, -0.25, -0.15]}
+    # The arm reaches a 60 mm cube centred 0.25 m ahead of and 0.05 m above its base with the tool
+    # pointing down: the base sits so that the trajectory's midpoint is that centre.
+    base: {xyz: [-0.227, 0.0035, -0.0429]}
     # The tip is the far end of the 45 mm tool link; hapnav's tool frame points back up the shaft.
     tool_frame: {xyz: [0, 0, 0.045], rpy: [3.141592653589793, 0, 0]}
   tool: {shape: cylinder, radius: 0.001, length: 0.045}

@@ -37,13 +37,15 @@ AnatomyPart Part(haptics::Label id, const char* name, std::array<std::uint8_t, 3
 std::vector<AnatomyPart> MakeCpaAnatomy() {
   std::vector<AnatomyPart> parts;
   parts.push_back(Part(1, "brainstem", {222, 184, 160}, Ellipsoid({0, 0, 0}, {10, 9, 18})));
-  // Nerves leave the brainstem's lateral surface and run laterally to the skull base.
+  // Nerves leave the brainstem's lateral surface and run laterally to the skull base. The
+  // trigeminal nerve runs above and behind VII/VIII, far enough (≥ 5 mm) that a vertical tool
+  // over VII clears it.
   parts.push_back(Part(2, "facial_nerve", {255, 220, 40},
                        Tube({{8.5, 1.5, 2.0}, {16, 2.5, 3.0}, {23, 3.5, 3.5}, {30, 4.0, 4.0}}, 0.75)));
   parts.push_back(Part(3, "vestibulocochlear_nerve", {250, 170, 30},
                        Tube({{8.5, -1.5, 1.0}, {16, -1.0, 1.5}, {23, -0.5, 2.0}, {30, 0.0, 2.5}}, 1.25)));
   parts.push_back(Part(4, "trigeminal_nerve", {240, 240, 120},
-                       Tube({{7.5, 2.0, 10.0}, {16, 4.0, 13.0}, {24, 6.0, 15.0}, {30, 6.0, 16.0}}, 1.5)));
+                       Tube({{7.5, 4.0, 10.0}, {16, 7.0, 13.0}, {24, 9.5, 15.0}, {30, 10.0, 16.0}}, 1.5)));
   parts.push_back(Part(5, "vessel", {200, 40, 40},
                        Tube({{8.5, 2.0, -5.0}, {15, 1.0, -3.5}, {21, 1.5, -2.0}, {26, 3.0, -4.0}}, 0.6)));
   // The tumour fills the angle below VIII, its upper surface pressed against the nerve.

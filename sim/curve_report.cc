@@ -1,5 +1,7 @@
 #include "sim/curve_report.h"
 
+#include "sim/number_format.h"
+
 #include <cmath>
 #include <string>
 
@@ -7,16 +9,6 @@
 #include <fmt/ostream.h>
 
 namespace hapnav::sim {
-namespace {
-
-std::string Num(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  if (std::isnan(v)) return "nan";
-  if (v == 0.0) return "0";  // no "-0"
-  return fmt::format("{:.9g}", v);
-}
-
-}  // namespace
 
 void WriteForcesCsv(const CurveResult& r, std::ostream& out) {
   std::string line = "t,tip_x,tip_y,tip_z,qw,qx,qy,qz,tool_distance";
@@ -30,15 +22,15 @@ void WriteForcesCsv(const CurveResult& r, std::ostream& out) {
   for (std::size_t i = 0; i < r.t_s.size(); ++i) {
     const haptics::Pose& X = r.X_WT[i];
     const Eigen::Quaterniond q(X.linear());
-    line = Num(r.t_s[i]);
+    line = FormatNumber(r.t_s[i]);
     for (double v : {X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z(),
                      r.tool_distance_m[i]}) {
-      line.append(",").append(Num(v));
+      line.append(",").append(FormatNumber(v));
     }
     for (const ModelTrace& m : r.models) {
       const haptics::ForceResult& f = m.results[i];
-      line += fmt::format(",{},{},{},{},{},{},{}", Num(f.force_W.x()), Num(f.force_W.y()), Num(f.force_W.z()),
-                          Num(f.force_W.norm()), f.contacts, f.opposed ? 1 : 0, f.crossed);
+      line += fmt::format(",{},{},{},{},{},{},{}", FormatNumber(f.force_W.x()), FormatNumber(f.force_W.y()), FormatNumber(f.force_W.z()),
+                          FormatNumber(f.force_W.norm()), f.contacts, f.opposed ? 1 : 0, f.crossed);
     }
     out << line << '\n';
   }
@@ -48,9 +40,9 @@ void WriteMetricsCsv(const CurveResult& r, std::ostream& out) {
   out << "model,count_spread,shape_spread,ripple,jump_N_per_mm,jitter_deg_per_mm,onset_mm,loop_energy_J,peak_N\n";
   for (const ModelTrace& m : r.models) {
     const auto& rm = m.run_metrics;
-    out << fmt::format("{},{},{},{},{},{},{},{},{}\n", haptics::ToString(m.kind), Num(m.count_spread.value),
-                       Num(m.shape_spread.value), Num(m.ripple), Num(rm.jump_N_per_mm), Num(rm.jitter_deg_per_mm),
-                       rm.onset_mm ? Num(*rm.onset_mm) : std::string("none"), Num(m.loop_energy_J), Num(rm.peak_N));
+    out << fmt::format("{},{},{},{},{},{},{},{},{}\n", haptics::ToString(m.kind), FormatNumber(m.count_spread.value),
+                       FormatNumber(m.shape_spread.value), FormatNumber(m.ripple), FormatNumber(rm.jump_N_per_mm), FormatNumber(rm.jitter_deg_per_mm),
+                       rm.onset_mm ? FormatNumber(*rm.onset_mm) : std::string("none"), FormatNumber(m.loop_energy_J), FormatNumber(rm.peak_N));
   }
 }
 

@@ -32,7 +32,9 @@
 // ω = kControlOmega and I_j the composite inertia of the subtree beyond joint j about its axis
 // (critically damped, time constant 1/ω ≈ 33 ms; kd h / I = 0.06 < 2 and kp h² / I = 9e-4 ≪ 1,
 // the stability rule of sim/bullet_robot.h, for every joint).
-// Initial state: q0 = SolveIk(first target) from q = 0 (up to 500 iterations), set at rest.
+// Initial state: q0 = SolveIk(first target, up to 500 iterations) from the home postures q_j =
+// c · upper_j for c = 0, 0.2, 0.4, 0.6, 0.8 in turn (the first that converges; 0 is a singular,
+// stretched posture for many arms), set at rest.
 //
 // Deterministic: no clocks, threads or unordered containers; the same scenario gives the same
 // bits (Bullet steps exactly once per tick, sim/slave_world.h).
@@ -74,9 +76,10 @@ struct TrackingStats {
 struct RunOutput {
   std::string scenario_name;              ///< the scenario file's stem
   std::vector<std::string> joint_names;   ///< RobotModel joint order (TickRecord::q)
+  std::vector<int> movable_joints;        ///< indices of the non-fixed joints, ascending
   std::vector<std::string> tissue_names;  ///< collider order (TickRecord::penetration_m)
   std::vector<TickRecord> ticks;
-  std::vector<ModelRun> models;           ///< Scenario::models order
+  std::vector<ModelRun> models;           ///< Scenario::models order (all seven when it is empty)
   std::vector<ContactEvent> contacts;     ///< the contact monitor's events, in opening order
   TrackingStats tracking;
   double duration_s = 0.0;                ///< simulated time, s

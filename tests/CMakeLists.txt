@@ -37,3 +37,11 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
   add_subdirectory(apps)
 endif()
+
+# ITK's own neighbourhood-iterator templates, instantiated in this test by the Maurer filter,
+# offset a null pointer (itkConstNeighborhoodIterator.hxx); that UBSan check is off for this one
+# file, which runs no hapnav code that the check would otherwise cover.
+if(HAPNAV_SANITIZE)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/sim/itk_distance_agreement_test.cc
+    PROPERTIES COMPILE_OPTIONS "-fno-sanitize=pointer-overflow")
+endif()

@@ -23,3 +23,13 @@ add_test(NAME cli.check.bundled_and_broken_scenarios
          COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_test.py $<TARGET_FILE:hapnav>
                  ${PROJECT_SOURCE_DIR}/scenarios)
 set_tests_properties(cli.check.bundled_and_broken_scenarios PROPERTIES LABELS cli TIMEOUT 300)
+
+# run and compare: outputs, default folder, bad scenarios, determinism.
+set(run_cases run_writes_its_files compare_writes_its_files default_out_dir_is_the_scenarios
+    bad_scenario_exits_2_and_writes_nothing same_bytes_twice)
+foreach(case ${run_cases})
+  add_test(NAME cli.run.${case}
+           COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_cli_test.py $<TARGET_FILE:hapnav>
+                   ${PROJECT_SOURCE_DIR}/scenarios ${case})
+  set_tests_properties(cli.run.${case} PROPERTIES LABELS cli TIMEOUT 300)
+endforeach()

@@ -1,0 +1,172 @@
+#include "apps/run_command.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "apps/plot_runner.h"
+#include "apps/usage_error.h"
+#include "sim/run_report.h"
+#include "sim/scenario.h"
+#include "sim/scenario_runner.h"
+#include "sim/staged_output.h"
+#include "sim/yaml_reader.h"
+
+namespace hapnav::apps {
+namespace {
+
+struct RunFlags {
+  std::string scenario;
+  std::string out;  // empty: the scenario's output.dir
+  bool no_plot = false;
+};
+
+// A one-line progress bar with an ETA on stderr; silent unless stderr is a terminal. The wall
+// clock is read for the display only, never for the run.
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::string label)
+      : label_(std::move(label)), enabled_(::isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
+  ~ProgressBar() {
+    if (enabled_ && drawn_) std::fputc('\n', stderr);
+  }
+  void operator()(double fraction) {
+    if (!enabled_) return;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(fraction * kWidth + 0.5);
+    std::fprintf(stderr, "\r%s [%s%s] %3d%%  ETA %5.1f s", label_.c_str(), std::string(filled, '#').c_str(),
+                 std::string(kWidth - filled, ' ').c_str(), static_cast<int>(fraction * 100 + 0.5), eta);
+    std::fflush(stderr);
+    drawn_ = true;
+  }
+
+ private:
+  std::string label_;
+  bool enabled_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point start_;
+};
+
+sim::Scenario Load(const std::string& file) {
+  try {
+    return sim::LoadScenario(file);
+  } catch (const sim::ConfigError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+sim::RunOutput Run(const sim::Scenario& scenario, const char* command) {
+  ProgressBar bar(fmt::format("hapnav {} {}", command, scenario.file.stem().string()));
+  try {
+    return sim::RunScenario(scenario, [&bar](double f) { bar(f); });
+  } catch (const sim::ConfigError& e) {
+    throw UsageError(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+std::unique_ptr<sim::StagedOutput> MakeOutput(const std::string& dir) {
+  try {
+    return std::make_unique<sim::StagedOutput>(dir);
+  } catch (const sim::OutputError& e) {
+    throw UsageError(std::string("--out: ") + e.what());
+  }
+}
+
+void PrintSummary(const sim::RunOutput& r, std::ostream& out) {
+  out << fmt::format("{}: {} ticks ({:.3f} s simulated), tracking error max {:.4f} mm, rms {:.4f} mm, {} contact "
+                     "events\n",
+                     r.scenario_name, r.ticks.size(), r.duration_s, r.tracking.max_m * 1e3, r.tracking.rms_m * 1e3,
+                     r.contacts.size());
+  constexpr std::size_t kListed = 5;  // the full list is in summary.json
+  for (std::size_t i = 0; i < r.contacts.size() && i < kListed; ++i) {
+    const sim::ContactEvent& e = r.contacts[i];
+    out << fmt::format("  contact {}: {:.3f} s – {:.3f} s, deepest {:.3f} mm\n", e.tissue, e.start_s, e.end_s,
+                       e.deepest_m * 1e3);
+  }
+  if (r.contacts.size() > kListed) out << fmt::format("  … {} more in summary.json\n", r.contacts.size() - kListed);
+  out << fmt::format("{:<13} {:>8} {:>9} {:>11} {:>12} {:>9}\n", "model", "peak N", "onset mm", "jump N/mm",
+                     "jitter °/mm", "contacts");
+  for (const sim::ModelRun& m : r.models) {
+    const auto& rm = m.metrics;
+    out << fmt::format("{:<13} {:>8.4f} {:>9} {:>11.4f} {:>12.3f} {:>9}\n", haptics::ToString(m.kind), rm.peak_N,
+                       rm.onset_mm ? fmt::format("{:.3f}", *rm.onset_mm) : "none", rm.jump_N_per_mm,
+                       rm.jitter_deg_per_mm, sim::MaxContacts(m));
+  }
+}
+
+int Plot(const sim::StagedOutput& output, const char* command) {
+  const std::string csv = output.FinalPath("ticks.csv").string();
+  const std::string png = output.FinalPath("forces.png").string();
+  const int status = RunPythonScript(PlotForcesScript(), {csv, png});
+  if (status != 0) {
+    std::cerr << "hapnav " << command << ": plotting failed (status " << status << "); the other files are written. "
+              << "Run scripts/setup.sh for python3-matplotlib, or pass --no-plot.\n";
+    return 1;
+  }
+  std::cout << "wrote " << png << '\n';
+  return 0;
+}
+
+int RunCommand(const RunFlags& flags, bool compare) {
+  const char* command = compare ? "compare" : "run";
+  sim::Scenario scenario = Load(flags.scenario);
+  if (compare) scenario.models.assign(haptics::AllForceModels().begin(), haptics::AllForceModels().end());
+  const std::string dir =
+      !flags.out.empty() ? flags.out : (compare ? scenario.output_dir / "compare" : scenario.output_dir).string();
+  // The run comes first: a scenario that fails to run creates no directory and writes nothing.
+  const sim::RunOutput run = Run(scenario, command);
+  std::unique_ptr<sim::StagedOutput> output = MakeOutput(dir);
+  sim::WriteTicksCsv(run, output->Open("ticks.csv"));
+  sim::WriteSummaryJson(run, output->Open("summary.json"));
+  if (compare) sim::WriteModelMetricsCsv(run, output->Open("metrics.csv"));
+  output->Commit();
+  PrintSummary(run, std::cout);
+  for (const char* name : {"ticks.csv", "summary.json", "metrics.csv"}) {
+    if (!compare && std::string(name) == "metrics.csv") continue;
+    std::cout << "wrote " << output->FinalPath(name).string() << '\n';
+  }
+  if (flags.no_plot || !scenario.plots) return 0;
+  return Plot(*output, command);
+}
+
+void AddCommand(CLI::App& app, int* exit_code, bool compare) {
+  auto flags = std::make_shared<RunFlags>();
+  CLI::App* cmd =
+      compare
+          ? app.add_subcommand(
+                "compare",
+                "Run a scenario with all seven force models (whatever it lists) and compare them, as the paper's "
+                "Fig. 6: writes OUT/metrics.csv (per model: jump_N_per_mm, jitter_deg_per_mm, onset_mm, peak_N, "
+                "contacts), OUT/summary.json, OUT/ticks.csv and OUT/forces.png. Exits 2 on a bad scenario, "
+                "naming the file, line and key. Keys: docs/scenarios.md.")
+          : app.add_subcommand(
+                "run",
+                "Run a scenario in the Bullet world at 1 kHz: the slave arm follows the trajectory (IK + joint "
+                "PD control) and every listed force model reads the untouchable field at the tool pose. Writes "
+                "OUT/ticks.csv (one row per tick), OUT/summary.json (tracking error, per-model metrics, contact "
+                "events) and OUT/forces.png. Exits 2 on a bad scenario, naming the file, line and key.");
+  cmd->add_option("SCENARIO", flags->scenario, "scenario YAML file")->required();
+  cmd->add_option("--out", flags->out,
+                  compare ? "output directory (default: the scenario's output.dir/compare)"
+                          : "output directory (default: the scenario's output.dir)");
+  cmd->add_flag("--no-plot", flags->no_plot, "write the tables only, no forces.png");
+  cmd->callback([flags, exit_code, compare] { *exit_code = RunCommand(*flags, compare); });
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app, int* exit_code) { AddCommand(app, exit_code, false); }
+void AddCompareCommand(CLI::App& app, int* exit_code) { AddCommand(app, exit_code, true); }
+
+}  // namespace hapnav::apps

@@ -1,0 +1,114 @@
+#include "sim/run_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "sim/number_format.h"
+
+namespace hapnav::sim {
+namespace {
+
+std::string JsonNumber(double v) { return std::isfinite(v) ? FormatNumber(v) : std::string("null"); }
+
+std::string JsonString(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+int MaxContacts(const ModelRun& m) {
+  int most = 0;
+  for (const haptics::ForceResult& r : m.results) most = std::max(most, r.contacts);
+  return most;
+}
+
+void WriteTicksCsv(const RunOutput& run, std::ostream& out) {
+  std::vector<std::size_t> joints(run.movable_joints.begin(), run.movable_joints.end());
+  std::string line = "t,target_x,target_y,target_z,tip_x,tip_y,tip_z,tracking_error,tool_distance";
+  for (std::size_t j : joints) line.append(",q_").append(run.joint_names[j]);
+  for (const std::string& tissue : run.tissue_names) line.append(",depth_").append(tissue);
+  for (const ModelRun& m : run.models) {
+    const std::string name(haptics::ToString(m.kind));
+    for (const char* col : {"_fx", "_fy", "_fz", "_mag", "_tx", "_ty", "_tz", "_contacts", "_opposed", "_crossed"}) {
+      line.append(",").append(name).append(col);
+    }
+  }
+  out << line << '\n';
+  for (std::size_t i = 0; i < run.ticks.size(); ++i) {
+    const TickRecord& t = run.ticks[i];
+    line = FormatNumber(t.t_s);
+    for (double v : {t.target_W.x(), t.target_W.y(), t.target_W.z(), t.tip_W.x(), t.tip_W.y(), t.tip_W.z(),
+                     t.tracking_error_m, t.tool_distance_m}) {
+      line.append(",").append(FormatNumber(v));
+    }
+    for (std::size_t j : joints) line.append(",").append(FormatNumber(t.q[j]));
+    for (double d : t.penetration_m) line.append(",").append(FormatNumber(d));
+    for (const ModelRun& m : run.models) {
+      const haptics::ForceResult& f = m.results[i];
+      line += fmt::format(",{},{},{},{},{},{},{},{},{},{}", FormatNumber(f.force_W.x()), FormatNumber(f.force_W.y()),
+                          FormatNumber(f.force_W.z()), FormatNumber(f.force_W.norm()), FormatNumber(f.torque_W.x()),
+                          FormatNumber(f.torque_W.y()), FormatNumber(f.torque_W.z()), f.contacts, f.opposed ? 1 : 0,
+                          f.crossed);
+    }
+    out << line << '\n';
+  }
+}
+
+void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
+  out << "{\n";
+  out << "  \"scenario\": " << JsonString(run.scenario_name) << ",\n";
+  out << "  \"ticks\": " << run.ticks.size() << ",\n";
+  out << "  \"duration_s\": " << JsonNumber(run.duration_s) << ",\n";
+  out << "  \"tracking\": {\"max_m\": " << JsonNumber(run.tracking.max_m)
+      << ", \"rms_m\": " << JsonNumber(run.tracking.rms_m) << "},\n";
+  out << "  \"models\": [";
+  for (std::size_t i = 0; i < run.models.size(); ++i) {
+    const ModelRun& m = run.models[i];
+    const haptics::RunMetrics& r = m.metrics;
+    out << (i ? ",\n" : "\n") << "    {\"model\": " << JsonString(std::string(haptics::ToString(m.kind)))
+        << ", \"jump_N_per_mm\": " << JsonNumber(r.jump_N_per_mm)
+        << ", \"jitter_deg_per_mm\": " << JsonNumber(r.jitter_deg_per_mm)
+        << ", \"onset_mm\": " << (r.onset_mm ? JsonNumber(*r.onset_mm) : std::string("null"))
+        << ", \"peak_N\": " << JsonNumber(r.peak_N) << ", \"max_contacts\": " << MaxContacts(m) << "}";
+  }
+  out << (run.models.empty() ? "],\n" : "\n  ],\n");
+  out << "  \"contact_count\": " << run.contacts.size() << ",\n";
+  out << "  \"contacts\": [";
+  for (std::size_t i = 0; i < run.contacts.size(); ++i) {
+    const ContactEvent& e = run.contacts[i];
+    out << (i ? ",\n" : "\n") << "    {\"tissue\": " << JsonString(e.tissue) << ", \"start_s\": " << JsonNumber(e.start_s)
+        << ", \"end_s\": " << JsonNumber(e.end_s) << ", \"deepest_m\": " << JsonNumber(e.deepest_m) << "}";
+  }
+  out << (run.contacts.empty() ? "]\n" : "\n  ]\n");
+  out << "}\n";
+}
+
+void WriteModelMetricsCsv(const RunOutput& run, std::ostream& out) {
+  out << "model,jump_N_per_mm,jitter_deg_per_mm,onset_mm,peak_N,contacts\n";
+  for (const ModelRun& m : run.models) {
+    const haptics::RunMetrics& r = m.metrics;
+    out << fmt::format("{},{},{},{},{},{}\n", haptics::ToString(m.kind), FormatNumber(r.jump_N_per_mm),
+                       FormatNumber(r.jitter_deg_per_mm), r.onset_mm ? FormatNumber(*r.onset_mm) : std::string("none"),
+                       FormatNumber(r.peak_N), MaxContacts(m));
+  }
+}
+
+}  // namespace hapnav::sim

@@ -1,0 +1,34 @@
+#pragma once
+// The files `hapnav run` and `hapnav compare` write from a RunOutput (sim/scenario_runner.h):
+// ticks.csv (one row per tick), summary.json (the run in one object) and, for compare,
+// metrics.csv (one row per model). Numbers use FormatNumber (sim/number_format.h), so equal runs
+// give equal bytes.
+
+#include <ostream>
+
+#include "sim/scenario_runner.h"
+
+namespace hapnav::sim {
+
+/// Columns: t (s), target_x, target_y, target_z, tip_x, tip_y, tip_z (m, world),
+/// tracking_error (m), tool_distance (m, exact tool-surface distance to the untouchable region),
+/// q_<joint> for every movable joint (rad or m), depth_<tissue> for every tissue collider (m, the
+/// contact monitor's penetration), then for every model M: M_fx, M_fy, M_fz (N, world), M_mag (N),
+/// M_tx, M_ty, M_tz (N·m about the tip), M_contacts (satellites in contact), M_opposed (0/1),
+/// M_crossed (satellites under the thin-structure rule). Every field is a number, as
+/// scripts/plot_forces.py reads them (it needs t, tool_distance and M_mag).
+void WriteTicksCsv(const RunOutput& run, std::ostream& out);
+
+/// One JSON object: scenario, ticks, duration_s, tracking {max_m, rms_m}, models: [{model,
+/// jump_N_per_mm, jitter_deg_per_mm, onset_mm (null when never felt), peak_N, max_contacts}],
+/// contact_count, contacts: [{tissue, start_s, end_s, deepest_m}]. Non-finite numbers are null.
+void WriteSummaryJson(const RunOutput& run, std::ostream& out);
+
+/// Columns: model, jump_N_per_mm, jitter_deg_per_mm, onset_mm (`none` when never felt), peak_N,
+/// contacts (the most satellites in contact at once over the run).
+void WriteModelMetricsCsv(const RunOutput& run, std::ostream& out);
+
+/// The most satellites of `m` in contact at one tick.
+int MaxContacts(const ModelRun& m);
+
+}  // namespace hapnav::sim

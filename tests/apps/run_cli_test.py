@@ -1,0 +1,143 @@
+#!/usr/bin/python3
+"""Command-line tests of `hapnav run` and `hapnav compare`: outputs, determinism and bad input.
+
+usage: run_cli_test.py HAPNAV SCENARIOS_DIR CASE
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+MODELS = ["max_normal", "sum", "vps10", "mean", "surface_sum", "surface_mean", "tip_probe"]
+BUNDLED = "facial_nerve_head_on.yaml"
+
+
+def run(hapnav, *args, cwd=None):
+    return subprocess.run([hapnav, *args], capture_output=True, text=True, timeout=240, cwd=cwd)
+
+
+def check(cond, message):
+    if not cond:
+        raise SystemExit("FAIL: " + message)
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.reader(f))
+
+
+def check_ticks(path, models):
+    rows = read_csv(path)
+    header = rows[0]
+    check(header[0] == "t", "ticks.csv: first column is not t")
+    check("tool_distance" in header, "ticks.csv lacks tool_distance")
+    for m in models:
+        for col in ["_fx", "_fy", "_fz", "_mag", "_contacts"]:
+            check(m + col in header, "ticks.csv lacks " + m + col)
+    # The approach is 6.75 mm at 5 mm/s, then 0.1 s of hold, one row per 1 ms tick.
+    check(len(rows) - 1 == 1450, f"ticks.csv: {len(rows) - 1} rows, expected 1450")
+    for row in rows[1:]:
+        check(len(row) == len(header), "ticks.csv: ragged row")
+        [float(v) for v in row]  # every field is a number, as plot_forces.py reads them
+
+
+def check_summary(path, models):
+    with open(path) as f:
+        s = json.load(f)
+    check(s["scenario"] == "facial_nerve_head_on", "summary.json: scenario " + str(s["scenario"]))
+    check(s["ticks"] == 1450, "summary.json: ticks " + str(s["ticks"]))
+    check([m["model"] for m in s["models"]] == models, "summary.json: models")
+    for m in s["models"]:
+        for key in ["jump_N_per_mm", "jitter_deg_per_mm", "onset_mm", "peak_N"]:
+            check(key in m, "summary.json: model lacks " + key)
+    check(s["contact_count"] == len(s["contacts"]), "summary.json: contact_count")
+    check(any(c["tissue"] == "facial_nerve" for c in s["contacts"]), "summary.json: no facial_nerve contact")
+    check(s["tracking"]["max_m"] < 0.5e-3, "summary.json: tracking error")
+
+
+def check_png(path):
+    with open(path, "rb") as f:
+        check(f.read(8) == b"\x89PNG\r\n\x1a\n", path + " is not a PNG")
+
+
+def run_writes_its_files(hapnav, scenarios, tmp):
+    out = os.path.join(tmp, "run")
+    r = run(hapnav, "run", os.path.join(scenarios, BUNDLED), "--out", out)
+    check(r.returncode == 0, f"exit {r.returncode}: {r.stderr}")
+    for name in ["ticks.csv", "summary.json", "forces.png"]:
+        check(os.path.getsize(os.path.join(out, name)) > 0, name + " missing or empty")
+        check(os.path.join(out, name) in r.stdout, "stdout does not say where " + name + " is")
+    check_ticks(os.path.join(out, "ticks.csv"), MODELS)
+    check_summary(os.path.join(out, "summary.json"), MODELS)
+    check_png(os.path.join(out, "forces.png"))
+    check(r.stderr == "", "stderr is not a terminal, yet something was printed: " + r.stderr)
+
+
+def compare_writes_its_files(hapnav, scenarios, tmp):
+    out = os.path.join(tmp, "compare")
+    r = run(hapnav, "compare", os.path.join(scenarios, BUNDLED), "--out", out)
+    check(r.returncode == 0, f"exit {r.returncode}: {r.stderr}")
+    for name in ["metrics.csv", "summary.json", "ticks.csv", "forces.png"]:
+        check(os.path.getsize(os.path.join(out, name)) > 0, name + " missing or empty")
+    metrics = read_csv(os.path.join(out, "metrics.csv"))
+    check(metrics[0] == ["model", "jump_N_per_mm", "jitter_deg_per_mm", "onset_mm", "peak_N", "contacts"],
+          "metrics.csv header " + ",".join(metrics[0]))
+    check([row[0] for row in metrics[1:]] == MODELS, "metrics.csv rows are not one per model")
+    check_png(os.path.join(out, "forces.png"))
+
+
+def default_out_dir_is_the_scenarios(hapnav, scenarios, tmp):
+    r = run(hapnav, "run", os.path.join(scenarios, BUNDLED), "--no-plot", cwd=tmp)
+    check(r.returncode == 0, f"exit {r.returncode}: {r.stderr}")
+    out = os.path.join(tmp, "out", "facial_nerve_head_on")
+    for name in ["ticks.csv", "summary.json"]:
+        check(os.path.isfile(os.path.join(out, name)), name + " not in output.dir")
+    check(not os.path.exists(os.path.join(out, "forces.png")), "--no-plot drew forces.png")
+
+
+def bad_scenario_exits_2_and_writes_nothing(hapnav, scenarios, tmp):
+    with open(os.path.join(scenarios, BUNDLED)) as f:
+        text = f.read()
+    models = os.path.abspath(os.path.join(scenarios, "..", "models"))
+    text = text.replace("../models", models).replace("  aura: 0.002\n", "  auro: 0.002\n")
+    bad = os.path.join(tmp, "bad.yaml")
+    with open(bad, "w") as f:
+        f.write(text)
+    line = next(i for i, l in enumerate(text.splitlines(), start=1) if "auro:" in l)
+    for command in ["run", "compare"]:
+        out = os.path.join(tmp, "out_" + command)
+        r = run(hapnav, command, bad, "--out", out)
+        check(r.returncode == 2, f"{command}: exit {r.returncode}, expected 2: {r.stderr}")
+        check(f"bad.yaml:{line}:" in r.stderr and "haptics.auro" in r.stderr,
+              f"{command}: message does not name file:line and key: {r.stderr}")
+        check(not os.path.exists(out), f"{command}: wrote {out}")
+
+
+def same_bytes_twice(hapnav, scenarios, tmp):
+    outs = []
+    for name in ["a", "b"]:
+        out = os.path.join(tmp, name)
+        r = run(hapnav, "run", os.path.join(scenarios, BUNDLED), "--no-plot", "--out", out)
+        check(r.returncode == 0, r.stderr)
+        outs.append(out)
+    for name in ["ticks.csv", "summary.json"]:
+        with open(os.path.join(outs[0], name), "rb") as a, open(os.path.join(outs[1], name), "rb") as b:
+            check(a.read() == b.read(), name + " differs between two identical runs")
+
+
+CASES = {f.__name__: f for f in [run_writes_its_files, compare_writes_its_files, default_out_dir_is_the_scenarios,
+                                  bad_scenario_exits_2_and_writes_nothing, same_bytes_twice]}
+
+
+def main():
+    hapnav, scenarios, case = sys.argv[1], sys.argv[2], sys.argv[3]
+    with tempfile.TemporaryDirectory() as tmp:
+        CASES[case](hapnav, scenarios, tmp)
+    print("ok", case)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

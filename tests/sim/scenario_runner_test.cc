@@ -1,0 +1,253 @@
+#include "sim/scenario_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include "sim/run_report.h"
+
+namespace hapnav::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using haptics::ForceModelKind;
+
+const fs::path kBundled = fs::path(HAPNAV_SOURCE_DIR) / "scenarios" / "facial_nerve_head_on.yaml";
+
+// The bundled approach with only the models these tests read (the runner is the same for all).
+Scenario Bundled() {
+  Scenario s = LoadScenario(kBundled);
+  s.models = {ForceModelKind::kMaxNormal, ForceModelKind::kSum};
+  return s;
+}
+
+const ModelRun& Model(const RunOutput& r, ForceModelKind kind) {
+  for (const ModelRun& m : r.models) {
+    if (m.kind == kind) return m;
+  }
+  throw std::logic_error("model not run");
+}
+
+std::string TicksCsv(const RunOutput& r) {
+  std::ostringstream out;
+  WriteTicksCsv(r, out);
+  return out.str();
+}
+
+// The full bundled run, shared by the tests that only read it.
+class BundledRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scenario_ = new Scenario(Bundled());
+    run_ = new RunOutput(RunScenario(*scenario_));
+  }
+  static void TearDownTestSuite() {
+    delete run_;
+    delete scenario_;
+  }
+  static const Scenario* scenario_;
+  static const RunOutput* run_;
+};
+const Scenario* BundledRun::scenario_ = nullptr;
+const RunOutput* BundledRun::run_ = nullptr;
+
+TEST(TrajectoryTest, ApproachMovesAtConstantSpeedThenHolds) {
+  TrajectorySpec t;
+  t.points_W = {Vec3(0, 0, 0.01), Vec3(0, 0, 0)};
+  t.speed_m_per_s = 5e-3;
+  EXPECT_DOUBLE_EQ(TrajectoryEnd(t), 2.0);
+  EXPECT_NEAR(TrajectoryTarget(t, 1.0).z(), 0.005, 1e-15);
+  EXPECT_EQ(TrajectoryTarget(t, 3.0), Vec3(0, 0, 0));
+  EXPECT_EQ(TrajectoryTarget(t, -1.0), Vec3(0, 0, 0.01));
+}
+
+TEST(TrajectoryTest, WaypointsInterpolateLinearlyInTime) {
+  TrajectorySpec t;
+  t.kind = "waypoints";
+  t.points_W = {Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0.01, 0.02, 0)};
+  t.times_s = {0.5, 1.0, 2.0};
+  EXPECT_DOUBLE_EQ(TrajectoryEnd(t), 2.0);
+  EXPECT_EQ(TrajectoryTarget(t, 0.0), Vec3(0, 0, 0));
+  EXPECT_NEAR(TrajectoryTarget(t, 0.75).x(), 0.005, 1e-15);
+  EXPECT_NEAR(TrajectoryTarget(t, 1.5).y(), 0.01, 1e-15);
+  EXPECT_EQ(TrajectoryTarget(t, 9.0), Vec3(0.01, 0.02, 0));
+}
+
+TEST_F(BundledRun, RunsUntilTheTrajectoryEndsPlusAHold) {
+  // Duration 0: the approach's length / speed + 0.1 s, one record per 1 ms tick.
+  const double end = TrajectoryEnd(scenario_->trajectory) + 0.1;
+  EXPECT_EQ(static_cast<long>(run_->ticks.size()), std::lround(end / SlaveWorld::kStepS));
+  EXPECT_NEAR(run_->duration_s, end, SlaveWorld::kStepS);
+  ASSERT_EQ(run_->models.size(), 2u);
+  for (const ModelRun& m : run_->models) EXPECT_EQ(m.results.size(), run_->ticks.size());
+}
+
+TEST_F(BundledRun, ToolTracksTheTrajectory) {
+  // Each joint is a critically damped PD loop at ω = 30 rad/s with velocity feed-forward, so a
+  // ramp is followed without lag; the start (speed 0 → v) and the stop (v → 0) leave a transient
+  // of at most v·t·e^(−ωt) ≤ v/(eω) = 5 mm/s / (e · 30/s) ≈ 0.06 mm per decoupled joint. The
+  // joints are coupled through the arm's inertia and the gains are fixed at the initial posture;
+  // allowing 3× for that gives 0.18 mm, still well under the 0.5 mm the nerve contact depends on.
+  const double v = scenario_->trajectory.speed_m_per_s;
+  const double bound = 3.0 * v / (std::exp(1.0) * kControlOmega);
+  EXPECT_LT(run_->tracking.max_m, bound);
+  EXPECT_LE(run_->tracking.rms_m, run_->tracking.max_m);
+  EXPECT_LT(run_->ticks.back().tracking_error_m, bound);
+}
+
+TEST_F(BundledRun, MaxNormalIsZeroFarFromTheNerveAndPositiveAtTheEnd) {
+  // The facial nerve's top is at z = 3.5 + 0.75 = 4.25 mm under the trajectory (centreline and
+  // radius of sim/cpa_anatomy.cc). The lowest satellites stand δ below the tip, so while
+  // tip_z − δ − margin is more than a slack above 4.25 mm no satellite reads x_i > 0 from it.
+  // Slack 0.5 mm: the 0.18 mm tracking bound, up to half a voxel of field error and the smoothing
+  // of the centreline. The other untouchable nerves are farther from every satellite: the
+  // trigeminal nerve grazes the 45 mm shaft 2.5–4.5 mm above the tip (tool_distance < 0 there),
+  // where cube26 has no satellite (its points are at the two ends and the middle of the shaft).
+  const double top = 4.25e-3;
+  const double slack = 0.5e-3;
+  const double far = top + scenario_->haptics.layout.aura_m + scenario_->haptics.margin_m + slack;
+  const ModelRun& mn = Model(*run_, ForceModelKind::kMaxNormal);
+  ASSERT_GT(run_->ticks.front().tip_W.z(), far);  // the approach starts far away
+  int far_ticks = 0;
+  for (std::size_t i = 0; i < run_->ticks.size(); ++i) {
+    if (run_->ticks[i].tip_W.z() > far) {
+      ++far_ticks;
+      EXPECT_EQ(mn.results[i].force_W.norm(), 0.0) << "t = " << run_->ticks[i].t_s;
+    }
+  }
+  // (10.5 − 7.25) mm at 5 mm/s = 0.65 s of the approach is far.
+  EXPECT_GT(far_ticks, 600);
+  // At the end the tip is 0.5 mm into the nerve (within the tracking bound): the lowest
+  // satellites are δ + 0.5 mm deep, so |F| ≈ k·(δ + 0.5 mm) = 0.875 N; the tip's own 0.5 mm
+  // (less the 0.18 mm tracking bound) must be felt at the very least.
+  const double k = 350.0;
+  EXPECT_GT(mn.results.back().force_W.norm(), k * (0.5e-3 - 0.18e-3));
+  EXPECT_GT(mn.results.back().force_W.z(), 0.0);  // pushes the tool back up, out of the nerve
+  EXPECT_LT(run_->ticks.back().tool_distance_m, 0.0);  // the tool is inside U
+  EXPECT_TRUE(mn.metrics.onset_mm.has_value());
+}
+
+TEST_F(BundledRun, ContactMonitorReportsTheFacialNerveNearTheEnd) {
+  // The tool surface reaches the nerve's top (z = 4.25 mm) when the tip has travelled
+  // 10.5 − 4.25 = 6.25 mm: t = 1.25 s at 5 mm/s. The monitor counts contact from 0.1 mm before
+  // the surface (the mesh margin) and the tip may lead by the 0.18 mm tracking bound: no event
+  // can open more than (0.1 + 0.18) mm / 5 mm/s ≈ 0.06 s before 1.25 s. The monitor reads the
+  // tube mesh's per-triangle depth (sim/slave_world.h: fine tessellations read less), so the
+  // reading is only bounded above: ≤ the true 0.5 mm + its 0.2 mm accuracy + tracking.
+  const auto it = std::find_if(run_->contacts.begin(), run_->contacts.end(),
+                               [](const ContactEvent& e) { return e.tissue == "facial_nerve"; });
+  ASSERT_NE(it, run_->contacts.end());
+  EXPECT_GE(it->start_s, 1.25 - 0.06 - SlaveWorld::kStepS);
+  EXPECT_LE(it->start_s, run_->duration_s);
+  EXPECT_GE(it->end_s, it->start_s);
+  EXPECT_GT(it->deepest_m, 0.0);
+  EXPECT_LE(it->deepest_m, 0.5e-3 + 0.2e-3 + 0.18e-3);
+  for (const ContactEvent& e : run_->contacts) {
+    if (e.tissue == "facial_nerve") {
+      EXPECT_GE(e.start_s, 1.25 - 0.06 - SlaveWorld::kStepS);
+    }
+  }
+}
+
+TEST(ScenarioRunnerTest, SameScenarioGivesSameBytes) {
+  Scenario s = Bundled();
+  s.duration_s = 0.2;
+  const std::string a = TicksCsv(RunScenario(s));
+  const std::string b = TicksCsv(RunScenario(s));
+  EXPECT_EQ(a, b);
+  EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 200);
+}
+
+TEST(ScenarioRunnerTest, ProgressIsReportedInOrderUpToOne) {
+  Scenario s = Bundled();
+  s.duration_s = 0.05;
+  std::vector<double> seen;
+  RunScenario(s, [&](double f) { seen.push_back(f); });
+  ASSERT_FALSE(seen.empty());
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_EQ(seen.back(), 1.0);
+  EXPECT_GE(seen.size(), 50u);  // every ~1 % of 50 ticks: every tick
+}
+
+TEST(ScenarioRunnerTest, PulsationMovesTheFieldWithTheTissue) {
+  // The tool holds still with its tip 1 mm above the facial nerve (the approach ends 0.5 mm
+  // inside it; 1.5 mm higher), so the lowest satellite (normal straight down, head-on) reads the
+  // nerve directly, 1 mm deep. The nerve pulses up and down by A = 0.2 mm at 5 Hz. At t = 50 ms
+  // (a quarter period) it is A higher, so that satellite is A deeper and max_normal's |F| grows by
+  // k·A = 0.07 N; half of that allows for a normal up to 60° off the motion and field error.
+  Scenario s = Bundled();
+  s.models = {ForceModelKind::kMaxNormal};
+  const Vec3 hold = s.trajectory.points_W.back() + Vec3(0, 0, 1.5e-3);
+  s.trajectory.points_W = {hold, hold};
+  s.duration_s = 0.1;
+  const RunOutput still = RunScenario(s);
+  s.tissue_motion.kind = "pulsation";
+  s.tissue_motion.labels = {"facial_nerve"};
+  s.tissue_motion.direction = Vec3::UnitZ();
+  s.tissue_motion.amplitude_m = 0.2e-3;
+  s.tissue_motion.frequency_hz = 5.0;
+  const RunOutput pulsing = RunScenario(s);
+  ASSERT_EQ(still.ticks.size(), pulsing.ticks.size());
+  // Tissue never pushes the position-controlled arm: the tool moves exactly as without motion.
+  for (std::size_t i = 0; i < still.ticks.size(); ++i) EXPECT_EQ(still.ticks[i].tip_W, pulsing.ticks[i].tip_W);
+  const std::size_t quarter = 49;  // t = 50 ms
+  ASSERT_NEAR(still.ticks[quarter].t_s, 0.05, 1e-12);
+  const double f_still = still.models[0].results[quarter].force_W.norm();
+  const double f_pulse = pulsing.models[0].results[quarter].force_W.norm();
+  EXPECT_GT(f_still, 0.0);
+  EXPECT_GT(f_pulse - f_still, 0.5 * 350.0 * 0.2e-3);
+}
+
+// The tool held at the end of the approach, 0.5 mm into the facial nerve, for 50 ms (the initial
+// posture is solved exactly, so the arm starts there at rest).
+Scenario HeldAtTheEnd() {
+  Scenario s = Bundled();
+  s.models = {ForceModelKind::kMaxNormal};
+  s.trajectory.points_W = {s.trajectory.points_W.back(), s.trajectory.points_W.back()};
+  s.duration_s = 0.05;
+  return s;
+}
+
+// Lowest satellites δ + 0.5 mm deep: |F| ≈ k·(δ + 0.5 mm) = 0.875 N whichever way the field was
+// built. A voxel field's zero level lies within a voxel (0.25 mm) of the true curved surface (the
+// staircase of the mask), so |F| is within k·0.25 mm ≈ 0.09 N of it.
+constexpr double kVoxelForceToleranceN = 350.0 * 0.25e-3;
+constexpr double kDeepForceN = 350.0 * (2e-3 + 0.5e-3);
+
+TEST(ScenarioRunnerTest, WithoutMeshesTheVolumeGivesCollidersAndField) {
+  Scenario s = HeldAtTheEnd();
+  s.meshes.clear();
+  const RunOutput r = RunScenario(s);
+  EXPECT_NE(std::find(r.tissue_names.begin(), r.tissue_names.end(), "facial_nerve"), r.tissue_names.end());
+  EXPECT_NEAR(r.models[0].results.back().force_W.norm(), kDeepForceN, kVoxelForceToleranceN);
+}
+
+TEST(ScenarioRunnerTest, WithoutAVolumeTheMeshesAreVoxelised) {
+  Scenario s = HeldAtTheEnd();
+  s.volume = AnatomyVolumeSpec{};
+  const RunOutput r = RunScenario(s);
+  EXPECT_EQ(r.tissue_names.size(), s.meshes.size());
+  EXPECT_NEAR(r.models[0].results.back().force_W.norm(), kDeepForceN, kVoxelForceToleranceN);
+}
+
+TEST(ScenarioRunnerTest, NoModelListedRunsAllSeven) {
+  Scenario s = HeldAtTheEnd();
+  s.models.clear();
+  s.duration_s = 0.002;
+  const RunOutput r = RunScenario(s);
+  ASSERT_EQ(r.models.size(), haptics::AllForceModels().size());
+  for (std::size_t i = 0; i < r.models.size(); ++i) EXPECT_EQ(r.models[i].kind, haptics::AllForceModels()[i]);
+}
+
+TEST(ScenarioRunnerTest, RefusesARateOtherThanTheWorldStep) {
+  Scenario s = Bundled();
+  s.rate_hz = 500.0;
+  EXPECT_THROW(RunScenario(s), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hapnav::sim
