@@ -1,5 +1,7 @@
 #include "sim/scenario_runner.h"
 
+#include "sim/joint_gains.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -36,38 +38,6 @@ constexpr double kHomeFractions[] = {0.0, 0.2, 0.4, 0.6, 0.8};
 
 std::string Where(const Scenario& s, const char* key) { return fmt::format("RunScenario: {}: {}", s.file.string(), key); }
 
-// Composite inertia of the subtree beyond each movable joint about its axis at q (the diagonal
-// of the joint-space mass matrix) → kp = I ω², kd = 2 I ω (critically damped).
-void Gains(const RobotModel& m, const std::vector<double>& q, std::vector<double>* kp, std::vector<double>* kd) {
-  const std::vector<Pose> X = LinkPoses(m, q);
-  kp->assign(m.joints.size(), 0.0);
-  kd->assign(m.joints.size(), 0.0);
-  for (std::size_t j = 0; j < m.joints.size(); ++j) {
-    const RobotJoint& joint = m.joints[j];
-    if (joint.type == RobotJoint::kFixed) continue;
-    const Pose& X_WJ = X[static_cast<std::size_t>(joint.child_link)];
-    const Vec3 a = X_WJ.linear() * joint.axis_J;
-    double I = 0;
-    for (std::size_t k = 1; k < m.links.size(); ++k) {
-      bool in_subtree = false;  // walk up from link k to the root looking for joint j
-      for (int jj = m.links[k].parent_joint; jj >= 0;
-           jj = m.links[static_cast<std::size_t>(m.joints[static_cast<std::size_t>(jj)].parent_link)].parent_joint) {
-        if (jj == static_cast<int>(j)) in_subtree = true;
-      }
-      if (!in_subtree) continue;
-      const RobotLink& link = m.links[k];
-      const Mat3 R = X[k].linear();
-      const Vec3 r = X[k] * link.com_L - X_WJ.translation();
-      if (joint.type == RobotJoint::kPrismatic) {
-        I += link.mass;
-      } else {
-        I += a.dot(R * link.inertia * R.transpose() * a) + link.mass * r.cross(a).squaredNorm();
-      }
-    }
-    (*kp)[j] = I * kControlOmega * kControlOmega;
-    (*kd)[j] = 2.0 * I * kControlOmega;
-  }
-}
 
 // Target pose: z along the tool axis, x = x_hint projected onto the plane ⟂ z (any ⟂ direction
 // when x_hint is parallel to z).
@@ -311,7 +281,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   place_tissue(0.0);
   slave.Refresh();
   std::vector<double> kp, kd;
-  Gains(model, q_ik, &kp, &kd);
+  CriticallyDampedGains(model, q_ik, kControlOmega, &kp, &kd);
 
   const double end_s = TrajectoryEnd(traj);
   const double duration = s.duration_s > 0 ? s.duration_s : end_s + kHoldAfterEndS;
