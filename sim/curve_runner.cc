@@ -1,5 +1,6 @@
 #include "sim/curve_runner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -87,11 +88,31 @@ ToolSurfaceDistance::ToolSurfaceDistance(const haptics::ToolShape& tool) {
   surface.kind = haptics::LayoutKind::kSurface;
   surface.count = 2000;
   for (const auto& s : haptics::MakeLayout(tool, surface).points) points_T_.push_back(s.p_T);
+  // Reference points on the axis, about one diameter apart, for the Lipschitz bound below.
+  const int refs = std::clamp(static_cast<int>(std::ceil(tool.length_m / (2.0 * tool.radius_m))), 1, 16);
+  for (int r = 0; r < refs; ++r) refs_T_.push_back(Vec3(0, 0, tool.length_m * (r + 0.5) / refs));
+  for (const Vec3& p : points_T_) {
+    for (const Vec3& ref : refs_T_) reach_.push_back((p - ref).norm());
+  }
 }
 
 double ToolSurfaceDistance::operator()(const Pose& X_WT, const haptics::DistanceField& field) const {
-  double best = std::numeric_limits<double>::infinity();
-  for (const Vec3& p : points_T_) best = std::min(best, field.Evaluate(X_WT * p).phi_m);
+  // φ is 1-Lipschitz: φ(p) ≥ φ(ref) − |p − ref|. Points whose bound is no better than the best
+  // reading so far cannot lower the minimum and are skipped — the result is exact.
+  const std::size_t refs = refs_T_.size();
+  std::vector<double> phi_ref(refs);
+  for (std::size_t r = 0; r < refs; ++r) phi_ref[r] = field.Evaluate(X_WT * refs_T_[r]).phi_m;
+  std::vector<double> bound(points_T_.size(), -std::numeric_limits<double>::infinity());
+  std::size_t first = 0;
+  for (std::size_t i = 0; i < points_T_.size(); ++i) {
+    for (std::size_t r = 0; r < refs; ++r) bound[i] = std::max(bound[i], phi_ref[r] - reach_[i * refs + r]);
+    if (bound[i] < bound[first]) first = i;
+  }
+  double best = field.Evaluate(X_WT * points_T_[first]).phi_m;
+  for (std::size_t i = 0; i < points_T_.size(); ++i) {
+    if (i == first || !(bound[i] < best)) continue;
+    best = std::min(best, field.Evaluate(X_WT * points_T_[i]).phi_m);
+  }
   return best;
 }
 

@@ -57,7 +57,8 @@ struct CurveResult {
 CurveResult RunCurve(const CurveConfig& config);
 
 /// Signed distance from the tool's surface to the region: the minimum of φ over a dense sample
-/// of the tool surface (about 2 000 points).
+/// of the tool surface (2 000 points). Exact culling by a Lipschitz bound from reference points on
+/// the tool axis skips the points that cannot lower the minimum.
 class ToolSurfaceDistance {
  public:
   explicit ToolSurfaceDistance(const haptics::ToolShape& tool);
@@ -65,6 +66,8 @@ class ToolSurfaceDistance {
 
  private:
   std::vector<haptics::Vec3> points_T_;
+  std::vector<haptics::Vec3> refs_T_;  // reference points on the tool axis
+  std::vector<double> reach_;          // |p_i − ref_r|, point-major
 };
 
 }  // namespace hapnav::sim
