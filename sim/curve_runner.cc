@@ -100,9 +100,11 @@ double ToolSurfaceDistance::operator()(const Pose& X_WT, const haptics::Distance
   // φ is 1-Lipschitz: φ(p) ≥ φ(ref) − |p − ref|. Points whose bound is no better than the best
   // reading so far cannot lower the minimum and are skipped — the result is exact.
   const std::size_t refs = refs_T_.size();
-  std::vector<double> phi_ref(refs);
+  std::vector<double>& phi_ref = phi_ref_;
+  std::vector<double>& bound = bound_;
+  phi_ref.resize(refs);
+  bound.assign(points_T_.size(), -std::numeric_limits<double>::infinity());
   for (std::size_t r = 0; r < refs; ++r) phi_ref[r] = field.Evaluate(X_WT * refs_T_[r]).phi_m;
-  std::vector<double> bound(points_T_.size(), -std::numeric_limits<double>::infinity());
   std::size_t first = 0;
   for (std::size_t i = 0; i < points_T_.size(); ++i) {
     for (std::size_t r = 0; r < refs; ++r) bound[i] = std::max(bound[i], phi_ref[r] - reach_[i * refs + r]);

@@ -68,6 +68,8 @@ class ToolSurfaceDistance {
   std::vector<haptics::Vec3> points_T_;
   std::vector<haptics::Vec3> refs_T_;  // reference points on the tool axis
   std::vector<double> reach_;          // |p_i − ref_r|, point-major
+  // Scratch, kept between calls so that a run's ticks do not allocate (not thread-safe).
+  mutable std::vector<double> phi_ref_, bound_;
 };
 
 }  // namespace hapnav::sim
