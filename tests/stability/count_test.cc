@@ -74,9 +74,10 @@ TEST(CountStability, MaxNormalIsBoundedAcrossSatelliteCountsWhileSumGrows) {
       EXPECT_GE(max_normal[i], kStiffness * (depth - deficit[i]) * (1 - 1e-12)) << "N = " << counts[i];
     }
     // The sum is a Riemann sum of k·x over the contact patch with one satellite per A/N of aura:
-    // it scales with N. Each satellite's depth lies within [X* − D_N... X*] of its neighbours'
-    // only near the deepest point, so allow the patch quadrature a factor of 2 either way; the
-    // growth 386/26 ≈ 15 is far outside that.
+    // sum_N ≈ (N/A)·k∫x dA, so sum_386/sum_26 ≈ 386/26 ≈ 15. The sparse layout puts only a few
+    // points (patch area / (A/26) ≈ 3–6) in the patch, each standing for a cell whose depth varies
+    // by up to its size: its quadrature error can approach the sum itself, hence a factor of 2
+    // either way — still far from the N-independence of max_normal (a ratio of 1).
     const double growth = sum.back() / sum.front();
     EXPECT_GT(growth, 0.5 * counts.back() / counts.front()) << "trial " << trial;
     EXPECT_LT(growth, 2.0 * counts.back() / counts.front()) << "trial " << trial;
