@@ -6,8 +6,8 @@
 #include <memory>
 #include <string>
 
+#include "apps/command_output.h"
 #include "apps/option_parsing.h"
-#include "apps/plot_runner.h"
 #include "apps/usage_error.h"
 #include "sim/curve_report.h"
 #include "sim/curve_runner.h"
@@ -156,12 +156,7 @@ void PrintSummary(const sim::CurveConfig& c, const sim::CurveResult& r, std::ost
 
 int RunCurveCommand(const CurveFlags& flags) {
   const sim::CurveConfig config = ToConfig(flags);
-  std::unique_ptr<sim::StagedOutput> output;
-  try {
-    output = std::make_unique<sim::StagedOutput>(flags.out);
-  } catch (const sim::OutputError& e) {
-    throw UsageError(std::string("--out: ") + e.what());
-  }
+  const std::unique_ptr<sim::StagedOutput> output = OpenOutputDir(flags.out);
   sim::CurveResult result;
   try {
     result = sim::RunCurve(config);
@@ -175,15 +170,7 @@ int RunCurveCommand(const CurveFlags& flags) {
   const std::string forces = output->FinalPath("forces.csv").string();
   std::cout << "wrote " << forces << "\nwrote " << output->FinalPath("metrics.csv").string() << '\n';
   if (flags.no_plot) return 0;
-  const std::string png = output->FinalPath("forces.png").string();
-  const int status = RunPythonScript(PlotForcesScript(), {forces, png});
-  if (status != 0) {
-    std::cerr << "hapnav curve: plotting failed (status " << status << "); the CSV files are written. "
-              << "Run scripts/setup.sh for python3-matplotlib, or pass --no-plot.\n";
-    return 1;
-  }
-  std::cout << "wrote " << png << '\n';
-  return 0;
+  return PlotForces("curve", forces, output->FinalPath("forces.png").string());
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "apps/command_output.h"
 #include "apps/option_parsing.h"
 #include "apps/usage_error.h"
 #include "sim/cpa_anatomy.h"
@@ -24,12 +25,7 @@ struct Flags {
 int Run(const Flags& f) {
   RequirePositive("--voxel-size", f.voxel_size);
   if (f.voxel_size < 0.05e-3) throw UsageError(fmt::format("--voxel-size: must be >= 5e-05 m, got {}", f.voxel_size));
-  std::unique_ptr<sim::StagedOutput> out;
-  try {
-    out = std::make_unique<sim::StagedOutput>(f.out);
-  } catch (const sim::OutputError& e) {
-    throw UsageError(std::string("--out: ") + e.what());
-  }
+  const std::unique_ptr<sim::StagedOutput> out = OpenOutputDir(f.out);
   const std::vector<sim::AnatomyPart> parts = sim::MakeCpaAnatomy();
   for (const sim::AnatomyPart& p : parts) sim::WriteObj(p.mesh, p.label.name, out->Reserve(p.label.name + ".obj"));
   std::cout << "voxelising at " << f.voxel_size * 1e3 << " mm ..." << std::endl;

@@ -11,7 +11,7 @@
 
 #include <fmt/format.h>
 
-#include "apps/plot_runner.h"
+#include "apps/command_output.h"
 #include "apps/usage_error.h"
 #include "sim/run_report.h"
 #include "sim/scenario.h"
@@ -75,13 +75,6 @@ sim::RunOutput Run(const sim::Scenario& scenario, const char* command) {
   }
 }
 
-std::unique_ptr<sim::StagedOutput> MakeOutput(const std::string& dir) {
-  try {
-    return std::make_unique<sim::StagedOutput>(dir);
-  } catch (const sim::OutputError& e) {
-    throw UsageError(std::string("--out: ") + e.what());
-  }
-}
 
 void PrintSummary(const sim::RunOutput& r, std::ostream& out) {
   out << fmt::format("{}: {} ticks ({:.3f} s simulated), tracking error max {:.4f} mm, rms {:.4f} mm, {} contact "
@@ -106,16 +99,7 @@ void PrintSummary(const sim::RunOutput& r, std::ostream& out) {
 }
 
 int Plot(const sim::StagedOutput& output, const char* command) {
-  const std::string csv = output.FinalPath("ticks.csv").string();
-  const std::string png = output.FinalPath("forces.png").string();
-  const int status = RunPythonScript(PlotForcesScript(), {csv, png});
-  if (status != 0) {
-    std::cerr << "hapnav " << command << ": plotting failed (status " << status << "); the other files are written. "
-              << "Run scripts/setup.sh for python3-matplotlib, or pass --no-plot.\n";
-    return 1;
-  }
-  std::cout << "wrote " << png << '\n';
-  return 0;
+  return PlotForces(command, output.FinalPath("ticks.csv").string(), output.FinalPath("forces.png").string());
 }
 
 int RunCommand(const RunFlags& flags, bool compare) {
@@ -126,7 +110,7 @@ int RunCommand(const RunFlags& flags, bool compare) {
       !flags.out.empty() ? flags.out : (compare ? scenario.output_dir / "compare" : scenario.output_dir).string();
   // The run comes first: a scenario that fails to run creates no directory and writes nothing.
   const sim::RunOutput run = Run(scenario, command);
-  std::unique_ptr<sim::StagedOutput> output = MakeOutput(dir);
+  std::unique_ptr<sim::StagedOutput> output = OpenOutputDir(dir);
   sim::WriteTicksCsv(run, output->Open("ticks.csv"));
   sim::WriteSummaryJson(run, output->Open("summary.json"));
   if (compare) sim::WriteModelMetricsCsv(run, output->Open("metrics.csv"));
