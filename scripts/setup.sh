@@ -10,8 +10,9 @@ PACKAGES=(
   libeigen3-dev
   # command line
   libcli11-dev libfmt-dev
-  # slave robot, tissue and files: physics, URDF, meshes, scenarios, medical volumes
-  libbullet-dev liburdfdom-dev libassimp-dev libyaml-cpp-dev libinsighttoolkit5-dev
+  # slave robot, tissue and files: physics, URDF, meshes, scenarios, medical volumes (ITK;
+  # nifticlib for NIfTI-2, which ITK 5.2 does not read; zlib, which nifticlib's headers include)
+  libbullet-dev liburdfdom-dev libassimp-dev libyaml-cpp-dev libinsighttoolkit5-dev libnifti2-dev zlib1g-dev
   # perception: region labelling and registration, offscreen OpenGL through EGL (Mesa's
   # llvmpipe when there is no GPU; no display needed)
   libopencv-dev libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri

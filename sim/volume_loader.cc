@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include "sim/nifti2_reader.h"
+
 // ITK 5.2 (Debian) bundles its own Eigen 3.3 under the same include guards as the system Eigen
 // 3.4 that hapnav's headers include first; make ITK use the system Eigen in this file.
 #define ITK_USE_SYSTEM_EIGEN
@@ -142,6 +144,34 @@ void ConvertBuffer(itk::IOComponentEnum type, const std::vector<char>& buffer, s
   }
 }
 
+// A NIfTI-2 file through nifticlib (ITK 5.2 does not read NIfTI-2), as the ITK path would give it
+// for NIfTI-1: the same component type names, label conversion and geometry checks.
+LoadedVolume LoadNifti2(const std::filesystem::path& path) {
+  Nifti2Volume file = ReadNifti2Volume(path);
+  using C = itk::IOComponentEnum;
+  using N = Nifti2Volume::Component;
+  // The component types ITK 5.2 reports for these NIfTI-1 datatypes (64-bit ones as long).
+  C component = C::UCHAR;
+  switch (file.component) {
+    case N::kInt8: component = C::CHAR; break;
+    case N::kUInt8: component = C::UCHAR; break;
+    case N::kInt16: component = C::SHORT; break;
+    case N::kUInt16: component = C::USHORT; break;
+    case N::kInt32: component = C::INT; break;
+    case N::kUInt32: component = C::UINT; break;
+    case N::kInt64: component = C::LONG; break;
+    case N::kUInt64: component = C::ULONG; break;
+  }
+  std::optional<haptics::LabelVolume> volume;
+  try {
+    volume.emplace(file.dims, file.origin_m, file.spacing_m, file.direction);
+  } catch (const std::invalid_argument& e) {
+    Fail(path, std::string("invalid geometry: ") + e.what());
+  }
+  ConvertBuffer(component, file.voxels, volume->mutable_labels(), path);
+  return LoadedVolume{std::move(*volume), {}, "nifti", itk::ImageIOBase::GetComponentTypeAsString(component)};
+}
+
 // 3D Slicer segment metadata (SegmentN_Name/_Color/_LabelValue/_Layer) → label table.
 haptics::LabelTable SegmentTable(const itk::MetaDataDictionary& dict, const std::filesystem::path& path) {
   // Keys "Segment<digits>_...".
@@ -202,6 +232,8 @@ LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) Fail(path, "no such file");
   if (std::filesystem::file_size(path, ec) == 0) Fail(path, "file is empty");
+  // NIfTI-2 by content (sizeof_hdr 540), whatever the name says: nifticlib, not ITK.
+  if (IsNifti2File(path)) return LoadNifti2(path);
 
   std::string format;
   itk::ImageIOBase::Pointer io = FindReader(path, &format);

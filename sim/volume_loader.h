@@ -1,5 +1,6 @@
 #pragma once
-// Loads a label volume from a medical image file through ITK's image IO (DESIGN §2, §3, §10).
+// Loads a label volume from a medical image file through ITK's image IO, NIfTI-2 through
+// nifticlib (DESIGN §2, §3, §10).
 
 #include <filesystem>
 #include <stdexcept>
@@ -26,31 +27,41 @@ struct LoadedVolume {
   /// Names and colours of the labels when the file has them (3D Slicer `.seg.nrrd` segments:
   /// `SegmentN_Name`, `SegmentN_Color` as floats 0..1, `SegmentN_LabelValue`), else empty.
   haptics::LabelTable labels;
-  std::string format;      ///< "nrrd", "nifti" or "metaimage"
+  std::string format;      ///< "nrrd", "nifti" (NIfTI-1 or -2) or "metaimage"
   std::string pixel_type;  ///< the file's component type as ITK names it, e.g. "unsigned_char"
+                           ///< (NIfTI-2: the name ITK gives the same NIfTI-1 datatype)
 };
 
 /// Reads a 3D integer label image: NRRD (.nrrd, .nhdr, .seg.nrrd; raw or gzip), NIfTI-1 (.nii,
-/// .nii.gz; either byte order; qform/sform chosen as ITK 5.2 resolves them) or MetaImage
-/// (.mha, .mhd). NIfTI-2 is not read by ITK 5.2 and is refused like an unknown format.
+/// .nii.gz; either byte order; qform/sform chosen as ITK 5.2 resolves them), NIfTI-2 (.nii,
+/// .nii.gz, .hdr/.img; either byte order) or MetaImage (.mha, .mhd).
+///
+/// NIfTI-2 is recognised by content, not name: a file (raw or gzip) whose first 4 bytes,
+/// sizeof_hdr, are 540 in either byte order goes to nifticlib (ITK 5.2 does not read NIfTI-2);
+/// everything else goes to ITK. The NIfTI-2 path gives what the ITK path gives for the same
+/// volume stored as NIfTI-1: the same sform/qform choice, RAS → LPS, `xyzt_units`, integer types
+/// and their names, and the same refusals (see ReadNifti2Volume in sim/nifti2_reader.h). Its
+/// header stores doubles where NIfTI-1 stores floats, so its geometry is the more precise.
 ///
 /// Frames: the volume frame V of the result is the file's physical frame as ITK reports it,
 /// which is always LPS (x to the patient's left, y posterior, z superior), in metres. RAS files
-/// (every NIfTI file, NRRD with `space: right-anterior-superior`) are converted by ITK to LPS
-/// (x and y flipped in origin and direction). The result has X_WV = identity; the scenario
-/// (registration) sets X_WV to place V in the world.
+/// (every NIfTI file, NRRD with `space: right-anterior-superior`) are converted to LPS, by ITK
+/// or, for NIfTI-2, by the loader (x and y flipped in origin and direction). The result has
+/// X_WV = identity; the scenario (registration) sets X_WV to place V in the world.
 ///
 /// Units: ITK reports millimetres; the loader converts to metres. A file's own unit is honoured:
 /// NIfTI `xyzt_units` (metre, mm, micron; ITK 5.2 scales the spacing but not the origin, the
-/// loader scales the origin too) and NRRD `space units` ("m", "cm", "mm", "um"; read with ITK's
-/// bundled NrrdIO since ITK's image IO drops it). No unit field (MetaImage, unset): mm.
+/// loader scales the origin too; for NIfTI-2 the loader scales both) and NRRD `space units`
+/// ("m", "cm", "mm", "um"; read with ITK's bundled NrrdIO since ITK's image IO drops it). No
+/// unit field (MetaImage, unset): mm.
 ///
 /// Pixels: any integer component type (int8 … uint64) becomes int32 labels (x-fastest storage,
 /// as ITK's). Throws VolumeLoadError (naming the file and the reason) when the file is missing,
-/// empty or unreadable by every reader, the data are truncated or corrupt, the image is not
-/// 3D, pixels are floating point or have several components ("labels must be integers"), a
-/// value does not fit in int32, a unit is unknown, the geometry is invalid, a `.seg.nrrd` has
-/// several layers (overlapping segments; not supported yet) or its segment metadata are bad.
+/// empty or unreadable by every reader, the header or data are truncated or corrupt, the image
+/// is not 3D, pixels are floating point, scaled (NIfTI scl_slope/scl_inter) or have several
+/// components ("labels must be integers"), a value does not fit in int32, a unit is unknown, the
+/// geometry is invalid, a `.seg.nrrd` has several layers (overlapping segments; not supported
+/// yet) or its segment metadata are bad.
 LoadedVolume LoadLabelVolume(const std::filesystem::path& path);
 
 }  // namespace hapnav::sim

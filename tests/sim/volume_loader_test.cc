@@ -1,17 +1,24 @@
-// LoadLabelVolume: formats, integer types, units, orientation (LPS, metres) and bad files.
+// LoadLabelVolume: formats (NIfTI-2 through nifticlib too), integer types, units, orientation
+// (LPS, metres) and bad files.
 
 // ITK 5.2 bundles an Eigen 3.3 under the system Eigen's include guards: use the system one.
 #define ITK_USE_SYSTEM_EIGEN
 #include "sim/volume_loader.h"
 
+#include "sim/nifti2_reader.h"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <string>
 
@@ -21,6 +28,11 @@
 #include "itkMetaImageIO.h"
 #include "itkNiftiImageIO.h"
 #include "itkNrrdImageIO.h"
+
+// nifticlib (NIfTI-2 files for the loader's nifticlib path) after ITK and gtest: its headers
+// define short macros (DT_*, LSB_FIRST, …).
+#include <nifti2_io.h>
+#include <zlib.h>
 
 namespace hapnav::sim {
 namespace {
@@ -312,6 +324,478 @@ TEST(VolumeLoaderRealDataTest, Brain1LabelMap) {
   const std::set<haptics::Label> distinct(v.labels().begin(), v.labels().end());
   EXPECT_GE(distinct.size(), 2u);
   EXPECT_TRUE(distinct.count(0));
+}
+
+// ---------------------------------------------------------------------------------------------
+// NIfTI-2 (the loader's nifticlib path; ITK 5.2 reads only NIfTI-1).
+
+using haptics::Mat3;
+using Affine = Eigen::Matrix<double, 3, 4>;  // index (i, j, k, 1) → world, as NIfTI's srow rows
+
+// A volume's geometry in hapnav's terms: LPS, in the file's length unit.
+struct Geometry {
+  Vec3 spacing;
+  Vec3 origin;
+  Mat3 direction;
+};
+
+// The geometry of MakeImage(): what the ITK-written NIfTI-1 files of the tests above hold.
+Geometry TestGeometry() {
+  Geometry g{Vec3(kSpacingMm[0], kSpacingMm[1], kSpacingMm[2]), Vec3(kOriginMm[0], kOriginMm[1], kOriginMm[2]),
+             Mat3::Zero()};
+  const auto d = TestDirection();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) g.direction(r, c) = d(r, c);
+  return g;
+}
+
+// A second geometry, a reflection (det −1, so qfac = −1 in the qform) with negative entries.
+Geometry ReflectedGeometry() {
+  Geometry g = TestGeometry();
+  g.direction = Eigen::AngleAxisd(-0.7, Vec3(1, 2, -2).normalized()).toRotationMatrix() * Vec3(1, -1, 1).asDiagonal();
+  g.origin = Vec3(-4.5, 17.25, -60.0);
+  return g;
+}
+
+// NIfTI's index-to-world affine for `g`: RAS, so the LPS rows x and y are negated.
+Affine RasAffine(const Geometry& g) {
+  const Mat3 flip = Vec3(-1, -1, 1).asDiagonal();
+  Affine a;
+  a.leftCols<3>() = flip * g.direction * g.spacing.asDiagonal();
+  a.col(3) = flip * g.origin;
+  return a;
+}
+
+nifti_dmat44 ToNifti(const Affine& a) {
+  nifti_dmat44 m{};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) m.m[r][c] = a(r, c);
+  m.m[3][3] = 1.0;
+  return m;
+}
+
+// Label written at voxel (i, j, k) for a NIfTI datatype: Pattern() spread over every byte of the
+// type (so that a byte-order mistake shows), negative for the signed types, within int32.
+std::int64_t WideLabel(int datatype, int i, int j, int k) {
+  const std::int64_t p = Pattern(i, j, k);  // 0 … 106
+  switch (datatype) {
+    case NIFTI_TYPE_INT8: return p - 53;
+    case NIFTI_TYPE_INT16: return (p - 53) * 257;
+    case NIFTI_TYPE_UINT16: return p * 257;
+    case NIFTI_TYPE_INT32:
+    case NIFTI_TYPE_INT64: return (p - 53) * 16777259;
+    case NIFTI_TYPE_UINT32:
+    case NIFTI_TYPE_UINT64: return p * 16777259;
+    default: return p;
+  }
+}
+
+// What a NIfTI-2 test file holds.
+struct Nifti2File {
+  int datatype = NIFTI_TYPE_INT16;
+  std::array<std::int64_t, 8> dim = {3, 5, 4, 3, 1, 1, 1, 1};
+  Affine qform = RasAffine(TestGeometry());  // also sets pixdim (its column lengths) and qfac
+  Affine sform = RasAffine(TestGeometry());
+  int qform_code = NIFTI_XFORM_SCANNER_ANAT;
+  int sform_code = NIFTI_XFORM_SCANNER_ANAT;
+  int xyz_units = NIFTI_UNITS_MM;
+  double scl_slope = 0.0;
+  double scl_inter = 0.0;
+  bool big_endian = false;
+  bool gzip = false;
+  bool pair = false;  // a .hdr (the path) and .img pair instead of one .nii
+  std::function<std::int64_t(int, int, int)> label;  // default: WideLabel for the datatype
+};
+
+template <typename T>
+void FillVoxels(nifti_image* image, const std::function<std::int64_t(int, int, int)>& label) {
+  T* data = static_cast<T*>(image->data);
+  // Dimensions past ndim may be 0 in a new image: count them as 1.
+  const std::int64_t nx = std::max<std::int64_t>(image->nx, 1);
+  const std::int64_t ny = std::max<std::int64_t>(image->ny, 1);
+  const std::int64_t nz = std::max<std::int64_t>(image->nz, 1);
+  for (std::int64_t v = 0; v < image->nvox; ++v) {
+    const int i = static_cast<int>(v % nx);
+    const int j = static_cast<int>((v / nx) % ny);
+    const int k = static_cast<int>(v / (nx * ny) % nz);
+    data[v] = static_cast<T>(label(i, j, k));
+  }
+}
+
+// nifticlib's image for `spec`: voxels, pixdim and quaternion from the qform affine
+// (nifti_dmat44_to_quatern), the sform as given.
+nifti_image* MakeNiftiImage(const Nifti2File& spec) {
+  nifti_image* image = nifti_make_new_nim(spec.dim.data(), spec.datatype, /*data_fill=*/1);
+  const auto label = spec.label ? spec.label : [&](int i, int j, int k) { return WideLabel(spec.datatype, i, j, k); };
+  switch (spec.datatype) {
+    case NIFTI_TYPE_INT8: FillVoxels<std::int8_t>(image, label); break;
+    case NIFTI_TYPE_UINT8: FillVoxels<std::uint8_t>(image, label); break;
+    case NIFTI_TYPE_INT16: FillVoxels<std::int16_t>(image, label); break;
+    case NIFTI_TYPE_UINT16: FillVoxels<std::uint16_t>(image, label); break;
+    case NIFTI_TYPE_INT32: FillVoxels<std::int32_t>(image, label); break;
+    case NIFTI_TYPE_UINT32: FillVoxels<std::uint32_t>(image, label); break;
+    case NIFTI_TYPE_INT64: FillVoxels<std::int64_t>(image, label); break;
+    case NIFTI_TYPE_UINT64: FillVoxels<std::uint64_t>(image, label); break;
+    case NIFTI_TYPE_FLOAT32: FillVoxels<float>(image, label); break;
+    case NIFTI_TYPE_FLOAT64: FillVoxels<double>(image, label); break;
+    default: ADD_FAILURE() << "no test data for datatype " << spec.datatype;
+  }
+  double qb, qc, qd, qx, qy, qz, dx, dy, dz, qfac;
+  nifti_dmat44_to_quatern(ToNifti(spec.qform), &qb, &qc, &qd, &qx, &qy, &qz, &dx, &dy, &dz, &qfac);
+  image->quatern_b = qb;
+  image->quatern_c = qc;
+  image->quatern_d = qd;
+  image->qoffset_x = qx;
+  image->qoffset_y = qy;
+  image->qoffset_z = qz;
+  image->qfac = qfac;
+  image->dx = image->pixdim[1] = dx;
+  image->dy = image->pixdim[2] = dy;
+  image->dz = image->pixdim[3] = dz;
+  image->qform_code = spec.qform_code;
+  image->sform_code = spec.sform_code;
+  image->sto_xyz = ToNifti(spec.sform);
+  image->xyz_units = spec.xyz_units;
+  image->scl_slope = spec.scl_slope;
+  image->scl_inter = spec.scl_inter;
+  return image;
+}
+
+// Reverses `count` elements of `size` bytes each, from byte `offset` on.
+void SwapBytes(std::string& bytes, std::size_t offset, std::size_t size, std::size_t count) {
+  for (std::size_t e = 0; e < count; ++e) {
+    char* p = bytes.data() + offset + e * size;
+    std::reverse(p, p + size);
+  }
+}
+
+// Every numeric field of a NIfTI-2 header in the file bytes, swapped by the layout of nifti2.h
+// (not by nifticlib's own swap routine, which the loader's reader uses).
+void SwapNifti2Header(std::string& bytes) {
+  using H = nifti_2_header;
+  SwapBytes(bytes, offsetof(H, sizeof_hdr), 4, 1);
+  SwapBytes(bytes, offsetof(H, datatype), 2, 2);  // datatype, bitpix
+  SwapBytes(bytes, offsetof(H, dim), 8, 8);
+  SwapBytes(bytes, offsetof(H, intent_p1), 8, 3);
+  SwapBytes(bytes, offsetof(H, pixdim), 8, 8);
+  SwapBytes(bytes, offsetof(H, vox_offset), 8, 1);
+  SwapBytes(bytes, offsetof(H, scl_slope), 8, 6);  // scl_slope … toffset
+  SwapBytes(bytes, offsetof(H, slice_start), 8, 2);
+  SwapBytes(bytes, offsetof(H, qform_code), 4, 2);
+  SwapBytes(bytes, offsetof(H, quatern_b), 8, 6);  // quatern_b … qoffset_z
+  SwapBytes(bytes, offsetof(H, srow_x), 8, 12);    // srow_x, srow_y, srow_z
+  SwapBytes(bytes, offsetof(H, slice_code), 4, 3); // slice_code, xyzt_units, intent_code
+}
+
+void WriteBytes(const std::string& bytes, const fs::path& path, bool gzip) {
+  if (gzip) {
+    gzFile out = gzopen(path.c_str(), "wb");
+    ASSERT_NE(out, nullptr);
+    ASSERT_EQ(gzwrite(out, bytes.data(), static_cast<unsigned>(bytes.size())), static_cast<int>(bytes.size()));
+    ASSERT_EQ(gzclose(out), Z_OK);
+  } else {
+    std::ofstream(path, std::ios::binary) << bytes;
+  }
+}
+
+// Writes `spec` as NIfTI-2: one .nii (540-byte header, 4-byte extender, voxels at 544) or a
+// .hdr/.img pair (magic "ni2", voxels at 0 of the .img). The header comes from nifticlib
+// (nifti_convert_nim2n2hdr); the bytes are written here because nifticlib 3.0.1's
+// nifti_image_write writes NIfTI-1 unless the image does not fit it, and for nifti_type NIFTI2_1
+// writes no header at all (offset 0). `edit` may change the header first.
+void WriteNifti2(const Nifti2File& spec, const fs::path& path, const std::function<void(nifti_2_header&)>& edit = {}) {
+  nifti_image* image = MakeNiftiImage(spec);
+  image->nifti_type = spec.pair ? NIFTI_FTYPE_NIFTI2_2 : NIFTI_FTYPE_NIFTI2_1;
+  nifti_2_header header;
+  ASSERT_EQ(nifti_convert_nim2n2hdr(image, &header), 0);
+  // The whole 8-byte signature (nifticlib 3.0.1 writes only "n+2\0").
+  std::memcpy(header.magic, spec.pair ? "ni2\0\r\n\032\n" : "n+2\0\r\n\032\n", 8);
+  header.vox_offset = spec.pair ? 0 : 544;
+  if (edit) edit(header);
+  std::string bytes(reinterpret_cast<const char*>(&header), sizeof header);
+  if (!spec.pair) bytes.append(4, '\0');  // extender: no extensions
+  std::string voxels(static_cast<const char*>(image->data), static_cast<std::size_t>(image->nvox) * image->nbyper);
+  if (spec.big_endian) {
+    SwapNifti2Header(bytes);
+    SwapBytes(voxels, 0, static_cast<std::size_t>(image->nbyper), static_cast<std::size_t>(image->nvox));
+  }
+  nifti_image_free(image);
+  if (spec.pair) {
+    WriteBytes(bytes, path, spec.gzip);
+    WriteBytes(voxels, fs::path(path).replace_extension(".img"), spec.gzip);
+  } else {
+    WriteBytes(bytes + voxels, path, spec.gzip);
+  }
+}
+
+// Writes `spec` as NIfTI-1 through nifticlib's own writer (floats in the header).
+void WriteNifti1WithNifticlib(const Nifti2File& spec, const fs::path& path) {
+  nifti_image* image = MakeNiftiImage(spec);
+  nifti_set_filenames(image, path.c_str(), /*check=*/0, /*set_byte_order=*/1);
+  image->nifti_type = NIFTI_FTYPE_NIFTI1_1;
+  nifti_image_write(image);
+  nifti_image_free(image);
+}
+
+void ExpectGeometry(const haptics::LabelVolume& v, const Geometry& g, double m_per_unit, double tol_m, double tol_dir) {
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(v.spacing()[a], g.spacing[a] * m_per_unit, tol_m) << "spacing " << a;
+    EXPECT_NEAR(v.origin()[a], g.origin[a] * m_per_unit, tol_m) << "origin " << a;
+    for (int r = 0; r < 3; ++r) EXPECT_NEAR(v.direction()(r, a), g.direction(r, a), tol_dir) << "direction " << r << a;
+  }
+}
+
+// Tolerances for a NIfTI-2 header, which stores doubles: srow and qoffset come back bit for bit;
+// the qform's rotation goes matrix → quaternion → matrix in double (≈ 1e-15), and the spacing is
+// a column length (a few ulp of 2.5 mm). 1e-12 (m, or unit vector components) is ≥ 1000× that.
+constexpr double kNifti2TolM = 1e-12;
+constexpr double kNifti2TolDir = 1e-12;
+
+TEST_F(VolumeLoaderTest, Nifti2EveryIntegerTypeBothByteOrdersRawAndGzip) {
+  const std::pair<int, const char*> types[] = {
+      {NIFTI_TYPE_INT8, "char"},   {NIFTI_TYPE_UINT8, "unsigned_char"}, {NIFTI_TYPE_INT16, "short"},
+      {NIFTI_TYPE_UINT16, "unsigned_short"}, {NIFTI_TYPE_INT32, "int"}, {NIFTI_TYPE_UINT32, "unsigned_int"},
+      {NIFTI_TYPE_INT64, "long"},  {NIFTI_TYPE_UINT64, "unsigned_long"},
+  };
+  for (const auto& [datatype, itk_name] : types) {
+    for (const bool big_endian : {false, true}) {
+      for (const bool gzip : {false, true}) {
+        Nifti2File spec;
+        spec.datatype = datatype;
+        spec.big_endian = big_endian;
+        spec.gzip = gzip;
+        const fs::path path = dir_ / (std::string(nifti_datatype_string(datatype)) + (big_endian ? "_be" : "_le") +
+                                      (gzip ? ".nii.gz" : ".nii"));
+        WriteNifti2(spec, path);
+        SCOPED_TRACE(path.string());
+        EXPECT_TRUE(IsNifti2File(path));
+        const LoadedVolume loaded = LoadLabelVolume(path);
+        EXPECT_EQ(loaded.format, "nifti");
+        EXPECT_EQ(loaded.pixel_type, itk_name);  // ITK's name for the same NIfTI-1 datatype
+        EXPECT_TRUE(loaded.labels.entries().empty());
+        const haptics::LabelVolume& v = loaded.volume;
+        ASSERT_EQ(v.dims(), haptics::Index3(5, 4, 3));
+        for (int k = 0; k < 3; ++k)
+          for (int j = 0; j < 4; ++j)
+            for (int i = 0; i < 5; ++i)
+              ASSERT_EQ(v.at({i, j, k}), WideLabel(datatype, i, j, k)) << i << "," << j << "," << k;
+        ExpectGeometry(v, TestGeometry(), 1e-3, kNifti2TolM, kNifti2TolDir);
+      }
+    }
+  }
+}
+
+TEST_F(VolumeLoaderTest, Nifti2HeaderAndImagePair) {
+  Nifti2File spec;
+  spec.datatype = NIFTI_TYPE_UINT16;
+  spec.pair = true;
+  spec.big_endian = true;
+  WriteNifti2(spec, dir_ / "pair.hdr");
+  ASSERT_TRUE(fs::exists(dir_ / "pair.img"));
+  const LoadedVolume loaded = LoadLabelVolume(dir_ / "pair.hdr");
+  EXPECT_EQ(loaded.pixel_type, "unsigned_short");
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 5; ++i) ASSERT_EQ(loaded.volume.at({i, j, k}), WideLabel(spec.datatype, i, j, k));
+  ExpectGeometry(loaded.volume, TestGeometry(), 1e-3, kNifti2TolM, kNifti2TolDir);
+}
+
+TEST_F(VolumeLoaderTest, Nifti2IsDetectedByContentNotByName) {
+  WriteImage<itk::Image<std::uint8_t, 3>>(MakeImage<std::uint8_t>(), dir_ / "one.nii", itk::NiftiImageIO::New(), false);
+  WriteImage<itk::Image<std::uint8_t, 3>>(MakeImage<std::uint8_t>(), dir_ / "one.nii.gz", itk::NiftiImageIO::New(), true);
+  WriteImage<itk::Image<std::uint8_t, 3>>(MakeImage<std::uint8_t>(), dir_ / "a.nrrd", itk::NrrdImageIO::New(), false);
+  EXPECT_FALSE(IsNifti2File(dir_ / "one.nii"));  // sizeof_hdr 348
+  EXPECT_FALSE(IsNifti2File(dir_ / "one.nii.gz"));
+  EXPECT_FALSE(IsNifti2File(dir_ / "a.nrrd"));
+  EXPECT_FALSE(IsNifti2File(WriteText("short.nii", "n+")));
+  EXPECT_FALSE(IsNifti2File(dir_ / "missing.nii"));
+  Nifti2File spec;
+  spec.big_endian = true;
+  spec.gzip = true;
+  WriteNifti2(spec, dir_ / "two.nii.gz");
+  EXPECT_TRUE(IsNifti2File(dir_ / "two.nii.gz"));
+  // Uncompressed NIfTI-2 bytes under a .nii.gz name: zlib (and nifticlib through it) read them as
+  // they are, so the name's promise of gzip does not matter.
+  spec.gzip = false;
+  WriteNifti2(spec, dir_ / "raw_named_gz.nii.gz");
+  EXPECT_TRUE(IsNifti2File(dir_ / "raw_named_gz.nii.gz"));
+  const haptics::LabelVolume v = LoadLabelVolume(dir_ / "raw_named_gz.nii.gz").volume;
+  EXPECT_EQ(v.at({4, 3, 2}), WideLabel(spec.datatype, 4, 3, 2));
+  // NIfTI-1 stays with ITK, whatever the name: a NIfTI-1 file named like anything else loads.
+  fs::copy_file(dir_ / "one.nii", dir_ / "one_renamed.nii");
+  EXPECT_EQ(LoadLabelVolume(dir_ / "one_renamed.nii").format, "nifti");
+}
+
+TEST_F(VolumeLoaderTest, Nifti2MatchesTheSameVolumeWrittenAsNifti1ByItk) {
+  // MakeImage<T>() written by ITK as NIfTI-1 (qform and sform, both SCANNER_ANAT) and the same
+  // volume as NIfTI-2 with the same labels: the two load to the same geometry and labels.
+  // Tolerance: NIfTI-1 holds float32 (relative 6e-8 of |values| ≤ 60 mm, and a float quaternion
+  // whose rotation is good to ~1e-7), so 1e-7 m and 1e-6 per direction component, as above.
+  for (const bool gzip : {false, true}) {
+    const std::string ext = gzip ? ".nii.gz" : ".nii";
+    WriteImage<itk::Image<std::int16_t, 3>>(MakeImage<std::int16_t>(), dir_ / ("v1" + ext), itk::NiftiImageIO::New(),
+                                            gzip);
+    Nifti2File spec;
+    spec.datatype = NIFTI_TYPE_INT16;
+    spec.gzip = gzip;
+    spec.label = [](int i, int j, int k) { return std::int64_t{Pattern(i, j, k)}; };
+    WriteNifti2(spec, dir_ / ("v2" + ext));
+    SCOPED_TRACE(ext);
+    ASSERT_FALSE(IsNifti2File(dir_ / ("v1" + ext)));
+    ASSERT_TRUE(IsNifti2File(dir_ / ("v2" + ext)));
+    const LoadedVolume one = LoadLabelVolume(dir_ / ("v1" + ext));
+    const LoadedVolume two = LoadLabelVolume(dir_ / ("v2" + ext));
+    EXPECT_EQ(one.format, two.format);
+    EXPECT_EQ(one.pixel_type, two.pixel_type);
+    EXPECT_EQ(one.volume.dims(), two.volume.dims());
+    EXPECT_EQ(one.volume.labels(), two.volume.labels());
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(one.volume.spacing()[a], two.volume.spacing()[a], 1e-7);
+      EXPECT_NEAR(one.volume.origin()[a], two.volume.origin()[a], 1e-7);
+      for (int r = 0; r < 3; ++r) EXPECT_NEAR(one.volume.direction()(r, a), two.volume.direction()(r, a), 1e-6);
+    }
+    // And a voxel centre, in the world (X_WV = identity), end to end.
+    const Vec3 p1 = one.volume.IndexToWorld(Vec3(4, 3, 2));
+    const Vec3 p2 = two.volume.IndexToWorld(Vec3(4, 3, 2));
+    EXPECT_LT((p1 - p2).norm(), 1e-7);
+    // The NIfTI-2 file against the geometry written, at double precision.
+    ExpectGeometry(two.volume, TestGeometry(), 1e-3, kNifti2TolM, kNifti2TolDir);
+  }
+}
+
+TEST_F(VolumeLoaderTest, Nifti2ChoosesSformOrQformAsItkDoesForNifti1) {
+  // The same header as NIfTI-1 (nifticlib's writer; loaded by ITK 5.2) and as NIfTI-2 (loaded by
+  // nifticlib): every case of the sform/qform choice gives the same geometry, and the expected one.
+  const Geometry q = ReflectedGeometry();  // qfac −1
+  Geometry s = TestGeometry();             // a different rotation and origin, the same spacing
+  s.direction = Eigen::AngleAxisd(0.5, Vec3::UnitX()).toRotationMatrix() * s.direction;
+  s.origin = Vec3(1.0, -2.0, 3.5);
+  const Geometry none{q.spacing, Vec3::Zero(), Mat3::Identity()};
+  struct Case {
+    const char* name;
+    int qform_code;
+    int sform_code;
+    const Geometry* expected;
+  };
+  const Case cases[] = {
+      {"qform_only", NIFTI_XFORM_SCANNER_ANAT, 0, &q},
+      {"sform_only", 0, NIFTI_XFORM_ALIGNED_ANAT, &s},
+      {"sform_scanner_anat_wins", NIFTI_XFORM_SCANNER_ANAT, NIFTI_XFORM_SCANNER_ANAT, &s},
+      {"qform_wins_over_aligned_sform", NIFTI_XFORM_SCANNER_ANAT, NIFTI_XFORM_ALIGNED_ANAT, &q},
+      {"qform_wins_over_mni_sform", NIFTI_XFORM_ALIGNED_ANAT, NIFTI_XFORM_MNI_152, &q},
+      {"neither", 0, 0, &none},
+  };
+  for (const Case& c : cases) {
+    Nifti2File spec;
+    spec.datatype = NIFTI_TYPE_UINT8;
+    spec.qform = RasAffine(q);
+    spec.sform = RasAffine(s);
+    spec.qform_code = c.qform_code;
+    spec.sform_code = c.sform_code;
+    const fs::path one = dir_ / (std::string(c.name) + "_1.nii");
+    const fs::path two = dir_ / (std::string(c.name) + "_2.nii");
+    WriteNifti1WithNifticlib(spec, one);
+    WriteNifti2(spec, two);
+    SCOPED_TRACE(c.name);
+    ASSERT_FALSE(IsNifti2File(one));
+    ASSERT_TRUE(IsNifti2File(two));
+    const haptics::LabelVolume v1 = LoadLabelVolume(one).volume;
+    const haptics::LabelVolume v2 = LoadLabelVolume(two).volume;
+    ExpectGeometry(v1, *c.expected, 1e-3, 1e-7, 1e-6);  // float32 header, as above
+    ExpectGeometry(v2, *c.expected, 1e-3, kNifti2TolM, kNifti2TolDir);
+    EXPECT_EQ(v1.labels(), v2.labels());
+  }
+}
+
+TEST_F(VolumeLoaderTest, Nifti2HonoursXyztUnits) {
+  // The same header numbers in micron, metre and unknown (= mm): every length scales, the
+  // origin as well as the spacing. Relative tolerance: double storage, 1e-12.
+  const std::pair<int, double> units[] = {
+      {NIFTI_UNITS_MICRON, 1e-6}, {NIFTI_UNITS_METER, 1.0}, {NIFTI_UNITS_MM, 1e-3}, {NIFTI_UNITS_UNKNOWN, 1e-3}};
+  for (const auto& [code, m_per_unit] : units) {
+    Nifti2File spec;
+    spec.xyz_units = code;
+    const fs::path path = dir_ / ("units" + std::to_string(code) + ".nii");
+    WriteNifti2(spec, path);
+    SCOPED_TRACE(path.string());
+    const haptics::LabelVolume v = LoadLabelVolume(path).volume;
+    ExpectGeometry(v, TestGeometry(), m_per_unit, 1e-12 * 60.0 * m_per_unit, kNifti2TolDir);
+  }
+}
+
+TEST_F(VolumeLoaderTest, Nifti2BadFilesNameTheFileAndTheReason) {
+  Nifti2File good;
+  WriteNifti2(good, dir_ / "good.nii");
+  const std::uintmax_t size = fs::file_size(dir_ / "good.nii");
+  ASSERT_EQ(size, 544u + 60u * 2u);
+
+  fs::copy_file(dir_ / "good.nii", dir_ / "short_header.nii");
+  fs::resize_file(dir_ / "short_header.nii", 300);
+  ExpectLoadError(dir_ / "short_header.nii", "truncated NIfTI-2 header: 300 of 540 bytes");
+
+  fs::copy_file(dir_ / "good.nii", dir_ / "short_data.nii");
+  fs::resize_file(dir_ / "short_data.nii", 544 + 30);
+  ExpectLoadError(dir_ / "short_data.nii", "voxel data");
+
+  // A gzip stream cut short inside the voxels.
+  good.gzip = true;
+  WriteNifti2(good, dir_ / "cut.nii.gz");
+  good.gzip = false;
+  fs::resize_file(dir_ / "cut.nii.gz", fs::file_size(dir_ / "cut.nii.gz") - 20);
+  ExpectLoadError(dir_ / "cut.nii.gz", "voxel data");
+
+  Nifti2File floats;
+  floats.datatype = NIFTI_TYPE_FLOAT32;
+  WriteNifti2(floats, dir_ / "float32.nii");
+  ExpectLoadError(dir_ / "float32.nii", "datatype FLOAT32 (code 16) is not an integer type: labels must be integers");
+  floats.datatype = NIFTI_TYPE_FLOAT64;
+  floats.big_endian = true;
+  WriteNifti2(floats, dir_ / "float64_be.nii");
+  ExpectLoadError(dir_ / "float64_be.nii", "datatype FLOAT64");
+
+  Nifti2File scaled;
+  scaled.scl_slope = 2.0;
+  WriteNifti2(scaled, dir_ / "scaled.nii");
+  ExpectLoadError(dir_ / "scaled.nii", "INT16 is scaled (scl_slope 2, scl_inter 0): labels must be integers");
+  scaled.scl_slope = 1.0;  // the identity scaling is no scaling
+  WriteNifti2(scaled, dir_ / "identity_scaling.nii");
+  EXPECT_EQ(LoadLabelVolume(dir_ / "identity_scaling.nii").volume.at({4, 0, 0}), WideLabel(scaled.datatype, 4, 0, 0));
+
+  WriteNifti2(good, dir_ / "magic.nii", [](nifti_2_header& h) { std::memcpy(h.magic, "n+1\0", 4); });
+  ExpectLoadError(dir_ / "magic.nii", "magic");
+
+  Nifti2File series;
+  series.dim = {4, 5, 4, 3, 2, 1, 1, 1};
+  WriteNifti2(series, dir_ / "series.nii");
+  ExpectLoadError(dir_ / "series.nii", "image has 4 dimensions (5 x 4 x 3 x 2)");
+  series.dim = {4, 5, 4, 3, 1, 1, 1, 1};  // a trailing singleton dimension is still 3D, as in ITK
+  WriteNifti2(series, dir_ / "singleton.nii");
+  EXPECT_EQ(LoadLabelVolume(dir_ / "singleton.nii").volume.dims(), haptics::Index3(5, 4, 3));
+  Nifti2File flat;
+  flat.dim = {2, 5, 4, 1, 1, 1, 1, 1};
+  WriteNifti2(flat, dir_ / "flat.nii");
+  ExpectLoadError(dir_ / "flat.nii", "image has 2 dimensions");
+
+  WriteNifti2(good, dir_ / "units.nii", [](nifti_2_header& h) { h.xyzt_units = 5; });
+  ExpectLoadError(dir_ / "units.nii", "xyzt_units spatial code 5");
+
+  // An sform that is not a rotation times pixdim, and no qform: ITK 5.2 refuses it for NIfTI-1.
+  Nifti2File skew;
+  skew.qform_code = 0;
+  skew.sform(0, 1) += 0.3;
+  WriteNifti2(skew, dir_ / "skew.nii");
+  ExpectLoadError(dir_ / "skew.nii", "not a rotation times pixdim");
+  WriteNifti1WithNifticlib(skew, dir_ / "skew1.nii");
+  ExpectLoadError(dir_ / "skew1.nii", "cannot read the header");  // ITK's refusal, for comparison
+  // With a qform beside it, the qform serves (ITK does the same).
+  skew.qform_code = NIFTI_XFORM_SCANNER_ANAT;
+  WriteNifti2(skew, dir_ / "skew_with_qform.nii");
+  ExpectGeometry(LoadLabelVolume(dir_ / "skew_with_qform.nii").volume, TestGeometry(), 1e-3, kNifti2TolM,
+                 kNifti2TolDir);
+
+  // NIfTI-2 content under a name nifticlib cannot open (it finds files by extension).
+  fs::copy_file(dir_ / "good.nii", dir_ / "volume.dat");
+  ExpectLoadError(dir_ / "volume.dat", "not named .nii, .nii.gz or .hdr");
 }
 
 }  // namespace
