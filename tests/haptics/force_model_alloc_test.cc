@@ -1,50 +1,22 @@
 // The haptic path allocates nothing: every force model's update, over analytic and voxel fields,
 // and marking or releasing a region, run with the global allocator instrumented.
-// This file replaces the global operator new/delete, so it builds into its own executable.
+// The allocation counter replaces the global operator new/delete, so this builds into its own
+// executable.
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <limits>
-#include <new>
 
 #include "haptics/force_model.h"
 #include "haptics/region_library.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-// These replace the global allocator with malloc/free; GCC cannot tell that the pairing is ours.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return ::operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.h"
 
 namespace hapnav::haptics {
 namespace {
 
 constexpr double mm = 1e-3;
 
-class CountAllocations {
- public:
-  CountAllocations() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~CountAllocations() { g_counting = false; }
-  long count() const { return g_allocations.load(); }
-};
+using test::CountAllocations;
 
 TEST(HapticPathAllocations, TheCounterSeesAnAllocation) {
   // Guards the test itself: without this the zero below could come from a broken counter.

@@ -3,63 +3,20 @@
 // virtual operator, master device, teleoperation link with the passivity controller, a slave-side
 // wall — with the global allocator instrumented.
 //
-// This file replaces the global operator new/delete, so it builds into its own executable, which
-// tests/CMakeLists.txt links with hapnav_haptics only. The sim sources under test depend on Eigen
-// and the haptics headers alone, so they are compiled into this executable directly (the includes
-// of .cc files below: one translation unit, so their file-local helpers carry distinct names).
-// Linking the tests/sim/*_alloc_test.cc executables with hapnav_sim instead would make those
-// includes unnecessary (and then wrong: duplicate symbols).
+// The allocation counter replaces the global operator new/delete, so this builds into its own
+// executable.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
-#include <new>
 
 #include "haptics/master_device.h"
 #include "sim/teleop_channel.h"
 #include "sim/teleop_link.h"
 #include "sim/virtual_operator.h"
-
-#include "sim/minimum_jerk_path.cc"
-#include "sim/physiological_tremor.cc"
-#include "sim/teleop_channel.cc"
-#include "sim/teleop_link.cc"
-#include "sim/teleop_mapping.cc"
-#include "sim/virtual_operator.cc"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-// These replace the global allocator with malloc/free; GCC cannot tell that the pairing is ours.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return ::operator new(size); }
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(alignment);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t alignment) { return ::operator new(size, alignment); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.h"
 
 namespace hapnav::sim {
 namespace {
@@ -69,15 +26,7 @@ using haptics::Vec3;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kSixtySeconds = 60000;  // ticks at 1 kHz
 
-class CountAllocations {
- public:
-  CountAllocations() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~CountAllocations() { g_counting = false; }
-  long count() const { return g_allocations.load(); }
-};
+using test::CountAllocations;
 
 TEST(TeleopAllocations, TheCounterSeesAnAllocation) {
   // Guards the test itself: without this the zeros below could come from a broken counter.
