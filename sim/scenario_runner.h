@@ -4,19 +4,8 @@
 // force model reads the untouchable field at the tool pose Bullet reports, tick by tick at 1 kHz.
 // Behind `hapnav run` and `hapnav compare`; written out by sim/run_report.h.
 //
-// What is built from a Scenario (docs/scenarios.md):
-//  - the robot (LoadRobotModel) in a SlaveWorld at world.robot.base, carrying the scenario's
-//    tool at robot.tool_frame in robot.tool_link, with the satellites of the haptics layout;
-//  - tissue colliders: one per anatomy mesh (named by its label), or, without meshes, one per
-//    object of the label volume (ExtractObjectSurface; named by its label, "label#id" when a label
-//    has several objects, "label_N" for a label value the table does not name);
-//  - the untouchable field: one object per untouchable region — every volume object carrying an
-//    untouchable label and every object listed by id (VoxelDistanceField::FromObject with padding
-//    = aura + margin + 1 mm, the volume placed at X_WV = volume.registration); a label the volume
-//    does not name (or with no volume) is voxelised from its mesh at the mesh's `voxel` size (VoxelizeMesh) and
-//    built with FromMask. Each is wrapped in a MovingField and marked;
-//  - tissue motion: `pulsation` places every collider and field of the moving labels at the pure
-//    translation X_WO(t) = amplitude · sin(2π f t) · direction, so collider and field move as one.
+// The world comes from BuildScenarioWorld (sim/scenario_world.h: robot, colliders, untouchable
+// field, tissue motion); the arm follows the targets through its ArmTracker.
 //
 // One tick k = 1 … N (h = 1 ms, world time t_k = k h after the step):
 //   target tip p*(t_k) (approach: constant speed from `from` to `to`, then hold; waypoints:
@@ -28,13 +17,8 @@
 //   since kd/kp = 2/ω; q̇_ik by the backward difference of the IK solutions) → tissue poses
 //   at t_k → SlaveWorld::Step → X_WT = ToolPose() → every model's Evaluate on the untouchable
 //   field → record.
-// Gains, fixed for the run from the initial posture q0: kp_j = I_j ω², kd_j = 2 I_j ω with
-// ω = kControlOmega and I_j the composite inertia of the subtree beyond joint j about its axis
-// (critically damped, time constant 1/ω ≈ 33 ms; kd h / I = 0.06 < 2 and kp h² / I = 9e-4 ≪ 1,
-// the stability rule of sim/bullet_robot.h, for every joint).
-// Initial state: q0 = SolveIk(first target, up to 500 iterations) from the home postures q_j =
-// c · upper_j for c = 0, 0.2, 0.4, 0.6, 0.8 in turn (the first that converges; 0 is a singular,
-// stretched posture for many arms), set at rest.
+// (ArmTracker: IK, velocity feed-forward, critically damped PD; initial posture by IK from the
+// home postures.)
 //
 // Deterministic: no clocks, threads or unordered containers; the same scenario gives the same
 // bits (Bullet steps exactly once per tick, sim/slave_world.h).
@@ -46,6 +30,7 @@
 #include "haptics/force_model.h"
 #include "haptics/stability_metrics.h"
 #include "sim/scenario.h"
+#include "sim/scenario_world.h"
 #include "sim/slave_world.h"
 
 namespace hapnav::sim {
@@ -92,8 +77,6 @@ struct RunOutput {
   double untouchable_lipschitz = 1.0;
 };
 
-/// Natural frequency of the joint PD loops, rad/s (see the file comment).
-inline constexpr double kControlOmega = 30.0;
 
 /// Runs `scenario` (as LoadScenario returns it). Duration: run.duration, or the trajectory's end
 /// plus 0.1 s when it is 0. `progress`, when set, is called with the fraction done (0 < f ≤ 1)

@@ -1,0 +1,253 @@
+#include "sim/scenario_world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "haptics/surface_extraction.h"
+#include "haptics/voxel_distance_field.h"
+#include "sim/inverse_kinematics.h"
+#include "sim/joint_gains.h"
+#include "sim/label_table_file.h"
+#include "sim/mesh_loader.h"
+
+namespace hapnav::sim {
+namespace {
+
+using haptics::Vec3;
+
+constexpr double kFieldExtraPaddingM = 1e-3;
+// The contact monitor's fields need φ only near the surface and inside: 4 voxels of padding.
+constexpr double kContactFieldPaddingM = 1e-3;
+constexpr int kInitialIkIterations = 500;
+// Home postures tried in turn for the first target: every movable joint at c × its upper limit.
+constexpr double kHomeFractions[] = {0.0, 0.2, 0.4, 0.6, 0.8};
+
+std::string Where(const Scenario& s, const char* key) { return fmt::format("{}: {}", s.file.string(), key); }
+
+// Signed distance to a closed mesh, voxelised at voxel_m; errors name `where`.
+std::shared_ptr<const haptics::VoxelDistanceField> MeshField(const haptics::TriangleMesh& mesh, double voxel_m,
+                                                             double padding_m, const std::string& where) {
+  haptics::VoxelFieldOptions fo;
+  fo.padding_m = padding_m;
+  try {
+    return std::make_shared<haptics::VoxelDistanceField>(haptics::VoxelDistanceField::FromClosedMesh(mesh, voxel_m, fo));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("{}: {}", where, e.what()));
+  }
+}
+
+std::string LabelName(const haptics::LabelTable& table, haptics::Label id) {
+  const haptics::LabelInfo* info = table.Find(id);
+  return info ? info->name : fmt::format("label_{}", id);
+}
+
+Pose ToolPoseAt(const ScenarioWorld& w, const std::vector<double>& q) {
+  const SlaveWorldConfig& c = w.slave->config();
+  return c.X_WB * LinkPoses(w.model, q)[static_cast<std::size_t>(w.tool_link)] * c.X_LT;
+}
+
+void AddColliders(const Scenario& s, ScenarioWorld& w,
+                  std::map<std::string, std::pair<haptics::TriangleMesh, double>>& mesh_of_label) {
+  for (const AnatomyMeshSpec& m : s.meshes) {
+    MeshLoadOptions options;
+    options.scale = Vec3::Constant(m.scale);
+    haptics::TriangleMesh mesh = LoadMesh(m.file, options).mesh;
+    w.slave->AddTissue(m.label, mesh,
+                       MeshField(mesh, m.voxel_m, kContactFieldPaddingM,
+                                 fmt::format("{}: {}", Where(s, "world.anatomy.meshes"), m.file.string())));
+    w.collider_labels.push_back(m.label);
+    mesh_of_label.emplace(m.label, std::make_pair(std::move(mesh), m.voxel_m));
+  }
+  if (s.volume.file.empty()) return;
+  w.volume = std::make_unique<LoadedVolume>(LoadLabelVolume(s.volume.file));
+  w.volume->volume.set_X_WV(s.volume.X_WV);
+  if (!s.volume.label_table.empty()) w.volume->labels = ReadLabelTable(s.volume.label_table);
+  w.objects = haptics::FindObjects(w.volume->volume);
+  if (!s.meshes.empty()) return;
+  std::map<haptics::Label, int> per_label;
+  for (const haptics::VolumeObject& o : w.objects.objects) ++per_label[o.label];
+  for (const haptics::VolumeObject& o : w.objects.objects) {
+    const std::string label = LabelName(w.volume->labels, o.label);
+    const std::string name = per_label[o.label] > 1 ? fmt::format("{}#{}", label, o.id) : label;
+    haptics::VoxelFieldOptions contact;
+    contact.padding_m = kContactFieldPaddingM;
+    w.slave->AddTissue(name, haptics::ExtractObjectSurface(w.volume->volume, w.objects, o.id),
+                       std::make_shared<haptics::VoxelDistanceField>(
+                           haptics::VoxelDistanceField::FromObject(w.volume->volume, w.objects, o.id, contact)));
+    w.collider_labels.push_back(label);
+  }
+}
+
+void AddUntouchable(const Scenario& s, ScenarioWorld& w,
+                    const std::map<std::string, std::pair<haptics::TriangleMesh, double>>& mesh_of_label) {
+  haptics::VoxelFieldOptions field_options;
+  field_options.padding_m = s.haptics.layout.aura_m + s.haptics.margin_m + kFieldExtraPaddingM;
+  std::vector<int> used_objects;
+  auto add_field = [&](const std::string& label, std::shared_ptr<const haptics::DistanceField> inner) {
+    auto moving = std::make_shared<haptics::MovingField>(std::move(inner));
+    const int index = w.field.AddObject(moving, label);
+    w.field.Mark(index);
+    w.fields.emplace_back(label, moving);
+  };
+  auto add_object = [&](int id) {
+    if (std::find(used_objects.begin(), used_objects.end(), id) != used_objects.end()) return;
+    used_objects.push_back(id);
+    add_field(LabelName(w.volume->labels, w.objects.object(id).label),
+              std::make_shared<haptics::VoxelDistanceField>(
+                  haptics::VoxelDistanceField::FromObject(w.volume->volume, w.objects, id, field_options)));
+  };
+  for (const std::string& label : s.untouchable.labels) {
+    const haptics::LabelInfo* info = w.volume ? w.volume->labels.FindByName(label) : nullptr;
+    bool found = false;
+    if (info) {
+      for (const haptics::VolumeObject& o : w.objects.objects) {
+        if (o.label == info->id) {
+          add_object(o.id);
+          found = true;
+        }
+      }
+    }
+    if (found) continue;
+    const auto mesh = mesh_of_label.find(label);
+    if (mesh == mesh_of_label.end()) {
+      throw std::invalid_argument(Where(s, "untouchable.labels") + ": no volume object or mesh is labelled '" + label + "'");
+    }
+    add_field(label, MeshField(mesh->second.first, mesh->second.second, field_options.padding_m,
+                               Where(s, "untouchable.labels") + ": " + label));
+  }
+  for (int id : s.untouchable.objects) {
+    if (!w.volume || id < 1 || id > static_cast<int>(w.objects.objects.size())) {
+      throw std::invalid_argument(fmt::format("{}: no volume object {}", Where(s, "untouchable.objects"), id));
+    }
+    add_object(id);
+  }
+}
+
+}  // namespace
+
+Vec3 ScenarioWorld::PulseOffset(double t_s) const {
+  if (motion.kind != "pulsation") return Vec3::Zero();
+  return motion.amplitude_m * std::sin(2.0 * std::numbers::pi * motion.frequency_hz * t_s) * motion.direction.normalized();
+}
+
+void ScenarioWorld::PlaceTissue(double t_s) {
+  if (motion.kind != "pulsation") return;
+  auto moves = [&](const std::string& label) {
+    return std::find(motion.labels.begin(), motion.labels.end(), label) != motion.labels.end();
+  };
+  Pose X_WO = Pose::Identity();
+  X_WO.translation() = PulseOffset(t_s);
+  for (int id = 0; id < slave->tissue_count(); ++id) {
+    if (moves(collider_labels[static_cast<std::size_t>(id)])) slave->SetTissuePose(id, X_WO);
+  }
+  for (auto& [label, f] : fields) {
+    if (moves(label)) f->set_X_WO(X_WO);
+  }
+}
+
+bool ScenarioWorld::IsUntouchableCollider(int id) const {
+  const std::string& label = collider_labels.at(static_cast<std::size_t>(id));
+  return std::any_of(fields.begin(), fields.end(), [&](const auto& f) { return f.first == label; });
+}
+
+std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& s) {
+  auto w = std::make_unique<ScenarioWorld>();
+  w->model = LoadRobotModel(s.robot.urdf, s.robot.package_path);
+  w->tool_link = w->model.FindLink(s.robot.tool_link);
+  if (w->tool_link < 0) {
+    throw std::invalid_argument(Where(s, "world.robot.tool_link") + ": no link '" + s.robot.tool_link + "'");
+  }
+  SlaveWorldConfig wc;
+  wc.X_WB = s.robot.X_WB;
+  wc.tool_link = s.robot.tool_link;
+  wc.X_LT = s.robot.X_LT;
+  wc.tool = s.tool;
+  w->layout = haptics::MakeLayout(s.haptics.tool, s.haptics.layout);
+  for (const haptics::Satellite& sat : w->layout.points) w->reach_m = std::max(w->reach_m, sat.p_T.norm());
+  w->slave = std::make_unique<SlaveWorld>(w->model, wc, w->layout);
+  w->motion = s.tissue_motion;
+  std::map<std::string, std::pair<haptics::TriangleMesh, double>> mesh_of_label;  // label → mesh, voxel
+  AddColliders(s, *w, mesh_of_label);
+  AddUntouchable(s, *w, mesh_of_label);
+  return w;
+}
+
+Pose ToolTargetPose(const Vec3& p_W, const Vec3& z_W, const Vec3& x_hint_W) {
+  const Vec3 z = z_W.normalized();
+  Vec3 x = x_hint_W - x_hint_W.dot(z) * z;
+  if (x.norm() < 1e-9) {
+    x = Vec3::UnitX() - z.x() * z;
+    if (x.norm() < 1e-9) x = Vec3::UnitY() - z.y() * z;
+  }
+  x.normalize();
+  Pose X = Pose::Identity();
+  X.linear().col(0) = x;
+  X.linear().col(1) = z.cross(x);
+  X.linear().col(2) = z;
+  X.translation() = p_W;
+  return X;
+}
+
+ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3& tool_axis_W, const std::string& where)
+    : world_(world) {
+  const RobotModel& model = world.model;
+  const SlaveWorldConfig& c = world.slave->config();
+  IkOptions first;
+  first.max_iterations = kInitialIkIterations;
+  IkResult best;
+  bool have = false;
+  for (double f : kHomeFractions) {
+    std::vector<double> home(model.joints.size(), 0.0);
+    for (std::size_t j = 0; j < home.size(); ++j) {
+      const RobotJoint& joint = model.joints[j];
+      if (joint.type == RobotJoint::kFixed) continue;
+      const double upper = std::isfinite(joint.upper) ? joint.upper : 1.0;
+      home[j] = std::clamp(f * upper, joint.lower, joint.upper);
+    }
+    const Pose X_home = ToolPoseAt(world, home);
+    IkResult r = SolveIk(model, world.tool_link, c.X_LT, c.X_WB,
+                         ToolTargetPose(first_tip_W, tool_axis_W, X_home.linear().col(0)), home, first);
+    const bool better = !have || r.position_error_m + 0.02 * r.orientation_error_rad <
+                                     best.position_error_m + 0.02 * best.orientation_error_rad;
+    if (better) {
+      best = std::move(r);
+      have = true;
+    }
+    if (best.converged) break;
+  }
+  if (!best.converged) {
+    throw std::runtime_error(fmt::format(
+        "{}: the arm cannot reach the first target from its home postures (IK: {:.3g} mm, {:.3g} rad off); "
+        "move world.robot.base",
+        where, best.position_error_m * 1e3, best.orientation_error_rad));
+  }
+  q_ik_ = best.q;
+  q_cmd_.resize(q_ik_.size());
+  world.slave->robot().SetJointPositions(q_ik_);
+  world.PlaceTissue(0.0);
+  world.slave->Refresh();
+  CriticallyDampedGains(model, q_ik_, kControlOmega, &kp_, &kd_);
+}
+
+Pose ArmTracker::SolutionToolPose() const { return ToolPoseAt(world_, q_ik_); }
+
+double ArmTracker::Track(const Vec3& p_W, const Vec3& z_W) {
+  const SlaveWorldConfig& c = world_.slave->config();
+  const Pose X_prev = SolutionToolPose();
+  const IkResult ik = SolveIk(world_.model, world_.tool_link, c.X_LT, c.X_WB,
+                              ToolTargetPose(p_W, z_W, X_prev.linear().col(0)), q_ik_);
+  for (std::size_t j = 0; j < q_cmd_.size(); ++j) {
+    const double qdot = (ik.q[j] - q_ik_[j]) / SlaveWorld::kStepS;
+    q_cmd_[j] = ik.q[j] + (kp_[j] > 0 ? kd_[j] / kp_[j] * qdot : 0.0);
+  }
+  q_ik_ = ik.q;
+  world_.slave->robot().SetJointTargets(q_cmd_, kp_, kd_);
+  return ik.position_error_m;
+}
+
+}  // namespace hapnav::sim
