@@ -16,6 +16,8 @@ PACKAGES=(
   # perception: region labelling and registration, offscreen OpenGL through EGL (Mesa's
   # llvmpipe when there is no GPU; no display needed)
   libopencv-dev libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
+  # study statistics: Student's t and normal distributions (Boost.Math, header-only)
+  libboost-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots (Debian's python, not a user's pyenv)

@@ -41,3 +41,13 @@ foreach(name kuka_kidney arm_brain1)
                    ${PROJECT_SOURCE_DIR}/tests/data/real_scenarios/${name}.yaml ${PROJECT_SOURCE_DIR}/../shared/data/real)
   set_tests_properties(cli.real.${name} PROPERTIES LABELS cli TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
+
+# scripts/plot_study.py: the study's figures from a tiny per-trial CSV, and exit 2 on bad input.
+set(plot_study_cases writes_both_figures several_models_same_bytes_twice help_documents_outputs
+    missing_file_exits_2 malformed_csv_exits_2)
+foreach(case ${plot_study_cases})
+  add_test(NAME cli.plot_study.${case}
+           COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_study_test.py
+                   ${PROJECT_SOURCE_DIR}/scripts/plot_study.py ${case})
+  set_tests_properties(cli.plot_study.${case} PROPERTIES LABELS cli TIMEOUT 300)
+endforeach()
