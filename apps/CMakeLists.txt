@@ -10,4 +10,5 @@ target_link_libraries(hapnav PRIVATE hapnav_sim CLI11::CLI11 fmt::fmt hapnav_war
 target_compile_definitions(hapnav PRIVATE
   HAPNAV_PYTHON="${HAPNAV_PYTHON}"
   HAPNAV_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_forces.py"
+  HAPNAV_STUDY_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_study.py"
   HAPNAV_VERSION="${PROJECT_VERSION}")

@@ -29,4 +29,9 @@ std::string PlotForcesScript() {
   return override_script && *override_script ? override_script : HAPNAV_PLOT_SCRIPT;
 }
 
+std::string StudyPlotScript() {
+  const char* override_script = std::getenv("HAPNAV_STUDY_PLOT_SCRIPT");
+  return override_script && *override_script ? override_script : HAPNAV_STUDY_PLOT_SCRIPT;
+}
+
 }  // namespace hapnav::apps

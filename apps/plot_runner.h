@@ -14,4 +14,7 @@ int RunPythonScript(const std::string& script, const std::vector<std::string>& a
 /// Path of scripts/plot_forces.py in the source tree (HAPNAV_PLOT_SCRIPT overrides it).
 std::string PlotForcesScript();
 
+/// Path of scripts/plot_study.py in the source tree (HAPNAV_STUDY_PLOT_SCRIPT overrides it).
+std::string StudyPlotScript();
+
 }  // namespace hapnav::apps

@@ -1,9 +1,5 @@
 #include "apps/run_command.h"
 
-#include <unistd.h>
-
-#include <chrono>
-#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -12,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "apps/command_output.h"
+#include "apps/progress_bar.h"
 #include "apps/usage_error.h"
 #include "sim/run_report.h"
 #include "sim/scenario.h"
@@ -26,34 +23,6 @@ struct RunFlags {
   std::string scenario;
   std::string out;  // empty: the scenario's output.dir
   bool no_plot = false;
-};
-
-// A one-line progress bar with an ETA on stderr; silent unless stderr is a terminal. The wall
-// clock is read for the display only, never for the run.
-class ProgressBar {
- public:
-  explicit ProgressBar(std::string label)
-      : label_(std::move(label)), enabled_(::isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
-  ~ProgressBar() {
-    if (enabled_ && drawn_) std::fputc('\n', stderr);
-  }
-  void operator()(double fraction) {
-    if (!enabled_) return;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
-    constexpr int kWidth = 30;
-    const int filled = static_cast<int>(fraction * kWidth + 0.5);
-    std::fprintf(stderr, "\r%s [%s%s] %3d%%  ETA %5.1f s", label_.c_str(), std::string(filled, '#').c_str(),
-                 std::string(kWidth - filled, ' ').c_str(), static_cast<int>(fraction * 100 + 0.5), eta);
-    std::fflush(stderr);
-    drawn_ = true;
-  }
-
- private:
-  std::string label_;
-  bool enabled_;
-  bool drawn_ = false;
-  std::chrono::steady_clock::time_point start_;
 };
 
 sim::Scenario Load(const std::string& file) {

@@ -17,14 +17,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 PROG = "plot_study.py"
-COLUMNS = ["operator", "group", "order", "phase", "condition", "model", "errors", "error_time_s",
+COLUMNS = ["operator", "group", "procedure", "order", "phase", "condition", "model", "errors", "error_time_s",
            "deepest_mm", "elapsed_s", "reached_targets", "completed"]
 OUTPUTS = {"errors": "study_errors.png", "elapsed_s": "study_time.png"}
 
 EPILOG = f"""\
 input: the per-trial CSV of `hapnav study`, a header line then one row per trial:
   {",".join(COLUMNS)}
-  group A|B, order 1|2 (the block), phase practice|task, condition without|with, model the force
+  group 1|2 (Table 1), procedure 1-4 (Proc. of Table 1), order 1|2 (the trial's place in its
+  phase), phase practice|task, condition without|with, model the force
   model of a `with` row (e.g. max_normal) and `none` for a `without` row, errors and
   reached_targets non-negative integers, error_time_s, deepest_mm and elapsed_s finite and >= 0,
   completed 0|1. Only task rows are plotted.
@@ -102,7 +103,8 @@ def read_trials(path):
         if not raw["operator"]:
             fail_at(path, line, "operator is empty")
         t = {"operator": raw["operator"]}
-        t["group"] = parse_choice(path, line, "group", raw["group"], ["A", "B"])
+        t["group"] = parse_choice(path, line, "group", raw["group"], ["1", "2"])
+        t["procedure"] = parse_int(path, line, "procedure", raw["procedure"], [1, 2, 3, 4])
         t["order"] = parse_int(path, line, "order", raw["order"], [1, 2])
         t["phase"] = parse_choice(path, line, "phase", raw["phase"], ["practice", "task"])
         t["condition"] = parse_choice(path, line, "condition", raw["condition"], ["without", "with"])

@@ -9,4 +9,10 @@ namespace hapnav::sim {
 /// "0" for ±0 (never "-0"), "inf" / "-inf" and "nan" for the non-finite values.
 std::string FormatNumber(double v);
 
+/// FormatNumber for a JSON value: the finite values as FormatNumber, "null" for the others.
+std::string JsonNumber(double v);
+
+/// `text` as a JSON string literal (quotes, backslashes and control characters escaped).
+std::string JsonString(const std::string& text);
+
 }  // namespace hapnav::sim

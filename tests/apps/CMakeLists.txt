@@ -51,3 +51,12 @@ foreach(case ${plot_study_cases})
                    ${PROJECT_SOURCE_DIR}/scripts/plot_study.py ${case})
   set_tests_properties(cli.plot_study.${case} PROPERTIES LABELS cli TIMEOUT 300)
 endforeach()
+
+# study: outputs, the same bytes on one or two threads, --help, bad study files.
+set(study_cases study_writes_its_files same_bytes_twice help_documents_flags bad_input_exits_2_and_writes_nothing)
+foreach(case ${study_cases})
+  add_test(NAME cli.study.${case}
+           COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/study_cli_test.py $<TARGET_FILE:hapnav>
+                   ${PROJECT_SOURCE_DIR}/scenarios/studies ${case})
+  set_tests_properties(cli.study.${case} PROPERTIES LABELS cli TIMEOUT 900)
+endforeach()

@@ -9,22 +9,22 @@ import subprocess
 import sys
 import tempfile
 
-HEADER = ("operator,group,order,phase,condition,model,errors,error_time_s,deepest_mm,elapsed_s,"
+HEADER = ("operator,group,procedure,order,phase,condition,model,errors,error_time_s,deepest_mm,elapsed_s,"
           "reached_targets,completed")
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 OUTPUTS = ["study_errors.png", "study_time.png"]
 
 
 def trial_rows(models):
-    """Three operators in groups A and B, a practice and a task block per condition."""
+    """Three operators in groups 1 and 2, a practice and a task block per condition."""
     rows = []
-    for op, group in [(1, "A"), (2, "B"), (3, "A")]:
-        first, second = (1, 2) if group == "A" else (2, 1)
-        rows.append(f"{op},{group},{first},practice,without,none,4,1.5,0.8,75.0,5,1")
-        rows.append(f"{op},{group},{first},task,without,none,{2 + op},1.2,0.6,{60 + op}.5,5,1")
+    for op, group in [(1, "1"), (2, "2"), (3, "1")]:
+        first, second = (1, 2) if group == "1" else (2, 1)
+        rows.append(f"{op},{group},{first},{first},practice,without,none,4,1.5,0.8,75.0,5,1")
+        rows.append(f"{op},{group},{first + 2},{first},task,without,none,{2 + op},1.2,0.6,{60 + op}.5,5,1")
         for m in models:
-            rows.append(f"{op},{group},{second},practice,with,{m},2,0.4,0.2,70.0,5,1")
-            rows.append(f"{op},{group},{second},task,with,{m},{op - 1},0.3,0.1,{65 + op}.25,5,{op % 2}")
+            rows.append(f"{op},{group},{second},{second},practice,with,{m},2,0.4,0.2,70.0,5,1")
+            rows.append(f"{op},{group},{second + 2},{second},task,with,{m},{op - 1},0.3,0.1,{65 + op}.25,5,{op % 2}")
     return rows
 
 
@@ -108,7 +108,8 @@ def malformed_cases():
              ("no task rows", [l for l in good() if ",task," not in l], None, "no task rows")]
     for line, broken, word in [
             (3, good()[2].replace(",61.5", ""), "fields"),                    # a field missing
-            (2, good()[1].replace(",A,", ",C,", 1), "group"),
+            (2, good()[1].replace(",1,", ",C,", 1), "group"),
+            (3, good()[2].replace(",3,1,task,", ",5,1,task,"), "procedure"),
             (3, good()[2].replace(",1,task,", ",3,task,"), "order"),
             (3, good()[2].replace(",task,", ",trial,"), "phase"),
             (3, good()[2].replace(",without,", ",maybe,"), "condition"),

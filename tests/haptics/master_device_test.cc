@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -506,6 +507,8 @@ TEST(VirtualWall, BelowTheColgateBoundTheWallPumpsEnergy) {
   // of ≤ 48 ms (flight at 2W plus contact), ≤ 0.25 s; 1 s leaves a margin of 4× in time (or a
   // per-bounce gain four times smaller than estimated).
   const WallRun run = RunWall(0.1, 0.0, 0.0, 1000);
+  std::printf("wall K = 1000 N/m, b = 0.1 N·s/m (< KT/2): min port energy %.4g J, min x %.4g mm\n", run.min_port_J,
+              run.min_x * 1e3);
   ASSERT_TRUE(run.unsaturated);
   EXPECT_LT(run.min_x, 2.0 * kStart_m) << "a passive wall keeps x ≥ x_0";
   // The energy came from the port: x_n ≥ x_0 + E_port(n)/F_h forces E_port below −F_h·|x_0|.
@@ -516,6 +519,8 @@ TEST(VirtualWall, AboveTheColgateBoundThereIsNoEnergyGain) {
   // b = 1.0 N·s/m > K·T/2 = 0.5: E_port ≥ 0 exactly (see the comment above the runs); in floating
   // point, to the rounding of ~10³ sums of ~10 operations each: 1e-12 of the port's Σ|terms|.
   const WallRun run = RunWall(1.0, 0.0, 0.0, 2000);
+  std::printf("wall K = 1000 N/m, b = 1.0 N·s/m (> KT/2): min port energy %.4g J, min x %.4g mm\n", run.min_port_J,
+              run.min_x * 1e3);
   ASSERT_TRUE(run.unsaturated);
   EXPECT_GE(run.min_port_J, -1e-12 * run.port_scale_J);
   EXPECT_GE(run.min_x, kStart_m - 1e-12 * run.port_scale_J / kPush_N);

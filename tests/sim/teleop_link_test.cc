@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -228,6 +229,8 @@ TEST(TeleopLink, PassivityControllerKeepsTheDelayedWallPassive) {
   EXPECT_GT(with.min_energy, -hand_input);
 
   const DelayedWallRun without = RunDelayedWall(false);
+  std::printf("delayed wall (5 + 5 ticks): min master energy with the controller %.4g J, without %.4g J "
+              "(hand input %.4g J)\n", with.min_energy, without.min_energy, hand_input);
   ASSERT_TRUE(without.unsaturated);
   EXPECT_TRUE(without.dips_bounded);  // (b) holds without the controller too (P(n) unconstrained)
   EXPECT_LT(without.min_energy, -hand_input);

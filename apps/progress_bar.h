@@ -1,0 +1,26 @@
+#pragma once
+// A one-line progress bar with an ETA on stderr, for the long commands (run, compare, study);
+// silent unless stderr is a terminal. The wall clock is read for the display only, never for
+// the simulation.
+#include <chrono>
+#include <string>
+
+namespace hapnav::apps {
+
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::string label);
+  ~ProgressBar();
+  ProgressBar(const ProgressBar&) = delete;
+  ProgressBar& operator=(const ProgressBar&) = delete;
+  /// Draws the bar at `fraction` done (0…1), with `detail` after it (e.g. "12/64 trials").
+  void operator()(double fraction, const std::string& detail = {});
+
+ private:
+  std::string label_;
+  bool enabled_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace hapnav::apps

@@ -1,0 +1,122 @@
+#include "apps/study_command.h"
+
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "apps/command_output.h"
+#include "apps/plot_runner.h"
+#include "apps/progress_bar.h"
+#include "apps/usage_error.h"
+#include "sim/staged_output.h"
+#include "sim/study_report.h"
+#include "sim/study_runner.h"
+#include "sim/study_spec.h"
+#include "sim/yaml_reader.h"
+
+namespace hapnav::apps {
+namespace {
+
+struct StudyFlags {
+  std::string study;
+  std::string out;                  // empty: the study's output.dir
+  int operators = 0;                // 0: the study's
+  std::vector<std::string> models;  // empty: the study's
+  int threads = 0;                  // 0: every core
+  bool no_practice = false;
+  bool no_plot = false;
+};
+
+sim::StudySpec Load(const StudyFlags& flags) {
+  sim::StudySpec spec;
+  try {
+    spec = sim::LoadStudy(flags.study);
+  } catch (const sim::ConfigError& e) {
+    throw UsageError(e.what());
+  }
+  if (flags.operators != 0) {
+    if (flags.operators < 2 || flags.operators % 2 != 0) {
+      throw UsageError(fmt::format("--operators: must be even and >= 2 (two equal groups), got {}", flags.operators));
+    }
+    spec.operators = flags.operators;
+  }
+  if (!flags.models.empty()) {
+    spec.models.clear();
+    for (const std::string& name : flags.models) {
+      const auto kind = haptics::ParseForceModelKind(name);
+      if (!kind) throw UsageError("--models: unknown force model '" + name + "'");
+      if (std::find(spec.models.begin(), spec.models.end(), *kind) == spec.models.end()) spec.models.push_back(*kind);
+    }
+  }
+  if (flags.no_practice) spec.practice = false;
+  return spec;
+}
+
+int StudyCommand(const StudyFlags& flags) {
+  const sim::StudySpec spec = Load(flags);
+  if (flags.threads < 0) throw UsageError("--threads: must be >= 0 (0: every core)");
+  const int threads = flags.threads > 0 ? flags.threads : std::max(1u, std::thread::hardware_concurrency());
+  const std::string dir = flags.out.empty() ? spec.output_dir.string() : flags.out;
+
+  sim::StudyOutput study;
+  {
+    ProgressBar bar(fmt::format("hapnav study {}", spec.file.stem().string()));
+    try {
+      study = sim::RunStudy(spec, threads, [&bar](int done, int total) {
+        bar(static_cast<double>(done) / total, fmt::format("{}/{} trials", done, total));
+      });
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+  }
+  const std::vector<sim::ModelComparison> table = sim::CompareConditions(spec, study);
+  std::unique_ptr<sim::StagedOutput> output = OpenOutputDir(dir);
+  sim::WriteTrialsCsv(study, output->Open("trials.csv"));
+  sim::WriteTable2Csv(table, output->Open("table2.csv"));
+  sim::WriteStudySummaryJson(spec, study, table, output->Open("summary.json"));
+  output->Commit();
+  std::cout << fmt::format("{}: {} operators, {} trials, {} threads\n", spec.file.stem().string(), spec.operators,
+                           study.trials.size(), threads);
+  std::cout << sim::FormatTable2(table);
+  for (const char* name : {"trials.csv", "table2.csv", "summary.json"}) {
+    std::cout << "wrote " << output->FinalPath(name).string() << '\n';
+  }
+  if (flags.no_plot) return 0;
+  const int status = RunPythonScript(StudyPlotScript(), {output->FinalPath("trials.csv").string(), dir});
+  if (status != 0) {
+    std::cerr << "hapnav study: plotting failed (status " << status << "); the tables are written. "
+              << "Run scripts/setup.sh for python3-matplotlib, or pass --no-plot.\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddStudyCommand(CLI::App& app, int* exit_code) {
+  auto flags = std::make_shared<StudyFlags>();
+  CLI::App* cmd = app.add_subcommand(
+      "study",
+      "Repeat the paper's user study in simulation: virtual operators move the tool through the master device and "
+      "the teleoperation link to targets on the tumour, without and with haptic support, in the two "
+      "counterbalanced groups of Table 1. Writes OUT/trials.csv (one row per trial), OUT/table2.csv and "
+      "OUT/summary.json (Table 2 per support model: mean, SD, paired t-test and Wilcoxon signed-rank p for errors "
+      "and elapsed time) and the error-bar plots; prints Table 2. Exits 2 on a bad study file, naming the file, "
+      "line and key. Keys: docs/study.md.");
+  cmd->add_option("STUDY", flags->study, "study YAML file (e.g. scenarios/studies/cpa_tumour_study.yaml)")->required();
+  cmd->add_option("--out", flags->out, "output directory (default: the study's output.dir)");
+  cmd->add_option("--operators", flags->operators, "number of operators, even (default: the study's)");
+  cmd->add_option("--models", flags->models, "support force models to compare (default: the study's list)")
+      ->delimiter(',');
+  cmd->add_option("--threads", flags->threads, "worker threads (default 0: every core)");
+  cmd->add_flag("--no-practice", flags->no_practice, "skip the practice trials (Table 1, Proc. 1-2)");
+  cmd->add_flag("--no-plot", flags->no_plot, "write the tables only, no plots");
+  cmd->callback([flags, exit_code] { *exit_code = StudyCommand(*flags); });
+}
+
+}  // namespace hapnav::apps

@@ -1,0 +1,53 @@
+#pragma once
+// The tables of a study (sim/study_runner.h): the per-trial CSV, the paper's Table 2 per support
+// model (mean and SD without and with support, paired t-test and Wilcoxon signed-rank p-values,
+// for the errors and for the elapsed time; task trials only, paired by operator), and a JSON
+// summary. Numbers in the fixed format of sim/number_format.h: the same study gives the same bytes.
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "haptics/force_model.h"
+#include "sim/study_runner.h"
+#include "sim/study_spec.h"
+#include "sim/study_statistics.h"
+
+namespace hapnav::sim {
+
+/// One measure (errors or elapsed time) of the task trials, without against with support.
+struct ConditionComparison {
+  std::vector<double> without, with;  ///< per operator, operator order
+  SampleSummary without_summary, with_summary;
+  PairedTTestResult t_test;           ///< without − with
+  WilcoxonResult wilcoxon;            ///< without − with
+};
+
+/// Table 2 for one support model.
+struct ModelComparison {
+  haptics::ForceModelKind model = haptics::ForceModelKind::kMaxNormal;
+  ConditionComparison errors;   ///< error count per task trial
+  ConditionComparison elapsed;  ///< elapsed time per task trial, s
+  int completed_without = 0, completed_with = 0;  ///< task trials finished within max_duration
+};
+
+/// Table 2 for every model of the study, in its order.
+std::vector<ModelComparison> CompareConditions(const StudySpec& spec, const StudyOutput& study);
+
+/// Header `operator,group,procedure,order,phase,condition,model,errors,error_time_s,deepest_mm,
+/// elapsed_s,reached_targets,completed` and one row per trial (condition without|with; model
+/// `none` without support).
+void WriteTrialsCsv(const StudyOutput& study, std::ostream& out);
+
+/// Table 2 per model as text (the command prints it): rows elapsed time and errors; columns
+/// no support and haptic support as mean (SD), the t-test and Wilcoxon p.
+std::string FormatTable2(const std::vector<ModelComparison>& comparisons);
+
+/// One CSV row per model and measure: model,measure,n,without_mean,without_sd,with_mean,with_sd,
+/// mean_difference,t,df,t_test_p,wilcoxon_p,wilcoxon_method.
+void WriteTable2Csv(const std::vector<ModelComparison>& comparisons, std::ostream& out);
+
+/// The study's settings, the comparisons and the trial totals as JSON.
+void WriteStudySummaryJson(const StudySpec& spec, const StudyOutput& study,
+                           const std::vector<ModelComparison>& comparisons, std::ostream& out);
+
+}  // namespace hapnav::sim

@@ -1,0 +1,98 @@
+#!/usr/bin/python3
+"""Command-line tests of `hapnav study`: outputs, determinism, --help and bad input.
+
+usage: study_cli_test.py HAPNAV STUDIES_DIR CASE
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+BUNDLED = "cpa_tumour_study.yaml"
+# A short study: two operators, no practice, one model (4 trials) keeps the test quick.
+SHORT = ["--operators", "2", "--no-practice", "--models", "max_normal", "--no-plot"]
+TRIAL_COLUMNS = ["operator", "group", "procedure", "order", "phase", "condition", "model", "errors",
+                 "error_time_s", "deepest_mm", "elapsed_s", "reached_targets", "completed"]
+
+
+def run(hapnav, *args, cwd=None):
+    return subprocess.run([hapnav, *args], capture_output=True, text=True, timeout=600, cwd=cwd)
+
+
+def check(cond, message):
+    if not cond:
+        raise SystemExit("FAIL: " + message)
+
+
+def study_writes_its_files(hapnav, studies):
+    with tempfile.TemporaryDirectory() as out:
+        r = run(hapnav, "study", os.path.join(studies, BUNDLED), "--out", out, *SHORT)
+        check(r.returncode == 0, "study failed: " + r.stderr)
+        check("Table 2" in r.stdout and "Number of errors" in r.stdout and "Wilcoxon" in r.stdout,
+              "no Table 2 printed: " + r.stdout)
+        with open(os.path.join(out, "trials.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        check(list(rows[0].keys()) == TRIAL_COLUMNS, "trials.csv header: " + str(list(rows[0].keys())))
+        # Table 1 without practice: each operator has one task trial per condition.
+        check(len(rows) == 4, f"trials.csv: {len(rows)} rows, expected 4")
+        check(sorted((r["operator"], r["condition"]) for r in rows) ==
+              [("0", "with"), ("0", "without"), ("1", "with"), ("1", "without")], "trials.csv: conditions")
+        check(all(r["completed"] == "1" for r in rows), "a trial did not complete")
+        with open(os.path.join(out, "summary.json")) as f:
+            s = json.load(f)
+        check(s["operators"] == 2 and s["trials"] == 4, "summary.json: counts")
+        check([m["model"] for m in s["models"]] == ["max_normal"], "summary.json: models")
+        for key in ["errors", "elapsed_s"]:
+            c = s["models"][0][key]
+            for field in ["t_test_p", "wilcoxon_p", "without", "with"]:
+                check(field in c, f"summary.json: {key} lacks {field}")
+        with open(os.path.join(out, "table2.csv"), newline="") as f:
+            table = list(csv.DictReader(f))
+        check([(t["model"], t["measure"]) for t in table] == [("max_normal", "elapsed_s"), ("max_normal", "errors")],
+              "table2.csv rows")
+
+
+def same_bytes_twice(hapnav, studies):
+    with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
+        for out, threads in [(a, "1"), (b, "2")]:
+            r = run(hapnav, "study", os.path.join(studies, BUNDLED), "--out", out, "--threads", threads, *SHORT)
+            check(r.returncode == 0, "study failed: " + r.stderr)
+        for name in ["trials.csv", "table2.csv", "summary.json"]:
+            with open(os.path.join(a, name), "rb") as fa, open(os.path.join(b, name), "rb") as fb:
+                check(fa.read() == fb.read(), name + " differs between one and two threads")
+
+
+def help_documents_flags(hapnav, studies):
+    r = run(hapnav, "study", "--help")
+    check(r.returncode == 0, "--help failed")
+    for flag in ["--out", "--operators", "--models", "--threads", "--no-practice", "--no-plot", "docs/study.md"]:
+        check(flag in r.stdout, "--help lacks " + flag)
+
+
+def bad_input_exits_2_and_writes_nothing(hapnav, studies):
+    with tempfile.TemporaryDirectory() as tmp:
+        bad = os.path.join(tmp, "bad.yaml")
+        with open(os.path.join(studies, BUNDLED)) as f:
+            text = f.read()
+        text = text.replace("scenario: cpa_tumour_world.yaml",
+                            "scenario: " + os.path.join(studies, "cpa_tumour_world.yaml"))
+        with open(bad, "w") as f:
+            f.write(text.replace("operators: 16", "operators: 15"))
+        out = os.path.join(tmp, "out")
+        r = run(hapnav, "study", bad, "--out", out)
+        check(r.returncode == 2, f"odd operators: exit {r.returncode}")
+        check("bad.yaml:" in r.stderr and "operators" in r.stderr, "message lacks file/key: " + r.stderr)
+        check(not os.path.exists(out), "a failed study wrote its output folder")
+        r = run(hapnav, "study", os.path.join(studies, BUNDLED), "--out", out, "--models", "bogus")
+        check(r.returncode == 2 and "bogus" in r.stderr, "unknown --models: " + r.stderr)
+        r = run(hapnav, "study", os.path.join(tmp, "missing.yaml"))
+        check(r.returncode == 2 and "missing.yaml" in r.stderr, "missing file: " + r.stderr)
+        check(not os.path.exists(out), "a failed study wrote its output folder")
+
+
+if __name__ == "__main__":
+    hapnav, studies, case = sys.argv[1:4]
+    globals()[case](hapnav, studies)
+    print("ok")
