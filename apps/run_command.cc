@@ -110,6 +110,7 @@ int RunCommand(const RunFlags& flags, bool compare) {
       !flags.out.empty() ? flags.out : (compare ? scenario.output_dir / "compare" : scenario.output_dir).string();
   // The run comes first: a scenario that fails to run creates no directory and writes nothing.
   const sim::RunOutput run = Run(scenario, command);
+  for (const sim::ClickRecord& c : run.clicks) std::cerr << "hapnav " << command << ": " << sim::DescribeClick(c) << '\n';
   std::unique_ptr<sim::StagedOutput> output = OpenOutputDir(dir);
   sim::WriteTicksCsv(run, output->Open("ticks.csv"));
   sim::WriteSummaryJson(run, output->Open("summary.json"));

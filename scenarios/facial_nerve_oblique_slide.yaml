@@ -20,6 +20,18 @@ world:
     volume:
       file: ../models/anatomy/cpa_labels.nrrd
       label_table: ../models/anatomy/cpa_labels.yaml
+cameras:
+  # The surgical microscope: 45 mm from the nerves, its axis tilted 13 degrees from the vertical
+  # toward -y, so the facial, vestibulocochlear and trigeminal nerves, the vessel's loop and the
+  # tumour are in view (0.075 mm per pixel at the nerves). Keys: docs/scenarios.md "cameras".
+  - name: microscope
+    width: 640
+    height: 480
+    fx: 600
+    fy: 600
+    look_at: {eye: [0.016, -0.008, 0.047], target: [0.016, 0.002, 0.003], up: [0, 1, 0]}
+    near: 0.01
+    far: 0.2
 untouchable:
   labels: [facial_nerve, vestibulocochlear_nerve, trigeminal_nerve, vessel]
 haptics:

@@ -98,7 +98,18 @@ void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
     out << (i ? ",\n" : "\n") << "    {\"tissue\": " << JsonString(e.tissue) << ", \"start_s\": " << JsonNumber(e.start_s)
         << ", \"end_s\": " << JsonNumber(e.end_s) << ", \"deepest_m\": " << JsonNumber(e.deepest_m) << "}";
   }
-  out << (run.contacts.empty() ? "]\n" : "\n  ]\n");
+  out << (run.contacts.empty() ? "],\n" : "\n  ],\n");
+  out << "  \"clicks\": [";
+  for (std::size_t i = 0; i < run.clicks.size(); ++i) {
+    const ClickRecord& c = run.clicks[i];
+    out << (i ? ",\n" : "\n") << "    {\"u\": " << c.click.u << ", \"v\": " << c.click.v
+        << ", \"t_s\": " << (c.click.timed ? JsonNumber(c.click.t_s) : std::string("null")) << ", \"tick\": " << c.tick
+        << ", \"outcome\": " << JsonString(ToString(c.result.outcome)) << ", \"changed\": " << (c.result.changed() ? "true" : "false")
+        << ", \"region\": " << c.result.region_id << ", \"object\": " << c.result.object_id
+        << ", \"object_name\": " << JsonString(c.object_name) << ", \"share\": " << JsonNumber(c.result.share)
+        << ", \"message\": " << JsonString(DescribeClick(c)) << "}";
+  }
+  out << (run.clicks.empty() ? "]\n" : "\n  ]\n");
   out << "}\n";
 }
 

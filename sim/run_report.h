@@ -21,7 +21,10 @@ void WriteTicksCsv(const RunOutput& run, std::ostream& out);
 
 /// One JSON object: scenario, ticks, duration_s, tracking {max_m, rms_m}, models: [{model,
 /// jump_N_per_mm, jitter_deg_per_mm, onset_mm (null when never felt), peak_N, max_contacts}],
-/// contact_count, contacts: [{tissue, start_s, end_s, deepest_m}]. Non-finite numbers are null.
+/// contact_count, contacts: [{tissue, start_s, end_s, deepest_m}], clicks: [{u, v, t_s (null
+/// before the run), tick (0 before the run), outcome (marked, released, background, empty_space,
+/// no_winner, no_field), changed, region, object, object_name, share, message}]. Non-finite
+/// numbers are null.
 void WriteSummaryJson(const RunOutput& run, std::ostream& out);
 
 /// Columns: model, jump_N_per_mm, jitter_deg_per_mm, onset_mm (`none` when never felt), peak_N,

@@ -1,6 +1,10 @@
 #include "sim/scenario.h"
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
+
+#include <fmt/format.h>
 #include <sstream>
 
 namespace hapnav::sim {
@@ -134,6 +138,96 @@ void ReadHaptics(const YamlMap& m, Scenario* s) {
   m.Finish();
 }
 
+// Largest image side a camera may have (the renderer's limit).
+constexpr int kMaxImageSide = 16384;
+
+CameraSpec ReadCamera(const YamlMap& m) {
+  CameraSpec c;
+  c.name = m.String("name");
+  perception::CameraIntrinsics& k = c.camera.intrinsics;
+  const int width = m.Integer("width", 640);
+  const int height = m.Integer("height", 480);
+  if (width < 1 || width > kMaxImageSide) m.Fail("width", "must lie in [1, 16384] pixels");
+  if (height < 1 || height > kMaxImageSide) m.Fail("height", "must lie in [1, 16384] pixels");
+  const bool fov = m.Has("fov_y");
+  const bool focal = m.Has("fx") || m.Has("fy");
+  if (fov == focal) m.Fail(fov ? "fov_y" : "", "give either fov_y or fx and fy (pixels), not both or neither");
+  if (fov) {
+    const double fov_y = m.Number("fov_y");
+    if (!(fov_y > 0.0 && fov_y < 3.141592653589793)) m.Fail("fov_y", "must lie in (0, pi) rad");
+    k = perception::IntrinsicsFromFieldOfView(width, height, fov_y);
+    if (m.Has("cx") || m.Has("cy")) m.Fail(m.Has("cx") ? "cx" : "cy", "fov_y puts the principal point at the centre");
+  } else {
+    k.width = width;
+    k.height = height;
+    k.fx = Positive(m, "fx", 0.0);
+    k.fy = Positive(m, "fy", 0.0);
+    k.cx = m.Number("cx", 0.5 * (width - 1));
+    k.cy = m.Number("cy", 0.5 * (height - 1));
+  }
+  const bool pose = m.Has("pose");
+  if (pose == m.Has("look_at")) m.Fail(pose ? "pose" : "", "give either pose {xyz, rpy} or look_at {eye, target, up}");
+  if (pose) {
+    c.camera.X_WC = ReadPose(m.Map("pose"));
+  } else {
+    const YamlMap l = m.Map("look_at");
+    const Vec3 eye = l.Vector3("eye");
+    const Vec3 target = l.Vector3("target");
+    const Vec3 up = l.Vector3("up", Vec3::UnitZ());
+    l.Finish();
+    try {
+      c.camera.X_WC = perception::LookAt(eye, target, up);
+    } catch (const std::invalid_argument& e) {
+      l.Fail("", e.what());
+    }
+  }
+  c.camera.near_m = Positive(m, "near", 0.01);
+  c.camera.far_m = Positive(m, "far", 1.0);
+  if (!(c.camera.far_m > c.camera.near_m)) m.Fail("far", "must be greater than near");
+  m.Finish();
+  return c;
+}
+
+// untouchable.camera and untouchable.clicks; the camera must be one of s->cameras.
+void ReadClicks(const YamlMap& m, Scenario* s, std::vector<YamlMap>* timed) {
+  UntouchableSpec& u = s->untouchable;
+  if (m.Has("clicks") && !m.Has("camera")) m.Fail("clicks", "needs untouchable.camera, the view they are made on");
+  if (!m.Has("camera")) return;
+  u.camera = m.String("camera");
+  const CameraSpec* camera = nullptr;
+  std::string names;
+  for (const CameraSpec& c : s->cameras) {
+    if (c.name == u.camera) camera = &c;
+    names += (names.empty() ? "" : ", ") + c.name;
+  }
+  if (!camera) {
+    m.Fail("camera", "no camera named '" + u.camera + "' (cameras: " + (names.empty() ? "none" : names) + ")");
+  }
+  if (s->volume.file.empty()) {
+    m.Fail("camera", "clicks need world.anatomy.volume: the 2D-3D map links regions to its objects");
+  }
+  const perception::CameraIntrinsics& k = camera->camera.intrinsics;
+  for (const YamlMap& c : m.MapsOrPairs("clicks", "at")) {
+    ClickSpec click;
+    std::tie(click.u, click.v) = c.IntegerPair("at");
+    if (click.u < 0 || click.u >= k.width || click.v < 0 || click.v >= k.height) {
+      c.Fail("at", "pixel (" + std::to_string(click.u) + ", " + std::to_string(click.v) + ") lies outside the " +
+                       std::to_string(k.width) + "x" + std::to_string(k.height) + " image of camera '" + u.camera + "'");
+    }
+    if (c.Has("t")) {
+      click.timed = true;
+      click.t_s = c.Number("t");
+      click.tick = std::lround(click.t_s / 1e-3);
+      if (click.tick < 1) c.Fail("t", "must be at least 1 ms (0.001 s); a click before the run has no t");
+      timed->push_back(c);
+    }
+    click.where = c.Location();
+    c.Finish();
+    u.clicks.push_back(click);
+  }
+  if (u.clicks.empty()) m.Fail("camera", "names a camera but no clicks are given");
+}
+
 void ReadTrajectory(const YamlMap& m, TrajectorySpec* t) {
   t->kind = m.String("kind", "approach");
   t->tool_axis_W = m.Vector3("tool_axis", t->tool_axis_W);
@@ -173,6 +267,16 @@ haptics::Pose ReadPose(const YamlMap& map) {
   return X;
 }
 
+const CameraSpec& FindCamera(const Scenario& s, const std::string& name) {
+  std::string names;
+  for (const CameraSpec& c : s.cameras) {
+    if (name.empty() || c.name == name) return c;
+    names += (names.empty() ? "" : ", ") + c.name;
+  }
+  if (s.cameras.empty()) throw ConfigError(s.file.string() + ": cameras: the scenario has no camera");
+  throw ConfigError(s.file.string() + ": cameras: no camera named '" + name + "' (cameras: " + names + ")");
+}
+
 Scenario LoadScenario(const fs::path& file) {
   const YamlMap root = YamlMap::LoadFile(file);
   const fs::path base = file.parent_path();
@@ -186,15 +290,20 @@ Scenario LoadScenario(const fs::path& file) {
   if (world.Has("tissue_motion")) ReadTissueMotion(world.Map("tissue_motion"), &s.tissue_motion);
   world.Finish();
 
+  for (const YamlMap& c : root.Maps("cameras")) {
+    s.cameras.push_back(ReadCamera(c));
+    for (std::size_t i = 0; i + 1 < s.cameras.size(); ++i) {
+      if (s.cameras[i].name == s.cameras.back().name) c.Fail("name", "a camera named '" + s.cameras[i].name + "' comes earlier");
+    }
+  }
+
   const YamlMap untouchable = root.Map("untouchable");
   s.untouchable.labels = untouchable.Strings("labels");
   s.untouchable.objects = untouchable.Integers("objects");
-  if (untouchable.Has("camera") || untouchable.Has("clicks")) {
-    untouchable.Fail(untouchable.Has("camera") ? "camera" : "clicks",
-                     "marking by clicks on a rendered view is not available yet; use labels or objects");
-  }
-  if (s.untouchable.labels.empty() && s.untouchable.objects.empty()) {
-    untouchable.Fail("", "name at least one label or object");
+  std::vector<YamlMap> timed_clicks;
+  ReadClicks(untouchable, &s, &timed_clicks);
+  if (s.untouchable.labels.empty() && s.untouchable.objects.empty() && s.untouchable.clicks.empty()) {
+    untouchable.Fail("", "name at least one label, object or click");
   }
   untouchable.Finish();
 
@@ -209,6 +318,21 @@ Scenario LoadScenario(const fs::path& file) {
     s.seed = static_cast<unsigned>(seed);
     s.rate_hz = Positive(run, "rate", 1000.0);
     run.Finish();
+  }
+  // A timed click must fall within the run (RunScenario's duration rule).
+  {
+    const TrajectorySpec& t = s.trajectory;
+    const double end = t.kind == "waypoints" ? t.times_s.back() : (t.points_W[1] - t.points_W[0]).norm() / t.speed_m_per_s;
+    const double duration = s.duration_s > 0 ? s.duration_s : end + 0.1;
+    const long ticks = std::max(1L, std::lround(duration / 1e-3));
+    for (std::size_t i = 0, j = 0; i < s.untouchable.clicks.size(); ++i) {
+      const ClickSpec& c = s.untouchable.clicks[i];
+      if (!c.timed) continue;
+      if (c.tick > ticks) {
+        timed_clicks[j].Fail("t", fmt::format("the run ends at {:g} s", ticks * 1e-3) + " (run.duration, or the trajectory's end + 0.1 s)");
+      }
+      ++j;
+    }
   }
   // The output directory is relative to the working directory, like a command-line --out.
   s.output_dir = fs::path("out") / file.stem();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "haptics/force_model.h"
+#include "perception/pinhole_camera.h"
 #include "sim/yaml_reader.h"
 
 namespace hapnav::sim {
@@ -46,9 +47,27 @@ struct TissueMotionSpec {
   double frequency_hz = 1.0;
 };
 
+/// A named pinhole camera of the scene (`cameras:`), for clicks and snapshots.
+struct CameraSpec {
+  std::string name;
+  perception::PinholeCamera camera;  ///< intrinsics (pixels), X_WC (OpenCV frame), near/far (m)
+};
+
+/// One click of `untouchable.clicks` on the view of `untouchable.camera`.
+struct ClickSpec {
+  int u = 0;            ///< column, pixels, in [0, width)
+  int v = 0;            ///< row, pixels, in [0, height)
+  bool timed = false;   ///< false: before the run; true: at tick `tick` of the run
+  double t_s = 0.0;     ///< timed only: the time written in the file, s
+  long tick = 0;        ///< timed only: round(t_s / 1 ms) ≥ 1, the first tick that feels it
+  std::string where;    ///< "FILE:LINE:COL: untouchable.clicks[i]", for messages
+};
+
 struct UntouchableSpec {
   std::vector<std::string> labels;  ///< by label name
   std::vector<int> objects;         ///< by object id of the label volume
+  std::string camera;               ///< the camera `clicks` are made on (empty: no clicks)
+  std::vector<ClickSpec> clicks;    ///< file order; each toggles the winning object of its region
 };
 
 struct TrajectorySpec {
@@ -64,6 +83,7 @@ struct Scenario {
   RobotSpec robot;
   haptics::ToolShape tool;
   std::vector<AnatomyMeshSpec> meshes;
+  std::vector<CameraSpec> cameras;  ///< file order
   AnatomyVolumeSpec volume;
   TissueMotionSpec tissue_motion;
   UntouchableSpec untouchable;
@@ -76,6 +96,10 @@ struct Scenario {
   std::filesystem::path output_dir;
   bool plots = true;
 };
+
+/// The camera named `name` (empty: the first). Throws ConfigError "FILE: cameras: …" naming the
+/// cameras there are when none has that name or the scenario has none.
+const CameraSpec& FindCamera(const Scenario& scenario, const std::string& name);
 
 /// Reads and checks a scenario: keys, types, ranges, names and that every referenced file
 /// exists. Throws ConfigError "FILE:LINE:COL: KEY: reason".

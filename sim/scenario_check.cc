@@ -80,8 +80,13 @@ ScenarioReport CheckScenario(const Scenario& s) {
   for (const std::string& name : s.tissue_motion.labels) {
     if (!known_labels.count(name)) Bad(s, "world.tissue_motion.labels", "no tissue is named '" + name + "'");
   }
-  report.lines.push_back(fmt::format("untouchable: {} labels, {} objects", s.untouchable.labels.size(),
-                                     s.untouchable.objects.size()));
+  report.lines.push_back(fmt::format("untouchable: {} labels, {} objects, {} clicks", s.untouchable.labels.size(),
+                                     s.untouchable.objects.size(), s.untouchable.clicks.size()));
+  for (const CameraSpec& c : s.cameras) {
+    const perception::CameraIntrinsics& k = c.camera.intrinsics;
+    report.lines.push_back(fmt::format("camera {}: {}x{} px, fx {} fy {} px, near {} m, far {} m", c.name, k.width,
+                                       k.height, k.fx, k.fy, c.camera.near_m, c.camera.far_m));
+  }
   return report;
 }
 

@@ -22,6 +22,7 @@
 #include "sim/label_table_file.h"
 #include "sim/mesh_loader.h"
 #include "sim/robot_model.h"
+#include "sim/scenario_clicks.h"
 #include "sim/volume_loader.h"
 
 namespace hapnav::sim {
@@ -185,19 +186,23 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
 
   haptics::VoxelFieldOptions field_options;
   field_options.padding_m = s.haptics.layout.aura_m + s.haptics.margin_m + kFieldExtraPaddingM;
-  std::vector<int> used_objects;
-  auto add_field = [&](const std::string& label, std::shared_ptr<const haptics::DistanceField> inner) {
+  std::map<int, int> field_of_object;  // volume object id → field index
+  auto add_field = [&](const std::string& label, std::shared_ptr<const haptics::DistanceField> inner, bool mark = true) {
     auto moving = std::make_shared<haptics::MovingField>(std::move(inner));
     const int index = w.field.AddObject(moving, label);
-    w.field.Mark(index);
+    if (mark) w.field.Mark(index);
     w.fields.emplace_back(label, moving);
+    return index;
   };
-  auto add_object = [&](int id) {
-    if (std::find(used_objects.begin(), used_objects.end(), id) != used_objects.end()) return;
-    used_objects.push_back(id);
-    add_field(LabelName(volume->labels, objects.object(id).label),
-              std::make_shared<haptics::VoxelDistanceField>(
-                  haptics::VoxelDistanceField::FromObject(volume->volume, objects, id, field_options)));
+  auto add_object = [&](int id, bool mark = true) {
+    const auto known = field_of_object.find(id);
+    if (known != field_of_object.end()) return known->second;
+    const int index = add_field(LabelName(volume->labels, objects.object(id).label),
+                                std::make_shared<haptics::VoxelDistanceField>(
+                                    haptics::VoxelDistanceField::FromObject(volume->volume, objects, id, field_options)),
+                                mark);
+    field_of_object.emplace(id, index);
+    return index;
   };
   for (const std::string& label : s.untouchable.labels) {
     const haptics::LabelInfo* info = volume ? volume->labels.FindByName(label) : nullptr;
@@ -224,6 +229,8 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
     }
     add_object(id);
   }
+  // Clicks: the camera's view at time 0 and a field (unmarked) for each clicked object.
+  std::unique_ptr<ScenarioClicks> clicks = MakeScenarioClicks(s, w.field, [&](int id) { return add_object(id, false); });
 
   // Tissue motion: which colliders and fields move.
   const bool pulsation = s.tissue_motion.kind == "pulsation";
@@ -296,6 +303,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
     q_ik = best.q;
   }
   slave.robot().SetJointPositions(q_ik);
+  if (clicks) clicks->ApplyBeforeRun();
   place_tissue(0.0);
   slave.Refresh();
   std::vector<double> kp, kd;
@@ -312,6 +320,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   double sum_sq = 0.0;
   for (long k = 1; k <= n; ++k) {
     const double t = static_cast<double>(k) * SlaveWorld::kStepS;
+    if (clicks) clicks->ApplyAtTick(k);
     const Vec3 target = TrajectoryTarget(traj, t);
     const Pose X_prev = ToolPoseAt(model, tool_link, s.robot.X_WB, s.robot.X_LT, q_ik);
     const IkResult ik =
@@ -347,6 +356,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   out.tracking.rms_m = std::sqrt(sum_sq / static_cast<double>(n));
   out.duration_s = slave.time_s();
   out.untouchable_lipschitz = w.field.lipschitz_bound();
+  if (clicks) out.clicks = clicks->Finish();
 
   double reach_m = 0.0;
   for (const haptics::Satellite& sat : slave_layout.points) reach_m = std::max(reach_m, sat.p_T.norm());

@@ -15,6 +15,10 @@
 //    = aura + margin + 1 mm, the volume placed at X_WV = volume.registration); a label the volume
 //    does not name (or with no volume) is voxelised from its mesh at the mesh's `voxel` size (VoxelizeMesh) and
 //    built with FromMask. Each is wrapped in a MovingField and marked;
+//  - clicks (untouchable.camera, untouchable.clicks): the camera's view at time 0 linked to the
+//    volume's objects, an unmarked field for every clicked object not yet marked, the clicks
+//    without `t` applied before tick 1 and the timed ones at the start of their tick
+//    (sim/scenario_clicks.h); RunOutput::clicks says what each did;
 //  - tissue motion: `pulsation` places every collider and field of the moving labels at the pure
 //    translation X_WO(t) = amplitude · sin(2π f t) · direction, so collider and field move as one.
 //
@@ -46,6 +50,7 @@
 #include "haptics/force_model.h"
 #include "haptics/stability_metrics.h"
 #include "sim/scenario.h"
+#include "sim/scenario_clicks.h"
 #include "sim/slave_world.h"
 
 namespace hapnav::sim {
@@ -90,6 +95,8 @@ struct RunOutput {
   /// Lipschitz bound of the untouchable field (DistanceField::lipschitz_bound): how much steeper
   /// than an exact distance its voxel interpolation may be; the force models' culling uses it.
   double untouchable_lipschitz = 1.0;
+  /// The clicks of untouchable.clicks in the order applied (sim/scenario_clicks.h).
+  std::vector<ClickRecord> clicks;
 };
 
 /// Natural frequency of the joint PD loops, rad/s (see the file comment).

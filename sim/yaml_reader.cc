@@ -36,13 +36,19 @@ YamlMap YamlMap::LoadFile(const std::filesystem::path& file) {
 YamlMap::YamlMap(YAML::Node node, std::string path, std::shared_ptr<const std::string> file)
     : node_(std::move(node)), path_(std::move(path)), file_(std::move(file)) {}
 
-std::string YamlMap::KeyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+std::string YamlMap::KeyPath(const std::string& key) const {
+  if (key.empty()) return path_;
+  return path_.empty() ? key : path_ + "." + key;
+}
 
 void YamlMap::FailAt(const YAML::Node& node, const std::string& key, const std::string& reason) const {
   throw ConfigError(Where(*file_, node.Mark()) + ": " + KeyPath(key) + ": " + reason);
 }
 
 void YamlMap::Fail(const std::string& key, const std::string& reason) const {
+  if ((key.empty() || !node_[key]) && mark_) {
+    throw ConfigError(Where(*file_, *mark_) + ": " + KeyPath(key) + ": " + reason);
+  }
   const YAML::Node at = !key.empty() && node_[key] ? node_[key] : node_;
   FailAt(at, key, reason);
 }
@@ -186,6 +192,44 @@ std::vector<std::pair<double, double>> YamlMap::Pairs(const std::string& key) co
   }
   return out;
 }
+
+std::vector<YamlMap> YamlMap::MapsOrPairs(const std::string& key, const std::string& pair_key) const {
+  std::vector<YamlMap> out;
+  if (!Has(key)) return out;
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence()) FailAt(n, key, "expected a list");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string path = KeyPath(key) + "[" + std::to_string(i) + "]";
+    if (n[i].IsMap()) {
+      out.emplace_back(n[i], path, file_);
+    } else if (n[i].IsSequence()) {
+      YAML::Node wrapper(YAML::NodeType::Map);
+      wrapper[pair_key] = n[i];
+      YamlMap m(wrapper, path, file_);
+      m.mark_ = n[i].Mark();
+      out.push_back(std::move(m));
+    } else {
+      FailAt(n[i], key, "element " + std::to_string(i) + " must be a map or an [a, b] pair");
+    }
+  }
+  return out;
+}
+
+std::pair<int, int> YamlMap::IntegerPair(const std::string& key) const {
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence() || n.size() != 2) FailAt(n, key, "expected a list of 2 integers [a, b]");
+  int v[2];
+  for (int i = 0; i < 2; ++i) {
+    const double x = ToNumber(n[i], key);
+    if (x != std::floor(x) || std::abs(x) > std::numeric_limits<int>::max()) {
+      FailAt(n[i], key, "expected an integer, got '" + n[i].Scalar() + "'");
+    }
+    v[i] = static_cast<int>(x);
+  }
+  return {v[0], v[1]};
+}
+
+std::string YamlMap::Location() const { return Where(*file_, mark_ ? *mark_ : node_.Mark()) + ": " + path_; }
 
 void YamlMap::Finish() const {
   for (const auto& item : node_) {

@@ -4,6 +4,8 @@
 // the key path, e.g. "scenarios/a.yaml:12:9: haptics.aura: expected a number, got 'two'".
 
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -48,6 +50,13 @@ class YamlMap {
   std::vector<YamlMap> Maps(const std::string& key) const;
   /// A list of [a, b] number pairs (absent → empty).
   std::vector<std::pair<double, double>> Pairs(const std::string& key) const;
+  /// The elements of a list whose items are maps or [a, b] pairs (absent → empty); a pair comes
+  /// back as a map holding it under `pair_key`, its errors keeping the element's line.
+  std::vector<YamlMap> MapsOrPairs(const std::string& key, const std::string& pair_key) const;
+  /// A list of exactly two integers [a, b].
+  std::pair<int, int> IntegerPair(const std::string& key) const;
+  /// "FILE:LINE:COL: PATH" of this map, for messages raised after reading.
+  std::string Location() const;
   /// A list of 3-vectors (absent → empty).
   std::vector<haptics::Vec3> Vectors3(const std::string& key) const;
 
@@ -69,6 +78,7 @@ class YamlMap {
   std::string path_;
   std::shared_ptr<const std::string> file_;
   mutable std::set<std::string> read_;
+  std::optional<YAML::Mark> mark_;  // where a wrapped pair element stands (MapsOrPairs)
 };
 
 }  // namespace hapnav::sim

@@ -24,7 +24,8 @@ def main():
         if r.returncode != 0:
             raise SystemExit("FAIL: %s: exit %d: %s" % (path, r.returncode, r.stderr))
     # Broken copies live beside the originals so that relative paths still resolve.
-    original = open(scenarios[0]).read()
+    base = os.path.join(folder, "facial_nerve_head_on.yaml")
+    original = open(base).read()
     broken = [
         ("  aura: 0.002", "  aura: 0.002\n  auro: 1", "haptics.auro: unknown key"),
         ("  aura: 0.002", "  aura: fast", "haptics.aura: expected a number"),
@@ -34,7 +35,7 @@ def main():
     ]
     for old, new, expect in broken:
         if old not in original:
-            raise SystemExit("FAIL: test text '%s' not in %s" % (old, scenarios[0]))
+            raise SystemExit("FAIL: test text '%s' not in %s" % (old, base))
         text = original.replace(old, new, 1)
         path = os.path.join(folder, ".broken_%d.yaml" % os.getpid())
         try:

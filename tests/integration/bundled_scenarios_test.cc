@@ -167,6 +167,8 @@ TEST_P(BundledScenario, MaxNormalJumpsNoMoreThanSum) {
 // of the same anatomy, so each must see a contact the other sees deeper than both field errors.
 TEST_P(BundledScenario, ContactMonitorAgreesWithTheUntouchableDistance) {
   const Bundled& b = RunBundled(GetParam());
+  // Clicks change the untouchable set mid-run; tests/integration/scenario_clicks_test.cc.
+  if (!b.scenario.untouchable.clicks.empty()) GTEST_SKIP() << GetParam() << " marks its tissue by clicks";
   std::vector<std::size_t> untouchable;
   for (std::size_t c = 0; c < b.run.tissue_names.size(); ++c) {
     if (IsUntouchable(b.scenario, b.run.tissue_names[c])) untouchable.push_back(c);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -116,7 +118,7 @@ TEST_F(ScenarioFiles, BadValuesAreNamed) {
       {"models/nerve.stl", "models/missing.stl", "world.anatomy.meshes[0].file: file not found"},
       {"tool_link: tool", "tool_lnk: tool", "world.robot.tool_link: missing (required)"},
       {"kind: approach", "kind: spiral", "trajectory.kind: unknown trajectory 'spiral'"},
-      {"labels: [facial_nerve]\n", "clicks: [[320, 240]]\n", "not available yet"},
+      {"labels: [facial_nerve]\n", "clicks: [[320, 240]]\n", "untouchable.clicks: needs untouchable.camera"},
       {"speed: 0.004", "speed: 0", "trajectory.speed: must be > 0"},
       {"from: [0, 0, 0.006]", "from: [0, 0]", "trajectory.from: expected a list of 3 numbers"},
   };
@@ -129,6 +131,107 @@ TEST_F(ScenarioFiles, BadValuesAreNamed) {
     EXPECT_NE(error.find(c.expect), std::string::npos) << "for '" << c.to << "': " << error;
     EXPECT_EQ(error.rfind((dir_ / "scenario.yaml").string(), 0), 0u) << error;  // starts with the file
   }
+}
+
+const char* kCameras = R"(cameras:
+  - name: microscope
+    width: 320
+    height: 240
+    fx: 400
+    fy: 410
+    look_at: {eye: [0, -0.01, 0.05], target: [0, 0, 0], up: [0, 1, 0]}
+    near: 0.02
+    far: 0.3
+  - name: wide
+    fov_y: 1.0
+    pose: {xyz: [0, 0, 0.1], rpy: [3.141592653589793, 0, 0]}
+untouchable:
+  camera: microscope
+  clicks:
+    - [10, 20]
+    - {at: [319, 239], t: 0.25}
+    - {at: [0, 0], t: 0.0006}
+)";
+
+// kValid with the cameras above in place of its untouchable section.
+std::string WithCameras(const std::string& clicks_edit_from = "", const std::string& clicks_edit_to = "") {
+  std::string text = kValid;
+  const auto at = text.find("untouchable:\n  labels: [facial_nerve]\n");
+  text.replace(at, std::string("untouchable:\n  labels: [facial_nerve]\n").size(), kCameras);
+  if (!clicks_edit_from.empty()) text.replace(text.find(clicks_edit_from), clicks_edit_from.size(), clicks_edit_to);
+  return text;
+}
+
+TEST_F(ScenarioFiles, ReadsCamerasAndClicks) {
+  const Scenario s = LoadScenario(Write(WithCameras()));
+  ASSERT_EQ(s.cameras.size(), 2u);
+  const perception::PinholeCamera& m = s.cameras[0].camera;
+  EXPECT_EQ(m.intrinsics.width, 320);
+  EXPECT_DOUBLE_EQ(m.intrinsics.fy, 410.0);
+  EXPECT_DOUBLE_EQ(m.intrinsics.cx, 159.5);  // the centre when not given
+  EXPECT_DOUBLE_EQ(m.near_m, 0.02);
+  // look_at: the optical axis (camera z) points from eye to target.
+  const haptics::Vec3 axis = m.X_WC.linear().col(2);
+  EXPECT_TRUE(axis.isApprox(haptics::Vec3(0, 0.01, -0.05).normalized(), 1e-12));
+  const perception::PinholeCamera& w = s.cameras[1].camera;
+  EXPECT_EQ(w.intrinsics.width, 640);  // defaults
+  EXPECT_NEAR(w.intrinsics.fy, 240.0 / std::tan(0.5), 1e-9);
+  EXPECT_DOUBLE_EQ(w.far_m, 1.0);
+  EXPECT_EQ(&FindCamera(s, "wide"), &s.cameras[1]);
+  EXPECT_EQ(&FindCamera(s, ""), &s.cameras[0]);
+  EXPECT_THROW(FindCamera(s, "endoscope"), ConfigError);
+  EXPECT_EQ(s.untouchable.camera, "microscope");
+  ASSERT_EQ(s.untouchable.clicks.size(), 3u);
+  EXPECT_FALSE(s.untouchable.clicks[0].timed);
+  EXPECT_EQ(s.untouchable.clicks[0].u, 10);
+  EXPECT_EQ(s.untouchable.clicks[0].v, 20);
+  EXPECT_TRUE(s.untouchable.clicks[1].timed);
+  EXPECT_EQ(s.untouchable.clicks[1].tick, 250);
+  EXPECT_EQ(s.untouchable.clicks[2].tick, 1);  // 0.6 ms rounds to the first tick
+  EXPECT_NE(s.untouchable.clicks[1].where.find("untouchable.clicks[1]"), std::string::npos);
+}
+
+TEST_F(ScenarioFiles, BadCamerasAndClicksNameLineAndKey) {
+  struct Case {
+    std::string from, to, key, expect;
+  };
+  const Case cases[] = {
+      {"- [10, 20]", "- [320, 20]", "untouchable.clicks[0].at", "outside the 320x240 image"},
+      {"- [10, 20]", "- [10, -1]", "untouchable.clicks[0].at", "outside the 320x240 image"},
+      {"- [10, 20]", "- [10.5, 20]", "untouchable.clicks[0].at", "expected an integer"},
+      {"- [10, 20]", "- [10]", "untouchable.clicks[0].at", "expected a list of 2 integers"},
+      {"- [10, 20]", "- 7", "untouchable.clicks", "must be a map or an [a, b] pair"},
+      {"t: 0.25}", "t: 0.25, when: 3}", "untouchable.clicks[1].when", "unknown key"},
+      {"t: 0.0006}", "t: 0.0004}", "untouchable.clicks[2].t", "at least 1 ms"},
+      {"t: 0.25}", "t: 2.0}", "untouchable.clicks[1].t", "the run ends at 1.5 s"},
+      {"camera: microscope", "camera: endoscope", "untouchable.camera", "no camera named 'endoscope' (cameras: microscope, wide)"},
+      {"    fx: 400\n", "    fx: 400\n    fov_y: 0.5\n", "cameras[0].fov_y", "either fov_y or fx and fy"},
+      {"    fov_y: 1.0\n", "", "cameras[1]", "either fov_y or fx and fy"},
+      {"    fov_y: 1.0\n", "    fov_y: 3.5\n", "cameras[1].fov_y", "must lie in (0, pi)"},
+      {"    near: 0.02\n", "    near: 0.5\n", "cameras[0].far", "must be greater than near"},
+      {"    width: 320\n", "    width: 0\n", "cameras[0].width", "must lie in [1, 16384]"},
+      {"up: [0, 1, 0]", "up: [0, 1, -5]", "cameras[0].look_at", "parallel to the view direction"},
+      {"  - name: wide", "  - name: microscope", "cameras[1].name", "comes earlier"},
+      {"    pose: {xyz", "    look_at: {eye: [0, 0, 1], target: [0, 0, 0]}\n    pose: {xyz", "cameras[1].pose", "either pose"},
+  };
+  for (const Case& c : cases) {
+    const std::string text = WithCameras(c.from, c.to);
+    const std::string error = ErrorOf(text);
+    EXPECT_NE(error.find(c.key + ": " ), std::string::npos) << "for '" << c.to << "': " << error;
+    EXPECT_NE(error.find(c.expect), std::string::npos) << "for '" << c.to << "': " << error;
+    EXPECT_EQ(error.rfind((dir_ / "scenario.yaml").string() + ":", 0), 0u) << error;
+    // file:LINE: — every such error points into the file.
+    const std::string after = error.substr((dir_ / "scenario.yaml").string().size() + 1);
+    EXPECT_TRUE(!after.empty() && std::isdigit(static_cast<unsigned char>(after[0]))) << error;
+  }
+}
+
+TEST_F(ScenarioFiles, ClicksNeedAVolume) {
+  std::string text = WithCameras();
+  const std::string volume = "    volume:\n      file: models/labels.nrrd\n      registration: {xyz: [0.01, 0, 0], rpy: [0, 0, 1.5707963267948966]}\n";
+  text.erase(text.find(volume), volume.size());
+  const std::string error = ErrorOf(text);
+  EXPECT_NE(error.find("untouchable.camera: clicks need world.anatomy.volume"), std::string::npos) << error;
 }
 
 TEST_F(ScenarioFiles, SyntaxErrorsAndMissingFiles) {

@@ -1,0 +1,171 @@
+#include "sim/scenario_view.h"
+
+#include <array>
+#include <map>
+#include <stdexcept>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "haptics/surface_extraction.h"
+#include "haptics/untouchable_field.h"
+#include "perception/click_marker.h"
+#include "sim/label_table_file.h"
+#include "sim/mesh_loader.h"
+#include "sim/volume_loader.h"
+
+namespace hapnav::sim {
+namespace {
+
+// Colours for tissue whose label the table does not name: distinct hues ≥ 30° apart.
+constexpr std::array<std::array<std::uint8_t, 3>, 6> kPalette = {
+    {{222, 184, 160}, {255, 220, 40}, {90, 160, 220}, {120, 200, 110}, {200, 40, 40}, {150, 110, 170}}};
+
+Eigen::Vector3f Albedo(const std::array<std::uint8_t, 3>& rgb) {
+  return Eigen::Vector3f(rgb[0], rgb[1], rgb[2]) / 255.0f;
+}
+
+perception::RenderObject Tissue(haptics::TriangleMesh mesh, const haptics::Pose& X_WO,
+                                const std::array<std::uint8_t, 3>& rgb, std::size_t index, const ViewStyle& style) {
+  perception::RenderObject o;
+  o.mesh = std::move(mesh);
+  o.X_WO = X_WO;
+  o.albedo = Albedo(rgb);
+  o.object_id = static_cast<std::uint16_t>(index + 1);
+  o.texture_noise = style.texture_noise;
+  o.texture_cell_m = style.texture_cell_m;
+  return o;
+}
+
+}  // namespace
+
+std::string ScenarioView::ObjectName(int id) const {
+  if (!volume || id < 1 || id > static_cast<int>(volume->object_names.size())) return "";
+  return volume->object_names[static_cast<std::size_t>(id - 1)];
+}
+
+int RegionWinner(const ScenarioView& view, int region_id) {
+  if (!view.map) return 0;
+  haptics::UntouchableField none;
+  const perception::ClickMarker probe(*view.map, none, {});
+  return probe.winner(region_id);
+}
+
+std::vector<bool> MarkedAtStart(const Scenario& s, const ScenarioView& view, bool apply_clicks) {
+  if (!view.map || !view.volume) return {};
+  const SceneVolume& v = *view.volume;
+  std::vector<bool> marked(v.objects.objects.size() + 1, false);
+  for (const std::string& name : s.untouchable.labels) {
+    const haptics::LabelInfo* info = v.labels.FindByName(name);
+    if (!info) continue;
+    for (const haptics::VolumeObject& o : v.objects.objects) {
+      if (o.label == info->id) marked[static_cast<std::size_t>(o.id)] = true;
+    }
+  }
+  for (int id : s.untouchable.objects) {
+    if (id >= 1 && id < static_cast<int>(marked.size())) marked[static_cast<std::size_t>(id)] = true;
+  }
+  haptics::UntouchableField none;
+  const perception::ClickMarker probe(*view.map, none, {});
+  for (const ClickSpec& c : s.untouchable.clicks) {
+    if (c.timed || !apply_clicks) continue;
+    const int region = view.map->regions.RegionAt(c.u, c.v);
+    const int winner = region ? probe.winner(region) : 0;
+    if (winner) marked[static_cast<std::size_t>(winner)] = !marked[static_cast<std::size_t>(winner)];
+  }
+  return marked;
+}
+
+std::vector<RegionObjectColumns> RegionObjects(const ScenarioView& view) {
+  std::vector<RegionObjectColumns> out;
+  if (!view.map) return out;
+  haptics::UntouchableField none;
+  const perception::ClickMarker probe(*view.map, none, {});
+  for (const perception::RegionLink& link : view.map->links) {
+    RegionObjectColumns c;
+    c.object = probe.winner(link.region_id);
+    c.object_name = view.ObjectName(c.object);
+    c.support_pixels = link.objects.empty() ? 0 : link.objects.front().pixel_count;
+    c.object_pixels = link.object_pixels;
+    c.empty_space_pixels = link.empty_space_pixels;
+    out.push_back(c);
+  }
+  return out;
+}
+
+SceneVolume LoadSceneVolume(const Scenario& s) {
+  LoadedVolume loaded = LoadLabelVolume(s.volume.file);
+  SceneVolume v{std::move(loaded.volume), std::move(loaded.labels), {}, {}};
+  v.volume.set_X_WV(s.volume.X_WV);
+  if (!s.volume.label_table.empty()) v.labels = ReadLabelTable(s.volume.label_table);
+  v.objects = haptics::FindObjects(v.volume);
+  std::map<haptics::Label, int> per_label;
+  for (const haptics::VolumeObject& o : v.objects.objects) ++per_label[o.label];
+  for (const haptics::VolumeObject& o : v.objects.objects) {
+    const haptics::LabelInfo* info = v.labels.Find(o.label);
+    const std::string label = info ? info->name : fmt::format("label_{}", o.label);
+    v.object_names.push_back(per_label[o.label] > 1 ? fmt::format("{}#{}", label, o.id) : label);
+  }
+  return v;
+}
+
+SceneTissue LoadSceneTissue(const Scenario& s, const SceneVolume* volume, const ViewStyle& style) {
+  SceneTissue t;
+  auto colour = [&](const std::string& label, haptics::Label value, std::size_t index) {
+    const haptics::LabelInfo* info = nullptr;
+    if (volume) info = value ? volume->labels.Find(value) : volume->labels.FindByName(label);
+    return info ? info->rgb : kPalette[index % kPalette.size()];
+  };
+  if (!s.meshes.empty()) {
+    for (const AnatomyMeshSpec& m : s.meshes) {
+      MeshLoadOptions options;
+      options.scale = haptics::Vec3::Constant(m.scale);
+      const std::size_t index = t.objects.size();
+      t.objects.push_back(Tissue(LoadMesh(m.file, options).mesh, haptics::Pose::Identity(), colour(m.label, 0, index),
+                                 index, style));
+      t.names.push_back(m.label);
+    }
+    return t;
+  }
+  if (!volume) throw std::invalid_argument("LoadSceneTissue: " + s.file.string() + ": no meshes and no volume given");
+  for (const haptics::VolumeObject& o : volume->objects.objects) {
+    const std::size_t index = t.objects.size();
+    // The surface comes in world coordinates (the volume's X_WV applied).
+    t.objects.push_back(Tissue(haptics::ExtractObjectSurface(volume->volume, volume->objects, o.id),
+                               haptics::Pose::Identity(), colour("", o.label, index), index, style));
+    t.names.push_back(volume->object_names[index]);
+  }
+  return t;
+}
+
+ScenarioView PerceiveScenario(const Scenario& s, const CameraSpec& camera, SceneTissue tissue,
+                              std::optional<SceneVolume> volume, const ViewStyle& style,
+                              const perception::RegionLabelerSettings& labeling) {
+  ScenarioView out;
+  out.camera = camera;
+  out.tissue = std::move(tissue);
+  out.volume = std::move(volume);
+  const perception::CameraIntrinsics& k = camera.camera.intrinsics;
+  perception::OffscreenRenderer renderer(k.width, k.height);
+  renderer.SetObjects(out.tissue.objects);
+  out.view = renderer.Render(camera.camera, style.light);
+  perception::RegionLabeler labeler(labeling);
+  out.regions = labeler.Label(out.view.colour, out.view.depth);
+  if (out.volume) {
+    out.map = perception::BuildVoxelMap(out.regions, out.view.depth, camera.camera, out.volume->volume,
+                                        out.volume->objects);
+  }
+  (void)s;
+  return out;
+}
+
+ScenarioView PerceiveScenario(const Scenario& s, const std::string& camera_name, const ViewStyle& style,
+                              const perception::RegionLabelerSettings& labeling) {
+  const CameraSpec& camera = FindCamera(s, camera_name);
+  std::optional<SceneVolume> volume;
+  if (!s.volume.file.empty()) volume = LoadSceneVolume(s);
+  SceneTissue tissue = LoadSceneTissue(s, volume ? &*volume : nullptr, style);
+  return PerceiveScenario(s, camera, std::move(tissue), std::move(volume), style, labeling);
+}
+
+}  // namespace hapnav::sim
