@@ -8,6 +8,7 @@
 #include "apps/check_command.h"
 #include "apps/curve_command.h"
 #include "apps/make_anatomy_command.h"
+#include "apps/perception_commands.h"
 #include "apps/run_command.h"
 #include "apps/usage_error.h"
 
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   hapnav::apps::AddCheckCommand(app, &exit_code);
   hapnav::apps::AddRunCommand(app, &exit_code);
   hapnav::apps::AddCompareCommand(app, &exit_code);
+  hapnav::apps::AddPerceptionCommands(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -41,3 +41,14 @@ foreach(name kuka_kidney arm_brain1)
                    ${PROJECT_SOURCE_DIR}/tests/data/real_scenarios/${name}.yaml ${PROJECT_SOURCE_DIR}/../shared/data/real)
   set_tests_properties(cli.real.${name} PROPERTIES LABELS cli TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
+
+# snapshot, click, label and the clicks of a scenario run: outputs, determinism, bad input.
+set(perception_cases snapshot_writes_its_files snapshot_same_bytes_twice snapshot_marked_preview_follows_the_scenario
+    click_names_the_nerve click_bad_input_exits_2 label_any_image label_bad_input_exits_2 run_reports_its_clicks
+    bad_clicks_exit_2 help_documents_flags)
+foreach(case ${perception_cases})
+  add_test(NAME cli.perception.${case}
+           COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/perception_cli_test.py $<TARGET_FILE:hapnav>
+                   ${PROJECT_SOURCE_DIR}/scenarios ${case})
+  set_tests_properties(cli.perception.${case} PROPERTIES LABELS cli TIMEOUT 300)
+endforeach()
