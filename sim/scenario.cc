@@ -160,6 +160,7 @@ CameraSpec ReadCamera(const YamlMap& m) {
   } else {
     k.width = width;
     k.height = height;
+    if (!m.Has("fx") || !m.Has("fy")) m.Fail(m.Has("fx") ? "fx" : "fy", "give both fx and fy (pixels)");
     k.fx = Positive(m, "fx", 0.0);
     k.fy = Positive(m, "fy", 0.0);
     k.cx = m.Number("cx", 0.5 * (width - 1));
@@ -218,7 +219,9 @@ void ReadClicks(const YamlMap& m, Scenario* s, std::vector<YamlMap>* timed) {
       click.timed = true;
       click.t_s = c.Number("t");
       click.tick = std::lround(click.t_s / 1e-3);
-      if (click.tick < 1) c.Fail("t", "must be at least 1 ms (0.001 s); a click before the run has no t");
+      if (click.tick < 1) {
+        c.Fail("t", "rounds to tick 0: a timed click needs t >= 0.0005 s (tick 1 is at 1 ms); a click before the run has no t");
+      }
       timed->push_back(c);
     }
     click.where = c.Location();

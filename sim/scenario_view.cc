@@ -138,9 +138,8 @@ SceneTissue LoadSceneTissue(const Scenario& s, const SceneVolume* volume, const 
   return t;
 }
 
-ScenarioView PerceiveScenario(const Scenario& s, const CameraSpec& camera, SceneTissue tissue,
-                              std::optional<SceneVolume> volume, const ViewStyle& style,
-                              const perception::RegionLabelerSettings& labeling) {
+ScenarioView PerceiveScenario(const CameraSpec& camera, SceneTissue tissue, std::optional<SceneVolume> volume,
+                              const ViewStyle& style, const perception::RegionLabelerSettings& labeling) {
   ScenarioView out;
   out.camera = camera;
   out.tissue = std::move(tissue);
@@ -155,7 +154,6 @@ ScenarioView PerceiveScenario(const Scenario& s, const CameraSpec& camera, Scene
     out.map = perception::BuildVoxelMap(out.regions, out.view.depth, camera.camera, out.volume->volume,
                                         out.volume->objects);
   }
-  (void)s;
   return out;
 }
 
@@ -165,7 +163,7 @@ ScenarioView PerceiveScenario(const Scenario& s, const std::string& camera_name,
   std::optional<SceneVolume> volume;
   if (!s.volume.file.empty()) volume = LoadSceneVolume(s);
   SceneTissue tissue = LoadSceneTissue(s, volume ? &*volume : nullptr, style);
-  return PerceiveScenario(s, camera, std::move(tissue), std::move(volume), style, labeling);
+  return PerceiveScenario(camera, std::move(tissue), std::move(volume), style, labeling);
 }
 
 }  // namespace hapnav::sim

@@ -95,9 +95,8 @@ SceneTissue LoadSceneTissue(const Scenario& scenario, const SceneVolume* volume,
 /// Renders `camera`, labels the view and, with a volume, builds the voxel map. Takes `volume`
 /// (moved into the result). Throws std::runtime_error when EGL/OpenGL fails, and what the
 /// renderer, labeller and BuildVoxelMap throw.
-ScenarioView PerceiveScenario(const Scenario& scenario, const CameraSpec& camera, SceneTissue tissue,
-                              std::optional<SceneVolume> volume, const ViewStyle& style = {},
-                              const perception::RegionLabelerSettings& labeling = {});
+ScenarioView PerceiveScenario(const CameraSpec& camera, SceneTissue tissue, std::optional<SceneVolume> volume,
+                              const ViewStyle& style = {}, const perception::RegionLabelerSettings& labeling = {});
 
 /// All of the above for the camera named `camera_name` (empty: the first). Throws ConfigError
 /// for an unknown camera or a scenario without cameras.

@@ -36,7 +36,10 @@ fs::path ScenarioPath(const std::string& name) {
 std::vector<std::string> Scenarios() {
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(fs::path(HAPNAV_SOURCE_DIR) / "scenarios")) {
-    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+    // Hidden files are not bundled: tests/apps/check_cli_test.py writes its broken copies as
+    // .broken_PID.yaml beside the originals while ctest may be enumerating this folder.
+    const std::string stem = entry.path().stem().string();
+    if (entry.path().extension() == ".yaml" && stem.front() != '.') names.push_back(stem);
   }
   std::sort(names.begin(), names.end());
   names.insert(names.end(), kRealScenarios.begin(), kRealScenarios.end());
