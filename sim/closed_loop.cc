@@ -70,6 +70,7 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig&
   SlaveWorld& slave = *w.slave;
   const Vec3 axis = task.tool_axis_W.normalized();
   ArmTracker arm(w, task.start_W, axis, fmt::format("{}: the study's start point", scenario.file.string()));
+  if (w.clicks) w.clicks->ApplyBeforeRun();
 
   // Master side: the operator's path in D, the device with the hand's mass, the link anchored
   // at the slave's initial tool pose.
@@ -101,6 +102,7 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig&
   device.Enable();
   std::int64_t n = 0;
   for (; n < max_ticks && !op.finished(); ++n) {
+    if (w.clicks) w.clicks->ApplyAtTick(n + 1);
     const Vec3& hand = op.Step(device.true_position(), device.true_velocity(), device.applied_force());
     const TeleopLinkOutput& out = link.Step(MasterSample::FromDevice(device), SlaveSample{force_W, velocity_W});
     const Vec3& command = stabiliser.Update(out.force_command_D, device.position(), device.velocity());

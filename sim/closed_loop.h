@@ -21,6 +21,9 @@
 // max_duration_s (not completed). Errors are the contact monitor's events between the tool and
 // untouchable tissue (colliders carrying an untouchable label), the paper's "errors".
 //
+// The scenario's clicks (untouchable.clicks) apply as in `hapnav run`: before the first tick, or
+// at the start of their tick.
+//
 // Deterministic: the same scenario, configuration and operator give the same bits.
 #include <cstdint>
 #include <optional>

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "haptics/tool_surface_distance.h"
+#include "sim/scenario_clicks.h"
 #include "sim/scenario_world.h"
 
 namespace hapnav::sim {
@@ -84,6 +85,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
 
   const Vec3& axis = traj.tool_axis_W;
   ArmTracker arm(w, TrajectoryTarget(traj, 0.0), axis, Where(s, "trajectory"));
+  if (w.clicks) w.clicks->ApplyBeforeRun();
 
   const double end_s = TrajectoryEnd(traj);
   const double duration = s.duration_s > 0 ? s.duration_s : end_s + kHoldAfterEndS;
@@ -95,6 +97,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   double sum_sq = 0.0;
   for (long k = 1; k <= n; ++k) {
     const double t = static_cast<double>(k) * SlaveWorld::kStepS;
+    if (w.clicks) w.clicks->ApplyAtTick(k);
     const Vec3 target = TrajectoryTarget(traj, t);
     arm.Track(target, axis);
     w.PlaceTissue(t);
@@ -122,6 +125,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   out.tracking.rms_m = std::sqrt(sum_sq / static_cast<double>(n));
   out.duration_s = slave.time_s();
   out.untouchable_lipschitz = w.field.lipschitz_bound();
+  if (w.clicks) out.clicks = w.clicks->Finish();
 
   for (ModelRun& m : out.models) {
     std::vector<haptics::RunSample> samples(out.ticks.size());

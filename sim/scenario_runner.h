@@ -6,6 +6,10 @@
 //
 // The world comes from BuildScenarioWorld (sim/scenario_world.h: robot, colliders, untouchable
 // field, tissue motion); the arm follows the targets through its ArmTracker.
+// Clicks (untouchable.camera, untouchable.clicks): the camera's view at time 0 linked to the
+// volume's objects, an unmarked field for every clicked object not yet marked, the clicks
+// without `t` applied before tick 1 and the timed ones at the start of their tick
+// (sim/scenario_clicks.h); RunOutput::clicks says what each did.
 //
 // One tick k = 1 … N (h = 1 ms, world time t_k = k h after the step):
 //   target tip p*(t_k) (approach: constant speed from `from` to `to`, then hold; waypoints:
@@ -30,6 +34,7 @@
 #include "haptics/force_model.h"
 #include "haptics/stability_metrics.h"
 #include "sim/scenario.h"
+#include "sim/scenario_clicks.h"
 #include "sim/scenario_world.h"
 #include "sim/slave_world.h"
 
@@ -75,6 +80,8 @@ struct RunOutput {
   /// Lipschitz bound of the untouchable field (DistanceField::lipschitz_bound): how much steeper
   /// than an exact distance its voxel interpolation may be; the force models' culling uses it.
   double untouchable_lipschitz = 1.0;
+  /// The clicks of untouchable.clicks in the order applied (sim/scenario_clicks.h).
+  std::vector<ClickRecord> clicks;
 };
 
 

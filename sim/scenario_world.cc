@@ -87,19 +87,23 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
                     const std::map<std::string, std::pair<haptics::TriangleMesh, double>>& mesh_of_label) {
   haptics::VoxelFieldOptions field_options;
   field_options.padding_m = s.haptics.layout.aura_m + s.haptics.margin_m + kFieldExtraPaddingM;
-  std::vector<int> used_objects;
-  auto add_field = [&](const std::string& label, std::shared_ptr<const haptics::DistanceField> inner) {
+  std::map<int, int> field_of_object;  // volume object id → field index
+  auto add_field = [&](const std::string& label, std::shared_ptr<const haptics::DistanceField> inner, bool mark) {
     auto moving = std::make_shared<haptics::MovingField>(std::move(inner));
     const int index = w.field.AddObject(moving, label);
-    w.field.Mark(index);
+    if (mark) w.field.Mark(index);
     w.fields.emplace_back(label, moving);
+    return index;
   };
-  auto add_object = [&](int id) {
-    if (std::find(used_objects.begin(), used_objects.end(), id) != used_objects.end()) return;
-    used_objects.push_back(id);
-    add_field(LabelName(w.volume->labels, w.objects.object(id).label),
-              std::make_shared<haptics::VoxelDistanceField>(
-                  haptics::VoxelDistanceField::FromObject(w.volume->volume, w.objects, id, field_options)));
+  auto add_object = [&](int id, bool mark) {
+    const auto known = field_of_object.find(id);
+    if (known != field_of_object.end()) return known->second;
+    const int index = add_field(LabelName(w.volume->labels, w.objects.object(id).label),
+                                std::make_shared<haptics::VoxelDistanceField>(haptics::VoxelDistanceField::FromObject(
+                                    w.volume->volume, w.objects, id, field_options)),
+                                mark);
+    field_of_object.emplace(id, index);
+    return index;
   };
   for (const std::string& label : s.untouchable.labels) {
     const haptics::LabelInfo* info = w.volume ? w.volume->labels.FindByName(label) : nullptr;
@@ -107,7 +111,7 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
     if (info) {
       for (const haptics::VolumeObject& o : w.objects.objects) {
         if (o.label == info->id) {
-          add_object(o.id);
+          add_object(o.id, true);
           found = true;
         }
       }
@@ -117,15 +121,20 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
     if (mesh == mesh_of_label.end()) {
       throw std::invalid_argument(Where(s, "untouchable.labels") + ": no volume object or mesh is labelled '" + label + "'");
     }
-    add_field(label, MeshField(mesh->second.first, mesh->second.second, field_options.padding_m,
-                               Where(s, "untouchable.labels") + ": " + label));
+    add_field(label,
+              MeshField(mesh->second.first, mesh->second.second, field_options.padding_m,
+                        Where(s, "untouchable.labels") + ": " + label),
+              true);
   }
   for (int id : s.untouchable.objects) {
     if (!w.volume || id < 1 || id > static_cast<int>(w.objects.objects.size())) {
       throw std::invalid_argument(fmt::format("{}: no volume object {}", Where(s, "untouchable.objects"), id));
     }
-    add_object(id);
+    add_object(id, true);
   }
+  // Clicks: the camera's view at time 0 and a field (unmarked) for each clicked object; the
+  // callback is called only here.
+  w.clicks = MakeScenarioClicks(s, w.field, [&](int id) { return add_object(id, false); });
 }
 
 }  // namespace

@@ -16,6 +16,9 @@
 //    = aura + margin + 1 mm, the volume placed at X_WV = volume.registration); a label the volume
 //    does not name (or with no volume) gets the field of its closed mesh at the mesh's `voxel`
 //    size (VoxelDistanceField::FromClosedMesh). Each is wrapped in a MovingField and marked;
+//  - clicks (untouchable.camera, untouchable.clicks): the camera's view at time 0 linked to the
+//    volume's objects and an unmarked field for every clicked object not yet marked
+//    (sim/scenario_clicks.h); the runner applies them;
 //  - tissue motion: `pulsation` places every collider and field of the moving labels at the pure
 //    translation X_WO(t) = amplitude · sin(2π f t) · direction, so collider and field move as one.
 //
@@ -37,6 +40,7 @@
 #include "haptics/satellite_layout.h"
 #include "haptics/untouchable_field.h"
 #include "sim/robot_model.h"
+#include "sim/scenario_clicks.h"
 #include "sim/scenario.h"
 #include "sim/slave_world.h"
 #include "sim/volume_loader.h"
@@ -59,6 +63,9 @@ struct ScenarioWorld {
   std::unique_ptr<LoadedVolume> volume;      ///< the label volume, when the scenario has one
   haptics::ObjectMap objects;                ///< its connected objects
   TissueMotionSpec motion;
+  /// The scenario's clicks (untouchable.camera, untouchable.clicks), ready to apply; null without
+  /// them. Every clicked object already has a field (unmarked unless the scenario marks it).
+  std::unique_ptr<ScenarioClicks> clicks;
 
   /// The pulsation's translation at time t (zero without pulsation), m.
   haptics::Vec3 PulseOffset(double t_s) const;

@@ -60,3 +60,14 @@ foreach(case ${study_cases})
                    ${PROJECT_SOURCE_DIR}/scenarios/studies ${case})
   set_tests_properties(cli.study.${case} PROPERTIES LABELS cli TIMEOUT 900)
 endforeach()
+
+# snapshot, click, label and the clicks of a scenario run: outputs, determinism, bad input.
+set(perception_cases snapshot_writes_its_files snapshot_same_bytes_twice snapshot_marked_preview_follows_the_scenario
+    click_names_the_nerve click_bad_input_exits_2 label_any_image label_bad_input_exits_2 run_reports_its_clicks
+    bad_clicks_exit_2 help_documents_flags)
+foreach(case ${perception_cases})
+  add_test(NAME cli.perception.${case}
+           COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/perception_cli_test.py $<TARGET_FILE:hapnav>
+                   ${PROJECT_SOURCE_DIR}/scenarios ${case})
+  set_tests_properties(cli.perception.${case} PROPERTIES LABELS cli TIMEOUT 300)
+endforeach()

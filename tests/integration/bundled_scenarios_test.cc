@@ -36,7 +36,10 @@ fs::path ScenarioPath(const std::string& name) {
 std::vector<std::string> Scenarios() {
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(fs::path(HAPNAV_SOURCE_DIR) / "scenarios")) {
-    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+    // Hidden files are not bundled: tests/apps/check_cli_test.py writes its broken copies as
+    // .broken_PID.yaml beside the originals while ctest may be enumerating this folder.
+    const std::string stem = entry.path().stem().string();
+    if (entry.path().extension() == ".yaml" && stem.front() != '.') names.push_back(stem);
   }
   std::sort(names.begin(), names.end());
   names.insert(names.end(), kRealScenarios.begin(), kRealScenarios.end());
@@ -167,6 +170,8 @@ TEST_P(BundledScenario, MaxNormalJumpsNoMoreThanSum) {
 // of the same anatomy, so each must see a contact the other sees deeper than both field errors.
 TEST_P(BundledScenario, ContactMonitorAgreesWithTheUntouchableDistance) {
   const Bundled& b = RunBundled(GetParam());
+  // Clicks change the untouchable set mid-run; tests/integration/scenario_clicks_test.cc.
+  if (!b.scenario.untouchable.clicks.empty()) GTEST_SKIP() << GetParam() << " marks its tissue by clicks";
   std::vector<std::size_t> untouchable;
   for (std::size_t c = 0; c < b.run.tissue_names.size(); ++c) {
     if (IsUntouchable(b.scenario, b.run.tissue_names[c])) untouchable.push_back(c);
