@@ -106,10 +106,14 @@ struct CountContacts : btCollisionWorld::ContactResultCallback {
 void BM_SatelliteForceUpdate(benchmark::State& state) {
   static FieldScene scene;
   Pose X = ToolPose();
+  haptics::ForceResult last;
   for (auto _ : state) {
     X.translation().z() += 1e-15;
-    benchmark::DoNotOptimize(scene.model.Evaluate(X, scene.field));
+    last = scene.model.Evaluate(X, scene.field);
+    benchmark::DoNotOptimize(last);
   }
+  state.counters["contacts"] = last.contacts;
+  state.counters["field_queries"] = last.field_queries;
   state.SetLabel("max_normal, 26 satellites, voxel field of the facial nerve");
 }
 BENCHMARK(BM_SatelliteForceUpdate)->Unit(benchmark::kNanosecond);

@@ -30,6 +30,9 @@ class DistanceField {
  public:
   virtual ~DistanceField() = default;
   virtual FieldSample Evaluate(const Vec3& p_W) const noexcept = 0;
+  /// φ alone: Evaluate(p_W).phi_m, bit for bit. Fields override it to skip the normal, for the
+  /// culling and tool-distance readings that need only φ. noexcept, allocation free.
+  virtual double Phi(const Vec3& p_W) const noexcept { return Evaluate(p_W).phi_m; }
   /// An upper bound L ≥ 1 of |φ(a) − φ(b)| / |a − b| for a, b where `in_bounds` holds (outside a
   /// sampled field's box φ is a lower bound ≥ its padding instead, which no force rule needs to
   /// link to the inside).

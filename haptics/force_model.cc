@@ -179,7 +179,7 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
   std::array<double, kMaxReferences> phi_ref{};
   const std::size_t refs = references_T_.size();
   for (std::size_t r = 0; r < refs; ++r) {
-    phi_ref[r] = field.Evaluate(X_WT * references_T_[r]).phi_m;
+    phi_ref[r] = field.Phi(X_WT * references_T_[r]);
     ++out.field_queries;
   }
   const double cull_at = margin_m_ + aura;
@@ -257,8 +257,19 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     torque += (st.p_W - p_WTo).cross(st.force_W);
   }
 
-  const double net = sum.norm();
   out.max_satellite_force_N = max_f;
+  out.sum_force_W = sum;
+  out.sum_torque_W = torque;
+  Aggregate(&out);
+  return out;
+}
+
+void ForceModel::Aggregate(ForceResult* result) const noexcept {
+  ForceResult& out = *result;
+  const Vec3& sum = out.sum_force_W;
+  const Vec3& torque = out.sum_torque_W;
+  const double max_f = out.max_satellite_force_N;
+  const double net = sum.norm();
   out.net_force_N = net;
   out.opposed = out.contacts > 1 && net < max_f * (1.0 - 1e-9);
 
@@ -280,6 +291,7 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
       scale = out.contacts > 0 ? 1.0 / out.contacts : 0.0;
       break;
   }
+  out.fault = false;
   out.force_W = scale * sum;
   out.torque_W = scale * torque;
   if (!Finite(out.force_W) || !Finite(out.torque_W)) {
@@ -287,7 +299,30 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     out.torque_W.setZero();
     out.fault = true;
   }
+}
+
+ForceResult ForceModel::FromReadings(const ForceResult& readings) const noexcept {
+  ForceResult out = readings;
+  // A non-finite pose faults before any reading: every model returns the same empty result.
+  if (readings.fault && Finite(readings.sum_force_W) && Finite(readings.sum_torque_W)) return out;
+  Aggregate(&out);
   return out;
+}
+
+bool SameReadings(ForceModelKind a, ForceModelKind b) {
+  auto group = [](ForceModelKind k) {
+    switch (k) {
+      case ForceModelKind::kMaxNormal:
+      case ForceModelKind::kSum:
+      case ForceModelKind::kVps10:
+      case ForceModelKind::kMean: return 0;
+      case ForceModelKind::kSurfaceSum:
+      case ForceModelKind::kSurfaceMean: return 1;
+      case ForceModelKind::kTipProbe: return 2;
+    }
+    return 3;
+  };
+  return group(a) == group(b);
 }
 
 ForceModel MakeForceModel(ForceModelKind kind, const HapticsConfig& config) {

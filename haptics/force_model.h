@@ -53,6 +53,8 @@ struct ForceResult {
   int out_of_bounds = 0;   ///< satellites that read a field's lower bound
   bool fault = false;      ///< a non-finite pose or reading: the force was set to zero
   int field_queries = 0;   ///< distance-field evaluations this update took
+  Vec3 sum_force_W = Vec3::Zero();   ///< Σf_i before the model's scaling, N (ForceModel::FromReadings)
+  Vec3 sum_torque_W = Vec3::Zero();  ///< its torque about the tip, N·m
 };
 
 /// One force model with its own satellites. Construction allocates; Evaluate does not.
@@ -103,6 +105,13 @@ class ForceModel {
   /// Evaluates at tool pose X_WT against `field`. noexcept; allocates nothing; a non-finite pose
   /// or field reading yields zero force with `fault` set.
   ForceResult Evaluate(const Pose& X_WT, const DistanceField& field) noexcept;
+  /// What Evaluate would return, bit for bit, given `readings`: the Evaluate result, at the same
+  /// pose and field, of a model with the same satellites, mapping and margin (SameReadings). Such
+  /// models differ only in the final scaling of Σf_i, which this applies to readings'
+  /// sum_force_W / sum_torque_W, so a comparison of the four aura models (or of the two surface
+  /// models) reads its satellites once. satellite_states() is not updated. noexcept; allocates
+  /// nothing.
+  ForceResult FromReadings(const ForceResult& readings) const noexcept;
 
   ForceModelKind kind() const { return kind_; }
   const SatelliteSet& satellites() const { return satellites_; }
@@ -112,6 +121,9 @@ class ForceModel {
   std::span<const SatelliteState> satellite_states() const { return states_; }
 
  private:
+  // The model's scaling of out->sum_force_W / sum_torque_W (given contacts and
+  // max_satellite_force_N) into force_W, torque_W, net_force_N, opposed and fault.
+  void Aggregate(ForceResult* out) const noexcept;
   // x_stalk of the thin-structure rule and its normal (see the class comment).
   double StalkReading(const DistanceField& field, const Vec3& root_W, const Vec3& s_W, Vec3* normal_W,
                       int* queries) const noexcept;
@@ -140,5 +152,11 @@ struct HapticsConfig {
 /// a kSurface layout with as many points as config.layout gives; kTipProbe one tip point with no
 /// aura. Surface and tip models get margin 0 (no pre-contact force, DESIGN §4).
 ForceModel MakeForceModel(ForceModelKind kind, const HapticsConfig& config);
+
+/// Whether MakeForceModel, from one HapticsConfig, gives models `a` and `b` the same satellites,
+/// mapping and margin, so that one's Evaluate result serves the other through
+/// ForceModel::FromReadings: kMaxNormal, kSum, kVps10 and kMean (config.layout, config.margin_m)
+/// read alike, as do kSurfaceSum and kSurfaceMean (the surface layout, margin 0).
+bool SameReadings(ForceModelKind a, ForceModelKind b);
 
 }  // namespace hapnav::haptics

@@ -33,6 +33,8 @@ class MovingField final : public DistanceField {
   const DistanceField& inner() const { return *inner_; }
 
   FieldSample Evaluate(const Vec3& p_W) const noexcept override;
+  /// The inner field's Phi at X_WO⁻¹ · p_W.
+  double Phi(const Vec3& p_W) const noexcept override;
   /// The inner field's (a rigid motion keeps distances).
   double lipschitz_bound() const noexcept override { return inner_->lipschitz_bound(); }
 

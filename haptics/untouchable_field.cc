@@ -91,4 +91,20 @@ FieldSample UntouchableField::Evaluate(const Vec3& p_W) const noexcept {
   return best;
 }
 
+double UntouchableField::Phi(const Vec3& p_W) const noexcept {
+  if (marked_count_ == 1) return fields_[marked_[0]]->Phi(p_W);
+  double best = std::numeric_limits<double>::infinity();
+  int best_index = std::numeric_limits<int>::max();
+  for (int s = 0; s < marked_count_; ++s) {
+    const int index = marked_[s];
+    const double phi = fields_[index]->Phi(p_W);
+    if (std::isnan(phi)) return phi;
+    if (phi < best || (phi == best && index < best_index)) {
+      best = phi;
+      best_index = index;
+    }
+  }
+  return best;
+}
+
 }  // namespace hapnav::haptics

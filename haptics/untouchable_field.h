@@ -49,6 +49,8 @@ class UntouchableField final : public DistanceField {
   const DistanceField& field(int index) const;
 
   FieldSample Evaluate(const Vec3& p_W) const noexcept override;
+  /// Evaluate(p_W).phi_m from the marked objects' Phi (same choice, same bits).
+  double Phi(const Vec3& p_W) const noexcept override;
   /// The largest bound of any object added (marked or not), so marking never loosens it.
   double lipschitz_bound() const noexcept override { return lipschitz_; }
 

@@ -331,6 +331,35 @@ FieldSample VoxelDistanceField::Evaluate(const Vec3& p_W) const noexcept {
   return out;
 }
 
+double VoxelDistanceField::Phi(const Vec3& p_W) const noexcept {
+  // Evaluate's φ, step for step (the same operations on channel 0 give the same bits).
+  const Vec3 r = A_ * p_W + b_;
+  if (r.x() >= 0.0 && r.y() >= 0.0 && r.z() >= 0.0 && r.x() <= upper_.x() && r.y() <= upper_.y() &&
+      r.z() <= upper_.z()) {
+    const int i = std::min(static_cast<int>(r.x()), dims_.x() - 2);
+    const int j = std::min(static_cast<int>(r.y()), dims_.y() - 2);
+    const int k = std::min(static_cast<int>(r.z()), dims_.z() - 2);
+    const double tx = r.x() - i, ty = r.y() - j, tz = r.z() - k;
+    const float* base =
+        samples_.data() + 4 * (static_cast<std::size_t>(i) +
+                               static_cast<std::size_t>(dims_.x()) *
+                                   (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_.y()) * k));
+    auto c = [&](int n) { return base[4 * corner_offset_[static_cast<std::size_t>(n)]]; };
+    const double x00 = c(0) + tx * (c(1) - c(0));
+    const double x10 = c(2) + tx * (c(3) - c(2));
+    const double x01 = c(4) + tx * (c(5) - c(4));
+    const double x11 = c(6) + tx * (c(7) - c(6));
+    const double y0 = x00 + ty * (x10 - x00);
+    const double y1 = x01 + ty * (x11 - x01);
+    return y0 + tz * (y1 - y0);
+  }
+  if (!r.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  double phi = 0.0;
+  Vec3 unused;
+  BoxDistance(r, &phi, &unused);
+  return phi;
+}
+
 VoxelDistanceField VoxelDistanceField::FromClosedMesh(const TriangleMesh& mesh_W, double voxel_size_m,
                                                       const VoxelFieldOptions& options) {
   VoxelizeOptions vo;

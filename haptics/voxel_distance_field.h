@@ -83,6 +83,8 @@ class VoxelDistanceField final : public DistanceField {
                                            const VoxelFieldOptions& options = {});
 
   FieldSample Evaluate(const Vec3& p_W) const noexcept override;
+  /// Evaluate(p_W).phi_m without the normal (one trilinear channel instead of four).
+  double Phi(const Vec3& p_W) const noexcept override;
   /// max over the sample cells of √(Σ_a (max |Δ_a φ| over the cell's four a-edges / s_a)²), which
   /// bounds |∇φ| of the trilinear interpolant in each cell, and at least 1 (the box distance
   /// outside). Computed once at construction.

@@ -55,19 +55,25 @@ Pose PrincipalFrame(const RobotLink& link, Vec3& moments) {
   return X_LC;
 }
 
-std::vector<double> CheckedVector(const std::vector<double>& v, std::size_t n, const char* what, bool non_negative) {
+void CheckVector(const std::vector<double>& v, std::size_t n, const char* what, bool non_negative) {
   if (v.size() != n)
     throw std::invalid_argument(fmt::format("BulletRobot::SetJointTargets: {} has {} entries, expected {}", what, v.size(), n));
   for (std::size_t i = 0; i < n; ++i)
     if (!std::isfinite(v[i]) || (non_negative && v[i] < 0))
       throw std::invalid_argument(fmt::format("BulletRobot::SetJointTargets: {}[{}] = {} is invalid", what, i, v[i]));
-  return v;
 }
 
 }  // namespace
 
+struct BulletRobot::ForwardKinematicsScratch {
+  btAlignedObjectArray<btQuaternion> world_to_local;
+  btAlignedObjectArray<btVector3> local_origin;
+};
+
 BulletRobot::BulletRobot(const RobotModel& model, btMultiBodyDynamicsWorld* world, const Pose& X_WRoot)
-    : model_(model), world_(world) {
+    : model_(model),
+      world_(world),
+      fk_scratch_(std::make_unique<ForwardKinematicsScratch>()) {
   if (!world_) throw std::invalid_argument("BulletRobot: world is null");
   const int n = static_cast<int>(model_.joints.size());
   X_LC_.assign(model_.links.size(), Pose::Identity());
@@ -217,17 +223,21 @@ void BulletRobot::SetJointPositions(const std::vector<double>& q) {
     body_->setJointPos(i, btScalar(EffectiveJointPosition(model_, q, i)));
     body_->setJointVel(i, 0);
   }
-  btAlignedObjectArray<btQuaternion> world_to_local;
-  btAlignedObjectArray<btVector3> local_origin;
-  body_->forwardKinematics(world_to_local, local_origin);
-  body_->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
+  body_->forwardKinematics(fk_scratch_->world_to_local, fk_scratch_->local_origin);
+  body_->updateCollisionObjectWorldTransforms(fk_scratch_->world_to_local, fk_scratch_->local_origin);
 }
 
 std::vector<double> BulletRobot::JointPositions() const {
-  std::vector<double> q(model_.joints.size(), 0.0);
+  std::vector<double> q;
+  JointPositions(&q);
+  return q;
+}
+
+void BulletRobot::JointPositions(std::vector<double>* q_out) const {
+  std::vector<double>& q = *q_out;
+  q.assign(model_.joints.size(), 0.0);
   for (std::size_t j = 0; j < q.size(); ++j)
     if (model_.joints[j].type != RobotJoint::kFixed) q[j] = body_->getJointPos(static_cast<int>(j));
-  return q;
 }
 
 std::vector<double> BulletRobot::JointVelocities() const {
@@ -251,11 +261,19 @@ Pose BulletRobot::LinkPose(int link_index) const {
 }
 
 std::vector<double> BulletRobot::GravityCompensation() const {
+  std::vector<double> G;
+  GravityCompensation(&G);
+  return G;
+}
+
+void BulletRobot::GravityCompensation(std::vector<double>* G_out) const {
   const std::size_t nl = model_.links.size();
-  std::vector<Pose> X_WL(nl);
+  std::vector<Pose>& X_WL = X_WL_scratch_;
+  X_WL.resize(nl);
   for (std::size_t k = 0; k < nl; ++k) X_WL[k] = LinkPose(static_cast<int>(k));
   const Vec3 g_W = FromBt(world_->getGravity());
-  std::vector<double> G(model_.joints.size(), 0.0);
+  std::vector<double>& G = *G_out;
+  G.assign(model_.joints.size(), 0.0);
   for (std::size_t k = 1; k < nl; ++k) {
     const RobotLink& link = model_.links[k];
     if (link.mass <= 0) continue;
@@ -273,23 +291,25 @@ std::vector<double> BulletRobot::GravityCompensation() const {
       G[static_cast<std::size_t>(j)] -= generalized;
     }
   }
-  return G;
 }
 
 void BulletRobot::SetJointTargets(const std::vector<double>& q, const std::vector<double>& kp,
                                   const std::vector<double>& kd) {
   const std::size_t n = model_.joints.size();
-  auto new_q = CheckedVector(q, n, "q", false);
-  auto new_kp = CheckedVector(kp, n, "kp", true);
-  auto new_kd = CheckedVector(kd, n, "kd", true);
-  target_q_ = std::move(new_q);
-  kp_ = std::move(new_kp);
-  kd_ = std::move(new_kd);
+  CheckVector(q, n, "q", false);
+  CheckVector(kp, n, "kp", true);
+  CheckVector(kd, n, "kd", true);
+  // Copy-assignment reuses the buffers' capacity (and q may be target_q_ itself: self-assignment).
+  target_q_ = q;
+  kp_ = kp;
+  kd_ = kd;
+  has_targets_ = true;
 }
 
 void BulletRobot::ApplyJointControl() {
-  if (target_q_.empty()) return;
-  const std::vector<double> G = GravityCompensation();
+  if (!has_targets_) return;
+  GravityCompensation(&gravity_torque_);
+  const std::vector<double>& G = gravity_torque_;
   for (std::size_t j = 0; j < model_.joints.size(); ++j) {
     const RobotJoint& joint = model_.joints[j];
     if (joint.type == RobotJoint::kFixed) continue;

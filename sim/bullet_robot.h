@@ -79,6 +79,8 @@ class BulletRobot {
   void SetJointPositions(const std::vector<double>& q);
   /// Current positions from Bullet, one per model joint (0 for fixed joints).
   std::vector<double> JointPositions() const;
+  /// The same into *q (resized; no allocation once it has the capacity), for per-tick callers.
+  void JointPositions(std::vector<double>* q) const;
   /// Current velocities from Bullet, one per model joint (0 for fixed joints), rad/s or m/s.
   std::vector<double> JointVelocities() const;
   /// World pose X_WL of URDF link `link_index` (model.links order), from Bullet's state.
@@ -88,14 +90,19 @@ class BulletRobot {
   /// Sets PD targets (per model joint; entries of fixed and mimic joints ignored): q* (rad or m),
   /// kp (N·m/rad or N/m, ≥ 0), kd (N·m·s/rad or N·s/m, ≥ 0). Gravity compensation is always on
   /// once targets are set. Throws std::invalid_argument on wrong sizes, non-finite or negative
-  /// gains.
+  /// gains (and then keeps the previous targets). Copies into kept buffers: no allocation after
+  /// the first call.
   void SetJointTargets(const std::vector<double>& q, const std::vector<double>& kp, const std::vector<double>& kd);
   /// Adds this step's control torques to the multibody; call before every single physics step
   /// (Bullet clears applied torques after each stepSimulation). No-op until targets are set.
+  /// Allocates nothing (gravity compensation into kept buffers).
   void ApplyJointControl();
   /// The gravity-compensation torques G(q) for the current Bullet state and world gravity, per
   /// model joint (0 for fixed joints): N·m or N.
   std::vector<double> GravityCompensation() const;
+  /// The same into *G (resized; no allocation once it has the capacity). Not thread-safe (uses a
+  /// kept buffer of link poses).
+  void GravityCompensation(std::vector<double>* G) const;
 
  private:
   btCollisionShape* MakeShape(const RobotGeometry& g);
@@ -109,6 +116,12 @@ class BulletRobot {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;
   std::vector<double> target_q_, kp_, kd_;
+  bool has_targets_ = false;
+  // Per-tick scratch, kept so that control and state updates do not allocate.
+  mutable std::vector<Pose> X_WL_scratch_;
+  std::vector<double> gravity_torque_;
+  struct ForwardKinematicsScratch;  // Bullet's arrays for forwardKinematics
+  std::unique_ptr<ForwardKinematicsScratch> fk_scratch_;
 };
 
 }  // namespace hapnav::sim

@@ -49,33 +49,83 @@ struct Evaluation {
   double orientation_error_rad = 0;
 };
 
-class Solver {
+bool IsFinitePose(const Pose& X) { return X.matrix().allFinite(); }
+
+void CheckOption(bool ok, const char* field, double value) {
+  if (!ok) throw std::invalid_argument(fmt::format("SolveIk: IkOptions::{} = {} is out of range", field, value));
+}
+
+void CheckLinkAndFrames(const RobotModel& model, int tool_link, const Pose& X_LT, const Pose& X_WB) {
+  if (tool_link < 0 || static_cast<std::size_t>(tool_link) >= model.links.size())
+    throw std::invalid_argument(fmt::format("SolveIk: tool link index {} is out of range for model '{}' ({} links)",
+                                            tool_link, model.name, model.links.size()));
+  if (!IsFinitePose(X_LT) || !IsFinitePose(X_WB))
+    throw std::invalid_argument("SolveIk: X_LT, X_WB or X_WT_target has a non-finite entry");
+}
+
+void CheckProblem(const RobotModel& model, const Pose& X_WT_target, const std::vector<double>& q_start,
+                  const IkOptions& options) {
+  if (q_start.size() != model.joints.size())
+    throw std::invalid_argument(fmt::format("SolveIk: q_start has {} entries, model '{}' has {} joints",
+                                            q_start.size(), model.name, model.joints.size()));
+  for (std::size_t j = 0; j < model.joints.size(); ++j) {
+    const RobotJoint& joint = model.joints[j];
+    if (IsMovable(joint) && !joint.has_mimic && !std::isfinite(q_start[j]))
+      throw std::invalid_argument(
+          fmt::format("SolveIk: q_start[{}] (joint '{}') is not finite: {}", j, joint.name, q_start[j]));
+  }
+  if (!IsFinitePose(X_WT_target))
+    throw std::invalid_argument("SolveIk: X_LT, X_WB or X_WT_target has a non-finite entry");
+  CheckOption(std::isfinite(options.damping) && options.damping >= 0, "damping", options.damping);
+  CheckOption(std::isfinite(options.position_weight) && options.position_weight >= 0, "position_weight",
+              options.position_weight);
+  CheckOption(std::isfinite(options.orientation_weight) && options.orientation_weight >= 0, "orientation_weight",
+              options.orientation_weight);
+  CheckOption(options.max_iterations >= 0, "max_iterations", options.max_iterations);
+  CheckOption(std::isfinite(options.tolerance_m) && options.tolerance_m >= 0, "tolerance_m", options.tolerance_m);
+  CheckOption(std::isfinite(options.max_step_rad) && options.max_step_rad > 0, "max_step_rad", options.max_step_rad);
+}
+
+}  // namespace
+
+class IkSolver::Impl {
  public:
-  Solver(const RobotModel& model, int tool_link, const Pose& X_LT, const Pose& X_WB, const Pose& X_WT_target,
-         const IkOptions& options)
-      : model_(model), tool_link_(tool_link), X_LT_(X_LT), X_WB_(X_WB), target_(X_WT_target), options_(options) {
+  const RobotModel& model() const { return model_; }
+
+  Impl(const RobotModel& model, int tool_link, const Pose& X_LT, const Pose& X_WB)
+      : model_(model), tool_link_(tool_link), X_LT_(X_LT), X_WB_(X_WB) {
     CollectVariables();
+    const auto n = static_cast<Eigen::Index>(variables_.size());
+    J_.resize(6, n);
+    dq_.resize(n);
+    free_.resize(variables_.size());
   }
 
-  IkResult Solve(std::vector<double> q) const {
+  // The solve; every buffer below keeps its capacity between calls.
+  void Solve(const Pose& X_WT_target, const std::vector<double>& q_start, const IkOptions& options, IkResult* result) {
+    target_ = X_WT_target;
+    options_ = options;
+    std::vector<double>& q = q_;
+    q = q_start;
     for (const Variable& v : variables_) {
       double& qj = q[static_cast<std::size_t>(v.joint)];
       qj = std::clamp(qj, v.lower, v.upper);
     }
-    Evaluation current = Evaluate(q);
-    IkResult result;
+    Evaluation& current = current_;
+    Evaluation& trial = trial_;
+    Evaluate(q, &current);
     int iterations = 0;
     const std::size_t n = variables_.size();
-    Mat6X J(6, static_cast<Eigen::Index>(n));
-    Eigen::VectorXd dq(static_cast<Eigen::Index>(n));
-    std::vector<double> q_trial(q.size());
-    std::vector<bool> free(n);
+    Mat6X& J = J_;
+    Eigen::VectorXd& dq = dq_;
+    std::vector<double>& q_trial = q_trial_;
+    std::vector<char>& free = free_;
 
     while (current.weighted_norm > options_.tolerance_m && iterations < options_.max_iterations && n > 0) {
       Jacobian(current, J);
       // Damped least squares dq = Jᵀ(JJᵀ + λ²I)⁻¹e; a variable resting on a bound that the step
       // would push through is frozen (its column dropped) and the step solved again.
-      std::fill(free.begin(), free.end(), true);
+      std::fill(free.begin(), free.end(), 1);
       for (std::size_t round = 0; round <= n; ++round) {
         Mat6 A = options_.damping * options_.damping * Mat6::Identity();
         for (std::size_t k = 0; k < n; ++k)
@@ -87,7 +137,7 @@ class Solver {
           dq[kk] = free[k] ? J.col(kk).dot(y) : 0.0;
           const double qk = q[static_cast<std::size_t>(variables_[k].joint)];
           if (free[k] && ((qk <= variables_[k].lower && dq[kk] < 0) || (qk >= variables_[k].upper && dq[kk] > 0))) {
-            free[k] = false;
+            free[k] = 0;
             changed = true;
           }
         }
@@ -99,7 +149,6 @@ class Solver {
 
       // Backtrack by halving until the weighted error decreases; stop when it no longer can.
       bool improved = false;
-      Evaluation trial;
       for (int halving = 0; halving < kMaxHalvings && !improved; ++halving, dq *= 0.5) {
         q_trial = q;
         for (std::size_t k = 0; k < n; ++k) {
@@ -107,24 +156,24 @@ class Solver {
           double& qj = q_trial[static_cast<std::size_t>(v.joint)];
           qj = std::clamp(qj + dq[static_cast<Eigen::Index>(k)], v.lower, v.upper);
         }
-        trial = Evaluate(q_trial);
+        Evaluate(q_trial, &trial);
         improved = trial.weighted_norm < current.weighted_norm;
       }
       if (!improved) break;
       ++iterations;
       q.swap(q_trial);
-      current = std::move(trial);
+      std::swap(current, trial);
     }
 
     // Mimic entries carry the value the mimic rule gives them, so that q reads as the robot's state.
     for (std::size_t j = 0; j < model_.joints.size(); ++j)
       if (model_.joints[j].has_mimic) q[j] = EffectiveJointPosition(model_, q, static_cast<int>(j));
-    result.q = std::move(q);
-    result.position_error_m = current.position_error_m;
-    result.orientation_error_rad = current.orientation_error_rad;
-    result.iterations = iterations;
-    result.converged = current.weighted_norm <= options_.tolerance_m;
-    return result;
+    result->q = q;
+    result->position_error_m = current.position_error_m;
+    result->orientation_error_rad = current.orientation_error_rad;
+    result->X_WT = current.X_WT;
+    result->iterations = iterations;
+    result->converged = current.weighted_norm <= options_.tolerance_m;
   }
 
  private:
@@ -168,9 +217,9 @@ class Solver {
     }
   }
 
-  Evaluation Evaluate(const std::vector<double>& q) const {
-    Evaluation e;
-    e.X_WL = LinkPoses(model_, q);
+  void Evaluate(const std::vector<double>& q, Evaluation* out) const {
+    Evaluation& e = *out;
+    LinkPoses(model_, q, &e.X_WL);
     e.X_WT = X_WB_ * e.X_WL[static_cast<std::size_t>(tool_link_)] * X_LT_;
     const Vec3 dp = target_.translation() - e.X_WT.translation();
     const Vec3 dtheta = RotationVector(target_.linear() * e.X_WT.linear().transpose());
@@ -179,7 +228,6 @@ class Solver {
     e.weighted_norm = e.error_weighted.norm();
     e.position_error_m = dp.norm();
     e.orientation_error_rad = dtheta.norm();
-    return e;
   }
 
   // Weighted geometric Jacobian of the tool frame in the world, one column per variable.
@@ -205,46 +253,42 @@ class Solver {
 
   const RobotModel& model_;
   const int tool_link_;
-  const Pose X_LT_, X_WB_, target_;
-  const IkOptions options_;
+  const Pose X_LT_, X_WB_;
+  Pose target_ = Pose::Identity();
+  IkOptions options_;
   std::vector<int> chain_;                  // movable joints between the root and the tool link
   std::vector<int> column_of_chain_joint_;  // their variable (the master for a mimic)
   std::vector<Variable> variables_;         // in joint order
+  // Workspace, kept between solves.
+  std::vector<double> q_, q_trial_;
+  Evaluation current_, trial_;
+  Mat6X J_;
+  Eigen::VectorXd dq_;
+  std::vector<char> free_;
 };
 
-bool IsFinitePose(const Pose& X) { return X.matrix().allFinite(); }
-
-void CheckOption(bool ok, const char* field, double value) {
-  if (!ok) throw std::invalid_argument(fmt::format("SolveIk: IkOptions::{} = {} is out of range", field, value));
+IkSolver::IkSolver(const RobotModel& model, int tool_link, const Pose& X_LT, const Pose& X_WB) {
+  CheckLinkAndFrames(model, tool_link, X_LT, X_WB);
+  impl_ = std::make_unique<Impl>(model, tool_link, X_LT, X_WB);
 }
 
-}  // namespace
+IkSolver::~IkSolver() = default;
+
+const IkResult& IkSolver::Solve(const Pose& X_WT_target, const std::vector<double>& q_start, const IkOptions& options,
+                                IkResult* result) {
+  CheckProblem(impl_->model(), X_WT_target, q_start, options);
+  impl_->Solve(X_WT_target, q_start, options, result);
+  return *result;
+}
 
 IkResult SolveIk(const RobotModel& model, int tool_link, const haptics::Pose& X_LT, const haptics::Pose& X_WB,
                  const haptics::Pose& X_WT_target, const std::vector<double>& q_start, const IkOptions& options) {
-  if (tool_link < 0 || static_cast<std::size_t>(tool_link) >= model.links.size())
-    throw std::invalid_argument(fmt::format("SolveIk: tool link index {} is out of range for model '{}' ({} links)",
-                                            tool_link, model.name, model.links.size()));
-  if (q_start.size() != model.joints.size())
-    throw std::invalid_argument(fmt::format("SolveIk: q_start has {} entries, model '{}' has {} joints",
-                                            q_start.size(), model.name, model.joints.size()));
-  for (std::size_t j = 0; j < model.joints.size(); ++j) {
-    const RobotJoint& joint = model.joints[j];
-    if (IsMovable(joint) && !joint.has_mimic && !std::isfinite(q_start[j]))
-      throw std::invalid_argument(
-          fmt::format("SolveIk: q_start[{}] (joint '{}') is not finite: {}", j, joint.name, q_start[j]));
-  }
-  if (!IsFinitePose(X_LT) || !IsFinitePose(X_WB) || !IsFinitePose(X_WT_target))
-    throw std::invalid_argument("SolveIk: X_LT, X_WB or X_WT_target has a non-finite entry");
-  CheckOption(std::isfinite(options.damping) && options.damping >= 0, "damping", options.damping);
-  CheckOption(std::isfinite(options.position_weight) && options.position_weight >= 0, "position_weight",
-              options.position_weight);
-  CheckOption(std::isfinite(options.orientation_weight) && options.orientation_weight >= 0, "orientation_weight",
-              options.orientation_weight);
-  CheckOption(options.max_iterations >= 0, "max_iterations", options.max_iterations);
-  CheckOption(std::isfinite(options.tolerance_m) && options.tolerance_m >= 0, "tolerance_m", options.tolerance_m);
-  CheckOption(std::isfinite(options.max_step_rad) && options.max_step_rad > 0, "max_step_rad", options.max_step_rad);
-  return Solver(model, tool_link, X_LT, X_WB, X_WT_target, options).Solve(q_start);
+  CheckLinkAndFrames(model, tool_link, X_LT, X_WB);
+  CheckProblem(model, X_WT_target, q_start, options);
+  IkSolver solver(model, tool_link, X_LT, X_WB);
+  IkResult result;
+  solver.Solve(X_WT_target, q_start, options, &result);
+  return result;
 }
 
 }  // namespace hapnav::sim

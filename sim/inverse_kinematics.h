@@ -1,8 +1,10 @@
 #pragma once
 // Cartesian tool targets → joint positions: damped least squares on the robot's geometric
-// Jacobian (DESIGN §2: "inverse kinematics and joint control"). Not on the 1 kHz haptic path: it
-// allocates, and a 6-DoF solve from a nearby start takes a few microseconds.
+// Jacobian (DESIGN §2: "inverse kinematics and joint control"). Not on the 1 kHz haptic path, but
+// on the slave's per-tick path: IkSolver keeps its workspace, so a solve allocates nothing once
+// warmed up; SolveIk is the one-shot form (it builds a solver and allocates).
 
+#include <memory>
 #include <vector>
 
 #include "sim/robot_model.h"
@@ -31,6 +33,7 @@ struct IkResult {
   std::vector<double> q;
   double position_error_m = 0.0;       ///< |p_target − p_T| at the returned q, m
   double orientation_error_rad = 0.0;  ///< angle of R_target · R_Tᵀ at the returned q, rad in [0, π]
+  haptics::Pose X_WT = haptics::Pose::Identity();  ///< tool pose at the returned q (forward kinematics)
   int iterations = 0;                  ///< accepted steps
   bool converged = false;              ///< the weighted task error is ≤ options.tolerance_m
 };
@@ -54,5 +57,28 @@ struct IkResult {
 /// movable non-mimic joint, a non-finite pose, or an option out of its range.
 IkResult SolveIk(const RobotModel& model, int tool_link, const haptics::Pose& X_LT, const haptics::Pose& X_WB,
                  const haptics::Pose& X_WT_target, const std::vector<double>& q_start, const IkOptions& options = {});
+
+/// SolveIk for one robot, tool link, X_LT and X_WB, solved again and again (one target per tick):
+/// the chain, its variables and bounds are found once, and the iterates, link poses, Jacobian and
+/// result live in buffers kept between calls, so Solve allocates nothing after its first call.
+/// Same method and the same bits as SolveIk. `model` must outlive the solver. Not thread-safe.
+class IkSolver {
+ public:
+  /// Throws std::invalid_argument as SolveIk does for a bad link index or a non-finite X_LT / X_WB.
+  IkSolver(const RobotModel& model, int tool_link, const haptics::Pose& X_LT, const haptics::Pose& X_WB);
+  ~IkSolver();
+  IkSolver(const IkSolver&) = delete;
+  IkSolver& operator=(const IkSolver&) = delete;
+
+  /// Solves toward X_WT_target from q_start into *result (q_start may be result->q);
+  /// returns *result. Throws std::invalid_argument as SolveIk does for q_start, the target or the
+  /// options.
+  const IkResult& Solve(const haptics::Pose& X_WT_target, const std::vector<double>& q_start,
+                        const IkOptions& options, IkResult* result);
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace hapnav::sim

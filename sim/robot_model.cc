@@ -293,10 +293,18 @@ double EffectiveJointPosition(const RobotModel& model, const std::vector<double>
 }
 
 std::vector<Pose> LinkPoses(const RobotModel& model, const std::vector<double>& q) {
+  std::vector<Pose> X_WL;
+  LinkPoses(model, q, &X_WL);
+  return X_WL;
+}
+
+void LinkPoses(const RobotModel& model, const std::vector<double>& q, std::vector<Pose>* X_WL_out) {
   if (q.size() != model.joints.size())
     throw std::invalid_argument(
         fmt::format("LinkPoses: q has {} entries, model '{}' has {} joints", q.size(), model.name, model.joints.size()));
-  std::vector<Pose> X_WL(model.links.size(), Pose::Identity());
+  std::vector<Pose>& X_WL = *X_WL_out;
+  X_WL.resize(model.links.size());
+  X_WL[0] = Pose::Identity();  // the root; every other link is written below (depth-first order)
   for (std::size_t j = 0; j < model.joints.size(); ++j) {
     const RobotJoint& joint = model.joints[j];
     const double qj = EffectiveJointPosition(model, q, static_cast<int>(j));
@@ -308,7 +316,6 @@ std::vector<Pose> LinkPoses(const RobotModel& model, const std::vector<double>& 
     X_WL[static_cast<std::size_t>(joint.child_link)] =
         X_WL[static_cast<std::size_t>(joint.parent_link)] * joint.X_PJ * X_JC;
   }
-  return X_WL;
 }
 
 }  // namespace hapnav::sim

@@ -98,6 +98,9 @@ RobotModel LoadRobotModel(const std::filesystem::path& urdf,
 /// multiplier · q[master] + offset). Limits are not enforced. Throws std::invalid_argument when
 /// q.size() != model.joints.size() or an entry used is not finite.
 std::vector<Pose> LinkPoses(const RobotModel& model, const std::vector<double>& q);
+/// LinkPoses into `X_WL` (resized to model.links.size(); no allocation once it has that
+/// capacity), for per-tick callers. Same results, bit for bit, and the same throws.
+void LinkPoses(const RobotModel& model, const std::vector<double>& q, std::vector<Pose>* X_WL);
 
 /// The joint displacement of joint `j` for the configuration q (mimic rule applied, 0 for fixed).
 double EffectiveJointPosition(const RobotModel& model, const std::vector<double>& q, int j);

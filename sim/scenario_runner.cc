@@ -76,7 +76,18 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   const std::vector<ForceModelKind> kinds =
       s.models.empty() ? std::vector<ForceModelKind>(haptics::AllForceModels().begin(), haptics::AllForceModels().end())
                        : s.models;
+  // Models that read the same satellites (haptics::SameReadings) are evaluated once per tick:
+  // reads_from[i] is the earlier model whose readings model i rescales, or i itself.
+  std::vector<std::size_t> reads_from;
   for (ForceModelKind kind : kinds) {
+    std::size_t from = models.size();
+    for (std::size_t j = 0; j < models.size(); ++j) {
+      if (reads_from[j] == j && haptics::SameReadings(kinds[j], kind)) {
+        from = j;
+        break;
+      }
+    }
+    reads_from.push_back(from);
     models.push_back(haptics::MakeForceModel(kind, s.haptics));
     out.models.push_back(ModelRun{kind, {}, {}});
   }
@@ -103,7 +114,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
     const Pose X_WT = slave.ToolPose();
     TickRecord rec;
     rec.t_s = slave.time_s();
-    rec.q = slave.robot().JointPositions();
+    slave.robot().JointPositions(&rec.q);
     rec.target_W = target;
     rec.tip_W = X_WT.translation();
     rec.R_WT = X_WT.linear();
@@ -111,7 +122,10 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
     rec.tool_distance_m = tool_distance(X_WT, w.field);
     rec.penetration_m.resize(static_cast<std::size_t>(slave.tissue_count()));
     for (int id = 0; id < slave.tissue_count(); ++id) rec.penetration_m[static_cast<std::size_t>(id)] = slave.CurrentPenetration(id);
-    for (std::size_t i = 0; i < models.size(); ++i) out.models[i].results.push_back(models[i].Evaluate(X_WT, w.field));
+    for (std::size_t i = 0; i < models.size(); ++i) {
+      out.models[i].results.push_back(reads_from[i] == i ? models[i].Evaluate(X_WT, w.field)
+                                                         : models[i].FromReadings(out.models[reads_from[i]].results.back()));
+    }
     out.tracking.max_m = std::max(out.tracking.max_m, rec.tracking_error_m);
     sum_sq += rec.tracking_error_m * rec.tracking_error_m;
     out.ticks.push_back(std::move(rec));

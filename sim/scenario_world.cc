@@ -194,7 +194,8 @@ Pose ToolTargetPose(const Vec3& p_W, const Vec3& z_W, const Vec3& x_hint_W) {
 }
 
 ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3& tool_axis_W, const std::string& where)
-    : world_(world) {
+    : world_(world),
+      ik_(world.model, world.tool_link, world.slave->config().X_LT, world.slave->config().X_WB) {
   const RobotModel& model = world.model;
   const SlaveWorldConfig& c = world.slave->config();
   IkOptions first;
@@ -227,6 +228,8 @@ ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3
         where, best.position_error_m * 1e3, best.orientation_error_rad));
   }
   q_ik_ = best.q;
+  X_solution_ = ToolPoseAt(world, q_ik_);
+  solution_.q.reserve(q_ik_.size());
   q_cmd_.resize(q_ik_.size());
   world.slave->robot().SetJointPositions(q_ik_);
   world.PlaceTissue(0.0);
@@ -234,18 +237,15 @@ ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3
   CriticallyDampedGains(model, q_ik_, kControlOmega, &kp_, &kd_);
 }
 
-Pose ArmTracker::SolutionToolPose() const { return ToolPoseAt(world_, q_ik_); }
-
 double ArmTracker::Track(const Vec3& p_W, const Vec3& z_W) {
-  const SlaveWorldConfig& c = world_.slave->config();
-  const Pose X_prev = SolutionToolPose();
-  const IkResult ik = SolveIk(world_.model, world_.tool_link, c.X_LT, c.X_WB,
-                              ToolTargetPose(p_W, z_W, X_prev.linear().col(0)), q_ik_);
+  const IkResult& ik =
+      ik_.Solve(ToolTargetPose(p_W, z_W, X_solution_.linear().col(0)), q_ik_, IkOptions{}, &solution_);
   for (std::size_t j = 0; j < q_cmd_.size(); ++j) {
     const double qdot = (ik.q[j] - q_ik_[j]) / SlaveWorld::kStepS;
     q_cmd_[j] = ik.q[j] + (kp_[j] > 0 ? kd_[j] / kp_[j] * qdot : 0.0);
   }
   q_ik_ = ik.q;
+  X_solution_ = ik.X_WT;
   world_.slave->robot().SetJointTargets(q_cmd_, kp_, kd_);
   return ik.position_error_m;
 }

@@ -36,6 +36,7 @@
 #include "haptics/moving_field.h"
 #include "haptics/satellite_layout.h"
 #include "haptics/untouchable_field.h"
+#include "sim/inverse_kinematics.h"
 #include "sim/robot_model.h"
 #include "sim/scenario.h"
 #include "sim/slave_world.h"
@@ -78,6 +79,8 @@ std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& scenario);
 haptics::Pose ToolTargetPose(const haptics::Vec3& p_W, const haptics::Vec3& z_W, const haptics::Vec3& x_hint_W);
 
 /// Drives the arm of a ScenarioWorld toward tool targets, one tick at a time (see the file comment).
+/// Track allocates nothing once warmed up (its IK solver and joint vectors keep their buffers;
+/// tests/sim/slave_tick_alloc_test.cc).
 class ArmTracker {
  public:
   /// Finds q0 for the tool tip at `first_tip_W` with the tool along `tool_axis_W`, sets the arm
@@ -89,11 +92,14 @@ class ArmTracker {
   /// the joint targets for the next SlaveWorld::Step. Returns the IK's position error, m.
   double Track(const haptics::Vec3& p_W, const haptics::Vec3& z_W);
   /// The tool pose of the last IK solution (forward kinematics, not Bullet's state).
-  haptics::Pose SolutionToolPose() const;
+  const haptics::Pose& SolutionToolPose() const { return X_solution_; }
   const std::vector<double>& solution() const { return q_ik_; }
 
  private:
   ScenarioWorld& world_;
+  IkSolver ik_;
+  IkResult solution_;  // the last IK solution (q and its tool pose)
+  haptics::Pose X_solution_ = haptics::Pose::Identity();
   std::vector<double> q_ik_, q_cmd_, kp_, kd_;
 };
 

@@ -111,6 +111,7 @@ SlaveWorld::SlaveWorld(const RobotModel& model, const SlaveWorldConfig& config, 
     world_->addCollisionObject(object.get(), kSatelliteGroup, 0);
     satellite_objects_.push_back(std::move(object));
   }
+  events_.reserve(kReservedContactEvents);
   PlaceToolObjects();
 }
 
@@ -194,9 +195,14 @@ Pose SlaveWorld::ToolObjectPose() const { return FromBt(tool_object_->getWorldTr
 
 std::vector<haptics::Vec3> SlaveWorld::SatellitePositions() const {
   std::vector<haptics::Vec3> p_W;
-  p_W.reserve(satellite_objects_.size());
-  for (const auto& s : satellite_objects_) p_W.push_back(FromBt(s->getWorldTransform().getOrigin()));
+  SatellitePositions(&p_W);
   return p_W;
+}
+
+void SlaveWorld::SatellitePositions(std::vector<haptics::Vec3>* p_W) const {
+  p_W->resize(satellite_objects_.size());
+  for (std::size_t i = 0; i < satellite_objects_.size(); ++i)
+    (*p_W)[i] = FromBt(satellite_objects_[i]->getWorldTransform().getOrigin());
 }
 
 void SlaveWorld::PlaceToolObjects() {

@@ -39,6 +39,7 @@
 //    a static collision object; SetTissuePose makes it kinematic (CF_KINEMATIC_OBJECT, never
 //    deactivated) and moves it. Concave meshes may not be dynamic in Bullet, and need not be.
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -88,6 +89,8 @@ class SlaveWorld {
   static constexpr int kTissueGroup = 64;         ///< collision filter groups (custom bits)
   static constexpr int kToolGroup = 128;
   static constexpr int kSatelliteGroup = 256;
+  /// Contact events reserved at construction, so that opening one does not allocate.
+  static constexpr std::size_t kReservedContactEvents = 1024;
 
   /// Builds the world, the robot (BulletRobot of `model` at config.X_WB), the tool object and
   /// one sphere per satellite of `satellites` (positions in T), all placed at the robot's
@@ -125,6 +128,9 @@ class SlaveWorld {
 
   /// One 1 ms tick: ApplyJointControl, one Bullet step, then the tool object and satellite
   /// spheres are moved to ToolPose() and the contact monitor reads every tissue at the new time.
+  /// Allocates nothing (tests/sim/slave_tick_alloc_test.cc), except that opening more than
+  /// kReservedContactEvents contact events grows contacts(), and an event copies its tissue's
+  /// name (a heap copy only for names longer than the library's short-string buffer).
   void Step();
   /// Moves the tool and satellite objects to the current ToolPose() and re-reads contacts at the
   /// current time without stepping (after robot().SetJointPositions or SetTissuePose).
@@ -140,6 +146,8 @@ class SlaveWorld {
   Pose ToolPose() const;
   /// World positions of the satellite spheres as Bullet holds them (float), in layout order.
   std::vector<haptics::Vec3> SatellitePositions() const;
+  /// The same into *p_W (resized; no allocation once it has the capacity), for per-tick callers.
+  void SatellitePositions(std::vector<haptics::Vec3>* p_W) const;
   /// The pose of the tool's collision object as Bullet holds it: X_WT · (0, 0, L/2) (the
   /// shape's centre).
   Pose ToolObjectPose() const;
