@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
+#include <ctime>
 #include <memory>
 #include <string>
 
@@ -41,6 +42,36 @@ void BM_ScenarioRun(benchmark::State& state) {
                  (setup_only ? ", setup and one tick" : ", whole run"));
 }
 BENCHMARK(BM_ScenarioRun)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Unit(benchmark::kMillisecond)->Iterations(3);
+
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// The run's 1 kHz loop alone, without setup and metrics: CPU time from the first progress report
+// (after n/100 ticks) to the last (tick n), per tick. Reported as manual time; x_real_time is
+// 1 ms over it.
+void BM_ScenarioTickLoop(benchmark::State& state) {
+  sim::Scenario s = sim::LoadScenario(kScenario);
+  if (state.range(0) == 1) s.models = {haptics::ForceModelKind::kMaxNormal};
+  double per_tick = 0.0;
+  for (auto _ : state) {
+    double first_t = -1.0, first_fraction = 0.0, last_t = 0.0;
+    const sim::RunOutput out = sim::RunScenario(s, [&](double fraction) {
+      const double now = ProcessCpuSeconds();
+      if (first_t < 0) first_t = now, first_fraction = fraction;
+      last_t = now;
+    });
+    const double ticks = (1.0 - first_fraction) * static_cast<double>(out.ticks.size());
+    per_tick = (last_t - first_t) / ticks;
+    state.SetIterationTime(per_tick);
+  }
+  state.counters["x_real_time"] = sim::SlaveWorld::kStepS / per_tick;
+  state.SetLabel(std::string(state.range(0) == 1 ? "max_normal only" : "all seven models") +
+                 ", CPU time per tick of the run's loop");
+}
+BENCHMARK(BM_ScenarioTickLoop)->Arg(0)->Arg(1)->UseManualTime()->Unit(benchmark::kMicrosecond)->Iterations(3);
 
 // The same world as the run builds (arm, tool, satellites, the six tissue meshes), stepped by
 // Bullet alone: joint control and one stepSimulation per tick, no contact monitor, no haptics.
