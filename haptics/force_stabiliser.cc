@@ -2,17 +2,15 @@
 
 #include <cmath>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
+
+#include "haptics/config_check.h"
 
 namespace hapnav::haptics {
 namespace {
 
 void Require(bool ok, std::string_view field, std::string_view rule, double value) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "ForceStabiliserConfig: " << field << " must be " << rule << ", got " << value;
-  throw std::invalid_argument(msg.str());
+  RequireField(ok, "ForceStabiliserConfig", field, rule, value);
 }
 
 bool Positive(double v) { return std::isfinite(v) && v > 0.0; }

@@ -2,17 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include "haptics/config_check.h"
 
 namespace hapnav::haptics {
 namespace {
 
 void Require(bool ok, std::string_view field, std::string_view rule, double value) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "PassivityObserverConfig: " << field << " must be " << rule << ", got " << value;
-  throw std::invalid_argument(msg.str());
+  RequireField(ok, "PassivityObserverConfig", field, rule, value);
 }
 
 }  // namespace

@@ -1,19 +1,17 @@
 #include "sim/teleop_channel.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+
+#include "haptics/config_check.h"
 
 namespace hapnav::sim {
 namespace {
 
 void RequireChannel(bool ok, std::string_view field, std::string_view rule, double value) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "TeleopChannelConfig: " << field << " must be " << rule << ", got " << value;
-  throw std::invalid_argument(msg.str());
+  haptics::RequireField(ok, "TeleopChannelConfig", field, rule, value);
 }
 
 // Seconds → whole periods, rounded up with a tolerance of 1e-9 period (0.005 s at 1 ms is 5).
