@@ -132,10 +132,11 @@ StudySpec LoadStudy(const fs::path& file) {
   }
   s.loop.link.mapping.motion_scale = kDefaultMotionScale;
   if (root.Has("teleop")) ReadTeleop(root.Map("teleop"), &s.loop);
-  // The passivity controller's damping bound (docs/teleop.md): about m/T with the hand's mass.
+  if (root.Has("population")) ReadPopulation(root.Map("population"), &s.population);
+  // The passivity controller's damping bound (docs/teleop.md): about m/T with the hand's mass
+  // (the population's mean, as the file sets it).
   s.loop.link.passivity.max_damping_N_s_per_m =
       (s.loop.device.profile.handle_mass_kg + s.population.hand_mass_kg.mean) / s.loop.link.period_s;
-  if (root.Has("population")) ReadPopulation(root.Map("population"), &s.population);
   try {
     s.population.Validate();
     s.loop.Validate();
