@@ -95,6 +95,9 @@ class UnionField final : public DistanceField {
   FieldSample Evaluate(const Vec3& p_W) const noexcept override;
   /// The largest member bound (a minimum of L-Lipschitz functions is L-Lipschitz).
   double lipschitz_bound() const noexcept override { return lipschitz_; }
+  /// The members, in order.
+  int part_count() const noexcept override { return static_cast<int>(members_.size()); }
+  const DistanceField& part(int k) const noexcept override { return *members_[k]; }
   std::size_t size() const { return members_.size(); }
 
  private:

@@ -37,6 +37,12 @@ class DistanceField {
   /// sampled field's box φ is a lower bound ≥ its padding instead, which no force rule needs to
   /// link to the inside).
   virtual double lipschitz_bound() const noexcept { return 1.0; }
+  /// A field that is a union — φ the pointwise minimum over parts — lists its parts, so that a
+  /// caller minimising φ over many points (ToolSurfaceDistance) can bound and skip each part on
+  /// its own, with that part's Lipschitz bound. Every field is one part of itself by default;
+  /// an empty union has no part. part(k) for 0 ≤ k < part_count().
+  virtual int part_count() const noexcept { return 1; }
+  virtual const DistanceField& part(int /*k*/) const noexcept { return *this; }
 };
 
 }  // namespace hapnav::haptics

@@ -42,7 +42,6 @@ ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
     std::size_t nearest = 0;
     for (std::size_t r = 0; r < ref_count; ++r)
       if ((p - refs_T_[r]).norm() < (p - refs_T_[nearest]).norm()) nearest = r;
-    for (std::size_t r = 0; r < ref_count; ++r) reach_.push_back((p - refs_T_[r]).norm());
     cover_[nearest] = std::max(cover_[nearest], (p - refs_T_[nearest]).norm());
     nearest_of[i] = nearest;
     ++members[nearest];
@@ -56,12 +55,12 @@ ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
     const std::size_t lo = r > 0 ? r - 1 : r, hi = r + 1 < ref_count ? r + 1 : r;
     const Vec3& p = points_T_[i];
     cluster_points_[next[r]++] = ClusterPoint{p, {(p - refs_T_[lo]).norm(), (p - refs_T_[r]).norm(), (p - refs_T_[hi]).norm()}};
-    points_near_.push_back(cluster_points_[next[r] - 1]);
   }
-  cluster_of_ = nearest_of;
   cluster_low_.resize(ref_count);
-  phi_ref_.resize(ref_count);
+  cluster_order_.resize(ref_count);
+  phi_ref_.resize(kSortedParts * ref_count);
   have_ref_.resize(ref_count);
+  point_bound_.resize(*std::max_element(members.begin(), members.end()));
   // The coarse-to-fine tree: a complete binary tree stored heap-style, each node halving its
   // range of clusters; a node's reference is the middle one of its range.
   std::size_t capacity = 1;
@@ -86,44 +85,87 @@ ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
   }
 }
 
-inline double ToolSurfaceDistance::Bound(const ClusterPoint& p, std::size_t r, double lipschitz) const {
+inline double ToolSurfaceDistance::Bound(const ClusterPoint& p, std::size_t r, double lipschitz,
+                                         const double* phi_ref) const {
   const std::size_t lo = r > 0 ? r - 1 : r, hi = r + 1 < refs_T_.size() ? r + 1 : r;
-  return std::max(std::max(phi_ref_[lo] - lipschitz * p.reach[0], phi_ref_[r] - lipschitz * p.reach[1]),
-                  phi_ref_[hi] - lipschitz * p.reach[2]);
+  return std::max(std::max(phi_ref[lo] - lipschitz * p.reach[0], phi_ref[r] - lipschitz * p.reach[1]),
+                  phi_ref[hi] - lipschitz * p.reach[2]);
 }
 
-double ToolSurfaceDistance::FullBound(std::size_t i, double lipschitz) const {
+void ToolSurfaceDistance::ReadReferences(const Pose& X_WT, const DistanceField& field, double* phi_ref) const {
+  for (std::size_t r = 0; r < refs_T_.size(); ++r) phi_ref[r] = field.Phi(X_WT * refs_T_[r]);
+}
+
+double ToolSurfaceDistance::MinOverPart(const Pose& X_WT, const DistanceField& part, const double* phi_ref,
+                                        double best) const {
+  const double lipschitz = part.lipschitz_bound();
   const std::size_t refs = refs_T_.size();
-  double b = -std::numeric_limits<double>::infinity();
-  for (std::size_t r = 0; r < refs; ++r) b = std::max(b, phi_ref_[r] - lipschitz * reach_[i * refs + r]);
-  return b;
+  for (std::size_t r = 0; r < refs; ++r) {
+    cluster_low_[r] = phi_ref[r] - lipschitz * cover_[r];
+    // Insertion by increasing bound; ties keep the axis order.
+    std::size_t at = r;
+    while (at > 0 && cluster_low_[cluster_order_[at - 1]] > cluster_low_[r]) {
+      cluster_order_[at] = cluster_order_[at - 1];
+      --at;
+    }
+    cluster_order_[at] = r;
+  }
+  for (std::size_t n = 0; n < refs; ++n) {
+    const std::size_t r = cluster_order_[n];
+    if (!(cluster_low_[r] < best)) break;  // this cluster and every later one
+    const std::size_t begin = cluster_begin_[r], count = cluster_begin_[r + 1] - begin;
+    // The point of least bound first: it is the likeliest minimiser, and a low minimum early
+    // rules out more of the rest.
+    std::size_t seed = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      point_bound_[i] = Bound(cluster_points_[begin + i], r, lipschitz, phi_ref);
+      if (point_bound_[i] < point_bound_[seed]) seed = i;
+    }
+    if (count == 0 || !(point_bound_[seed] < best)) continue;
+    best = std::min(best, part.Phi(X_WT * cluster_points_[begin + seed].p_T));
+    for (std::size_t i = 0; i < count; ++i) {
+      if (i == seed || !(point_bound_[i] < best)) continue;
+      best = std::min(best, part.Phi(X_WT * cluster_points_[begin + i].p_T));
+    }
+  }
+  return best;
 }
 
 double ToolSurfaceDistance::operator()(const Pose& X_WT, const DistanceField& field) const {
-  const double lipschitz = field.lipschitz_bound();
+  if (!X_WT.matrix().allFinite()) return std::numeric_limits<double>::quiet_NaN();
   const std::size_t refs = refs_T_.size();
-  for (std::size_t r = 0; r < refs; ++r) {
-    phi_ref_[r] = field.Phi(X_WT * refs_T_[r]);
-    cluster_low_[r] = phi_ref_[r] - lipschitz * cover_[r];
+  const int parts = field.part_count();
+  const int sorted = std::min(parts, kSortedParts);
+  // Each part's references and its least cluster bound, a lower bound of its φ over the sample.
+  std::array<double, kSortedParts> part_low{};
+  std::array<int, kSortedParts> part_order{};
+  for (int k = 0; k < sorted; ++k) {
+    const DistanceField& part = field.part(k);
+    double* phi_ref = &phi_ref_[static_cast<std::size_t>(k) * refs];
+    ReadReferences(X_WT, part, phi_ref);
+    const double lipschitz = part.lipschitz_bound();
+    double low = std::numeric_limits<double>::infinity();
+    for (std::size_t r = 0; r < refs; ++r) low = std::min(low, phi_ref[r] - lipschitz * cover_[r]);
+    int at = k;
+    while (at > 0 && part_low[at - 1] > low) {
+      part_low[at] = part_low[at - 1];
+      part_order[at] = part_order[at - 1];
+      --at;
+    }
+    part_low[at] = low;
+    part_order[at] = k;
   }
-  // A lower bound of FullBound(i) (the same terms, fewer of them or with a larger reach), exact
-  // in floating point too, so `low ≥ x` implies FullBound(i) ≥ x.
-  auto low = [&](std::size_t i) {
-    return std::max(cluster_low_[cluster_of_[i]], Bound(points_near_[i], cluster_of_[i], lipschitz));
-  };
-  // Start from the point of least full bound (the first such point).
-  std::size_t first = 0;
-  double first_bound = FullBound(0, lipschitz);
-  for (std::size_t i = 1; i < points_T_.size(); ++i) {
-    if (!(cluster_low_[cluster_of_[i]] < first_bound) || !(low(i) < first_bound)) continue;
-    const double b = FullBound(i, lipschitz);
-    if (b < first_bound) first = i, first_bound = b;
+  double best = std::numeric_limits<double>::infinity();
+  for (int n = 0; n < sorted; ++n) {
+    if (!(part_low[n] < best)) break;  // this part and every later one
+    const int k = part_order[n];
+    best = MinOverPart(X_WT, field.part(k), &phi_ref_[static_cast<std::size_t>(k) * refs], best);
   }
-  double best = field.Phi(X_WT * points_T_[first]);
-  for (std::size_t i = 0; i < points_T_.size(); ++i) {
-    if (i == first || !(cluster_low_[cluster_of_[i]] < best) || !(low(i) < best) || !(FullBound(i, lipschitz) < best))
-      continue;
-    best = std::min(best, field.Phi(X_WT * points_T_[i]));
+  // Parts beyond the kept ones, in their order (their references overwrite the first slot).
+  for (int k = sorted; k < parts; ++k) {
+    const DistanceField& part = field.part(k);
+    ReadReferences(X_WT, part, phi_ref_.data());
+    best = MinOverPart(X_WT, part, phi_ref_.data(), best);
   }
   return best;
 }
@@ -159,7 +201,7 @@ double ToolSurfaceDistance::Depth(const Pose& X_WT, const DistanceField& field) 
     phi_ref(r + 1 < refs ? r + 1 : r);
     if (!(phi_ref_[r] - lipschitz * cover_[r] < best)) continue;
     for (std::size_t i = cluster_begin_[r]; i < cluster_begin_[r + 1]; ++i) {
-      if (!(Bound(cluster_points_[i], r, lipschitz) < best)) continue;
+      if (!(Bound(cluster_points_[i], r, lipschitz, phi_ref_.data()) < best)) continue;
       best = std::min(best, field.Phi(X_WT * cluster_points_[i].p_T));
     }
   }

@@ -16,21 +16,27 @@ namespace hapnav::haptics {
 /// cylinder, 64 points on each rim circle (a flat-ended tool's deepest point in a locally flat
 /// surface lies on a rim or on a whole face; with 64 points per rim the sampled depth misses it by
 /// at most r·(1 − cos(π/64)) ≈ 1.2e-3·r, i.e. 1.2 µm for r = 1 mm). The sample's spacing bounds the
-/// error elsewhere. Exact culling: φ is L-Lipschitz (DistanceField::lipschitz_bound), so φ(p) ≥ φ(ref) − L·|p − ref| for reference
-/// points on the axis; points whose bound cannot lower the minimum are skipped (same result).
-/// The sample is grouped by its nearest reference point r (cluster r, radius cover_r). The bound
-/// over all references is computed only for points that the cheaper bounds below it — the
-/// cluster's φ(ref_r) − L·cover_r, then the references r − 1, r, r + 1 alone — cannot rule out;
-/// so every skip and every reading is the one the full bound gives, in the same order, and the
-/// result is the same bits at a small fraction of the bound arithmetic. (Beyond a sampled field's
-/// padding φ is a lower bound that drops at the sample box's border, where the Lipschitz bound
-/// need not hold; deciding exactly as the full bound does keeps the reading there unchanged.)
-/// Keeps scratch buffers, so calls do not allocate after the first; not thread-safe.
+/// error elsewhere.
+///
+/// Exact culling: φ is L-Lipschitz (DistanceField::lipschitz_bound), so φ(p) ≥ φ(ref) − L·|p − ref|
+/// for reference points on the axis. The sample is grouped by its nearest reference r (cluster r,
+/// radius cover_r); a cluster whose bound φ(ref_r) − L·cover_r cannot go below the least φ read so
+/// far is skipped whole, and inside a cluster a point is read only if its bound from the
+/// references r − 1, r, r + 1 is below it. A union field (UntouchableField: the marked objects) is
+/// taken part by part (DistanceField::part), each with its own L, nearest part first, and within a
+/// part the clusters are taken in increasing bound, each starting from its point of least bound:
+/// the tool's nearest stretch of the nearest object sets a low minimum at once, and far objects
+/// and stretches cost their reference readings only. Skipping a point only when its bound is not
+/// below the minimum gives the brute-force minimum over the sample wherever the Lipschitz bounds
+/// hold — inside every field's sample box; beyond a sampled field's padding φ is a lower bound
+/// there (DistanceField's contract), and so is the result.
+/// Keeps scratch buffers sized at construction, so calls do not allocate; not thread-safe.
 class ToolSurfaceDistance {
  public:
   /// Throws std::invalid_argument for an invalid tool (ValidateToolShape).
   explicit ToolSurfaceDistance(const ToolShape& tool);
-  /// Signed distance, m, with the tool at X_WT in the field's world frame.
+  /// Signed distance, m, with the tool at X_WT in the field's world frame: the minimum of φ over
+  /// the sample; +∞ for the empty region, NaN for a non-finite pose.
   double operator()(const Pose& X_WT, const DistanceField& field) const;
   /// Depth of the tool in the region, max(0, −min φ), m: the same sample, but the points that
   /// cannot be inside (Lipschitz bound ≥ 0) are skipped. The references are read coarse to fine:
@@ -42,23 +48,28 @@ class ToolSurfaceDistance {
   const std::vector<Vec3>& points_T() const { return points_T_; }
 
  private:
-  // A point of the sample, grouped by its nearest reference point, with its distances to the
+  // Parts of a union whose references are kept and sorted by distance; later parts are taken
+  // in their own order (still exact, only slower).
+  static constexpr int kSortedParts = 16;
+
+  // A point of the sample, grouped by its nearest reference point r, with its distances to the
   // references r − 1, r, r + 1 (a missing neighbour repeats r).
   struct ClusterPoint {
     Vec3 p_T;
     std::array<double, 3> reach;
   };
-  // The greatest of the three bounds φ(ref) − L·|p − ref| of cluster point `p` in cluster r.
-  double Bound(const ClusterPoint& p, std::size_t r, double lipschitz) const;
-  // The bound over every reference of sample point i (points_T_ order).
-  double FullBound(std::size_t i, double lipschitz) const;
+  // The greatest of the three bounds φ(ref) − L·|p − ref| of cluster point `p` in cluster r,
+  // with φ at the references in `phi_ref`.
+  double Bound(const ClusterPoint& p, std::size_t r, double lipschitz, const double* phi_ref) const;
+  // φ of `field` at every reference, into phi_ref.
+  void ReadReferences(const Pose& X_WT, const DistanceField& field, double* phi_ref) const;
+  // min(best, min of φ of `part` over the sample), reading only the points whose bound is
+  // below the running minimum; phi_ref holds the part's reference readings.
+  double MinOverPart(const Pose& X_WT, const DistanceField& part, const double* phi_ref, double best) const;
 
   std::vector<Vec3> points_T_;
   std::vector<Vec3> refs_T_;    // reference points on the tool axis
   std::vector<double> cover_;   // per reference: max |p_i − ref_r| over the points nearest to it
-  std::vector<double> reach_;   // |p_i − ref_r|, point-major (points_T_ order)
-  std::vector<std::size_t> cluster_of_;     // per point (points_T_ order): its nearest reference
-  std::vector<ClusterPoint> points_near_;   // per point (points_T_ order): its three reaches
   std::vector<ClusterPoint> cluster_points_;  // the sample, cluster by cluster
   std::vector<std::size_t> cluster_begin_;    // cluster r is [cluster_begin_[r], cluster_begin_[r + 1])
   // A node of the coarse-to-fine tree over clusters [first, last): read at reference `ref`,
@@ -68,9 +79,11 @@ class ToolSurfaceDistance {
     double radius = 0.0;
   };
   std::vector<Node> nodes_;  // nodes_[0] is the root; children of node k at 2k + 1, 2k + 2
-  mutable std::vector<double> phi_ref_;
-  mutable std::vector<char> have_ref_;  // Depth: whether phi_ref_[r] was read this call
+  mutable std::vector<double> phi_ref_;      // kSortedParts × references, part-major
+  mutable std::vector<char> have_ref_;       // Depth: whether phi_ref_[r] was read this call
   mutable std::vector<double> cluster_low_;  // φ(ref_r) − L·cover_r
+  mutable std::vector<std::size_t> cluster_order_;  // clusters by increasing cluster_low_
+  mutable std::vector<double> point_bound_;  // bounds of one cluster's points
 };
 
 }  // namespace hapnav::haptics

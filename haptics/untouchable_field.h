@@ -53,6 +53,9 @@ class UntouchableField final : public DistanceField {
   double Phi(const Vec3& p_W) const noexcept override;
   /// The largest bound of any object added (marked or not), so marking never loosens it.
   double lipschitz_bound() const noexcept override { return lipschitz_; }
+  /// The marked objects' fields, in marking order (U is their union; none when nothing is marked).
+  int part_count() const noexcept override { return marked_count_; }
+  const DistanceField& part(int k) const noexcept override { return *fields_[marked_[k]]; }
 
  private:
   void CheckIndex(const char* function, int index) const;

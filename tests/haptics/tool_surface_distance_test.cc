@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <random>
 
@@ -67,6 +68,30 @@ TEST(ToolSurfaceDistance, CullingGivesTheBruteForceMinimum) {
       EXPECT_EQ(distance(X_WT, nerve), brute) << "trial " << trial;
     }
   }
+}
+
+// A union is taken part by part, nearest first, each with its own Lipschitz bound: still the
+// brute-force minimum of the union's φ over the sample, bit for bit (min is exact in floating
+// point, and every skip is one the bound allows). Three nerves at different distances, so that
+// the nearest part changes from pose to pose; also the empty union (+∞) and a non-finite pose.
+TEST(ToolSurfaceDistance, UnionPartByPartGivesTheBruteForceMinimum) {
+  const ToolSurfaceDistance distance(Cylinder());
+  const UnionField nerves({std::make_shared<CapsuleField>(Vec3(-10e-3, 0, 0), Vec3(10e-3, 0, 0), 0.75e-3),
+                           std::make_shared<CapsuleField>(Vec3(0, -10e-3, 4e-3), Vec3(0, 10e-3, 4e-3), 1e-3),
+                           std::make_shared<SphereField>(Vec3(3e-3, 3e-3, -3e-3), 1.5e-3)});
+  ASSERT_EQ(nerves.part_count(), 3);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Pose X_WT = Tilted(Vec3(6e-3 * u(rng), 6e-3 * u(rng), 6e-3 * u(rng)), 1.5 * u(rng), 3.0 * u(rng));
+    double brute = std::numeric_limits<double>::infinity();
+    for (const Vec3& p_T : distance.points_T()) brute = std::min(brute, nerves.Evaluate(X_WT * p_T).phi_m);
+    EXPECT_EQ(distance(X_WT, nerves), brute) << "trial " << trial;
+  }
+  EXPECT_EQ(distance(Pose::Identity(), UnionField({})), std::numeric_limits<double>::infinity());
+  Pose bad = Pose::Identity();
+  bad.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(distance(bad, nerves)));
 }
 
 TEST(ToolSurfaceDistance, RejectsAnInvalidTool) {
