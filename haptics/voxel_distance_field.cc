@@ -284,32 +284,42 @@ void VoxelDistanceField::BoxDistance(const Vec3& r, double* phi_m, Vec3* normal_
   *normal_W = (side / face_normal_scale_[axis]) * A_.row(axis).transpose();
 }
 
+inline bool VoxelDistanceField::InSampleBox(const Vec3& r) const noexcept {
+  return r.x() >= 0.0 && r.y() >= 0.0 && r.z() >= 0.0 && r.x() <= upper_.x() && r.y() <= upper_.y() &&
+         r.z() <= upper_.z();
+}
+
+template <int Channels>
+inline void VoxelDistanceField::Interpolate(const Vec3& r, double* acc) const noexcept {
+  const int i = std::min(static_cast<int>(r.x()), dims_.x() - 2);
+  const int j = std::min(static_cast<int>(r.y()), dims_.y() - 2);
+  const int k = std::min(static_cast<int>(r.z()), dims_.z() - 2);
+  const double tx = r.x() - i, ty = r.y() - j, tz = r.z() - k;
+  const float* base =
+      samples_.data() + 4 * (static_cast<std::size_t>(i) +
+                             static_cast<std::size_t>(dims_.x()) *
+                                 (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_.y()) * k));
+  // Along x, then y, then z, channel by channel (the same operations for every channel count,
+  // so Phi's φ has Evaluate's bits).
+  const float* c[8];
+  for (int n = 0; n < 8; ++n) c[n] = base + 4 * corner_offset_[static_cast<std::size_t>(n)];
+  for (int ch = 0; ch < Channels; ++ch) {
+    const double x00 = c[0][ch] + tx * (c[1][ch] - c[0][ch]);
+    const double x10 = c[2][ch] + tx * (c[3][ch] - c[2][ch]);
+    const double x01 = c[4][ch] + tx * (c[5][ch] - c[4][ch]);
+    const double x11 = c[6][ch] + tx * (c[7][ch] - c[6][ch]);
+    const double y0 = x00 + ty * (x10 - x00);
+    const double y1 = x01 + ty * (x11 - x01);
+    acc[ch] = y0 + tz * (y1 - y0);
+  }
+}
+
 FieldSample VoxelDistanceField::Evaluate(const Vec3& p_W) const noexcept {
   const Vec3 r = A_ * p_W + b_;
   FieldSample out;
-  if (r.x() >= 0.0 && r.y() >= 0.0 && r.z() >= 0.0 && r.x() <= upper_.x() && r.y() <= upper_.y() &&
-      r.z() <= upper_.z()) {
-    const int i = std::min(static_cast<int>(r.x()), dims_.x() - 2);
-    const int j = std::min(static_cast<int>(r.y()), dims_.y() - 2);
-    const int k = std::min(static_cast<int>(r.z()), dims_.z() - 2);
-    const double tx = r.x() - i, ty = r.y() - j, tz = r.z() - k;
-    const float* base =
-        samples_.data() + 4 * (static_cast<std::size_t>(i) +
-                               static_cast<std::size_t>(dims_.x()) *
-                                   (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_.y()) * k));
-    // Trilinear blend of the 8 corners' (φ, ∇φ): along x, then y, then z, per channel.
-    const float* c[8];
-    for (int n = 0; n < 8; ++n) c[n] = base + 4 * corner_offset_[n];
+  if (InSampleBox(r)) {
     double acc[4];
-    for (int ch = 0; ch < 4; ++ch) {
-      const double x00 = c[0][ch] + tx * (c[1][ch] - c[0][ch]);
-      const double x10 = c[2][ch] + tx * (c[3][ch] - c[2][ch]);
-      const double x01 = c[4][ch] + tx * (c[5][ch] - c[4][ch]);
-      const double x11 = c[6][ch] + tx * (c[7][ch] - c[6][ch]);
-      const double y0 = x00 + ty * (x10 - x00);
-      const double y1 = x01 + ty * (x11 - x01);
-      acc[ch] = y0 + tz * (y1 - y0);
-    }
+    Interpolate<4>(r, acc);
     out.phi_m = acc[0];
     const Vec3 g_W = A_.transpose() * Vec3(acc[1], acc[2], acc[3]);
     const double norm = g_W.norm();
@@ -332,26 +342,12 @@ FieldSample VoxelDistanceField::Evaluate(const Vec3& p_W) const noexcept {
 }
 
 double VoxelDistanceField::Phi(const Vec3& p_W) const noexcept {
-  // Evaluate's φ, step for step (the same operations on channel 0 give the same bits).
+  // Evaluate's φ: the same interpolation, so the same bits.
   const Vec3 r = A_ * p_W + b_;
-  if (r.x() >= 0.0 && r.y() >= 0.0 && r.z() >= 0.0 && r.x() <= upper_.x() && r.y() <= upper_.y() &&
-      r.z() <= upper_.z()) {
-    const int i = std::min(static_cast<int>(r.x()), dims_.x() - 2);
-    const int j = std::min(static_cast<int>(r.y()), dims_.y() - 2);
-    const int k = std::min(static_cast<int>(r.z()), dims_.z() - 2);
-    const double tx = r.x() - i, ty = r.y() - j, tz = r.z() - k;
-    const float* base =
-        samples_.data() + 4 * (static_cast<std::size_t>(i) +
-                               static_cast<std::size_t>(dims_.x()) *
-                                   (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_.y()) * k));
-    auto c = [&](int n) { return base[4 * corner_offset_[static_cast<std::size_t>(n)]]; };
-    const double x00 = c(0) + tx * (c(1) - c(0));
-    const double x10 = c(2) + tx * (c(3) - c(2));
-    const double x01 = c(4) + tx * (c(5) - c(4));
-    const double x11 = c(6) + tx * (c(7) - c(6));
-    const double y0 = x00 + ty * (x10 - x00);
-    const double y1 = x01 + ty * (x11 - x01);
-    return y0 + tz * (y1 - y0);
+  if (InSampleBox(r)) {
+    double phi;
+    Interpolate<1>(r, &phi);
+    return phi;
   }
   if (!r.allFinite()) return std::numeric_limits<double>::quiet_NaN();
   double phi = 0.0;

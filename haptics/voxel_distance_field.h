@@ -113,6 +113,12 @@ class VoxelDistanceField final : public DistanceField {
   // The signed distance to the object's box (index coordinates r relative to the sample box)
   // and its normal; used outside the sample box and as the normal of last resort.
   void BoxDistance(const Vec3& r, double* phi_m, Vec3* normal_W) const noexcept;
+  // Whether sample-box-relative index r lies in the sample box (false for NaN).
+  bool InSampleBox(const Vec3& r) const noexcept;
+  // The trilinear blend of the first `Channels` of the 8 corner samples {φ, gx, gy, gz} of r's
+  // cell (r in the box), into acc[0 .. Channels).
+  template <int Channels>
+  void Interpolate(const Vec3& r, double* acc) const noexcept;
 
   Index3 dims_ = Index3::Zero();
   Index3 origin_index_ = Index3::Zero();
