@@ -60,6 +60,7 @@ void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
   out << "  \"tracking\": {\"max_m\": " << JsonNumber(run.tracking.max_m)
       << ", \"rms_m\": " << JsonNumber(run.tracking.rms_m) << "},\n";
   out << "  \"untouchable_lipschitz\": " << JsonNumber(run.untouchable_lipschitz) << ",\n";
+  out << "  \"untouchable_smoothing_passes\": " << run.untouchable_smoothing_passes << ",\n";
   out << "  \"models\": [";
   for (std::size_t i = 0; i < run.models.size(); ++i) {
     const ModelRun& m = run.models[i];

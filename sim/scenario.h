@@ -89,6 +89,10 @@ struct Scenario {
   UntouchableSpec untouchable;
   haptics::HapticsConfig haptics;
   std::vector<haptics::ForceModelKind> models;  ///< all seven when the file lists none
+  /// Passes of the [1 2 1]/4 filter over each untouchable field's φ before its gradient is taken
+  /// (haptics::VoxelFieldOptions::smoothing_passes; `haptics.field_smoothing`). 0 keeps the exact
+  /// distance transform of the voxel mask, staircase and all.
+  int field_smoothing_passes = 1;
   TrajectorySpec trajectory;
   double duration_s = 0.0;  ///< 0 = until the trajectory ends
   unsigned seed = 1;

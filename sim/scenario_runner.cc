@@ -139,6 +139,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   out.tracking.rms_m = std::sqrt(sum_sq / static_cast<double>(n));
   out.duration_s = slave.time_s();
   out.untouchable_lipschitz = w.field.lipschitz_bound();
+  out.untouchable_smoothing_passes = s.field_smoothing_passes;
   if (w.clicks) out.clicks = w.clicks->Finish();
 
   for (ModelRun& m : out.models) {

@@ -80,6 +80,7 @@ struct RunOutput {
   /// Lipschitz bound of the untouchable field (DistanceField::lipschitz_bound): how much steeper
   /// than an exact distance its voxel interpolation may be; the force models' culling uses it.
   double untouchable_lipschitz = 1.0;
+  int untouchable_smoothing_passes = 0;  ///< the scenario's haptics.field_smoothing
   /// The clicks of untouchable.clicks in the order applied (sim/scenario_clicks.h).
   std::vector<ClickRecord> clicks;
 };

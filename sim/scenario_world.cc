@@ -31,9 +31,8 @@ std::string Where(const Scenario& s, const char* key) { return fmt::format("{}: 
 
 // Signed distance to a closed mesh, voxelised at voxel_m; errors name `where`.
 std::shared_ptr<const haptics::VoxelDistanceField> MeshField(const haptics::TriangleMesh& mesh, double voxel_m,
-                                                             double padding_m, const std::string& where) {
-  haptics::VoxelFieldOptions fo;
-  fo.padding_m = padding_m;
+                                                             const haptics::VoxelFieldOptions& fo,
+                                                             const std::string& where) {
   try {
     return std::make_shared<haptics::VoxelDistanceField>(haptics::VoxelDistanceField::FromClosedMesh(mesh, voxel_m, fo));
   } catch (const std::invalid_argument& e) {
@@ -57,8 +56,10 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
     MeshLoadOptions options;
     options.scale = Vec3::Constant(m.scale);
     haptics::TriangleMesh mesh = LoadMesh(m.file, options).mesh;
+    haptics::VoxelFieldOptions contact;
+    contact.padding_m = kContactFieldPaddingM;
     w.slave->AddTissue(m.label, mesh,
-                       MeshField(mesh, m.voxel_m, kContactFieldPaddingM,
+                       MeshField(mesh, m.voxel_m, contact,
                                  fmt::format("{}: {}", Where(s, "world.anatomy.meshes"), m.file.string())));
     w.collider_labels.push_back(m.label);
     mesh_of_label.emplace(m.label, std::make_pair(std::move(mesh), m.voxel_m));
@@ -87,6 +88,7 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
                     const std::map<std::string, std::pair<haptics::TriangleMesh, double>>& mesh_of_label) {
   haptics::VoxelFieldOptions field_options;
   field_options.padding_m = s.haptics.layout.aura_m + s.haptics.margin_m + kFieldExtraPaddingM;
+  field_options.smoothing_passes = s.field_smoothing_passes;
   std::map<int, int> field_of_object;  // volume object id → field index
   auto add_field = [&](const std::string& label, std::shared_ptr<const haptics::DistanceField> inner, bool mark) {
     auto moving = std::make_shared<haptics::MovingField>(std::move(inner));
@@ -122,7 +124,7 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
       throw std::invalid_argument(Where(s, "untouchable.labels") + ": no volume object or mesh is labelled '" + label + "'");
     }
     add_field(label,
-              MeshField(mesh->second.first, mesh->second.second, field_options.padding_m,
+              MeshField(mesh->second.first, mesh->second.second, field_options,
                         Where(s, "untouchable.labels") + ": " + label),
               true);
   }

@@ -76,11 +76,25 @@ const ModelRun* Find(const RunOutput& r, ForceModelKind kind) {
 // true one by up to half that spacing times the slope, 0.19 mm (× L on a voxel field).
 constexpr double kSurfaceSampleError_m = 0.19e-3;
 
+// Each pass of the untouchable fields' [1 2 1]/4 smoothing adds (h²/4)·∇²φ to φ, and ∇²φ = 1/R at
+// the surface of a tube of radius R: the zero level moves in by h²/(4R) per pass, at most
+// 0.031 mm for h = 0.25 mm and the thinnest nerve of the anatomy (R = 0.5 mm).
+constexpr double kThinnestNerveRadius_m = 0.5e-3;
+
 double FieldError(const Scenario& s) {
   double e = 0.0;
   for (const AnatomyMeshSpec& m : s.meshes) e = std::max(e, std::sqrt(3.0) / 2 * m.voxel_m);
   if (!s.volume.file.empty()) e = std::max(e, LoadLabelVolume(s.volume.file).volume.spacing().norm() / 2);
   return e;
+}
+
+// How far the smoothing moves the untouchable fields' zero level (the contact monitor's fields
+// are not smoothed).
+double SmoothingShift(const Scenario& s) {
+  double h = 0.0;
+  for (const AnatomyMeshSpec& m : s.meshes) h = std::max(h, m.voxel_m);
+  if (!s.volume.file.empty()) h = std::max(h, LoadLabelVolume(s.volume.file).volume.spacing().maxCoeff());
+  return s.field_smoothing_passes * h * h / (4 * kThinnestNerveRadius_m);
 }
 
 // Whether collider `name` (a mesh label, a label-table name, "label#id" or "label_N") is untouchable.
@@ -167,7 +181,8 @@ TEST_P(BundledScenario, MaxNormalJumpsNoMoreThanSum) {
 // Two independent readings of "the tool is in untouchable tissue": the contact monitor (each
 // collider's field, voxelised from its mesh or taken from the volume) and the tool-surface
 // distance to the untouchable field (from the volume). They are built from different samplings
-// of the same anatomy, so each must see a contact the other sees deeper than both field errors.
+// of the same anatomy, so each must see a contact the other sees deeper than both field errors
+// and the untouchable fields' smoothing shift.
 TEST_P(BundledScenario, ContactMonitorAgreesWithTheUntouchableDistance) {
   const Bundled& b = RunBundled(GetParam());
   // Clicks change the untouchable set mid-run; tests/integration/scenario_clicks_test.cc.
@@ -177,7 +192,8 @@ TEST_P(BundledScenario, ContactMonitorAgreesWithTheUntouchableDistance) {
     if (IsUntouchable(b.scenario, b.run.tissue_names[c])) untouchable.push_back(c);
   }
   ASSERT_FALSE(untouchable.empty());
-  const double slack = 2 * FieldError(b.scenario) + b.run.untouchable_lipschitz * kSurfaceSampleError_m;
+  const double slack = 2 * FieldError(b.scenario) + SmoothingShift(b.scenario) +
+                       b.run.untouchable_lipschitz * kSurfaceSampleError_m;
   for (const TickRecord& t : b.run.ticks) {
     double deepest = 0.0;
     for (std::size_t c : untouchable) deepest = std::max(deepest, t.penetration_m[c]);

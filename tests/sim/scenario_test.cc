@@ -65,6 +65,7 @@ haptics:
   layout: fibonacci
   satellites: 98
   aura: 0.0015
+  field_smoothing: 2
   mapping: {kind: saturating, stiffness: 350, max_force: 2.0}
   models: [max_normal, sum]
 trajectory:
@@ -88,11 +89,19 @@ TEST_F(ScenarioFiles, ReadsEveryKeyWithUnits) {
   EXPECT_TRUE((s.volume.X_WV.linear() * haptics::Vec3::UnitX()).isApprox(haptics::Vec3::UnitY(), 1e-12));
   EXPECT_EQ(s.tissue_motion.kind, "pulsation");
   EXPECT_EQ(s.haptics.layout.count, 98);
+  EXPECT_EQ(s.field_smoothing_passes, 2);
   EXPECT_DOUBLE_EQ(s.haptics.mapping(0.01), 2.0);  // saturated
   ASSERT_EQ(s.models.size(), 2u);
   EXPECT_EQ(s.trajectory.points_W.size(), 2u);
   EXPECT_EQ(s.seed, 7u);
   EXPECT_EQ(s.output_dir, fs::path("out") / "scenario");
+}
+
+// Without the key the untouchable fields get one smoothing pass (docs/scenarios.md).
+TEST_F(ScenarioFiles, FieldSmoothingDefaultsToOnePass) {
+  std::string text = kValid;
+  text.replace(text.find("  field_smoothing: 2\n"), std::string("  field_smoothing: 2\n").size(), "");
+  EXPECT_EQ(LoadScenario(Write(text)).field_smoothing_passes, 1);
 }
 
 TEST_F(ScenarioFiles, UnknownKeyNamesFileLineAndKey) {
@@ -114,6 +123,9 @@ TEST_F(ScenarioFiles, BadValuesAreNamed) {
       {"aura: 0.0015", "aura: .nan", "haptics.aura: must be a finite number"},
       {"aura: 0.0015", "aura: -1", "haptics.aura: must be >= 0"},
       {"satellites: 98", "satellites: 9.5", "haptics.satellites: expected an integer"},
+      {"field_smoothing: 2", "field_smoothing: -1", "haptics.field_smoothing: must lie in [0, 8] passes"},
+      {"field_smoothing: 2", "field_smoothing: 9", "haptics.field_smoothing: must lie in [0, 8] passes"},
+      {"field_smoothing: 2", "field_smoothing: 1.5", "haptics.field_smoothing: expected an integer"},
       {"[max_normal, sum]", "[max_normal, summ]", "unknown force model 'summ'"},
       {"models/nerve.stl", "models/missing.stl", "world.anatomy.meshes[0].file: file not found"},
       {"tool_link: tool", "tool_lnk: tool", "world.robot.tool_link: missing (required)"},

@@ -33,5 +33,29 @@ TEST(RippleStability, MaxNormalRippleOnAnObliqueVoxelWallIsAtMostTwoPercent) {
   }
 }
 
+// The scenarios' untouchable fields get one pass of the [1 2 1]/4 filter by default
+// (haptics.field_smoothing). The filter reproduces a linear field exactly, so on the oblique
+// wall it keeps the wall's distance and removes only the staircase of the binary voxels, the
+// source of the ripple: every model's ripple must drop, and the paper's model must stay within
+// its 2 % with it.
+TEST(RippleStability, OneSmoothingPassLowersTheRippleOnAnObliqueVoxelWall) {
+  RegionOptions raw;
+  raw.voxel_size_m = kVoxel;
+  RegionOptions smoothed = raw;
+  smoothed.smoothing_passes = 1;
+  const ProbeRegions raw_regions = MakeProbeRegions(raw);
+  const ProbeRegions smoothed_regions = MakeProbeRegions(smoothed);
+  for (ForceModelKind kind : {ForceModelKind::kMaxNormal, ForceModelKind::kSum, ForceModelKind::kMean}) {
+    const double before = Ripple(kind, PaperConfig(), raw_regions);
+    const double after = Ripple(kind, PaperConfig(), smoothed_regions);
+    std::cout << "ripple on the oblique voxel wall, " << ToString(kind) << ": raw " << before << ", one pass "
+              << after << '\n';
+    EXPECT_LT(after, before) << ToString(kind);
+    if (kind == ForceModelKind::kMaxNormal) {
+      EXPECT_LE(after, 0.02);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hapnav::haptics::stability
