@@ -35,11 +35,13 @@ Pose ToolPose() {
 struct FieldScene {
   haptics::UntouchableField field;
   haptics::ForceModel model = haptics::MakeForceModel(haptics::ForceModelKind::kMaxNormal, haptics::HapticsConfig{});
-  FieldScene() {
+  // `smoothing_passes` as the scenario key haptics.field_smoothing (scenarios: 1).
+  explicit FieldScene(int smoothing_passes) {
     const sim::LoadedVolume v = sim::LoadLabelVolume(kAnatomy + "cpa_labels.nrrd");
     const haptics::ObjectMap objects = haptics::FindObjects(v.volume);
     haptics::VoxelFieldOptions options;
     options.padding_m = 3e-3;
+    options.smoothing_passes = smoothing_passes;
     for (const auto& o : objects.objects) {
       if (o.label != 2) continue;  // the facial nerve
       field.Mark(field.AddObject(std::make_shared<haptics::VoxelDistanceField>(
@@ -103,8 +105,10 @@ struct CountContacts : btCollisionWorld::ContactResultCallback {
   }
 };
 
+// Argument: smoothing passes of the nerve's field (0: the raw distance transform; 1: the scenarios').
 void BM_SatelliteForceUpdate(benchmark::State& state) {
-  static FieldScene scene;
+  static FieldScene raw(0), smoothed(1);
+  FieldScene& scene = state.range(0) == 0 ? raw : smoothed;
   Pose X = ToolPose();
   haptics::ForceResult last;
   for (auto _ : state) {
@@ -114,9 +118,10 @@ void BM_SatelliteForceUpdate(benchmark::State& state) {
   }
   state.counters["contacts"] = last.contacts;
   state.counters["field_queries"] = last.field_queries;
-  state.SetLabel("max_normal, 26 satellites, voxel field of the facial nerve");
+  state.SetLabel(state.range(0) == 0 ? "max_normal, 26 satellites, raw voxel field of the facial nerve"
+                                     : "max_normal, 26 satellites, voxel field of the facial nerve smoothed once");
 }
-BENCHMARK(BM_SatelliteForceUpdate)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_SatelliteForceUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
 
 void BM_BulletContactTest26Spheres(benchmark::State& state) {
   static BulletScene scene;
