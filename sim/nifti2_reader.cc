@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <climits>
+#include <cstddef>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -124,6 +125,39 @@ std::optional<Affine> ChosenAffine(const nifti_image& image, const Vec3& pixdim,
   return std::nullopt;
 }
 
+// The header fields nifticlib 3.0.1 trusts before it checks them: with dim[0] outside 1..7 or a
+// non-positive extent nifti_convert_n2hdr2nim reads and writes past its arrays (a crash found by
+// tests/sim/volume_loader_test.cc's mutations). Checked here on the raw bytes, in the file's
+// byte order (`swapped` when sizeof_hdr reads backwards).
+void CheckRawHeader(const std::string& head, bool swapped, const std::filesystem::path& path) {
+  auto int64_at = [&](std::size_t offset) {
+    std::uint64_t u = 0;
+    std::memcpy(&u, head.data() + offset, 8);
+    if (swapped) u = __builtin_bswap64(u);
+    return static_cast<std::int64_t>(u);
+  };
+  auto int16_at = [&](std::size_t offset) {
+    std::uint16_t u = 0;
+    std::memcpy(&u, head.data() + offset, 2);
+    if (swapped) u = __builtin_bswap16(u);
+    return static_cast<std::int16_t>(u);
+  };
+  const std::size_t dim_at = offsetof(nifti_2_header, dim);
+  const std::int64_t ndim = int64_at(dim_at);
+  if (ndim < 1 || ndim > 7) Fail(path, Str("dim[0] = ", ndim, " is not a dimension count in 1..7"));
+  for (std::int64_t d = 1; d <= ndim; ++d) {
+    const std::int64_t n = int64_at(dim_at + 8 * static_cast<std::size_t>(d));
+    if (n < 1) Fail(path, Str("dim[", d, "] = ", n, " must be >= 1"));
+  }
+  const int datatype = int16_at(offsetof(nifti_2_header, datatype));
+  if (!IntegerComponent(datatype)) {
+    Fail(path, Str("datatype ", nifti_datatype_string(datatype), " (code ", datatype,
+                   ") is not an integer type: labels must be integers, one per voxel"));
+  }
+  const std::int64_t vox_offset = int64_at(offsetof(nifti_2_header, vox_offset));
+  if (vox_offset < 0) Fail(path, Str("vox_offset = ", vox_offset, " must be >= 0"));
+}
+
 }  // namespace
 
 bool IsNifti2File(const std::filesystem::path& path) {
@@ -147,6 +181,10 @@ Nifti2Volume ReadNifti2Volume(const std::filesystem::path& path) {
   if (!EndsWith(name, ".nii") && !EndsWith(name, ".nii.gz") && !EndsWith(name, ".hdr")) {
     Fail(path, "is a NIfTI-2 file but not named .nii, .nii.gz or .hdr (nifticlib opens NIfTI files by extension)");
   }
+
+  std::uint32_t sizeof_hdr = 0;
+  std::memcpy(&sizeof_hdr, head.data(), 4);
+  CheckRawHeader(head, sizeof_hdr != kNifti2HeaderBytes, path);
 
   nifti_set_debug_level(0);  // nifticlib's messages to stderr; the reasons are ours, below
   const NiftiImagePtr image(nifti_image_read(path.c_str(), /*read_data=*/0));

@@ -223,6 +223,31 @@ haptics::LabelTable SegmentTable(const itk::MetaDataDictionary& dict, const std:
   return table;
 }
 
+// ITK 5.2's MetaIO reads as many numbers as a header's NDims says, and with a corrupt NDims (say
+// 99999999999999999999) it does not return: check that value before ITK reads the header.
+void CheckMetaImageDimensions(const std::filesystem::path& path) {
+  constexpr std::size_t kMaxHeaderBytes = 64 * 1024;
+  constexpr long kMaxDims = 16;
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::size_t read = 0;
+  while (read < kMaxHeaderBytes && std::getline(in, line)) {
+    read += line.size() + 1;
+    const std::size_t eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    std::string key = line.substr(0, eq);
+    key.erase(key.find_last_not_of(" \t") + 1);
+    if (key == "ElementDataFile") return;  // the header ends here
+    if (key != "NDims") continue;
+    std::istringstream value(line.substr(eq + 1));
+    long n = 0;
+    std::string rest;
+    if (!(value >> n) || (value >> rest) || n < 1 || n > kMaxDims) {
+      Fail(path, "MetaImage NDims '" + line.substr(eq + 1) + "' is not a dimension count in 1.." + std::to_string(kMaxDims));
+    }
+  }
+}
+
 }  // namespace
 
 VolumeLoadError::VolumeLoadError(const std::filesystem::path& file, const std::string& reason)
@@ -241,6 +266,7 @@ LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
     Fail(path, "not a volume that ITK can read (supported: .nrrd, .nhdr, .seg.nrrd, .nii, .nii.gz, .mha, .mhd)");
   }
   io->SetFileName(path.string());
+  if (format == "metaimage") CheckMetaImageDimensions(path);
   try {
     io->ReadImageInformation();
   } catch (const itk::ExceptionObject& e) {

@@ -28,6 +28,7 @@
 #include "itkMetaImageIO.h"
 #include "itkNiftiImageIO.h"
 #include "itkNrrdImageIO.h"
+#include "tests/support/loader_fuzz.h"
 
 // nifticlib (NIfTI-2 files for the loader's nifticlib path) after ITK and gtest: its headers
 // define short macros (DT_*, LSB_FIRST, …).
@@ -581,6 +582,24 @@ TEST_F(VolumeLoaderTest, Nifti2EveryIntegerTypeBothByteOrdersRawAndGzip) {
               ASSERT_EQ(v.at({i, j, k}), WideLabel(datatype, i, j, k)) << i << "," << j << "," << k;
         ExpectGeometry(v, TestGeometry(), 1e-3, kNifti2TolM, kNifti2TolDir);
       }
+    }
+  }
+}
+
+// The NIfTI-2 reader (nifticlib) under seeded mutations of a valid file, little and big endian,
+// raw and gzip (tests/support/loader_fuzz.h; the ITK formats are in loader_fuzz_test.cc): each
+// mutation loads or is refused with an error naming the file.
+TEST_F(VolumeLoaderTest, Nifti2SurvivesMutations) {
+  unsigned seed = 50;
+  for (bool big_endian : {false, true}) {
+    for (bool gzip : {false, true}) {
+      Nifti2File spec;
+      spec.big_endian = big_endian;
+      spec.gzip = gzip;
+      const fs::path valid = dir_ / (gzip ? "valid.nii.gz" : "valid.nii");
+      WriteNifti2(spec, valid);
+      test::FuzzLoader(test::ReadFile(valid), dir_ / (gzip ? "m.nii.gz" : "m.nii"), 150, seed++,
+                       [](const fs::path& p) { LoadLabelVolume(p); });
     }
   }
 }
