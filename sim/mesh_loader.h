@@ -31,9 +31,15 @@ struct LoadedMesh {
   std::string format;                ///< the file's extension, lower case
 };
 
-/// Loads and welds a mesh. Throws MeshLoadError naming the file for a missing or unreadable
-/// file, an unsupported format, a file without triangles, non-finite coordinates, or a scale that
-/// is not finite and positive.
+/// Loads and welds a mesh. assimp parses the file and validates its data structure
+/// (aiProcess_ValidateDataStructure); hapnav then applies the node transforms and splits polygons
+/// into fans itself, since assimp 5.2's own steps for that abort on some corrupt files. A PLY
+/// header is checked before assimp reads it (an `end_header` line; element counts the file's size
+/// can hold), since assimp 5.2 hangs or allocates without bound otherwise. Throws MeshLoadError
+/// naming the file for a missing or unreadable file, an unsupported format, a corrupt file (a
+/// face index past its mesh's vertices, a bad PLY header), a file without triangles, non-finite
+/// coordinates, or a scale that is not finite and positive. tests/sim/loader_fuzz_test.cc
+/// mutates valid files to hold it to that.
 LoadedMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& options = {});
 
 }  // namespace hapnav::sim
