@@ -33,7 +33,9 @@ struct LoadedMesh {
 
 /// Loads and welds a mesh. assimp parses the file and validates its data structure
 /// (aiProcess_ValidateDataStructure); hapnav then applies the node transforms and splits polygons
-/// into fans itself, since assimp 5.2's own steps for that abort on some corrupt files. A PLY
+/// into fans itself (exact for convex polygons such as the quads of scanned meshes; a concave
+/// n-gon would need ear clipping), since assimp 5.2's own steps for that abort on some corrupt
+/// files. A PLY
 /// header is checked before assimp reads it (an `end_header` line; element counts the file's size
 /// can hold), since assimp 5.2 hangs or allocates without bound otherwise. Throws MeshLoadError
 /// naming the file for a missing or unreadable file, an unsupported format, a corrupt file (a
