@@ -35,13 +35,12 @@ struct LoadedMesh {
 /// (aiProcess_ValidateDataStructure); hapnav then applies the node transforms and splits polygons
 /// into fans itself (exact for convex polygons such as the quads of scanned meshes; a concave
 /// n-gon would need ear clipping), since assimp 5.2's own steps for that abort on some corrupt
-/// files. A PLY
-/// header is checked before assimp reads it (an `end_header` line; element counts the file's size
-/// can hold), since assimp 5.2 hangs or allocates without bound otherwise. Throws MeshLoadError
-/// naming the file for a missing or unreadable file, an unsupported format, a corrupt file (a
-/// face index past its mesh's vertices, a bad PLY header), a file without triangles, non-finite
-/// coordinates, or a scale that is not finite and positive. tests/sim/loader_fuzz_test.cc
-/// mutates valid files to hold it to that.
+/// files. A PLY header is checked before assimp reads it (an `end_header` line; element counts
+/// the file's size can hold), since assimp 5.2 hangs or allocates without bound otherwise.
+/// Throws MeshLoadError naming the file for a missing or unreadable file, an unsupported format,
+/// a corrupt file (a face index past its mesh's vertices, a bad PLY header), a file without
+/// triangles, non-finite coordinates, or a scale that is not finite and positive.
+/// tests/sim/loader_fuzz_test.cc mutates valid files to hold it to that.
 LoadedMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& options = {});
 
 }  // namespace hapnav::sim
