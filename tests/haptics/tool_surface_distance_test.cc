@@ -52,6 +52,13 @@ TEST(ToolSurfaceDistance, TiltedCylinderAgainstAPlaneReadsItsRim) {
   }
 }
 
+// min of φ over the sample, every point read.
+double BruteForceMinimum(const ToolSurfaceDistance& distance, const Pose& X_WT, const DistanceField& field) {
+  double brute = std::numeric_limits<double>::infinity();
+  for (const Vec3& p_T : distance.points_T()) brute = std::min(brute, field.Evaluate(X_WT * p_T).phi_m);
+  return brute;
+}
+
 // Culling is exact: the result equals the brute-force minimum over the same sample, bit for bit.
 TEST(ToolSurfaceDistance, CullingGivesTheBruteForceMinimum) {
   for (const ToolShapeKind kind : {ToolShapeKind::kCylinder, ToolShapeKind::kCapsule}) {
@@ -63,9 +70,7 @@ TEST(ToolSurfaceDistance, CullingGivesTheBruteForceMinimum) {
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (int trial = 0; trial < 200; ++trial) {
       const Pose X_WT = Tilted(Vec3(3e-3 * u(rng), 3e-3 * u(rng), 3e-3 * u(rng)), 1.5 * u(rng), 3.0 * u(rng));
-      double brute = std::numeric_limits<double>::infinity();
-      for (const Vec3& p_T : distance.points_T()) brute = std::min(brute, nerve.Evaluate(X_WT * p_T).phi_m);
-      EXPECT_EQ(distance(X_WT, nerve), brute) << "trial " << trial;
+      EXPECT_EQ(distance(X_WT, nerve), BruteForceMinimum(distance, X_WT, nerve)) << "trial " << trial;
     }
   }
 }
@@ -84,9 +89,7 @@ TEST(ToolSurfaceDistance, UnionPartByPartGivesTheBruteForceMinimum) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 300; ++trial) {
     const Pose X_WT = Tilted(Vec3(6e-3 * u(rng), 6e-3 * u(rng), 6e-3 * u(rng)), 1.5 * u(rng), 3.0 * u(rng));
-    double brute = std::numeric_limits<double>::infinity();
-    for (const Vec3& p_T : distance.points_T()) brute = std::min(brute, nerves.Evaluate(X_WT * p_T).phi_m);
-    EXPECT_EQ(distance(X_WT, nerves), brute) << "trial " << trial;
+    EXPECT_EQ(distance(X_WT, nerves), BruteForceMinimum(distance, X_WT, nerves)) << "trial " << trial;
   }
   EXPECT_EQ(distance(Pose::Identity(), UnionField({})), std::numeric_limits<double>::infinity());
   Pose bad = Pose::Identity();

@@ -81,19 +81,25 @@ constexpr double kSurfaceSampleError_m = 0.19e-3;
 // 0.031 mm for h = 0.25 mm and the thinnest nerve of the anatomy (R = 0.5 mm).
 constexpr double kThinnestNerveRadius_m = 0.5e-3;
 
-double FieldError(const Scenario& s) {
+// The voxel spacings (m) of every field the scenario builds: each mesh's `voxel`, the volume's.
+std::vector<haptics::Vec3> VoxelSpacings(const Scenario& s) {
+  std::vector<haptics::Vec3> out;
+  for (const AnatomyMeshSpec& m : s.meshes) out.push_back(haptics::Vec3::Constant(m.voxel_m));
+  if (!s.volume.file.empty()) out.push_back(LoadLabelVolume(s.volume.file).volume.spacing());
+  return out;
+}
+
+double FieldError(const std::vector<haptics::Vec3>& spacings) {
   double e = 0.0;
-  for (const AnatomyMeshSpec& m : s.meshes) e = std::max(e, std::sqrt(3.0) / 2 * m.voxel_m);
-  if (!s.volume.file.empty()) e = std::max(e, LoadLabelVolume(s.volume.file).volume.spacing().norm() / 2);
+  for (const haptics::Vec3& h : spacings) e = std::max(e, h.norm() / 2);
   return e;
 }
 
 // How far the smoothing moves the untouchable fields' zero level (the contact monitor's fields
 // are not smoothed).
-double SmoothingShift(const Scenario& s) {
+double SmoothingShift(const Scenario& s, const std::vector<haptics::Vec3>& spacings) {
   double h = 0.0;
-  for (const AnatomyMeshSpec& m : s.meshes) h = std::max(h, m.voxel_m);
-  if (!s.volume.file.empty()) h = std::max(h, LoadLabelVolume(s.volume.file).volume.spacing().maxCoeff());
+  for (const haptics::Vec3& spacing : spacings) h = std::max(h, spacing.maxCoeff());
   return s.field_smoothing_passes * h * h / (4 * kThinnestNerveRadius_m);
 }
 
@@ -192,7 +198,8 @@ TEST_P(BundledScenario, ContactMonitorAgreesWithTheUntouchableDistance) {
     if (IsUntouchable(b.scenario, b.run.tissue_names[c])) untouchable.push_back(c);
   }
   ASSERT_FALSE(untouchable.empty());
-  const double slack = 2 * FieldError(b.scenario) + SmoothingShift(b.scenario) +
+  const std::vector<haptics::Vec3> spacings = VoxelSpacings(b.scenario);
+  const double slack = 2 * FieldError(spacings) + SmoothingShift(b.scenario, spacings) +
                        b.run.untouchable_lipschitz * kSurfaceSampleError_m;
   for (const TickRecord& t : b.run.ticks) {
     double deepest = 0.0;
