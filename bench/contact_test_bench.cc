@@ -123,6 +123,38 @@ void BM_SatelliteForceUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_SatelliteForceUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
 
+// The field readings one update of BM_SatelliteForceUpdate/1 takes (culling references aside),
+// read one after the other with no reading depending on another: the time the update would take
+// if nothing but its readings cost anything, and none had to wait for the one before.
+void BM_FieldReadingsOfOneUpdate(benchmark::State& state) {
+  static FieldScene scene(1);
+  // A field that forwards to the nerve's and notes where it was read (set-up only).
+  struct RecordingField final : haptics::DistanceField {
+    explicit RecordingField(const haptics::DistanceField& f) : inner(f) {}
+    const haptics::DistanceField& inner;
+    mutable std::vector<Vec3> points;
+    haptics::FieldSample Evaluate(const Vec3& p) const noexcept override {
+      points.push_back(p);
+      return inner.Evaluate(p);
+    }
+    double Phi(const Vec3& p) const noexcept override { return inner.Phi(p); }
+    double lipschitz_bound() const noexcept override { return inner.lipschitz_bound(); }
+  };
+  const RecordingField recording(scene.field);
+  scene.model.Evaluate(ToolPose(), recording);
+  double sink = 0.0;
+  for (auto _ : state) {
+    for (const Vec3& p : recording.points) {
+      const haptics::FieldSample r = scene.field.Evaluate(p);
+      sink += r.phi_m + r.normal_W.x();
+    }
+    benchmark::DoNotOptimize(sink);
+  }
+  state.counters["readings"] = static_cast<double>(recording.points.size());
+  state.SetLabel("the readings (with normal) of one smoothed-field update, independent of each other");
+}
+BENCHMARK(BM_FieldReadingsOfOneUpdate)->Unit(benchmark::kNanosecond);
+
 void BM_BulletContactTest26Spheres(benchmark::State& state) {
   static BulletScene scene;
   int contacts = 0;

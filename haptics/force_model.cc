@@ -58,6 +58,10 @@ ForceModel::ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunc
     throw std::invalid_argument(msg.str());
   }
   states_.resize(satellites_.points.size());
+  active_.resize(satellites_.points.size());
+  direct_.resize(satellites_.points.size());
+  marches_.resize(satellites_.points.size());
+  marching_.resize(satellites_.points.size());
   // Reference points for culling, spread along the tool axis so that each covers a stretch
   // about as long as the aura is wide; small sets gain nothing from them.
   if (satellites_.points.size() >= kMinPointsForCulling) {
@@ -79,88 +83,6 @@ ForceModel::ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunc
   }
 }
 
-double ForceModel::StalkReading(const DistanceField& field, const Vec3& root_W, const Vec3& s_W,
-                                Vec3* normal_W, int* queries) const noexcept {
-  const double aura = satellites_.aura_m;
-  const FieldSample root = field.Evaluate(root_W);
-  ++*queries;
-  if (root.phi_m <= margin_m_) {
-    // The tool's own surface is inside the margin band: extrapolate the root's depth outward.
-    const double cr = root.normal_W.dot(s_W);
-    *normal_W = cr > 0.0 ? Vec3(root.normal_W - 2.0 * cr * s_W) : root.normal_W;
-    return margin_m_ - root.phi_m + aura * std::abs(cr);
-  }
-  // Ray march from the root to the level φ = m. Each step goes to where the ray meets the tangent
-  // plane of the nearest surface point (gap / cos of incidence). For a convex region that plane
-  // separates the ray point from the region, so the march never overshoots and converges in one
-  // step on a flat face; elsewhere the step is capped at 1/kMinCosine sphere-tracing steps. Once a
-  // step lands inside, the crossing is bracketed and the march goes on by Illinois regula falsi
-  // inside the bracket (it cannot leave it, so it converges where trilinear voxel normals would
-  // make the plane steps bounce); a bracket still open after the last step gives its
-  // interpolated crossing.
-  constexpr double kHitTolerance_m = 1e-8;
-  constexpr double kMinCosine = 0.25;
-  auto reading = [&](double t_hit, const FieldSample& at) {
-    *normal_W = at.normal_W;
-    return std::max(0.0, aura - t_hit) * std::max(0.0, -at.normal_W.dot(s_W));
-  };
-  double t = 0.0;
-  double gap = root.phi_m - margin_m_;
-  double cos_in = -root.normal_W.dot(s_W);
-  double t_out = 0.0, gap_out = gap;  // the bracket: φ − m > 0 at t_out, < 0 at t_in
-  double t_in = 0.0, gap_in = 0.0;
-  double gap_before = gap;
-  Vec3 last_normal = root.normal_W;
-  bool bracketed = false;
-  int kept_side = 0;  // Illinois: which end stayed put in the last step (+1 outside, −1 inside)
-  for (int step = 0; step < kStalkTraceSteps; ++step) {
-    if (!bracketed) {
-      // Outside, not heading for the nearest surface and no nearer than the last point: the ray
-      // has passed its closest approach and misses (exact for convex regions). A normal that
-      // turns away while the gap still shrinks (trilinear voxel normals tilt near curved
-      // surfaces) gets a plain sphere-tracing step instead, which cannot overshoot.
-      if (cos_in <= 0.0 && (step == 0 || gap >= gap_before)) return 0.0;
-      gap_before = gap;
-      t += cos_in > 0.0 ? gap / std::max(cos_in, kMinCosine) : gap;
-      if (t >= aura + kHitTolerance_m) return 0.0;  // the crossing lies beyond the satellite
-    } else {
-      t = t_out + gap_out * (t_in - t_out) / (gap_out - gap_in);
-    }
-    const FieldSample q = field.Evaluate(root_W + t * s_W);
-    ++*queries;
-    gap = q.phi_m - margin_m_;
-    cos_in = -q.normal_W.dot(s_W);
-    last_normal = q.normal_W;
-    if (std::abs(gap) <= kHitTolerance_m) return reading(t, q);
-    if (gap > 0.0) {
-      if (bracketed && kept_side == +1) gap_in *= 0.5;
-      t_out = t, gap_out = gap;
-      kept_side = -1;
-    } else {
-      if (bracketed && kept_side == -1) gap_out *= 0.5;
-      t_in = t, gap_in = gap;
-      kept_side = +1;
-      bracketed = true;
-    }
-  }
-  if (bracketed) {
-    const double t_hit = t_out + gap_out * (t_in - t_out) / (gap_out - gap_in);
-    ++*queries;
-    return reading(t_hit, field.Evaluate(root_W + t_hit * s_W));
-  }
-  // Still closing in (at grazing incidence the capped steps converge linearly): the crossing is
-  // where the ray meets the last tangent plane. Without this the reading would drop to zero
-  // whenever the last gap is just above the tolerance.
-  if (gap > 0.0 && cos_in > 0.0) {
-    const double t_hit = t + gap / cos_in;
-    if (t_hit < aura) {
-      *normal_W = last_normal;
-      return (aura - t_hit) * cos_in;
-    }
-  }
-  return 0.0;  // no crossing found within the steps: the stalk does not reach the region
-}
-
 ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) noexcept {
   ForceResult out;
   if (!FinitePose(X_WT)) {
@@ -170,12 +92,10 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
   const Mat3 R_WT = X_WT.linear();
   const Vec3 p_WTo = X_WT.translation();
   const double aura = satellites_.aura_m;
-  Vec3 sum = Vec3::Zero();
-  Vec3 torque = Vec3::Zero();
-  double max_f = 0.0;
 
   // Culling: φ is L-Lipschitz (L = field.lipschitz_bound()), so φ(p_i) ≥ φ(ref) − L·|p_i − ref|
-  // for every reference point on the tool axis. A satellite whose bound reaches m + δ can neither touch nor need its stalk.
+  // for every reference point on the tool axis. A satellite whose bound reaches m + δ can neither
+  // touch nor need its stalk.
   std::array<double, kMaxReferences> phi_ref{};
   const std::size_t refs = references_T_.size();
   for (std::size_t r = 0; r < refs; ++r) {
@@ -185,41 +105,79 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
   const double cull_at = margin_m_ + aura;
   const double lipschitz = field.lipschitz_bound();
 
+  // The work comes in passes over the satellites that survive the culling (active_), so that the
+  // field readings of different satellites, which do not depend on each other, follow one another
+  // and overlap in the processor; each satellite's arithmetic is the same as in one pass.
+  std::size_t active = 0;
   for (std::size_t i = 0; i < satellites_.points.size(); ++i) {
-    const Satellite& sat = satellites_.points[i];
     SatelliteState& st = states_[i];
-    st.p_W = X_WT * sat.p_T;
+    st.p_W = X_WT * satellites_.points[i].p_T;
     st.crossed = false;
     st.in_bounds = true;
+    st.penetration_m = 0.0;
+    st.normal_W.setZero();
+    st.force_W.setZero();
     if (refs > 0) {
       double bound = -std::numeric_limits<double>::infinity();
       for (std::size_t r = 0; r < refs; ++r) bound = std::max(bound, phi_ref[r] - lipschitz * reach_[i * refs + r]);
-      if (bound >= cull_at) {
-        st.penetration_m = 0.0;
-        st.normal_W.setZero();
-        st.force_W.setZero();
-        continue;
-      }
+      if (bound >= cull_at) continue;
     }
-    const Vec3 s_W = R_WT * sat.n_T;
-    const FieldSample at = field.Evaluate(st.p_W);
-    ++out.field_queries;
-    st.in_bounds = at.in_bounds;
-    if (!at.in_bounds) ++out.out_of_bounds;
+    active_[active++] = i;
+  }
 
-    double x = margin_m_ - at.phi_m;
-    Vec3 n = at.normal_W;
-    const double c = n.dot(s_W);
+  // Direct readings.
+  for (std::size_t k = 0; k < active; ++k) {
+    const std::size_t i = active_[k];
+    const FieldSample at = field.Evaluate(states_[i].p_W);
+    ++out.field_queries;
+    DirectReading& d = direct_[k];
+    d.s_W = R_WT * satellites_.points[i].n_T;
+    d.x = margin_m_ - at.phi_m;
+    d.n = at.normal_W;
+    d.c = d.n.dot(d.s_W);
+    states_[i].in_bounds = at.in_bounds;
+    if (!at.in_bounds) ++out.out_of_bounds;
     // Thin-structure rule (see the header): read the stalk too where the direct reading may be
     // short — inside the region, or with the region behind the satellite.
     // Outside with the region behind: the stalk lies within δ of the satellite, so it can meet the
     // region only if φ(p) < m + L·δ (L-Lipschitz; exact for any shape — a tangent-plane test would
     // be exact only for convex regions, and a voxel staircase is not convex).
-    const bool stalk_may_hit = c > 0.0 && x > -lipschitz * aura;
-    if (x > 0.0 || stalk_may_hit) {
-      Vec3 n_stalk = Vec3::Zero();
-      const double x_stalk =
-          aura > 0.0 ? StalkReading(field, X_WT * sat.root_T, s_W, &n_stalk, &out.field_queries) : 0.0;
+    const bool stalk_may_hit = d.c > 0.0 && d.x > -lipschitz * aura;
+    d.stalk = d.x > 0.0 || stalk_may_hit;
+  }
+
+  // The stalks, marched in lockstep: one reading of every unfinished march per round.
+  std::size_t marching = 0;
+  if (aura > 0.0) {
+    for (std::size_t k = 0; k < active; ++k) {
+      if (!direct_[k].stalk) continue;
+      marches_[k].Begin(X_WT * satellites_.points[active_[k]].root_T, direct_[k].s_W, aura, margin_m_);
+      marching_[marching++] = k;
+    }
+  }
+  while (marching > 0) {
+    std::size_t still = 0;
+    for (std::size_t j = 0; j < marching; ++j) {
+      StalkMarch& march = marches_[marching_[j]];
+      march.Feed(field.Evaluate(march.pending_W()));
+      ++out.field_queries;
+      if (!march.done()) marching_[still++] = marching_[j];
+    }
+    marching = still;
+  }
+
+  Vec3 sum = Vec3::Zero();
+  Vec3 torque = Vec3::Zero();
+  double max_f = 0.0;
+  for (std::size_t k = 0; k < active; ++k) {
+    const DirectReading& d = direct_[k];
+    SatelliteState& st = states_[active_[k]];
+    double x = d.x;
+    Vec3 n = d.n;
+    const double c = d.c;
+    if (d.stalk) {
+      const double x_stalk = aura > 0.0 ? marches_[k].reading_m() : 0.0;
+      const Vec3 n_stalk = aura > 0.0 ? marches_[k].normal_W() : Vec3::Zero();
       // With the region in front (c ≤ 0) the stalk only adds to a direct reading that is already
       // there, ramped in over kStalkBlend_m of direct depth: on a curved face the stalk meets the
       // surface sooner than the tangent plane, so taking it in full the moment the satellite
@@ -228,7 +186,7 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
       const double extra = ramp * std::max(0.0, x_stalk - x);
       if (c > 0.0) {
         // The region is behind the satellite: only the stalk knows which face meets the tool.
-        n = x_stalk > 0.0 ? n_stalk : Vec3(n - 2.0 * c * s_W);
+        n = x_stalk > 0.0 ? n_stalk : Vec3(n - 2.0 * c * d.s_W);
       } else if (extra > 0.0) {
         // The stalk reads deeper: turn to its normal over a band of kStalkBlend_m.
         const double w = std::min(1.0, extra / kStalkBlend_m);
@@ -241,12 +199,7 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
         ++out.crossed;
       }
     }
-    if (!(x > 0.0)) {
-      st.penetration_m = 0.0;
-      st.normal_W.setZero();
-      st.force_W.setZero();
-      continue;
-    }
+    if (!(x > 0.0)) continue;
     st.penetration_m = x;
     st.normal_W = n;
     const double magnitude = mapping_(x);

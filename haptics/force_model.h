@@ -12,6 +12,7 @@
 #include "haptics/distance_field.h"
 #include "haptics/mapping_function.h"
 #include "haptics/satellite_layout.h"
+#include "haptics/stalk_march.h"
 
 namespace hapnav::haptics {
 
@@ -70,9 +71,10 @@ struct ForceResult {
 ///    reading would pull the tool into the region, or lose the region altogether. For such a
 ///    satellite (inside, or outside within m + δ of the region) the reading from its stalk — the
 ///    segment from its root on the tool surface out to it — is taken as well: the first point
-///    where the ray root + t·s_i reaches the level φ = m (a march whose steps follow the local
-///    tangent plane, at most kStalkTraceSteps of them, giving up once the ray moves away from the
-///    surface — past its closest approach, exact for convex regions) gives x_stalk = (δ − t_hit)·(−n_hit·s_i), which equals the direct
+///    where the ray root + t·s_i reaches the level φ = m (StalkMarch: tangent-plane and secant
+///    steps, at most kStalkTraceSteps of them, giving up once the ray moves away from the
+///    surface — past its closest approach, exact for convex regions) gives
+///    x_stalk = (δ − t_hit)·(−n_hit·s_i), which equals the direct
 ///    reading on a flat face, grows monotonically while the tool pushes on through a thin nerve,
 ///    and fades to zero at grazing incidence (no jump); a root already inside gives
 ///    x_stalk = m − φ(root) + δ|n_root·s_i|. The stalk is read for every satellite inside the
@@ -92,8 +94,8 @@ struct ForceResult {
 ///    x_i = 0 there and nothing jumps at the border.
 class ForceModel {
  public:
-  /// Sphere-tracing steps along a satellite's stalk (thin-structure rule).
-  static constexpr int kStalkTraceSteps = 12;
+  /// Steps along a satellite's stalk (thin-structure rule; the march is StalkMarch's).
+  static constexpr int kStalkTraceSteps = StalkMarch::kTraceSteps;
   /// Depth difference over which a satellite's normal turns from the direct to the stalk reading.
   static constexpr double kStalkBlend_m = 0.1e-3;
 
@@ -124,9 +126,15 @@ class ForceModel {
   // The model's scaling of out->sum_force_W / sum_torque_W (given contacts and
   // max_satellite_force_N) into force_W, torque_W, net_force_N, opposed and fault.
   void Aggregate(ForceResult* out) const noexcept;
-  // x_stalk of the thin-structure rule and its normal (see the class comment).
-  double StalkReading(const DistanceField& field, const Vec3& root_W, const Vec3& s_W, Vec3* normal_W,
-                      int* queries) const noexcept;
+  // A satellite's direct reading: its aura normal s_i, x_direct = m − φ(p_i), n_i, c_i = n_i·s_i,
+  // and whether the thin-structure rule reads its stalk too.
+  struct DirectReading {
+    Vec3 s_W = Vec3::Zero();
+    Vec3 n = Vec3::Zero();
+    double x = 0.0;
+    double c = 0.0;
+    bool stalk = false;
+  };
 
   static constexpr std::size_t kMaxReferences = 8;
   static constexpr std::size_t kMinPointsForCulling = 8;
@@ -136,6 +144,12 @@ class ForceModel {
   MappingFunction mapping_;
   double margin_m_;
   std::vector<SatelliteState> states_;
+  // Scratch of Evaluate, sized at construction: the satellites the culling keeps, their direct
+  // readings and stalk marches (by position in active_), and the marches still running.
+  std::vector<std::size_t> active_;
+  std::vector<DirectReading> direct_;
+  std::vector<StalkMarch> marches_;
+  std::vector<std::size_t> marching_;
   std::vector<Vec3> references_T_;  // culling reference points on the tool axis
   std::vector<double> reach_;       // |p_i − ref_r|, satellite-major
 };

@@ -1,0 +1,133 @@
+#include "haptics/stalk_march.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hapnav::haptics {
+
+void StalkMarch::Begin(const Vec3& root_W, const Vec3& s_W, double aura_m, double margin_m) noexcept {
+  root_W_ = root_W;
+  s_W_ = s_W;
+  aura_m_ = aura_m;
+  margin_m_ = margin_m;
+  reading_m_ = 0.0;
+  crossing_t_m_ = std::numeric_limits<double>::quiet_NaN();
+  normal_W_.setZero();
+  pending_W_ = root_W;
+  phase_ = Phase::kRoot;
+}
+
+void StalkMarch::FinishAt(double t_hit, const FieldSample& at) noexcept {
+  crossing_t_m_ = t_hit;
+  normal_W_ = at.normal_W;
+  Finish(std::max(0.0, aura_m_ - t_hit) * std::max(0.0, -at.normal_W.dot(s_W_)));
+}
+
+void StalkMarch::Feed(const FieldSample& q) noexcept {
+  switch (phase_) {
+    case Phase::kRoot: {
+      if (q.phi_m <= margin_m_) {
+        // The tool's own surface is inside the margin band: extrapolate the root's depth outward.
+        const double cr = q.normal_W.dot(s_W_);
+        normal_W_ = cr > 0.0 ? Vec3(q.normal_W - 2.0 * cr * s_W_) : q.normal_W;
+        Finish(margin_m_ - q.phi_m + aura_m_ * std::abs(cr));
+        return;
+      }
+      step_ = 0;
+      t_ = 0.0;
+      gap_ = q.phi_m - margin_m_;
+      cos_in_ = -q.normal_W.dot(s_W_);
+      t_out_ = 0.0, gap_out_ = gap_;
+      t_in_ = 0.0, gap_in_ = 0.0;
+      gap_before_ = gap_, t_before_ = 0.0;
+      last_normal_W_ = q.normal_W;
+      bracketed_ = false;
+      kept_side_ = 0;
+      Advance();
+      return;
+    }
+    case Phase::kStep: {
+      gap_ = q.phi_m - margin_m_;
+      cos_in_ = -q.normal_W.dot(s_W_);
+      last_normal_W_ = q.normal_W;
+      if (std::abs(gap_) <= kHitTolerance_m) {
+        FinishAt(t_, q);
+        return;
+      }
+      if (gap_ > 0.0) {
+        if (bracketed_ && kept_side_ == +1) gap_in_ *= 0.5;
+        t_out_ = t_, gap_out_ = gap_;
+        kept_side_ = -1;
+      } else {
+        if (bracketed_ && kept_side_ == -1) gap_out_ *= 0.5;
+        t_in_ = t_, gap_in_ = gap_;
+        kept_side_ = +1;
+        bracketed_ = true;
+      }
+      ++step_;
+      Advance();
+      return;
+    }
+    case Phase::kFinal:
+      FinishAt(t_, q);
+      return;
+    case Phase::kDone:
+      return;
+  }
+}
+
+void StalkMarch::Advance() noexcept {
+  if (step_ == kTraceSteps) {
+    if (bracketed_) {
+      t_ = t_out_ + gap_out_ * (t_in_ - t_out_) / (gap_out_ - gap_in_);
+      pending_W_ = root_W_ + t_ * s_W_;
+      phase_ = Phase::kFinal;
+      return;
+    }
+    // Still closing in (at grazing incidence the capped steps converge linearly): the crossing is
+    // where the ray meets the last tangent plane. Without this the reading would drop to zero
+    // whenever the last gap is just above the tolerance.
+    if (gap_ > 0.0 && cos_in_ > 0.0) {
+      const double t_hit = t_ + gap_ / cos_in_;
+      if (t_hit < aura_m_) {
+        crossing_t_m_ = t_hit;
+        normal_W_ = last_normal_W_;
+        Finish((aura_m_ - t_hit) * cos_in_);
+        return;
+      }
+    }
+    Finish(0.0);  // no crossing found within the steps: the stalk does not reach the region
+    return;
+  }
+  if (!bracketed_) {
+    // Outside, not heading for the nearest surface and no nearer than the last point: the ray
+    // has passed its closest approach and misses (exact for convex regions). A normal that
+    // turns away while the gap still shrinks (trilinear voxel normals tilt near curved
+    // surfaces) gets a plain sphere-tracing step instead, which cannot overshoot.
+    if (cos_in_ <= 0.0 && (step_ == 0 || gap_ >= gap_before_)) {
+      Finish(0.0);
+      return;
+    }
+    double advance = cos_in_ > 0.0 ? gap_ / std::max(cos_in_, kMinCosine) : gap_;
+    if (step_ > 0 && gap_ < gap_before_) {
+      // The secant's root uses φ itself rather than the blended normal, so it converges where
+      // the plane steps creep (their slope is off by the normal's tilt).
+      const double secant = gap_ * (t_ - t_before_) / (gap_before_ - gap_);
+      advance = std::max(advance, std::min(secant, gap_ / kMinCosine));
+    }
+    gap_before_ = gap_;
+    t_before_ = t_;
+    t_ += advance;
+    if (t_ >= aura_m_ + kHitTolerance_m) {  // the crossing lies beyond the satellite
+      Finish(0.0);
+      return;
+    }
+  } else {
+    t_ = t_out_ + gap_out_ * (t_in_ - t_out_) / (gap_out_ - gap_in_);
+  }
+  pending_W_ = root_W_ + t_ * s_W_;
+  phase_ = Phase::kStep;
+}
+
+}  // namespace hapnav::haptics

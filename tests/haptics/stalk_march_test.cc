@@ -1,0 +1,163 @@
+#include "haptics/stalk_march.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "haptics/analytic_fields.h"
+#include "haptics/voxel_distance_field.h"
+
+namespace hapnav::haptics {
+namespace {
+
+constexpr double kTol = StalkMarch::kHitTolerance_m;
+
+struct MarchRun {
+  double reading = 0.0;
+  double t_hit = 0.0;
+  Vec3 normal = Vec3::Zero();
+  int readings = 0;
+  double furthest_t = 0.0;  // the furthest point along the stalk the march read
+};
+
+MarchRun MarchToEnd(const DistanceField& field, const Vec3& root, const Vec3& s, double aura, double margin) {
+  StalkMarch march;
+  march.Begin(root, s, aura, margin);
+  MarchRun run;
+  while (!march.done()) {
+    run.furthest_t = std::max(run.furthest_t, (march.pending_W() - root).dot(s));
+    march.Feed(field.Evaluate(march.pending_W()));
+    ++run.readings;
+  }
+  run.reading = march.reading_m();
+  run.t_hit = march.crossing_t_m();
+  run.normal = march.normal_W();
+  return run;
+}
+
+// The first t in [0, aura] where φ(root + t·s) = margin, by a scan in steps of 1 µm (no
+// crossing of the level can hide between two samples on the fields below: their level sets
+// have radii of curvature ≥ 1 mm) and bisection to 1e-13 m. NaN if there is none.
+double ScanFirstCrossing(const DistanceField& field, const Vec3& root, const Vec3& s, double aura, double margin) {
+  auto g = [&](double t) { return field.Phi(root + t * s) - margin; };
+  constexpr double kStep = 1e-6;
+  double lo = 0.0;
+  for (double hi = kStep; hi <= aura + kStep; lo = hi, hi += kStep) {
+    if (g(hi) > 0.0) continue;
+    for (int i = 0; i < 60 && hi - lo > 1e-13; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (g(mid) > 0.0 ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  }
+  return std::nan("");
+}
+
+// A 1 mm ball; stalks run along +x at a lateral offset b, from 2.2 mm before its centre, so they
+// meet the level sphere of radius R + m at t* = 2.2 mm − √((R + m)² − b²) with incidence
+// cos = √((R + m)² − b²) / (R + m).
+TEST(StalkMarch, FindsTheFirstCrossingOfAnExactBallAtEveryIncidenceAndNeverPassesIt) {
+  const double R = 1e-3, m = 0.1e-3, aura = 2e-3, level = R + m;
+  const SphereField ball(Vec3::Zero(), R);
+  const Vec3 s = Vec3::UnitX();
+  for (double b = 0.0; b <= 1.0e-3; b += 0.05e-3) {
+    const Vec3 root(-2.2e-3, b, 0.0);
+    const double cos_hit = std::sqrt(level * level - b * b) / level;
+    const double t_star = 2.2e-3 - level * cos_hit;
+    const MarchRun run = MarchToEnd(ball, root, s, aura, m);
+    SCOPED_TRACE(testing::Message() << "offset " << b * 1e3 << " mm, cos " << cos_hit);
+    // φ is convex along a ray into a convex region: neither the plane steps nor the secant steps
+    // reach past the crossing (1e-15 m: rounding of root + t·s at millimetres).
+    EXPECT_LE(run.furthest_t, t_star + 1e-15);
+    // It stops where |φ − m| ≤ kTol; φ falls at rate cos there, so |t − t*| ≤ kTol / cos, and
+    // twice that covers the curvature of φ along the ray over so short a distance.
+    EXPECT_NEAR(run.t_hit, t_star, 2.0 * kTol / cos_hit);
+    // The reading (δ − t)·cos(t): its slope in t is at most cos + (δ − t)/R·… ≤ 1 + δ/R = 3.
+    EXPECT_NEAR(run.reading, (aura - t_star) * cos_hit, 3.0 * 2.0 * kTol / cos_hit);
+    EXPECT_LE(run.readings, 1 + StalkMarch::kTraceSteps);
+  }
+}
+
+// A nerve as the scenarios build it: a 1.25 mm-radius cylinder of 0.25 mm voxels, smoothed once.
+// Its trilinear normals are not the derivative of its trilinear φ, so plane steps alone creep
+// towards an oblique crossing; the march must still meet the tolerance within its steps.
+TEST(StalkMarch, MeetsTheToleranceOnAVoxelNerveAtObliqueIncidence) {
+  const double h = 0.25e-3, R = 1.25e-3, m = 0.1e-3, aura = 2e-3;
+  const LabelVolume volume(Index3(40, 24, 24), Vec3::Zero(), Vec3::Constant(h));
+  const Vec3 axis_point(0.0, 12 * h + 0.3 * h, 12 * h - 0.2 * h);  // off the voxel centres
+  std::vector<std::uint8_t> mask(volume.voxel_count());
+  std::size_t n = 0;
+  for (int k = 0; k < 24; ++k)
+    for (int j = 0; j < 24; ++j)
+      for (int i = 0; i < 40; ++i, ++n) {
+        const Vec3 p = volume.IndexToWorld(Vec3(i, j, k));
+        mask[n] = std::hypot(p.y() - axis_point.y(), p.z() - axis_point.z()) <= R;
+      }
+  VoxelFieldOptions options;
+  options.padding_m = 3e-3;
+  options.smoothing_passes = 1;
+  const VoxelDistanceField nerve = VoxelDistanceField::FromMask(volume, mask, options);
+
+  int rays = 0;
+  for (int tilt_deg = 0; tilt_deg <= 70; tilt_deg += 10) {
+    for (int step = -3; step <= 3; ++step) {
+      const double lateral = step * 0.3e-3;
+      const double tilt = tilt_deg * M_PI / 180.0;
+      // Down onto the nerve's top from 0.6 mm above it, tilted about the nerve's axis.
+      const Vec3 s(0.0, std::sin(tilt), -std::cos(tilt));
+      const Vec3 root = Vec3(5e-3, axis_point.y() + lateral, axis_point.z() + R + 0.6e-3) - 0.3e-3 * s;
+      const double t_star = ScanFirstCrossing(nerve, root, s, aura, m);
+      if (std::isnan(t_star)) continue;
+      // |φ − m| ≤ kTol where the march stops, and φ changes at rate |dφ/dt| there (central
+      // difference over ±0.1 µm), so |t − t*| ≤ kTol / |dφ/dt|; twice that allows for the rate's
+      // change over that distance and for the scan's own 1e-13 m. Grazing crossings (rate < 0.1),
+      // where a tolerance on φ cannot pin t, are left out.
+      const double slope =
+          std::abs(nerve.Phi(root + (t_star + 1e-7) * s) - nerve.Phi(root + (t_star - 1e-7) * s)) / 2e-7;
+      if (slope < 0.1) continue;
+      ++rays;
+      SCOPED_TRACE(testing::Message() << "tilt " << tilt_deg << "°, lateral " << lateral * 1e3 << " mm");
+      const MarchRun run = MarchToEnd(nerve, root, s, aura, m);
+      EXPECT_NEAR(run.t_hit, t_star, 2.0 * kTol / slope);
+      EXPECT_GT(run.reading, 0.0);
+    }
+  }
+  EXPECT_GE(rays, 30);  // most of the 56 rays meet the nerve within the aura, not grazing
+}
+
+TEST(StalkMarch, ARootInsideTheBandExtrapolatesItsDepth) {
+  const SphereField ball(Vec3::Zero(), 1e-3);
+  const double m = 0.1e-3, aura = 2e-3;
+  const Vec3 root(0.0, 0.0, 1.05e-3);  // φ = 0.05 mm < m
+  const Vec3 s = Vec3(1.0, 0.0, 1.0).normalized();
+  const MarchRun run = MarchToEnd(ball, root, s, aura, m);
+  // m − φ(root) + δ·|n_root·s|, n_root = +z, and n_root reflected (it points along s).
+  EXPECT_NEAR(run.reading, m - 0.05e-3 + aura * std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR((run.normal - (Vec3::UnitZ() - 2.0 * std::sqrt(0.5) * s)).norm(), 0.0, 1e-15);
+  EXPECT_TRUE(std::isnan(run.t_hit));
+  EXPECT_EQ(run.readings, 1);
+}
+
+TEST(StalkMarch, AStalkHeadingAwayOrFallingShortReadsNothing) {
+  const SphereField ball(Vec3::Zero(), 1e-3);
+  const double m = 0.1e-3, aura = 2e-3;
+  // Heading away from the ball: given up after the root's reading.
+  const MarchRun away = MarchToEnd(ball, Vec3(0.0, 0.0, 1.5e-3), Vec3::UnitZ(), aura, m);
+  EXPECT_EQ(away.reading, 0.0);
+  EXPECT_TRUE(std::isnan(away.t_hit));
+  EXPECT_EQ(away.readings, 1);
+  // Heading for it, but the crossing (at 3 mm − 1.1 mm = 1.9 mm) lies beyond a 1.5 mm stalk.
+  const MarchRun short_stalk = MarchToEnd(ball, Vec3(0.0, 0.0, 3e-3), -Vec3::UnitZ(), 1.5e-3, m);
+  EXPECT_EQ(short_stalk.reading, 0.0);
+  EXPECT_TRUE(std::isnan(short_stalk.t_hit));
+  // Passing beside it, 1.2 mm from its centre: the level sphere (1.1 mm) is never reached.
+  const MarchRun beside = MarchToEnd(ball, Vec3(-1.5e-3, 1.2e-3, 0.0), Vec3::UnitX(), aura, m);
+  EXPECT_EQ(beside.reading, 0.0);
+  EXPECT_TRUE(std::isnan(beside.t_hit));
+}
+
+}  // namespace
+}  // namespace hapnav::haptics
