@@ -42,11 +42,15 @@ void BM_ForceUpdate(benchmark::State& state) {
   // the aura 1 mm short of the nerve (what most ticks of a run look like).
   const bool contact = state.range(3) != 0;
   X.translation() = Vec3(0.1e-3, 0.05e-3, contact ? 0.5e-3 : 3e-3);
+  ForceResult last;
   for (auto _ : state) {
     // Tiny motion each update so that nothing is hoisted out of the loop.
     X.translation().z() += 1e-12;
-    benchmark::DoNotOptimize(model.Evaluate(X, *nerve.field));
+    last = model.Evaluate(X, *nerve.field);
+    benchmark::DoNotOptimize(last);
   }
+  state.counters["contacts"] = last.contacts;
+  state.counters["field_queries"] = last.field_queries;
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(model.satellites().points.size()));
   state.SetLabel(std::string(ToString(kind)) + (voxelised ? " voxel" : " analytic") +
                  (contact ? " contact" : " approach"));
