@@ -81,6 +81,10 @@ ForceModel::ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunc
       for (const Vec3& ref : references_T_) reach_.push_back((s.p_T - ref).norm());
     }
   }
+  if (satellites_.points.size() >= kMinPointsForClusters) {
+    clusters_ = CullingClusters::Build(satellites_, kClusterSize);
+    in_live_cluster_.resize(satellites_.points.size());
+  }
 }
 
 ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) noexcept {
@@ -104,6 +108,16 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
   }
   const double cull_at = margin_m_ + aura;
   const double lipschitz = field.lipschitz_bound();
+  const bool clustered = clusters_.size() > 0;
+  if (clustered) {
+    std::fill(in_live_cluster_.begin(), in_live_cluster_.end(), std::uint8_t{0});
+    for (std::size_t c = 0; c < clusters_.size(); ++c) {
+      const double phi_centre = field.Phi(X_WT * clusters_.centres_T[c]);
+      ++out.field_queries;
+      if (phi_centre - lipschitz * clusters_.radii_m[c] >= cull_at) continue;
+      for (std::size_t k = clusters_.begin[c]; k < clusters_.begin[c + 1]; ++k) in_live_cluster_[clusters_.order[k]] = 1;
+    }
+  }
 
   // The work comes in passes over the satellites that survive the culling (active_), so that the
   // field readings of different satellites, which do not depend on each other, follow one another
@@ -117,6 +131,7 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     st.penetration_m = 0.0;
     st.normal_W.setZero();
     st.force_W.setZero();
+    if (clustered && !in_live_cluster_[i]) continue;
     if (refs > 0) {
       double bound = -std::numeric_limits<double>::infinity();
       for (std::size_t r = 0; r < refs; ++r) bound = std::max(bound, phi_ref[r] - lipschitz * reach_[i * refs + r]);

@@ -4,11 +4,13 @@
 // be compared on one trajectory.
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
 
+#include "haptics/culling_clusters.h"
 #include "haptics/distance_field.h"
 #include "haptics/mapping_function.h"
 #include "haptics/satellite_layout.h"
@@ -88,8 +90,12 @@ struct ForceResult {
 ///    (near a medial axis the direct normal is ill-defined while the stalk's is not).
 ///    Satellites outside the region and facing it (the approach) pay nothing.
 ///  - Culling (exact): φ at a few reference points on the tool axis bounds φ at every satellite
-///    (L-Lipschitz, DistanceField::lipschitz_bound); satellites that cannot reach m + δ are not evaluated and read as no contact,
-///    with `in_bounds` true.
+///    (L-Lipschitz, DistanceField::lipschitz_bound); satellites that cannot reach m + δ are not
+///    evaluated and read as no contact, with `in_bounds` true. Sets of kMinPointsForClusters or
+///    more are first culled by clusters (CullingClusters): φ at a cluster's centre, less L times
+///    its radius, bounds φ at its members and along their stalks, so a cluster whose bound reaches
+///    m + δ is skipped whole. Either way a culled satellite is one whose reading would add
+///    nothing.
 ///  - Leaving a field: fields return a lower bound ≥ their padding outside their boxes, so
 ///    x_i = 0 there and nothing jumps at the border.
 class ForceModel {
@@ -138,6 +144,9 @@ class ForceModel {
 
   static constexpr std::size_t kMaxReferences = 8;
   static constexpr std::size_t kMinPointsForCulling = 8;
+  // Sets this large are also culled by clusters of at most kClusterSize satellites.
+  static constexpr std::size_t kMinPointsForClusters = 64;
+  static constexpr std::size_t kClusterSize = 16;
 
   ForceModelKind kind_;
   SatelliteSet satellites_;
@@ -152,6 +161,8 @@ class ForceModel {
   std::vector<std::size_t> marching_;
   std::vector<Vec3> references_T_;  // culling reference points on the tool axis
   std::vector<double> reach_;       // |p_i − ref_r|, satellite-major
+  CullingClusters clusters_;        // empty below kMinPointsForClusters
+  std::vector<std::uint8_t> in_live_cluster_;  // scratch: per satellite, its cluster was not ruled out
 };
 
 /// What every model of a comparison shares: the tool, the main layout, the mapping and margin.
