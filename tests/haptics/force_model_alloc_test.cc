@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <string>
 
 #include "haptics/force_model.h"
 #include "haptics/region_library.h"
@@ -30,8 +31,9 @@ TEST(HapticPathAllocations, TheCounterSeesAnAllocation) {
   EXPECT_EQ(seen, 1);
 }
 
-TEST(HapticPathAllocations, EveryModelUpdateAllocatesNothing) {
-  HapticsConfig config;
+// Every model of `config` on every region: a sweep through approach, contact, thin-structure
+// crossing and a fault allocates nothing.
+void ExpectUpdatesAllocateNothing(const HapticsConfig& config, const std::string& layout) {
   for (bool voxelised : {false, true}) {
     for (RegionShape shape : {RegionShape::kCylinder, RegionShape::kGap, RegionShape::kCorner}) {
       RegionOptions o;
@@ -44,7 +46,6 @@ TEST(HapticPathAllocations, EveryModelUpdateAllocatesNothing) {
         long allocations = 0;
         {
           CountAllocations counter;
-          // Sweep through the region: approach, contact, thin-structure crossing and faults.
           for (int i = 0; i < 2000; ++i) {
             X.translation() = Vec3(0.3 * mm, 0.1 * mm, (4.0 - i * 0.004) * mm);
             const ForceResult r = model.Evaluate(X, *region.field);
@@ -54,10 +55,20 @@ TEST(HapticPathAllocations, EveryModelUpdateAllocatesNothing) {
           (void)model.Evaluate(X, *region.field);
           allocations = counter.count();
         }
-        EXPECT_EQ(allocations, 0) << ToString(kind) << " on " << ToString(shape) << (voxelised ? " (voxels)" : "");
+        EXPECT_EQ(allocations, 0) << ToString(kind) << " (" << layout << ") on " << ToString(shape)
+                                  << (voxelised ? " (voxels)" : "");
       }
     }
   }
+}
+
+TEST(HapticPathAllocations, EveryModelUpdateAllocatesNothing) { ExpectUpdatesAllocateNothing({}, "cube26"); }
+
+TEST(HapticPathAllocations, ClusterCulledUpdatesAllocateNothing) {
+  HapticsConfig config;  // 386 satellites: culled by clusters (ForceModel::kMinPointsForClusters)
+  config.layout.kind = LayoutKind::kFibonacci;
+  config.layout.count = 386;
+  ExpectUpdatesAllocateNothing(config, "386 Fibonacci satellites");
 }
 
 TEST(HapticPathAllocations, MarkAndReleaseAllocateNothing) {
