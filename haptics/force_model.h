@@ -76,16 +76,17 @@ struct ForceResult {
 ///    where the ray root + t·s_i reaches the level φ = m (StalkMarch: tangent-plane and secant
 ///    steps, at most kStalkTraceSteps of them, giving up once the ray moves away from the
 ///    surface — past its closest approach, exact for convex regions) gives
-///    x_stalk = (δ − t_hit)·(−n_hit·s_i), which equals the direct
-///    reading on a flat face, grows monotonically while the tool pushes on through a thin nerve,
-///    and fades to zero at grazing incidence (no jump); a root already inside gives
+///    x_stalk = (δ − t_hit)·(−n_hit·s_i), which equals the direct reading on a flat face, grows
+///    monotonically while the tool pushes on through a thin nerve, and fades to zero at grazing
+///    incidence (no jump); a root already inside gives
 ///    x_stalk = m − φ(root) + δ|n_root·s_i|. The stalk is read for every satellite inside the
 ///    region and for those outside with the region behind them (c_i > 0) whose stalk reaches the
 ///    level φ = m within their reach (φ(p_i) < m + L·δ, L the field's Lipschitz bound), and
 ///    x_i = max(x_direct, x_stalk) for a satellite with the region behind it; with the region in
 ///    front (c_i ≤ 0, inside) the stalk's excess is ramped in over the first kStalkBlend_m of
-///    direct depth, so a satellite entering a curved face starts from zero. Normal: with the region behind (c_i > 0) the stalk's normal, the face that meets the
-///    tool (the direct normal reflected, n_i − 2c_i s_i, if the stalk finds nothing); otherwise the
+///    direct depth, so a satellite entering a curved face starts from zero. Normal: with the
+///    region behind (c_i > 0) the stalk's normal, the face that meets the tool (the direct normal
+///    reflected, n_i − 2c_i s_i, if the stalk finds nothing); otherwise the
 ///    direct normal turning to the stalk's as x_stalk − x_direct grows from 0 to kStalkBlend_m
 ///    (near a medial axis the direct normal is ill-defined while the stalk's is not).
 ///    Satellites outside the region and facing it (the approach) pay nothing.
