@@ -80,7 +80,7 @@ void StalkMarch::Feed(const FieldSample& q) noexcept {
 void StalkMarch::Advance() noexcept {
   if (step_ == kTraceSteps) {
     if (bracketed_) {
-      t_ = t_out_ + gap_out_ * (t_in_ - t_out_) / (gap_out_ - gap_in_);
+      t_ = BracketCrossing();
       pending_W_ = root_W_ + t_ * s_W_;
       phase_ = Phase::kFinal;
       return;
@@ -124,7 +124,7 @@ void StalkMarch::Advance() noexcept {
       return;
     }
   } else {
-    t_ = t_out_ + gap_out_ * (t_in_ - t_out_) / (gap_out_ - gap_in_);
+    t_ = BracketCrossing();
   }
   pending_W_ = root_W_ + t_ * s_W_;
   phase_ = Phase::kStep;

@@ -6,8 +6,6 @@
 // runs them in lockstep, one reading of each per round, so that the processor overlaps them.
 // The arithmetic of each march is the same whatever the interleaving, so the result is too.
 
-#include <limits>
-
 #include "haptics/distance_field.h"
 
 namespace hapnav::haptics {
@@ -63,6 +61,8 @@ class StalkMarch {
     reading_m_ = reading_m;
     phase_ = Phase::kDone;
   }
+  // The regula falsi point of the bracket [t_out, t_in] (Illinois-weighted gaps).
+  double BracketCrossing() const noexcept { return t_out_ + gap_out_ * (t_in_ - t_out_) / (gap_out_ - gap_in_); }
   // The reading at a crossing t_hit with the field sample there.
   void FinishAt(double t_hit, const FieldSample& at) noexcept;
 

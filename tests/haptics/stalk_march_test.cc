@@ -75,7 +75,8 @@ TEST(StalkMarch, FindsTheFirstCrossingOfAnExactBallAtEveryIncidenceAndNeverPasse
     // It stops where |φ − m| ≤ kTol; φ falls at rate cos there, so |t − t*| ≤ kTol / cos, and
     // twice that covers the curvature of φ along the ray over so short a distance.
     EXPECT_NEAR(run.t_hit, t_star, 2.0 * kTol / cos_hit);
-    // The reading (δ − t)·cos(t): its slope in t is at most cos + (δ − t)/R·… ≤ 1 + δ/R = 3.
+    // The reading (δ − t)·cos(t): its slope in t is at most cos + (δ − t)·|d cos/dt|, and the
+    // ball's normal turns at most 1/R per metre along the ray, so ≤ 1 + δ/R = 3.
     EXPECT_NEAR(run.reading, (aura - t_star) * cos_hit, 3.0 * 2.0 * kTol / cos_hit);
     EXPECT_LE(run.readings, 1 + StalkMarch::kTraceSteps);
   }
