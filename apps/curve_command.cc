@@ -21,7 +21,7 @@ using haptics::ForceModelKind;
 struct CurveFlags {
   std::string region = "cylinder";
   double voxel_size = 0.25e-3;
-  int smoothing = 0;
+  int smoothing = haptics::kDefaultFieldSmoothingPasses;
   std::string tool = "cylinder";
   double tool_radius = 1e-3;
   double tool_length = 10e-3;
@@ -51,6 +51,10 @@ sim::CurveConfig ToConfig(const CurveFlags& f) {
   RequireNonNegative("--voxel-size", f.voxel_size);
   c.voxel_size_m = f.voxel_size;
   RequireAtLeast("--smoothing", f.smoothing, 0);
+  if (f.smoothing > haptics::kMaxFieldSmoothingPasses) {
+    throw UsageError("--smoothing: " + std::to_string(f.smoothing) + " passes is more than the " +
+                     std::to_string(haptics::kMaxFieldSmoothingPasses) + " hapnav accepts");
+  }
   c.smoothing_passes = f.smoothing;
 
   if (f.tool == "cylinder") {
@@ -188,7 +192,7 @@ void AddCurveCommand(CLI::App& app, int* exit_code) {
                                              "(two parallel nerves) | oblique (off-grid wall)")->capture_default_str();
   cmd->add_option("--voxel-size", flags->voxel_size, "voxel size of the voxelised region (m); 0 = exact analytic field")
       ->capture_default_str();
-  cmd->add_option("--smoothing", flags->smoothing, "[1 2 1] smoothing passes on voxel distance fields")->capture_default_str();
+  cmd->add_option("--smoothing", flags->smoothing, "[1 2 1] smoothing passes on the voxel fields' φ (0-8; a sample keeps the lower of its exact and smoothed values)")->capture_default_str();
   cmd->add_option("--tool", flags->tool, "tool shape: cylinder | capsule")->capture_default_str();
   cmd->add_option("--tool-radius", flags->tool_radius, "tool radius r (m)")->capture_default_str();
   cmd->add_option("--tool-length", flags->tool_length, "tool length along its axis (m)")->capture_default_str();

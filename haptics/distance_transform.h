@@ -23,14 +23,16 @@ namespace hapnav::haptics {
 std::vector<double> SquaredDistanceToFeatures(const std::vector<std::uint8_t>& is_feature, const Index3& dims,
                                               const Vec3& spacing_m);
 
-/// Signed distance φ (m) at voxel centres, negative inside, whose zero level lies half-way
-/// between inside and outside voxel centres:
-///   outside voxel:  φ = d(p, nearest inside centre)  − h/2
-///   inside voxel:   φ = −(d(p, nearest outside centre) − h/2)
-/// with h = min(spacing_m). On an isotropic grid the zero level is half-way along every axis,
-/// i.e. on the faces of the voxel cubes. On an anisotropic grid it is half-way along the finest
-/// axis only: across a face normal to a coarser axis s_a > h the two neighbours read
-/// ±(s_a − h/2), so the zero level stays at the cube face only along the finest axis.
+/// Signed distance φ (m) at voxel centres to the surface of the inside voxels' union of cubes
+/// (each voxel the box of its centre ± half a spacing per axis), negative inside:
+///   outside voxel:  φ =  d(p, ∪ inside cubes)
+///   inside voxel:   φ = −d(p, ∪ outside cubes)
+/// exact for every spacing: the squared distance to a cube is Σ_a (s_a (|p_a − q_a| − ½)⁺)², a sum
+/// of per-axis convex terms, so the same separable scheme gives its exact minimum (a lower
+/// envelope of those terms instead of parabolas). Across a face normal to axis a the two
+/// neighbours read ∓s_a/2, so the zero level of a linear interpolant lies on the cube faces along
+/// every axis, coarse or fine; an edge or corner neighbour reads its true distance to the edge or
+/// corner. No voxel reads 0: |φ| ≥ min(spacing_m)/2.
 /// `inside` is non-zero on inside voxels, same size and storage order as for
 /// SquaredDistanceToFeatures.
 /// The result has no sentinel values: a mask without any inside voxel, or without any outside

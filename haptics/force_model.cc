@@ -10,10 +10,10 @@
 namespace hapnav::haptics {
 namespace {
 
-constexpr std::array<ForceModelKind, 7> kAll = {
+constexpr std::array<ForceModelKind, 8> kAll = {
     ForceModelKind::kMaxNormal,  ForceModelKind::kSum,         ForceModelKind::kVps10,
     ForceModelKind::kMean,       ForceModelKind::kSurfaceSum,  ForceModelKind::kSurfaceMean,
-    ForceModelKind::kTipProbe};
+    ForceModelKind::kTipProbe,   ForceModelKind::kContinuousAura};
 
 bool Finite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
@@ -32,6 +32,7 @@ std::string_view ToString(ForceModelKind kind) {
     case ForceModelKind::kSurfaceSum: return "surface_sum";
     case ForceModelKind::kSurfaceMean: return "surface_mean";
     case ForceModelKind::kTipProbe: return "tip_probe";
+    case ForceModelKind::kContinuousAura: return "continuous_aura";
   }
   return "?";
 }
@@ -43,7 +44,7 @@ std::optional<ForceModelKind> ParseForceModelKind(std::string_view name) {
   return std::nullopt;
 }
 
-const std::array<ForceModelKind, 7>& AllForceModels() { return kAll; }
+const std::array<ForceModelKind, 8>& AllForceModels() { return kAll; }
 
 ForceModel::ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunction mapping,
                        double margin_m)
@@ -87,12 +88,69 @@ ForceModel::ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunc
   }
 }
 
+ForceModel::ForceModel(const ToolShape& tool, double aura_m, MappingFunction mapping, double margin_m)
+    : kind_(ForceModelKind::kContinuousAura), mapping_(std::move(mapping)), margin_m_(margin_m) {
+  if (!std::isfinite(aura_m) || aura_m < 0.0) {
+    std::ostringstream msg;
+    msg << "ForceModel: the aura of model continuous_aura must be finite and >= 0, got " << aura_m;
+    throw std::invalid_argument(msg.str());
+  }
+  if (!std::isfinite(margin_m) || margin_m < 0.0) {
+    std::ostringstream msg;
+    msg << "ForceModel: margin must be finite and >= 0, got " << margin_m;
+    throw std::invalid_argument(msg.str());
+  }
+  satellites_.aura_m = aura_m;
+  surface_.emplace(tool);
+  nearest_.resize(kMaxContinuousObjects);
+}
+
+ForceResult ForceModel::EvaluateContinuousAura(const Pose& X_WT, const DistanceField& field) noexcept {
+  ForceResult out;
+  const double reach = margin_m_ + satellites_.aura_m;
+  int dropped = 0;
+  const std::size_t n = surface_->NearestPerPart(X_WT, field, reach, nearest_, &dropped);
+  const Mat3 R_WT = X_WT.linear();
+  const Vec3 p_WTo = X_WT.translation();
+  Vec3 sum = Vec3::Zero(), torque = Vec3::Zero();
+  double max_f = 0.0;
+  bool finite = dropped == 0;  // an object left out would be an unfelt contact: a fault
+  for (std::size_t j = 0; j < n; ++j) {
+    const ToolSurfaceDistance::PartNearest& q = nearest_[j];
+    const double x = reach - q.phi_m;
+    const Vec3 q_W = X_WT * q.p_T;
+    Vec3 normal = field.part(q.part).Evaluate(q_W).normal_W;
+    const Vec3 s_W = R_WT * q.n_T;
+    const double c = normal.dot(s_W);
+    if (c > 0.0) normal -= 2.0 * c * s_W;
+    const double magnitude = mapping_(x);
+    const Vec3 f = magnitude * normal;
+    if (!std::isfinite(x) || !Finite(f)) finite = false;
+    ++out.contacts;
+    max_f = std::max(max_f, magnitude);
+    sum += f;
+    torque += (q_W - p_WTo).cross(f);
+  }
+  out.field_queries = 0;
+  out.max_satellite_force_N = max_f;
+  out.sum_force_W = sum;
+  out.sum_torque_W = torque;
+  Aggregate(&out);
+  if (!finite) {
+    out.force_W.setZero();
+    out.torque_W.setZero();
+    out.fault = true;
+  }
+  return out;
+}
+
 ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) noexcept {
   ForceResult out;
   if (!FinitePose(X_WT)) {
     out.fault = true;
     return out;
   }
+  if (kind_ == ForceModelKind::kContinuousAura) return EvaluateContinuousAura(X_WT, field);
   const Mat3 R_WT = X_WT.linear();
   const Vec3 p_WTo = X_WT.translation();
   const double aura = satellites_.aura_m;
@@ -244,6 +302,7 @@ void ForceModel::Aggregate(ForceResult* result) const noexcept {
   double scale = 1.0;
   switch (kind_) {
     case ForceModelKind::kMaxNormal:
+    case ForceModelKind::kContinuousAura:
       scale = net > 0.0 ? std::min(max_f, net) / net : 0.0;
       break;
     case ForceModelKind::kSum:
@@ -287,8 +346,9 @@ bool SameReadings(ForceModelKind a, ForceModelKind b) {
       case ForceModelKind::kSurfaceSum:
       case ForceModelKind::kSurfaceMean: return 1;
       case ForceModelKind::kTipProbe: return 2;
+      case ForceModelKind::kContinuousAura: return 3;
     }
-    return 3;
+    return 4;
   };
   return group(a) == group(b);
 }
@@ -313,6 +373,8 @@ ForceModel MakeForceModel(ForceModelKind kind, const HapticsConfig& config) {
       tip.aura_m = 0.0;
       return ForceModel(kind, MakeLayout(config.tool, tip), config.mapping, 0.0);
     }
+    case ForceModelKind::kContinuousAura:
+      return ForceModel(config.tool, config.layout.aura_m, config.mapping, config.margin_m);
   }
   throw std::invalid_argument("MakeForceModel: unknown model");
 }

@@ -15,6 +15,8 @@
 #include "haptics/mapping_function.h"
 #include "haptics/satellite_layout.h"
 #include "haptics/stalk_march.h"
+#include "haptics/tool_shape.h"
+#include "haptics/tool_surface_distance.h"
 
 namespace hapnav::haptics {
 
@@ -27,12 +29,16 @@ enum class ForceModelKind {
   kSurfaceSum,   ///< as kSum on points of the tool surface (aura 0, margin 0)
   kSurfaceMean,  ///< as kMean on points of the tool surface (aura 0, margin 0)
   kTipProbe,     ///< one point at the tool tip (Ruspini et al. 1997)
+  /// The max-normal rule in the limit of infinitely many satellites: per object of the region,
+  /// the penetration of the continuous aura, x = m + δ − min φ over the tool's real surface, along
+  /// the field normal at that nearest point; objects combine by max_normal's rule. No gaps.
+  kContinuousAura,
 };
 
 std::string_view ToString(ForceModelKind kind);
 std::optional<ForceModelKind> ParseForceModelKind(std::string_view name);
-/// All seven, in the order above.
-const std::array<ForceModelKind, 7>& AllForceModels();
+/// All eight, in the order above.
+const std::array<ForceModelKind, 8>& AllForceModels();
 
 /// The per-satellite state of the last update, in world coordinates.
 struct SatelliteState {
@@ -110,6 +116,18 @@ class ForceModel {
   /// the satellites they are given. Throws std::invalid_argument for an empty satellite set or a
   /// bad margin.
   ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunction mapping, double margin_m);
+  /// The continuous-aura model (kContinuousAura) of `tool` with aura δ = aura_m ≥ 0 and margin
+  /// m ≥ 0: for each object k of the field (DistanceField::part) whose φ over the tool's surface
+  /// sample (ToolSurfaceDistance) falls below m + δ, at its nearest point q_k with tool-surface
+  /// normal s_k: x_k = m + δ − φ_k(q_k), n_k = ∇φ_k(q_k)/|∇φ_k(q_k)| reflected to n_k − 2c s_k where
+  /// c = n_k·s_k > 0 (the region lies behind that surface point: a thin structure the tool has
+  /// pushed past its medial axis; the face that meets the tool is the other one), f_k = g(x_k) n_k
+  /// at q_k; then F = min(max_k|f_k|, |Σf_k|)·Σf_k/|Σf_k| and τ = the same scaling of Σ (q_k − tip)×f_k.
+  /// With one object this is g(m + δ − tool distance) along the nearest point's normal: the
+  /// paper's max-normal magnitude for satellites covering the whole aura, so it neither depends
+  /// on a satellite count nor has gaps between satellites. satellite_states() is empty; contacts
+  /// counts objects. Throws std::invalid_argument for an invalid tool or a bad aura or margin.
+  ForceModel(const ToolShape& tool, double aura_m, MappingFunction mapping, double margin_m);
 
   /// Evaluates at tool pose X_WT against `field`. noexcept; allocates nothing; a non-finite pose
   /// or field reading yields zero force with `fault` set.
@@ -130,6 +148,8 @@ class ForceModel {
   std::span<const SatelliteState> satellite_states() const { return states_; }
 
  private:
+  // Evaluate for kContinuousAura.
+  ForceResult EvaluateContinuousAura(const Pose& X_WT, const DistanceField& field) noexcept;
   // The model's scaling of out->sum_force_W / sum_torque_W (given contacts and
   // max_satellite_force_N) into force_W, torque_W, net_force_N, opposed and fault.
   void Aggregate(ForceResult* out) const noexcept;
@@ -164,6 +184,10 @@ class ForceModel {
   std::vector<double> reach_;       // |p_i − ref_r|, satellite-major
   CullingClusters clusters_;        // empty below kMinPointsForClusters
   std::vector<std::uint8_t> in_live_cluster_;  // scratch: per satellite, its cluster was not ruled out
+  // kContinuousAura: the tool's surface sample and the per-object nearest points of an update.
+  static constexpr std::size_t kMaxContinuousObjects = 256;
+  std::optional<ToolSurfaceDistance> surface_;
+  std::vector<ToolSurfaceDistance::PartNearest> nearest_;
 };
 
 /// What every model of a comparison shares: the tool, the main layout, the mapping and margin.
@@ -176,7 +200,8 @@ struct HapticsConfig {
 
 /// The model `kind` for `config`: the satellite models use config.layout; the surface models use
 /// a kSurface layout with as many points as config.layout gives; kTipProbe one tip point with no
-/// aura. Surface and tip models get margin 0 (no pre-contact force, DESIGN §4).
+/// aura; kContinuousAura config.tool with config.layout's aura and config.margin_m. Surface and
+/// tip models get margin 0 (no pre-contact force, DESIGN §4).
 ForceModel MakeForceModel(ForceModelKind kind, const HapticsConfig& config);
 
 /// Whether MakeForceModel, from one HapticsConfig, gives models `a` and `b` the same satellites,

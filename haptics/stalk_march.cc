@@ -41,7 +41,6 @@ void StalkMarch::Feed(const FieldSample& q) noexcept {
       t_out_ = 0.0, gap_out_ = gap_;
       t_in_ = 0.0, gap_in_ = 0.0;
       gap_before_ = gap_, t_before_ = 0.0;
-      last_normal_W_ = q.normal_W;
       bracketed_ = false;
       kept_side_ = 0;
       Advance();
@@ -50,7 +49,6 @@ void StalkMarch::Feed(const FieldSample& q) noexcept {
     case Phase::kStep: {
       gap_ = q.phi_m - margin_m_;
       cos_in_ = -q.normal_W.dot(s_W_);
-      last_normal_W_ = q.normal_W;
       if (std::abs(gap_) <= kHitTolerance_m) {
         FinishAt(t_, q);
         return;
@@ -85,19 +83,10 @@ void StalkMarch::Advance() noexcept {
       phase_ = Phase::kFinal;
       return;
     }
-    // Still closing in (at grazing incidence the capped steps converge linearly): the crossing is
-    // where the ray meets the last tangent plane. Without this the reading would drop to zero
-    // whenever the last gap is just above the tolerance.
-    if (gap_ > 0.0 && cos_in_ > 0.0) {
-      const double t_hit = t_ + gap_ / cos_in_;
-      if (t_hit < aura_m_) {
-        crossing_t_m_ = t_hit;
-        normal_W_ = last_normal_W_;
-        Finish((aura_m_ - t_hit) * cos_in_);
-        return;
-      }
-    }
-    Finish(0.0);  // no crossing found within the steps: the stalk does not reach the region
+    // Still closing in without a bracket: the ray has not been seen to reach the level, so it
+    // is no hit. (A crossing extrapolated from the last tangent plane would report hits on rays
+    // that pass a convex region a few µm off, at grazing incidence.)
+    Finish(0.0);
     return;
   }
   if (!bracketed_) {

@@ -22,7 +22,9 @@ namespace hapnav::haptics {
 ///    surface and no longer closes in (past its closest approach, exact for convex regions) or
 ///    passes the satellite. Once a step lands inside, the crossing is bracketed and found by
 ///    Illinois regula falsi. After kTraceSteps steps a bracket gives its interpolated crossing;
-///    a march still closing in gives the crossing with the last tangent plane.
+///    a march still closing in reads nothing: a hit is only ever a reading within
+///    kHitTolerance_m of the level or a bracketed crossing, never an extrapolation, so a ray
+///    that passes the region (however closely) reads 0.
 ///    x = (δ − t_hit)·max(0, −n_hit·s), normal n_hit.
 /// Units: metres; frames: world (s unit, in W). noexcept, allocation free.
 ///
@@ -30,7 +32,7 @@ namespace hapnav::haptics {
 class StalkMarch {
  public:
   /// Steps along the stalk after the root reading.
-  static constexpr int kTraceSteps = 12;
+  static constexpr int kTraceSteps = 16;
   /// |φ − m| at which a reading counts as the crossing (m).
   static constexpr double kHitTolerance_m = 1e-8;
   /// Smallest cosine of incidence a plane step divides by: a step is at most 1/kMinCosine
@@ -80,7 +82,6 @@ class StalkMarch {
   double t_ = 0.0;
   double gap_ = 0.0;     // φ − m at t_
   double cos_in_ = 0.0;  // −n·s at t_
-  Vec3 last_normal_W_ = Vec3::Zero();
   double t_before_ = 0.0, gap_before_ = 0.0;  // the previous outside point (secant)
   double t_out_ = 0.0, gap_out_ = 0.0;        // the bracket: φ − m > 0 at t_out, < 0 at t_in
   double t_in_ = 0.0, gap_in_ = 0.0;

@@ -21,12 +21,16 @@ ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
   LayoutOptions surface;
   surface.kind = LayoutKind::kSurface;
   surface.count = kSurfacePoints;
-  for (const auto& s : MakeLayout(tool, surface).points) points_T_.push_back(s.p_T);
+  for (const auto& s : MakeLayout(tool, surface).points) {
+    points_T_.push_back(s.p_T);
+    normals_T_.push_back(s.n_T);
+  }
   if (tool.kind == ToolShapeKind::kCylinder) {
     for (const double z : {0.0, tool.length_m}) {
       for (int i = 0; i < kRimPoints; ++i) {
         const double theta = 2.0 * std::numbers::pi * i / kRimPoints;
         points_T_.push_back(Vec3(tool.radius_m * std::cos(theta), tool.radius_m * std::sin(theta), z));
+        normals_T_.push_back(Vec3(std::cos(theta), std::sin(theta), z > 0.0 ? 1.0 : -1.0).normalized());
       }
     }
   }
@@ -54,7 +58,8 @@ ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
     const std::size_t r = nearest_of[i];
     const std::size_t lo = r > 0 ? r - 1 : r, hi = r + 1 < ref_count ? r + 1 : r;
     const Vec3& p = points_T_[i];
-    cluster_points_[next[r]++] = ClusterPoint{p, {(p - refs_T_[lo]).norm(), (p - refs_T_[r]).norm(), (p - refs_T_[hi]).norm()}};
+    cluster_points_[next[r]++] =
+        ClusterPoint{p, normals_T_[i], {(p - refs_T_[lo]).norm(), (p - refs_T_[r]).norm(), (p - refs_T_[hi]).norm()}};
   }
   cluster_low_.resize(ref_count);
   cluster_order_.resize(ref_count);
@@ -97,7 +102,14 @@ void ToolSurfaceDistance::ReadReferences(const Pose& X_WT, const DistanceField& 
 }
 
 double ToolSurfaceDistance::MinOverPart(const Pose& X_WT, const DistanceField& part, const double* phi_ref,
-                                        double best) const {
+                                        double best, const ClusterPoint** argmin) const {
+  auto take = [&](const ClusterPoint& p) {
+    const double phi = part.Phi(X_WT * p.p_T);
+    if (phi < best) {
+      best = phi;
+      if (argmin) *argmin = &p;
+    }
+  };
   const double lipschitz = part.lipschitz_bound();
   const std::size_t refs = refs_T_.size();
   for (std::size_t r = 0; r < refs; ++r) {
@@ -122,10 +134,10 @@ double ToolSurfaceDistance::MinOverPart(const Pose& X_WT, const DistanceField& p
       if (point_bound_[i] < point_bound_[seed]) seed = i;
     }
     if (count == 0 || !(point_bound_[seed] < best)) continue;
-    best = std::min(best, part.Phi(X_WT * cluster_points_[begin + seed].p_T));
+    take(cluster_points_[begin + seed]);
     for (std::size_t i = 0; i < count; ++i) {
       if (i == seed || !(point_bound_[i] < best)) continue;
-      best = std::min(best, part.Phi(X_WT * cluster_points_[begin + i].p_T));
+      take(cluster_points_[begin + i]);
     }
   }
   return best;
@@ -168,6 +180,26 @@ double ToolSurfaceDistance::operator()(const Pose& X_WT, const DistanceField& fi
     best = MinOverPart(X_WT, part, phi_ref_.data(), best);
   }
   return best;
+}
+
+std::size_t ToolSurfaceDistance::NearestPerPart(const Pose& X_WT, const DistanceField& field, double below_m,
+                                                std::span<PartNearest> out, int* dropped) const {
+  if (dropped) *dropped = 0;
+  if (!X_WT.matrix().allFinite()) return 0;
+  std::size_t n = 0;
+  for (int k = 0; k < field.part_count(); ++k) {
+    const DistanceField& part = field.part(k);
+    ReadReferences(X_WT, part, phi_ref_.data());
+    const ClusterPoint* nearest = nullptr;
+    const double phi = MinOverPart(X_WT, part, phi_ref_.data(), below_m, &nearest);
+    if (nearest == nullptr) continue;
+    if (n == out.size()) {
+      if (dropped) ++*dropped;
+      continue;
+    }
+    out[n++] = PartNearest{k, phi, nearest->p_T, nearest->n_T};
+  }
+  return n;
 }
 
 double ToolSurfaceDistance::Depth(const Pose& X_WT, const DistanceField& field) const {

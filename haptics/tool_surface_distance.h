@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "haptics/distance_field.h"
@@ -44,6 +45,20 @@ class ToolSurfaceDistance {
   /// of its points (φ ≥ φ(ref) − L·radius), so a tool far from the region is out after one
   /// reading, and one near it reads only the references of the clusters that may be inside.
   double Depth(const Pose& X_WT, const DistanceField& field) const;
+  /// Where the tool's surface comes nearest one part of a union field (DistanceField::part).
+  struct PartNearest {
+    int part = 0;              ///< the part's index
+    double phi_m = 0.0;        ///< min of the part's φ over the sample, m
+    Vec3 p_T = Vec3::Zero();   ///< the sample point where it is taken, tool frame
+    Vec3 n_T = Vec3::Zero();   ///< the tool surface's outward unit normal there (a rim: the bisector)
+  };
+  /// For every part whose φ over the sample goes below `below_m`: its minimum and the point where
+  /// it is taken (the first such sample point in the reading order; the same sample and culling
+  /// as operator(), part by part, each part's minimum the brute-force one wherever the Lipschitz
+  /// bounds hold). Fills out[0, n) in part order and returns n; parts beyond out.size() are left
+  /// out and counted in *dropped (when given). Allocates nothing.
+  std::size_t NearestPerPart(const Pose& X_WT, const DistanceField& field, double below_m,
+                             std::span<PartNearest> out, int* dropped = nullptr) const;
   /// The surface sample, in the tool frame T.
   const std::vector<Vec3>& points_T() const { return points_T_; }
 
@@ -56,6 +71,7 @@ class ToolSurfaceDistance {
   // references r − 1, r, r + 1 (a missing neighbour repeats r).
   struct ClusterPoint {
     Vec3 p_T;
+    Vec3 n_T;  // the surface's outward unit normal
     std::array<double, 3> reach;
   };
   // The greatest of the three bounds φ(ref) − L·|p − ref| of cluster point `p` in cluster r,
@@ -64,10 +80,13 @@ class ToolSurfaceDistance {
   // φ of `field` at every reference, into phi_ref.
   void ReadReferences(const Pose& X_WT, const DistanceField& field, double* phi_ref) const;
   // min(best, min of φ of `part` over the sample), reading only the points whose bound is
-  // below the running minimum; phi_ref holds the part's reference readings.
-  double MinOverPart(const Pose& X_WT, const DistanceField& part, const double* phi_ref, double best) const;
+  // below the running minimum; phi_ref holds the part's reference readings. *argmin (when given)
+  // is set to the point each time the minimum drops below best.
+  double MinOverPart(const Pose& X_WT, const DistanceField& part, const double* phi_ref, double best,
+                     const ClusterPoint** argmin = nullptr) const;
 
   std::vector<Vec3> points_T_;
+  std::vector<Vec3> normals_T_;  // outward unit normal at each point of points_T_
   std::vector<Vec3> refs_T_;    // reference points on the tool axis
   std::vector<double> cover_;   // per reference: max |p_i − ref_r| over the points nearest to it
   std::vector<ClusterPoint> cluster_points_;  // the sample, cluster by cluster

@@ -30,6 +30,9 @@ void CheckOptions(const char* function, const VoxelFieldOptions& options) {
   if (options.smoothing_passes < 0) {
     Fail(function, "smoothing_passes = " + std::to_string(options.smoothing_passes) + " must be >= 0");
   }
+  if (options.normal_smoothing_passes < 0) {
+    Fail(function, "normal_smoothing_passes = " + std::to_string(options.normal_smoothing_passes) + " must be >= 0");
+  }
 }
 
 // One pass of [1 2 1]/4 along every axis on φ = phi[4 v]; the first and last sample of each
@@ -49,6 +52,32 @@ void Smooth(float* phi, const Index3& dims) {
           const double cur = line[t * s];
           line[t * s] = static_cast<float>(0.25 * (prev + 2.0 * cur + line[(t + 1) * s]));
           prev = cur;
+        }
+      }
+    }
+  }
+}
+
+// The central-difference gradient of φ = phi[4 v] in index units into phi[4 v + 1 .. 3]
+// (one-sided on the sample-box faces).
+void CentralDifferences(float* samples, const Index3& d) {
+  const std::size_t stride[3] = {1, static_cast<std::size_t>(d.x()),
+                                 static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(d.y())};
+  std::size_t v = 0;
+  for (int k = 0; k < d.z(); ++k) {
+    for (int j = 0; j < d.y(); ++j) {
+      for (int i = 0; i < d.x(); ++i, ++v) {
+        const int ijk[3] = {i, j, k};
+        float* out = samples + 4 * v;
+        for (int a = 0; a < 3; ++a) {
+          const std::size_t s = 4 * stride[a];
+          if (ijk[a] == 0) {
+            out[1 + a] = out[s] - out[0];
+          } else if (ijk[a] == d[a] - 1) {
+            out[1 + a] = out[0] - out[-static_cast<std::ptrdiff_t>(s)];
+          } else {
+            out[1 + a] = 0.5f * (out[s] - out[-static_cast<std::ptrdiff_t>(s)]);
+          }
         }
       }
     }
@@ -125,37 +154,38 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
   }
   if (inside_count == 0) Fail(function, "the object has no voxel (empty mask)");
 
-  // φ into slot 0 of each interleaved sample, then its central-difference gradient in index
-  // units into slots 1..3.
+  // φ into slot 0 of each interleaved sample, its central-difference gradient in index units
+  // into slots 1..3.
   field.samples_.resize(4 * count);
   float* samples = field.samples_.data();
   SignedDistanceFromMaskInto(mask, field.dims_, metric_spacing, samples, 4);
   mask = {};
-  for (int pass = 0; pass < options.smoothing_passes; ++pass) Smooth(samples, field.dims_);
+  // The gradients come from φ smoothed over normal_smoothing_passes; φ itself keeps
+  // min(exact, smoothed over smoothing_passes), so smoothing never shrinks the region: {φ ≤ 0}
+  // holds the exact field's zero set (a thin plate keeps its depth).
+  const int passes = std::max(options.smoothing_passes, options.normal_smoothing_passes);
+  std::vector<float> exact, smoothed;
+  if (passes > 0) {
+    exact.resize(count);
+    for (std::size_t v = 0; v < count; ++v) exact[v] = samples[4 * v];
+  }
+  for (int pass = 0; pass <= passes; ++pass) {
+    if (pass == options.normal_smoothing_passes) CentralDifferences(samples, field.dims_);
+    if (pass == options.smoothing_passes && pass > 0) {
+      smoothed.resize(count);
+      for (std::size_t v = 0; v < count; ++v) smoothed[v] = samples[4 * v];
+    }
+    if (pass < passes) Smooth(samples, field.dims_);
+  }
+  if (passes > 0) {
+    for (std::size_t v = 0; v < count; ++v) {
+      samples[4 * v] = options.smoothing_passes > 0 ? std::min(smoothed[v], exact[v]) : exact[v];
+    }
+  }
 
   const Index3& d = field.dims_;
   const std::size_t stride[3] = {1, static_cast<std::size_t>(d.x()),
                                  static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(d.y())};
-  std::size_t v = 0;
-  for (int k = 0; k < d.z(); ++k) {
-    for (int j = 0; j < d.y(); ++j) {
-      for (int i = 0; i < d.x(); ++i, ++v) {
-        const int ijk[3] = {i, j, k};
-        float* out = samples + 4 * v;
-        for (int a = 0; a < 3; ++a) {
-          const std::size_t s = 4 * stride[a];
-          if (ijk[a] == 0) {
-            out[1 + a] = out[s] - out[0];
-          } else if (ijk[a] == d[a] - 1) {
-            out[1 + a] = out[0] - out[-static_cast<std::ptrdiff_t>(s)];
-          } else {
-            out[1 + a] = 0.5f * (out[s] - out[-static_cast<std::ptrdiff_t>(s)]);
-          }
-        }
-      }
-    }
-  }
-
   // Lipschitz bound of the trilinear interpolant (see the header): per cell, the steepest edge
   // along each axis.
   double lipschitz2 = 1.0;

@@ -15,17 +15,32 @@
 
 namespace hapnav::haptics {
 
+/// The φ smoothing passes hapnav's runs use when not told otherwise — scenarios'
+/// `haptics.field_smoothing` and `hapnav curve --smoothing` share it — and the most they accept.
+inline constexpr int kDefaultFieldSmoothingPasses = 1;
+inline constexpr int kMaxFieldSmoothingPasses = 8;
+
 struct VoxelFieldOptions {
   /// How far (m) the samples reach beyond the object's voxels: the largest aura + margin that
   /// will query this field (DESIGN §5). Finite and ≥ 0.
   double padding_m = 3e-3;
-  /// Passes of the separable [1 2 1]/4 filter applied to φ before the gradients are taken.
-  /// Each pass reproduces a linear field exactly (the sample-box faces are held fixed, which is
-  /// the same as extrapolating linearly), so it only removes the staircase of a binary mask;
-  /// on a curved surface it moves the zero level by O(h²·curvature) per pass. The raw staircase
-  /// also tilts the normal near the surface of an oblique or curved object; smoothing reduces
-  /// that tilt. ≥ 0.
+  /// Passes of the separable [1 2 1]/4 filter applied to φ before the gradients are taken; each
+  /// sample then keeps min(exact, smoothed), so smoothing may round the region outward but never
+  /// shrinks it (every exact sample ≤ 0 stays ≤ 0; a one-voxel plate keeps its zero level). Each
+  /// pass reproduces a linear field exactly (the sample-box faces are held fixed, which is the
+  /// same as extrapolating linearly), so on a flat face it only removes the staircase of a binary
+  /// mask; the raw staircase also tilts the normal near the surface of an oblique or curved
+  /// object, and smoothing reduces that tilt where the smoothed value is the lower. ≥ 0.
   int smoothing_passes = 0;
+  /// Passes of the same filter applied to the copy of φ whose central differences give the
+  /// normals (φ itself is not changed by them). A binary mask's distance field has the normals of
+  /// its staircase — tread, riser and corner directions, several degrees off an oblique or curved
+  /// surface and switching from cell to cell — and smoothing averages them towards the surface
+  /// the voxels sample. 4 passes (a kernel of standard deviation √2 voxels) bring max_normal's
+  /// direction jitter on an oblique voxel wall from 96 to 4 °/mm at 0.25 mm voxels and from
+  /// 1 175 to 4 °/mm at 0.1 mm (docs/force-models.md). ≥ 0.
+  int normal_smoothing_passes = kDefaultNormalSmoothingPasses;
+  static constexpr int kDefaultNormalSmoothingPasses = 4;
 };
 
 /// Signed distance to one object, sampled on the volume's own index lattice.
@@ -33,9 +48,10 @@ struct VoxelFieldOptions {
 /// Samples: the voxel centres of the *sample box*, the object's voxel bounding box (voxel cubes,
 /// i.e. centres ± half a spacing) grown by padding_m on every side plus one extra voxel, in
 /// lattice indices (it may reach outside the volume; voxels there are outside the object).
-/// φ at a sample is SignedDistanceFromMask (exact EDT, zero level half-way between inside and
-/// outside centres, h = min spacing); optionally smoothed; then the central-difference gradient
-/// of φ in index units (one-sided on the sample-box faces) is stored beside it.
+/// φ at a sample is SignedDistanceFromMask (the exact signed distance from the centre to the
+/// surface of the object's union of voxel cubes), optionally smoothed (never shrinking); beside
+/// it the central-difference gradient, in index units (one-sided on the sample-box faces), of φ
+/// smoothed over normal_smoothing_passes.
 /// Memory per voxel of the sample box: 16 bytes, interleaved float {φ, gx, gy, gz}.
 ///
 /// Evaluate(p_W), frames: p_W is in the world; the volume's direction matrix and X_WV are

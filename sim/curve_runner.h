@@ -10,6 +10,7 @@
 #include "haptics/region_library.h"
 #include "haptics/stability_metrics.h"
 #include "haptics/stability_probes.h"
+#include "haptics/voxel_distance_field.h"
 
 namespace hapnav::sim {
 
@@ -17,7 +18,7 @@ struct CurveConfig {
   haptics::RegionShape region = haptics::RegionShape::kCylinder;
   /// Voxel size of the voxelised region (m); 0 uses the exact analytic shape.
   double voxel_size_m = 0.25e-3;
-  int smoothing_passes = 0;
+  int smoothing_passes = haptics::kDefaultFieldSmoothingPasses;
   haptics::HapticsConfig haptics;
   std::vector<haptics::ForceModelKind> models;  ///< empty = all seven
   /// Tool-tip positions of the polyline (world, m); empty = the region's default approach.

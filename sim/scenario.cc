@@ -93,7 +93,6 @@ void ReadTissueMotion(const YamlMap& m, TissueMotionSpec* motion) {
 }
 
 // More passes than this blur a 0.25 mm nerve's field into a different shape.
-constexpr int kMaxFieldSmoothingPasses = 8;
 
 void ReadHaptics(const YamlMap& m, Scenario* s) {
   haptics::HapticsConfig& h = s->haptics;
@@ -115,8 +114,8 @@ void ReadHaptics(const YamlMap& m, Scenario* s) {
   h.layout.aura_m = NonNegative(m, "aura", h.layout.aura_m);
   h.margin_m = NonNegative(m, "margin", h.margin_m);
   s->field_smoothing_passes = m.Integer("field_smoothing", s->field_smoothing_passes);
-  if (s->field_smoothing_passes < 0 || s->field_smoothing_passes > kMaxFieldSmoothingPasses) {
-    m.Fail("field_smoothing", "must lie in [0, " + std::to_string(kMaxFieldSmoothingPasses) + "] passes");
+  if (s->field_smoothing_passes < 0 || s->field_smoothing_passes > haptics::kMaxFieldSmoothingPasses) {
+    m.Fail("field_smoothing", "must lie in [0, " + std::to_string(haptics::kMaxFieldSmoothingPasses) + "] passes");
   }
   if (m.Has("mapping")) {
     const YamlMap g = m.Map("mapping");

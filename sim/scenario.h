@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "haptics/force_model.h"
+#include "haptics/voxel_distance_field.h"
 #include "perception/pinhole_camera.h"
 #include "sim/yaml_reader.h"
 
@@ -92,7 +93,7 @@ struct Scenario {
   /// Passes of the [1 2 1]/4 filter over each untouchable field's φ before its gradient is taken
   /// (haptics::VoxelFieldOptions::smoothing_passes; `haptics.field_smoothing`). 0 keeps the exact
   /// distance transform of the voxel mask, staircase and all.
-  int field_smoothing_passes = 1;
+  int field_smoothing_passes = haptics::kDefaultFieldSmoothingPasses;
   TrajectorySpec trajectory;
   double duration_s = 0.0;  ///< 0 = until the trajectory ends
   unsigned seed = 1;

@@ -33,6 +33,22 @@ double BruteSquared(const std::vector<std::uint8_t>& mask, const Index3& d, cons
   return best;
 }
 
+// The squared distance from centre (i, j, k) to the union of the cubes (centre ± s/2) of the
+// voxels with (mask != 0) == value, by brute force: the squared gap to a box, axis by axis.
+double BruteCubeSquared(const std::vector<std::uint8_t>& mask, const Index3& d, const Vec3& s, int i, int j, int k,
+                        bool value) {
+  double best = kInf;
+  auto gap = [](double spacing, int n) { return spacing * std::max(0.0, std::abs(n) - 0.5); };
+  for (int c = 0; c < d.z(); ++c)
+    for (int b = 0; b < d.y(); ++b)
+      for (int a = 0; a < d.x(); ++a) {
+        if ((mask[Lin(d, a, b, c)] != 0) != value) continue;
+        const double gx = gap(s.x(), i - a), gy = gap(s.y(), j - b), gz = gap(s.z(), k - c);
+        best = std::min(best, gx * gx + gy * gy + gz * gz);
+      }
+  return best;
+}
+
 std::vector<std::uint8_t> RandomMask(std::mt19937& rng, const Index3& d, double density) {
   std::bernoulli_distribution on(density);
   std::vector<std::uint8_t> mask(static_cast<std::size_t>(d.prod()));
@@ -113,9 +129,11 @@ TEST(SignedDistanceFromMask, ZeroLevelIsHalfWayAcrossASlab) {
       }
 }
 
-TEST(SignedDistanceFromMask, AnisotropicZeroLevelIsHalfWayAlongTheFinestAxis) {
-  // Spacing (2h, h, h): h = min spacing. Across a face normal to y (finest) the neighbours read
-  // ±h/2; across a face normal to x (coarser, 2h) they read ±(2h − h/2) = ±1.5h (documented).
+TEST(SignedDistanceFromMask, AnisotropicZeroLevelIsOnTheCubeFacesAlongEveryAxis) {
+  // Spacing (2h, h, h). Across a face normal to y the neighbours read ∓h/2; across a face normal
+  // to x (2h) they read ∓h: half of that axis's spacing, so the zero level of the interpolant is
+  // on the face along the coarse axis too. Further out: the distance to the slab's face,
+  // (|Δ| − ½)·s along the axis.
   const double h = 0.5e-3;
   const Vec3 s(2 * h, h, h);
   const Index3 d(7, 7, 2);
@@ -130,41 +148,44 @@ TEST(SignedDistanceFromMask, AnisotropicZeroLevelIsHalfWayAlongTheFinestAxis) {
   const double tol = 1e-6 * h;  // float storage of values ≤ 7h
   EXPECT_NEAR(phi_y[Lin(d, 2, 3, 0)], -h / 2, tol);
   EXPECT_NEAR(phi_y[Lin(d, 2, 4, 0)], h / 2, tol);
-  EXPECT_NEAR(phi_y[Lin(d, 2, 6, 1)], 3 * h - h / 2, tol);
-  EXPECT_NEAR(phi_x[Lin(d, 3, 2, 0)], -1.5 * h, tol);
-  EXPECT_NEAR(phi_x[Lin(d, 4, 2, 0)], 1.5 * h, tol);
-  EXPECT_NEAR(phi_x[Lin(d, 6, 2, 1)], 6 * h - h / 2, tol);
+  EXPECT_NEAR(phi_y[Lin(d, 2, 6, 1)], 2.5 * h, tol);
+  EXPECT_NEAR(phi_x[Lin(d, 3, 2, 0)], -h, tol);
+  EXPECT_NEAR(phi_x[Lin(d, 4, 2, 0)], h, tol);
+  EXPECT_NEAR(phi_x[Lin(d, 6, 2, 1)], 5 * h, tol);
 }
 
 TEST(SignedDistanceFromMask, RandomMasksMatchTheDefinition) {
-  // The definition by brute force; float storage: |error| ≤ 2^-24 |φ| plus the EDT's 1e-15.
+  // The definition by brute force (distance from the centre to the union of the other phase's
+  // cubes); float storage: |error| ≤ 2^-24 |φ| plus the transform's 1e-15.
   std::mt19937 rng(3);
-  for (int trial = 0; trial < 30; ++trial) {
-    std::uniform_int_distribution<int> dim(2, 8);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::uniform_int_distribution<int> dim(2, 9);
     const Index3 d(dim(rng), dim(rng), dim(rng));
-    const Vec3 s = trial % 2 ? Vec3(1e-3, 0.6e-3, 1.7e-3) : Vec3::Constant(1e-3);
-    auto mask = RandomMask(rng, d, 0.4);
+    const Vec3 s = trial % 3 == 1 ? Vec3(1e-3, 0.6e-3, 1.7e-3)
+                   : trial % 3 == 2 ? Vec3(0.5e-3, 0.5e-3, 3e-3)
+                                    : Vec3::Constant(1e-3);
+    auto mask = RandomMask(rng, d, trial % 4 == 0 ? 0.1 : 0.4);
     mask[0] = 1;
     mask[1] = 0;  // both phases present
     const auto phi = SignedDistanceFromMask(mask, d, s);
-    const double half_h = 0.5 * s.minCoeff();
     for (int k = 0; k < d.z(); ++k)
       for (int j = 0; j < d.y(); ++j)
         for (int i = 0; i < d.x(); ++i) {
           const bool in = mask[Lin(d, i, j, k)] != 0;
-          const double dist = std::sqrt(BruteSquared(mask, d, s, i, j, k, !in));
-          const double want = in ? half_h - dist : dist - half_h;
+          const double dist = std::sqrt(BruteCubeSquared(mask, d, s, i, j, k, !in));
+          const double want = in ? -dist : dist;
           ASSERT_NEAR(phi[Lin(d, i, j, k)], want, 1e-7 * std::abs(want) + 1e-15) << trial;
         }
   }
 }
 
 TEST(SignedDistanceFromMask, VoxelisedSphereWithinStaircaseBounds) {
-  // Mask S = voxel centres c with |c − c0| ≤ R, ψ = |p − c0| − R, O = the other centres.
-  // Outside p: every q ∈ S has |p − q| ≥ ψ, so φ ≥ ψ − h/2. The point x at depth √3h/2 below
-  // p's closest surface point has a lattice centre within √3h/2 (half a cell diagonal), which
-  // lies in S, so d(p, S) ≤ ψ + √3h and φ ≤ ψ + (√3 − 1/2)h. Inside p symmetrically:
-  // ψ − (√3 − 1/2)h ≤ φ ≤ ψ + h/2. Float storage adds ≤ 1e-6 h.
+  // Mask S = voxel centres c with |c − c0| ≤ R, ψ = |p − c0| − R. S's cubes lie within
+  // R + √3h/2 of c0 (a cube's points are within half a diagonal of its centre), and they cover
+  // the ball of radius R − √3h/2 (a point's cube centre is within √3h/2 of it, so inside R).
+  // The other phase's cubes cover |x − c0| ≥ R + √3h/2 and lie in |x − c0| ≥ R − √3h/2. Either
+  // way the surface of S's cubes lies between the spheres R ∓ √3h/2, so |φ − ψ| ≤ √3h/2 at
+  // every centre. Float storage adds ≤ 1e-6 h.
   const double h = 1e-3;
   const Index3 d(30, 30, 30);
   const Vec3 c0(14.3e-3, 15.1e-3, 13.77e-3);
@@ -174,19 +195,12 @@ TEST(SignedDistanceFromMask, VoxelisedSphereWithinStaircaseBounds) {
     for (int j = 0; j < d.y(); ++j)
       for (int i = 0; i < d.x(); ++i) mask[Lin(d, i, j, k)] = (h * Vec3(i, j, k) - c0).norm() <= R;
   const auto phi = SignedDistanceFromMask(mask, d, Vec3::Constant(h));
-  const double tight = h / 2 + 1e-6 * h, loose = (std::sqrt(3.0) - 0.5) * h + 1e-6 * h;
+  const double bound = 0.5 * std::sqrt(3.0) * h + 1e-6 * h;
   for (int k = 0; k < d.z(); ++k)
     for (int j = 0; j < d.y(); ++j)
       for (int i = 0; i < d.x(); ++i) {
         const double psi = (h * Vec3(i, j, k) - c0).norm() - R;
-        const double err = phi[Lin(d, i, j, k)] - psi;
-        if (mask[Lin(d, i, j, k)]) {
-          ASSERT_LE(err, tight);
-          ASSERT_GE(err, -loose);
-        } else {
-          ASSERT_GE(err, -tight);
-          ASSERT_LE(err, loose);
-        }
+        ASSERT_LE(std::abs(phi[Lin(d, i, j, k)] - psi), bound) << i << " " << j << " " << k;
       }
 }
 

@@ -160,5 +160,36 @@ TEST(StalkMarch, AStalkHeadingAwayOrFallingShortReadsNothing) {
   EXPECT_TRUE(std::isnan(beside.t_hit));
 }
 
+// Near-tangent rays past the exact ball, the case that once reported a hit on a ray missing the
+// level sphere by 1.7 µm: a ray that passes the level sphere (however closely) reads nothing, and
+// a ray that reaches it reads a true crossing — φ within the hit tolerance of the level there — or
+// nothing (a grazing hit's reading (δ − t)·cos is itself near zero: at the crossing of a ray
+// that passes the centre at b = R + m − g, cos = √((R + m)² − b²)/(R + m) ≈ √(2g/(R + m))).
+TEST(StalkMarch, ANearTangentRayIsAHitOnlyWhereItReachesTheLevel) {
+  const double R = 1e-3, m = 0.1e-3, aura = 2e-3, level = R + m;
+  const SphereField ball(Vec3::Zero(), R);
+  const Vec3 s = Vec3::UnitX();
+  for (double gap_um : {-10.0, -3.0, -1.7, -1.0, -0.5, -0.2, -0.05, 0.05, 0.2, 0.5, 1.0, 1.7, 3.0, 10.0}) {
+    const double b = level + gap_um * 1e-6;  // > level: the ray misses the level sphere by gap
+    for (double start : {-2.2e-3, -1.9e-3, -1.5e-3}) {
+      SCOPED_TRACE(testing::Message() << "gap " << gap_um << " um, start " << start * 1e3 << " mm");
+      const Vec3 root(start, b, 0.0);
+      const MarchRun run = MarchToEnd(ball, root, s, aura, m);
+      if (gap_um > 0.0) {
+        EXPECT_EQ(run.reading, 0.0);
+        EXPECT_TRUE(std::isnan(run.t_hit));
+        continue;
+      }
+      if (run.reading == 0.0) continue;
+      ASSERT_FALSE(std::isnan(run.t_hit));
+      // A reading at the tolerance, or a bracket's interpolated crossing after the last step: φ
+      // is within a few tolerances of the level there (the bracket is that narrow by then).
+      EXPECT_LE(std::abs(ball.Phi(root + run.t_hit * s) - m), 10.0 * kTol);
+      const double cos_max = std::sqrt(2.0 * -gap_um * 1e-6 / level) * 1.01;
+      EXPECT_LE(run.reading, aura * cos_max);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hapnav::haptics

@@ -111,9 +111,12 @@ TEST(VoxelDistanceField, VoxelisedSphereMatchesAnalyticWithinStaircaseBound) {
       ASSERT_NEAR(f.phi_m, psi, B + s.squaredNorm() / (8 * r_min) + 1e-9);
       ASSERT_NEAR(f.normal_W.norm(), 1.0, 1e-12);
     }
-    // At the lattice centres the one-sided bounds are tight (no interpolation; the affine's
-    // rounding moves r by ~1e-14 index units, far below the 1e-9 m slack). The outermost layer
-    // is skipped: rounding may put it just outside the sample box, where φ is the lower bound.
+    // At the lattice centres φ is the distance to the surface of the labelled cubes, which lies
+    // between the spheres R ∓ |s|/2 (a cube's points are within half its diagonal of its centre,
+    // labelled centres are within R, unlabelled ones beyond it): |φ − ψ| ≤ |s|/2 (no
+    // interpolation; the affine's rounding moves r by ~1e-14 index units, far below the 1e-9 m
+    // slack). The outermost layer is skipped: rounding may put it just outside the sample box,
+    // where φ is the lower bound.
     const Index3 o = field.sample_origin_index(), d = field.sample_dims();
     for (int k = 1; k < d.z() - 1; ++k)
       for (int j = 1; j < d.y() - 1; ++j)
@@ -121,11 +124,7 @@ TEST(VoxelDistanceField, VoxelisedSphereMatchesAnalyticWithinStaircaseBound) {
           const Vec3 p = c.volume.IndexToWorld((o + Index3(i, j, k)).cast<double>());
           const double psi = (p - c.c0).norm() - c.R;
           const double err = field.Evaluate(p).phi_m - psi;
-          if (psi > 0) {
-            ASSERT_GE(err, -h / 2 - 1e-9);
-          } else {
-            ASSERT_LE(err, h / 2 + 1e-9);
-          }
+          ASSERT_LE(std::abs(err), s.norm() / 2 + 1e-9);
         }
   }
 }
@@ -250,12 +249,13 @@ TEST(VoxelDistanceField, NormalMatchesTheGradientOfPhi) {
   const Index3 lo(6, 9, 6), hi(13, 11, 13);
   VoxelFieldOptions options;
   options.padding_m = 0.055;
+  options.normal_smoothing_passes = 0;  // the normal of φ's own central differences
   const auto field = VoxelDistanceField::FromMask(volume, CuboidMask(volume, lo, hi), options);
   const Vec3 origin_W = volume.IndexToWorld(Vec3::Zero());
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> off(30.0, 40.0), mid(1.0, 6.0);
 
-  // (a) In front of the +y face the samples are exactly linear, (j − j_max) s_y − h/2 (for
+  // (a) In front of the +y face the samples are exactly linear, (j − j_max − ½) s_y (for
   // i, k ∈ [lo, hi]; cells with r_x, r_z ∈ [lo + 1, hi − 1] keep their stencil there): φ and
   // its trilinear interpolant are that linear function, and the normal is the world +y index
   // axis. Float samples (|φ| ≤ 0.05 m, ulp 4e-9 m) give gradient noise ≤ 2·4e-9/s_min = 1e-5.
@@ -267,13 +267,13 @@ TEST(VoxelDistanceField, NormalMatchesTheGradientOfPhi) {
     ASSERT_LT((FiniteDifferenceGradient(field, p, 1e-5) - y_axis).norm(), 1e-4);
   }
 
-  // (b) Beyond the corner the nearest inside centre is the corner centre q for the whole
-  // stencil, so the samples are f(x) = |x − q| − h/2, with |∇²f| ≤ 1/r. Each blended component
+  // (b) Beyond the corner the nearest point of the labelled cubes is the corner q of the corner
+  // voxel's cube for the whole stencil, so the samples are f(x) = |x − q|, with |∇²f| ≤ 1/r. Each blended component
   // is Σ w_c ∂_a f(ξ_c), ξ_c on [c − e_a, c + e_a], |ξ_c − p| ≤ 2|s|: its error ≤ √6 |s|/r_min
   // (vector); the trilinear gradient is Σ w ∂_a f(ξ) on cell edges, |ξ − p| ≤ |s|: error
   // ≤ √3 |s|/r_min; r_min = |p − q| − 2|s|. Each is an angle ≤ asin(error) from ∇f = unit
   // (p − q); float noise as in (a) adds 1e-4.
-  const Vec3 q = volume.IndexToWorld(hi.cast<double>());
+  const Vec3 q = volume.IndexToWorld(hi.cast<double>() + Vec3::Constant(0.5));
   for (int n = 0; n < 300; ++n) {
     const Vec3 p = volume.IndexToWorld(hi.cast<double>() + Vec3(off(rng), off(rng), off(rng)));
     const double r_min = (p - q).norm() - 2 * s.norm();
@@ -341,13 +341,15 @@ TEST(VoxelDistanceField, PhiIsContinuousAcrossTheSampleBoxBorderInFrontOfAFace) 
   // In front of a flat face of a cuboid the samples are exactly (i − i_max) h − h/2, which is
   // also the distance to the object box; trilinear interpolation reproduces it, so the two
   // sides of the border differ only by float rounding (≤ 1e-9 m at |φ| ≤ 0.01 m) and the step
-  // across the border (2e-6 index units, ≤ 2.4e-9 m). The normals are both the face's axis
-  // (float gradients normalised: 1e-5).
+  // across the border (2e-6 index units, ≤ 2.4e-9 m). The normals of φ's own central
+  // differences are both the face's axis (float gradients normalised: 1e-5).
   const double h = 0.6e-3;
   const LabelVolume volume(Index3(16, 16, 16), Vec3(0.01, 0.02, 0.03), Vec3::Constant(h), OddDirection(),
                            SomePose());
   const Index3 lo(5, 4, 6), hi(10, 11, 9);
-  const auto field = VoxelDistanceField::FromMask(volume, CuboidMask(volume, lo, hi));
+  VoxelFieldOptions options;
+  options.normal_smoothing_passes = 0;
+  const auto field = VoxelDistanceField::FromMask(volume, CuboidMask(volume, lo, hi), options);
   const double border = field.sample_origin_index().x() + field.sample_dims().x() - 1;
   for (double j : {5.0, 7.3, 9.9}) {  // cells whose y stencil stays in front of the face
     const Vec3 in = volume.IndexToWorld(Vec3(border - 1e-6, j, 7.5));
@@ -401,7 +403,8 @@ TEST(VoxelDistanceField, SmoothingPreservesALinearFieldExactly) {
   // x face: ≤ 4 mm versus ≥ 7 mm to the y and z sides). n passes of the 3-tap filter reach n
   // samples; the trilinear cell and its central differences reach one more on each side, so
   // r_x ≥ 6 + n, r_y,z ∈ [7 + n, 22 − n] is exact (the held sample-box faces extrapolate
-  // linearly). Float rounding: ≤ 2^-24·0.012 m per stored value, ≤ 10 roundings → 1e-8 m.
+  // linearly); the normals come from normal_smoothing_passes passes, so their exact range is
+  // narrowed by those. Float rounding: ≤ 2^-24·0.012 m per stored value, ≤ 10 roundings → 1e-8 m.
   const Vec3 s(0.8e-3, 1.0e-3, 1.2e-3);
   const LabelVolume volume(Index3(30, 30, 30), Vec3(-0.01, 0.0, 0.01), s, OddDirection(), SomePose());
   const auto mask = CuboidMask(volume, Index3(0, 0, 0), Index3(9, 29, 29));
@@ -412,7 +415,8 @@ TEST(VoxelDistanceField, SmoothingPreservesALinearFieldExactly) {
     const auto field = VoxelDistanceField::FromMask(volume, mask, options);
     const double x_end = field.sample_origin_index().x() + field.sample_dims().x() - 1;
     std::mt19937 rng(15);
-    std::uniform_real_distribution<double> rx(6.0 + passes, x_end), ryz(7.0 + passes, 22.0 - passes);
+    const int reach = std::max(passes, options.normal_smoothing_passes);
+    std::uniform_real_distribution<double> rx(6.0 + reach, x_end), ryz(7.0 + reach, 22.0 - reach);
     for (int n = 0; n < 500; ++n) {
       const Vec3 r(rx(rng), ryz(rng), ryz(rng));
       const FieldSample f = field.Evaluate(volume.IndexToWorld(r));
@@ -618,13 +622,14 @@ TEST(VoxelDistanceFieldLipschitz, BoundsEveryDifferenceQuotient) {
   }
 }
 
-// Across a face normal to a coarse axis (s = 2 mm beside h = 0.4 mm) neighbouring samples read
-// ±(s − h/2) (haptics/distance_transform.h), a slope of 2 − h/s = 1.8 along that axis alone: the
-// bound must exceed it, and cannot exceed √3 · 2 (each axis' slope is below 2).
-TEST(VoxelDistanceFieldLipschitz, SeesTheCoarseAxisOfAnAnisotropicLattice) {
+// The samples are exact distances to one surface (the labelled cubes'), and a distance is
+// 1-Lipschitz, so neighbouring samples differ by at most their spacing along every axis, coarse or
+// fine; the min(exact, smoothed) of smoothing keeps that. The cell bound is then at most √3 on
+// every lattice; it exceeds √2 where a cell has two steep axes (a staircase's corner cells).
+TEST(VoxelDistanceFieldLipschitz, IsAtMostRootThreeOnAnAnisotropicLattice) {
   const double L = BallField(Vec3(0.4e-3, 0.4e-3, 2e-3)).lipschitz_bound();
-  EXPECT_GE(L, 1.8 - 1e-6);
-  EXPECT_LE(L, 2.0 * std::sqrt(3.0));
+  EXPECT_GT(L, std::sqrt(2.0) * 0.99);
+  EXPECT_LE(L, std::sqrt(3.0) + 1e-6);
   // Isotropic: the steepest cell is a voxel corner, slope 1 along each axis: at most √3.
   EXPECT_LE(BallField(Vec3::Constant(0.5e-3)).lipschitz_bound(), std::sqrt(3.0) + 1e-6);
 }

@@ -53,10 +53,10 @@ std::vector<Crossing> Sweep() {
   return out;
 }
 
-// How many crossings of the sweep leave max_normal with no force although the tool is in the
-// nerve (its surface distance is negative).
-int UnfeltContacts(const HapticsConfig& config) {
-  ForceModel model = MakeForceModel(ForceModelKind::kMaxNormal, config);
+// How many crossings of the sweep leave the model (max_normal unless said) with no force although
+// the tool is in the nerve (its surface distance is negative).
+int UnfeltContacts(const HapticsConfig& config, ForceModelKind kind = ForceModelKind::kMaxNormal) {
+  ForceModel model = MakeForceModel(kind, config);
   const ToolSurfaceDistance surface(config.tool);
   int unfelt = 0;
   for (const Crossing& c : Sweep()) {
@@ -86,6 +86,25 @@ TEST(SatelliteCoverage, OneHundredTwentyEightFibonacciSatellitesFeelEveryCrossin
     if (count >= 128) {
       EXPECT_EQ(unfelt, 0) << count;
     }
+  }
+}
+
+// The continuous aura has no satellites to miss between: every crossing is felt, with the
+// magnitude g(δ + depth) of the deepest point of the tool's surface sample — for one object the
+// max-normal rule gives exactly the largest (and only) contribution, so the tolerance is rounding.
+TEST(SatelliteCoverage, TheContinuousAuraFeelsEveryCrossingWithTheAuraPlusTheDepth) {
+  const HapticsConfig config = ScenarioTool(LayoutKind::kCube26, 26);
+  EXPECT_EQ(UnfeltContacts(config, ForceModelKind::kContinuousAura), 0);
+  ForceModel model = MakeForceModel(ForceModelKind::kContinuousAura, config);
+  const ToolSurfaceDistance surface(config.tool);
+  for (const Crossing& c : Sweep()) {
+    const CapsuleField nerve = NerveAt(c, config.tool);
+    const double depth = -surface(Pose::Identity(), nerve);
+    const ForceResult r = model.Evaluate(Pose::Identity(), nerve);
+    ASSERT_NEAR(r.force_W.norm(), kStiffness * (config.layout.aura_m + depth), 1e-9) << c.z_m << " " << c.theta_rad;
+    // It pushes the tool away from the nerve: the nerve's axis is on the side of +radial.
+    const Vec3 radial(std::cos(c.theta_rad), std::sin(c.theta_rad), 0.0);
+    ASSERT_LT(r.force_W.dot(radial), 0.0);
   }
 }
 
