@@ -111,8 +111,7 @@ sim::CurveConfig ToConfig(const CurveFlags& f) {
     for (const std::string& name : SplitList(f.models)) {
       const auto kind = haptics::ParseForceModelKind(name);
       if (!kind) {
-        throw UsageError("--models: unknown model '" + name +
-                         "' (max_normal, sum, vps10, mean, surface_sum, surface_mean, tip_probe, or all)");
+        throw UsageError("--models: unknown model '" + name + "' (" + haptics::ForceModelNames() + ", or all)");
       }
       c.models.push_back(*kind);
     }
@@ -209,8 +208,8 @@ void AddCurveCommand(CLI::App& app, int* exit_code) {
                                                    "y = 0.35 x [N, mm] is 350")->capture_default_str();
   cmd->add_option("--saturation", flags->saturation, "saturate each satellite force at this many N");
   cmd->add_option("--mapping-table", flags->mapping_table, "piecewise-linear mapping 'x:f,x:f,...' (m:N)");
-  cmd->add_option("--models", flags->models, "comma-separated list of max_normal, sum, vps10, mean, surface_sum, "
-                                             "surface_mean, tip_probe, or all")->capture_default_str();
+  cmd->add_option("--models", flags->models, "comma-separated list of " + haptics::ForceModelNames() + ", or all")
+      ->capture_default_str();
   cmd->add_option("--start", flags->start, "tool-tip start 'x,y,z' (m); default: the region's approach");
   cmd->add_option("--end", flags->end, "tool-tip end 'x,y,z' (m)");
   cmd->add_option("--path", flags->path, "polyline of tool-tip points 'x,y,z;x,y,z;...' (m)");

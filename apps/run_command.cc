@@ -100,7 +100,7 @@ void AddCommand(CLI::App& app, int* exit_code, bool compare) {
       compare
           ? app.add_subcommand(
                 "compare",
-                "Run a scenario with all seven force models (whatever it lists) and compare them, as the paper's "
+                "Run a scenario with all eight force models (whatever it lists) and compare them, as the paper's "
                 "Fig. 6: writes OUT/metrics.csv (per model: jump_N_per_mm, jitter_deg_per_mm, onset_mm, peak_N, "
                 "contacts), OUT/summary.json, OUT/ticks.csv and OUT/forces.png. Exits 2 on a bad scenario, "
                 "naming the file, line and key. Keys: docs/scenarios.md.")

@@ -10,7 +10,7 @@ namespace hapnav::apps {
 /// OUT/forces.png; OUT defaults to the scenario's output.dir. Its callback sets `exit_code`.
 void AddRunCommand(CLI::App& app, int* exit_code);
 
-/// Adds `compare`: the same run with all seven force models whatever the scenario lists, writing
+/// Adds `compare`: the same run with all eight force models whatever the scenario lists, writing
 /// OUT/metrics.csv (one row per model), OUT/summary.json, OUT/ticks.csv and the Fig. 6 figure
 /// OUT/forces.png; OUT defaults to the scenario's output.dir + "/compare".
 void AddCompareCommand(CLI::App& app, int* exit_code);

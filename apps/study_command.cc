@@ -49,7 +49,7 @@ sim::StudySpec Load(const StudyFlags& flags) {
     spec.models.clear();
     for (const std::string& name : flags.models) {
       const auto kind = haptics::ParseForceModelKind(name);
-      if (!kind) throw UsageError("--models: unknown force model '" + name + "'");
+      if (!kind) throw UsageError("--models: unknown force model '" + name + "' (" + haptics::ForceModelNames() + ")");
       if (std::find(spec.models.begin(), spec.models.end(), *kind) == spec.models.end()) spec.models.push_back(*kind);
     }
   }

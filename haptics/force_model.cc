@@ -46,6 +46,12 @@ std::optional<ForceModelKind> ParseForceModelKind(std::string_view name) {
 
 const std::array<ForceModelKind, 8>& AllForceModels() { return kAll; }
 
+std::string ForceModelNames() {
+  std::string names;
+  for (ForceModelKind k : kAll) names += (names.empty() ? "" : ", ") + std::string(ToString(k));
+  return names;
+}
+
 ForceModel::ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunction mapping,
                        double margin_m)
     : kind_(kind), satellites_(std::move(satellites)), mapping_(std::move(mapping)), margin_m_(margin_m) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -39,6 +40,8 @@ std::string_view ToString(ForceModelKind kind);
 std::optional<ForceModelKind> ParseForceModelKind(std::string_view name);
 /// All eight, in the order above.
 const std::array<ForceModelKind, 8>& AllForceModels();
+/// Their names in that order, comma-separated ("max_normal, sum, …"), for messages and help.
+std::string ForceModelNames();
 
 /// The per-satellite state of the last update, in world coordinates.
 struct SatelliteState {

@@ -49,7 +49,7 @@ haptics:
   aura: 0.002
   margin: 0
   mapping: {kind: linear, stiffness: 350}
-  models: [max_normal, sum, vps10, mean, surface_sum, surface_mean, tip_probe]
+  models: [max_normal, sum, vps10, mean, surface_sum, surface_mean, tip_probe, continuous_aura]
 trajectory:
   kind: approach
   # Over the facial nerve at x = 23 mm (its top at z = 4.25 mm): from 6.25 mm above it to 0.75 mm

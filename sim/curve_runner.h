@@ -20,7 +20,7 @@ struct CurveConfig {
   double voxel_size_m = 0.25e-3;
   int smoothing_passes = haptics::kDefaultFieldSmoothingPasses;
   haptics::HapticsConfig haptics;
-  std::vector<haptics::ForceModelKind> models;  ///< empty = all seven
+  std::vector<haptics::ForceModelKind> models;  ///< empty = all eight
   /// Tool-tip positions of the polyline (world, m); empty = the region's default approach.
   std::vector<haptics::Vec3> path_W;
   /// The tool's shaft direction in the world (tip at −axis); zero = the region's default.

@@ -138,7 +138,7 @@ void ReadHaptics(const YamlMap& m, Scenario* s) {
   }
   for (const std::string& name : m.Strings("models")) {
     const auto model = haptics::ParseForceModelKind(name);
-    if (!model) m.Fail("models", "unknown force model '" + name + "'");
+    if (!model) m.Fail("models", "unknown force model '" + name + "' (" + haptics::ForceModelNames() + ")");
     s->models.push_back(*model);
   }
   m.Finish();

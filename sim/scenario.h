@@ -89,7 +89,7 @@ struct Scenario {
   TissueMotionSpec tissue_motion;
   UntouchableSpec untouchable;
   haptics::HapticsConfig haptics;
-  std::vector<haptics::ForceModelKind> models;  ///< all seven when the file lists none
+  std::vector<haptics::ForceModelKind> models;  ///< all eight when the file lists none
   /// Passes of the [1 2 1]/4 filter over each untouchable field's φ before its gradient is taken
   /// (haptics::VoxelFieldOptions::smoothing_passes; `haptics.field_smoothing`). 0 keeps the exact
   /// distance transform of the voxel mask, staircase and all.

@@ -72,7 +72,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   }
   for (int id = 0; id < slave.tissue_count(); ++id) out.tissue_names.push_back(slave.tissue_name(id));
 
-  // Force models and the tool-surface distance. An empty list means all seven (Scenario::models).
+  // Force models and the tool-surface distance. An empty list means all eight (Scenario::models).
   std::vector<haptics::ForceModel> models;
   const std::vector<ForceModelKind> kinds =
       s.models.empty() ? std::vector<ForceModelKind>(haptics::AllForceModels().begin(), haptics::AllForceModels().end())

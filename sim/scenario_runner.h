@@ -73,7 +73,7 @@ struct RunOutput {
   std::vector<int> movable_joints;        ///< indices of the non-fixed joints, ascending
   std::vector<std::string> tissue_names;  ///< collider order (TickRecord::penetration_m)
   std::vector<TickRecord> ticks;
-  std::vector<ModelRun> models;           ///< Scenario::models order (all seven when it is empty)
+  std::vector<ModelRun> models;           ///< Scenario::models order (all eight when it is empty)
   std::vector<ContactEvent> contacts;     ///< the contact monitor's events, in opening order
   TrackingStats tracking;
   double duration_s = 0.0;                ///< simulated time, s

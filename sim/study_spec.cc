@@ -110,7 +110,7 @@ StudySpec LoadStudy(const fs::path& file) {
     s.models.clear();
     for (const std::string& name : root.Strings("models")) {
       const auto kind = haptics::ParseForceModelKind(name);
-      if (!kind) root.Fail("models", "unknown force model '" + name + "'");
+      if (!kind) root.Fail("models", "unknown force model '" + name + "' (" + haptics::ForceModelNames() + ")");
       for (haptics::ForceModelKind k : s.models) {
         if (k == *kind) root.Fail("models", "'" + name + "' is listed twice");
       }

@@ -9,7 +9,7 @@ import subprocess
 import sys
 import tempfile
 
-MODELS = ["max_normal", "sum", "vps10", "mean", "surface_sum", "surface_mean", "tip_probe"]
+MODELS = ["max_normal", "sum", "vps10", "mean", "surface_sum", "surface_mean", "tip_probe", "continuous_aura"]
 METRICS = ["model", "count_spread", "shape_spread", "ripple", "jump_N_per_mm", "jitter_deg_per_mm",
            "onset_mm", "loop_energy_J", "peak_N"]
 

@@ -10,7 +10,7 @@ import subprocess
 import sys
 import tempfile
 
-MODELS = ["max_normal", "sum", "vps10", "mean", "surface_sum", "surface_mean", "tip_probe"]
+MODELS = ["max_normal", "sum", "vps10", "mean", "surface_sum", "surface_mean", "tip_probe", "continuous_aura"]
 BUNDLED = "facial_nerve_head_on.yaml"
 
 
