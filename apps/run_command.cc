@@ -57,13 +57,15 @@ void PrintSummary(const sim::RunOutput& r, std::ostream& out) {
                        e.deepest_m * 1e3);
   }
   if (r.contacts.size() > kListed) out << fmt::format("  … {} more in summary.json\n", r.contacts.size() - kListed);
-  out << fmt::format("{:<13} {:>8} {:>9} {:>11} {:>12} {:>9}\n", "model", "peak N", "onset mm", "jump N/mm",
-                     "jitter °/mm", "contacts");
+  // "unfelt": unfelt contact ticks of the ticks in contact (haptics/unfelt_contact.h).
+  out << fmt::format("{:<13} {:>8} {:>9} {:>11} {:>12} {:>9} {:>13}\n", "model", "peak N", "onset mm", "jump N/mm",
+                     "jitter °/mm", "contacts", "unfelt ticks");
   for (const sim::ModelRun& m : r.models) {
     const auto& rm = m.metrics;
-    out << fmt::format("{:<13} {:>8.4f} {:>9} {:>11.4f} {:>12.3f} {:>9}\n", haptics::ToString(m.kind), rm.peak_N,
+    out << fmt::format("{:<13} {:>8.4f} {:>9} {:>11.4f} {:>12.3f} {:>9} {:>13}\n", haptics::ToString(m.kind), rm.peak_N,
                        rm.onset_mm ? fmt::format("{:.3f}", *rm.onset_mm) : "none", rm.jump_N_per_mm,
-                       rm.jitter_deg_per_mm, sim::MaxContacts(m));
+                       rm.jitter_deg_per_mm, sim::MaxContacts(m),
+                       fmt::format("{}/{}", m.unfelt.unfelt_ticks, m.unfelt.contact_ticks));
   }
 }
 
@@ -86,6 +88,10 @@ int RunCommand(const RunFlags& flags, bool compare) {
   if (compare) sim::WriteModelMetricsCsv(run, output->Open("metrics.csv"));
   output->Commit();
   PrintSummary(run, std::cout);
+  for (const sim::ModelRun& m : run.models) {
+    const std::string warning = sim::UnfeltContactWarning(m);
+    if (!warning.empty()) std::cerr << "hapnav " << command << ": " << warning << '\n';
+  }
   for (const char* name : {"ticks.csv", "summary.json", "metrics.csv"}) {
     if (!compare && std::string(name) == "metrics.csv") continue;
     std::cout << "wrote " << output->FinalPath(name).string() << '\n';
@@ -102,14 +108,17 @@ void AddCommand(CLI::App& app, int* exit_code, bool compare) {
                 "compare",
                 "Run a scenario with all seven force models (whatever it lists) and compare them, as the paper's "
                 "Fig. 6: writes OUT/metrics.csv (per model: jump_N_per_mm, jitter_deg_per_mm, onset_mm, peak_N, "
-                "contacts), OUT/summary.json, OUT/ticks.csv and OUT/forces.png. Exits 2 on a bad scenario, "
-                "naming the file, line and key. Keys: docs/scenarios.md.")
+                "contacts, contact_ticks, unfelt_contact_ticks), OUT/summary.json, OUT/ticks.csv and "
+                "OUT/forces.png. Warns on stderr for every model with unfelt contact ticks. Exits 2 on a bad "
+                "scenario, naming the file, line and key. Keys: docs/scenarios.md.")
           : app.add_subcommand(
                 "run",
                 "Run a scenario in the Bullet world at 1 kHz: the slave arm follows the trajectory (IK + joint "
                 "PD control) and every listed force model reads the untouchable field at the tool pose. Writes "
                 "OUT/ticks.csv (one row per tick), OUT/summary.json (tracking error, per-model metrics, contact "
-                "events) and OUT/forces.png. Exits 2 on a bad scenario, naming the file, line and key.");
+                "events) and OUT/forces.png. Warns on stderr, per model, when the tool's surface was in "
+                "untouchable tissue with the model's force below half of what it owes (unfelt_contact_ticks, "
+                "docs/force-models.md). Exits 2 on a bad scenario, naming the file, line and key.");
   cmd->add_option("SCENARIO", flags->scenario, "scenario YAML file")->required();
   cmd->add_option("--out", flags->out,
                   compare ? "output directory (default: the scenario's output.dir/compare)"

@@ -83,6 +83,10 @@ int StudyCommand(const StudyFlags& flags) {
   std::cout << fmt::format("{}: {} operators, {} trials, {} threads\n", spec.file.stem().string(), spec.operators,
                            study.trials.size(), threads);
   std::cout << sim::FormatTable2(table);
+  for (const sim::ModelComparison& m : table) {
+    const std::string warning = sim::UnfeltContactWarning(m);
+    if (!warning.empty()) std::cerr << "hapnav study: " << warning << '\n';
+  }
   for (const char* name : {"trials.csv", "table2.csv", "summary.json"}) {
     std::cout << "wrote " << output->FinalPath(name).string() << '\n';
   }
@@ -106,7 +110,9 @@ void AddStudyCommand(CLI::App& app, int* exit_code) {
       "the teleoperation link to targets on the tumour, without and with haptic support, in the two "
       "counterbalanced groups of Table 1. Writes OUT/trials.csv (one row per trial), OUT/table2.csv and "
       "OUT/summary.json (Table 2 per support model: mean, SD, paired t-test and Wilcoxon signed-rank p for errors "
-      "and elapsed time) and the error-bar plots; prints Table 2. Exits 2 on a bad study file, naming the file, "
+      "and elapsed time; each model's unfelt contact ticks) and the error-bar plots; prints Table 2, and warns on "
+      "stderr for a support model with unfelt contact ticks (the tool in untouchable tissue, the force below half "
+      "of what the model owes). Exits 2 on a bad study file, naming the file, "
       "line and key. Keys: docs/study.md.");
   cmd->add_option("STUDY", flags->study, "study YAML file (e.g. scenarios/studies/cpa_tumour_study.yaml)")->required();
   cmd->add_option("--out", flags->out, "output directory (default: the study's output.dir)");

@@ -18,7 +18,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 PROG = "plot_study.py"
 COLUMNS = ["operator", "group", "procedure", "order", "phase", "condition", "model", "errors", "error_time_s",
-           "deepest_mm", "elapsed_s", "reached_targets", "completed"]
+           "deepest_mm", "elapsed_s", "reached_targets", "completed", "contact_ticks", "unfelt_contact_ticks",
+           "deepest_unfelt_mm"]
 OUTPUTS = {"errors": "study_errors.png", "elapsed_s": "study_time.png"}
 
 EPILOG = f"""\
@@ -28,7 +29,9 @@ input: the per-trial CSV of `hapnav study`, a header line then one row per trial
   phase), phase practice|task, condition without|with, model the force
   model of a `with` row (e.g. max_normal) and `none` for a `without` row, errors and
   reached_targets non-negative integers, error_time_s, deepest_mm and elapsed_s finite and >= 0,
-  completed 0|1. Only task rows are plotted.
+  completed 0|1, contact_ticks a non-negative integer, unfelt_contact_ticks (a non-negative
+  integer) and deepest_unfelt_mm (finite and >= 0) for a `with` row and `none` for a `without`
+  row (no model, nothing owed). Only task rows are plotted.
 
 outputs, in OUT_DIR (created if missing), one figure per measure:
   study_errors.png  errors per trial
@@ -118,6 +121,14 @@ def read_trials(path):
             t[name] = parse_float(path, line, name, raw[name])
         t["reached_targets"] = parse_int(path, line, "reached_targets", raw["reached_targets"])
         t["completed"] = parse_int(path, line, "completed", raw["completed"], [0, 1])
+        t["contact_ticks"] = parse_int(path, line, "contact_ticks", raw["contact_ticks"])
+        if t["condition"] == "without":
+            for name in ["unfelt_contact_ticks", "deepest_unfelt_mm"]:
+                if raw[name] != "none":
+                    fail_at(path, line, f"{name} must be none for condition without, got '{raw[name]}'")
+        else:
+            t["unfelt_contact_ticks"] = parse_int(path, line, "unfelt_contact_ticks", raw["unfelt_contact_ticks"])
+            t["deepest_unfelt_mm"] = parse_float(path, line, "deepest_unfelt_mm", raw["deepest_unfelt_mm"])
         if t["phase"] == "task":
             trials.append(t)
     if not trials:

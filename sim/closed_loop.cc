@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "haptics/tool_surface_distance.h"
 #include "sim/scenario_world.h"
 
 namespace hapnav::sim {
@@ -88,7 +89,12 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig&
   haptics::ForceStabiliser stabiliser(config.stabiliser);
   TeleopLink link(config.link, ToolTargetPose(task.start_W, axis, arm.SolutionToolPose().linear().col(0)));
   std::optional<haptics::ForceModel> model;
-  if (config.support) model.emplace(haptics::MakeForceModel(*config.support, scenario.haptics));
+  std::optional<haptics::UnfeltContactRule> unfelt_rule;
+  if (config.support) {
+    model.emplace(haptics::MakeForceModel(*config.support, scenario.haptics));
+    unfelt_rule.emplace(haptics::UnfeltContactRule::For(*model));
+  }
+  const haptics::ToolSurfaceDistance tool_surface(scenario.tool);
 
   std::vector<bool> untouchable(static_cast<std::size_t>(slave.tissue_count()));
   for (int id = 0; id < slave.tissue_count(); ++id) untouchable[static_cast<std::size_t>(id)] = w.IsUntouchableCollider(id);
@@ -120,6 +126,12 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig&
     force_W = model ? model->Evaluate(X_WT, w.field).force_W : Vec3::Zero();
     velocity_W = (tip - tip_prev) / SlaveWorld::kStepS;
     tip_prev = tip;
+    const double depth = tool_surface.Depth(X_WT, w.field);
+    if (unfelt_rule) {
+      result.unfelt.Add(*unfelt_rule, t, depth, force_W.norm());
+    } else if (depth > 0.0) {
+      ++result.unfelt.contact_ticks;
+    }
 
     for (std::size_t i = 0; i < closest.size(); ++i) closest[i] = std::min(closest[i], (tip - task.targets_W[i]).norm());
     result.max_applied_force_N = std::max(result.max_applied_force_N, device.applied_force().norm());

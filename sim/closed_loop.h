@@ -13,7 +13,10 @@
 //  4. device.Step(F_hand, F_cmd) (haptics/master_device.h: saturation, rate limit, ramp);
 //  5. the arm tracks X_WT* (ArmTracker: IK + PD), the tissue moves, SlaveWorld::Step;
 //  6. F_W = the support model's force at the tool pose Bullet reports (zero without support),
-//     v_WT the tip's mean velocity over the tick.
+//     v_WT the tip's mean velocity over the tick;
+//  7. the depth d of the tool's real surface in the untouchable region (ToolSurfaceDistance::Depth
+//     on the field the model reads) and, with support, the unfelt-contact tally: d > 0 while the
+//     model's |F_W| < ½·g(m + δ + d) (haptics/unfelt_contact.h).
 // The operator's targets are given in the world and mapped to the device frame through the
 // inverse of the link's motion mapping at its anchor: p_D = p_DH_a + R_WDᵀ (p_W − p_W,start)/s.
 //
@@ -32,6 +35,7 @@
 #include "haptics/force_model.h"
 #include "haptics/force_stabiliser.h"
 #include "haptics/master_device.h"
+#include "haptics/unfelt_contact.h"
 #include "sim/scenario.h"
 #include "sim/slave_world.h"
 #include "sim/teleop_link.h"
@@ -86,6 +90,10 @@ struct TrialResult {
   double min_master_energy_J = 0.0;  ///< its minimum over the trial (J)
   std::int64_t device_faults = 0;    ///< times the device faulted (0 in a healthy trial)
   std::int64_t ticks_run = 0;
+  /// contact_ticks: the ticks with the tool's surface in the untouchable region, in every trial;
+  /// with support, unfelt_ticks and the rest: the support model's unfelt contacts
+  /// (haptics/unfelt_contact.h). Without support nothing is owed: they stay 0 and none.
+  haptics::UnfeltContactCount unfelt;
   std::vector<ClosedLoopTick> ticks;  ///< when record_ticks
 };
 

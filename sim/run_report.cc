@@ -11,6 +11,13 @@
 namespace hapnav::sim {
 namespace {
 
+std::string UnfeltJson(const haptics::UnfeltContactCount& u) {
+  const bool any = u.unfelt_ticks > 0;
+  return fmt::format(", \"contact_ticks\": {}, \"unfelt_contact_ticks\": {}, \"deepest_unfelt_m\": {}, "
+                     "\"first_unfelt_s\": {}",
+                     u.contact_ticks, u.unfelt_ticks, any ? JsonNumber(u.deepest_unfelt_m) : std::string("null"),
+                     u.first_unfelt_s ? JsonNumber(*u.first_unfelt_s) : std::string("null"));
+}
 
 }  // namespace
 
@@ -18,6 +25,15 @@ int MaxContacts(const ModelRun& m) {
   int most = 0;
   for (const haptics::ForceResult& r : m.results) most = std::max(most, r.contacts);
   return most;
+}
+
+std::string UnfeltContactWarning(const ModelRun& m) {
+  const haptics::UnfeltContactCount& u = m.unfelt;
+  if (u.unfelt_ticks == 0) return {};
+  return fmt::format(
+      "warning: {}: {} of {} ticks in contact with untouchable tissue unfelt (force below half of g(m + δ + d)), "
+      "deepest unfelt {:.3f} mm, first at {:.3f} s",
+      haptics::ToString(m.kind), u.unfelt_ticks, u.contact_ticks, u.deepest_unfelt_m * 1e3, u.first_unfelt_s.value_or(0.0));
 }
 
 void WriteTicksCsv(const RunOutput& run, std::ostream& out) {
@@ -69,7 +85,8 @@ void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
         << ", \"jump_N_per_mm\": " << JsonNumber(r.jump_N_per_mm)
         << ", \"jitter_deg_per_mm\": " << JsonNumber(r.jitter_deg_per_mm)
         << ", \"onset_mm\": " << (r.onset_mm ? JsonNumber(*r.onset_mm) : std::string("null"))
-        << ", \"peak_N\": " << JsonNumber(r.peak_N) << ", \"max_contacts\": " << MaxContacts(m) << "}";
+        << ", \"peak_N\": " << JsonNumber(r.peak_N) << ", \"max_contacts\": " << MaxContacts(m) << UnfeltJson(m.unfelt)
+        << "}";
   }
   out << (run.models.empty() ? "],\n" : "\n  ],\n");
   out << "  \"contact_count\": " << run.contacts.size() << ",\n";
@@ -95,12 +112,12 @@ void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
 }
 
 void WriteModelMetricsCsv(const RunOutput& run, std::ostream& out) {
-  out << "model,jump_N_per_mm,jitter_deg_per_mm,onset_mm,peak_N,contacts\n";
+  out << "model,jump_N_per_mm,jitter_deg_per_mm,onset_mm,peak_N,contacts,contact_ticks,unfelt_contact_ticks\n";
   for (const ModelRun& m : run.models) {
     const haptics::RunMetrics& r = m.metrics;
-    out << fmt::format("{},{},{},{},{},{}\n", haptics::ToString(m.kind), FormatNumber(r.jump_N_per_mm),
+    out << fmt::format("{},{},{},{},{},{},{},{}\n", haptics::ToString(m.kind), FormatNumber(r.jump_N_per_mm),
                        FormatNumber(r.jitter_deg_per_mm), r.onset_mm ? FormatNumber(*r.onset_mm) : std::string("none"),
-                       FormatNumber(r.peak_N), MaxContacts(m));
+                       FormatNumber(r.peak_N), MaxContacts(m), m.unfelt.contact_ticks, m.unfelt.unfelt_ticks);
   }
 }
 

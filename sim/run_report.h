@@ -5,6 +5,7 @@
 // give equal bytes.
 
 #include <ostream>
+#include <string>
 
 #include "sim/scenario_runner.h"
 
@@ -20,7 +21,10 @@ namespace hapnav::sim {
 void WriteTicksCsv(const RunOutput& run, std::ostream& out);
 
 /// One JSON object: scenario, ticks, duration_s, tracking {max_m, rms_m}, models: [{model,
-/// jump_N_per_mm, jitter_deg_per_mm, onset_mm (null when never felt), peak_N, max_contacts}],
+/// jump_N_per_mm, jitter_deg_per_mm, onset_mm (null when never felt), peak_N, max_contacts,
+/// contact_ticks (ticks with the tool's surface in the untouchable region), unfelt_contact_ticks
+/// (of those, the ticks where the model's force was below half of what it owes,
+/// haptics/unfelt_contact.h), deepest_unfelt_m and first_unfelt_s (null when there is none)}],
 /// contact_count, contacts: [{tissue, start_s, end_s, deepest_m}], clicks: [{u, v, t_s (null
 /// before the run), tick (0 before the run), outcome (marked, released, background, empty_space,
 /// no_winner, no_field), changed, region, object, object_name, share, message}]. Non-finite
@@ -28,10 +32,16 @@ void WriteTicksCsv(const RunOutput& run, std::ostream& out);
 void WriteSummaryJson(const RunOutput& run, std::ostream& out);
 
 /// Columns: model, jump_N_per_mm, jitter_deg_per_mm, onset_mm (`none` when never felt), peak_N,
-/// contacts (the most satellites in contact at once over the run).
+/// contacts (the most satellites in contact at once over the run), contact_ticks,
+/// unfelt_contact_ticks (as in summary.json).
 void WriteModelMetricsCsv(const RunOutput& run, std::ostream& out);
 
 /// The most satellites of `m` in contact at one tick.
 int MaxContacts(const ModelRun& m);
+
+/// The warning for a model with unfelt contacts, one line without its newline: "warning: M:
+/// N of C ticks in contact with untouchable tissue unfelt (force below half of g(m + δ + d)),
+/// deepest unfelt X mm, first at T s". Empty when `m` has none.
+std::string UnfeltContactWarning(const ModelRun& m);
 
 }  // namespace hapnav::sim

@@ -90,7 +90,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
     }
     reads_from.push_back(from);
     models.push_back(haptics::MakeForceModel(kind, s.haptics));
-    out.models.push_back(ModelRun{kind, {}, {}});
+    out.models.push_back(ModelRun{kind, {}, {}, {}});
   }
   const haptics::ToolSurfaceDistance tool_distance(s.tool);
 
@@ -153,6 +153,13 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
       samples[i].tool_distance_m = out.ticks[i].tool_distance_m;
     }
     m.metrics = haptics::ComputeRunMetrics(samples, w.reach_m);
+  }
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    const haptics::UnfeltContactRule rule = haptics::UnfeltContactRule::For(models[i]);
+    ModelRun& m = out.models[i];
+    for (std::size_t j = 0; j < out.ticks.size(); ++j) {
+      m.unfelt.Add(rule, out.ticks[j].t_s, std::max(0.0, -out.ticks[j].tool_distance_m), m.results[j].force_W.norm());
+    }
   }
   return out;
 }

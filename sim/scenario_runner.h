@@ -21,6 +21,9 @@
 //   since kd/kp = 2/ω; q̇_ik by the backward difference of the IK solutions) → tissue poses
 //   at t_k → SlaveWorld::Step → X_WT = ToolPose() → every model's Evaluate on the untouchable
 //   field → record.
+// After the last tick every model's metrics and its unfelt contacts (haptics/unfelt_contact.h:
+// the tool's surface in the region by the tick's tool_distance, the model's force below half of
+// what its mapping owes at that depth) are counted from the records.
 // (ArmTracker: IK, velocity feed-forward, critically damped PD; initial posture by IK from the
 // home postures.)
 //
@@ -33,6 +36,7 @@
 
 #include "haptics/force_model.h"
 #include "haptics/stability_metrics.h"
+#include "haptics/unfelt_contact.h"
 #include "sim/scenario.h"
 #include "sim/scenario_clicks.h"
 #include "sim/scenario_world.h"
@@ -60,6 +64,10 @@ struct ModelRun {
   /// (ComputeRunMetrics with reach = the layout's farthest satellite from the tip), relative to
   /// the pulsating tissue when there is one (its pure translation taken out of the tip's path).
   haptics::RunMetrics metrics;
+  /// The ticks with the tool's surface in the untouchable region (TickRecord::tool_distance_m < 0,
+  /// depth d = −tool_distance_m) and, of those, the ones where this model's |F| was below half
+  /// of g(m + δ + d) (haptics/unfelt_contact.h).
+  haptics::UnfeltContactCount unfelt;
 };
 
 struct TrackingStats {

@@ -1,6 +1,8 @@
 #include "sim/study_report.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -76,6 +78,15 @@ std::vector<ModelComparison> CompareConditions(const StudySpec& spec, const Stud
     for (int s : seen) {
       if (s != 1) throw std::invalid_argument("CompareConditions: every operator needs one task trial per support model");
     }
+    for (const StudyTrial& t : study.trials) {
+      if (!t.support || *t.support != kind) continue;
+      const haptics::UnfeltContactCount& u = t.result.unfelt;
+      ++m.unfelt.trials;
+      m.unfelt.trials_with_unfelt += u.unfelt_ticks > 0 ? 1 : 0;
+      m.unfelt.contact_ticks += u.contact_ticks;
+      m.unfelt.unfelt_ticks += u.unfelt_ticks;
+      m.unfelt.deepest_unfelt_m = std::max(m.unfelt.deepest_unfelt_m, u.deepest_unfelt_m);
+    }
     m.errors = Compare(errors_without, errors_with);
     m.elapsed = Compare(elapsed_without, elapsed_with);
     out.push_back(std::move(m));
@@ -85,14 +96,16 @@ std::vector<ModelComparison> CompareConditions(const StudySpec& spec, const Stud
 
 void WriteTrialsCsv(const StudyOutput& study, std::ostream& out) {
   out << "operator,group,procedure,order,phase,condition,model,errors,error_time_s,deepest_mm,elapsed_s,"
-         "reached_targets,completed\n";
+         "reached_targets,completed,contact_ticks,unfelt_contact_ticks,deepest_unfelt_mm\n";
   for (const StudyTrial& t : study.trials) {
     const TrialResult& r = t.result;
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.operator_index, t.group, t.procedure, t.order,
-                       PhaseName(t.phase), t.support ? "with" : "without",
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.operator_index, t.group, t.procedure,
+                       t.order, PhaseName(t.phase), t.support ? "with" : "without",
                        t.support ? std::string(haptics::ToString(*t.support)) : std::string("none"), r.errors,
                        FormatNumber(r.error_time_s), FormatNumber(r.deepest_m * 1e3), FormatNumber(r.elapsed_s),
-                       r.reached_targets, r.completed ? 1 : 0);
+                       r.reached_targets, r.completed ? 1 : 0, r.unfelt.contact_ticks,
+                       t.support ? std::to_string(r.unfelt.unfelt_ticks) : std::string("none"),
+                       t.support ? FormatNumber(r.unfelt.deepest_unfelt_m * 1e3) : std::string("none"));
   }
 }
 
@@ -109,8 +122,21 @@ std::string FormatTable2(const std::vector<ModelComparison>& comparisons) {
     s += fmt::format("  {:<20} {:>16} {:>16} {:>10} {:>11}\n", "Number of errors", MeanSd(m.errors.without_summary, ""),
                      MeanSd(m.errors.with_summary, ""), P(m.errors.t_test.p_two_sided),
                      P(m.errors.wilcoxon.p_two_sided));
+    s += fmt::format("  Unfelt contact ticks: {} of {} ticks in contact, in {} of {} trials with support{}\n",
+                     m.unfelt.unfelt_ticks, m.unfelt.contact_ticks, m.unfelt.trials_with_unfelt, m.unfelt.trials,
+                     m.unfelt.unfelt_ticks > 0 ? fmt::format(", deepest {:.3f} mm", m.unfelt.deepest_unfelt_m * 1e3)
+                                               : std::string());
   }
   return s;
+}
+
+std::string UnfeltContactWarning(const ModelComparison& m) {
+  if (m.unfelt.unfelt_ticks == 0) return {};
+  return fmt::format(
+      "warning: {}: {} of {} ticks in contact with untouchable tissue unfelt (force below half of g(m + δ + d)) "
+      "in {} of {} trials with support, deepest unfelt {:.3f} mm",
+      haptics::ToString(m.model), m.unfelt.unfelt_ticks, m.unfelt.contact_ticks, m.unfelt.trials_with_unfelt,
+      m.unfelt.trials, m.unfelt.deepest_unfelt_m * 1e3);
 }
 
 void WriteTable2Csv(const std::vector<ModelComparison>& comparisons, std::ostream& out) {
@@ -152,6 +178,11 @@ void WriteStudySummaryJson(const StudySpec& spec, const StudyOutput& study,
     ComparisonJson(m.errors, out);
     out << ",\n     \"elapsed_s\": ";
     ComparisonJson(m.elapsed, out);
+    out << fmt::format(
+        ",\n     \"unfelt\": {{\"trials\": {}, \"trials_with_unfelt\": {}, \"contact_ticks\": {}, "
+        "\"unfelt_contact_ticks\": {}, \"deepest_unfelt_m\": {}}}",
+        m.unfelt.trials, m.unfelt.trials_with_unfelt, m.unfelt.contact_ticks, m.unfelt.unfelt_ticks,
+        m.unfelt.unfelt_ticks > 0 ? JsonNumber(m.unfelt.deepest_unfelt_m) : std::string("null"));
     out << (i + 1 < comparisons.size() ? "},\n" : "}\n");
   }
   out << "  ]\n}\n";

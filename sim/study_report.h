@@ -3,6 +3,7 @@
 // model (mean and SD without and with support, paired t-test and Wilcoxon signed-rank p-values,
 // for the errors and for the elapsed time; task trials only, paired by operator), and a JSON
 // summary. Numbers in the fixed format of sim/number_format.h: the same study gives the same bytes.
+#include <cstdint>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -22,31 +23,52 @@ struct ConditionComparison {
   WilcoxonResult wilcoxon;            ///< without − with
 };
 
+/// A support model's unfelt contacts (haptics/unfelt_contact.h) summed over trials.
+struct UnfeltSummary {
+  int trials = 0;              ///< the trials summed: every trial with this model's support
+  int trials_with_unfelt = 0;  ///< of those, the trials with an unfelt contact tick
+  std::int64_t contact_ticks = 0;  ///< ticks with the tool's surface in the untouchable region
+  std::int64_t unfelt_ticks = 0;   ///< of those, the ticks where the model's force was below half
+  double deepest_unfelt_m = 0.0;   ///< the deepest unfelt tick's depth, m (0 when none)
+};
+
 /// Table 2 for one support model.
 struct ModelComparison {
   haptics::ForceModelKind model = haptics::ForceModelKind::kMaxNormal;
   ConditionComparison errors;   ///< error count per task trial
   ConditionComparison elapsed;  ///< elapsed time per task trial, s
   int completed_without = 0, completed_with = 0;  ///< task trials finished within max_duration
+  /// Over every trial with this model's support, practice and task (the operators felt it in
+  /// both): the condition "haptic support" of the model.
+  UnfeltSummary unfelt;
 };
 
 /// Table 2 for every model of the study, in its order.
 std::vector<ModelComparison> CompareConditions(const StudySpec& spec, const StudyOutput& study);
 
 /// Header `operator,group,procedure,order,phase,condition,model,errors,error_time_s,deepest_mm,
-/// elapsed_s,reached_targets,completed` and one row per trial (condition without|with; model
-/// `none` without support).
+/// elapsed_s,reached_targets,completed,contact_ticks,unfelt_contact_ticks,deepest_unfelt_mm` and
+/// one row per trial (condition without|with; model `none` without support). contact_ticks: the
+/// ticks with the tool's surface in the untouchable region; unfelt_contact_ticks and
+/// deepest_unfelt_mm (0 when none): the support model's unfelt contacts, `none` without support.
 void WriteTrialsCsv(const StudyOutput& study, std::ostream& out);
 
 /// Table 2 per model as text (the command prints it): rows elapsed time and errors; columns
-/// no support and haptic support as mean (SD), the t-test and Wilcoxon p.
+/// no support and haptic support as mean (SD), the t-test and Wilcoxon p; then a line of the
+/// model's unfelt contact ticks (ModelComparison::unfelt).
 std::string FormatTable2(const std::vector<ModelComparison>& comparisons);
 
 /// One CSV row per model and measure: model,measure,n,without_mean,without_sd,with_mean,with_sd,
 /// mean_difference,t,df,t_test_p,wilcoxon_p,wilcoxon_method.
 void WriteTable2Csv(const std::vector<ModelComparison>& comparisons, std::ostream& out);
 
-/// The study's settings, the comparisons and the trial totals as JSON.
+/// The warning for a model with unfelt contacts, one line without its newline: "warning: M:
+/// U of C ticks in contact with untouchable tissue unfelt (force below half of g(m + δ + d)) in
+/// T of N trials with support, deepest unfelt X mm". Empty when the model has none.
+std::string UnfeltContactWarning(const ModelComparison& m);
+
+/// The study's settings, the comparisons (each model's `unfelt`: trials, trials_with_unfelt,
+/// contact_ticks, unfelt_contact_ticks, deepest_unfelt_m) and the trial totals as JSON.
 void WriteStudySummaryJson(const StudySpec& spec, const StudyOutput& study,
                            const std::vector<ModelComparison>& comparisons, std::ostream& out);
 

@@ -50,11 +50,30 @@ def check_summary(path, models):
     check(s["ticks"] == 1450, "summary.json: ticks " + str(s["ticks"]))
     check([m["model"] for m in s["models"]] == models, "summary.json: models")
     for m in s["models"]:
-        for key in ["jump_N_per_mm", "jitter_deg_per_mm", "onset_mm", "peak_N"]:
+        for key in ["jump_N_per_mm", "jitter_deg_per_mm", "onset_mm", "peak_N", "contact_ticks",
+                    "unfelt_contact_ticks", "deepest_unfelt_m", "first_unfelt_s"]:
             check(key in m, "summary.json: model lacks " + key)
+        check(0 <= m["unfelt_contact_ticks"] <= m["contact_ticks"] <= s["ticks"],
+              "summary.json: unfelt_contact_ticks not within the ticks in contact")
+        check((m["deepest_unfelt_m"] is None) == (m["unfelt_contact_ticks"] == 0), "summary.json: deepest_unfelt_m")
     check(s["contact_count"] == len(s["contacts"]), "summary.json: contact_count")
     check(any(c["tissue"] == "facial_nerve" for c in s["contacts"]), "summary.json: no facial_nerve contact")
     check(s["tracking"]["max_m"] < 0.5e-3, "summary.json: tracking error")
+
+
+def check_unfelt_warnings(summary_path, stderr, command):
+    """stderr holds one warning per model with unfelt contact ticks, naming it and its counts, and
+    nothing else."""
+    with open(summary_path) as f:
+        s = json.load(f)
+    expected = [f"hapnav {command}: warning: {m['model']}: {m['unfelt_contact_ticks']} of {m['contact_ticks']} ticks "
+                "in contact with untouchable tissue unfelt" for m in s["models"] if m["unfelt_contact_ticks"] > 0]
+    lines = stderr.splitlines()
+    check(len(lines) == len(expected), f"{command}: {len(lines)} lines on stderr, expected {len(expected)} "
+          f"unfelt-contact warnings: {stderr}")
+    for line, start in zip(lines, expected):
+        check(line.startswith(start) and "deepest unfelt" in line, f"{command}: warning '{line}', expected '{start}…'")
+    return len(expected)
 
 
 def check_png(path):
@@ -72,7 +91,9 @@ def run_writes_its_files(hapnav, scenarios, tmp):
     check_ticks(os.path.join(out, "ticks.csv"), MODELS)
     check_summary(os.path.join(out, "summary.json"), MODELS)
     check_png(os.path.join(out, "forces.png"))
-    check(r.stderr == "", "stderr is not a terminal, yet something was printed: " + r.stderr)
+    # stderr is not a terminal: no progress bar, only the unfelt-contact warnings.
+    check_unfelt_warnings(os.path.join(out, "summary.json"), r.stderr, "run")
+    check("unfelt ticks" in r.stdout, "the metrics table lacks the unfelt ticks: " + r.stdout)
 
 
 def compare_writes_its_files(hapnav, scenarios, tmp):
@@ -82,9 +103,16 @@ def compare_writes_its_files(hapnav, scenarios, tmp):
     for name in ["metrics.csv", "summary.json", "ticks.csv", "forces.png"]:
         check(os.path.getsize(os.path.join(out, name)) > 0, name + " missing or empty")
     metrics = read_csv(os.path.join(out, "metrics.csv"))
-    check(metrics[0] == ["model", "jump_N_per_mm", "jitter_deg_per_mm", "onset_mm", "peak_N", "contacts"],
+    check(metrics[0] == ["model", "jump_N_per_mm", "jitter_deg_per_mm", "onset_mm", "peak_N", "contacts",
+                         "contact_ticks", "unfelt_contact_ticks"],
           "metrics.csv header " + ",".join(metrics[0]))
     check([row[0] for row in metrics[1:]] == MODELS, "metrics.csv rows are not one per model")
+    with open(os.path.join(out, "summary.json")) as f:
+        s = json.load(f)
+    check([(row[6], row[7]) for row in metrics[1:]] ==
+          [(str(m["contact_ticks"]), str(m["unfelt_contact_ticks"])) for m in s["models"]],
+          "metrics.csv and summary.json disagree on the unfelt contacts")
+    check_unfelt_warnings(os.path.join(out, "summary.json"), r.stderr, "compare")
     check_png(os.path.join(out, "forces.png"))
 
 

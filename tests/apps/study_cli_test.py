@@ -14,7 +14,8 @@ BUNDLED = "cpa_tumour_study.yaml"
 # A short study: two operators, no practice, one model (4 trials) keeps the test quick.
 SHORT = ["--operators", "2", "--no-practice", "--models", "max_normal", "--no-plot"]
 TRIAL_COLUMNS = ["operator", "group", "procedure", "order", "phase", "condition", "model", "errors",
-                 "error_time_s", "deepest_mm", "elapsed_s", "reached_targets", "completed"]
+                 "error_time_s", "deepest_mm", "elapsed_s", "reached_targets", "completed", "contact_ticks",
+                 "unfelt_contact_ticks", "deepest_unfelt_mm"]
 
 
 def run(hapnav, *args, cwd=None):
@@ -40,10 +41,28 @@ def study_writes_its_files(hapnav, studies):
         check(sorted((r["operator"], r["condition"]) for r in rows) ==
               [("0", "with"), ("0", "without"), ("1", "with"), ("1", "without")], "trials.csv: conditions")
         check(all(r["completed"] == "1" for r in rows), "a trial did not complete")
+        # Unfelt contacts: counted with support, `none` without (no model, nothing owed).
+        for row in rows:
+            check(int(row["contact_ticks"]) >= 0, "trials.csv: contact_ticks")
+            if row["condition"] == "without":
+                check(row["unfelt_contact_ticks"] == "none" and row["deepest_unfelt_mm"] == "none",
+                      "trials.csv: a trial without support has unfelt contacts")
+            else:
+                check(0 <= int(row["unfelt_contact_ticks"]) <= int(row["contact_ticks"]),
+                      "trials.csv: unfelt_contact_ticks not within the ticks in contact")
         with open(os.path.join(out, "summary.json")) as f:
             s = json.load(f)
         check(s["operators"] == 2 and s["trials"] == 4, "summary.json: counts")
         check([m["model"] for m in s["models"]] == ["max_normal"], "summary.json: models")
+        unfelt = s["models"][0]["unfelt"]
+        with_rows = [row for row in rows if row["condition"] == "with"]
+        check(unfelt["trials"] == len(with_rows), "summary.json: unfelt.trials")
+        check(unfelt["contact_ticks"] == sum(int(row["contact_ticks"]) for row in with_rows) and
+              unfelt["unfelt_contact_ticks"] == sum(int(row["unfelt_contact_ticks"]) for row in with_rows),
+              "summary.json: unfelt counts are not the trials' sums")
+        check("Unfelt contact ticks:" in r.stdout, "Table 2 lacks the unfelt contact ticks: " + r.stdout)
+        check(("warning: max_normal:" in r.stderr) == (unfelt["unfelt_contact_ticks"] > 0),
+              "the warning does not follow the unfelt count: " + r.stderr)
         for key in ["errors", "elapsed_s"]:
             c = s["models"][0][key]
             for field in ["t_test_p", "wilcoxon_p", "without", "with"]:
