@@ -71,3 +71,12 @@ foreach(case ${perception_cases})
                    ${PROJECT_SOURCE_DIR}/scenarios ${case})
   set_tests_properties(cli.perception.${case} PROPERTIES LABELS cli TIMEOUT 300)
 endforeach()
+
+# run: unfelt contacts warned (cube26 misses the shaft on the trigeminal nerve), and no warning
+# with 128 Fibonacci satellites.
+foreach(case unfelt_contacts_warn dense_layout_no_unfelt_warning)
+  add_test(NAME cli.run.${case}
+           COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_cli_test.py $<TARGET_FILE:hapnav>
+                   ${PROJECT_SOURCE_DIR}/scenarios ${case})
+  set_tests_properties(cli.run.${case} PROPERTIES LABELS cli TIMEOUT 300)
+endforeach()

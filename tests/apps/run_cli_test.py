@@ -155,8 +155,52 @@ def same_bytes_twice(hapnav, scenarios, tmp):
             check(a.read() == b.read(), name + " differs between two identical runs")
 
 
+def shaft_scenario(scenarios, tmp, layout):
+    """scenarios/shaft_on_trigeminal.yaml with `layout` (YAML lines under haptics) instead of its
+    rings, and max_normal alone, written to tmp."""
+    with open(os.path.join(scenarios, "shaft_on_trigeminal.yaml")) as f:
+        text = f.read()
+    models = os.path.abspath(os.path.join(scenarios, "..", "models"))
+    rings = "  layout: rings\n  rings: 12\n  per_ring: 8\n"
+    check(rings in text, "shaft_on_trigeminal.yaml no longer has its rings layout")
+    text = text.replace("../models", models).replace(rings, layout + "  models: [max_normal]\n")
+    path = os.path.join(tmp, "shaft_" + layout.split()[1] + ".yaml")
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def unfelt_contacts_warn(hapnav, scenarios, tmp):
+    # cube26 has no satellite where the shaft meets the trigeminal nerve (17 mm up the 45 mm shaft;
+    # tests/integration/unfelt_contacts_test.cc): every tick in contact is unfelt, and run says so.
+    out = os.path.join(tmp, "cube26")
+    r = run(hapnav, "run", shaft_scenario(scenarios, tmp, "  layout: cube26\n"), "--no-plot", "--out", out)
+    check(r.returncode == 0, f"exit {r.returncode}: {r.stderr}")
+    with open(os.path.join(out, "summary.json")) as f:
+        m = json.load(f)["models"][0]
+    check(m["model"] == "max_normal" and m["contact_ticks"] > 0, "summary.json: no contact: " + str(m))
+    check(m["unfelt_contact_ticks"] == m["contact_ticks"], "summary.json: cube26 felt the shaft's contact: " + str(m))
+    check(m["deepest_unfelt_m"] > 0 and m["first_unfelt_s"] > 0, "summary.json: deepest / first unfelt: " + str(m))
+    check(check_unfelt_warnings(os.path.join(out, "summary.json"), r.stderr, "run") == 1, "no warning: " + r.stderr)
+    check(f"{m['unfelt_contact_ticks']}/{m['contact_ticks']}" in r.stdout, "the table lacks the count: " + r.stdout)
+
+
+def dense_layout_no_unfelt_warning(hapnav, scenarios, tmp):
+    # 128 Fibonacci satellites cover the shaft: max_normal feels every tick in contact, no warning.
+    out = os.path.join(tmp, "fibonacci")
+    r = run(hapnav, "run", shaft_scenario(scenarios, tmp, "  layout: fibonacci\n  satellites: 128\n"), "--no-plot",
+            "--out", out)
+    check(r.returncode == 0, f"exit {r.returncode}: {r.stderr}")
+    with open(os.path.join(out, "summary.json")) as f:
+        m = json.load(f)["models"][0]
+    check(m["contact_ticks"] > 0 and m["unfelt_contact_ticks"] == 0, "summary.json: " + str(m))
+    check(m["deepest_unfelt_m"] is None and m["first_unfelt_s"] is None, "summary.json: " + str(m))
+    check(r.stderr == "", "a warning without unfelt contacts: " + r.stderr)
+
+
 CASES = {f.__name__: f for f in [run_writes_its_files, compare_writes_its_files, default_out_dir_is_the_scenarios,
-                                  bad_scenario_exits_2_and_writes_nothing, same_bytes_twice]}
+                                  bad_scenario_exits_2_and_writes_nothing, same_bytes_twice, unfelt_contacts_warn,
+                                  dense_layout_no_unfelt_warning]}
 
 
 def main():

@@ -213,6 +213,21 @@ TEST_P(BundledScenario, ContactMonitorAgreesWithTheUntouchableDistance) {
   }
 }
 
+// Nothing unfelt goes unreported, and on the bundled scenarios nothing goes unfelt for the paper's
+// model: where a bundled scenario brings the tool into untouchable tissue, max_normal's satellites
+// face the contact — the tip head-on (cube26's bottom satellite faces it squarely and reads about
+// m + δ + d), the shaft under 12 rings of 8 — so no tick in contact has |F| below half of g(m + δ + d)
+// (haptics/unfelt_contact.h). The count is the rule over the run's own ticks
+// (tests/integration/unfelt_contacts_test.cc).
+TEST_P(BundledScenario, MaxNormalLeavesNoContactUnfelt) {
+  const RunOutput& r = RunBundled(GetParam()).run;
+  const ModelRun* mn = Find(r, ForceModelKind::kMaxNormal);
+  if (!mn) GTEST_SKIP() << GetParam() << " does not run max_normal";
+  EXPECT_EQ(mn->unfelt.unfelt_ticks, 0) << mn->unfelt.contact_ticks << " ticks in contact, deepest unfelt "
+                                         << mn->unfelt.deepest_unfelt_m << " m";
+  RecordProperty("contact_ticks", static_cast<int>(mn->unfelt.contact_ticks));
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenarios, BundledScenario, ::testing::ValuesIn(Scenarios()),
                          [](const auto& info) { return info.param; });
 

@@ -8,7 +8,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <filesystem>
+#include <optional>
+#include <string>
 
 #include "sim/operator_population.h"
 #include "sim/scenario.h"
@@ -206,6 +209,78 @@ TEST_F(ClosedLoopTest, AStiffLoopLimitCyclesAndThePassivityControllerDampsIt) {
   for (const ClosedLoopTick& t : damped.ticks) {
     ASSERT_LE(t.applied_D.norm(), PressConfig(3.0, 0.05, true).device.profile.max_force_N + 1e-12);
   }
+}
+
+}  // namespace
+}  // namespace hapnav::sim
+
+namespace hapnav::sim {
+namespace {
+
+// Unfelt contacts in the closed loop (haptics/unfelt_contact.h): the world of
+// scenarios/shaft_on_trigeminal.yaml, the tool held horizontal along +y, and an operator who
+// lowers it onto the trigeminal nerve — the target puts the shaft 1.5 mm below the nerve's top,
+// 17 mm up the shaft from the tip (tests/integration/unfelt_contacts_test.cc) — and holds 1 s.
+const fs::path kShaftWorld = fs::path(HAPNAV_SOURCE_DIR) / "scenarios" / "shaft_on_trigeminal.yaml";
+
+TrialTask LowerShaftOntoNerve() {
+  TrialTask t;
+  t.start_W = Vec3(16, -10, 20.5) * mm;
+  t.targets_W = {Vec3(16, -10, 14) * mm};
+  t.dwell_s = 1.0;
+  t.tool_axis_W = Vec3::UnitY();
+  return t;
+}
+
+TrialResult ShaftTrial(std::optional<haptics::ForceModelKind> support, haptics::LayoutKind layout, int count) {
+  Scenario s = LoadScenario(kShaftWorld);
+  s.haptics.layout.kind = layout;
+  s.haptics.layout.count = count;
+  ClosedLoopConfig c = Config(false);
+  c.support = support;
+  c.record_ticks = false;
+  const TrialResult r = RunClosedLoopTrial(s, c, SteadyOperator(), LowerShaftOntoNerve());
+  std::printf("shaft onto the nerve, %s, %d satellites: %lld of %lld ticks in contact unfelt, deepest %.3f mm, "
+              "max force %.3f N\n",
+              support ? std::string(haptics::ToString(*support)).c_str() : "no support", count,
+              static_cast<long long>(r.unfelt.unfelt_ticks), static_cast<long long>(r.unfelt.contact_ticks),
+              r.unfelt.deepest_unfelt_m * 1e3, r.max_applied_force_N);
+  return r;
+}
+
+// A hold of 1 s at the target is 1 000 ticks; the tool reaches the nerve on the way down, so
+// hundreds of them are in contact when nothing pushes back. 100 is a floor well below that.
+constexpr std::int64_t kFewestContactTicks = 100;
+
+// Where the shaft meets the nerve cube26 has no satellite (its side satellites stand at the
+// shaft's middle and its ends, ≥ 2.8 mm outside the nerve there): max_normal sends nothing, the
+// operator never feels the nerve and keeps the tool in it, and every tick in contact is unfelt.
+TEST(ClosedLoopUnfeltContacts, Cube26SupportLeavesTheShaftInTheNerveUnfelt) {
+  const TrialResult r = ShaftTrial(haptics::ForceModelKind::kMaxNormal, haptics::LayoutKind::kCube26, 26);
+  EXPECT_GE(r.unfelt.contact_ticks, kFewestContactTicks);
+  EXPECT_EQ(r.unfelt.unfelt_ticks, r.unfelt.contact_ticks);
+  EXPECT_GT(r.unfelt.deepest_unfelt_m, 0.0);
+  EXPECT_TRUE(r.unfelt.first_unfelt_s.has_value());
+  EXPECT_EQ(r.max_applied_force_N, 0.0);  // nothing reached the hand
+}
+
+// 128 Fibonacci satellites cover the shaft (about 2.6 mm apart, the nerve 3 mm thick): every
+// tick with the tool in the nerve has max_normal's force at or above half of k·(δ + d).
+TEST(ClosedLoopUnfeltContacts, DenseFibonacciSupportFeelsEveryTickInContact) {
+  const TrialResult r = ShaftTrial(haptics::ForceModelKind::kMaxNormal, haptics::LayoutKind::kFibonacci, 128);
+  // The operator's hand does not yield to the support's ≈ 0.8 N (k·δ = 0.7 N at first contact)
+  // at once: the tool still goes into the nerve, so the zero below counts real contact ticks.
+  EXPECT_GE(r.unfelt.contact_ticks, kFewestContactTicks);
+  EXPECT_EQ(r.unfelt.unfelt_ticks, 0);
+  EXPECT_FALSE(r.unfelt.first_unfelt_s.has_value());
+}
+
+// Without support the ticks in contact are counted, and nothing is owed: no unfelt ticks.
+TEST(ClosedLoopUnfeltContacts, WithoutSupportContactTicksAreCountedAndNothingIsOwed) {
+  const TrialResult r = ShaftTrial(std::nullopt, haptics::LayoutKind::kCube26, 26);
+  EXPECT_GE(r.unfelt.contact_ticks, kFewestContactTicks);
+  EXPECT_EQ(r.unfelt.unfelt_ticks, 0);
+  EXPECT_FALSE(r.unfelt.first_unfelt_s.has_value());
 }
 
 }  // namespace
