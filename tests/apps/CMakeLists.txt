@@ -80,3 +80,9 @@ foreach(case unfelt_contacts_warn dense_layout_no_unfelt_warning)
                    ${PROJECT_SOURCE_DIR}/scenarios ${case})
   set_tests_properties(cli.run.${case} PROPERTIES LABELS cli TIMEOUT 300)
 endforeach()
+
+# study: a support model with unfelt contact ticks (cube26 on the shaft world) is warned about.
+add_test(NAME cli.study.unfelt_contacts_warn
+         COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/study_cli_test.py $<TARGET_FILE:hapnav>
+                 ${PROJECT_SOURCE_DIR}/scenarios/studies unfelt_contacts_warn)
+set_tests_properties(cli.study.unfelt_contacts_warn PROPERTIES LABELS cli TIMEOUT 900)

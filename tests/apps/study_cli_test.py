@@ -111,6 +111,45 @@ def bad_input_exits_2_and_writes_nothing(hapnav, studies):
         check(not os.path.exists(out), "a failed study wrote its output folder")
 
 
+def unfelt_contacts_warn(hapnav, studies):
+    # A short study on the world of scenarios/shaft_on_trigeminal.yaml with the paper's cube26: the
+    # operators lower the horizontal tool 1.5 mm into the trigeminal nerve, where the shaft has no
+    # cube26 satellite (tests/sim/closed_loop_test.cc), so every support trial has unfelt contact
+    # ticks and the study warns. (study_writes_its_files checks that a study without them does not.)
+    scenarios = os.path.abspath(os.path.join(studies, ".."))
+    models = os.path.abspath(os.path.join(scenarios, "..", "models"))
+    with open(os.path.join(scenarios, "shaft_on_trigeminal.yaml")) as f:
+        world = f.read().replace("../models", models)
+    rings = "  layout: rings\n  rings: 12\n  per_ring: 8\n"
+    check(rings in world, "shaft_on_trigeminal.yaml no longer has its rings layout")
+    study = "\n".join([
+        "scenario: world.yaml", "operators: 2", "seed: 1", "practice: false", "models: [max_normal]",
+        "task:", "  start: [0.016, -0.010, 0.0205]", "  targets:", "    - [0.016, -0.010, 0.014]",
+        "  return_to_start: true", "  dwell: 0.5", "  tool_axis: [0, 1, 0]", "  max_duration: 20", ""])
+    with tempfile.TemporaryDirectory() as tmp:
+        with open(os.path.join(tmp, "world.yaml"), "w") as f:
+            f.write(world.replace(rings, "  layout: cube26\n"))
+        with open(os.path.join(tmp, "shaft_study.yaml"), "w") as f:
+            f.write(study)
+        out = os.path.join(tmp, "out")
+        r = run(hapnav, "study", os.path.join(tmp, "shaft_study.yaml"), "--out", out, "--no-plot")
+        check(r.returncode == 0, "study failed: " + r.stderr)
+        with open(os.path.join(out, "summary.json")) as f:
+            unfelt = json.load(f)["models"][0]["unfelt"]
+        with open(os.path.join(out, "trials.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        with_rows = [row for row in rows if row["condition"] == "with"]
+        check(len(with_rows) == unfelt["trials"] == 2, "summary.json: unfelt.trials " + str(unfelt))
+        check(all(0 < int(row["unfelt_contact_ticks"]) <= int(row["contact_ticks"]) for row in with_rows),
+              "trials.csv: a support trial without unfelt contact ticks")
+        check(unfelt["trials_with_unfelt"] == 2 and unfelt["deepest_unfelt_m"] > 0, "summary.json: " + str(unfelt))
+        warning = (f"hapnav study: warning: max_normal: {unfelt['unfelt_contact_ticks']} of "
+                   f"{unfelt['contact_ticks']} ticks in contact with untouchable tissue unfelt")
+        check(r.stderr.startswith(warning) and r.stderr.count("\n") == 1, "the warning is not printed: " + r.stderr)
+        check(f"Unfelt contact ticks: {unfelt['unfelt_contact_ticks']} of" in r.stdout,
+              "Table 2 lacks the count: " + r.stdout)
+
+
 if __name__ == "__main__":
     hapnav, studies, case = sys.argv[1:4]
     globals()[case](hapnav, studies)

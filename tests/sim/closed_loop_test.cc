@@ -238,7 +238,7 @@ TrialResult ShaftTrial(std::optional<haptics::ForceModelKind> support, haptics::
   s.haptics.layout.count = count;
   ClosedLoopConfig c = Config(false);
   c.support = support;
-  c.record_ticks = false;
+  c.record_ticks = true;
   const TrialResult r = RunClosedLoopTrial(s, c, SteadyOperator(), LowerShaftOntoNerve());
   std::printf("shaft onto the nerve, %s, %d satellites: %lld of %lld ticks in contact unfelt, deepest %.3f mm, "
               "max force %.3f N\n",
@@ -264,10 +264,16 @@ TEST(ClosedLoopUnfeltContacts, Cube26SupportLeavesTheShaftInTheNerveUnfelt) {
   EXPECT_EQ(r.max_applied_force_N, 0.0);  // nothing reached the hand
 }
 
-// 128 Fibonacci satellites cover the shaft (about 2.6 mm apart, the nerve 3 mm thick): every
-// tick with the tool in the nerve has max_normal's force at or above half of k·(δ + d).
+// 128 Fibonacci satellites cover the shaft (about 2.6 mm apart, the nerve 3 mm thick): while the
+// tool presses on the nerve from above, every tick with the tool in the nerve has max_normal's
+// force at or above half of k·(δ + d). (Pushed on past the nerve's axis, the satellites on both
+// sides oppose and the net-limited force drops below half: the study's operators who do that get
+// unfelt ticks, and a warning, even with 128 satellites.)
 TEST(ClosedLoopUnfeltContacts, DenseFibonacciSupportFeelsEveryTickInContact) {
   const TrialResult r = ShaftTrial(haptics::ForceModelKind::kMaxNormal, haptics::LayoutKind::kFibonacci, 128);
+  // From above: the horizontal tool's axis (the tip's height) stays above the nerve's axis, 13 mm
+  // high where the shaft crosses it (x = 16 mm), so the contact is one-sided.
+  for (const ClosedLoopTick& t : r.ticks) ASSERT_GT(t.tip_W.z(), 13 * mm) << "t = " << t.t_s;
   // The operator's hand does not yield to the support's ≈ 0.8 N (k·δ = 0.7 N at first contact)
   // at once: the tool still goes into the nerve, so the zero below counts real contact ticks.
   EXPECT_GE(r.unfelt.contact_ticks, kFewestContactTicks);
