@@ -33,7 +33,8 @@ std::string UnfeltContactWarning(const ModelRun& m) {
   return fmt::format(
       "warning: {}: {} of {} ticks in contact with untouchable tissue unfelt (force below half of g(m + δ + d)), "
       "deepest unfelt {:.3f} mm, first at {:.3f} s",
-      haptics::ToString(m.kind), u.unfelt_ticks, u.contact_ticks, u.deepest_unfelt_m * 1e3, u.first_unfelt_s.value_or(0.0));
+      haptics::ToString(m.kind), u.unfelt_ticks, u.contact_ticks, u.deepest_unfelt_m * 1e3,
+      u.first_unfelt_s.value_or(0.0));
 }
 
 void WriteTicksCsv(const RunOutput& run, std::ostream& out) {
