@@ -71,3 +71,18 @@ foreach(case ${perception_cases})
                    ${PROJECT_SOURCE_DIR}/scenarios ${case})
   set_tests_properties(cli.perception.${case} PROPERTIES LABELS cli TIMEOUT 300)
 endforeach()
+
+# run: unfelt contacts warned (cube26 misses the shaft on the trigeminal nerve), and no warning
+# with 128 Fibonacci satellites.
+foreach(case unfelt_contacts_warn dense_layout_no_unfelt_warning)
+  add_test(NAME cli.run.${case}
+           COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_cli_test.py $<TARGET_FILE:hapnav>
+                   ${PROJECT_SOURCE_DIR}/scenarios ${case})
+  set_tests_properties(cli.run.${case} PROPERTIES LABELS cli TIMEOUT 300)
+endforeach()
+
+# study: a support model with unfelt contact ticks (cube26 on the shaft world) is warned about.
+add_test(NAME cli.study.unfelt_contacts_warn
+         COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/study_cli_test.py $<TARGET_FILE:hapnav>
+                 ${PROJECT_SOURCE_DIR}/scenarios/studies unfelt_contacts_warn)
+set_tests_properties(cli.study.unfelt_contacts_warn PROPERTIES LABELS cli TIMEOUT 900)

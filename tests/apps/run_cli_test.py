@@ -50,11 +50,30 @@ def check_summary(path, models):
     check(s["ticks"] == 1450, "summary.json: ticks " + str(s["ticks"]))
     check([m["model"] for m in s["models"]] == models, "summary.json: models")
     for m in s["models"]:
-        for key in ["jump_N_per_mm", "jitter_deg_per_mm", "onset_mm", "peak_N"]:
+        for key in ["jump_N_per_mm", "jitter_deg_per_mm", "onset_mm", "peak_N", "contact_ticks",
+                    "unfelt_contact_ticks", "deepest_unfelt_m", "first_unfelt_s"]:
             check(key in m, "summary.json: model lacks " + key)
+        check(0 <= m["unfelt_contact_ticks"] <= m["contact_ticks"] <= s["ticks"],
+              "summary.json: unfelt_contact_ticks not within the ticks in contact")
+        check((m["deepest_unfelt_m"] is None) == (m["unfelt_contact_ticks"] == 0), "summary.json: deepest_unfelt_m")
     check(s["contact_count"] == len(s["contacts"]), "summary.json: contact_count")
     check(any(c["tissue"] == "facial_nerve" for c in s["contacts"]), "summary.json: no facial_nerve contact")
     check(s["tracking"]["max_m"] < 0.5e-3, "summary.json: tracking error")
+
+
+def check_unfelt_warnings(summary_path, stderr, command):
+    """stderr holds one warning per model with unfelt contact ticks, naming it and its counts, and
+    nothing else."""
+    with open(summary_path) as f:
+        s = json.load(f)
+    expected = [f"hapnav {command}: warning: {m['model']}: {m['unfelt_contact_ticks']} of {m['contact_ticks']} ticks "
+                "in contact with untouchable tissue unfelt" for m in s["models"] if m["unfelt_contact_ticks"] > 0]
+    lines = stderr.splitlines()
+    check(len(lines) == len(expected), f"{command}: {len(lines)} lines on stderr, expected {len(expected)} "
+          f"unfelt-contact warnings: {stderr}")
+    for line, start in zip(lines, expected):
+        check(line.startswith(start) and "deepest unfelt" in line, f"{command}: warning '{line}', expected '{start}…'")
+    return len(expected)
 
 
 def check_png(path):
@@ -72,7 +91,9 @@ def run_writes_its_files(hapnav, scenarios, tmp):
     check_ticks(os.path.join(out, "ticks.csv"), MODELS)
     check_summary(os.path.join(out, "summary.json"), MODELS)
     check_png(os.path.join(out, "forces.png"))
-    check(r.stderr == "", "stderr is not a terminal, yet something was printed: " + r.stderr)
+    # stderr is not a terminal: no progress bar, only the unfelt-contact warnings.
+    check_unfelt_warnings(os.path.join(out, "summary.json"), r.stderr, "run")
+    check("unfelt ticks" in r.stdout, "the metrics table lacks the unfelt ticks: " + r.stdout)
 
 
 def compare_writes_its_files(hapnav, scenarios, tmp):
@@ -82,9 +103,16 @@ def compare_writes_its_files(hapnav, scenarios, tmp):
     for name in ["metrics.csv", "summary.json", "ticks.csv", "forces.png"]:
         check(os.path.getsize(os.path.join(out, name)) > 0, name + " missing or empty")
     metrics = read_csv(os.path.join(out, "metrics.csv"))
-    check(metrics[0] == ["model", "jump_N_per_mm", "jitter_deg_per_mm", "onset_mm", "peak_N", "contacts"],
+    check(metrics[0] == ["model", "jump_N_per_mm", "jitter_deg_per_mm", "onset_mm", "peak_N", "contacts",
+                         "contact_ticks", "unfelt_contact_ticks"],
           "metrics.csv header " + ",".join(metrics[0]))
     check([row[0] for row in metrics[1:]] == MODELS, "metrics.csv rows are not one per model")
+    with open(os.path.join(out, "summary.json")) as f:
+        s = json.load(f)
+    check([(row[6], row[7]) for row in metrics[1:]] ==
+          [(str(m["contact_ticks"]), str(m["unfelt_contact_ticks"])) for m in s["models"]],
+          "metrics.csv and summary.json disagree on the unfelt contacts")
+    check_unfelt_warnings(os.path.join(out, "summary.json"), r.stderr, "compare")
     check_png(os.path.join(out, "forces.png"))
 
 
@@ -127,8 +155,52 @@ def same_bytes_twice(hapnav, scenarios, tmp):
             check(a.read() == b.read(), name + " differs between two identical runs")
 
 
+def shaft_scenario(scenarios, tmp, layout):
+    """scenarios/shaft_on_trigeminal.yaml with `layout` (YAML lines under haptics) instead of its
+    rings, and max_normal alone, written to tmp."""
+    with open(os.path.join(scenarios, "shaft_on_trigeminal.yaml")) as f:
+        text = f.read()
+    models = os.path.abspath(os.path.join(scenarios, "..", "models"))
+    rings = "  layout: rings\n  rings: 12\n  per_ring: 8\n"
+    check(rings in text, "shaft_on_trigeminal.yaml no longer has its rings layout")
+    text = text.replace("../models", models).replace(rings, layout + "  models: [max_normal]\n")
+    path = os.path.join(tmp, "shaft_" + layout.split()[1] + ".yaml")
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def unfelt_contacts_warn(hapnav, scenarios, tmp):
+    # cube26 has no satellite where the shaft meets the trigeminal nerve (17 mm up the 45 mm shaft;
+    # tests/integration/unfelt_contacts_test.cc): every tick in contact is unfelt, and run says so.
+    out = os.path.join(tmp, "cube26")
+    r = run(hapnav, "run", shaft_scenario(scenarios, tmp, "  layout: cube26\n"), "--no-plot", "--out", out)
+    check(r.returncode == 0, f"exit {r.returncode}: {r.stderr}")
+    with open(os.path.join(out, "summary.json")) as f:
+        m = json.load(f)["models"][0]
+    check(m["model"] == "max_normal" and m["contact_ticks"] > 0, "summary.json: no contact: " + str(m))
+    check(m["unfelt_contact_ticks"] == m["contact_ticks"], "summary.json: cube26 felt the shaft's contact: " + str(m))
+    check(m["deepest_unfelt_m"] > 0 and m["first_unfelt_s"] > 0, "summary.json: deepest / first unfelt: " + str(m))
+    check(check_unfelt_warnings(os.path.join(out, "summary.json"), r.stderr, "run") == 1, "no warning: " + r.stderr)
+    check(f"{m['unfelt_contact_ticks']}/{m['contact_ticks']}" in r.stdout, "the table lacks the count: " + r.stdout)
+
+
+def dense_layout_no_unfelt_warning(hapnav, scenarios, tmp):
+    # 128 Fibonacci satellites cover the shaft: max_normal feels every tick in contact, no warning.
+    out = os.path.join(tmp, "fibonacci")
+    r = run(hapnav, "run", shaft_scenario(scenarios, tmp, "  layout: fibonacci\n  satellites: 128\n"), "--no-plot",
+            "--out", out)
+    check(r.returncode == 0, f"exit {r.returncode}: {r.stderr}")
+    with open(os.path.join(out, "summary.json")) as f:
+        m = json.load(f)["models"][0]
+    check(m["contact_ticks"] > 0 and m["unfelt_contact_ticks"] == 0, "summary.json: " + str(m))
+    check(m["deepest_unfelt_m"] is None and m["first_unfelt_s"] is None, "summary.json: " + str(m))
+    check(r.stderr == "", "a warning without unfelt contacts: " + r.stderr)
+
+
 CASES = {f.__name__: f for f in [run_writes_its_files, compare_writes_its_files, default_out_dir_is_the_scenarios,
-                                  bad_scenario_exits_2_and_writes_nothing, same_bytes_twice]}
+                                  bad_scenario_exits_2_and_writes_nothing, same_bytes_twice, unfelt_contacts_warn,
+                                  dense_layout_no_unfelt_warning]}
 
 
 def main():
