@@ -12,6 +12,7 @@
 #include "apps/run_command.h"
 #include "apps/study_command.h"
 #include "apps/usage_error.h"
+#include "sim/input_error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"hapnav — haptic navigation for master-slave robotic surgery (Nakao, Kuroda, Oyama)"};
@@ -39,7 +40,12 @@ int main(int argc, char** argv) {
   } catch (const hapnav::apps::UsageError& e) {
     std::cerr << "hapnav: " << e.what() << '\n';
     return hapnav::apps::kExitUsage;
+  } catch (const hapnav::sim::InputError& e) {
+    // Bad input traced to a file the user gave (DESIGN §10): one line naming it, status 2.
+    std::cerr << "hapnav: " << e.what() << '\n';
+    return hapnav::apps::kExitUsage;
   } catch (const std::exception& e) {
+    // hapnav's own fault.
     std::cerr << "hapnav: error: " << e.what() << '\n';
     return 1;
   }

@@ -16,6 +16,7 @@
 #include "perception/click_marker.h"
 #include "perception/region_images.h"
 #include "perception/region_labeler.h"
+#include "sim/input_file.h"
 #include "sim/scenario.h"
 #include "sim/scenario_view.h"
 #include "sim/staged_output.h"
@@ -33,12 +34,18 @@ sim::Scenario Load(const std::string& file) {
   }
 }
 
-sim::ScenarioView Perceive(const sim::Scenario& s, const std::string& camera) {
+// The camera named by --camera (the first without it).
+const sim::CameraSpec& Camera(const sim::Scenario& s, const std::string& camera) {
   try {
-    return sim::PerceiveScenario(s, camera);
+    return sim::FindCamera(s, camera);
   } catch (const sim::ConfigError& e) {
     throw UsageError(std::string("--camera: ") + e.what());
   }
+}
+
+// Errors about the files the scenario names are sim::InputError (exit status 2, main).
+sim::ScenarioView Perceive(const sim::Scenario& s, const std::string& camera) {
+  return sim::PerceiveScenario(s, Camera(s, camera).name);
 }
 
 void Write(sim::StagedOutput& out, const std::string& name, const cv::Mat& image) {
@@ -125,12 +132,7 @@ int Click(const ClickFlags& f) {
   const auto [u, v] = ParsePixel(f.at);
   const sim::Scenario s = Load(f.scenario);
   // The size is known before rendering: check the pixel first.
-  sim::CameraSpec camera;
-  try {
-    camera = sim::FindCamera(s, f.camera);
-  } catch (const sim::ConfigError& e) {
-    throw UsageError(std::string("--camera: ") + e.what());
-  }
+  const sim::CameraSpec camera = Camera(s, f.camera);
   const perception::CameraIntrinsics& k = camera.camera.intrinsics;
   if (u < 0 || u >= k.width || v < 0 || v >= k.height) {
     throw UsageError(fmt::format("--at: pixel ({}, {}) lies outside the {}x{} image of camera '{}'", u, v, k.width,
@@ -186,6 +188,11 @@ struct LabelFlags {
 
 int Label(const LabelFlags& f) {
   RequireAtLeast("--min-region", f.min_region, 1);
+  // Before OpenCV opens them: a FIFO would block it, a directory gives no reason.
+  if (const auto problem = sim::InputFileProblem(f.image)) throw UsageError("IMAGE: " + f.image + ": " + *problem);
+  if (!f.depth.empty()) {
+    if (const auto problem = sim::InputFileProblem(f.depth)) throw UsageError("--depth: " + f.depth + ": " + *problem);
+  }
   const cv::Mat bgr = cv::imread(f.image, cv::IMREAD_COLOR);
   if (bgr.empty()) throw UsageError(f.image + ": cannot read the image (PNG or JPEG)");
   cv::Mat colour;

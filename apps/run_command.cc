@@ -33,15 +33,12 @@ sim::Scenario Load(const std::string& file) {
   }
 }
 
+// Bad input found while building the world (a file that fails to load, a name that matches
+// nothing, an unreachable first target) is a sim::InputError: exit status 2 (main). Anything else
+// is hapnav's own fault: status 1.
 sim::RunOutput Run(const sim::Scenario& scenario, const char* command) {
   ProgressBar bar(fmt::format("hapnav {} {}", command, scenario.file.stem().string()));
-  try {
-    return sim::RunScenario(scenario, [&bar](double f) { bar(f); });
-  } catch (const sim::ConfigError& e) {
-    throw UsageError(e.what());
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  return sim::RunScenario(scenario, [&bar](double f) { bar(f); });
 }
 
 

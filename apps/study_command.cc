@@ -66,13 +66,11 @@ int StudyCommand(const StudyFlags& flags) {
   sim::StudyOutput study;
   {
     ProgressBar bar(fmt::format("hapnav study {}", spec.file.stem().string()));
-    try {
-      study = sim::RunStudy(spec, threads, [&bar](int done, int total) {
-        bar(static_cast<double>(done) / total, fmt::format("{}/{} trials", done, total));
-      });
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
-    }
+    // Bad input found in a trial (the scenario's files, an unreachable start) is a sim::InputError:
+    // exit status 2 (main); anything else is hapnav's own fault, status 1.
+    study = sim::RunStudy(spec, threads, [&bar](int done, int total) {
+      bar(static_cast<double>(done) / total, fmt::format("{}/{} trials", done, total));
+    });
   }
   const std::vector<sim::ModelComparison> table = sim::CompareConditions(spec, study);
   std::unique_ptr<sim::StagedOutput> output = OpenOutputDir(dir);

@@ -69,7 +69,7 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig&
   ScenarioWorld& w = *world;
   SlaveWorld& slave = *w.slave;
   const Vec3 axis = task.tool_axis_W.normalized();
-  ArmTracker arm(w, task.start_W, axis, fmt::format("{}: the study's start point", scenario.file.string()));
+  ArmTracker arm(w, task.start_W, axis, InputPlace{scenario.file, 0, 0, "the study's task.start"});
   if (w.clicks) w.clicks->ApplyBeforeRun();
 
   // Master side: the operator's path in D, the device with the hand's mass, the link anchored

@@ -15,11 +15,13 @@
 #include <assimp/scene.h>
 #include <fmt/format.h>
 
+#include "sim/input_file.h"
+
 namespace hapnav::sim {
 namespace {
 
 [[noreturn]] void Fail(const std::filesystem::path& path, const std::string& reason) {
-  throw MeshLoadError(fmt::format("LoadMesh: '{}': {}", path.string(), reason));
+  throw MeshLoadError(path, reason);
 }
 
 std::string LowerExtension(const std::filesystem::path& path) {
@@ -109,10 +111,7 @@ LoadedMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& op
   if (!std::isfinite(options.weld_tolerance_m) || options.weld_tolerance_m <= 0.0) {
     Fail(path, fmt::format("weld_tolerance_m {} must be finite and positive", options.weld_tolerance_m));
   }
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) Fail(path, "no such file");
-  if (!std::filesystem::is_regular_file(status)) Fail(path, "not a regular file");
+  if (const auto problem = InputFileProblem(path)) Fail(path, *problem);
 
   LoadedMesh result;
   result.format = LowerExtension(path);

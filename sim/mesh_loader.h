@@ -7,13 +7,15 @@
 #include <string>
 
 #include "haptics/triangle_mesh.h"
+#include "sim/input_error.h"
 
 namespace hapnav::sim {
 
-/// A file that cannot be loaded: what() names the file and the reason.
-class MeshLoadError : public std::runtime_error {
+/// A file that cannot be loaded: what() is "LoadMesh: FILE: reason" (bad input: exit status 2).
+class MeshLoadError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  MeshLoadError(const std::filesystem::path& file, const std::string& reason)
+      : InputError(InputPlace{file, 0, 0, ""}, reason, "LoadMesh") {}
 };
 
 struct MeshLoadOptions {
@@ -37,7 +39,8 @@ struct LoadedMesh {
 /// n-gon would need ear clipping), since assimp 5.2's own steps for that abort on some corrupt
 /// files. A PLY header is checked before assimp reads it (an `end_header` line; element counts
 /// the file's size can hold), since assimp 5.2 hangs or allocates without bound otherwise.
-/// Throws MeshLoadError naming the file for a missing or unreadable file, an unsupported format,
+/// Throws MeshLoadError naming the file for a path that is not a regular file (sim/input_file.h:
+/// checked before it is opened), an unreadable file, an unsupported format,
 /// a corrupt file (a face index past its mesh's vertices, a bad PLY header), a file without
 /// triangles, non-finite coordinates, or a scale that is not finite and positive.
 /// tests/sim/loader_fuzz_test.cc mutates valid files to hold it to that.

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <urdf_parser/urdf_parser.h>
 
+#include "sim/input_file.h"
+
 namespace hapnav::sim {
 namespace fs = std::filesystem;
 
@@ -47,7 +49,7 @@ struct Context {
   fs::path urdf;
   std::vector<fs::path> search_path;
   [[noreturn]] void Fail(const std::string& what) const {
-    throw RobotModelError(fmt::format("LoadRobotModel: {}: {}", urdf.string(), what));
+    throw RobotModelError(urdf, what);
   }
 };
 
@@ -74,8 +76,10 @@ fs::path ResolveMesh(const Context& cx, const std::string& filename, const std::
     tried.push_back(p.is_absolute() ? p : dir / p);
   }
   for (const auto& p : tried) {
-    std::error_code ec;
-    if (fs::is_regular_file(p, ec)) return p.lexically_normal();
+    const auto problem = InputFileProblem(p);
+    if (!problem) return p.lexically_normal();
+    // Something is there but cannot be read as a mesh (a directory, a FIFO, a link loop): say so.
+    if (problem->rfind("no such file", 0) != 0) cx.Fail(fmt::format("{}: mesh '{}': {} {}", where, filename, p.string(), *problem));
   }
   std::string list;
   for (const auto& p : tried) list += (list.empty() ? "" : ", ") + p.string();
@@ -179,30 +183,47 @@ RobotJoint ToJoint(const Context& cx, const urdf::Joint& j) {
   return out;
 }
 
-void AddSubtree(const Context& cx, const urdf::Link& l, int parent_joint, RobotModel& model) {
-  const int index = static_cast<int>(model.links.size());
-  RobotLink& link = model.links.emplace_back();
-  link.name = l.name;
-  link.parent_joint = parent_joint;
-  ReadInertial(cx, l, parent_joint < 0, link);
-  for (const auto& c : l.collision_array)
-    if (c && c->geometry)
-      link.collisions.push_back(ToGeometry(cx, *c->geometry, c->origin, fmt::format("link '{}' <collision>", l.name)));
-  for (const auto& v : l.visual_array)
-    if (v && v->geometry)
-      model.links[index].visuals.push_back(
-          ToGeometry(cx, *v->geometry, v->origin, fmt::format("link '{}' <visual>", l.name)));
-  for (const auto& j : l.child_joints) {
-    const urdf::Link* child = nullptr;
-    for (const auto& c : l.child_links)
-      if (c->name == j->child_link_name) child = c.get();
-    if (!child) cx.Fail(fmt::format("joint '{}': child link '{}' missing", j->name, j->child_link_name));
-    RobotJoint joint = ToJoint(cx, *j);
-    joint.parent_link = index;
-    joint.child_link = static_cast<int>(model.links.size());
-    const int joint_index = static_cast<int>(model.joints.size());
-    model.joints.push_back(std::move(joint));
-    AddSubtree(cx, *child, joint_index, model);
+// Appends the links and joints of the tree under `root` in depth-first order, children in
+// urdfdom's order, each joint just before its child link (so joints[j].child_link == j + 1).
+// An explicit stack, not recursion: a URDF's chain may be as deep as its author likes.
+void AddTree(const Context& cx, const urdf::Link& root, RobotModel& model) {
+  struct Pending {
+    const urdf::Link* link;
+    const urdf::Joint* joint;  // the joint to it from its parent; null for the root
+    int parent_link;
+  };
+  std::vector<Pending> stack{{&root, nullptr, -1}};
+  while (!stack.empty()) {
+    const Pending next = stack.back();
+    stack.pop_back();
+    const urdf::Link& l = *next.link;
+    const int index = static_cast<int>(model.links.size());
+    int parent_joint = -1;
+    if (next.joint) {
+      RobotJoint joint = ToJoint(cx, *next.joint);
+      joint.parent_link = next.parent_link;
+      joint.child_link = index;
+      parent_joint = static_cast<int>(model.joints.size());
+      model.joints.push_back(std::move(joint));
+    }
+    RobotLink& link = model.links.emplace_back();
+    link.name = l.name;
+    link.parent_joint = parent_joint;
+    ReadInertial(cx, l, parent_joint < 0, link);
+    for (const auto& c : l.collision_array)
+      if (c && c->geometry)
+        link.collisions.push_back(ToGeometry(cx, *c->geometry, c->origin, fmt::format("link '{}' <collision>", l.name)));
+    for (const auto& v : l.visual_array)
+      if (v && v->geometry)
+        link.visuals.push_back(ToGeometry(cx, *v->geometry, v->origin, fmt::format("link '{}' <visual>", l.name)));
+    // Children pushed last-first, so that the first child's subtree comes next.
+    for (auto j = l.child_joints.rbegin(); j != l.child_joints.rend(); ++j) {
+      const urdf::Link* child = nullptr;
+      for (const auto& c : l.child_links)
+        if (c->name == (*j)->child_link_name) child = c.get();
+      if (!child) cx.Fail(fmt::format("joint '{}': child link '{}' missing", (*j)->name, (*j)->child_link_name));
+      stack.push_back({child, j->get(), index});
+    }
   }
 }
 
@@ -251,8 +272,7 @@ int RobotModel::FindJoint(const std::string& joint_name) const {
 
 RobotModel LoadRobotModel(const fs::path& urdf, const std::vector<fs::path>& package_search_path) {
   const Context cx{urdf, package_search_path};
-  std::error_code ec;
-  if (!fs::is_regular_file(urdf, ec)) cx.Fail("file not found");
+  if (const auto problem = InputFileProblem(urdf)) cx.Fail(*problem == "no such file" ? "file not found" : *problem);
   std::ifstream in(urdf, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();
@@ -274,9 +294,20 @@ RobotModel LoadRobotModel(const fs::path& urdf, const std::vector<fs::path>& pac
   if (!parsed) cx.Fail(fmt::format("URDF parse failed: {}", capture.messages.empty() ? "(no message)" : capture.messages));
   if (!parsed->getRoot()) cx.Fail("no root link");
 
+  // urdfdom's links own their children (shared_ptr): releasing a long chain would recurse down
+  // it, one destructor per link. The model's map owns every link too, so cut the child lists
+  // first, whatever happens below.
+  struct CutTree {
+    urdf::ModelInterface& m;
+    ~CutTree() {
+      for (auto& [name, link] : m.links_) {
+        if (link) link->child_links.clear();
+      }
+    }
+  } cut{*parsed};
   RobotModel model;
   model.name = parsed->getName();
-  AddSubtree(cx, *parsed->getRoot(), -1, model);
+  AddTree(cx, *parsed->getRoot(), model);
   ResolveMimics(cx, model);
   return model;
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "haptics/geometry_types.h"
+#include "sim/input_error.h"
 
 namespace hapnav::sim {
 
@@ -15,10 +16,12 @@ using haptics::Mat3;
 using haptics::Pose;
 using haptics::Vec3;
 
-/// A URDF that cannot be used: what() names the file and the element (link, joint, mesh).
-class RobotModelError : public std::runtime_error {
+/// A URDF that cannot be used: what() is "LoadRobotModel: FILE: element: reason" (link, joint,
+/// mesh; bad input: exit status 2).
+class RobotModelError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  RobotModelError(const std::filesystem::path& urdf, const std::string& reason)
+      : InputError(InputPlace{urdf, 0, 0, ""}, reason, "LoadRobotModel") {}
 };
 
 /// One <collision> or <visual> geometry of a link.
@@ -81,14 +84,16 @@ struct RobotModel {
 /// `file://` → as given; `package://NAME/rest` → `<entry>/NAME/rest` for the first entry of
 /// `package_search_path` holding a folder NAME, then the URDF's folder and each of its parents
 /// (a folder NAME inside them, or the folder itself when it is named NAME).
-/// Checks (throws RobotModelError naming the file and the element): the file exists and parses
+/// Checks (throws RobotModelError naming the file and the element): the URDF and every mesh it
+/// names are regular files (sim/input_file.h), the URDF parses
 /// (urdfdom's message is included); joints are fixed, revolute, continuous or prismatic (floating
 /// and planar are refused); movable joints have a non-zero axis and lower ≤ upper; every mesh
 /// exists; non-root links have finite mass ≥ 0, zero inertia when the mass is zero, and a
 /// symmetric positive semi-definite inertia satisfying the triangle inequality (the root's
 /// inertial is not checked: a fixed base's inertia never enters, and arms such as the KUKA iiwa
 /// file give the base zero mass); a mimic names an existing movable joint and mimic chains have
-/// no cycle; a mimic joint is movable.
+/// no cycle; a mimic joint is movable. The link tree is walked with an explicit stack: any depth
+/// loads (tests/sim/robot_model_test.cc loads a 30 000-link chain).
 RobotModel LoadRobotModel(const std::filesystem::path& urdf,
                           const std::vector<std::filesystem::path>& package_search_path = {});
 

@@ -7,15 +7,22 @@
 #include <fmt/format.h>
 #include <sstream>
 
+#include "sim/input_file.h"
+#include "sim/scenario_limits.h"
+
 namespace hapnav::sim {
 namespace fs = std::filesystem;
 using haptics::Vec3;
 
 namespace {
 
+// A file the scenario names: relative to the scenario's folder, and a regular file (a FIFO, a
+// directory or a link loop is refused here, before any loader opens it).
 fs::path ResolveFile(const YamlMap& map, const std::string& key, const fs::path& base) {
   const fs::path p = base / map.String(key);
-  if (!fs::is_regular_file(p)) map.Fail(key, "file not found: " + p.string());
+  if (const auto problem = InputFileProblem(p)) {
+    map.Fail(key, (*problem == "no such file" ? std::string("file not found") : *problem) + ": " + p.string());
+  }
   return p;
 }
 
@@ -33,7 +40,9 @@ double NonNegative(const YamlMap& m, const std::string& key, double fallback) {
 
 void ReadRobot(const YamlMap& m, const fs::path& base, RobotSpec* robot) {
   robot->urdf = ResolveFile(m, "urdf", base);
+  robot->urdf_at = m.Place("urdf");
   robot->tool_link = m.String("tool_link");
+  robot->tool_link_at = m.Place("tool_link");
   for (const std::string& p : m.Strings("package_path")) robot->package_path.push_back(base / p);
   if (m.Has("base")) robot->X_WB = ReadPose(m.Map("base"));
   if (m.Has("tool_frame")) robot->X_LT = ReadPose(m.Map("tool_frame"));
@@ -61,16 +70,22 @@ void ReadAnatomy(const YamlMap& m, const fs::path& base, Scenario* s) {
   for (const YamlMap& mesh : m.Maps("meshes")) {
     AnatomyMeshSpec spec;
     spec.file = ResolveFile(mesh, "file", base);
+    spec.file_at = mesh.Place("file");
     spec.label = mesh.String("label");
     spec.scale = Positive(mesh, "scale", 1.0);
     spec.voxel_m = Positive(mesh, "voxel", spec.voxel_m);
+    spec.voxel_at = mesh.Place(mesh.Has("voxel") ? "voxel" : "file");
     mesh.Finish();
     s->meshes.push_back(spec);
   }
   if (m.Has("volume")) {
     const YamlMap v = m.Map("volume");
     s->volume.file = ResolveFile(v, "file", base);
-    if (v.Has("label_table")) s->volume.label_table = ResolveFile(v, "label_table", base);
+    s->volume.file_at = v.Place("file");
+    if (v.Has("label_table")) {
+      s->volume.label_table = ResolveFile(v, "label_table", base);
+      s->volume.label_table_at = v.Place("label_table");
+    }
     if (v.Has("registration")) s->volume.X_WV = ReadPose(v.Map("registration"));
     v.Finish();
   }
@@ -84,12 +99,71 @@ void ReadTissueMotion(const YamlMap& m, TissueMotionSpec* motion) {
     m.Fail("kind", "unknown tissue motion '" + motion->kind + "' (none, pulsation)");
   }
   motion->labels = m.Strings("labels");
+  motion->labels_at = m.Place("labels");
   motion->direction = m.Vector3("direction", motion->direction);
   if (motion->direction.norm() == 0.0) m.Fail("direction", "must be a non-zero direction");
   motion->direction.normalize();
   motion->amplitude_m = NonNegative(m, "amplitude", 0.0);
   motion->frequency_hz = Positive(m, "frequency", 1.0);
   m.Finish();
+}
+
+// haptics.mapping: linear and saturating take a stiffness (and a max_force), a table its points
+// and nothing else (a stiffness beside a table would be ignored: refused). Ranges:
+// sim/scenario_limits.h.
+void ReadMapping(const YamlMap& g, haptics::MappingFunction* mapping) {
+  const std::string kind = g.String("kind", "linear");
+  const double k_max = MaxMappingStiffness_N_per_m();
+  const double f_max = MaxSatelliteForce_N();
+  const std::string k_range = fmt::format("(0, {:g}] N/m, the stiffest simulated master device's limit", k_max);
+  const std::string f_range = fmt::format("(0, {:g}] N, the strongest simulated master device's peak force", f_max);
+  auto stiffness = [&] {
+    const double k = g.Number("stiffness", haptics::MappingFunction::kPaperStiffness_N_per_m);
+    if (!(k > 0.0 && k <= k_max)) g.Fail("stiffness", fmt::format("must lie in {}; got {:g}", k_range, k));
+    return k;
+  };
+  if (kind == "linear") {
+    *mapping = haptics::MappingFunction::Linear(stiffness());
+  } else if (kind == "saturating") {
+    const double k = stiffness();
+    const double f = g.Number("max_force", 1.0);
+    if (!(f > 0.0 && f <= f_max)) g.Fail("max_force", fmt::format("must lie in {}; got {:g}", f_range, f));
+    *mapping = haptics::MappingFunction::SaturatingLinear(k, f);
+  } else if (kind == "table") {
+    for (const char* key : {"stiffness", "max_force"}) {
+      if (g.Has(key)) {
+        g.Fail(key, std::string("a table mapping takes its forces from `points` only; this ") + key +
+                        " would be ignored: remove it, or use kind linear or saturating");
+      }
+    }
+    const std::vector<std::pair<double, double>> points = g.Pairs("points");
+    const std::vector<InputPlace> at = g.ItemPlaces("points");
+    std::pair<double, double> previous{0.0, 0.0};
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const auto [x, f] = points[i];
+      if (f > f_max) {
+        throw ConfigError(at[i], fmt::format("force {:g} N must lie in [0, {:g}] N, the strongest simulated master "
+                                             "device's peak force",
+                                             f, f_max));
+      }
+      // The slope from the previous point ((0, 0) before the first): what a device must render.
+      const double dx = x - previous.first, df = f - previous.second;
+      if (dx > 0.0 && df > k_max * dx) {
+        throw ConfigError(at[i], fmt::format("the slope from ({:g}, {:g}) to ({:g}, {:g}) is {:.3g} N/m; it must be at "
+                                             "most {:g} N/m, the stiffest simulated master device's limit",
+                                             previous.first, previous.second, x, f, df / dx, k_max));
+      }
+      previous = points[i];
+    }
+    try {
+      *mapping = haptics::MappingFunction::Table(points);
+    } catch (const std::invalid_argument& e) {
+      g.Fail("points", e.what());
+    }
+  } else {
+    g.Fail("kind", "unknown mapping '" + kind + "' (linear, saturating, table)");
+  }
+  g.Finish();
 }
 
 // More passes than this blur a 0.25 mm nerve's field into a different shape.
@@ -118,25 +192,7 @@ void ReadHaptics(const YamlMap& m, Scenario* s) {
   if (s->field_smoothing_passes < 0 || s->field_smoothing_passes > kMaxFieldSmoothingPasses) {
     m.Fail("field_smoothing", "must lie in [0, " + std::to_string(kMaxFieldSmoothingPasses) + "] passes");
   }
-  if (m.Has("mapping")) {
-    const YamlMap g = m.Map("mapping");
-    const std::string mk = g.String("kind", "linear");
-    const double k = Positive(g, "stiffness", haptics::MappingFunction::kPaperStiffness_N_per_m);
-    try {
-      if (mk == "linear") {
-        h.mapping = haptics::MappingFunction::Linear(k);
-      } else if (mk == "saturating") {
-        h.mapping = haptics::MappingFunction::SaturatingLinear(k, Positive(g, "max_force", 1.0));
-      } else if (mk == "table") {
-        h.mapping = haptics::MappingFunction::Table(g.Pairs("points"));
-      } else {
-        g.Fail("kind", "unknown mapping '" + mk + "' (linear, saturating, table)");
-      }
-    } catch (const std::invalid_argument& e) {
-      g.Fail("", e.what());
-    }
-    g.Finish();
-  }
+  if (m.Has("mapping")) ReadMapping(m.Map("mapping"), &h.mapping);
   for (const std::string& name : m.Strings("models")) {
     const auto model = haptics::ParseForceModelKind(name);
     if (!model) m.Fail("models", "unknown force model '" + name + "'");
@@ -144,6 +200,9 @@ void ReadHaptics(const YamlMap& m, Scenario* s) {
   }
   m.Finish();
 }
+
+// The slave world's fixed rate (SlaveWorld::kStepS = 1 ms): the only run.rate accepted.
+constexpr double kWorldRateHz = 1000.0;
 
 // Largest image side a camera may have (the renderer's limit).
 constexpr int kMaxImageSide = 16384;
@@ -238,23 +297,50 @@ void ReadClicks(const YamlMap& m, Scenario* s, std::vector<YamlMap>* timed) {
   if (u.clicks.empty()) m.Fail("camera", "names a camera but no clicks are given");
 }
 
-void ReadTrajectory(const YamlMap& m, TrajectorySpec* t) {
+// Ranges (sim/scenario_limits.h): the tip moves at most the tool's radius per tick, and the
+// trajectory ends within kMaxRunDurationS; waypoint times start at 0 or later and increase.
+void ReadTrajectory(const YamlMap& m, const haptics::ToolShape& tool, TrajectorySpec* t) {
+  t->at = m.Place("");
   t->kind = m.String("kind", "approach");
   t->tool_axis_W = m.Vector3("tool_axis", t->tool_axis_W);
   if (t->tool_axis_W.norm() == 0.0) m.Fail("tool_axis", "must be a non-zero direction");
   t->tool_axis_W.normalize();
+  const double v_max = MaxToolSpeed_m_per_s(tool);
+  const std::string why_fast = fmt::format("the tool (radius {:g} mm) would move more than its radius in one {:g} ms "
+                                           "tick and could pass through tissue thinner than itself unseen",
+                                           tool.radius_m * 1e3, kTickS * 1e3);
   if (t->kind == "approach") {
     t->points_W = {m.Vector3("from"), m.Vector3("to")};
-    if ((t->points_W[0] - t->points_W[1]).norm() == 0.0) m.Fail("to", "must differ from 'from'");
-    t->speed_m_per_s = Positive(m, "speed", t->speed_m_per_s);
+    const double length = (t->points_W[0] - t->points_W[1]).norm();
+    if (length == 0.0) m.Fail("to", "must differ from 'from'");
+    t->speed_m_per_s = m.Number("speed", t->speed_m_per_s);
+    const double v_min = length / kMaxRunDurationS;
+    if (!(t->speed_m_per_s >= v_min && t->speed_m_per_s <= v_max)) {
+      m.Fail("speed", fmt::format("must lie in [{:.3g}, {:g}] m/s, got {:g}: at least the {:g} mm from `from` to "
+                                  "`to` in {:g} s (the longest run), at most {:g} m/s, else {}",
+                                  v_min, v_max, t->speed_m_per_s, length * 1e3, kMaxRunDurationS, v_max, why_fast));
+    }
   } else if (t->kind == "waypoints") {
     for (const YamlMap& w : m.Maps("points")) {
-      t->times_s.push_back(w.Number("t"));
-      t->points_W.push_back(w.Vector3("tip"));
+      const double time = w.Number("t");
+      const Vec3 tip = w.Vector3("tip");
       w.Finish();
-      if (t->times_s.size() > 1 && !(t->times_s.back() > t->times_s[t->times_s.size() - 2])) {
-        w.Fail("t", "times must increase");
+      if (t->times_s.empty() && !(time >= 0.0)) w.Fail("t", fmt::format("must be >= 0 s (the run starts at 0), got {:g}", time));
+      if (!t->times_s.empty() && !(time > t->times_s.back())) {
+        w.Fail("t", fmt::format("times must increase: {:g} s follows {:g} s", time, t->times_s.back()));
       }
+      if (time > kMaxRunDurationS) {
+        w.Fail("t", fmt::format("must be at most {:g} s (the longest run), got {:g}", kMaxRunDurationS, time));
+      }
+      if (!t->times_s.empty()) {
+        const double v = (tip - t->points_W.back()).norm() / (time - t->times_s.back());
+        if (v > v_max) {
+          w.Fail("t", fmt::format("the tip would move at {:.3g} m/s from the previous waypoint; at most {:g} m/s, else {}",
+                                  v, v_max, why_fast));
+        }
+      }
+      t->times_s.push_back(time);
+      t->points_W.push_back(tip);
     }
     if (t->points_W.size() < 2) m.Fail("points", "needs at least 2 waypoints");
   } else {
@@ -283,8 +369,9 @@ const CameraSpec& FindCamera(const Scenario& s, const std::string& name) {
     if (name.empty() || c.name == name) return c;
     names += (names.empty() ? "" : ", ") + c.name;
   }
-  if (s.cameras.empty()) throw ConfigError(s.file.string() + ": cameras: the scenario has no camera");
-  throw ConfigError(s.file.string() + ": cameras: no camera named '" + name + "' (cameras: " + names + ")");
+  const InputPlace at{s.file, 0, 0, "cameras"};
+  if (s.cameras.empty()) throw ConfigError(at, "the scenario has no camera");
+  throw ConfigError(at, "no camera named '" + name + "' (cameras: " + names + ")");
 }
 
 Scenario LoadScenario(const fs::path& file) {
@@ -309,7 +396,9 @@ Scenario LoadScenario(const fs::path& file) {
 
   const YamlMap untouchable = root.Map("untouchable");
   s.untouchable.labels = untouchable.Strings("labels");
+  s.untouchable.label_at = untouchable.ItemPlaces("labels");
   s.untouchable.objects = untouchable.Integers("objects");
+  s.untouchable.objects_at = untouchable.Place("objects");
   std::vector<YamlMap> timed_clicks;
   ReadClicks(untouchable, &s, &timed_clicks);
   if (s.untouchable.labels.empty() && s.untouchable.objects.empty() && s.untouchable.clicks.empty()) {
@@ -319,14 +408,24 @@ Scenario LoadScenario(const fs::path& file) {
 
   if (root.Has("haptics")) ReadHaptics(root.Map("haptics"), &s);
   s.haptics.tool = s.tool;
-  ReadTrajectory(root.Map("trajectory"), &s.trajectory);
+  ReadTrajectory(root.Map("trajectory"), s.tool, &s.trajectory);
   if (root.Has("run")) {
     const YamlMap run = root.Map("run");
-    s.duration_s = NonNegative(run, "duration", 0.0);
+    s.duration_s = run.Number("duration", 0.0);
+    if (s.duration_s != 0.0 && !(s.duration_s >= kTickS && s.duration_s <= kMaxRunDurationS)) {
+      run.Fail("duration", fmt::format("must be 0 (until the trajectory ends) or lie in [{:g}, {:g}] s (one tick to "
+                                       "the longest run), got {:g}",
+                                       kTickS, kMaxRunDurationS, s.duration_s));
+    }
     const int seed = run.Integer("seed", 1);
     if (seed < 0) run.Fail("seed", "must be >= 0");
     s.seed = static_cast<unsigned>(seed);
-    s.rate_hz = Positive(run, "rate", 1000.0);
+    s.rate_hz = run.Number("rate", kWorldRateHz);
+    if (s.rate_hz != kWorldRateHz) {
+      run.Fail("rate", fmt::format("must be 1000 Hz, got {:g}: the slave world steps at a fixed 1 ms (the key may "
+                                   "be left out)",
+                                   s.rate_hz));
+    }
     run.Finish();
   }
   // A timed click must fall within the run (RunScenario's duration rule).

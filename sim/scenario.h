@@ -9,6 +9,7 @@
 
 #include "haptics/force_model.h"
 #include "perception/pinhole_camera.h"
+#include "sim/input_error.h"
 #include "sim/yaml_reader.h"
 
 namespace hapnav::sim {
@@ -23,6 +24,7 @@ struct RobotSpec {
   std::vector<std::filesystem::path> package_path;  ///< where package:// URIs are searched
   haptics::Pose X_WB = haptics::Pose::Identity();  ///< robot base in the world
   haptics::Pose X_LT = haptics::Pose::Identity();  ///< tool frame (tip) in the tool link's frame
+  InputPlace urdf_at, tool_link_at;                 ///< where the keys stand, for later errors
 };
 
 struct AnatomyMeshSpec {
@@ -31,12 +33,14 @@ struct AnatomyMeshSpec {
   double scale = 1.0;  ///< the file's unit in metres (1e-3 for a mesh in millimetres)
   /// Voxel size of the distance field built from the mesh (contact monitor, untouchable), m.
   double voxel_m = 0.25e-3;
+  InputPlace file_at, voxel_at;  ///< where the keys stand, for errors found when loading
 };
 
 struct AnatomyVolumeSpec {
   std::filesystem::path file;                       ///< empty: no volume
   std::filesystem::path label_table;                ///< optional YAML of {id, name, color}
   haptics::Pose X_WV = haptics::Pose::Identity();  ///< registration of the volume in the world
+  InputPlace file_at, label_table_at;               ///< where the keys stand
 };
 
 struct TissueMotionSpec {
@@ -45,6 +49,7 @@ struct TissueMotionSpec {
   haptics::Vec3 direction = haptics::Vec3::UnitZ();
   double amplitude_m = 0.0;
   double frequency_hz = 1.0;
+  InputPlace labels_at;  ///< where `labels` stands
 };
 
 /// A named pinhole camera of the scene (`cameras:`), for clicks and snapshots.
@@ -68,6 +73,8 @@ struct UntouchableSpec {
   std::vector<int> objects;         ///< by object id of the label volume
   std::string camera;               ///< the camera `clicks` are made on (empty: no clicks)
   std::vector<ClickSpec> clicks;    ///< file order; each toggles the winning object of its region
+  std::vector<InputPlace> label_at; ///< where each of `labels` stands (same order)
+  InputPlace objects_at;            ///< where `objects` stands
 };
 
 struct TrajectorySpec {
@@ -76,6 +83,7 @@ struct TrajectorySpec {
   std::vector<double> times_s;            ///< waypoints only: when each point is reached
   double speed_m_per_s = 5e-3;            ///< approach only
   haptics::Vec3 tool_axis_W = haptics::Vec3::UnitZ();
+  InputPlace at;  ///< the `trajectory` section, for errors about reaching it
 };
 
 struct Scenario {
@@ -105,8 +113,9 @@ struct Scenario {
 /// cameras there are when none has that name or the scenario has none.
 const CameraSpec& FindCamera(const Scenario& scenario, const std::string& name);
 
-/// Reads and checks a scenario: keys, types, ranges, names and that every referenced file
-/// exists. Throws ConfigError "FILE:LINE:COL: KEY: reason".
+/// Reads and checks a scenario: keys (each once per map), types, ranges (sim/scenario_limits.h),
+/// names and that every referenced file is a regular file (sim/input_file.h). Throws ConfigError
+/// "FILE:LINE:COL: KEY: reason". What the files hold is checked by sim/scenario_files.h.
 Scenario LoadScenario(const std::filesystem::path& file);
 
 }  // namespace hapnav::sim

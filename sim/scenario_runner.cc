@@ -95,7 +95,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   const haptics::ToolSurfaceDistance tool_distance(s.tool);
 
   const Vec3& axis = traj.tool_axis_W;
-  ArmTracker arm(w, TrajectoryTarget(traj, 0.0), axis, Where(s, "trajectory"));
+  ArmTracker arm(w, TrajectoryTarget(traj, 0.0), axis, traj.at);
   if (w.clicks) w.clicks->ApplyBeforeRun();
 
   const double end_s = TrajectoryEnd(traj);

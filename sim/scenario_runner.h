@@ -89,10 +89,11 @@ struct RunOutput {
 /// Runs `scenario` (as LoadScenario returns it). Duration: run.duration, or the trajectory's end
 /// plus 0.1 s when it is 0. `progress`, when set, is called with the fraction done (0 < f ≤ 1)
 /// about every 1 % of the ticks and at the end.
-/// Throws std::invalid_argument naming the scenario file and key when run.rate is not 1000 Hz
-/// (the slave world steps at a fixed 1 ms) or a trajectory is degenerate, std::runtime_error
-/// when the first target cannot be reached (IK does not converge), and what the loaders and
-/// SlaveWorld throw for files that changed since LoadScenario checked them.
+/// Throws ConfigError (bad input, sim/input_error.h) at the scenario key for what the world
+/// cannot be built from (sim/scenario_files.h: a file that fails to load, a name that matches
+/// nothing) and when the first target cannot be reached (IK does not converge), and
+/// std::invalid_argument for a Scenario that LoadScenario would not have returned (run.rate not
+/// 1000 Hz, a degenerate trajectory).
 RunOutput RunScenario(const Scenario& scenario, const std::function<void(double fraction)>& progress = {});
 
 /// The trajectory's tip target at time t (see the file comment), m.

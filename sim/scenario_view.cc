@@ -10,9 +10,7 @@
 #include "haptics/surface_extraction.h"
 #include "haptics/untouchable_field.h"
 #include "perception/click_marker.h"
-#include "sim/label_table_file.h"
-#include "sim/mesh_loader.h"
-#include "sim/volume_loader.h"
+#include "sim/scenario_files.h"
 
 namespace hapnav::sim {
 namespace {
@@ -94,10 +92,8 @@ std::vector<RegionObjectColumns> RegionObjects(const ScenarioView& view) {
 }
 
 SceneVolume LoadSceneVolume(const Scenario& s) {
-  LoadedVolume loaded = LoadLabelVolume(s.volume.file);
+  LoadedVolume loaded = LoadScenarioVolume(s);  // X_WV and the label table applied
   SceneVolume v{std::move(loaded.volume), std::move(loaded.labels), {}, {}};
-  v.volume.set_X_WV(s.volume.X_WV);
-  if (!s.volume.label_table.empty()) v.labels = ReadLabelTable(s.volume.label_table);
   v.objects = haptics::FindObjects(v.volume);
   std::map<haptics::Label, int> per_label;
   for (const haptics::VolumeObject& o : v.objects.objects) ++per_label[o.label];
@@ -117,11 +113,10 @@ SceneTissue LoadSceneTissue(const Scenario& s, const SceneVolume* volume, const 
     return info ? info->rgb : kPalette[index % kPalette.size()];
   };
   if (!s.meshes.empty()) {
-    for (const AnatomyMeshSpec& m : s.meshes) {
-      MeshLoadOptions options;
-      options.scale = haptics::Vec3::Constant(m.scale);
+    for (std::size_t i = 0; i < s.meshes.size(); ++i) {
+      const AnatomyMeshSpec& m = s.meshes[i];
       const std::size_t index = t.objects.size();
-      t.objects.push_back(Tissue(LoadMesh(m.file, options).mesh, haptics::Pose::Identity(), colour(m.label, 0, index),
+      t.objects.push_back(Tissue(LoadScenarioMesh(s, i).mesh, haptics::Pose::Identity(), colour(m.label, 0, index),
                                  index, style));
       t.names.push_back(m.label);
     }

@@ -84,12 +84,12 @@ std::vector<RegionObjectColumns> RegionObjects(const ScenarioView& view);
 int RegionWinner(const ScenarioView& view, int region_id);
 
 /// Loads world.anatomy.volume (with its label table and registration) and finds its objects.
-/// Throws what LoadLabelVolume and ReadLabelTable throw.
+/// Throws what LoadScenarioVolume throws (sim/scenario_files.h: ConfigError at the scenario key).
 SceneVolume LoadSceneVolume(const Scenario& scenario);
 
 /// Loads the tissue the camera draws (see the file comment). `volume` is needed only without
-/// meshes. Throws what LoadMesh throws, std::invalid_argument for a volume-only scenario without
-/// `volume`.
+/// meshes. Throws what LoadScenarioMesh throws (ConfigError at the mesh's key), and
+/// std::invalid_argument for a volume-only scenario without `volume`.
 SceneTissue LoadSceneTissue(const Scenario& scenario, const SceneVolume* volume, const ViewStyle& style);
 
 /// Renders `camera`, labels the view and, with a volume, builds the voxel map. Takes `volume`

@@ -12,8 +12,7 @@
 #include "haptics/voxel_distance_field.h"
 #include "sim/inverse_kinematics.h"
 #include "sim/joint_gains.h"
-#include "sim/label_table_file.h"
-#include "sim/mesh_loader.h"
+#include "sim/scenario_files.h"
 
 namespace hapnav::sim {
 namespace {
@@ -27,16 +26,16 @@ constexpr int kInitialIkIterations = 500;
 // Home postures tried in turn for the first target: every movable joint at c × its upper limit.
 constexpr double kHomeFractions[] = {0.0, 0.2, 0.4, 0.6, 0.8};
 
-std::string Where(const Scenario& s, const char* key) { return fmt::format("{}: {}", s.file.string(), key); }
-
-// Signed distance to a closed mesh, voxelised at voxel_m; errors name `where`.
+// Signed distance to a closed mesh, voxelised at voxel_m. The mesh and the voxel size are the
+// user's (its scale, `voxel`, the padding from the aura): a refusal is a ConfigError at `at`.
 std::shared_ptr<const haptics::VoxelDistanceField> MeshField(const haptics::TriangleMesh& mesh, double voxel_m,
                                                              const haptics::VoxelFieldOptions& fo,
-                                                             const std::string& where) {
+                                                             const InputPlace& at) {
   try {
     return std::make_shared<haptics::VoxelDistanceField>(haptics::VoxelDistanceField::FromClosedMesh(mesh, voxel_m, fo));
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(fmt::format("{}: {}", where, e.what()));
+    throw ConfigError(at, std::string(e.what()) + " (is `scale` the file's unit in metres? a larger `voxel` gives "
+                                                  "fewer samples)");
   }
 }
 
@@ -52,22 +51,17 @@ Pose ToolPoseAt(const ScenarioWorld& w, const std::vector<double>& q) {
 
 void AddColliders(const Scenario& s, ScenarioWorld& w,
                   std::map<std::string, std::pair<haptics::TriangleMesh, double>>& mesh_of_label) {
-  for (const AnatomyMeshSpec& m : s.meshes) {
-    MeshLoadOptions options;
-    options.scale = Vec3::Constant(m.scale);
-    haptics::TriangleMesh mesh = LoadMesh(m.file, options).mesh;
+  for (std::size_t i = 0; i < s.meshes.size(); ++i) {
+    const AnatomyMeshSpec& m = s.meshes[i];
+    haptics::TriangleMesh mesh = LoadScenarioMesh(s, i).mesh;
     haptics::VoxelFieldOptions contact;
     contact.padding_m = kContactFieldPaddingM;
-    w.slave->AddTissue(m.label, mesh,
-                       MeshField(mesh, m.voxel_m, contact,
-                                 fmt::format("{}: {}", Where(s, "world.anatomy.meshes"), m.file.string())));
+    w.slave->AddTissue(m.label, mesh, MeshField(mesh, m.voxel_m, contact, m.voxel_at));
     w.collider_labels.push_back(m.label);
     mesh_of_label.emplace(m.label, std::make_pair(std::move(mesh), m.voxel_m));
   }
   if (s.volume.file.empty()) return;
-  w.volume = std::make_unique<LoadedVolume>(LoadLabelVolume(s.volume.file));
-  w.volume->volume.set_X_WV(s.volume.X_WV);
-  if (!s.volume.label_table.empty()) w.volume->labels = ReadLabelTable(s.volume.label_table);
+  w.volume = std::make_unique<LoadedVolume>(LoadScenarioVolume(s));
   w.objects = haptics::FindObjects(w.volume->volume);
   if (!s.meshes.empty()) return;
   std::map<haptics::Label, int> per_label;
@@ -107,7 +101,10 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
     field_of_object.emplace(id, index);
     return index;
   };
-  for (const std::string& label : s.untouchable.labels) {
+  for (std::size_t i = 0; i < s.untouchable.labels.size(); ++i) {
+    const std::string& label = s.untouchable.labels[i];
+    const InputPlace at =
+        i < s.untouchable.label_at.size() ? s.untouchable.label_at[i] : InputPlace{s.file, 0, 0, "untouchable.labels"};
     const haptics::LabelInfo* info = w.volume ? w.volume->labels.FindByName(label) : nullptr;
     bool found = false;
     if (info) {
@@ -121,19 +118,12 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
     if (found) continue;
     const auto mesh = mesh_of_label.find(label);
     if (mesh == mesh_of_label.end()) {
-      throw std::invalid_argument(Where(s, "untouchable.labels") + ": no volume object or mesh is labelled '" + label + "'");
+      // The label table names it, but no voxel of the volume carries it.
+      throw ConfigError(at, "the label '" + label + "' marks no voxel of the volume and no mesh");
     }
-    add_field(label,
-              MeshField(mesh->second.first, mesh->second.second, field_options,
-                        Where(s, "untouchable.labels") + ": " + label),
-              true);
+    add_field(label, MeshField(mesh->second.first, mesh->second.second, field_options, at), true);
   }
-  for (int id : s.untouchable.objects) {
-    if (!w.volume || id < 1 || id > static_cast<int>(w.objects.objects.size())) {
-      throw std::invalid_argument(fmt::format("{}: no volume object {}", Where(s, "untouchable.objects"), id));
-    }
-    add_object(id, true);
-  }
+  for (int id : s.untouchable.objects) add_object(id, true);  // ids checked by CheckScenarioNames
   // Clicks: the camera's view at time 0 and a field (unmarked) for each clicked object; the
   // callback is called only here.
   w.clicks = MakeScenarioClicks(s, w.field, [&](int id) { return add_object(id, false); });
@@ -168,11 +158,8 @@ bool ScenarioWorld::IsUntouchableCollider(int id) const {
 
 std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& s) {
   auto w = std::make_unique<ScenarioWorld>();
-  w->model = LoadRobotModel(s.robot.urdf, s.robot.package_path);
+  w->model = LoadScenarioRobot(s);  // refuses an unknown tool link and massless moving links
   w->tool_link = w->model.FindLink(s.robot.tool_link);
-  if (w->tool_link < 0) {
-    throw std::invalid_argument(Where(s, "world.robot.tool_link") + ": no link '" + s.robot.tool_link + "'");
-  }
   SlaveWorldConfig wc;
   wc.X_WB = s.robot.X_WB;
   wc.tool_link = s.robot.tool_link;
@@ -180,10 +167,16 @@ std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& s) {
   wc.tool = s.tool;
   w->layout = haptics::MakeLayout(s.haptics.tool, s.haptics.layout);
   for (const haptics::Satellite& sat : w->layout.points) w->reach_m = std::max(w->reach_m, sat.p_T.norm());
-  w->slave = std::make_unique<SlaveWorld>(w->model, wc, w->layout);
+  try {
+    w->slave = std::make_unique<SlaveWorld>(w->model, wc, w->layout);
+  } catch (const MeshLoadError& e) {  // a link's collision mesh (CheckRobotMeshes says the same)
+    throw ConfigError(s.robot.urdf_at, e.what());
+  }
   w->motion = s.tissue_motion;
   std::map<std::string, std::pair<haptics::TriangleMesh, double>> mesh_of_label;  // label → mesh, voxel
   AddColliders(s, *w, mesh_of_label);
+  CheckScenarioNames(s, ScenarioLabelNames(s, w->volume.get()),
+                     w->volume ? static_cast<int>(w->objects.objects.size()) : 0);
   AddUntouchable(s, *w, mesh_of_label);
   return w;
 }
@@ -204,7 +197,7 @@ Pose ToolTargetPose(const Vec3& p_W, const Vec3& z_W, const Vec3& x_hint_W) {
   return X;
 }
 
-ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3& tool_axis_W, const std::string& where)
+ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3& tool_axis_W, const InputPlace& at)
     : world_(world),
       ik_(world.model, world.tool_link, world.slave->config().X_LT, world.slave->config().X_WB) {
   const RobotModel& model = world.model;
@@ -233,10 +226,9 @@ ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3
     if (best.converged) break;
   }
   if (!best.converged) {
-    throw std::runtime_error(fmt::format(
-        "{}: the arm cannot reach the first target from its home postures (IK: {:.3g} mm, {:.3g} rad off); "
-        "move world.robot.base",
-        where, best.position_error_m * 1e3, best.orientation_error_rad));
+    throw ConfigError(at, fmt::format("the arm cannot reach the first target from its home postures (IK: {:.3g} mm, "
+                                      "{:.3g} rad off); move world.robot.base",
+                                      best.position_error_m * 1e3, best.orientation_error_rad));
   }
   q_ik_ = best.q;
   X_solution_ = ToolPoseAt(world, q_ik_);

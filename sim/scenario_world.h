@@ -91,10 +91,10 @@ haptics::Pose ToolTargetPose(const haptics::Vec3& p_W, const haptics::Vec3& z_W,
 class ArmTracker {
  public:
   /// Finds q0 for the tool tip at `first_tip_W` with the tool along `tool_axis_W`, sets the arm
-  /// there at rest (and the tissue at time 0) and fixes the gains. Throws std::runtime_error
-  /// naming `where` when IK does not converge from any home posture.
+  /// there at rest (and the tissue at time 0) and fixes the gains. Throws ConfigError at `at`
+  /// (the input that placed the target) when IK does not converge from any home posture.
   ArmTracker(ScenarioWorld& world, const haptics::Vec3& first_tip_W, const haptics::Vec3& tool_axis_W,
-             const std::string& where);
+             const InputPlace& at);
   /// IK toward a tip at p_W with the tool along z_W (roll continued from the last solution) and
   /// the joint targets for the next SlaveWorld::Step. Returns the IK's position error, m.
   double Track(const haptics::Vec3& p_W, const haptics::Vec3& z_W);

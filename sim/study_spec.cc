@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "haptics/device_profile.h"
+#include "sim/input_file.h"
 
 namespace hapnav::sim {
 namespace fs = std::filesystem;
@@ -95,7 +96,10 @@ StudySpec LoadStudy(const fs::path& file) {
   s.file = file;
   const fs::path base = file.parent_path();
   s.scenario_file = base / root.String("scenario");
-  if (!fs::is_regular_file(s.scenario_file)) root.Fail("scenario", "file not found: " + s.scenario_file.string());
+  if (const auto problem = InputFileProblem(s.scenario_file)) {
+    root.Fail("scenario", (*problem == "no such file" ? std::string("file not found") : *problem) + ": " +
+                              s.scenario_file.string());
+  }
   s.scenario = LoadScenario(s.scenario_file);
 
   s.operators = root.Integer("operators", s.operators);

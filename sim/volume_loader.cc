@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "sim/input_file.h"
 #include "sim/nifti2_reader.h"
 
 // ITK 5.2 (Debian) bundles its own Eigen 3.3 under the same include guards as the system Eigen
@@ -37,6 +38,18 @@ using haptics::Label;
 std::string Lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
+}
+
+// ITK's description of an exception without the object's address ("NrrdImageIO(0x55d0…): "),
+// which differs from run to run: the same bad file gives the same message every time.
+std::string ItkReason(const itk::ExceptionObject& e) {
+  std::string text = e.GetDescription();
+  for (std::size_t open = text.find("(0x"); open != std::string::npos; open = text.find("(0x", open)) {
+    const std::size_t close = text.find(')', open);
+    if (close == std::string::npos) break;
+    text.erase(open, close - open + 1);
+  }
+  return text;
 }
 
 // The ITK reader that recognises the file (by content and extension), or null.
@@ -251,11 +264,11 @@ void CheckMetaImageDimensions(const std::filesystem::path& path) {
 }  // namespace
 
 VolumeLoadError::VolumeLoadError(const std::filesystem::path& file, const std::string& reason)
-    : std::runtime_error("LoadLabelVolume: " + file.string() + ": " + reason), file_(file) {}
+    : InputError(InputPlace{file, 0, 0, ""}, reason, "LoadLabelVolume") {}
 
 LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
+  if (const auto problem = InputFileProblem(path)) Fail(path, *problem);
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) Fail(path, "no such file");
   if (std::filesystem::file_size(path, ec) == 0) Fail(path, "file is empty");
   // NIfTI-2 by content (sizeof_hdr 540), whatever the name says: nifticlib, not ITK.
   if (IsNifti2File(path)) return LoadNifti2(path);
@@ -270,7 +283,7 @@ LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
   try {
     io->ReadImageInformation();
   } catch (const itk::ExceptionObject& e) {
-    Fail(path, std::string("cannot read the header: ") + e.GetDescription());
+    Fail(path, std::string("cannot read the header: ") + ItkReason(e));
   }
   const itk::MetaDataDictionary& dict = io->GetMetaDataDictionary();
   const haptics::LabelTable labels = SegmentTable(dict, path);  // refuses multi-layer files first
@@ -326,7 +339,7 @@ LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
     if (buffer.size() != voxels * io->GetComponentSize()) Fail(path, "inconsistent image size");
     io->Read(buffer.data());
   } catch (const itk::ExceptionObject& e) {
-    Fail(path, std::string("cannot read the voxel data (truncated or corrupt?): ") + e.GetDescription());
+    Fail(path, std::string("cannot read the voxel data (truncated or corrupt?): ") + ItkReason(e));
   }
 
   std::optional<haptics::LabelVolume> volume;

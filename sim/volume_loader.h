@@ -8,17 +8,16 @@
 
 #include "haptics/label_table.h"
 #include "haptics/label_volume.h"
+#include "sim/input_error.h"
 
 namespace hapnav::sim {
 
-/// Thrown by LoadLabelVolume; `what()` is "LoadLabelVolume: <file>: <reason>".
-class VolumeLoadError : public std::runtime_error {
+/// Thrown by LoadLabelVolume; `what()` is "LoadLabelVolume: <file>: <reason>" (bad input: exit
+/// status 2).
+class VolumeLoadError : public InputError {
  public:
   VolumeLoadError(const std::filesystem::path& file, const std::string& reason);
-  const std::filesystem::path& file() const { return file_; }
-
- private:
-  std::filesystem::path file_;
+  const std::filesystem::path& file() const { return place().file; }
 };
 
 /// A label volume as read from a file.
@@ -56,8 +55,9 @@ struct LoadedVolume {
 /// unit field (MetaImage, unset): mm.
 ///
 /// Pixels: any integer component type (int8 … uint64) becomes int32 labels (x-fastest storage,
-/// as ITK's). Throws VolumeLoadError (naming the file and the reason) when the file is missing,
-/// empty or unreadable by every reader, the header or data are truncated or corrupt, the image
+/// as ITK's). Throws VolumeLoadError (naming the file and the reason) when the path is not a
+/// regular file (sim/input_file.h: a directory, a FIFO, a link loop; checked before it is
+/// opened), the file is empty or unreadable by every reader, the header or data are truncated or corrupt, the image
 /// is not 3D, pixels are floating point, scaled (NIfTI scl_slope/scl_inter) or have several
 /// components ("labels must be integers"), a value does not fit in int32, a unit is unknown, the
 /// geometry is invalid, a `.seg.nrrd` has several layers (overlapping segments; not supported

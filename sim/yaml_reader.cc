@@ -5,31 +5,90 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
+
+#include "sim/input_file.h"
 
 namespace hapnav::sim {
 namespace {
 
-std::string Where(const std::string& file, const YAML::Mark& mark) {
-  std::ostringstream out;
-  out << file;
-  if (!mark.is_null()) out << ':' << mark.line + 1 << ':' << mark.column + 1;
-  return out.str();
+InputPlace At(const std::string& file, const YAML::Mark& mark, const std::string& key = "") {
+  InputPlace place;
+  place.file = file;
+  if (!mark.is_null()) {
+    place.line = mark.line + 1;
+    place.column = mark.column + 1;
+  }
+  place.key = key;
+  return place;
+}
+
+std::string Where(const std::string& file, const YAML::Mark& mark) { return At(file, mark).ToString(); }
+
+std::string LineColumn(const YAML::Mark& mark) {
+  return std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+// Refuses a key given twice in one map, and keys that are not plain scalars, anywhere below
+// `root`. yaml-cpp keeps every entry of a map in file order and node[key] finds the first, so a
+// second `haptics:` would be silently ignored. Walks with an explicit stack (no recursion on the
+// file's depth) and visits an aliased collection once.
+void RefuseDuplicateKeys(const std::string& file, const YAML::Node& root) {
+  struct Item {
+    YAML::Node node;
+    std::string path;
+  };
+  std::vector<Item> stack{{root, ""}};
+  std::set<std::size_t> visited;  // collections by their position in the file
+  auto join = [](const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; };
+  while (!stack.empty()) {
+    Item item = std::move(stack.back());
+    stack.pop_back();
+    const YAML::Mark mark = item.node.Mark();
+    if (!mark.is_null() && !visited.insert(static_cast<std::size_t>(mark.pos)).second) continue;
+    if (item.node.IsSequence()) {
+      for (std::size_t i = item.node.size(); i-- > 0;) {
+        stack.push_back({item.node[i], item.path + "[" + std::to_string(i) + "]"});
+      }
+    } else if (item.node.IsMap()) {
+      std::map<std::string, YAML::Mark> first;
+      std::vector<Item> children;
+      for (const auto& entry : item.node) {
+        if (!entry.first.IsScalar()) {
+          throw ConfigError(At(file, entry.first.Mark(), item.path), "a key must be a plain name, not a list or map");
+        }
+        const std::string key = entry.first.Scalar();
+        const auto [at, inserted] = first.emplace(key, entry.first.Mark());
+        if (!inserted) {
+          throw ConfigError(At(file, entry.first.Mark(), join(item.path, key)),
+                            "duplicate key (first given at line " + LineColumn(at->second) +
+                                "); a key may appear once in a map");
+        }
+        children.push_back({entry.second, join(item.path, key)});
+      }
+      for (auto c = children.rbegin(); c != children.rend(); ++c) stack.push_back(std::move(*c));
+    }
+  }
 }
 
 }  // namespace
 
 YamlMap YamlMap::LoadFile(const std::filesystem::path& file) {
   auto name = std::make_shared<const std::string>(file.string());
+  if (const auto problem = InputFileProblem(file)) throw ConfigError(At(*name, YAML::Mark::null_mark()), *problem);
   std::ifstream in(file);
-  if (!in) throw ConfigError(*name + ": cannot open file");
+  if (!in) throw ConfigError(At(*name, YAML::Mark::null_mark()), "cannot open file");
   YAML::Node root;
   try {
     root = YAML::Load(in);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(Where(*name, e.mark) + ": YAML syntax error: " + e.msg);
+    throw ConfigError(At(*name, e.mark), "YAML syntax error: " + e.msg);
   }
-  if (!root.IsMap()) throw ConfigError(*name + ": the file must hold a map of sections at its top level");
+  if (!root.IsMap()) {
+    throw ConfigError(At(*name, YAML::Mark::null_mark()), "the file must hold a map of sections at its top level");
+  }
+  RefuseDuplicateKeys(*name, root);
   return YamlMap(root, "", name);
 }
 
@@ -42,16 +101,26 @@ std::string YamlMap::KeyPath(const std::string& key) const {
 }
 
 void YamlMap::FailAt(const YAML::Node& node, const std::string& key, const std::string& reason) const {
-  throw ConfigError(Where(*file_, node.Mark()) + ": " + KeyPath(key) + ": " + reason);
+  throw ConfigError(At(*file_, node.Mark(), KeyPath(key)), reason);
 }
 
-void YamlMap::Fail(const std::string& key, const std::string& reason) const {
-  if ((key.empty() || !node_[key]) && mark_) {
-    throw ConfigError(Where(*file_, *mark_) + ": " + KeyPath(key) + ": " + reason);
-  }
+InputPlace YamlMap::Place(const std::string& key) const {
+  if ((key.empty() || !node_[key]) && mark_) return At(*file_, *mark_, KeyPath(key));
   const YAML::Node at = !key.empty() && node_[key] ? node_[key] : node_;
-  FailAt(at, key, reason);
+  return At(*file_, at.Mark(), KeyPath(key));
 }
+
+std::vector<InputPlace> YamlMap::ItemPlaces(const std::string& key) const {
+  std::vector<InputPlace> out;
+  const YAML::Node n = node_[key];
+  if (!n || !n.IsSequence()) return out;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    out.push_back(At(*file_, n[i].Mark(), KeyPath(key) + "[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
+void YamlMap::Fail(const std::string& key, const std::string& reason) const { throw ConfigError(Place(key), reason); }
 
 bool YamlMap::Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
 

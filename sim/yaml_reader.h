@@ -2,6 +2,7 @@
 // Strict reading of YAML configuration (yaml-cpp): every value is type-checked, numbers must be
 // finite, and keys a reader does not consume are errors. Every error names the file, the line and
 // the key path, e.g. "scenarios/a.yaml:12:9: haptics.aura: expected a number, got 'two'".
+// A file must be a regular file (sim/input_file.h) and may not give a key twice in one map.
 
 #include <filesystem>
 #include <memory>
@@ -14,21 +15,24 @@
 #include <yaml-cpp/yaml.h>
 
 #include "haptics/geometry_types.h"
+#include "sim/input_error.h"
 
 namespace hapnav::sim {
 
-/// Bad configuration; what() is "FILE:LINE:COLUMN: KEY: reason".
-class ConfigError : public std::runtime_error {
+/// Bad configuration; what() is "FILE:LINE:COLUMN: KEY: reason" (an InputError: exit status 2).
+class ConfigError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 /// A map node with its key path. Read keys with the typed getters, then call Finish() to reject
 /// any key that was not read.
 class YamlMap {
  public:
-  /// Parses `file` (throws ConfigError for a missing file or a syntax error, with its line) and
-  /// returns its root, which must be a map.
+  /// Parses `file` and returns its root, which must be a map. Throws ConfigError for a path that
+  /// is not a regular file (checked before it is opened: a FIFO does not block), a syntax error
+  /// (with its line), a key that is not a plain scalar, and a key given twice in one map (at the
+  /// second, naming the line and column of the first): yaml-cpp keeps both and reads the first.
   static YamlMap LoadFile(const std::filesystem::path& file);
 
   YamlMap(YAML::Node node, std::string path, std::shared_ptr<const std::string> file);
@@ -57,6 +61,12 @@ class YamlMap {
   std::pair<int, int> IntegerPair(const std::string& key) const;
   /// "FILE:LINE:COL: PATH" of this map, for messages raised after reading.
   std::string Location() const;
+  /// Where `key`'s value stands (file, line, column, key path), or this map when it is absent,
+  /// for errors found after reading (a file it names that fails to load, a name that matches
+  /// nothing).
+  InputPlace Place(const std::string& key) const;
+  /// Where each element of the list `key` stands ("KEY[i]"); absent or not a list → empty.
+  std::vector<InputPlace> ItemPlaces(const std::string& key) const;
   /// A list of 3-vectors (absent → empty).
   std::vector<haptics::Vec3> Vectors3(const std::string& key) const;
 

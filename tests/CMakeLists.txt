@@ -50,6 +50,10 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
   add_subdirectory(apps)
 endif()
+# Hostile inputs through every command (issue 13); they also drive `hapnav`.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reliability/CMakeLists.txt)
+  add_subdirectory(reliability)
+endif()
 
 # ITK's own neighbourhood-iterator templates, instantiated in this test by the Maurer filter,
 # offset a null pointer (itkConstNeighborhoodIterator.hxx); that UBSan check is off for this one

@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
+
+#include <unistd.h>
 
 namespace hapnav::sim {
 namespace {
@@ -192,6 +195,42 @@ TEST(RobotModel, ErrorsNameFileAndElement) {
   const std::string missing = LoadError(UrdfDir() / "no_such_file.urdf");
   EXPECT_NE(missing.find("no_such_file.urdf"), std::string::npos) << missing;
   EXPECT_NE(missing.find("not found"), std::string::npos) << missing;
+}
+
+// A chain of 30 000 links (issue 13): a recursive walk of the link tree, or urdfdom releasing its
+// links child by child, would take one stack frame per link and overflow a thread's 8 MiB.
+TEST(RobotModel, DeepChainLoadsInOrderWithoutRecursion) {
+  constexpr int kLinks = 30001;
+  const fs::path file = fs::temp_directory_path() / ("hapnav_chain_" + std::to_string(::getpid()) + ".urdf");
+  {
+    std::ofstream out(file);
+    out << "<robot name=\"chain\">\n";
+    for (int i = 0; i < kLinks; ++i) {
+      out << "<link name=\"l" << i << "\"><inertial><mass value=\"0.01\"/><inertia ixx=\"1e-6\" ixy=\"0\" "
+          << "ixz=\"0\" iyy=\"1e-6\" iyz=\"0\" izz=\"1e-6\"/></inertial></link>\n";
+    }
+    for (int i = 0; i + 1 < kLinks; ++i) {
+      out << "<joint name=\"j" << i << "\" type=\"prismatic\"><parent link=\"l" << i << "\"/><child link=\"l"
+          << i + 1 << "\"/><origin xyz=\"0 0 0.001\"/><axis xyz=\"1 0 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n";
+    }
+    out << "</robot>\n";
+  }
+  const RobotModel m = LoadRobotModel(file);
+  fs::remove(file);
+  ASSERT_EQ(m.links.size(), static_cast<std::size_t>(kLinks));
+  ASSERT_EQ(m.joints.size(), static_cast<std::size_t>(kLinks - 1));
+  // Depth-first order down the chain: link k is l<k>, joint j links j to j + 1.
+  EXPECT_EQ(m.links.back().name, "l" + std::to_string(kLinks - 1));
+  for (std::size_t j = 0; j < m.joints.size(); ++j) {
+    ASSERT_EQ(m.joints[j].parent_link, static_cast<int>(j));
+    ASSERT_EQ(m.joints[j].child_link, static_cast<int>(j) + 1);
+  }
+  // Every joint 1 mm up z and slid 1 mm along x: the tip at (n, 0, n) mm, exact to the rounding of
+  // 30 000 sums of 1e-3 (each ≤ ½ ulp of 30 m ≈ 1.8e-15 m, ≤ 5.3e-11 m in all; 1e-9 m is ample).
+  const std::vector<Pose> X = LinkPoses(m, std::vector<double>(m.joints.size(), 1e-3));
+  const double n = kLinks - 1;
+  EXPECT_NEAR(X.back().translation().x(), n * 1e-3, 1e-9);
+  EXPECT_NEAR(X.back().translation().z(), n * 1e-3, 1e-9);
 }
 
 TEST(RobotModel, RealKukaIiwaLoadsWithSevenRevoluteJointsAndMeshes) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace hapnav::sim {
@@ -131,7 +132,7 @@ TEST_F(ScenarioFiles, BadValuesAreNamed) {
       {"tool_link: tool", "tool_lnk: tool", "world.robot.tool_link: missing (required)"},
       {"kind: approach", "kind: spiral", "trajectory.kind: unknown trajectory 'spiral'"},
       {"labels: [facial_nerve]\n", "clicks: [[320, 240]]\n", "untouchable.clicks: needs untouchable.camera"},
-      {"speed: 0.004", "speed: 0", "trajectory.speed: must be > 0"},
+      {"speed: 0.004", "speed: 0", "trajectory.speed: must lie in ["},
       {"from: [0, 0, 0.006]", "from: [0, 0]", "trajectory.from: expected a list of 3 numbers"},
   };
   for (const Case& c : cases) {
@@ -255,8 +256,121 @@ TEST_F(ScenarioFiles, SyntaxErrorsAndMissingFiles) {
     LoadScenario(dir_ / "nope.yaml");
     FAIL() << "no error for a missing file";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("nope.yaml: cannot open file"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("nope.yaml: no such file"), std::string::npos) << e.what();
   }
+}
+
+// A second section is not merged or ignored: yaml-cpp would read the first and drop the second.
+TEST_F(ScenarioFiles, ASectionGivenTwiceIsRefusedAtTheSecond) {
+  const std::string text = std::string(kValid) + "haptics:\n  aura: 0.005\n";
+  const auto first = 1 + std::count(text.begin(), text.begin() + static_cast<long>(text.find("haptics:")), '\n');
+  const auto second = 1 + std::count(text.begin(), text.begin() + static_cast<long>(text.rfind("haptics:")), '\n');
+  const std::string error = ErrorOf(text);
+  EXPECT_NE(error.find("scenario.yaml:" + std::to_string(second) + ":1: haptics: duplicate key (first given at line " +
+                       std::to_string(first) + ":1)"),
+            std::string::npos)
+      << error;
+}
+
+// Each number outside its physical range (sim/scenario_limits.h) is refused when the file is read,
+// naming the key at its line and column and the range it must lie in.
+TEST_F(ScenarioFiles, NumbersOutsideTheirPhysicalRangeAreRefused) {
+  struct Case {
+    std::string from, to, key, expect;
+  };
+  const std::string saturating = "mapping: {kind: saturating, stiffness: 350, max_force: 2.0}";
+  const Case cases[] = {
+      {"duration: 1.5", "duration: 1e300", "run.duration", "must be 0 (until the trajectory ends) or lie in [0.001, 3600] s"},
+      {"duration: 1.5", "duration: 0.0004", "run.duration", "lie in [0.001, 3600] s"},
+      {"duration: 1.5", "duration: -1", "run.duration", "lie in [0.001, 3600] s"},
+      {"seed: 7}", "seed: 7, rate: 999}", "run.rate", "must be 1000 Hz, got 999"},
+      // 6.5 mm in at most 3600 s, and at most the 1 mm tool radius per 1 ms tick.
+      {"speed: 0.004", "speed: 1e-300", "trajectory.speed", "must lie in [1.81e-06, 1] m/s, got 1e-300"},
+      {"speed: 0.004", "speed: 2", "trajectory.speed", "tool (radius 1 mm) would move more than its radius"},
+      {"stiffness: 350", "stiffness: 1.7e308", "haptics.mapping.stiffness", "must lie in (0, 1000] N/m"},
+      {"stiffness: 350", "stiffness: 1e12", "haptics.mapping.stiffness", "got 1e+12"},
+      {"max_force: 2.0", "max_force: 100", "haptics.mapping.max_force", "must lie in (0, 8.5] N"},
+      {saturating, "mapping: {kind: table, points: [[0, 0], [1e-300, 1e308]]}", "haptics.mapping.points[1]",
+       "force 1e+308 N must lie in [0, 8.5] N"},
+      {saturating, "mapping: {kind: table, points: [[0.000001, 1]]}", "haptics.mapping.points[0]",
+       "is 1e+06 N/m; it must be at most 1000 N/m"},
+      {saturating, "mapping: {kind: table, stiffness: 350, points: [[0.001, 0.35]]}", "haptics.mapping.stiffness",
+       "a table mapping takes its forces from `points` only"},
+  };
+  for (const Case& c : cases) {
+    std::string text = kValid;
+    const auto at = text.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    text.replace(at, c.from.size(), c.to);
+    const std::string error = ErrorOf(text);
+    EXPECT_NE(error.find(c.key + ": "), std::string::npos) << "for '" << c.to << "': " << error;
+    EXPECT_NE(error.find(c.expect), std::string::npos) << "for '" << c.to << "': " << error;
+    const std::string after = error.substr(std::min(error.size(), (dir_ / "scenario.yaml").string().size() + 1));
+    EXPECT_TRUE(!after.empty() && std::isdigit(static_cast<unsigned char>(after[0]))) << "no line: " << error;
+  }
+  // What lies inside the ranges loads.
+  std::string table = kValid;
+  table.replace(table.find(saturating), saturating.size(), "mapping: {kind: table, points: [[0.001, 0.35], [0.003, 2]]}");
+  EXPECT_DOUBLE_EQ(LoadScenario(Write(table)).haptics.mapping(0.002), 0.35 + 0.5 * 1.65);
+}
+
+TEST_F(ScenarioFiles, WaypointTimesStartAtZeroIncreaseAndKeepTheToolSlow) {
+  const std::string approach = "  kind: approach\n  from: [0, 0, 0.006]\n  to: [0, 0, -0.0005]\n  speed: 0.004\n";
+  auto with_times = [&](const std::string& points) {
+    std::string text = kValid;
+    text.replace(text.find(approach), approach.size(), "  kind: waypoints\n  points:\n" + points);
+    return text;
+  };
+  struct Case {
+    std::string points, key, expect;
+  };
+  const Case cases[] = {
+      {"    - {t: -1, tip: [0, 0, 0.006]}\n    - {t: 1, tip: [0, 0, 0]}\n", "trajectory.points[0].t",
+       "must be >= 0 s (the run starts at 0), got -1"},
+      {"    - {t: 0, tip: [0, 0, 0.006]}\n    - {t: 1, tip: [0, 0, 0]}\n    - {t: 0.5, tip: [0, 0, 0.001]}\n",
+       "trajectory.points[2].t", "times must increase: 0.5 s follows 1 s"},
+      {"    - {t: 0, tip: [0, 0, 0.006]}\n    - {t: 0.001, tip: [0, 0, -0.004]}\n", "trajectory.points[1].t",
+       "the tip would move at 10 m/s from the previous waypoint; at most 1 m/s"},
+      {"    - {t: 0, tip: [0, 0, 0.006]}\n    - {t: 4000, tip: [0, 0, 0]}\n", "trajectory.points[1].t",
+       "must be at most 3600 s"},
+  };
+  for (const Case& c : cases) {
+    const std::string error = ErrorOf(with_times(c.points));
+    EXPECT_NE(error.find(c.key + ": " + c.expect), std::string::npos) << c.points << "→ " << error;
+  }
+  const Scenario ok = LoadScenario(Write(with_times("    - {t: 0, tip: [0, 0, 0.006]}\n    - {t: 2, tip: [0, 0, 0]}\n")));
+  EXPECT_EQ(ok.trajectory.times_s.size(), 2u);
+}
+
+TEST_F(ScenarioFiles, KeysThatNameFilesKeepTheirPlace) {
+  const Scenario s = LoadScenario(Write(kValid));
+  const std::string text = kValid;
+  auto line_of = [&](const std::string& what) {
+    return static_cast<int>(1 + std::count(text.begin(), text.begin() + static_cast<long>(text.find(what)), '\n'));
+  };
+  EXPECT_EQ(s.robot.urdf_at.line, line_of("urdf: models/arm.urdf"));
+  EXPECT_EQ(s.robot.urdf_at.key, "world.robot.urdf");
+  EXPECT_EQ(s.robot.tool_link_at.line, line_of("tool_link: tool"));
+  EXPECT_EQ(s.meshes[0].file_at.key, "world.anatomy.meshes[0].file");
+  EXPECT_EQ(s.meshes[0].file_at.line, line_of("{file: models/nerve.stl"));
+  EXPECT_EQ(s.volume.file_at.line, line_of("file: models/labels.nrrd"));
+  ASSERT_EQ(s.untouchable.label_at.size(), 1u);
+  EXPECT_EQ(s.untouchable.label_at[0].key, "untouchable.labels[0]");
+  EXPECT_EQ(s.untouchable.label_at[0].line, line_of("labels: [facial_nerve]"));
+}
+
+TEST_F(ScenarioFiles, AFileKeyNamingAFifoOrAFolderIsRefusedAtTheKey) {
+  fs::remove(dir_ / "models/nerve.stl");
+  ASSERT_EQ(::mkfifo((dir_ / "models/nerve.stl").c_str(), 0600), 0);
+  std::string error = ErrorOf(kValid);
+  EXPECT_NE(error.find("world.anatomy.meshes[0].file: is a FIFO (named pipe), not a regular file: "), std::string::npos)
+      << error;
+  fs::remove(dir_ / "models/labels.nrrd");
+  fs::create_directory(dir_ / "models/labels.nrrd");
+  fs::remove(dir_ / "models/nerve.stl");
+  Touch("models/nerve.stl");
+  error = ErrorOf(kValid);
+  EXPECT_NE(error.find("world.anatomy.volume.file: is a directory, not a file: "), std::string::npos) << error;
 }
 
 }  // namespace

@@ -48,7 +48,7 @@ TickCount CountScenarioTicks(const std::string& name) {
   const Scenario s = LoadScenario(std::string(HAPNAV_SOURCE_DIR) + "/scenarios/" + name);
   auto world = BuildScenarioWorld(s);
   const Vec3& axis = s.trajectory.tool_axis_W;
-  ArmTracker arm(*world, TrajectoryTarget(s.trajectory, 0.0), axis, name);
+  ArmTracker arm(*world, TrajectoryTarget(s.trajectory, 0.0), axis, s.trajectory.at);
   // RunScenario's duration: run.duration, or the trajectory's end and 0.1 s more.
   const double duration = s.duration_s > 0 ? s.duration_s : TrajectoryEnd(s.trajectory) + 0.1;
   const long n = std::lround(duration / SlaveWorld::kStepS);

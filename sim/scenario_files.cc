@@ -1,0 +1,127 @@
+#include "sim/scenario_files.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "sim/label_table_file.h"
+#include "sim/name_hint.h"
+
+namespace hapnav::sim {
+
+RobotModel LoadScenarioRobot(const Scenario& s) {
+  RobotModel robot;
+  try {
+    robot = LoadRobotModel(s.robot.urdf, s.robot.package_path);
+  } catch (const InputError& e) {
+    throw ConfigError(s.robot.urdf_at, e.what());
+  }
+  if (robot.FindLink(s.robot.tool_link) < 0) {
+    std::vector<std::string> names;
+    for (const RobotLink& l : robot.links) names.push_back(l.name);
+    throw ConfigError(s.robot.tool_link_at, "the robot has no link '" + s.robot.tool_link + "'" +
+                                                NameHint(s.robot.tool_link, names));
+  }
+  for (const RobotJoint& joint : robot.joints) {
+    const RobotLink& child = robot.links[static_cast<std::size_t>(joint.child_link)];
+    if (joint.type != RobotJoint::kFixed && !(child.mass > 0.0)) {
+      throw ConfigError(s.robot.urdf_at,
+                        fmt::format("{}: link '{}' (moved by joint '{}') has mass {}: the physics engine cannot "
+                                    "move a massless link; give it an <inertial> with a mass > 0",
+                                    s.robot.urdf.string(), child.name, joint.name, child.mass));
+    }
+  }
+  return robot;
+}
+
+void CheckRobotMeshes(const Scenario& s, const RobotModel& robot) {
+  for (const RobotLink& link : robot.links) {
+    for (const RobotGeometry& g : link.collisions) {
+      if (g.kind != RobotGeometry::kMesh) continue;
+      MeshLoadOptions options;
+      options.scale = g.mesh_scale;
+      try {
+        LoadMesh(g.mesh_path, options);
+      } catch (const InputError& e) {
+        throw ConfigError(s.robot.urdf_at, fmt::format("link '{}' <collision>: {}", link.name, e.what()));
+      }
+    }
+  }
+}
+
+LoadedMesh LoadScenarioMesh(const Scenario& s, std::size_t i) {
+  const AnatomyMeshSpec& m = s.meshes.at(i);
+  MeshLoadOptions options;
+  options.scale = haptics::Vec3::Constant(m.scale);
+  LoadedMesh mesh = [&] {
+    try {
+      return LoadMesh(m.file, options);
+    } catch (const InputError& e) {
+      throw ConfigError(m.file_at, e.what());
+    }
+  }();
+  if (!mesh.topology.watertight()) {
+    throw ConfigError(m.file_at, fmt::format("{}: the mesh is not closed ({} boundary, {} non-manifold, {} "
+                                             "misoriented edges); tissue needs a watertight surface to tell "
+                                             "inside from outside",
+                                             m.file.string(), mesh.topology.boundary_edges,
+                                             mesh.topology.nonmanifold_edges, mesh.topology.misoriented_edges));
+  }
+  return mesh;
+}
+
+LoadedVolume LoadScenarioVolume(const Scenario& s) {
+  if (s.volume.file.empty()) throw std::invalid_argument("LoadScenarioVolume: " + s.file.string() + " has no volume");
+  LoadedVolume v = [&] {
+    try {
+      return LoadLabelVolume(s.volume.file);
+    } catch (const InputError& e) {
+      throw ConfigError(s.volume.file_at, e.what());
+    }
+  }();
+  if (!s.volume.label_table.empty()) {
+    try {
+      v.labels = ReadLabelTable(s.volume.label_table);
+    } catch (const InputError& e) {
+      throw ConfigError(s.volume.label_table_at, e.what());
+    }
+  }
+  v.volume.set_X_WV(s.volume.X_WV);
+  return v;
+}
+
+std::vector<std::string> ScenarioLabelNames(const Scenario& s, const LoadedVolume* volume) {
+  std::vector<std::string> names;
+  auto add = [&](const std::string& n) {
+    if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+  };
+  for (const AnatomyMeshSpec& m : s.meshes) add(m.label);
+  if (volume) {
+    for (const haptics::LabelInfo& l : volume->labels.entries()) add(l.name);
+  }
+  return names;
+}
+
+void CheckScenarioNames(const Scenario& s, const std::vector<std::string>& labels, int object_count) {
+  auto known = [&](const std::string& n) { return std::find(labels.begin(), labels.end(), n) != labels.end(); };
+  const UntouchableSpec& u = s.untouchable;
+  for (std::size_t i = 0; i < u.labels.size(); ++i) {
+    if (known(u.labels[i])) continue;
+    const InputPlace at = i < u.label_at.size() ? u.label_at[i] : InputPlace{s.file, 0, 0, "untouchable.labels"};
+    throw ConfigError(at, "no anatomy mesh or volume label is named '" + u.labels[i] + "'" +
+                              NameHint(u.labels[i], labels));
+  }
+  for (int id : u.objects) {
+    if (id < 1 || id > object_count) {
+      throw ConfigError(u.objects_at, fmt::format("object {} does not exist (the volume has {})", id, object_count));
+    }
+  }
+  for (const std::string& name : s.tissue_motion.labels) {
+    if (!known(name)) {
+      throw ConfigError(s.tissue_motion.labels_at, "no tissue is named '" + name + "'" + NameHint(name, labels));
+    }
+  }
+}
+
+}  // namespace hapnav::sim

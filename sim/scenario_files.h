@@ -1,0 +1,50 @@
+#pragma once
+// Loading what a scenario names (the robot, the anatomy meshes, the label volume and its table),
+// the same way for `check`, `run`, `compare`, `snapshot`, `click` and `study`: a file that fails
+// to load, or loads but cannot serve the scenario, is a ConfigError at the scenario key that
+// names it ("SCENARIO:LINE:COL: world.anatomy.meshes[2].file: LoadMesh: 'x.stl': reason"), so
+// every command refuses it with the same one-line message and exit status 2.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "sim/mesh_loader.h"
+#include "sim/robot_model.h"
+#include "sim/scenario.h"
+#include "sim/volume_loader.h"
+
+namespace hapnav::sim {
+
+/// world.robot: LoadRobotModel(urdf, package_path). Also refuses what the Bullet world cannot
+/// build: a tool link the robot does not have (at world.robot.tool_link, with the nearest link
+/// names and the list of them, sim/name_hint.h) and a massless child
+/// link of a movable joint (at world.robot.urdf: Bullet cannot accelerate a link without mass).
+/// Throws ConfigError; the URDF loader's own message (file, element) follows the key.
+RobotModel LoadScenarioRobot(const Scenario& scenario);
+
+/// Loads every collision mesh of `robot`'s links (as the Bullet world will), so that a corrupt
+/// link mesh is refused before a run. Throws ConfigError at world.robot.urdf naming the link.
+void CheckRobotMeshes(const Scenario& scenario, const RobotModel& robot);
+
+/// world.anatomy.meshes[i], scaled by its `scale`, which must be closed (watertight: depth into
+/// an open surface has no meaning). Throws ConfigError at meshes[i].file. Precondition: i <
+/// scenario.meshes.size().
+LoadedMesh LoadScenarioMesh(const Scenario& scenario, std::size_t i);
+
+/// world.anatomy.volume: the label volume, its labels replaced by label_table's when the
+/// scenario gives one, placed at volume.registration (X_WV). Throws ConfigError at volume.file or
+/// volume.label_table. Precondition: the scenario has a volume.
+LoadedVolume LoadScenarioVolume(const Scenario& scenario);
+
+/// What untouchable.labels and world.tissue_motion.labels may name: the mesh labels in file
+/// order, then the names of `volume`'s label table (null: no volume) not already listed.
+std::vector<std::string> ScenarioLabelNames(const Scenario& scenario, const LoadedVolume* volume);
+
+/// Checks the names the scenario uses against what its files hold: every untouchable.labels and
+/// world.tissue_motion.labels entry must be one of `labels` (ScenarioLabelNames), every
+/// untouchable.objects id must lie in [1, object_count] (the volume's objects). Throws
+/// ConfigError at the entry, with the nearest names and the list of them (sim/name_hint.h).
+void CheckScenarioNames(const Scenario& scenario, const std::vector<std::string>& labels, int object_count);
+
+}  // namespace hapnav::sim
