@@ -24,11 +24,12 @@ ScenarioReport CheckScenario(const Scenario& s) {
   }
 
   int object_count = 0;
-  std::vector<std::string> labels = ScenarioLabelNames(s, nullptr);
+  std::vector<std::string> labels = ScenarioLabelNames(s, nullptr, nullptr);
   if (!s.volume.file.empty()) {
     const LoadedVolume v = LoadScenarioVolume(s);
-    labels = ScenarioLabelNames(s, &v);
-    object_count = static_cast<int>(haptics::FindObjects(v.volume).objects.size());
+    const haptics::ObjectMap objects = haptics::FindObjects(v.volume);
+    labels = ScenarioLabelNames(s, &v, &objects);
+    object_count = static_cast<int>(objects.objects.size());
     report.lines.push_back(fmt::format("volume {}: {}×{}×{} voxels, {} labels named, {} objects",
                                        s.volume.file.filename().string(), v.volume.dims().x(), v.volume.dims().y(),
                                        v.volume.dims().z(), v.labels.entries().size(), object_count));

@@ -91,14 +91,19 @@ LoadedVolume LoadScenarioVolume(const Scenario& s) {
   return v;
 }
 
-std::vector<std::string> ScenarioLabelNames(const Scenario& s, const LoadedVolume* volume) {
+std::vector<std::string> ScenarioLabelNames(const Scenario& s, const LoadedVolume* volume,
+                                            const haptics::ObjectMap* objects) {
   std::vector<std::string> names;
   auto add = [&](const std::string& n) {
     if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
   };
   for (const AnatomyMeshSpec& m : s.meshes) add(m.label);
-  if (volume) {
-    for (const haptics::LabelInfo& l : volume->labels.entries()) add(l.name);
+  if (volume && objects) {
+    for (const haptics::LabelInfo& l : volume->labels.entries()) {
+      const bool marks = std::any_of(objects->objects.begin(), objects->objects.end(),
+                                     [&](const haptics::VolumeObject& o) { return o.label == l.id; });
+      if (marks) add(l.name);
+    }
   }
   return names;
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "haptics/connected_objects.h"
 #include "sim/mesh_loader.h"
 #include "sim/robot_model.h"
 #include "sim/scenario.h"
@@ -38,8 +39,10 @@ LoadedMesh LoadScenarioMesh(const Scenario& scenario, std::size_t i);
 LoadedVolume LoadScenarioVolume(const Scenario& scenario);
 
 /// What untouchable.labels and world.tissue_motion.labels may name: the mesh labels in file
-/// order, then the names of `volume`'s label table (null: no volume) not already listed.
-std::vector<std::string> ScenarioLabelNames(const Scenario& scenario, const LoadedVolume* volume);
+/// order, then the names in `volume`'s label table (null: no volume) of the labels that mark at
+/// least one of its `objects` (a name without voxels marks nothing), not already listed.
+std::vector<std::string> ScenarioLabelNames(const Scenario& scenario, const LoadedVolume* volume,
+                                            const haptics::ObjectMap* objects);
 
 /// Checks the names the scenario uses against what its files hold: every untouchable.labels and
 /// world.tissue_motion.labels entry must be one of `labels` (ScenarioLabelNames), every

@@ -118,8 +118,8 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
     if (found) continue;
     const auto mesh = mesh_of_label.find(label);
     if (mesh == mesh_of_label.end()) {
-      // The label table names it, but no voxel of the volume carries it.
-      throw ConfigError(at, "the label '" + label + "' marks no voxel of the volume and no mesh");
+      // Unreachable after CheckScenarioNames (a volume label counts only when it marks an object).
+      throw std::logic_error("AddUntouchable: label '" + label + "' passed CheckScenarioNames but marks nothing");
     }
     add_field(label, MeshField(mesh->second.first, mesh->second.second, field_options, at), true);
   }
@@ -175,7 +175,7 @@ std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& s) {
   w->motion = s.tissue_motion;
   std::map<std::string, std::pair<haptics::TriangleMesh, double>> mesh_of_label;  // label → mesh, voxel
   AddColliders(s, *w, mesh_of_label);
-  CheckScenarioNames(s, ScenarioLabelNames(s, w->volume.get()),
+  CheckScenarioNames(s, ScenarioLabelNames(s, w->volume.get(), w->volume ? &w->objects : nullptr),
                      w->volume ? static_cast<int>(w->objects.objects.size()) : 0);
   AddUntouchable(s, *w, mesh_of_label);
   return w;

@@ -1,8 +1,10 @@
 # Hostile inputs (issue 13): each case generates one bad input and runs every command that reads
 # it; each must exit 2 with the same one-line message and leave previous outputs as they were.
-set(hostile_cases corrupt_mesh corrupt_volume mesh_link_loop mesh_is_a_directory volume_is_a_fifo
-    label_table_is_a_fifo scenario_is_a_fifo label_image_is_a_fifo duplicate_section rate_999 stiffness_1e12 duration_1e300
-    unknown_tool_link untouchable_label_in_the_wrong_case deep_urdf_chain)
+set(hostile_cases
+    corrupt_mesh corrupt_volume mesh_link_loop mesh_is_a_directory volume_is_a_fifo label_table_is_a_fifo
+    scenario_is_a_fifo label_image_is_a_fifo duplicate_section rate_999 stiffness_1e12 duration_1e300
+    unknown_tool_link untouchable_label_in_the_wrong_case label_without_voxels mesh_in_the_wrong_unit
+    deep_urdf_chain)
 foreach(case ${hostile_cases})
   add_test(NAME reliability.hostile.${case}
            COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs_test.py $<TARGET_FILE:hapnav>

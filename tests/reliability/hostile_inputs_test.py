@@ -231,6 +231,32 @@ def untouchable_label_in_the_wrong_case(hapnav, world):
                    "'facial_nerve'? (the ", only=["check", "run", "compare", "study"])
 
 
+def label_without_voxels(hapnav, world):
+    # The label table names a label no voxel carries: marking it would mark nothing. check used to
+    # accept it while run refused it; both refuse it now, listing the names that mark something.
+    table = os.path.join(world.tmp, "labels.yaml")
+    with open(os.path.join(world.anatomy, "cpa_labels.yaml")) as f:
+        text = f.read()
+    with open(table, "w") as f:
+        f.write(text + "  - {id: 99, name: ghost, color: [1, 2, 3]}\n")
+    world.swap(os.path.join(world.anatomy, "cpa_labels.yaml"), table)
+    world.swap("labels: [facial_nerve,", "labels: [ghost, facial_nerve,")
+    expect_refusal(hapnav, world, world.write(), "untouchable.labels[0]",
+                   "no anatomy mesh or volume label is named 'ghost' (the 6 names: brainstem, facial_nerve, ",
+                   only=["check", "run", "compare", "study"])
+
+
+def mesh_in_the_wrong_unit(hapnav, world):
+    # A mesh read at 1000 times its size (a scale for mm given to a file in m): its distance field
+    # would need more samples than hapnav builds. Found when the field is built, so check does not
+    # see it yet (issue 13, "check must refuse what run refuses"); run and compare refuse it as bad
+    # input at the mesh's key with the hint, not as hapnav's fault.
+    world.swap("{file: %s, label: brainstem}" % os.path.join(world.anatomy, "brainstem.obj"),
+               "{file: %s, label: brainstem, scale: 1000}" % os.path.join(world.anatomy, "brainstem.obj"))
+    expect_refusal(hapnav, world, world.write(), "world.anatomy.meshes[0].file",
+                   "is `scale` the file's unit in metres?", only=["run", "compare"])
+
+
 def deep_urdf_chain(hapnav, world):
     # 30 000 links in one chain: the robot loader must not recurse once per link.
     n = 30000
@@ -258,7 +284,8 @@ def deep_urdf_chain(hapnav, world):
 CASES = {f.__name__: f for f in [corrupt_mesh, corrupt_volume, mesh_link_loop, mesh_is_a_directory, volume_is_a_fifo,
                                  label_table_is_a_fifo, scenario_is_a_fifo, label_image_is_a_fifo, duplicate_section, rate_999,
                                  stiffness_1e12, duration_1e300, unknown_tool_link,
-                                 untouchable_label_in_the_wrong_case, deep_urdf_chain]}
+                                 untouchable_label_in_the_wrong_case, label_without_voxels, mesh_in_the_wrong_unit,
+                                 deep_urdf_chain]}
 
 
 def main():

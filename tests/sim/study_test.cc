@@ -83,6 +83,10 @@ TEST(StudySpecTest, BadFilesNameTheFileLineAndKey) {
       {base + "teleop: {motion_scale: -1}\n", "teleop.motion_scale: must be > 0"},
       {base + "population: {reaction_delay: {mean: 0.5, sd: 0.1, min: 0.6, max: 1}}\n", "population.reaction_delay"},
       {base + "device: {profile: phantom9000}\n", "device.profile"},
+      // A second section would be ignored by yaml-cpp (the first wins): refused at the second.
+      {base + "task:\n  dwell: 5\n", ":8:1: task: duplicate key (first given at line 4:1)"},
+      {std::string(kMinimal).replace(base.find("operators: 2"), 12, "operators: 2\noperators: 4"),
+       ":3:1: operators: duplicate key (first given at line 2:1)"},
   };
   for (const Case& c : cases) {
     const std::string e = Error(c.text);
