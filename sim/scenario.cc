@@ -99,7 +99,7 @@ void ReadTissueMotion(const YamlMap& m, TissueMotionSpec* motion) {
     m.Fail("kind", "unknown tissue motion '" + motion->kind + "' (none, pulsation)");
   }
   motion->labels = m.Strings("labels");
-  motion->labels_at = m.Place("labels");
+  motion->label_at = m.ItemPlaces("labels");
   motion->direction = m.Vector3("direction", motion->direction);
   if (motion->direction.norm() == 0.0) m.Fail("direction", "must be a non-zero direction");
   motion->direction.normalize();

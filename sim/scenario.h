@@ -49,7 +49,7 @@ struct TissueMotionSpec {
   haptics::Vec3 direction = haptics::Vec3::UnitZ();
   double amplitude_m = 0.0;
   double frequency_hz = 1.0;
-  InputPlace labels_at;  ///< where `labels` stands
+  std::vector<InputPlace> label_at;  ///< where each of `labels` stands (same order)
 };
 
 /// A named pinhole camera of the scene (`cameras:`), for clicks and snapshots.

@@ -122,10 +122,12 @@ void CheckScenarioNames(const Scenario& s, const std::vector<std::string>& label
       throw ConfigError(u.objects_at, fmt::format("object {} does not exist (the volume has {})", id, object_count));
     }
   }
-  for (const std::string& name : s.tissue_motion.labels) {
-    if (!known(name)) {
-      throw ConfigError(s.tissue_motion.labels_at, "no tissue is named '" + name + "'" + NameHint(name, labels));
-    }
+  const TissueMotionSpec& motion = s.tissue_motion;
+  for (std::size_t i = 0; i < motion.labels.size(); ++i) {
+    if (known(motion.labels[i])) continue;
+    const InputPlace at =
+        i < motion.label_at.size() ? motion.label_at[i] : InputPlace{s.file, 0, 0, "world.tissue_motion.labels"};
+    throw ConfigError(at, "no tissue is named '" + motion.labels[i] + "'" + NameHint(motion.labels[i], labels));
   }
 }
 
