@@ -165,13 +165,10 @@ VoxelizeResult VoxelizeMesh(const TriangleMesh& mesh_W, const VoxelizeOptions& o
   if (mesh_W.triangles.empty()) throw std::invalid_argument("VoxelizeMesh: the mesh has no triangles");
   const Box3 bounds = MeshBounds(mesh_W);  // validates the mesh too
 
-  // n centres at spacing h span (n − 1)·h ≥ the padded extent, centred on the bounds. n is odd,
-  // so a centre sits on the bounds' centre whatever the padding: two voxelisations of one mesh
-  // at one voxel size share their lattice (the untouchable field and the contact monitor read
-  // the same voxels).
+  // n centres at spacing h span (n − 1)·h ≥ the padded extent; centre them on the bounds.
   const double h = options.voxel_size_m;
   const Vec3 extent = bounds.hi - bounds.lo + Vec3::Constant(2.0 * options.padding_m);
-  const Vec3 n = (2.0 * (extent / (2.0 * h)).array().ceil() + 1.0).matrix();
+  const Vec3 n = ((extent / h).array().ceil() + 1.0).matrix();
   const double total = n.x() * n.y() * n.z();
   if (!(total <= kMaxVoxels)) {
     throw std::invalid_argument("VoxelizeMesh: the volume would be " + FormatNumber(n.x()) + " x " +

@@ -22,8 +22,7 @@ struct VoxelizeResult {
 
 /// Voxelises a closed mesh given in world coordinates into a new axis-aligned volume: identity
 /// direction, X_WV identity, spacing `voxel_size_m`, dims and origin chosen so the voxel centres
-/// cover MeshBounds(mesh_W) grown by `padding_m`, an odd number per axis with the middle one on the
-/// bounds' centre (so the lattice does not depend on the padding). Voxels whose centre is
+/// cover MeshBounds(mesh_W) grown by `padding_m` (centred on the bounds). Voxels whose centre is
 /// inside get `options.label`, the rest 0 (see VoxelizeMeshInto for the inside test).
 /// Throws std::invalid_argument when voxel_size_m is not finite and positive, padding_m is not
 /// finite and non-negative, label is 0, the mesh has no triangles or is invalid (ValidateMesh), or

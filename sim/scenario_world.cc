@@ -20,8 +20,14 @@ namespace {
 using haptics::Vec3;
 
 constexpr double kFieldExtraPaddingM = 1e-3;
-// The contact monitor's fields need φ only near the surface and inside: 4 voxels of padding.
+// The contact monitor's fields of volume objects need φ only near the surface and inside: 4
+// voxels of padding (a volume object's field lies on the volume's lattice whatever the padding).
 constexpr double kContactFieldPaddingM = 1e-3;
+
+// The untouchable fields' padding: the largest aura + margin that reads them, and a margin.
+double UntouchablePadding(const Scenario& s) {
+  return s.haptics.layout.aura_m + s.haptics.margin_m + kFieldExtraPaddingM;
+}
 constexpr int kInitialIkIterations = 500;
 // Home postures tried in turn for the first target: every movable joint at c × its upper limit.
 constexpr double kHomeFractions[] = {0.0, 0.2, 0.4, 0.6, 0.8};
@@ -54,8 +60,10 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     const AnatomyMeshSpec& m = s.meshes[i];
     haptics::TriangleMesh mesh = LoadScenarioMesh(s, i).mesh;
+    // The untouchable field's padding: a mesh's voxel lattice depends on the padding, and the
+    // contact monitor must read the same voxels as the untouchable field (docs/force-models.md).
     haptics::VoxelFieldOptions contact;
-    contact.padding_m = kContactFieldPaddingM;
+    contact.padding_m = UntouchablePadding(s);
     w.slave->AddTissue(m.label, mesh, MeshField(mesh, m.voxel_m, contact, m.voxel_at));
     w.collider_labels.push_back(m.label);
     mesh_of_label.emplace(m.label, std::make_pair(std::move(mesh), m.voxel_m));
@@ -81,7 +89,7 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
 void AddUntouchable(const Scenario& s, ScenarioWorld& w,
                     const std::map<std::string, std::pair<haptics::TriangleMesh, double>>& mesh_of_label) {
   haptics::VoxelFieldOptions field_options;
-  field_options.padding_m = s.haptics.layout.aura_m + s.haptics.margin_m + kFieldExtraPaddingM;
+  field_options.padding_m = UntouchablePadding(s);
   field_options.smoothing_passes = s.field_smoothing_passes;
   std::map<int, int> field_of_object;  // volume object id → field index
   auto add_field = [&](const std::string& label, std::shared_ptr<const haptics::DistanceField> inner, bool mark) {

@@ -102,15 +102,9 @@ TEST(VoxelizeTest, VolumeCoversThePaddedBoundsAxisAligned) {
   // Rounding of the origin is ~ε·0.1 m ≈ 2e-17 m; allow 1e-15 m.
   EXPECT_TRUE((first.array() <= b.lo.array() - 1e-3 + 1e-15).all()) << first.transpose();
   EXPECT_TRUE((last.array() >= b.hi.array() + 1e-3 - 1e-15).all()) << last.transpose();
-  // Odd per axis (the middle centre on the bounds' centre, whatever the padding) and minimal: the
-  // next odd count down would not cover the padded extent.
-  for (int a = 0; a < 3; ++a) EXPECT_EQ(v.dims()[a] % 2, 1) << a;
+  // Minimal: one voxel fewer per axis would not cover the padded extent.
   const Vec3 extent = b.hi - b.lo + Vec3::Constant(2e-3);
-  EXPECT_TRUE(((v.dims() - Index3::Constant(3)).cast<double>().array() * kH < extent.array()).all());
-  // A different padding keeps the lattice: its centres are the same points.
-  const LabelVolume wider = VoxelizeMesh(mesh, VoxelizeOptions{kH, 2.3e-3, 4}).volume;
-  const Vec3 w = wider.WorldToIndex(v.IndexToWorld(Vec3::Zero()));
-  EXPECT_LT(((w.array() + 0.5).floor() - w.array()).abs().maxCoeff(), 1e-9) << w.transpose();
+  EXPECT_TRUE(((v.dims() - Index3::Constant(2)).cast<double>().array() * kH < extent.array()).all());
   EXPECT_TRUE(result.topology.watertight());
 }
 
@@ -162,15 +156,15 @@ TEST(VoxelizeTest, BoxWithFacesBetweenCentresIsExact) {
   const Vec3 a(1.1e-3, 0.6e-3, 0.85e-3);
   const TriangleMesh box = TransformMesh(MakeBoxMesh(a), Pose(Eigen::Translation3d(0.3e-3, -0.2e-3, 0.45e-3)));
   const VoxelizeResult result = VoxelizeMesh(box, {kH, 0.5e-3, 3});
-  // The grid is centred on the bounds with an odd count n, the smallest with (n − 1)h ≥ 2a +
-  // 2·padding = 13, 9, 11 h: n = 15, 11, 13, so centres sit at integer multiples of h from the
-  // box centre and every face at a = 4.4h, 2.4h, 3.4h lies 0.4h from the nearest centre. Inside
-  // per axis: |m·h| < a with m integer, i.e. 2·floor(a/h) + 1 = 9, 5, 7 centres.
-  EXPECT_EQ(result.volume.dims(), Index3(15, 11, 13));
-  EXPECT_EQ(CountLabel(result.volume, 3), 9u * 5u * 7u);
+  // The grid is centred on the bounds with n − 1 = ceil((2a + 2·padding)/h) = 13, 9, 11 steps:
+  // odd, so centres sit at half-integer multiples of h from the box centre and every face at
+  // a = 4.4h, 2.4h, 3.4h lies 0.1h from the nearest centre. Inside per axis: |m·h| < a with m
+  // half-integer, i.e. 2·floor(a/h + 1/2) = 8, 4, 6 centres.
+  EXPECT_EQ(result.volume.dims(), Index3(14, 10, 12));
+  EXPECT_EQ(CountLabel(result.volume, 3), 8u * 4u * 6u);
   std::size_t inside = 0;
   EXPECT_EQ(ExpectMatchesConvexMesh(result.volume, box, 3, &inside), result.volume.voxel_count());
-  EXPECT_EQ(inside, 9u * 5u * 7u);
+  EXPECT_EQ(inside, 8u * 4u * 6u);
 }
 
 TEST(VoxelizeTest, VerticesAndEdgesExactlyOnColumnRays) {

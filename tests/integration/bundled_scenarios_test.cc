@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "haptics/unfelt_contact.h"
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
 #include "sim/volume_loader.h"
@@ -213,19 +214,36 @@ TEST_P(BundledScenario, ContactMonitorAgreesWithTheUntouchableDistance) {
   }
 }
 
-// Nothing unfelt goes unreported, and on the bundled scenarios nothing goes unfelt for the paper's
-// model: where a bundled scenario brings the tool into untouchable tissue, max_normal's satellites
-// face the contact — the tip head-on (cube26's bottom satellite faces it squarely and reads about
-// m + δ + d), the shaft under 12 rings of 8 — so no tick in contact has |F| below half of g(m + δ + d)
-// (haptics/unfelt_contact.h). The count is the rule over the run's own ticks
-// (tests/integration/unfelt_contacts_test.cc).
-TEST_P(BundledScenario, MaxNormalLeavesNoContactUnfelt) {
-  const RunOutput& r = RunBundled(GetParam()).run;
+// Nothing unfelt goes unreported: the run's count is the rule (haptics/unfelt_contact.h) over its
+// own ticks. And on the bundled scenarios whose contact is one-sided nothing goes unfelt for the
+// paper's model: max_normal's satellites face the contact — the tip head-on (cube26's bottom
+// satellite faces it squarely and reads about m + δ + d), the shaft under 12 rings of 8 — so no
+// tick in contact has |F| below half of g(m + δ + d). nerve_gap_opposed is the exception, and the
+// count says so: the shaft passes between two nerves, touching them between cube26's satellites
+// (its largest satellite reads about 1 mm where the owed 2.06 mm would be felt), and where it
+// touches both the max-normal rule's net-force limit cancels the two sides by design
+// (docs/force-models.md, opposed contacts).
+TEST_P(BundledScenario, MaxNormalLeavesNoOneSidedContactUnfelt) {
+  const Bundled& b = RunBundled(GetParam());
+  const RunOutput& r = b.run;
   const ModelRun* mn = Find(r, ForceModelKind::kMaxNormal);
   if (!mn) GTEST_SKIP() << GetParam() << " does not run max_normal";
-  EXPECT_EQ(mn->unfelt.unfelt_ticks, 0) << mn->unfelt.contact_ticks << " ticks in contact, deepest unfelt "
-                                         << mn->unfelt.deepest_unfelt_m << " m";
   RecordProperty("contact_ticks", static_cast<int>(mn->unfelt.contact_ticks));
+  RecordProperty("unfelt_contact_ticks", static_cast<int>(mn->unfelt.unfelt_ticks));
+  const haptics::UnfeltContactRule rule(b.scenario.haptics.mapping, b.scenario.haptics.margin_m,
+                                        b.scenario.haptics.layout.aura_m);
+  std::int64_t unfelt = 0;
+  for (std::size_t i = 0; i < r.ticks.size(); ++i) {
+    const double depth = std::max(0.0, -r.ticks[i].tool_distance_m);
+    if (rule.Unfelt(depth, mn->results[i].force_W.norm())) ++unfelt;
+  }
+  EXPECT_EQ(unfelt, mn->unfelt.unfelt_ticks);
+  if (GetParam() == "nerve_gap_opposed") {
+    EXPECT_GT(mn->unfelt.unfelt_ticks, 0) << "the gap's contacts between cube26's satellites went unreported";
+  } else {
+    EXPECT_EQ(mn->unfelt.unfelt_ticks, 0) << mn->unfelt.contact_ticks << " ticks in contact, deepest unfelt "
+                                           << mn->unfelt.deepest_unfelt_m << " m";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, BundledScenario, ::testing::ValuesIn(Scenarios()),
