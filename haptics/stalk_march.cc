@@ -41,6 +41,8 @@ void StalkMarch::Feed(const FieldSample& q) noexcept {
       t_out_ = 0.0, gap_out_ = gap_;
       t_in_ = 0.0, gap_in_ = 0.0;
       gap_before_ = gap_, t_before_ = 0.0;
+      gap_earlier_ = gap_, t_earlier_ = 0.0;
+      last_normal_W_ = q.normal_W;
       bracketed_ = false;
       kept_side_ = 0;
       Advance();
@@ -49,6 +51,7 @@ void StalkMarch::Feed(const FieldSample& q) noexcept {
     case Phase::kStep: {
       gap_ = q.phi_m - margin_m_;
       cos_in_ = -q.normal_W.dot(s_W_);
+      last_normal_W_ = q.normal_W;
       if (std::abs(gap_) <= kHitTolerance_m) {
         FinishAt(t_, q);
         return;
@@ -75,6 +78,41 @@ void StalkMarch::Feed(const FieldSample& q) noexcept {
   }
 }
 
+void StalkMarch::FinishGrazing() noexcept {
+  // g(t) = gap + B (t − t_) + A (t − t_)², through (t_, gap_), (t_before_, gap_before_),
+  // (t_earlier_, gap_earlier_).
+  const double u1 = t_before_ - t_, u2 = t_earlier_ - t_;
+  if (!(gap_ > 0.0) || step_ < 2 || !(u1 < 0.0) || !(u2 < u1)) {
+    Finish(0.0);
+    return;
+  }
+  const double d1 = (gap_before_ - gap_) / u1, d2 = (gap_earlier_ - gap_) / u2;  // B + A u
+  const double A = (d1 - d2) / (u1 - u2), B = d1 - A * u1;
+  double t_hit = 0.0;
+  if (A > 0.0) {
+    const double disc = B * B - 4.0 * A * gap_;
+    if (!(B < 0.0) || !(disc >= 0.0)) {
+      Finish(0.0);  // the parabola turns back above the level: a miss
+      return;
+    }
+    t_hit = t_ + (-B - std::sqrt(disc)) / (2.0 * A);
+  } else {
+    if (!(B < 0.0)) {
+      Finish(0.0);
+      return;
+    }
+    t_hit = t_ - gap_ / B;  // still closing in without turning: the secant's root
+  }
+  const double cos_hit = -(B + 2.0 * A * (t_hit - t_));
+  if (!(t_hit < aura_m_) || !(cos_hit > 0.0)) {
+    Finish(0.0);
+    return;
+  }
+  crossing_t_m_ = t_hit;
+  normal_W_ = last_normal_W_;
+  Finish((aura_m_ - t_hit) * std::min(1.0, cos_hit));
+}
+
 void StalkMarch::Advance() noexcept {
   if (step_ == kTraceSteps) {
     if (bracketed_) {
@@ -83,10 +121,13 @@ void StalkMarch::Advance() noexcept {
       phase_ = Phase::kFinal;
       return;
     }
-    // Still closing in without a bracket: the ray has not been seen to reach the level, so it
-    // is no hit. (A crossing extrapolated from the last tangent plane would report hits on rays
-    // that pass a convex region a few µm off, at grazing incidence.)
-    Finish(0.0);
+    // Still closing in without a bracket, at grazing incidence (the capped steps converge
+    // slowly there). The parabola through the last three readings decides: if its minimum lies
+    // above the level the ray passes the region and reads nothing (a tangent-plane extrapolation
+    // would report hits on rays that miss a convex region by a few µm); if it reaches the level,
+    // its first root is the crossing. Both readings go to zero as the ray turns tangent, so the
+    // reading stays continuous from hit to miss.
+    FinishGrazing();
     return;
   }
   if (!bracketed_) {
@@ -105,6 +146,7 @@ void StalkMarch::Advance() noexcept {
       const double secant = gap_ * (t_ - t_before_) / (gap_before_ - gap_);
       advance = std::max(advance, std::min(secant, gap_ / kMinCosine));
     }
+    gap_earlier_ = gap_before_, t_earlier_ = t_before_;
     gap_before_ = gap_;
     t_before_ = t_;
     t_ += advance;

@@ -22,9 +22,10 @@ namespace hapnav::haptics {
 ///    surface and no longer closes in (past its closest approach, exact for convex regions) or
 ///    passes the satellite. Once a step lands inside, the crossing is bracketed and found by
 ///    Illinois regula falsi. After kTraceSteps steps a bracket gives its interpolated crossing;
-///    a march still closing in reads nothing: a hit is only ever a reading within
-///    kHitTolerance_m of the level or a bracketed crossing, never an extrapolation, so a ray
-///    that passes the region (however closely) reads 0.
+///    a march still closing in (grazing incidence) fits the parabola through its last three
+///    readings: a minimum above the level is a miss (reads 0: a ray that passes a convex region,
+///    however closely, feels nothing), else its first root is the crossing. The reading then
+///    goes to zero continuously as the ray turns tangent, from either side.
 ///    x = (δ − t_hit)·max(0, −n_hit·s), normal n_hit.
 /// Units: metres; frames: world (s unit, in W). noexcept, allocation free.
 ///
@@ -67,6 +68,9 @@ class StalkMarch {
   double BracketCrossing() const noexcept { return t_out_ + gap_out_ * (t_in_ - t_out_) / (gap_out_ - gap_in_); }
   // The reading at a crossing t_hit with the field sample there.
   void FinishAt(double t_hit, const FieldSample& at) noexcept;
+  // The end of a march still closing in after kTraceSteps: the parabola through the last three
+  // readings decides hit (its first root) or miss (its minimum above the level).
+  void FinishGrazing() noexcept;
 
   Vec3 root_W_ = Vec3::Zero();
   Vec3 s_W_ = Vec3::Zero();
@@ -82,7 +86,9 @@ class StalkMarch {
   double t_ = 0.0;
   double gap_ = 0.0;     // φ − m at t_
   double cos_in_ = 0.0;  // −n·s at t_
-  double t_before_ = 0.0, gap_before_ = 0.0;  // the previous outside point (secant)
+  double t_before_ = 0.0, gap_before_ = 0.0;    // the previous outside point (secant)
+  double t_earlier_ = 0.0, gap_earlier_ = 0.0;  // the one before it (the grazing parabola)
+  Vec3 last_normal_W_ = Vec3::Zero();
   double t_out_ = 0.0, gap_out_ = 0.0;        // the bracket: φ − m > 0 at t_out, < 0 at t_in
   double t_in_ = 0.0, gap_in_ = 0.0;
   bool bracketed_ = false;
