@@ -147,11 +147,11 @@ void PrintSummary(const sim::CurveConfig& c, const sim::CurveResult& r, std::ost
                                                       r.region_objects, r.region_voxels)
                                         : std::string("analytic"),
                      r.t_s.size(), c.rate_hz);
-  out << fmt::format("{:<13} {:>8} {:>9} {:>11} {:>12} {:>8} {:>10} {:>10}\n", "model", "peak N", "onset mm",
+  out << fmt::format("{:<15} {:>8} {:>9} {:>11} {:>12} {:>8} {:>10} {:>10}\n", "model", "peak N", "onset mm",
                      "jump N/mm", "jitter °/mm", "ripple", "count spr", "shape spr");
   for (const sim::ModelTrace& m : r.models) {
     const auto& rm = m.run_metrics;
-    out << fmt::format("{:<13} {:>8.4f} {:>9} {:>11.4f} {:>12.3f} {:>8.4f} {:>10.3f} {:>10.3f}\n",
+    out << fmt::format("{:<15} {:>8.4f} {:>9} {:>11.4f} {:>12.3f} {:>8.4f} {:>10.3f} {:>10.3f}\n",
                        haptics::ToString(m.kind), rm.peak_N, rm.onset_mm ? fmt::format("{:.3f}", *rm.onset_mm) : "none",
                        rm.jump_N_per_mm, rm.jitter_deg_per_mm, m.ripple, m.count_spread.value, m.shape_spread.value);
   }

@@ -55,11 +55,11 @@ void PrintSummary(const sim::RunOutput& r, std::ostream& out) {
   }
   if (r.contacts.size() > kListed) out << fmt::format("  … {} more in summary.json\n", r.contacts.size() - kListed);
   // "unfelt": unfelt contact ticks of the ticks in contact (haptics/unfelt_contact.h).
-  out << fmt::format("{:<13} {:>8} {:>9} {:>11} {:>12} {:>9} {:>13}\n", "model", "peak N", "onset mm", "jump N/mm",
+  out << fmt::format("{:<15} {:>8} {:>9} {:>11} {:>12} {:>9} {:>13}\n", "model", "peak N", "onset mm", "jump N/mm",
                      "jitter °/mm", "contacts", "unfelt ticks");
   for (const sim::ModelRun& m : r.models) {
     const auto& rm = m.metrics;
-    out << fmt::format("{:<13} {:>8.4f} {:>9} {:>11.4f} {:>12.3f} {:>9} {:>13}\n", haptics::ToString(m.kind), rm.peak_N,
+    out << fmt::format("{:<15} {:>8.4f} {:>9} {:>11.4f} {:>12.3f} {:>9} {:>13}\n", haptics::ToString(m.kind), rm.peak_N,
                        rm.onset_mm ? fmt::format("{:.3f}", *rm.onset_mm) : "none", rm.jump_N_per_mm,
                        rm.jitter_deg_per_mm, sim::MaxContacts(m),
                        fmt::format("{}/{}", m.unfelt.unfelt_ticks, m.unfelt.contact_ticks));
