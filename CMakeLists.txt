@@ -10,6 +10,20 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HAPNAV_BUILD_TESTS "Build the test suite" ON)
 option(HAPNAV_BUILD_BENCH "Build the benchmarks" ON)
 option(HAPNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HAPNAV_CCACHE "Compile through ccache when it is installed" ON)
+
+# ccache (scripts/setup.sh installs it): repeated builds of the same sources on one machine come
+# from its cache. A launcher given on the command line is kept.
+if(HAPNAV_CCACHE)
+  find_program(HAPNAV_CCACHE_PROGRAM ccache)
+  if(HAPNAV_CCACHE_PROGRAM)
+    foreach(lang C CXX)
+      if(NOT CMAKE_${lang}_COMPILER_LAUNCHER)
+        set(CMAKE_${lang}_COMPILER_LAUNCHER ${HAPNAV_CCACHE_PROGRAM})
+      endif()
+    endforeach()
+  endif()
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
