@@ -13,13 +13,16 @@ option(HAPNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(HAPNAV_CCACHE "Compile through ccache when it is installed" ON)
 
 # ccache (scripts/setup.sh installs it): repeated builds of the same sources on one machine come
-# from its cache. A launcher given on the command line is kept.
+# from its cache. A launcher given on the command line is kept. The tests and the command line
+# compile with precompiled headers, which ccache caches only with the sloppiness set here.
 if(HAPNAV_CCACHE)
   find_program(HAPNAV_CCACHE_PROGRAM ccache)
-  if(HAPNAV_CCACHE_PROGRAM)
+  find_program(HAPNAV_ENV_PROGRAM env)
+  if(HAPNAV_CCACHE_PROGRAM AND HAPNAV_ENV_PROGRAM)
     foreach(lang C CXX)
       if(NOT CMAKE_${lang}_COMPILER_LAUNCHER)
-        set(CMAKE_${lang}_COMPILER_LAUNCHER ${HAPNAV_CCACHE_PROGRAM})
+        set(CMAKE_${lang}_COMPILER_LAUNCHER
+            ${HAPNAV_ENV_PROGRAM} CCACHE_SLOPPINESS=pch_defines,time_macros ${HAPNAV_CCACHE_PROGRAM})
       endif()
     endforeach()
   endif()
@@ -32,6 +35,14 @@ find_package(CLI11 REQUIRED)
 # Warnings are errors on hapnav's own code only (an interface target linked privately).
 add_library(hapnav_warnings INTERFACE)
 target_compile_options(hapnav_warnings INTERFACE -Wall -Wextra -Werror)
+
+# Glue code (the tests' own code and the command line's option handling) compiles at -O1 in the
+# optimised builds: it runs a negligible share of any test or run, while the libraries it calls
+# keep the build type's flags. -O1 cuts these files' compile time by about a sixth. At -O1 GCC 12
+# reports -Warray-bounds and -Wstringop-overflow on std::string copies it inlines from libstdc++ into a std::filesystem::path
+# (a known false positive, GCC bug 105651): off for this code only.
+add_library(hapnav_glue_code INTERFACE)
+target_compile_options(hapnav_glue_code INTERFACE $<$<CONFIG:Release,RelWithDebInfo>:-O1 -Wno-array-bounds -Wno-stringop-overflow>)
 
 if(HAPNAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -32,6 +33,7 @@ struct CurveFlags {
   int per_ring = 8;
   double aura = 2e-3;
   double margin = 0.0;
+  double pointshell_spacing = 0.0;
   double stiffness = haptics::MappingFunction::kPaperStiffness_N_per_m;
   double saturation = 0.0;
   std::string mapping_table;
@@ -56,6 +58,10 @@ sim::CurveConfig ToConfig(const CurveFlags& f) {
                      std::to_string(haptics::kMaxFieldSmoothingPasses) + " hapnav accepts");
   }
   c.smoothing_passes = f.smoothing;
+  RequireNonNegative("--pointshell-spacing", f.pointshell_spacing);
+  c.haptics.pointshell_spacing_m = f.pointshell_spacing > 0.0 ? f.pointshell_spacing
+                                   : f.voxel_size > 0.0       ? f.voxel_size
+                                                              : haptics::kDefaultPointShellSpacing_m;
 
   if (f.tool == "cylinder") {
     c.haptics.tool.kind = haptics::ToolShapeKind::kCylinder;
@@ -138,6 +144,13 @@ sim::CurveConfig ToConfig(const CurveFlags& f) {
   RequirePositive("--rate", f.rate);
   c.speed_m_per_s = f.speed;
   c.rate_hz = f.rate;
+  const double shell_points = std::ceil(haptics::AuraProfile(c.haptics.tool, 0.0).area() /
+                                        (c.haptics.pointshell_spacing_m * c.haptics.pointshell_spacing_m));
+  if (!(shell_points <= haptics::kMaxPointShellPoints)) {
+    throw UsageError(fmt::format("--pointshell-spacing: {} m gives {} points on this tool, more than the {} hapnav "
+                                 "accepts; use a coarser spacing", c.haptics.pointshell_spacing_m, shell_points,
+                                 haptics::kMaxPointShellPoints));
+  }
   return c;
 }
 
@@ -204,6 +217,9 @@ void AddCurveCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--per-ring", flags->per_ring, "rings layout: points per ring")->capture_default_str();
   cmd->add_option("--aura", flags->aura, "aura offset δ of the satellites from the tool surface (m)")->capture_default_str();
   cmd->add_option("--margin", flags->margin, "field margin m (m): force starts when φ < m")->capture_default_str();
+  cmd->add_option("--pointshell-spacing", flags->pointshell_spacing,
+                  "spacing of the surface models' point shell (m), a point per spacing² of tool surface; 0 = the "
+                  "voxel size (0.25 mm on the exact field)")->capture_default_str();
   cmd->add_option("--stiffness", flags->stiffness, "slope k of the linear mapping function (N/m); the paper's "
                                                    "y = 0.35 x [N, mm] is 350")->capture_default_str();
   cmd->add_option("--saturation", flags->saturation, "saturate each satellite force at this many N");

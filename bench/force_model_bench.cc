@@ -1,9 +1,11 @@
-// Force update cost per model and satellite count (DESIGN §9: max_normal at 26 satellites
+// Force update cost per model and satellite count (for the surface models, points of the shell) (DESIGN §9: max_normal at 26 satellites
 // ≤ 1 µs; ≤ 10 ns per point at 10 000 points), over the voxelised 1 mm nerve (or its exact
 // field), in contact and on the approach. Args: model, N, voxelised, contact; items/s counts
 // satellites.
 
 #include <benchmark/benchmark.h>
+
+#include <cmath>
 
 #include "haptics/force_model.h"
 #include "haptics/region_library.h"
@@ -35,6 +37,8 @@ void BM_ForceUpdate(benchmark::State& state) {
     config.layout.kind = LayoutKind::kFibonacci;
     config.layout.count = count;
   }
+  // The surface models' point shell: the spacing that puts `count` points on the tool.
+  config.pointshell_spacing_m = std::sqrt(AuraProfile(config.tool, 0.0).area() / count) * (1.0 + 1e-12);
   ForceModel model = MakeForceModel(kind, config);
   const Region& nerve = Nerve(voxelised);
   Pose X = Pose::Identity();

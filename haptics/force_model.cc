@@ -248,13 +248,19 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
   Vec3 sum = Vec3::Zero();
   Vec3 torque = Vec3::Zero();
   double max_f = 0.0;
+  const bool point_shell = kind_ == ForceModelKind::kSurfaceSum || kind_ == ForceModelKind::kSurfaceMean;
   for (std::size_t k = 0; k < active; ++k) {
     const DirectReading& d = direct_[k];
     SatelliteState& st = states_[active_[k]];
     double x = d.x;
     Vec3 n = d.n;
     const double c = d.c;
-    if (d.stalk) {
+    if (point_shell) {
+      // VPS's tangent-plane force (see the header): depth below the plane ⟂ −s through the
+      // nearest surface point, along the shell's inward normal −s.
+      x = d.x > 0.0 ? d.x * std::max(0.0, -c) : 0.0;
+      n = -d.s_W;
+    } else if (d.stalk) {
       const double x_stalk = aura > 0.0 ? marches_[k].reading_m() : 0.0;
       const Vec3 n_stalk = aura > 0.0 ? marches_[k].normal_W() : Vec3::Zero();
       // With the region in front (c ≤ 0) the stalk only adds to a direct reading that is already
@@ -367,12 +373,8 @@ ForceModel MakeForceModel(ForceModelKind kind, const HapticsConfig& config) {
     case ForceModelKind::kMean:
       return ForceModel(kind, MakeLayout(config.tool, config.layout), config.mapping, config.margin_m);
     case ForceModelKind::kSurfaceSum:
-    case ForceModelKind::kSurfaceMean: {
-      LayoutOptions surface = config.layout;
-      surface.count = static_cast<int>(MakeLayout(config.tool, config.layout).points.size());
-      surface.kind = LayoutKind::kSurface;
-      return ForceModel(kind, MakeLayout(config.tool, surface), config.mapping, 0.0);
-    }
+    case ForceModelKind::kSurfaceMean:
+      return ForceModel(kind, MakePointShell(config.tool, config.pointshell_spacing_m), config.mapping, 0.0);
     case ForceModelKind::kTipProbe: {
       LayoutOptions tip = config.layout;
       tip.kind = LayoutKind::kTip;

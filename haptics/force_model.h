@@ -27,8 +27,10 @@ enum class ForceModelKind {
   kSum,          ///< Voxmap-PointShell (McNeely et al. 1999): F = Σf_i
   kVps10,        ///< VPS averaging: F = Σf_i / max(1, N_c/10)
   kMean,         ///< normalised by contacts (Renz et al. 2001): F = Σf_i / N_c
-  kSurfaceSum,   ///< as kSum on points of the tool surface (aura 0, margin 0)
-  kSurfaceMean,  ///< as kMean on points of the tool surface (aura 0, margin 0)
+  /// Voxmap-PointShell proper (McNeely et al. 1999): F = Σf_i over a point shell on the whole tool
+  /// surface (MakePointShell), each point's tangent-plane force (see ForceModel); margin 0
+  kSurfaceSum,
+  kSurfaceMean,  ///< as kSurfaceSum, normalised by contacts: F = Σf_i / N_c (Renz et al. 2001)
   kTipProbe,     ///< one point at the tool tip (Ruspini et al. 1997)
   /// The max-normal rule in the limit of infinitely many satellites: per object of the region,
   /// the penetration of the continuous aura, x = m + δ − min φ over the tool's real surface, along
@@ -106,6 +108,14 @@ struct ForceResult {
 ///    its radius, bounds φ at its members and along their stalks, so a cluster whose bound reaches
 ///    m + δ is skipped whole. Either way a culled satellite is one whose reading would add
 ///    nothing.
+///  - Point shells (kSurfaceSum, kSurfaceMean): each point p_i of the tool's surface, with inward
+///    normal −s_i, reads VPS's tangent-plane force (McNeely et al. 1999, §4): the plane
+///    perpendicular to −s_i through the region's surface point nearest p_i, q_i = p_i − φ(p_i)·n_i;
+///    the point's depth below it, d_i = (q_i − p_i)·(−s_i) = −φ(p_i)·(n_i·(−s_i)), gives
+///    f_i = g(d_i)·(−s_i) when d_i > 0. The direction is the tool's own normal (VPS's answer to
+///    voxel normals); a point whose surface faces away from the region (n_i·s_i ≥ 0) adds nothing.
+///    VPS puts the plane through the centre of the surface voxel the point is in; the field's
+///    nearest surface point plays that role, so the force starts at the region's surface.
 ///  - Leaving a field: fields return a lower bound ≥ their padding outside their boxes, so
 ///    x_i = 0 there and nothing jumps at the border.
 class ForceModel {
@@ -194,15 +204,22 @@ class ForceModel {
 };
 
 /// What every model of a comparison shares: the tool, the main layout, the mapping and margin.
+/// The point-shell spacing where no voxel spacing applies (an exact field): 0.25 mm, the bundled
+/// anatomy's voxel size.
+constexpr double kDefaultPointShellSpacing_m = 0.25e-3;
+
 struct HapticsConfig {
   ToolShape tool;
   LayoutOptions layout;
   MappingFunction mapping;
   double margin_m = 0.0;
+  /// The surface models' point-shell spacing (MakePointShell): a point per surface voxel when it
+  /// is the field's voxel spacing, which is what the scenario and curve runs give unless told.
+  double pointshell_spacing_m = kDefaultPointShellSpacing_m;
 };
 
-/// The model `kind` for `config`: the satellite models use config.layout; the surface models use
-/// a kSurface layout with as many points as config.layout gives; kTipProbe one tip point with no
+/// The model `kind` for `config`: the satellite models use config.layout; the surface models the
+/// point shell of config.pointshell_spacing_m (MakePointShell); kTipProbe one tip point with no
 /// aura; kContinuousAura config.tool with config.layout's aura and config.margin_m. Surface and
 /// tip models get margin 0 (no pre-contact force, DESIGN §4).
 ForceModel MakeForceModel(ForceModelKind kind, const HapticsConfig& config);

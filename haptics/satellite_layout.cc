@@ -115,6 +115,25 @@ SatelliteSet MakeLayout(const ToolShape& tool, const LayoutOptions& options) {
   return set;
 }
 
+SatelliteSet MakePointShell(const ToolShape& tool, double spacing_m) {
+  const RevolutionProfile profile = AuraProfile(tool, 0.0);  // validates the tool
+  if (!std::isfinite(spacing_m) || spacing_m <= 0.0) {
+    throw std::invalid_argument("MakePointShell: the point-shell spacing must be finite and > 0 m, got " +
+                                std::to_string(spacing_m));
+  }
+  const double count = std::ceil(profile.area() / (spacing_m * spacing_m));
+  if (!(count <= kMaxPointShellPoints)) {
+    throw std::invalid_argument("MakePointShell: a point-shell spacing of " + std::to_string(spacing_m * 1e3) +
+                                " mm gives " + std::to_string(count) + " points on this tool, more than " +
+                                std::to_string(kMaxPointShellPoints) + "; use a coarser spacing");
+  }
+  SatelliteSet set;
+  set.kind = LayoutKind::kSurface;
+  set.aura_m = 0.0;
+  set.points = Spiral(profile, std::max(1, static_cast<int>(count)), 0.0);
+  return set;
+}
+
 double LargestNormalGap(const SatelliteSet& set) {
   // Dense near-uniform directions on the unit sphere (Fibonacci sphere).
   constexpr int kSamples = 20000;

@@ -54,6 +54,18 @@ struct SatelliteSet {
 /// or counts < 1.
 SatelliteSet MakeLayout(const ToolShape& tool, const LayoutOptions& options);
 
+/// Most points a point shell may have: 200 000 covers a 45 mm × 1 mm tool at 0.04 mm spacing, and
+/// its readings, held by a force model, stay below 40 MB.
+constexpr int kMaxPointShellPoints = 200000;
+
+/// The point shell of Voxmap-PointShell (McNeely, Puterbaugh, Troy 1999): points over the whole
+/// surface of the tool, tip and back included, one per spacing_m² of surface area — a point per
+/// surface voxel when spacing_m is the voxel spacing — placed as kSurface (area-uniform spiral,
+/// aura 0; each point's n_T is the outward normal, so the shell's inward normal is −n_T).
+/// Throws std::invalid_argument for a spacing that is not finite and positive, or that would give
+/// more than kMaxPointShellPoints points.
+SatelliteSet MakePointShell(const ToolShape& tool, double spacing_m);
+
 /// Largest angle (rad) between any unit direction and its nearest satellite normal: the
 /// layout's angular gap, estimated on a dense spherical sample. Used to derive force bounds.
 double LargestNormalGap(const SatelliteSet& set);

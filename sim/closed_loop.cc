@@ -91,7 +91,7 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig&
   std::optional<haptics::ForceModel> model;
   std::optional<haptics::UnfeltContactRule> unfelt_rule;
   if (config.support) {
-    model.emplace(haptics::MakeForceModel(*config.support, scenario.haptics));
+    model.emplace(haptics::MakeForceModel(*config.support, ModelConfig(scenario, w)));
     unfelt_rule.emplace(haptics::UnfeltContactRule::For(*model));
   }
   const haptics::ToolSurfaceDistance tool_surface(scenario.tool);

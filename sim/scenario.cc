@@ -191,6 +191,16 @@ void ReadHaptics(const YamlMap& m, Scenario* s) {
   if (s->field_smoothing_passes < 0 || s->field_smoothing_passes > haptics::kMaxFieldSmoothingPasses) {
     m.Fail("field_smoothing", "must lie in [0, " + std::to_string(haptics::kMaxFieldSmoothingPasses) + "] passes");
   }
+  s->pointshell_spacing_m = NonNegative(m, "pointshell_spacing", 0.0);
+  if (s->pointshell_spacing_m > 0.0) {
+    const double points = std::ceil(haptics::AuraProfile(s->tool, 0.0).area() /
+                                    (s->pointshell_spacing_m * s->pointshell_spacing_m));
+    if (!(points <= haptics::kMaxPointShellPoints)) {
+      m.Fail("pointshell_spacing", "gives " + std::to_string(static_cast<long long>(points)) +
+                                       " points on this tool, more than the " +
+                                       std::to_string(haptics::kMaxPointShellPoints) + " hapnav accepts; use a coarser spacing");
+    }
+  }
   if (m.Has("mapping")) ReadMapping(m.Map("mapping"), &h.mapping);
   for (const std::string& name : m.Strings("models")) {
     const auto model = haptics::ParseForceModelKind(name);

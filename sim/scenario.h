@@ -102,6 +102,9 @@ struct Scenario {
   /// (haptics::VoxelFieldOptions::smoothing_passes; `haptics.field_smoothing`). 0 keeps the exact
   /// distance transform of the voxel mask, staircase and all.
   int field_smoothing_passes = haptics::kDefaultFieldSmoothingPasses;
+  /// haptics.pointshell_spacing (m): the surface models' point-shell spacing; 0 (the default) uses
+  /// the finest voxel spacing of the untouchable fields (ScenarioWorld::ModelConfig).
+  double pointshell_spacing_m = 0.0;
   TrajectorySpec trajectory;
   double duration_s = 0.0;  ///< 0 = until the trajectory ends
   unsigned seed = 1;

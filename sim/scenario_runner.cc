@@ -80,6 +80,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   // Models that read the same satellites (haptics::SameReadings) are evaluated once per tick:
   // reads_from[i] is the earlier model whose readings model i rescales, or i itself.
   std::vector<std::size_t> reads_from;
+  const haptics::HapticsConfig model_config = ModelConfig(s, w);
   for (ForceModelKind kind : kinds) {
     std::size_t from = models.size();
     for (std::size_t j = 0; j < models.size(); ++j) {
@@ -89,7 +90,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
       }
     }
     reads_from.push_back(from);
-    models.push_back(haptics::MakeForceModel(kind, s.haptics));
+    models.push_back(haptics::MakeForceModel(kind, model_config));
     out.models.push_back(ModelRun{kind, {}, {}, {}});
   }
   const haptics::ToolSurfaceDistance tool_distance(s.tool);

@@ -92,7 +92,11 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
   field_options.padding_m = UntouchablePadding(s);
   field_options.smoothing_passes = s.field_smoothing_passes;
   std::map<int, int> field_of_object;  // volume object id → field index
-  auto add_field = [&](const std::string& label, std::shared_ptr<const haptics::DistanceField> inner, bool mark) {
+  bool any_field = false;
+  auto add_field = [&](const std::string& label, std::shared_ptr<const haptics::VoxelDistanceField> inner, bool mark) {
+    const double finest = inner->spacing().minCoeff();
+    w.finest_field_spacing_m = any_field ? std::min(w.finest_field_spacing_m, finest) : finest;
+    any_field = true;
     auto moving = std::make_shared<haptics::MovingField>(std::move(inner));
     const int index = w.field.AddObject(moving, label);
     if (mark) w.field.Mark(index);
@@ -138,6 +142,13 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
 }
 
 }  // namespace
+
+haptics::HapticsConfig ModelConfig(const Scenario& scenario, const ScenarioWorld& world) {
+  haptics::HapticsConfig config = scenario.haptics;
+  config.pointshell_spacing_m =
+      scenario.pointshell_spacing_m > 0.0 ? scenario.pointshell_spacing_m : world.finest_field_spacing_m;
+  return config;
+}
 
 Vec3 ScenarioWorld::PulseOffset(double t_s) const {
   if (motion.kind != "pulsation") return Vec3::Zero();

@@ -67,6 +67,8 @@ struct ScenarioWorld {
   /// The scenario's clicks (untouchable.camera, untouchable.clicks), ready to apply; null without
   /// them. Every clicked object already has a field (unmarked unless the scenario marks it).
   std::unique_ptr<ScenarioClicks> clicks;
+  /// The finest voxel spacing over the untouchable fields (every object's, marked or not), m.
+  double finest_field_spacing_m = haptics::kDefaultPointShellSpacing_m;
 
   /// The pulsation's translation at time t (zero without pulsation), m.
   haptics::Vec3 PulseOffset(double t_s) const;
@@ -80,6 +82,11 @@ struct ScenarioWorld {
 /// scenario file and key (a tool link the URDF lacks, an untouchable label nothing carries, an
 /// object id the volume lacks, an open collider mesh) and what the loaders and SlaveWorld throw.
 std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& scenario);
+
+/// The scenario's haptics with the surface models' point-shell spacing resolved: the scenario's
+/// haptics.pointshell_spacing, else the world's finest field spacing (a point per surface voxel,
+/// as Voxmap-PointShell samples its tool).
+haptics::HapticsConfig ModelConfig(const Scenario& scenario, const ScenarioWorld& world);
 
 /// Target pose: z along `z_W`, x = x_hint projected onto the plane ⟂ z (any ⟂ direction when
 /// x_hint is parallel to z), at p_W.

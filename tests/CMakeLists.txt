@@ -1,17 +1,43 @@
 include(GoogleTest)
 
-# One test executable per folder; every TEST becomes its own ctest test. The folder's tests link
-# `library` (the module under test and what it depends on).
+# The headers nearly every test includes, parsed once: the first test executable precompiles
+# them and every other one reuses that header (same compiler flags on every test target).
+set(HAPNAV_TEST_PCH_OWNER "")
+function(hapnav_use_test_pch target)
+  if(HAPNAV_TEST_PCH_OWNER)
+    target_precompile_headers(${target} REUSE_FROM ${HAPNAV_TEST_PCH_OWNER})
+  else()
+    target_precompile_headers(${target} PRIVATE
+      <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <yaml-cpp/yaml.h>
+      <algorithm> <array> <cmath> <filesystem> <fstream> <limits> <memory> <random> <string> <vector>)
+    set(HAPNAV_TEST_PCH_OWNER ${target} PARENT_SCOPE)
+  endif()
+endfunction()
+
+# One test executable per folder; every TEST becomes its own ctest test, labelled with the
+# folder. ASAN_SKIP takes a gtest filter of the folder's tests that the asan preset leaves out
+# (labelled asan_skip too; see "What the asan stage runs" in docs/testing.md).
 function(hapnav_add_test_folder name folder library)
+  cmake_parse_arguments(PARSE_ARGV 3 arg "" "ASAN_SKIP" "")
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
   # Allocation-counting tests replace the global operator new: they get executables of their own.
   list(FILTER sources EXCLUDE REGEX "_alloc_test\\.cc$")
   if(NOT sources)
     return()
   endif()
-  add_executable(${name} ${sources} ${ARGN})
-  target_link_libraries(${name} PRIVATE ${library} hapnav_test_support GTest::gtest GTest::gtest_main hapnav_warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${library} hapnav_test_support GTest::gtest GTest::gtest_main
+                        hapnav_warnings hapnav_glue_code)
+  hapnav_use_test_pch(${name})
+  set(HAPNAV_TEST_PCH_OWNER ${HAPNAV_TEST_PCH_OWNER} PARENT_SCOPE)
+  if(arg_ASAN_SKIP)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_ASAN_SKIP}"
+                         PROPERTIES LABELS ${folder})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_ASAN_SKIP}"
+                         PROPERTIES LABELS "${folder};asan_skip")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+  endif()
 endfunction()
 
 add_library(hapnav_test_support INTERFACE)
@@ -25,7 +51,11 @@ hapnav_add_test_folder(hapnav_haptics_tests haptics hapnav_haptics)
 hapnav_add_test_folder(hapnav_perception_tests perception hapnav_perception)
 hapnav_add_test_folder(hapnav_sim_tests sim hapnav_sim)
 hapnav_add_test_folder(hapnav_stability_tests stability hapnav_sim)
-hapnav_add_test_folder(hapnav_integration_tests integration hapnav_sim)
+# Under asan, the integration suite leaves out the study's outcome statistics (the study runner
+# runs under asan in tests/sim and cli.study), the texture-and-lighting sweep of the labelling
+# (each view's IoU and click tests stay) and the run-twice determinism check.
+hapnav_add_test_folder(hapnav_integration_tests integration hapnav_sim
+  ASAN_SKIP "StudyOutcomeTest.*:*LabellingIsStableUnderTextureNoiseAndLighting*:ScenarioClicks.SameScenarioSameClicksAndForces")
 
 # Allocation-counting tests: each links the counter that replaces the global allocator, so each
 # is an executable of its own; it links the library of its folder.
@@ -42,7 +72,9 @@ foreach(src ${alloc_tests})
     set(library hapnav_sim)
   endif()
   add_executable(${stem} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cc)
-  target_link_libraries(${stem} PRIVATE ${library} hapnav_test_support GTest::gtest GTest::gtest_main hapnav_warnings)
+  target_link_libraries(${stem} PRIVATE ${library} hapnav_test_support GTest::gtest GTest::gtest_main
+                        hapnav_warnings hapnav_glue_code)
+  hapnav_use_test_pch(${stem})
   gtest_discover_tests(${stem} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS alloc)
 endforeach()
 
@@ -60,5 +92,23 @@ endif()
 # file, which runs no hapnav code that the check would otherwise cover.
 if(HAPNAV_SANITIZE)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/sim/itk_distance_agreement_test.cc
-    PROPERTIES COMPILE_OPTIONS "-fno-sanitize=pointer-overflow")
+    PROPERTIES COMPILE_OPTIONS "-fno-sanitize=pointer-overflow" SKIP_PRECOMPILE_HEADERS ON)
 endif()
+
+# The longest tests start first. With --parallel, ctest starts tests in descending COST, which a
+# fresh clone (no Testing/Temporary/CTestCostData.txt yet) does not know; a long test started
+# last is the tail of the whole run. Seconds on the 2-core machine, release build.
+set(HAPNAV_LONG_TESTS
+  StudyOutcomeTest.HapticSupportCutsErrorsSignificantly 150
+  StudyRunTest.TheSameStudyGivesTheSameTablesOnOneOrTwoThreads 25)
+# Discovered gtest names exist only once ctest has read the discovery scripts; this script,
+# appended after them, sets their cost (set_tests_properties of a name ctest does not define is
+# ignored there).
+set(costs_script "")
+set(pairs ${HAPNAV_LONG_TESTS})
+while(pairs)
+  list(POP_FRONT pairs test cost)
+  string(APPEND costs_script "set_tests_properties([==[${test}]==] PROPERTIES COST ${cost})\n")
+endwhile()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/hapnav_test_costs.cmake "${costs_script}")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/hapnav_test_costs.cmake)

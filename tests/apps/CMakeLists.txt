@@ -49,7 +49,8 @@ foreach(case ${plot_study_cases})
   add_test(NAME cli.plot_study.${case}
            COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_study_test.py
                    ${PROJECT_SOURCE_DIR}/scripts/plot_study.py ${case})
-  set_tests_properties(cli.plot_study.${case} PROPERTIES LABELS cli TIMEOUT 300)
+  # Python only (no hapnav code runs): nothing for the sanitizers to check.
+  set_tests_properties(cli.plot_study.${case} PROPERTIES LABELS "cli;asan_skip" TIMEOUT 300)
 endforeach()
 
 # study: outputs, the same bytes on one or two threads, --help, bad study files.
@@ -86,3 +87,11 @@ add_test(NAME cli.study.unfelt_contacts_warn
          COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/study_cli_test.py $<TARGET_FILE:hapnav>
                  ${PROJECT_SOURCE_DIR}/scenarios/studies unfelt_contacts_warn)
 set_tests_properties(cli.study.unfelt_contacts_warn PROPERTIES LABELS cli TIMEOUT 900)
+
+# Run-twice determinism checks: the asan stage runs each command once in the cases above, so the
+# second, identical run adds nothing for the sanitizers (docs/testing.md).
+set_tests_properties(cli.run.same_bytes_twice cli.study.same_bytes_twice cli.curve.same_run_gives_same_bytes
+                     cli.perception.snapshot_same_bytes_twice PROPERTIES LABELS "cli;asan_skip")
+# The longest command-line tests start first (see HAPNAV_LONG_TESTS in tests/CMakeLists.txt).
+set_tests_properties(cli.plot_study.malformed_csv_exits_2 PROPERTIES COST 45)
+set_tests_properties(cli.study.same_bytes_twice PROPERTIES COST 30)

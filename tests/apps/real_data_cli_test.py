@@ -8,6 +8,7 @@ import csv
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -43,7 +44,33 @@ def main():
                     check(all(math.isfinite(float(row[i])) for i in force_cols), f"{command}: non-finite force at t={row[0]}")
             peaks = {m["model"]: m["peak_N"] for m in summary["models"]}
             check(peaks.get("max_normal", 0) > 0, f"{command}: max_normal never felt the tissue")
+        check_every_contact_felt(hapnav, scenario, tmp)
     print("ok")
+
+
+def check_every_contact_felt(hapnav, scenario, tmp):
+    """Issue 12's rule on real data: with satellites dense enough to leave no gap (128 Fibonacci
+    satellites on the 2 mm aura) and with the gap-free continuous aura, no tick in contact with
+    the untouchable tissue goes unfelt (force below half of g(m + δ + d))."""
+    here = os.path.dirname(os.path.abspath(scenario))
+    with open(scenario) as f:
+        text = f.read()
+    # The copy lives in tmp: its file paths are made absolute.
+    text = re.sub(r"(\b(?:urdf|file): )(\S+)", lambda m: m.group(1) + os.path.normpath(os.path.join(here, m.group(2))), text)
+    text = re.sub(r"layout: \S+", "layout: fibonacci\n  satellites: 128", text)
+    text = re.sub(r"models: \[[^]]*\]", "models: [max_normal, continuous_aura]", text)
+    dense = os.path.join(tmp, "dense.yaml")
+    with open(dense, "w") as f:
+        f.write(text)
+    out = os.path.join(tmp, "dense")
+    r = subprocess.run([hapnav, "run", dense, "--out", out, "--no-plot"], capture_output=True, text=True, timeout=600)
+    check(r.returncode == 0, f"dense run: exit {r.returncode}: {r.stderr}")
+    summary = json.load(open(os.path.join(out, "summary.json")))
+    for m in summary["models"]:
+        check(m["contact_ticks"] > 0, f"dense run: {m['model']}: no tick in contact")
+        check(m["unfelt_contact_ticks"] == 0,
+              f"dense run: {m['model']}: {m['unfelt_contact_ticks']} of {m['contact_ticks']} contact ticks unfelt")
+        check(m["peak_N"] > 0, f"dense run: {m['model']} never felt the tissue")
 
 
 if __name__ == "__main__":
