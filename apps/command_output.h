@@ -1,20 +1,30 @@
 #pragma once
-// What every writing command shares: opening its output directory and drawing forces.png.
+// What every writing command shares: opening its staged output directory and drawing its plots
+// into it (docs/scenarios.md, "Outputs are replaced whole").
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sim/staged_output.h"
 
 namespace hapnav::apps {
 
-/// Opens (creating if needed) the output directory named by --out; an unusable directory is a
-/// UsageError naming --out (exit 2).
-std::unique_ptr<sim::StagedOutput> OpenOutputDir(const std::string& dir);
+/// Opens (creating if needed) the output directory named by --out for a command that may write
+/// `files` there; an unusable directory is a UsageError naming --out (exit 2).
+std::unique_ptr<sim::StagedOutput> OpenOutputDir(const std::string& dir, std::vector<std::string> files);
 
-/// Draws `png` from the forces table `csv` with scripts/plot_forces.py and says where it went.
-/// Returns 0, or 1 after a message telling `command`'s user how to get plots (the tables are
-/// already written).
-int PlotForces(const std::string& command, const std::string& csv, const std::string& png);
+/// Runs the plot script `script` with `args` (paths in `output`'s staging directory), which must
+/// draw `pngs` there. Returns 0 when it did. Otherwise discards them (Commit() then removes the
+/// previous ones: no old plot stays beside new tables), prints one warning on stderr naming each
+/// plot, the script and its status, and returns 1 (docs/scenarios.md, "Exit statuses").
+int DrawPlots(const std::string& command, sim::StagedOutput& output, const std::string& script,
+              const std::vector<std::string>& args, const std::vector<std::string>& pngs);
+
+/// DrawPlots of forces.png from the table `csv` of `output` with scripts/plot_forces.py.
+int PlotForces(const std::string& command, sim::StagedOutput& output, const std::string& csv);
+
+/// Prints "wrote DIR/NAME" for each of `names`.
+void PrintWritten(const sim::StagedOutput& output, const std::vector<std::string>& names);
 
 }  // namespace hapnav::apps

@@ -159,7 +159,8 @@ void PrintSummary(const sim::CurveConfig& c, const sim::CurveResult& r, std::ost
 
 int RunCurveCommand(const CurveFlags& flags) {
   const sim::CurveConfig config = ToConfig(flags);
-  const std::unique_ptr<sim::StagedOutput> output = OpenOutputDir(flags.out);
+  const std::unique_ptr<sim::StagedOutput> output =
+      OpenOutputDir(flags.out, {"forces.csv", "metrics.csv", "forces.png"});
   sim::CurveResult result;
   try {
     result = sim::RunCurve(config);
@@ -168,12 +169,14 @@ int RunCurveCommand(const CurveFlags& flags) {
   }
   sim::WriteForcesCsv(result, output->Open("forces.csv"));
   sim::WriteMetricsCsv(result, output->Open("metrics.csv"));
-  output->Commit();
+  output->Close("metrics.csv");
   PrintSummary(config, result, std::cout);
-  const std::string forces = output->FinalPath("forces.csv").string();
-  std::cout << "wrote " << forces << "\nwrote " << output->FinalPath("metrics.csv").string() << '\n';
-  if (flags.no_plot) return 0;
-  return PlotForces("curve", forces, output->FinalPath("forces.png").string());
+  const int status = flags.no_plot ? 0 : PlotForces("curve", *output, "forces.csv");
+  output->Commit();
+  std::vector<std::string> written = {"forces.csv", "metrics.csv"};
+  if (!flags.no_plot && status == 0) written.push_back("forces.png");
+  PrintWritten(*output, written);
+  return status;
 }
 
 }  // namespace

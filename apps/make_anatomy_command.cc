@@ -25,8 +25,10 @@ struct Flags {
 int Run(const Flags& f) {
   RequirePositive("--voxel-size", f.voxel_size);
   if (f.voxel_size < 0.05e-3) throw UsageError(fmt::format("--voxel-size: must be >= 5e-05 m, got {}", f.voxel_size));
-  const std::unique_ptr<sim::StagedOutput> out = OpenOutputDir(f.out);
   const std::vector<sim::AnatomyPart> parts = sim::MakeCpaAnatomy();
+  std::vector<std::string> files = {"cpa_labels.nrrd", "cpa_labels.yaml"};
+  for (const sim::AnatomyPart& p : parts) files.push_back(p.label.name + ".obj");
+  const std::unique_ptr<sim::StagedOutput> out = OpenOutputDir(f.out, files);
   for (const sim::AnatomyPart& p : parts) sim::WriteObj(p.mesh, p.label.name, out->Reserve(p.label.name + ".obj"));
   std::cout << "voxelising at " << f.voxel_size * 1e3 << " mm ..." << std::endl;
   const haptics::LabelVolume volume = sim::VoxelizeAnatomy(parts, f.voxel_size);

@@ -65,7 +65,8 @@ struct SnapshotFlags {
 int Snapshot(const SnapshotFlags& f) {
   const sim::Scenario s = Load(f.scenario);
   const sim::ScenarioView view = Perceive(s, f.camera);
-  const std::unique_ptr<sim::StagedOutput> out = OpenOutputDir(f.out);
+  const std::unique_ptr<sim::StagedOutput> out = OpenOutputDir(
+      f.out, {"colour.png", "depth_um.png", "depth.tiff", "labels.png", "overlay.png", "marked.png", "regions.csv"});
   int clipped = 0;
   Write(*out, "colour.png", view.view.colour);
   Write(*out, "depth_um.png", sim::DepthToMicrometres16(view.view.depth, &clipped));
@@ -216,7 +217,7 @@ int Label(const LabelFlags& f) {
   settings.min_region_pixels = f.min_region;
   perception::RegionLabeler labeler(settings);
   const perception::RegionMap regions = labeler.Label(colour, depth);
-  const std::unique_ptr<sim::StagedOutput> out = OpenOutputDir(f.out);
+  const std::unique_ptr<sim::StagedOutput> out = OpenOutputDir(f.out, {"labels.png", "overlay.png", "regions.csv"});
   Write(*out, "labels.png", perception::ColourCodeLabels(regions.labels));
   Write(*out, "overlay.png", perception::DrawRegionBorders(colour, regions.labels));
   sim::WriteRegionsCsv(regions, nullptr, out->Open("regions.csv"));

@@ -1,27 +1,72 @@
 #include "apps/plot_runner.h"
 
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <cerrno>
 #include <cstdlib>
+
+#include "sim/staging_signals.h"
 
 extern char** environ;
 
 namespace hapnav::apps {
+namespace {
+
+// Blocks SIGINT, SIGTERM and SIGHUP in this thread while alive, so that the child is registered
+// with sim::staging_signals before a signal can look for it.
+class BlockedSignals {
+ public:
+  BlockedSignals() {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, s);
+    pthread_sigmask(SIG_BLOCK, &set, &previous_);
+  }
+  ~BlockedSignals() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  const sigset_t& previous() const { return previous_; }
+
+ private:
+  sigset_t previous_;
+};
+
+}  // namespace
+
+std::string PythonPath() {
+  const char* override_python = std::getenv("HAPNAV_PYTHON");
+  return override_python && *override_python ? override_python : HAPNAV_PYTHON;
+}
 
 int RunPythonScript(const std::string& script, const std::vector<std::string>& args) {
-  const char* override_python = std::getenv("HAPNAV_PYTHON");
-  const std::string python = override_python && *override_python ? override_python : HAPNAV_PYTHON;
+  const std::string python = PythonPath();
   std::vector<std::string> argv_s{python, script};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& s : argv_s) argv.push_back(s.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
-  if (posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return 127;
+  {
+    BlockedSignals blocked;
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    posix_spawnattr_setsigmask(&attr, &blocked.previous());  // the child starts with hapnav's usual mask
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
+    const int spawned = posix_spawnp(&pid, python.c_str(), nullptr, &attr, argv.data(), environ);
+    posix_spawnattr_destroy(&attr);
+    if (spawned != 0) return 127;
+    sim::staging_signals::SetChild(pid);
+  }
+  // Wait without reaping, so that the id stays the child's while a signal handler may kill it.
+  siginfo_t info{};
+  while (waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOWAIT) < 0 && errno == EINTR) {
+  }
+  if (!sim::staging_signals::ClearChild()) {
+    for (;;) pause();  // a signal handler took the child: hapnav is terminating
+  }
   int status = 0;
   if (waitpid(pid, &status, 0) < 0) return 127;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
 std::string PlotForcesScript() {

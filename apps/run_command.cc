@@ -66,10 +66,6 @@ void PrintSummary(const sim::RunOutput& r, std::ostream& out) {
   }
 }
 
-int Plot(const sim::StagedOutput& output, const char* command) {
-  return PlotForces(command, output.FinalPath("ticks.csv").string(), output.FinalPath("forces.png").string());
-}
-
 int RunCommand(const RunFlags& flags, bool compare) {
   const char* command = compare ? "compare" : "run";
   sim::Scenario scenario = Load(flags.scenario);
@@ -79,22 +75,28 @@ int RunCommand(const RunFlags& flags, bool compare) {
   // The run comes first: a scenario that fails to run creates no directory and writes nothing.
   const sim::RunOutput run = Run(scenario, command);
   for (const sim::ClickRecord& c : run.clicks) std::cerr << "hapnav " << command << ": " << sim::DescribeClick(c) << '\n';
-  std::unique_ptr<sim::StagedOutput> output = OpenOutputDir(dir);
+  std::vector<std::string> tables = {"ticks.csv", "summary.json"};
+  if (compare) tables.push_back("metrics.csv");
+  std::vector<std::string> files = tables;
+  files.push_back("forces.png");
+  // Everything goes to the staging directory, the plot too; the files replace the previous ones
+  // together once the plot is done (sim/staged_output.h).
+  std::unique_ptr<sim::StagedOutput> output = OpenOutputDir(dir, files);
   sim::WriteTicksCsv(run, output->Open("ticks.csv"));
   sim::WriteSummaryJson(run, output->Open("summary.json"));
   if (compare) sim::WriteModelMetricsCsv(run, output->Open("metrics.csv"));
-  output->Commit();
+  for (const std::string& name : tables) output->Close(name);
   PrintSummary(run, std::cout);
   for (const sim::ModelRun& m : run.models) {
     const std::string warning = sim::UnfeltContactWarning(m);
     if (!warning.empty()) std::cerr << "hapnav " << command << ": " << warning << '\n';
   }
-  for (const char* name : {"ticks.csv", "summary.json", "metrics.csv"}) {
-    if (!compare && std::string(name) == "metrics.csv") continue;
-    std::cout << "wrote " << output->FinalPath(name).string() << '\n';
-  }
-  if (flags.no_plot || !scenario.plots) return 0;
-  return Plot(*output, command);
+  const bool plot = !flags.no_plot && scenario.plots;
+  const int status = plot ? PlotForces(command, *output, "ticks.csv") : 0;
+  output->Commit();
+  if (plot && status == 0) tables.push_back("forces.png");
+  PrintWritten(*output, tables);
+  return status;
 }
 
 void AddCommand(CLI::App& app, int* exit_code, bool compare) {

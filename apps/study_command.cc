@@ -73,11 +73,16 @@ int StudyCommand(const StudyFlags& flags) {
     });
   }
   const std::vector<sim::ModelComparison> table = sim::CompareConditions(spec, study);
-  std::unique_ptr<sim::StagedOutput> output = OpenOutputDir(dir);
+  const std::vector<std::string> tables = {"trials.csv", "table2.csv", "summary.json"};
+  const std::vector<std::string> plots = {"study_errors.png", "study_time.png"};
+  std::vector<std::string> files = tables;
+  files.insert(files.end(), plots.begin(), plots.end());
+  // Tables and plots are staged and replace the previous ones together (sim/staged_output.h).
+  std::unique_ptr<sim::StagedOutput> output = OpenOutputDir(dir, files);
   sim::WriteTrialsCsv(study, output->Open("trials.csv"));
   sim::WriteTable2Csv(table, output->Open("table2.csv"));
   sim::WriteStudySummaryJson(spec, study, table, output->Open("summary.json"));
-  output->Commit();
+  for (const std::string& name : tables) output->Close(name);
   std::cout << fmt::format("{}: {} operators, {} trials, {} threads\n", spec.file.stem().string(), spec.operators,
                            study.trials.size(), threads);
   std::cout << sim::FormatTable2(table);
@@ -85,17 +90,15 @@ int StudyCommand(const StudyFlags& flags) {
     const std::string warning = sim::UnfeltContactWarning(m);
     if (!warning.empty()) std::cerr << "hapnav study: " << warning << '\n';
   }
-  for (const char* name : {"trials.csv", "table2.csv", "summary.json"}) {
-    std::cout << "wrote " << output->FinalPath(name).string() << '\n';
-  }
-  if (flags.no_plot) return 0;
-  const int status = RunPythonScript(StudyPlotScript(), {output->FinalPath("trials.csv").string(), dir});
-  if (status != 0) {
-    std::cerr << "hapnav study: plotting failed (status " << status << "); the tables are written. "
-              << "Run scripts/setup.sh for python3-matplotlib, or pass --no-plot.\n";
-    return 1;
-  }
-  return 0;
+  const int status =
+      flags.no_plot ? 0
+                    : DrawPlots("study", *output, StudyPlotScript(),
+                                {output->Close("trials.csv").string(), output->staging_dir().string()}, plots);
+  output->Commit();
+  std::vector<std::string> written = tables;
+  if (!flags.no_plot && status == 0) written.insert(written.end(), plots.begin(), plots.end());
+  PrintWritten(*output, written);
+  return status;
 }
 
 }  // namespace

@@ -6,10 +6,13 @@
 
 #include <fmt/format.h>
 
+#include "sim/csv_text.h"
 #include "sim/number_format.h"
 
 namespace hapnav::sim {
 namespace {
+
+constexpr std::size_t kFixedTicksColumns = 9;  // t … tool_distance, before the joints
 
 std::string UnfeltJson(const haptics::UnfeltContactCount& u) {
   const bool any = u.unfelt_ticks > 0;
@@ -37,17 +40,25 @@ std::string UnfeltContactWarning(const ModelRun& m) {
       u.first_unfelt_s.value_or(0.0));
 }
 
-void WriteTicksCsv(const RunOutput& run, std::ostream& out) {
-  std::vector<std::size_t> joints(run.movable_joints.begin(), run.movable_joints.end());
-  std::string line = "t,target_x,target_y,target_z,tip_x,tip_y,tip_z,tracking_error,tool_distance";
-  for (std::size_t j : joints) line.append(",q_").append(run.joint_names[j]);
-  for (const std::string& tissue : run.tissue_names) line.append(",depth_").append(tissue);
+std::vector<std::string> TicksColumns(const RunOutput& run) {
+  std::vector<std::string> columns = {"t",     "target_x", "target_y",       "target_z",     "tip_x",
+                                      "tip_y", "tip_z",    "tracking_error", "tool_distance"};
+  for (int j : run.movable_joints) columns.push_back(ColumnName("q_", run.joint_names[static_cast<std::size_t>(j)]));
+  for (const std::string& tissue : run.tissue_names) columns.push_back(ColumnName("depth_", tissue));
   for (const ModelRun& m : run.models) {
     const std::string name(haptics::ToString(m.kind));
     for (const char* col : {"_fx", "_fy", "_fz", "_mag", "_tx", "_ty", "_tz", "_contacts", "_opposed", "_crossed"}) {
-      line.append(",").append(name).append(col);
+      columns.push_back(name + col);
     }
   }
+  MakeColumnsUnique(columns);
+  return columns;
+}
+
+void WriteTicksCsv(const RunOutput& run, std::ostream& out) {
+  const std::vector<std::size_t> joints(run.movable_joints.begin(), run.movable_joints.end());
+  std::string line;
+  for (const std::string& c : TicksColumns(run)) line.append(line.empty() ? "" : ",").append(c);
   out << line << '\n';
   for (std::size_t i = 0; i < run.ticks.size(); ++i) {
     const TickRecord& t = run.ticks[i];
@@ -78,6 +89,20 @@ void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
       << ", \"rms_m\": " << JsonNumber(run.tracking.rms_m) << "},\n";
   out << "  \"untouchable_lipschitz\": " << JsonNumber(run.untouchable_lipschitz) << ",\n";
   out << "  \"untouchable_smoothing_passes\": " << run.untouchable_smoothing_passes << ",\n";
+  // The user's joint and tissue names beside their ticks.csv columns (sim/csv_text.h).
+  const std::vector<std::string> columns = TicksColumns(run);
+  std::size_t column = kFixedTicksColumns;
+  out << "  \"joint_columns\": [";
+  for (std::size_t i = 0; i < run.movable_joints.size(); ++i, ++column) {
+    out << (i ? ", " : "") << "{\"column\": " << JsonString(columns[column])
+        << ", \"joint\": " << JsonString(run.joint_names[static_cast<std::size_t>(run.movable_joints[i])]) << "}";
+  }
+  out << "],\n  \"tissue_columns\": [";
+  for (std::size_t i = 0; i < run.tissue_names.size(); ++i, ++column) {
+    out << (i ? ", " : "") << "{\"column\": " << JsonString(columns[column])
+        << ", \"tissue\": " << JsonString(run.tissue_names[i]) << "}";
+  }
+  out << "],\n";
   out << "  \"models\": [";
   for (std::size_t i = 0; i < run.models.size(); ++i) {
     const ModelRun& m = run.models[i];

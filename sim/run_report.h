@@ -6,6 +6,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "sim/scenario_runner.h"
 
@@ -17,10 +18,17 @@ namespace hapnav::sim {
 /// contact monitor's penetration), then for every model M: M_fx, M_fy, M_fz (N, world), M_mag (N),
 /// M_tx, M_ty, M_tz (N·m about the tip), M_contacts (satellites in contact), M_opposed (0/1),
 /// M_crossed (satellites under the thin-structure rule). Every field is a number, as
-/// scripts/plot_forces.py reads them (it needs t, tool_distance and M_mag).
+/// scripts/plot_forces.py reads them (it needs t, tool_distance and M_mag). Joint and tissue names
+/// are made column names by ColumnName (sim/csv_text.h: bytes other than letters, digits and `_`
+/// become `_`) and then distinct (MakeColumnsUnique); summary.json maps them back.
 void WriteTicksCsv(const RunOutput& run, std::ostream& out);
 
-/// One JSON object: scenario, ticks, duration_s, tracking {max_m, rms_m}, models: [{model,
+/// The header of ticks.csv, in order.
+std::vector<std::string> TicksColumns(const RunOutput& run);
+
+/// One JSON object: scenario, ticks, duration_s, tracking {max_m, rms_m}, untouchable_lipschitz,
+/// untouchable_smoothing_passes, joint_columns: [{column, joint}] and tissue_columns: [{column,
+/// tissue}] (each ticks.csv q_ and depth_ column with the name it stands for), models: [{model,
 /// jump_N_per_mm, jitter_deg_per_mm, onset_mm (null when never felt), peak_N, max_contacts,
 /// contact_ticks (ticks with the tool's surface in the untouchable region), unfelt_contact_ticks
 /// (of those, the ticks where the model's force was below half of what it owes,

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "sim/csv_text.h"
 #include "sim/number_format.h"
 
 namespace hapnav::sim {
@@ -71,7 +72,7 @@ void WriteRegionsCsv(const perception::RegionMap& regions, const std::vector<Reg
                        FormatNumber(r.mean_rgb[2]), FormatNumber(r.mean_depth_m));
     if (objects) {
       const RegionObjectColumns& o = objects->at(static_cast<std::size_t>(r.id - 1));
-      out << fmt::format(",{},{},{},{},{}", o.object, o.object_name, o.support_pixels, o.object_pixels,
+      out << fmt::format(",{},{},{},{},{}", o.object, CsvField(o.object_name), o.support_pixels, o.object_pixels,
                          o.empty_space_pixels);
     }
     out << '\n';

@@ -44,7 +44,8 @@ struct RegionObjectColumns {
 
 /// Columns: id, pixels, x, y, width, height (bounds, pixels), mean_r, mean_g, mean_b (8-bit
 /// levels), mean_depth_m, and — when `objects` is given, one entry per region — object,
-/// object_name, support_pixels, object_pixels, empty_space_pixels.
+/// object_name (the label table's name, quoted as RFC 4180 when it holds a comma, a quote or a
+/// line break: sim/csv_text.h), support_pixels, object_pixels, empty_space_pixels.
 void WriteRegionsCsv(const perception::RegionMap& regions, const std::vector<RegionObjectColumns>* objects,
                      std::ostream& out);
 

@@ -14,10 +14,8 @@
 namespace hapnav::sim {
 namespace {
 
-// The IO object by extension (hapnav registers no ITK factories). Partial files written by
-// StagedOutput end in ".partial": the extension before it counts.
-itk::ImageIOBase::Pointer IoFor(std::filesystem::path file) {
-  if (file.extension() == ".partial") file.replace_extension();
+// The IO object by extension (hapnav registers no ITK factories).
+itk::ImageIOBase::Pointer IoFor(const std::filesystem::path& file) {
   const std::string name = file.filename().string();
   auto ends = [&](const std::string& suffix) {
     return name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
