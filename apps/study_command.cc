@@ -90,6 +90,7 @@ int StudyCommand(const StudyFlags& flags) {
     const std::string warning = sim::UnfeltContactWarning(m);
     if (!warning.empty()) std::cerr << "hapnav study: " << warning << '\n';
   }
+  for (const std::string& warning : sim::DeviceWarnings(spec, study)) std::cerr << "hapnav study: " << warning << '\n';
   const int status =
       flags.no_plot ? 0
                     : DrawPlots("study", *output, StudyPlotScript(),

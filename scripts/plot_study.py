@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 PROG = "plot_study.py"
 COLUMNS = ["operator", "group", "procedure", "order", "phase", "condition", "model", "errors", "error_time_s",
            "deepest_mm", "elapsed_s", "reached_targets", "completed", "contact_ticks", "unfelt_contact_ticks",
-           "deepest_unfelt_mm"]
+           "deepest_unfelt_mm", "max_applied_force_N", "device_faults"]
 OUTPUTS = {"errors": "study_errors.png", "elapsed_s": "study_time.png"}
 
 EPILOG = f"""\
@@ -31,7 +31,8 @@ input: the per-trial CSV of `hapnav study`, a header line then one row per trial
   reached_targets non-negative integers, error_time_s, deepest_mm and elapsed_s finite and >= 0,
   completed 0|1, contact_ticks a non-negative integer, unfelt_contact_ticks (a non-negative
   integer) and deepest_unfelt_mm (finite and >= 0) for a `with` row and `none` for a `without`
-  row (no model, nothing owed). Only task rows are plotted.
+  row (no model, nothing owed), max_applied_force_N (the master device's largest applied force,
+  N) finite and >= 0, device_faults a non-negative integer. Only task rows are plotted.
 
 outputs, in OUT_DIR (created if missing), one figure per measure:
   study_errors.png  errors per trial
@@ -129,6 +130,8 @@ def read_trials(path):
         else:
             t["unfelt_contact_ticks"] = parse_int(path, line, "unfelt_contact_ticks", raw["unfelt_contact_ticks"])
             t["deepest_unfelt_mm"] = parse_float(path, line, "deepest_unfelt_mm", raw["deepest_unfelt_mm"])
+        t["max_applied_force_N"] = parse_float(path, line, "max_applied_force_N", raw["max_applied_force_N"])
+        t["device_faults"] = parse_int(path, line, "device_faults", raw["device_faults"])
         if t["phase"] == "task":
             trials.append(t)
     if not trials:

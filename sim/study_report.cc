@@ -42,6 +42,14 @@ void ComparisonJson(const ConditionComparison& c, std::ostream& out) {
       JsonString(std::string(ToString(c.wilcoxon.method))));
 }
 
+// The fields of a DeviceSummary, without braces.
+std::string DeviceJson(const DeviceSummary& d) {
+  return fmt::format("\"trials\": {}, \"max_applied_force_N\": {}, \"trials_at_force_limit\": {}, "
+                     "\"device_faults\": {}, \"trials_with_device_faults\": {}",
+                     d.trials, JsonNumber(d.max_applied_force_N), d.trials_at_force_limit, d.device_faults,
+                     d.trials_with_device_faults);
+}
+
 }  // namespace
 
 std::vector<ModelComparison> CompareConditions(const StudySpec& spec, const StudyOutput& study) {
@@ -87,6 +95,8 @@ std::vector<ModelComparison> CompareConditions(const StudySpec& spec, const Stud
       m.unfelt.unfelt_ticks += u.unfelt_ticks;
       m.unfelt.deepest_unfelt_m = std::max(m.unfelt.deepest_unfelt_m, u.deepest_unfelt_m);
     }
+    m.device = SummariseDevice(study, spec.loop.device.profile.max_force_N,
+                               [kind](const StudyTrial& t) { return t.support && *t.support == kind; });
     m.errors = Compare(errors_without, errors_with);
     m.elapsed = Compare(elapsed_without, elapsed_with);
     out.push_back(std::move(m));
@@ -96,16 +106,18 @@ std::vector<ModelComparison> CompareConditions(const StudySpec& spec, const Stud
 
 void WriteTrialsCsv(const StudyOutput& study, std::ostream& out) {
   out << "operator,group,procedure,order,phase,condition,model,errors,error_time_s,deepest_mm,elapsed_s,"
-         "reached_targets,completed,contact_ticks,unfelt_contact_ticks,deepest_unfelt_mm\n";
+         "reached_targets,completed,contact_ticks,unfelt_contact_ticks,deepest_unfelt_mm,max_applied_force_N,"
+         "device_faults\n";
   for (const StudyTrial& t : study.trials) {
     const TrialResult& r = t.result;
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.operator_index, t.group, t.procedure,
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.operator_index, t.group, t.procedure,
                        t.order, PhaseName(t.phase), t.support ? "with" : "without",
                        t.support ? std::string(haptics::ToString(*t.support)) : std::string("none"), r.errors,
                        FormatNumber(r.error_time_s), FormatNumber(r.deepest_m * 1e3), FormatNumber(r.elapsed_s),
                        r.reached_targets, r.completed ? 1 : 0, r.unfelt.contact_ticks,
                        t.support ? std::to_string(r.unfelt.unfelt_ticks) : std::string("none"),
-                       t.support ? FormatNumber(r.unfelt.deepest_unfelt_m * 1e3) : std::string("none"));
+                       t.support ? FormatNumber(r.unfelt.deepest_unfelt_m * 1e3) : std::string("none"),
+                       FormatNumber(r.max_applied_force_N), r.device_faults);
   }
 }
 
@@ -139,6 +151,24 @@ std::string UnfeltContactWarning(const ModelComparison& m) {
       m.unfelt.trials, m.unfelt.deepest_unfelt_m * 1e3);
 }
 
+std::vector<std::string> DeviceWarnings(const StudySpec& spec, const StudyOutput& study) {
+  const haptics::DeviceProfile& profile = spec.loop.device.profile;
+  const DeviceSummary d = SummariseDevice(study, profile.max_force_N, [](const StudyTrial&) { return true; });
+  std::vector<std::string> warnings;
+  if (d.device_faults > 0) {
+    warnings.push_back(fmt::format("warning: the master device faulted in {} of {} trials (trials.csv "
+                                   "device_faults): after a fault it renders no force for the rest of the trial",
+                                   d.trials_with_device_faults, d.trials));
+  }
+  if (d.trials_at_force_limit > 0) {
+    warnings.push_back(fmt::format("warning: the master device's force limit ({} N, profile {}) was reached in {} of "
+                                   "{} trials: the force the operators felt was saturated (trials.csv "
+                                   "max_applied_force_N)",
+                                   FormatNumber(profile.max_force_N), profile.name, d.trials_at_force_limit, d.trials));
+  }
+  return warnings;
+}
+
 void WriteTable2Csv(const std::vector<ModelComparison>& comparisons, std::ostream& out) {
   out << "model,measure,n,without_mean,without_sd,with_mean,with_sd,mean_difference,t,df,t_test_p,wilcoxon_p,"
          "wilcoxon_method\n";
@@ -170,6 +200,10 @@ void WriteStudySummaryJson(const StudySpec& spec, const StudyOutput& study,
                      spec.practice ? "true" : "false");
   out << fmt::format("  \"trials\": {},\n  \"simulated_s\": {},\n  \"errors_all_trials\": {},\n", study.trials.size(),
                      JsonNumber(simulated_s), errors);
+  const haptics::DeviceProfile& profile = spec.loop.device.profile;
+  out << fmt::format("  \"device\": {{\"profile\": {}, \"max_force_N\": {}, {}}},\n", JsonString(profile.name),
+                     JsonNumber(profile.max_force_N),
+                     DeviceJson(SummariseDevice(study, profile.max_force_N, [](const StudyTrial&) { return true; })));
   out << "  \"models\": [\n";
   for (std::size_t i = 0; i < comparisons.size(); ++i) {
     const ModelComparison& m = comparisons[i];
@@ -183,6 +217,7 @@ void WriteStudySummaryJson(const StudySpec& spec, const StudyOutput& study,
         "\"unfelt_contact_ticks\": {}, \"deepest_unfelt_m\": {}}}",
         m.unfelt.trials, m.unfelt.trials_with_unfelt, m.unfelt.contact_ticks, m.unfelt.unfelt_ticks,
         m.unfelt.unfelt_ticks > 0 ? JsonNumber(m.unfelt.deepest_unfelt_m) : std::string("null"));
+    out << ",\n     \"device\": {" << DeviceJson(m.device) << "}";
     out << (i + 1 < comparisons.size() ? "},\n" : "}\n");
   }
   out << "  ]\n}\n";

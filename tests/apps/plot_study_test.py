@@ -10,7 +10,7 @@ import sys
 import tempfile
 
 HEADER = ("operator,group,procedure,order,phase,condition,model,errors,error_time_s,deepest_mm,elapsed_s,"
-          "reached_targets,completed,contact_ticks,unfelt_contact_ticks,deepest_unfelt_mm")
+          "reached_targets,completed,contact_ticks,unfelt_contact_ticks,deepest_unfelt_mm,max_applied_force_N,device_faults")
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 OUTPUTS = ["study_errors.png", "study_time.png"]
 
@@ -20,12 +20,13 @@ def trial_rows(models):
     rows = []
     for op, group in [(1, "1"), (2, "2"), (3, "1")]:
         first, second = (1, 2) if group == "1" else (2, 1)
-        rows.append(f"{op},{group},{first},{first},practice,without,none,4,1.5,0.8,75.0,5,1,1500,none,none")
-        rows.append(f"{op},{group},{first + 2},{first},task,without,none,{2 + op},1.2,0.6,{60 + op}.5,5,1,1200,none,none")
+        rows.append(f"{op},{group},{first},{first},practice,without,none,4,1.5,0.8,75.0,5,1,1500,none,none,0,0")
+        rows.append(f"{op},{group},{first + 2},{first},task,without,none,{2 + op},1.2,0.6,{60 + op}.5,5,1,1200,none,none,"
+                    f"0,0")
         for m in models:
-            rows.append(f"{op},{group},{second},{second},practice,with,{m},2,0.4,0.2,70.0,5,1,400,12,0.25")
+            rows.append(f"{op},{group},{second},{second},practice,with,{m},2,0.4,0.2,70.0,5,1,400,12,0.25,1.75,0")
             rows.append(f"{op},{group},{second + 2},{second},task,with,{m},{op - 1},0.3,0.1,{65 + op}.25,5,{op % 2},"
-                        f"300,0,0")
+                        f"300,0,0,3.3,{op % 2}")
     return rows
 
 
@@ -125,6 +126,8 @@ def malformed_cases():
             (3, good()[2].replace(",1200,none,", ",1200,0,"), "unfelt_contact_ticks"),  # without + a count
             (5, good()[4].replace(",300,0,", ",300,none,"), "unfelt_contact_ticks"),    # with + none
             (4, good()[3].replace(",12,0.25", ",12,nan"), "deepest_unfelt_mm"),
+            (4, good()[3].replace(",1.75,0", ",-1.75,0"), "max_applied_force_N"),
+            (5, good()[4].replace(",3.3,1", ",3.3,x"), "device_faults"),
     ]:
         lines = good()
         check(lines[line - 1] != broken, f"case {word} at line {line} did not change the line")

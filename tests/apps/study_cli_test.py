@@ -15,7 +15,7 @@ BUNDLED = "cpa_tumour_study.yaml"
 SHORT = ["--operators", "2", "--no-practice", "--models", "max_normal", "--no-plot"]
 TRIAL_COLUMNS = ["operator", "group", "procedure", "order", "phase", "condition", "model", "errors",
                  "error_time_s", "deepest_mm", "elapsed_s", "reached_targets", "completed", "contact_ticks",
-                 "unfelt_contact_ticks", "deepest_unfelt_mm"]
+                 "unfelt_contact_ticks", "deepest_unfelt_mm", "max_applied_force_N", "device_faults"]
 
 
 def run(hapnav, *args, cwd=None):

@@ -11,3 +11,16 @@ foreach(case ${hostile_cases})
                    ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(reliability.hostile.${case} PROPERTIES LABELS reliability TIMEOUT 900)
 endforeach()
+
+# Nothing lost (issue 13): signals during the run, the writing and the plot leave the previous
+# output whole; a failed plot or --no-plot leaves no old plot beside new tables; a label with a comma
+# and a line break in ticks.csv; the device's largest force and faults in a study's tables.
+set(nothing_lost_cases
+    sigint_during_run sigint_while_writing signal_during_plot failed_plot no_plot_leaves_no_old_plot
+    label_with_comma_and_newline device_limit_hit)
+foreach(case ${nothing_lost_cases})
+  add_test(NAME reliability.nothing_lost.${case}
+           COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nothing_lost_test.py $<TARGET_FILE:hapnav>
+                   ${PROJECT_SOURCE_DIR} ${case})
+  set_tests_properties(reliability.nothing_lost.${case} PROPERTIES LABELS reliability TIMEOUT 900)
+endforeach()
