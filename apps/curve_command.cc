@@ -221,7 +221,7 @@ void AddCurveCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--speed", flags->speed, "tool speed along the path (m/s)")->capture_default_str();
   cmd->add_option("--rate", flags->rate, "sample rate (Hz)")->capture_default_str();
   cmd->add_option("--out", flags->out, "output directory (created if missing)")->capture_default_str();
-  cmd->add_flag("--no-plot", flags->no_plot, "write the CSV files only");
+  cmd->add_flag("--no-plot", flags->no_plot, "write the CSV files only (an earlier forces.png is removed)");
   cmd->callback([flags, exit_code, satellites] {
     flags->satellites_given = satellites->count() > 0;
     *exit_code = RunCurveCommand(*flags);

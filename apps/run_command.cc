@@ -122,7 +122,7 @@ void AddCommand(CLI::App& app, int* exit_code, bool compare) {
   cmd->add_option("--out", flags->out,
                   compare ? "output directory (default: the scenario's output.dir/compare)"
                           : "output directory (default: the scenario's output.dir)");
-  cmd->add_flag("--no-plot", flags->no_plot, "write the tables only, no forces.png");
+  cmd->add_flag("--no-plot", flags->no_plot, "write the tables only, no forces.png (an earlier one is removed)");
   cmd->callback([flags, exit_code, compare] { *exit_code = RunCommand(*flags, compare); });
 }
 

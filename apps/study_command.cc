@@ -123,7 +123,7 @@ void AddStudyCommand(CLI::App& app, int* exit_code) {
       ->delimiter(',');
   cmd->add_option("--threads", flags->threads, "worker threads (default 0: every core)");
   cmd->add_flag("--no-practice", flags->no_practice, "skip the practice trials (Table 1, Proc. 1-2)");
-  cmd->add_flag("--no-plot", flags->no_plot, "write the tables only, no plots");
+  cmd->add_flag("--no-plot", flags->no_plot, "write the tables only, no plots (earlier ones are removed)");
   cmd->callback([flags, exit_code] { *exit_code = StudyCommand(*flags); });
 }
 
