@@ -1,8 +1,10 @@
 #include "apps/plot_runner.h"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdlib>
@@ -52,7 +54,13 @@ int RunPythonScript(const std::string& script, const std::vector<std::string>& a
     posix_spawnattr_init(&attr);
     posix_spawnattr_setsigmask(&attr, &blocked.previous());  // the child starts with hapnav's usual mask
     posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
-    const int spawned = posix_spawnp(&pid, python.c_str(), nullptr, &attr, argv.data(), environ);
+    // The script's stdout says where it drew in the staging directory; hapnav says where the
+    // files went once they are in place. Its stderr (why it failed) goes through.
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    const int spawned = posix_spawnp(&pid, python.c_str(), &files, &attr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&files);
     posix_spawnattr_destroy(&attr);
     if (spawned != 0) return 127;
     sim::staging_signals::SetChild(pid);

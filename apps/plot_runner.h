@@ -12,7 +12,8 @@ std::string PythonPath();
 /// Runs `python3 SCRIPT ARGS...`; python3 is the one found at configure time unless the
 /// environment variable HAPNAV_PYTHON names another. Returns the exit status (127 when it could
 /// not be started, 128 + N when signal N ended it). While it runs, the child is the one that
-/// sim/staging_signals.h kills on SIGINT or SIGTERM.
+/// sim/staging_signals.h kills on SIGINT or SIGTERM. The script's stdout is discarded (it names
+/// staging paths), its stderr is hapnav's.
 int RunPythonScript(const std::string& script, const std::vector<std::string>& args);
 
 /// Path of scripts/plot_forces.py in the source tree (HAPNAV_PLOT_SCRIPT overrides it).

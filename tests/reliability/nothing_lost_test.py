@@ -179,7 +179,18 @@ def signal_during_plot(hapnav, world):
         check(code == -sig, "run: exit %s after signal %d during the plot: %s" % (code, sig, err[-2000:]))
         check(not os.path.exists("/proc/%d" % plot), "the plot process %d outlived hapnav" % plot)
         check_whole(out, files, "signal %d during the plot" % sig)
-    print("ok: SIGINT and SIGTERM during the plot kill it and leave the previous output whole")
+    # The study's plot draws two figures into the staging directory.
+    out = os.path.join(world.tmp, "out_study")
+    files = previous_output(out, ["trials.csv", "table2.csv", "summary.json", "study_errors.png", "study_time.png"])
+    proc = start(hapnav, ["study", world.study(scenario), "--out", out, "--no-practice", "--models", "max_normal",
+                          "--threads", "1"])
+    wait_for(proc, lambda: children(proc.pid), "the study's plot process")
+    time.sleep(0.3)
+    proc.send_signal(signal.SIGINT)
+    code, _, err = finish(proc, "study")
+    check(code == -signal.SIGINT, "study: exit %s after SIGINT during the plot: %s" % (code, err[-2000:]))
+    check_whole(out, files, "SIGINT during the study's plot")
+    print("ok: SIGINT and SIGTERM during the plot (run, study) kill it and leave the previous output whole")
 
 
 def expect_plot_failure(hapnav, world, out, env, why):
