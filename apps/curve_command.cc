@@ -172,7 +172,8 @@ void PrintSummary(const sim::CurveConfig& c, const sim::CurveResult& r, std::ost
 
 int RunCurveCommand(const CurveFlags& flags) {
   const sim::CurveConfig config = ToConfig(flags);
-  const std::unique_ptr<sim::StagedOutput> output = OpenOutputDir(flags.out);
+  const std::unique_ptr<sim::StagedOutput> output =
+      OpenOutputDir(flags.out, {"forces.csv", "metrics.csv", "forces.png"});
   sim::CurveResult result;
   try {
     result = sim::RunCurve(config);
@@ -181,12 +182,14 @@ int RunCurveCommand(const CurveFlags& flags) {
   }
   sim::WriteForcesCsv(result, output->Open("forces.csv"));
   sim::WriteMetricsCsv(result, output->Open("metrics.csv"));
-  output->Commit();
+  output->Close("metrics.csv");
   PrintSummary(config, result, std::cout);
-  const std::string forces = output->FinalPath("forces.csv").string();
-  std::cout << "wrote " << forces << "\nwrote " << output->FinalPath("metrics.csv").string() << '\n';
-  if (flags.no_plot) return 0;
-  return PlotForces("curve", forces, output->FinalPath("forces.png").string());
+  const int status = flags.no_plot ? 0 : PlotForces("curve", *output, "forces.csv");
+  output->Commit();
+  std::vector<std::string> written = {"forces.csv", "metrics.csv"};
+  if (!flags.no_plot && status == 0) written.push_back("forces.png");
+  PrintWritten(*output, written);
+  return status;
 }
 
 }  // namespace
@@ -234,7 +237,7 @@ void AddCurveCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--speed", flags->speed, "tool speed along the path (m/s)")->capture_default_str();
   cmd->add_option("--rate", flags->rate, "sample rate (Hz)")->capture_default_str();
   cmd->add_option("--out", flags->out, "output directory (created if missing)")->capture_default_str();
-  cmd->add_flag("--no-plot", flags->no_plot, "write the CSV files only");
+  cmd->add_flag("--no-plot", flags->no_plot, "write the CSV files only (an earlier forces.png is removed)");
   cmd->callback([flags, exit_code, satellites] {
     flags->satellites_given = satellites->count() > 0;
     *exit_code = RunCurveCommand(*flags);
