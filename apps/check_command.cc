@@ -14,13 +14,23 @@ void AddCheckCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "check", "Validate a scenario file: every key, type, unit and range, and every file it refers to (robot URDF, "
                "anatomy meshes, label volume, label table) is loaded. Prints what it found; exits 2 on the first "
-               "problem, naming the file, line and key. Keys: docs/scenarios.md.");
+               "problem, naming the file, line and key. Also prints what placing a trajectory needs: the robot's "
+               "degrees of freedom, links and tool home pose, and the world bounds (mm) of every mesh, the volume "
+               "and each label. Keys: docs/scenarios.md.");
   cmd->add_option("SCENARIO", *file, "scenario YAML file")->required();
-  cmd->callback([file, exit_code] {
+  auto json = std::make_shared<bool>(false);
+  cmd->add_flag("--json", *json,
+                "print the same report as one JSON object (fixed key order; keys: docs/scenarios.md, \"check\")");
+  cmd->callback([file, json, exit_code] {
     try {
       const sim::Scenario scenario = sim::LoadScenario(*file);
-      for (const std::string& line : sim::CheckScenario(scenario).lines) std::cout << line << '\n';
-      std::cout << *file << ": ok\n";
+      const sim::ScenarioReport report = sim::CheckScenario(scenario);
+      if (*json) {
+        std::cout << sim::ScenarioReportJson(scenario, report);
+      } else {
+        for (const std::string& line : report.lines) std::cout << line << '\n';
+        std::cout << *file << ": ok\n";
+      }
       *exit_code = 0;
     } catch (const sim::ConfigError& e) {
       throw UsageError(e.what());

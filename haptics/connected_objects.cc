@@ -23,15 +23,13 @@ std::size_t FindRoot(std::vector<int>& forest, std::size_t v) {
   }
 }
 
-}  // namespace
-
-ObjectMap FindObjects(const LabelVolume& volume, Connectivity connectivity) {
-  const Index3 dims = volume.dims();
-  const std::vector<Label>& labels = volume.labels();
-  if (labels.size() > static_cast<std::size_t>(INT_MAX)) {
-    throw std::invalid_argument("FindObjects: " + std::to_string(labels.size()) +
-                                " voxels, more than INT_MAX (object ids are int)");
-  }
+// The components of one layer's labels: appended to `objects` (ids continue from its size),
+// `forest` receives the object id per voxel.
+void FindLayerObjects(const Index3& dims, const std::vector<Label>& labels, int layer, Connectivity connectivity,
+                      std::vector<VolumeObject>& objects, std::vector<int>& forest) {
+  const auto contains = [&](const Index3& p) {
+    return (p.array() >= 0).all() && (p.array() < dims.array()).all();
+  };
   const auto nx = static_cast<std::ptrdiff_t>(dims.x());
   const auto nxy = nx * static_cast<std::ptrdiff_t>(dims.y());
 
@@ -52,8 +50,6 @@ ObjectMap FindObjects(const LabelVolume& volume, Connectivity connectivity) {
   }
 
   // Pass 1: union each voxel with its earlier same-label neighbours; the smaller root wins.
-  ObjectMap map;
-  std::vector<int>& forest = map.object_of_voxel;
   forest.assign(labels.size(), 0);
   std::size_t v = 0;
   for (int k = 0; k < dims.z(); ++k) {
@@ -65,7 +61,7 @@ ObjectMap FindObjects(const LabelVolume& volume, Connectivity connectivity) {
         std::size_t rv = v;  // current root of v's tree
         const bool interior = i > 0 && j > 0 && k > 0 && i + 1 < dims.x() && j + 1 < dims.y();
         for (int o = 0; o < offset_count; ++o) {
-          if (!interior && !volume.Contains(Index3(i, j, k) + offsets[o])) continue;
+          if (!interior && !contains(Index3(i, j, k) + offsets[o])) continue;
           const auto w = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(v) + linear_offsets[o]);
           if (labels[w] != label) continue;
           const std::size_t rw = FindRoot(forest, w);
@@ -91,23 +87,58 @@ ObjectMap FindObjects(const LabelVolume& volume, Connectivity connectivity) {
         const Index3 p(i, j, k);
         int id;
         if (parent == v) {
-          id = static_cast<int>(map.objects.size()) + 1;
+          if (objects.size() >= static_cast<std::size_t>(INT_MAX)) {
+            throw std::invalid_argument("FindObjects: more than INT_MAX objects (object ids are int)");
+          }
+          id = static_cast<int>(objects.size()) + 1;
           VolumeObject object;
           object.id = id;
           object.label = labels[v];
           object.min_index = p;
           object.max_index = p;
-          map.objects.push_back(object);
+          object.layer = layer;
+          objects.push_back(object);
         } else {
           id = forest[parent];
         }
         forest[v] = id;
-        VolumeObject& object = map.objects[static_cast<std::size_t>(id - 1)];
+        VolumeObject& object = objects[static_cast<std::size_t>(id - 1)];
         ++object.voxel_count;
         object.min_index = object.min_index.cwiseMin(p);
         object.max_index = object.max_index.cwiseMax(p);
       }
     }
+  }
+}
+
+void CheckVoxelCount(std::size_t count) {
+  if (count > static_cast<std::size_t>(INT_MAX)) {
+    throw std::invalid_argument("FindObjects: " + std::to_string(count) + " voxels, more than INT_MAX (object ids are int)");
+  }
+}
+
+}  // namespace
+
+ObjectMap FindObjects(const LabelVolume& volume, Connectivity connectivity) {
+  return FindObjects(volume, {}, connectivity);
+}
+
+ObjectMap FindObjects(const LabelVolume& volume, const std::vector<std::vector<Label>>& upper_layers,
+                      Connectivity connectivity) {
+  CheckVoxelCount(volume.voxel_count());
+  for (std::size_t l = 0; l < upper_layers.size(); ++l) {
+    if (upper_layers[l].size() != volume.voxel_count()) {
+      throw std::invalid_argument("FindObjects: layer " + std::to_string(l + 1) + " has " +
+                                  std::to_string(upper_layers[l].size()) + " voxels, the volume " +
+                                  std::to_string(volume.voxel_count()));
+    }
+  }
+  ObjectMap map;
+  FindLayerObjects(volume.dims(), volume.labels(), 0, connectivity, map.objects, map.object_of_voxel);
+  map.upper_layers.resize(upper_layers.size());
+  for (std::size_t l = 0; l < upper_layers.size(); ++l) {
+    FindLayerObjects(volume.dims(), upper_layers[l], static_cast<int>(l + 1), connectivity, map.objects,
+                     map.upper_layers[l]);
   }
   return map;
 }

@@ -151,12 +151,14 @@ TriangleMesh ExtractObjectSurface(const LabelVolume& volume, const ObjectMap& ob
     throw std::invalid_argument("ExtractObjectSurface: object id " + std::to_string(object_id) + " not in [1, " +
                                 std::to_string(objects.objects.size()) + "]");
   }
-  if (objects.object_of_voxel.size() != volume.voxel_count()) {
-    throw std::invalid_argument("ExtractObjectSurface: object map has " + std::to_string(objects.object_of_voxel.size()) +
-                                " voxels, the volume " + std::to_string(volume.voxel_count()));
+  const int layer = objects.object(object_id).layer;
+  if (layer < 0 || layer >= objects.layer_count() || objects.layer_objects(layer).size() != volume.voxel_count()) {
+    throw std::invalid_argument("ExtractObjectSurface: object map's layer " + std::to_string(layer) +
+                                " does not cover the volume's " + std::to_string(volume.voxel_count()) + " voxels");
   }
+  const std::vector<int>& ids = objects.layer_objects(layer);
   std::vector<std::uint8_t> mask(volume.voxel_count());
-  for (std::size_t v = 0; v < mask.size(); ++v) mask[v] = objects.object_of_voxel[v] == object_id ? 1 : 0;
+  for (std::size_t v = 0; v < mask.size(); ++v) mask[v] = ids[v] == object_id ? 1 : 0;
   return ExtractSurface(volume, mask);
 }
 

@@ -29,9 +29,9 @@ namespace hapnav::haptics {
 /// Throws std::invalid_argument when inside_mask.size() != volume.voxel_count().
 TriangleMesh ExtractSurface(const LabelVolume& volume, const std::vector<std::uint8_t>& inside_mask);
 
-/// ExtractSurface of the voxels of one object of `objects` (FindObjects(volume)).
-/// Throws std::invalid_argument when `object_id` is not in [1, objects.objects.size()] or
-/// objects.object_of_voxel does not match the volume's voxel count.
+/// ExtractSurface of the voxels of one object of `objects` (FindObjects(volume), in the object's
+/// layer). Throws std::invalid_argument when `object_id` is not in [1, objects.objects.size()] or
+/// the object's layer does not match the volume's voxel count.
 TriangleMesh ExtractObjectSurface(const LabelVolume& volume, const ObjectMap& objects, int object_id);
 
 }  // namespace hapnav::haptics

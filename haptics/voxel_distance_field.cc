@@ -244,13 +244,14 @@ VoxelDistanceField VoxelDistanceField::FromObject(const LabelVolume& volume, con
         << " objects, ids 1.." << objects.objects.size() << ")";
     Fail(kFunction, msg.str());
   }
-  if (objects.object_of_voxel.size() != volume.voxel_count()) {
+  const VolumeObject& object = objects.object(object_id);
+  if (object.layer < 0 || object.layer >= objects.layer_count() ||
+      objects.layer_objects(object.layer).size() != volume.voxel_count()) {
     std::ostringstream msg;
-    msg << "the object map has " << objects.object_of_voxel.size() << " voxels, the volume "
-        << volume.voxel_count();
+    msg << "the object map's layer " << object.layer << " of " << objects.layer_count()
+        << " does not cover the volume's " << volume.voxel_count() << " voxels";
     Fail(kFunction, msg.str());
   }
-  const VolumeObject& object = objects.object(object_id);
   if (!volume.Contains(object.min_index) || !volume.Contains(object.max_index) ||
       (object.min_index.array() > object.max_index.array()).any()) {
     std::ostringstream msg;
@@ -258,7 +259,7 @@ VoxelDistanceField VoxelDistanceField::FromObject(const LabelVolume& volume, con
         << object.max_index.transpose() << "] outside the volume " << volume.dims().transpose();
     Fail(kFunction, msg.str());
   }
-  const std::vector<int>& ids = objects.object_of_voxel;
+  const std::vector<int>& ids = objects.layer_objects(object.layer);
   return Build(
       kFunction, volume, object.min_index, object.max_index, [&](std::size_t v) { return ids[v] == object_id; },
       options);

@@ -78,7 +78,8 @@ class VoxelDistanceField final : public DistanceField {
  public:
   static constexpr std::size_t kBytesPerSample = 4 * sizeof(float);
 
-  /// The field of object `object_id` (1-based, see ObjectMap) of `volume`.
+  /// The field of object `object_id` (1-based, see ObjectMap) of `volume`: the voxels of its
+  /// layer that carry its id.
   /// Throws std::invalid_argument when the id does not exist, the map does not match the
   /// volume, the object has no voxel, the options are invalid or the lattice is sheared.
   static VoxelDistanceField FromObject(const LabelVolume& volume, const ObjectMap& objects, int object_id,

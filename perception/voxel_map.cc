@@ -50,9 +50,12 @@ VoxelMap BuildVoxelMap(const RegionMap& regions, const cv::Mat& depth_m, const P
                                 std::to_string(camera.intrinsics.height) + " differs from the labels' " +
                                 SizeText(labels));
   }
-  if (objects.object_of_voxel.size() != volume.voxel_count()) {
-    throw std::invalid_argument("BuildVoxelMap: object map has " + std::to_string(objects.object_of_voxel.size()) +
-                                " voxels, the volume " + std::to_string(volume.voxel_count()));
+  for (int l = 0; l < objects.layer_count(); ++l) {
+    if (objects.layer_objects(l).size() != volume.voxel_count()) {
+      throw std::invalid_argument("BuildVoxelMap: object map layer " + std::to_string(l) + " has " +
+                                  std::to_string(objects.layer_objects(l).size()) + " voxels, the volume " +
+                                  std::to_string(volume.voxel_count()));
+    }
   }
   const int object_count = static_cast<int>(objects.objects.size());
   const int region_count = regions.region_count();
@@ -77,14 +80,13 @@ VoxelMap BuildVoxelMap(const RegionMap& regions, const cv::Mat& depth_m, const P
   // |Δi_a| = |row a of A · Δp| ≤ |row a of A| · radius.
   Index3 reach;
   for (int a = 0; a < 3; ++a) reach[a] = static_cast<int>(std::ceil(A.row(a).norm() * radius_m));
-  const std::vector<int>& object_of_voxel = objects.object_of_voxel;
   const auto linear = [&](int i, int j, int k) {
     return static_cast<std::size_t>(i) +
            static_cast<std::size_t>(dims.x()) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims.y()) *
                                                                                  static_cast<std::size_t>(k));
   };
   const auto object_at = [&](std::size_t index) {
-    const int id = object_of_voxel[index];
+    const int id = objects.FirstObjectAt(index);  // overlapping segments: the lowest layer's
     if (id < 0 || id > object_count) {
       throw std::invalid_argument("BuildVoxelMap: object map holds id " + std::to_string(id) + " outside [0, " +
                                   std::to_string(object_count) + "]");

@@ -66,8 +66,9 @@ struct VoxelMap {
 
 /// Builds the map. `depth_m` CV_32FC1 z_C metres (0, NaN or inf = no surface) of the labels' size;
 /// `camera` the view's camera (its intrinsics' size must equal the image size); `volume` placed in
-/// the world by its X_WV; `objects` = haptics::FindObjects(volume) (object_of_voxel of
-/// volume.voxel_count() entries). Cost: one back-projection per pixel plus, for pixels whose voxel
+/// the world by its X_WV; `objects` = haptics::FindObjects(volume) (every layer of
+/// volume.voxel_count() entries; where segments overlap, a voxel stands for the object of its
+/// lowest layer, ObjectMap::FirstObjectAt). Cost: one back-projection per pixel plus, for pixels whose voxel
 /// is unlabelled, a scan of the voxels within the search radius.
 /// Throws std::invalid_argument (naming "BuildVoxelMap" and the value) for wrong image types or
 /// sizes, a camera size that differs, an object map that does not fit the volume, an object id

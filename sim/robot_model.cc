@@ -6,8 +6,10 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <urdf_parser/urdf_parser.h>
 
@@ -119,7 +121,18 @@ RobotGeometry ToGeometry(const Context& cx, const urdf::Geometry& g, const urdf:
   return out;
 }
 
-void ReadInertial(const Context& cx, const urdf::Link& l, bool is_root, RobotLink& out) {
+// Prints each warning once per process (a study loads its robot once per trial).
+void PrintOnce(const std::vector<std::string>& warnings) {
+  static std::mutex mutex;
+  static std::set<std::string> printed;
+  const std::lock_guard lock(mutex);
+  for (const std::string& w : warnings) {
+    if (printed.insert(w).second) std::cerr << "hapnav: warning: " << w << '\n';
+  }
+}
+
+void ReadInertial(const Context& cx, const urdf::Link& l, bool is_root, RobotLink& out,
+                  std::vector<std::string>& warnings) {
   if (!l.inertial) return;
   const auto& in = *l.inertial;
   const Pose X_LI = ToPose(in.origin);
@@ -136,8 +149,20 @@ void ReadInertial(const Context& cx, const urdf::Link& l, bool is_root, RobotLin
   const Vec3 d = Eigen::SelfAdjointEigenSolver<Mat3>(I).eigenvalues();  // ascending
   const double tol = 1e-9 * std::max(1e-300, d.cwiseAbs().sum());
   if (d(0) < -tol) cx.Fail(fmt::format("{}: inertia is not positive semi-definite (eigenvalue {})", where, d(0)));
-  if (d(0) + d(1) < d(2) - tol)
-    cx.Fail(fmt::format("{}: principal moments {} {} {} violate the triangle inequality", where, d(0), d(1), d(2)));
+  // Triangle inequality d0 + d1 ≥ d2 (ascending), within kInertiaTriangleTolerance · d2 for the
+  // rounding of the file's digits; a shortfall beyond the eigen solver's 1e-9 is warned about.
+  const double shortfall = d(2) - (d(0) + d(1));
+  if (shortfall > kInertiaTriangleTolerance * d(2)) {
+    cx.Fail(fmt::format("{}: principal moments {} {} {} kg·m² violate the triangle inequality: the two smaller "
+                        "fall short of the largest by {:.3g} of it (accepted up to {:g}, rounding)",
+                        where, d(0), d(1), d(2), shortfall / d(2), kInertiaTriangleTolerance));
+  }
+  if (shortfall > tol) {
+    warnings.push_back(fmt::format("{}: {}: principal moments {} {} {} kg·m² miss the triangle inequality by {:.3g} "
+                                   "of the largest (accepted up to {:g}: rounding in the file)",
+                                   cx.urdf.string(), where, d(0), d(1), d(2), shortfall / d(2),
+                                   kInertiaTriangleTolerance));
+  }
 }
 
 RobotJoint ToJoint(const Context& cx, const urdf::Joint& j) {
@@ -187,6 +212,7 @@ RobotJoint ToJoint(const Context& cx, const urdf::Joint& j) {
 // urdfdom's order, each joint just before its child link (so joints[j].child_link == j + 1).
 // An explicit stack, not recursion: a URDF's chain may be as deep as its author likes.
 void AddTree(const Context& cx, const urdf::Link& root, RobotModel& model) {
+  std::vector<std::string>& warnings = model.warnings;
   struct Pending {
     const urdf::Link* link;
     const urdf::Joint* joint;  // the joint to it from its parent; null for the root
@@ -209,7 +235,7 @@ void AddTree(const Context& cx, const urdf::Link& root, RobotModel& model) {
     RobotLink& link = model.links.emplace_back();
     link.name = l.name;
     link.parent_joint = parent_joint;
-    ReadInertial(cx, l, parent_joint < 0, link);
+    ReadInertial(cx, l, parent_joint < 0, link, warnings);
     for (const auto& c : l.collision_array)
       if (c && c->geometry)
         link.collisions.push_back(ToGeometry(cx, *c->geometry, c->origin, fmt::format("link '{}' <collision>", l.name)));
@@ -309,6 +335,7 @@ RobotModel LoadRobotModel(const fs::path& urdf, const std::vector<fs::path>& pac
   model.name = parsed->getName();
   AddTree(cx, *parsed->getRoot(), model);
   ResolveMimics(cx, model);
+  PrintOnce(model.warnings);
   return model;
 }
 

@@ -76,9 +76,20 @@ struct RobotModel {
   std::vector<RobotLink> links;
   std::vector<RobotJoint> joints;
   int root_link = 0;
+  /// What the loader accepted but the user should know, one line each without "warning: "
+  /// (a link whose moments miss the triangle inequality within kInertiaTriangleTolerance).
+  std::vector<std::string> warnings;
   int FindLink(const std::string& link_name) const;    ///< −1 if absent
   int FindJoint(const std::string& joint_name) const;  ///< −1 if absent
 };
+
+/// How far, relative to the largest principal moment d2, the two smaller may fall short of it
+/// (d0 + d1 ≥ d2 − tol · d2). URDF files print inertias to a few significant digits: rounding each
+/// of d0, d1, d2 to 4 digits moves it by up to 5e-4 of itself, so for a rod or a plate (d0 + d1
+/// = d2 exactly) the sum can miss by up to 5e-4 · (d0 + d1 + d2) = 1e-3 · d2. A body that really
+/// broke the inequality by that much would be 0.1 % "thinner than possible": harmless to the
+/// dynamics. A 10 % miss is a wrong tensor, not rounding.
+inline constexpr double kInertiaTriangleTolerance = 1e-3;
 
 /// Loads `urdf`. Mesh filenames resolve as: relative → against the URDF's folder; absolute or
 /// `file://` → as given; `package://NAME/rest` → `<entry>/NAME/rest` for the first entry of
@@ -89,8 +100,11 @@ struct RobotModel {
 /// (urdfdom's message is included); joints are fixed, revolute, continuous or prismatic (floating
 /// and planar are refused); movable joints have a non-zero axis and lower ≤ upper; every mesh
 /// exists; non-root links have finite mass ≥ 0, zero inertia when the mass is zero, and a
-/// symmetric positive semi-definite inertia satisfying the triangle inequality (the root's
-/// inertial is not checked: a fixed base's inertia never enters, and arms such as the KUKA iiwa
+/// symmetric positive semi-definite inertia satisfying the triangle inequality within
+/// kInertiaTriangleTolerance of the largest principal moment (a link within it but beyond the
+/// eigen solver's 1e-9 is accepted with a warning in RobotModel::warnings, printed once per
+/// process on stderr as "hapnav: warning: …"; beyond it the message names the link and its three
+/// moments; the root's inertial is not checked: a fixed base's inertia never enters, and arms such as the KUKA iiwa
 /// file give the base zero mass); a mimic names an existing movable joint and mimic chains have
 /// no cycle; a mimic joint is movable. The link tree is walked with an explicit stack: any depth
 /// loads (tests/sim/robot_model_test.cc loads a 30 000-link chain).

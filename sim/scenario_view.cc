@@ -94,7 +94,7 @@ std::vector<RegionObjectColumns> RegionObjects(const ScenarioView& view) {
 SceneVolume LoadSceneVolume(const Scenario& s) {
   LoadedVolume loaded = LoadScenarioVolume(s);  // X_WV and the label table applied
   SceneVolume v{std::move(loaded.volume), std::move(loaded.labels), {}, {}};
-  v.objects = haptics::FindObjects(v.volume);
+  v.objects = haptics::FindObjects(v.volume, loaded.upper_layers);
   std::map<haptics::Label, int> per_label;
   for (const haptics::VolumeObject& o : v.objects.objects) ++per_label[o.label];
   for (const haptics::VolumeObject& o : v.objects.objects) {

@@ -53,7 +53,7 @@ struct SceneTissue {
 struct SceneVolume {
   haptics::LabelVolume volume;      ///< X_WV = world.anatomy.volume.registration
   haptics::LabelTable labels;       ///< the file's, or world.anatomy.volume.label_table
-  haptics::ObjectMap objects;       ///< haptics::FindObjects(volume)
+  haptics::ObjectMap objects;       ///< haptics::FindObjects over every layer of the file
   std::vector<std::string> object_names;  ///< per object id − 1: "label", or "label#id" when a label has several
 };
 

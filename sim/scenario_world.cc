@@ -70,7 +70,7 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
   }
   if (s.volume.file.empty()) return;
   w.volume = std::make_unique<LoadedVolume>(LoadScenarioVolume(s));
-  w.objects = haptics::FindObjects(w.volume->volume);
+  w.objects = haptics::FindObjects(w.volume->volume, w.volume->upper_layers);
   if (!s.meshes.empty()) return;
   std::map<haptics::Label, int> per_label;
   for (const haptics::VolumeObject& o : w.objects.objects) ++per_label[o.label];

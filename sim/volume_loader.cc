@@ -182,58 +182,148 @@ LoadedVolume LoadNifti2(const std::filesystem::path& path) {
     Fail(path, std::string("invalid geometry: ") + e.what());
   }
   ConvertBuffer(component, file.voxels, volume->mutable_labels(), path);
-  return LoadedVolume{std::move(*volume), {}, "nifti", itk::ImageIOBase::GetComponentTypeAsString(component)};
+  return LoadedVolume{std::move(*volume), {}, "nifti", itk::ImageIOBase::GetComponentTypeAsString(component), {}};
 }
 
-// 3D Slicer segment metadata (SegmentN_Name/_Color/_LabelValue/_Layer) → label table.
-haptics::LabelTable SegmentTable(const itk::MetaDataDictionary& dict, const std::filesystem::path& path) {
+// One 3D Slicer segment as its header keys give it (SegmentN_Name/_Color/_LabelValue/_Layer).
+struct Segment {
+  int index = 0;     // N of SegmentN_
+  int layer = 0;     // SegmentN_Layer (0 when the key is absent)
+  bool layer_given = false;
+  Label value = 0;   // SegmentN_LabelValue: its voxels' value in its layer
+  haptics::LabelInfo info;  // id not yet assigned
+};
+
+std::vector<Segment> ReadSegments(const itk::MetaDataDictionary& dict, const std::filesystem::path& path) {
   // Keys "Segment<digits>_...".
-  std::set<int> segments;
+  std::set<int> indices;
   for (const std::string& key : dict.GetKeys()) {
     if (key.rfind("Segment", 0) != 0) continue;
     std::size_t end = 7;
     while (end < key.size() && std::isdigit(static_cast<unsigned char>(key[end]))) ++end;
-    if (end > 7 && end < key.size() && key[end] == '_' && end - 7 < 9) segments.insert(std::stoi(key.substr(7, end - 7)));
+    if (end > 7 && end < key.size() && key[end] == '_' && end - 7 < 9) indices.insert(std::stoi(key.substr(7, end - 7)));
   }
-  haptics::LabelTable table;
-  std::set<std::string> layers;
-  for (const int s : segments) {
-    const std::string prefix = "Segment" + std::to_string(s) + "_";
-    const std::string name = DictString(dict, prefix + "Name");
-    const std::string value_text = DictString(dict, prefix + "LabelValue");
-    const std::string layer = DictString(dict, prefix + "Layer");
-    layers.insert(layer.empty() ? "0" : layer);
-    if (value_text.empty()) Fail(path, "segment " + std::to_string(s) + " has no " + prefix + "LabelValue");
-    haptics::LabelInfo info;
+  const auto parse_int = [&](const std::string& key, const std::string& text, long long lo, long long hi,
+                             const char* what) {
     std::size_t used = 0;
     try {
-      const long long value = std::stoll(value_text, &used);
-      if (used != value_text.size() || value < 1 || value > std::numeric_limits<Label>::max()) throw std::out_of_range("");
-      info.id = static_cast<Label>(value);
+      const long long value = std::stoll(text, &used);
+      if (used != text.size() || value < lo || value > hi) throw std::out_of_range("");
+      return value;
     } catch (const std::exception&) {
-      Fail(path, prefix + "LabelValue '" + value_text + "' is not a positive int32 label");
+      Fail(path, key + " '" + text + "' is not " + what);
     }
-    info.name = name.empty() ? "segment_" + std::to_string(s) : name;
+  };
+  std::vector<Segment> segments;
+  for (const int s : indices) {
+    const std::string prefix = "Segment" + std::to_string(s) + "_";
+    Segment segment;
+    segment.index = s;
+    const std::string value_text = DictString(dict, prefix + "LabelValue");
+    if (value_text.empty()) Fail(path, "segment " + std::to_string(s) + " has no " + prefix + "LabelValue");
+    segment.value = static_cast<Label>(parse_int(prefix + "LabelValue", value_text, 1,
+                                                 std::numeric_limits<Label>::max(), "a positive int32 label"));
+    const std::string layer_text = DictString(dict, prefix + "Layer");
+    if (!layer_text.empty()) {
+      segment.layer = static_cast<int>(parse_int(prefix + "Layer", layer_text, 0, 1 << 20, "a layer index ≥ 0"));
+      segment.layer_given = true;
+    }
+    const std::string name = DictString(dict, prefix + "Name");
+    segment.info.name = name.empty() ? "segment_" + std::to_string(s) : name;
     const std::string colour = DictString(dict, prefix + "Color");
     if (!colour.empty()) {
       std::istringstream in(colour);
-      for (auto& c : info.rgb) {
+      for (auto& c : segment.info.rgb) {
         double f = -1.0;
         if (!(in >> f) || !(f >= 0.0 && f <= 1.0)) Fail(path, prefix + "Color '" + colour + "' is not three floats in 0..1");
         c = static_cast<std::uint8_t>(std::lround(f * 255.0));
       }
     }
+    segments.push_back(std::move(segment));
+  }
+  return segments;
+}
+
+// The segments of a file of `layer_count` layers → the label table, and per layer the map from a
+// voxel value to its label id. One layer: a segment's id is its LabelValue. Several: segments are
+// taken by layer, then by N; each keeps its LabelValue unless an earlier one has it, and then
+// takes the next id above the file's largest LabelValue (docs/scenarios.md, "Label volumes").
+haptics::LabelTable SegmentTable(std::vector<Segment> segments, int layer_count,
+                                 std::vector<std::map<Label, Label>>* id_of_value, const std::filesystem::path& path) {
+  std::stable_sort(segments.begin(), segments.end(), [](const Segment& a, const Segment& b) { return a.layer < b.layer; });
+  id_of_value->assign(static_cast<std::size_t>(layer_count), {});
+  Label largest = 0;
+  for (const Segment& s : segments) largest = std::max(largest, s.value);
+  std::set<Label> used;
+  std::map<std::pair<int, Label>, int> first_with;  // (layer, value) → segment N
+  long long next_free = static_cast<long long>(largest) + 1;
+  haptics::LabelTable table;
+  for (Segment& s : segments) {
+    const std::string prefix = "Segment" + std::to_string(s.index) + "_";
+    if (s.layer >= layer_count) {
+      Fail(path, prefix + "Layer is " + std::to_string(s.layer) + " but the file has " + std::to_string(layer_count) +
+                     " layer(s) (layers 0.." + std::to_string(layer_count - 1) + ")");
+    }
+    if (layer_count > 1 && !s.layer_given) Fail(path, "segment " + std::to_string(s.index) + " has no " + prefix + "Layer");
+    const auto [it, fresh] = first_with.emplace(std::make_pair(s.layer, s.value), s.index);
+    if (!fresh) {
+      Fail(path, "segments " + std::to_string(it->second) + " and " + std::to_string(s.index) + " both have LabelValue " +
+                     std::to_string(s.value) + " in layer " + std::to_string(s.layer));
+    }
+    Label id = s.value;
+    if (layer_count > 1 && used.count(id)) {
+      if (next_free > std::numeric_limits<Label>::max()) Fail(path, "too many segments for int32 label ids");
+      id = static_cast<Label>(next_free++);
+    }
+    used.insert(id);
+    (*id_of_value)[static_cast<std::size_t>(s.layer)][s.value] = id;
+    s.info.id = id;
     try {
-      table.Add(info);
+      table.Add(s.info);
     } catch (const std::invalid_argument& e) {
       Fail(path, std::string("bad segment table: ") + e.what());
     }
   }
-  if (layers.size() > 1) {
-    Fail(path, "segmentation has " + std::to_string(layers.size()) +
-                   " layers (overlapping segments); only single-layer .seg.nrrd files are supported");
-  }
   return table;
+}
+
+// Splits interleaved layer values (layer fastest, as Slicer's list axis is the first) into layer
+// 0 (`first`) and the upper layers, each value replaced by its segment's label id. A non-zero value
+// no segment of its layer declares is refused.
+void SplitLayers(const std::vector<Label>& interleaved, const std::vector<std::map<Label, Label>>& id_of_value,
+                 const haptics::Index3& dims, std::vector<Label>& first, std::vector<std::vector<Label>>& upper,
+                 const std::filesystem::path& path) {
+  const std::size_t layers = id_of_value.size();
+  const std::size_t voxels = first.size();
+  upper.assign(layers - 1, std::vector<Label>(voxels, 0));
+  for (std::size_t l = 0; l < layers; ++l) {
+    std::vector<Label>& out = l == 0 ? first : upper[l - 1];
+    const std::map<Label, Label>& ids = id_of_value[l];
+    // Most voxels repeat their neighbour's value: look the map up only when it changes.
+    Label last_value = 0, last_id = 0;
+    for (std::size_t v = 0; v < voxels; ++v) {
+      const Label value = interleaved[v * layers + l];
+      if (value == 0) {
+        out[v] = 0;
+        continue;
+      }
+      if (value != last_value) {
+        const auto it = ids.find(value);
+        if (it == ids.end()) {
+          const std::size_t nx = static_cast<std::size_t>(dims.x()), ny = static_cast<std::size_t>(dims.y());
+          std::string declared;
+          for (const auto& [val, id] : ids) declared += (declared.empty() ? "" : ", ") + std::to_string(val);
+          Fail(path, "voxel (" + std::to_string(v % nx) + ", " + std::to_string(v / nx % ny) + ", " +
+                         std::to_string(v / (nx * ny)) + ") of layer " + std::to_string(l) + " holds value " +
+                         std::to_string(value) + ", which no segment of that layer declares (its LabelValues: " +
+                         (declared.empty() ? "none" : declared) + ")");
+        }
+        last_value = value;
+        last_id = it->second;
+      }
+      out[v] = last_id;
+    }
+  }
 }
 
 // ITK 5.2's MetaIO reads as many numbers as a header's NDims says, and with a corrupt NDims (say
@@ -286,14 +376,21 @@ LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
     Fail(path, std::string("cannot read the header: ") + ItkReason(e));
   }
   const itk::MetaDataDictionary& dict = io->GetMetaDataDictionary();
-  const haptics::LabelTable labels = SegmentTable(dict, path);  // refuses multi-layer files first
+  const std::vector<Segment> segments = ReadSegments(dict, path);
   const unsigned dim = io->GetNumberOfDimensions();
+  // A layered Slicer segmentation (4D, the first axis of kind "list" holding the layers): ITK
+  // reports it as 3D with one component per layer.
+  const unsigned components = io->GetNumberOfComponents();
+  const bool layered = !segments.empty() && format == "nrrd" && io->GetPixelType() == itk::IOPixelEnum::VECTOR;
   if (dim != 3) Fail(path, "image has " + std::to_string(dim) + " dimensions; a label volume must be 3D");
-  if (io->GetNumberOfComponents() != 1 || io->GetPixelType() != itk::IOPixelEnum::SCALAR) {
-    Fail(path, "pixels have " + std::to_string(io->GetNumberOfComponents()) + " component(s) of kind '" +
+  if (!layered && (components != 1 || io->GetPixelType() != itk::IOPixelEnum::SCALAR)) {
+    Fail(path, "pixels have " + std::to_string(components) + " component(s) of kind '" +
                    itk::ImageIOBase::GetPixelTypeAsString(io->GetPixelType()) +
                    "'; labels must be integers, one per voxel");
   }
+  const int layer_count = layered ? static_cast<int>(components) : 1;
+  std::vector<std::map<Label, Label>> id_of_value;
+  const haptics::LabelTable labels = SegmentTable(segments, layer_count, &id_of_value, path);
   const itk::IOComponentEnum component = io->GetComponentType();
   const std::string pixel_type = itk::ImageIOBase::GetComponentTypeAsString(component);
   if (component == itk::IOComponentEnum::FLOAT || component == itk::IOComponentEnum::DOUBLE ||
@@ -326,6 +423,11 @@ LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
   }
   const std::size_t voxels = static_cast<std::size_t>(dims.x()) * dims.y() * dims.z();
   if (voxels > (std::size_t{1} << 31)) Fail(path, "volume has " + std::to_string(voxels) + " voxels (limit 2^31)");
+  const std::size_t values = voxels * static_cast<std::size_t>(layer_count);
+  if (values > (std::size_t{1} << 31)) {
+    Fail(path, "segmentation has " + std::to_string(layer_count) + " layers of " + std::to_string(voxels) +
+                   " voxels (limit 2^31 values)");
+  }
 
   std::vector<char> buffer;
   try {
@@ -336,7 +438,7 @@ LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
     }
     io->SetIORegion(region);
     buffer.resize(static_cast<std::size_t>(io->GetImageSizeInBytes()));
-    if (buffer.size() != voxels * io->GetComponentSize()) Fail(path, "inconsistent image size");
+    if (buffer.size() != values * io->GetComponentSize()) Fail(path, "inconsistent image size");
     io->Read(buffer.data());
   } catch (const itk::ExceptionObject& e) {
     Fail(path, std::string("cannot read the voxel data (truncated or corrupt?): ") + ItkReason(e));
@@ -348,8 +450,16 @@ LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
   } catch (const std::invalid_argument& e) {
     Fail(path, std::string("invalid geometry: ") + e.what());
   }
-  ConvertBuffer(component, buffer, volume->mutable_labels(), path);
-  return LoadedVolume{std::move(*volume), labels, format, pixel_type};
+  LoadedVolume loaded{std::move(*volume), labels, format, pixel_type, {}};
+  if (layer_count == 1) {
+    ConvertBuffer(component, buffer, loaded.volume.mutable_labels(), path);
+  } else {
+    std::vector<Label> interleaved(values);
+    ConvertBuffer(component, buffer, interleaved, path);
+    buffer = {};
+    SplitLayers(interleaved, id_of_value, dims, loaded.volume.mutable_labels(), loaded.upper_layers, path);
+  }
+  return loaded;
 }
 
 }  // namespace hapnav::sim

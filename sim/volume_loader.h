@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "haptics/label_table.h"
 #include "haptics/label_volume.h"
@@ -22,13 +23,19 @@ class VolumeLoadError : public InputError {
 
 /// A label volume as read from a file.
 struct LoadedVolume {
+  /// The labels (layer 0 of a layered segmentation) and the geometry of every layer.
   haptics::LabelVolume volume;
   /// Names and colours of the labels when the file has them (3D Slicer `.seg.nrrd` segments:
-  /// `SegmentN_Name`, `SegmentN_Color` as floats 0..1, `SegmentN_LabelValue`), else empty.
+  /// `SegmentN_Name`, `SegmentN_Color` as floats 0..1, `SegmentN_LabelValue`, `SegmentN_Layer`),
+  /// else empty. Ids are unique over all layers (see LoadLabelVolume).
   haptics::LabelTable labels;
   std::string format;      ///< "nrrd", "nifti" (NIfTI-1 or -2) or "metaimage"
   std::string pixel_type;  ///< the file's component type as ITK names it, e.g. "unsigned_char"
                            ///< (NIfTI-2: the name ITK gives the same NIfTI-1 datatype)
+  /// Layers 1, 2, … of a layered segmentation (overlapping segments), each in `volume`'s geometry
+  /// and storage order, holding label ids of `labels`; empty for a volume of one layer.
+  std::vector<std::vector<haptics::Label>> upper_layers;
+  int layer_count() const { return 1 + static_cast<int>(upper_layers.size()); }
 };
 
 /// Reads a 3D integer label image: NRRD (.nrrd, .nhdr, .seg.nrrd; raw or gzip), NIfTI-1 (.nii,
@@ -60,8 +67,17 @@ struct LoadedVolume {
 /// opened), the file is empty or unreadable by every reader, the header or data are truncated or corrupt, the image
 /// is not 3D, pixels are floating point, scaled (NIfTI scl_slope/scl_inter) or have several
 /// components ("labels must be integers"), a value does not fit in int32, a unit is unknown, the
-/// geometry is invalid, a `.seg.nrrd` has several layers (overlapping segments; not supported
-/// yet) or its segment metadata are bad.
+/// geometry is invalid, or its segment metadata are bad.
+///
+/// Layered segmentations (3D Slicer 5 with overlapping segments): a 4D NRRD whose first axis, of
+/// kind "list", holds the layers (ITK reports it as one component per layer) and whose header has
+/// `SegmentN_*` keys. Each segment is the voxels of its layer (`SegmentN_Layer`) whose value is
+/// its `SegmentN_LabelValue`; a voxel may belong to one segment per layer. Label ids: a segment
+/// keeps its LabelValue unless a segment of a lower layer (or of the same layer with a smaller N)
+/// already has it; it then takes the next id above the file's largest LabelValue, in order of
+/// layer and N. Refused: a segment without `SegmentN_Layer` or naming a layer the file lacks, two
+/// segments with one value in one layer, a non-zero voxel value no segment of its layer declares.
+/// A 3D `.seg.nrrd` is one layer (every segment's Layer must be 0 or absent).
 LoadedVolume LoadLabelVolume(const std::filesystem::path& path);
 
 }  // namespace hapnav::sim

@@ -11,3 +11,15 @@ foreach(case ${hostile_cases})
                    ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(reliability.hostile.${case} PROPERTIES LABELS reliability TIMEOUT 900)
 endforeach()
+
+# Real formats (issue 13): layered 3D Slicer segmentations, URDF inertias rounded in the file and
+# `check --json`; the real_* cases read ../shared/data/real and skip (77) without it.
+set(real_format_cases
+    misspelled_segment_name inertia_breaks_triangle_by_10_percent inertia_rounded_in_the_file
+    layered_segmentation_by_name check_json_against_files real_brain1_check_json real_kuka_check_json)
+foreach(case ${real_format_cases})
+  add_test(NAME reliability.formats.${case}
+           COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/real_formats_test.py $<TARGET_FILE:hapnav>
+                   ${PROJECT_SOURCE_DIR} ${case} ${PROJECT_SOURCE_DIR}/../shared/data/real)
+  set_tests_properties(reliability.formats.${case} PROPERTIES LABELS reliability TIMEOUT 900 SKIP_RETURN_CODE 77)
+endforeach()

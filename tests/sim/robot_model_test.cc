@@ -233,6 +233,39 @@ TEST(RobotModel, DeepChainLoadsInOrderWithoutRecursion) {
   EXPECT_NEAR(X.back().translation().z(), n * 1e-3, 1e-9);
 }
 
+// A two-link arm whose moving link has the diagonal inertia (a, b, c) kg·m² (principal moments).
+fs::path WriteInertiaUrdf(const std::string& name, double a, double b, double c) {
+  const fs::path path = fs::path(::testing::TempDir()) / (name + ".urdf");
+  std::ofstream out(path);
+  out.precision(17);
+  out << "<robot name=\"" << name << "\"><link name=\"base\"/><link name=\"rod\"><inertial><mass value=\"1\"/>"
+      << "<inertia ixx=\"" << a << "\" ixy=\"0\" ixz=\"0\" iyy=\"" << b << "\" iyz=\"0\" izz=\"" << c
+      << "\"/></inertial></link><joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child link=\"rod\"/>"
+      << "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>\n";
+  return path;
+}
+
+TEST(RobotModel, TriangleInequalityHoldsWithinTheRoundingTolerance) {
+  // A rod: 0.5 + 0.5 = 1 exactly. No warning.
+  EXPECT_TRUE(LoadRobotModel(WriteInertiaUrdf("exact", 0.5, 0.5, 1.0)).warnings.empty());
+  // The stock-robot case: the two smaller moments fall short of the largest by 1e-5 of it
+  // (rounding in the file): accepted, one warning naming the link and the shortfall.
+  const RobotModel rounded = LoadRobotModel(WriteInertiaUrdf("rounded", 0.5, 0.5 - 1e-5, 1.0));
+  ASSERT_EQ(rounded.warnings.size(), 1u);
+  EXPECT_NE(rounded.warnings[0].find("link 'rod'"), std::string::npos) << rounded.warnings[0];
+  EXPECT_NE(rounded.warnings[0].find("by 1e-05 of the largest"), std::string::npos) << rounded.warnings[0];
+  // Both sides of the tolerance kInertiaTriangleTolerance = 1e-3 (a shortfall of 0.9e-3 and 1.1e-3
+  // of d2: 1e-4 of d2 away from the edge, far above the eigen solver's 1e-16 rounding).
+  EXPECT_EQ(LoadRobotModel(WriteInertiaUrdf("inside", 0.5, 0.5 - 0.9e-3, 1.0)).warnings.size(), 1u);
+  const std::string beyond = LoadError(WriteInertiaUrdf("beyond", 0.5, 0.5 - 1.1e-3, 1.0));
+  EXPECT_NE(beyond.find("link 'rod' <inertial>: principal moments 0.4989"), std::string::npos) << beyond;
+  EXPECT_NE(beyond.find(" 0.5 1 kg·m² violate the triangle inequality"), std::string::npos) << beyond;
+  EXPECT_NE(beyond.find("by 0.0011 of it (accepted up to 0.001"), std::string::npos) << beyond;
+  // A 10 % miss: a wrong tensor.
+  EXPECT_NE(LoadError(WriteInertiaUrdf("wrong", 0.45, 0.45, 1.0)).find("violate the triangle inequality"),
+            std::string::npos);
+}
+
 TEST(RobotModel, RealKukaIiwaLoadsWithSevenRevoluteJointsAndMeshes) {
   const fs::path urdf = fs::path(HAPNAV_REAL_DATA_DIR) / "kuka_iiwa/model.urdf";
   if (!fs::exists(urdf)) GTEST_SKIP() << "real data absent: " << urdf << " (../shared/data/real not checked out)";
