@@ -16,7 +16,7 @@ endforeach()
 # `check --json`; the real_* cases read ../shared/data/real and skip (77) without it.
 set(real_format_cases
     misspelled_segment_name inertia_breaks_triangle_by_10_percent inertia_rounded_in_the_file
-    layered_segmentation_by_name check_json_against_files real_brain1_check_json real_kuka_check_json)
+    layered_segmentation_by_name check_json_against_files check_json_mimic_dof real_brain1_check_json real_kuka_check_json)
 foreach(case ${real_format_cases})
   add_test(NAME reliability.formats.${case}
            COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/real_formats_test.py $<TARGET_FILE:hapnav>

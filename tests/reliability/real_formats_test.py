@@ -274,6 +274,22 @@ def check_json_against_files(hapnav, world):
     print("ok: check --json is deterministic; dof, links, mesh and label bounds and voxel counts hold")
 
 
+def check_json_mimic_dof(hapnav, world):
+    # tests/data/urdf/mimic.urdf: one master joint, a mimic of it and a mimic of the mimic
+    # (q_chain = 0.5 (−2 q_master + 0.1) + 0.2 = −q_master + 0.25, resolved to the master).
+    urdf = os.path.join(world.repo, "tests", "data", "urdf", "mimic.urdf")
+    world.swap(os.path.join(world.repo, "models", "robot", "microsurgery_arm.urdf"), urdf)
+    world.swap("tool_link: tool_link", "tool_link: pad")
+    r = run(hapnav, "check", world.write(), "--json")
+    check(r.returncode == 0, "check --json: exit %d: %s" % (r.returncode, r.stderr))
+    robot = json.loads(r.stdout)["robot"]
+    movable = [j for j in ET.parse(urdf).getroot().findall("joint") if j.get("type") != "fixed"]
+    check(robot["dof"] == {"independent": 1, "mimic": 2} and len(movable) == 3, "dof: %s" % robot["dof"])
+    chain = next(j for j in robot["joints"] if j["name"] == "j_chain")
+    check(chain["mimic"] == {"joint": "j_master", "multiplier": -1, "offset": 0.25}, "j_chain: %s" % chain)
+    print("ok: 1 independent and 2 mimic degrees of freedom, the chain resolved to its master")
+
+
 def check_volume_report(volume, path):
     """Label voxel counts equal the file's; each label's bounds contain its voxels' centres."""
     sizes, labels, origin, columns = read_nrrd(path)
@@ -328,7 +344,8 @@ def real_kuka_check_json(hapnav, world, real_dir):
 
 
 HOSTILE = [misspelled_segment_name, inertia_breaks_triangle_by_10_percent]
-ACCEPTED = [inertia_rounded_in_the_file, layered_segmentation_by_name, check_json_against_files]
+ACCEPTED = [inertia_rounded_in_the_file, layered_segmentation_by_name, check_json_against_files,
+            check_json_mimic_dof]
 REAL = [real_brain1_check_json, real_kuka_check_json]
 CASES = {f.__name__: f for f in HOSTILE + ACCEPTED + REAL}
 

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include <fmt/format.h>
 
 #include "haptics/connected_objects.h"
+#include "haptics/surface_extraction.h"
 #include "haptics/voxel_distance_field.h"
 #include "sim/volume_loader.h"
 
@@ -72,21 +74,22 @@ std::string Gzip(const std::string& raw) {
 }
 
 // A Slicer 5 style .seg.nrrd of `layers` layers (3D when 1), int16 voxels.
-fs::path WriteSegNrrd(const fs::path& path, int layers, const std::vector<SegmentKeys>& segments,
-                      const std::vector<std::function<int(int, int, int)>>& layer_values, bool gzip) {
+fs::path WriteSegNrrd(const fs::path& path, const std::vector<SegmentKeys>& segments,
+                      const std::vector<std::function<int(int, int, int)>>& layer_values, bool gzip, bool four_d) {
+  const int layers = static_cast<int>(layer_values.size());
   const haptics::Mat3 R = Rotation();
   std::string header = "NRRD0004\n# Complete NRRD file format specification at:\n# http://teem.sourceforge.net/nrrd/format.html\n";
   header += "type: short\n";
-  header += fmt::format("dimension: {}\n", layers > 1 ? 4 : 3);
+  header += fmt::format("dimension: {}\n", four_d ? 4 : 3);
   header += "space: left-posterior-superior\n";
-  header += layers > 1 ? fmt::format("sizes: {} {} {} {}\n", layers, kNx, kNy, kNz) : fmt::format("sizes: {} {} {}\n", kNx, kNy, kNz);
+  header += four_d ? fmt::format("sizes: {} {} {} {}\n", layers, kNx, kNy, kNz) : fmt::format("sizes: {} {} {}\n", kNx, kNy, kNz);
   header += "space directions:";
-  if (layers > 1) header += " none";
+  if (four_d) header += " none";
   for (int a = 0; a < 3; ++a) {
     const Vec3 d = R.col(a) * kSpacingMm[a];
     header += fmt::format(" ({:.17g},{:.17g},{:.17g})", d.x(), d.y(), d.z());
   }
-  header += layers > 1 ? "\nkinds: list domain domain domain\n" : "\nkinds: domain domain domain\n";
+  header += four_d ? "\nkinds: list domain domain domain\n" : "\nkinds: domain domain domain\n";
   header += std::string("encoding: ") + (gzip ? "gzip" : "raw") + "\nendian: little\n";
   header += fmt::format("space origin: ({:.17g},{:.17g},{:.17g})\n", kOriginMm[0], kOriginMm[1], kOriginMm[2]);
   for (std::size_t s = 0; s < segments.size(); ++s) {
@@ -125,9 +128,10 @@ class LayeredSegmentationTest : public ::testing::Test {
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  fs::path Write(const std::string& name, int layers, const std::vector<SegmentKeys>& segments,
-                 const std::vector<std::function<int(int, int, int)>>& values, bool gzip = true) {
-    return WriteSegNrrd(dir_ / name, layers, segments, values, gzip);
+  // 4D (a list axis of layers) when there are several layers or `four_d`.
+  fs::path Write(const std::string& name, const std::vector<SegmentKeys>& segments,
+                 const std::vector<std::function<int(int, int, int)>>& values, bool gzip = true, bool four_d = false) {
+    return WriteSegNrrd(dir_ / name, segments, values, gzip, four_d || values.size() > 1);
   }
   static std::string LoadError(const fs::path& path) {
     try {
@@ -143,7 +147,7 @@ class LayeredSegmentationTest : public ::testing::Test {
 TEST_F(LayeredSegmentationTest, OverlappingSegmentsAreSeparateObjectsWithTheirOwnMasks) {
   for (const bool gzip : {true, false}) {
     SCOPED_TRACE(gzip ? "gzip" : "raw");
-    const LoadedVolume loaded = LoadLabelVolume(Write("two_layers.seg.nrrd", 2, kSegments, {Layer0, Layer1}, gzip));
+    const LoadedVolume loaded = LoadLabelVolume(Write("two_layers.seg.nrrd", kSegments, {Layer0, Layer1}, gzip));
     ASSERT_EQ(loaded.layer_count(), 2);
     EXPECT_EQ(loaded.format, "nrrd");
     EXPECT_EQ(loaded.pixel_type, "short");
@@ -205,48 +209,63 @@ TEST_F(LayeredSegmentationTest, OverlappingSegmentsAreSeparateObjectsWithTheirOw
     EXPECT_LT(phi(core_field, 2, 2, 1), 0.0);
     EXPECT_GE(phi(core_field, 1, 2, 1), 0.35e-3 - 1e-6);
     EXPECT_GE(phi(lung_field, 3, 2, 1), 0.35e-3 - 1e-6);
+
+    // The core's collider surface is its own voxels' (i 2..3, j 1..3, k 1..2), overlap included:
+    // every vertex within its voxel cubes (index box ± ½), and the face at i = 1.5 — inside the
+    // lung's voxels — is there. 1e-9 index units: the world round trip rounds at ~1e-15.
+    const haptics::TriangleMesh core_surface = haptics::ExtractObjectSurface(loaded.volume, objects, core);
+    ASSERT_FALSE(core_surface.vertices.empty());
+    double min_i = 1e9;
+    for (const Vec3& p_W : core_surface.vertices) {
+      const Vec3 ijk = loaded.volume.WorldToIndex(p_W);
+      EXPECT_TRUE((ijk.array() >= Vec3(1.5, 0.5, 0.5).array() - 1e-9).all() &&
+                  (ijk.array() <= Vec3(3.5, 3.5, 2.5).array() + 1e-9).all())
+          << ijk.transpose();
+      min_i = std::min(min_i, ijk.x());
+    }
+    EXPECT_NEAR(min_i, 1.5, 1e-9);
   }
 }
 
 TEST_F(LayeredSegmentationTest, SingleLayerSegNrrdIsThreeDimensional) {
   const std::vector<SegmentKeys> segments = {{"Left lung", 1, 0}, {"Vessel", 2, 0}};
-  const LoadedVolume loaded = LoadLabelVolume(Write("one_layer.seg.nrrd", 1, segments, {Layer0}));
+  const LoadedVolume loaded = LoadLabelVolume(Write("one_layer.seg.nrrd", segments, {Layer0}));
   EXPECT_EQ(loaded.layer_count(), 1);
   ASSERT_NE(loaded.labels.FindByName("Left lung"), nullptr);
   EXPECT_EQ(loaded.labels.FindByName("Left lung")->id, 1);
   EXPECT_EQ(loaded.labels.FindByName("Vessel")->id, 2);
   EXPECT_EQ(loaded.volume.at({5, 0, 3}), 2);
-  // A 4D file of one layer is the same volume.
-  const LoadedVolume four_d = LoadLabelVolume(Write("one_layer_4d.seg.nrrd", 2, segments, {Layer0, Layer1}));
-  EXPECT_EQ(four_d.layer_count(), 2);
+  // A 4D file whose list axis holds one layer is the same volume.
+  const LoadedVolume four_d = LoadLabelVolume(Write("one_layer_4d.seg.nrrd", segments, {Layer0}, true, true));
+  EXPECT_EQ(four_d.layer_count(), 1);
   EXPECT_EQ(four_d.volume.labels(), loaded.volume.labels());
 }
 
 TEST_F(LayeredSegmentationTest, BadLayerKeysAreRefusedNamingTheSegment) {
   std::vector<SegmentKeys> segments = kSegments;
   segments[3].layer = 2;
-  EXPECT_NE(LoadError(Write("layer2.seg.nrrd", 2, segments, {Layer0, Layer1}))
+  EXPECT_NE(LoadError(Write("layer2.seg.nrrd", segments, {Layer0, Layer1}))
                 .find("Segment3_Layer is 2 but the file has 2 layer(s) (layers 0..1)"),
             std::string::npos);
   segments = kSegments;
   segments[2].layer = -1;
-  EXPECT_NE(LoadError(Write("nolayer.seg.nrrd", 2, segments, {Layer0, Layer1})).find("segment 2 has no Segment2_Layer"),
+  EXPECT_NE(LoadError(Write("nolayer.seg.nrrd", segments, {Layer0, Layer1})).find("segment 2 has no Segment2_Layer"),
             std::string::npos);
   segments = kSegments;
   segments[3].value = 1;  // two segments of layer 1 with value 1
-  EXPECT_NE(LoadError(Write("twice.seg.nrrd", 2, segments, {Layer0, Layer1}))
+  EXPECT_NE(LoadError(Write("twice.seg.nrrd", segments, {Layer0, Layer1}))
                 .find("segments 2 and 3 both have LabelValue 1 in layer 1"),
             std::string::npos);
   // A value no segment of its layer declares: 9 at (0, 0, 0) of layer 1.
   const std::string undeclared =
-      LoadError(Write("undeclared.seg.nrrd", 2, kSegments,
+      LoadError(Write("undeclared.seg.nrrd", kSegments,
                       {Layer0, [](int i, int j, int k) { return i + j + k == 0 ? 9 : Layer1(i, j, k); }}));
   EXPECT_NE(undeclared.find("voxel (0, 0, 0) of layer 1 holds value 9, which no segment of that layer declares "
                             "(its LabelValues: 1, 2)"),
             std::string::npos)
       << undeclared;
   // Several components without segment keys: not a segmentation, not labels.
-  EXPECT_NE(LoadError(Write("vector.nrrd", 2, {}, {Layer0, Layer1})).find("component(s)"), std::string::npos);
+  EXPECT_NE(LoadError(Write("vector.nrrd", {}, {Layer0, Layer1})).find("component(s)"), std::string::npos);
 }
 
 }  // namespace
