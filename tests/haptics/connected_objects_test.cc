@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <map>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 namespace hapnav::haptics {
@@ -165,6 +166,34 @@ TEST(ConnectedObjectsTest, MatchesReferenceOnRandomVolumes) {
     // Deterministic: a second run is identical.
     EXPECT_EQ(FindObjects(volume, c).object_of_voxel, map.object_of_voxel);
   }
+}
+
+// A layered segmentation: each layer's components are objects of their own (ids running on from
+// layer 0), a voxel may be in one object per layer, and components never cross layers.
+TEST(ConnectedObjects, LayersGiveSeparateObjectsThatMayOverlap) {
+  LabelVolume volume = EmptyVolume(Index3(6, 4, 3));
+  FillBox(&volume, Index3(0, 0, 0), Index3(2, 3, 2), 1);  // layer 0: one box of label 1
+  LabelVolume upper = EmptyVolume(volume.dims());
+  FillBox(&upper, Index3(2, 1, 1), Index3(4, 2, 1), 7);  // layer 1: overlaps it at i = 2
+  FillBox(&upper, Index3(5, 3, 2), Index3(5, 3, 2), 7);  // and a separate voxel of the same label
+  const ObjectMap map = FindObjects(volume, {upper.labels()});
+  ASSERT_EQ(map.objects.size(), 3u);
+  ASSERT_EQ(map.layer_count(), 2);
+  ExpectObject(map.objects[0], 1, 1, 36, Index3(0, 0, 0), Index3(2, 3, 2));
+  ExpectObject(map.objects[1], 2, 7, 6, Index3(2, 1, 1), Index3(4, 2, 1));
+  ExpectObject(map.objects[2], 3, 7, 1, Index3(5, 3, 2), Index3(5, 3, 2));
+  EXPECT_EQ(map.objects[0].layer, 0);
+  EXPECT_EQ(map.objects[1].layer, 1);
+  const std::size_t overlap = volume.LinearIndex(Index3(2, 1, 1));
+  EXPECT_EQ(map.layer_objects(0)[overlap], 1);
+  EXPECT_EQ(map.layer_objects(1)[overlap], 2);
+  EXPECT_EQ(map.FirstObjectAt(overlap), 1);
+  EXPECT_EQ(map.FirstObjectAt(volume.LinearIndex(Index3(4, 1, 1))), 2);
+  EXPECT_EQ(map.FirstObjectAt(volume.LinearIndex(Index3(5, 0, 0))), 0);
+  // Layer 0 alone is what FindObjects gives without layers.
+  EXPECT_EQ(FindObjects(volume).object_of_voxel, map.object_of_voxel);
+  // A layer of another size is refused.
+  EXPECT_THROW(FindObjects(volume, {std::vector<Label>(5, 0)}), std::invalid_argument);
 }
 
 }  // namespace
