@@ -128,9 +128,10 @@ void ReportVolume(const Scenario& s, const LoadedVolume& v, const haptics::Objec
                                      out.spacing_mm.x(), out.spacing_mm.y(), out.spacing_mm.z(), out.layers,
                                      out.layers == 1 ? "" : "s", BoundsText(out.bounds_W)));
   for (const ScenarioReport::Label& l : out.labels) {
-    report.lines.push_back(fmt::format("  label {} '{}'{}: {} voxels, {} object{}, world bounds {}", l.id, l.name,
-                                       out.layers > 1 ? fmt::format(" (layer {})", l.layer) : "", l.voxels, l.objects,
-                                       l.objects == 1 ? "" : "s", BoundsText(l.bounds_W)));
+    report.lines.push_back(fmt::format("  label {} '{}'{}: {} voxel{}, {} object{}, world bounds {}", l.id, l.name,
+                                       out.layers > 1 ? fmt::format(" (layer {})", l.layer) : "", l.voxels,
+                                       l.voxels == 1 ? "" : "s", l.objects, l.objects == 1 ? "" : "s",
+                                       BoundsText(l.bounds_W)));
   }
 }
 
