@@ -228,7 +228,10 @@ std::vector<Segment> ReadSegments(const itk::MetaDataDictionary& dict, const std
       segment.layer = static_cast<int>(parse_int(prefix + "Layer", layer_text, 0, 1 << 20, "a layer index ≥ 0"));
       segment.layer_given = true;
     }
-    const std::string name = DictString(dict, prefix + "Name");
+    // Leading and trailing blanks trimmed: a scenario's YAML names have none.
+    std::string name = DictString(dict, prefix + "Name");
+    name.erase(0, name.find_first_not_of(" \t\r"));
+    name.erase(name.find_last_not_of(" \t\r") + 1);
     segment.info.name = name.empty() ? "segment_" + std::to_string(s) : name;
     const std::string colour = DictString(dict, prefix + "Color");
     if (!colour.empty()) {

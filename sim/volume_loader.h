@@ -77,7 +77,8 @@ struct LoadedVolume {
 /// already has it; it then takes the next id above the file's largest LabelValue, in order of
 /// layer and N. Refused: a segment without `SegmentN_Layer` or naming a layer the file lacks, two
 /// segments with one value in one layer, a non-zero voxel value no segment of its layer declares.
-/// A 3D `.seg.nrrd` is one layer (every segment's Layer must be 0 or absent).
+/// A 3D `.seg.nrrd` is one layer (every segment's Layer must be 0 or absent). Segment names lose
+/// leading and trailing blanks; a segment without a name is "segment_<N>".
 LoadedVolume LoadLabelVolume(const std::filesystem::path& path);
 
 }  // namespace hapnav::sim

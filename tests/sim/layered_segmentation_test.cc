@@ -228,7 +228,8 @@ TEST_F(LayeredSegmentationTest, OverlappingSegmentsAreSeparateObjectsWithTheirOw
 }
 
 TEST_F(LayeredSegmentationTest, SingleLayerSegNrrdIsThreeDimensional) {
-  const std::vector<SegmentKeys> segments = {{"Left lung", 1, 0}, {"Vessel", 2, 0}};
+  // Names keep their inner spaces and lose the outer ones (" Vessel \t" is "Vessel").
+  const std::vector<SegmentKeys> segments = {{"Left lung", 1, 0}, {" Vessel \t", 2, 0}};
   const LoadedVolume loaded = LoadLabelVolume(Write("one_layer.seg.nrrd", segments, {Layer0}));
   EXPECT_EQ(loaded.layer_count(), 1);
   ASSERT_NE(loaded.labels.FindByName("Left lung"), nullptr);
