@@ -3,6 +3,9 @@
 #include <CLI/CLI.hpp>
 
 #include <exception>
+#include <stdexcept>
+
+#include <fmt/format.h>
 #include <iostream>
 
 #include "apps/check_command.h"
@@ -13,12 +16,28 @@
 #include "apps/study_command.h"
 #include "apps/usage_error.h"
 #include "sim/input_error.h"
+#include "sim/memory_budget.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"hapnav — haptic navigation for master-slave robotic surgery (Nakao, Kuroda, Oyama)"};
   app.set_version_flag("--version", HAPNAV_VERSION);
   app.require_subcommand(1);
   int exit_code = 0;
+  // Before the subcommand or after it (fallthrough), for every command alike (sim/memory_budget.h).
+  app.fallthrough();
+  app.add_option_function<double>(
+         "--memory-budget",
+         [](double gib) {
+           try {
+             hapnav::sim::SetMemoryBudgetGiB(gib);
+           } catch (const std::invalid_argument& e) {
+             throw CLI::ValidationError("--memory-budget", e.what());
+           }
+         },
+         "GiB hapnav may allocate for what its inputs ask (volumes, fields, per-tick tables, satellites, images); "
+         "an input whose estimate is larger is refused (exit 2) before it is allocated. Default " +
+             fmt::format("{:g}", hapnav::sim::kDefaultMemoryBudgetGiB))
+      ->trigger_on_parse();
   hapnav::apps::AddCurveCommand(app, &exit_code);
   hapnav::apps::AddMakeAnatomyCommand(app, &exit_code);
   hapnav::apps::AddCheckCommand(app, &exit_code);

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -16,7 +17,9 @@
 #include "perception/click_marker.h"
 #include "perception/region_images.h"
 #include "perception/region_labeler.h"
+#include "sim/image_header.h"
 #include "sim/input_file.h"
+#include "sim/memory_budget.h"
 #include "sim/scenario.h"
 #include "sim/scenario_view.h"
 #include "sim/staged_output.h"
@@ -186,6 +189,18 @@ struct LabelFlags {
   int min_region = perception::RegionLabelerSettings{}.min_region_pixels;
 };
 
+// Refuses an image whose header claims more pixels than the memory budget holds decoded, with
+// `channels` bytes a pixel (sim/memory_budget.h DecodedImageBytes).
+void RefuseImagePastBudget(const std::string& flag, const std::string& file, double channels) {
+  const std::optional<sim::ImageSize> size = sim::ReadImageSize(file);
+  if (!size) return;  // not a header hapnav reads: OpenCV says what is wrong
+  if (const auto over = sim::OverMemoryBudget(sim::DecodedImageBytes(size->width, size->height, channels),
+                                              fmt::format("its {:.0f} x {:.0f} pixels (the header)", size->width,
+                                                          size->height))) {
+    throw UsageError(flag + ": " + file + ": " + *over);
+  }
+}
+
 int Label(const LabelFlags& f) {
   RequireAtLeast("--min-region", f.min_region, 1);
   // Before OpenCV opens them: a FIFO would block it, a directory gives no reason.
@@ -193,6 +208,9 @@ int Label(const LabelFlags& f) {
   if (!f.depth.empty()) {
     if (const auto problem = sim::InputFileProblem(f.depth)) throw UsageError("--depth: " + f.depth + ": " + *problem);
   }
+  // Before OpenCV decodes them: what their headers claim, against the memory budget.
+  RefuseImagePastBudget("IMAGE", f.image, 3);
+  if (!f.depth.empty()) RefuseImagePastBudget("--depth", f.depth, 4);
   const cv::Mat bgr = cv::imread(f.image, cv::IMREAD_COLOR);
   if (bgr.empty()) throw UsageError(f.image + ": cannot read the image (PNG or JPEG)");
   cv::Mat colour;

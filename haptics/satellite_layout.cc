@@ -66,6 +66,17 @@ std::optional<LayoutKind> ParseLayoutKind(std::string_view name) {
   return std::nullopt;
 }
 
+double LayoutSatelliteCount(const LayoutOptions& options) {
+  switch (options.kind) {
+    case LayoutKind::kCube26: return 26.0;
+    case LayoutKind::kRings: return static_cast<double>(options.rings) * options.per_ring + 2.0;
+    case LayoutKind::kFibonacci:
+    case LayoutKind::kSurface: return static_cast<double>(options.count);
+    case LayoutKind::kTip: return 1.0;
+  }
+  return 0.0;
+}
+
 SatelliteSet MakeLayout(const ToolShape& tool, const LayoutOptions& options) {
   const double aura = options.kind == LayoutKind::kSurface ? 0.0 : options.aura_m;
   const RevolutionProfile profile = AuraProfile(tool, aura);  // validates tool and aura

@@ -42,6 +42,11 @@ struct SatelliteSet {
   std::vector<Satellite> points;
 };
 
+/// How many satellites MakeLayout places for `options` (26, rings·per_ring + 2, count or 1), as a
+/// double so that counts past int (10⁵ × 10⁵ rings) are counted without overflow; for the memory
+/// estimate made before the layout is (sim/memory_budget.h).
+double LayoutSatelliteCount(const LayoutOptions& options);
+
 /// Places the satellites. Layout rules (all on the aura profile of tool ⊕ ball(δ)):
 ///  - kCube26: for each d ∈ {−1,0,1}³ \ {0}, the aura's support point in direction d (ties resolve
 ///    to the face centre), normal d/|d|; so 8 points around the middle of the side, 9 on each end.

@@ -14,7 +14,6 @@ namespace {
 const double kRayOffsetI = 1e-7 * std::sqrt(2.0);
 const double kRayOffsetJ = 1e-7 * std::sqrt(3.0);
 
-constexpr double kMaxVoxels = 512.0 * 512.0 * 512.0;
 
 struct Point2 {
   double x, y;
@@ -152,6 +151,12 @@ MeshTopology VoxelizeMeshInto(const TriangleMesh& mesh_W, Label label, LabelVolu
   return topology;
 }
 
+Vec3 VoxelizeLatticeDims(const Box3& bounds, double voxel_size_m, double padding_m) {
+  // n centres at spacing h span (n − 1)·h ≥ the padded extent; centre them on the bounds.
+  const Vec3 extent = bounds.hi - bounds.lo + Vec3::Constant(2.0 * padding_m);
+  return ((extent / voxel_size_m).array().ceil() + 1.0).matrix();
+}
+
 VoxelizeResult VoxelizeMesh(const TriangleMesh& mesh_W, const VoxelizeOptions& options) {
   if (!std::isfinite(options.voxel_size_m) || options.voxel_size_m <= 0.0) {
     throw std::invalid_argument("VoxelizeMesh: voxel_size_m must be finite and positive, got " +
@@ -165,12 +170,10 @@ VoxelizeResult VoxelizeMesh(const TriangleMesh& mesh_W, const VoxelizeOptions& o
   if (mesh_W.triangles.empty()) throw std::invalid_argument("VoxelizeMesh: the mesh has no triangles");
   const Box3 bounds = MeshBounds(mesh_W);  // validates the mesh too
 
-  // n centres at spacing h span (n − 1)·h ≥ the padded extent; centre them on the bounds.
   const double h = options.voxel_size_m;
-  const Vec3 extent = bounds.hi - bounds.lo + Vec3::Constant(2.0 * options.padding_m);
-  const Vec3 n = ((extent / h).array().ceil() + 1.0).matrix();
+  const Vec3 n = VoxelizeLatticeDims(bounds, h, options.padding_m);
   const double total = n.x() * n.y() * n.z();
-  if (!(total <= kMaxVoxels)) {
+  if (!(total <= kMaxVoxelizeVoxels)) {
     throw std::invalid_argument("VoxelizeMesh: the volume would be " + FormatNumber(n.x()) + " x " +
                                 FormatNumber(n.y()) + " x " + FormatNumber(n.z()) + " = " + FormatNumber(total) +
                                 " voxels, more than 512^3 = 134217728 (voxel_size_m " + FormatNumber(h) +

@@ -20,6 +20,15 @@ struct VoxelizeResult {
   MeshTopology topology;
 };
 
+/// The most voxels VoxelizeMesh lays out: 512³.
+inline constexpr double kMaxVoxelizeVoxels = 512.0 * 512.0 * 512.0;
+
+/// The voxel counts per axis VoxelizeMesh lays out for a mesh with these bounds (m): the voxel
+/// centres at spacing `voxel_size_m` cover the bounds grown by `padding_m`, n = ⌈extent / h⌉ + 1.
+/// As doubles, so a mistake in units (10⁶ per axis) is counted without overflow. Lets a caller
+/// see the size before building anything (`hapnav check`).
+Vec3 VoxelizeLatticeDims(const Box3& bounds, double voxel_size_m, double padding_m);
+
 /// Voxelises a closed mesh given in world coordinates into a new axis-aligned volume: identity
 /// direction, X_WV identity, spacing `voxel_size_m`, dims and origin chosen so the voxel centres
 /// cover MeshBounds(mesh_W) grown by `padding_m` (centred on the bounds). Voxels whose centre is

@@ -6,8 +6,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
+#include "haptics/satellite_layout.h"
 #include "haptics/stability_probes.h"
 #include "haptics/tool_surface_distance.h"
+#include "sim/memory_budget.h"
 
 namespace hapnav::sim {
 
@@ -90,6 +94,28 @@ CurveResult RunCurve(const CurveConfig& config) {
       config.models.empty() ? std::vector<ForceModelKind>(haptics::AllForceModels().begin(),
                                                           haptics::AllForceModels().end())
                             : config.models;
+  // What the curve will hold, before anything is built: the satellites of every model and, per
+  // sample of the path at speed / rate, a pose and one result per model.
+  const double model_count = static_cast<double>(kinds.size());
+  const double satellites = haptics::LayoutSatelliteCount(config.haptics.layout);
+  if (const auto over = OverMemoryBudget(SatelliteBytes(satellites, model_count),
+                                         fmt::format("{:.0f} satellites for {:g} force models", satellites, model_count))) {
+    throw std::invalid_argument(std::string(config.haptics.layout.kind == haptics::LayoutKind::kRings ? "--rings/--per-ring"
+                                                                                                     : "--satellites") +
+                                ": " + *over);
+  }
+  {
+    const std::vector<Vec3> p = config.path_W.empty() ? DefaultPath(config.region, config.haptics.tool) : config.path_W;
+    double length = 0.0;
+    for (std::size_t i = 1; i < p.size(); ++i) length += (p[i] - p[i - 1]).norm();
+    const double samples = std::floor(length / (config.speed_m_per_s / config.rate_hz)) + 2.0;
+    if (const auto over = OverMemoryBudget(
+            CurveSampleBytes(samples, model_count),
+            fmt::format("{:.4g} samples ({:.4g} m at {:g} m/s, {:g} Hz) for {:g} force models", samples, length,
+                        config.speed_m_per_s, config.rate_hz, model_count))) {
+      throw std::invalid_argument("--speed/--rate: " + *over);
+    }
+  }
   std::vector<haptics::ForceModel> models;
   for (ForceModelKind k : kinds) models.push_back(haptics::MakeForceModel(k, config.haptics));
 

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "sim/memory_budget.h"
 #include "sim/volume_loader.h"
 
 // nifticlib last: its headers define short macros (DT_*, LSB_FIRST, …).
@@ -243,6 +244,13 @@ Nifti2Volume ReadNifti2Volume(const std::filesystem::path& path) {
   }
 
   volume.component = *component;
+  // nifti_image_load plus the copy below hold the voxels twice, and the loader converts them to
+  // int32 labels: refuse what would not fit in the memory budget before anything is read.
+  if (const auto over = OverMemoryBudget(LabelVolumeBytes(static_cast<double>(voxels), 2.0 * image->nbyper),
+                                         Str("the volume's ", volume.dims.x(), " x ", volume.dims.y(), " x ",
+                                             volume.dims.z(), " voxels of ", image->nbyper, " bytes (its header)"))) {
+    Fail(path, *over);
+  }
   if (nifti_image_load(image.get()) != 0 || image->data == nullptr) {
     Fail(path, "cannot read the voxel data (truncated or corrupt?)");
   }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "sim/input_file.h"
+#include "sim/memory_budget.h"
 #include "sim/scenario_limits.h"
 
 namespace hapnav::sim {
@@ -196,6 +197,18 @@ void ReadHaptics(const YamlMap& m, Scenario* s) {
     const auto model = haptics::ParseForceModelKind(name);
     if (!model) m.Fail("models", "unknown force model '" + name + "' (" + haptics::ForceModelNames() + ")");
     s->models.push_back(*model);
+  }
+  // The satellites, counted before a layout is made: each force model keeps per-satellite state.
+  const double satellites = LayoutSatelliteCount(h.layout);
+  const double models = s->models.empty() ? static_cast<double>(haptics::AllForceModels().size())
+                                          : static_cast<double>(s->models.size());
+  if (const auto over = OverMemoryBudget(SatelliteBytes(satellites, models),
+                                         fmt::format("{:.0f} satellites for {:.0f} force models", satellites, models))) {
+    const bool counted = h.layout.kind == haptics::LayoutKind::kFibonacci || h.layout.kind == haptics::LayoutKind::kSurface;
+    m.Fail(counted ? "satellites"
+                   : h.layout.kind == haptics::LayoutKind::kRings ? (m.Has("per_ring") ? "per_ring" : "rings")
+                                                                  : (m.Has("models") ? "models" : "layout"),
+           *over);
   }
   m.Finish();
 }
@@ -408,8 +421,10 @@ Scenario LoadScenario(const fs::path& file) {
   if (root.Has("haptics")) ReadHaptics(root.Map("haptics"), &s);
   s.haptics.tool = s.tool;
   ReadTrajectory(root.Map("trajectory"), s.tool, &s.trajectory);
+  s.duration_at = s.trajectory.at;
   if (root.Has("run")) {
     const YamlMap run = root.Map("run");
+    if (run.Has("duration")) s.duration_at = run.Place("duration");
     s.duration_s = run.Number("duration", 0.0);
     if (s.duration_s != 0.0 && !(s.duration_s >= kTickS && s.duration_s <= kMaxRunDurationS)) {
       run.Fail("duration", fmt::format("must be 0 (until the trajectory ends) or lie in [{:g}, {:g}] s (one tick to "

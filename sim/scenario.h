@@ -104,6 +104,8 @@ struct Scenario {
   int field_smoothing_passes = haptics::kDefaultFieldSmoothingPasses;
   TrajectorySpec trajectory;
   double duration_s = 0.0;  ///< 0 = until the trajectory ends
+  /// Where the run's length is set: run.duration, or the trajectory section without it.
+  InputPlace duration_at;
   unsigned seed = 1;
   double rate_hz = 1000.0;
   std::filesystem::path output_dir;

@@ -7,6 +7,7 @@
 
 #include "haptics/connected_objects.h"
 #include "sim/scenario_files.h"
+#include "sim/scenario_runner.h"
 
 namespace hapnav::sim {
 ScenarioReport CheckScenario(const Scenario& s) {
@@ -19,6 +20,7 @@ ScenarioReport CheckScenario(const Scenario& s) {
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     const AnatomyMeshSpec& m = s.meshes[i];
     const LoadedMesh mesh = LoadScenarioMesh(s, i);
+    CheckMeshFieldSize(s, i, mesh.mesh);  // as the run does before it builds the field
     report.lines.push_back(fmt::format("mesh {} ({}): {} triangles, field voxel {} mm", m.label,
                                        m.file.filename().string(), mesh.mesh.triangles.size(), m.voxel_m * 1e3));
   }
@@ -36,6 +38,9 @@ ScenarioReport CheckScenario(const Scenario& s) {
   }
 
   CheckScenarioNames(s, labels, object_count);
+  // The run's colliders: one per mesh, or without meshes one per object of the volume.
+  CheckRunTableMemory(s, static_cast<int>(robot.joints.size()),
+                      s.meshes.empty() ? object_count : static_cast<int>(s.meshes.size()));
   report.lines.push_back(fmt::format("untouchable: {} labels, {} objects, {} clicks", s.untouchable.labels.size(),
                                      s.untouchable.objects.size(), s.untouchable.clicks.size()));
   for (const CameraSpec& c : s.cameras) {

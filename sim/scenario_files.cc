@@ -5,7 +5,10 @@
 
 #include <fmt/format.h>
 
+#include "haptics/voxel_distance_field.h"
+#include "haptics/voxelize.h"
 #include "sim/label_table_file.h"
+#include "sim/memory_budget.h"
 #include "sim/name_hint.h"
 
 namespace hapnav::sim {
@@ -71,6 +74,40 @@ LoadedMesh LoadScenarioMesh(const Scenario& s, std::size_t i) {
   return mesh;
 }
 
+double MeshFieldPadding(const Scenario& s) {
+  constexpr double kFieldExtraPaddingM = 1e-3;
+  return s.haptics.layout.aura_m + s.haptics.margin_m + kFieldExtraPaddingM;
+}
+
+void CheckMeshFieldSize(const Scenario& s, std::size_t i, const haptics::TriangleMesh& mesh) {
+  const AnatomyMeshSpec& m = s.meshes.at(i);
+  if (mesh.triangles.empty()) return;  // refused by the field itself, with its reason
+  const haptics::Box3 bounds = haptics::MeshBounds(mesh);
+  const haptics::Vec3 n = haptics::VoxelizeLatticeDims(bounds, m.voxel_m, MeshFieldPadding(s));
+  const double voxels = n.x() * n.y() * n.z();
+  const haptics::Vec3 extent = bounds.hi - bounds.lo;
+  // What the user can change: the unit (scale) or the voxel size.
+  const std::string why = fmt::format(
+      "the mesh spans {:.4g} x {:.4g} x {:.4g} m at `scale: {:g}`; {}a coarser `voxel` (now {:g} m) gives fewer voxels",
+      extent.x(), extent.y(), extent.z(), m.scale,
+      extent.maxCoeff() > 1.0 ? "anatomy spans less than a metre: is `scale` the file's unit in metres (`scale: "
+                                "0.001` for a file in millimetres)? Else "
+                              : "",
+      m.voxel_m);
+  const std::string lattice = fmt::format("the distance field of mesh '{}' ({}) would be {:.0f} x {:.0f} x {:.0f} = "
+                                          "{:.0f} voxels",
+                                          m.label, m.file.filename().string(), n.x(), n.y(), n.z(), voxels);
+  if (!(voxels <= haptics::kMaxVoxelizeVoxels)) {
+    throw ConfigError(m.voxel_at, lattice + ", more than 512^3 = 134217728: " + why);
+  }
+  // An untouchable mesh gets two fields of this lattice (contact monitor and untouchable field),
+  // built one after the other: the peak is one build while the other is held (16 bytes a voxel).
+  const double bytes = voxels * static_cast<double>(haptics::VoxelDistanceField::kBytesPerSample) + MeshFieldBytes(voxels);
+  const std::string field = fmt::format("the distance fields of mesh '{}' ({}), {:.0f} x {:.0f} x {:.0f} = {:.0f} voxels,",
+                                        m.label, m.file.filename().string(), n.x(), n.y(), n.z(), voxels);
+  if (const auto over = OverMemoryBudget(bytes, field)) throw ConfigError(m.voxel_at, *over + ": " + why);
+}
+
 LoadedVolume LoadScenarioVolume(const Scenario& s) {
   if (s.volume.file.empty()) throw std::invalid_argument("LoadScenarioVolume: " + s.file.string() + " has no volume");
   LoadedVolume v = [&] {
@@ -86,6 +123,11 @@ LoadedVolume LoadScenarioVolume(const Scenario& s) {
     } catch (const InputError& e) {
       throw ConfigError(s.volume.label_table_at, e.what());
     }
+  }
+  try {
+    CheckLabelMap(v, s.volume.file);
+  } catch (const InputError& e) {
+    throw ConfigError(s.volume.file_at, e.what());
   }
   v.volume.set_X_WV(s.volume.X_WV);
   return v;

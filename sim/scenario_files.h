@@ -33,6 +33,18 @@ void CheckRobotMeshes(const Scenario& scenario, const RobotModel& robot);
 /// scenario.meshes.size().
 LoadedMesh LoadScenarioMesh(const Scenario& scenario, std::size_t i);
 
+/// The padding of every mesh's distance field (contact monitor and untouchable field alike), m:
+/// the largest aura + margin that reads it, plus 1 mm.
+double MeshFieldPadding(const Scenario& scenario);
+
+/// Refuses a mesh whose distance field (its `voxel` size over its bounds grown by
+/// MeshFieldPadding, haptics::VoxelizeLatticeDims) would exceed 512³ voxels or the memory budget
+/// (sim/memory_budget.h, two fields per untouchable mesh), before any is built: ConfigError at
+/// meshes[i].voxel giving the lattice, the mesh's extent in metres and the way out (`scale:
+/// 0.001` for a mesh in millimetres read as metres, else a coarser `voxel`). `mesh` is
+/// LoadScenarioMesh(scenario, i).mesh. `check` and `run` call it alike.
+void CheckMeshFieldSize(const Scenario& scenario, std::size_t i, const haptics::TriangleMesh& mesh);
+
 /// world.anatomy.volume: the label volume, its labels replaced by label_table's when the
 /// scenario gives one, placed at volume.registration (X_WV). Throws ConfigError at volume.file or
 /// volume.label_table. Precondition: the scenario has a volume.

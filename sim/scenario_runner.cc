@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "haptics/tool_surface_distance.h"
+#include "sim/memory_budget.h"
 #include "sim/scenario_clicks.h"
 #include "sim/scenario_world.h"
 
@@ -48,6 +49,24 @@ haptics::Vec3 TrajectoryTarget(const TrajectorySpec& t, double t_s) {
   return t.points_W[0] + (t_s / end) * (t.points_W[1] - t.points_W[0]);
 }
 
+long RunTickCount(const Scenario& s) {
+  const double duration = s.duration_s > 0 ? s.duration_s : TrajectoryEnd(s.trajectory) + kHoldAfterEndS;
+  return std::max(1L, std::lround(duration / SlaveWorld::kStepS));
+}
+
+void CheckRunTableMemory(const Scenario& s, int joints, int tissues) {
+  const double models =
+      static_cast<double>(s.models.empty() ? haptics::AllForceModels().size() : s.models.size());
+  const long ticks = RunTickCount(s);
+  const std::string what = fmt::format("the run's table of {} ticks ({:g} s at 1 kHz) x ({} joints, {} tissues, {:g} "
+                                       "force models)",
+                                       ticks, static_cast<double>(ticks) * SlaveWorld::kStepS, joints, tissues,
+                                       models);
+  if (const auto over = OverMemoryBudget(RunTableBytes(static_cast<double>(ticks), joints, tissues, models), what)) {
+    throw ConfigError(s.duration_at, *over + "; a shorter run.duration, fewer models or fewer tissues need less");
+  }
+}
+
 RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& progress) {
   if (s.rate_hz != 1000.0) {
     throw std::invalid_argument(
@@ -71,6 +90,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
     if (w.model.joints[j].type != RobotJoint::kFixed) out.movable_joints.push_back(static_cast<int>(j));
   }
   for (int id = 0; id < slave.tissue_count(); ++id) out.tissue_names.push_back(slave.tissue_name(id));
+  CheckRunTableMemory(s, static_cast<int>(w.model.joints.size()), slave.tissue_count());
 
   // Force models and the tool-surface distance. An empty list means all eight (Scenario::models).
   std::vector<haptics::ForceModel> models;
@@ -98,9 +118,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   ArmTracker arm(w, TrajectoryTarget(traj, 0.0), axis, traj.at);
   if (w.clicks) w.clicks->ApplyBeforeRun();
 
-  const double end_s = TrajectoryEnd(traj);
-  const double duration = s.duration_s > 0 ? s.duration_s : end_s + kHoldAfterEndS;
-  const long n = std::max(1L, std::lround(duration / SlaveWorld::kStepS));
+  const long n = RunTickCount(s);
   const long progress_every = std::max(1L, n / 100);
   out.ticks.reserve(static_cast<std::size_t>(n));
   for (ModelRun& m : out.models) m.results.reserve(static_cast<std::size_t>(n));

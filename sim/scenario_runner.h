@@ -104,6 +104,17 @@ struct RunOutput {
 /// 1000 Hz, a degenerate trajectory).
 RunOutput RunScenario(const Scenario& scenario, const std::function<void(double fraction)>& progress = {});
 
+/// The ticks a run of `scenario` takes: run.duration, or the trajectory's end plus 0.1 s when it
+/// is 0, in 1 ms ticks (at least 1).
+long RunTickCount(const Scenario& scenario);
+
+/// Refuses a run whose per-tick table — held until the run ends, then written as ticks.csv and
+/// summary.json — would exceed the memory budget (sim/memory_budget.h RunTableBytes with
+/// `joints` joint positions, `tissues` colliders and the scenario's models per tick): ConfigError
+/// at run.duration (or the trajectory that sets the length) with the estimate. `check` calls it
+/// with the counts it loaded, RunScenario with the world's, before tick 1.
+void CheckRunTableMemory(const Scenario& scenario, int joints, int tissues);
+
 /// The trajectory's tip target at time t (see the file comment), m.
 haptics::Vec3 TrajectoryTarget(const TrajectorySpec& trajectory, double t_s);
 /// When the trajectory ends (approach: |to − from| / speed; waypoints: the last time), s.

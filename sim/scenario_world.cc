@@ -19,15 +19,12 @@ namespace {
 
 using haptics::Vec3;
 
-constexpr double kFieldExtraPaddingM = 1e-3;
 // The contact monitor's fields of volume objects need φ only near the surface and inside: 4
 // voxels of padding (a volume object's field lies on the volume's lattice whatever the padding).
 constexpr double kContactFieldPaddingM = 1e-3;
 
 // The untouchable fields' padding: the largest aura + margin that reads them, and a margin.
-double UntouchablePadding(const Scenario& s) {
-  return s.haptics.layout.aura_m + s.haptics.margin_m + kFieldExtraPaddingM;
-}
+double UntouchablePadding(const Scenario& s) { return MeshFieldPadding(s); }
 constexpr int kInitialIkIterations = 500;
 // Home postures tried in turn for the first target: every movable joint at c × its upper limit.
 constexpr double kHomeFractions[] = {0.0, 0.2, 0.4, 0.6, 0.8};
@@ -60,6 +57,7 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     const AnatomyMeshSpec& m = s.meshes[i];
     haptics::TriangleMesh mesh = LoadScenarioMesh(s, i).mesh;
+    CheckMeshFieldSize(s, i, mesh);  // as `check` does, before a voxel is laid out
     // The untouchable field's padding: a mesh's voxel lattice depends on the padding, and the
     // contact monitor must read the same voxels as the untouchable field (docs/force-models.md).
     haptics::VoxelFieldOptions contact;

@@ -10,11 +10,15 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <type_traits>
 #include <sstream>
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "sim/input_file.h"
+#include "sim/memory_budget.h"
 #include "sim/nifti2_reader.h"
 
 // ITK 5.2 (Debian) bundles its own Eigen 3.3 under the same include guards as the system Eigen
@@ -120,17 +124,50 @@ double NiftiOriginMetresPerUnit(const itk::MetaDataDictionary& dict) {
   }
 }
 
+// "(i, j, k)" of storage index v (x fastest).
+std::string VoxelAt(std::size_t v, const haptics::Index3& dims) {
+  const auto nx = static_cast<std::size_t>(dims.x()), ny = static_cast<std::size_t>(dims.y());
+  return fmt::format("({}, {}, {})", v % nx, v / nx % ny, v / nx / ny);
+}
+
+constexpr const char* kIntensityHint = "this looks like an intensity image (CT/MRI), not a label map";
+
 template <typename T>
-void ConvertLabels(const std::vector<char>& buffer, std::vector<Label>& out, const std::filesystem::path& path) {
+void ConvertLabels(const std::vector<char>& buffer, std::vector<Label>& out, const haptics::Index3& dims,
+                   const std::filesystem::path& path) {
   const T* src = reinterpret_cast<const T*>(buffer.data());
   for (std::size_t v = 0; v < out.size(); ++v) {
     const T value = src[v];
-    if constexpr (std::cmp_greater(std::numeric_limits<T>::max(), std::numeric_limits<Label>::max()) ||
-                  std::cmp_less(std::numeric_limits<T>::min(), std::numeric_limits<Label>::min())) {
-      if (std::cmp_greater(value, std::numeric_limits<Label>::max()) ||
-          std::cmp_less(value, std::numeric_limits<Label>::min())) {
-        Fail(path, "label value " + std::to_string(value) + " at voxel " + std::to_string(v) +
-                       " does not fit in int32");
+    if constexpr (std::is_floating_point_v<T>) {
+      // Floating-point voxels are refused: what they hold says why.
+      if (!std::isfinite(value) || value != std::floor(value)) {
+        std::ostringstream text;
+        text << value;
+        Fail(path, "float voxels with non-integer values (" + text.str() + " at voxel " + VoxelAt(v, dims) + "); " +
+                       kIntensityHint);
+      }
+      if (value < 0) {
+        Fail(path, "float voxels with negative values (" + std::to_string(static_cast<long long>(value)) +
+                       " at voxel " + VoxelAt(v, dims) + "); " + kIntensityHint);
+      }
+      if (v + 1 == out.size()) {
+        Fail(path, "pixel type '" + std::string(std::is_same_v<T, float> ? "float" : "double") +
+                       "' holds whole numbers only, but labels must be integers: save the label map "
+                       "as uint8, uint16 or int32");
+      }
+    } else {
+      if constexpr (std::is_signed_v<T>) {
+        if (value < 0) {
+          Fail(path, "voxel " + VoxelAt(v, dims) + " holds " + std::to_string(value) +
+                         ": labels are 0 (background) or positive; negative values (a CT's Hounsfield units) "
+                         "mean " +
+                         kIntensityHint);
+        }
+      }
+      if constexpr (std::cmp_greater(std::numeric_limits<T>::max(), std::numeric_limits<Label>::max())) {
+        if (std::cmp_greater(value, std::numeric_limits<Label>::max())) {
+          Fail(path, "label value " + std::to_string(value) + " at voxel " + VoxelAt(v, dims) + " does not fit in int32");
+        }
       }
     }
     out[v] = static_cast<Label>(value);
@@ -138,19 +175,21 @@ void ConvertLabels(const std::vector<char>& buffer, std::vector<Label>& out, con
 }
 
 void ConvertBuffer(itk::IOComponentEnum type, const std::vector<char>& buffer, std::vector<Label>& out,
-                   const std::filesystem::path& path) {
+                   const haptics::Index3& dims, const std::filesystem::path& path) {
   using C = itk::IOComponentEnum;
   switch (type) {
-    case C::UCHAR: return ConvertLabels<unsigned char>(buffer, out, path);
-    case C::CHAR: return ConvertLabels<signed char>(buffer, out, path);
-    case C::USHORT: return ConvertLabels<unsigned short>(buffer, out, path);
-    case C::SHORT: return ConvertLabels<short>(buffer, out, path);
-    case C::UINT: return ConvertLabels<unsigned int>(buffer, out, path);
-    case C::INT: return ConvertLabels<int>(buffer, out, path);
-    case C::ULONG: return ConvertLabels<unsigned long>(buffer, out, path);
-    case C::LONG: return ConvertLabels<long>(buffer, out, path);
-    case C::ULONGLONG: return ConvertLabels<unsigned long long>(buffer, out, path);
-    case C::LONGLONG: return ConvertLabels<long long>(buffer, out, path);
+    case C::UCHAR: return ConvertLabels<unsigned char>(buffer, out, dims, path);
+    case C::CHAR: return ConvertLabels<signed char>(buffer, out, dims, path);
+    case C::USHORT: return ConvertLabels<unsigned short>(buffer, out, dims, path);
+    case C::SHORT: return ConvertLabels<short>(buffer, out, dims, path);
+    case C::UINT: return ConvertLabels<unsigned int>(buffer, out, dims, path);
+    case C::INT: return ConvertLabels<int>(buffer, out, dims, path);
+    case C::ULONG: return ConvertLabels<unsigned long>(buffer, out, dims, path);
+    case C::LONG: return ConvertLabels<long>(buffer, out, dims, path);
+    case C::ULONGLONG: return ConvertLabels<unsigned long long>(buffer, out, dims, path);
+    case C::LONGLONG: return ConvertLabels<long long>(buffer, out, dims, path);
+    case C::FLOAT: return ConvertLabels<float>(buffer, out, dims, path);
+    case C::DOUBLE: return ConvertLabels<double>(buffer, out, dims, path);
     default:
       Fail(path, "pixel type '" + itk::ImageIOBase::GetComponentTypeAsString(type) +
                      "' is not an integer type: labels must be integers");
@@ -181,7 +220,7 @@ LoadedVolume LoadNifti2(const std::filesystem::path& path) {
   } catch (const std::invalid_argument& e) {
     Fail(path, std::string("invalid geometry: ") + e.what());
   }
-  ConvertBuffer(component, file.voxels, volume->mutable_labels(), path);
+  ConvertBuffer(component, file.voxels, volume->mutable_labels(), file.dims, path);
   return LoadedVolume{std::move(*volume), {}, "nifti", itk::ImageIOBase::GetComponentTypeAsString(component)};
 }
 
@@ -296,10 +335,8 @@ LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
   }
   const itk::IOComponentEnum component = io->GetComponentType();
   const std::string pixel_type = itk::ImageIOBase::GetComponentTypeAsString(component);
-  if (component == itk::IOComponentEnum::FLOAT || component == itk::IOComponentEnum::DOUBLE ||
-      component == itk::IOComponentEnum::LDOUBLE) {
-    Fail(path, "pixel type '" + pixel_type + "' is floating point: labels must be integers" +
-                   (format == "nifti" ? " (a NIfTI scl_slope/scl_inter also makes ITK report float)" : ""));
+  if (component == itk::IOComponentEnum::LDOUBLE) {
+    Fail(path, "pixel type '" + pixel_type + "' is floating point: labels must be integers");
   }
 
   // Geometry: ITK's numbers in the file's unit (mm unless the file says otherwise), LPS.
@@ -326,6 +363,13 @@ LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
   }
   const std::size_t voxels = static_cast<std::size_t>(dims.x()) * dims.y() * dims.z();
   if (voxels > (std::size_t{1} << 31)) Fail(path, "volume has " + std::to_string(voxels) + " voxels (limit 2^31)");
+  // The header's size, before a voxel is read: a 1 KB header may claim gigabytes.
+  if (const auto over = OverMemoryBudget(
+          LabelVolumeBytes(static_cast<double>(voxels), static_cast<double>(io->GetComponentSize())),
+          fmt::format("the volume's {} x {} x {} voxels of {} ({} bytes each, its header)", dims.x(), dims.y(),
+                      dims.z(), pixel_type, io->GetComponentSize()))) {
+    Fail(path, *over);
+  }
 
   std::vector<char> buffer;
   try {
@@ -348,8 +392,25 @@ LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
   } catch (const std::invalid_argument& e) {
     Fail(path, std::string("invalid geometry: ") + e.what());
   }
-  ConvertBuffer(component, buffer, volume->mutable_labels(), path);
+  ConvertBuffer(component, buffer, volume->mutable_labels(), dims, path);
   return LoadedVolume{std::move(*volume), labels, format, pixel_type};
+}
+
+void CheckLabelMap(const LoadedVolume& v, const std::filesystem::path& path) {
+  std::set<Label> unnamed;
+  Label last = 0;  // voxels come in runs of one label: look each run up once
+  for (const Label label : v.volume.labels()) {
+    if (label == last) continue;
+    last = label;
+    if (v.labels.Find(label) != nullptr || unnamed.count(label) != 0) continue;
+    unnamed.insert(label);
+    if (static_cast<int>(unnamed.size()) > kMaxUnnamedLabels) {
+      Fail(path, fmt::format("the volume holds more than {} distinct label values that its label table does not "
+                             "name (values {} … {} among them); a segmentation has at most a few hundred, an image "
+                             "thousands: {}; to use it anyway, name its labels in world.anatomy.volume.label_table",
+                             kMaxUnnamedLabels, *unnamed.begin(), *unnamed.rbegin(), kIntensityHint));
+    }
+  }
 }
 
 }  // namespace hapnav::sim

@@ -55,7 +55,12 @@ struct LoadedVolume {
 /// unit field (MetaImage, unset): mm.
 ///
 /// Pixels: any integer component type (int8 … uint64) becomes int32 labels (x-fastest storage,
-/// as ITK's). Throws VolumeLoadError (naming the file and the reason) when the path is not a
+/// as ITK's). A label map holds 0 (background) and positive labels: a negative voxel (a CT's
+/// Hounsfield units) is refused as an intensity image, and so are floating-point voxels (the
+/// message says whether they hold fractions — an intensity image — or whole numbers, to be saved
+/// as an integer type). Before a voxel is read, the voxel count and size the header claims are
+/// checked against the memory budget (sim/memory_budget.h LabelVolumeBytes): a 1 KB header that
+/// claims 17 GB is refused with the estimate. Throws VolumeLoadError (naming the file and the reason) when the path is not a
 /// regular file (sim/input_file.h: a directory, a FIFO, a link loop; checked before it is
 /// opened), the file is empty or unreadable by every reader, the header or data are truncated or corrupt, the image
 /// is not 3D, pixels are floating point, scaled (NIfTI scl_slope/scl_inter) or have several
@@ -63,5 +68,19 @@ struct LoadedVolume {
 /// geometry is invalid, a `.seg.nrrd` has several layers (overlapping segments; not supported
 /// yet) or its segment metadata are bad.
 LoadedVolume LoadLabelVolume(const std::filesystem::path& path);
+
+/// The most distinct non-zero label values a volume may hold that its label table does not name.
+/// 255 non-zero values and the background are every value a uint8 label map can hold; the largest
+/// public whole-body and brain atlases (TotalSegmentator's 117 classes, FreeSurfer's aparc+aseg
+/// with ~110 values in use) hold fewer, while a CT or an MRI holds thousands of distinct values.
+/// Each label value becomes at least one tissue collider, so a count past this is a mistake (an
+/// intensity image given as the label volume), not anatomy.
+inline constexpr int kMaxUnnamedLabels = 255;
+
+/// Refuses a volume that is not a label map by its number of labels: throws VolumeLoadError at
+/// `file` when it holds more than kMaxUnnamedLabels distinct non-zero values that `v.labels` does
+/// not name (the message says what was found). Called once the scenario's label table, if any,
+/// has replaced the file's (sim/scenario_files.h LoadScenarioVolume).
+void CheckLabelMap(const LoadedVolume& v, const std::filesystem::path& file);
 
 }  // namespace hapnav::sim

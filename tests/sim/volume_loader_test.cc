@@ -376,15 +376,16 @@ nifti_dmat44 ToNifti(const Affine& a) {
 }
 
 // Label written at voxel (i, j, k) for a NIfTI datatype: Pattern() spread over every byte of the
-// type (so that a byte-order mistake shows), negative for the signed types, within int32.
+// type (so that a byte-order mistake shows), within int32 and ≥ 0 (a label map holds no
+// negative value; the loader refuses one, see NegativeVoxelsAreRefused).
 std::int64_t WideLabel(int datatype, int i, int j, int k) {
   const std::int64_t p = Pattern(i, j, k);  // 0 … 106
   switch (datatype) {
-    case NIFTI_TYPE_INT8: return p - 53;
-    case NIFTI_TYPE_INT16: return (p - 53) * 257;
+    case NIFTI_TYPE_INT8: return p;
+    case NIFTI_TYPE_INT16:
     case NIFTI_TYPE_UINT16: return p * 257;
     case NIFTI_TYPE_INT32:
-    case NIFTI_TYPE_INT64: return (p - 53) * 16777259;
+    case NIFTI_TYPE_INT64:
     case NIFTI_TYPE_UINT32:
     case NIFTI_TYPE_UINT64: return p * 16777259;
     default: return p;
@@ -815,6 +816,62 @@ TEST_F(VolumeLoaderTest, Nifti2BadFilesNameTheFileAndTheReason) {
   // NIfTI-2 content under a name nifticlib cannot open (it finds files by extension).
   fs::copy_file(dir_ / "good.nii", dir_ / "volume.dat");
   ExpectLoadError(dir_ / "volume.dat", "not named .nii, .nii.gz or .hdr");
+}
+
+// Label maps hold 0 and positive labels; a CT's negative Hounsfield units and an image's
+// fractional floats are refused as intensity images, naming the voxel.
+TEST_F(VolumeLoaderTest, IntensityImagesAreRefused) {
+  auto ct = MakeImage<std::int16_t>();
+  ct->SetPixel({{2, 1, 1}}, -1000);  // air in Hounsfield units
+  WriteImage<itk::Image<std::int16_t, 3>>(ct, dir_ / "ct.nrrd", itk::NrrdImageIO::New(), true);
+  ExpectLoadError(dir_ / "ct.nrrd", "voxel (2, 1, 1) holds -1000");
+  ExpectLoadError(dir_ / "ct.nrrd", "this looks like an intensity image (CT/MRI), not a label map");
+
+  auto mri = MakeImage<float>();
+  mri->SetPixel({{4, 3, 2}}, 17.25f);
+  WriteImage<itk::Image<float, 3>>(mri, dir_ / "mri.nrrd", itk::NrrdImageIO::New(), false);
+  ExpectLoadError(dir_ / "mri.nrrd", "float voxels with non-integer values (17.25 at voxel (4, 3, 2))");
+  ExpectLoadError(dir_ / "mri.nrrd", "intensity image");
+
+  // Whole numbers in floats: a label map saved with the wrong type.
+  WriteImage<itk::Image<float, 3>>(MakeImage<float>(), dir_ / "whole.nrrd", itk::NrrdImageIO::New(), false);
+  ExpectLoadError(dir_ / "whole.nrrd", "holds whole numbers only, but labels must be integers");
+}
+
+// More distinct values than a label map holds, unless a label table names them.
+TEST_F(VolumeLoaderTest, TooManyUnnamedLabelsAreRefused) {
+  using Image = itk::Image<std::int32_t, 3>;
+  auto image = Image::New();
+  image->SetRegions(Image::RegionType(itk::Size<3>{{16, 16, 2}}));  // 512 voxels
+  image->Allocate();
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 16; ++j)
+      for (int i = 0; i < 16; ++i) image->SetPixel({{i, j, k}}, 1 + i + 16 * j + 256 * k);  // 512 values
+  WriteImage<Image>(image, dir_ / "many.nrrd", itk::NrrdImageIO::New(), false);
+  LoadedVolume v = LoadLabelVolume(dir_ / "many.nrrd");  // the loader reads it; the count is checked after
+  try {
+    CheckLabelMap(v, dir_ / "many.nrrd");
+    ADD_FAILURE() << "512 unnamed labels accepted";
+  } catch (const VolumeLoadError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than 255 distinct label values"), std::string::npos) << e.what();
+  }
+  // Naming all but kMaxUnnamedLabels of them makes it a label map.
+  for (int id = 1; id <= 512 - kMaxUnnamedLabels; ++id) v.labels.Add({id, "l" + std::to_string(id), {1, 2, 3}});
+  EXPECT_NO_THROW(CheckLabelMap(v, dir_ / "many.nrrd"));
+  v.labels = {};
+  for (int id = 1; id <= 512 - kMaxUnnamedLabels - 1; ++id) v.labels.Add({id, "l" + std::to_string(id), {1, 2, 3}});
+  EXPECT_THROW(CheckLabelMap(v, dir_ / "many.nrrd"), VolumeLoadError);
+}
+
+// A header claiming more voxels than the memory budget is refused before its data are read: the
+// 1 KB file below claims 1290³ int64 voxels (17 GB) and holds none.
+TEST_F(VolumeLoaderTest, HeaderPastTheMemoryBudgetIsRefusedBeforeReading) {
+  const fs::path p = WriteText("huge.nrrd",
+                               "NRRD0004\ntype: int64\ndimension: 3\nsizes: 1290 1290 1290\nencoding: raw\n"
+                               "endian: little\nspace directions: (1,0,0) (0,1,0) (0,0,1)\nspace origin: (0,0,0)\n\n" +
+                                   std::string(1000, '\0'));
+  ExpectLoadError(p, "the volume's 1290 x 1290 x 1290 voxels of long (8 bytes each, its header) would need about "
+                     "32 GiB, more than the memory budget of 4 GiB");
 }
 
 }  // namespace
