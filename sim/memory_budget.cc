@@ -23,8 +23,9 @@ constexpr double kMeshFieldBytesPerVoxel = 4 + 1 + 1 + 16 + 16 + 4;
 constexpr double kTickFixedBytes = 200 + 2 * 16 + 136;
 constexpr double kForceResultBytes = 136;
 // Per satellite: the layout's Satellite (3 Vec3, 72 bytes) and, per force model, its state,
-// readings, stalk march and culling scratch (measured: ~ 600 bytes per satellite per model for a
-// fibonacci layout of 10⁶ points, `hapnav curve`; rounded up).
+// readings, stalk march and culling scratch (measured: `hapnav curve --layout fibonacci
+// --satellites 100000` with its eight models peaks at 443 MB resident, 380 MB above the 1-point
+// run: ~ 480 bytes per satellite per model; rounded up).
 constexpr double kLayoutBytesPerSatellite = 72;
 constexpr double kModelBytesPerSatellite = 640;
 // One curve sample: its pose and distance (~ 200 bytes) and per model a ForceResult.
@@ -67,6 +68,7 @@ double DecodedImageBytes(double width, double height, double channels) {
 
 std::string FormatBytes(double bytes) {
   if (!(bytes < 1e30)) return "more than 10^30 bytes";
+  if (bytes >= 1000 * kBytesPerGiB) return fmt::format("{:.0f} GiB", bytes / kBytesPerGiB);
   if (bytes >= kBytesPerGiB) return fmt::format("{:.3g} GiB", bytes / kBytesPerGiB);
   return fmt::format("{:.3g} MiB", bytes / (1024.0 * 1024.0));
 }

@@ -159,8 +159,8 @@ void ConvertLabels(const std::vector<char>& buffer, std::vector<Label>& out, con
       if constexpr (std::is_signed_v<T>) {
         if (value < 0) {
           Fail(path, "voxel " + VoxelAt(v, dims) + " holds " + std::to_string(value) +
-                         ": labels are 0 (background) or positive; negative values (a CT's Hounsfield units) "
-                         "mean " +
+                         ": labels are 0 (background) or positive, and negative values are what a CT holds "
+                         "(Hounsfield units): " +
                          kIntensityHint);
         }
       }

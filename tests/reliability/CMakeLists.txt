@@ -11,3 +11,16 @@ foreach(case ${hostile_cases})
                    ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(reliability.hostile.${case} PROPERTIES LABELS reliability TIMEOUT 900)
 endforeach()
+
+# Limits that hold (issue 13): small inputs that ask for more memory than the budget, and images
+# given as label maps; each case runs under a 2 GiB address-space limit and must exit 2 with one line.
+set(limits_cases
+    nrrd_claims_17_gb gzip_nrrd_claims_gigabytes float_ct_volume int16_ct_volume labels_300000
+    run_table_over_budget satellites_2e9 rings_1e5_by_1e5 mesh_in_mm_without_scale png_30000_squared
+    curve_1e12_samples)
+foreach(case ${limits_cases})
+  add_test(NAME reliability.limits.${case}
+           COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/limits_test.py $<TARGET_FILE:hapnav>
+                   ${PROJECT_SOURCE_DIR} ${case})
+  set_tests_properties(reliability.limits.${case} PROPERTIES LABELS reliability TIMEOUT 900)
+endforeach()

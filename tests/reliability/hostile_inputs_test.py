@@ -248,13 +248,13 @@ def label_without_voxels(hapnav, world):
 
 def mesh_in_the_wrong_unit(hapnav, world):
     # A mesh read at 1000 times its size (a scale for mm given to a file in m): its distance field
-    # would need more samples than hapnav builds. Found when the field is built, so check does not
-    # see it yet (issue 13, "check must refuse what run refuses"); run and compare refuse it as bad
-    # input at the mesh's key with the hint, not as hapnav's fault.
+    # would need more samples than hapnav builds. check counts the field's voxels as run does
+    # (sim/scenario_files.h CheckMeshFieldSize), so every command that builds fields refuses it at
+    # the mesh's key with the hint; snapshot and click build none.
     world.swap("{file: %s, label: brainstem}" % os.path.join(world.anatomy, "brainstem.obj"),
                "{file: %s, label: brainstem, scale: 1000}" % os.path.join(world.anatomy, "brainstem.obj"))
     expect_refusal(hapnav, world, world.write(), "world.anatomy.meshes[0].file",
-                   "is `scale` the file's unit in metres?", only=["run", "compare"])
+                   "is `scale` the file's unit in metres", only=["check", "run", "compare", "study"])
 
 
 def deep_urdf_chain(hapnav, world):

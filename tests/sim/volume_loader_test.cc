@@ -22,6 +22,8 @@
 #include <set>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "itkImage.h"
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
@@ -856,21 +858,23 @@ TEST_F(VolumeLoaderTest, TooManyUnnamedLabelsAreRefused) {
     EXPECT_NE(std::string(e.what()).find("more than 255 distinct label values"), std::string::npos) << e.what();
   }
   // Naming all but kMaxUnnamedLabels of them makes it a label map.
-  for (int id = 1; id <= 512 - kMaxUnnamedLabels; ++id) v.labels.Add({id, "l" + std::to_string(id), {1, 2, 3}});
+  for (int id = 1; id <= 512 - kMaxUnnamedLabels; ++id) v.labels.Add({id, fmt::format("l{}", id), {1, 2, 3}});
   EXPECT_NO_THROW(CheckLabelMap(v, dir_ / "many.nrrd"));
   v.labels = {};
-  for (int id = 1; id <= 512 - kMaxUnnamedLabels - 1; ++id) v.labels.Add({id, "l" + std::to_string(id), {1, 2, 3}});
+  for (int id = 1; id <= 512 - kMaxUnnamedLabels - 1; ++id) v.labels.Add({id, fmt::format("l{}", id), {1, 2, 3}});
   EXPECT_THROW(CheckLabelMap(v, dir_ / "many.nrrd"), VolumeLoadError);
 }
 
 // A header claiming more voxels than the memory budget is refused before its data are read: the
 // 1 KB file below claims 1290³ int64 voxels (17 GB) and holds none.
 TEST_F(VolumeLoaderTest, HeaderPastTheMemoryBudgetIsRefusedBeforeReading) {
-  const fs::path p = WriteText("huge.nrrd",
-                               "NRRD0004\ntype: int64\ndimension: 3\nsizes: 1290 1290 1290\nencoding: raw\n"
-                               "endian: little\nspace directions: (1,0,0) (0,1,0) (0,0,1)\nspace origin: (0,0,0)\n\n" +
-                                   std::string(1000, '\0'));
-  ExpectLoadError(p, "the volume's 1290 x 1290 x 1290 voxels of long (8 bytes each, its header) would need about "
+  std::string text =
+      "NRRD0004\ntype: int64\ndimension: 3\nsizes: 1290 1290 1290\nencoding: raw\n"
+      "endian: little\nspace: left-posterior-superior\nspace directions: (1,0,0) (0,1,0) (0,0,1)\n"
+      "space origin: (0,0,0)\n\n";
+  text.append(1000, '\0');
+  const fs::path p = WriteText("huge.nrrd", text);
+  ExpectLoadError(p, "the volume's 1290 x 1290 x 1290 voxels of long_long (8 bytes each, its header) would need about "
                      "32 GiB, more than the memory budget of 4 GiB");
 }
 
