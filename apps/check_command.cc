@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "apps/progress_bar.h"
 #include "apps/usage_error.h"
 #include "sim/scenario.h"
 #include "sim/scenario_check.h"
@@ -19,7 +20,12 @@ void AddCheckCommand(CLI::App& app, int* exit_code) {
   cmd->callback([file, exit_code] {
     try {
       const sim::Scenario scenario = sim::LoadScenario(*file);
-      for (const std::string& line : sim::CheckScenario(scenario).lines) std::cout << line << '\n';
+      sim::ScenarioReport report;
+      {
+        SetupProgressLine setup("hapnav check " + scenario.file.stem().string());
+        report = sim::CheckScenario(scenario);
+      }
+      for (const std::string& line : report.lines) std::cout << line << '\n';
       std::cout << *file << ": ok\n";
       *exit_code = 0;
     } catch (const sim::ConfigError& e) {

@@ -3,6 +3,9 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <string>
+
+#include "sim/setup_progress.h"
 
 namespace hapnav::apps {
 
@@ -23,6 +26,31 @@ void ProgressBar::operator()(double fraction, const std::string& detail) {
                std::string(kWidth - filled, ' ').c_str(), static_cast<int>(fraction * 100 + 0.5), eta, detail.c_str());
   std::fflush(stderr);
   drawn_ = true;
+}
+
+SetupProgressLine::SetupProgressLine(std::string label)
+    : label_(std::move(label)), enabled_(::isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {
+  if (!enabled_) return;
+  sim::SetSetupListener([this](const std::string& step, int index, int count) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    // "\r\033[K": back to the line's start and clear it (VT100, every terminal hapnav runs in).
+    std::fprintf(stderr, "\r\033[K%s: setup %d/%d: %s (%.1f s)", label_.c_str(), index, count, step.c_str(), elapsed);
+    std::fflush(stderr);
+    drawn_ = true;
+  });
+}
+
+SetupProgressLine::~SetupProgressLine() { Finish(); }
+
+void SetupProgressLine::Finish() {
+  if (finished_) return;
+  finished_ = true;
+  if (!enabled_) return;
+  sim::SetSetupListener({});
+  if (drawn_) {
+    std::fputs("\r\033[K", stderr);
+    std::fflush(stderr);
+  }
 }
 
 }  // namespace hapnav::apps

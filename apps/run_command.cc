@@ -37,8 +37,13 @@ sim::Scenario Load(const std::string& file) {
 // nothing, an unreachable first target) is a sim::InputError: exit status 2 (main). Anything else
 // is hapnav's own fault: status 1.
 sim::RunOutput Run(const sim::Scenario& scenario, const char* command) {
-  ProgressBar bar(fmt::format("hapnav {} {}", command, scenario.file.stem().string()));
-  return sim::RunScenario(scenario, [&bar](double f) { bar(f); });
+  const std::string label = fmt::format("hapnav {} {}", command, scenario.file.stem().string());
+  SetupProgressLine setup(label);  // the world's build, until tick 1
+  ProgressBar bar(label);
+  return sim::RunScenario(scenario, [&bar, &setup](double f) {
+    setup.Finish();
+    bar(f);
+  });
 }
 
 

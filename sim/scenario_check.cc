@@ -8,10 +8,12 @@
 #include "haptics/connected_objects.h"
 #include "sim/scenario_files.h"
 #include "sim/scenario_runner.h"
+#include "sim/setup_progress.h"
 
 namespace hapnav::sim {
 ScenarioReport CheckScenario(const Scenario& s) {
   ScenarioReport report;
+  ReportSetupStep("robot " + s.robot.urdf.filename().string() + ": loading with its meshes");
   const RobotModel robot = LoadScenarioRobot(s);
   CheckRobotMeshes(s, robot);
   report.lines.push_back(fmt::format("robot {}: {} links, {} joints, tool link {}", robot.name, robot.links.size(),
@@ -19,6 +21,7 @@ ScenarioReport CheckScenario(const Scenario& s) {
 
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     const AnatomyMeshSpec& m = s.meshes[i];
+    ReportSetupStep("mesh " + m.label + ": loading", static_cast<int>(i) + 1, static_cast<int>(s.meshes.size()));
     const LoadedMesh mesh = LoadScenarioMesh(s, i);
     CheckMeshFieldSize(s, i, mesh.mesh);  // as the run does before it builds the field
     report.lines.push_back(fmt::format("mesh {} ({}): {} triangles, field voxel {} mm", m.label,
@@ -28,7 +31,9 @@ ScenarioReport CheckScenario(const Scenario& s) {
   int object_count = 0;
   std::vector<std::string> labels = ScenarioLabelNames(s, nullptr, nullptr);
   if (!s.volume.file.empty()) {
+    ReportSetupStep("volume " + s.volume.file.filename().string() + ": loading");
     const LoadedVolume v = LoadScenarioVolume(s);
+    ReportSetupStep("volume " + s.volume.file.filename().string() + ": finding its objects");
     const haptics::ObjectMap objects = haptics::FindObjects(v.volume);
     labels = ScenarioLabelNames(s, &v, &objects);
     object_count = static_cast<int>(objects.objects.size());

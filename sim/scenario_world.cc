@@ -13,6 +13,7 @@
 #include "sim/inverse_kinematics.h"
 #include "sim/joint_gains.h"
 #include "sim/scenario_files.h"
+#include "sim/setup_progress.h"
 
 namespace hapnav::sim {
 namespace {
@@ -54,8 +55,12 @@ Pose ToolPoseAt(const ScenarioWorld& w, const std::vector<double>& q) {
 
 void AddColliders(const Scenario& s, ScenarioWorld& w,
                   std::map<std::string, std::pair<haptics::TriangleMesh, double>>& mesh_of_label) {
+  const int mesh_count = static_cast<int>(s.meshes.size());
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     const AnatomyMeshSpec& m = s.meshes[i];
+    ReportSetupStep("mesh " + m.label + ": loading, voxelising at " + fmt::format("{:g}", m.voxel_m * 1e3) +
+                        " mm and its distance field",
+                    static_cast<int>(i) + 1, mesh_count);
     haptics::TriangleMesh mesh = LoadScenarioMesh(s, i).mesh;
     CheckMeshFieldSize(s, i, mesh);  // as `check` does, before a voxel is laid out
     // The untouchable field's padding: a mesh's voxel lattice depends on the padding, and the
@@ -67,7 +72,9 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
     mesh_of_label.emplace(m.label, std::make_pair(std::move(mesh), m.voxel_m));
   }
   if (s.volume.file.empty()) return;
+  ReportSetupStep("volume " + s.volume.file.filename().string() + ": loading");
   w.volume = std::make_unique<LoadedVolume>(LoadScenarioVolume(s));
+  ReportSetupStep("volume " + s.volume.file.filename().string() + ": finding its objects");
   w.objects = haptics::FindObjects(w.volume->volume);
   if (!s.meshes.empty()) return;
   std::map<haptics::Label, int> per_label;
@@ -75,6 +82,8 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
   for (const haptics::VolumeObject& o : w.objects.objects) {
     const std::string label = LabelName(w.volume->labels, o.label);
     const std::string name = per_label[o.label] > 1 ? fmt::format("{}#{}", label, o.id) : label;
+    ReportSetupStep("volume object " + name + ": surface and distance field", o.id,
+                    static_cast<int>(w.objects.objects.size()));
     haptics::VoxelFieldOptions contact;
     contact.padding_m = kContactFieldPaddingM;
     w.slave->AddTissue(name, haptics::ExtractObjectSurface(w.volume->volume, w.objects, o.id),
@@ -109,6 +118,8 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
   };
   for (std::size_t i = 0; i < s.untouchable.labels.size(); ++i) {
     const std::string& label = s.untouchable.labels[i];
+    ReportSetupStep("untouchable field of " + label, static_cast<int>(i) + 1,
+                    static_cast<int>(s.untouchable.labels.size()));
     const InputPlace at =
         i < s.untouchable.label_at.size() ? s.untouchable.label_at[i] : InputPlace{s.file, 0, 0, "untouchable.labels"};
     const haptics::LabelInfo* info = w.volume ? w.volume->labels.FindByName(label) : nullptr;
@@ -129,7 +140,12 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
     }
     add_field(label, MeshField(mesh->second.first, mesh->second.second, field_options, at), true);
   }
-  for (int id : s.untouchable.objects) add_object(id, true);  // ids checked by CheckScenarioNames
+  for (std::size_t i = 0; i < s.untouchable.objects.size(); ++i) {  // ids checked by CheckScenarioNames
+    const int id = s.untouchable.objects[i];
+    ReportSetupStep("untouchable field of volume object " + std::to_string(id), static_cast<int>(i) + 1,
+                    static_cast<int>(s.untouchable.objects.size()));
+    add_object(id, true);
+  }
   // Clicks: the camera's view at time 0 and a field (unmarked) for each clicked object; the
   // callback is called only here.
   w.clicks = MakeScenarioClicks(s, w.field, [&](int id) { return add_object(id, false); });
@@ -164,6 +180,7 @@ bool ScenarioWorld::IsUntouchableCollider(int id) const {
 
 std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& s) {
   auto w = std::make_unique<ScenarioWorld>();
+  ReportSetupStep("robot " + s.robot.urdf.filename().string() + ": loading");
   w->model = LoadScenarioRobot(s);  // refuses an unknown tool link and massless moving links
   w->tool_link = w->model.FindLink(s.robot.tool_link);
   SlaveWorldConfig wc;

@@ -234,9 +234,51 @@ def curve_1e12_samples(hapnav, world):
     print("curve --satellites → " + line)
 
 
+def read_terminal(hapnav, args):
+    """Runs hapnav with stderr on a pseudo-terminal; returns (status, stdout, the terminal's bytes)."""
+    import pty
+    master, slave = pty.openpty()
+    p = subprocess.Popen([hapnav, *args], stdout=subprocess.PIPE, stderr=slave)
+    os.close(slave)
+    seen = b""
+    while True:
+        try:
+            chunk = os.read(master, 65536)
+        except OSError:  # the terminal closed: every writer has exited
+            break
+        if not chunk:
+            break
+        seen += chunk
+    os.close(master)
+    out = p.stdout.read().decode()
+    return p.wait(timeout=TIMEOUT_S), out, seen
+
+
+def setup_progress_on_a_terminal(hapnav, world):
+    # The setup steps (loading, voxelising, fields) are shown on stderr when it is a terminal, each
+    # replacing the last, and cleared before the result; piped (every case above) stderr stays quiet.
+    scenario = world.write()
+    status, out, seen = read_terminal(hapnav, ["check", scenario])
+    check(status == 0 and out.endswith(": ok\n"), "check: exit %d: %s %r" % (status, out, seen))
+    for step in (b"setup 1/1: robot microsurgery_arm.urdf: loading", b"setup 1/6: mesh brainstem: loading",
+                 b"setup 6/6: mesh tumour: loading", b"volume cpa_labels.nrrd: finding its objects"):
+        check(step in seen, "check: no '%s' on the terminal: %r" % (step.decode(), seen[-400:]))
+    check(seen.endswith(b"\r\033[K"), "check: the setup line is not cleared at the end: %r" % seen[-80:])
+    out_dir = os.path.join(world.tmp, "run")
+    status, out, seen = read_terminal(hapnav, ["run", scenario, "--out", out_dir, "--no-plot"])
+    check(status == 0, "run: exit %d: %r" % (status, seen[-400:]))
+    for step in (b"mesh facial_nerve: loading, voxelising at 0.25 mm and its distance field",
+                 b"setup 4/4: untouchable field of vessel"):
+        check(step in seen, "run: no '%s' on the terminal: %r" % (step.decode(), seen[-400:]))
+    check(seen.index(b"untouchable field of vessel") < seen.index(b"ETA"),
+          "run: the setup steps do not come before the run's progress bar")
+    print("setup steps shown on a terminal: check and run")
+
+
 CASES = {f.__name__: f for f in (nrrd_claims_17_gb, gzip_nrrd_claims_gigabytes, float_ct_volume, int16_ct_volume,
                                  labels_300000, run_table_over_budget, satellites_2e9, rings_1e5_by_1e5,
-                                 mesh_in_mm_without_scale, png_30000_squared, curve_1e12_samples)}
+                                 mesh_in_mm_without_scale, png_30000_squared, curve_1e12_samples,
+                                 setup_progress_on_a_terminal)}
 
 
 def main():
