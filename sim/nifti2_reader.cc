@@ -59,6 +59,11 @@ struct NiftiImageFree {
 };
 using NiftiImagePtr = std::unique_ptr<nifti_image, NiftiImageFree>;
 
+// NIfTI's floating-point datatypes (real; complex types are refused as what they are).
+bool FloatingDatatype(int datatype) {
+  return datatype == NIFTI_TYPE_FLOAT32 || datatype == NIFTI_TYPE_FLOAT64 || datatype == NIFTI_TYPE_FLOAT128;
+}
+
 std::optional<Nifti2Volume::Component> IntegerComponent(int datatype) {
   using C = Nifti2Volume::Component;
   switch (datatype) {
@@ -153,7 +158,10 @@ void CheckRawHeader(const std::string& head, bool swapped, const std::filesystem
   const int datatype = int16_at(offsetof(nifti_2_header, datatype));
   if (!IntegerComponent(datatype)) {
     Fail(path, Str("datatype ", nifti_datatype_string(datatype), " (code ", datatype,
-                   ") is not an integer type: labels must be integers, one per voxel"));
+                   ") is not an integer type: labels must be integers, one per voxel",
+                   FloatingDatatype(datatype) ? "; float voxels are what an intensity image (CT/MRI) holds, not a "
+                                                "label map"
+                                              : ""));
   }
   const std::int64_t vox_offset = int64_at(offsetof(nifti_2_header, vox_offset));
   if (vox_offset < 0) Fail(path, Str("vox_offset = ", vox_offset, " must be >= 0"));
@@ -194,7 +202,10 @@ Nifti2Volume ReadNifti2Volume(const std::filesystem::path& path) {
   const std::optional<Nifti2Volume::Component> component = IntegerComponent(image->datatype);
   if (!component) {
     Fail(path, Str("datatype ", nifti_datatype_string(image->datatype), " (code ", image->datatype,
-                   ") is not an integer type: labels must be integers, one per voxel"));
+                   ") is not an integer type: labels must be integers, one per voxel",
+                   FloatingDatatype(image->datatype) ? "; float voxels are what an intensity image (CT/MRI) holds, not a "
+                                                "label map"
+                                              : ""));
   }
   // ITK's test for rescaling (NiftiImageIO::MustRescale), under which it reports float.
   const double eps = std::numeric_limits<double>::epsilon();
