@@ -227,6 +227,13 @@ CameraSpec ReadCamera(const YamlMap& m) {
   const int height = m.Integer("height", 480);
   if (width < 1 || width > kMaxImageSide) m.Fail("width", "must lie in [1, 16384] pixels");
   if (height < 1 || height > kMaxImageSide) m.Fail("height", "must lie in [1, 16384] pixels");
+  // A view of the camera (snapshot, click, the clicks of a run) holds colour, depth, labels, the
+  // 2D-3D voxel map and the images written from them: 32 bytes a pixel (measured: `hapnav
+  // snapshot` of a 4096 x 4096 view peaks at 631 MB resident, ~31 bytes a pixel above the world).
+  if (const auto over = OverMemoryBudget(DecodedImageBytes(width, height, 16),
+                                         fmt::format("a view of {} x {} pixels", width, height))) {
+    m.Fail("width", *over);
+  }
   const bool fov = m.Has("fov_y");
   const bool focal = m.Has("fx") || m.Has("fy");
   if (fov == focal) m.Fail(fov ? "fov_y" : "", "give either fov_y or fx and fy (pixels), not both or neither");

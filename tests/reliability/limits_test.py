@@ -2,8 +2,9 @@
 """Limits that hold (issue 13). Each case generates one small input that asks for far more memory
 than it is worth, or an image that is not a label map — a 1 KB NRRD header claiming 17 GB, a
 small gzip NRRD claiming gigabytes, a CT or an MRI given as the label volume, 300 000 labels, a
-run table past the budget, 2e9 satellites, a mesh in millimetres read as metres, a PNG header of
-30000 x 30000 pixels, a curve of 1e12 samples — and runs every command that reads it. Each must
+run table past the budget, 2e9 satellites, a camera view of 16384² pixels, a mesh in millimetres
+read as metres, a PNG header of 30000 x 30000 pixels, a curve of 1e12 samples — and runs every
+command that reads it. Each must
 exit with status 2, print exactly one line that says what was found (with the estimate and the
 memory budget where the budget refused it), leave a previous output as it was, and do so under an
 address-space limit (RLIMIT_AS) of 2 GiB: a command that tried the allocation first would fail
@@ -175,6 +176,12 @@ def rings_1e5_by_1e5(hapnav, world):
                    BUDGET + ["10000000002 satellites for 8 force models"])
 
 
+def camera_view_16384_squared(hapnav, world):
+    # The largest view a camera may have (16384 px a side) holds 8 GiB of images and maps.
+    world.swap("width: 640\n    height: 480", "width: 16384\n    height: 16384")
+    expect_refusal(hapnav, world, world.write(), "cameras[0].width", BUDGET + ["a view of 16384 x 16384 pixels"])
+
+
 def mesh_in_mm_without_scale(hapnav, world):
     # The brainstem written in millimetres and read as metres (no `scale`): check refuses it as run
     # does, with the mesh's extent and the scale to give.
@@ -275,10 +282,10 @@ def setup_progress_on_a_terminal(hapnav, world):
     print("setup steps shown on a terminal: check and run")
 
 
-CASES = {f.__name__: f for f in (nrrd_claims_17_gb, gzip_nrrd_claims_gigabytes, float_ct_volume, int16_ct_volume,
-                                 labels_300000, run_table_over_budget, satellites_2e9, rings_1e5_by_1e5,
-                                 mesh_in_mm_without_scale, png_30000_squared, curve_1e12_samples,
-                                 setup_progress_on_a_terminal)}
+CASES = {f.__name__: f for f in (
+    nrrd_claims_17_gb, gzip_nrrd_claims_gigabytes, float_ct_volume, int16_ct_volume, labels_300000,
+    run_table_over_budget, satellites_2e9, rings_1e5_by_1e5, camera_view_16384_squared, mesh_in_mm_without_scale,
+    png_30000_squared, curve_1e12_samples, setup_progress_on_a_terminal)}
 
 
 def main():
