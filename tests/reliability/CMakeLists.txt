@@ -19,9 +19,14 @@ set(limits_cases
     run_table_over_budget satellites_2e9 rings_1e5_by_1e5 camera_view_16384_squared mesh_in_mm_without_scale
     png_30000_squared
     curve_1e12_samples setup_progress_on_a_terminal)
+# Sanitized builds cannot run under an address-space limit; the test bounds each allocation instead.
+set(limits_flags "")
+if(HAPNAV_SANITIZE)
+  set(limits_flags --sanitized)
+endif()
 foreach(case ${limits_cases})
   add_test(NAME reliability.limits.${case}
            COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/limits_test.py $<TARGET_FILE:hapnav>
-                   ${PROJECT_SOURCE_DIR} ${case})
+                   ${PROJECT_SOURCE_DIR} ${case} ${limits_flags})
   set_tests_properties(reliability.limits.${case} PROPERTIES LABELS reliability TIMEOUT 900)
 endforeach()

@@ -4,13 +4,13 @@ than it is worth, or an image that is not a label map — a 1 KB NRRD header cla
 small gzip NRRD claiming gigabytes, a CT or an MRI given as the label volume, 300 000 labels, a
 run table past the budget, 2e9 satellites, a camera view of 16384² pixels, a mesh in millimetres
 read as metres, a PNG header of 30000 x 30000 pixels, a curve of 1e12 samples — and runs every
-command that reads it. Each must
-exit with status 2, print exactly one line that says what was found (with the estimate and the
-memory budget where the budget refused it), leave a previous output as it was, and do so under an
-address-space limit (RLIMIT_AS) of 2 GiB: a command that tried the allocation first would fail
-under it with another status or message, instead of passing.
+command that reads it. Each must exit with status 2, print exactly one line that says what was
+found (with the estimate and the memory budget where the budget refused it), leave a previous
+output as it was, and do so under an address-space limit (RLIMIT_AS) of 2 GiB: a command that
+tried the allocation first would fail under it with another status or message, instead of
+passing.
 
-usage: limits_test.py HAPNAV REPO_DIR CASE
+usage: limits_test.py HAPNAV REPO_DIR CASE [--sanitized]
 """
 import gzip
 import os
@@ -33,14 +33,29 @@ TIMEOUT_S = 240
 ADDRESS_SPACE_LIMIT = 2 << 30
 
 
+# An AddressSanitizer build (HAPNAV_SANITIZE, passed as --sanitized) maps terabytes of shadow
+# memory and cannot start under RLIMIT_AS; there the same bound holds per allocation through
+# ASan's max_allocation_size_mb (an allocation past it aborts: another status than 2).
+SANITIZED = "--sanitized" in sys.argv
+
+
 def limit_address_space():
     resource.setrlimit(resource.RLIMIT_AS, (ADDRESS_SPACE_LIMIT, ADDRESS_SPACE_LIMIT))
+
+
+def limited_environment():
+    env = dict(os.environ)
+    if SANITIZED:
+        options = env.get("ASAN_OPTIONS", "")
+        bound = "max_allocation_size_mb=%d:allocator_may_return_null=0" % (ADDRESS_SPACE_LIMIT >> 20)
+        env["ASAN_OPTIONS"] = (options + ":" if options else "") + bound
+    return env
 
 
 def run_limited(hapnav, args):
     try:
         return subprocess.run([hapnav, *args], capture_output=True, text=True, timeout=TIMEOUT_S,
-                              preexec_fn=limit_address_space)
+                              preexec_fn=None if SANITIZED else limit_address_space, env=limited_environment())
     except subprocess.TimeoutExpired:
         raise SystemExit("FAIL: %s did not return within %d s" % (" ".join(args), TIMEOUT_S))
 
