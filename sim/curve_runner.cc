@@ -98,11 +98,10 @@ CurveResult RunCurve(const CurveConfig& config) {
   // sample of the path at speed / rate, a pose and one result per model.
   const double model_count = static_cast<double>(kinds.size());
   const double satellites = haptics::LayoutSatelliteCount(config.haptics.layout);
-  if (const auto over = OverMemoryBudget(SatelliteBytes(satellites, model_count),
-                                         fmt::format("{:.0f} satellites for {:g} force models", satellites, model_count))) {
-    throw std::invalid_argument(std::string(config.haptics.layout.kind == haptics::LayoutKind::kRings ? "--rings/--per-ring"
-                                                                                                     : "--satellites") +
-                                ": " + *over);
+  const std::string what = fmt::format("{:.0f} satellites for {:g} force models", satellites, model_count);
+  if (const auto over = OverMemoryBudget(SatelliteBytes(satellites, model_count), what)) {
+    const bool rings = config.haptics.layout.kind == haptics::LayoutKind::kRings;
+    throw std::invalid_argument(std::string(rings ? "--rings/--per-ring" : "--satellites") + ": " + *over);
   }
   {
     const std::vector<Vec3> p = config.path_W.empty() ? DefaultPath(config.region, config.haptics.tool) : config.path_W;
