@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "apps/progress_bar.h"
 #include "apps/usage_error.h"
 #include "sim/scenario.h"
 #include "sim/scenario_check.h"
@@ -24,7 +25,11 @@ void AddCheckCommand(CLI::App& app, int* exit_code) {
   cmd->callback([file, json, exit_code] {
     try {
       const sim::Scenario scenario = sim::LoadScenario(*file);
-      const sim::ScenarioReport report = sim::CheckScenario(scenario);
+      sim::ScenarioReport report;
+      {
+        SetupProgressLine setup("hapnav check " + scenario.file.stem().string());
+        report = sim::CheckScenario(scenario);
+      }
       if (*json) {
         std::cout << sim::ScenarioReportJson(scenario, report);
       } else {

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "sim/memory_budget.h"
 #include "sim/volume_loader.h"
 
 // nifticlib last: its headers define short macros (DT_*, LSB_FIRST, …).
@@ -57,6 +58,11 @@ struct NiftiImageFree {
   void operator()(nifti_image* image) const { nifti_image_free(image); }
 };
 using NiftiImagePtr = std::unique_ptr<nifti_image, NiftiImageFree>;
+
+// NIfTI's floating-point datatypes (real; complex types are refused as what they are).
+bool FloatingDatatype(int datatype) {
+  return datatype == NIFTI_TYPE_FLOAT32 || datatype == NIFTI_TYPE_FLOAT64 || datatype == NIFTI_TYPE_FLOAT128;
+}
 
 std::optional<Nifti2Volume::Component> IntegerComponent(int datatype) {
   using C = Nifti2Volume::Component;
@@ -152,7 +158,10 @@ void CheckRawHeader(const std::string& head, bool swapped, const std::filesystem
   const int datatype = int16_at(offsetof(nifti_2_header, datatype));
   if (!IntegerComponent(datatype)) {
     Fail(path, Str("datatype ", nifti_datatype_string(datatype), " (code ", datatype,
-                   ") is not an integer type: labels must be integers, one per voxel"));
+                   ") is not an integer type: labels must be integers, one per voxel",
+                   FloatingDatatype(datatype) ? "; float voxels are what an intensity image (CT/MRI) holds, not a "
+                                                "label map"
+                                              : ""));
   }
   const std::int64_t vox_offset = int64_at(offsetof(nifti_2_header, vox_offset));
   if (vox_offset < 0) Fail(path, Str("vox_offset = ", vox_offset, " must be >= 0"));
@@ -193,7 +202,10 @@ Nifti2Volume ReadNifti2Volume(const std::filesystem::path& path) {
   const std::optional<Nifti2Volume::Component> component = IntegerComponent(image->datatype);
   if (!component) {
     Fail(path, Str("datatype ", nifti_datatype_string(image->datatype), " (code ", image->datatype,
-                   ") is not an integer type: labels must be integers, one per voxel"));
+                   ") is not an integer type: labels must be integers, one per voxel",
+                   FloatingDatatype(image->datatype) ? "; float voxels are what an intensity image (CT/MRI) holds, not a "
+                                                "label map"
+                                              : ""));
   }
   // ITK's test for rescaling (NiftiImageIO::MustRescale), under which it reports float.
   const double eps = std::numeric_limits<double>::epsilon();
@@ -243,6 +255,13 @@ Nifti2Volume ReadNifti2Volume(const std::filesystem::path& path) {
   }
 
   volume.component = *component;
+  // nifti_image_load plus the copy below hold the voxels twice, and the loader converts them to
+  // int32 labels: refuse what would not fit in the memory budget before anything is read.
+  if (const auto over = OverMemoryBudget(LabelVolumeBytes(static_cast<double>(voxels), 2.0 * image->nbyper),
+                                         Str("the volume's ", volume.dims.x(), " x ", volume.dims.y(), " x ",
+                                             volume.dims.z(), " voxels of ", image->nbyper, " bytes (its header)"))) {
+    Fail(path, *over);
+  }
   if (nifti_image_load(image.get()) != 0 || image->data == nullptr) {
     Fail(path, "cannot read the voxel data (truncated or corrupt?)");
   }

@@ -9,6 +9,8 @@
 
 #include "haptics/connected_objects.h"
 #include "sim/scenario_files.h"
+#include "sim/scenario_runner.h"
+#include "sim/setup_progress.h"
 
 namespace hapnav::sim {
 namespace {
@@ -139,13 +141,16 @@ void ReportVolume(const Scenario& s, const LoadedVolume& v, const haptics::Objec
 
 ScenarioReport CheckScenario(const Scenario& s) {
   ScenarioReport report;
+  ReportSetupStep("robot " + s.robot.urdf.filename().string() + ": loading with its meshes");
   const RobotModel robot = LoadScenarioRobot(s);
   CheckRobotMeshes(s, robot);
   ReportRobot(s, robot, report);
 
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     const AnatomyMeshSpec& m = s.meshes[i];
+    ReportSetupStep("mesh " + m.label + ": loading", static_cast<int>(i) + 1, static_cast<int>(s.meshes.size()));
     const LoadedMesh mesh = LoadScenarioMesh(s, i);
+    CheckMeshFieldSize(s, i, mesh.mesh);  // as the run does before it builds the field
     const haptics::Box3 box = haptics::MeshBounds(mesh.mesh);
     const ScenarioReport::Mesh& out = report.meshes.emplace_back(ScenarioReport::Mesh{
         m.label, m.file.string(), mesh.mesh.triangles.size(), m.voxel_m * 1e3, Bounds{box.lo * 1e3, box.hi * 1e3}});
@@ -157,7 +162,9 @@ ScenarioReport CheckScenario(const Scenario& s) {
   int object_count = 0;
   std::vector<std::string> labels = ScenarioLabelNames(s, nullptr, nullptr);
   if (!s.volume.file.empty()) {
+    ReportSetupStep("volume " + s.volume.file.filename().string() + ": loading");
     const LoadedVolume v = LoadScenarioVolume(s);
+    ReportSetupStep("volume " + s.volume.file.filename().string() + ": finding its objects");
     const haptics::ObjectMap objects = haptics::FindObjects(v.volume, v.upper_layers);
     labels = ScenarioLabelNames(s, &v, &objects);
     object_count = static_cast<int>(objects.objects.size());
@@ -168,6 +175,9 @@ ScenarioReport CheckScenario(const Scenario& s) {
   report.untouchable_labels = s.untouchable.labels;
   report.untouchable_objects = s.untouchable.objects;
   report.clicks = s.untouchable.clicks.size();
+  // The run's colliders: one per mesh, or without meshes one per object of the volume.
+  CheckRunTableMemory(s, static_cast<int>(robot.joints.size()),
+                      s.meshes.empty() ? object_count : static_cast<int>(s.meshes.size()));
   report.lines.push_back(fmt::format("untouchable: {} labels, {} objects, {} clicks", s.untouchable.labels.size(),
                                      s.untouchable.objects.size(), s.untouchable.clicks.size()));
   report.cameras = s.cameras;
