@@ -23,7 +23,12 @@ struct RunFlags {
   std::string scenario;
   std::string out;  // empty: the scenario's output.dir
   bool no_plot = false;
+  bool strict = false;  // exit kExitNotFollowed when the trajectory was not followed or the arm did not settle
 };
+
+// `--strict`: the run completed and wrote its outputs, but the tool did not follow its trajectory
+// within run.tracking_tolerance or the arm did not settle (docs/scenarios.md "Exit statuses").
+constexpr int kExitNotFollowed = 3;
 
 sim::Scenario Load(const std::string& file) {
   try {
@@ -43,10 +48,14 @@ sim::RunOutput Run(const sim::Scenario& scenario, const char* command) {
 
 
 void PrintSummary(const sim::RunOutput& r, std::ostream& out) {
-  out << fmt::format("{}: {} ticks ({:.3f} s simulated), tracking error max {:.4f} mm, rms {:.4f} mm, {} contact "
-                     "events\n",
-                     r.scenario_name, r.ticks.size(), r.duration_s, r.tracking.max_m * 1e3, r.tracking.rms_m * 1e3,
-                     r.contacts.size());
+  out << fmt::format("{}: {} ticks ({:.3f} s simulated), tracking error max {:.4f} mm (tolerance {:g} mm), rms "
+                     "{:.4f} mm, {} contact events\n",
+                     r.scenario_name, r.ticks.size(), r.duration_s, r.tracking.max_m * 1e3, r.tracking.tolerance_m * 1e3,
+                     r.tracking.rms_m * 1e3, r.contacts.size());
+  out << fmt::format("  held {:.3f} s after the trajectory's end: {} ({:.4f} mm from the last waypoint, settle tolerance "
+                     "{:g} mm)\n",
+                     r.hold.hold_s, r.hold.settled ? "settled" : "not settled", r.hold.final_distance_m * 1e3,
+                     r.hold.settle_tolerance_m * 1e3);
   constexpr std::size_t kListed = 5;  // the full list is in summary.json
   for (std::size_t i = 0; i < r.contacts.size() && i < kListed; ++i) {
     const sim::ContactEvent& e = r.contacts[i];
@@ -89,12 +98,19 @@ int RunCommand(const RunFlags& flags, bool compare) {
     const std::string warning = sim::UnfeltContactWarning(m);
     if (!warning.empty()) std::cerr << "hapnav " << command << ": " << warning << '\n';
   }
+  bool followed = true;
+  for (const std::string& warning : {sim::TrackingWarning(run), sim::SettleWarning(run)}) {
+    if (warning.empty()) continue;
+    std::cerr << "hapnav " << command << ": " << warning << '\n';
+    followed = false;
+  }
   for (const char* name : {"ticks.csv", "summary.json", "metrics.csv"}) {
     if (!compare && std::string(name) == "metrics.csv") continue;
     std::cout << "wrote " << output->FinalPath(name).string() << '\n';
   }
-  if (flags.no_plot || !scenario.plots) return 0;
-  return Plot(*output, command);
+  const int plotted = flags.no_plot || !scenario.plots ? 0 : Plot(*output, command);
+  if (plotted != 0) return plotted;
+  return flags.strict && !followed ? kExitNotFollowed : 0;
 }
 
 void AddCommand(CLI::App& app, int* exit_code, bool compare) {
@@ -115,12 +131,17 @@ void AddCommand(CLI::App& app, int* exit_code, bool compare) {
                 "OUT/ticks.csv (one row per tick), OUT/summary.json (tracking error, per-model metrics, contact "
                 "events) and OUT/forces.png. Warns on stderr, per model, when the tool's surface was in "
                 "untouchable tissue with the model's force below half of what it owes (unfelt_contact_ticks, "
-                "docs/force-models.md). Exits 2 on a bad scenario, naming the file, line and key.");
+                "docs/force-models.md), and when the tool did not follow its trajectory or did not settle. Exits 2 "
+                "on a bad scenario, naming the file, line and key (an unreachable first waypoint too).");
   cmd->add_option("SCENARIO", flags->scenario, "scenario YAML file")->required();
   cmd->add_option("--out", flags->out,
                   compare ? "output directory (default: the scenario's output.dir/compare)"
                           : "output directory (default: the scenario's output.dir)");
   cmd->add_flag("--no-plot", flags->no_plot, "write the tables only, no forces.png");
+  cmd->add_flag("--strict", flags->strict,
+                "exit 3 (after writing everything) when the tool did not follow its trajectory within "
+                "run.tracking_tolerance or the arm did not settle at its last waypoint (both are warned of on "
+                "stderr either way)");
   cmd->callback([flags, exit_code, compare] { *exit_code = RunCommand(*flags, compare); });
 }
 

@@ -74,8 +74,22 @@ void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
   out << "  \"scenario\": " << JsonString(run.scenario_name) << ",\n";
   out << "  \"ticks\": " << run.ticks.size() << ",\n";
   out << "  \"duration_s\": " << JsonNumber(run.duration_s) << ",\n";
-  out << "  \"tracking\": {\"max_m\": " << JsonNumber(run.tracking.max_m)
-      << ", \"rms_m\": " << JsonNumber(run.tracking.rms_m) << "},\n";
+  const TrackingStats& tr = run.tracking;
+  out << "  \"tracking\": {\"max_m\": " << JsonNumber(tr.max_m) << ", \"rms_m\": " << JsonNumber(tr.rms_m)
+      << ", \"tolerance_m\": " << JsonNumber(tr.tolerance_m) << ", \"ticks_beyond_tolerance\": " << tr.ticks_beyond
+      << ", \"first_beyond_s\": " << (tr.ticks_beyond > 0 ? JsonNumber(tr.first_beyond_s) : std::string("null"))
+      << ", \"max_at_s\": " << JsonNumber(tr.max_at_s) << ", \"cause\": "
+      << (tr.followed ? std::string("null") : JsonString(tr.cause)) << "},\n";
+  out << "  \"tracking_error_max_mm\": " << JsonNumber(tr.max_m * 1e3) << ",\n";
+  out << "  \"tracking_tolerance_mm\": " << JsonNumber(tr.tolerance_m * 1e3) << ",\n";
+  out << "  \"trajectory_followed\": " << (tr.followed ? "true" : "false") << ",\n";
+  const HoldStats& h = run.hold;
+  out << "  \"hold\": {\"until_settled\": " << (h.until_settled ? "true" : "false")
+      << ", \"trajectory_end_s\": " << JsonNumber(h.trajectory_end_s) << ", \"hold_s\": " << JsonNumber(h.hold_s)
+      << ", \"max_hold_s\": " << JsonNumber(h.max_hold_s) << ", \"settle_tolerance_m\": " << JsonNumber(h.settle_tolerance_m)
+      << ", \"settled\": " << (h.settled ? "true" : "false")
+      << ", \"settled_after_s\": " << (h.settled ? JsonNumber(h.settled_after_s) : std::string("null"))
+      << ", \"final_distance_m\": " << JsonNumber(h.final_distance_m) << "},\n";
   out << "  \"untouchable_lipschitz\": " << JsonNumber(run.untouchable_lipschitz) << ",\n";
   out << "  \"untouchable_smoothing_passes\": " << run.untouchable_smoothing_passes << ",\n";
   out << "  \"models\": [";
@@ -110,6 +124,29 @@ void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
   }
   out << (run.clicks.empty() ? "]\n" : "\n  ]\n");
   out << "}\n";
+}
+
+std::string TrackingWarning(const RunOutput& run) {
+  const TrackingStats& tr = run.tracking;
+  if (tr.followed) return {};
+  const haptics::Vec3& p = tr.max_target_W;
+  return fmt::format(
+      "warning: the tool did not follow its trajectory: its tip was farther than run.tracking_tolerance ({:g} mm) "
+      "from its target on {} of {} ticks from {:.3f} s, up to {:.3g} mm at {:.3f} s (target [{:.4g}, {:.4g}, {:.4g}] m): "
+      "{}",
+      tr.tolerance_m * 1e3, tr.ticks_beyond, run.ticks.size(), tr.first_beyond_s, tr.max_m * 1e3, tr.max_at_s, p.x(),
+      p.y(), p.z(), tr.cause);
+}
+
+std::string SettleWarning(const RunOutput& run) {
+  const HoldStats& h = run.hold;
+  if (h.settled) return {};
+  if (!h.until_settled && run.duration_s < h.trajectory_end_s) return {};  // cut short on purpose
+  return fmt::format(
+      "warning: the arm did not settle: its tip ends {:.3g} mm from the last waypoint, farther than "
+      "run.settle_tolerance ({:g} mm) over the last {:g} s, after holding {:.3f} s{}",
+      h.final_distance_m * 1e3, h.settle_tolerance_m * 1e3, kSettleWindowS, h.hold_s,
+      h.until_settled ? " (run.max_hold)" : " (run.duration)");
 }
 
 void WriteModelMetricsCsv(const RunOutput& run, std::ostream& out) {

@@ -20,7 +20,11 @@ namespace hapnav::sim {
 /// scripts/plot_forces.py reads them (it needs t, tool_distance and M_mag).
 void WriteTicksCsv(const RunOutput& run, std::ostream& out);
 
-/// One JSON object: scenario, ticks, duration_s, tracking {max_m, rms_m}, models: [{model,
+/// One JSON object: scenario, ticks, duration_s, tracking {max_m, rms_m, tolerance_m,
+/// ticks_beyond_tolerance, first_beyond_s (null when none), max_at_s, cause (null when followed)},
+/// tracking_error_max_mm, tracking_tolerance_mm, trajectory_followed, hold {until_settled,
+/// trajectory_end_s, hold_s, max_hold_s, settle_tolerance_m, settled, settled_after_s (null when
+/// not settled), final_distance_m} (sim/scenario_runner.h TrackingStats, HoldStats), models: [{model,
 /// jump_N_per_mm, jitter_deg_per_mm, onset_mm (null when never felt), peak_N, max_contacts,
 /// contact_ticks (ticks with the tool's surface in the untouchable region), unfelt_contact_ticks
 /// (of those, the ticks where the model's force was below half of what it owes,
@@ -35,6 +39,16 @@ void WriteSummaryJson(const RunOutput& run, std::ostream& out);
 /// contacts (the most satellites in contact at once over the run), contact_ticks,
 /// unfelt_contact_ticks (as in summary.json).
 void WriteModelMetricsCsv(const RunOutput& run, std::ostream& out);
+
+/// "warning: the tool did not follow its trajectory: …" (the tolerance, the ticks beyond it, the
+/// worst error, its time and target, and TrackingStats::cause), one line without its newline;
+/// empty when the run followed its trajectory.
+std::string TrackingWarning(const RunOutput& run);
+
+/// "warning: the arm did not settle: …" (its final distance from the last waypoint, the settle
+/// tolerance, the hold), one line; empty when it settled, or when run.duration ends the run before
+/// the trajectory ends (a run cut short on purpose).
+std::string SettleWarning(const RunOutput& run);
 
 /// The most satellites of `m` in contact at one tick.
 int MaxContacts(const ModelRun& m);

@@ -302,6 +302,7 @@ void ReadTrajectory(const YamlMap& m, const haptics::ToolShape& tool, Trajectory
   t->at = m.Place("");
   t->kind = m.String("kind", "approach");
   t->tool_axis_W = m.Vector3("tool_axis", t->tool_axis_W);
+  t->tool_axis_at = m.Place(m.Has("tool_axis") ? "tool_axis" : "");
   if (t->tool_axis_W.norm() == 0.0) m.Fail("tool_axis", "must be a non-zero direction");
   t->tool_axis_W.normalize();
   const double v_max = MaxToolSpeed_m_per_s(tool);
@@ -310,6 +311,7 @@ void ReadTrajectory(const YamlMap& m, const haptics::ToolShape& tool, Trajectory
                                            tool.radius_m * 1e3, kTickS * 1e3);
   if (t->kind == "approach") {
     t->points_W = {m.Vector3("from"), m.Vector3("to")};
+    t->point_at = {m.Place("from"), m.Place("to")};
     const double length = (t->points_W[0] - t->points_W[1]).norm();
     if (length == 0.0) m.Fail("to", "must differ from 'from'");
     t->speed_m_per_s = m.Number("speed", t->speed_m_per_s);
@@ -340,6 +342,7 @@ void ReadTrajectory(const YamlMap& m, const haptics::ToolShape& tool, Trajectory
       }
       t->times_s.push_back(time);
       t->points_W.push_back(tip);
+      t->point_at.push_back(w.Place("tip"));
     }
     if (t->points_W.size() < 2) m.Fail("points", "needs at least 2 waypoints");
   } else {
@@ -419,6 +422,24 @@ Scenario LoadScenario(const fs::path& file) {
     const int seed = run.Integer("seed", 1);
     if (seed < 0) run.Fail("seed", "must be >= 0");
     s.seed = static_cast<unsigned>(seed);
+    // Following and settling (sim/scenario_limits.h).
+    s.tracking_tolerance_m = run.Number("tracking_tolerance", s.tracking_tolerance_m);
+    if (!(s.tracking_tolerance_m >= kMinTrackingToleranceM && s.tracking_tolerance_m <= kMaxTrackingToleranceM)) {
+      run.Fail("tracking_tolerance",
+               fmt::format("must lie in [{:g}, {:g}] m (1 µm, how still the arm holds at rest, to 10 mm, the size of "
+                           "the anatomy), got {:g}",
+                           kMinTrackingToleranceM, kMaxTrackingToleranceM, s.tracking_tolerance_m));
+    }
+    s.settle_tolerance_m = run.Number("settle_tolerance", s.settle_tolerance_m);
+    if (!(s.settle_tolerance_m >= kMinTrackingToleranceM && s.settle_tolerance_m <= s.tracking_tolerance_m)) {
+      run.Fail("settle_tolerance", fmt::format("must lie in [{:g}, {:g}] m (1 µm to run.tracking_tolerance), got {:g}",
+                                               kMinTrackingToleranceM, s.tracking_tolerance_m, s.settle_tolerance_m));
+    }
+    s.max_hold_s = run.Number("max_hold", s.max_hold_s);
+    if (!(s.max_hold_s >= 0.0 && s.max_hold_s <= kMaxHoldS)) {
+      run.Fail("max_hold", fmt::format("must lie in [0, {:g}] s (300 time constants of the joint loops), got {:g}",
+                                       kMaxHoldS, s.max_hold_s));
+    }
     s.rate_hz = run.Number("rate", kWorldRateHz);
     if (s.rate_hz != kWorldRateHz) {
       run.Fail("rate", fmt::format("must be 1000 Hz, got {:g}: the slave world steps at a fixed 1 ms (the key may "
@@ -431,13 +452,14 @@ Scenario LoadScenario(const fs::path& file) {
   {
     const TrajectorySpec& t = s.trajectory;
     const double end = t.kind == "waypoints" ? t.times_s.back() : (t.points_W[1] - t.points_W[0]).norm() / t.speed_m_per_s;
-    const double duration = s.duration_s > 0 ? s.duration_s : end + 0.1;
+    // The shortest run: the hold lasts at least the settle window (or max_hold, when shorter).
+    const double duration = s.duration_s > 0 ? s.duration_s : end + std::min(kSettleWindowS, s.max_hold_s);
     const long ticks = std::max(1L, std::lround(duration / 1e-3));
     for (std::size_t i = 0, j = 0; i < s.untouchable.clicks.size(); ++i) {
       const ClickSpec& c = s.untouchable.clicks[i];
       if (!c.timed) continue;
       if (c.tick > ticks) {
-        timed_clicks[j].Fail("t", fmt::format("the run ends at {:g} s", ticks * 1e-3) + " (run.duration, or the trajectory's end + 0.1 s)");
+        timed_clicks[j].Fail("t", fmt::format("the run ends at {:g} s", ticks * 1e-3) + " (run.duration, or at the shortest the trajectory's end + the 0.05 s settle window)");
       }
       ++j;
     }

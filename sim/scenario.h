@@ -11,6 +11,7 @@
 #include "haptics/voxel_distance_field.h"
 #include "perception/pinhole_camera.h"
 #include "sim/input_error.h"
+#include "sim/scenario_limits.h"
 #include "sim/yaml_reader.h"
 
 namespace hapnav::sim {
@@ -85,6 +86,10 @@ struct TrajectorySpec {
   double speed_m_per_s = 5e-3;            ///< approach only
   haptics::Vec3 tool_axis_W = haptics::Vec3::UnitZ();
   InputPlace at;  ///< the `trajectory` section, for errors about reaching it
+  /// Where each of points_W stands (approach: `from`, `to`; waypoints: `points[i].tip`), for
+  /// errors and warnings about reaching it.
+  std::vector<InputPlace> point_at;
+  InputPlace tool_axis_at;  ///< where `tool_axis` stands (the section when it is left out)
 };
 
 struct Scenario {
@@ -103,7 +108,14 @@ struct Scenario {
   /// distance transform of the voxel mask, staircase and all.
   int field_smoothing_passes = haptics::kDefaultFieldSmoothingPasses;
   TrajectorySpec trajectory;
-  double duration_s = 0.0;  ///< 0 = until the trajectory ends
+  double duration_s = 0.0;  ///< 0 = until the trajectory ends and the arm has settled
+  /// run.tracking_tolerance, m: the largest |tip − target| of a run that follows its trajectory
+  /// (sim/scenario_limits.h).
+  double tracking_tolerance_m = kDefaultTrackingToleranceM;
+  /// run.settle_tolerance, m: with duration 0 the run holds the last waypoint until the tip has
+  /// stayed this close to it for kSettleWindowS, at most max_hold_s (sim/scenario_limits.h).
+  double settle_tolerance_m = kDefaultSettleToleranceM;
+  double max_hold_s = kDefaultMaxHoldS;  ///< run.max_hold, s
   unsigned seed = 1;
   double rate_hz = 1000.0;
   std::filesystem::path output_dir;

@@ -31,4 +31,35 @@ double MaxSatelliteForce_N();
 /// models, and can pass through a nerve thinner than itself unseen. (1 m/s for the 1 mm tool.)
 double MaxToolSpeed_m_per_s(const haptics::ToolShape& tool);
 
+/// Following the trajectory (run.tracking_tolerance), m: a run whose tool tip strays farther than
+/// this from its target at any tick did not follow its trajectory (a warning; `--strict` exits 3).
+/// Default 1 mm, the default tool's radius and half its 2 mm aura: within it the tool still covers
+/// the axis of its planned path, and the satellites' stand-off still says where contact begins to
+/// within half the aura. The bundled trajectories stay within 0.25 mm. Range [1 µm, 10 mm]: 1 µm is
+/// how still the arm holds at rest (the joint loops hold the tip to about 1 µm; IK converges to
+/// 0.1 µm); 10 mm is the size of the anatomy a scenario is about (the cerebellopontine angle's
+/// nerves lie 3–10 mm apart): a tip farther off is among other structures, not on its path.
+inline constexpr double kDefaultTrackingToleranceM = 1e-3;
+inline constexpr double kMinTrackingToleranceM = 1e-6;
+inline constexpr double kMaxTrackingToleranceM = 10e-3;
+
+/// Settling after the trajectory ends (run.settle_tolerance), m: with run.duration 0 the arm holds
+/// the last waypoint until its tip has stayed within this distance of it for kSettleWindowS.
+/// Default 10 µm: at the paper's 350 N/m that moves a satellite's force by 3.5 mN, a third of the
+/// 0.01 N onset threshold (DESIGN §7), so the last ticks read the forces of the last waypoint.
+/// Range [1 µm, run.tracking_tolerance] (1 µm as above).
+inline constexpr double kDefaultSettleToleranceM = 10e-6;
+
+/// How long the tip must stay within the settle tolerance to count as settled, s: 1.5 time
+/// constants of the joint loops (1/ω = 33 ms, sim/scenario_world.h), long enough for an arm still
+/// moving through the band to leave it.
+inline constexpr double kSettleWindowS = 0.05;
+
+/// The longest hold after the trajectory ends (run.max_hold), s. Default 1 s, 30 time constants
+/// of the joint loops: the bundled arm settles within 0.25 s, and an arm not settled after 1 s is
+/// held off its target (a joint limit, an unreachable last waypoint). Range [0, 10] s: 0 ends the
+/// run with the trajectory; 10 s is 300 time constants.
+inline constexpr double kDefaultMaxHoldS = 1.0;
+inline constexpr double kMaxHoldS = 10.0;
+
 }  // namespace hapnav::sim

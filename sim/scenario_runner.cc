@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "haptics/tool_surface_distance.h"
+#include "sim/arm_reach.h"
 #include "sim/scenario_clicks.h"
 #include "sim/scenario_world.h"
 
@@ -16,8 +17,6 @@ namespace hapnav::sim {
 namespace {
 
 using haptics::ForceModelKind;
-
-constexpr double kHoldAfterEndS = 0.1;  // run on after the trajectory ends (duration 0)
 
 std::string Where(const Scenario& s, const char* key) { return fmt::format("RunScenario: {}: {}", s.file.string(), key); }
 
@@ -95,22 +94,40 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   const haptics::ToolSurfaceDistance tool_distance(s.tool);
 
   const Vec3& axis = traj.tool_axis_W;
-  ArmTracker arm(w, TrajectoryTarget(traj, 0.0), axis, traj.at);
+  const InputPlace first_at = traj.point_at.empty() ? traj.at : traj.point_at.front();
+  ArmTracker arm(w, TrajectoryTarget(traj, 0.0), axis, first_at);
   if (w.clicks) w.clicks->ApplyBeforeRun();
 
+  // Ticks: run.duration; or the trajectory, then the hold until settled, at most run.max_hold.
   const double end_s = TrajectoryEnd(traj);
-  const double duration = s.duration_s > 0 ? s.duration_s : end_s + kHoldAfterEndS;
-  const long n = std::max(1L, std::lround(duration / SlaveWorld::kStepS));
-  const long progress_every = std::max(1L, n / 100);
-  out.ticks.reserve(static_cast<std::size_t>(n));
-  for (ModelRun& m : out.models) m.results.reserve(static_cast<std::size_t>(n));
+  const long end_tick = std::lround(end_s / SlaveWorld::kStepS);
+  const long window_ticks = std::lround(kSettleWindowS / SlaveWorld::kStepS);
+  const bool until_settled = !(s.duration_s > 0);
+  const long n_max = std::max(1L, until_settled ? end_tick + std::lround(s.max_hold_s / SlaveWorld::kStepS)
+                                                : std::lround(s.duration_s / SlaveWorld::kStepS));
+  const Vec3 last_W = traj.points_W.back();
+  const long progress_every = std::max(1L, n_max / 100);
+  out.ticks.reserve(static_cast<std::size_t>(n_max));
+  for (ModelRun& m : out.models) m.results.reserve(static_cast<std::size_t>(n_max));
+  out.tracking.tolerance_m = s.tracking_tolerance_m;
+  out.hold.until_settled = until_settled;
+  out.hold.trajectory_end_s = end_s;
+  out.hold.max_hold_s = s.max_hold_s;
+  out.hold.settle_tolerance_m = s.settle_tolerance_m;
 
   double sum_sq = 0.0;
-  for (long k = 1; k <= n; ++k) {
+  long in_band = 0;  // consecutive ticks, up to this one, with the tip within settle tolerance of the last waypoint
+  long n = 0;
+  for (long k = 1; k <= n_max; ++k) {
     const double t = static_cast<double>(k) * SlaveWorld::kStepS;
     if (w.clicks) w.clicks->ApplyAtTick(k);
     const Vec3 target = TrajectoryTarget(traj, t);
-    arm.Track(target, axis);
+    const double ik_error_m = arm.Track(target, axis);
+    if (ik_error_m > s.tracking_tolerance_m && !out.tracking.ik_missed) {
+      out.tracking.ik_missed = true;
+      out.tracking.ik_missed_at_s = t;
+      out.tracking.ik_missed_target_W = target;
+    }
     w.PlaceTissue(t);
     slave.Step();
 
@@ -129,13 +146,47 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
       out.models[i].results.push_back(reads_from[i] == i ? models[i].Evaluate(X_WT, w.field)
                                                          : models[i].FromReadings(out.models[reads_from[i]].results.back()));
     }
-    out.tracking.max_m = std::max(out.tracking.max_m, rec.tracking_error_m);
+    if (rec.tracking_error_m > out.tracking.max_m) {
+      out.tracking.max_m = rec.tracking_error_m;
+      out.tracking.max_at_s = rec.t_s;
+      out.tracking.max_target_W = target;
+    }
+    if (rec.tracking_error_m > s.tracking_tolerance_m && out.tracking.ticks_beyond++ == 0) {
+      out.tracking.first_beyond_s = rec.t_s;
+    }
     sum_sq += rec.tracking_error_m * rec.tracking_error_m;
+    in_band = (rec.tip_W - last_W).norm() <= s.settle_tolerance_m ? in_band + 1 : 0;
     out.ticks.push_back(std::move(rec));
-    if (progress && (k % progress_every == 0 || k == n)) progress(static_cast<double>(k) / static_cast<double>(n));
+    n = k;
+    const bool settled = k >= end_tick && in_band >= window_ticks;
+    if (until_settled && settled) break;
+    if (progress && (k % progress_every == 0)) progress(static_cast<double>(k) / static_cast<double>(n_max));
   }
+  if (progress) progress(1.0);
   slave.Finish();
   out.contacts = slave.contacts();
+  out.tracking.followed = out.tracking.ticks_beyond == 0;
+  out.hold.hold_s = std::max(0.0, static_cast<double>(n - end_tick) * SlaveWorld::kStepS);
+  out.hold.settled = n >= end_tick && in_band >= window_ticks;
+  out.hold.settled_after_s =
+      out.hold.settled ? std::max(0.0, static_cast<double>(n - in_band + 1 - end_tick) * SlaveWorld::kStepS) : 0.0;
+  out.hold.final_distance_m = (out.ticks.back().tip_W - last_W).norm();
+  if (!out.tracking.followed) {
+    // Why: the first target out of reach, or a lag behind reachable targets.
+    out.tracking.cause = "the arm reaches its targets, but lagged behind a trajectory too fast or too sharp for its "
+                         "joint loops: slow it down";
+    if (out.tracking.ik_missed) {
+      const TrackingStats& tr = out.tracking;
+      const long tick = std::lround(tr.ik_missed_at_s / SlaveWorld::kStepS);
+      const SlaveWorldConfig& c = slave.config();
+      const ReachResult reach = ReachTarget(ArmGeometry{&w.model, w.tool_link, c.X_LT, c.X_WB}, tr.ik_missed_target_W,
+                                            axis, &out.ticks[static_cast<std::size_t>(tick - 1)].q);
+      if (!reach.reached) {
+        out.tracking.cause = fmt::format("from {:.3f} s {}", tr.ik_missed_at_s,
+                                         UnreachableReason("", tr.ik_missed_target_W, axis, reach));
+      }
+    }
+  }
   out.tracking.rms_m = std::sqrt(sum_sq / static_cast<double>(n));
   out.duration_s = slave.time_s();
   out.untouchable_lipschitz = w.field.lipschitz_bound();

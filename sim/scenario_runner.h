@@ -70,9 +70,40 @@ struct ModelRun {
   haptics::UnfeltContactCount unfelt;
 };
 
+/// How closely the tool tip followed its targets (TickRecord::tracking_error_m), over every tick.
 struct TrackingStats {
   double max_m = 0.0;  ///< max over ticks of |tip − target|, m
   double rms_m = 0.0;  ///< root mean square over ticks, m
+  double tolerance_m = 0.0;       ///< run.tracking_tolerance, m
+  bool followed = true;           ///< max_m ≤ tolerance_m
+  long ticks_beyond = 0;          ///< ticks with |tip − target| > tolerance_m
+  double first_beyond_s = 0.0;    ///< the first of them (0 when none), s
+  double max_at_s = 0.0;          ///< the tick of max_m, s
+  haptics::Vec3 max_target_W = haptics::Vec3::Zero();  ///< its target, m
+  /// The first tick whose inverse kinematics missed its target by more than tolerance_m (the
+  /// target is out of the arm's reach from where it is), and that target; none when ik_missed is false.
+  bool ik_missed = false;
+  double ik_missed_at_s = 0.0;
+  haptics::Vec3 ik_missed_target_W = haptics::Vec3::Zero();
+  /// Not followed: why. With an IK miss, what sim/arm_reach.h ReachTarget says of that target
+  /// (from the arm's posture then, and from the home postures); else that the arm reaches its
+  /// targets and lagged behind a trajectory too fast or too sharp for its joint loops. Empty when
+  /// followed.
+  std::string cause;
+};
+
+/// The hold after the trajectory ends (sim/scenario_limits.h run.settle_tolerance, run.max_hold).
+struct HoldStats {
+  bool until_settled = true;       ///< run.duration 0: the run held until settled, at most max_hold_s
+  double trajectory_end_s = 0.0;   ///< when the trajectory ends, s
+  double hold_s = 0.0;             ///< simulated time after it (0 when the run ends earlier), s
+  double max_hold_s = 0.0;         ///< run.max_hold, s
+  double settle_tolerance_m = 0.0; ///< run.settle_tolerance, m
+  /// The tip stayed within settle_tolerance_m of the last waypoint over the run's last
+  /// kSettleWindowS (and the trajectory had ended by then).
+  bool settled = false;
+  double settled_after_s = 0.0;    ///< settled: when the tip entered the band for good, after the trajectory's end, s
+  double final_distance_m = 0.0;   ///< |tip − last waypoint| at the last tick, m
 };
 
 struct RunOutput {
@@ -84,6 +115,7 @@ struct RunOutput {
   std::vector<ModelRun> models;           ///< Scenario::models order (all eight when it is empty)
   std::vector<ContactEvent> contacts;     ///< the contact monitor's events, in opening order
   TrackingStats tracking;
+  HoldStats hold;
   double duration_s = 0.0;                ///< simulated time, s
   /// Lipschitz bound of the untouchable field (DistanceField::lipschitz_bound): how much steeper
   /// than an exact distance its voxel interpolation may be; the force models' culling uses it.
@@ -94,12 +126,14 @@ struct RunOutput {
 };
 
 
-/// Runs `scenario` (as LoadScenario returns it). Duration: run.duration, or the trajectory's end
-/// plus 0.1 s when it is 0. `progress`, when set, is called with the fraction done (0 < f ≤ 1)
+/// Runs `scenario` (as LoadScenario returns it). Duration: run.duration; when it is 0, the
+/// trajectory's end and then a hold at the last waypoint until the tip has stayed within
+/// run.settle_tolerance of it for kSettleWindowS (sim/scenario_limits.h), at most run.max_hold. `progress`, when set, is called with the fraction done (0 < f ≤ 1)
 /// about every 1 % of the ticks and at the end.
 /// Throws ConfigError (bad input, sim/input_error.h) at the scenario key for what the world
 /// cannot be built from (sim/scenario_files.h: a file that fails to load, a name that matches
-/// nothing) and when the first target cannot be reached (IK does not converge), and
+/// nothing) and at the first waypoint (trajectory.from or trajectory.points[0].tip) when the arm
+/// cannot reach it (sim/arm_reach.h: IK does not converge; the reason says why), and
 /// std::invalid_argument for a Scenario that LoadScenario would not have returned (run.rate not
 /// 1000 Hz, a degenerate trajectory).
 RunOutput RunScenario(const Scenario& scenario, const std::function<void(double fraction)>& progress = {});

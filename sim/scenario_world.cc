@@ -10,6 +10,7 @@
 
 #include "haptics/surface_extraction.h"
 #include "haptics/voxel_distance_field.h"
+#include "sim/arm_reach.h"
 #include "sim/inverse_kinematics.h"
 #include "sim/joint_gains.h"
 #include "sim/scenario_files.h"
@@ -28,9 +29,6 @@ constexpr double kContactFieldPaddingM = 1e-3;
 double UntouchablePadding(const Scenario& s) {
   return s.haptics.layout.aura_m + s.haptics.margin_m + kFieldExtraPaddingM;
 }
-constexpr int kInitialIkIterations = 500;
-// Home postures tried in turn for the first target: every movable joint at c × its upper limit.
-constexpr double kHomeFractions[] = {0.0, 0.2, 0.4, 0.6, 0.8};
 
 // Signed distance to a closed mesh, voxelised at voxel_m. The mesh and the voxel size are the
 // user's (its scale, `voxel`, the padding from the aura): a refusal is a ConfigError at `at`.
@@ -208,36 +206,11 @@ Pose ToolTargetPose(const Vec3& p_W, const Vec3& z_W, const Vec3& x_hint_W) {
 ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3& tool_axis_W, const InputPlace& at)
     : world_(world),
       ik_(world.model, world.tool_link, world.slave->config().X_LT, world.slave->config().X_WB) {
-  const RobotModel& model = world.model;
   const SlaveWorldConfig& c = world.slave->config();
-  IkOptions first;
-  first.max_iterations = kInitialIkIterations;
-  IkResult best;
-  bool have = false;
-  for (double f : kHomeFractions) {
-    std::vector<double> home(model.joints.size(), 0.0);
-    for (std::size_t j = 0; j < home.size(); ++j) {
-      const RobotJoint& joint = model.joints[j];
-      if (joint.type == RobotJoint::kFixed) continue;
-      const double upper = std::isfinite(joint.upper) ? joint.upper : 1.0;
-      home[j] = std::clamp(f * upper, joint.lower, joint.upper);
-    }
-    const Pose X_home = ToolPoseAt(world, home);
-    IkResult r = SolveIk(model, world.tool_link, c.X_LT, c.X_WB,
-                         ToolTargetPose(first_tip_W, tool_axis_W, X_home.linear().col(0)), home, first);
-    const bool better = !have || r.position_error_m + 0.02 * r.orientation_error_rad <
-                                     best.position_error_m + 0.02 * best.orientation_error_rad;
-    if (better) {
-      best = std::move(r);
-      have = true;
-    }
-    if (best.converged) break;
-  }
-  if (!best.converged) {
-    throw ConfigError(at, fmt::format("the arm cannot reach the first target from its home postures (IK: {:.3g} mm, "
-                                      "{:.3g} rad off); move world.robot.base",
-                                      best.position_error_m * 1e3, best.orientation_error_rad));
-  }
+  const ArmGeometry geometry{&world.model, world.tool_link, c.X_LT, c.X_WB};
+  ReachResult first = ReachTarget(geometry, first_tip_W, tool_axis_W);
+  if (!first.reached) throw ConfigError(at, UnreachableReason("first", first_tip_W, tool_axis_W, first));
+  const IkResult& best = first.ik;
   q_ik_ = best.q;
   X_solution_ = ToolPoseAt(world, q_ik_);
   solution_.q.reserve(q_ik_.size());
@@ -245,7 +218,7 @@ ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3
   world.slave->robot().SetJointPositions(q_ik_);
   world.PlaceTissue(0.0);
   world.slave->Refresh();
-  CriticallyDampedGains(model, q_ik_, kControlOmega, &kp_, &kd_);
+  CriticallyDampedGains(world.model, q_ik_, kControlOmega, &kp_, &kd_);
 }
 
 double ArmTracker::Track(const Vec3& p_W, const Vec3& z_W) {
