@@ -40,8 +40,9 @@ sim::StudySpec Load(const StudyFlags& flags) {
     throw UsageError(e.what());
   }
   if (flags.operators != 0) {
-    if (flags.operators < 2 || flags.operators % 2 != 0) {
-      throw UsageError(fmt::format("--operators: must be even and >= 2 (two equal groups), got {}", flags.operators));
+    // The same limit as the file's `operators` key.
+    if (const std::string problem = sim::OperatorsProblem(flags.operators); !problem.empty()) {
+      throw UsageError("--operators: " + problem);
     }
     spec.operators = flags.operators;
   }
@@ -82,8 +83,9 @@ int StudyCommand(const StudyFlags& flags) {
                            study.trials.size(), threads);
   std::cout << sim::FormatTable2(table);
   for (const sim::ModelComparison& m : table) {
-    const std::string warning = sim::UnfeltContactWarning(m);
-    if (!warning.empty()) std::cerr << "hapnav study: " << warning << '\n';
+    for (const std::string& warning : {sim::UnreachedTargetsWarning(m), sim::UnfeltContactWarning(m)}) {
+      if (!warning.empty()) std::cerr << "hapnav study: " << warning << '\n';
+    }
   }
   for (const char* name : {"trials.csv", "table2.csv", "summary.json"}) {
     std::cout << "wrote " << output->FinalPath(name).string() << '\n';
@@ -114,7 +116,9 @@ void AddStudyCommand(CLI::App& app, int* exit_code) {
       "line and key. Keys: docs/study.md.");
   cmd->add_option("STUDY", flags->study, "study YAML file (e.g. scenarios/studies/cpa_tumour_study.yaml)")->required();
   cmd->add_option("--out", flags->out, "output directory (default: the study's output.dir)");
-  cmd->add_option("--operators", flags->operators, "number of operators, even (default: the study's)");
+  cmd->add_option("--operators", flags->operators,
+                  fmt::format("number of operators, even, 2 to {} as the file's key (default: the study's)",
+                              sim::kMaxOperators));
   cmd->add_option("--models", flags->models, "support force models to compare (default: the study's list)")
       ->delimiter(',');
   cmd->add_option("--threads", flags->threads, "worker threads (default 0: every core)");

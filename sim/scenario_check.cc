@@ -6,9 +6,43 @@
 #include <vector>
 
 #include "haptics/connected_objects.h"
+#include "sim/arm_reach.h"
 #include "sim/scenario_files.h"
 
 namespace hapnav::sim {
+namespace {
+
+// The first waypoint must be reached (as `run` places it: sim/scenario_world.h ArmTracker);
+// a later one the arm cannot reach is a warning (`run` would not follow it).
+void CheckWaypointsReached(const Scenario& s, const RobotModel& robot, ScenarioReport* report) {
+  const TrajectorySpec& t = s.trajectory;
+  if (t.points_W.empty()) return;
+  const ArmGeometry arm{&robot, robot.FindLink(s.robot.tool_link), s.robot.X_LT, s.robot.X_WB};
+  auto place = [&](std::size_t i) { return i < t.point_at.size() ? t.point_at[i] : t.at; };
+  ReachResult previous = ReachTarget(arm, t.points_W.front(), t.tool_axis_W);
+  if (!previous.reached) {
+    throw ConfigError(place(0), UnreachableReason("first", t.points_W.front(), t.tool_axis_W, previous));
+  }
+  std::size_t reached = 1;
+  for (std::size_t i = 1; i < t.points_W.size(); ++i) {
+    ReachResult r = ReachTarget(arm, t.points_W[i], t.tool_axis_W, &previous.ik.q);
+    if (!r.reached) {
+      report->warnings.push_back("warning: " + place(i).ToString() + ": " +
+                                 UnreachableReason("later", t.points_W[i], t.tool_axis_W, r) +
+                                 " (run would not follow the trajectory there)");
+      continue;
+    }
+    ++reached;
+    previous = std::move(r);
+  }
+  report->lines.push_back(fmt::format("trajectory: {} of {} waypoints within the arm's reach, tool along [{:.4g}, {:.4g}, "
+                                      "{:.4g}]",
+                                      reached, t.points_W.size(), t.tool_axis_W.x(), t.tool_axis_W.y(),
+                                      t.tool_axis_W.z()));
+}
+
+}  // namespace
+
 ScenarioReport CheckScenario(const Scenario& s) {
   ScenarioReport report;
   const RobotModel robot = LoadScenarioRobot(s);
@@ -38,6 +72,7 @@ ScenarioReport CheckScenario(const Scenario& s) {
   CheckScenarioNames(s, labels, object_count);
   report.lines.push_back(fmt::format("untouchable: {} labels, {} objects, {} clicks", s.untouchable.labels.size(),
                                      s.untouchable.objects.size(), s.untouchable.clicks.size()));
+  CheckWaypointsReached(s, robot, &report);
   for (const CameraSpec& c : s.cameras) {
     const perception::CameraIntrinsics& k = c.camera.intrinsics;
     report.lines.push_back(fmt::format("camera {}: {}x{} px, fx {} fy {} px, near {} m, far {} m", c.name, k.width,

@@ -49,8 +49,10 @@ std::vector<ModelComparison> CompareConditions(const StudySpec& spec, const Stud
   std::vector<double> errors_without(n), elapsed_without(n);
   std::vector<int> seen_without(n, 0);
   int completed_without = 0;
+  std::int64_t reached_without = 0;
   for (const StudyTrial& t : study.trials) {
     if (t.phase != StudyPhase::kTask || t.support) continue;
+    reached_without += t.result.reached_targets;
     const auto i = static_cast<std::size_t>(t.operator_index);
     errors_without[i] = t.result.errors;
     elapsed_without[i] = t.result.elapsed_s;
@@ -67,6 +69,8 @@ std::vector<ModelComparison> CompareConditions(const StudySpec& spec, const Stud
     ModelComparison m;
     m.model = kind;
     m.completed_without = completed_without;
+    m.reached_without = reached_without;
+    m.targets_owed = static_cast<std::int64_t>(spec.task.task.targets_W.size()) * spec.operators;
     for (const StudyTrial& t : study.trials) {
       if (t.phase != StudyPhase::kTask || !t.support || *t.support != kind) continue;
       const auto i = static_cast<std::size_t>(t.operator_index);
@@ -74,6 +78,7 @@ std::vector<ModelComparison> CompareConditions(const StudySpec& spec, const Stud
       elapsed_with[i] = t.result.elapsed_s;
       ++seen[i];
       m.completed_with += t.result.completed ? 1 : 0;
+      m.reached_with += t.result.reached_targets;
     }
     for (int s : seen) {
       if (s != 1) throw std::invalid_argument("CompareConditions: every operator needs one task trial per support model");
@@ -112,16 +117,21 @@ void WriteTrialsCsv(const StudyOutput& study, std::ostream& out) {
 std::string FormatTable2(const std::vector<ModelComparison>& comparisons) {
   std::string s;
   for (const ModelComparison& m : comparisons) {
-    s += fmt::format("Table 2 — haptic support: {} (n = {} operators, task trials; p two-sided, paired)\n",
-                     haptics::ToString(m.model), m.errors.t_test.n);
+    const bool meaningful = m.comparable();
+    auto p = [&](double value) { return meaningful ? P(value) : std::string("n/a"); };
+    s += fmt::format("Table 2 — haptic support: {} (n = {} operators, task trials; p two-sided, paired){}\n",
+                     haptics::ToString(m.model), m.errors.t_test.n,
+                     meaningful ? "" : " — NOT MEANINGFUL: the task trials of a condition reached no target");
     s += fmt::format("  {:<20} {:>16} {:>16} {:>10} {:>11}\n", "", "no support", "haptic support", "t-test p",
                      "Wilcoxon p");
     s += fmt::format("  {:<20} {:>16} {:>16} {:>10} {:>11}\n", "Elapsed time (s)", MeanSd(m.elapsed.without_summary, ""),
-                     MeanSd(m.elapsed.with_summary, ""), P(m.elapsed.t_test.p_two_sided),
-                     P(m.elapsed.wilcoxon.p_two_sided));
+                     MeanSd(m.elapsed.with_summary, ""), p(m.elapsed.t_test.p_two_sided),
+                     p(m.elapsed.wilcoxon.p_two_sided));
     s += fmt::format("  {:<20} {:>16} {:>16} {:>10} {:>11}\n", "Number of errors", MeanSd(m.errors.without_summary, ""),
-                     MeanSd(m.errors.with_summary, ""), P(m.errors.t_test.p_two_sided),
-                     P(m.errors.wilcoxon.p_two_sided));
+                     MeanSd(m.errors.with_summary, ""), p(m.errors.t_test.p_two_sided),
+                     p(m.errors.wilcoxon.p_two_sided));
+    s += fmt::format("  Targets reached: {} of {} without support, {} of {} with\n", m.reached_without, m.targets_owed,
+                     m.reached_with, m.targets_owed);
     s += fmt::format("  Unfelt contact ticks: {} of {} ticks in contact, in {} of {} trials with support{}\n",
                      m.unfelt.unfelt_ticks, m.unfelt.contact_ticks, m.unfelt.trials_with_unfelt, m.unfelt.trials,
                      m.unfelt.unfelt_ticks > 0 ? fmt::format(", deepest {:.3f} mm", m.unfelt.deepest_unfelt_m * 1e3)
@@ -139,18 +149,28 @@ std::string UnfeltContactWarning(const ModelComparison& m) {
       m.unfelt.trials, m.unfelt.deepest_unfelt_m * 1e3);
 }
 
+std::string UnreachedTargetsWarning(const ModelComparison& m) {
+  if (m.reached_without == m.targets_owed && m.reached_with == m.targets_owed) return {};
+  return fmt::format(
+      "warning: {}: the task trials reached {} of {} targets without support and {} of {} with{}",
+      haptics::ToString(m.model), m.reached_without, m.targets_owed, m.reached_with, m.targets_owed,
+      m.comparable() ? "; the comparison counts errors and time of trials that missed some"
+                     : "; Table 2 is not meaningful (a condition reached no target: the operators did not do the task; "
+                       "see teleop and task in the study file)");
+}
+
 void WriteTable2Csv(const std::vector<ModelComparison>& comparisons, std::ostream& out) {
   out << "model,measure,n,without_mean,without_sd,with_mean,with_sd,mean_difference,t,df,t_test_p,wilcoxon_p,"
-         "wilcoxon_method\n";
+         "wilcoxon_method,comparable\n";
   for (const ModelComparison& m : comparisons) {
     for (const auto& [name, c] : {std::pair<const char*, const ConditionComparison*>{"elapsed_s", &m.elapsed},
                                   std::pair<const char*, const ConditionComparison*>{"errors", &m.errors}}) {
-      out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", haptics::ToString(m.model), name, c->t_test.n,
+      out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", haptics::ToString(m.model), name, c->t_test.n,
                          FormatNumber(c->without_summary.mean), FormatNumber(c->without_summary.sd),
                          FormatNumber(c->with_summary.mean), FormatNumber(c->with_summary.sd),
                          FormatNumber(c->t_test.mean_difference), FormatNumber(c->t_test.t), c->t_test.df,
                          FormatNumber(c->t_test.p_two_sided), FormatNumber(c->wilcoxon.p_two_sided),
-                         ToString(c->wilcoxon.method));
+                         ToString(c->wilcoxon.method), m.comparable() ? "true" : "false");
     }
   }
 }
@@ -173,8 +193,11 @@ void WriteStudySummaryJson(const StudySpec& spec, const StudyOutput& study,
   out << "  \"models\": [\n";
   for (std::size_t i = 0; i < comparisons.size(); ++i) {
     const ModelComparison& m = comparisons[i];
-    out << fmt::format("    {{\"model\": {}, \"completed_without\": {}, \"completed_with\": {},\n     \"errors\": ",
+    out << fmt::format("    {{\"model\": {}, \"completed_without\": {}, \"completed_with\": {},\n",
                        JsonString(std::string(haptics::ToString(m.model))), m.completed_without, m.completed_with);
+    out << fmt::format("     \"targets\": {{\"owed\": {}, \"reached_without\": {}, \"reached_with\": {}}}, "
+                       "\"comparable\": {},\n     \"errors\": ",
+                       m.targets_owed, m.reached_without, m.reached_with, m.comparable() ? "true" : "false");
     ComparisonJson(m.errors, out);
     out << ",\n     \"elapsed_s\": ";
     ComparisonJson(m.elapsed, out);

@@ -37,7 +37,14 @@ struct ModelComparison {
   haptics::ForceModelKind model = haptics::ForceModelKind::kMaxNormal;
   ConditionComparison errors;   ///< error count per task trial
   ConditionComparison elapsed;  ///< elapsed time per task trial, s
-  int completed_without = 0, completed_with = 0;  ///< task trials finished within max_duration
+  int completed_without = 0, completed_with = 0;  ///< task trials whose operator finished the path within max_duration
+  /// The targets the task trials reached (TrialResult::reached_targets summed), of targets_owed
+  /// per condition (the task's targets times the operators).
+  std::int64_t reached_without = 0, reached_with = 0, targets_owed = 0;
+  /// Both conditions' task trials reached at least one target. When not, the operators did not do
+  /// the task (the link carried nothing, the slave could not follow): the means and p-values
+  /// compare trials that are not the task, and every output marks them so.
+  bool comparable() const { return reached_without > 0 && reached_with > 0; }
   /// Over every trial with this model's support, practice and task (the operators felt it in
   /// both): the condition "haptic support" of the model.
   UnfeltSummary unfelt;
@@ -55,11 +62,14 @@ void WriteTrialsCsv(const StudyOutput& study, std::ostream& out);
 
 /// Table 2 per model as text (the command prints it): rows elapsed time and errors; columns
 /// no support and haptic support as mean (SD), the t-test and Wilcoxon p; then a line of the
-/// model's unfelt contact ticks (ModelComparison::unfelt).
+/// targets the task trials reached and a line of the model's unfelt contact ticks
+/// (ModelComparison::unfelt). A comparison that is not comparable() is headed "NOT MEANINGFUL"
+/// and its p-values read "n/a".
 std::string FormatTable2(const std::vector<ModelComparison>& comparisons);
 
 /// One CSV row per model and measure: model,measure,n,without_mean,without_sd,with_mean,with_sd,
-/// mean_difference,t,df,t_test_p,wilcoxon_p,wilcoxon_method.
+/// mean_difference,t,df,t_test_p,wilcoxon_p,wilcoxon_method,comparable (true|false:
+/// ModelComparison::comparable).
 void WriteTable2Csv(const std::vector<ModelComparison>& comparisons, std::ostream& out);
 
 /// The warning for a model with unfelt contacts, one line without its newline: "warning: M:
@@ -67,8 +77,15 @@ void WriteTable2Csv(const std::vector<ModelComparison>& comparisons, std::ostrea
 /// T of N trials with support, deepest unfelt X mm". Empty when the model has none.
 std::string UnfeltContactWarning(const ModelComparison& m);
 
-/// The study's settings, the comparisons (each model's `unfelt`: trials, trials_with_unfelt,
-/// contact_ticks, unfelt_contact_ticks, deepest_unfelt_m) and the trial totals as JSON.
+/// "warning: M: the task trials reached R1 of N targets without support and R2 of N with; …", one
+/// line without its newline, when either condition's task trials missed a target; it says the
+/// comparison is not meaningful when one reached none (ModelComparison::comparable). Empty when
+/// every target was reached.
+std::string UnreachedTargetsWarning(const ModelComparison& m);
+
+/// The study's settings, the comparisons (each model's `targets`: owed, reached_without,
+/// reached_with; `comparable`; `unfelt`: trials, trials_with_unfelt, contact_ticks,
+/// unfelt_contact_ticks, deepest_unfelt_m) and the trial totals as JSON.
 void WriteStudySummaryJson(const StudySpec& spec, const StudyOutput& study,
                            const std::vector<ModelComparison>& comparisons, std::ostream& out);
 

@@ -1,6 +1,9 @@
 #include "sim/study_spec.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include <fmt/format.h>
 #include <stdexcept>
 
 #include "haptics/device_profile.h"
@@ -44,13 +47,29 @@ void ReadTask(const YamlMap& m, StudyTaskSpec* spec, ClosedLoopConfig* loop) {
   m.Finish();
 }
 
+// A number in [lo, hi], refused with the key, the range, why, and the value given.
+double Bounded(const YamlMap& m, const std::string& key, double fallback, double lo, double hi, const char* unit,
+               const char* why) {
+  const double v = m.Number(key, fallback);
+  if (!(v >= lo && v <= hi)) m.Fail(key, fmt::format("must lie in [{:g}, {:g}]{}, got {:g}: {}", lo, hi, unit, v, why));
+  return v;
+}
+
 void ReadTeleop(const YamlMap& m, ClosedLoopConfig* loop) {
   TeleopLinkConfig& link = loop->link;
-  link.mapping.motion_scale = Positive(m, "motion_scale", kDefaultMotionScale);
+  link.mapping.motion_scale =
+      Bounded(m, "motion_scale", kDefaultMotionScale, kMinMotionScale, kMaxMotionScale, "",
+              "surgical telemanipulators scale the hand's motion down (1:1 to 1:20); above 1 the slave amplifies the "
+              "hand's tremor");
   link.mapping.force_scale = InRange(m, "force_scale", 1.0, 0.0, 100.0);
-  const double latency = InRange(m, "latency", 0.0, 0.0, 10.0);
-  const double jitter = InRange(m, "jitter", 0.0, 0.0, 10.0);
-  const double loss = InRange(m, "loss", 0.0, 0.0, 1.0);
+  constexpr const char* kWhyLatency =
+      "per direction, up to ten times the 155 ms round trip of transatlantic telesurgery; beyond, it is move-and-wait, "
+      "not teleoperation";
+  const double latency = Bounded(m, "latency", 0.0, 0.0, kMaxLatencyS, " s", kWhyLatency);
+  const double jitter = Bounded(m, "jitter", 0.0, 0.0, kMaxLatencyS, " s", kWhyLatency);
+  const double loss = Bounded(m, "loss", 0.0, 0.0, kMaxPacketLoss, "",
+                              "the link must deliver at least 500 of its 1000 updates a second, the slowest rate "
+                              "haptic rendering of stiff contact runs at (at 1, nothing reaches the slave)");
   for (TeleopChannelConfig* c : {&link.master_to_slave, &link.slave_to_master}) {
     c->latency_s = latency;
     c->jitter_s = jitter;
@@ -88,7 +107,29 @@ void ReadPopulation(const YamlMap& m, OperatorPopulation* p) {
   m.Finish();
 }
 
+// At the motion scale s the operator moves the handle |p_W − start| / s from the workspace's
+// centre (the link's anchor) for a target at p_W: every target must lie within the device's
+// workspace radius, else the task cannot be done at the master.
+void CheckTaskFitsTheMaster(const StudySpec& s, const YamlMap& at) {
+  const double scale = s.loop.link.mapping.motion_scale;
+  const double radius = s.loop.device.profile.workspace_radius_m;
+  double farthest = 0.0;
+  for (const Vec3& p : s.task.task.targets_W) farthest = std::max(farthest, (p - s.task.task.start_W).norm());
+  if (farthest / scale <= radius) return;
+  const std::string message = fmt::format(
+      "at motion scale {:g} the farthest target ({:.3g} mm from task.start) is {:.3g} mm from the start at the master, "
+      "beyond the {} device's {:.3g} mm workspace radius: give a motion scale of at least {:.3g}",
+      scale, farthest * 1e3, farthest / scale * 1e3, s.loop.device.profile.name, radius * 1e3, farthest / radius);
+  if (at.Has("motion_scale")) at.Fail("motion_scale", message);
+  throw ConfigError(InputPlace{s.file, 0, 0, "teleop.motion_scale"}, message);
+}
+
 }  // namespace
+
+std::string OperatorsProblem(int operators) {
+  if (operators >= 2 && operators % 2 == 0 && operators <= kMaxOperators) return {};
+  return fmt::format("must be even, between 2 and {} (two equal groups, Table 1), got {}", kMaxOperators, operators);
+}
 
 StudySpec LoadStudy(const fs::path& file) {
   const YamlMap root = YamlMap::LoadFile(file);
@@ -103,9 +144,7 @@ StudySpec LoadStudy(const fs::path& file) {
   s.scenario = LoadScenario(s.scenario_file);
 
   s.operators = root.Integer("operators", s.operators);
-  if (s.operators < 2 || s.operators % 2 != 0 || s.operators > 1000) {
-    root.Fail("operators", "must be even, between 2 and 1000 (two equal groups, Table 1)");
-  }
+  if (const std::string problem = OperatorsProblem(s.operators); !problem.empty()) root.Fail("operators", problem);
   const int seed = root.Integer("seed", 1);
   if (seed < 0) root.Fail("seed", "must be >= 0");
   s.seed = static_cast<std::uint64_t>(seed);
@@ -135,7 +174,13 @@ StudySpec LoadStudy(const fs::path& file) {
     d.Finish();
   }
   s.loop.link.mapping.motion_scale = kDefaultMotionScale;
-  if (root.Has("teleop")) ReadTeleop(root.Map("teleop"), &s.loop);
+  if (root.Has("teleop")) {
+    const YamlMap teleop = root.Map("teleop");
+    ReadTeleop(teleop, &s.loop);
+    CheckTaskFitsTheMaster(s, teleop);
+  } else {
+    CheckTaskFitsTheMaster(s, root);
+  }
   if (root.Has("population")) ReadPopulation(root.Map("population"), &s.population);
   // The passivity controller's damping bound (docs/teleop.md): about m/T with the hand's mass
   // (the population's mean, as the file sets it).

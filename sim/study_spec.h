@@ -40,6 +40,30 @@ struct StudySpec {
   std::filesystem::path output_dir;
 };
 
+/// The ranges of a study's numbers (docs/study.md "Ranges"), each from the hardware or the people
+/// it models; the same bound applies to a command-line flag as to its key.
+///  - operators: even, 2 … kMaxOperators (two equal groups, Table 1; 1000 is 60 times the paper's
+///    16 and some hours of simulation);
+///  - teleop.latency, teleop.jitter: [0, kMaxLatencyS] per direction: ten times the 155 ms round
+///    trip of the first transatlantic telesurgery (Marescaux et al., Nature 2001) and beyond what
+///    an operator can steer a tool through; 10 s is move-and-wait, not teleoperation;
+///  - teleop.loss: [0, kMaxPacketLoss]: at loss p the link still delivers (1 − p) · 1000 updates
+///    a second; at p ≤ 0.5 that is at least 500 Hz, the slowest rate at which haptic rendering of
+///    stiff contact is conventionally run; at p = 1 nothing reaches the slave at all;
+///  - teleop.motion_scale: [kMinMotionScale, kMaxMotionScale]: surgical telemanipulators scale the
+///    hand's motion down (1:1 to 1:20); above 1 the slave amplifies the hand's tremor, and 1:100
+///    is finer than any of them. The task must also fit the master's workspace at that scale:
+///    every target's distance from the start divided by the scale within the device profile's
+///    workspace radius.
+inline constexpr int kMaxOperators = 1000;
+inline constexpr double kMaxLatencyS = 1.0;
+inline constexpr double kMaxPacketLoss = 0.5;
+inline constexpr double kMinMotionScale = 0.01;
+inline constexpr double kMaxMotionScale = 1.0;
+
+/// Why `operators` is not a valid number of operators (empty when it is): even, 2 … kMaxOperators.
+std::string OperatorsProblem(int operators);
+
 /// Reads and checks a study file and the scenario it names. Throws ConfigError
 /// "FILE:LINE:COL: KEY: reason".
 StudySpec LoadStudy(const std::filesystem::path& file);
