@@ -58,5 +58,5 @@ trajectory:
   to: [0.023, 0.0035, 0.005]
   speed: 0.005
   tool_axis: [0, 0, 1]
-run: {seed: 1, rate: 1000, duration: 1.3}
+run: {seed: 1, rate: 1000}
 output: {dir: out/click_marks_facial_nerve}

@@ -36,8 +36,12 @@ def check_ticks(path, models):
     for m in models:
         for col in ["_fx", "_fy", "_fz", "_mag", "_contacts"]:
             check(m + col in header, "ticks.csv lacks " + m + col)
-    # The approach is 6.75 mm at 5 mm/s, then 0.1 s of hold, one row per 1 ms tick.
-    check(len(rows) - 1 == 1450, f"ticks.csv: {len(rows) - 1} rows, expected 1450")
+    # The approach is 6.75 mm at 5 mm/s, then the hold until the arm has settled (summary.json
+    # "hold"), one row per 1 ms tick.
+    with open(os.path.join(os.path.dirname(path), "summary.json")) as f:
+        hold = json.load(f)["hold"]
+    expected = round((6.75e-3 / 5e-3 + hold["hold_s"]) / 1e-3)
+    check(len(rows) - 1 == expected, f"ticks.csv: {len(rows) - 1} rows, expected {expected}")
     for row in rows[1:]:
         check(len(row) == len(header), "ticks.csv: ragged row")
         [float(v) for v in row]  # every field is a number, as plot_forces.py reads them
@@ -47,7 +51,14 @@ def check_summary(path, models):
     with open(path) as f:
         s = json.load(f)
     check(s["scenario"] == "facial_nerve_head_on", "summary.json: scenario " + str(s["scenario"]))
-    check(s["ticks"] == 1450, "summary.json: ticks " + str(s["ticks"]))
+    # The hold: at least the 0.05 s settle window, at most run.max_hold; the bundled arm settles.
+    h = s["hold"]
+    check(abs(h["trajectory_end_s"] - 6.75e-3 / 5e-3) < 1e-12, "summary.json: trajectory_end_s " + str(h))
+    check(h["settled"] and 0.05 - 1e-12 <= h["hold_s"] <= h["max_hold_s"], "summary.json: hold " + str(h))
+    check(h["final_distance_m"] <= h["settle_tolerance_m"], "summary.json: final distance " + str(h))
+    check(s["ticks"] == round((h["trajectory_end_s"] + h["hold_s"]) / 1e-3), "summary.json: ticks " + str(s["ticks"]))
+    check(s["trajectory_followed"] is True and s["tracking_error_max_mm"] <= s["tracking_tolerance_mm"],
+          "summary.json: trajectory_followed")
     check([m["model"] for m in s["models"]] == models, "summary.json: models")
     for m in s["models"]:
         for key in ["jump_N_per_mm", "jitter_deg_per_mm", "onset_mm", "peak_N", "contact_ticks",

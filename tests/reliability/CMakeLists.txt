@@ -11,3 +11,15 @@ foreach(case ${hostile_cases})
                    ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(reliability.hostile.${case} PROPERTIES LABELS reliability TIMEOUT 900)
 endforeach()
+
+# Nothing silent (issue 13): unreachable waypoints (check and run agree; run warns, --strict exits
+# 3), study parameters outside their physical ranges, a study whose trials reach no target.
+set(nothing_silent_cases
+    unreachable_first_waypoint unreachable_first_waypoint_orientation unreachable_later_waypoint
+    study_packet_loss_1 study_latency_10s study_motion_scale_1e6 study_operators_2000 study_reaching_no_target)
+foreach(case ${nothing_silent_cases})
+  add_test(NAME reliability.nothing_silent.${case}
+           COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nothing_silent_test.py $<TARGET_FILE:hapnav>
+                   ${PROJECT_SOURCE_DIR} ${case})
+  set_tests_properties(reliability.nothing_silent.${case} PROPERTIES LABELS reliability TIMEOUT 900)
+endforeach()

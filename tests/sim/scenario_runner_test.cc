@@ -77,13 +77,91 @@ TEST(TrajectoryTest, WaypointsInterpolateLinearlyInTime) {
   EXPECT_EQ(TrajectoryTarget(t, 9.0), Vec3(0.01, 0.02, 0));
 }
 
-TEST_F(BundledRun, RunsUntilTheTrajectoryEndsPlusAHold) {
-  // Duration 0: the approach's length / speed + 0.1 s, one record per 1 ms tick.
-  const double end = TrajectoryEnd(scenario_->trajectory) + 0.1;
-  EXPECT_EQ(static_cast<long>(run_->ticks.size()), std::lround(end / SlaveWorld::kStepS));
-  EXPECT_NEAR(run_->duration_s, end, SlaveWorld::kStepS);
+TEST_F(BundledRun, HoldsAfterTheTrajectoryUntilTheArmHasSettled) {
+  // Duration 0: the approach (length / speed), then the hold at its end until the tip has stayed
+  // within run.settle_tolerance of it for kSettleWindowS, at most run.max_hold; one record per
+  // 1 ms tick.
+  const HoldStats& h = run_->hold;
+  const long end_ticks = std::lround(TrajectoryEnd(scenario_->trajectory) / SlaveWorld::kStepS);
+  const long window = std::lround(kSettleWindowS / SlaveWorld::kStepS);
+  EXPECT_TRUE(h.until_settled);
+  ASSERT_TRUE(h.settled);
+  EXPECT_EQ(static_cast<long>(run_->ticks.size()), end_ticks + std::lround(h.hold_s / SlaveWorld::kStepS));
+  EXPECT_GE(h.hold_s, kSettleWindowS - 1e-12);
+  EXPECT_LE(h.hold_s, scenario_->max_hold_s + 1e-12);
+  // The arm ends within the settle tolerance of the last waypoint and stayed there over the
+  // window; the tick before the window was outside it (else the hold would have ended a tick sooner).
+  const Vec3 last = scenario_->trajectory.points_W.back();
+  const std::size_t n = run_->ticks.size();
+  for (std::size_t i = n - static_cast<std::size_t>(window); i < n; ++i) {
+    EXPECT_LE((run_->ticks[i].tip_W - last).norm(), scenario_->settle_tolerance_m) << "t = " << run_->ticks[i].t_s;
+  }
+  EXPECT_GT((run_->ticks[n - static_cast<std::size_t>(window) - 1].tip_W - last).norm(), scenario_->settle_tolerance_m);
+  EXPECT_DOUBLE_EQ(h.final_distance_m, (run_->ticks.back().tip_W - last).norm());
+  EXPECT_NEAR(h.settled_after_s, h.hold_s - kSettleWindowS, 1e-9);
+  EXPECT_NEAR(run_->duration_s, static_cast<double>(n) * SlaveWorld::kStepS, 1e-9);
   ASSERT_EQ(run_->models.size(), 2u);
   for (const ModelRun& m : run_->models) EXPECT_EQ(m.results.size(), run_->ticks.size());
+  EXPECT_TRUE(run_->tracking.followed);
+  EXPECT_EQ(run_->tracking.ticks_beyond, 0);
+  EXPECT_TRUE(TrackingWarning(*run_).empty());
+  EXPECT_TRUE(SettleWarning(*run_).empty());
+}
+
+TEST(ScenarioRunnerTest, MaxHoldBoundsTheHold) {
+  // A hold shorter than the settle window can never count as settled: the run ends max_hold
+  // after the trajectory, says it did not settle, and warns.
+  Scenario s = Bundled();
+  s.models = {ForceModelKind::kMaxNormal};
+  s.max_hold_s = 0.02;
+  const RunOutput r = RunScenario(s);
+  const long end_ticks = std::lround(TrajectoryEnd(s.trajectory) / SlaveWorld::kStepS);
+  EXPECT_EQ(static_cast<long>(r.ticks.size()), end_ticks + 20);
+  EXPECT_FALSE(r.hold.settled);
+  EXPECT_NEAR(r.hold.hold_s, 0.02, 1e-9);
+  EXPECT_NE(SettleWarning(r).find("run.max_hold"), std::string::npos) << SettleWarning(r);
+}
+
+TEST(ScenarioRunnerTest, AFixedDurationIsRunAsGiven) {
+  // run.duration cuts the run before the trajectory ends: no hold, not settled, and no warning
+  // (the run was cut short on purpose).
+  Scenario s = Bundled();
+  s.models = {ForceModelKind::kMaxNormal};
+  s.duration_s = 0.2;
+  const RunOutput r = RunScenario(s);
+  EXPECT_EQ(r.ticks.size(), 200u);
+  EXPECT_FALSE(r.hold.until_settled);
+  EXPECT_FALSE(r.hold.settled);
+  EXPECT_EQ(r.hold.hold_s, 0.0);
+  EXPECT_TRUE(SettleWarning(r).empty());
+}
+
+TEST(ScenarioRunnerTest, AnUnreachableLaterWaypointIsNotFollowedAndSaysWhy) {
+  // From the bundled start the tip is sent 0.5 m up within 1 s (0.5 m/s, under the 1 m/s limit).
+  // The arm's chain from its shoulder (0.067 m above the world origin) is 0.415 m long (links of
+  // 0.16, 0.14, 0.04 and 0.03 m and the 45 mm tool link); the end point lies 0.51 m from it. So the
+  // IK misses, the tip falls behind by far more than the 1 mm tolerance, and the cause says the
+  // target is out of reach.
+  Scenario s = Bundled();
+  s.models = {ForceModelKind::kMaxNormal};
+  s.trajectory.kind = "waypoints";
+  const Vec3 start = s.trajectory.points_W.front();
+  s.trajectory.points_W = {start, start + Vec3(0, 0, 0.5)};
+  s.trajectory.times_s = {0.0, 1.0};
+  s.trajectory.point_at.clear();
+  s.max_hold_s = 0.0;
+  const RunOutput r = RunScenario(s);
+  EXPECT_FALSE(r.tracking.followed);
+  EXPECT_GT(r.tracking.max_m, s.tracking_tolerance_m);
+  EXPECT_GT(r.tracking.ticks_beyond, 0);
+  EXPECT_TRUE(r.tracking.ik_missed);
+  EXPECT_NE(r.tracking.cause.find("cannot reach the target"), std::string::npos) << r.tracking.cause;
+  const std::string warning = TrackingWarning(r);
+  EXPECT_NE(warning.find("did not follow its trajectory"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("run.tracking_tolerance (1 mm)"), std::string::npos) << warning;
+  std::ostringstream json;
+  WriteSummaryJson(r, json);
+  EXPECT_NE(json.str().find("\"trajectory_followed\": false"), std::string::npos);
 }
 
 TEST_F(BundledRun, ToolTracksTheTrajectory) {

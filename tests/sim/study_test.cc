@@ -80,8 +80,17 @@ TEST(StudySpecTest, BadFilesNameTheFileLineAndKey) {
       {base + "models: [max_normal, bogus]\n", "unknown force model 'bogus'"},
       {base + "models: [sum, sum]\n", "listed twice"},
       {std::string(kMinimal).replace(0, 30, "scenario: missing.yaml"), "scenario: file not found"},
-      {base + "teleop: {motion_scale: -1}\n", "teleop.motion_scale: must be > 0"},
+      {base + "teleop: {motion_scale: -1}\n", "teleop.motion_scale: must lie in [0.01, 1], got -1"},
       {base + "population: {reaction_delay: {mean: 0.5, sd: 0.1, min: 0.6, max: 1}}\n", "population.reaction_delay"},
+      // Ranges (sim/study_spec.h): what a link, a master and a study can be.
+      {base + "teleop: {loss: 1.0}\n", "teleop.loss: must lie in [0, 0.5], got 1"},
+      {base + "teleop: {latency: 10}\n", "teleop.latency: must lie in [0, 1] s, got 10"},
+      {base + "teleop: {jitter: 2}\n", "teleop.jitter: must lie in [0, 1] s, got 2"},
+      {base + "teleop: {motion_scale: 1e6}\n", "teleop.motion_scale: must lie in [0.01, 1], got 1e+06"},
+      // The target is 8.3 mm from the start: 0.83 m at the master at 1:100, beyond the touch's 75 mm.
+      {base + "teleop: {motion_scale: 0.01}\n", "beyond the touch device's 75 mm workspace radius"},
+      {std::string(kMinimal).replace(base.find("operators: 2"), 12, "operators: 2000"),
+       "operators: must be even, between 2 and 1000"},
       {base + "device: {profile: phantom9000}\n", "device.profile"},
       // A second section would be ignored by yaml-cpp (the first wins): refused at the second.
       {base + "task:\n  dwell: 5\n", ":8:1: task: duplicate key (first given at line 4:1)"},
@@ -93,6 +102,39 @@ TEST(StudySpecTest, BadFilesNameTheFileLineAndKey) {
     EXPECT_NE(e.find(c.expected), std::string::npos) << e;
     EXPECT_NE(e.find(".yaml:"), std::string::npos) << e;  // FILE:LINE:COL
   }
+}
+
+TEST(StudySpecTest, TheOperatorsFlagHasTheFilesLimit) {
+  EXPECT_EQ(OperatorsProblem(2), "");
+  EXPECT_EQ(OperatorsProblem(kMaxOperators), "");
+  EXPECT_NE(OperatorsProblem(kMaxOperators + 2), "");
+  EXPECT_NE(OperatorsProblem(3), "");
+  EXPECT_NE(OperatorsProblem(0), "");
+}
+
+TEST(StudyReportTest, TrialsThatReachNoTargetAreNotCompared) {
+  // Two operators, task trials that reached no target with support: Table 2 is marked, its p-values
+  // are not given, the CSV and the warning say so.
+  ModelComparison m;
+  m.targets_owed = 14;
+  m.reached_without = 14;
+  m.reached_with = 0;
+  m.errors.t_test.n = 2;
+  EXPECT_FALSE(m.comparable());
+  const std::string table = FormatTable2({m});
+  EXPECT_NE(table.find("NOT MEANINGFUL"), std::string::npos) << table;
+  EXPECT_NE(table.find("n/a"), std::string::npos) << table;
+  EXPECT_NE(table.find("Targets reached: 14 of 14 without support, 0 of 14 with"), std::string::npos) << table;
+  EXPECT_NE(UnreachedTargetsWarning(m).find("not meaningful"), std::string::npos);
+  std::ostringstream csv;
+  WriteTable2Csv({m}, csv);
+  EXPECT_NE(csv.str().find(",comparable\n"), std::string::npos);
+  EXPECT_NE(csv.str().find(",false\n"), std::string::npos);
+  // Every target reached: no mark, no warning.
+  m.reached_with = 14;
+  EXPECT_TRUE(m.comparable());
+  EXPECT_EQ(FormatTable2({m}).find("NOT MEANINGFUL"), std::string::npos);
+  EXPECT_EQ(UnreachedTargetsWarning(m), "");
 }
 
 TEST(StudyPlanTest, FollowsTable1WithCounterbalancedGroups) {
