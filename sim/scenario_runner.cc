@@ -169,7 +169,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   out.hold.hold_s = std::max(0.0, static_cast<double>(n - end_tick) * SlaveWorld::kStepS);
   out.hold.settled = n >= end_tick && in_band >= window_ticks;
   out.hold.settled_after_s =
-      out.hold.settled ? std::max(0.0, static_cast<double>(n - in_band + 1 - end_tick) * SlaveWorld::kStepS) : 0.0;
+      out.hold.settled ? std::max(0.0, static_cast<double>(n - in_band - end_tick) * SlaveWorld::kStepS) : 0.0;
   out.hold.final_distance_m = (out.ticks.back().tip_W - last_W).norm();
   if (!out.tracking.followed) {
     // Why: the first target out of reach, or a lag behind reachable targets.

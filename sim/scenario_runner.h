@@ -102,7 +102,9 @@ struct HoldStats {
   /// The tip stayed within settle_tolerance_m of the last waypoint over the run's last
   /// kSettleWindowS (and the trajectory had ended by then).
   bool settled = false;
-  double settled_after_s = 0.0;    ///< settled: when the tip entered the band for good, after the trajectory's end, s
+  /// Settled: the time of the last tick outside the band, after the trajectory's end (0 when the
+  /// tip was inside it at the end), s; the hold ran kSettleWindowS past it.
+  double settled_after_s = 0.0;
   double final_distance_m = 0.0;   ///< |tip − last waypoint| at the last tick, m
 };
 

@@ -284,6 +284,11 @@ TEST_F(ScenarioFiles, NumbersOutsideTheirPhysicalRangeAreRefused) {
       {"duration: 1.5", "duration: 0.0004", "run.duration", "lie in [0.001, 3600] s"},
       {"duration: 1.5", "duration: -1", "run.duration", "lie in [0.001, 3600] s"},
       {"seed: 7}", "seed: 7, rate: 999}", "run.rate", "must be 1000 Hz, got 999"},
+      // Following and settling: 1 µm (how still the arm holds) to 10 mm (the anatomy's size).
+      {"seed: 7}", "seed: 7, tracking_tolerance: 1}", "run.tracking_tolerance", "must lie in [1e-06, 0.01] m"},
+      {"seed: 7}", "seed: 7, tracking_tolerance: 0}", "run.tracking_tolerance", "got 0"},
+      {"seed: 7}", "seed: 7, settle_tolerance: 0.002}", "run.settle_tolerance", "must lie in [1e-06, 0.001] m"},
+      {"seed: 7}", "seed: 7, max_hold: 100}", "run.max_hold", "must lie in [0, 10] s"},
       // 6.5 mm in at most 3600 s, and at most the 1 mm tool radius per 1 ms tick.
       {"speed: 0.004", "speed: 1e-300", "trajectory.speed", "must lie in [1.81e-06, 1] m/s, got 1e-300"},
       {"speed: 0.004", "speed: 2", "trajectory.speed", "tool (radius 1 mm) would move more than its radius"},
