@@ -61,8 +61,19 @@ def study_writes_its_files(hapnav, studies):
               unfelt["unfelt_contact_ticks"] == sum(int(row["unfelt_contact_ticks"]) for row in with_rows),
               "summary.json: unfelt counts are not the trials' sums")
         check("Unfelt contact ticks:" in r.stdout, "Table 2 lacks the unfelt contact ticks: " + r.stdout)
-        check(("warning: max_normal:" in r.stderr) == (unfelt["unfelt_contact_ticks"] > 0),
+        unfelt_warned = any(l.startswith("hapnav study: warning: max_normal:") and "unfelt" in l
+                            for l in r.stderr.splitlines())
+        check(unfelt_warned == (unfelt["unfelt_contact_ticks"] > 0),
               "the warning does not follow the unfelt count: " + r.stderr)
+        # Targets: the warning says how many the task trials missed, exactly when they missed some.
+        targets = s["models"][0]["targets"]
+        owed = targets["owed"]
+        # Two operators (SHORT) times the six targets and the return to the start.
+        check(owed == 2 * 7 and s["models"][0]["comparable"] is True, "summary.json: targets " + str(targets))
+        missed = targets["reached_without"] < owed or targets["reached_with"] < owed
+        check(("the task trials reached" in r.stderr) == missed, "the targets warning does not follow the counts")
+        check(f"Targets reached: {targets['reached_without']} of {owed} without support" in r.stdout,
+              "Table 2 lacks the targets reached: " + r.stdout)
         for key in ["errors", "elapsed_s"]:
             c = s["models"][0][key]
             for field in ["t_test_p", "wilcoxon_p", "without", "with"]:
