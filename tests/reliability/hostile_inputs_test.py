@@ -275,6 +275,15 @@ def deep_urdf_chain(hapnav, world):
         f.write("\n".join(parts))
     world.swap(os.path.join(world.repo, "models", "robot", "microsurgery_arm.urdf"), urdf)
     world.swap("tool_link: tool_link", "tool_link: l%d" % n)
+    # `check` solves the arm for every waypoint: the chain's yaw joints cannot move its tip, so the
+    # base puts the tip (n × 0.01 mm up, the tool frame at the last link) on the trajectory, which
+    # holds that one point.
+    world.swap("base: {xyz: [-0.227, 0.0035, -0.0429]}", "base: {xyz: [0.023, 0.0035, %.6f]}" % (0.0105 - n * 1e-5))
+    world.swap("tool_frame: {xyz: [0, 0, 0.045], rpy: [3.141592653589793, 0, 0]}", "tool_frame: {xyz: [0, 0, 0]}")
+    world.swap("  kind: approach\n", "  kind: waypoints\n  points: [{t: 0, tip: [0.023, 0.0035, 0.0105]}, "
+               "{t: 0.1, tip: [0.023, 0.0035, 0.0105]}]\n")
+    for key in ["from: [0.023, 0.0035, 0.0105]", "to: [0.023, 0.0035, 0.00375]", "speed: 0.005"]:
+        world.swap("  %s\n" % key, "")
     r = subprocess.run([hapnav, "check", world.write()], capture_output=True, text=True, timeout=TIMEOUT_S)
     check(r.returncode == 0, "check: exit %d: %s" % (r.returncode, r.stderr[-2000:]))
     check("robot chain: %d links, %d joints" % (n + 1, n) in r.stdout, "check: %s" % r.stdout)
