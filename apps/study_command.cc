@@ -25,7 +25,8 @@ namespace {
 struct StudyFlags {
   std::string study;
   std::string out;                  // empty: the study's output.dir
-  int operators = 0;                // 0: the study's
+  int operators = 0;                // when operators_option was given; else the study's
+  CLI::Option* operators_option = nullptr;
   std::vector<std::string> models;  // empty: the study's
   int threads = 0;                  // 0: every core
   bool no_practice = false;
@@ -39,7 +40,7 @@ sim::StudySpec Load(const StudyFlags& flags) {
   } catch (const sim::ConfigError& e) {
     throw UsageError(e.what());
   }
-  if (flags.operators != 0) {
+  if (flags.operators_option->count() > 0) {
     // The same limit as the file's `operators` key.
     if (const std::string problem = sim::OperatorsProblem(flags.operators); !problem.empty()) {
       throw UsageError("--operators: " + problem);
@@ -116,7 +117,7 @@ void AddStudyCommand(CLI::App& app, int* exit_code) {
       "line and key. Keys: docs/study.md.");
   cmd->add_option("STUDY", flags->study, "study YAML file (e.g. scenarios/studies/cpa_tumour_study.yaml)")->required();
   cmd->add_option("--out", flags->out, "output directory (default: the study's output.dir)");
-  cmd->add_option("--operators", flags->operators,
+  flags->operators_option = cmd->add_option("--operators", flags->operators,
                   fmt::format("number of operators, even, 2 to {} as the file's key (default: the study's)",
                               sim::kMaxOperators));
   cmd->add_option("--models", flags->models, "support force models to compare (default: the study's list)")

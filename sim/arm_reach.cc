@@ -93,7 +93,8 @@ std::string UnreachableReason(const std::string& which, const Vec3& p_W, const V
                      Vector(p_W), Vector(z_W.normalized()), r.cause);
 }
 
-ReachResult ReachTarget(const ArmGeometry& arm, const Vec3& p_W, const Vec3& z_W, const std::vector<double>* q_from) {
+ReachResult ReachTarget(const ArmGeometry& arm, const Vec3& p_W, const Vec3& z_W, const std::vector<double>* q_from,
+                        const char* axis_key) {
   const std::vector<std::vector<double>> starts = StartingPostures(arm, q_from);
   IkOptions full;
   full.max_iterations = kReachIkIterations;
@@ -110,9 +111,9 @@ ReachResult ReachTarget(const ArmGeometry& arm, const Vec3& p_W, const Vec3& z_W
     r.orientation_cause = true;
     const std::string limits = JointsAtLimits(arm, r.ik.q);
     r.cause = fmt::format(
-        "the tip reaches it, but the tool cannot point along {} there ({:.3g} rad off at best{}): change "
-        "trajectory.tool_axis or world.robot.tool_frame",
-        Vector(z_W.normalized()), r.ik.orientation_error_rad, limits.empty() ? "" : "; " + limits);
+        "the tip reaches it, but the tool cannot point along {} there ({:.3g} rad off at best{}): change {} or "
+        "world.robot.tool_frame",
+        Vector(z_W.normalized()), r.ik.orientation_error_rad, limits.empty() ? "" : "; " + limits, axis_key);
     return r;
   }
   const std::string limits = JointsAtLimits(arm, p.q);

@@ -47,10 +47,11 @@ struct ReachResult {
 
 /// The tool target pose of a tip at p_W with the tool along z_W, its x axis that of X_hint
 /// projected onto the plane ⟂ z (sim/scenario_world.h ToolTargetPose), reached or not (see the
-/// file comment). `q_from`, when not null, is tried first. Throws std::invalid_argument as SolveIk
+/// file comment). `q_from`, when not null, is tried first. `axis_key` is the key the cause tells
+/// the user to change for an orientation it cannot take. Throws std::invalid_argument as SolveIk
 /// does (a non-finite target).
 ReachResult ReachTarget(const ArmGeometry& arm, const haptics::Vec3& p_W, const haptics::Vec3& z_W,
-                        const std::vector<double>* q_from = nullptr);
+                        const std::vector<double>* q_from = nullptr, const char* axis_key = "trajectory.tool_axis");
 
 /// "the arm cannot reach the WHICH target (tip [x, y, z] m, tool along [a, b, c]): CAUSE", the
 /// one line `run` and `check` give for a target that is not reached (WHICH: "first", "later", or

@@ -70,7 +70,9 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig&
   ScenarioWorld& w = *world;
   SlaveWorld& slave = *w.slave;
   const Vec3 axis = task.tool_axis_W.normalized();
-  ArmTracker arm(w, task.start_W, axis, InputPlace{scenario.file, 0, 0, "the study's task.start"});
+  ArmTracker arm(w, task.start_W, axis,
+                 task.start_at.file.empty() ? InputPlace{scenario.file, 0, 0, "the study's task.start"} : task.start_at,
+                 "task.tool_axis");
   if (w.clicks) w.clicks->ApplyBeforeRun();
 
   // Master side: the operator's path in D, the device with the hand's mass, the link anchored

@@ -49,6 +49,9 @@ struct TrialTask {
   std::vector<haptics::Vec3> targets_W;           ///< the points the operator moves the tip to, in order
   double dwell_s = 0.5;                           ///< rest at each target, s
   haptics::Vec3 tool_axis_W = haptics::Vec3::UnitZ();  ///< the tool's axis (tip → shaft), held
+  /// Where start_W was given (a study's task.start), for the refusal of a start the arm cannot
+  /// reach; without a file, the refusal names the scenario and "the study's task.start".
+  InputPlace start_at;
 };
 
 struct ClosedLoopConfig {

@@ -203,12 +203,13 @@ Pose ToolTargetPose(const Vec3& p_W, const Vec3& z_W, const Vec3& x_hint_W) {
   return X;
 }
 
-ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3& tool_axis_W, const InputPlace& at)
+ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3& tool_axis_W, const InputPlace& at,
+                       const char* axis_key)
     : world_(world),
       ik_(world.model, world.tool_link, world.slave->config().X_LT, world.slave->config().X_WB) {
   const SlaveWorldConfig& c = world.slave->config();
   const ArmGeometry geometry{&world.model, world.tool_link, c.X_LT, c.X_WB};
-  ReachResult first = ReachTarget(geometry, first_tip_W, tool_axis_W);
+  ReachResult first = ReachTarget(geometry, first_tip_W, tool_axis_W, nullptr, axis_key);
   if (!first.reached) throw ConfigError(at, UnreachableReason("first", first_tip_W, tool_axis_W, first));
   const IkResult& best = first.ik;
   q_ik_ = best.q;

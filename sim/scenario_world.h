@@ -92,9 +92,10 @@ class ArmTracker {
  public:
   /// Finds q0 for the tool tip at `first_tip_W` with the tool along `tool_axis_W`, sets the arm
   /// there at rest (and the tissue at time 0) and fixes the gains. Throws ConfigError at `at`
-  /// (the input that placed the target) when IK does not converge from any home posture.
+  /// (the input that placed the target) when IK does not converge from any home posture, with
+  /// the cause of sim/arm_reach.h (`axis_key`: the key that set the tool axis).
   ArmTracker(ScenarioWorld& world, const haptics::Vec3& first_tip_W, const haptics::Vec3& tool_axis_W,
-             const InputPlace& at);
+             const InputPlace& at, const char* axis_key = "trajectory.tool_axis");
   /// IK toward a tip at p_W with the tool along z_W (roll continued from the last solution) and
   /// the joint targets for the next SlaveWorld::Step. Returns the IK's position error, m.
   double Track(const haptics::Vec3& p_W, const haptics::Vec3& z_W);

@@ -33,6 +33,7 @@ double Positive(const YamlMap& m, const std::string& key, double fallback) {
 void ReadTask(const YamlMap& m, StudyTaskSpec* spec, ClosedLoopConfig* loop) {
   TrialTask& t = spec->task;
   t.start_W = m.Vector3("start");
+  t.start_at = m.Place("start");
   t.targets_W = m.Vectors3("targets");
   if (t.targets_W.empty()) m.Fail("targets", "needs at least one target");
   if (m.Boolean("return_to_start", true)) t.targets_W.push_back(t.start_W);
@@ -116,10 +117,15 @@ void CheckTaskFitsTheMaster(const StudySpec& s, const YamlMap& at) {
   double farthest = 0.0;
   for (const Vec3& p : s.task.task.targets_W) farthest = std::max(farthest, (p - s.task.task.start_W).norm());
   if (farthest / scale <= radius) return;
+  const double needed = farthest / radius;
   const std::string message = fmt::format(
       "at motion scale {:g} the farthest target ({:.3g} mm from task.start) is {:.3g} mm from the start at the master, "
-      "beyond the {} device's {:.3g} mm workspace radius: give a motion scale of at least {:.3g}",
-      scale, farthest * 1e3, farthest / scale * 1e3, s.loop.device.profile.name, radius * 1e3, farthest / radius);
+      "beyond the {} device's {:.3g} mm workspace radius: {}",
+      scale, farthest * 1e3, farthest / scale * 1e3, s.loop.device.profile.name, radius * 1e3,
+      needed <= kMaxMotionScale ? fmt::format("give a motion scale of at least {:.3g}", needed)
+                                : fmt::format("even at the largest motion scale, {:g}, it would not fit: bring task.start "
+                                              "and task.targets closer together",
+                                              kMaxMotionScale));
   if (at.Has("motion_scale")) at.Fail("motion_scale", message);
   throw ConfigError(InputPlace{s.file, 0, 0, "teleop.motion_scale"}, message);
 }

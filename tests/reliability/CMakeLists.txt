@@ -16,7 +16,8 @@ endforeach()
 # 3), study parameters outside their physical ranges, a study whose trials reach no target.
 set(nothing_silent_cases
     unreachable_first_waypoint unreachable_first_waypoint_orientation unreachable_later_waypoint
-    study_packet_loss_1 study_latency_10s study_motion_scale_1e6 study_operators_2000 study_reaching_no_target)
+    study_packet_loss_1 study_latency_10s study_motion_scale_1e6 study_operators_2000 study_unreachable_start
+    study_reaching_no_target)
 foreach(case ${nothing_silent_cases})
   add_test(NAME reliability.nothing_silent.${case}
            COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nothing_silent_test.py $<TARGET_FILE:hapnav>

@@ -8,6 +8,7 @@
   exits 0, and with --strict exits 3 (docs/scenarios.md "Exit statuses").
 - A study with 100 % packet loss, 10 s latency or motion scale 1e6, or 2000 operators (in the
   file or by --operators): exit 2 with one line naming the key and its range, nothing written.
+- A study whose start the arm cannot reach: exit 2 at the study's task.start, with the cause.
 - A study whose task trials reach no target: it says so on stderr, in summary.json and table2.csv
   (comparable false) and marks Table 2 NOT MEANINGFUL without p-values.
 
@@ -159,6 +160,18 @@ def study_operators_2000(hapnav, world):
     expect_study_refusal(hapnav, world, study_file(world, operators=2000), "operators", reason)
 
 
+def study_unreachable_start(hapnav, world):
+    # The tool pointing up at the start: refused at the study's own task.start, with the cause.
+    study = study_file(world)
+    with open(study) as f:
+        text = f.read()
+    check("  tool_axis: [0, 0, 1]\n" in text, "the bundled study's tool_axis changed")
+    with open(study, "w") as f:
+        f.write(text.replace("  tool_axis: [0, 0, 1]\n", "  tool_axis: [0, 0, -1]\n"))
+    expect_study_refusal(hapnav, world, study, "task.start",
+                         "the tip reaches it, but the tool cannot point along [0, 0, -1] there", flags=("--no-practice",))
+
+
 def study_reaching_no_target(hapnav, world):
     # A reach tolerance of 1 nm: no trial comes that close to a target, so none is reached.
     study = study_file(world)
@@ -184,7 +197,8 @@ def study_reaching_no_target(hapnav, world):
 
 CASES = {f.__name__: f for f in [unreachable_first_waypoint, unreachable_first_waypoint_orientation,
                                  unreachable_later_waypoint, study_packet_loss_1, study_latency_10s,
-                                 study_motion_scale_1e6, study_operators_2000, study_reaching_no_target]}
+                                 study_motion_scale_1e6, study_operators_2000, study_unreachable_start,
+                                 study_reaching_no_target]}
 
 
 def main():
