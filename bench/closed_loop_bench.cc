@@ -6,6 +6,8 @@
 #include <benchmark/benchmark.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
+#include <algorithm>
+#include <cmath>
 #include <ctime>
 #include <memory>
 #include <string>
@@ -63,7 +65,11 @@ void BM_ScenarioTickLoop(benchmark::State& state) {
       if (first_t < 0) first_t = now, first_fraction = fraction;
       last_t = now;
     });
-    const double ticks = (1.0 - first_fraction) * static_cast<double>(out.ticks.size());
+    // The fractions are of the most ticks the run may take (the hold may end sooner).
+    const double most = std::max(1.0, std::round((s.duration_s > 0 ? s.duration_s : sim::TrajectoryEnd(s.trajectory) +
+                                                                                       s.max_hold_s) /
+                                                 sim::SlaveWorld::kStepS));
+    const double ticks = static_cast<double>(out.ticks.size()) - first_fraction * most;
     per_tick = (last_t - first_t) / ticks;
     state.SetIterationTime(per_tick);
   }

@@ -302,7 +302,6 @@ void ReadTrajectory(const YamlMap& m, const haptics::ToolShape& tool, Trajectory
   t->at = m.Place("");
   t->kind = m.String("kind", "approach");
   t->tool_axis_W = m.Vector3("tool_axis", t->tool_axis_W);
-  t->tool_axis_at = m.Place(m.Has("tool_axis") ? "tool_axis" : "");
   if (t->tool_axis_W.norm() == 0.0) m.Fail("tool_axis", "must be a non-zero direction");
   t->tool_axis_W.normalize();
   const double v_max = MaxToolSpeed_m_per_s(tool);

@@ -89,7 +89,6 @@ struct TrajectorySpec {
   /// Where each of points_W stands (approach: `from`, `to`; waypoints: `points[i].tip`), for
   /// errors and warnings about reaching it.
   std::vector<InputPlace> point_at;
-  InputPlace tool_axis_at;  ///< where `tool_axis` stands (the section when it is left out)
 };
 
 struct Scenario {

@@ -131,7 +131,8 @@ struct RunOutput {
 /// Runs `scenario` (as LoadScenario returns it). Duration: run.duration; when it is 0, the
 /// trajectory's end and then a hold at the last waypoint until the tip has stayed within
 /// run.settle_tolerance of it for kSettleWindowS (sim/scenario_limits.h), at most run.max_hold. `progress`, when set, is called with the fraction done (0 < f ≤ 1)
-/// about every 1 % of the ticks and at the end.
+/// about every 1 % of the ticks and with 1 at the end; holding until settled, the fraction is of
+/// the most ticks the run may take (the trajectory and run.max_hold), so it may jump to 1.
 /// Throws ConfigError (bad input, sim/input_error.h) at the scenario key for what the world
 /// cannot be built from (sim/scenario_files.h: a file that fails to load, a name that matches
 /// nothing) and at the first waypoint (trajectory.from or trajectory.points[0].tip) when the arm
