@@ -21,6 +21,11 @@
 //   since kd/kp = 2/ω; q̇_ik by the backward difference of the IK solutions) → tissue poses
 //   at t_k → SlaveWorld::Step → X_WT = ToolPose() → every model's Evaluate on the untouchable
 //   field → record.
+// N: run.duration / h; or, with run.duration 0, the trajectory's ticks and then the hold at its
+// last waypoint, ended after the first tick k ≥ its end at which the tip has been within
+// run.settle_tolerance of that waypoint for the last kSettleWindowS (sim/scenario_limits.h), or
+// after run.max_hold. Every tick's |tip − target| is held against run.tracking_tolerance
+// (TrackingStats; a tick whose IK misses its target by more marks the target out of reach).
 // After the last tick every model's metrics and its unfelt contacts (haptics/unfelt_contact.h:
 // the tool's surface in the region by the tick's tool_distance, the model's force below half of
 // what its mapping owes at that depth) are counted from the records.
