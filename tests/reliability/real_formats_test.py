@@ -280,6 +280,15 @@ def check_json_mimic_dof(hapnav, world):
     urdf = os.path.join(world.repo, "tests", "data", "urdf", "mimic.urdf")
     world.swap(os.path.join(world.repo, "models", "robot", "microsurgery_arm.urdf"), urdf)
     world.swap("tool_link: tool_link", "tool_link: pad")
+    # check solves the arm for the first waypoint: put it where this one-joint robot holds the
+    # tool with every joint at 0 (q_slave = 0.1 rad, q_chain = 0.25 m), pointing down (the tool
+    # frame's rpy π about x on a link that turns about z), from the scenario's base.
+    base = [-0.227, 0.0035, -0.0429]
+    reach = 0.1 + 0.25
+    tip = [base[0] + reach * math.cos(0.1), base[1] - 0.05 + reach * math.sin(0.1), base[2] + 0.045]
+    world.swap("from: [0.023, 0.0035, 0.0105]", "from: [%.9f, %.9f, %.9f]" % tuple(tip))
+    world.swap("to: [0.023, 0.0035, 0.00375]", "to: [%.9f, %.9f, %.9f]" % (tip[0], tip[1], tip[2] - 0.001))
+    world.swap("tool_axis: [0, 0, 1]", "tool_axis: [0, 0, -1]")
     r = run(hapnav, "check", world.write(), "--json")
     check(r.returncode == 0, "check --json: exit %d: %s" % (r.returncode, r.stderr))
     robot = json.loads(r.stdout)["robot"]
