@@ -64,6 +64,15 @@ def commands(world, scenario, out):
     }
 
 
+def check_output_unchanged(name, out, files):
+    """The output folder `out` holds exactly `files` (name → bytes), byte for byte."""
+    present = sorted(os.listdir(out))
+    check(present == sorted(files), "%s: the output folder now holds %s" % (name, present))
+    for f, data in files.items():
+        with open(os.path.join(out, f), "rb") as h:
+            check(h.read() == data, "%s: %s changed" % (name, f))
+
+
 def previous_output(tmp):
     """An output directory holding a previous run's files, and their bytes."""
     out = os.path.join(tmp, "out")
@@ -96,11 +105,7 @@ def expect_refusal(hapnav, world, scenario, key, reason, names_file=None, only=N
         if names_file:
             check(names_file in line, "%s: the bad file %s is not named: %s" % (name, names_file, line))
         check(r.stdout == "", "%s: printed on stdout: %s" % (name, r.stdout))
-        present = sorted(os.listdir(out))
-        check(present == sorted(files), "%s: the output folder now holds %s" % (name, present))
-        for f, data in files.items():
-            with open(os.path.join(out, f), "rb") as h:
-                check(h.read() == data, "%s: %s changed" % (name, f))
+        check_output_unchanged(name, out, files)
         lines[name] = line
     check(len(set(lines.values())) == 1, "the commands disagree:\n" + "\n".join("%s: %s" % kv for kv in lines.items()))
     print("%s → %s" % (", ".join(lines), next(iter(lines.values()))))
@@ -297,14 +302,16 @@ CASES = {f.__name__: f for f in [corrupt_mesh, corrupt_volume, mesh_link_loop, m
                                  deep_urdf_chain]}
 
 
-def main():
+def run_case(cases, prefix):
+    """The reliability scripts' entry point: `SCRIPT HAPNAV REPO_DIR CASE`, CASE one of `cases`,
+    run in a fresh temporary folder that is removed afterwards."""
     hapnav, repo, case = sys.argv[1], sys.argv[2], sys.argv[3]
-    tmp = tempfile.mkdtemp(prefix="hapnav_hostile_")
+    tmp = tempfile.mkdtemp(prefix=prefix)
     try:
-        CASES[case](hapnav, World(repo, tmp))
+        cases[case](hapnav, World(repo, tmp))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
 
 if __name__ == "__main__":
-    main()
+    run_case(CASES, "hapnav_hostile_")

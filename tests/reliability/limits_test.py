@@ -23,7 +23,7 @@ import tempfile
 import zlib
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from hostile_inputs_test import World, check, commands, previous_output  # noqa: E402
+from hostile_inputs_test import World, check, check_output_unchanged, commands, previous_output  # noqa: E402
 
 TIMEOUT_S = 240
 # The address-space limit of every command run here. hapnav's bundled scenarios run within it
@@ -80,11 +80,7 @@ def expect_refusal(hapnav, world, scenario, key, reasons, only=None):
         line = one_line_refusal(name, run_limited(hapnav, args), reasons)
         place = re.escape(scenario) + r":\d+:\d+: " + re.escape(key) + ": "
         check(re.search(place, line), "%s: no '%s:LINE:COL: %s: ' in: %s" % (name, scenario, key, line))
-        present = sorted(os.listdir(out))
-        check(present == sorted(files), "%s: the output folder now holds %s" % (name, present))
-        for f, data in files.items():
-            with open(os.path.join(out, f), "rb") as h:
-                check(h.read() == data, "%s: %s changed" % (name, f))
+        check_output_unchanged(name, out, files)
         lines[name] = line
     check(len(set(lines.values())) == 1, "the commands disagree:\n" + "\n".join("%s: %s" % kv for kv in lines.items()))
     print("%s → %s" % (", ".join(lines), next(iter(lines.values()))))

@@ -20,15 +20,13 @@ import csv
 import json
 import os
 import re
-import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from hostile_inputs_test import World, check  # noqa: E402
+from hostile_inputs_test import check, run_case  # noqa: E402
 
 TIMEOUT_S = 600
 STAGING = ".hapnav-staging-"
@@ -371,14 +369,5 @@ CASES = {f.__name__: f for f in [sigint_during_run, sigint_while_writing, signal
                                  no_plot_leaves_no_old_plot, label_with_comma_and_newline, device_limit_hit]}
 
 
-def main():
-    hapnav, repo, case = sys.argv[1], sys.argv[2], sys.argv[3]
-    tmp = tempfile.mkdtemp(prefix="hapnav_nothing_lost_")
-    try:
-        CASES[case](hapnav, World(repo, tmp))
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-
-
 if __name__ == "__main__":
-    main()
+    run_case(CASES, "hapnav_nothing_lost_")

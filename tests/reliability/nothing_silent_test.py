@@ -21,10 +21,9 @@ import re
 import shutil
 import subprocess
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from hostile_inputs_test import TIMEOUT_S, World, check, expect_refusal, previous_output  # noqa: E402
+from hostile_inputs_test import TIMEOUT_S, check, expect_refusal, previous_output, run_case  # noqa: E402
 
 # The bundled approach's trajectory section, replaced by the cases below.
 APPROACH = """trajectory:
@@ -201,14 +200,5 @@ CASES = {f.__name__: f for f in [unreachable_first_waypoint, unreachable_first_w
                                  study_reaching_no_target]}
 
 
-def main():
-    hapnav, repo, case = sys.argv[1], sys.argv[2], sys.argv[3]
-    tmp = tempfile.mkdtemp(prefix="hapnav_silent_")
-    try:
-        CASES[case](hapnav, World(repo, tmp))
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-
-
 if __name__ == "__main__":
-    main()
+    run_case(CASES, "hapnav_silent_")

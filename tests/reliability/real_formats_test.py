@@ -14,7 +14,6 @@ import gzip
 import json
 import math
 import os
-import re
 import shutil
 import struct
 import subprocess
