@@ -73,6 +73,12 @@ void ReadAnatomy(const YamlMap& m, const fs::path& base, Scenario* s) {
     spec.file = ResolveFile(mesh, "file", base);
     spec.file_at = mesh.Place("file");
     spec.label = mesh.String("label");
+    for (std::size_t j = 0; j < s->meshes.size(); ++j) {
+      if (s->meshes[j].label == spec.label) {
+        mesh.Fail("label", "'" + spec.label + "' is already the label of meshes[" + std::to_string(j) +
+                               "]: each mesh is a tissue of its own and needs a label of its own");
+      }
+    }
     spec.scale = Positive(mesh, "scale", 1.0);
     spec.voxel_m = Positive(mesh, "voxel", spec.voxel_m);
     spec.voxel_at = mesh.Place(mesh.Has("voxel") ? "voxel" : "file");
@@ -500,6 +506,17 @@ Scenario LoadScenario(const fs::path& file) {
   if (root.Has("output")) {
     const YamlMap out = root.Map("output");
     s.output_dir = out.String("dir", s.output_dir.string());
+    // What the run would refuse when it creates the folder: a file (or a link to one) in its place
+    // or in the place of a folder above it.
+    for (fs::path p = s.output_dir; !p.empty(); p = p.parent_path()) {
+      std::error_code ec;
+      if (!fs::exists(p, ec)) {
+        if (p == p.parent_path()) break;
+        continue;
+      }
+      if (!fs::is_directory(p, ec)) out.Fail("dir", "'" + p.string() + "' exists and is not a directory");
+      break;
+    }
     s.plots = out.Boolean("plots", true);
     out.Finish();
   }

@@ -4,7 +4,7 @@ set(hostile_cases
     corrupt_mesh corrupt_volume mesh_link_loop mesh_is_a_directory volume_is_a_fifo label_table_is_a_fifo
     scenario_is_a_fifo label_image_is_a_fifo duplicate_section rate_999 stiffness_1e12 duration_1e300
     unknown_tool_link untouchable_label_in_the_wrong_case label_without_voxels mesh_in_the_wrong_unit
-    deep_urdf_chain)
+    deep_urdf_chain two_meshes_one_label output_dir_is_a_file)
 foreach(case ${hostile_cases})
   add_test(NAME reliability.hostile.${case}
            COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs_test.py $<TARGET_FILE:hapnav>

@@ -212,6 +212,24 @@ def rate_999(hapnav, world):
     expect_refusal(hapnav, world, world.write(), "run.rate", "must be 1000 Hz, got 999")
 
 
+def two_meshes_one_label(hapnav, world):
+    # The vessel's mesh labelled as the tumour: two tissues with one name.
+    world.swap("label: vessel}", "label: tumour}")
+    expect_refusal(hapnav, world, world.write(), "world.anatomy.meshes[5].label",
+                   "'tumour' is already the label of meshes[4]")
+
+
+def output_dir_is_a_file(hapnav, world):
+    # output.dir names a file that exists (and, second, a folder below such a file).
+    blocker = os.path.join(world.tmp, "not_a_folder")
+    with open(blocker, "w") as f:
+        f.write("a file\n")
+    for target in [blocker, os.path.join(blocker, "run")]:
+        text = re.sub(r"output: \{dir: [^}]*\}", "output: {dir: %s}" % target, world.text)
+        check(text != world.text, "the scenario has no output.dir to replace")
+        expect_refusal(hapnav, world, world.write(text), "output.dir", "'%s' exists and is not a directory" % blocker)
+
+
 def stiffness_1e12(hapnav, world):
     world.swap("stiffness: 350", "stiffness: 1e12")
     expect_refusal(hapnav, world, world.write(), "haptics.mapping.stiffness", "must lie in (0, 1000] N/m")
@@ -299,7 +317,7 @@ CASES = {f.__name__: f for f in [corrupt_mesh, corrupt_volume, mesh_link_loop, m
                                  label_table_is_a_fifo, scenario_is_a_fifo, label_image_is_a_fifo, duplicate_section, rate_999,
                                  stiffness_1e12, duration_1e300, unknown_tool_link,
                                  untouchable_label_in_the_wrong_case, label_without_voxels, mesh_in_the_wrong_unit,
-                                 deep_urdf_chain]}
+                                 deep_urdf_chain, two_meshes_one_label, output_dir_is_a_file]}
 
 
 def run_case(cases, prefix):
