@@ -1,11 +1,12 @@
 #include "perception/pnp_registration.h"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 #include <opencv2/calib3d.hpp>
 
 namespace hapnav::perception {
@@ -13,17 +14,22 @@ namespace {
 
 constexpr double kCollinearSpread = 1e-6;
 
-// Principal spreads (singular values of the centred points), largest first.
+// Principal spreads (singular values of the centred points), largest first: the square roots of
+// the eigenvalues of their scatter matrix Σ (p − mean)(p − mean)ᵀ (a kDim × kDim eigenproblem; the
+// collinearity test reads ratios down to 1e-6, far above the 1e-8 that squaring leaves resolvable).
 template <int kDim>
 Eigen::Matrix<double, kDim, 1> Spreads(const std::vector<Eigen::Matrix<double, kDim, 1>>& points) {
-  Eigen::Matrix<double, kDim, 1> mean = Eigen::Matrix<double, kDim, 1>::Zero();
+  using Vec = Eigen::Matrix<double, kDim, 1>;
+  using Mat = Eigen::Matrix<double, kDim, kDim>;
+  Vec mean = Vec::Zero();
   for (const auto& p : points) mean += p;
   mean /= static_cast<double>(points.size());
-  Eigen::Matrix<double, Eigen::Dynamic, kDim> centred(static_cast<Eigen::Index>(points.size()), kDim);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    centred.row(static_cast<Eigen::Index>(i)) = (points[i] - mean).transpose();
-  }
-  return Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, kDim>>(centred).singularValues();
+  Mat scatter = Mat::Zero();
+  for (const auto& p : points) scatter += (p - mean) * (p - mean).transpose();
+  const Vec ascending = Eigen::SelfAdjointEigenSolver<Mat>(scatter, Eigen::EigenvaluesOnly).eigenvalues();
+  Vec spreads;
+  for (int i = 0; i < kDim; ++i) spreads[i] = std::sqrt(std::max(0.0, ascending[kDim - 1 - i]));
+  return spreads;
 }
 
 bool Collinear(double largest, double second) { return !(second > kCollinearSpread * largest); }
