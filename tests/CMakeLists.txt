@@ -16,7 +16,7 @@ endfunction()
 
 # One test executable per folder; every TEST becomes its own ctest test, labelled with the
 # folder. ASAN_SKIP takes a gtest filter of the folder's tests that the asan preset leaves out
-# (labelled asan_skip too; see "What the asan stage runs" in docs/testing.md).
+# (labelled asan_skip instead; see "What the asan stage runs" in docs/testing.md).
 function(hapnav_add_test_folder name folder library)
   cmake_parse_arguments(PARSE_ARGV 3 arg "" "ASAN_SKIP" "")
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
@@ -33,8 +33,9 @@ function(hapnav_add_test_folder name folder library)
   if(arg_ASAN_SKIP)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_ASAN_SKIP}"
                          PROPERTIES LABELS ${folder})
+    # One label only: gtest_discover_tests flattens a list given as a property value.
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_ASAN_SKIP}"
-                         PROPERTIES LABELS "${folder};asan_skip")
+                         PROPERTIES LABELS asan_skip)
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
   endif()
