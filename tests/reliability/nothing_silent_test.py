@@ -159,26 +159,27 @@ def study_operators_2000(hapnav, world):
     expect_study_refusal(hapnav, world, study_file(world, operators=2000), "operators", reason)
 
 
-def study_unreachable_start(hapnav, world):
-    # The tool pointing up at the start: refused at the study's own task.start, with the cause.
+def edited_study(world, original, replacement):
+    """The bundled study file, copied with `original` replaced once by `replacement`."""
     study = study_file(world)
     with open(study) as f:
         text = f.read()
-    check("  tool_axis: [0, 0, 1]\n" in text, "the bundled study's tool_axis changed")
+    check(original in text, "the bundled study no longer holds %r" % original)
     with open(study, "w") as f:
-        f.write(text.replace("  tool_axis: [0, 0, 1]\n", "  tool_axis: [0, 0, -1]\n"))
+        f.write(text.replace(original, replacement, 1))
+    return study
+
+
+def study_unreachable_start(hapnav, world):
+    # The tool pointing up at the start: refused at the study's own task.start, with the cause.
+    study = edited_study(world, "  tool_axis: [0, 0, 1]\n", "  tool_axis: [0, 0, -1]\n")
     expect_study_refusal(hapnav, world, study, "task.start",
                          "the tip reaches it, but the tool cannot point along [0, 0, -1] there", flags=("--no-practice",))
 
 
 def study_reaching_no_target(hapnav, world):
     # A reach tolerance of 1 nm: no trial comes that close to a target, so none is reached.
-    study = study_file(world)
-    with open(study) as f:
-        text = f.read()
-    check("reach_tolerance: 0.001" in text, "the bundled study's reach_tolerance changed")
-    with open(study, "w") as f:
-        f.write(text.replace("reach_tolerance: 0.001", "reach_tolerance: 0.000000001"))
+    study = edited_study(world, "reach_tolerance: 0.001", "reach_tolerance: 0.000000001")
     out = os.path.join(world.tmp, "out")
     r = run(hapnav, "study", study, "--out", out, "--no-plot", "--no-practice")
     check(r.returncode == 0, "study: exit %d: %s" % (r.returncode, r.stderr))
