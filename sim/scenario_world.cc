@@ -157,8 +157,15 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
 
 haptics::HapticsConfig ModelConfig(const Scenario& scenario, const ScenarioWorld& world) {
   haptics::HapticsConfig config = scenario.haptics;
-  config.pointshell_spacing_m =
-      scenario.pointshell_spacing_m > 0.0 ? scenario.pointshell_spacing_m : world.finest_field_spacing_m;
+  if (scenario.pointshell_spacing_m > 0.0) {
+    config.pointshell_spacing_m = scenario.pointshell_spacing_m;  // checked against the cap when read
+  } else {
+    // The fields' spacing, but never finer than the shell's point cap allows on this tool (a mesh
+    // voxelised at a few µm would otherwise ask for millions of points).
+    const double finest_allowed =
+        std::sqrt(haptics::AuraProfile(scenario.tool, 0.0).area() / haptics::kMaxPointShellPoints) * (1.0 + 1e-9);
+    config.pointshell_spacing_m = std::max(world.finest_field_spacing_m, finest_allowed);
+  }
   return config;
 }
 

@@ -85,7 +85,8 @@ std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& scenario);
 
 /// The scenario's haptics with the surface models' point-shell spacing resolved: the scenario's
 /// haptics.pointshell_spacing, else the world's finest field spacing (a point per surface voxel,
-/// as Voxmap-PointShell samples its tool).
+/// as Voxmap-PointShell samples its tool), coarsened where needed to stay within
+/// haptics::kMaxPointShellPoints on the tool.
 haptics::HapticsConfig ModelConfig(const Scenario& scenario, const ScenarioWorld& world);
 
 /// Target pose: z along `z_W`, x = x_hint projected onto the plane ⟂ z (any ⟂ direction when
