@@ -47,6 +47,11 @@ target_compile_options(hapnav_glue_code INTERFACE $<$<CONFIG:Release,RelWithDebI
 if(HAPNAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # The libraries carry both sanitizers; glue code (tests and the command line) carries ASan only.
+  # UBSan's checks double a test file's compile time (30 s against 18 s under ASan alone) and
+  # would check the harness rather than hapnav: every library function a test calls is checked
+  # where it is compiled.
+  target_compile_options(hapnav_glue_code INTERFACE -fno-sanitize=undefined)
 endif()
 
 add_subdirectory(haptics)

@@ -24,6 +24,13 @@ foreach(case ${nothing_lost_cases})
                    ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(reliability.nothing_lost.${case} PROPERTIES LABELS reliability TIMEOUT 900)
 endforeach()
+# Under the sanitizers one signal case stands for the rest: each of the others runs a whole
+# scenario two or three times (40-120 s each under ASan) to check which files survive, which the
+# release stage checks; the staging and signal code they reach is the same.
+set_tests_properties(reliability.nothing_lost.sigint_while_writing reliability.nothing_lost.signal_during_plot
+                     reliability.nothing_lost.failed_plot reliability.nothing_lost.no_plot_leaves_no_old_plot
+                     reliability.nothing_lost.device_limit_hit reliability.nothing_lost.label_with_comma_and_newline
+                     PROPERTIES LABELS "reliability;asan_skip")
 
 # Real formats (issue 13): layered 3D Slicer segmentations, URDF inertias rounded in the file and
 # `check --json`; the real_* cases read ../shared/data/real and skip (77) without it.
@@ -68,3 +75,7 @@ foreach(case ${nothing_silent_cases})
                    ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(reliability.nothing_silent.${case} PROPERTIES LABELS reliability TIMEOUT 900)
 endforeach()
+# The two that run a whole scenario or study to its end (80 and 36 s under ASan) stay in the
+# release stage; their siblings, quick refusals, run under the sanitizers.
+set_tests_properties(reliability.nothing_silent.unreachable_later_waypoint reliability.nothing_silent.study_reaching_no_target
+                     PROPERTIES LABELS "reliability;asan_skip")
