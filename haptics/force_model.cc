@@ -68,6 +68,7 @@ ForceModel::ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunc
   active_.resize(satellites_.points.size());
   direct_.resize(satellites_.points.size());
   marches_.resize(satellites_.points.size());
+  entry_.resize(satellites_.points.size());
   marching_.resize(satellites_.points.size());
   // Reference points for culling, spread along the tool axis so that each covers a stretch
   // about as long as the aura is wide; small sets gain nothing from them.
@@ -160,6 +161,10 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
   const Mat3 R_WT = X_WT.linear();
   const Vec3 p_WTo = X_WT.translation();
   const double aura = satellites_.aura_m;
+  if (&field != entry_field_) {
+    ForgetEntrySides();
+    entry_field_ = &field;
+  }
 
   // Culling: φ is L-Lipschitz (L = field.lipschitz_bound()), so φ(p_i) ≥ φ(ref) − L·|p_i − ref|
   // for every reference point on the tool axis. A satellite whose bound reaches m + δ can neither
@@ -195,8 +200,10 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     st.penetration_m = 0.0;
     st.normal_W.setZero();
     st.force_W.setZero();
-    if (clustered && !in_live_cluster_[i]) continue;
-    if (refs > 0) {
+    // A satellite that remembers its entry side is read wherever it is (haptics/entry_side.h).
+    const bool remembered = entry_[i].active();
+    if (clustered && !in_live_cluster_[i] && !remembered) continue;
+    if (refs > 0 && !remembered) {
       double bound = -std::numeric_limits<double>::infinity();
       for (std::size_t r = 0; r < refs; ++r) bound = std::max(bound, phi_ref[r] - lipschitz * reach_[i * refs + r]);
       if (bound >= cull_at) continue;
@@ -222,7 +229,7 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     // region only if φ(p) < m + L·δ (L-Lipschitz; exact for any shape — a tangent-plane test would
     // be exact only for convex regions, and a voxel staircase is not convex).
     const bool stalk_may_hit = d.c > 0.0 && d.x > -lipschitz * aura;
-    d.stalk = d.x > 0.0 || stalk_may_hit;
+    d.stalk = d.x > 0.0 || stalk_may_hit || entry_[i].active();
   }
 
   // The stalks, marched in lockstep: one reading of every unfinished march per round.
@@ -279,7 +286,16 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
         n = blend.norm() > 1e-12 ? Vec3(blend.normalized()) : n_stalk;
       }
       x += extra;
-      if (x > 0.0 && (c > 0.0 || extra > 0.0)) {
+      bool crossed = x > 0.0 && (c > 0.0 || extra > 0.0);
+      // Past the middle of a thin structure, the face the root came in through.
+      if (aura > 0.0) {
+        const StalkMarch& march = marches_[k];
+        if (entry_[active_[k]].Update(march.root_W(), march.root_phi_m(), march.root_normal_W(), d.s_W, margin_m_, aura,
+                                      &x, &n)) {
+          crossed = x > 0.0;
+        }
+      }
+      if (crossed) {
         st.crossed = true;
         ++out.crossed;
       }
@@ -300,6 +316,10 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
   out.sum_torque_W = torque;
   Aggregate(&out);
   return out;
+}
+
+void ForceModel::ForgetEntrySides() noexcept {
+  for (EntrySide& e : entry_) e.Forget();
 }
 
 void ForceModel::Aggregate(ForceResult* result) const noexcept {

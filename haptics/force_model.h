@@ -15,6 +15,7 @@
 #include "haptics/distance_field.h"
 #include "haptics/mapping_function.h"
 #include "haptics/satellite_layout.h"
+#include "haptics/entry_side.h"
 #include "haptics/stalk_march.h"
 #include "haptics/tool_shape.h"
 #include "haptics/tool_surface_distance.h"
@@ -101,6 +102,12 @@ struct ForceResult {
 ///    direct normal turning to the stalk's as x_stalk − x_direct grows from 0 to kStalkBlend_m
 ///    (near a medial axis the direct normal is ill-defined while the stalk's is not).
 ///    Satellites outside the region and facing it (the approach) pay nothing.
+///  - Past the middle of a thin structure: each satellite remembers the face its root came in
+///    through (EntrySide, haptics/entry_side.h) and, once its root's normal has turned more than
+///    45° from that face's, reads the root's depth below the entry face along its normal instead
+///    (x = 2D − (m − φ(root)) + δ·max(0, −n_e·s_i)), also beyond the far face until the root is an
+///    aura past it. So Evaluate depends on the poses of earlier calls on the same field; a root
+///    that jumps, a new field or ForgetEntrySides() forgets. Remembered satellites are never culled.
 ///  - Culling (exact): φ at a few reference points on the tool axis bounds φ at every satellite
 ///    (L-Lipschitz, DistanceField::lipschitz_bound); satellites that cannot reach m + δ are not
 ///    evaluated and read as no contact, with `in_bounds` true. Sets of kMinPointsForClusters or
@@ -142,8 +149,9 @@ class ForceModel {
   /// counts objects. Throws std::invalid_argument for an invalid tool or a bad aura or margin.
   ForceModel(const ToolShape& tool, double aura_m, MappingFunction mapping, double margin_m);
 
-  /// Evaluates at tool pose X_WT against `field`. noexcept; allocates nothing; a non-finite pose
-  /// or field reading yields zero force with `fault` set.
+  /// Evaluates at tool pose X_WT against `field`, after the poses of the earlier calls on the same
+  /// field (the entry sides, above). noexcept; allocates nothing; a non-finite pose or field
+  /// reading yields zero force with `fault` set.
   ForceResult Evaluate(const Pose& X_WT, const DistanceField& field) noexcept;
   /// What Evaluate would return, bit for bit, given `readings`: the Evaluate result, at the same
   /// pose and field, of a model with the same satellites, mapping and margin (SameReadings). Such
@@ -157,6 +165,10 @@ class ForceModel {
   const SatelliteSet& satellites() const { return satellites_; }
   const MappingFunction& mapping() const { return mapping_; }
   double margin_m() const { return margin_m_; }
+  /// Forgets every satellite's entry side (haptics/entry_side.h): the next Evaluate reads as a
+  /// model that has seen no earlier pose. Evaluate forgets by itself when the field changes or a
+  /// root jumps; call this between unrelated runs on one field. noexcept.
+  void ForgetEntrySides() noexcept;
   /// Per-satellite states of the last Evaluate, same order as satellites().points.
   std::span<const SatelliteState> satellite_states() const { return states_; }
 
@@ -192,6 +204,9 @@ class ForceModel {
   std::vector<std::size_t> active_;
   std::vector<DirectReading> direct_;
   std::vector<StalkMarch> marches_;
+  // Per satellite, the side its root entered a region from, and the field it was read on.
+  std::vector<EntrySide> entry_;
+  const DistanceField* entry_field_ = nullptr;
   std::vector<std::size_t> marching_;
   std::vector<Vec3> references_T_;  // culling reference points on the tool axis
   std::vector<double> reach_;       // |p_i − ref_r|, satellite-major

@@ -27,6 +27,8 @@ void StalkMarch::FinishAt(double t_hit, const FieldSample& at) noexcept {
 void StalkMarch::Feed(const FieldSample& q) noexcept {
   switch (phase_) {
     case Phase::kRoot: {
+      root_phi_m_ = q.phi_m;
+      root_normal_W_ = q.normal_W;
       if (q.phi_m <= margin_m_) {
         // The tool's own surface is inside the margin band: extrapolate the root's depth outward.
         const double cr = q.normal_W.dot(s_W_);

@@ -55,6 +55,11 @@ class StalkMarch {
   /// t (m along the stalk) of the crossing the reading was taken at, once done(); NaN where the
   /// root was inside the band or no crossing was found.
   double crossing_t_m() const noexcept { return crossing_t_m_; }
+  /// The field's reading at the root (the march's first), once done(): φ (m) and unit normal.
+  double root_phi_m() const noexcept { return root_phi_m_; }
+  const Vec3& root_normal_W() const noexcept { return root_normal_W_; }
+  const Vec3& root_W() const noexcept { return root_W_; }
+  const Vec3& s_W() const noexcept { return s_W_; }
 
  private:
   enum class Phase { kRoot, kStep, kFinal, kDone };
@@ -74,6 +79,8 @@ class StalkMarch {
 
   Vec3 root_W_ = Vec3::Zero();
   Vec3 s_W_ = Vec3::Zero();
+  double root_phi_m_ = 0.0;
+  Vec3 root_normal_W_ = Vec3::Zero();
   double aura_m_ = 0.0;
   double margin_m_ = 0.0;
   Phase phase_ = Phase::kDone;

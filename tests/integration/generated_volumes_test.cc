@@ -9,17 +9,16 @@
 // on 128 Fibonacci satellites (dense enough to leave no gap on the 2 mm aura) and the gap-free
 // continuous_aura, and asserts over its ticks:
 //  - the tool's surface reached the labelled voxels (contact ticks, by the run's tool_distance);
-//  - the continuous aura leaves no contact tick unfelt (haptics/unfelt_contact.h), wherever the tip is;
-//  - while the tip is on the entry side of the structure's middle (more than a tenth of its
-//    thickness above it), no model leaves a tick unfelt, and on a plate each model's force at
-//    contact depth d is at least 0.9·g(m + δ + d) — the field guarantee's "one voxel thick is
-//    felt, within 10 %" (docs/force-models.md), carried through the file and the arm — and points
-//    along n within 1°: the plate's interior is flat, so the field's normal there is n (the plate
-//    is 40 mm wide, so its rim is out of the satellites' reach).
-// Past the middle the nearest face is the far one: max_normal's readings there are not asserted
-// (it loses the contact on a pierced 0.25 mm plate and turns off n on the 1 mm plate), and the
-// continuous aura, felt throughout, pushes out through the far face (docs/force-models.md, "The
-// hard cases").
+//  - neither model leaves a contact tick unfelt (haptics/unfelt_contact.h);
+//  - on a plate, max_normal's force at contact depth d is at least 0.9·g(m + δ + d) — the field
+//    guarantee's "one voxel thick is felt, within 10 %" (docs/force-models.md), carried through the
+//    file and the arm — and points along n within 1°, on every tick: the plate's interior is flat,
+//    so the field's normal there is n (the plate is 40 mm wide, its rim out of the satellites'
+//    reach), and past the plate's middle the satellites read the face their roots came in through
+//    (haptics/entry_side.h);
+//  - the continuous aura reads the nearest face and keeps no memory: past the middle it pushes
+//    out through the far face, so its direction and full force are asserted on the entry side only
+//    (the tip more than a tenth of the thickness above the middle).
 
 #include <gtest/gtest.h>
 
@@ -54,7 +53,8 @@ constexpr double kDepth_m = 0.5 * mm;      // how deep the tip goes past the str
 constexpr double kDirectionBound_deg = 1.0;
 constexpr double kFeltWithin = 0.9;  // the field guarantee's 10 %
 // At the structure's middle the nearest face switches from the entry face to the far one and the
-// normal with it; within a tenth of the thickness of the middle the readings are left out.
+// continuous aura's normal with it: its readings are asserted more than a tenth of the thickness
+// above the middle.
 constexpr double kMiddleBand = 0.1;
 
 enum class Structure { kPlate, kLine };
@@ -192,29 +192,23 @@ TEST_P(GeneratedVolume, EveryContactIsFeltAlongTheStructuresNormal) {
     const bool continuous = m.kind == haptics::ForceModelKind::kContinuousAura;
     // The tip goes 0.5 mm past the top face: hundreds of 1 ms ticks at 5 mm/s and in the hold.
     EXPECT_GE(m.unfelt.contact_ticks, 50);
-    long unfelt_above_middle = 0;
+    EXPECT_EQ(m.unfelt.unfelt_ticks, 0) << "deepest unfelt " << m.unfelt.deepest_unfelt_m / mm << " mm";
+    if (!plate) continue;
     double worst_deg = 0.0, worst_ratio = 1e9;
     for (std::size_t k = 0; k < r.ticks.size(); ++k) {
-      // The guarantee holds while the tip is on the entry side of the structure's middle (see the
-      // file comment); the continuous aura feels the contact everywhere.
+      // The continuous aura's direction and full force are asserted on the entry side of the
+      // plate's middle only (see the file comment); max_normal's everywhere.
       const bool above_middle = (r.ticks[k].tip_W - centre).dot(n) > kMiddleBand * thickness;
+      if (continuous && !above_middle) continue;
       const Vec3& f = m.results[k].force_W;
       const double d = -r.ticks[k].tool_distance_m;
-      if (!above_middle) continue;
-      if (rule.Unfelt(d, f.norm())) ++unfelt_above_middle;
-      if (!plate) continue;
       if (f.norm() > 1e-3) worst_deg = std::max(worst_deg, std::acos(std::clamp(f.normalized().dot(n), -1.0, 1.0)) * 180 / M_PI);
       if (d > 0) worst_ratio = std::min(worst_ratio, f.norm() / rule.OwedForce_N(d));
     }
-    std::printf("%s, smoothing %d, %s: %ld unfelt ticks with the tip above the middle", c.name.c_str(), smoothing,
-                haptics::ToString(m.kind).data(), unfelt_above_middle);
-    if (plate) std::printf("; off n by at most %.4f deg; in contact |F| >= %.4f of g(m + delta + d)", worst_deg, worst_ratio);
-    std::printf("\n");
-    EXPECT_EQ(unfelt_above_middle, 0);
-    if (continuous) {
-      EXPECT_EQ(m.unfelt.unfelt_ticks, 0) << "deepest unfelt " << m.unfelt.deepest_unfelt_m / mm << " mm";
-    }
-    if (!plate) continue;
+    std::printf("%s, smoothing %d, %s: %ld of %ld contact ticks unfelt; off n by at most %.4f deg; in contact |F| >= %.4f "
+                "of g(m + delta + d)\n",
+                c.name.c_str(), smoothing, haptics::ToString(m.kind).data(), static_cast<long>(m.unfelt.unfelt_ticks),
+                static_cast<long>(m.unfelt.contact_ticks), worst_deg, worst_ratio);
     EXPECT_LE(worst_deg, kDirectionBound_deg);
     EXPECT_GE(worst_ratio, kFeltWithin);
   }
