@@ -2,8 +2,11 @@
 
 #include <iostream>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -14,6 +17,7 @@
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
 #include "sim/staged_output.h"
+#include "sim/ticks_csv.h"
 #include "sim/yaml_reader.h"
 
 namespace hapnav::apps {
@@ -38,14 +42,41 @@ sim::Scenario Load(const std::string& file) {
   }
 }
 
+// ticks.csv streamed into the command's staging directory as the run goes (sim/ticks_csv.h). The
+// output directory is opened once the world is built and the arm placed (TickSink::Begin), so a
+// scenario that fails to build creates no directory and writes nothing; an exception or a signal
+// after that removes the staging directory and leaves the previous output whole
+// (sim/staged_output.h).
+class StagedTicks final : public sim::TickSink {
+ public:
+  StagedTicks(std::string dir, std::vector<std::string> files) : dir_(std::move(dir)), files_(std::move(files)) {}
+
+  void Begin(const sim::RunOutput& run) override {
+    output_ = OpenOutputDir(dir_, files_);
+    writer_ = std::make_unique<sim::TicksCsvWriter>(output_->Open("ticks.csv"));
+    writer_->Begin(run);
+  }
+  void Tick(const sim::TickRecord& tick, std::span<const haptics::ForceResult> results) override {
+    writer_->Tick(tick, results);
+  }
+  /// The output the run was streamed into (null before Begin).
+  std::unique_ptr<sim::StagedOutput> TakeOutput() { return std::move(output_); }
+
+ private:
+  std::string dir_;
+  std::vector<std::string> files_;
+  std::unique_ptr<sim::StagedOutput> output_;
+  std::unique_ptr<sim::TicksCsvWriter> writer_;
+};
+
 // Bad input found while building the world (a file that fails to load, a name that matches
 // nothing, an unreachable first target) is a sim::InputError: exit status 2 (main). Anything else
 // is hapnav's own fault: status 1.
-sim::RunOutput Run(const sim::Scenario& scenario, const char* command) {
+sim::RunOutput Run(const sim::Scenario& scenario, const char* command, sim::TickSink& sink) {
   const std::string label = fmt::format("hapnav {} {}", command, scenario.file.stem().string());
   SetupProgressLine setup(label);  // the world's build, until tick 1
   ProgressBar bar(label);
-  return sim::RunScenario(scenario, [&bar, &setup](double f) {
+  return sim::RunScenario(scenario, sink, [&bar, &setup](double f) {
     setup.Finish();
     bar(f);
   });
@@ -55,7 +86,7 @@ sim::RunOutput Run(const sim::Scenario& scenario, const char* command) {
 void PrintSummary(const sim::RunOutput& r, std::ostream& out) {
   out << fmt::format("{}: {} ticks ({:.3f} s simulated), tracking error max {:.4f} mm (tolerance {:g} mm), rms "
                      "{:.4f} mm, {} contact events\n",
-                     r.scenario_name, r.ticks.size(), r.duration_s, r.tracking.max_m * 1e3, r.tracking.tolerance_m * 1e3,
+                     r.scenario_name, r.tick_count, r.duration_s, r.tracking.max_m * 1e3, r.tracking.tolerance_m * 1e3,
                      r.tracking.rms_m * 1e3, r.contacts.size());
   out << fmt::format("  held {:.3f} s after the trajectory's end: {} ({:.4f} mm from the last waypoint, settle tolerance "
                      "{:g} mm)\n",
@@ -86,17 +117,17 @@ int RunCommand(const RunFlags& flags, bool compare) {
   if (compare) scenario.models.assign(haptics::AllForceModels().begin(), haptics::AllForceModels().end());
   const std::string dir =
       !flags.out.empty() ? flags.out : (compare ? scenario.output_dir / "compare" : scenario.output_dir).string();
-  // The run comes first: a scenario that fails to run creates no directory and writes nothing.
-  const sim::RunOutput run = Run(scenario, command);
-  for (const sim::ClickRecord& c : run.clicks) std::cerr << "hapnav " << command << ": " << sim::DescribeClick(c) << '\n';
   std::vector<std::string> tables = {"ticks.csv", "summary.json"};
   if (compare) tables.push_back("metrics.csv");
   std::vector<std::string> files = tables;
   files.push_back("forces.png");
-  // Everything goes to the staging directory, the plot too; the files replace the previous ones
-  // together once the plot is done (sim/staged_output.h).
-  std::unique_ptr<sim::StagedOutput> output = OpenOutputDir(dir, files);
-  sim::WriteTicksCsv(run, output->Open("ticks.csv"));
+  // Everything goes to the staging directory — ticks.csv row by row during the run, then the
+  // summary and the plot; the files replace the previous ones together once the plot is done
+  // (sim/staged_output.h).
+  StagedTicks sink(dir, files);
+  const sim::RunOutput run = Run(scenario, command, sink);
+  std::unique_ptr<sim::StagedOutput> output = sink.TakeOutput();
+  for (const sim::ClickRecord& c : run.clicks) std::cerr << "hapnav " << command << ": " << sim::DescribeClick(c) << '\n';
   sim::WriteSummaryJson(run, output->Open("summary.json"));
   if (compare) sim::WriteModelMetricsCsv(run, output->Open("metrics.csv"));
   for (const std::string& name : tables) output->Close(name);

@@ -37,8 +37,28 @@ struct RunMetrics {
 /// The force above which a model "feels" the region (DESIGN §7 onset: 0.01 N).
 inline constexpr double kOnsetThreshold_N = 0.01;
 
+/// The run metrics of samples given one at a time, in time order: holds the previous sample and
+/// the running maxima only (~ 300 bytes whatever the run's length), so a run streamed to disk
+/// (sim/scenario_runner.h TickSink) needs no trace in memory. Allocates nothing.
+class RunMetricsAccumulator {
+ public:
+  /// `reach_m` ≥ 0: the farthest haptic point from the tool tip (e.g. the satellites' max |p_T|).
+  explicit RunMetricsAccumulator(double reach_m = 0.0) : reach_m_(reach_m) {}
+  /// The next sample of the run.
+  void Add(const RunSample& sample);
+  /// The metrics of the samples added so far.
+  const RunMetrics& metrics() const { return metrics_; }
+
+ private:
+  double reach_m_;
+  RunMetrics metrics_;
+  RunSample prev_;
+  bool has_prev_ = false;
+};
+
 /// Computes the run metrics. Samples must be in time order; needs no minimum length.
 /// `reach_m` ≥ 0: the farthest haptic point from the tool tip (e.g. the satellites' max |p_T|).
+/// The same numbers as RunMetricsAccumulator given the samples in order.
 RunMetrics ComputeRunMetrics(std::span<const RunSample> samples, double reach_m = 0.0);
 
 }  // namespace hapnav::haptics

@@ -12,8 +12,6 @@
 namespace hapnav::sim {
 namespace {
 
-constexpr std::size_t kFixedTicksColumns = 9;  // t … tool_distance, before the joints
-
 std::string UnfeltJson(const haptics::UnfeltContactCount& u) {
   const bool any = u.unfelt_ticks > 0;
   return fmt::format(", \"contact_ticks\": {}, \"unfelt_contact_ticks\": {}, \"deepest_unfelt_m\": {}, "
@@ -24,11 +22,7 @@ std::string UnfeltJson(const haptics::UnfeltContactCount& u) {
 
 }  // namespace
 
-int MaxContacts(const ModelRun& m) {
-  int most = 0;
-  for (const haptics::ForceResult& r : m.results) most = std::max(most, r.contacts);
-  return most;
-}
+int MaxContacts(const ModelRun& m) { return m.max_contacts; }
 
 std::string UnfeltContactWarning(const ModelRun& m) {
   const haptics::UnfeltContactCount& u = m.unfelt;
@@ -40,50 +34,10 @@ std::string UnfeltContactWarning(const ModelRun& m) {
       u.first_unfelt_s.value_or(0.0));
 }
 
-std::vector<std::string> TicksColumns(const RunOutput& run) {
-  std::vector<std::string> columns = {"t",     "target_x", "target_y",       "target_z",     "tip_x",
-                                      "tip_y", "tip_z",    "tracking_error", "tool_distance"};
-  for (int j : run.movable_joints) columns.push_back(ColumnName("q_", run.joint_names[static_cast<std::size_t>(j)]));
-  for (const std::string& tissue : run.tissue_names) columns.push_back(ColumnName("depth_", tissue));
-  for (const ModelRun& m : run.models) {
-    const std::string name(haptics::ToString(m.kind));
-    for (const char* col : {"_fx", "_fy", "_fz", "_mag", "_tx", "_ty", "_tz", "_contacts", "_opposed", "_crossed"}) {
-      columns.push_back(name + col);
-    }
-  }
-  MakeColumnsUnique(columns);
-  return columns;
-}
-
-void WriteTicksCsv(const RunOutput& run, std::ostream& out) {
-  const std::vector<std::size_t> joints(run.movable_joints.begin(), run.movable_joints.end());
-  std::string line;
-  for (const std::string& c : TicksColumns(run)) line.append(line.empty() ? "" : ",").append(c);
-  out << line << '\n';
-  for (std::size_t i = 0; i < run.ticks.size(); ++i) {
-    const TickRecord& t = run.ticks[i];
-    line = FormatNumber(t.t_s);
-    for (double v : {t.target_W.x(), t.target_W.y(), t.target_W.z(), t.tip_W.x(), t.tip_W.y(), t.tip_W.z(),
-                     t.tracking_error_m, t.tool_distance_m}) {
-      line.append(",").append(FormatNumber(v));
-    }
-    for (std::size_t j : joints) line.append(",").append(FormatNumber(t.q[j]));
-    for (double d : t.penetration_m) line.append(",").append(FormatNumber(d));
-    for (const ModelRun& m : run.models) {
-      const haptics::ForceResult& f = m.results[i];
-      line += fmt::format(",{},{},{},{},{},{},{},{},{},{}", FormatNumber(f.force_W.x()), FormatNumber(f.force_W.y()),
-                          FormatNumber(f.force_W.z()), FormatNumber(f.force_W.norm()), FormatNumber(f.torque_W.x()),
-                          FormatNumber(f.torque_W.y()), FormatNumber(f.torque_W.z()), f.contacts, f.opposed ? 1 : 0,
-                          f.crossed);
-    }
-    out << line << '\n';
-  }
-}
-
 void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
   out << "{\n";
   out << "  \"scenario\": " << JsonString(run.scenario_name) << ",\n";
-  out << "  \"ticks\": " << run.ticks.size() << ",\n";
+  out << "  \"ticks\": " << run.tick_count << ",\n";
   out << "  \"duration_s\": " << JsonNumber(run.duration_s) << ",\n";
   const TrackingStats& tr = run.tracking;
   out << "  \"tracking\": {\"max_m\": " << JsonNumber(tr.max_m) << ", \"rms_m\": " << JsonNumber(tr.rms_m)
@@ -159,7 +113,7 @@ std::string TrackingWarning(const RunOutput& run) {
       "warning: the tool did not follow its trajectory: its tip was farther than run.tracking_tolerance ({:g} mm) "
       "from its target on {} of {} ticks from {:.3f} s, up to {:.3g} mm at {:.3f} s (target [{:.4g}, {:.4g}, {:.4g}] m): "
       "{}",
-      tr.tolerance_m * 1e3, tr.ticks_beyond, run.ticks.size(), tr.first_beyond_s, tr.max_m * 1e3, tr.max_at_s, p.x(),
+      tr.tolerance_m * 1e3, tr.ticks_beyond, run.tick_count, tr.first_beyond_s, tr.max_m * 1e3, tr.max_at_s, p.x(),
       p.y(), p.z(), tr.cause);
 }
 

@@ -1,32 +1,20 @@
 #pragma once
 // The files `hapnav run` and `hapnav compare` write from a RunOutput (sim/scenario_runner.h):
-// ticks.csv (one row per tick), summary.json (the run in one object) and, for compare,
-// metrics.csv (one row per model). Numbers use FormatNumber (sim/number_format.h), so equal runs
-// give equal bytes.
+// summary.json (the run in one object), for compare metrics.csv (one row per model), and the
+// warnings they print. ticks.csv, written as the run goes, is sim/ticks_csv.h. Everything here
+// reads only what a streamed run keeps (no per-tick table). Numbers use FormatNumber
+// (sim/number_format.h), so equal runs give equal bytes.
 
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "sim/scenario_runner.h"
+#include "sim/ticks_csv.h"
 
 namespace hapnav::sim {
 
-/// Columns: t (s), target_x, target_y, target_z, tip_x, tip_y, tip_z (m, world),
-/// tracking_error (m), tool_distance (m, exact tool-surface distance to the untouchable region),
-/// q_<joint> for every movable joint (rad or m), depth_<tissue> for every tissue collider (m, the
-/// contact monitor's penetration), then for every model M: M_fx, M_fy, M_fz (N, world), M_mag (N),
-/// M_tx, M_ty, M_tz (N·m about the tip), M_contacts (satellites in contact), M_opposed (0/1),
-/// M_crossed (satellites under the thin-structure rule). Every field is a number, as
-/// scripts/plot_forces.py reads them (it needs t, tool_distance and M_mag). Joint and tissue names
-/// are made column names by ColumnName (sim/csv_text.h: bytes other than letters, digits and `_`
-/// become `_`) and then distinct (MakeColumnsUnique); summary.json maps them back.
-void WriteTicksCsv(const RunOutput& run, std::ostream& out);
-
-/// The header of ticks.csv, in order.
-std::vector<std::string> TicksColumns(const RunOutput& run);
-
-/// One JSON object: scenario, ticks, duration_s, tracking {max_m, rms_m, tolerance_m,
+/// One JSON object: scenario, ticks (RunOutput::tick_count), duration_s, tracking {max_m, rms_m, tolerance_m,
 /// ticks_beyond_tolerance, first_beyond_s (null when none), max_at_s, cause (null when followed)},
 /// tracking_error_max_mm, tracking_tolerance_mm, trajectory_followed, hold {until_settled,
 /// trajectory_end_s, hold_s, max_hold_s, settle_tolerance_m, settled, settled_after_s (null when
@@ -59,7 +47,7 @@ std::string TrackingWarning(const RunOutput& run);
 /// the trajectory ends (a run cut short on purpose).
 std::string SettleWarning(const RunOutput& run);
 
-/// The most satellites of `m` in contact at one tick.
+/// The most satellites of `m` in contact at one tick (ModelRun::max_contacts).
 int MaxContacts(const ModelRun& m);
 
 /// The warning for a model with unfelt contacts, one line without its newline: "warning: M:

@@ -205,9 +205,7 @@ ScenarioReport CheckScenario(const Scenario& s) {
   report.untouchable_labels = s.untouchable.labels;
   report.untouchable_objects = s.untouchable.objects;
   report.clicks = s.untouchable.clicks.size();
-  // The run's colliders: one per mesh, or without meshes one per object of the volume.
-  CheckRunTableMemory(s, static_cast<int>(robot.joints.size()),
-                      s.meshes.empty() ? object_count : static_cast<int>(s.meshes.size()));
+  // No per-tick table to check: `run` and `compare` stream theirs to disk (sim/scenario_runner.h).
   report.lines.push_back(fmt::format("untouchable: {} labels, {} objects, {} clicks", s.untouchable.labels.size(),
                                      s.untouchable.objects.size(), s.untouchable.clicks.size()));
   CheckWaypointsReached(s, robot, &report);

@@ -67,7 +67,11 @@ void CheckRunTableMemory(const Scenario& s, int joints, int tissues) {
   }
 }
 
-RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& progress) {
+namespace {
+
+// The run of both RunScenario forms: `sink` (may be null) receives every tick; `hold` keeps them in
+// RunOutput::ticks and ModelRun::results.
+RunOutput RunTicks(const Scenario& s, TickSink* sink, bool hold, const std::function<void(double)>& progress) {
   if (s.rate_hz != 1000.0) {
     throw std::invalid_argument(
         fmt::format("{}: the slave world steps at a fixed 1000 Hz, got {}", Where(s, "run.rate"), s.rate_hz));
@@ -90,7 +94,7 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
     if (w.model.joints[j].type != RobotJoint::kFixed) out.movable_joints.push_back(static_cast<int>(j));
   }
   for (int id = 0; id < slave.tissue_count(); ++id) out.tissue_names.push_back(slave.tissue_name(id));
-  CheckRunTableMemory(s, static_cast<int>(w.model.joints.size()), slave.tissue_count());
+  if (hold) CheckRunTableMemory(s, static_cast<int>(w.model.joints.size()), slave.tissue_count());
 
   // Force models and the tool-surface distance. An empty list means all eight (Scenario::models).
   std::vector<haptics::ForceModel> models;
@@ -111,8 +115,12 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
     }
     reads_from.push_back(from);
     models.push_back(haptics::MakeForceModel(kind, model_config));
-    out.models.push_back(ModelRun{kind, {}, {}, {}});
+    out.models.push_back(ModelRun{kind, {}, 0, {}, {}});
   }
+  // What summary.json needs of each model, tick by tick: its metrics and its unfelt contacts.
+  std::vector<haptics::RunMetricsAccumulator> metrics(models.size(), haptics::RunMetricsAccumulator(w.reach_m));
+  std::vector<haptics::UnfeltContactRule> unfelt_rules;
+  for (const haptics::ForceModel& m : models) unfelt_rules.push_back(haptics::UnfeltContactRule::For(m));
   const haptics::ToolSurfaceDistance tool_distance(s.tool);
 
   const Vec3& axis = traj.tool_axis_W;
@@ -128,17 +136,29 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   const long n_max = RunTickCount(s);
   const Vec3 last_W = traj.points_W.back();
   const long progress_every = std::max(1L, n_max / 100);
-  out.ticks.reserve(static_cast<std::size_t>(n_max));
-  for (ModelRun& m : out.models) m.results.reserve(static_cast<std::size_t>(n_max));
+  if (hold) {
+    out.ticks.reserve(static_cast<std::size_t>(n_max));
+    for (ModelRun& m : out.models) m.results.reserve(static_cast<std::size_t>(n_max));
+  }
   out.tracking.tolerance_m = s.tracking_tolerance_m;
   out.hold.until_settled = until_settled;
   out.hold.trajectory_end_s = end_s;
   out.hold.max_hold_s = s.max_hold_s;
   out.hold.settle_tolerance_m = s.settle_tolerance_m;
 
+  if (sink) sink->Begin(out);
+
   double sum_sq = 0.0;
   long in_band = 0;  // consecutive ticks, up to this one, with the tip within settle tolerance of the last waypoint
   long n = 0;
+  long ik_missed_tick = 0;          // the tick of the first IK miss (0: none)
+  std::vector<double> ik_missed_q;  // the joint positions Bullet reports at that tick
+  Vec3 final_tip_W = Vec3::Zero();  // the last tick's tip
+  // One record and one result per model, overwritten every tick (a streamed run allocates nothing
+  // per tick here).
+  TickRecord rec;
+  rec.penetration_m.resize(static_cast<std::size_t>(slave.tissue_count()));
+  std::vector<haptics::ForceResult> results(models.size());
   for (long k = 1; k <= n_max; ++k) {
     const double t = static_cast<double>(k) * SlaveWorld::kStepS;
     if (w.clicks) w.clicks->ApplyAtTick(k);
@@ -148,12 +168,12 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
       out.tracking.ik_missed = true;
       out.tracking.ik_missed_at_s = t;
       out.tracking.ik_missed_target_W = target;
+      ik_missed_tick = k;
     }
     w.PlaceTissue(t);
     slave.Step();
 
     const Pose X_WT = slave.ToolPose();
-    TickRecord rec;
     rec.t_s = slave.time_s();
     slave.robot().JointPositions(&rec.q);
     rec.target_W = target;
@@ -161,11 +181,21 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
     rec.R_WT = X_WT.linear();
     rec.tracking_error_m = (rec.tip_W - target).norm();
     rec.tool_distance_m = tool_distance(X_WT, w.field);
-    rec.penetration_m.resize(static_cast<std::size_t>(slave.tissue_count()));
     for (int id = 0; id < slave.tissue_count(); ++id) rec.penetration_m[static_cast<std::size_t>(id)] = slave.CurrentPenetration(id);
+    if (k == ik_missed_tick) ik_missed_q = rec.q;
+    const double depth_m = std::max(0.0, -rec.tool_distance_m);
+    haptics::RunSample sample;
+    sample.t_s = rec.t_s;
+    // With pulsating tissue the step is the tool's motion relative to the tissue it feels.
+    sample.p_WTo = rec.tip_W - w.PulseOffset(rec.t_s);
+    sample.R_WT = rec.R_WT;
+    sample.tool_distance_m = rec.tool_distance_m;
     for (std::size_t i = 0; i < models.size(); ++i) {
-      out.models[i].results.push_back(reads_from[i] == i ? models[i].Evaluate(X_WT, w.field)
-                                                         : models[i].FromReadings(out.models[reads_from[i]].results.back()));
+      results[i] = reads_from[i] == i ? models[i].Evaluate(X_WT, w.field) : models[i].FromReadings(results[reads_from[i]]);
+      sample.force_W = results[i].force_W;
+      metrics[i].Add(sample);
+      out.models[i].max_contacts = std::max(out.models[i].max_contacts, results[i].contacts);
+      out.models[i].unfelt.Add(unfelt_rules[i], rec.t_s, depth_m, results[i].force_W.norm());
     }
     if (rec.tracking_error_m > out.tracking.max_m) {
       out.tracking.max_m = rec.tracking_error_m;
@@ -177,7 +207,12 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
     }
     sum_sq += rec.tracking_error_m * rec.tracking_error_m;
     in_band = (rec.tip_W - last_W).norm() <= s.settle_tolerance_m ? in_band + 1 : 0;
-    out.ticks.push_back(std::move(rec));
+    final_tip_W = rec.tip_W;
+    if (sink) sink->Tick(rec, results);
+    if (hold) {
+      out.ticks.push_back(rec);
+      for (std::size_t i = 0; i < models.size(); ++i) out.models[i].results.push_back(results[i]);
+    }
     n = k;
     const bool settled = k >= end_tick && in_band >= window_ticks;
     if (until_settled && settled) break;
@@ -191,49 +226,41 @@ RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& prog
   out.hold.settled = n >= end_tick && in_band >= window_ticks;
   out.hold.settled_after_s =
       out.hold.settled ? std::max(0.0, static_cast<double>(n - in_band - end_tick) * SlaveWorld::kStepS) : 0.0;
-  out.hold.final_distance_m = (out.ticks.back().tip_W - last_W).norm();
+  out.hold.final_distance_m = (final_tip_W - last_W).norm();
   if (!out.tracking.followed) {
     // Why: the first target out of reach, or a lag behind reachable targets.
     out.tracking.cause = "the arm reaches its targets, but lagged behind a trajectory too fast or too sharp for its "
                          "joint loops: slow it down";
     if (out.tracking.ik_missed) {
       const TrackingStats& tr = out.tracking;
-      const long tick = std::lround(tr.ik_missed_at_s / SlaveWorld::kStepS);
       const SlaveWorldConfig& c = slave.config();
       const ReachResult reach = ReachTarget(ArmGeometry{&w.model, w.tool_link, c.X_LT, c.X_WB}, tr.ik_missed_target_W,
-                                            axis, &out.ticks[static_cast<std::size_t>(tick - 1)].q);
+                                            axis, &ik_missed_q);
       if (!reach.reached) {
         out.tracking.cause = fmt::format("from {:.3f} s {}", tr.ik_missed_at_s,
                                          UnreachableReason("", tr.ik_missed_target_W, axis, reach));
       }
     }
   }
+  out.tick_count = n;
   out.tracking.rms_m = std::sqrt(sum_sq / static_cast<double>(n));
   out.duration_s = slave.time_s();
   out.untouchable_lipschitz = w.field.lipschitz_bound();
   out.untouchable_smoothing_passes = s.field_smoothing_passes;
   if (w.clicks) out.clicks = w.clicks->Finish();
 
-  for (ModelRun& m : out.models) {
-    std::vector<haptics::RunSample> samples(out.ticks.size());
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      samples[i].t_s = out.ticks[i].t_s;
-      // With pulsating tissue the step is the tool's motion relative to the tissue it feels.
-      samples[i].p_WTo = out.ticks[i].tip_W - w.PulseOffset(out.ticks[i].t_s);
-      samples[i].R_WT = out.ticks[i].R_WT;
-      samples[i].force_W = m.results[i].force_W;
-      samples[i].tool_distance_m = out.ticks[i].tool_distance_m;
-    }
-    m.metrics = haptics::ComputeRunMetrics(samples, w.reach_m);
-  }
-  for (std::size_t i = 0; i < models.size(); ++i) {
-    const haptics::UnfeltContactRule rule = haptics::UnfeltContactRule::For(models[i]);
-    ModelRun& m = out.models[i];
-    for (std::size_t j = 0; j < out.ticks.size(); ++j) {
-      m.unfelt.Add(rule, out.ticks[j].t_s, std::max(0.0, -out.ticks[j].tool_distance_m), m.results[j].force_W.norm());
-    }
-  }
+  for (std::size_t i = 0; i < models.size(); ++i) out.models[i].metrics = metrics[i].metrics();
   return out;
+}
+
+}  // namespace
+
+RunOutput RunScenario(const Scenario& s, const std::function<void(double)>& progress) {
+  return RunTicks(s, nullptr, true, progress);
+}
+
+RunOutput RunScenario(const Scenario& s, TickSink& sink, const std::function<void(double)>& progress) {
+  return RunTicks(s, &sink, false, progress);
 }
 
 }  // namespace hapnav::sim

@@ -26,9 +26,19 @@
 // run.settle_tolerance of that waypoint for the last kSettleWindowS (sim/scenario_limits.h), or
 // after run.max_hold. Every tick's |tip − target| is held against run.tracking_tolerance
 // (TrackingStats; a tick whose IK misses its target by more marks the target out of reach).
-// After the last tick every model's metrics and its unfelt contacts (haptics/unfelt_contact.h:
-// the tool's surface in the region by the tick's tool_distance, the model's force below half of
-// what its mapping owes at that depth) are counted from the records.
+// Every model's metrics (haptics/stability_metrics.h RunMetricsAccumulator), its most satellites
+// in contact and its unfelt contacts (haptics/unfelt_contact.h: the tool's surface in the region
+// by the tick's tool_distance, the model's force below half of what its mapping owes at that
+// depth) are counted tick by tick, as are the tracking and hold statistics.
+//
+// What is held. Streamed (RunScenario with a TickSink, behind `hapnav run` and `compare`): each
+// tick's record goes to the sink — sim/run_report.h TicksCsvWriter writes it as a ticks.csv row
+// into the command's staging directory — and is dropped; the run holds only the running
+// statistics above (a few kB whatever its length: the previous sample per model, the joint
+// positions at the first IK miss) and the contact events (one per contact, sim/slave_world.h), so
+// its memory does not grow with run.duration. Held (RunScenario without a sink, for programs and
+// tests that read the ticks): RunOutput::ticks and ModelRun::results keep every tick, refused past
+// the memory budget by CheckRunTableMemory.
 // (ArmTracker: IK, velocity feed-forward, critically damped PD; initial posture by IK from the
 // home postures.)
 //
@@ -36,6 +46,7 @@
 // bits (Bullet steps exactly once per tick, sim/slave_world.h).
 
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -64,7 +75,9 @@ struct TickRecord {
 /// One force model over the run.
 struct ModelRun {
   haptics::ForceModelKind kind = haptics::ForceModelKind::kMaxNormal;
-  std::vector<haptics::ForceResult> results;  ///< one per tick, same order as RunOutput::ticks
+  /// One per tick, same order as RunOutput::ticks; empty when the run was streamed.
+  std::vector<haptics::ForceResult> results;
+  int max_contacts = 0;  ///< the most satellites in contact at one tick
   /// DESIGN §7 jump, jitter, onset, peak; the step length counts the motion of the satellites
   /// (ComputeRunMetrics with reach = the layout's farthest satellite from the tip), relative to
   /// the pulsating tissue when there is one (its pure translation taken out of the tip's path).
@@ -118,7 +131,8 @@ struct RunOutput {
   std::vector<std::string> joint_names;   ///< RobotModel joint order (TickRecord::q)
   std::vector<int> movable_joints;        ///< indices of the non-fixed joints, ascending
   std::vector<std::string> tissue_names;  ///< collider order (TickRecord::penetration_m)
-  std::vector<TickRecord> ticks;
+  long tick_count = 0;                    ///< ticks run
+  std::vector<TickRecord> ticks;          ///< every tick when held; empty when streamed (TickSink)
   std::vector<ModelRun> models;           ///< Scenario::models order (all eight when it is empty)
   std::vector<ContactEvent> contacts;     ///< the contact monitor's events, in opening order
   TrackingStats tracking;
@@ -133,7 +147,22 @@ struct RunOutput {
 };
 
 
-/// Runs `scenario` (as LoadScenario returns it). Duration: run.duration; when it is 0, the
+/// Receives a streamed run's ticks as they are made (RunScenario with a sink).
+class TickSink {
+ public:
+  virtual ~TickSink() = default;
+  /// Once, after the world is built and the arm placed at the first target, before tick 1:
+  /// `run` has scenario_name, joint_names, movable_joints, tissue_names and every models[].kind
+  /// (what ticks.csv's header needs); its statistics are not yet filled. An exception thrown here
+  /// ends the run.
+  virtual void Begin(const RunOutput& run) = 0;
+  /// Each tick in order: its record and one ForceResult per model (RunOutput::models order). Both
+  /// are overwritten by the next tick.
+  virtual void Tick(const TickRecord& tick, std::span<const haptics::ForceResult> results) = 0;
+};
+
+/// Runs `scenario` (as LoadScenario returns it), holding every tick (RunOutput::ticks,
+/// ModelRun::results; refused past the memory budget by CheckRunTableMemory). Duration: run.duration; when it is 0, the
 /// trajectory's end and then a hold at the last waypoint until the tip has stayed within
 /// run.settle_tolerance of it for kSettleWindowS (sim/scenario_limits.h), at most run.max_hold. `progress`, when set, is called with the fraction done (0 < f ≤ 1)
 /// about every 1 % of the ticks and with 1 at the end; holding until settled, the fraction is of
@@ -146,15 +175,21 @@ struct RunOutput {
 /// 1000 Hz, a degenerate trajectory).
 RunOutput RunScenario(const Scenario& scenario, const std::function<void(double fraction)>& progress = {});
 
+/// The same run streamed: every tick goes to `sink` and is not kept (RunOutput::ticks and
+/// ModelRun::results stay empty; every other field is as above, to the bit). Holds no per-tick
+/// table, so no run.duration within its range is refused for memory.
+RunOutput RunScenario(const Scenario& scenario, TickSink& sink,
+                      const std::function<void(double fraction)>& progress = {});
+
 /// The most ticks a run of `scenario` may take: run.duration, or when it is 0 the trajectory's end
 /// plus run.max_hold (the hold may end sooner, once the arm has settled), in 1 ms ticks (at least 1).
 long RunTickCount(const Scenario& scenario);
 
-/// Refuses a run whose per-tick table — held until the run ends, then written as ticks.csv and
-/// summary.json — would exceed the memory budget (sim/memory_budget.h RunTableBytes with
-/// `joints` joint positions, `tissues` colliders and the scenario's models per tick): ConfigError
-/// at run.duration (or the trajectory that sets the length) with the estimate. `check` calls it
-/// with the counts it loaded, RunScenario with the world's, before tick 1.
+/// Refuses a held run (RunScenario without a sink) whose per-tick table would exceed the memory
+/// budget (sim/memory_budget.h RunTableBytes with `joints` joint positions, `tissues` colliders
+/// and the scenario's models per tick): ConfigError at run.duration (or the trajectory that sets
+/// the length) with the estimate. A streamed run (`hapnav run`, `compare`, and so `check`) holds
+/// no such table and is not refused for its length.
 void CheckRunTableMemory(const Scenario& scenario, int joints, int tissues);
 
 /// The trajectory's tip target at time t (see the file comment), m.
