@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
              throw CLI::ValidationError("--memory-budget", e.what());
            }
          },
-         "GiB hapnav may allocate for what its inputs ask (volumes, fields, per-tick tables, satellites, images); "
+         "GiB hapnav may allocate for what its inputs ask (volumes, fields, satellites, curve samples, images); "
          "an input whose estimate is larger is refused (exit 2) before it is allocated. Default " +
              fmt::format("{:g}", hapnav::sim::kDefaultMemoryBudgetGiB))
       ->trigger_on_parse();

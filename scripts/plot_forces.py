@@ -6,6 +6,7 @@ usage: plot_forces.py FORCES_CSV OUT_PNG
 """
 import csv
 import sys
+from array import array
 
 import matplotlib
 
@@ -14,17 +15,25 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def read_columns(path):
+    """The header and the columns the figure draws (t, tool_distance, every *_mag) as arrays of
+    doubles, read row by row: a long run's ticks.csv (streamed to disk by hapnav) is never held
+    whole, only these columns at 8 bytes a value."""
     with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    if len(rows) < 2:
+        rows = csv.reader(f)
+        header = next(rows, None)
+        if header is None:
+            raise SystemExit(f"plot_forces.py: {path}: no samples")
+        wanted = [i for i, name in enumerate(header) if name in ("t", "tool_distance") or name.endswith("_mag")]
+        cols = {header[i]: array("d") for i in wanted}
+        count = 0
+        for line_no, row in enumerate(rows, start=2):
+            if len(row) != len(header):
+                raise SystemExit(f"plot_forces.py: {path}:{line_no}: {len(row)} fields, header has {len(header)}")
+            for i in wanted:
+                cols[header[i]].append(float(row[i]))
+            count += 1
+    if count < 1:
         raise SystemExit(f"plot_forces.py: {path}: no samples")
-    header = rows[0]
-    cols = {name: [] for name in header}
-    for line_no, row in enumerate(rows[1:], start=2):
-        if len(row) != len(header):
-            raise SystemExit(f"plot_forces.py: {path}:{line_no}: {len(row)} fields, header has {len(header)}")
-        for name, value in zip(header, row):
-            cols[name].append(float(value))
     return header, cols
 
 

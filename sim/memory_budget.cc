@@ -17,9 +17,9 @@ constexpr double kInt32 = 4.0;
 // 8) inside and outside (16), and the field's interleaved {φ, gx, gy, gz} floats (16) with the
 // exact-φ copy smoothing keeps (4).
 constexpr double kMeshFieldBytesPerVoxel = 4 + 1 + 1 + 16 + 16 + 4;
-// One tick of a run: TickRecord (t, target, tip, R_WT, errors, two vector headers: ~200 bytes,
-// and a heap block of 16 bytes' overhead per vector) plus per model one ForceResult (~136 bytes)
-// and, while the metrics are computed, one RunSample (~136 bytes) per tick.
+// One tick of a held run: TickRecord (t, target, tip, R_WT, errors, two vector headers: ~200
+// bytes, and a heap block of 16 bytes' overhead per vector) plus per model one ForceResult (~136
+// bytes), and 136 bytes of margin (the RunSample per tick the metrics once needed).
 constexpr double kTickFixedBytes = 200 + 2 * 16 + 136;
 constexpr double kForceResultBytes = 136;
 // Per satellite: the layout's Satellite (3 Vec3, 72 bytes) and, per force model, its state,

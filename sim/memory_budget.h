@@ -1,8 +1,8 @@
 #pragma once
 // What hapnav will allocate, estimated before it allocates, and the budget it must stay within
 // (docs/scenarios.md "Memory budget"). Small inputs can ask for a lot: a 1 KB NRRD header can
-// claim 17 GB of voxels, a mesh in millimetres read as metres a 10⁹-voxel field, a long run a
-// per-tick table of gigabytes. Every command that loads such an input checks its estimate here
+// claim 17 GB of voxels, a mesh in millimetres read as metres a 10⁹-voxel field, a camera view
+// gigabytes of images (a run's per-tick table is streamed to disk, not held: sim/scenario_runner.h). Every command that loads such an input checks its estimate here
 // first — `check` the same as `run` — and refuses past the budget with the estimate in the
 // message, so a mistake is a one-line refusal (exit status 2) instead of a machine that swaps.
 //
@@ -35,8 +35,9 @@ double LabelVolumeBytes(double voxels, double component_bytes);
 /// A distance field built from a closed mesh on `voxels` lattice voxels: the int32 label
 /// volume, the byte mask, the distance transform's doubles and the field's {φ, ∇φ} floats.
 double MeshFieldBytes(double voxels);
-/// The per-tick table a run holds until it is written (sim/scenario_runner.h TickRecord and one
-/// ForceResult per model per tick), with `joints` joint positions and `tissues` depths per tick.
+/// The per-tick table a held run keeps (sim/scenario_runner.h RunScenario without a sink:
+/// TickRecord and one ForceResult per model per tick), with `joints` joint positions and `tissues`
+/// depths per tick. A streamed run (`hapnav run`, `compare`) holds none: its ticks go to disk.
 double RunTableBytes(double ticks, double joints, double tissues, double models);
 /// The satellites of a haptics layout: the layout, and each force model's per-satellite state.
 double SatelliteBytes(double satellites, double models);

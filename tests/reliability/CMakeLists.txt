@@ -41,7 +41,7 @@ endforeach()
 # given as label maps; each case runs under a 2 GiB address-space limit and must exit 2 with one line.
 set(limits_cases
     nrrd_claims_17_gb gzip_nrrd_claims_gigabytes float_ct_volume int16_ct_volume labels_300000
-    run_table_over_budget satellites_2e9 rings_1e5_by_1e5 camera_view_16384_squared mesh_in_mm_without_scale
+    long_run_streams_its_table satellites_2e9 rings_1e5_by_1e5 camera_view_16384_squared mesh_in_mm_without_scale
     png_30000_squared
     curve_1e12_samples setup_progress_on_a_terminal)
 # Sanitized builds cannot run under an address-space limit; the test bounds each allocation instead.

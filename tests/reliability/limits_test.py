@@ -8,7 +8,8 @@ command that reads it. Each must exit with status 2, print exactly one line that
 found (with the estimate and the memory budget where the budget refused it), leave a previous
 output as it was, and do so under an address-space limit (RLIMIT_AS) of 2 GiB: a command that
 tried the allocation first would fail under it with another status or message, instead of
-passing.
+passing. And a long run streams its per-tick table to disk: its peak resident memory does not
+grow with run.duration (long_run_streams_its_table).
 
 usage: limits_test.py HAPNAV REPO_DIR CASE [--sanitized]
 """
@@ -157,22 +158,47 @@ def labels_300000(hapnav, world):
     expect_refusal(hapnav, world, world.write(), VOLUME_KEY, ["more than 255 distinct label values", INTENSITY])
 
 
-def run_table_over_budget(hapnav, world):
-    # The longest run (3600 s) with all eight models and six tissues: 3.6e6 ticks of ~1.5 kB, past
-    # the 4 GiB budget; `study` and the views do not run the scenario's trajectory.
-    world.swap("run: {seed: 1, rate: 1000}", "run: {seed: 1, rate: 1000, duration: 3600}")
-    scenario = world.write()
-    expect_refusal(hapnav, world, scenario, "run.duration", BUDGET + ["the run's table of 3600000 ticks"],
-                   only=["check", "run", "compare"])
-    # A budget raised by the flag admits it (check builds no table).
-    r = run_limited(hapnav, ["--memory-budget", "16", "check", scenario])
-    check(r.returncode == 0 and r.stdout.endswith(": ok\n"), "check with --memory-budget 16: %s" % r.stderr)
-    # And a lower one refuses a shorter run, after the subcommand too.
-    # (600 s: ~0.9 GiB of table; the meshes' fields, < 0.1 GiB each, fit.)
-    world.swap("duration: 3600", "duration: 600")
-    r = run_limited(hapnav, ["check", world.write(), "--memory-budget", "0.25"])
-    one_line_refusal("check --memory-budget 0.25", r, ["the run's table of 600000 ticks",
-                                                      "more than the memory budget of 256 MiB"])
+def measured_run(hapnav, args):
+    """Runs hapnav under the address-space limit; returns (status, stderr, peak resident kB) of that
+    child alone (os.wait4: the child's own rusage, its ru_maxrss)."""
+    with tempfile.TemporaryFile() as err:
+        proc = subprocess.Popen([hapnav, *args], stdout=subprocess.DEVNULL, stderr=err,
+                                preexec_fn=None if SANITIZED else limit_address_space, env=limited_environment())
+        _, status, usage = os.wait4(proc.pid, 0)
+        proc.returncode = os.waitstatus_to_exitcode(status)
+        err.seek(0)
+        return proc.returncode, err.read().decode(), usage.ru_maxrss
+
+
+def long_run_streams_its_table(hapnav, world):
+    # `compare` (all eight models) of a 1 s and a 9 s run: the long one writes 8000 rows more, and
+    # would hold at least 8 bytes per number of each (one double per ticks.csv field) if it kept
+    # its table; streamed, its peak resident memory is that of its world, the same for both.
+    # (Before streaming: 163 MB and 175.5 MB, 1.56 kB per extra tick.)
+    world.swap("run: {seed: 1, rate: 1000}", "run: {seed: 1, rate: 1000, duration: DURATION}")
+    template = world.text
+    # The longest run check accepts: no table is estimated, none is held.
+    r = run_limited(hapnav, ["check", world.write(template.replace("DURATION", "3600"))])
+    check(r.returncode == 0 and r.stdout.endswith(": ok\n"), "check of a 3600 s run: %s" % r.stderr)
+    peaks, rows = {}, {}
+    for seconds in (1, 9):
+        scenario = world.write(template.replace("DURATION", str(seconds)))
+        out = os.path.join(world.tmp, "out_%d" % seconds)
+        status, err, peaks[seconds] = measured_run(hapnav, ["compare", scenario, "--out", out, "--no-plot"])
+        check(status == 0, "compare of a %d s run: exit %d: %s" % (seconds, status, err))
+        with open(os.path.join(out, "ticks.csv")) as f:
+            header = f.readline().split(",")
+            rows[seconds] = sum(1 for _ in f)
+        check(rows[seconds] == 1000 * seconds, "%d s: %d rows in ticks.csv" % (seconds, rows[seconds]))
+        check(not [n for n in os.listdir(out) if n.startswith(".hapnav-staging-")], "a staging directory stayed")
+    held_kb = (rows[9] - rows[1]) * 8 * len(header) / 1024.0
+    growth_kb = peaks[9] - peaks[1]
+    print("peak resident: %d kB (1 s), %d kB (9 s): %+d kB; a held table would add >= %.0f kB"
+          % (peaks[1], peaks[9], growth_kb, held_kb))
+    # An eighth of the smallest held table: far above the allocator's noise between two runs of
+    # the same world (measured: ~0.1 MB), far below what holding the rows would take.
+    check(growth_kb < held_kb / 8, "peak resident memory grew by %d kB for %d more ticks (a held table: >= %.0f kB)"
+          % (growth_kb, rows[9] - rows[1], held_kb))
 
 
 def satellites_2e9(hapnav, world):
@@ -295,7 +321,7 @@ def setup_progress_on_a_terminal(hapnav, world):
 
 CASES = {f.__name__: f for f in (
     nrrd_claims_17_gb, gzip_nrrd_claims_gigabytes, float_ct_volume, int16_ct_volume, labels_300000,
-    run_table_over_budget, satellites_2e9, rings_1e5_by_1e5, camera_view_16384_squared, mesh_in_mm_without_scale,
+    long_run_streams_its_table, satellites_2e9, rings_1e5_by_1e5, camera_view_16384_squared, mesh_in_mm_without_scale,
     png_30000_squared, curve_1e12_samples, setup_progress_on_a_terminal)}
 
 

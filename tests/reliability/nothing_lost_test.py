@@ -4,8 +4,9 @@ all (docs/scenarios.md, "Outputs are replaced whole"). Each case puts a previous
 output directory (with a file of the user's that hapnav does not write), then interrupts, breaks
 or re-runs a command, and checks what the directory holds afterwards byte for byte:
 
-- a signal (SIGINT, SIGTERM) during the run, while the tables are written or during the plot
-  leaves the previous output whole, no staging directory and no partial file, kills the plot;
+- a signal (SIGINT, SIGTERM) during the run (ticks.csv half streamed into the staging
+  directory), while the tables are written or during the plot leaves the previous output whole,
+  no staging directory and no partial file, kills the plot;
 - a plot that fails (a script that writes half a PNG and exits 1, a python that cannot start, a
   plot process killed) is reported on stderr naming the plot, exits 1 and leaves the new tables
   without any forces.png; `--no-plot` leaves no old forces.png beside new tables;
@@ -96,6 +97,20 @@ def staging_dirs(out):
     return [n for n in os.listdir(out) if n.startswith(STAGING)] if os.path.isdir(out) else []
 
 
+def staging_path(out):
+    dirs = staging_dirs(out)
+    return os.path.join(out, dirs[0]) if dirs else os.path.join(out, STAGING + "none")
+
+
+def staged_rows(out):
+    """Rows of the ticks.csv being streamed into `out`'s staging directory (0 when none yet)."""
+    try:
+        with open(os.path.join(staging_path(out), "ticks.csv"), "rb") as f:
+            return f.read().count(b"\n")
+    except FileNotFoundError:
+        return 0
+
+
 def wait_for(proc, condition, what, timeout=TIMEOUT_S):
     """Polls `condition` every 2 ms until it holds; fails if hapnav ends first."""
     deadline = time.monotonic() + timeout
@@ -131,9 +146,10 @@ def sigint_during_run(hapnav, world):
         out = os.path.join(world.tmp, "out_run_%d" % sig)
         files = previous_output(out, RUN_FILES)
         proc = start(hapnav, ["run", scenario, "--out", out])
-        # In the simulation: a second of CPU spent and nothing staged yet.
-        wait_for(proc, lambda: cpu_seconds(proc.pid) > 1.0, "a second of simulation")
-        check(not staging_dirs(out), "the output was staged before the run ended")
+        # In the simulation, with ticks.csv streamed into the staging directory (rows written, the
+        # run not done): a signal then removes the partial table with the staging directory.
+        wait_for(proc, lambda: cpu_seconds(proc.pid) > 1.0 and staged_rows(out) > 100, "rows streamed during the run")
+        check(not os.path.exists(os.path.join(staging_path(out), "summary.json")), "the run ended before the signal")
         proc.send_signal(sig)
         code, _, err = finish(proc, "run")
         check(code == -sig, "run: exit %s after signal %d, expected death by it: %s" % (code, sig, err[-2000:]))

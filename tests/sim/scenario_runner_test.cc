@@ -225,6 +225,41 @@ TEST_F(BundledRun, ContactMonitorReportsTheFacialNerveNearTheEnd) {
   EXPECT_NEAR(e.deepest_m, 0.5e-3, kTol);
 }
 
+// A streamed run (`hapnav run`) writes the bytes of the same run held, keeps no tick, and says the
+// same of it: summary and metrics from running statistics equal those computed from the full
+// table. The run misses a waypoint out of reach (so the cause reads the joint positions of the IK
+// miss's tick) and holds the pulsating tissue of nothing: every field of summary.json is exercised.
+TEST(ScenarioRunnerTest, AStreamedRunWritesTheHeldRunsBytesAndHoldsNoTick) {
+  Scenario s = Bundled();
+  s.models = {ForceModelKind::kMaxNormal, ForceModelKind::kSum, ForceModelKind::kMean};
+  s.trajectory.kind = "waypoints";
+  const Vec3 start = s.trajectory.points_W.front();
+  s.trajectory.points_W = {start, start + Vec3(0, 0, -0.007), start + Vec3(0, 0, 0.5)};
+  s.trajectory.times_s = {0.0, 1.4, 2.4};
+  s.trajectory.point_at.clear();
+  s.max_hold_s = 0.1;
+  const RunOutput held = RunScenario(s);
+  std::ostringstream streamed_csv;
+  TicksCsvWriter writer(streamed_csv);
+  const RunOutput streamed = RunScenario(s, writer);
+  EXPECT_TRUE(streamed.ticks.empty());
+  for (const ModelRun& m : streamed.models) EXPECT_TRUE(m.results.empty());
+  ASSERT_EQ(streamed.tick_count, static_cast<long>(held.ticks.size()));
+  EXPECT_EQ(streamed_csv.str(), TicksCsv(held));
+  std::ostringstream a, b;
+  WriteSummaryJson(held, a);
+  WriteSummaryJson(streamed, b);
+  EXPECT_EQ(a.str(), b.str());
+  EXPECT_NE(b.str().find("cannot reach the target"), std::string::npos) << b.str();
+  // The held run's largest contact count, from its table, is what the stream counted.
+  for (std::size_t i = 0; i < held.models.size(); ++i) {
+    int most = 0;
+    for (const haptics::ForceResult& f : held.models[i].results) most = std::max(most, f.contacts);
+    EXPECT_EQ(streamed.models[i].max_contacts, most);
+    EXPECT_GT(most, 0) << "the run reaches the nerve";
+  }
+}
+
 TEST(ScenarioRunnerTest, SameScenarioGivesSameBytes) {
   Scenario s = Bundled();
   s.duration_s = 0.2;
