@@ -201,8 +201,8 @@ ScenarioReport CheckScenario(const Scenario& s) {
     ReportVolume(s, v, objects, report);
   }
 
-  CheckScenarioNames(s, labels, object_count);
-  report.untouchable_labels = s.untouchable.labels;
+  // As the files name them: a name matched ignoring case is reported as it is (sim/name_match.h).
+  report.untouchable_labels = CheckScenarioNames(s, labels, object_count).untouchable_labels;
   report.untouchable_objects = s.untouchable.objects;
   report.clicks = s.untouchable.clicks.size();
   // No per-tick table to check: `run` and `compare` stream theirs to disk (sim/scenario_runner.h).

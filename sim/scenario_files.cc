@@ -10,6 +10,7 @@
 #include "sim/label_table_file.h"
 #include "sim/memory_budget.h"
 #include "sim/name_hint.h"
+#include "sim/name_match.h"
 
 namespace hapnav::sim {
 
@@ -133,15 +134,18 @@ LoadedVolume LoadScenarioVolume(const Scenario& s) {
   return v;
 }
 
-std::vector<std::string> ScenarioLabelNames(const Scenario& s, const LoadedVolume* volume,
-                                            const haptics::ObjectMap* objects) {
+namespace {
+
+// The mesh labels, then the names of `labels` that mark one of `objects` (both null: none).
+std::vector<std::string> LabelNames(const Scenario& s, const haptics::LabelTable* labels,
+                                    const haptics::ObjectMap* objects) {
   std::vector<std::string> names;
   auto add = [&](const std::string& n) {
     if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
   };
   for (const AnatomyMeshSpec& m : s.meshes) add(m.label);
-  if (volume && objects) {
-    for (const haptics::LabelInfo& l : volume->labels.entries()) {
+  if (labels && objects) {
+    for (const haptics::LabelInfo& l : labels->entries()) {
       const bool marks = std::any_of(objects->objects.begin(), objects->objects.end(),
                                      [&](const haptics::VolumeObject& o) { return o.label == l.id; });
       if (marks) add(l.name);
@@ -150,14 +154,31 @@ std::vector<std::string> ScenarioLabelNames(const Scenario& s, const LoadedVolum
   return names;
 }
 
-void CheckScenarioNames(const Scenario& s, const std::vector<std::string>& labels, int object_count) {
-  auto known = [&](const std::string& n) { return std::find(labels.begin(), labels.end(), n) != labels.end(); };
+}  // namespace
+
+std::vector<std::string> ScenarioLabelNames(const Scenario& s, const haptics::LabelTable& labels,
+                                            const haptics::ObjectMap& objects) {
+  return LabelNames(s, &labels, &objects);
+}
+
+std::vector<std::string> ScenarioLabelNames(const Scenario& s, const LoadedVolume* volume,
+                                            const haptics::ObjectMap* objects) {
+  return LabelNames(s, volume ? &volume->labels : nullptr, objects);
+}
+
+ScenarioNames CheckScenarioNames(const Scenario& s, const std::vector<std::string>& labels, int object_count) {
+  ScenarioNames out;
+  // Each name by the rule of sim/name_match.h; `what` says what was sought in the refusal.
+  auto resolve = [&](const std::string& name, const InputPlace& at, const std::string& what) {
+    const NameMatch m = MatchName(name, labels);
+    if (m.matched()) return labels[m.index];
+    if (m.kind == NameMatch::Kind::kAmbiguous) throw ConfigError(at, AmbiguousNameMessage(name, labels, m));
+    throw ConfigError(at, what + " '" + name + "'" + NameHint(name, labels));
+  };
   const UntouchableSpec& u = s.untouchable;
   for (std::size_t i = 0; i < u.labels.size(); ++i) {
-    if (known(u.labels[i])) continue;
     const InputPlace at = i < u.label_at.size() ? u.label_at[i] : InputPlace{s.file, 0, 0, "untouchable.labels"};
-    throw ConfigError(at, "no anatomy mesh or volume label is named '" + u.labels[i] + "'" +
-                              NameHint(u.labels[i], labels));
+    out.untouchable_labels.push_back(resolve(u.labels[i], at, "no anatomy mesh or volume label is named"));
   }
   for (int id : u.objects) {
     if (id < 1 || id > object_count) {
@@ -166,11 +187,11 @@ void CheckScenarioNames(const Scenario& s, const std::vector<std::string>& label
   }
   const TissueMotionSpec& motion = s.tissue_motion;
   for (std::size_t i = 0; i < motion.labels.size(); ++i) {
-    if (known(motion.labels[i])) continue;
     const InputPlace at =
         i < motion.label_at.size() ? motion.label_at[i] : InputPlace{s.file, 0, 0, "world.tissue_motion.labels"};
-    throw ConfigError(at, "no tissue is named '" + motion.labels[i] + "'" + NameHint(motion.labels[i], labels));
+    out.motion_labels.push_back(resolve(motion.labels[i], at, "no tissue is named"));
   }
+  return out;
 }
 
 }  // namespace hapnav::sim

@@ -52,14 +52,27 @@ LoadedVolume LoadScenarioVolume(const Scenario& scenario);
 
 /// What untouchable.labels and world.tissue_motion.labels may name: the mesh labels in file
 /// order, then the names in `volume`'s label table (null: no volume) of the labels that mark at
-/// least one of its `objects` (a name without voxels marks nothing), not already listed.
+/// least one of its `objects` (a name without voxels marks nothing), not already listed byte for
+/// byte (names differing in case are listed each: sim/name_match.h).
 std::vector<std::string> ScenarioLabelNames(const Scenario& scenario, const LoadedVolume* volume,
                                             const haptics::ObjectMap* objects);
+/// The same with the volume's label table `labels` and its `objects`.
+std::vector<std::string> ScenarioLabelNames(const Scenario& scenario, const haptics::LabelTable& labels,
+                                            const haptics::ObjectMap& objects);
+
+/// The scenario's names as its files give them (CheckScenarioNames): each untouchable.labels and
+/// world.tissue_motion.labels entry, in order, replaced by the name of `labels` it matched.
+struct ScenarioNames {
+  std::vector<std::string> untouchable_labels;
+  std::vector<std::string> motion_labels;
+};
 
 /// Checks the names the scenario uses against what its files hold: every untouchable.labels and
-/// world.tissue_motion.labels entry must be one of `labels` (ScenarioLabelNames), every
-/// untouchable.objects id must lie in [1, object_count] (the volume's objects). Throws
-/// ConfigError at the entry, with the nearest names and the list of them (sim/name_hint.h).
-void CheckScenarioNames(const Scenario& scenario, const std::vector<std::string>& labels, int object_count);
+/// world.tissue_motion.labels entry must match one of `labels` (ScenarioLabelNames) by the rule
+/// of sim/name_match.h (exactly; else ignoring ASCII case when only one name does), every
+/// untouchable.objects id must lie in [1, object_count] (the volume's objects). Returns the names
+/// matched. Throws ConfigError at the entry: for a name matching nothing with the nearest names
+/// and the list of them (sim/name_hint.h), for one matching several ignoring case listing them.
+ScenarioNames CheckScenarioNames(const Scenario& scenario, const std::vector<std::string>& labels, int object_count);
 
 }  // namespace hapnav::sim

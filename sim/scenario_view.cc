@@ -10,6 +10,7 @@
 #include "haptics/surface_extraction.h"
 #include "haptics/untouchable_field.h"
 #include "perception/click_marker.h"
+#include "sim/name_match.h"
 #include "sim/scenario_files.h"
 
 namespace hapnav::sim {
@@ -53,8 +54,12 @@ std::vector<bool> MarkedAtStart(const Scenario& s, const ScenarioView& view, boo
   if (!view.map || !view.volume) return {};
   const SceneVolume& v = *view.volume;
   std::vector<bool> marked(v.objects.objects.size() + 1, false);
+  // The names as run matches them (sim/name_match.h); one that matches no label of the volume
+  // (a mesh's, or none: run refuses it) marks nothing here.
+  const std::vector<std::string> names = ScenarioLabelNames(s, v.labels, v.objects);
   for (const std::string& name : s.untouchable.labels) {
-    const haptics::LabelInfo* info = v.labels.FindByName(name);
+    const NameMatch match = MatchName(name, names);
+    const haptics::LabelInfo* info = match.matched() ? v.labels.FindByName(names[match.index]) : nullptr;
     if (!info) continue;
     for (const haptics::VolumeObject& o : v.objects.objects) {
       if (o.label == info->id) marked[static_cast<std::size_t>(o.id)] = true;
@@ -109,7 +114,13 @@ SceneTissue LoadSceneTissue(const Scenario& s, const SceneVolume* volume, const 
   SceneTissue t;
   auto colour = [&](const std::string& label, haptics::Label value, std::size_t index) {
     const haptics::LabelInfo* info = nullptr;
-    if (volume) info = value ? volume->labels.Find(value) : volume->labels.FindByName(label);
+    if (volume && value) info = volume->labels.Find(value);
+    if (volume && !value) {  // a mesh's label: its colour from the label table's name it matches
+      std::vector<std::string> table;
+      for (const haptics::LabelInfo& l : volume->labels.entries()) table.push_back(l.name);
+      const NameMatch match = MatchName(label, table);
+      if (match.matched()) info = volume->labels.FindByName(table[match.index]);
+    }
     return info ? info->rgb : kPalette[index % kPalette.size()];
   };
   if (!s.meshes.empty()) {

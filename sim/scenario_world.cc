@@ -91,7 +91,8 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
   }
 }
 
-void AddUntouchable(const Scenario& s, ScenarioWorld& w,
+// `labels`: untouchable.labels as the files name them (CheckScenarioNames).
+void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::string>& labels,
                     const std::map<std::string, std::pair<haptics::TriangleMesh, double>>& mesh_of_label) {
   haptics::VoxelFieldOptions field_options;
   field_options.padding_m = UntouchablePadding(s);
@@ -118,10 +119,9 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w,
     field_of_object.emplace(id, index);
     return index;
   };
-  for (std::size_t i = 0; i < s.untouchable.labels.size(); ++i) {
-    const std::string& label = s.untouchable.labels[i];
-    ReportSetupStep("untouchable field of " + label, static_cast<int>(i) + 1,
-                    static_cast<int>(s.untouchable.labels.size()));
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const std::string& label = labels[i];
+    ReportSetupStep("untouchable field of " + label, static_cast<int>(i) + 1, static_cast<int>(labels.size()));
     const InputPlace at =
         i < s.untouchable.label_at.size() ? s.untouchable.label_at[i] : InputPlace{s.file, 0, 0, "untouchable.labels"};
     const haptics::LabelInfo* info = w.volume ? w.volume->labels.FindByName(label) : nullptr;
@@ -214,9 +214,11 @@ std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& s) {
   w->motion = s.tissue_motion;
   std::map<std::string, std::pair<haptics::TriangleMesh, double>> mesh_of_label;  // label → mesh, voxel
   AddColliders(s, *w, mesh_of_label);
-  CheckScenarioNames(s, ScenarioLabelNames(s, w->volume.get(), w->volume ? &w->objects : nullptr),
-                     w->volume ? static_cast<int>(w->objects.objects.size()) : 0);
-  AddUntouchable(s, *w, mesh_of_label);
+  // The scenario's label names matched to the files' (sim/name_match.h), used from here on.
+  const ScenarioNames names = CheckScenarioNames(s, ScenarioLabelNames(s, w->volume.get(), w->volume ? &w->objects : nullptr),
+                                                 w->volume ? static_cast<int>(w->objects.objects.size()) : 0);
+  w->motion.labels = names.motion_labels;
+  AddUntouchable(s, *w, names.untouchable_labels, mesh_of_label);
   return w;
 }
 

@@ -3,7 +3,7 @@
 set(hostile_cases
     corrupt_mesh corrupt_volume mesh_link_loop mesh_is_a_directory volume_is_a_fifo label_table_is_a_fifo
     scenario_is_a_fifo label_image_is_a_fifo duplicate_section rate_999 stiffness_1e12 duration_1e300
-    unknown_tool_link untouchable_label_in_the_wrong_case label_without_voxels mesh_in_the_wrong_unit
+    unknown_tool_link untouchable_label_in_the_wrong_case untouchable_label_ambiguous_by_case label_without_voxels mesh_in_the_wrong_unit
     deep_urdf_chain two_meshes_one_label output_dir_is_a_file)
 foreach(case ${hostile_cases})
   add_test(NAME reliability.hostile.${case}
@@ -28,7 +28,7 @@ endforeach()
 # Real formats (issue 13): layered 3D Slicer segmentations, URDF inertias rounded in the file and
 # `check --json`; the real_* cases read ../shared/data/real and skip (77) without it.
 set(real_format_cases
-    misspelled_segment_name inertia_breaks_triangle_by_10_percent inertia_rounded_in_the_file
+    misspelled_segment_name segment_name_in_another_case inertia_breaks_triangle_by_10_percent inertia_rounded_in_the_file
     layered_segmentation_by_name check_json_against_files check_json_mimic_dof real_brain1_check_json real_kuka_check_json)
 foreach(case ${real_format_cases})
   add_test(NAME reliability.formats.${case}

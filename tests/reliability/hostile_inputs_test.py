@@ -8,6 +8,7 @@ command, and leave a previous output directory as it was. A FIFO must not block.
 
 usage: hostile_inputs_test.py HAPNAV REPO_DIR CASE
 """
+import json
 import os
 import re
 import shutil
@@ -247,11 +248,51 @@ def unknown_tool_link(hapnav, world):
                    "the robot has no link 'tool_tip'; did you mean 'tool_link'? (the ", only=["check", "run", "compare", "study"])
 
 
+def run_outputs(hapnav, world, text, out, command="run"):
+    """`command` of the scenario `text` (written as scenario.yaml) into `out`: {name: bytes}."""
+    r = subprocess.run([hapnav, command, world.write(text), "--out", out, *(["--no-plot"] if command == "run" else [])],
+                       capture_output=True, text=True, timeout=TIMEOUT_S)
+    check(r.returncode == 0, "%s into %s: exit %d: %s" % (command, out, r.returncode, r.stderr))
+    found = {}
+    for name in sorted(os.listdir(out)):
+        with open(os.path.join(out, name), "rb") as f:
+            found[name] = f.read()
+    return found
+
+
 def untouchable_label_in_the_wrong_case(hapnav, world):
+    # 'Facial_Nerve' equals one name, 'facial_nerve', when letter case is ignored and none exactly:
+    # it matches that one (docs/scenarios.md "Names"). check reports the name as the files give it,
+    # and run and snapshot give the bytes of the scenario spelt exactly.
+    exact = world.text
     world.swap("labels: [facial_nerve,", "labels: [Facial_Nerve,")
-    expect_refusal(hapnav, world, world.write(), "untouchable.labels[0]",
-                   "no anatomy mesh or volume label is named 'Facial_Nerve'; names are case-sensitive: did you mean "
-                   "'facial_nerve'? (the ", only=["check", "run", "compare", "study"])
+    r = subprocess.run([hapnav, "check", "--json", world.write()], capture_output=True, text=True, timeout=TIMEOUT_S)
+    check(r.returncode == 0, "check: exit %d: %s" % (r.returncode, r.stderr))
+    check(r.stderr == "", "check warned: " + r.stderr)
+    labels = json.loads(r.stdout)["untouchable"]["labels"]
+    check(labels[0] == "facial_nerve", "check --json reports %s" % labels)
+    for command in ("run", "snapshot"):
+        wrong = run_outputs(hapnav, world, world.text, os.path.join(world.tmp, command + "_case"), command)
+        right = run_outputs(hapnav, world, exact, os.path.join(world.tmp, command + "_exact"), command)
+        check(sorted(wrong) == sorted(right), "%s: files %s and %s" % (command, sorted(wrong), sorted(right)))
+        for name in right:
+            check(wrong[name] == right[name], "%s: %s differs from the run spelt exactly" % (command, name))
+    print("check, run and snapshot take 'Facial_Nerve' as 'facial_nerve', the same bytes")
+
+
+def untouchable_label_ambiguous_by_case(hapnav, world):
+    # The vessel mesh relabelled 'Vessel' beside the label table's 'vessel': 'VESSEL' equals both
+    # ignoring case and neither exactly, so every command that matches names refuses it, naming both.
+    world.swap("label: vessel}", "label: Vessel}")
+    world.swap("trigeminal_nerve, vessel]", "trigeminal_nerve, VESSEL]")
+    expect_refusal(hapnav, world, world.write(), "untouchable.labels[3]",
+                   "'VESSEL' matches 2 names when letter case is ignored and none exactly: 'Vessel', 'vessel'; "
+                   "write one of them as it is", only=["check", "run", "compare", "study"])
+    # Spelt exactly, either is accepted (an exact name wins).
+    for name in ("Vessel", "vessel"):
+        text = world.text.replace("trigeminal_nerve, VESSEL]", "trigeminal_nerve, %s]" % name)
+        r = subprocess.run([hapnav, "check", world.write(text)], capture_output=True, text=True, timeout=TIMEOUT_S)
+        check(r.returncode == 0, "check with '%s': exit %d: %s" % (name, r.returncode, r.stderr))
 
 
 def label_without_voxels(hapnav, world):
@@ -316,7 +357,8 @@ def deep_urdf_chain(hapnav, world):
 CASES = {f.__name__: f for f in [corrupt_mesh, corrupt_volume, mesh_link_loop, mesh_is_a_directory, volume_is_a_fifo,
                                  label_table_is_a_fifo, scenario_is_a_fifo, label_image_is_a_fifo, duplicate_section, rate_999,
                                  stiffness_1e12, duration_1e300, unknown_tool_link,
-                                 untouchable_label_in_the_wrong_case, label_without_voxels, mesh_in_the_wrong_unit,
+                                 untouchable_label_in_the_wrong_case, untouchable_label_ambiguous_by_case, label_without_voxels,
+                                 mesh_in_the_wrong_unit,
                                  deep_urdf_chain, two_meshes_one_label, output_dir_is_a_file]}
 
 

@@ -14,6 +14,7 @@ import gzip
 import json
 import math
 import os
+import re
 import shutil
 import struct
 import subprocess
@@ -114,6 +115,26 @@ def misspelled_segment_name(hapnav, world):
     expect_refusal(hapnav, world, world.write(), "untouchable.labels[1]",
                    "no anatomy mesh or volume label is named 'Tumor core'; did you mean 'Tumour core'? (the ",
                    only=["check", "run", "compare", "study"])
+
+
+def segment_name_in_another_case(hapnav, world):
+    # "tumour CORE" and "LEFT LUNG" for the segments "Tumour core" and "Left lung": each equals one
+    # segment name ignoring letter case, so each is that segment (docs/scenarios.md "Names"); check
+    # reports them as the file spells them and run marks them as it marks the exact names.
+    segmentation_world(world, ["facial_nerve", "tumour CORE", "LEFT LUNG"])
+    r = run(hapnav, "check", world.write(), "--json")
+    check(r.returncode == 0, "check --json: exit %d: %s" % (r.returncode, r.stderr))
+    labels = json.loads(r.stdout)["untouchable"]["labels"]
+    check(labels == ["facial_nerve", "Tumour core", "Left lung"], "check reports %s" % labels)
+    outputs = []
+    for names in ("facial_nerve, tumour CORE, LEFT LUNG", "facial_nerve, Tumour core, Left lung"):
+        world.text = re.sub(r"labels: \[[^\]]*\]", "labels: [%s]" % names, world.text, count=1)
+        out = os.path.join(world.tmp, "out_%d" % len(outputs))
+        r = run(hapnav, "run", world.write(), "--out", out, "--no-plot")
+        check(r.returncode == 0, "run with [%s]: exit %d: %s" % (names, r.returncode, r.stderr))
+        outputs.append([open(os.path.join(out, n), "rb").read() for n in ("ticks.csv", "summary.json")])
+    check(outputs[0] == outputs[1], "run with the names in another case differs from the exact names")
+    print("ok: segment names in another case are the segments; check and run as for the exact names")
 
 
 def inertia_breaks_triangle_by_10_percent(hapnav, world):
@@ -352,8 +373,8 @@ def real_kuka_check_json(hapnav, world, real_dir):
 
 
 HOSTILE = [misspelled_segment_name, inertia_breaks_triangle_by_10_percent]
-ACCEPTED = [inertia_rounded_in_the_file, layered_segmentation_by_name, check_json_against_files,
-            check_json_mimic_dof]
+ACCEPTED = [inertia_rounded_in_the_file, layered_segmentation_by_name, segment_name_in_another_case,
+            check_json_against_files, check_json_mimic_dof]
 REAL = [real_brain1_check_json, real_kuka_check_json]
 CASES = {f.__name__: f for f in HOSTILE + ACCEPTED + REAL}
 
