@@ -32,7 +32,7 @@
 // depth) are counted tick by tick, as are the tracking and hold statistics.
 //
 // What is held. Streamed (RunScenario with a TickSink, behind `hapnav run` and `compare`): each
-// tick's record goes to the sink — sim/run_report.h TicksCsvWriter writes it as a ticks.csv row
+// tick's record goes to the sink — sim/ticks_csv.h TicksCsvWriter writes it as a ticks.csv row
 // into the command's staging directory — and is dropped; the run holds only the running
 // statistics above (a few kB whatever its length: the previous sample per model, the joint
 // positions at the first IK miss) and the contact events (one per contact, sim/slave_world.h), so
