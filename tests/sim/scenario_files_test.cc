@@ -78,14 +78,29 @@ TEST_F(ScenarioFilesTest, AFileThatFailsToLoadIsReportedAtItsKey) {
       << volume;
 }
 
-TEST_F(ScenarioFilesTest, NamesThatMatchNothingAreReportedAtTheirEntry) {
+TEST_F(ScenarioFilesTest, NamesMatchByTheRuleAndThoseThatMatchNothingAreReportedAtTheirEntry) {
   const std::string file = (dir_ / "s.yaml").string();
   const std::vector<std::string> labels = ScenarioLabelNames(scenario_, nullptr, nullptr);
   ASSERT_EQ(labels, (std::vector<std::string>{"facial_nerve", "vessel"}));
+  // 'Vessel' is the one name equal to 'vessel' ignoring case: it is that name (sim/name_match.h);
+  // the motion's 'vesel' matches nothing.
+  scenario_.tissue_motion.labels = {"VESSEL"};
+  const ScenarioNames names = CheckScenarioNames(scenario_, labels, 4);
+  EXPECT_EQ(names.untouchable_labels, (std::vector<std::string>{"facial_nerve", "vessel"}));
+  EXPECT_EQ(names.motion_labels, (std::vector<std::string>{"vessel"}));
+  scenario_.untouchable.labels[1] = "Vesselx";  // at the place of 'Vessel' in the file
   const std::string untouchable = ErrorOf([&] { CheckScenarioNames(scenario_, labels, 4); });
   EXPECT_EQ(untouchable, file + ":" + At("Vessel") +
-                             ": untouchable.labels[1]: no anatomy mesh or volume label is named 'Vessel'; names are "
-                             "case-sensitive: did you mean 'vessel'? (the 2 names: facial_nerve, vessel)");
+                             ": untouchable.labels[1]: no anatomy mesh or volume label is named 'Vesselx'; did you "
+                             "mean 'vessel'? (the 2 names: facial_nerve, vessel)");
+  // Two names equal ignoring case, neither exactly: refused, naming both.
+  const std::vector<std::string> two = {"facial_nerve", "vessel", "Vessel"};
+  scenario_.untouchable.labels[1] = "VESSEL";
+  const std::string ambiguous = ErrorOf([&] { CheckScenarioNames(scenario_, two, 4); });
+  EXPECT_EQ(ambiguous, file + ":" + At("Vessel") +
+                           ": untouchable.labels[1]: 'VESSEL' matches 2 names when letter case is ignored and none "
+                           "exactly: 'vessel', 'Vessel'; write one of them as it is");
+  scenario_.tissue_motion.labels = {"vessel", "vesel"};
   scenario_.untouchable.labels = {"facial_nerve"};
   const std::string objects = ErrorOf([&] { CheckScenarioNames(scenario_, labels, 3); });
   EXPECT_EQ(objects, file + ":" + At("[1, 4]") + ": untouchable.objects: object 4 does not exist (the volume has 3)");
