@@ -3,7 +3,7 @@
 set(hostile_cases
     corrupt_mesh corrupt_volume mesh_link_loop mesh_is_a_directory volume_is_a_fifo label_table_is_a_fifo
     scenario_is_a_fifo label_image_is_a_fifo duplicate_section rate_999 stiffness_1e12 duration_1e300
-    unknown_tool_link untouchable_label_in_the_wrong_case label_without_voxels mesh_in_the_wrong_unit
+    unknown_tool_link untouchable_label_in_the_wrong_case untouchable_label_ambiguous_by_case label_without_voxels mesh_in_the_wrong_unit
     deep_urdf_chain two_meshes_one_label output_dir_is_a_file)
 foreach(case ${hostile_cases})
   add_test(NAME reliability.hostile.${case}
@@ -35,7 +35,7 @@ set_tests_properties(reliability.nothing_lost.sigint_while_writing reliability.n
 # Real formats (issue 13): layered 3D Slicer segmentations, URDF inertias rounded in the file and
 # `check --json`; the real_* cases read ../shared/data/real and skip (77) without it.
 set(real_format_cases
-    misspelled_segment_name inertia_breaks_triangle_by_10_percent inertia_rounded_in_the_file
+    misspelled_segment_name segment_name_in_another_case inertia_breaks_triangle_by_10_percent inertia_rounded_in_the_file
     layered_segmentation_by_name check_json_against_files check_json_mimic_dof real_brain1_check_json real_kuka_check_json)
 foreach(case ${real_format_cases})
   add_test(NAME reliability.formats.${case}
@@ -48,7 +48,7 @@ endforeach()
 # given as label maps; each case runs under a 2 GiB address-space limit and must exit 2 with one line.
 set(limits_cases
     nrrd_claims_17_gb gzip_nrrd_claims_gigabytes float_ct_volume int16_ct_volume labels_300000
-    run_table_over_budget satellites_2e9 rings_1e5_by_1e5 camera_view_16384_squared mesh_in_mm_without_scale
+    long_run_streams_its_table satellites_2e9 rings_1e5_by_1e5 camera_view_16384_squared mesh_in_mm_without_scale
     png_30000_squared
     curve_1e12_samples setup_progress_on_a_terminal)
 # Sanitized builds cannot run under an address-space limit; the test bounds each allocation instead.
