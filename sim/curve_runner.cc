@@ -125,6 +125,12 @@ CurveResult RunCurve(const CurveConfig& config) {
   region_options.padding_m = config.haptics.layout.aura_m + config.haptics.margin_m + 1e-3;
   region_options.smoothing_passes = config.smoothing_passes;
   const haptics::Region region = haptics::MakeRegion(region_options);
+  if (region_options.voxelised && region.labelled_voxels == 0) {
+    std::ostringstream msg;
+    msg << "--voxel-size: at " << config.voxel_size_m * 1e3 << " mm no voxel centre of the " << haptics::ToString(config.region)
+        << " region is inside it, so there is nothing to feel; voxel sizes are in metres (0.00025 is 0.25 mm)";
+    throw std::invalid_argument(msg.str());
+  }
 
   const std::vector<Vec3> path = config.path_W.empty() ? DefaultPath(config.region, config.haptics.tool) : config.path_W;
   Vec3 axis = config.tool_axis_W.norm() > 0.0 ? config.tool_axis_W.normalized() : DefaultToolAxis(config.region);

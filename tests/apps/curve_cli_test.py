@@ -74,6 +74,8 @@ BAD = [
     (["--region", "torus"], "--region"),
     (["--voxel-size", "-1"], "--voxel-size"),
     (["--voxel-size", "nan"], "--voxel-size"),
+    (["--voxel-size", "0.25"], "--voxel-size"),  # millimetres typed as metres: no voxel inside the region
+    (["--voxel-size", "1e300"], "--voxel-size"),
     (["--satellites", "0", "--layout", "fibonacci"], "--satellites"),
     (["--satellites", "30"], "--satellites"),  # cube26 has exactly 26
     (["--aura", "-0.001"], "--aura"),
