@@ -1,8 +1,9 @@
 // Region labelling of a rendered-like surgical view (DESIGN §9: ≤ 3 ms for 640×480 on one core;
 // the paper's Fast Labeling Algorithm: 30 ms) and the click-seeded grower. The view is ray-cast
 // here, analytically, so the benchmark needs no GPU context: a tissue plane, a tumour and four
-// tubes (nerves, a vessel) with flat-shaded facets, Lambert + ambient shading, smooth texture
-// and additive noise. OpenCV runs on one thread (cv::setNumThreads(1)), as the target says.
+// tubes (nerves, a vessel), smooth Lambert + ambient shading (as the renderer's interpolated
+// normals), smooth texture and additive noise. The labeller converts the view to CIELAB first
+// (cv::cvtColor, counted in the figure); the grower does too, per click. OpenCV runs on one thread (cv::setNumThreads(1)), as the target says.
 // Args: image width (height = 3/4 of it). Prints the per-call time; items/s counts pixels.
 
 #include <benchmark/benchmark.h>
@@ -66,7 +67,6 @@ void Render(const Scene& s, const CameraIntrinsics& k, cv::Mat* colour, cv::Mat*
   const Vec3 light = Vec3(-0.2, -0.3, -1.0).normalized();
   std::mt19937 rng(1);
   std::normal_distribution<double> noise(0.0, 1.0);
-  constexpr int kSides = 20;  // facets of the tubes, as the anatomy's meshes
   for (int v = 0; v < k.height; ++v) {
     for (int u = 0; u < k.width; ++u) {
       const Vec3 d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
@@ -90,11 +90,7 @@ void Render(const Scene& s, const CameraIntrinsics& k, cv::Mat* colour, cv::Mat*
         const double along = (tb * d - tube.a).dot(w);
         if (tb < t && along >= 0 && along <= len) {
           t = tb;
-          const Vec3 radial = (t * d - (tube.a + along * w)) / tube.radius;
-          const Vec3 e1 = Vec3::UnitZ().cross(w).normalized(), e2 = w.cross(e1);
-          const double step = 2 * M_PI / kSides;
-          const double phi = (std::floor(std::atan2(radial.dot(e2), radial.dot(e1)) / step) + 0.5) * step;
-          n = std::cos(phi) * e1 + std::sin(phi) * e2;
+          n = (t * d - (tube.a + along * w)) / tube.radius;  // smooth, as the renderer shades
           albedo = tube.albedo;
         }
         for (const Vec3& end : {tube.a, tube.b}) {

@@ -18,23 +18,32 @@ namespace {
 // Object space → camera frame C (p_C, for shading) and → clip space (for rasterisation).
 constexpr const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 p_O;
+layout(location = 1) in vec3 n_O;
 uniform mat4 clip_from_object;
 uniform mat4 camera_from_object;
 out vec3 p_C;
+out vec3 n_C;
 out vec3 surface_O;
 void main() {
   p_C = (camera_from_object * vec4(p_O, 1.0)).xyz;
+  n_C = mat3(camera_from_object) * n_O;
   surface_O = p_O;
   gl_Position = clip_from_object * vec4(p_O, 1.0);
 }
 )";
 
-// Lambert + ambient with the flat normal from screen-space derivatives (exact for a planar
-// triangle), turned toward the camera; value noise hashed from the object-frame position.
+// Lambert + ambient + Blinn–Phong with the flat normal from screen-space derivatives (exact for a
+// planar triangle) turned toward the camera, or the interpolated vertex normal on that side;
+// value noise hashed from the object-frame position; the light's inverse-square falloff.
 constexpr const char* kFragmentShader = R"(#version 330 core
 in vec3 p_C;
+in vec3 n_C;
 in vec3 surface_O;
 uniform vec3 albedo;
+uniform bool smooth_normals;
+uniform float specular;
+uniform float shininess;
+uniform float falloff_reference_m;
 uniform float noise_amplitude;
 uniform float noise_cells_per_m;
 uniform uint object_id;
@@ -76,12 +85,27 @@ void main() {
   float len = length(n);
   n = len > 0.0 ? n / len : -normalize(p_C);
   if (dot(n, p_C) > 0.0) n = -n;
+  if (smooth_normals) {
+    float ls = length(n_C);
+    if (ls > 0.0) n = dot(n_C, n) < 0.0 ? -n_C / ls : n_C / ls;
+  }
   vec3 a = albedo;
   if (noise_amplitude > 0.0) {
     a *= 1.0 + noise_amplitude * ValueNoise(surface_O * noise_cells_per_m);
   }
-  float light = intensity * (ambient + (1.0 - ambient) * max(dot(n, to_light_C), 0.0));
-  colour = vec4(clamp(light * a, 0.0, 1.0), 1.0);
+  float scale = intensity;
+  if (falloff_reference_m > 0.0) {
+    float d = falloff_reference_m / length(p_C);
+    scale *= d * d;
+  }
+  float n_l = max(dot(n, to_light_C), 0.0);
+  vec3 c = scale * (ambient + (1.0 - ambient) * n_l) * a;
+  if (specular > 0.0 && n_l > 0.0) {
+    vec3 h = normalize(to_light_C - normalize(p_C));
+    float lobe = (shininess + 8.0) / 8.0 * pow(max(dot(n, h), 0.0), shininess);
+    c += vec3(scale * (1.0 - ambient) * specular * lobe * n_l);
+  }
+  colour = vec4(clamp(c, 0.0, 1.0), 1.0);
   id = object_id;
 }
 )";
@@ -165,6 +189,41 @@ bool InUnitRange(const Eigen::Vector3f& v) {
   return v.allFinite() && v.minCoeff() >= 0.0f && v.maxCoeff() <= 1.0f;
 }
 
+// Sensor noise: a standard normal per (seed, pixel, channel) from a counter-based hash (SplitMix64)
+// and Box–Muller, so it is the same for the same seed whatever else was rendered before.
+std::uint64_t SplitMix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+void AddSensorNoise(const LightSettings& light, cv::Mat& colour) {
+  if (light.sensor_noise_levels <= 0.0f) return;
+  const double sigma = light.sensor_noise_levels;
+  const std::uint64_t seed = SplitMix64(light.sensor_noise_seed);
+  std::uint8_t* bytes = colour.ptr<std::uint8_t>(0);  // continuous (ReadBack)
+  const std::size_t count = colour.total() * 3;
+  for (std::size_t i = 0; i < count; i += 2) {
+    const std::uint64_t h = SplitMix64(seed ^ (i * 0xD1B54A32D192ED03ull));
+    const double u1 = (static_cast<double>(h >> 11) + 0.5) * 0x1.0p-53;
+    const double u2 = static_cast<double>(SplitMix64(h) >> 11) * 0x1.0p-53;
+    const double r = sigma * std::sqrt(-2.0 * std::log(u1));
+    const double noise[2] = {r * std::cos(2.0 * M_PI * u2), r * std::sin(2.0 * M_PI * u2)};
+    for (std::size_t k = 0; k < 2 && i + k < count; ++k) {
+      const long value = std::lround(bytes[i + k] + noise[k]);
+      bytes[i + k] = static_cast<std::uint8_t>(value < 0 ? 0 : (value > 255 ? 255 : value));
+    }
+  }
+}
+
+
+}  // namespace
+
+float ShininessFromRoughness(float roughness) { return 2.0f / (roughness * roughness) - 2.0f; }
+
+namespace {
+
 void ValidateLight(const LightSettings& light) {
   const auto fail = [](const std::string& what) {
     throw std::invalid_argument("OffscreenRenderer::Render: light " + what);
@@ -179,6 +238,13 @@ void ValidateLight(const LightSettings& light) {
     fail("direction_C must be finite and non-zero");
   }
   if (!InUnitRange(light.background)) fail("background must lie in [0, 1] per channel");
+  if (!std::isfinite(light.falloff_reference_m) || light.falloff_reference_m < 0.0f) {
+    fail("falloff_reference_m must be finite and >= 0 m, got " + std::to_string(light.falloff_reference_m));
+  }
+  if (!std::isfinite(light.sensor_noise_levels) || light.sensor_noise_levels < 0.0f ||
+      light.sensor_noise_levels > 64.0f) {
+    fail("sensor_noise_levels must lie in [0, 64] levels, got " + std::to_string(light.sensor_noise_levels));
+  }
 }
 
 std::string Describe(std::size_t index, std::uint16_t id) {
@@ -206,6 +272,12 @@ void ValidateObjects(const std::vector<RenderObject>& objects) {
     if (!std::isfinite(o.texture_cell_m) || o.texture_cell_m <= 0.0f) {
       fail("texture_cell_m must be finite and positive, got " + std::to_string(o.texture_cell_m));
     }
+    if (!(o.material.specular >= 0.0f && o.material.specular <= 1.0f)) {
+      fail("material.specular must lie in [0, 1], got " + std::to_string(o.material.specular));
+    }
+    if (!(o.material.roughness >= 0.05f && o.material.roughness <= 1.0f)) {
+      fail("material.roughness must lie in [0.05, 1], got " + std::to_string(o.material.roughness));
+    }
   }
 }
 
@@ -224,7 +296,8 @@ struct OffscreenRenderer::Impl {
   GLuint framebuffer = 0, colour_buffer = 0, id_buffer = 0, depth_buffer = 0;
   GLuint program = 0;
   GLint clip_from_object = -1, camera_from_object = -1, albedo = -1, noise_amplitude = -1,
-        noise_cells_per_m = -1, object_id = -1, to_light_C = -1, intensity = -1, ambient = -1;
+        noise_cells_per_m = -1, object_id = -1, to_light_C = -1, intensity = -1, ambient = -1,
+        smooth_normals = -1, specular = -1, shininess = -1, falloff_reference_m = -1;
   std::vector<SceneObject> objects;
 
   Impl(int w, int h) : width(w), height(h) {
@@ -241,6 +314,10 @@ struct OffscreenRenderer::Impl {
       to_light_C = location("to_light_C");
       intensity = location("intensity");
       ambient = location("ambient");
+      smooth_normals = location("smooth_normals");
+      specular = location("specular");
+      shininess = location("shininess");
+      falloff_reference_m = location("falloff_reference_m");
       ThrowOnGlError("OffscreenRenderer");
     } catch (...) {
       FreeGl();
@@ -313,11 +390,23 @@ struct OffscreenRenderer::Impl {
       const double volume = haptics::SignedVolume(description.mesh);
       o.cull = volume > 0.0 ? GL_BACK : (volume < 0.0 ? GL_FRONT : GL_NONE);
     }
+    // Per vertex: position, then the area-weighted sum of its triangles' normals (the cross
+    // product's length is twice the area), normalised in the fragment shader.
+    const auto& vertices = description.mesh.vertices;
+    std::vector<Vec3> normals(vertices.size(), Vec3::Zero());
+    for (const Eigen::Vector3i& t : description.mesh.triangles) {
+      const Vec3 n = (vertices[t[1]] - vertices[t[0]]).cross(vertices[t[2]] - vertices[t[0]]);
+      for (int k = 0; k < 3; ++k) normals[static_cast<std::size_t>(t[k])] += n;
+    }
     std::vector<float> positions;
-    positions.reserve(3 * description.mesh.vertices.size());
-    for (const Vec3& v : description.mesh.vertices) {
+    positions.reserve(6 * vertices.size());
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+      const Vec3& v = vertices[i];
+      const double len = normals[i].norm();
+      const Vec3 n = len > 0.0 ? Vec3(normals[i] / len) : Vec3::Zero();
       positions.insert(positions.end(), {static_cast<float>(v.x()), static_cast<float>(v.y()),
-                                         static_cast<float>(v.z())});
+                                         static_cast<float>(v.z()), static_cast<float>(n.x()),
+                                         static_cast<float>(n.y()), static_cast<float>(n.z())});
     }
     std::vector<GLuint> indices;
     indices.reserve(3 * description.mesh.triangles.size());
@@ -331,8 +420,11 @@ struct OffscreenRenderer::Impl {
     glBindBuffer(GL_ARRAY_BUFFER, o.vbo);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(positions.size() * sizeof(float)),
                  positions.data(), GL_STATIC_DRAW);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
     glEnableVertexAttribArray(0);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                          reinterpret_cast<const void*>(3 * sizeof(float)));
+    glEnableVertexAttribArray(1);
     glGenBuffers(1, &o.ebo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, o.ebo);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(GLuint)),
@@ -359,6 +451,7 @@ struct OffscreenRenderer::Impl {
     glUniform3fv(to_light_C, 1, to_light.data());
     glUniform1f(intensity, light.intensity);
     glUniform1f(ambient, light.ambient);
+    glUniform1f(falloff_reference_m, light.falloff_reference_m);
     const Eigen::Matrix4d P = ProjectionFromCamera(camera);
     const Pose X_CW = camera.X_WC.inverse();
     for (const SceneObject& o : objects) {
@@ -373,6 +466,9 @@ struct OffscreenRenderer::Impl {
       glUniform1f(noise_amplitude, d.texture_noise);
       glUniform1f(noise_cells_per_m, 1.0f / d.texture_cell_m);
       glUniform1ui(object_id, d.object_id);
+      glUniform1i(smooth_normals, d.smooth_shading ? 1 : 0);
+      glUniform1f(specular, d.material.specular);
+      glUniform1f(shininess, ShininessFromRoughness(d.material.roughness));
       if (o.cull == GL_NONE) {
         glDisable(GL_CULL_FACE);
       } else {
@@ -476,6 +572,7 @@ void OffscreenRenderer::RenderInto(const PinholeCamera& camera, const LightSetti
   impl_->Draw(camera, light);
   impl_->ReadBack(camera, view);
   ThrowOnGlError("OffscreenRenderer::Render");
+  AddSensorNoise(light, view.colour);
 }
 
 }  // namespace hapnav::perception

@@ -8,12 +8,24 @@
 // the renderer samples each pixel at its centre, so a vertex that ProjectToPixel maps to (u, v)
 // is rasterised there (to the rasteriser's sub-pixel precision, 1/256 px on llvmpipe).
 //
-// Shading: Lambert plus ambient under one distant light fixed to the camera (as an endoscope's):
-//   colour = clamp(intensity · (ambient + (1 − ambient) · max(0, n·l)) · albedo', 0, 1)
-// with n the flat triangle normal turned toward the camera, l = LightSettings::direction_C, and
-// albedo' the object's albedo times a deterministic surface noise (RenderObject::texture_noise).
+// Shading: Lambert plus ambient plus a white Blinn–Phong highlight under one light fixed to the
+// camera (as a microscope's or an endoscope's), in the camera frame C:
+//   colour = clamp(s · [(ambient + (1 − ambient)·max(0, n·l)) · albedo'
+//                       + (1 − ambient) · k_s · (m + 8)/8 · max(0, n·h)^m · max(0, n·l)], 0, 1)
+//   s = intensity · (falloff_reference_m / |p_C|)²   (falloff on; else s = intensity)
+// with l = LightSettings::direction_C (unit), h the unit half vector between l and the direction
+// to the camera −p_C/|p_C|, k_s = Material::specular, m = ShininessFromRoughness(roughness) (the
+// (m + 8)/8 factor keeps the highlight's energy about constant as it narrows), albedo' the
+// object's albedo times a deterministic surface noise (RenderObject::texture_noise), and n the
+// surface normal: the interpolated, area-weighted vertex normal (RenderObject::smooth_shading,
+// the default: no creases between the facets of a tube), or the flat triangle normal, either
+// turned toward the camera. The inverse-square falloff stands for the microscope's lamp at the
+// lens: a surface at falloff_reference_m receives `intensity`, one 10 % farther 17 % less.
 // Written linearly to 8 bits: no gamma encoding, so scaling `intensity` scales the unclamped pixel
-// values by the same factor.
+// values by the same factor. Then sensor noise (LightSettings::sensor_noise_levels): a Gaussian
+// of that σ in 8-bit levels added to every channel of every pixel, rounded and clipped to
+// [0, 255], drawn from a hash of (sensor_noise_seed, pixel, channel) — the same seed gives the
+// same noise, frame after frame.
 //
 // Faces: a closed, consistently oriented mesh (haptics::AnalyzeTopology(mesh).watertight()) is
 // drawn one-sided — only the faces whose outside (by the sign of its SignedVolume) looks at the
@@ -25,9 +37,9 @@
 // of float rounding in d (2⁻²⁴ for d ∈ [½, 1)) moves z by δz ≈ 2⁻²⁴ · (f − n) · z² / (f · n): about
 // 0.12 µm at z = 0.1 m with near 5 mm, far 1 m. Keep near as large as the scene allows.
 //
-// Determinism: the same objects, camera and light give the same bytes on the same machine (the
-// noise is a hash of the object-frame surface position; nothing depends on time or a random
-// generator).
+// Determinism: the same objects, camera and light (noise seed included) give the same bytes on the
+// same machine (the texture noise is a hash of the object-frame surface position, the sensor noise
+// one of the seed and the pixel; nothing depends on time or a random generator's state).
 
 #include <cstdint>
 #include <memory>
@@ -41,6 +53,19 @@
 #include "perception/rendered_view.h"
 
 namespace hapnav::perception {
+
+/// Specular part of a surface's reflectance (its diffuse part is RenderObject::albedo).
+struct Material {
+  /// k_s ∈ [0, 1]: peak share of white light the highlight reflects, before the lobe's
+  /// normalisation; 0 = matte (no highlight). Wet tissue under a microscope: 0.1–0.3.
+  float specular = 0.0f;
+  /// ∈ [0.05, 1]: the lobe's width; shininess m = 2/roughness² − 2 (Beckmann's slope σ to Phong's
+  /// exponent): 0.3 → m = 20 (a highlight ≈ 25° wide in n·h), 1 → m = 0 (no lobe at all).
+  float roughness = 0.5f;
+};
+
+/// Blinn–Phong exponent m = 2/r² − 2 of a roughness r ∈ [0.05, 1].
+float ShininessFromRoughness(float roughness);
 
 /// One mesh of the scene.
 struct RenderObject {
@@ -58,6 +83,10 @@ struct RenderObject {
   float texture_noise = 0.0f;
   /// Lattice spacing of that noise in the object frame (metres, > 0): its feature size.
   float texture_cell_m = 1e-3f;
+  /// Specular highlight; the default is matte.
+  Material material;
+  /// true: shade with interpolated vertex normals (smooth); false: flat per triangle.
+  bool smooth_shading = true;
 };
 
 /// Light and background of a frame.
@@ -73,6 +102,13 @@ struct LightSettings {
   Vec3 direction_C = Vec3(-0.2, -0.3, -1.0);
   /// Colour of pixels where no surface is drawn, linear RGB in [0, 1] (not scaled by intensity).
   Eigen::Vector3f background = Eigen::Vector3f(0.05f, 0.05f, 0.08f);
+  /// m, finite, ≥ 0: distance from the lens at which the light gives `intensity`, falling off as
+  /// its inverse square (the lamp at the lens); 0 = no falloff (a distant light).
+  float falloff_reference_m = 0.0f;
+  /// σ of the sensor noise, 8-bit levels, ∈ [0, 64]; 0 = none. Added after shading (see above).
+  float sensor_noise_levels = 0.0f;
+  /// Seed of the sensor noise: the same seed, the same noise.
+  std::uint64_t sensor_noise_seed = 1;
 };
 
 /// Renders a scene of meshes for a pinhole camera of a fixed image size.
@@ -103,8 +139,9 @@ class OffscreenRenderer {
   /// closed (O(T log T) per mesh of T triangles; see "Faces" above). Throws
   /// std::invalid_argument naming the object (by index and id) when a mesh is invalid (see
   /// haptics::ValidateMesh) or has more than 2³¹ − 1 indices, an id is 0 or repeated, the pose is
-  /// not finite, albedo is outside [0, 1], texture_noise outside [0, 1] or texture_cell_m not
-  /// positive; the scene is then unchanged.
+  /// not finite, albedo is outside [0, 1], texture_noise outside [0, 1], texture_cell_m not
+  /// positive, material.specular outside [0, 1] or material.roughness outside [0.05, 1]; the
+  /// scene is then unchanged.
   void SetObjects(std::vector<RenderObject> objects);
 
   /// Moves one object (a tool, pulsating tissue) without re-uploading its mesh. Throws
@@ -115,8 +152,9 @@ class OffscreenRenderer {
   /// Surfaces nearer than camera.near_m or beyond camera.far_m are clipped. Throws
   /// std::invalid_argument when the camera is invalid (ValidateCamera) or its image size differs
   /// from the renderer's, naming both sizes, or when `light` has a negative or non-finite
-  /// intensity, ambient outside [0, 1], a zero or non-finite direction or a background outside
-  /// [0, 1]; std::runtime_error on an OpenGL error.
+  /// intensity, ambient outside [0, 1], a zero or non-finite direction, a background outside
+  /// [0, 1], a negative or non-finite falloff_reference_m or sensor_noise_levels outside [0, 64];
+  /// std::runtime_error on an OpenGL error.
   RenderedView Render(const PinholeCamera& camera, const LightSettings& light);
 
   /// As Render, but writes into `view`, reusing its matrices' memory when they already have the

@@ -26,6 +26,11 @@ void ValidateRegionGrowerSettings(const RegionGrowerSettings& settings) {
                                   std::to_string(a));
     }
   }
+  const double n = settings.seed_noise_levels;
+  if (!(std::isfinite(n) && n >= 0.0 && n <= 255.0)) {
+    throw std::invalid_argument("RegionGrowerSettings.seed_noise_levels must lie in [0, 255] levels, got " +
+                                std::to_string(n));
+  }
 }
 
 RegionGrower::RegionGrower(const RegionGrowerSettings& settings)
@@ -62,7 +67,7 @@ GrownRegion RegionGrower::Grow(const cv::Mat& colour, const cv::Mat& depth_m, in
   const double ns2 = sr * sr + sg * sg + sb * sb;
   const bool seed_bound = settings_.max_seed_hue_angle_rad.has_value();
   const double seed_sin2 = seed_bound ? std::pow(std::sin(*settings_.max_seed_hue_angle_rad), 2) : 0.0;
-  const double half_noise2 = 0.5 * settings_.edges.colour_noise_levels * settings_.edges.colour_noise_levels;
+  const double half_noise2 = 0.5 * settings_.seed_noise_levels * settings_.seed_noise_levels;
   auto near_seed_hue = [&](const std::uint8_t* c) {
     if (!seed_bound) return true;
     const double r = c[0], g = c[1], b = c[2];
@@ -71,6 +76,7 @@ GrownRegion RegionGrower::Grow(const cv::Mat& colour, const cv::Mat& depth_m, in
     return cx * cx + cy * cy + cz * cz <= seed_sin2 * (nc2 * ns2) + half_noise2 * (nc2 + ns2);
   };
 
+  ToLab8(colour, lab_);
   std::uint8_t* mask = result.mask.ptr<std::uint8_t>(0);  // freshly allocated: continuous
   queue_.clear();
   queue_.push_back(v * width + u);
@@ -83,6 +89,7 @@ GrownRegion RegionGrower::Grow(const cv::Mat& colour, const cv::Mat& depth_m, in
     const int y = p / width;
     const int x = p - y * width;
     const std::uint8_t* c_p = colour.ptr<std::uint8_t>(y) + 3 * x;
+    const std::uint8_t* lab_p = lab_.ptr<std::uint8_t>(y) + 3 * x;
     const float z_p = depth_m.ptr<float>(y)[x];
     sum_r += c_p[0];
     sum_g += c_p[1];
@@ -97,7 +104,8 @@ GrownRegion RegionGrower::Grow(const cv::Mat& colour, const cv::Mat& depth_m, in
     auto visit = [&](int q, int qx, int qy) {
       if (mask[q] != 0) return;
       const std::uint8_t* c_q = colour.ptr<std::uint8_t>(qy) + 3 * qx;
-      if (edge_.Separated(c_p, c_q, z_p, depth_m.ptr<float>(qy)[qx]) || !near_seed_hue(c_q)) return;
+      const std::uint8_t* lab_q = lab_.ptr<std::uint8_t>(qy) + 3 * qx;
+      if (edge_.Separated(lab_p, lab_q, z_p, depth_m.ptr<float>(qy)[qx]) || !near_seed_hue(c_q)) return;
       mask[q] = 255;
       queue_.push_back(q);
     };

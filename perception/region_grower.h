@@ -4,14 +4,16 @@
 // depth only.
 //
 // Rule. A 4-neighbour q of a region pixel p joins when
-//  - the edge p–q is not separating under the labeler's edge rule (region_labeler.h: hue angle,
-//    brightness ratio, depth step; neighbour to neighbour, so shading gradients and flat-shaded
-//    facets never stop the growth), and
-//  - if max_seed_hue_angle_rad is set, q's colour lies within that angle of the seed's colour
-//    (widened for dark pixels by colour_noise_levels as in the hue rule). Shading does not turn
-//    a colour vector, so this to-seed bound costs nothing on one tissue, and it stops a chain of
-//    small neighbour steps (texture, slow hue gradients) from carrying the region into another
-//    tissue. Depth has no to-seed bound: a nerve recedes over centimetres.
+//  - the edge p–q is not separating under the labeler's edge rule (region_labeler.h: CIELAB
+//    ΔE*ab ≤ T and no depth step; neighbour to neighbour, so smooth shading gradients never stop
+//    the growth), and
+//  - if max_seed_hue_angle_rad is set, q's RGB colour vector lies within that angle of the seed's
+//    (widened for dark pixels by seed_noise_levels n: |c × s|² ≤ sin²θ_s·|c|²|s|² +
+//    n²/2·(|c|² + |s|²)). Shading scales a colour vector without turning it, so this to-seed bound
+//    costs nothing on one tissue, and it stops a chain of small neighbour steps (texture, slow hue
+//    gradients) from carrying the region into another tissue of another hue. It is a bound, not
+//    the distance: lightness and saturation differences are the neighbour rule's. Depth has no
+//    to-seed bound: a nerve recedes over centimetres.
 // The region is the flood fill of these edges, 4-connected, breadth first from the seed; unlike
 // RegionLabeler it has no boundary assignment, so a pixel that every edge separates from the
 // region (say a silhouette rim whose depth steps exceed the tolerance) stays outside. Linear in
@@ -42,6 +44,8 @@ struct RegionGrowerSettings {
   /// the noise) and below 11 of the 15 tissue pairs of the synthetic anatomy (17–38° apart), whose
   /// leaks it stops; the other four pairs (6.6–13.7°) rely on the neighbour rule and depth.
   std::optional<double> max_seed_hue_angle_rad = 0.25;
+  /// n of the to-seed bound, levels, ∈ [0, 255]: 8-bit rounding and noise of dark pixels.
+  double seed_noise_levels = 3.0;
 };
 
 /// Throws std::invalid_argument naming the field ("RegionGrowerSettings.edges.depth_rel", …).
@@ -67,7 +71,8 @@ class RegionGrower {
   /// Throws std::invalid_argument for invalid settings.
   explicit RegionGrower(const RegionGrowerSettings& settings = {});
 
-  /// Grows the region around column u, row v of a view (`colour` CV_8UC3 RGB, `depth_m` CV_32FC1
+  /// Grows the region around column u, row v of a view (`colour` CV_8UC3 RGB read as sRGB and
+  /// converted to CIELAB whole, ~1 ms for 640×480; `depth_m` CV_32FC1
   /// metres, same non-empty size). Throws std::out_of_range when (u, v) lies outside the image and
   /// std::invalid_argument on wrong image types or sizes.
   GrownRegion Grow(const cv::Mat& colour, const cv::Mat& depth_m, int u, int v);
@@ -78,6 +83,7 @@ class RegionGrower {
   RegionGrowerSettings settings_;
   EdgeTest edge_;
   std::vector<int> queue_;
+  cv::Mat lab_;
 };
 
 }  // namespace hapnav::perception

@@ -32,13 +32,13 @@ void CheckImages(const cv::Mat& colour, const cv::Mat& depth_m, const char* who)
   }
 }
 
-// The per-row kernels below run in single precision, vectorised; on x86-64 GCC also builds an
-// AVX2 clone of each and picks it at load time where the CPU has it (the build targets plain
-// x86-64). Each edge gets sep = 1 where it surely separates and doubt = 1 where single precision
-// is too close to call; EdgeTest (double precision) decides the doubtful ones, so both clones
-// give the same bits. kSlack covers the float rounding of a handful of operations (2^-24 each)
-// and of a fused multiply-add, with a wide margin. No clones in sanitizer builds: their ifunc
-// resolvers run during relocation, before the sanitizer runtime is set up.
+// The per-row kernels below run vectorised; on x86-64 GCC also builds an AVX2 clone of each and
+// picks it at load time where the CPU has it (the build targets plain x86-64). The colour rule is
+// exact in int32 (perception/lab_colour.h), so both clones give the same answer. Depth is
+// compared in single precision: each edge gets sep = 1 where it surely separates and doubt = 1
+// where single precision is too close to call, and EdgeTest (double precision) decides the
+// doubtful ones. No clones in sanitizer builds: their ifunc resolvers run during relocation,
+// before the sanitizer runtime is set up.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
 #define HAPNAV_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
@@ -48,62 +48,46 @@ void CheckImages(const cv::Mat& colour, const cv::Mat& depth_m, const char* who)
 constexpr float kSlack = 1e-5f;
 
 struct KernelParams {
-  float sin2, half_noise2, ratio2, noise2, depth_abs_m, depth_rel;
+  std::int32_t scaled_threshold;
+  float depth_abs_m, depth_rel;
 };
 
-// One row of the colour image as floats: R, G, B, |c|².
-struct FloatRow {
-  float* r;
-  float* g;
-  float* b;
-  float* norm2;
+// One row of the Lab image as planes L8, a8, b8.
+struct LabRow {
+  const std::uint8_t* l;
+  const std::uint8_t* a;
+  const std::uint8_t* b;
 };
 
+// Edges (p_i, q_i), i < n: colour from the Lab rows, depth z0[i], z1[i].
 HAPNAV_VECTOR_CLONES
-void LoadRow(const std::uint8_t* __restrict r8, const std::uint8_t* __restrict g8, const std::uint8_t* __restrict b8,
-             int n, float* __restrict r, float* __restrict g, float* __restrict b, float* __restrict norm2) {
-  for (int i = 0; i < n; ++i) {
-    r[i] = r8[i];
-    g[i] = g8[i];
-    b[i] = b8[i];
-    norm2[i] = r[i] * r[i] + g[i] * g[i] + b[i] * b[i];  // integer-valued, exact
-  }
-}
-
-// Edges (p_i, q_i), i < n: colour from the float rows, depth z0[i], z1[i].
-HAPNAV_VECTOR_CLONES
-void EdgeKernel(const float* __restrict pr, const float* __restrict pg, const float* __restrict pb,
-                const float* __restrict pn2, const float* __restrict qr, const float* __restrict qg,
-                const float* __restrict qb, const float* __restrict qn2, const float* __restrict z0,
+void EdgeKernel(const std::uint8_t* __restrict pl, const std::uint8_t* __restrict pa,
+                const std::uint8_t* __restrict pb, const std::uint8_t* __restrict ql,
+                const std::uint8_t* __restrict qa, const std::uint8_t* __restrict qb, const float* __restrict z0,
                 const float* __restrict z1, int n, KernelParams k, std::uint8_t* __restrict sep,
                 std::uint8_t* __restrict doubt) {
   constexpr float kMax = std::numeric_limits<float>::max();
   constexpr float kUp = 1.0f + kSlack;
   for (int i = 0; i < n; ++i) {
-    // Hue: products of integers ≤ 255 and their differences are exact in float.
-    const float cx = pg[i] * qb[i] - pb[i] * qg[i];
-    const float cy = pb[i] * qr[i] - pr[i] * qb[i];
-    const float cz = pr[i] * qg[i] - pg[i] * qr[i];
-    const float lhs = cx * cx + cy * cy + cz * cz;
-    const float rhs = k.sin2 * (pn2[i] * qn2[i]) + k.half_noise2 * (pn2[i] + qn2[i]);
-    // Brightness (squared norms are integers ≤ 195075: exact).
-    const float hi = std::max(pn2[i], qn2[i]);
-    const float brhs = k.ratio2 * (std::min(pn2[i], qn2[i]) + k.noise2);
-    // Depth.
+    // 2601·ΔE², exact (lab_colour.h).
+    const std::int32_t dl = static_cast<std::int32_t>(pl[i]) - ql[i];
+    const std::int32_t da = static_cast<std::int32_t>(pa[i]) - qa[i];
+    const std::int32_t db = static_cast<std::int32_t>(pb[i]) - qb[i];
+    const std::int32_t scaled = 400 * dl * dl + 2601 * (da * da + db * db);
+    const bool colour = scaled > k.scaled_threshold;
     const float a = z0[i];
     const float b = z1[i];
     const bool valid = (a > 0.0f) & (a <= kMax) & (b > 0.0f) & (b <= kMax);
     const float dz = std::fabs(a - b);
     const float tol = k.depth_abs_m + k.depth_rel * std::min(a, b);
-
-    const bool sure = (lhs > rhs * kUp + 1.0f) | (hi > brhs * kUp + 1.0f) | !valid | (dz > tol * kUp);
-    const bool maybe = (lhs * kUp + 1.0f > rhs) | (hi * kUp + 1.0f > brhs) | (dz * kUp > tol);
+    const bool sure = colour | !valid | (dz > tol * kUp);
+    const bool maybe = dz * kUp > tol;
     sep[i] = static_cast<std::uint8_t>(sure);
     doubt[i] = static_cast<std::uint8_t>(maybe & !sure);
   }
 }
 
-// Decides the doubtful edges exactly. Edge i joins the colour bytes p + 3i, q + 3i and z0[i], z1[i].
+// Decides the doubtful edges exactly. Edge i joins the Lab bytes p + 3i, q + 3i and z0[i], z1[i].
 void ResolveDoubts(const std::uint8_t* doubt, int n, const EdgeTest& edge, const std::uint8_t* p,
                    const std::uint8_t* q, const float* z0, const float* z1, std::uint8_t* sep) {
   for (int i = 0; i < n; i += 8) {
@@ -135,12 +119,8 @@ void MaskRow(const float* __restrict z, const std::uint8_t* __restrict h, const 
 }  // namespace
 
 void ValidateEdgeTolerances(const EdgeTolerances& t, const std::string& prefix) {
-  Require(std::isfinite(t.hue_angle_rad) && t.hue_angle_rad >= 0.0 && t.hue_angle_rad <= M_PI / 2,
-          prefix + "hue_angle_rad", "lie in [0, pi/2] rad", t.hue_angle_rad);
-  Require(std::isfinite(t.colour_noise_levels) && t.colour_noise_levels >= 0.0 && t.colour_noise_levels <= 255.0,
-          prefix + "colour_noise_levels", "lie in [0, 255] levels", t.colour_noise_levels);
-  Require(std::isfinite(t.brightness_ratio) && t.brightness_ratio >= 1.0, prefix + "brightness_ratio",
-          "be finite and >= 1", t.brightness_ratio);
+  Require(std::isfinite(t.delta_e) && t.delta_e >= 0.0 && t.delta_e <= 400.0, prefix + "delta_e",
+          "lie in [0, 400] (CIE76 Delta E)", t.delta_e);
   Require(std::isfinite(t.depth_abs_m) && t.depth_abs_m >= 0.0, prefix + "depth_abs_m", "be finite and >= 0 m",
           t.depth_abs_m);
   Require(std::isfinite(t.depth_rel) && t.depth_rel >= 0.0, prefix + "depth_rel", "be finite and >= 0",
@@ -148,12 +128,9 @@ void ValidateEdgeTolerances(const EdgeTolerances& t, const std::string& prefix) 
 }
 
 EdgeTest::EdgeTest(const EdgeTolerances& t)
-    : sin2_((ValidateEdgeTolerances(t, "EdgeTolerances."), std::sin(t.hue_angle_rad) * std::sin(t.hue_angle_rad))),
-      noise_(t.colour_noise_levels),
-      noise2_(t.colour_noise_levels * t.colour_noise_levels),
-      half_noise2_(0.5 * t.colour_noise_levels * t.colour_noise_levels),
-      ratio_(t.brightness_ratio),
-      ratio2_(t.brightness_ratio * t.brightness_ratio),
+    : delta_e_((ValidateEdgeTolerances(t, "EdgeTolerances."), t.delta_e)),
+      // 2601·T² ≤ 2601·400² < 2³¹; ScaledDeltaE2 < 2601·ΔE_max² as well, so T = 400 never separates.
+      scaled_threshold_(static_cast<std::int32_t>(std::floor(2601.0 * t.delta_e * t.delta_e))),
       depth_abs_m_(t.depth_abs_m),
       depth_rel_(t.depth_rel) {}
 
@@ -175,64 +152,43 @@ RegionMap RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m) {
   return map;
 }
 
-void RegionLabeler::MarkBoundaries(const cv::Mat& colour, const cv::Mat& depth_m) {
-  const int width = colour.cols;
-  const int height = colour.rows;
-  cv::split(colour, planes_);
+void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
+  const int width = lab.cols;
+  const int height = lab.rows;
+  cv::split(lab, planes_);
   interior_.create(height, width, CV_8UC1);
   const auto n = static_cast<std::size_t>(width);
-  floats_.resize(8 * n);
-  FloatRow rows[2];
-  for (int i = 0; i < 2; ++i) {
-    float* base = floats_.data() + 4 * n * static_cast<std::size_t>(i);
-    rows[i] = FloatRow{base, base + n, base + 2 * n, base + 3 * n};
-  }
   sep_h_.assign(n + 1, 0);  // padded: sep_h_[x + 1] is the edge (x, x+1)
   sep_up_.assign(n, 0);
   sep_down_.assign(n, 0);
   doubt_.resize(n);
-  const double noise = edge_.noise_levels();
-  const double ratio = edge_.brightness_ratio();
-  const KernelParams k{static_cast<float>(edge_.sin2()),
-                       static_cast<float>(0.5 * noise * noise),
-                       static_cast<float>(ratio * ratio),
-                       static_cast<float>(noise * noise),
-                       static_cast<float>(edge_.depth_abs_m()),
+  const KernelParams k{edge_.scaled_threshold(), static_cast<float>(edge_.depth_abs_m()),
                        static_cast<float>(edge_.depth_rel())};
-  auto load = [&](int y, FloatRow& row) {
-    LoadRow(planes_[0].ptr<std::uint8_t>(y), planes_[1].ptr<std::uint8_t>(y), planes_[2].ptr<std::uint8_t>(y), width,
-            row.r, row.g, row.b, row.norm2);
+  auto row = [&](int y) {
+    return LabRow{planes_[0].ptr<std::uint8_t>(y), planes_[1].ptr<std::uint8_t>(y), planes_[2].ptr<std::uint8_t>(y)};
   };
 
-  FloatRow* cur = &rows[0];
-  FloatRow* below = &rows[1];
-  load(0, *cur);
   for (int y = 0; y < height; ++y) {
     const float* z = depth_m.ptr<float>(y);
-    const std::uint8_t* rgb = colour.ptr<std::uint8_t>(y);
+    const std::uint8_t* px = lab.ptr<std::uint8_t>(y);
+    const LabRow c = row(y);
     // Horizontal edges (x, x+1) of row y.
     if (width > 1) {
-      const FloatRow& c = *cur;
       std::uint8_t* h = sep_h_.data() + 1;
-      EdgeKernel(c.r, c.g, c.b, c.norm2, c.r + 1, c.g + 1, c.b + 1, c.norm2 + 1, z, z + 1, width - 1, k, h,
-                 doubt_.data());
-      ResolveDoubts(doubt_.data(), width - 1, edge_, rgb, rgb + 3, z, z + 1, h);
+      EdgeKernel(c.l, c.a, c.b, c.l + 1, c.a + 1, c.b + 1, z, z + 1, width - 1, k, h, doubt_.data());
+      ResolveDoubts(doubt_.data(), width - 1, edge_, px, px + 3, z, z + 1, h);
     }
     // Vertical edges (y, y+1); sep_up_ holds those of (y−1, y).
     if (y + 1 < height) {
-      load(y + 1, *below);
-      const FloatRow& c = *cur;
-      const FloatRow& d = *below;
+      const LabRow d = row(y + 1);
       const float* z1 = depth_m.ptr<float>(y + 1);
-      EdgeKernel(c.r, c.g, c.b, c.norm2, d.r, d.g, d.b, d.norm2, z, z1, width, k, sep_down_.data(),
-                 doubt_.data());
-      ResolveDoubts(doubt_.data(), width, edge_, rgb, colour.ptr<std::uint8_t>(y + 1), z, z1, sep_down_.data());
+      EdgeKernel(c.l, c.a, c.b, d.l, d.a, d.b, z, z1, width, k, sep_down_.data(), doubt_.data());
+      ResolveDoubts(doubt_.data(), width, edge_, px, lab.ptr<std::uint8_t>(y + 1), z, z1, sep_down_.data());
     } else {
       std::fill(sep_down_.begin(), sep_down_.end(), std::uint8_t{0});
     }
     MaskRow(z, sep_h_.data(), sep_up_.data(), sep_down_.data(), width, interior_.ptr<std::uint8_t>(y));
     std::swap(sep_up_, sep_down_);
-    std::swap(cur, below);
   }
 }
 
@@ -240,12 +196,12 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& colour, const cv::Mat& depth_m
 // kStage 0: through non-separating edges; 1: through edges depth does not separate; 2: any edge.
 // Returns the number of pixels labelled.
 template <int kStage>
-int RegionLabeler::Propagate(const cv::Mat& colour, const cv::Mat& depth_m, cv::Mat& labels) {
+int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, cv::Mat& labels) {
   const int width = labels.cols;
   const int height = labels.rows;
   int* lab = labels.ptr<int>(0);
   std::uint8_t* queued = queued_.ptr<std::uint8_t>(0);
-  auto rgb_at = [&](int p, int x) { return colour.ptr<std::uint8_t>(p / width) + 3 * x; };
+  auto lab_at = [&](int p, int x) { return lab_image.ptr<std::uint8_t>(p / width) + 3 * x; };
   auto z_at = [&](int p, int x) { return depth_m.ptr<float>(p / width)[x]; };
 
   // Seeds: pending pixels with a labelled 4-neighbour; pending keeps the still unlabelled ones.
@@ -272,24 +228,26 @@ int RegionLabeler::Propagate(const cv::Mat& colour, const cv::Mat& depth_m, cv::
       queued[p] = 0;
       const int y = p / width;
       const int x = p - y * width;
-      const std::uint8_t* c_p = rgb_at(p, x);
+      const std::uint8_t* c_p = lab_at(p, x);
       const float z_p = z_at(p, x);
       int best_label = 0;
       double best_cost = std::numeric_limits<double>::infinity();
       auto consider = [&](int q, int qx) {
         const int l = lab[q];
         if (l == 0) return;
-        const std::uint8_t* c_q = rgb_at(q, qx);
+        const std::uint8_t* c_q = lab_at(q, qx);
         const float z_q = z_at(q, qx);
         if constexpr (kStage == 0) {
           if (edge_.Separated(c_p, c_q, z_p, z_q)) return;
         } else if constexpr (kStage == 1) {
           if (edge_.DepthSeparated(z_p, z_q)) return;
         }
-        double cost = EdgeTest::ColourDistance(c_p, c_q);
+        // Nearest in ΔE (2601·ΔE², at most 3.4e8); in stage 2 nearest in depth, in units of the
+        // depth tolerance, with ΔE breaking ties (its share below 0.35).
+        double cost = static_cast<double>(ScaledDeltaE2(c_p, c_q));
         if constexpr (kStage == 2) {
-          // Nearest in depth, in units of the depth tolerance; colour breaks ties.
-          cost += std::fabs(static_cast<double>(z_p) - z_q) / std::max(edge_.DepthTolerance(std::min(z_p, z_q)), 1e-12);
+          cost = cost * 1e-9 +
+                 std::fabs(static_cast<double>(z_p) - z_q) / std::max(edge_.DepthTolerance(std::min(z_p, z_q)), 1e-12);
         }
         if (cost < best_cost) {
           best_cost = cost;
@@ -461,8 +419,9 @@ void RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m, RegionM
   const int width = colour.cols;
   const int height = colour.rows;
 
-  // Step 1.
-  MarkBoundaries(colour, depth_m);
+  // Step 1, on the view's CIELAB.
+  ToLab8(colour, lab_);
+  MarkBoundaries(lab_, depth_m);
 
   // Step 2. A labels buffer shared with another cv::Mat is not written into. Plain
   // connectedComponents: its WithStats variant spends several times the labelling itself on
@@ -504,9 +463,9 @@ void RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m, RegionM
   queued_.create(height, width, CV_8UC1);
   queued_.setTo(0);
   if (label_count > 1) {
-    report_.joined_compatible = Propagate<0>(colour, depth_m, labels);
-    report_.joined_depth_compatible = Propagate<1>(colour, depth_m, labels);
-    report_.joined_nearest = Propagate<2>(colour, depth_m, labels);
+    report_.joined_compatible = Propagate<0>(lab_, depth_m, labels);
+    report_.joined_depth_compatible = Propagate<1>(lab_, depth_m, labels);
+    report_.joined_nearest = Propagate<2>(lab_, depth_m, labels);
   }
   report_.left_unlabelled = report_.boundary_pixels - report_.joined_compatible -
                             report_.joined_depth_compatible - report_.joined_nearest;

@@ -2,36 +2,40 @@
 // Region labelling of one view from colour and depth only (paper §3-2, "Fast Labeling Algorithm";
 // DESIGN §8, §9: ≤ 3 ms for 640×480 on one core). Never reads an object-id image.
 //
-// The edge rule. Two 4-neighbouring pixels p, q (colours as RGB vectors in 8-bit levels, depths
-// z in metres) lie in different regions ("the edge p–q is separating") when either has no surface
-// (depth 0, NaN or inf), or
-//   hue:        |p × q|²  >  sin²θ · |p|²|q|²  +  n² · (|p|² + |q|²) / 2
-//   brightness: max(|p|, |q|)²  >  ratio² · (min(|p|, |q|)² + n²)
-//   depth:      |z_p − z_q|  >  depth_abs_m + depth_rel · min(z_p, z_q)
-// with θ = hue_angle_rad, n = colour_noise_levels, ratio = brightness_ratio. The hue rule says
-// that the angle between the two colour vectors exceeds θ, widened for dark pixels by n levels of
-// noise (divide both sides by |p|²|q|²: sin²α > sin²θ + n²/2 · (1/|p|² + 1/|q|²)); the brightness
-// rule, that the brighter is more than `ratio` times the dimmer, whose brightness gets n levels of
-// noise added in quadrature. Both need no square root.
+// The edge rule. Two 4-neighbouring pixels p, q (colours in CIELAB, perception/lab_colour.h;
+// depths z in metres) lie in different regions ("the edge p–q is separating") when either has no
+// surface (depth 0, NaN or inf), or
+//   colour:  ΔE*ab(p, q)  >  T                       (CIE76, the Euclidean distance in L*a*b*)
+//   depth:   |z_p − z_q|  >  depth_abs_m + depth_rel · min(z_p, z_q)
+// with T = delta_e. The colour rule sees every difference a person sees — lightness, saturation
+// (chroma) and hue alike — in one unit: ΔE ≈ 2.3 is a just-noticeable difference between two
+// patches side by side, ΔE ≈ 5 one noticed at a glance.
 //
-// Why an angle and not a colour distance: the renderer (offscreen_renderer.h) shades Lambert +
-// ambient under white light, flat per triangle. Shading therefore multiplies a pixel's colour
-// vector by a scalar: it moves the colour along its own ray, never across. A 20-sided tube shows a
-// brightness step of up to 40 % at each facet edge near its silhouette, and a ±10 % light change
-// scales everything; an RGB-distance tolerance loose enough for that would merge tissues, but the
-// angle between neighbours does not change at all. The anatomy's tissue colours differ by ≥ 6.6°
-// (facial vs vestibulocochlear nerve; most pairs ≥ 10°), θ = 4° sits below, while smooth texture
-// noise of amplitude 0.1 on 8-pixel cells turns the colour by ≲ 2° per pixel. Neighbours are
-// compared with each other, never with a region's mean, so slow gradients never accumulate into a
-// cut. Chroma normalised by r + g + b would serve the hue rule equally; the angle form needs no
-// division. A specular highlight (not rendered here) would add white and form its own region.
+// Why CIE76 and not CIEDE2000: the rule compares *neighbours*, and the question at an edge is
+// "is this step bigger than T", with T a few JNDs. CIEDE2000's corrections (weights that shrink
+// lightness, chroma and hue differences of light, saturated colours; the rotation term of the
+// blues) matter most near one JND; CIE76 is three integer differences and a sum of squares
+// (exact in int32 and vectorised: the labelling budget is 3 ms for 640×480, and CIEDE2000 costs
+// trigonometry per pixel pair). CIE76 over-weights chroma differences of saturated colours, which
+// errs on the side of separating them.
 //
-// The brightness rule only catches gross jumps (a hole, the edge of a deep shadow): its ratio 4 is
-// the most that Lambert shading with the renderer's ambient share of 0.25 can produce at all,
-// (0.25 + 0.75) / 0.25, so facet edges do not trip it, texture aside. (Between the facets of a
-// 20-sided tube under the default headlight, 20° off axis, the ratio reaches 1.9 within 72° of the
-// view direction and 2.8 at the silhouette; a ratio of 1.6 cut such tubes into strips.) A step in
-// lightness alone below the ratio does not separate; depth usually does.
+// Why T = 6. Above: 8-bit quantisation (one level is ΔE 0.4–0.5), sensor noise of σ = 2 levels
+// per channel (the neighbour difference has σ ≈ 2·√2 levels per channel, a ΔE of about 2 on
+// average and above 6 in well under 1 % of pairs: such pairs only make boundary pixels, which
+// step 3 assigns), the renderer's texture noise (≲ 1 ΔE per pixel) and JPEG at quality ≥ 75 on
+// a flat area (ringing of 1–3 levels). Smooth shading and specular highlights change colour by a
+// few ΔE per pixel at most, except at grazing angles near a silhouette, where the depth rule
+// already makes boundary pixels; neighbours are compared with each other, never with a region's
+// mean, so slow gradients never accumulate into a cut. Below: the smallest difference the tests
+// must see — a step blurred over two pixels (JPEG, antialiasing) must still exceed T in one pixel
+// pair, so a sharp step of ΔE ≥ 2T = 12 always separates, and the realistic palette's closest
+// neighbouring tissues (docs/perception.md) differ by ≥ 15 at the dimmest light level tested.
+// Differences between 6 and 12 separate when the edge is sharp (a rendered view, a flat PNG).
+//
+// A step in lightness alone is an edge: a white disc on grey separates exactly as a red one does.
+// The price is that a *discontinuity* of shading on one surface — the crease between two flat
+// facets of a coarse mesh, the rim of a cast shadow — separates as well, as a person sees it;
+// the renderer therefore shades smoothly (interpolated vertex normals, offscreen_renderer.h).
 //
 // The depth tolerance grows with depth because a surface inclined at angle φ to the image plane
 // steps by about z·tanφ/f per pixel: depth_rel = 0.003 keeps surfaces up to atan(0.003·f) — 61° at
@@ -52,8 +56,8 @@
 //  3. Boundary pixels join a neighbouring region in breadth-first waves (each pixel sees only the
 //     labels of earlier waves, so the result does not depend on scan order): first through
 //     non-separating edges, then through edges that only colour separates (a pixel straddling a
-//     colour edge, a texture speck), then — for pixels still cut off, e.g. steep patches — to the
-//     neighbour nearest in depth and colour. Regions thus cover their objects up to their edges.
+//     colour edge, a noise speck), each to the neighbour nearest in ΔE, then — for pixels still
+//     cut off, e.g. steep patches — to the neighbour nearest in depth (ΔE breaks ties). Regions thus cover their objects up to their edges.
 //     Surface pixels with no path to any region (an isolated speck thinner than 3 pixels) stay 0.
 //  4. Regions of fewer than min_region_pixels pixels merge into the neighbouring region sharing
 //     most border (border edges that depth does not separate count first, all border edges break
@@ -63,8 +67,8 @@
 //
 // Known limits: a structure at most 2 pixels wide has no interior and is absorbed by a neighbour;
 // a colour step blurred over k pixels (antialiasing; the renderer samples pixel centres, so it has
-// none) separates only where each pixel's share of the step exceeds the tolerance; two touching
-// tissues of the same hue and similar lightness at the same depth form one region; an object that
+// none) separates only where each pixel's share of the step exceeds T; two touching tissues
+// within ΔE T of each other at continuous depth form one region; an object that
 // an occluder cuts into several visible pieces gives one region per piece (the 2D–3D map links
 // them to the same object).
 
@@ -75,23 +79,16 @@
 
 #include <opencv2/core.hpp>
 
+#include "perception/lab_colour.h"
 #include "perception/region_map.h"
 
 namespace hapnav::perception {
 
 /// Tolerances of the edge rule above.
 struct EdgeTolerances {
-  /// θ, rad, ∈ [0, π/2]: largest angle between neighbouring colour vectors within a region (4°).
-  double hue_angle_rad = 0.07;
-  /// n, levels, ∈ [0, 255]: noise tolerated per neighbour pair, widening both colour rules where
-  /// colours are dark (for bright ones sin θ·|c| dominates: 17 levels at |c| = 250). Covers 8-bit
-  /// rounding (≤ 0.9 levels across the colour ray) and additive noise of σ ≈ 1 level, whose part
-  /// across the ray in a neighbour difference is Rayleigh-distributed with scale σ√2: below
-  /// 3 levels in 89 % of pairs. Isolated noisy pairs only make boundary pixels, which step 3
-  /// assigns.
-  double colour_noise_levels = 3.0;
-  /// ratio ≥ 1, finite: largest brightness ratio between neighbours within a region.
-  double brightness_ratio = 4.0;
+  /// T, CIE76 ΔE*ab, finite, ∈ [0, 400]: the largest colour difference between neighbouring
+  /// pixels within a region (see "Why T = 6" above).
+  double delta_e = 6.0;
   double depth_abs_m = 0.2e-3;  ///< m, finite, ≥ 0
   double depth_rel = 0.003;     ///< finite, ≥ 0, times the nearer depth
 };
@@ -99,22 +96,16 @@ struct EdgeTolerances {
 /// Throws std::invalid_argument naming `prefix` + the field when a tolerance is out of range.
 void ValidateEdgeTolerances(const EdgeTolerances& tolerances, const std::string& prefix);
 
-/// The edge rule: the single definition that the labeler (whose vectorised pass defers to these
-/// functions wherever single precision leaves the answer in doubt) and the grower apply.
+/// The edge rule: the single definition that the labeler and the grower apply. Colours are 8-bit
+/// Lab pixels (3 bytes, perception/lab_colour.h: ToLab8 of the RGB8 view).
 class EdgeTest {
  public:
   /// Throws std::invalid_argument (fields named "EdgeTolerances.…") for bad tolerances.
   explicit EdgeTest(const EdgeTolerances& tolerances);
 
-  /// Hue and brightness rules on two RGB8 pixels (3 bytes each).
-  bool ColourSeparated(const std::uint8_t* p, const std::uint8_t* q) const {
-    const double pr = p[0], pg = p[1], pb = p[2], qr = q[0], qg = q[1], qb = q[2];
-    // Integer-valued and below 2^53: the cross product and the squared norms are exact.
-    const double cx = pg * qb - pb * qg, cy = pb * qr - pr * qb, cz = pr * qg - pg * qr;
-    const double cross2 = cx * cx + cy * cy + cz * cz;
-    const double np2 = pr * pr + pg * pg + pb * pb, nq2 = qr * qr + qg * qg + qb * qb;
-    if (cross2 > sin2_ * (np2 * nq2) + half_noise2_ * (np2 + nq2)) return true;
-    return (np2 > nq2 ? np2 : nq2) > ratio2_ * ((np2 < nq2 ? np2 : nq2) + noise2_);
+  /// Colour rule on two 8-bit Lab pixels: ΔE*ab > T, decided exactly in integers.
+  bool ColourSeparated(const std::uint8_t* lab_p, const std::uint8_t* lab_q) const {
+    return ScaledDeltaE2(lab_p, lab_q) > scaled_threshold_;
   }
   /// Depth rule; true when either pixel has no surface.
   bool DepthSeparated(float z_p, float z_q) const {
@@ -122,35 +113,20 @@ class EdgeTest {
     const double a = z_p, b = z_q;
     return (a > b ? a - b : b - a) > depth_abs_m_ + depth_rel_ * (a < b ? a : b);
   }
-  bool Separated(const std::uint8_t* p, const std::uint8_t* q, float z_p, float z_q) const {
-    return DepthSeparated(z_p, z_q) || ColourSeparated(p, q);
+  bool Separated(const std::uint8_t* lab_p, const std::uint8_t* lab_q, float z_p, float z_q) const {
+    return DepthSeparated(z_p, z_q) || ColourSeparated(lab_p, lab_q);
   }
   double DepthTolerance(double z_near_m) const { return depth_abs_m_ + depth_rel_ * z_near_m; }
-  /// How unlike two colours are, for choosing among neighbours (not a rule): sin² of the angle
-  /// between them plus 0.01·((|p|² − |q|²) / (|p|² + |q|²))², so hue dominates and a brightness
-  /// ratio of 1.6 weighs like a turn of 2.5° (ratio 4: 5.1°). 0 for equal colours; black counts as
-  /// brightness 0.5.
-  static double ColourDistance(const std::uint8_t* p, const std::uint8_t* q) {
-    const double pr = p[0], pg = p[1], pb = p[2], qr = q[0], qg = q[1], qb = q[2];
-    const double cx = pg * qb - pb * qg, cy = pb * qr - pr * qb, cz = pr * qg - pg * qr;
-    const double np2 = pr * pr + pg * pg + pb * pb + 0.25, nq2 = qr * qr + qg * qg + qb * qb + 0.25;
-    const double contrast = (np2 - nq2) / (np2 + nq2);
-    return (cx * cx + cy * cy + cz * cz) / (np2 * nq2) + 0.01 * contrast * contrast;
-  }
 
-  double sin2() const { return sin2_; }
-  double noise_levels() const { return noise_; }
-  double brightness_ratio() const { return ratio_; }
+  double delta_e() const { return delta_e_; }
+  /// ⌊2601·T²⌋: ColourSeparated ⟺ ScaledDeltaE2 > this (ScaledDeltaE2 is an integer).
+  std::int32_t scaled_threshold() const { return scaled_threshold_; }
   double depth_abs_m() const { return depth_abs_m_; }
   double depth_rel() const { return depth_rel_; }
 
  private:
-  double sin2_;
-  double noise_;
-  double noise2_;
-  double half_noise2_;
-  double ratio_;
-  double ratio2_;
+  double delta_e_;
+  std::int32_t scaled_threshold_;
   double depth_abs_m_;
   double depth_rel_;
 };
@@ -167,7 +143,7 @@ struct RegionLabelerSettings {
   SmallRegionPolicy small_regions = SmallRegionPolicy::kMergeIntoNeighbour;
 };
 
-/// Throws std::invalid_argument naming the field ("RegionLabelerSettings.edges.hue_angle_rad", …).
+/// Throws std::invalid_argument naming the field ("RegionLabelerSettings.edges.delta_e", …).
 void ValidateRegionLabelerSettings(const RegionLabelerSettings& settings);
 
 /// What the last Label call did, for diagnostics and tests.
@@ -184,7 +160,7 @@ struct LabelingReport {
 };
 
 /// Labels views; holds scratch buffers so that repeated calls on one image size allocate only
-/// per-region bookkeeping. Not thread-safe: one labeler per thread. cv::split and
+/// per-region bookkeeping. Not thread-safe: one labeler per thread. cv::cvtColor, cv::split and
 /// cv::connectedComponents inside may use OpenCV's thread pool (cv::setNumThreads; the benchmark
 /// and DESIGN §9's target use one thread).
 class RegionLabeler {
@@ -192,8 +168,8 @@ class RegionLabeler {
   /// Throws std::invalid_argument for invalid settings (see ValidateRegionLabelerSettings).
   explicit RegionLabeler(const RegionLabelerSettings& settings = {});
 
-  /// Labels a view: `colour` CV_8UC3 (RGB), `depth_m` CV_32FC1 (z_C in metres, 0 = no surface),
-  /// same non-empty size. Writes `out->labels` (reusing its buffer unless another cv::Mat shares
+  /// Labels a view: `colour` CV_8UC3 (RGB, read as sRGB), `depth_m` CV_32FC1 (z_C in metres,
+  /// 0 = no surface), same non-empty size. Writes `out->labels` (reusing its buffer unless another cv::Mat shares
   /// it) and `out->regions`. Throws std::invalid_argument on wrong types or sizes.
   void Label(const cv::Mat& colour, const cv::Mat& depth_m, RegionMap* out);
   RegionMap Label(const cv::Mat& colour, const cv::Mat& depth_m);
@@ -213,9 +189,9 @@ class RegionLabeler {
     int depth_compatible;
   };
 
-  void MarkBoundaries(const cv::Mat& colour, const cv::Mat& depth_m);
+  void MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m);
   template <int kStage>
-  int Propagate(const cv::Mat& colour, const cv::Mat& depth_m, cv::Mat& labels);
+  int Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, cv::Mat& labels);
   void ResolveSmallRegions(const cv::Mat& depth_m, const cv::Mat& labels, int label_count);
 
   RegionLabelerSettings settings_;
@@ -223,10 +199,11 @@ class RegionLabeler {
   LabelingReport report_;
 
   // Scratch, reused between calls.
+  cv::Mat lab_;
   cv::Mat planes_[3];
   cv::Mat interior_;
   cv::Mat queued_;
-  std::vector<float> floats_;
+  std::vector<std::int32_t> scaled_;
   std::vector<std::uint8_t> sep_h_, sep_up_, sep_down_, doubt_;
   std::vector<int> pending_, wave_, next_wave_;
   std::vector<std::pair<int, int>> assigned_;

@@ -386,6 +386,28 @@ void ReadTrajectory(const YamlMap& m, const haptics::ToolShape& tool, Trajectory
   m.Finish();
 }
 
+void ReadView(const YamlMap& m, ViewSpec* v) {
+  const std::string palette = m.String("palette", "labels");
+  if (palette != "labels" && palette != "realistic") {
+    m.Fail("palette", "unknown palette '" + palette + "' (labels, realistic)");
+  }
+  v->realistic = palette == "realistic";
+  v->light = m.Number("light", v->light);
+  if (!(v->light >= 0.0 && v->light <= 4.0)) m.Fail("light", fmt::format("must lie in [0, 4], got {:g}", v->light));
+  v->falloff_m = m.Number("falloff", v->falloff_m);
+  if (!(v->falloff_m >= 0.0 && v->falloff_m <= 1.0)) {
+    m.Fail("falloff", fmt::format("must lie in [0, 1] m (0 = no falloff), got {:g}", v->falloff_m));
+  }
+  v->sensor_noise_levels = m.Number("sensor_noise", v->sensor_noise_levels);
+  if (!(v->sensor_noise_levels >= 0.0 && v->sensor_noise_levels <= 64.0)) {
+    m.Fail("sensor_noise", fmt::format("must lie in [0, 64] levels, got {:g}", v->sensor_noise_levels));
+  }
+  const int seed = m.Integer("noise_seed", 1);
+  if (seed < 0) m.Fail("noise_seed", "must be >= 0");
+  v->noise_seed = static_cast<unsigned>(seed);
+  m.Finish();
+}
+
 }  // namespace
 
 haptics::Pose ReadPose(const YamlMap& map) {
@@ -430,6 +452,8 @@ Scenario LoadScenario(const fs::path& file) {
       if (s.cameras[i].name == s.cameras.back().name) c.Fail("name", "a camera named '" + s.cameras[i].name + "' comes earlier");
     }
   }
+
+  if (root.Has("view")) ReadView(root.Map("view"), &s.view);
 
   const YamlMap untouchable = root.Map("untouchable");
   s.untouchable.labels = untouchable.Strings("labels");

@@ -70,6 +70,18 @@ struct ClickSpec {
   std::string where;    ///< "FILE:LINE:COL: untouchable.clicks[i]", for messages
 };
 
+/// `view`: how the scenario's cameras draw the tissue (sim/scenario_view.h ViewStyle). Keys:
+/// palette (labels | realistic), light (intensity, [0, 4]), falloff (m, [0, 1], 0 = none: the
+/// distance from the lens at which the lamp gives `light`, falling off as the inverse square),
+/// sensor_noise (σ in 8-bit levels, [0, 64]), noise_seed (integer ≥ 0).
+struct ViewSpec {
+  bool realistic = false;  ///< palette: realistic (else the label table's colours)
+  double light = 1.0;
+  double falloff_m = 0.0;
+  double sensor_noise_levels = 0.0;
+  unsigned noise_seed = 1;
+};
+
 struct UntouchableSpec {
   std::vector<std::string> labels;  ///< by label name
   std::vector<int> objects;         ///< by object id of the label volume
@@ -97,6 +109,7 @@ struct Scenario {
   haptics::ToolShape tool;
   std::vector<AnatomyMeshSpec> meshes;
   std::vector<CameraSpec> cameras;  ///< file order
+  ViewSpec view;
   AnatomyVolumeSpec volume;
   TissueMotionSpec tissue_motion;
   UntouchableSpec untouchable;

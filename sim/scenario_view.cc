@@ -24,11 +24,18 @@ Eigen::Vector3f Albedo(const std::array<std::uint8_t, 3>& rgb) {
 }
 
 perception::RenderObject Tissue(haptics::TriangleMesh mesh, const haptics::Pose& X_WO,
-                                const std::array<std::uint8_t, 3>& rgb, std::size_t index, const ViewStyle& style) {
+                                const std::array<std::uint8_t, 3>& rgb, const std::string& label, std::size_t index,
+                                const ViewStyle& style) {
   perception::RenderObject o;
   o.mesh = std::move(mesh);
   o.X_WO = X_WO;
   o.albedo = Albedo(rgb);
+  if (style.palette == Palette::kRealistic) {
+    if (const std::optional<TissueLook> look = RealisticTissueLook(label)) {
+      o.albedo = look->albedo;
+      o.material = look->material;
+    }
+  }
   o.object_id = static_cast<std::uint16_t>(index + 1);
   o.texture_noise = style.texture_noise;
   o.texture_cell_m = style.texture_cell_m;
@@ -36,6 +43,42 @@ perception::RenderObject Tissue(haptics::TriangleMesh mesh, const haptics::Pose&
 }
 
 }  // namespace
+
+std::optional<TissueLook> RealisticTissueLook(const std::string& label) {
+  // Wet tissue: a highlight of k_s 0.15, roughness 0.35 (m = 14); the vessel's wall is glossier.
+  const perception::Material wet{0.15f, 0.35f};
+  const perception::Material glossy{0.25f, 0.3f};
+  struct Entry {
+    const char* name;
+    Eigen::Vector3f albedo;
+    perception::Material material;
+  };
+  static const Entry kLooks[] = {
+      {"brainstem", Eigen::Vector3f(0.80f, 0.67f, 0.65f), wet},
+      {"facial_nerve", Eigen::Vector3f(0.95f, 0.92f, 0.78f), wet},
+      {"vestibulocochlear_nerve", Eigen::Vector3f(0.90f, 0.84f, 0.64f), wet},
+      {"trigeminal_nerve", Eigen::Vector3f(0.94f, 0.91f, 0.84f), wet},
+      {"vessel", Eigen::Vector3f(0.55f, 0.10f, 0.12f), glossy},
+      {"tumour", Eigen::Vector3f(0.64f, 0.63f, 0.61f), wet},
+  };
+  for (const Entry& e : kLooks) {
+    if (label == e.name) return TissueLook{e.albedo, e.material};
+  }
+  return std::nullopt;
+}
+
+ViewStyle ScenarioViewStyle(const Scenario& s) {
+  ViewStyle style;
+  if (s.view.realistic) {
+    style.palette = Palette::kRealistic;
+    style.texture_noise = 0.04f;
+  }
+  style.light.intensity = static_cast<float>(s.view.light);
+  style.light.falloff_reference_m = static_cast<float>(s.view.falloff_m);
+  style.light.sensor_noise_levels = static_cast<float>(s.view.sensor_noise_levels);
+  style.light.sensor_noise_seed = s.view.noise_seed;
+  return style;
+}
 
 std::string ScenarioView::ObjectName(int id) const {
   if (!volume || id < 1 || id > static_cast<int>(volume->object_names.size())) return "";
@@ -117,7 +160,7 @@ SceneTissue LoadSceneTissue(const Scenario& s, const SceneVolume* volume, const 
       const AnatomyMeshSpec& m = s.meshes[i];
       const std::size_t index = t.objects.size();
       t.objects.push_back(Tissue(LoadScenarioMesh(s, i).mesh, haptics::Pose::Identity(), colour(m.label, 0, index),
-                                 index, style));
+                                 m.label, index, style));
       t.names.push_back(m.label);
     }
     return t;
@@ -126,8 +169,10 @@ SceneTissue LoadSceneTissue(const Scenario& s, const SceneVolume* volume, const 
   for (const haptics::VolumeObject& o : volume->objects.objects) {
     const std::size_t index = t.objects.size();
     // The surface comes in world coordinates (the volume's X_WV applied).
+    const haptics::LabelInfo* info = volume->labels.Find(o.label);
     t.objects.push_back(Tissue(haptics::ExtractObjectSurface(volume->volume, volume->objects, o.id),
-                               haptics::Pose::Identity(), colour("", o.label, index), index, style));
+                               haptics::Pose::Identity(), colour("", o.label, index), info ? info->name : "", index,
+                               style));
     t.names.push_back(volume->object_names[index]);
   }
   return t;
@@ -159,6 +204,10 @@ ScenarioView PerceiveScenario(const Scenario& s, const std::string& camera_name,
   if (!s.volume.file.empty()) volume = LoadSceneVolume(s);
   SceneTissue tissue = LoadSceneTissue(s, volume ? &*volume : nullptr, style);
   return PerceiveScenario(camera, std::move(tissue), std::move(volume), style, labeling);
+}
+
+ScenarioView PerceiveScenario(const Scenario& s, const std::string& camera_name) {
+  return PerceiveScenario(s, camera_name, ScenarioViewStyle(s));
 }
 
 }  // namespace hapnav::sim

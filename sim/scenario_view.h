@@ -32,16 +32,38 @@
 
 namespace hapnav::sim {
 
+/// Where tissue colours come from.
+enum class Palette {
+  /// The label table's display colours (saturated, one hue per tissue), matte.
+  kLabelTable,
+  /// Surgical colours by label name (RealisticTissueLook): whitish-yellow nerves, pinkish-grey
+  /// brainstem, dark red vessel, greyish tumour — close hues, as through the microscope — with a
+  /// wet tissue's highlight. Unknown labels fall back to the label table's colour.
+  kRealistic,
+};
+
 /// How scenario views are drawn.
 struct ViewStyle {
+  Palette palette = Palette::kLabelTable;
   /// RenderObject::texture_noise of every tissue, ∈ [0, 1]: 0.08 keeps colour from being a
-  /// giveaway pixel by pixel while staying within the labeller's hue tolerance per neighbour pair
-  /// (region_labeler.h: amplitude 0.1 on 8-pixel cells turns colour by ≲ 2° per pixel, θ = 4°).
+  /// giveaway pixel by pixel while staying far within the labeller's tolerance per neighbour pair
+  /// (region_labeler.h: amplitude 0.1 on 8-pixel cells changes colour by ≲ 2.5 % per pixel, a ΔE
+  /// of ≲ 1.5, T = 6).
   float texture_noise = 0.08f;
   /// Noise lattice spacing, m: 1 mm is ≈ 8 pixels at the default camera (0.12 mm per pixel).
   float texture_cell_m = 1e-3f;
   perception::LightSettings light;
 };
+
+/// The realistic palette's albedo (sRGB-looking values in [0, 1], written linearly by the renderer)
+/// and material of a label name; nullopt for names it does not know. Pairwise CIE76 ΔE at full
+/// light: nerves vs brainstem ≥ 20, tumour vs brainstem ≥ 13, vessel vs anything ≥ 40, nerves
+/// vs each other ≥ 7 (they touch no other nerve in the bundled views).
+struct TissueLook {
+  Eigen::Vector3f albedo;
+  perception::Material material;
+};
+std::optional<TissueLook> RealisticTissueLook(const std::string& label);
 
 /// The scenario's tissue as the renderer draws it.
 struct SceneTissue {
@@ -98,9 +120,16 @@ SceneTissue LoadSceneTissue(const Scenario& scenario, const SceneVolume* volume,
 ScenarioView PerceiveScenario(const CameraSpec& camera, SceneTissue tissue, std::optional<SceneVolume> volume,
                               const ViewStyle& style = {}, const perception::RegionLabelerSettings& labeling = {});
 
-/// All of the above for the camera named `camera_name` (empty: the first). Throws ConfigError
-/// for an unknown camera or a scenario without cameras.
-ScenarioView PerceiveScenario(const Scenario& scenario, const std::string& camera_name, const ViewStyle& style = {},
+/// The style the scenario's `view` key asks for: Palette::kRealistic with texture noise 0.04
+/// (palette: realistic) or the label table's colours with 0.08, the light's intensity, falloff
+/// and sensor noise as given.
+ViewStyle ScenarioViewStyle(const Scenario& scenario);
+
+/// All of the above for the camera named `camera_name` (empty: the first), in `style`. Throws
+/// ConfigError for an unknown camera or a scenario without cameras.
+ScenarioView PerceiveScenario(const Scenario& scenario, const std::string& camera_name, const ViewStyle& style,
                               const perception::RegionLabelerSettings& labeling = {});
+/// The same in the scenario's own style (ScenarioViewStyle): what `snapshot`, `click` and runs see.
+ScenarioView PerceiveScenario(const Scenario& scenario, const std::string& camera_name);
 
 }  // namespace hapnav::sim

@@ -54,9 +54,9 @@ double IoU(const cv::Mat& a, const cv::Mat& b) {
 }
 
 TEST(RegionGrower, GrowsExactlyTheClickedDisc) {
-  // Inside the disc every neighbour pair lies on one colour ray up to 8-bit rounding (≤ 0.9 levels
-  // off it, < 0.8° at brightness ≥ 100, against the 4° hue tolerance); across its edge the hue
-  // turns by 13.7° at the same depth. So the grown region is the disc, pixel for pixel.
+  // Inside the disc neighbours differ by the ramp, ≤ 0.008·170 = 1.4 levels per channel (ΔE ≲ 0.8,
+  // lab_colour.h: ≤ 0.55 ΔE per level), against T = 6; across its edge tumour and brainstem
+  // colours differ by ΔE > 20 at the same depth. So the grown region is the disc, pixel for pixel.
   const Disc d = MakeDisc();
   RegionGrower grower;
   const GrownRegion r = grower.Grow(d.colour, d.depth, 60, 50);
@@ -137,7 +137,8 @@ TEST(RegionGrower, NerveAndTumourOfSimilarColourSeparateByDepth) {
 
 TEST(RegionGrower, SeedHueBoundStopsASlowHueDrift) {
   // Colours turning by exactly 1° per column at constant brightness and depth (rotation in a
-  // plane through the origin of RGB space): every neighbour step passes the 4° rule, so without
+  // plane through the origin of RGB space): every neighbour step, 230·2·sin 0.5° = 4 levels of
+  // RGB (ΔE < 3), passes the neighbour rule (T = 6), so without
   // a to-seed bound one click takes the whole image. With a bound of 14.5° from a seed in column
   // 30, columns 16…44 (≤ 14° away) join and 15, 45 (15°) do not; 8-bit rounding moves a colour by
   // ≤ 0.2° at brightness 230 and the noise widening adds ≤ 0.02°, inside the 0.5° margins.
@@ -202,6 +203,9 @@ TEST(RegionGrower, SettingsAndImagesAreValidated) {
   EXPECT_NE(message([&] { RegionGrower g(s); }).find("RegionGrowerSettings.max_seed_hue_angle_rad"), std::string::npos);
   s.max_seed_hue_angle_rad = NAN;
   EXPECT_NE(message([&] { RegionGrower g(s); }).find("max_seed_hue_angle_rad"), std::string::npos);
+  s = RegionGrowerSettings{};
+  s.seed_noise_levels = -1.0;
+  EXPECT_NE(message([&] { RegionGrower g(s); }).find("RegionGrowerSettings.seed_noise_levels"), std::string::npos);
 
   RegionGrower grower;
   const cv::Mat rgb(4, 5, CV_8UC3, cv::Scalar(1, 2, 3));

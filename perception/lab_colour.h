@@ -1,0 +1,45 @@
+#pragma once
+// CIELAB colour of 8-bit images and the CIE76 colour difference ΔE*ab between two pixels: the
+// perceptual colour distance of the region labeller and the click-seeded grower (region_labeler.h).
+//
+// Encoding. An image's RGB8 bytes are read as sRGB (IEC 61966-2-1: the transfer function, then the
+// sRGB primaries to CIE XYZ under D65), as any viewer displays them — the renderer writes its
+// linear light values straight to 8 bits, so its images are judged as they look, not as they were
+// computed. L*, a*, b* follow CIE 15 (L* = 116·f(Y/Yn) − 16, f(t) = t^(1/3) above (6/29)³, linear
+// below) and are stored as OpenCV's 8-bit Lab (cv::COLOR_RGB2Lab on CV_8UC3):
+//   L8 = round(L* · 255/100) ∈ [0, 255],   a8 = round(a*) + 128,   b8 = round(b*) + 128,
+// a* and b* clipped to [−128, 127] (saturated sRGB blues and greens reach |b*| ≈ 108). The rounding
+// is at most 0.2 units in L* and 0.5 in a*, b*: ΔE between two encoded pixels is within 0.8 of
+// the exact one. OpenCV computes this in fixed point from look-up tables (no per-pixel cube root),
+// the same bytes on every run and machine it supports.
+//
+// ΔE*ab (CIE76) = √(ΔL*² + Δa*² + Δb*²). In the 8-bit encoding, 2601·ΔE² is an exact integer:
+//   2601·ΔE² = 400·ΔL8² + 2601·(Δa8² + Δb8²)     (since (100/255)² = 400/2601),
+// at most 400·255² + 2·2601·255² < 2³¹, so rules compare it with 2601·T² in int32 arithmetic and
+// give the same answer in vectorised and scalar code.
+
+#include <cstdint>
+
+#include <opencv2/core.hpp>
+
+namespace hapnav::perception {
+
+/// 2601·ΔE*ab² (CIE76) between two 8-bit Lab pixels (3 bytes each, L8 a8 b8): an exact integer.
+inline std::int32_t ScaledDeltaE2(const std::uint8_t* p, const std::uint8_t* q) {
+  const std::int32_t dl = p[0] - q[0], da = p[1] - q[1], db = p[2] - q[2];
+  return 400 * dl * dl + 2601 * (da * da + db * db);
+}
+
+/// ΔE*ab (CIE76) between two 8-bit Lab pixels.
+double DeltaE76(const std::uint8_t* lab_p, const std::uint8_t* lab_q);
+
+/// Converts an RGB8 image (CV_8UC3, R first, read as sRGB) to 8-bit Lab (CV_8UC3, see above),
+/// reusing `lab`'s buffer when it has the right size and type. Throws std::invalid_argument on
+/// an empty image or another type.
+void ToLab8(const cv::Mat& rgb, cv::Mat& lab);
+
+/// One colour (R, G, B in [0, 1], sRGB-encoded as stored in an 8-bit image, before rounding) as
+/// 8-bit Lab: rounds to RGB8 and converts as ToLab8 does.
+cv::Vec3b Lab8FromRgb(double r, double g, double b);
+
+}  // namespace hapnav::perception
