@@ -21,6 +21,11 @@ void ToLab8(const cv::Mat& rgb, cv::Mat& lab) {
   cv::cvtColor(rgb, lab, cv::COLOR_RGB2Lab);
 }
 
+void ToEdgeLab8(const cv::Mat& rgb, cv::Mat& lab, cv::Mat& scratch) {
+  ToLab8(rgb, scratch);
+  cv::medianBlur(scratch, lab, 3);
+}
+
 cv::Vec3b Lab8FromRgb(double r, double g, double b) {
   const auto level = [](double v) {
     return static_cast<std::uint8_t>(std::clamp(std::lround(v * 255.0), 0l, 255l));

@@ -38,6 +38,14 @@ double DeltaE76(const std::uint8_t* lab_p, const std::uint8_t* lab_q);
 /// an empty image or another type.
 void ToLab8(const cv::Mat& rgb, cv::Mat& lab);
 
+/// The colour the edge rule compares (region_labeler.h): ToLab8, then a 3×3 median of each of L8,
+/// a8, b8 (replicated border). The median removes sensor noise — a neighbour difference's spread
+/// falls to about 0.45× (the median of 9 samples has 0.42× a sample's σ for Gaussian noise; the
+/// two pixels' medians overlap in 6 of their 9 samples, which correlates them further) — while
+/// keeping steps where they are, antialiased or not, and linear shading gradients unchanged;
+/// structures at most 1 pixel wide vanish (the labeller absorbs structures ≤ 2 pixels wide anyway).
+void ToEdgeLab8(const cv::Mat& rgb, cv::Mat& lab, cv::Mat& scratch);
+
 /// One colour (R, G, B in [0, 1], sRGB-encoded as stored in an 8-bit image, before rounding) as
 /// 8-bit Lab: rounds to RGB8 and converts as ToLab8 does.
 cv::Vec3b Lab8FromRgb(double r, double g, double b);

@@ -76,7 +76,7 @@ GrownRegion RegionGrower::Grow(const cv::Mat& colour, const cv::Mat& depth_m, in
     return cx * cx + cy * cy + cz * cz <= seed_sin2 * (nc2 * ns2) + half_noise2 * (nc2 + ns2);
   };
 
-  ToLab8(colour, lab_);
+  ToEdgeLab8(colour, lab_, lab_scratch_);
   std::uint8_t* mask = result.mask.ptr<std::uint8_t>(0);  // freshly allocated: continuous
   queue_.clear();
   queue_.push_back(v * width + u);

@@ -83,7 +83,7 @@ class RegionGrower {
   RegionGrowerSettings settings_;
   EdgeTest edge_;
   std::vector<int> queue_;
-  cv::Mat lab_;
+  cv::Mat lab_, lab_scratch_;
 };
 
 }  // namespace hapnav::perception

@@ -87,6 +87,22 @@ void EdgeKernel(const std::uint8_t* __restrict pl, const std::uint8_t* __restric
   }
 }
 
+// Crease rule on the edges (b_i, c_i) with outer neighbours a_i, d_i along the edge's direction
+// (EdgeTest::Creased, the same double-precision formula): out[i] |= the depth's slope changes by
+// more than crease_rel·min(z_b, z_c) across the edge.
+HAPNAV_VECTOR_CLONES
+void CreaseKernel(const float* __restrict za, const float* __restrict zb, const float* __restrict zc,
+                  const float* __restrict zd, int n, double crease_rel, std::uint8_t* __restrict out) {
+  constexpr float kMax = std::numeric_limits<float>::max();
+  for (int i = 0; i < n; ++i) {
+    const bool valid = (za[i] > 0.0f) & (za[i] <= kMax) & (zb[i] > 0.0f) & (zb[i] <= kMax) & (zc[i] > 0.0f) &
+                       (zc[i] <= kMax) & (zd[i] > 0.0f) & (zd[i] <= kMax);
+    const double a = za[i], b = zb[i], c = zc[i], d = zd[i];
+    const double bend = std::fabs((d - c) - (b - a));
+    out[i] |= static_cast<std::uint8_t>(valid & (bend > crease_rel * std::min(b, c)));
+  }
+}
+
 // Decides the doubtful edges exactly. Edge i joins the Lab bytes p + 3i, q + 3i and z0[i], z1[i].
 void ResolveDoubts(const std::uint8_t* doubt, int n, const EdgeTest& edge, const std::uint8_t* p,
                    const std::uint8_t* q, const float* z0, const float* z1, std::uint8_t* sep) {
@@ -125,6 +141,7 @@ void ValidateEdgeTolerances(const EdgeTolerances& t, const std::string& prefix) 
           t.depth_abs_m);
   Require(std::isfinite(t.depth_rel) && t.depth_rel >= 0.0, prefix + "depth_rel", "be finite and >= 0",
           t.depth_rel);
+  Require(t.crease_rel > 0.0, prefix + "crease_rel", "be > 0 (inf: no crease rule)", t.crease_rel);
 }
 
 EdgeTest::EdgeTest(const EdgeTolerances& t)
@@ -132,7 +149,8 @@ EdgeTest::EdgeTest(const EdgeTolerances& t)
       // 2601·T² ≤ 2601·400² < 2³¹; ScaledDeltaE2 < 2601·ΔE_max² as well, so T = 400 never separates.
       scaled_threshold_(static_cast<std::int32_t>(std::floor(2601.0 * t.delta_e * t.delta_e))),
       depth_abs_m_(t.depth_abs_m),
-      depth_rel_(t.depth_rel) {}
+      depth_rel_(t.depth_rel),
+      crease_rel_(t.crease_rel) {}
 
 void ValidateRegionLabelerSettings(const RegionLabelerSettings& s) {
   ValidateEdgeTolerances(s.edges, "RegionLabelerSettings.edges.");
@@ -164,6 +182,8 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
   doubt_.resize(n);
   const KernelParams k{edge_.scaled_threshold(), static_cast<float>(edge_.depth_abs_m()),
                        static_cast<float>(edge_.depth_rel())};
+  const double crease_rel = edge_.crease_rel();
+  const bool crease = std::isfinite(crease_rel);
   auto row = [&](int y) {
     return LabRow{planes_[0].ptr<std::uint8_t>(y), planes_[1].ptr<std::uint8_t>(y), planes_[2].ptr<std::uint8_t>(y)};
   };
@@ -177,6 +197,8 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
       std::uint8_t* h = sep_h_.data() + 1;
       EdgeKernel(c.l, c.a, c.b, c.l + 1, c.a + 1, c.b + 1, z, z + 1, width - 1, k, h, doubt_.data());
       ResolveDoubts(doubt_.data(), width - 1, edge_, px, px + 3, z, z + 1, h);
+      // Creases: edges (x, x+1) for 1 ≤ x ≤ width − 3.
+      if (crease && width > 3) CreaseKernel(z, z + 1, z + 2, z + 3, width - 3, crease_rel, h + 1);
     }
     // Vertical edges (y, y+1); sep_up_ holds those of (y−1, y).
     if (y + 1 < height) {
@@ -184,6 +206,9 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
       const float* z1 = depth_m.ptr<float>(y + 1);
       EdgeKernel(c.l, c.a, c.b, d.l, d.a, d.b, z, z1, width, k, sep_down_.data(), doubt_.data());
       ResolveDoubts(doubt_.data(), width, edge_, px, lab.ptr<std::uint8_t>(y + 1), z, z1, sep_down_.data());
+      if (crease && y >= 1 && y + 2 < height) {
+        CreaseKernel(depth_m.ptr<float>(y - 1), z, z1, depth_m.ptr<float>(y + 2), width, crease_rel, sep_down_.data());
+      }
     } else {
       std::fill(sep_down_.begin(), sep_down_.end(), std::uint8_t{0});
     }
@@ -293,7 +318,8 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
   return labelled;
 }
 
-void RegionLabeler::ResolveSmallRegions(const cv::Mat& depth_m, const cv::Mat& labels, int label_count) {
+void RegionLabeler::ResolveSmallRegions(const cv::Mat& lab_image, const cv::Mat& depth_m, const cv::Mat& labels,
+                                        int label_count) {
   const auto n = static_cast<std::size_t>(label_count);  // labels 1..n-1
   const int min_pixels = settings_.min_region_pixels;
   final_of_.resize(n);
@@ -326,16 +352,23 @@ void RegionLabeler::ResolveSmallRegions(const cv::Mat& depth_m, const cv::Mat& l
     for (int y = box.y0; y <= box.y1; ++y) {
       const int* row = labels.ptr<int>(y);
       const float* z = depth_m.ptr<float>(y);
+      const std::uint8_t* c = lab_image.ptr<std::uint8_t>(y);
       for (int x = box.x0; x <= box.x1; ++x) {
         if (row[x] != static_cast<int>(l)) continue;
-        auto edge_to = [&](int other, float z_other) {
+        auto edge_to = [&](int other, float z_other, const std::uint8_t* c_other) {
           if (other == 0 || other == static_cast<int>(l)) return;
-          border_.push_back({static_cast<int>(l), other, edge_.DepthSeparated(z[x], z_other) ? 0 : 1});
+          const bool depth_ok = !edge_.DepthSeparated(z[x], z_other);
+          const bool colour_ok = !edge_.ColourSeparated(c + 3 * x, c_other);
+          border_.push_back({static_cast<int>(l), other, depth_ok && colour_ok ? 1 : 0, depth_ok ? 1 : 0});
         };
-        if (x > 0) edge_to(row[x - 1], z[x - 1]);
-        if (x + 1 < width) edge_to(row[x + 1], z[x + 1]);
-        if (y > 0) edge_to(labels.ptr<int>(y - 1)[x], depth_m.ptr<float>(y - 1)[x]);
-        if (y + 1 < height) edge_to(labels.ptr<int>(y + 1)[x], depth_m.ptr<float>(y + 1)[x]);
+        if (x > 0) edge_to(row[x - 1], z[x - 1], c + 3 * (x - 1));
+        if (x + 1 < width) edge_to(row[x + 1], z[x + 1], c + 3 * (x + 1));
+        if (y > 0) {
+          edge_to(labels.ptr<int>(y - 1)[x], depth_m.ptr<float>(y - 1)[x], lab_image.ptr<std::uint8_t>(y - 1) + 3 * x);
+        }
+        if (y + 1 < height) {
+          edge_to(labels.ptr<int>(y + 1)[x], depth_m.ptr<float>(y + 1)[x], lab_image.ptr<std::uint8_t>(y + 1) + 3 * x);
+        }
       }
     }
   }
@@ -343,8 +376,10 @@ void RegionLabeler::ResolveSmallRegions(const cv::Mat& depth_m, const cv::Mat& l
     return a.small != b.small ? a.small < b.small : a.other < b.other;
   });
 
-  // Each small region picks one neighbour: large before small, then most depth-compatible border,
-  // then most border, then the lower id. Union-find over these choices.
+  // Each small region picks one neighbour: most border that the edge rule does not separate
+  // (same colour within T, same depth: a piece of the same tissue cut off by noise), then large
+  // before small, then most depth-compatible border, then most border, then the lower id.
+  // Union-find over these choices.
   parent_.resize(n);
   for (std::size_t l = 0; l < n; ++l) parent_[l] = static_cast<int>(l);
   auto find = [&](int l) {
@@ -358,23 +393,30 @@ void RegionLabeler::ResolveSmallRegions(const cv::Mat& depth_m, const cv::Mat& l
     const int small = border_[i].small;
     int best = 0;
     bool best_large = false;
+    int best_same = -1;
     int best_compatible = -1;
     int best_total = -1;
     while (i < border_.size() && border_[i].small == small) {
       const int other = border_[i].other;
+      int same = 0;
       int compatible = 0;
       int total = 0;
       for (; i < border_.size() && border_[i].small == small && border_[i].other == other; ++i) {
+        same += border_[i].compatible;
         compatible += border_[i].depth_compatible;
         ++total;
       }
       const bool large = !is_small(other);
-      const bool better = best == 0 || (large && !best_large) ||
-                          (large == best_large && (compatible > best_compatible ||
-                                                   (compatible == best_compatible && total > best_total)));
+      const bool better =
+          best == 0 || same > best_same ||
+          (same == best_same &&
+           ((large && !best_large) ||
+            (large == best_large &&
+             (compatible > best_compatible || (compatible == best_compatible && total > best_total)))));
       if (better) {
         best = other;
         best_large = large;
+        best_same = same;
         best_compatible = compatible;
         best_total = total;
       }
@@ -420,7 +462,7 @@ void RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m, RegionM
   const int height = colour.rows;
 
   // Step 1, on the view's CIELAB.
-  ToLab8(colour, lab_);
+  ToEdgeLab8(colour, lab_, lab_scratch_);
   MarkBoundaries(lab_, depth_m);
 
   // Step 2. A labels buffer shared with another cv::Mat is not written into. Plain
@@ -471,7 +513,7 @@ void RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m, RegionM
                             report_.joined_depth_compatible - report_.joined_nearest;
 
   // Step 4.
-  ResolveSmallRegions(depth_m, labels, label_count);
+  ResolveSmallRegions(lab_, depth_m, labels, label_count);
 
   // Step 5: ids in raster order of each final region's first pixel, one look-up per run.
   new_id_.assign(n, 0);

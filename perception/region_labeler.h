@@ -7,7 +7,9 @@
 // surface (depth 0, NaN or inf), or
 //   colour:  ΔE*ab(p, q)  >  T                       (CIE76, the Euclidean distance in L*a*b*)
 //   depth:   |z_p − z_q|  >  depth_abs_m + depth_rel · min(z_p, z_q)
-// with T = delta_e. The colour rule sees every difference a person sees — lightness, saturation
+//   crease:  |(z_q' − z_q) − (z_p − z_p')|  >  crease_rel · min(z_p, z_q)
+// with T = delta_e, and p', q' the pixels beyond p and q on the line through them (all four with a
+// surface; near the image border the crease rule is skipped). The colour rule sees every difference a person sees — lightness, saturation
 // (chroma) and hue alike — in one unit: ΔE ≈ 2.3 is a just-noticeable difference between two
 // patches side by side, ΔE ≈ 5 one noticed at a glance.
 //
@@ -37,6 +39,16 @@
 // facets of a coarse mesh, the rim of a cast shadow — separates as well, as a person sees it;
 // the renderer therefore shades smoothly (interpolated vertex normals, offscreen_renderer.h).
 //
+// The crease rule finds where two surfaces meet at continuous depth — a nerve entering the
+// brainstem — from the change of the depth's slope across the edge, which colour alone misses
+// where both tissues lie in shade (both near black, ΔE < T). A slope dz/du changes by about
+// (z/f)·Δ(tan φ) per pixel; crease_rel = 0.002 is a change of tan φ of 1.2 at f = 600 px (a bend
+// of ≳ 50° seen head-on), while a smooth tube of radius R pixels bends by Δ(tan φ) ≈ 1/(R cos³φ)
+// per pixel: below 1.2 for R = 10 px up to φ ≈ 25° off its axis — beyond that, near its
+// silhouette, its pixels become boundary pixels, joined to the tube in step 3 like the steep
+// patches of the depth rule. Crease edges count as depth edges in step 4 but not in step 3's
+// second stage, which crosses them toward the neighbour nearest in colour.
+//
 // The depth tolerance grows with depth because a surface inclined at angle φ to the image plane
 // steps by about z·tanφ/f per pixel: depth_rel = 0.003 keeps surfaces up to atan(0.003·f) — 61° at
 // f = 600 px, 75° at f = 1200 px — free of depth edges, and still splits a 1.5 mm nerve from the
@@ -60,8 +72,9 @@
 //     cut off, e.g. steep patches — to the neighbour nearest in depth (ΔE breaks ties). Regions thus cover their objects up to their edges.
 //     Surface pixels with no path to any region (an isolated speck thinner than 3 pixels) stay 0.
 //  4. Regions of fewer than min_region_pixels pixels merge into the neighbouring region sharing
-//     most border (border edges that depth does not separate count first, all border edges break
-//     ties), large neighbours before small ones; groups of small regions that stay small and have
+//     most border that the edge rule does not separate (a piece cut off by noise rejoins its own
+//     tissue, even when that piece is small too), then large neighbours before small ones, then
+//     most border that depth does not separate, then most border; groups of small regions that stay small and have
 //     no large neighbour are dropped to 0. Or, with SmallRegionPolicy::kDrop, all are dropped.
 //  5. Ids are renumbered 1..N in raster order of each region's first pixel; statistics computed.
 //
@@ -91,6 +104,9 @@ struct EdgeTolerances {
   double delta_e = 6.0;
   double depth_abs_m = 0.2e-3;  ///< m, finite, ≥ 0
   double depth_rel = 0.003;     ///< finite, ≥ 0, times the nearer depth
+  /// > 0, times the nearer depth: the largest change of the depth's slope (m per pixel) across an
+  /// edge within a region; +inf switches the crease rule off.
+  double crease_rel = 0.002;
 };
 
 /// Throws std::invalid_argument naming `prefix` + the field when a tolerance is out of range.
@@ -123,12 +139,22 @@ class EdgeTest {
   std::int32_t scaled_threshold() const { return scaled_threshold_; }
   double depth_abs_m() const { return depth_abs_m_; }
   double depth_rel() const { return depth_rel_; }
+  double crease_rel() const { return crease_rel_; }
+  /// Crease rule on the edge (z_b, z_c) with z_a beyond z_b and z_d beyond z_c; false when any has
+  /// no surface (the depth rule then decides) or the rule is off.
+  bool Creased(float z_a, float z_b, float z_c, float z_d) const {
+    if (!HasSurface(z_a) || !HasSurface(z_b) || !HasSurface(z_c) || !HasSurface(z_d)) return false;
+    const double a = z_a, b = z_b, c = z_c, d = z_d;
+    const double bend = (d - c) - (b - a);
+    return (bend < 0 ? -bend : bend) > crease_rel_ * (b < c ? b : c);
+  }
 
  private:
   double delta_e_;
   std::int32_t scaled_threshold_;
   double depth_abs_m_;
   double depth_rel_;
+  double crease_rel_;
 };
 
 enum class SmallRegionPolicy {
@@ -186,20 +212,21 @@ class RegionLabeler {
   struct BorderEdge {
     int small;
     int other;
-    int depth_compatible;
+    int compatible;        // the edge rule does not separate the two pixels
+    int depth_compatible;  // depth does not
   };
 
   void MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m);
   template <int kStage>
   int Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, cv::Mat& labels);
-  void ResolveSmallRegions(const cv::Mat& depth_m, const cv::Mat& labels, int label_count);
+  void ResolveSmallRegions(const cv::Mat& lab_image, const cv::Mat& depth_m, const cv::Mat& labels, int label_count);
 
   RegionLabelerSettings settings_;
   EdgeTest edge_;
   LabelingReport report_;
 
   // Scratch, reused between calls.
-  cv::Mat lab_;
+  cv::Mat lab_, lab_scratch_;
   cv::Mat planes_[3];
   cv::Mat interior_;
   cv::Mat queued_;

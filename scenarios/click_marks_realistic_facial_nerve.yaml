@@ -41,7 +41,7 @@ cameras:
 view:
   palette: realistic   # sim/scenario_view.h RealisticTissueLook
   light: 1.0
-  falloff: 0.045       # the lamp gives `light` at the 45 mm working distance
+  falloff: 0.035       # the lamp gives `light` at 35 mm, the nearest tissue (brainstem, trigeminal nerve): nothing is overexposed
   sensor_noise: 2      # sigma, 8-bit levels
   noise_seed: 1
 untouchable:

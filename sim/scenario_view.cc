@@ -45,9 +45,8 @@ perception::RenderObject Tissue(haptics::TriangleMesh mesh, const haptics::Pose&
 }  // namespace
 
 std::optional<TissueLook> RealisticTissueLook(const std::string& label) {
-  // Wet tissue: a highlight of k_s 0.15, roughness 0.35 (m = 14); the vessel's wall is glossier.
+  // Wet tissue: a highlight of k_s 0.15, roughness 0.35 (m = 14).
   const perception::Material wet{0.15f, 0.35f};
-  const perception::Material glossy{0.25f, 0.3f};
   struct Entry {
     const char* name;
     Eigen::Vector3f albedo;
@@ -57,8 +56,8 @@ std::optional<TissueLook> RealisticTissueLook(const std::string& label) {
       {"brainstem", Eigen::Vector3f(0.80f, 0.67f, 0.65f), wet},
       {"facial_nerve", Eigen::Vector3f(0.95f, 0.92f, 0.78f), wet},
       {"vestibulocochlear_nerve", Eigen::Vector3f(0.90f, 0.84f, 0.64f), wet},
-      {"trigeminal_nerve", Eigen::Vector3f(0.94f, 0.91f, 0.84f), wet},
-      {"vessel", Eigen::Vector3f(0.55f, 0.10f, 0.12f), glossy},
+      {"trigeminal_nerve", Eigen::Vector3f(0.92f, 0.88f, 0.68f), wet},
+      {"vessel", Eigen::Vector3f(0.55f, 0.10f, 0.12f), wet},
       {"tumour", Eigen::Vector3f(0.64f, 0.63f, 0.61f), wet},
   };
   for (const Entry& e : kLooks) {

@@ -57,8 +57,8 @@ struct ViewStyle {
 
 /// The realistic palette's albedo (sRGB-looking values in [0, 1], written linearly by the renderer)
 /// and material of a label name; nullopt for names it does not know. Pairwise CIE76 ΔE at full
-/// light: nerves vs brainstem ≥ 20, tumour vs brainstem ≥ 13, vessel vs anything ≥ 40, nerves
-/// vs each other ≥ 7 (they touch no other nerve in the bundled views).
+/// light: nerves vs brainstem ≥ 27, tumour vs brainstem 13.6, vessel vs anything ≥ 59; the nerves
+/// differ from each other by only 3.8–11 (they touch no other nerve in the bundled views).
 struct TissueLook {
   Eigen::Vector3f albedo;
   perception::Material material;

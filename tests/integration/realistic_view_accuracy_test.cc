@@ -95,12 +95,19 @@ TEST_P(RealisticView, ObjectsAreFoundAndClicksMarkThem) {
     cv::Mat inside;
     cv::erode(truth, inside, kernel);
     int tried = 0, hit = 0;
+    std::string first_miss;
     for (int v = 0; v < inside.rows; ++v) {
       for (int u = 0; u < inside.cols; ++u) {
         if (!inside.at<std::uint8_t>(v, u)) continue;
         ++tried;
         const int region = view.regions.RegionAt(u, v);
-        hit += region != 0 && LabelOf(view.ObjectName(probe.winner(region))) == LabelOf(name);
+        const std::string marked = region ? view.ObjectName(probe.winner(region)) : "";
+        if (region != 0 && LabelOf(marked) == LabelOf(name)) {
+          ++hit;
+        } else if (first_miss.empty()) {
+          first_miss = "(" + std::to_string(u) + ", " + std::to_string(v) + ") → region " + std::to_string(region) +
+                       " marks '" + marked + "'";
+        }
       }
     }
     const double rate = tried ? static_cast<double>(hit) / tried : 0.0;
@@ -108,7 +115,7 @@ TEST_P(RealisticView, ObjectsAreFoundAndClicksMarkThem) {
                 tried, 100.0 * rate);
     EXPECT_GE(iou, kAcceptIoU) << name << " at light x" << intensity;
     EXPECT_GT(tried, 0) << name;
-    EXPECT_GE(rate, kClickHitRate) << name << " at light x" << intensity;
+    EXPECT_GE(rate, kClickHitRate) << name << " at light x" << intensity << ", first miss " << first_miss;
   }
   // The camera sees the brainstem, three nerves, the vessel and the tumour.
   EXPECT_GE(scored, 5);
