@@ -462,8 +462,10 @@ TEST(RegionLabeler, DepthStepSplitsObjectsOfTheSameColour) {
   ExpectAccepted(map, view.ids, "depth step");
   EXPECT_EQ(map.region_count(), 2);
 
-  // Control: the same view with the depth rule off is one region — colour alone cannot split it.
+  // Control: the same view with the depth and crease rules off is one region — colour alone
+  // cannot split it.
   settings.edges.depth_abs_m = 1.0;
+  settings.edges.crease_rel = std::numeric_limits<double>::infinity();
   const RegionMap merged = RegionLabeler(settings).Label(view.colour, view.depth);
   EXPECT_EQ(merged.region_count(), 1);
 }
@@ -476,7 +478,7 @@ TEST(RegionLabeler, NerveInFrontOfSimilarlyColouredTumourIsItsOwnRegion) {
   // is below the tolerance — the documented limit.)
   const Vec3 similar = Vec3(150, 118, 172) / 255.0;
   const std::vector<Shape> scene = {Sphere(Mm(0, 0, 64), 9 * kMm, kTumour, 1),
-                                    Capsule(Mm(-25, -2, 54.06), Mm(1, 1, 54.06), 0.75 * kMm, similar, 2, 20)};
+                                    Capsule(Mm(-25, -2, 54.06), Mm(1, 1, 54.06), 0.75 * kMm, similar, 2)};
   const View view = Render(scene, Camera640(), Light{}, Look{0.05, 3e-3, 1.0, 4});
   ExpectObjectsConnected(view.ids);
   const RegionMap map = RegionLabeler().Label(view.colour, view.depth);
@@ -560,8 +562,12 @@ TEST(RegionLabeler, StatisticsAreExactOnASimpleImage) {
 }
 
 TEST(RegionLabeler, SmallRegionsMergeIntoTheirNeighbourOrAreDropped) {
-  // A 3×3 speck of another hue inside a 20×20 square, and an isolated 3×3 island on "no surface"
-  // (each has one interior pixel, its centre, so each becomes a region of 9 pixels).
+  // A 3×3 speck of another hue inside a 20×20 square, and an isolated 3×3 island on "no surface".
+  // The edge rule compares the 3×3 median of the colours (lab_colour.h ToEdgeLab8): the speck's
+  // corners (4 of 9 speck pixels around them) take the square's colour, so the speck is a plus of
+  // 5 pixels and its corners join the square; the island's corners, on the black "no surface"
+  // colour but with a surface, join the island through edges only colour separates (step 3), so
+  // it stays 9 pixels. Both regions have fewer than 10 pixels.
   cv::Mat colour(30, 40, CV_8UC3, cv::Scalar(0, 0, 0));
   cv::Mat depth(30, 40, CV_32FC1, cv::Scalar(0.0f));
   const cv::Rect square(2, 2, 20, 20), speck(10, 10, 3, 3), island(30, 5, 3, 3);
@@ -585,10 +591,12 @@ TEST(RegionLabeler, SmallRegionsMergeIntoTheirNeighbourOrAreDropped) {
   RegionLabeler drop(settings);
   const RegionMap dropped = drop.Label(colour, depth);
   ASSERT_EQ(dropped.region_count(), 1);
-  EXPECT_EQ(dropped.region(1).pixel_count, square.area() - speck.area());
+  constexpr int kSpeckPlus = 5;
+  EXPECT_EQ(dropped.region(1).pixel_count, square.area() - kSpeckPlus);
   EXPECT_EQ(dropped.RegionAt(speck.x + 1, speck.y + 1), 0);
+  EXPECT_EQ(dropped.RegionAt(speck.x, speck.y), 1);  // a corner of the speck
   EXPECT_EQ(drop.last_report().small_regions_dropped, 2);
-  EXPECT_EQ(drop.last_report().dropped_pixels, speck.area() + island.area());
+  EXPECT_EQ(drop.last_report().dropped_pixels, kSpeckPlus + island.area());
 
   // min_region_pixels = 1 keeps all three.
   settings.min_region_pixels = 1;
@@ -629,25 +637,34 @@ TEST(RegionLabeler, InteriorMaskFollowsTheEdgeRuleExactly) {
   RegionLabeler labeler;
   labeler.Label(colour, depth);
   const EdgeTest edge(labeler.settings().edges);
-  cv::Mat lab;
-  ToLab8(colour, lab);
-  int mismatches = 0;
+  cv::Mat lab, scratch;
+  ToEdgeLab8(colour, lab, scratch);
+  auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < width && y < height; };
+  int mismatches = 0, creased = 0;
   for (int v = 0; v < height; ++v) {
     for (int u = 0; u < width; ++u) {
       bool interior = HasSurface(depth.at<float>(v, u));
       const int du[4] = {-1, 1, 0, 0}, dv[4] = {0, 0, -1, 1};
       for (int i = 0; i < 4; ++i) {
         const int x = u + du[i], y = v + dv[i];
-        if (x < 0 || y < 0 || x >= width || y >= height) continue;
+        if (!in(x, y)) continue;
         if (edge.Separated(lab.ptr<std::uint8_t>(v) + 3 * u, lab.ptr<std::uint8_t>(y) + 3 * x,
                            depth.at<float>(v, u), depth.at<float>(y, x))) {
           interior = false;
+        }
+        // The crease rule needs the pixels beyond both ends.
+        const int bx = u - du[i], by = v - dv[i], fx = x + du[i], fy = y + dv[i];
+        if (in(bx, by) && in(fx, fy) &&
+            edge.Creased(depth.at<float>(by, bx), depth.at<float>(v, u), depth.at<float>(y, x), depth.at<float>(fy, fx))) {
+          interior = false;
+          ++creased;
         }
       }
       mismatches += interior != (labeler.interior_mask().at<std::uint8_t>(v, u) != 0);
     }
   }
   EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(creased, 0);  // the depth blocks' corners bend: the crease rule was exercised
 }
 
 TEST(RegionLabeler, EdgeRuleSeesLightnessSaturationAndHueAboveT) {
