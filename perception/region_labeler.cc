@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 #include <opencv2/imgproc.hpp>
 
@@ -376,10 +377,10 @@ void RegionLabeler::ResolveSmallRegions(const cv::Mat& lab_image, const cv::Mat&
     return a.small != b.small ? a.small < b.small : a.other < b.other;
   });
 
-  // Each small region picks one neighbour: most border that the edge rule does not separate
-  // (same colour within T, same depth: a piece of the same tissue cut off by noise), then large
-  // before small, then most depth-compatible border, then most border, then the lower id.
-  // Union-find over these choices.
+  // Each small region picks one neighbour: one it shares border with that the edge rule does not
+  // separate (a piece of the same tissue, cut off by noise or a highlight) before one it does not,
+  // then large before small, then most such border, then most depth-compatible border, then most
+  // border, then the lower id. Union-find over these choices.
   parent_.resize(n);
   for (std::size_t l = 0; l < n; ++l) parent_[l] = static_cast<int>(l);
   auto find = [&](int l) {
@@ -407,12 +408,11 @@ void RegionLabeler::ResolveSmallRegions(const cv::Mat& lab_image, const cv::Mat&
         ++total;
       }
       const bool large = !is_small(other);
-      const bool better =
-          best == 0 || same > best_same ||
-          (same == best_same &&
-           ((large && !best_large) ||
-            (large == best_large &&
-             (compatible > best_compatible || (compatible == best_compatible && total > best_total)))));
+      // Lexicographic: (shares unseparated border, large, unseparated border, depth-compatible
+      // border, border).
+      const auto key = std::make_tuple(same > 0, large, same, compatible, total);
+      const auto best_key = std::make_tuple(best_same > 0, best_large, best_same, best_compatible, best_total);
+      const bool better = best == 0 || key > best_key;
       if (better) {
         best = other;
         best_large = large;

@@ -71,10 +71,10 @@
 //     colour edge, a noise speck), each to the neighbour nearest in ΔE, then — for pixels still
 //     cut off, e.g. steep patches — to the neighbour nearest in depth (ΔE breaks ties). Regions thus cover their objects up to their edges.
 //     Surface pixels with no path to any region (an isolated speck thinner than 3 pixels) stay 0.
-//  4. Regions of fewer than min_region_pixels pixels merge into the neighbouring region sharing
-//     most border that the edge rule does not separate (a piece cut off by noise rejoins its own
-//     tissue, even when that piece is small too), then large neighbours before small ones, then
-//     most border that depth does not separate, then most border; groups of small regions that stay small and have
+//  4. Regions of fewer than min_region_pixels pixels merge into a neighbouring region: one sharing
+//     border that the edge rule does not separate before others (a piece cut off by noise rejoins
+//     its own tissue, even when that piece is small too), then large neighbours before small ones,
+//     then the most such border, the most border depth does not separate, the most border; groups of small regions that stay small and have
 //     no large neighbour are dropped to 0. Or, with SmallRegionPolicy::kDrop, all are dropped.
 //  5. Ids are renumbered 1..N in raster order of each region's first pixel; statistics computed.
 //

@@ -10,6 +10,7 @@
 #include "haptics/surface_extraction.h"
 #include "haptics/untouchable_field.h"
 #include "perception/click_marker.h"
+#include "perception/mesh_smoothing.h"
 #include "sim/scenario_files.h"
 
 namespace hapnav::sim {
@@ -18,6 +19,8 @@ namespace {
 // Colours for tissue whose label the table does not name: distinct hues ≥ 30° apart.
 constexpr std::array<std::array<std::uint8_t, 3>, 6> kPalette = {
     {{222, 184, 160}, {255, 220, 40}, {90, 160, 220}, {120, 200, 110}, {200, 40, 40}, {150, 110, 170}}};
+
+constexpr int kViewSmoothingPasses = 60;
 
 Eigen::Vector3f Albedo(const std::array<std::uint8_t, 3>& rgb) {
   return Eigen::Vector3f(rgb[0], rgb[1], rgb[2]) / 255.0f;
@@ -169,7 +172,10 @@ SceneTissue LoadSceneTissue(const Scenario& s, const SceneVolume* volume, const 
     const std::size_t index = t.objects.size();
     // The surface comes in world coordinates (the volume's X_WV applied).
     const haptics::LabelInfo* info = volume->labels.Find(o.label);
-    t.objects.push_back(Tissue(haptics::ExtractObjectSurface(volume->volume, volume->objects, o.id),
+    // Drawn smoothed (perception/mesh_smoothing.h): the voxel surface's terraces would shade as
+    // stripes that the CIELAB edge rule separates. 60 passes damp features several voxels long.
+    t.objects.push_back(Tissue(perception::TaubinSmooth(
+                                   haptics::ExtractObjectSurface(volume->volume, volume->objects, o.id), kViewSmoothingPasses),
                                haptics::Pose::Identity(), colour("", o.label, index), info ? info->name : "", index,
                                style));
     t.names.push_back(volume->object_names[index]);

@@ -6,7 +6,8 @@
 //
 // The tissue drawn: every anatomy mesh (scaled to metres, in the world as loaded: meshes are
 // given in world coordinates), or, in a scenario without meshes, the surface of every volume
-// object (ExtractObjectSurface, placed by the volume's registration). Render object ids are
+// object (ExtractObjectSurface, placed by the volume's registration), smoothed for display
+// (perception/mesh_smoothing.h: its voxel terraces would shade as stripes). Render object ids are
 // 1..N in that order. Colours: the label table's colour of the tissue's label (by name), else a
 // fixed palette entry by index — as linear albedo, with the style's texture noise on top.
 //
