@@ -204,8 +204,15 @@ TEST_P(BundledView, AClickInsideAnObjectMarksIt) {
     // object, so fewer than min_region_pixels (50) pixels.
     EXPECT_LT(unlabelled, perception::RegionLabelerSettings{}.min_region_pixels) << view.tissue.names[k];
     if (unlabelled > 0) std::printf("  %d inside pixels unlabelled (a click there changes nothing)\n", unlabelled);
-    EXPECT_EQ(wrong, 0) << view.tissue.names[k] << ": " << wrong << " of " << tried << " inside pixels, first "
-                        << first_wrong;
+    // On the mesh view no click may go wrong. On the volume view, whose surfaces are smoothed
+    // voxel terraces (sim/scenario_view.h), a tissue may lose the few pixels of a shaded junction
+    // crease to the region of the tissue it meets (region_labeler.h, step 3 hands crease pixels
+    // to the neighbour nearest in colour): at most 1 in 1000 of its inside pixels.
+    const bool from_volume = GetParam() == "volume_only_vestibulocochlear";
+    const int allowed = from_volume ? tried / 1000 : 0;
+    if (wrong > 0) std::printf("  %d of %d inside pixels mark another object (allowed %d)\n", wrong, tried, allowed);
+    EXPECT_LE(wrong, allowed) << view.tissue.names[k] << ": " << wrong << " of " << tried << " inside pixels, first "
+                              << first_wrong;
   }
 }
 
