@@ -88,19 +88,21 @@ void EdgeKernel(const std::uint8_t* __restrict pl, const std::uint8_t* __restric
   }
 }
 
-// Crease rule on the edges (b_i, c_i) with outer neighbours a_i, d_i along the edge's direction
-// (EdgeTest::Creased, the same double-precision formula): out[i] |= the depth's slope changes by
-// more than crease_rel·min(z_b, z_c) across the edge.
+// Crease rule on the edges (b_i, c_i) with outer neighbours a_i, d_i along the edge's direction:
+// out[i] |= EdgeTest::Creased(a_i, b_i, c_i, d_i), evaluated in the same single-precision
+// operations (no fused multiply-add in either clone: GCC's avx2 target does not enable FMA), so
+// vectorised and scalar agree bit for bit.
 HAPNAV_VECTOR_CLONES
 void CreaseKernel(const float* __restrict za, const float* __restrict zb, const float* __restrict zc,
-                  const float* __restrict zd, int n, double crease_rel, std::uint8_t* __restrict out) {
+                  const float* __restrict zd, int n, float crease_rel, std::uint8_t* __restrict out) {
   constexpr float kMax = std::numeric_limits<float>::max();
   for (int i = 0; i < n; ++i) {
-    const bool valid = (za[i] > 0.0f) & (za[i] <= kMax) & (zb[i] > 0.0f) & (zb[i] <= kMax) & (zc[i] > 0.0f) &
-                       (zc[i] <= kMax) & (zd[i] > 0.0f) & (zd[i] <= kMax);
-    const double a = za[i], b = zb[i], c = zc[i], d = zd[i];
-    const double bend = std::fabs((d - c) - (b - a));
-    out[i] |= static_cast<std::uint8_t>(valid & (bend > crease_rel * std::min(b, c)));
+    const float a = za[i], b = zb[i], c = zc[i], d = zd[i];
+    const bool valid = (a > 0.0f) & (a <= kMax) & (b > 0.0f) & (b <= kMax) & (c > 0.0f) & (c <= kMax) &
+                       (d > 0.0f) & (d <= kMax);
+    const float bend = std::fabs((d - c) - (b - a));
+    const float limit = crease_rel * std::min(b, c);
+    out[i] |= static_cast<std::uint8_t>(valid & (bend > limit));
   }
 }
 
@@ -151,7 +153,8 @@ EdgeTest::EdgeTest(const EdgeTolerances& t)
       scaled_threshold_(static_cast<std::int32_t>(std::floor(2601.0 * t.delta_e * t.delta_e))),
       depth_abs_m_(t.depth_abs_m),
       depth_rel_(t.depth_rel),
-      crease_rel_(t.crease_rel) {}
+      crease_rel_(t.crease_rel),
+      crease_rel_f_(static_cast<float>(t.crease_rel)) {}
 
 void ValidateRegionLabelerSettings(const RegionLabelerSettings& s) {
   ValidateEdgeTolerances(s.edges, "RegionLabelerSettings.edges.");
@@ -183,7 +186,7 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
   doubt_.resize(n);
   const KernelParams k{edge_.scaled_threshold(), static_cast<float>(edge_.depth_abs_m()),
                        static_cast<float>(edge_.depth_rel())};
-  const double crease_rel = edge_.crease_rel();
+  const float crease_rel = edge_.crease_rel_f();
   const bool crease = std::isfinite(crease_rel);
   auto row = [&](int y) {
     return LabRow{planes_[0].ptr<std::uint8_t>(y), planes_[1].ptr<std::uint8_t>(y), planes_[2].ptr<std::uint8_t>(y)};

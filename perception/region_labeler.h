@@ -85,6 +85,7 @@
 // an occluder cuts into several visible pieces gives one region per piece (the 2D–3D map links
 // them to the same object).
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -141,13 +142,14 @@ class EdgeTest {
   double depth_rel() const { return depth_rel_; }
   double crease_rel() const { return crease_rel_; }
   /// Crease rule on the edge (z_b, z_c) with z_a beyond z_b and z_d beyond z_c; false when any has
-  /// no surface (the depth rule then decides) or the rule is off.
+  /// no surface (the depth rule then decides) or the rule is off. Single precision, as the
+  /// labeller's vectorised pass (the same operations, so the same answer).
   bool Creased(float z_a, float z_b, float z_c, float z_d) const {
     if (!HasSurface(z_a) || !HasSurface(z_b) || !HasSurface(z_c) || !HasSurface(z_d)) return false;
-    const double a = z_a, b = z_b, c = z_c, d = z_d;
-    const double bend = (d - c) - (b - a);
-    return (bend < 0 ? -bend : bend) > crease_rel_ * (b < c ? b : c);
+    const float bend = std::fabs((z_d - z_c) - (z_b - z_a));
+    return bend > crease_rel_f_ * (z_b < z_c ? z_b : z_c);
   }
+  float crease_rel_f() const { return crease_rel_f_; }
 
  private:
   double delta_e_;
@@ -155,6 +157,7 @@ class EdgeTest {
   double depth_abs_m_;
   double depth_rel_;
   double crease_rel_;
+  float crease_rel_f_;
 };
 
 enum class SmallRegionPolicy {
