@@ -2,8 +2,8 @@
 // Region labelling of one view from colour and depth only (paper §3-2, "Fast Labeling Algorithm";
 // DESIGN §8, §9: ≤ 3 ms for 640×480 on one core). Never reads an object-id image.
 //
-// The edge rule. Two 4-neighbouring pixels p, q (colours in CIELAB, perception/lab_colour.h;
-// depths z in metres) lie in different regions ("the edge p–q is separating") when either has no
+// The edge rule. Two 4-neighbouring pixels p, q (colours in CIELAB after a 3×3 median of each
+// channel, perception/lab_colour.h ToEdgeLab8; depths z in metres) lie in different regions ("the edge p–q is separating") when either has no
 // surface (depth 0, NaN or inf), or
 //   colour:  ΔE*ab(p, q)  >  T                       (CIE76, the Euclidean distance in L*a*b*)
 //   depth:   |z_p − z_q|  >  depth_abs_m + depth_rel · min(z_p, z_q)
@@ -21,18 +21,18 @@
 // trigonometry per pixel pair). CIE76 over-weights chroma differences of saturated colours, which
 // errs on the side of separating them.
 //
-// Why T = 6. Above: 8-bit quantisation (one level is ΔE 0.4–0.5), sensor noise of σ = 2 levels
-// per channel (the neighbour difference has σ ≈ 2·√2 levels per channel, a ΔE of about 2 on
-// average and above 6 in well under 1 % of pairs: such pairs only make boundary pixels, which
-// step 3 assigns), the renderer's texture noise (≲ 1 ΔE per pixel) and JPEG at quality ≥ 75 on
-// a flat area (ringing of 1–3 levels). Smooth shading and specular highlights change colour by a
-// few ΔE per pixel at most, except at grazing angles near a silhouette, where the depth rule
-// already makes boundary pixels; neighbours are compared with each other, never with a region's
-// mean, so slow gradients never accumulate into a cut. Below: the smallest difference the tests
-// must see — a step blurred over two pixels (JPEG, antialiasing) must still exceed T in one pixel
-// pair, so a sharp step of ΔE ≥ 2T = 12 always separates, and the realistic palette's closest
-// neighbouring tissues (docs/perception.md) differ by ≥ 15 at the dimmest light level tested.
-// Differences between 6 and 12 separate when the edge is sharp (a rendered view, a flat PNG).
+// Why T = 6. Above: 8-bit quantisation (one level is ΔE 0.4–0.5), sensor noise (σ = 2 levels
+// per channel gives neighbour differences of about ΔE 2 rms; the 3×3 median cuts that to ≈ 1, so
+// pairs above 6 are rare and only make boundary pixels, which step 3 assigns), the renderer's
+// texture noise (≲ 1 ΔE per pixel) and JPEG at quality 95 on a flat area (ringing of 1–3 levels).
+// Smooth shading and specular highlights change colour by a few ΔE per pixel at most, except at
+// grazing angles near a silhouette, where the depth and crease rules already make boundary
+// pixels; neighbours are compared with each other, never with a region's mean, so slow gradients
+// never accumulate into a cut. Below: the smallest difference the tests must see — a step
+// blurred over two pixels (JPEG, antialiasing) must still exceed T in one pixel pair, so a step
+// of ΔE ≥ 2T = 12 always separates, and the realistic palette's closest touching tissues
+// (tumour and brainstem, 13.6 at full light) separate by colour where depth does not. Sharp
+// steps between 6 and 12 separate too (a rendered view samples pixel centres: no blur).
 //
 // A step in lightness alone is an edge: a white disc on grey separates exactly as a red one does.
 // The price is that a *discontinuity* of shading on one surface — the crease between two flat
@@ -78,7 +78,10 @@
 //     no large neighbour are dropped to 0. Or, with SmallRegionPolicy::kDrop, all are dropped.
 //  5. Ids are renumbered 1..N in raster order of each region's first pixel; statistics computed.
 //
-// Known limits: a structure at most 2 pixels wide has no interior and is absorbed by a neighbour;
+// Known limits: a structure at most 2 pixels wide has no interior and is absorbed by a neighbour
+// (the median removes 1-pixel-wide ones from the colour the rule sees); a tube ≲ 12 pixels across
+// under steep side light shades by more than T per pixel near its rims and may split along its
+// length (the strips stay one object's: the voxel map links them to it);
 // a colour step blurred over k pixels (antialiasing; the renderer samples pixel centres, so it has
 // none) separates only where each pixel's share of the step exceeds T; two touching tissues
 // within ΔE T of each other at continuous depth form one region; an object that

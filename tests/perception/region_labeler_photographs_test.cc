@@ -8,7 +8,7 @@
 // even when JPEG or antialiasing spreads the step over two pixel pairs. Inside one disc or the
 // background the steps stay below T: the shaded dome changes by ≤ 3 levels per pixel (derived at
 // Photograph), the highlight by ≤ 5 levels (ΔE ≤ 2.5), noise σ = 2 levels gives neighbour
-// differences of ΔE ≈ 2 rms, and JPEG at quality 95 rings by a few levels near the edges only.
+// differences of ΔE ≈ 2 rms (≈ 1 after the labeller's 3×3 median), and JPEG at quality 95 rings by a few levels near the edges only.
 
 #include <gtest/gtest.h>
 
@@ -168,7 +168,7 @@ std::vector<Case> Cases() {
       {"whitish nerve and greyish tumour on pinkish-grey brainstem",
        cv::Vec3d(0.78, 0.66, 0.64),
        {{110, 120, 70, cv::Vec3d(0.55, 0.56, 0.56)}, {200, 120, 45, cv::Vec3d(0.93, 0.90, 0.76)}},
-       false},  // shaded and JPEG-compressed, tumour and brainstem merge: a known limit
+       false},  // under JPEG the tumour (ΔE 18.2 from the brainstem, 13.3 of it chroma) merges: a known limit
   };
 }
 
