@@ -241,6 +241,50 @@ TEST_F(ScenarioFiles, BadCamerasAndClicksNameLineAndKey) {
   }
 }
 
+// kValid with a `view` section before its untouchable section.
+std::string WithView(const std::string& view) {
+  std::string text = kValid;
+  text.insert(text.find("untouchable:\n"), view);
+  return text;
+}
+
+TEST_F(ScenarioFiles, ReadsTheViewStyle) {
+  const Scenario plain = LoadScenario(Write(kValid));
+  EXPECT_FALSE(plain.view.realistic);  // defaults: label colours, light 1, no falloff, no noise
+  EXPECT_EQ(plain.view.light, 1.0);
+  EXPECT_EQ(plain.view.falloff_m, 0.0);
+  EXPECT_EQ(plain.view.sensor_noise_levels, 0.0);
+  const Scenario s = LoadScenario(
+      Write(WithView("view: {palette: realistic, light: 0.8, falloff: 0.035, sensor_noise: 2, noise_seed: 7}\n")));
+  EXPECT_TRUE(s.view.realistic);
+  EXPECT_EQ(s.view.light, 0.8);
+  EXPECT_EQ(s.view.falloff_m, 0.035);
+  EXPECT_EQ(s.view.sensor_noise_levels, 2.0);
+  EXPECT_EQ(s.view.noise_seed, 7u);
+}
+
+TEST_F(ScenarioFiles, BadViewNamesLineAndKey) {
+  struct Case {
+    std::string view, key, expect;
+  };
+  const Case cases[] = {
+      {"view: {palette: glossy}\n", "view.palette", "unknown palette 'glossy' (labels, realistic)"},
+      {"view: {light: -1}\n", "view.light", "must lie in [0, 4]"},
+      {"view: {falloff: 2}\n", "view.falloff", "must lie in [0, 1] m"},
+      {"view: {sensor_noise: 65}\n", "view.sensor_noise", "must lie in [0, 64] levels"},
+      {"view: {noise_seed: -3}\n", "view.noise_seed", "must be >= 0"},
+      {"view: {glare: 1}\n", "view.glare", "unknown key"},
+  };
+  for (const Case& c : cases) {
+    const std::string error = ErrorOf(WithView(c.view));
+    EXPECT_NE(error.find(c.key + ": "), std::string::npos) << "for '" << c.view << "': " << error;
+    EXPECT_NE(error.find(c.expect), std::string::npos) << "for '" << c.view << "': " << error;
+    EXPECT_EQ(error.rfind((dir_ / "scenario.yaml").string() + ":", 0), 0u) << error;
+    const std::string after = error.substr((dir_ / "scenario.yaml").string().size() + 1);
+    EXPECT_TRUE(!after.empty() && std::isdigit(static_cast<unsigned char>(after[0]))) << error;
+  }
+}
+
 TEST_F(ScenarioFiles, ClicksNeedAVolume) {
   std::string text = WithCameras();
   const std::string volume = "    volume:\n      file: models/labels.nrrd\n      registration: {xyz: [0.01, 0, 0], rpy: [0, 0, 1.5707963267948966]}\n";
