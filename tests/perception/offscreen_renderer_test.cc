@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "perception/egl_context.h"
 
 // No test here skips: the CI machine has Mesa, so a renderer that cannot get an EGL context is a
@@ -376,6 +378,77 @@ TEST(OffscreenRenderer, LambertShadingOfAFrontoParallelPlane) {
                 light.ambient * plane.albedo);
 }
 
+TEST(OffscreenRenderer, SpecularHighlightAddsWhiteByBlinnPhong) {
+  // Head-on light on a fronto-parallel plane: at the pixel on the optical axis n = l = h, so
+  // n·h = 1 and the highlight adds (1 − ambient)·k_s·(m + 8)/8 of white (offscreen_renderer.h):
+  // with k_s = 0.1, roughness 0.3 (m = 2/0.09 − 2 = 20.22): 0.75·0.1·28.22/8 = 0.2646. 75 px off
+  // the axis (f = 200 px: 20.6°) the half vector tilts by 10.3°, n·h = 0.984, and the lobe falls
+  // to 0.984^20.22 = 0.73 of its peak: ≈ 18 levels less.
+  OffscreenRenderer renderer(kWidth, kHeight);
+  RenderObject plane = RectangleOverPixels(0.5, 159.5, 0.5, 119.5, 0.2, 1);
+  plane.albedo = Eigen::Vector3f(0.5f, 0.4f, 0.3f);
+  LightSettings light;
+  light.direction_C = Vec3(0.0, 0.0, -1.0);
+  renderer.SetObjects({plane});
+  const RenderedView matte = renderer.Render(TestCamera(), light);
+  plane.material = Material{0.1f, 0.3f};
+  renderer.SetObjects({plane});
+  const RenderedView shiny = renderer.Render(TestCamera(), light);
+  EXPECT_NEAR(ShininessFromRoughness(0.3f), 20.2222, 1e-3);
+  const cv::Vec3b c0 = matte.colour.at<cv::Vec3b>(60, 80), c1 = shiny.colour.at<cv::Vec3b>(60, 80);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(c1[k] - c0[k], 255.0 * 0.2646, 2.0) << "channel " << k;  // two roundings
+  const int off = shiny.colour.at<cv::Vec3b>(60, 155)[0] - matte.colour.at<cv::Vec3b>(60, 155)[0];
+  EXPECT_NEAR(off, 0.73 * 255.0 * 0.2646, 3.0);
+}
+
+TEST(OffscreenRenderer, LampFallsOffAsTheInverseSquareOfDistance) {
+  // The same plane at z = 0.2 m under the lamp referenced to 0.2 m and to 0.2/√2 m: on the axis
+  // (|p_C| = 0.2 m) the light is ×1 and ×½.
+  OffscreenRenderer renderer(kWidth, kHeight);
+  RenderObject plane = RectangleOverPixels(0.5, 159.5, 0.5, 119.5, 0.2, 1);
+  plane.albedo = Eigen::Vector3f(0.8f, 0.6f, 0.4f);
+  renderer.SetObjects({plane});
+  LightSettings light;
+  light.direction_C = Vec3(0.0, 0.0, -1.0);
+  const cv::Vec3b none = renderer.Render(TestCamera(), light).colour.at<cv::Vec3b>(60, 80);
+  light.falloff_reference_m = 0.2f;
+  const cv::Vec3b at_ref = renderer.Render(TestCamera(), light).colour.at<cv::Vec3b>(60, 80);
+  light.falloff_reference_m = static_cast<float>(0.2 / std::sqrt(2.0));
+  const cv::Vec3b half = renderer.Render(TestCamera(), light).colour.at<cv::Vec3b>(60, 80);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(at_ref[k], none[k], 1.0) << "channel " << k;
+    EXPECT_NEAR(half[k], 0.5 * 255.0 * plane.albedo[k], 1.0) << "channel " << k;
+  }
+}
+
+TEST(OffscreenRenderer, SensorNoiseIsSeededAndHasItsSigma) {
+  // A flat grey plane (level 127.5 ± rounding) with σ = 4 levels: the same seed gives the same
+  // bytes, another seed other bytes; over the 19 200 pixels × 3 channels the sample spread is σ
+  // within 3 % (its standard error σ/√(2N) is 0.4 % of σ; the 8-bit rounding adds 1/12 to the
+  // variance: √(16 + 1/12) = 4.01), and the mean moves by < 0.1 level.
+  OffscreenRenderer renderer(kWidth, kHeight);
+  RenderObject plane = RectangleOverPixels(-0.5, 160.5, -0.5, 120.5, 0.2, 1);
+  plane.albedo = Eigen::Vector3f(0.5f, 0.5f, 0.5f);
+  renderer.SetObjects({plane});
+  LightSettings light;
+  light.direction_C = Vec3(0.0, 0.0, -1.0);
+  const cv::Mat clean = renderer.Render(TestCamera(), light).colour;
+  light.sensor_noise_levels = 4.0f;
+  light.sensor_noise_seed = 3;
+  const cv::Mat a = renderer.Render(TestCamera(), light).colour;
+  const cv::Mat b = renderer.Render(TestCamera(), light).colour;
+  light.sensor_noise_seed = 4;
+  const cv::Mat c = renderer.Render(TestCamera(), light).colour;
+  EXPECT_TRUE(Identical(a, b));
+  EXPECT_FALSE(Identical(a, c));
+  cv::Mat diff;
+  cv::subtract(a, clean, diff, cv::noArray(), CV_32S);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(diff.reshape(1), mean, stddev);
+  EXPECT_NEAR(stddev[0], 4.01, 0.12);
+  EXPECT_NEAR(mean[0], 0.0, 0.1);
+}
+
 TEST(OffscreenRenderer, IntensityScalesLitPixels) {
   OffscreenRenderer renderer(kWidth, kHeight);
   renderer.SetObjects({Sphere(0.03, Vec3(0.0, 0.0, 0.2), 1)});
@@ -502,6 +575,26 @@ TEST(OffscreenRenderer, BadInputsThrow) {
   RenderObject bright = good;
   bright.albedo.x() = 1.5f;
   EXPECT_THROW(renderer.SetObjects({bright}), std::invalid_argument);
+  const auto message = [](const std::function<void()>& f) -> std::string {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "<no throw>";
+  };
+  RenderObject shiny = good;
+  shiny.material.specular = 1.5f;
+  EXPECT_NE(message([&] { renderer.SetObjects({shiny}); }).find("material.specular"), std::string::npos);
+  shiny = good;
+  shiny.material.roughness = 0.0f;
+  EXPECT_NE(message([&] { renderer.SetObjects({shiny}); }).find("material.roughness"), std::string::npos);
+  light = LightSettings{};
+  light.falloff_reference_m = -0.1f;
+  EXPECT_NE(message([&] { renderer.Render(TestCamera(), light); }).find("falloff_reference_m"), std::string::npos);
+  light = LightSettings{};
+  light.sensor_noise_levels = 100.0f;
+  EXPECT_NE(message([&] { renderer.Render(TestCamera(), light); }).find("sensor_noise_levels"), std::string::npos);
   EXPECT_THROW(OffscreenRenderer(0, 10), std::invalid_argument);
 }
 
