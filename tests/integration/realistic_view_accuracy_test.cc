@@ -12,7 +12,9 @@
 // Why these hold at 0.6× light: the closest touching tissues, tumour and brainstem, differ by
 // ΔE ≈ 9 there (13.6 at full light; ΔE scales about with the light) against T = 6, and depth
 // separates most silhouettes anyway; sensor noise σ = 2 levels makes neighbour steps of ΔE ≈ 2
-// rms, above T in well under 1 % of pairs, which only become boundary pixels.
+// rms, ≈ 1 after the labeller's 3×3 median, above T in well under 1 % of pairs, which only become
+// boundary pixels. The nerves meet the brainstem at continuous depth, in shade: the crease rule
+// separates them there (region_labeler.h).
 
 #include <gtest/gtest.h>
 
