@@ -218,10 +218,9 @@ TEST_P(BundledView, AClickInsideAnObjectMarksIt) {
 
 // Labelling stability: the same view with the texture noise off, with twice the bundled noise,
 // and under ±10 % light gives the same regions for every scored object: IoU ≥ 0.93 between the
-// object's masks (MajorityMasks) of the two labellings. Why 0.95: the light scales every colour
-// vector, which leaves the hue rule's angles unchanged and moves only the dark-pixel noise
-// allowance, texture noise turns colours by ≲ 2° per pixel against the 4° tolerance, and the
-// depth image is the same, so the maps may differ only in the silhouette ring that step 3 assigns
+// object's masks (MajorityMasks) of the two labellings. Why: ±10 % light changes the tissues'
+// pairwise CIELAB ΔE by ≲ 10 % (each touching pair stays above T = 6), texture noise changes colour
+// by ≲ 1.5 ΔE per pixel against T, and the depth image is the same, so the maps may differ only in the silhouette ring that step 3 assigns
 // by waves: a one-pixel shift of one border of the thinnest scored object (the vessel, 1.2 mm =
 // 16 px wide at 0.075 mm/px) changes 1/16 of its mask: IoU 1 − 1/16 ≈ 0.94.
 TEST_P(BundledView, LabellingIsStableUnderTextureNoiseAndLighting) {
