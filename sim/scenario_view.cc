@@ -10,6 +10,7 @@
 #include "haptics/surface_extraction.h"
 #include "haptics/untouchable_field.h"
 #include "perception/click_marker.h"
+#include "perception/mesh_smoothing.h"
 #include "sim/name_match.h"
 #include "sim/scenario_files.h"
 
@@ -20,16 +21,25 @@ namespace {
 constexpr std::array<std::array<std::uint8_t, 3>, 6> kPalette = {
     {{222, 184, 160}, {255, 220, 40}, {90, 160, 220}, {120, 200, 110}, {200, 40, 40}, {150, 110, 170}}};
 
+constexpr int kViewSmoothingPasses = 60;
+
 Eigen::Vector3f Albedo(const std::array<std::uint8_t, 3>& rgb) {
   return Eigen::Vector3f(rgb[0], rgb[1], rgb[2]) / 255.0f;
 }
 
 perception::RenderObject Tissue(haptics::TriangleMesh mesh, const haptics::Pose& X_WO,
-                                const std::array<std::uint8_t, 3>& rgb, std::size_t index, const ViewStyle& style) {
+                                const std::array<std::uint8_t, 3>& rgb, const std::string& label, std::size_t index,
+                                const ViewStyle& style) {
   perception::RenderObject o;
   o.mesh = std::move(mesh);
   o.X_WO = X_WO;
   o.albedo = Albedo(rgb);
+  if (style.palette == Palette::kRealistic) {
+    if (const std::optional<TissueLook> look = RealisticTissueLook(label)) {
+      o.albedo = look->albedo;
+      o.material = look->material;
+    }
+  }
   o.object_id = static_cast<std::uint16_t>(index + 1);
   o.texture_noise = style.texture_noise;
   o.texture_cell_m = style.texture_cell_m;
@@ -37,6 +47,41 @@ perception::RenderObject Tissue(haptics::TriangleMesh mesh, const haptics::Pose&
 }
 
 }  // namespace
+
+std::optional<TissueLook> RealisticTissueLook(const std::string& label) {
+  // Wet tissue: a highlight of k_s 0.15, roughness 0.35 (m = 14).
+  const perception::Material wet{0.15f, 0.35f};
+  struct Entry {
+    const char* name;
+    Eigen::Vector3f albedo;
+    perception::Material material;
+  };
+  static const Entry kLooks[] = {
+      {"brainstem", Eigen::Vector3f(0.80f, 0.67f, 0.65f), wet},
+      {"facial_nerve", Eigen::Vector3f(0.95f, 0.92f, 0.78f), wet},
+      {"vestibulocochlear_nerve", Eigen::Vector3f(0.90f, 0.84f, 0.64f), wet},
+      {"trigeminal_nerve", Eigen::Vector3f(0.92f, 0.88f, 0.68f), wet},
+      {"vessel", Eigen::Vector3f(0.55f, 0.10f, 0.12f), wet},
+      {"tumour", Eigen::Vector3f(0.64f, 0.63f, 0.61f), wet},
+  };
+  for (const Entry& e : kLooks) {
+    if (label == e.name) return TissueLook{e.albedo, e.material};
+  }
+  return std::nullopt;
+}
+
+ViewStyle ScenarioViewStyle(const Scenario& s) {
+  ViewStyle style;
+  if (s.view.realistic) {
+    style.palette = Palette::kRealistic;
+    style.texture_noise = 0.04f;
+  }
+  style.light.intensity = static_cast<float>(s.view.light);
+  style.light.falloff_reference_m = static_cast<float>(s.view.falloff_m);
+  style.light.sensor_noise_levels = static_cast<float>(s.view.sensor_noise_levels);
+  style.light.sensor_noise_seed = s.view.noise_seed;
+  return style;
+}
 
 std::string ScenarioView::ObjectName(int id) const {
   if (!volume || id < 1 || id > static_cast<int>(volume->object_names.size())) return "";
@@ -128,7 +173,7 @@ SceneTissue LoadSceneTissue(const Scenario& s, const SceneVolume* volume, const 
       const AnatomyMeshSpec& m = s.meshes[i];
       const std::size_t index = t.objects.size();
       t.objects.push_back(Tissue(LoadScenarioMesh(s, i).mesh, haptics::Pose::Identity(), colour(m.label, 0, index),
-                                 index, style));
+                                 m.label, index, style));
       t.names.push_back(m.label);
     }
     return t;
@@ -137,8 +182,13 @@ SceneTissue LoadSceneTissue(const Scenario& s, const SceneVolume* volume, const 
   for (const haptics::VolumeObject& o : volume->objects.objects) {
     const std::size_t index = t.objects.size();
     // The surface comes in world coordinates (the volume's X_WV applied).
-    t.objects.push_back(Tissue(haptics::ExtractObjectSurface(volume->volume, volume->objects, o.id),
-                               haptics::Pose::Identity(), colour("", o.label, index), index, style));
+    const haptics::LabelInfo* info = volume->labels.Find(o.label);
+    // Drawn smoothed (perception/mesh_smoothing.h): the voxel surface's terraces would shade as
+    // stripes that the CIELAB edge rule separates. 60 passes damp features several voxels long.
+    t.objects.push_back(Tissue(perception::TaubinSmooth(
+                                   haptics::ExtractObjectSurface(volume->volume, volume->objects, o.id), kViewSmoothingPasses),
+                               haptics::Pose::Identity(), colour("", o.label, index), info ? info->name : "", index,
+                               style));
     t.names.push_back(volume->object_names[index]);
   }
   return t;
@@ -170,6 +220,10 @@ ScenarioView PerceiveScenario(const Scenario& s, const std::string& camera_name,
   if (!s.volume.file.empty()) volume = LoadSceneVolume(s);
   SceneTissue tissue = LoadSceneTissue(s, volume ? &*volume : nullptr, style);
   return PerceiveScenario(camera, std::move(tissue), std::move(volume), style, labeling);
+}
+
+ScenarioView PerceiveScenario(const Scenario& s, const std::string& camera_name) {
+  return PerceiveScenario(s, camera_name, ScenarioViewStyle(s));
 }
 
 }  // namespace hapnav::sim

@@ -204,17 +204,23 @@ TEST_P(BundledView, AClickInsideAnObjectMarksIt) {
     // object, so fewer than min_region_pixels (50) pixels.
     EXPECT_LT(unlabelled, perception::RegionLabelerSettings{}.min_region_pixels) << view.tissue.names[k];
     if (unlabelled > 0) std::printf("  %d inside pixels unlabelled (a click there changes nothing)\n", unlabelled);
-    EXPECT_EQ(wrong, 0) << view.tissue.names[k] << ": " << wrong << " of " << tried << " inside pixels, first "
-                        << first_wrong;
+    // On the mesh view no click may go wrong. On the volume view, whose surfaces are smoothed
+    // voxel terraces (sim/scenario_view.h), a tissue may lose the few pixels of a shaded junction
+    // crease to the region of the tissue it meets (region_labeler.h, step 3 hands crease pixels
+    // to the neighbour nearest in colour): at most 1 in 1000 of its inside pixels.
+    const bool from_volume = GetParam() == "volume_only_vestibulocochlear";
+    const int allowed = from_volume ? tried / 1000 : 0;
+    if (wrong > 0) std::printf("  %d of %d inside pixels mark another object (allowed %d)\n", wrong, tried, allowed);
+    EXPECT_LE(wrong, allowed) << view.tissue.names[k] << ": " << wrong << " of " << tried << " inside pixels, first "
+                              << first_wrong;
   }
 }
 
 // Labelling stability: the same view with the texture noise off, with twice the bundled noise,
 // and under ±10 % light gives the same regions for every scored object: IoU ≥ 0.93 between the
-// object's masks (MajorityMasks) of the two labellings. Why 0.95: the light scales every colour
-// vector, which leaves the hue rule's angles unchanged and moves only the dark-pixel noise
-// allowance, texture noise turns colours by ≲ 2° per pixel against the 4° tolerance, and the
-// depth image is the same, so the maps may differ only in the silhouette ring that step 3 assigns
+// object's masks (MajorityMasks) of the two labellings. Why: ±10 % light changes the tissues'
+// pairwise CIELAB ΔE by ≲ 10 % (each touching pair stays above T = 6), texture noise changes colour
+// by ≲ 1.5 ΔE per pixel against T, and the depth image is the same, so the maps may differ only in the silhouette ring that step 3 assigns
 // by waves: a one-pixel shift of one border of the thinnest scored object (the vessel, 1.2 mm =
 // 16 px wide at 0.075 mm/px) changes 1/16 of its mask: IoU 1 − 1/16 ≈ 0.94.
 TEST_P(BundledView, LabellingIsStableUnderTextureNoiseAndLighting) {
