@@ -12,6 +12,7 @@
 #include "apps/usage_error.h"
 #include "sim/curve_report.h"
 #include "sim/curve_runner.h"
+#include "sim/scenario_limits.h"
 #include "sim/staged_output.h"
 
 namespace hapnav::apps {
@@ -70,8 +71,15 @@ sim::CurveConfig ToConfig(const CurveFlags& f) {
   } else {
     throw UsageError("--tool: unknown tool shape '" + f.tool + "' (cylinder, capsule)");
   }
-  RequirePositive("--tool-radius", f.tool_radius);
-  RequirePositive("--tool-length", f.tool_length);
+  // The scenario's ranges for tool.radius and tool.length (sim/scenario_limits.h).
+  if (!(f.tool_radius >= sim::kMinToolRadiusM && f.tool_radius <= sim::kMaxToolRadiusM)) {
+    throw UsageError(fmt::format("--tool-radius: must lie in [{:g}, {:g}] m; got {:g}", sim::kMinToolRadiusM,
+                                 sim::kMaxToolRadiusM, f.tool_radius));
+  }
+  if (!(f.tool_length >= sim::kMinToolLengthM && f.tool_length <= sim::kMaxToolLengthM)) {
+    throw UsageError(fmt::format("--tool-length: must lie in [{:g}, {:g}] m; got {:g}", sim::kMinToolLengthM,
+                                 sim::kMaxToolLengthM, f.tool_length));
+  }
   c.haptics.tool.radius_m = f.tool_radius;
   c.haptics.tool.length_m = f.tool_length;
   if (c.haptics.tool.kind == haptics::ToolShapeKind::kCapsule && f.tool_length < 2 * f.tool_radius) {

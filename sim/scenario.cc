@@ -59,8 +59,16 @@ void ReadTool(const YamlMap& m, haptics::ToolShape* tool) {
   } else {
     m.Fail("shape", "unknown tool shape '" + shape + "' (cylinder, capsule)");
   }
-  tool->radius_m = Positive(m, "radius", tool->radius_m);
-  tool->length_m = Positive(m, "length", tool->length_m);
+  tool->radius_m = m.Number("radius", tool->radius_m);
+  if (!(tool->radius_m >= kMinToolRadiusM && tool->radius_m <= kMaxToolRadiusM)) {
+    m.Fail("radius", fmt::format("must lie in [{:g}, {:g}] m, from a microsurgical needle to past the largest laparoscopic "
+                                 "instrument; got {:g}", kMinToolRadiusM, kMaxToolRadiusM, tool->radius_m));
+  }
+  tool->length_m = m.Number("length", tool->length_m);
+  if (!(tool->length_m >= kMinToolLengthM && tool->length_m <= kMaxToolLengthM)) {
+    m.Fail("length", fmt::format("must lie in [{:g}, {:g}] m, from a tip to past the longest laparoscopic shaft; got {:g}",
+                                 kMinToolLengthM, kMaxToolLengthM, tool->length_m));
+  }
   if (tool->kind == haptics::ToolShapeKind::kCapsule && tool->length_m < 2 * tool->radius_m) {
     m.Fail("length", "a capsule must be at least twice as long as its radius");
   }

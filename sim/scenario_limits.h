@@ -11,6 +11,15 @@ namespace hapnav::sim {
 /// One tick of the slave world (SlaveWorld::kStepS), s: a run shorter than this has no tick.
 inline constexpr double kTickS = 1e-3;
 
+/// The tool's radius, m: from a 0.1 mm microsurgical needle (radius 0.05 mm) to 10 mm, above the
+/// 6 mm of the largest laparoscopic instruments (12 mm trocars). The aura, its satellites and the
+/// point shell are sized from it; past 10 mm the number is a unit mistake (mm typed as m).
+inline constexpr double kMinToolRadiusM = 0.05e-3;
+inline constexpr double kMaxToolRadiusM = 10e-3;
+/// The tool's length, m: from a 1 mm tip to 0.5 m, longer than any laparoscopic shaft (0.45 m).
+inline constexpr double kMinToolLengthM = 1e-3;
+inline constexpr double kMaxToolLengthM = 0.5;
+
 /// Longest run and longest trajectory, s: one hour, the longest trial a study may give
 /// (task.max_duration, docs/study.md). A scripted approach is one task of a procedure (the
 /// bundled ones last 1–3 s); past an hour a run is a mistake in units (ms typed as s), not a task.

@@ -88,6 +88,8 @@ BAD = [
     (["--start", "0,0,0.006", "--end", "0,0,0.006"], "--end"),
     (["--axis", "0,0,0"], "--axis"),
     (["--tool-radius", "abc"], "--tool-radius"),
+    (["--tool-radius", "1e300"], "--tool-radius"),
+    (["--tool-length", "45"], "--tool-length"),  # millimetres typed as metres
     (["--mapping-table", "0.001:0.5,0.0005:0.6"], "--mapping-table"),
 ]
 

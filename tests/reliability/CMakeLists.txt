@@ -2,7 +2,7 @@
 # it; each must exit 2 with the same one-line message and leave previous outputs as they were.
 set(hostile_cases
     corrupt_mesh corrupt_volume mesh_link_loop mesh_is_a_directory volume_is_a_fifo label_table_is_a_fifo
-    scenario_is_a_fifo label_image_is_a_fifo duplicate_section rate_999 stiffness_1e12 duration_1e300
+    scenario_is_a_fifo label_image_is_a_fifo duplicate_section rate_999 stiffness_1e12 duration_1e300 tool_radius_1e300
     unknown_tool_link untouchable_label_in_the_wrong_case untouchable_label_ambiguous_by_case label_without_voxels mesh_in_the_wrong_unit
     deep_urdf_chain two_meshes_one_label output_dir_is_a_file)
 foreach(case ${hostile_cases})
@@ -62,6 +62,10 @@ foreach(case ${limits_cases})
                    ${PROJECT_SOURCE_DIR} ${case} ${limits_flags})
   set_tests_properties(reliability.limits.${case} PROPERTIES LABELS reliability TIMEOUT 900)
 endforeach()
+
+# Peak resident memory says nothing under ASan, whose quarantine keeps freed memory (up to 256 MB)
+# out of reuse: the streamed run's RSS grows there with what it allocated, not with what it holds.
+set_tests_properties(reliability.limits.long_run_streams_its_table PROPERTIES LABELS "reliability;asan_skip")
 
 # Nothing silent (issue 13): unreachable waypoints (check and run agree; run warns, --strict exits
 # 3), study parameters outside their physical ranges, a study whose trials reach no target.

@@ -241,6 +241,11 @@ def duration_1e300(hapnav, world):
     expect_refusal(hapnav, world, world.write(), "run.duration", "lie in [0.001, 3600] s")
 
 
+def tool_radius_1e300(hapnav, world):
+    world.swap("radius: 0.001", "radius: 1e300")
+    expect_refusal(hapnav, world, world.write(), "world.tool.radius", "must lie in [5e-05, 0.01] m")
+
+
 def unknown_tool_link(hapnav, world):
     # snapshot and click draw the tissue only: they never load the robot.
     world.swap("tool_link: tool_link", "tool_link: tool_tip")
@@ -356,7 +361,7 @@ def deep_urdf_chain(hapnav, world):
 
 CASES = {f.__name__: f for f in [corrupt_mesh, corrupt_volume, mesh_link_loop, mesh_is_a_directory, volume_is_a_fifo,
                                  label_table_is_a_fifo, scenario_is_a_fifo, label_image_is_a_fifo, duplicate_section, rate_999,
-                                 stiffness_1e12, duration_1e300, unknown_tool_link,
+                                 stiffness_1e12, duration_1e300, tool_radius_1e300, unknown_tool_link,
                                  untouchable_label_in_the_wrong_case, untouchable_label_ambiguous_by_case, label_without_voxels,
                                  mesh_in_the_wrong_unit,
                                  deep_urdf_chain, two_meshes_one_label, output_dir_is_a_file]}
