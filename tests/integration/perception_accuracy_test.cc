@@ -23,11 +23,14 @@
 #include "perception/click_marker.h"
 #include "sim/scenario.h"
 #include "sim/scenario_view.h"
+#include "tests/integration/region_masks.h"
 
 namespace hapnav::sim {
 namespace {
 
 namespace fs = std::filesystem;
+using accuracy::IoU;
+using accuracy::MajorityMasks;
 
 // Objects with fewer visible pixels are not scored (the rule): a 200-pixel disc is 16 px
 // across, and the labeller assigns the pixels on both sides of every separating edge by waves
@@ -39,45 +42,7 @@ constexpr double kAcceptIoU = 0.9;
 
 fs::path Bundled(const std::string& name) { return fs::path(HAPNAV_SOURCE_DIR) / "scenarios" / (name + ".yaml"); }
 
-// Render id → pixel mask (CV_8UC1) of the union of the regions whose majority shows it.
-std::map<int, cv::Mat> MajorityMasks(const perception::RegionMap& regions, const cv::Mat& ids) {
-  std::vector<std::map<int, int>> count(static_cast<std::size_t>(regions.region_count()) + 1);
-  for (int v = 0; v < ids.rows; ++v) {
-    for (int u = 0; u < ids.cols; ++u) {
-      const int r = regions.labels.at<int>(v, u);
-      if (r) ++count[static_cast<std::size_t>(r)][ids.at<std::uint16_t>(v, u)];
-    }
-  }
-  std::vector<int> majority(count.size(), 0);
-  for (std::size_t r = 1; r < count.size(); ++r) {
-    int best = -1;
-    for (const auto& [id, n] : count[r]) {
-      if (n > best) {
-        best = n;
-        majority[r] = id;
-      }
-    }
-  }
-  std::map<int, cv::Mat> masks;
-  for (int v = 0; v < ids.rows; ++v) {
-    for (int u = 0; u < ids.cols; ++u) {
-      const int r = regions.labels.at<int>(v, u);
-      const int id = r ? majority[static_cast<std::size_t>(r)] : 0;
-      if (id == 0) continue;
-      cv::Mat& m = masks[id];
-      if (m.empty()) m = cv::Mat::zeros(ids.size(), CV_8UC1);
-      m.at<std::uint8_t>(v, u) = 255;
-    }
-  }
-  return masks;
-}
 
-double IoU(const cv::Mat& a, const cv::Mat& b) {
-  if (a.empty() || b.empty()) return 0.0;
-  const int inter = cv::countNonZero(a & b);
-  const int uni = cv::countNonZero(a | b);
-  return uni ? static_cast<double>(inter) / uni : 1.0;
-}
 
 struct Score {
   std::string name;

@@ -29,11 +29,13 @@
 #include "perception/click_marker.h"
 #include "sim/scenario.h"
 #include "sim/scenario_view.h"
+#include "tests/integration/region_masks.h"
 
 namespace hapnav::sim {
 namespace {
 
 namespace fs = std::filesystem;
+using accuracy::MajorityMasks;
 
 constexpr int kMinVisible = 200;      // as perception_accuracy_test.cc
 constexpr double kAcceptIoU = 0.9;    // the issue's
@@ -41,28 +43,6 @@ constexpr double kClickHitRate = 0.99;
 
 fs::path Bundled(const std::string& name) { return fs::path(HAPNAV_SOURCE_DIR) / "scenarios" / (name + ".yaml"); }
 
-// Per render id: the mask of the union of the regions whose majority of pixels shows it.
-std::map<int, cv::Mat> MajorityMasks(const perception::RegionMap& regions, const cv::Mat& ids) {
-  std::vector<std::map<int, int>> count(static_cast<std::size_t>(regions.region_count()) + 1);
-  for (int v = 0; v < ids.rows; ++v) {
-    for (int u = 0; u < ids.cols; ++u) {
-      const int r = regions.labels.at<int>(v, u);
-      if (r) ++count[static_cast<std::size_t>(r)][ids.at<std::uint16_t>(v, u)];
-    }
-  }
-  std::map<int, cv::Mat> masks;
-  for (int r = 1; r <= regions.region_count(); ++r) {
-    int best = -1, id = 0;
-    for (const auto& [k, n] : count[static_cast<std::size_t>(r)]) {
-      if (n > best) best = n, id = k;
-    }
-    if (id == 0) continue;
-    cv::Mat& m = masks[id];
-    if (m.empty()) m = cv::Mat::zeros(ids.size(), CV_8UC1);
-    m.setTo(255, regions.labels == r);
-  }
-  return masks;
-}
 
 std::string LabelOf(const std::string& name) { return name.substr(0, name.find('#')); }
 
