@@ -54,10 +54,44 @@ if(HAPNAV_SANITIZE)
   target_compile_options(hapnav_glue_code INTERFACE -fno-sanitize=undefined)
 endif()
 
+# A library's headers are included from the repository root ("haptics/force_model.h") in the
+# tree, and from PREFIX/include/hapnav once installed.
+function(hapnav_include_from_root target)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hapnav>)
+endfunction()
+include(GNUInstallDirs)
+
 add_subdirectory(haptics)
 add_subdirectory(perception)
 add_subdirectory(sim)
 add_subdirectory(apps)
+
+# `cmake --install`: the libraries, their headers under include/hapnav/, the package
+# (find_package(hapnav): hapnav::haptics, hapnav::perception, hapnav::sim and hapnav::sim_<package>),
+# the command line and its plot scripts (share/hapnav/scripts, where an installed `hapnav` looks).
+set(HAPNAV_LIBRARIES hapnav_haptics hapnav_perception hapnav_sim)
+foreach(package common io robot teleop curve scenario study)
+  list(APPEND HAPNAV_LIBRARIES hapnav_sim_${package})
+endforeach()
+foreach(target ${HAPNAV_LIBRARIES})
+  string(REPLACE "hapnav_" "" export_name ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
+  add_library(hapnav::${export_name} ALIAS ${target})
+endforeach()
+install(TARGETS ${HAPNAV_LIBRARIES} EXPORT hapnavTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY haptics perception sim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hapnav
+        FILES_MATCHING PATTERN "*.h")
+install(EXPORT hapnavTargets NAMESPACE hapnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hapnav)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/hapnavConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/hapnavConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hapnav)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hapnavConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hapnavConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/hapnavConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hapnav)
+install(TARGETS hapnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES scripts/plot_forces.py scripts/plot_study.py DESTINATION ${CMAKE_INSTALL_DATADIR}/hapnav/scripts)
 
 if(HAPNAV_BUILD_TESTS)
   enable_testing()

@@ -5,8 +5,8 @@
 
 #include "apps/progress_bar.h"
 #include "apps/usage_error.h"
-#include "sim/scenario.h"
-#include "sim/scenario_check.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_check.h"
 
 namespace hapnav::apps {
 

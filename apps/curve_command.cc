@@ -10,10 +10,10 @@
 #include "apps/command_output.h"
 #include "apps/option_parsing.h"
 #include "apps/usage_error.h"
-#include "sim/curve_report.h"
-#include "sim/curve_runner.h"
-#include "sim/scenario_limits.h"
-#include "sim/staged_output.h"
+#include "sim/curve/curve_report.h"
+#include "sim/curve/curve_runner.h"
+#include "sim/scenario/scenario_limits.h"
+#include "sim/common/staged_output.h"
 
 namespace hapnav::apps {
 namespace {
@@ -71,7 +71,7 @@ sim::CurveConfig ToConfig(const CurveFlags& f) {
   } else {
     throw UsageError("--tool: unknown tool shape '" + f.tool + "' (cylinder, capsule)");
   }
-  // The scenario's ranges for tool.radius and tool.length (sim/scenario_limits.h).
+  // The scenario's ranges for tool.radius and tool.length (sim/scenario/scenario_limits.h).
   if (!(f.tool_radius >= sim::kMinToolRadiusM && f.tool_radius <= sim::kMaxToolRadiusM)) {
     throw UsageError(fmt::format("--tool-radius: must lie in [{:g}, {:g}] m; got {:g}", sim::kMinToolRadiusM,
                                  sim::kMaxToolRadiusM, f.tool_radius));
@@ -192,12 +192,12 @@ int RunCurveCommand(const CurveFlags& flags) {
   sim::WriteMetricsCsv(result, output->Open("metrics.csv"));
   output->Close("metrics.csv");
   PrintSummary(config, result, std::cout);
-  const int status = flags.no_plot ? 0 : PlotForces("curve", *output, "forces.csv");
+  const PlotOutcome plotted = flags.no_plot ? PlotOutcome::kNotAsked : PlotForces("curve", *output, "forces.csv");
   output->Commit();
   std::vector<std::string> written = {"forces.csv", "metrics.csv"};
-  if (!flags.no_plot && status == 0) written.push_back("forces.png");
+  if (plotted == PlotOutcome::kDrawn) written.push_back("forces.png");
   PrintWritten(*output, written);
-  return status;
+  return plotted == PlotOutcome::kFailed ? 1 : 0;
 }
 
 }  // namespace

@@ -15,15 +15,15 @@
 #include "apps/run_command.h"
 #include "apps/study_command.h"
 #include "apps/usage_error.h"
-#include "sim/input_error.h"
-#include "sim/memory_budget.h"
+#include "sim/common/input_error.h"
+#include "sim/common/memory_budget.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"hapnav — haptic navigation for master-slave robotic surgery (Nakao, Kuroda, Oyama)"};
   app.set_version_flag("--version", HAPNAV_VERSION);
   app.require_subcommand(1);
   int exit_code = 0;
-  // Before the subcommand or after it (fallthrough), for every command alike (sim/memory_budget.h).
+  // Before the subcommand or after it (fallthrough), for every command alike (sim/common/memory_budget.h).
   app.fallthrough();
   app.add_option_function<double>(
          "--memory-budget",
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
     std::cerr << "hapnav: " << e.what() << '\n';
     return hapnav::apps::kExitUsage;
   } catch (const hapnav::sim::InputError& e) {
-    // Bad input traced to a file the user gave (DESIGN §10): one line naming it, status 2.
+    // Bad input traced to a file the user gave (docs/design.md §10): one line naming it, status 2.
     std::cerr << "hapnav: " << e.what() << '\n';
     return hapnav::apps::kExitUsage;
   } catch (const std::exception& e) {

@@ -17,14 +17,14 @@
 #include "perception/click_marker.h"
 #include "perception/region_images.h"
 #include "perception/region_labeler.h"
-#include "sim/image_header.h"
-#include "sim/input_file.h"
-#include "sim/memory_budget.h"
-#include "sim/scenario.h"
-#include "sim/scenario_view.h"
-#include "sim/staged_output.h"
-#include "sim/view_report.h"
-#include "sim/yaml_reader.h"
+#include "sim/io/image_header.h"
+#include "sim/common/input_file.h"
+#include "sim/common/memory_budget.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_view.h"
+#include "sim/common/staged_output.h"
+#include "sim/scenario/view_report.h"
+#include "sim/io/yaml_reader.h"
 
 namespace hapnav::apps {
 namespace {
@@ -191,7 +191,7 @@ struct LabelFlags {
 };
 
 // Refuses an image whose header claims more pixels than the memory budget holds decoded, with
-// `channels` bytes a pixel (sim/memory_budget.h DecodedImageBytes).
+// `channels` bytes a pixel (sim/common/memory_budget.h DecodedImageBytes).
 void RefuseImagePastBudget(const std::string& flag, const std::string& file, double channels) {
   const std::optional<sim::ImageSize> size = sim::ReadImageSize(file);
   if (!size) return;  // not a header hapnav reads: OpenCV says what is wrong

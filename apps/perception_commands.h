@@ -1,5 +1,5 @@
 #pragma once
-// The perception commands (DESIGN §8, paper §3-2): `hapnav snapshot` (a scenario camera's view,
+// The perception commands (docs/design.md §8, paper §3-2): `hapnav snapshot` (a scenario camera's view,
 // its regions and the marked objects), `hapnav click` (what a click on that view marks) and
 // `hapnav label` (regions of any image a user brings). docs/perception.md walks through them.
 

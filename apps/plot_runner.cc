@@ -8,8 +8,9 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 
-#include "sim/staging_signals.h"
+#include "sim/common/staging_signals.h"
 
 extern char** environ;
 
@@ -77,14 +78,38 @@ int RunPythonScript(const std::string& script, const std::vector<std::string>& a
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
-std::string PlotForcesScript() {
-  const char* override_script = std::getenv("HAPNAV_PLOT_SCRIPT");
-  return override_script && *override_script ? override_script : HAPNAV_PLOT_SCRIPT;
+namespace {
+
+// An override names the script the user wants, existing or not (a missing one then fails as a
+// plot does, with its status). Otherwise the script installed beside this executable; the
+// executable in the build tree (HAPNAV_BUILD_DIR) uses the source tree's instead, so that a copy of
+// it moved elsewhere says it has no script rather than reaching back into a clone.
+PlotScript FindPlotScript(const char* override_variable, const std::string& name, const std::string& in_source) {
+  const char* override_script = std::getenv(override_variable);
+  if (override_script && *override_script) return {override_script, {override_script}};
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  std::vector<fs::path> places;
+  if (!ec) places.push_back(self.parent_path().parent_path() / "share" / "hapnav" / "scripts" / name);
+  std::error_code ec_build;
+  if (!ec && fs::equivalent(self.parent_path(), HAPNAV_BUILD_DIR, ec_build)) places.push_back(in_source);
+  PlotScript found;
+  for (const fs::path& place : places) {
+    found.looked_in.push_back(place.string());
+    if (found.path.empty() && fs::is_regular_file(place, ec)) found.path = place.string();
+  }
+  return found;
 }
 
-std::string StudyPlotScript() {
-  const char* override_script = std::getenv("HAPNAV_STUDY_PLOT_SCRIPT");
-  return override_script && *override_script ? override_script : HAPNAV_STUDY_PLOT_SCRIPT;
+}  // namespace
+
+PlotScript PlotForcesScript() {
+  return FindPlotScript("HAPNAV_PLOT_SCRIPT", "plot_forces.py", HAPNAV_PLOT_SCRIPT);
+}
+
+PlotScript StudyPlotScript() {
+  return FindPlotScript("HAPNAV_STUDY_PLOT_SCRIPT", "plot_study.py", HAPNAV_STUDY_PLOT_SCRIPT);
 }
 
 }  // namespace hapnav::apps

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "sim/setup_progress.h"
+#include "sim/common/setup_progress.h"
 
 namespace hapnav::apps {
 

@@ -23,7 +23,7 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_;
 };
 
-/// The setup steps of a command (sim/setup_progress.h: loading, voxelising, field builds) on one
+/// The setup steps of a command (sim/common/setup_progress.h: loading, voxelising, field builds) on one
 /// line of stderr, "LABEL: setup 3/6: mesh facial_nerve: … (4.2 s)", each step replacing the
 /// last; silent unless stderr is a terminal, so piped and tested commands keep their one line of
 /// error. Installs itself as the setup listener; Finish (or the destructor) clears the line and

@@ -13,12 +13,12 @@
 #include "apps/command_output.h"
 #include "apps/progress_bar.h"
 #include "apps/usage_error.h"
-#include "sim/run_report.h"
-#include "sim/scenario.h"
-#include "sim/scenario_runner.h"
-#include "sim/staged_output.h"
-#include "sim/ticks_csv.h"
-#include "sim/yaml_reader.h"
+#include "sim/scenario/run_report.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_runner.h"
+#include "sim/common/staged_output.h"
+#include "sim/scenario/ticks_csv.h"
+#include "sim/io/yaml_reader.h"
 
 namespace hapnav::apps {
 namespace {
@@ -42,11 +42,11 @@ sim::Scenario Load(const std::string& file) {
   }
 }
 
-// ticks.csv streamed into the command's staging directory as the run goes (sim/ticks_csv.h). The
+// ticks.csv streamed into the command's staging directory as the run goes (sim/scenario/ticks_csv.h). The
 // output directory is opened once the world is built and the arm placed (TickSink::Begin), so a
 // scenario that fails to build creates no directory and writes nothing; an exception or a signal
 // after that removes the staging directory and leaves the previous output whole
-// (sim/staged_output.h).
+// (sim/common/staged_output.h).
 class StagedTicks final : public sim::TickSink {
  public:
   StagedTicks(std::string dir, std::vector<std::string> files) : dir_(std::move(dir)), files_(std::move(files)) {}
@@ -123,7 +123,7 @@ int RunCommand(const RunFlags& flags, bool compare) {
   files.push_back("forces.png");
   // Everything goes to the staging directory — ticks.csv row by row during the run, then the
   // summary and the plot; the files replace the previous ones together once the plot is done
-  // (sim/staged_output.h).
+  // (sim/common/staged_output.h).
   StagedTicks sink(dir, files);
   const sim::RunOutput run = Run(scenario, command, sink);
   std::unique_ptr<sim::StagedOutput> output = sink.TakeOutput();
@@ -143,11 +143,11 @@ int RunCommand(const RunFlags& flags, bool compare) {
     followed = false;
   }
   const bool plot = !flags.no_plot && scenario.plots;
-  const int status = plot ? PlotForces(command, *output, "ticks.csv") : 0;
+  const PlotOutcome plotted = plot ? PlotForces(command, *output, "ticks.csv") : PlotOutcome::kNotAsked;
   output->Commit();
-  if (plot && status == 0) tables.push_back("forces.png");
+  if (plotted == PlotOutcome::kDrawn) tables.push_back("forces.png");
   PrintWritten(*output, tables);
-  if (status != 0) return status;
+  if (plotted == PlotOutcome::kFailed) return 1;
   return flags.strict && !followed ? kExitNotFollowed : 0;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // `hapnav run SCENARIO` and `hapnav compare SCENARIO`: a scenario in the Bullet world
-// (sim/scenario_runner.h), written out by sim/run_report.h.
+// (sim/scenario/scenario_runner.h), written out by sim/scenario/run_report.h.
 
 #include <CLI/CLI.hpp>
 

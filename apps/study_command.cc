@@ -13,11 +13,11 @@
 #include "apps/plot_runner.h"
 #include "apps/progress_bar.h"
 #include "apps/usage_error.h"
-#include "sim/staged_output.h"
-#include "sim/study_report.h"
-#include "sim/study_runner.h"
-#include "sim/study_spec.h"
-#include "sim/yaml_reader.h"
+#include "sim/common/staged_output.h"
+#include "sim/study/study_report.h"
+#include "sim/study/study_runner.h"
+#include "sim/study/study_spec.h"
+#include "sim/io/yaml_reader.h"
 
 namespace hapnav::apps {
 namespace {
@@ -79,7 +79,7 @@ int StudyCommand(const StudyFlags& flags) {
   const std::vector<std::string> plots = {"study_errors.png", "study_time.png"};
   std::vector<std::string> files = tables;
   files.insert(files.end(), plots.begin(), plots.end());
-  // Tables and plots are staged and replace the previous ones together (sim/staged_output.h).
+  // Tables and plots are staged and replace the previous ones together (sim/common/staged_output.h).
   std::unique_ptr<sim::StagedOutput> output = OpenOutputDir(dir, files);
   sim::WriteTrialsCsv(study, output->Open("trials.csv"));
   sim::WriteTable2Csv(table, output->Open("table2.csv"));
@@ -94,15 +94,15 @@ int StudyCommand(const StudyFlags& flags) {
     }
   }
   for (const std::string& warning : sim::DeviceWarnings(spec, study)) std::cerr << "hapnav study: " << warning << '\n';
-  const int status =
-      flags.no_plot ? 0
+  const PlotOutcome plotted =
+      flags.no_plot ? PlotOutcome::kNotAsked
                     : DrawPlots("study", *output, StudyPlotScript(),
                                 {output->Close("trials.csv").string(), output->staging_dir().string()}, plots);
   output->Commit();
   std::vector<std::string> written = tables;
-  if (!flags.no_plot && status == 0) written.insert(written.end(), plots.begin(), plots.end());
+  if (plotted == PlotOutcome::kDrawn) written.insert(written.end(), plots.begin(), plots.end());
   PrintWritten(*output, written);
-  return status;
+  return plotted == PlotOutcome::kFailed ? 1 : 0;
 }
 
 }  // namespace

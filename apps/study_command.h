@@ -1,6 +1,6 @@
 #pragma once
-// `hapnav study STUDY`: the paper's user study in simulation (sim/study_runner.h), written out by
-// sim/study_report.h and plotted by scripts/plot_study.py.
+// `hapnav study STUDY`: the paper's user study in simulation (sim/study/study_runner.h), written out by
+// sim/study/study_report.h and plotted by scripts/plot_study.py.
 #include <CLI/CLI.hpp>
 
 namespace hapnav::apps {

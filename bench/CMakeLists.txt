@@ -5,3 +5,7 @@ foreach(src ${bench_sources})
   target_link_libraries(${stem} PRIVATE hapnav_sim benchmark::benchmark benchmark::benchmark_main hapnav_warnings)
   target_compile_definitions(${stem} PRIVATE HAPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# The distance-transform benchmark runs ITK's Maurer filter beside hapnav's transform.
+find_package(ITK REQUIRED COMPONENTS ITKCommon ITKDistanceMap)
+target_include_directories(itk_distance_bench SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
+target_link_libraries(itk_distance_bench PRIVATE ${ITK_LIBRARIES})

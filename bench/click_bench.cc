@@ -1,4 +1,4 @@
-// Click → toggled untouchable field on a 640×480 view (DESIGN §9: ≤ 1 ms). The view is synthetic
+// Click → toggled untouchable field on a 640×480 view (docs/design.md §9: ≤ 1 ms). The view is synthetic
 // so the benchmark needs no GPU context: a tissue plane at z = 0.1 m split into two labelled
 // regions (left, right half), each backed by its own voxel slab of a label volume; the map is built
 // once, and each iteration clicks the left region, toggling its object in an UntouchableField.

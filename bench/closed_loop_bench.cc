@@ -1,4 +1,4 @@
-// DESIGN §9: simulation speed of a closed-loop scenario against real time, and against bare Bullet
+// docs/design.md §9: simulation speed of a closed-loop scenario against real time, and against bare Bullet
 // stepping of the same world (target ≥ 20× real time, haptics adding ≤ 50 % to a bare step).
 // Scene: the default scenario (scenarios/facial_nerve_head_on.yaml): the 6-DoF arm, the six
 // tissue colliders of the synthetic anatomy, 26 satellites.
@@ -13,11 +13,11 @@
 #include <string>
 
 #include "haptics/voxel_distance_field.h"
-#include "sim/mesh_loader.h"
-#include "sim/robot_model.h"
-#include "sim/scenario.h"
-#include "sim/scenario_runner.h"
-#include "sim/slave_world.h"
+#include "sim/io/mesh_loader.h"
+#include "sim/robot/robot_model.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_runner.h"
+#include "sim/robot/slave_world.h"
 
 namespace hapnav {
 namespace {

@@ -1,4 +1,4 @@
-// DESIGN §9: the satellite force update against a Bullet contactTest of the same 26 satellite
+// docs/design.md §9: the satellite force update against a Bullet contactTest of the same 26 satellite
 // spheres against the tissue meshes, side by side (target: the force update ≥ 100× faster).
 // Scene: the synthetic anatomy (models/anatomy), the paper's tool (cube26 on a 2 mm aura) standing
 // head-on over the facial nerve with its aura 1.5 mm into it.
@@ -13,9 +13,9 @@
 #include "haptics/force_model.h"
 #include "haptics/untouchable_field.h"
 #include "haptics/voxel_distance_field.h"
-#include "sim/label_table_file.h"
-#include "sim/mesh_loader.h"
-#include "sim/volume_loader.h"
+#include "sim/io/label_table_file.h"
+#include "sim/io/mesh_loader.h"
+#include "sim/io/volume_loader.h"
 
 namespace hapnav {
 namespace {

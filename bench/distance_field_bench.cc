@@ -1,4 +1,4 @@
-// Distance fields: build time, query time, and the cost of marking a region (DESIGN §9).
+// Distance fields: build time, query time, and the cost of marking a region (docs/design.md §9).
 
 #include <benchmark/benchmark.h>
 
@@ -39,7 +39,7 @@ SphereVolume MakeSphere(int n) {
 }
 
 // Purpose: the build of one object's field (mask → sample box, two exact EDTs, interleaving
-// φ and its gradient) against DESIGN §9 "distance field build ≥ 2× faster than ITK's
+// φ and its gradient) against docs/design.md §9 "distance field build ≥ 2× faster than ITK's
 // SignedMaurerDistanceMapImageFilter". Items = grid voxels; counters give the sample box.
 void BM_BuildVoxelField(benchmark::State& state) {
   const SphereVolume s = MakeSphere(static_cast<int>(state.range(0)));
@@ -103,7 +103,7 @@ void BM_EvaluateOutsideSampleBox(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateOutsideSampleBox);
 
-// Purpose: DESIGN §9 "mark/release a region ≤ 1 ms from click to the new force field": one
+// Purpose: docs/design.md §9 "mark/release a region ≤ 1 ms from click to the new force field": one
 // Mark plus one Release of an UntouchableField with 32 objects (16 already marked), per
 // iteration. Expected: nanoseconds, since both are O(1) array updates.
 void BM_MarkRelease32(benchmark::State& state) {

@@ -1,5 +1,5 @@
 // hapnav's exact EDT vs ITK's SignedMaurerDistanceMapImageFilter on the same sphere mask, one
-// thread each (DESIGN §9: "distance field build ≥ 2× faster than ITK's Maurer filter, same
+// thread each (docs/design.md §9: "distance field build ≥ 2× faster than ITK's Maurer filter, same
 // result within 1e-4 voxel").
 //
 // Like with like: on OUTSIDE voxels ITK's |value| (UseImageSpacing on, SquaredDistance off) is

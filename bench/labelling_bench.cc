@@ -1,4 +1,4 @@
-// Region labelling of a rendered-like surgical view (DESIGN §9: ≤ 3 ms for 640×480 on one core;
+// Region labelling of a rendered-like surgical view (docs/design.md §9: ≤ 3 ms for 640×480 on one core;
 // the paper's Fast Labeling Algorithm: 30 ms) and the click-seeded grower. The view is ray-cast
 // here, analytically, so the benchmark needs no GPU context: a tissue plane, a tumour and four
 // tubes (nerves, a vessel), smooth Lambert + ambient shading (as the renderer's interpolated

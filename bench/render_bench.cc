@@ -1,4 +1,4 @@
-// Offscreen rendering cost (DESIGN §8): one 640×480 frame of a surgical-scale scene — six meshes
+// Offscreen rendering cost (docs/design.md §8): one 640×480 frame of a surgical-scale scene — six meshes
 // of a few thousand triangles each (three nerve/vessel tubes, two tissue blobs, a tool shaft) —
 // drawn through EGL and read back as colour, metric depth and object ids. The tool moves every
 // frame (SetObjectPose), as it does in a run. Prints the median over repetitions; the label names

@@ -1,5 +1,5 @@
 #pragma once
-// Exact signed distance fields of simple shapes (DESIGN §5: "analytic fields share the
+// Exact signed distance fields of simple shapes (docs/design.md §5: "analytic fields share the
 // interface, for tests with exact answers"). All are defined everywhere (in_bounds = true), are
 // exactly 1-Lipschitz and return unit normals. Positions in the world frame, metres.
 //

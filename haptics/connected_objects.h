@@ -1,5 +1,5 @@
 #pragma once
-// Objects of a label volume: connected components of equally labelled voxels (DESIGN §4), in
+// Objects of a label volume: connected components of equally labelled voxels (docs/design.md §4), in
 // every layer of a layered segmentation (a voxel may belong to one object per layer).
 
 #include <cstddef>

@@ -1,5 +1,5 @@
 #pragma once
-// Clusters of satellites for culling large point shells (DESIGN §4 culling, §9 point-shell
+// Clusters of satellites for culling large point shells (docs/design.md §4 culling, §9 point-shell
 // scaling).
 
 #include <cstddef>

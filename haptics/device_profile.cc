@@ -8,7 +8,7 @@
 namespace hapnav::haptics {
 namespace {
 
-// Columns from max force to workspace radius: DESIGN §6. From handle mass on: hapnav's plausible
+// Columns from max force to workspace radius: docs/design.md §6. From handle mass on: hapnav's plausible
 // PHANToM-class values (see the header), not datasheet figures.
 const std::array<DeviceProfile, 4>& Table() {
   static const std::array<DeviceProfile, 4> table = {{

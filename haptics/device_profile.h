@@ -1,10 +1,10 @@
 #pragma once
-// Master device profiles (DESIGN §6): the limits and the physical parameters of the simulated
+// Master device profiles (docs/design.md §6): the limits and the physical parameters of the simulated
 // PHANToM-class devices.
 //
 // Where the numbers come from:
 //  - max force, continuous force (touch), max torque and angular stiffness (premium15_6dof), max
-//    stiffness, max damping and workspace radius: the DESIGN §6 table (software limits as coded
+//    stiffness, max damping and workspace radius: the docs/design.md §6 table (software limits as coded
 //    in CHAI3D's device table; datasheet values where known).
 //  - handle mass, viscous and Coulomb friction, encoder resolution and force rate limit: NOT in
 //    the table. They are plausible PHANToM-class values chosen by hapnav, of the order the
@@ -38,7 +38,7 @@ struct DeviceProfile {
   double force_rate_limit_N_per_s = 0.0;          ///< largest |dF/dt| of the force the motors apply
 };
 
-/// The four profiles of DESIGN §6, in the order touch, omni, desktop, premium15_6dof.
+/// The four profiles of docs/design.md §6, in the order touch, omni, desktop, premium15_6dof.
 std::span<const DeviceProfile> DeviceProfiles();
 
 /// The profile called `name`. Throws std::invalid_argument naming `name` and listing the valid

@@ -1,5 +1,5 @@
 #pragma once
-// The signed-distance interface every force model reads (DESIGN §4, §5).
+// The signed-distance interface every force model reads (docs/design.md §4, §5).
 
 #include "haptics/geometry_types.h"
 
@@ -24,7 +24,7 @@ struct FieldSample {
 ///    wherever φ is differentiable.
 ///  - Outside the box where a sampled field holds samples, φ is a valid lower bound of the true
 ///    distance (never a sentinel), `in_bounds` is false, and φ there is ≥ the field's padding, so
-///    no force arises from it (DESIGN §4 "leaving the field").
+///    no force arises from it (docs/design.md §4 "leaving the field").
 ///  - For the empty region, φ = +∞ and the normal is zero.
 class DistanceField {
  public:

@@ -1,5 +1,5 @@
 #pragma once
-// Exact Euclidean distance transforms of binary voxel masks (DESIGN §5).
+// Exact Euclidean distance transforms of binary voxel masks (docs/design.md §5).
 //
 // Separable, linear time: one exact 1D scan along x, then the lower envelope of parabolas
 // along y and z (Felzenszwalb & Huttenlocher, "Distance Transforms of Sampled Functions",

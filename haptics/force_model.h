@@ -1,6 +1,6 @@
 #pragma once
 // Force models: satellite distances → one force and torque on the tool (paper §3-3, Fig. 4(b);
-// DESIGN §4). Every model reads the same kind of satellites and the same field, so that they can
+// docs/design.md §4). Every model reads the same kind of satellites and the same field, so that they can
 // be compared on one trajectory.
 
 #include <array>
@@ -22,7 +22,7 @@
 
 namespace hapnav::haptics {
 
-/// The force models of DESIGN §4.
+/// The force models of docs/design.md §4.
 enum class ForceModelKind {
   kMaxNormal,    ///< the paper's: F = max_i|f_i| · Σf_i/|Σf_i| (net-limited, see ForceModel)
   kSum,          ///< Voxmap-PointShell (McNeely et al. 1999): F = Σf_i
@@ -74,7 +74,7 @@ struct ForceResult {
 
 /// One force model with its own satellites. Construction allocates; Evaluate does not.
 ///
-/// Rules for the hard cases of DESIGN §4:
+/// Rules for the hard cases of docs/design.md §4:
 ///  - Opposed contacts: the paper's max-normal magnitude is limited to the net force,
 ///    |F| = min(max_i|f_i|, |Σf_i|), along Σf_i. Where contributions cancel (a tool centred between
 ///    two nerves), the force fades continuously to zero instead of taking a full magnitude along an
@@ -236,7 +236,7 @@ struct HapticsConfig {
 /// The model `kind` for `config`: the satellite models use config.layout; the surface models the
 /// point shell of config.pointshell_spacing_m (MakePointShell); kTipProbe one tip point with no
 /// aura; kContinuousAura config.tool with config.layout's aura and config.margin_m. Surface and
-/// tip models get margin 0 (no pre-contact force, DESIGN §4).
+/// tip models get margin 0 (no pre-contact force, docs/design.md §4).
 ForceModel MakeForceModel(ForceModelKind kind, const HapticsConfig& config);
 
 /// Whether MakeForceModel, from one HapticsConfig, gives models `a` and `b` the same satellites,

@@ -1,5 +1,5 @@
 #pragma once
-// The force stabiliser between the force model and the device (DESIGN §2, one tick): optional
+// The force stabiliser between the force model and the device (docs/design.md §2, one tick): optional
 // virtual coupling, first-order low-pass and rate limit, in that order. Every stage is off by
 // default — the paper's setting, a pass-through.
 //

@@ -1,6 +1,6 @@
 #pragma once
 // Basic geometric value types shared by every module. SI units (metres) throughout.
-// Frame notation (DESIGN §3): p_WS is the position of point S in frame W, X_WT the pose of frame T in W.
+// Frame notation (docs/design.md §3): p_WS is the position of point S in frame W, X_WT the pose of frame T in W.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

@@ -1,5 +1,5 @@
 #pragma once
-// The simulated master device (DESIGN §6): a PHANToM-class handle with 3-DoF force and 6-DoF
+// The simulated master device (docs/design.md §6): a PHANToM-class handle with 3-DoF force and 6-DoF
 // pose on a fixed-period servo (1 kHz by default), and the small interface that it shares with the
 // scripted device of the tests (haptics/scripted_device.h).
 //

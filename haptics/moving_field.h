@@ -1,6 +1,6 @@
 #pragma once
-// A distance field carried by a moving rigid object (DESIGN §4, §5): tissue motion such as
-// pulsation moves a nerve's untouchable field together with its collider (sim/slave_world.h).
+// A distance field carried by a moving rigid object (docs/design.md §4, §5): tissue motion such as
+// pulsation moves a nerve's untouchable field together with its collider (sim/robot/slave_world.h).
 
 #include <memory>
 

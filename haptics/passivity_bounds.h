@@ -1,5 +1,5 @@
 #pragma once
-// Passivity bounds of a sampled virtual wall (DESIGN §6): can a device of physical damping b,
+// Passivity bounds of a sampled virtual wall (docs/design.md §6): can a device of physical damping b,
 // Coulomb friction f_c and encoder resolution Δ, servoed at period T, render a wall of
 // stiffness K (and virtual damping B) passively?
 //

@@ -1,6 +1,6 @@
 #pragma once
 // Time-domain passivity observer and controller (Hannaford & Ryu, "Time-domain passivity control
-// of haptic interfaces", IEEE T-RA 18(1), 2002; DESIGN §7 energy).
+// of haptic interfaces", IEEE T-RA 18(1), 2002; docs/design.md §7 energy).
 //
 // The observed one-port is the virtual environment behind the device: everything that produces
 // the force F the device applies to the handle (force model, stabiliser, teleoperation). Its flow

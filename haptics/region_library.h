@@ -40,7 +40,7 @@ struct RegionOptions {
   RegionShape shape = RegionShape::kCylinder;
   bool voxelised = true;
   double voxel_size_m = 0.25e-3;
-  double padding_m = 3e-3;   ///< per-object field padding: ≥ the largest aura + margin (DESIGN §5)
+  double padding_m = 3e-3;   ///< per-object field padding: ≥ the largest aura + margin (docs/design.md §5)
   int smoothing_passes = 0;  ///< see VoxelFieldOptions
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// Satellite points on the tool's aura (paper §3-3, Fig. 4(a); DESIGN §4).
+// Satellite points on the tool's aura (paper §3-3, Fig. 4(a); docs/design.md §4).
 
 #include <optional>
 #include <string_view>
@@ -44,7 +44,7 @@ struct SatelliteSet {
 
 /// How many satellites MakeLayout places for `options` (26, rings·per_ring + 2, count or 1), as a
 /// double so that counts past int (10⁵ × 10⁵ rings) are counted without overflow; for the memory
-/// estimate made before the layout is (sim/memory_budget.h).
+/// estimate made before the layout is (sim/common/memory_budget.h).
 double LayoutSatelliteCount(const LayoutOptions& options);
 
 /// Places the satellites. Layout rules (all on the aura profile of tool ⊕ ball(δ)):

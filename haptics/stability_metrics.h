@@ -1,5 +1,5 @@
 #pragma once
-// Force-stability metrics of a recorded run (DESIGN §7): jump, direction jitter, onset.
+// Force-stability metrics of a recorded run (docs/design.md §7): jump, direction jitter, onset.
 // The probe metrics (count spread, shape spread, ripple, loop energy) are in stability_probes.h.
 
 #include <optional>
@@ -34,12 +34,12 @@ struct RunMetrics {
   double peak_N = 0.0;  ///< max |F|
 };
 
-/// The force above which a model "feels" the region (DESIGN §7 onset: 0.01 N).
+/// The force above which a model "feels" the region (docs/design.md §7 onset: 0.01 N).
 inline constexpr double kOnsetThreshold_N = 0.01;
 
 /// The run metrics of samples given one at a time, in time order: holds the previous sample and
 /// the running maxima only (~ 300 bytes whatever the run's length), so a run streamed to disk
-/// (sim/scenario_runner.h TickSink) needs no trace in memory. Allocates nothing.
+/// (sim/scenario/scenario_runner.h TickSink) needs no trace in memory. Allocates nothing.
 class RunMetricsAccumulator {
  public:
   /// `reach_m` ≥ 0: the farthest haptic point from the tool tip (e.g. the satellites' max |p_T|).

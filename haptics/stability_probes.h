@@ -1,5 +1,5 @@
 #pragma once
-// The probe metrics of DESIGN §7, measured by placing the tool in standard configurations:
+// The probe metrics of docs/design.md §7, measured by placing the tool in standard configurations:
 //   count spread  max/min |F| at one pose over N ∈ {6, 26, 98, 386} satellites
 //   shape spread  max/min |F| at equal penetration into plane, sphere, 1 mm cylinder, corner
 //   ripple        std/mean |F| sliding along the oblique wall at constant depth

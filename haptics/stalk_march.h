@@ -1,5 +1,5 @@
 #pragma once
-// The stalk reading of the thin-structure rule (DESIGN §4, ForceModel) as a resumable ray march.
+// The stalk reading of the thin-structure rule (docs/design.md §4, ForceModel) as a resumable ray march.
 //
 // A march is a chain of field readings, each placed from the one before, so its time is set by
 // the latency of that chain. The marches of different satellites are independent: ForceModel

@@ -1,5 +1,5 @@
 #pragma once
-// The slave tool's collision shape and its aura (DESIGN §4), as surfaces of revolution.
+// The slave tool's collision shape and its aura (docs/design.md §4), as surfaces of revolution.
 
 #include "haptics/geometry_types.h"
 

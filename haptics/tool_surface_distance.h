@@ -1,7 +1,7 @@
 #pragma once
 // The signed distance from the tool's real surface to a region: how far the tool is from the
 // untouchable tissue (> 0) or how deep it is in it (< 0). The contact monitor's "errors" (paper
-// §4, DESIGN §2) and the runs' tool_distance column read it.
+// §4, docs/design.md §2) and the runs' tool_distance column read it.
 
 #include <array>
 #include <cstddef>

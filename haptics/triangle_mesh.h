@@ -50,7 +50,7 @@ MeshTopology AnalyzeTopology(const TriangleMesh& mesh);
 /// for an open one the value depends on c and means little. 0 for a mesh without triangles.
 double SignedVolume(const TriangleMesh& mesh);
 
-/// Merges vertices by position (STL soups arrive unwelded, DESIGN §12). Vertices are visited in
+/// Merges vertices by position (STL soups arrive unwelded, docs/design.md §12). Vertices are visited in
 /// index order; each one joins the lowest-index earlier representative within `tolerance_m`
 /// (Euclidean), else becomes a representative itself, keeping its position. Neighbours are found
 /// by hashing onto a grid of cell `tolerance_m` (27 cells), so the result is deterministic and

@@ -1,8 +1,8 @@
 #pragma once
 // Unfelt contacts (issue 12, "nothing unfelt goes unreported"): the ticks where the tool's real
 // surface is in untouchable tissue while a force model's force is below half of what its mapping
-// owes at that depth. The one rule that `hapnav run` / `compare` (sim/scenario_runner.h) and the
-// study's closed loop (sim/closed_loop.h) both apply.
+// owes at that depth. The one rule that `hapnav run` / `compare` (sim/scenario/scenario_runner.h) and the
+// study's closed loop (sim/study/closed_loop.h) both apply.
 //
 // The rule, per model, per tick:
 //  - depth d = max(0, −φ_tool), with φ_tool the signed distance from the tool's real surface to

@@ -1,5 +1,5 @@
 #pragma once
-// The untouchable region U as a set of per-object fields, each marked or not (DESIGN §4, §5;
+// The untouchable region U as a set of per-object fields, each marked or not (docs/design.md §4, §5;
 // paper §2: one click on a region marks its object untouchable, a second click releases it).
 
 #include <memory>

@@ -1,5 +1,5 @@
 #pragma once
-// Sampled signed distance field of one object of a label volume (DESIGN §4, §5).
+// Sampled signed distance field of one object of a label volume (docs/design.md §4, §5).
 
 #include <array>
 #include <cstddef>
@@ -22,7 +22,7 @@ inline constexpr int kMaxFieldSmoothingPasses = 8;
 
 struct VoxelFieldOptions {
   /// How far (m) the samples reach beyond the object's voxels: the largest aura + margin that
-  /// will query this field (DESIGN §5). Finite and ≥ 0.
+  /// will query this field (docs/design.md §5). Finite and ≥ 0.
   double padding_m = 3e-3;
   /// Passes of the separable [1 2 1]/4 filter applied to φ before the gradients are taken; each
   /// sample then keeps min(exact, smoothed), so smoothing may round the region outward but never

@@ -10,7 +10,7 @@
 namespace hapnav::haptics {
 namespace {
 
-// Fixed irrational ray offset in index units (DESIGN: deterministic, misses round coordinates).
+// Fixed irrational ray offset in index units (deterministic, misses round coordinates).
 const double kRayOffsetI = 1e-7 * std::sqrt(2.0);
 const double kRayOffsetJ = 1e-7 * std::sqrt(3.0);
 

@@ -1,5 +1,5 @@
 #pragma once
-// Closed triangle mesh → labelled voxels (tissue meshes become label volumes, DESIGN §4–§5).
+// Closed triangle mesh → labelled voxels (tissue meshes become label volumes, docs/design.md §4–§5).
 
 #include "haptics/label_volume.h"
 #include "haptics/triangle_mesh.h"

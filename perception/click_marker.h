@@ -1,6 +1,6 @@
 #pragma once
 // One click on a view marks the 3D object behind the clicked region untouchable; a second click
-// releases it (paper §3-2; DESIGN §8, §9: ≤ 1 ms from click to the new field).
+// releases it (paper §3-2; docs/design.md §8, §9: ≤ 1 ms from click to the new field).
 //
 // The clicked region's object is its clear winner in the VoxelMap: the object met by most of the
 // region's object-meeting pixels, provided it holds at least min_share of them and at least

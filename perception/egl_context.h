@@ -1,5 +1,5 @@
 #pragma once
-// A headless OpenGL context through EGL (DESIGN §8, §12 "Offscreen OpenGL"): no display, no window,
+// A headless OpenGL context through EGL (docs/design.md §8, §12 "Offscreen OpenGL"): no display, no window,
 // no GPU needed. Mesa's surfaceless platform (EGL_MESA_platform_surfaceless) is tried first — on a
 // machine without a GPU it gives llvmpipe, a software rasteriser; the EGL device platform
 // (EGL_EXT_platform_device, e.g. an NVIDIA driver) serves when surfaceless is unavailable.

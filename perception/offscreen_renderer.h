@@ -1,5 +1,5 @@
 #pragma once
-// Offscreen rendering of the surgical view (DESIGN §8): triangle meshes drawn with OpenGL ≥ 3.3
+// Offscreen rendering of the surgical view (docs/design.md §8): triangle meshes drawn with OpenGL ≥ 3.3
 // core through a headless EGL context into a framebuffer object, read back as colour, metric depth
 // and object ids.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// A pinhole camera: intrinsics in pixels, pose in the world, near/far clip planes (DESIGN §8).
+// A pinhole camera: intrinsics in pixels, pose in the world, near/far clip planes (docs/design.md §8).
 //
 // Frames: the camera frame C follows OpenCV — x to the right of the image, y down, z forward along
 // the optical axis. X_WC maps camera coordinates to the world. Pixel (u, v): u is the column, v the

@@ -1,5 +1,5 @@
 #pragma once
-// Registration of a real snapshot (DESIGN §8): the camera pose X_WC from ≥ 4 pairs of world points
+// Registration of a real snapshot (docs/design.md §8): the camera pose X_WC from ≥ 4 pairs of world points
 // and the pixels where they appear, with the reprojection error reported; and a check of a
 // registration on a labelled view — how many labelled pixels back-project into empty space.
 //

@@ -1,6 +1,6 @@
 #pragma once
 // Click-seeded region growing (paper §3-2: "the label [is created] using the pixel value clicked
-// by the user"; DESIGN §8): one region grown from the clicked pixel of a view, from colour and
+// by the user"; docs/design.md §8): one region grown from the clicked pixel of a view, from colour and
 // depth only.
 //
 // Rule. A 4-neighbour q of a region pixel p joins when

@@ -1,6 +1,6 @@
 #pragma once
 // Region labelling of one view from colour and depth only (paper §3-2, "Fast Labeling Algorithm";
-// DESIGN §8, §9: ≤ 3 ms for 640×480 on one core). Never reads an object-id image.
+// docs/design.md §8, §9: ≤ 3 ms for 640×480 on one core). Never reads an object-id image.
 //
 // The edge rule. Two 4-neighbouring pixels p, q (colours in CIELAB after a 3×3 median of each
 // channel, perception/lab_colour.h ToEdgeLab8; depths z in metres) lie in different regions ("the edge p–q is separating") when either has no
@@ -194,7 +194,7 @@ struct LabelingReport {
 /// Labels views; holds scratch buffers so that repeated calls on one image size allocate only
 /// per-region bookkeeping. Not thread-safe: one labeler per thread. cv::cvtColor, cv::split and
 /// cv::connectedComponents inside may use OpenCV's thread pool (cv::setNumThreads; the benchmark
-/// and DESIGN §9's target use one thread).
+/// and docs/design.md §9's target use one thread).
 class RegionLabeler {
  public:
   /// Throws std::invalid_argument for invalid settings (see ValidateRegionLabelerSettings).

@@ -1,6 +1,6 @@
 #pragma once
 // The 2D map of labelled regions on one rendered (or captured) view — the paper's "2D map" of
-// §3-2, which the 2D–3D voxel map later links to 3D objects (DESIGN §8).
+// §3-2, which the 2D–3D voxel map later links to 3D objects (docs/design.md §8).
 //
 // Pixels: (u, v) with u the column and v the row (OpenCV's convention, as in pinhole_camera.h).
 // Colours are 8-bit levels in the channel order of the input image (RGB for a RenderedView);

@@ -1,5 +1,5 @@
 #pragma once
-// One rendered camera frame: colour, metric depth and, for evaluation only, object ids (DESIGN §8).
+// One rendered camera frame: colour, metric depth and, for evaluation only, object ids (docs/design.md §8).
 
 #include <opencv2/core.hpp>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The 2D–3D voxel map (paper §3-2, DESIGN §8): each 2D region of a view linked to the 3D objects
+// The 2D–3D voxel map (paper §3-2, docs/design.md §8): each 2D region of a view linked to the 3D objects
 // of a label volume whose surface its back-projected pixels meet.
 //
 // Per labelled pixel (u, v) with a surface (HasSurface(depth)): p_W = BackProjectPixel(camera, u,

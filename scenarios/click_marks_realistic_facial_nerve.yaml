@@ -39,7 +39,7 @@ cameras:
     near: 0.01
     far: 0.2
 view:
-  palette: realistic   # sim/scenario_view.h RealisticTissueLook
+  palette: realistic   # sim/scenario/scenario_view.h RealisticTissueLook
   light: 1.0
   falloff: 0.035       # the lamp gives `light` at 35 mm, the nearest tissue (brainstem, trigeminal nerve): nothing is overexposed
   sensor_noise: 2      # sigma, 8-bit levels

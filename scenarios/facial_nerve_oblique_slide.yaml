@@ -1,5 +1,5 @@
 # The tool, tilted 30° about x, slides 8 mm along the facial nerve at about constant height,
-# its aura reaching into the nerve: the sliding case of the ripple metric (DESIGN §7).
+# its aura reaching into the nerve: the sliding case of the ripple metric (docs/design.md §7).
 # Lengths in metres, angles in radians. Keys: docs/scenarios.md.
 world:
   robot:

@@ -1,5 +1,5 @@
 # The 2 mm-wide tool descends into the 2 mm gap between the facial (above) and vestibulocochlear (below)
-# nerves: satellites touch both sides at once (opposed contacts, DESIGN §4).
+# nerves: satellites touch both sides at once (opposed contacts, docs/design.md §4).
 # Lengths in metres, angles in radians. Keys: docs/scenarios.md.
 world:
   robot:

@@ -50,7 +50,20 @@ target_compile_definitions(hapnav_test_support INTERFACE
 
 hapnav_add_test_folder(hapnav_haptics_tests haptics hapnav_haptics)
 hapnav_add_test_folder(hapnav_perception_tests perception hapnav_perception)
-hapnav_add_test_folder(hapnav_sim_tests sim hapnav_sim)
+# One test executable per sim package, linking that package only (tests/sim/<package>).
+foreach(package common io robot teleop curve scenario study)
+  hapnav_add_test_folder(hapnav_sim_${package}_tests sim/${package} hapnav_sim_${package})
+endforeach()
+# The agreement test with ITK's Maurer distance map calls ITK itself.
+find_package(ITK REQUIRED COMPONENTS ITKCommon ITKDistanceMap)
+target_include_directories(hapnav_sim_io_tests SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
+target_link_libraries(hapnav_sim_io_tests PRIVATE ${ITK_LIBRARIES})
+# The NIfTI-2 tests write their files through nifticlib (its directory ahead of ITK's, as in sim/io).
+target_include_directories(hapnav_sim_io_tests SYSTEM BEFORE PRIVATE ${HAPNAV_NIFTI2_INCLUDE_DIR})
+# The image-header tests write their PNG and TIFF files through OpenCV.
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+target_include_directories(hapnav_sim_io_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(hapnav_sim_io_tests PRIVATE ${OpenCV_LIBS})
 hapnav_add_test_folder(hapnav_stability_tests stability hapnav_sim)
 # Under asan, the integration suite leaves out the study's outcome statistics (the study runner
 # runs under asan in tests/sim and cli.study), the texture-and-lighting sweep of the labelling
@@ -59,16 +72,19 @@ hapnav_add_test_folder(hapnav_integration_tests integration hapnav_sim
   ASAN_SKIP "StudyOutcomeTest.*:*LabellingIsStableUnderTextureNoiseAndLighting*:ScenarioClicks.SameScenarioSameClicksAndForces")
 
 # Allocation-counting tests: each links the counter that replaces the global allocator, so each
-# is an executable of its own; it links the library of its folder.
-file(GLOB alloc_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_alloc_test.cc)
+# is an executable of its own; it links the library of its folder (tests/sim/<package> links
+# hapnav_sim_<package>).
+file(GLOB_RECURSE alloc_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_alloc_test.cc)
 foreach(src ${alloc_tests})
   get_filename_component(stem ${src} NAME_WE)
   get_filename_component(folder_path ${src} DIRECTORY)
-  get_filename_component(folder ${folder_path} NAME)
+  file(RELATIVE_PATH folder ${CMAKE_CURRENT_SOURCE_DIR} ${folder_path})
   if(folder STREQUAL "haptics")
     set(library hapnav_haptics)
   elseif(folder STREQUAL "perception")
     set(library hapnav_perception)
+  elseif(folder MATCHES "^sim/([a-z]+)$")
+    set(library hapnav_sim_${CMAKE_MATCH_1})
   else()
     set(library hapnav_sim)
   endif()
@@ -83,6 +99,8 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
   add_subdirectory(apps)
 endif()
+# The installed package and a program built against it.
+add_subdirectory(install)
 # Hostile inputs through every command (issue 13); they also drive `hapnav`.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reliability/CMakeLists.txt)
   add_subdirectory(reliability)
@@ -92,7 +110,7 @@ endif()
 # offset a null pointer (itkConstNeighborhoodIterator.hxx); that UBSan check is off for this one
 # file, which runs no hapnav code that the check would otherwise cover.
 if(HAPNAV_SANITIZE)
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/sim/itk_distance_agreement_test.cc
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/sim/io/itk_distance_agreement_test.cc
     PROPERTIES COMPILE_OPTIONS "-fno-sanitize=pointer-overflow" SKIP_PRECOMPILE_HEADERS ON)
 endif()
 

@@ -125,7 +125,7 @@ def bad_input_exits_2_and_writes_nothing(hapnav, studies):
 def unfelt_contacts_warn(hapnav, studies):
     # A short study on the world of scenarios/shaft_on_trigeminal.yaml with the paper's cube26: the
     # operators lower the horizontal tool 1.5 mm into the trigeminal nerve, where the shaft has no
-    # cube26 satellite (tests/sim/closed_loop_test.cc), so every support trial has unfelt contact
+    # cube26 satellite (tests/sim/study/closed_loop_test.cc), so every support trial has unfelt contact
     # ticks and the study warns. (study_writes_its_files checks that a study without them does not.)
     scenarios = os.path.abspath(os.path.join(studies, ".."))
     models = os.path.abspath(os.path.join(scenarios, "..", "models"))

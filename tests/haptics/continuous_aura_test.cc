@@ -54,7 +54,7 @@ TEST(ContinuousAura, HeadOnOntoAPlaneIsTheAuraPenetrationAlongTheNormal) {
 // A nerve thinner than the aura (0.5 mm radius) crossing the tool's side, pushed in until the
 // tool's surface reaches the nerve's axis: near the axis the field normal at the deepest surface
 // point may point into the tool, and the model reflects it about the tool surface. No force may
-// point into the nerve from the side of the tool's axis (DESIGN §4, thin structures): F pushes
+// point into the nerve from the side of the tool's axis (docs/design.md §4, thin structures): F pushes
 // the tool away from the nerve at every depth, with at least the aura's force k·δ while the tool
 // is in it. (Deeper still the nerve's axis runs through the tool's cross-section and "away" has
 // no side; docs/force-models.md.)

@@ -11,7 +11,7 @@ namespace hapnav::haptics {
 namespace {
 
 TEST(DeviceProfile, TheFourProfilesCarryTheDesignTable) {
-  // DESIGN §6, literally.
+  // docs/design.md §6, literally.
   ASSERT_EQ(DeviceProfiles().size(), 4u);
   const DeviceProfile& touch = FindDeviceProfile("touch");
   EXPECT_EQ(touch.max_force_N, 3.3);

@@ -271,7 +271,7 @@ TEST(MasterDevice, DisableSlewsToZero) {
   EXPECT_EQ(d.fault_count(), 0);
 }
 
-// The guarantee of DESIGN §10: whatever arrives — random, huge, NaN, ±∞ commands and hand
+// The guarantee of docs/design.md §10: whatever arrives — random, huge, NaN, ±∞ commands and hand
 // forces, stale stamps, enable/disable/fault at random — the applied force is finite, within the
 // max force and within the rate limit, and the handle state stays finite.
 TEST(MasterDevice, AppliedForceIsAlwaysFiniteBoundedAndRateLimited) {

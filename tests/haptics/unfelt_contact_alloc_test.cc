@@ -1,5 +1,5 @@
-// The unfelt-contact tally allocates nothing per tick (DESIGN §10): what the study's closed loop
-// adds to its 1 kHz path (sim/closed_loop.cc) — the tool-surface depth on the untouchable field
+// The unfelt-contact tally allocates nothing per tick (docs/design.md §10): what the study's closed loop
+// adds to its 1 kHz path (sim/study/closed_loop.cc) — the tool-surface depth on the untouchable field
 // and UnfeltContactCount::Add under every model's rule, with linear, saturating and table
 // mappings — over an approach into a voxel nerve, contact and unfelt ticks included, and a
 // non-finite pose. The allocation counter replaces the global operator new/delete, so this builds

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "haptics/unfelt_contact.h"
-#include "sim/scenario.h"
-#include "sim/scenario_runner.h"
-#include "sim/volume_loader.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_runner.h"
+#include "sim/io/volume_loader.h"
 
 namespace hapnav::sim {
 namespace {

@@ -31,10 +31,10 @@
 #include <unistd.h>
 
 #include "haptics/unfelt_contact.h"
-#include "sim/scenario.h"
-#include "sim/scenario_runner.h"
-#include "sim/volume_loader.h"
-#include "sim/volume_writer.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_runner.h"
+#include "sim/io/volume_loader.h"
+#include "sim/io/volume_writer.h"
 
 namespace hapnav::sim {
 namespace {

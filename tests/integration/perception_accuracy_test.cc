@@ -21,8 +21,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "perception/click_marker.h"
-#include "sim/scenario.h"
-#include "sim/scenario_view.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_view.h"
 #include "tests/integration/region_masks.h"
 
 namespace hapnav::sim {
@@ -170,7 +170,7 @@ TEST_P(BundledView, AClickInsideAnObjectMarksIt) {
     EXPECT_LT(unlabelled, perception::RegionLabelerSettings{}.min_region_pixels) << view.tissue.names[k];
     if (unlabelled > 0) std::printf("  %d inside pixels unlabelled (a click there changes nothing)\n", unlabelled);
     // On the mesh view no click may go wrong. On the volume view, whose surfaces are smoothed
-    // voxel terraces (sim/scenario_view.h), a tissue may lose the few pixels of a shaded junction
+    // voxel terraces (sim/scenario/scenario_view.h), a tissue may lose the few pixels of a shaded junction
     // crease to the region of the tissue it meets (region_labeler.h, step 3 hands crease pixels
     // to the neighbour nearest in colour): at most 1 in 1000 of its inside pixels.
     const bool from_volume = GetParam() == "volume_only_vestibulocochlear";

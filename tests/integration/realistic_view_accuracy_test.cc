@@ -27,8 +27,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "perception/click_marker.h"
-#include "sim/scenario.h"
-#include "sim/scenario_view.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_view.h"
 #include "tests/integration/region_masks.h"
 
 namespace hapnav::sim {

@@ -1,4 +1,4 @@
-// untouchable.clicks in a run (sim/scenario_clicks.h): the bundled scenario
+// untouchable.clicks in a run (sim/scenario/scenario_clicks.h): the bundled scenario
 // click_marks_facial_nerve.yaml names no tissue untouchable; one click on the microscope view
 // marks the facial nerve, a timed click releases it and a third marks it again. The forces must
 // come from exactly that nerve, and change at exactly the ticks the clicks name.
@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/scenario.h"
-#include "sim/scenario_runner.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_runner.h"
 
 namespace hapnav::sim {
 namespace {

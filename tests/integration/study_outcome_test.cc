@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "sim/study_report.h"
-#include "sim/study_runner.h"
-#include "sim/study_spec.h"
+#include "sim/study/study_report.h"
+#include "sim/study/study_runner.h"
+#include "sim/study/study_spec.h"
 
 namespace hapnav::sim {
 namespace {

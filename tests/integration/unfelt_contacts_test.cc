@@ -11,8 +11,8 @@
 #include <string>
 
 #include "haptics/unfelt_contact.h"
-#include "sim/scenario.h"
-#include "sim/scenario_runner.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_runner.h"
 
 namespace hapnav::sim {
 namespace {

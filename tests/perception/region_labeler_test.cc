@@ -285,7 +285,7 @@ CameraIntrinsics Camera640() { return CameraIntrinsics{}; }  // 640×480, f = 60
 
 Vec3 Mm(double x, double y, double z) { return Vec3(x, y, z) * kMm; }
 
-// Tissue colours of the synthetic anatomy (sim/cpa_anatomy.cc), as albedo.
+// Tissue colours of the synthetic anatomy (sim/scenario/cpa_anatomy.cc), as albedo.
 const Vec3 kBrainstem = Vec3(222, 184, 160) / 255.0;
 const Vec3 kFacial = Vec3(255, 220, 40) / 255.0;
 const Vec3 kVestibular = Vec3(250, 170, 30) / 255.0;
@@ -368,7 +368,7 @@ void ExpectObjectsConnected(const cv::Mat& ids) {
   }
 }
 
-// The downstream acceptance criterion (DESIGN §8 perception issue): IoU ≥ 0.9 for every visible
+// The downstream acceptance criterion (docs/design.md §8 perception issue): IoU ≥ 0.9 for every visible
 // object, each matched to a region of its own.
 constexpr double kAcceptIoU = 0.9;
 

@@ -318,7 +318,7 @@ def label_without_voxels(hapnav, world):
 def mesh_in_the_wrong_unit(hapnav, world):
     # A mesh read at 1000 times its size (a scale for mm given to a file in m): its distance field
     # would need more samples than hapnav builds. check counts the field's voxels as run does
-    # (sim/scenario_files.h CheckMeshFieldSize), so every command that builds fields refuses it at
+    # (sim/scenario/scenario_files.h CheckMeshFieldSize), so every command that builds fields refuses it at
     # the mesh's key with the hint; snapshot and click build none.
     world.swap("{file: %s, label: brainstem}" % os.path.join(world.anatomy, "brainstem.obj"),
                "{file: %s, label: brainstem, scale: 1000}" % os.path.join(world.anatomy, "brainstem.obj"))

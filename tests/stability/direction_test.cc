@@ -1,4 +1,4 @@
-// Steady direction on voxel fields (DESIGN §7 jitter and jump), along each region's head-on
+// Steady direction on voxel fields (docs/design.md §7 jitter and jump), along each region's head-on
 // approach (the curve command's default), at 0.1–1 mm voxels, with and without smoothing of φ.
 //
 // Bounds. One object's contribution g(x) n changes in magnitude at most k·L per mm of travel, L
@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "haptics/stability_metrics.h"
-#include "sim/curve_runner.h"
+#include "sim/curve/curve_runner.h"
 #include "tests/stability/stability_fixtures.h"
 
 namespace hapnav::haptics::stability {

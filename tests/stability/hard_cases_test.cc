@@ -1,4 +1,4 @@
-// The three hard cases of DESIGN §4, each with its defined behaviour.
+// The three hard cases of docs/design.md §4, each with its defined behaviour.
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Sliding along a wall at constant depth, the force should not ripple (DESIGN §7 ripple).
+// Sliding along a wall at constant depth, the force should not ripple (docs/design.md §7 ripple).
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Shared settings of the force-stability suite: the paper's setting (DESIGN §4) and helpers.
+// Shared settings of the force-stability suite: the paper's setting (docs/design.md §4) and helpers.
 
 #include <cmath>
 #include <numbers>

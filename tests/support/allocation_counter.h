@@ -1,5 +1,5 @@
 // Counts heap allocations made while a CountAllocations object is alive, for the tests that prove
-// a real-time path allocates nothing (DESIGN §10). Linking allocation_counter.cc replaces the
+// a real-time path allocates nothing (docs/design.md §10). Linking allocation_counter.cc replaces the
 // global operator new/delete of the whole executable, so each *_alloc_test.cc builds into an
 // executable of its own (tests/CMakeLists.txt).
 #pragma once

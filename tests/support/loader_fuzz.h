@@ -1,5 +1,5 @@
 #pragma once
-// Seeded mutation fuzzing of the file loaders (DESIGN §10: bad input gets a clear message naming
+// Seeded mutation fuzzing of the file loaders (docs/design.md §10: bad input gets a clear message naming
 // the file, never a crash, a hang or an unnamed error). Each mutation of a valid file is written
 // to a path and handed to a loader, which must load it or throw a std::exception naming the file.
 // Under the asan preset the same runs also check memory safety.

@@ -1,0 +1,273 @@
+#include "sim/scenario/scenario_world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "haptics/surface_extraction.h"
+#include "haptics/voxel_distance_field.h"
+#include "sim/scenario/arm_reach.h"
+#include "sim/robot/inverse_kinematics.h"
+#include "sim/robot/joint_gains.h"
+#include "sim/scenario/scenario_files.h"
+#include "sim/common/setup_progress.h"
+
+namespace hapnav::sim {
+namespace {
+
+using haptics::Vec3;
+
+// The contact monitor's fields of volume objects need φ only near the surface and inside: 4
+// voxels of padding (a volume object's field lies on the volume's lattice whatever the padding).
+constexpr double kContactFieldPaddingM = 1e-3;
+
+// The untouchable fields' padding: the largest aura + margin that reads them, and a margin.
+double UntouchablePadding(const Scenario& s) { return MeshFieldPadding(s); }
+
+// Signed distance to a closed mesh, voxelised at voxel_m. The mesh and the voxel size are the
+// user's (its scale, `voxel`, the padding from the aura): a refusal is a ConfigError at `at`.
+std::shared_ptr<const haptics::VoxelDistanceField> MeshField(const haptics::TriangleMesh& mesh, double voxel_m,
+                                                             const haptics::VoxelFieldOptions& fo,
+                                                             const InputPlace& at) {
+  try {
+    return std::make_shared<haptics::VoxelDistanceField>(haptics::VoxelDistanceField::FromClosedMesh(mesh, voxel_m, fo));
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(at, std::string(e.what()) + " (is `scale` the file's unit in metres? a larger `voxel` gives "
+                                                  "fewer samples)");
+  }
+}
+
+std::string LabelName(const haptics::LabelTable& table, haptics::Label id) {
+  const haptics::LabelInfo* info = table.Find(id);
+  return info ? info->name : fmt::format("label_{}", id);
+}
+
+Pose ToolPoseAt(const ScenarioWorld& w, const std::vector<double>& q) {
+  const SlaveWorldConfig& c = w.slave->config();
+  return c.X_WB * LinkPoses(w.model, q)[static_cast<std::size_t>(w.tool_link)] * c.X_LT;
+}
+
+void AddColliders(const Scenario& s, ScenarioWorld& w,
+                  std::map<std::string, std::pair<haptics::TriangleMesh, double>>& mesh_of_label) {
+  const int mesh_count = static_cast<int>(s.meshes.size());
+  for (std::size_t i = 0; i < s.meshes.size(); ++i) {
+    const AnatomyMeshSpec& m = s.meshes[i];
+    ReportSetupStep("mesh " + m.label + ": loading, voxelising at " + fmt::format("{:g}", m.voxel_m * 1e3) +
+                        " mm and its distance field",
+                    static_cast<int>(i) + 1, mesh_count);
+    haptics::TriangleMesh mesh = LoadScenarioMesh(s, i).mesh;
+    CheckMeshFieldSize(s, i, mesh);  // as `check` does, before a voxel is laid out
+    // The untouchable field's padding: a mesh's voxel lattice depends on the padding, and the
+    // contact monitor must read the same voxels as the untouchable field (docs/force-models.md).
+    haptics::VoxelFieldOptions contact;
+    contact.padding_m = UntouchablePadding(s);
+    w.slave->AddTissue(m.label, mesh, MeshField(mesh, m.voxel_m, contact, m.voxel_at));
+    w.collider_labels.push_back(m.label);
+    mesh_of_label.emplace(m.label, std::make_pair(std::move(mesh), m.voxel_m));
+  }
+  if (s.volume.file.empty()) return;
+  ReportSetupStep("volume " + s.volume.file.filename().string() + ": loading");
+  w.volume = std::make_unique<LoadedVolume>(LoadScenarioVolume(s));
+  ReportSetupStep("volume " + s.volume.file.filename().string() + ": finding its objects");
+  w.objects = haptics::FindObjects(w.volume->volume, w.volume->upper_layers);
+  if (!s.meshes.empty()) return;
+  std::map<haptics::Label, int> per_label;
+  for (const haptics::VolumeObject& o : w.objects.objects) ++per_label[o.label];
+  for (const haptics::VolumeObject& o : w.objects.objects) {
+    const std::string label = LabelName(w.volume->labels, o.label);
+    const std::string name = per_label[o.label] > 1 ? fmt::format("{}#{}", label, o.id) : label;
+    ReportSetupStep("volume object " + name + ": surface and distance field", o.id,
+                    static_cast<int>(w.objects.objects.size()));
+    haptics::VoxelFieldOptions contact;
+    contact.padding_m = kContactFieldPaddingM;
+    w.slave->AddTissue(name, haptics::ExtractObjectSurface(w.volume->volume, w.objects, o.id),
+                       std::make_shared<haptics::VoxelDistanceField>(
+                           haptics::VoxelDistanceField::FromObject(w.volume->volume, w.objects, o.id, contact)));
+    w.collider_labels.push_back(label);
+  }
+}
+
+// `labels`: untouchable.labels as the files name them (CheckScenarioNames).
+void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::string>& labels,
+                    const std::map<std::string, std::pair<haptics::TriangleMesh, double>>& mesh_of_label) {
+  haptics::VoxelFieldOptions field_options;
+  field_options.padding_m = UntouchablePadding(s);
+  field_options.smoothing_passes = s.field_smoothing_passes;
+  std::map<int, int> field_of_object;  // volume object id → field index
+  bool any_field = false;
+  auto add_field = [&](const std::string& label, std::shared_ptr<const haptics::VoxelDistanceField> inner, bool mark) {
+    const double finest = inner->spacing().minCoeff();
+    w.finest_field_spacing_m = any_field ? std::min(w.finest_field_spacing_m, finest) : finest;
+    any_field = true;
+    auto moving = std::make_shared<haptics::MovingField>(std::move(inner));
+    const int index = w.field.AddObject(moving, label);
+    if (mark) w.field.Mark(index);
+    w.fields.emplace_back(label, moving);
+    return index;
+  };
+  auto add_object = [&](int id, bool mark) {
+    const auto known = field_of_object.find(id);
+    if (known != field_of_object.end()) return known->second;
+    const int index = add_field(LabelName(w.volume->labels, w.objects.object(id).label),
+                                std::make_shared<haptics::VoxelDistanceField>(haptics::VoxelDistanceField::FromObject(
+                                    w.volume->volume, w.objects, id, field_options)),
+                                mark);
+    field_of_object.emplace(id, index);
+    return index;
+  };
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const std::string& label = labels[i];
+    ReportSetupStep("untouchable field of " + label, static_cast<int>(i) + 1, static_cast<int>(labels.size()));
+    const InputPlace at =
+        i < s.untouchable.label_at.size() ? s.untouchable.label_at[i] : InputPlace{s.file, 0, 0, "untouchable.labels"};
+    const haptics::LabelInfo* info = w.volume ? w.volume->labels.FindByName(label) : nullptr;
+    bool found = false;
+    if (info) {
+      for (const haptics::VolumeObject& o : w.objects.objects) {
+        if (o.label == info->id) {
+          add_object(o.id, true);
+          found = true;
+        }
+      }
+    }
+    if (found) continue;
+    const auto mesh = mesh_of_label.find(label);
+    if (mesh == mesh_of_label.end()) {
+      // Unreachable after CheckScenarioNames (a volume label counts only when it marks an object).
+      throw std::logic_error("AddUntouchable: label '" + label + "' passed CheckScenarioNames but marks nothing");
+    }
+    add_field(label, MeshField(mesh->second.first, mesh->second.second, field_options, at), true);
+  }
+  for (std::size_t i = 0; i < s.untouchable.objects.size(); ++i) {  // ids checked by CheckScenarioNames
+    const int id = s.untouchable.objects[i];
+    ReportSetupStep("untouchable field of volume object " + std::to_string(id), static_cast<int>(i) + 1,
+                    static_cast<int>(s.untouchable.objects.size()));
+    add_object(id, true);
+  }
+  // Clicks: the camera's view at time 0 and a field (unmarked) for each clicked object; the
+  // callback is called only here.
+  w.clicks = MakeScenarioClicks(s, w.field, [&](int id) { return add_object(id, false); });
+}
+
+}  // namespace
+
+haptics::HapticsConfig ModelConfig(const Scenario& scenario, const ScenarioWorld& world) {
+  haptics::HapticsConfig config = scenario.haptics;
+  if (scenario.pointshell_spacing_m > 0.0) {
+    config.pointshell_spacing_m = scenario.pointshell_spacing_m;  // checked against the cap when read
+  } else {
+    // The fields' spacing, but never finer than the shell's point cap allows on this tool (a mesh
+    // voxelised at a few µm would otherwise ask for millions of points).
+    const double finest_allowed =
+        std::sqrt(haptics::AuraProfile(scenario.tool, 0.0).area() / haptics::kMaxPointShellPoints) * (1.0 + 1e-9);
+    config.pointshell_spacing_m = std::max(world.finest_field_spacing_m, finest_allowed);
+  }
+  return config;
+}
+
+Vec3 ScenarioWorld::PulseOffset(double t_s) const {
+  if (motion.kind != "pulsation") return Vec3::Zero();
+  return motion.amplitude_m * std::sin(2.0 * std::numbers::pi * motion.frequency_hz * t_s) * motion.direction.normalized();
+}
+
+void ScenarioWorld::PlaceTissue(double t_s) {
+  if (motion.kind != "pulsation") return;
+  auto moves = [&](const std::string& label) {
+    return std::find(motion.labels.begin(), motion.labels.end(), label) != motion.labels.end();
+  };
+  Pose X_WO = Pose::Identity();
+  X_WO.translation() = PulseOffset(t_s);
+  for (int id = 0; id < slave->tissue_count(); ++id) {
+    if (moves(collider_labels[static_cast<std::size_t>(id)])) slave->SetTissuePose(id, X_WO);
+  }
+  for (auto& [label, f] : fields) {
+    if (moves(label)) f->set_X_WO(X_WO);
+  }
+}
+
+bool ScenarioWorld::IsUntouchableCollider(int id) const {
+  const std::string& label = collider_labels.at(static_cast<std::size_t>(id));
+  return std::any_of(fields.begin(), fields.end(), [&](const auto& f) { return f.first == label; });
+}
+
+std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& s) {
+  auto w = std::make_unique<ScenarioWorld>();
+  ReportSetupStep("robot " + s.robot.urdf.filename().string() + ": loading");
+  w->model = LoadScenarioRobot(s);  // refuses an unknown tool link and massless moving links
+  w->tool_link = w->model.FindLink(s.robot.tool_link);
+  SlaveWorldConfig wc;
+  wc.X_WB = s.robot.X_WB;
+  wc.tool_link = s.robot.tool_link;
+  wc.X_LT = s.robot.X_LT;
+  wc.tool = s.tool;
+  w->layout = haptics::MakeLayout(s.haptics.tool, s.haptics.layout);
+  for (const haptics::Satellite& sat : w->layout.points) w->reach_m = std::max(w->reach_m, sat.p_T.norm());
+  try {
+    w->slave = std::make_unique<SlaveWorld>(w->model, wc, w->layout);
+  } catch (const MeshLoadError& e) {  // a link's collision mesh (CheckRobotMeshes says the same)
+    throw ConfigError(s.robot.urdf_at, e.what());
+  }
+  w->motion = s.tissue_motion;
+  std::map<std::string, std::pair<haptics::TriangleMesh, double>> mesh_of_label;  // label → mesh, voxel
+  AddColliders(s, *w, mesh_of_label);
+  // The scenario's label names matched to the files' (sim/common/name_match.h), used from here on.
+  const ScenarioNames names = CheckScenarioNames(s, ScenarioLabelNames(s, w->volume.get(), w->volume ? &w->objects : nullptr),
+                                                 w->volume ? static_cast<int>(w->objects.objects.size()) : 0);
+  w->motion.labels = names.motion_labels;
+  AddUntouchable(s, *w, names.untouchable_labels, mesh_of_label);
+  return w;
+}
+
+Pose ToolTargetPose(const Vec3& p_W, const Vec3& z_W, const Vec3& x_hint_W) {
+  const Vec3 z = z_W.normalized();
+  Vec3 x = x_hint_W - x_hint_W.dot(z) * z;
+  if (x.norm() < 1e-9) {
+    x = Vec3::UnitX() - z.x() * z;
+    if (x.norm() < 1e-9) x = Vec3::UnitY() - z.y() * z;
+  }
+  x.normalize();
+  Pose X = Pose::Identity();
+  X.linear().col(0) = x;
+  X.linear().col(1) = z.cross(x);
+  X.linear().col(2) = z;
+  X.translation() = p_W;
+  return X;
+}
+
+ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3& tool_axis_W, const InputPlace& at,
+                       const char* axis_key)
+    : world_(world),
+      ik_(world.model, world.tool_link, world.slave->config().X_LT, world.slave->config().X_WB) {
+  const SlaveWorldConfig& c = world.slave->config();
+  const ArmGeometry geometry{&world.model, world.tool_link, c.X_LT, c.X_WB};
+  ReachResult first = ReachTarget(geometry, first_tip_W, tool_axis_W, nullptr, axis_key);
+  if (!first.reached) throw ConfigError(at, UnreachableReason("first", first_tip_W, tool_axis_W, first));
+  const IkResult& best = first.ik;
+  q_ik_ = best.q;
+  X_solution_ = ToolPoseAt(world, q_ik_);
+  solution_.q.reserve(q_ik_.size());
+  q_cmd_.resize(q_ik_.size());
+  world.slave->robot().SetJointPositions(q_ik_);
+  world.PlaceTissue(0.0);
+  world.slave->Refresh();
+  CriticallyDampedGains(world.model, q_ik_, kControlOmega, &kp_, &kd_);
+}
+
+double ArmTracker::Track(const Vec3& p_W, const Vec3& z_W) {
+  const IkResult& ik =
+      ik_.Solve(ToolTargetPose(p_W, z_W, X_solution_.linear().col(0)), q_ik_, IkOptions{}, &solution_);
+  for (std::size_t j = 0; j < q_cmd_.size(); ++j) {
+    const double qdot = (ik.q[j] - q_ik_[j]) / SlaveWorld::kStepS;
+    q_cmd_[j] = ik.q[j] + (kp_[j] > 0 ? kd_[j] / kp_[j] * qdot : 0.0);
+  }
+  q_ik_ = ik.q;
+  X_solution_ = ik.X_WT;
+  world_.slave->robot().SetJointTargets(q_cmd_, kp_, kd_);
+  return ik.position_error_m;
+}
+
+}  // namespace hapnav::sim
