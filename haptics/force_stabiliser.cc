@@ -9,9 +9,7 @@
 namespace hapnav::haptics {
 namespace {
 
-void Require(bool ok, std::string_view field, std::string_view rule, double value) {
-  RequireField(ok, "ForceStabiliserConfig", field, rule, value);
-}
+constexpr haptics::ConfigCheck Require("ForceStabiliserConfig");
 
 bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
 

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "haptics/config_check.h"
 #include "haptics/satellite_layout.h"
 #include "haptics/stability_probes.h"
 #include "haptics/tool_surface_distance.h"
@@ -23,26 +24,6 @@ using haptics::Vec3;
 namespace {
 
 constexpr double mm = 1e-3;
-
-template <typename T>
-[[noreturn]] void Bad(const std::string& field, const T& value, const std::string& rule) {
-  std::ostringstream msg;
-  msg << field << ": " << rule << ", got " << value;
-  throw std::invalid_argument(msg.str());
-}
-
-void Validate(const CurveConfig& c) {
-  if (!std::isfinite(c.voxel_size_m) || c.voxel_size_m < 0.0) Bad("voxel size", c.voxel_size_m, "must be >= 0 (0 = analytic)");
-  if (c.smoothing_passes < 0) Bad("smoothing", c.smoothing_passes, "must be >= 0");
-  if (!std::isfinite(c.speed_m_per_s) || c.speed_m_per_s <= 0.0) Bad("speed", c.speed_m_per_s, "must be finite and > 0");
-  if (!std::isfinite(c.rate_hz) || c.rate_hz <= 0.0) Bad("rate", c.rate_hz, "must be finite and > 0");
-  if (!c.tool_axis_W.allFinite()) Bad("tool axis", c.tool_axis_W.transpose(), "must be finite");
-  for (const Vec3& p : c.path_W) {
-    if (!p.allFinite()) Bad("path point", p.transpose(), "must be finite");
-  }
-  if (c.path_W.size() == 1) Bad("path", c.path_W.size(), "needs at least 2 points");
-  if (!std::isfinite(c.haptics.margin_m) || c.haptics.margin_m < 0.0) Bad("margin", c.haptics.margin_m, "must be finite and >= 0");
-}
 
 // Samples a polyline at constant speed; the last sample is the polyline's end.
 std::vector<Vec3> SamplePath(const std::vector<Vec3>& path, double step_m) {
@@ -88,8 +69,24 @@ Vec3 DefaultToolAxis(RegionShape region) {
   return region == RegionShape::kOblique ? haptics::ObliqueWallNormal() : Vec3::UnitZ();
 }
 
+void CurveConfig::Validate() const {
+  constexpr haptics::ConfigCheck Require("CurveConfig");
+  Require(std::isfinite(voxel_size_m) && voxel_size_m >= 0.0, "voxel_size_m", ">= 0 (0 = analytic)", voxel_size_m);
+  Require(smoothing_passes >= 0, "smoothing_passes", ">= 0", smoothing_passes);
+  Require(std::isfinite(speed_m_per_s) && speed_m_per_s > 0.0, "speed_m_per_s", "finite and > 0", speed_m_per_s);
+  Require(std::isfinite(rate_hz) && rate_hz > 0.0, "rate_hz", "finite and > 0", rate_hz);
+  for (int a = 0; a < 3; ++a) Require(std::isfinite(tool_axis_W[a]), "tool_axis_W", "finite", tool_axis_W[a]);
+  for (const Vec3& p : path_W) {
+    for (int a = 0; a < 3; ++a) Require(std::isfinite(p[a]), "path_W", "finite points", p[a]);
+  }
+  Require(path_W.size() != 1, "path_W", "empty (the default) or at least 2 points",
+          static_cast<double>(path_W.size()));
+  Require(std::isfinite(haptics.margin_m) && haptics.margin_m >= 0.0, "haptics.margin_m", "finite and >= 0",
+          haptics.margin_m);
+}
+
 CurveResult RunCurve(const CurveConfig& config) {
-  Validate(config);
+  config.Validate();
   const std::vector<ForceModelKind> kinds =
       config.models.empty() ? std::vector<ForceModelKind>(haptics::AllForceModels().begin(),
                                                           haptics::AllForceModels().end())

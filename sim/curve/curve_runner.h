@@ -27,6 +27,11 @@ struct CurveConfig {
   haptics::Vec3 tool_axis_W = haptics::Vec3::Zero();
   double speed_m_per_s = 5e-3;
   double rate_hz = 1000.0;
+
+  /// Throws std::invalid_argument "CurveConfig: FIELD must be RULE, got VALUE" for a negative or
+  /// non-finite voxel size, negative smoothing, a speed or rate that is not finite and > 0, a
+  /// non-finite tool axis or path point, a path of one point, or a negative margin.
+  void Validate() const;
 };
 
 /// The default approach of each region: straight at its surface, head-on, ending with the tool's
@@ -54,7 +59,7 @@ struct CurveResult {
   std::size_t region_voxels = 0;
 };
 
-/// Validates the config (throws std::invalid_argument naming the field and value) and runs it.
+/// Validates the config (CurveConfig::Validate) and runs it.
 CurveResult RunCurve(const CurveConfig& config);
 
 

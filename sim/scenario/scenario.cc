@@ -9,6 +9,7 @@
 
 #include "sim/common/input_file.h"
 #include "sim/common/memory_budget.h"
+#include "sim/scenario/run_timing.h"
 #include "sim/scenario/scenario_limits.h"
 
 namespace hapnav::sim {
@@ -109,9 +110,10 @@ void ReadAnatomy(const YamlMap& m, const fs::path& base, Scenario* s) {
 }
 
 void ReadTissueMotion(const YamlMap& m, TissueMotionSpec* motion) {
-  motion->kind = m.String("kind", "none");
-  if (motion->kind != "none" && motion->kind != "pulsation") {
-    m.Fail("kind", "unknown tissue motion '" + motion->kind + "' (none, pulsation)");
+  const std::string kind = m.String("kind", "none");
+  motion->kind = kind == "pulsation" ? TissueMotionKind::kPulsation : TissueMotionKind::kNone;
+  if (kind != "none" && kind != "pulsation") {
+    m.Fail("kind", "unknown tissue motion '" + kind + "' (none, pulsation)");
   }
   motion->labels = m.Strings("labels");
   motion->label_at = m.ItemPlaces("labels");
@@ -327,7 +329,7 @@ void ReadClicks(const YamlMap& m, Scenario* s, std::vector<YamlMap>* timed) {
     if (c.Has("t")) {
       click.timed = true;
       click.t_s = c.Number("t");
-      click.tick = std::lround(click.t_s / 1e-3);
+      click.tick = std::lround(click.t_s / kTickS);
       if (click.tick < 1) {
         c.Fail("t", "rounds to tick 0: a timed click needs t >= 0.0005 s (tick 1 is at 1 ms); a click before the run has no t");
       }
@@ -344,7 +346,8 @@ void ReadClicks(const YamlMap& m, Scenario* s, std::vector<YamlMap>* timed) {
 // trajectory ends within kMaxRunDurationS; waypoint times start at 0 or later and increase.
 void ReadTrajectory(const YamlMap& m, const haptics::ToolShape& tool, TrajectorySpec* t) {
   t->at = m.Place("");
-  t->kind = m.String("kind", "approach");
+  const std::string kind = m.String("kind", "approach");
+  t->kind = kind == "waypoints" ? TrajectoryKind::kWaypoints : TrajectoryKind::kApproach;
   t->tool_axis_W = m.Vector3("tool_axis", t->tool_axis_W);
   if (t->tool_axis_W.norm() == 0.0) m.Fail("tool_axis", "must be a non-zero direction");
   t->tool_axis_W.normalize();
@@ -352,7 +355,7 @@ void ReadTrajectory(const YamlMap& m, const haptics::ToolShape& tool, Trajectory
   const std::string why_fast = fmt::format("the tool (radius {:g} mm) would move more than its radius in one {:g} ms "
                                            "tick and could pass through tissue thinner than itself unseen",
                                            tool.radius_m * 1e3, kTickS * 1e3);
-  if (t->kind == "approach") {
+  if (kind == "approach") {
     t->points_W = {m.Vector3("from"), m.Vector3("to")};
     t->point_at = {m.Place("from"), m.Place("to")};
     const double length = (t->points_W[0] - t->points_W[1]).norm();
@@ -364,7 +367,7 @@ void ReadTrajectory(const YamlMap& m, const haptics::ToolShape& tool, Trajectory
                                   "`to` in {:g} s (the longest run), at most {:g} m/s, else {}",
                                   v_min, v_max, t->speed_m_per_s, length * 1e3, kMaxRunDurationS, v_max, why_fast));
     }
-  } else if (t->kind == "waypoints") {
+  } else if (kind == "waypoints") {
     for (const YamlMap& w : m.Maps("points")) {
       const double time = w.Number("t");
       const Vec3 tip = w.Vector3("tip");
@@ -389,7 +392,7 @@ void ReadTrajectory(const YamlMap& m, const haptics::ToolShape& tool, Trajectory
     }
     if (t->points_W.size() < 2) m.Fail("points", "needs at least 2 waypoints");
   } else {
-    m.Fail("kind", "unknown trajectory '" + t->kind + "' (approach, waypoints)");
+    m.Fail("kind", "unknown trajectory '" + kind + "' (approach, waypoints)");
   }
   m.Finish();
 }
@@ -509,26 +512,24 @@ Scenario LoadScenario(const fs::path& file) {
       run.Fail("max_hold", fmt::format("must lie in [0, {:g}] s (300 time constants of the joint loops), got {:g}",
                                        kMaxHoldS, s.max_hold_s));
     }
-    s.rate_hz = run.Number("rate", kWorldRateHz);
-    if (s.rate_hz != kWorldRateHz) {
+    const double rate_hz = run.Number("rate", kWorldRateHz);
+    if (rate_hz != kWorldRateHz) {
       run.Fail("rate", fmt::format("must be 1000 Hz, got {:g}: the slave world steps at a fixed 1 ms (the key may "
                                    "be left out)",
-                                   s.rate_hz));
+                                   rate_hz));
     }
     run.Finish();
   }
-  // A timed click must fall within the run (RunScenario's duration rule).
+  // A timed click must fall within the run, however soon the arm settles (RunLengthOf).
   {
-    const TrajectorySpec& t = s.trajectory;
-    const double end = t.kind == "waypoints" ? t.times_s.back() : (t.points_W[1] - t.points_W[0]).norm() / t.speed_m_per_s;
-    // The shortest run: the hold lasts at least the settle window (or max_hold, when shorter).
-    const double duration = s.duration_s > 0 ? s.duration_s : end + std::min(kSettleWindowS, s.max_hold_s);
-    const long ticks = std::max(1L, std::lround(duration / 1e-3));
+    const long ticks = RunLengthOf(s).shortest;
     for (std::size_t i = 0, j = 0; i < s.untouchable.clicks.size(); ++i) {
       const ClickSpec& c = s.untouchable.clicks[i];
       if (!c.timed) continue;
       if (c.tick > ticks) {
-        timed_clicks[j].Fail("t", fmt::format("the run ends at {:g} s", ticks * 1e-3) + " (run.duration, or at the shortest the trajectory's end + the 0.05 s settle window)");
+        timed_clicks[j].Fail("t", fmt::format("the run may end at {:g} s (run.duration, or at the soonest the "
+                                              "trajectory's end, and no sooner than the {:g} s settle window)",
+                                              static_cast<double>(ticks) * kTickS, kSettleWindowS));
       }
       ++j;
     }

@@ -45,8 +45,14 @@ struct AnatomyVolumeSpec {
   InputPlace file_at, label_table_at;               ///< where the keys stand
 };
 
+/// `tissue_motion.kind`.
+enum class TissueMotionKind {
+  kNone,       ///< `none`: the tissue stays where the scenario puts it
+  kPulsation,  ///< `pulsation`: the listed tissue moves sinusoidally along `direction`
+};
+
 struct TissueMotionSpec {
-  std::string kind = "none";               ///< none | pulsation
+  TissueMotionKind kind = TissueMotionKind::kNone;
   std::vector<std::string> labels;         ///< tissue that moves
   haptics::Vec3 direction = haptics::Vec3::UnitZ();
   double amplitude_m = 0.0;
@@ -91,8 +97,14 @@ struct UntouchableSpec {
   InputPlace objects_at;            ///< where `objects` stands
 };
 
+/// `trajectory.kind`.
+enum class TrajectoryKind {
+  kApproach,   ///< `approach`: from `from` to `to` at `speed`
+  kWaypoints,  ///< `waypoints`: timed tip positions, linear between them
+};
+
 struct TrajectorySpec {
-  std::string kind = "approach";          ///< approach | waypoints
+  TrajectoryKind kind = TrajectoryKind::kApproach;
   std::vector<haptics::Vec3> points_W;    ///< approach: from, to; waypoints: the tip positions
   std::vector<double> times_s;            ///< waypoints only: when each point is reached
   double speed_m_per_s = 5e-3;            ///< approach only
@@ -134,7 +146,6 @@ struct Scenario {
   double settle_tolerance_m = kDefaultSettleToleranceM;
   double max_hold_s = kDefaultMaxHoldS;  ///< run.max_hold, s
   unsigned seed = 1;
-  double rate_hz = 1000.0;
   std::filesystem::path output_dir;
   bool plots = true;
 };

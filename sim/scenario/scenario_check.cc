@@ -171,16 +171,14 @@ void CheckWaypointsReached(const Scenario& s, const RobotModel& robot, ScenarioR
 
 ScenarioReport CheckScenario(const Scenario& s) {
   ScenarioReport report;
-  ReportSetupStep("robot " + s.robot.urdf.filename().string() + ": loading with its meshes");
-  const RobotModel robot = LoadScenarioRobot(s);
-  CheckRobotMeshes(s, robot);
+  const ScenarioAssets assets = LoadScenarioAssets(s);  // the files as run loads them
+  const RobotModel& robot = assets.robot;
   ReportRobot(s, robot, report);
 
+  const ScenarioAnatomy& anatomy = assets.anatomy;
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     const AnatomyMeshSpec& m = s.meshes[i];
-    ReportSetupStep("mesh " + m.label + ": loading", static_cast<int>(i) + 1, static_cast<int>(s.meshes.size()));
-    const LoadedMesh mesh = LoadScenarioMesh(s, i);
-    CheckMeshFieldSize(s, i, mesh.mesh);  // as the run does before it builds the field
+    const LoadedMesh& mesh = anatomy.meshes[i];
     const haptics::Box3 box = haptics::MeshBounds(mesh.mesh);
     const ScenarioReport::Mesh& out = report.meshes.emplace_back(ScenarioReport::Mesh{
         m.label, m.file.string(), mesh.mesh.triangles.size(), m.voxel_m * 1e3, Bounds{box.lo * 1e3, box.hi * 1e3}});
@@ -189,17 +187,9 @@ ScenarioReport CheckScenario(const Scenario& s) {
                                        BoundsText(out.bounds_W)));
   }
 
-  int object_count = 0;
-  std::vector<std::string> labels = ScenarioLabelNames(s, nullptr, nullptr);
-  if (!s.volume.file.empty()) {
-    ReportSetupStep("volume " + s.volume.file.filename().string() + ": loading");
-    const LoadedVolume v = LoadScenarioVolume(s);
-    ReportSetupStep("volume " + s.volume.file.filename().string() + ": finding its objects");
-    const haptics::ObjectMap objects = haptics::FindObjects(v.volume, v.upper_layers);
-    labels = ScenarioLabelNames(s, &v, &objects);
-    object_count = static_cast<int>(objects.objects.size());
-    ReportVolume(s, v, objects, report);
-  }
+  const std::vector<std::string> labels = anatomy.LabelNames(s);
+  const int object_count = anatomy.volume ? static_cast<int>(anatomy.objects.objects.size()) : 0;
+  if (anatomy.volume) ReportVolume(s, *anatomy.volume, anatomy.objects, report);
 
   // As the files name them: a name matched ignoring case is reported as it is (sim/common/name_match.h).
   report.untouchable_labels = CheckScenarioNames(s, labels, object_count).untouchable_labels;

@@ -70,10 +70,12 @@ std::vector<ClickRecord> ScenarioClicks::Finish() {
   return std::move(records_);
 }
 
-std::unique_ptr<ScenarioClicks> MakeScenarioClicks(const Scenario& s, haptics::UntouchableField& field,
+std::unique_ptr<ScenarioClicks> MakeScenarioClicks(const Scenario& s, const ScenarioAnatomy& anatomy,
+                                                   haptics::UntouchableField& field,
                                                    const std::function<int(int)>& field_for_object) {
   if (s.untouchable.clicks.empty()) return nullptr;
-  return std::make_unique<ScenarioClicks>(s, PerceiveScenario(s, s.untouchable.camera), field, field_for_object);
+  return std::make_unique<ScenarioClicks>(s, PerceiveScenario(s, anatomy, s.untouchable.camera), field,
+                                          field_for_object);
 }
 
 std::string DescribeClick(const ClickRecord& r) {

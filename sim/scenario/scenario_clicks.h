@@ -67,9 +67,10 @@ class ScenarioClicks {
   std::vector<std::size_t> record_click_;  // per record, its index into clicks_
 };
 
-/// The scenario's clicks on the view of untouchable.camera (PerceiveScenario with the default
-/// ViewStyle), or null when it has none. Throws what PerceiveScenario and ScenarioClicks throw.
-std::unique_ptr<ScenarioClicks> MakeScenarioClicks(const Scenario& scenario, haptics::UntouchableField& field,
+/// The scenario's clicks on the view of untouchable.camera (PerceiveScenario on `anatomy`, in the
+/// scenario's style), or null when it has none. Throws what PerceiveScenario and ScenarioClicks throw.
+std::unique_ptr<ScenarioClicks> MakeScenarioClicks(const Scenario& scenario, const ScenarioAnatomy& anatomy,
+                                                   haptics::UntouchableField& field,
                                                    const std::function<int(int object_id)>& field_for_object);
 
 /// "pixel (u, v) at t = 1.2 s: …" — the line `hapnav run` prints on stderr per click.

@@ -1,6 +1,7 @@
 #include "sim/scenario/scenario_files.h"
 
 #include <algorithm>
+#include <map>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -11,6 +12,7 @@
 #include "sim/common/memory_budget.h"
 #include "sim/common/name_hint.h"
 #include "sim/common/name_match.h"
+#include "sim/common/setup_progress.h"
 
 namespace hapnav::sim {
 
@@ -192,6 +194,43 @@ ScenarioNames CheckScenarioNames(const Scenario& s, const std::vector<std::strin
     out.motion_labels.push_back(resolve(motion.labels[i], at, "no tissue is named"));
   }
   return out;
+}
+
+std::vector<std::string> ScenarioAnatomy::LabelNames(const Scenario& scenario) const {
+  return ScenarioLabelNames(scenario, volume_or_null(), volume ? &objects : nullptr);
+}
+
+ScenarioAnatomy LoadScenarioAnatomy(const Scenario& s) {
+  ScenarioAnatomy a;
+  const int mesh_count = static_cast<int>(s.meshes.size());
+  for (std::size_t i = 0; i < s.meshes.size(); ++i) {
+    ReportSetupStep("mesh " + s.meshes[i].label + ": loading", static_cast<int>(i) + 1, mesh_count);
+    a.meshes.push_back(LoadScenarioMesh(s, i));
+    CheckMeshFieldSize(s, i, a.meshes.back().mesh);  // before a voxel of its field is laid out
+  }
+  if (s.volume.file.empty()) return a;
+  ReportSetupStep("volume " + s.volume.file.filename().string() + ": loading");
+  a.volume = LoadScenarioVolume(s);
+  ReportSetupStep("volume " + s.volume.file.filename().string() + ": finding its objects");
+  a.objects = haptics::FindObjects(a.volume->volume, a.volume->upper_layers);
+  std::map<haptics::Label, int> per_label;
+  for (const haptics::VolumeObject& o : a.objects.objects) ++per_label[o.label];
+  for (const haptics::VolumeObject& o : a.objects.objects) {
+    const haptics::LabelInfo* info = a.volume->labels.Find(o.label);
+    const std::string label = info ? info->name : fmt::format("label_{}", o.label);
+    a.object_labels.push_back(label);
+    a.object_names.push_back(per_label[o.label] > 1 ? fmt::format("{}#{}", label, o.id) : label);
+  }
+  return a;
+}
+
+ScenarioAssets LoadScenarioAssets(const Scenario& s) {
+  ScenarioAssets assets;
+  ReportSetupStep("robot " + s.robot.urdf.filename().string() + ": loading with its meshes");
+  assets.robot = LoadScenarioRobot(s);
+  CheckRobotMeshes(s, assets.robot);
+  assets.anatomy = LoadScenarioAnatomy(s);
+  return assets;
 }
 
 }  // namespace hapnav::sim

@@ -6,6 +6,7 @@
 // every command refuses it with the same one-line message and exit status 2.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,5 +75,42 @@ struct ScenarioNames {
 /// matched. Throws ConfigError at the entry: for a name matching nothing with the nearest names
 /// and the list of them (sim/common/name_hint.h), for one matching several ignoring case listing them.
 ScenarioNames CheckScenarioNames(const Scenario& scenario, const std::vector<std::string>& labels, int object_count);
+
+/// The anatomy a scenario's files hold, loaded once: what the world, the camera views and the
+/// clicks are made of.
+struct ScenarioAnatomy {
+  /// world.anatomy.meshes in file order (LoadScenarioMesh: scaled, closed), each within its field
+  /// size (CheckMeshFieldSize).
+  std::vector<LoadedMesh> meshes;
+  /// world.anatomy.volume (LoadScenarioVolume: its label table and registration applied).
+  std::optional<LoadedVolume> volume;
+  /// The volume's connected objects over every layer (haptics::FindObjects); empty without one.
+  haptics::ObjectMap objects;
+  /// Per object id − 1: its label's name (`label_N` when the table has none), or "name#id" when
+  /// the label has several objects — the names colliders, fields and views carry.
+  std::vector<std::string> object_names;
+  /// Per object id − 1: its label's name alone.
+  std::vector<std::string> object_labels;
+
+  const LoadedVolume* volume_or_null() const { return volume ? &*volume : nullptr; }
+  /// The names untouchable.labels may use (ScenarioLabelNames over these files).
+  std::vector<std::string> LabelNames(const Scenario& scenario) const;
+};
+
+/// Loads the meshes and the volume of `scenario` and finds the volume's objects, telling each step
+/// to the setup listener (sim/common/setup_progress.h). Throws ConfigError at the key of the file
+/// that fails (what LoadScenarioMesh, CheckMeshFieldSize and LoadScenarioVolume throw).
+ScenarioAnatomy LoadScenarioAnatomy(const Scenario& scenario);
+
+/// Everything a scenario's files hold, loaded once: `check`, the world (BuildScenarioWorld), the
+/// camera views (PerceiveScenario) and the clicks take it, so that a run reads each file once and
+/// every command refuses a bad file with the same message at its key.
+struct ScenarioAssets {
+  RobotModel robot;          ///< world.robot (LoadScenarioRobot), its link meshes checked (CheckRobotMeshes)
+  ScenarioAnatomy anatomy;   ///< world.anatomy (LoadScenarioAnatomy)
+};
+
+/// LoadScenarioRobot and CheckRobotMeshes, then LoadScenarioAnatomy. Throws what they throw.
+ScenarioAssets LoadScenarioAssets(const Scenario& scenario);
 
 }  // namespace hapnav::sim

@@ -23,41 +23,10 @@ std::string Where(const Scenario& s, const char* key) { return fmt::format("RunS
 
 }  // namespace
 
-double TrajectoryEnd(const TrajectorySpec& t) {
-  if (t.kind == "waypoints") return t.times_s.empty() ? 0.0 : t.times_s.back();
-  if (t.points_W.size() < 2 || !(t.speed_m_per_s > 0)) return 0.0;
-  return (t.points_W[1] - t.points_W[0]).norm() / t.speed_m_per_s;
-}
-
-haptics::Vec3 TrajectoryTarget(const TrajectorySpec& t, double t_s) {
-  if (t.points_W.empty()) return Vec3::Zero();
-  if (t.kind == "waypoints") {
-    if (t_s <= t.times_s.front()) return t.points_W.front();
-    for (std::size_t i = 1; i < t.points_W.size(); ++i) {
-      if (t_s < t.times_s[i]) {
-        const double span = t.times_s[i] - t.times_s[i - 1];
-        const double a = span > 0 ? (t_s - t.times_s[i - 1]) / span : 1.0;
-        return t.points_W[i - 1] + a * (t.points_W[i] - t.points_W[i - 1]);
-      }
-    }
-    return t.points_W.back();
-  }
-  const double end = TrajectoryEnd(t);
-  if (t.points_W.size() < 2 || end <= 0 || t_s >= end) return t.points_W.back();
-  if (t_s <= 0) return t.points_W.front();
-  return t.points_W[0] + (t_s / end) * (t.points_W[1] - t.points_W[0]);
-}
-
-long RunTickCount(const Scenario& s) {
-  const long end_tick = std::lround(TrajectoryEnd(s.trajectory) / SlaveWorld::kStepS);
-  return std::max(1L, s.duration_s > 0 ? std::lround(s.duration_s / SlaveWorld::kStepS)
-                                       : end_tick + std::lround(s.max_hold_s / SlaveWorld::kStepS));
-}
-
 void CheckRunTableMemory(const Scenario& s, int joints, int tissues) {
   const double models =
       static_cast<double>(s.models.empty() ? haptics::AllForceModels().size() : s.models.size());
-  const long ticks = RunTickCount(s);
+  const long ticks = RunLengthOf(s).longest;
   const std::string what = fmt::format("the run's table of {} ticks ({:g} s at 1 kHz) x ({} joints, {} tissues, {:g} "
                                        "force models)",
                                        ticks, static_cast<double>(ticks) * SlaveWorld::kStepS, joints, tissues,
@@ -72,15 +41,11 @@ namespace {
 // The run of both RunScenario forms: `sink` (may be null) receives every tick; `hold` keeps them in
 // RunOutput::ticks and ModelRun::results.
 RunOutput RunTicks(const Scenario& s, TickSink* sink, bool hold, const std::function<void(double)>& progress) {
-  if (s.rate_hz != 1000.0) {
-    throw std::invalid_argument(
-        fmt::format("{}: the slave world steps at a fixed 1000 Hz, got {}", Where(s, "run.rate"), s.rate_hz));
-  }
   const TrajectorySpec& traj = s.trajectory;
-  if (traj.kind == "approach" && traj.points_W.size() != 2) {
+  if (traj.kind == TrajectoryKind::kApproach && traj.points_W.size() != 2) {
     throw std::invalid_argument(Where(s, "trajectory") + ": an approach needs `from` and `to`");
   }
-  if (traj.kind == "waypoints" && (traj.points_W.empty() || traj.points_W.size() != traj.times_s.size())) {
+  if (traj.kind == TrajectoryKind::kWaypoints && (traj.points_W.empty() || traj.points_W.size() != traj.times_s.size())) {
     throw std::invalid_argument(Where(s, "trajectory.points") + ": needs timed points");
   }
 
@@ -130,10 +95,11 @@ RunOutput RunTicks(const Scenario& s, TickSink* sink, bool hold, const std::func
 
   // Ticks: run.duration; or the trajectory, then the hold until settled, at most run.max_hold.
   const double end_s = TrajectoryEnd(traj);
-  const long end_tick = std::lround(end_s / SlaveWorld::kStepS);
-  const long window_ticks = std::lround(kSettleWindowS / SlaveWorld::kStepS);
-  const bool until_settled = !(s.duration_s > 0);
-  const long n_max = RunTickCount(s);
+  const RunLength run_ticks = RunLengthOf(s);
+  const long end_tick = run_ticks.end_tick;
+  const long window_ticks = run_ticks.settle_window_ticks;
+  const bool until_settled = run_ticks.until_settled;
+  const long n_max = run_ticks.longest;
   const Vec3 last_W = traj.points_W.back();
   const long progress_every = std::max(1L, n_max / 100);
   if (hold) {
@@ -161,17 +127,14 @@ RunOutput RunTicks(const Scenario& s, TickSink* sink, bool hold, const std::func
   std::vector<haptics::ForceResult> results(models.size());
   for (long k = 1; k <= n_max; ++k) {
     const double t = static_cast<double>(k) * SlaveWorld::kStepS;
-    if (w.clicks) w.clicks->ApplyAtTick(k);
     const Vec3 target = TrajectoryTarget(traj, t);
-    const double ik_error_m = arm.Track(target, axis);
+    const double ik_error_m = StepSlaveTick(w, arm, k, target, axis);
     if (ik_error_m > s.tracking_tolerance_m && !out.tracking.ik_missed) {
       out.tracking.ik_missed = true;
       out.tracking.ik_missed_at_s = t;
       out.tracking.ik_missed_target_W = target;
       ik_missed_tick = k;
     }
-    w.PlaceTissue(t);
-    slave.Step();
 
     const Pose X_WT = slave.ToolPose();
     rec.t_s = slave.time_s();

@@ -53,6 +53,7 @@
 #include "haptics/force_model.h"
 #include "haptics/stability_metrics.h"
 #include "haptics/unfelt_contact.h"
+#include "sim/scenario/run_timing.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/scenario_clicks.h"
 #include "sim/scenario/scenario_world.h"
@@ -181,20 +182,11 @@ RunOutput RunScenario(const Scenario& scenario, const std::function<void(double 
 RunOutput RunScenario(const Scenario& scenario, TickSink& sink,
                       const std::function<void(double fraction)>& progress = {});
 
-/// The most ticks a run of `scenario` may take: run.duration, or when it is 0 the trajectory's end
-/// plus run.max_hold (the hold may end sooner, once the arm has settled), in 1 ms ticks (at least 1).
-long RunTickCount(const Scenario& scenario);
-
 /// Refuses a held run (RunScenario without a sink) whose per-tick table would exceed the memory
 /// budget (sim/common/memory_budget.h RunTableBytes with `joints` joint positions, `tissues` colliders
 /// and the scenario's models per tick): ConfigError at run.duration (or the trajectory that sets
 /// the length) with the estimate. A streamed run (`hapnav run`, `compare`, and so `check`) holds
 /// no such table and is not refused for its length.
 void CheckRunTableMemory(const Scenario& scenario, int joints, int tissues);
-
-/// The trajectory's tip target at time t (see the file comment), m.
-haptics::Vec3 TrajectoryTarget(const TrajectorySpec& trajectory, double t_s);
-/// When the trajectory ends (approach: |to − from| / speed; waypoints: the last time), s.
-double TrajectoryEnd(const TrajectorySpec& trajectory);
 
 }  // namespace hapnav::sim

@@ -141,21 +141,12 @@ std::vector<RegionObjectColumns> RegionObjects(const ScenarioView& view) {
   return out;
 }
 
-SceneVolume LoadSceneVolume(const Scenario& s) {
-  LoadedVolume loaded = LoadScenarioVolume(s);  // X_WV and the label table applied
-  SceneVolume v{std::move(loaded.volume), std::move(loaded.labels), {}, {}};
-  v.objects = haptics::FindObjects(v.volume, loaded.upper_layers);
-  std::map<haptics::Label, int> per_label;
-  for (const haptics::VolumeObject& o : v.objects.objects) ++per_label[o.label];
-  for (const haptics::VolumeObject& o : v.objects.objects) {
-    const haptics::LabelInfo* info = v.labels.Find(o.label);
-    const std::string label = info ? info->name : fmt::format("label_{}", o.label);
-    v.object_names.push_back(per_label[o.label] > 1 ? fmt::format("{}#{}", label, o.id) : label);
-  }
-  return v;
+SceneVolume SceneVolumeOf(const ScenarioAnatomy& anatomy) {
+  return SceneVolume{anatomy.volume->volume, anatomy.volume->labels, anatomy.objects, anatomy.object_names};
 }
 
-SceneTissue LoadSceneTissue(const Scenario& s, const SceneVolume* volume, const ViewStyle& style) {
+SceneTissue SceneTissueOf(const Scenario& s, const ScenarioAnatomy& anatomy, const SceneVolume* volume,
+                          const ViewStyle& style) {
   SceneTissue t;
   auto colour = [&](const std::string& label, haptics::Label value, std::size_t index) {
     const haptics::LabelInfo* info = nullptr;
@@ -172,13 +163,13 @@ SceneTissue LoadSceneTissue(const Scenario& s, const SceneVolume* volume, const 
     for (std::size_t i = 0; i < s.meshes.size(); ++i) {
       const AnatomyMeshSpec& m = s.meshes[i];
       const std::size_t index = t.objects.size();
-      t.objects.push_back(Tissue(LoadScenarioMesh(s, i).mesh, haptics::Pose::Identity(), colour(m.label, 0, index),
+      t.objects.push_back(Tissue(anatomy.meshes[i].mesh, haptics::Pose::Identity(), colour(m.label, 0, index),
                                  m.label, index, style));
       t.names.push_back(m.label);
     }
     return t;
   }
-  if (!volume) throw std::invalid_argument("LoadSceneTissue: " + s.file.string() + ": no meshes and no volume given");
+  if (!volume) throw std::invalid_argument("SceneTissueOf: " + s.file.string() + ": no meshes and no volume given");
   for (const haptics::VolumeObject& o : volume->objects.objects) {
     const std::size_t index = t.objects.size();
     // The surface comes in world coordinates (the volume's X_WV applied).
@@ -213,13 +204,23 @@ ScenarioView PerceiveScenario(const CameraSpec& camera, SceneTissue tissue, std:
   return out;
 }
 
-ScenarioView PerceiveScenario(const Scenario& s, const std::string& camera_name, const ViewStyle& style,
-                              const perception::RegionLabelerSettings& labeling) {
+ScenarioView PerceiveScenario(const Scenario& s, const ScenarioAnatomy& anatomy, const std::string& camera_name,
+                              const ViewStyle& style, const perception::RegionLabelerSettings& labeling) {
   const CameraSpec& camera = FindCamera(s, camera_name);
   std::optional<SceneVolume> volume;
-  if (!s.volume.file.empty()) volume = LoadSceneVolume(s);
-  SceneTissue tissue = LoadSceneTissue(s, volume ? &*volume : nullptr, style);
+  if (anatomy.volume) volume = SceneVolumeOf(anatomy);
+  SceneTissue tissue = SceneTissueOf(s, anatomy, volume ? &*volume : nullptr, style);
   return PerceiveScenario(camera, std::move(tissue), std::move(volume), style, labeling);
+}
+
+ScenarioView PerceiveScenario(const Scenario& s, const ScenarioAnatomy& anatomy, const std::string& camera_name) {
+  return PerceiveScenario(s, anatomy, camera_name, ScenarioViewStyle(s));
+}
+
+ScenarioView PerceiveScenario(const Scenario& s, const std::string& camera_name, const ViewStyle& style,
+                              const perception::RegionLabelerSettings& labeling) {
+  FindCamera(s, camera_name);  // an unknown camera is refused before any file is loaded
+  return PerceiveScenario(s, LoadScenarioAnatomy(s), camera_name, style, labeling);
 }
 
 ScenarioView PerceiveScenario(const Scenario& s, const std::string& camera_name) {

@@ -29,6 +29,7 @@
 #include "perception/rendered_view.h"
 #include "perception/voxel_map.h"
 #include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_files.h"
 #include "sim/scenario/view_report.h"
 
 namespace hapnav::sim {
@@ -106,14 +107,15 @@ std::vector<RegionObjectColumns> RegionObjects(const ScenarioView& view);
 /// The winner of region `id` of a view with a voxel map (ClickMarker's rule), 0 when none.
 int RegionWinner(const ScenarioView& view, int region_id);
 
-/// Loads world.anatomy.volume (with its label table and registration) and finds its objects.
-/// Throws what LoadScenarioVolume throws (sim/scenario/scenario_files.h: ConfigError at the scenario key).
-SceneVolume LoadSceneVolume(const Scenario& scenario);
+/// The label volume of `anatomy` (with its label table and registration), its objects and their
+/// names, as a view needs them. Precondition: anatomy.volume holds one.
+SceneVolume SceneVolumeOf(const ScenarioAnatomy& anatomy);
 
-/// Loads the tissue the camera draws (see the file comment). `volume` is needed only without
-/// meshes. Throws what LoadScenarioMesh throws (ConfigError at the mesh's key), and
-/// std::invalid_argument for a volume-only scenario without `volume`.
-SceneTissue LoadSceneTissue(const Scenario& scenario, const SceneVolume* volume, const ViewStyle& style);
+/// The tissue the camera draws (see the file comment): the meshes of `anatomy`, or without meshes
+/// the surfaces of `volume`'s objects. Throws std::invalid_argument for a volume-only scenario
+/// without `volume`.
+SceneTissue SceneTissueOf(const Scenario& scenario, const ScenarioAnatomy& anatomy, const SceneVolume* volume,
+                          const ViewStyle& style);
 
 /// Renders `camera`, labels the view and, with a volume, builds the voxel map. Takes `volume`
 /// (moved into the result). Throws std::runtime_error when EGL/OpenGL fails, and what the
@@ -126,11 +128,16 @@ ScenarioView PerceiveScenario(const CameraSpec& camera, SceneTissue tissue, std:
 /// and sensor noise as given.
 ViewStyle ScenarioViewStyle(const Scenario& scenario);
 
-/// All of the above for the camera named `camera_name` (empty: the first), in `style`. Throws
-/// ConfigError for an unknown camera or a scenario without cameras.
+/// All of the above for the camera named `camera_name` (empty: the first), in `style`, on the
+/// scenario's files `anatomy` (LoadScenarioAnatomy). Throws ConfigError for an unknown camera or a
+/// scenario without cameras.
+ScenarioView PerceiveScenario(const Scenario& scenario, const ScenarioAnatomy& anatomy, const std::string& camera_name,
+                              const ViewStyle& style, const perception::RegionLabelerSettings& labeling = {});
+/// The same in the scenario's own style (ScenarioViewStyle): what `snapshot`, `click` and runs see.
+ScenarioView PerceiveScenario(const Scenario& scenario, const ScenarioAnatomy& anatomy, const std::string& camera_name);
+/// The same after LoadScenarioAnatomy(scenario), which throws what the loaders throw.
 ScenarioView PerceiveScenario(const Scenario& scenario, const std::string& camera_name, const ViewStyle& style,
                               const perception::RegionLabelerSettings& labeling = {});
-/// The same in the scenario's own style (ScenarioViewStyle): what `snapshot`, `click` and runs see.
 ScenarioView PerceiveScenario(const Scenario& scenario, const std::string& camera_name);
 
 }  // namespace hapnav::sim

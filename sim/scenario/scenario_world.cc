@@ -41,59 +41,49 @@ std::shared_ptr<const haptics::VoxelDistanceField> MeshField(const haptics::Tria
   }
 }
 
-std::string LabelName(const haptics::LabelTable& table, haptics::Label id) {
-  const haptics::LabelInfo* info = table.Find(id);
-  return info ? info->name : fmt::format("label_{}", id);
-}
-
 Pose ToolPoseAt(const ScenarioWorld& w, const std::vector<double>& q) {
   const SlaveWorldConfig& c = w.slave->config();
   return c.X_WB * LinkPoses(w.model, q)[static_cast<std::size_t>(w.tool_link)] * c.X_LT;
 }
 
 void AddColliders(const Scenario& s, ScenarioWorld& w,
-                  std::map<std::string, std::pair<haptics::TriangleMesh, double>>& mesh_of_label) {
+                  std::map<std::string, std::pair<const haptics::TriangleMesh*, double>>& mesh_of_label) {
+  const ScenarioAnatomy& anatomy = w.assets->anatomy;
   const int mesh_count = static_cast<int>(s.meshes.size());
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     const AnatomyMeshSpec& m = s.meshes[i];
-    ReportSetupStep("mesh " + m.label + ": loading, voxelising at " + fmt::format("{:g}", m.voxel_m * 1e3) +
+    ReportSetupStep("mesh " + m.label + ": voxelising at " + fmt::format("{:g}", m.voxel_m * 1e3) +
                         " mm and its distance field",
                     static_cast<int>(i) + 1, mesh_count);
-    haptics::TriangleMesh mesh = LoadScenarioMesh(s, i).mesh;
-    CheckMeshFieldSize(s, i, mesh);  // as `check` does, before a voxel is laid out
+    const haptics::TriangleMesh& mesh = anatomy.meshes[i].mesh;
     // The untouchable field's padding: a mesh's voxel lattice depends on the padding, and the
     // contact monitor must read the same voxels as the untouchable field (docs/force-models.md).
     haptics::VoxelFieldOptions contact;
     contact.padding_m = UntouchablePadding(s);
     w.slave->AddTissue(m.label, mesh, MeshField(mesh, m.voxel_m, contact, m.voxel_at));
     w.collider_labels.push_back(m.label);
-    mesh_of_label.emplace(m.label, std::make_pair(std::move(mesh), m.voxel_m));
+    mesh_of_label.emplace(m.label, std::make_pair(&mesh, m.voxel_m));
   }
-  if (s.volume.file.empty()) return;
-  ReportSetupStep("volume " + s.volume.file.filename().string() + ": loading");
-  w.volume = std::make_unique<LoadedVolume>(LoadScenarioVolume(s));
-  ReportSetupStep("volume " + s.volume.file.filename().string() + ": finding its objects");
-  w.objects = haptics::FindObjects(w.volume->volume, w.volume->upper_layers);
+  if (!anatomy.volume) return;
+  w.volume = &*anatomy.volume;
+  w.objects = &anatomy.objects;
   if (!s.meshes.empty()) return;
-  std::map<haptics::Label, int> per_label;
-  for (const haptics::VolumeObject& o : w.objects.objects) ++per_label[o.label];
-  for (const haptics::VolumeObject& o : w.objects.objects) {
-    const std::string label = LabelName(w.volume->labels, o.label);
-    const std::string name = per_label[o.label] > 1 ? fmt::format("{}#{}", label, o.id) : label;
+  for (const haptics::VolumeObject& o : w.objects->objects) {
+    const std::string& name = anatomy.object_names[static_cast<std::size_t>(o.id - 1)];
     ReportSetupStep("volume object " + name + ": surface and distance field", o.id,
-                    static_cast<int>(w.objects.objects.size()));
+                    static_cast<int>(w.objects->objects.size()));
     haptics::VoxelFieldOptions contact;
     contact.padding_m = kContactFieldPaddingM;
-    w.slave->AddTissue(name, haptics::ExtractObjectSurface(w.volume->volume, w.objects, o.id),
+    w.slave->AddTissue(name, haptics::ExtractObjectSurface(w.volume->volume, *w.objects, o.id),
                        std::make_shared<haptics::VoxelDistanceField>(
-                           haptics::VoxelDistanceField::FromObject(w.volume->volume, w.objects, o.id, contact)));
-    w.collider_labels.push_back(label);
+                           haptics::VoxelDistanceField::FromObject(w.volume->volume, *w.objects, o.id, contact)));
+    w.collider_labels.push_back(anatomy.object_labels[static_cast<std::size_t>(o.id - 1)]);
   }
 }
 
 // `labels`: untouchable.labels as the files name them (CheckScenarioNames).
 void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::string>& labels,
-                    const std::map<std::string, std::pair<haptics::TriangleMesh, double>>& mesh_of_label) {
+                    const std::map<std::string, std::pair<const haptics::TriangleMesh*, double>>& mesh_of_label) {
   haptics::VoxelFieldOptions field_options;
   field_options.padding_m = UntouchablePadding(s);
   field_options.smoothing_passes = s.field_smoothing_passes;
@@ -112,9 +102,9 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::
   auto add_object = [&](int id, bool mark) {
     const auto known = field_of_object.find(id);
     if (known != field_of_object.end()) return known->second;
-    const int index = add_field(LabelName(w.volume->labels, w.objects.object(id).label),
+    const int index = add_field(w.assets->anatomy.object_labels[static_cast<std::size_t>(id - 1)],
                                 std::make_shared<haptics::VoxelDistanceField>(haptics::VoxelDistanceField::FromObject(
-                                    w.volume->volume, w.objects, id, field_options)),
+                                    w.volume->volume, *w.objects, id, field_options)),
                                 mark);
     field_of_object.emplace(id, index);
     return index;
@@ -127,7 +117,7 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::
     const haptics::LabelInfo* info = w.volume ? w.volume->labels.FindByName(label) : nullptr;
     bool found = false;
     if (info) {
-      for (const haptics::VolumeObject& o : w.objects.objects) {
+      for (const haptics::VolumeObject& o : w.objects->objects) {
         if (o.label == info->id) {
           add_object(o.id, true);
           found = true;
@@ -140,7 +130,7 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::
       // Unreachable after CheckScenarioNames (a volume label counts only when it marks an object).
       throw std::logic_error("AddUntouchable: label '" + label + "' passed CheckScenarioNames but marks nothing");
     }
-    add_field(label, MeshField(mesh->second.first, mesh->second.second, field_options, at), true);
+    add_field(label, MeshField(*mesh->second.first, mesh->second.second, field_options, at), true);
   }
   for (std::size_t i = 0; i < s.untouchable.objects.size(); ++i) {  // ids checked by CheckScenarioNames
     const int id = s.untouchable.objects[i];
@@ -150,7 +140,7 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::
   }
   // Clicks: the camera's view at time 0 and a field (unmarked) for each clicked object; the
   // callback is called only here.
-  w.clicks = MakeScenarioClicks(s, w.field, [&](int id) { return add_object(id, false); });
+  w.clicks = MakeScenarioClicks(s, w.assets->anatomy, w.field, [&](int id) { return add_object(id, false); });
 }
 
 }  // namespace
@@ -170,12 +160,12 @@ haptics::HapticsConfig ModelConfig(const Scenario& scenario, const ScenarioWorld
 }
 
 Vec3 ScenarioWorld::PulseOffset(double t_s) const {
-  if (motion.kind != "pulsation") return Vec3::Zero();
+  if (motion.kind != TissueMotionKind::kPulsation) return Vec3::Zero();
   return motion.amplitude_m * std::sin(2.0 * std::numbers::pi * motion.frequency_hz * t_s) * motion.direction.normalized();
 }
 
 void ScenarioWorld::PlaceTissue(double t_s) {
-  if (motion.kind != "pulsation") return;
+  if (motion.kind != TissueMotionKind::kPulsation) return;
   auto moves = [&](const std::string& label) {
     return std::find(motion.labels.begin(), motion.labels.end(), label) != motion.labels.end();
   };
@@ -195,9 +185,13 @@ bool ScenarioWorld::IsUntouchableCollider(int id) const {
 }
 
 std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& s) {
+  return BuildScenarioWorld(s, std::make_shared<const ScenarioAssets>(LoadScenarioAssets(s)));
+}
+
+std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& s, std::shared_ptr<const ScenarioAssets> assets) {
   auto w = std::make_unique<ScenarioWorld>();
-  ReportSetupStep("robot " + s.robot.urdf.filename().string() + ": loading");
-  w->model = LoadScenarioRobot(s);  // refuses an unknown tool link and massless moving links
+  w->assets = std::move(assets);
+  w->model = w->assets->robot;  // LoadScenarioRobot refused an unknown tool link and massless moving links
   w->tool_link = w->model.FindLink(s.robot.tool_link);
   SlaveWorldConfig wc;
   wc.X_WB = s.robot.X_WB;
@@ -212,11 +206,11 @@ std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& s) {
     throw ConfigError(s.robot.urdf_at, e.what());
   }
   w->motion = s.tissue_motion;
-  std::map<std::string, std::pair<haptics::TriangleMesh, double>> mesh_of_label;  // label → mesh, voxel
+  std::map<std::string, std::pair<const haptics::TriangleMesh*, double>> mesh_of_label;  // label → mesh, voxel
   AddColliders(s, *w, mesh_of_label);
   // The scenario's label names matched to the files' (sim/common/name_match.h), used from here on.
-  const ScenarioNames names = CheckScenarioNames(s, ScenarioLabelNames(s, w->volume.get(), w->volume ? &w->objects : nullptr),
-                                                 w->volume ? static_cast<int>(w->objects.objects.size()) : 0);
+  const ScenarioNames names = CheckScenarioNames(s, w->assets->anatomy.LabelNames(s),
+                                                 w->objects ? static_cast<int>(w->objects->objects.size()) : 0);
   w->motion.labels = names.motion_labels;
   AddUntouchable(s, *w, names.untouchable_labels, mesh_of_label);
   return w;
@@ -268,6 +262,14 @@ double ArmTracker::Track(const Vec3& p_W, const Vec3& z_W) {
   X_solution_ = ik.X_WT;
   world_.slave->robot().SetJointTargets(q_cmd_, kp_, kd_);
   return ik.position_error_m;
+}
+
+double StepSlaveTick(ScenarioWorld& w, ArmTracker& arm, long tick, const Vec3& target_W, const Vec3& axis_W) {
+  if (w.clicks) w.clicks->ApplyAtTick(tick);
+  const double ik_error_m = arm.Track(target_W, axis_W);
+  w.PlaceTissue(static_cast<double>(tick) * SlaveWorld::kStepS);
+  w.slave->Step();
+  return ik_error_m;
 }
 
 }  // namespace hapnav::sim

@@ -45,6 +45,7 @@
 #include "sim/scenario/scenario.h"
 #include "sim/robot/slave_world.h"
 #include "sim/io/volume_loader.h"
+#include "sim/scenario/scenario_files.h"
 
 namespace hapnav::sim {
 
@@ -61,8 +62,10 @@ struct ScenarioWorld {
   haptics::UntouchableField field;           ///< the untouchable regions, all marked
   /// Per field object (UntouchableField index order): its label and its placement.
   std::vector<std::pair<std::string, std::shared_ptr<haptics::MovingField>>> fields;
-  std::unique_ptr<LoadedVolume> volume;      ///< the label volume, when the scenario has one
-  haptics::ObjectMap objects;                ///< its connected objects
+  /// The scenario's files (LoadScenarioAssets), shared: the world reads them, never changes them.
+  std::shared_ptr<const ScenarioAssets> assets;
+  const LoadedVolume* volume = nullptr;      ///< the label volume in `assets`, null without one
+  const haptics::ObjectMap* objects = nullptr;  ///< its connected objects, null without a volume
   TissueMotionSpec motion;
   /// The scenario's clicks (untouchable.camera, untouchable.clicks), ready to apply; null without
   /// them. Every clicked object already has a field (unmarked unless the scenario marks it).
@@ -78,9 +81,13 @@ struct ScenarioWorld {
   bool IsUntouchableCollider(int id) const;
 };
 
-/// Builds the world of `scenario` (see the file comment). Throws std::invalid_argument naming the
-/// scenario file and key (a tool link the URDF lacks, an untouchable label nothing carries, an
-/// object id the volume lacks, an open collider mesh) and what the loaders and SlaveWorld throw.
+/// Builds the world of `scenario` from its files `assets` (see the file comment). Throws
+/// std::invalid_argument naming the scenario file and key (an untouchable label nothing carries,
+/// an object id the volume lacks, a field that cannot be built) and what SlaveWorld throws. Several
+/// worlds may be built from one `assets` at once (the study's threads).
+std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& scenario,
+                                                  std::shared_ptr<const ScenarioAssets> assets);
+/// The same after LoadScenarioAssets(scenario), which throws what the loaders throw.
 std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& scenario);
 
 /// The scenario's haptics with the surface models' point-shell spacing resolved: the scenario's
@@ -118,5 +125,13 @@ class ArmTracker {
   haptics::Pose X_solution_ = haptics::Pose::Identity();
   std::vector<double> q_ik_, q_cmd_, kp_, kd_;
 };
+
+/// The slave half of tick `tick` (≥ 1), as both runners — the scripted run and the closed loop —
+/// step it: the clicks due at this tick applied (before the step and the force reading, so this
+/// tick is the first to feel them), the arm driven toward the tool tip `target_W` with the tool
+/// along `axis_W`, the moving tissue placed at the tick's end, tick·1 ms, and the world stepped.
+/// Returns ArmTracker::Track's IK position error, m. Allocates nothing.
+double StepSlaveTick(ScenarioWorld& world, ArmTracker& arm, long tick, const haptics::Vec3& target_W,
+                     const haptics::Vec3& axis_W);
 
 }  // namespace hapnav::sim

@@ -65,8 +65,18 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig&
   config.Validate();
   ValidateTask(task);
   operator_params.Validate();
+  return RunClosedLoopTrial(scenario, std::make_shared<const ScenarioAssets>(LoadScenarioAssets(scenario)), config,
+                            operator_params, task);
+}
 
-  std::unique_ptr<ScenarioWorld> world = BuildScenarioWorld(scenario);
+TrialResult RunClosedLoopTrial(const Scenario& scenario, std::shared_ptr<const ScenarioAssets> assets,
+                               const ClosedLoopConfig& config, const OperatorParams& operator_params,
+                               const TrialTask& task) {
+  config.Validate();
+  ValidateTask(task);
+  operator_params.Validate();
+
+  std::unique_ptr<ScenarioWorld> world = BuildScenarioWorld(scenario, std::move(assets));
   ScenarioWorld& w = *world;
   SlaveWorld& slave = *w.slave;
   const Vec3 axis = task.tool_axis_W.normalized();
@@ -110,7 +120,6 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig&
   device.Enable();
   std::int64_t n = 0;
   for (; n < max_ticks && !op.finished(); ++n) {
-    if (w.clicks) w.clicks->ApplyAtTick(n + 1);
     const Vec3& hand = op.Step(device.true_position(), device.true_velocity(), device.applied_force());
     const TeleopLinkOutput& out = link.Step(MasterSample::FromDevice(device), SlaveSample{force_W, velocity_W});
     const Vec3& command = stabiliser.Update(out.force_command_D, device.position(), device.velocity());
@@ -119,10 +128,9 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig&
     device.Step(hand, command);
     if (!was_faulted && device.state() == haptics::DeviceState::kFaulted) ++result.device_faults;
 
-    arm.Track(out.X_WT_target.translation(), out.X_WT_target.linear().col(2));
+    // The clicks of this tick apply inside the slave half: nothing above reads the field.
+    StepSlaveTick(w, arm, n + 1, out.X_WT_target.translation(), out.X_WT_target.linear().col(2));
     const double t = static_cast<double>(n + 1) * SlaveWorld::kStepS;
-    w.PlaceTissue(t);
-    slave.Step();
     const Pose X_WT = slave.ToolPose();
     const Vec3 tip = X_WT.translation();
     force_W = model ? model->Evaluate(X_WT, w.field).force_W : Vec3::Zero();

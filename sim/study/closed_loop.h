@@ -29,6 +29,7 @@
 //
 // Deterministic: the same scenario, configuration and operator give the same bits.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -37,6 +38,7 @@
 #include "haptics/master_device.h"
 #include "haptics/unfelt_contact.h"
 #include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_files.h"
 #include "sim/robot/slave_world.h"
 #include "sim/teleop/teleop_link.h"
 #include "sim/teleop/virtual_operator.h"
@@ -107,6 +109,11 @@ std::vector<haptics::Vec3> TaskTargetsInDevice(const TrialTask& task, const Tele
 /// Throws std::invalid_argument for an invalid configuration or task (naming the field), and
 /// what BuildScenarioWorld and ArmTracker throw.
 TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig& config,
+                               const OperatorParams& operator_params, const TrialTask& task);
+/// The same on the scenario's files `assets` (LoadScenarioAssets), which trials on several threads
+/// may share.
+TrialResult RunClosedLoopTrial(const Scenario& scenario, std::shared_ptr<const ScenarioAssets> assets,
+                               const ClosedLoopConfig& config,
                                const OperatorParams& operator_params, const TrialTask& task);
 
 }  // namespace hapnav::sim

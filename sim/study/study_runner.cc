@@ -72,6 +72,8 @@ StudyOutput RunStudy(const StudySpec& spec, int threads, const std::function<voi
   std::condition_variable done_changed;
   int done = 0;
   std::exception_ptr first_error;
+  // The scenario's files, loaded once for every trial (each builds its own world from them).
+  const auto assets = std::make_shared<const ScenarioAssets>(LoadScenarioAssets(spec.scenario));
 
   auto work = [&] {
     for (int j = next++; j < total && !failed; j = next++) {
@@ -79,7 +81,7 @@ StudyOutput RunStudy(const StudySpec& spec, int threads, const std::function<voi
       try {
         ClosedLoopConfig config = spec.loop;
         config.support = trial.support;
-        trial.result = RunClosedLoopTrial(spec.scenario, config, spec.population.Draw(spec.seed, trial.operator_index),
+        trial.result = RunClosedLoopTrial(spec.scenario, assets, config, spec.population.Draw(spec.seed, trial.operator_index),
                                           TrialTaskFor(spec, trial.operator_index, trial.procedure));
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);

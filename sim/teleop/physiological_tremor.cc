@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "haptics/config_check.h"
 #include "sim/teleop/random.h"
 
 namespace hapnav::sim {
@@ -12,20 +13,15 @@ namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
 
-void RequireTremor(bool ok, std::string_view field, std::string_view rule, double value) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "TremorConfig: " << field << " must be " << rule << ", got " << value;
-  throw std::invalid_argument(msg.str());
-}
+constexpr haptics::ConfigCheck Require("TremorConfig");
 
 }  // namespace
 
 void TremorConfig::Validate() const {
-  RequireTremor(std::isfinite(rms_m) && rms_m >= 0.0, "rms_m", "finite and >= 0", rms_m);
-  RequireTremor(std::isfinite(low_Hz) && low_Hz > 0.0, "low_Hz", "finite and > 0", low_Hz);
-  RequireTremor(std::isfinite(high_Hz) && high_Hz > low_Hz, "high_Hz", "finite and > low_Hz", high_Hz);
-  RequireTremor(components >= 1 && components <= kMaxComponents, "components", "in [1, 8]", components);
+  Require(std::isfinite(rms_m) && rms_m >= 0.0, "rms_m", "finite and >= 0", rms_m);
+  Require(std::isfinite(low_Hz) && low_Hz > 0.0, "low_Hz", "finite and > 0", low_Hz);
+  Require(std::isfinite(high_Hz) && high_Hz > low_Hz, "high_Hz", "finite and > low_Hz", high_Hz);
+  Require(components >= 1 && components <= kMaxComponents, "components", "in [1, 8]", components);
 }
 
 PhysiologicalTremor::PhysiologicalTremor(const TremorConfig& config, std::uint64_t seed) : config_(config) {

@@ -10,9 +10,7 @@
 namespace hapnav::sim {
 namespace {
 
-void RequireChannel(bool ok, std::string_view field, std::string_view rule, double value) {
-  haptics::RequireField(ok, "TeleopChannelConfig", field, rule, value);
-}
+constexpr haptics::ConfigCheck Require("TeleopChannelConfig");
 
 // Seconds → whole periods, rounded up with a tolerance of 1e-9 period (0.005 s at 1 ms is 5).
 int ToTicks(double seconds, double period_s) noexcept {
@@ -30,20 +28,20 @@ int TeleopChannelConfig::JitterTicks() const noexcept {
 }
 
 void TeleopChannelConfig::Validate() const {
-  RequireChannel(std::isfinite(period_s) && period_s > 0.0, "period_s", "finite and > 0", period_s);
-  RequireChannel(latency_ticks >= 0, "latency_ticks", ">= 0", latency_ticks);
-  RequireChannel(std::isfinite(latency_s) && latency_s >= 0.0, "latency_s", "finite and >= 0", latency_s);
-  RequireChannel(latency_ticks == 0 || latency_s == 0.0, "latency_s",
+  Require(std::isfinite(period_s) && period_s > 0.0, "period_s", "finite and > 0", period_s);
+  Require(latency_ticks >= 0, "latency_ticks", ">= 0", latency_ticks);
+  Require(std::isfinite(latency_s) && latency_s >= 0.0, "latency_s", "finite and >= 0", latency_s);
+  Require(latency_ticks == 0 || latency_s == 0.0, "latency_s",
           "0 when latency_ticks is set (give the latency in ticks or in seconds)", latency_s);
-  RequireChannel(jitter_ticks >= 0, "jitter_ticks", ">= 0", jitter_ticks);
-  RequireChannel(std::isfinite(jitter_s) && jitter_s >= 0.0, "jitter_s", "finite and >= 0", jitter_s);
-  RequireChannel(jitter_ticks == 0 || jitter_s == 0.0, "jitter_s",
+  Require(jitter_ticks >= 0, "jitter_ticks", ">= 0", jitter_ticks);
+  Require(std::isfinite(jitter_s) && jitter_s >= 0.0, "jitter_s", "finite and >= 0", jitter_s);
+  Require(jitter_ticks == 0 || jitter_s == 0.0, "jitter_s",
           "0 when jitter_ticks is set (give the jitter in ticks or in seconds)", jitter_s);
-  RequireChannel(loss_probability >= 0.0 && loss_probability <= 1.0, "loss_probability", "in [0, 1]", loss_probability);
+  Require(loss_probability >= 0.0 && loss_probability <= 1.0, "loss_probability", "in [0, 1]", loss_probability);
   // In double, before any int conversion can overflow.
   const double latency = latency_ticks > 0 ? latency_ticks : std::ceil(latency_s / period_s - 1e-9);
   const double jitter = jitter_ticks > 0 ? jitter_ticks : std::ceil(jitter_s / period_s - 1e-9);
-  RequireChannel(latency + jitter <= kMaxDelayTicks, "latency + jitter (latency_ticks or latency_s, jitter_ticks or jitter_s)",
+  Require(latency + jitter <= kMaxDelayTicks, "latency + jitter (latency_ticks or latency_s, jitter_ticks or jitter_s)",
           "<= " + std::to_string(kMaxDelayTicks) + " ticks", latency + jitter);
 }
 

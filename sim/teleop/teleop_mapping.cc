@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::sim {
 namespace {
 
@@ -12,12 +14,7 @@ using haptics::Mat3;
 using haptics::Pose;
 using haptics::Vec3;
 
-void RequireMapping(bool ok, std::string_view field, std::string_view rule, double value) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "TeleopMappingConfig: " << field << " must be " << rule << ", got " << value;
-  throw std::invalid_argument(msg.str());
-}
+constexpr haptics::ConfigCheck Require("TeleopMappingConfig");
 
 // The worst entry of RᵀR − I (or NaN): what the error message shows for a bad rotation.
 double OrthonormalityError(const Mat3& R) noexcept { return (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff(); }
@@ -31,13 +28,13 @@ bool IsRotation(const Mat3& R, double tolerance) noexcept {
 }
 
 void TeleopMappingConfig::Validate() const {
-  RequireMapping(std::isfinite(motion_scale) && motion_scale > 0.0, "motion_scale", "finite and > 0", motion_scale);
-  RequireMapping(IsRotation(R_WD), "R_WD", "a rotation (orthonormal to 1e-9, det +1); max |R^T R - I| or det shown",
+  Require(std::isfinite(motion_scale) && motion_scale > 0.0, "motion_scale", "finite and > 0", motion_scale);
+  Require(IsRotation(R_WD), "R_WD", "a rotation (orthonormal to 1e-9, det +1); max |R^T R - I| or det shown",
           R_WD.allFinite() && OrthonormalityError(R_WD) <= 1e-9 ? R_WD.determinant() : OrthonormalityError(R_WD));
-  RequireMapping(FinitePose(X_DH_anchor), "X_DH_anchor", "finite", X_DH_anchor.translation().norm());
-  RequireMapping(IsRotation(X_DH_anchor.linear()), "X_DH_anchor.linear()", "a rotation (orthonormal to 1e-9, det +1)",
+  Require(FinitePose(X_DH_anchor), "X_DH_anchor", "finite", X_DH_anchor.translation().norm());
+  Require(IsRotation(X_DH_anchor.linear()), "X_DH_anchor.linear()", "a rotation (orthonormal to 1e-9, det +1)",
           OrthonormalityError(X_DH_anchor.linear()));
-  RequireMapping(std::isfinite(force_scale) && force_scale >= 0.0, "force_scale", "finite and >= 0", force_scale);
+  Require(std::isfinite(force_scale) && force_scale >= 0.0, "force_scale", "finite and >= 0", force_scale);
 }
 
 TeleopMapping::TeleopMapping(const TeleopMappingConfig& config, const Pose& X_WT_initial)

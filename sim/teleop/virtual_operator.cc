@@ -6,21 +6,15 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::sim {
 namespace {
 
 using haptics::Vec3;
 
-void RequireField(bool ok, std::string_view type, std::string_view field, std::string_view rule, double value) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << type << ": " << field << " must be " << rule << ", got " << value;
-  throw std::invalid_argument(msg.str());
-}
-
-void RequireParam(bool ok, std::string_view field, std::string_view rule, double value) {
-  RequireField(ok, "OperatorParams", field, rule, value);
-}
+using haptics::RequireField;
+constexpr haptics::ConfigCheck RequireParam("OperatorParams");
 
 bool FiniteAtLeast(double v, double lo) { return std::isfinite(v) && v >= lo; }
 bool FinitePositive(double v) { return std::isfinite(v) && v > 0.0; }

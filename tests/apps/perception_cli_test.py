@@ -190,8 +190,9 @@ def bad_clicks_exit_2(hapnav, scenarios, tmp):
     cases = [
         (f"    - [{first}]", "    - [640, 12]", "untouchable.clicks[0].at", "outside the 640x480 image"),
         ("  camera: microscope\n", "  camera: endoscope\n", "untouchable.camera", "no camera named 'endoscope'"),
-        # The shortest run: the approach (10.5 − 5 mm at 5 mm/s) and the 0.05 s settle window.
-        ("t: 0.95}", "t: 9.5}", "untouchable.clicks[1].t", f"the run ends at {(10.5 - 5) / 5 + 0.05:g} s"),
+        # The soonest the run may end: the approach's end (10.5 − 5 mm at 5 mm/s), longer than the
+        # 0.05 s settle window (the arm may have settled by then).
+        ("t: 0.95}", "t: 9.5}", "untouchable.clicks[1].t", f"the run may end at {(10.5 - 5) / 5:g} s"),
         ("t: 0.95}", "t: 0.95, when: 1}", "untouchable.clicks[1].when", "unknown key"),
         ("    fx: 600\n", "    fx: 600\n    fov_y: 0.7\n", "cameras[0]", "either fov_y or fx"),
         ("    near: 0.01\n", "    near: 0.3\n", "cameras[0].far", "greater than near"),

@@ -311,7 +311,7 @@ def setup_progress_on_a_terminal(hapnav, world):
     out_dir = os.path.join(world.tmp, "run")
     status, out, seen = read_terminal(hapnav, ["run", scenario, "--out", out_dir, "--no-plot"])
     check(status == 0, "run: exit %d: %r" % (status, seen[-400:]))
-    for step in (b"mesh facial_nerve: loading, voxelising at 0.25 mm and its distance field",
+    for step in (b"mesh facial_nerve: voxelising at 0.25 mm and its distance field",
                  b"setup 4/4: untouchable field of vessel"):
         check(step in seen, "run: no '%s' on the terminal: %r" % (step.decode(), seen[-400:]))
     check(seen.index(b"untouchable field of vessel") < seen.index(b"ETA"),

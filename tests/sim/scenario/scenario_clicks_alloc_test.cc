@@ -24,8 +24,9 @@ TEST(ScenarioClicksAllocations, ATimedClickAllocatesOnlyTheMarkersMessage) {
   haptics::UntouchableField field;
   // Any field stands in for the clicked object's here: only the toggling is measured.
   const auto stand_in = std::make_shared<haptics::SphereField>(haptics::Vec3::Zero(), 1e-3);
-  std::unique_ptr<ScenarioClicks> clicks =
-      MakeScenarioClicks(s, field, [&](int id) { return field.AddObject(stand_in, "object " + std::to_string(id)); });
+  const ScenarioAnatomy anatomy = LoadScenarioAnatomy(s);
+  std::unique_ptr<ScenarioClicks> clicks = MakeScenarioClicks(
+      s, anatomy, field, [&](int id) { return field.AddObject(stand_in, "object " + std::to_string(id)); });
   ASSERT_TRUE(clicks);
   clicks->ApplyBeforeRun();
   ASSERT_EQ(field.marked_count(), 1);

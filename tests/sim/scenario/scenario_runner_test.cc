@@ -67,7 +67,7 @@ TEST(TrajectoryTest, ApproachMovesAtConstantSpeedThenHolds) {
 
 TEST(TrajectoryTest, WaypointsInterpolateLinearlyInTime) {
   TrajectorySpec t;
-  t.kind = "waypoints";
+  t.kind = TrajectoryKind::kWaypoints;
   t.points_W = {Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0.01, 0.02, 0)};
   t.times_s = {0.5, 1.0, 2.0};
   EXPECT_DOUBLE_EQ(TrajectoryEnd(t), 2.0);
@@ -144,7 +144,7 @@ TEST(ScenarioRunnerTest, AnUnreachableLaterWaypointIsNotFollowedAndSaysWhy) {
   // target is out of reach.
   Scenario s = Bundled();
   s.models = {ForceModelKind::kMaxNormal};
-  s.trajectory.kind = "waypoints";
+  s.trajectory.kind = TrajectoryKind::kWaypoints;
   const Vec3 start = s.trajectory.points_W.front();
   s.trajectory.points_W = {start, start + Vec3(0, 0, 0.5)};
   s.trajectory.times_s = {0.0, 1.0};
@@ -232,7 +232,7 @@ TEST_F(BundledRun, ContactMonitorReportsTheFacialNerveNearTheEnd) {
 TEST(ScenarioRunnerTest, AStreamedRunWritesTheHeldRunsBytesAndHoldsNoTick) {
   Scenario s = Bundled();
   s.models = {ForceModelKind::kMaxNormal, ForceModelKind::kSum, ForceModelKind::kMean};
-  s.trajectory.kind = "waypoints";
+  s.trajectory.kind = TrajectoryKind::kWaypoints;
   const Vec3 start = s.trajectory.points_W.front();
   s.trajectory.points_W = {start, start + Vec3(0, 0, -0.007), start + Vec3(0, 0, 0.5)};
   s.trajectory.times_s = {0.0, 1.4, 2.4};
@@ -292,7 +292,7 @@ TEST(ScenarioRunnerTest, PulsationMovesTheFieldWithTheTissue) {
   s.trajectory.points_W = {hold, hold};
   s.duration_s = 0.1;
   const RunOutput still = RunScenario(s);
-  s.tissue_motion.kind = "pulsation";
+  s.tissue_motion.kind = TissueMotionKind::kPulsation;
   s.tissue_motion.labels = {"facial_nerve"};
   s.tissue_motion.direction = Vec3::UnitZ();
   s.tissue_motion.amplitude_m = 0.2e-3;
@@ -348,12 +348,6 @@ TEST(ScenarioRunnerTest, NoModelListedRunsAllSeven) {
   const RunOutput r = RunScenario(s);
   ASSERT_EQ(r.models.size(), haptics::AllForceModels().size());
   for (std::size_t i = 0; i < r.models.size(); ++i) EXPECT_EQ(r.models[i].kind, haptics::AllForceModels()[i]);
-}
-
-TEST(ScenarioRunnerTest, RefusesARateOtherThanTheWorldStep) {
-  Scenario s = Bundled();
-  s.rate_hz = 500.0;
-  EXPECT_THROW(RunScenario(s), std::invalid_argument);
 }
 
 }  // namespace

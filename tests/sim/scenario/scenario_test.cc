@@ -88,7 +88,7 @@ TEST_F(ScenarioFiles, ReadsEveryKeyWithUnits) {
   EXPECT_DOUBLE_EQ(s.meshes[0].scale, 0.001);
   // rpy yaw of π/2 turns x into y.
   EXPECT_TRUE((s.volume.X_WV.linear() * haptics::Vec3::UnitX()).isApprox(haptics::Vec3::UnitY(), 1e-12));
-  EXPECT_EQ(s.tissue_motion.kind, "pulsation");
+  EXPECT_EQ(s.tissue_motion.kind, TissueMotionKind::kPulsation);
   EXPECT_EQ(s.haptics.layout.count, 98);
   EXPECT_EQ(s.field_smoothing_passes, 2);
   EXPECT_DOUBLE_EQ(s.haptics.mapping(0.01), 2.0);  // saturated
@@ -216,7 +216,7 @@ TEST_F(ScenarioFiles, BadCamerasAndClicksNameLineAndKey) {
       {"- [10, 20]", "- 7", "untouchable.clicks", "must be a map or an [a, b] pair"},
       {"t: 0.25}", "t: 0.25, when: 3}", "untouchable.clicks[1].when", "unknown key"},
       {"t: 0.0006}", "t: 0.0004}", "untouchable.clicks[2].t", "rounds to tick 0"},
-      {"t: 0.25}", "t: 2.0}", "untouchable.clicks[1].t", "the run ends at 1.5 s"},
+      {"t: 0.25}", "t: 2.0}", "untouchable.clicks[1].t", "the run may end at 1.5 s"},
       {"camera: microscope", "camera: endoscope", "untouchable.camera", "no camera named 'endoscope' (cameras: microscope, wide)"},
       {"    fx: 400\n", "    fx: 400\n    fov_y: 0.5\n", "cameras[0].fov_y", "either fov_y or fx and fy"},
       {"    fov_y: 1.0\n", "", "cameras[1]", "either fov_y or fx and fy"},
