@@ -6,12 +6,16 @@
 // sRGB primaries to CIE XYZ under D65), as any viewer displays them — the renderer writes its
 // linear light values straight to 8 bits, so its images are judged as they look, not as they were
 // computed. L*, a*, b* follow CIE 15 (L* = 116·f(Y/Yn) − 16, f(t) = t^(1/3) above (6/29)³, linear
-// below) and are stored as OpenCV's 8-bit Lab (cv::COLOR_RGB2Lab on CV_8UC3):
+// below) and are stored in OpenCV's 8-bit Lab layout (that of cv::COLOR_RGB2Lab on CV_8UC3):
 //   L8 = round(L* · 255/100) ∈ [0, 255],   a8 = round(a*) + 128,   b8 = round(b*) + 128,
 // a* and b* clipped to [−128, 127] (saturated sRGB blues and greens reach |b*| ≈ 108). The rounding
 // is at most 0.2 units in L* and 0.5 in a*, b*: ΔE between two encoded pixels is within 0.8 of
-// the exact one. OpenCV computes this in fixed point from look-up tables (no per-pixel cube root),
-// the same bytes on every run and machine it supports.
+// the exact one. The conversion is hapnav's own (srgb_lab.h: a decoding table, the matrix in float
+// and a vectorised cube root; L*, a*, b* within 1e-3 of the double-precision formulas before
+// rounding), the same bytes on every run and x86-64 machine. It differs from cv::cvtColor's
+// fixed-point tables (and its 6-digit matrix and white) by at most 2 levels in a channel, on 1.1 %
+// of the channels of random pixels — far below T (region_labeler.h), which it replaced as half
+// the labelling time.
 //
 // ΔE*ab (CIE76) = √(ΔL*² + Δa*² + Δb*²). In the 8-bit encoding, 2601·ΔE² is an exact integer:
 //   2601·ΔE² = 400·ΔL8² + 2601·(Δa8² + Δb8²)     (since (100/255)² = 400/2601),
@@ -34,17 +38,20 @@ inline std::int32_t ScaledDeltaE2(const std::uint8_t* p, const std::uint8_t* q) 
 double DeltaE76(const std::uint8_t* lab_p, const std::uint8_t* lab_q);
 
 /// Converts an RGB8 image (CV_8UC3, R first, read as sRGB) to 8-bit Lab (CV_8UC3, see above),
-/// reusing `lab`'s buffer when it has the right size and type. Throws std::invalid_argument on
-/// an empty image or another type.
+/// reusing `lab`'s buffer when it has the right size and type (and is not the image's). Throws
+/// std::invalid_argument on an empty image or another type.
 void ToLab8(const cv::Mat& rgb, cv::Mat& lab);
 
 /// The colour the edge rule compares (region_labeler.h): ToLab8, then a 3×3 median of each of L8,
-/// a8, b8 (replicated border). The median removes sensor noise — a neighbour difference's spread
-/// falls to about 0.45× (the median of 9 samples has 0.42× a sample's σ for Gaussian noise; the
-/// two pixels' medians overlap in 6 of their 9 samples, which correlates them further) — while
-/// keeping steps where they are, antialiased or not, and linear shading gradients unchanged;
-/// structures at most 1 pixel wide vanish (the labeller absorbs structures ≤ 2 pixels wide anyway).
-void ToEdgeLab8(const cv::Mat& rgb, cv::Mat& lab, cv::Mat& scratch);
+/// a8, b8 (replicated border; median3.h, the values of cv::medianBlur). The median removes sensor
+/// noise — a neighbour difference's spread falls to about 0.45× (the median of 9 samples has 0.42×
+/// a sample's σ for Gaussian noise; the two pixels' medians overlap in 6 of their 9 samples, which
+/// correlates them further) — while keeping steps where they are, antialiased or not, and linear
+/// shading gradients unchanged; structures at most 1 pixel wide vanish (the labeller absorbs
+/// structures ≤ 2 pixels wide anyway). Writes the result interleaved to `lab` (CV_8UC3) and as
+/// planes to `planes` (CV_8UC1, 3·rows × cols: the L8 rows, then the a8 rows, then the b8 rows), in
+/// one pass over the image (conversion, median and interleaving row by row). Throws as ToLab8.
+void ToEdgeLab8(const cv::Mat& rgb, cv::Mat& lab, cv::Mat& planes);
 
 /// One colour (R, G, B in [0, 1], sRGB-encoded as stored in an 8-bit image, before rounding) as
 /// 8-bit Lab: rounds to RGB8 and converts as ToLab8 does.

@@ -9,6 +9,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "perception/vector_clones.h"
+
 namespace hapnav::perception {
 namespace {
 
@@ -33,18 +35,10 @@ void CheckImages(const cv::Mat& colour, const cv::Mat& depth_m, const char* who)
   }
 }
 
-// The per-row kernels below run vectorised; on x86-64 GCC also builds an AVX2 clone of each and
-// picks it at load time where the CPU has it (the build targets plain x86-64). The colour rule is
-// exact in int32 (perception/lab_colour.h), so both clones give the same answer. Depth is
-// compared in single precision: each edge gets sep = 1 where it surely separates and doubt = 1
-// where single precision is too close to call, and EdgeTest (double precision) decides the
-// doubtful ones. No clones in sanitizer builds: their ifunc resolvers run during relocation,
-// before the sanitizer runtime is set up.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
-#define HAPNAV_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define HAPNAV_VECTOR_CLONES
-#endif
+// The per-row kernels below run vectorised (perception/vector_clones.h). The colour rule is exact
+// in int32 (perception/lab_colour.h), so both clones give the same answer. Depth is compared in
+// single precision: each edge gets sep = 1 where it surely separates and doubt = 1 where single
+// precision is too close to call, and EdgeTest (double precision) decides the doubtful ones.
 
 constexpr float kSlack = 1e-5f;
 
@@ -177,7 +171,6 @@ RegionMap RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m) {
 void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
   const int width = lab.cols;
   const int height = lab.rows;
-  cv::split(lab, planes_);
   interior_.create(height, width, CV_8UC1);
   const auto n = static_cast<std::size_t>(width);
   sep_h_.assign(n + 1, 0);  // padded: sep_h_[x + 1] is the edge (x, x+1)
@@ -189,7 +182,8 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
   const float crease_rel = edge_.crease_rel_f();
   const bool crease = std::isfinite(crease_rel);
   auto row = [&](int y) {
-    return LabRow{planes_[0].ptr<std::uint8_t>(y), planes_[1].ptr<std::uint8_t>(y), planes_[2].ptr<std::uint8_t>(y)};
+    return LabRow{lab_planes_.ptr<std::uint8_t>(y), lab_planes_.ptr<std::uint8_t>(height + y),
+                  lab_planes_.ptr<std::uint8_t>(2 * height + y)};
   };
 
   for (int y = 0; y < height; ++y) {
@@ -465,7 +459,7 @@ void RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m, RegionM
   const int height = colour.rows;
 
   // Step 1, on the view's CIELAB.
-  ToEdgeLab8(colour, lab_, lab_scratch_);
+  ToEdgeLab8(colour, lab_, lab_planes_);
   MarkBoundaries(lab_, depth_m);
 
   // Step 2. A labels buffer shared with another cv::Mat is not written into. Plain

@@ -192,9 +192,9 @@ struct LabelingReport {
 };
 
 /// Labels views; holds scratch buffers so that repeated calls on one image size allocate only
-/// per-region bookkeeping. Not thread-safe: one labeler per thread. cv::cvtColor, cv::split and
-/// cv::connectedComponents inside may use OpenCV's thread pool (cv::setNumThreads; the benchmark
-/// and DESIGN §9's target use one thread).
+/// per-region bookkeeping. Not thread-safe: one labeler per thread. cv::connectedComponents inside
+/// may use OpenCV's thread pool (cv::setNumThreads; the benchmark and DESIGN §9's target use one
+/// thread); the colour conversion and the median are hapnav's own, on the calling thread.
 class RegionLabeler {
  public:
   /// Throws std::invalid_argument for invalid settings (see ValidateRegionLabelerSettings).
@@ -232,8 +232,7 @@ class RegionLabeler {
   LabelingReport report_;
 
   // Scratch, reused between calls.
-  cv::Mat lab_, lab_scratch_;
-  cv::Mat planes_[3];
+  cv::Mat lab_, lab_planes_;  // ToEdgeLab8's interleaved and planar outputs
   cv::Mat interior_;
   cv::Mat queued_;
   std::vector<std::int32_t> scaled_;
