@@ -224,8 +224,9 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
   const int height = labels.rows;
   int* lab = labels.ptr<int>(0);
   std::uint8_t* queued = queued_.ptr<std::uint8_t>(0);
-  auto lab_at = [&](int p, int x) { return lab_image.ptr<std::uint8_t>(p / width) + 3 * x; };
-  auto z_at = [&](int p, int x) { return depth_m.ptr<float>(p / width)[x]; };
+  // Pixels are indices p = y·width + x; rows are addressed by y (no division per neighbour).
+  auto lab_at = [&](int y, int x) { return lab_image.ptr<std::uint8_t>(y) + 3 * x; };
+  auto z_at = [&](int y, int x) { return depth_m.ptr<float>(y)[x]; };
 
   // Seeds: pending pixels with a labelled 4-neighbour; pending keeps the still unlabelled ones.
   wave_.clear();
@@ -251,15 +252,15 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
       queued[p] = 0;
       const int y = p / width;
       const int x = p - y * width;
-      const std::uint8_t* c_p = lab_at(p, x);
-      const float z_p = z_at(p, x);
+      const std::uint8_t* c_p = lab_at(y, x);
+      const float z_p = z_at(y, x);
       int best_label = 0;
       double best_cost = std::numeric_limits<double>::infinity();
-      auto consider = [&](int q, int qx) {
+      auto consider = [&](int q, int qy, int qx) {
         const int l = lab[q];
         if (l == 0) return;
-        const std::uint8_t* c_q = lab_at(q, qx);
-        const float z_q = z_at(q, qx);
+        const std::uint8_t* c_q = lab_at(qy, qx);
+        const float z_q = z_at(qy, qx);
         if constexpr (kStage == 0) {
           if (edge_.Separated(c_p, c_q, z_p, z_q)) return;
         } else if constexpr (kStage == 1) {
@@ -277,10 +278,10 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
           best_label = l;
         }
       };
-      if (x > 0) consider(p - 1, x - 1);
-      if (x + 1 < width) consider(p + 1, x + 1);
-      if (y > 0) consider(p - width, x);
-      if (y + 1 < height) consider(p + width, x);
+      if (x > 0) consider(p - 1, y, x - 1);
+      if (x + 1 < width) consider(p + 1, y, x + 1);
+      if (y > 0) consider(p - width, y - 1, x);
+      if (y + 1 < height) consider(p + width, y + 1, x);
       if (best_label != 0) assigned_.emplace_back(p, best_label);
     }
 
@@ -300,15 +301,15 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
     for (const auto& [p, l] : assigned_) {
       const int y = p / width;
       const int x = p - y * width;
-      auto enqueue = [&](int q, int qx) {
-        if (lab[q] != 0 || queued[q] || !HasSurface(z_at(q, qx))) return;
+      auto enqueue = [&](int q, int qy, int qx) {
+        if (lab[q] != 0 || queued[q] || !HasSurface(z_at(qy, qx))) return;
         queued[q] = 1;
         next_wave_.push_back(q);
       };
-      if (x > 0) enqueue(p - 1, x - 1);
-      if (x + 1 < width) enqueue(p + 1, x + 1);
-      if (y > 0) enqueue(p - width, x);
-      if (y + 1 < height) enqueue(p + width, x);
+      if (x > 0) enqueue(p - 1, y, x - 1);
+      if (x + 1 < width) enqueue(p + 1, y, x + 1);
+      if (y > 0) enqueue(p - width, y - 1, x);
+      if (y + 1 < height) enqueue(p + width, y + 1, x);
     }
     labelled += static_cast<int>(assigned_.size());
     std::swap(wave_, next_wave_);

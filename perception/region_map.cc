@@ -3,12 +3,23 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace hapnav::perception {
 namespace {
+
+// HasSurface on the float's bits: finite and > 0 are exactly the bit patterns 1..0x7F7FFFFF
+// (+0 is 0; negative values, −0 and NaNs with the sign set have bit 31; +inf is 0x7F800000 and
+// positive NaNs lie above it). Integer compares vectorise; float ones do not under GCC's default
+// -ftrapping-math.
+inline bool HasSurfaceBits(float z_m) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &z_m, sizeof bits);
+  return bits - 1u < 0x7F7FFFFFu;
+}
 
 // Built by appending: GCC 12 reports a false -Wrestrict for "(" + std::string at -O3.
 std::string PixelText(int u, int v) {
@@ -95,8 +106,9 @@ std::vector<RegionStats> ComputeRegionStats(const cv::Mat& labels, const cv::Mat
       s.y_max = y;
       // Four depth accumulators break the dependency chain of the additions (sums of equal floats
       // in double stay exact in any order).
-      bool surfaces = true;
-      for (int i = start; i < x; ++i) surfaces &= HasSurface(z[i]);
+      std::uint32_t missing = 0;  // an integer reduction vectorises, a bool one does not
+      for (int i = start; i < x; ++i) missing |= static_cast<std::uint32_t>(!HasSurfaceBits(z[i]));
+      const bool surfaces = missing == 0;
       std::int64_t r = 0, g = 0, b = 0;
       for (int i = start; i < x; ++i) {
         r += rgb[3 * i];

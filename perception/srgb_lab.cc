@@ -10,9 +10,6 @@
 namespace hapnav::perception {
 namespace {
 
-// Pixels per block: the float scratch (3 rows of 256 floats) stays on the stack, in L1.
-constexpr int kBlock = 256;
-
 // CIE 15: (6/29)³, 1/(3·(6/29)²) = 841/108 and 4/29.
 constexpr float kEpsilon = 216.0f / 24389.0f;
 constexpr float kLinearSlope = 841.0f / 108.0f;
@@ -67,19 +64,15 @@ inline float LabF(float t) {
   return Select(cube, tc * (r * r), t * kLinearSlope + kLinearOffset);
 }
 
-// n ≤ kBlock pixels: decoding (table look-ups, gathered where AVX2 has them), XYZ and L*a*b*.
-HAPNAV_VECTOR_CLONES
-void LabBlock(const std::uint8_t* __restrict rgb, const float* __restrict table, int n, float* __restrict l_out,
-              float* __restrict a_out, float* __restrict b_out) {
-  for (int i = 0; i < n; ++i) {
-    const float r = table[rgb[3 * i]], g = table[rgb[3 * i + 1]], b = table[rgb[3 * i + 2]];
-    const float fx = LabF(kXr * r + kXg * g + kXb * b);
-    const float fy = LabF(kYr * r + kYg * g + kYb * b);
-    const float fz = LabF(kZr * r + kZg * g + kZb * b);
-    l_out[i] = 116.0f * fy - 16.0f;
-    a_out[i] = 500.0f * (fx - fy);
-    b_out[i] = 200.0f * (fy - fz);
-  }
+// One pixel: decoding (table look-ups, gathered where AVX2 has them), XYZ and L*a*b*.
+inline void LabPixel(const std::uint8_t* rgb, const float* table, float& l, float& a, float& b) {
+  const float lr = table[rgb[0]], lg = table[rgb[1]], lb = table[rgb[2]];
+  const float fx = LabF(kXr * lr + kXg * lg + kXb * lb);
+  const float fy = LabF(kYr * lr + kYg * lg + kYb * lb);
+  const float fz = LabF(kZr * lr + kZg * lg + kZb * lb);
+  l = 116.0f * fy - 16.0f;
+  a = 500.0f * (fx - fy);
+  b = 200.0f * (fy - fz);
 }
 
 // Rounds half up and clips to [0, 255], in integers (float min/max would not vectorise, see
@@ -88,51 +81,76 @@ inline std::uint8_t Byte(float v) {
   return static_cast<std::uint8_t>(std::clamp(static_cast<std::int32_t>(v), 0, 255));
 }
 
+// One pixel as 8-bit Lab, written to l8[i], a8[i], b8[i] (stride 1 for planes, 3 interleaved).
+inline void Lab8Pixel(const std::uint8_t* rgb, const float* table, std::uint8_t* l8, std::uint8_t* a8,
+                      std::uint8_t* b8) {
+  float l, a, b;
+  LabPixel(rgb, table, l, a, b);
+  *l8 = Byte(l * (255.0f / 100.0f) + 0.5f);
+  *a8 = Byte(a + 128.5f);
+  *b8 = Byte(b + 128.5f);
+}
+
+// The kernels run over a row in chunks of kChunk pixels, a fixed trip count that GCC vectorises
+// without a scalar tail (a scalar pixel costs about as much as a vector of 8); the last chunk is
+// moved back to end at n and recomputes up to kChunk − 1 pixels. Rows shorter than a chunk run
+// pixel by pixel.
+constexpr int kChunk = 32;
+
 HAPNAV_VECTOR_CLONES
-void EncodeBlock(const float* __restrict l, const float* __restrict a, const float* __restrict b, int n,
-                 std::uint8_t* __restrict lab) {
-  for (int i = 0; i < n; ++i) {
-    lab[3 * i] = Byte(l[i] * (255.0f / 100.0f) + 0.5f);
-    lab[3 * i + 1] = Byte(a[i] + 128.5f);
-    lab[3 * i + 2] = Byte(b[i] + 128.5f);
+void LabKernel(const std::uint8_t* __restrict rgb, const float* __restrict table, int n, float* __restrict l,
+               float* __restrict a, float* __restrict b) {
+  if (n < kChunk) {
+    for (int i = 0; i < n; ++i) LabPixel(rgb + 3 * i, table, l[i], a[i], b[i]);
+    return;
+  }
+  for (int start = 0; start < n; start += kChunk) {
+    const int s = std::min(start, n - kChunk);
+    for (int k = 0; k < kChunk; ++k) LabPixel(rgb + 3 * (s + k), table, l[s + k], a[s + k], b[s + k]);
+  }
+}
+
+// kStride 1: three planes; 3: interleaved (l8, a8, b8 = lab, lab + 1, lab + 2).
+template <int kStride>
+[[gnu::always_inline]] inline void Lab8Kernel(const std::uint8_t* __restrict rgb, const float* __restrict table, int n, std::uint8_t* __restrict l8,
+                std::uint8_t* __restrict a8, std::uint8_t* __restrict b8) {
+  if (n < kChunk) {
+    for (int i = 0; i < n; ++i) Lab8Pixel(rgb + 3 * i, table, l8 + kStride * i, a8 + kStride * i, b8 + kStride * i);
+    return;
+  }
+  for (int start = 0; start < n; start += kChunk) {
+    const int s = std::min(start, n - kChunk);
+    for (int k = 0; k < kChunk; ++k) {
+      const int i = s + k;
+      Lab8Pixel(rgb + 3 * i, table, l8 + kStride * i, a8 + kStride * i, b8 + kStride * i);
+    }
   }
 }
 
 HAPNAV_VECTOR_CLONES
-void EncodePlanarBlock(const float* __restrict l, const float* __restrict a, const float* __restrict b, int n,
-                       std::uint8_t* __restrict l8, std::uint8_t* __restrict a8, std::uint8_t* __restrict b8) {
-  for (int i = 0; i < n; ++i) {
-    l8[i] = Byte(l[i] * (255.0f / 100.0f) + 0.5f);
-    a8[i] = Byte(a[i] + 128.5f);
-    b8[i] = Byte(b[i] + 128.5f);
-  }
+void Lab8PlanesKernel(const std::uint8_t* __restrict rgb, const float* __restrict table, int n,
+                      std::uint8_t* __restrict l8, std::uint8_t* __restrict a8, std::uint8_t* __restrict b8) {
+  Lab8Kernel<1>(rgb, table, n, l8, a8, b8);
+}
+
+HAPNAV_VECTOR_CLONES
+void Lab8InterleavedKernel(const std::uint8_t* __restrict rgb, const float* __restrict table, int n,
+                           std::uint8_t* __restrict lab) {
+  Lab8Kernel<3>(rgb, table, n, lab, lab + 1, lab + 2);
 }
 
 }  // namespace
 
 void SrgbToLabRow(const std::uint8_t* rgb, int n, float* l, float* a, float* b) {
-  const float* table = LinearTable().data();
-  for (int i = 0; i < n; i += kBlock) LabBlock(rgb + 3 * i, table, std::min(kBlock, n - i), l + i, a + i, b + i);
+  LabKernel(rgb, LinearTable().data(), n, l, a, b);
 }
 
 void SrgbToLab8Row(const std::uint8_t* rgb, int n, std::uint8_t* lab) {
-  const float* table = LinearTable().data();
-  alignas(32) float l[kBlock], a[kBlock], b[kBlock];
-  for (int i = 0; i < n; i += kBlock) {
-    const int m = std::min(kBlock, n - i);
-    LabBlock(rgb + 3 * i, table, m, l, a, b);
-    EncodeBlock(l, a, b, m, lab + 3 * i);
-  }
+  Lab8InterleavedKernel(rgb, LinearTable().data(), n, lab);
 }
 
 void SrgbToLab8Planes(const std::uint8_t* rgb, int n, std::uint8_t* l8, std::uint8_t* a8, std::uint8_t* b8) {
-  const float* table = LinearTable().data();
-  alignas(32) float l[kBlock], a[kBlock], b[kBlock];
-  for (int i = 0; i < n; i += kBlock) {
-    const int m = std::min(kBlock, n - i);
-    LabBlock(rgb + 3 * i, table, m, l, a, b);
-    EncodePlanarBlock(l, a, b, m, l8 + i, a8 + i, b8 + i);
-  }
+  Lab8PlanesKernel(rgb, LinearTable().data(), n, l8, a8, b8);
 }
 
 }  // namespace hapnav::perception
