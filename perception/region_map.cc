@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "perception/vector_clones.h"
+
 namespace hapnav::perception {
 namespace {
 
@@ -26,6 +28,44 @@ std::string PixelText(int u, int v) {
   std::string text(1, '(');
   text.append(std::to_string(u)).append(", ").append(std::to_string(v)).append(")");
   return text;
+}
+
+struct RunSums {
+  std::uint32_t missing;  // ≠ 0 when a pixel has no surface
+  std::int64_t r, g, b;
+  double depth;
+};
+
+// Sums over the pixels start..end−1 of one row, vectorised (perception/vector_clones.h).
+HAPNAV_VECTOR_CLONES
+RunSums SumRun(const std::uint8_t* __restrict rgb, const float* __restrict z, int start, int end) {
+  RunSums out{0, 0, 0, 0, 0.0};
+  // An integer reduction vectorises, a bool one does not.
+  for (int i = start; i < end; ++i) out.missing |= static_cast<std::uint32_t>(!HasSurfaceBits(z[i]));
+  // Colour sums in 32 bits over pieces of at most 2^16 pixels (255·2^16 < 2^32): four times as
+  // many lanes as 64-bit sums.
+  for (int piece = start; piece < end; piece += 1 << 16) {
+    const int piece_end = std::min(end, piece + (1 << 16));
+    std::uint32_t r = 0, g = 0, b = 0;
+    for (int i = piece; i < piece_end; ++i) {
+      r += rgb[3 * i];
+      g += rgb[3 * i + 1];
+      b += rgb[3 * i + 2];
+    }
+    out.r += r;
+    out.g += g;
+    out.b += b;
+  }
+  // Four depth accumulators break the dependency chain of the additions (sums of equal floats
+  // in double stay exact in any order).
+  double z_sum[4] = {0.0, 0.0, 0.0, 0.0};
+  int i = start;
+  for (; i + 4 <= end; i += 4) {
+    for (int k = 0; k < 4; ++k) z_sum[k] += z[i + k];
+  }
+  for (; i < end; ++i) z_sum[0] += z[i];
+  out.depth = (z_sum[0] + z_sum[1]) + (z_sum[2] + z_sum[3]);
+  return out;
 }
 
 struct Sums {
@@ -104,23 +144,8 @@ std::vector<RegionStats> ComputeRegionStats(const cv::Mat& labels, const cv::Mat
       s.x_max = std::max(s.x_max, x - 1);
       s.y_min = std::min(s.y_min, y);
       s.y_max = y;
-      // Four depth accumulators break the dependency chain of the additions (sums of equal floats
-      // in double stay exact in any order).
-      std::uint32_t missing = 0;  // an integer reduction vectorises, a bool one does not
-      for (int i = start; i < x; ++i) missing |= static_cast<std::uint32_t>(!HasSurfaceBits(z[i]));
-      const bool surfaces = missing == 0;
-      std::int64_t r = 0, g = 0, b = 0;
-      for (int i = start; i < x; ++i) {
-        r += rgb[3 * i];
-        g += rgb[3 * i + 1];
-        b += rgb[3 * i + 2];
-      }
-      double z_sum[4] = {0.0, 0.0, 0.0, 0.0};
-      int i = start;
-      for (; i + 4 <= x; i += 4) {
-        for (int k = 0; k < 4; ++k) z_sum[k] += z[i + k];
-      }
-      for (; i < x; ++i) z_sum[0] += z[i];
+      const RunSums sum = SumRun(rgb, z, start, x);
+      const bool surfaces = sum.missing == 0;
       if (!surfaces) {
         for (int k = start; k < x; ++k) {
           if (!HasSurface(z[k])) {
@@ -129,10 +154,10 @@ std::vector<RegionStats> ComputeRegionStats(const cv::Mat& labels, const cv::Mat
           }
         }
       }
-      s.r += r;
-      s.g += g;
-      s.b += b;
-      s.depth += (z_sum[0] + z_sum[1]) + (z_sum[2] + z_sum[3]);
+      s.r += sum.r;
+      s.g += sum.g;
+      s.b += sum.b;
+      s.depth += sum.depth;
       runs.push_back({y, start, x - 1, id});
     }
   }
