@@ -100,6 +100,20 @@ void CreaseKernel(const float* __restrict za, const float* __restrict zb, const 
   }
 }
 
+// Runs run(offset, count) over [0, n) in calls whose counts are multiples of 32 (the kernels'
+// vectorised loops then leave no scalar tail): [0, ⌊n/32⌋·32), then [n − 32, n), which redoes a
+// few elements — harmless, as the kernels write a function of their inputs or OR one in.
+template <typename Run>
+void InChunksOf32(int n, Run&& run) {
+  const int head = n / 32 * 32;
+  if (head == 0) {
+    run(0, n);
+    return;
+  }
+  run(0, head);
+  if (head < n) run(n - 32, 32);
+}
+
 // Decides the doubtful edges exactly. Edge i joins the Lab bytes p + 3i, q + 3i and z0[i], z1[i].
 void ResolveDoubts(const std::uint8_t* doubt, int n, const EdgeTest& edge, const std::uint8_t* p,
                    const std::uint8_t* q, const float* z0, const float* z1, std::uint8_t* sep) {
@@ -193,19 +207,35 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
     // Horizontal edges (x, x+1) of row y.
     if (width > 1) {
       std::uint8_t* h = sep_h_.data() + 1;
-      EdgeKernel(c.l, c.a, c.b, c.l + 1, c.a + 1, c.b + 1, z, z + 1, width - 1, k, h, doubt_.data());
-      ResolveDoubts(doubt_.data(), width - 1, edge_, px, px + 3, z, z + 1, h);
+      std::uint8_t* doubt = doubt_.data();
+      InChunksOf32(width - 1, [&](int o, int m) {
+        EdgeKernel(c.l + o, c.a + o, c.b + o, c.l + 1 + o, c.a + 1 + o, c.b + 1 + o, z + o, z + 1 + o, m, k, h + o,
+                   doubt + o);
+      });
+      ResolveDoubts(doubt, width - 1, edge_, px, px + 3, z, z + 1, h);
       // Creases: edges (x, x+1) for 1 ≤ x ≤ width − 3.
-      if (crease && width > 3) CreaseKernel(z, z + 1, z + 2, z + 3, width - 3, crease_rel, h + 1);
+      if (crease && width > 3) {
+        InChunksOf32(width - 3, [&](int o, int m) {
+          CreaseKernel(z + o, z + 1 + o, z + 2 + o, z + 3 + o, m, crease_rel, h + 1 + o);
+        });
+      }
     }
     // Vertical edges (y, y+1); sep_up_ holds those of (y−1, y).
     if (y + 1 < height) {
       const LabRow d = row(y + 1);
       const float* z1 = depth_m.ptr<float>(y + 1);
-      EdgeKernel(c.l, c.a, c.b, d.l, d.a, d.b, z, z1, width, k, sep_down_.data(), doubt_.data());
-      ResolveDoubts(doubt_.data(), width, edge_, px, lab.ptr<std::uint8_t>(y + 1), z, z1, sep_down_.data());
+      std::uint8_t* down = sep_down_.data();
+      std::uint8_t* doubt = doubt_.data();
+      InChunksOf32(width, [&](int o, int m) {
+        EdgeKernel(c.l + o, c.a + o, c.b + o, d.l + o, d.a + o, d.b + o, z + o, z1 + o, m, k, down + o, doubt + o);
+      });
+      ResolveDoubts(doubt, width, edge_, px, lab.ptr<std::uint8_t>(y + 1), z, z1, down);
       if (crease && y >= 1 && y + 2 < height) {
-        CreaseKernel(depth_m.ptr<float>(y - 1), z, z1, depth_m.ptr<float>(y + 2), width, crease_rel, sep_down_.data());
+        const float* z_up = depth_m.ptr<float>(y - 1);
+        const float* z_down2 = depth_m.ptr<float>(y + 2);
+        InChunksOf32(width, [&](int o, int m) {
+          CreaseKernel(z_up + o, z + o, z1 + o, z_down2 + o, m, crease_rel, down + o);
+        });
       }
     } else {
       std::fill(sep_down_.begin(), sep_down_.end(), std::uint8_t{0});

@@ -42,19 +42,34 @@ RunSums SumRun(const std::uint8_t* __restrict rgb, const float* __restrict z, in
   RunSums out{0, 0, 0, 0, 0.0};
   // An integer reduction vectorises, a bool one does not.
   for (int i = start; i < end; ++i) out.missing |= static_cast<std::uint32_t>(!HasSurfaceBits(z[i]));
-  // Colour sums in 32 bits over pieces of at most 2^16 pixels (255·2^16 < 2^32): four times as
-  // many lanes as 64-bit sums.
+  // Colour sums without deinterleaving: the run's bytes are added into 96 lanes (32 pixels per
+  // step, contiguous loads only), lane k holding channel k mod 3; pieces of at most 2^16 pixels
+  // keep the 32-bit lanes below 255·2^16/32.
+  const std::uint8_t* bytes = rgb + 3 * static_cast<std::ptrdiff_t>(start);
   for (int piece = start; piece < end; piece += 1 << 16) {
-    const int piece_end = std::min(end, piece + (1 << 16));
+    const int count = 3 * (std::min(end, piece + (1 << 16)) - piece);
     std::uint32_t r = 0, g = 0, b = 0;
-    for (int i = piece; i < piece_end; ++i) {
-      r += rgb[3 * i];
-      g += rgb[3 * i + 1];
-      b += rgb[3 * i + 2];
+    int j = 0;
+    if (count >= 96) {  // short runs (most, near edges) skip the lanes' setup
+      std::uint32_t lanes[96] = {};
+      for (; j + 96 <= count; j += 96) {
+        for (int k = 0; k < 96; ++k) lanes[k] += bytes[j + k];
+      }
+      for (int k = 0; k < 96; k += 3) {
+        r += lanes[k];
+        g += lanes[k + 1];
+        b += lanes[k + 2];
+      }
+    }
+    for (; j < count; j += 3) {
+      r += bytes[j];
+      g += bytes[j + 1];
+      b += bytes[j + 2];
     }
     out.r += r;
     out.g += g;
     out.b += b;
+    bytes += count;
   }
   // Four depth accumulators break the dependency chain of the additions (sums of equal floats
   // in double stay exact in any order).
