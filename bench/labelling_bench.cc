@@ -3,7 +3,8 @@
 // here, analytically, so the benchmark needs no GPU context: a tissue plane, a tumour and four
 // tubes (nerves, a vessel), smooth Lambert + ambient shading (as the renderer's interpolated
 // normals), smooth texture and additive noise. The labeller converts the view to CIELAB first
-// (cv::cvtColor, counted in the figure); the grower does too, per click. OpenCV runs on one thread (cv::setNumThreads(1)), as the target says.
+// (perception/srgb_lab.h, fused with the 3×3 median; counted in the figure); the grower does too,
+// per click. OpenCV runs on one thread (cv::setNumThreads(1)), as the target says.
 // Args: image width (height = 3/4 of it). Prints the per-call time; items/s counts pixels.
 
 #include <benchmark/benchmark.h>

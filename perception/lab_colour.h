@@ -9,13 +9,13 @@
 // below) and are stored in OpenCV's 8-bit Lab layout (that of cv::COLOR_RGB2Lab on CV_8UC3):
 //   L8 = round(L* · 255/100) ∈ [0, 255],   a8 = round(a*) + 128,   b8 = round(b*) + 128,
 // a* and b* clipped to [−128, 127] (saturated sRGB blues and greens reach |b*| ≈ 108). The rounding
-// is at most 0.2 units in L* and 0.5 in a*, b*: ΔE between two encoded pixels is within 0.8 of
-// the exact one. The conversion is hapnav's own (srgb_lab.h: a decoding table, the matrix in float
-// and a vectorised cube root; L*, a*, b* within 1e-3 of the double-precision formulas before
-// rounding), the same bytes on every run and x86-64 machine. It differs from cv::cvtColor's
-// fixed-point tables (and its 6-digit matrix and white) by at most 2 levels in a channel, on 1.1 %
-// of the channels of random pixels — far below T (region_labeler.h), which it replaced as half
-// the labelling time.
+// is at most 0.2 units in L* and 0.5 in a*, b*. The conversion is hapnav's own (srgb_lab.h: a
+// decoding table, the matrix in float and a vectorised cube root), within 0.0025 in L*, 0.011 in
+// a* and 0.0043 in b* of the double-precision formulas before rounding, so an encoded pixel is
+// within √(0.2025² + 0.511² + 0.5043²) < 0.75 ΔE of its exact colour; the same bytes on every run
+// and x86-64 machine. It differs from cv::cvtColor's fixed-point tables (and its 6-digit matrix
+// and white) by at most 2 levels in a channel, on about 10 % of the channels of a sampled RGB cube
+// — far below T (region_labeler.h); cv::cvtColor was half the labelling time.
 //
 // ΔE*ab (CIE76) = √(ΔL*² + Δa*² + Δb*²). In the 8-bit encoding, 2601·ΔE² is an exact integer:
 //   2601·ΔE² = 400·ΔL8² + 2601·(Δa8² + Δb8²)     (since (100/255)² = 400/2601),
