@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -12,16 +11,6 @@
 
 namespace hapnav::perception {
 namespace {
-
-// HasSurface on the float's bits: finite and > 0 are exactly the bit patterns 1..0x7F7FFFFF
-// (+0 is 0; negative values, −0 and NaNs with the sign set have bit 31; +inf is 0x7F800000 and
-// positive NaNs lie above it). Integer compares vectorise; float ones do not under GCC's default
-// -ftrapping-math.
-inline bool HasSurfaceBits(float z_m) {
-  std::uint32_t bits;
-  std::memcpy(&bits, &z_m, sizeof bits);
-  return bits - 1u < 0x7F7FFFFFu;
-}
 
 // Built by appending: GCC 12 reports a false -Wrestrict for "(" + std::string at -O3.
 std::string PixelText(int u, int v) {
@@ -41,7 +30,7 @@ HAPNAV_VECTOR_CLONES
 RunSums SumRun(const std::uint8_t* __restrict rgb, const float* __restrict z, int start, int end) {
   RunSums out{0, 0, 0, 0, 0.0};
   // An integer reduction vectorises, a bool one does not.
-  for (int i = start; i < end; ++i) out.missing |= static_cast<std::uint32_t>(!HasSurfaceBits(z[i]));
+  for (int i = start; i < end; ++i) out.missing |= static_cast<std::uint32_t>(!HasSurface(z[i]));
   // Colour sums without deinterleaving: the run's bytes are added into 96 lanes (32 pixels per
   // step, contiguous loads only), lane k holding channel k mod 3; pieces of at most 2^16 pixels
   // keep the 32-bit lanes below 255·2^16/32.
