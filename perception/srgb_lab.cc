@@ -14,8 +14,9 @@ namespace {
 constexpr float kEpsilon = 216.0f / 24389.0f;
 constexpr float kLinearSlope = 841.0f / 108.0f;
 constexpr float kLinearOffset = 4.0f / 29.0f;
-// r₀ = t^(−1/3) to 3.5 %: the float's bits read as an integer are ≈ 2²³·(log₂ t + 127), so
-// subtracting a third of them from this constant divides the exponent by −3.
+// r₀ = t^(−1/3) to 3.5 %: a float's bits read as an integer are ≈ 2²³·(log₂ t + 127), so this
+// constant minus a third of them is ≈ 2²³·(−log₂ t / 3 + 127), the bits of t^(−1/3) (the
+// constant's low bits are tuned for the smallest maximum error over a binade).
 constexpr std::int32_t kInverseCubeRootMagic = 0x54a21d2a;
 constexpr int kNewtonSteps = 2;
 
@@ -64,7 +65,7 @@ inline float LabF(float t) {
   return Select(cube, tc * (r * r), t * kLinearSlope + kLinearOffset);
 }
 
-// One pixel: decoding (table look-ups, gathered where AVX2 has them), XYZ and L*a*b*.
+// One pixel: decoding (three table look-ups), XYZ and L*a*b*.
 inline void LabPixel(const std::uint8_t* rgb, const float* table, float& l, float& a, float& b) {
   const float lr = table[rgb[0]], lg = table[rgb[1]], lb = table[rgb[2]];
   const float fx = LabF(kXr * lr + kXg * lg + kXb * lb);
@@ -111,11 +112,15 @@ void LabKernel(const std::uint8_t* __restrict rgb, const float* __restrict table
 }
 
 // kStride 1: three planes; 3: interleaved (l8, a8, b8 = lab, lab + 1, lab + 2).
+// Inlined into each clone below, so that it is compiled for that clone's target.
 template <int kStride>
-[[gnu::always_inline]] inline void Lab8Kernel(const std::uint8_t* __restrict rgb, const float* __restrict table, int n, std::uint8_t* __restrict l8,
-                std::uint8_t* __restrict a8, std::uint8_t* __restrict b8) {
+[[gnu::always_inline]] inline void Lab8Kernel(const std::uint8_t* __restrict rgb, const float* __restrict table,
+                                              int n, std::uint8_t* __restrict l8, std::uint8_t* __restrict a8,
+                                              std::uint8_t* __restrict b8) {
   if (n < kChunk) {
-    for (int i = 0; i < n; ++i) Lab8Pixel(rgb + 3 * i, table, l8 + kStride * i, a8 + kStride * i, b8 + kStride * i);
+    for (int i = 0; i < n; ++i) {
+      Lab8Pixel(rgb + 3 * i, table, l8 + kStride * i, a8 + kStride * i, b8 + kStride * i);
+    }
     return;
   }
   for (int start = 0; start < n; start += kChunk) {

@@ -31,7 +31,8 @@
 namespace hapnav::perception {
 
 /// CIE L*a*b* (D65, L* ∈ [0, 100]) of n ≥ 0 sRGB8 pixels `rgb` (3 bytes each, R first), in
-/// single precision as above, written to l[i], a[i], b[i].
+/// single precision as above, written to l[i], a[i], b[i]. Outputs must not overlap the input (in
+/// all three functions).
 void SrgbToLabRow(const std::uint8_t* rgb, int n, float* l, float* a, float* b);
 
 /// The same pixels as 8-bit Lab (lab_colour.h): L8 = round(L*·255/100), a8 = round(a*) + 128,
