@@ -9,6 +9,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "perception/vector_clones.h"
+
 namespace hapnav::perception {
 namespace {
 
@@ -33,18 +35,10 @@ void CheckImages(const cv::Mat& colour, const cv::Mat& depth_m, const char* who)
   }
 }
 
-// The per-row kernels below run vectorised; on x86-64 GCC also builds an AVX2 clone of each and
-// picks it at load time where the CPU has it (the build targets plain x86-64). The colour rule is
-// exact in int32 (perception/lab_colour.h), so both clones give the same answer. Depth is
-// compared in single precision: each edge gets sep = 1 where it surely separates and doubt = 1
-// where single precision is too close to call, and EdgeTest (double precision) decides the
-// doubtful ones. No clones in sanitizer builds: their ifunc resolvers run during relocation,
-// before the sanitizer runtime is set up.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
-#define HAPNAV_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define HAPNAV_VECTOR_CLONES
-#endif
+// The per-row kernels below run vectorised (perception/vector_clones.h). The colour rule is exact
+// in int32 (perception/lab_colour.h), so both clones give the same answer. Depth is compared in
+// single precision: each edge gets sep = 1 where it surely separates and doubt = 1 where single
+// precision is too close to call, and EdgeTest (double precision) decides the doubtful ones.
 
 constexpr float kSlack = 1e-5f;
 
@@ -104,6 +98,20 @@ void CreaseKernel(const float* __restrict za, const float* __restrict zb, const 
     const float limit = crease_rel * std::min(b, c);
     out[i] |= static_cast<std::uint8_t>(valid & (bend > limit));
   }
+}
+
+// Runs run(offset, count) over [0, n) in calls whose counts are multiples of 32 (the kernels'
+// vectorised loops then leave no scalar tail): [0, ⌊n/32⌋·32), then [n − 32, n), which redoes a
+// few elements — harmless, as the kernels write a function of their inputs or OR one in.
+template <typename Run>
+void InChunksOf32(int n, Run&& run) {
+  const int head = n / 32 * 32;
+  if (head == 0) {
+    run(0, n);
+    return;
+  }
+  run(0, head);
+  if (head < n) run(n - 32, 32);
 }
 
 // Decides the doubtful edges exactly. Edge i joins the Lab bytes p + 3i, q + 3i and z0[i], z1[i].
@@ -177,7 +185,6 @@ RegionMap RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m) {
 void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
   const int width = lab.cols;
   const int height = lab.rows;
-  cv::split(lab, planes_);
   interior_.create(height, width, CV_8UC1);
   const auto n = static_cast<std::size_t>(width);
   sep_h_.assign(n + 1, 0);  // padded: sep_h_[x + 1] is the edge (x, x+1)
@@ -189,7 +196,8 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
   const float crease_rel = edge_.crease_rel_f();
   const bool crease = std::isfinite(crease_rel);
   auto row = [&](int y) {
-    return LabRow{planes_[0].ptr<std::uint8_t>(y), planes_[1].ptr<std::uint8_t>(y), planes_[2].ptr<std::uint8_t>(y)};
+    return LabRow{lab_planes_.ptr<std::uint8_t>(y), lab_planes_.ptr<std::uint8_t>(height + y),
+                  lab_planes_.ptr<std::uint8_t>(2 * height + y)};
   };
 
   for (int y = 0; y < height; ++y) {
@@ -199,19 +207,35 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
     // Horizontal edges (x, x+1) of row y.
     if (width > 1) {
       std::uint8_t* h = sep_h_.data() + 1;
-      EdgeKernel(c.l, c.a, c.b, c.l + 1, c.a + 1, c.b + 1, z, z + 1, width - 1, k, h, doubt_.data());
-      ResolveDoubts(doubt_.data(), width - 1, edge_, px, px + 3, z, z + 1, h);
+      std::uint8_t* doubt = doubt_.data();
+      InChunksOf32(width - 1, [&](int o, int m) {
+        EdgeKernel(c.l + o, c.a + o, c.b + o, c.l + 1 + o, c.a + 1 + o, c.b + 1 + o, z + o, z + 1 + o, m, k, h + o,
+                   doubt + o);
+      });
+      ResolveDoubts(doubt, width - 1, edge_, px, px + 3, z, z + 1, h);
       // Creases: edges (x, x+1) for 1 ≤ x ≤ width − 3.
-      if (crease && width > 3) CreaseKernel(z, z + 1, z + 2, z + 3, width - 3, crease_rel, h + 1);
+      if (crease && width > 3) {
+        InChunksOf32(width - 3, [&](int o, int m) {
+          CreaseKernel(z + o, z + 1 + o, z + 2 + o, z + 3 + o, m, crease_rel, h + 1 + o);
+        });
+      }
     }
     // Vertical edges (y, y+1); sep_up_ holds those of (y−1, y).
     if (y + 1 < height) {
       const LabRow d = row(y + 1);
       const float* z1 = depth_m.ptr<float>(y + 1);
-      EdgeKernel(c.l, c.a, c.b, d.l, d.a, d.b, z, z1, width, k, sep_down_.data(), doubt_.data());
-      ResolveDoubts(doubt_.data(), width, edge_, px, lab.ptr<std::uint8_t>(y + 1), z, z1, sep_down_.data());
+      std::uint8_t* down = sep_down_.data();
+      std::uint8_t* doubt = doubt_.data();
+      InChunksOf32(width, [&](int o, int m) {
+        EdgeKernel(c.l + o, c.a + o, c.b + o, d.l + o, d.a + o, d.b + o, z + o, z1 + o, m, k, down + o, doubt + o);
+      });
+      ResolveDoubts(doubt, width, edge_, px, lab.ptr<std::uint8_t>(y + 1), z, z1, down);
       if (crease && y >= 1 && y + 2 < height) {
-        CreaseKernel(depth_m.ptr<float>(y - 1), z, z1, depth_m.ptr<float>(y + 2), width, crease_rel, sep_down_.data());
+        const float* z_up = depth_m.ptr<float>(y - 1);
+        const float* z_down2 = depth_m.ptr<float>(y + 2);
+        InChunksOf32(width, [&](int o, int m) {
+          CreaseKernel(z_up + o, z + o, z1 + o, z_down2 + o, m, crease_rel, down + o);
+        });
       }
     } else {
       std::fill(sep_down_.begin(), sep_down_.end(), std::uint8_t{0});
@@ -230,8 +254,9 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
   const int height = labels.rows;
   int* lab = labels.ptr<int>(0);
   std::uint8_t* queued = queued_.ptr<std::uint8_t>(0);
-  auto lab_at = [&](int p, int x) { return lab_image.ptr<std::uint8_t>(p / width) + 3 * x; };
-  auto z_at = [&](int p, int x) { return depth_m.ptr<float>(p / width)[x]; };
+  // Pixels are indices p = y·width + x; rows are addressed by y (no division per neighbour).
+  auto lab_at = [&](int y, int x) { return lab_image.ptr<std::uint8_t>(y) + 3 * x; };
+  auto z_at = [&](int y, int x) { return depth_m.ptr<float>(y)[x]; };
 
   // Seeds: pending pixels with a labelled 4-neighbour; pending keeps the still unlabelled ones.
   wave_.clear();
@@ -257,15 +282,15 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
       queued[p] = 0;
       const int y = p / width;
       const int x = p - y * width;
-      const std::uint8_t* c_p = lab_at(p, x);
-      const float z_p = z_at(p, x);
+      const std::uint8_t* c_p = lab_at(y, x);
+      const float z_p = z_at(y, x);
       int best_label = 0;
       double best_cost = std::numeric_limits<double>::infinity();
-      auto consider = [&](int q, int qx) {
+      auto consider = [&](int q, int qy, int qx) {
         const int l = lab[q];
         if (l == 0) return;
-        const std::uint8_t* c_q = lab_at(q, qx);
-        const float z_q = z_at(q, qx);
+        const std::uint8_t* c_q = lab_at(qy, qx);
+        const float z_q = z_at(qy, qx);
         if constexpr (kStage == 0) {
           if (edge_.Separated(c_p, c_q, z_p, z_q)) return;
         } else if constexpr (kStage == 1) {
@@ -283,10 +308,10 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
           best_label = l;
         }
       };
-      if (x > 0) consider(p - 1, x - 1);
-      if (x + 1 < width) consider(p + 1, x + 1);
-      if (y > 0) consider(p - width, x);
-      if (y + 1 < height) consider(p + width, x);
+      if (x > 0) consider(p - 1, y, x - 1);
+      if (x + 1 < width) consider(p + 1, y, x + 1);
+      if (y > 0) consider(p - width, y - 1, x);
+      if (y + 1 < height) consider(p + width, y + 1, x);
       if (best_label != 0) assigned_.emplace_back(p, best_label);
     }
 
@@ -306,15 +331,15 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
     for (const auto& [p, l] : assigned_) {
       const int y = p / width;
       const int x = p - y * width;
-      auto enqueue = [&](int q, int qx) {
-        if (lab[q] != 0 || queued[q] || !HasSurface(z_at(q, qx))) return;
+      auto enqueue = [&](int q, int qy, int qx) {
+        if (lab[q] != 0 || queued[q] || !HasSurface(z_at(qy, qx))) return;
         queued[q] = 1;
         next_wave_.push_back(q);
       };
-      if (x > 0) enqueue(p - 1, x - 1);
-      if (x + 1 < width) enqueue(p + 1, x + 1);
-      if (y > 0) enqueue(p - width, x);
-      if (y + 1 < height) enqueue(p + width, x);
+      if (x > 0) enqueue(p - 1, y, x - 1);
+      if (x + 1 < width) enqueue(p + 1, y, x + 1);
+      if (y > 0) enqueue(p - width, y - 1, x);
+      if (y + 1 < height) enqueue(p + width, y + 1, x);
     }
     labelled += static_cast<int>(assigned_.size());
     std::swap(wave_, next_wave_);
@@ -465,7 +490,7 @@ void RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m, RegionM
   const int height = colour.rows;
 
   // Step 1, on the view's CIELAB.
-  ToEdgeLab8(colour, lab_, lab_scratch_);
+  ToEdgeLab8(colour, lab_, lab_planes_);
   MarkBoundaries(lab_, depth_m);
 
   // Step 2. A labels buffer shared with another cv::Mat is not written into. Plain

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "perception/vector_clones.h"
+
 namespace hapnav::perception {
 namespace {
 
@@ -15,6 +17,59 @@ std::string PixelText(int u, int v) {
   std::string text(1, '(');
   text.append(std::to_string(u)).append(", ").append(std::to_string(v)).append(")");
   return text;
+}
+
+struct RunSums {
+  std::uint32_t missing;  // ≠ 0 when a pixel has no surface
+  std::int64_t r, g, b;
+  double depth;
+};
+
+// Sums over the pixels start..end−1 of one row, vectorised (perception/vector_clones.h).
+HAPNAV_VECTOR_CLONES
+RunSums SumRun(const std::uint8_t* __restrict rgb, const float* __restrict z, int start, int end) {
+  RunSums out{0, 0, 0, 0, 0.0};
+  // An integer reduction vectorises, a bool one does not.
+  for (int i = start; i < end; ++i) out.missing |= static_cast<std::uint32_t>(!HasSurface(z[i]));
+  // Colour sums without deinterleaving: the run's bytes are added into 96 lanes (32 pixels per
+  // step, contiguous loads only), lane k holding channel k mod 3; pieces of at most 2^16 pixels
+  // keep the 32-bit lanes below 255·2^16/32.
+  const std::uint8_t* bytes = rgb + 3 * static_cast<std::ptrdiff_t>(start);
+  for (int piece = start; piece < end; piece += 1 << 16) {
+    const int count = 3 * (std::min(end, piece + (1 << 16)) - piece);
+    std::uint32_t r = 0, g = 0, b = 0;
+    int j = 0;
+    if (count >= 96) {  // short runs (most, near edges) skip the lanes' setup
+      std::uint32_t lanes[96] = {};
+      for (; j + 96 <= count; j += 96) {
+        for (int k = 0; k < 96; ++k) lanes[k] += bytes[j + k];
+      }
+      for (int k = 0; k < 96; k += 3) {
+        r += lanes[k];
+        g += lanes[k + 1];
+        b += lanes[k + 2];
+      }
+    }
+    for (; j < count; j += 3) {
+      r += bytes[j];
+      g += bytes[j + 1];
+      b += bytes[j + 2];
+    }
+    out.r += r;
+    out.g += g;
+    out.b += b;
+    bytes += count;
+  }
+  // Four depth accumulators break the dependency chain of the additions (sums of equal floats
+  // in double stay exact in any order).
+  double z_sum[4] = {0.0, 0.0, 0.0, 0.0};
+  int i = start;
+  for (; i + 4 <= end; i += 4) {
+    for (int k = 0; k < 4; ++k) z_sum[k] += z[i + k];
+  }
+  for (; i < end; ++i) z_sum[0] += z[i];
+  out.depth = (z_sum[0] + z_sum[1]) + (z_sum[2] + z_sum[3]);
+  return out;
 }
 
 struct Sums {
@@ -93,22 +148,8 @@ std::vector<RegionStats> ComputeRegionStats(const cv::Mat& labels, const cv::Mat
       s.x_max = std::max(s.x_max, x - 1);
       s.y_min = std::min(s.y_min, y);
       s.y_max = y;
-      // Four depth accumulators break the dependency chain of the additions (sums of equal floats
-      // in double stay exact in any order).
-      bool surfaces = true;
-      for (int i = start; i < x; ++i) surfaces &= HasSurface(z[i]);
-      std::int64_t r = 0, g = 0, b = 0;
-      for (int i = start; i < x; ++i) {
-        r += rgb[3 * i];
-        g += rgb[3 * i + 1];
-        b += rgb[3 * i + 2];
-      }
-      double z_sum[4] = {0.0, 0.0, 0.0, 0.0};
-      int i = start;
-      for (; i + 4 <= x; i += 4) {
-        for (int k = 0; k < 4; ++k) z_sum[k] += z[i + k];
-      }
-      for (; i < x; ++i) z_sum[0] += z[i];
+      const RunSums sum = SumRun(rgb, z, start, x);
+      const bool surfaces = sum.missing == 0;
       if (!surfaces) {
         for (int k = start; k < x; ++k) {
           if (!HasSurface(z[k])) {
@@ -117,10 +158,10 @@ std::vector<RegionStats> ComputeRegionStats(const cv::Mat& labels, const cv::Mat
           }
         }
       }
-      s.r += r;
-      s.g += g;
-      s.b += b;
-      s.depth += (z_sum[0] + z_sum[1]) + (z_sum[2] + z_sum[3]);
+      s.r += sum.r;
+      s.g += sum.g;
+      s.b += sum.b;
+      s.depth += sum.depth;
       runs.push_back({y, start, x - 1, id});
     }
   }
