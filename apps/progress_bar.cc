@@ -28,10 +28,15 @@ void ProgressBar::operator()(double fraction, const std::string& detail) {
   drawn_ = true;
 }
 
-SetupProgressLine::SetupProgressLine(std::string label)
-    : label_(std::move(label)), enabled_(::isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {
-  if (!enabled_) return;
+SetupProgressLine::SetupProgressLine(std::string label, sim::SetupListener also)
+    : label_(std::move(label)),
+      enabled_(::isatty(STDERR_FILENO) != 0),
+      start_(std::chrono::steady_clock::now()),
+      also_(std::move(also)) {
+  if (!enabled_ && !also_) return;
   sim::SetSetupListener([this](const std::string& step, int index, int count) {
+    if (also_) also_(step, index, count);
+    if (!enabled_) return;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     // "\r\033[K": back to the line's start and clear it (VT100, every terminal hapnav runs in).
     std::fprintf(stderr, "\r\033[K%s: setup %d/%d: %s (%.1f s)", label_.c_str(), index, count, step.c_str(), elapsed);
@@ -45,8 +50,9 @@ SetupProgressLine::~SetupProgressLine() { Finish(); }
 void SetupProgressLine::Finish() {
   if (finished_) return;
   finished_ = true;
-  if (!enabled_) return;
+  if (!enabled_ && !also_) return;
   sim::SetSetupListener({});
+  if (!enabled_) return;
   if (drawn_) {
     std::fputs("\r\033[K", stderr);
     std::fflush(stderr);

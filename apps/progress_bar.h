@@ -5,6 +5,8 @@
 #include <chrono>
 #include <string>
 
+#include "sim/common/setup_progress.h"
+
 namespace hapnav::apps {
 
 class ProgressBar {
@@ -27,10 +29,10 @@ class ProgressBar {
 /// line of stderr, "LABEL: setup 3/6: mesh facial_nerve: … (4.2 s)", each step replacing the
 /// last; silent unless stderr is a terminal, so piped and tested commands keep their one line of
 /// error. Installs itself as the setup listener; Finish (or the destructor) clears the line and
-/// removes the listener.
+/// removes the listener. `also` (when set) hears every step too, terminal or not (--timings).
 class SetupProgressLine {
  public:
-  explicit SetupProgressLine(std::string label);
+  explicit SetupProgressLine(std::string label, sim::SetupListener also = {});
   ~SetupProgressLine();
   SetupProgressLine(const SetupProgressLine&) = delete;
   SetupProgressLine& operator=(const SetupProgressLine&) = delete;
@@ -42,6 +44,7 @@ class SetupProgressLine {
   bool drawn_ = false;
   bool finished_ = false;
   std::chrono::steady_clock::time_point start_;
+  sim::SetupListener also_;
 };
 
 }  // namespace hapnav::apps

@@ -2,6 +2,7 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,7 @@
 
 #include "apps/command_output.h"
 #include "apps/progress_bar.h"
+#include "apps/run_timings.h"
 #include "apps/usage_error.h"
 #include "sim/scenario/run_report.h"
 #include "sim/scenario/scenario.h"
@@ -27,6 +29,7 @@ struct RunFlags {
   std::string scenario;
   std::string out;  // empty: the scenario's output.dir
   bool no_plot = false;
+  bool timings = false;  // print the setup's and the loop's wall-clock times after the summary
   bool strict = false;  // exit kExitNotFollowed when the trajectory was not followed or the arm did not settle
 };
 
@@ -72,14 +75,19 @@ class StagedTicks final : public sim::TickSink {
 // Bad input found while building the world (a file that fails to load, a name that matches
 // nothing, an unreachable first target) is a sim::InputError: exit status 2 (main). Anything else
 // is hapnav's own fault: status 1.
-sim::RunOutput Run(const sim::Scenario& scenario, const char* command, sim::TickSink& sink) {
+sim::RunOutput Run(const sim::Scenario& scenario, const char* command, sim::TickSink& sink, RunTimings* timings) {
   const std::string label = fmt::format("hapnav {} {}", command, scenario.file.stem().string());
-  SetupProgressLine setup(label);  // the world's build, until tick 1
+  sim::SetupListener also;
+  if (timings) also = [timings](const std::string& step, int, int) { timings->StepBegins(step); };
+  SetupProgressLine setup(label, also);  // the world's build, until tick 1
   ProgressBar bar(label);
-  return sim::RunScenario(scenario, sink, [&bar, &setup](double f) {
+  sim::RunOutput out = sim::RunScenario(scenario, sink, [&bar, &setup, timings](double f) {
     setup.Finish();
+    if (timings) timings->LoopBegins();
     bar(f);
   });
+  if (timings) timings->LoopEnds();
+  return out;
 }
 
 
@@ -113,6 +121,8 @@ void PrintSummary(const sim::RunOutput& r, std::ostream& out) {
 
 int RunCommand(const RunFlags& flags, bool compare) {
   const char* command = compare ? "compare" : "run";
+  std::optional<RunTimings> timings;
+  if (flags.timings) timings.emplace();  // from here: reading the scenario file counts as setup
   sim::Scenario scenario = Load(flags.scenario);
   if (compare) scenario.models.assign(haptics::AllForceModels().begin(), haptics::AllForceModels().end());
   const std::string dir =
@@ -125,13 +135,14 @@ int RunCommand(const RunFlags& flags, bool compare) {
   // summary and the plot; the files replace the previous ones together once the plot is done
   // (sim/common/staged_output.h).
   StagedTicks sink(dir, files);
-  const sim::RunOutput run = Run(scenario, command, sink);
+  const sim::RunOutput run = Run(scenario, command, sink, timings ? &*timings : nullptr);
   std::unique_ptr<sim::StagedOutput> output = sink.TakeOutput();
   for (const sim::ClickRecord& c : run.clicks) std::cerr << "hapnav " << command << ": " << sim::DescribeClick(c) << '\n';
   sim::WriteSummaryJson(run, output->Open("summary.json"));
   if (compare) sim::WriteModelMetricsCsv(run, output->Open("metrics.csv"));
   for (const std::string& name : tables) output->Close(name);
   PrintSummary(run, std::cout);
+  if (timings) timings->Print(std::cout, run.tick_count, run.duration_s);
   for (const sim::ModelRun& m : run.models) {
     const std::string warning = sim::UnfeltContactWarning(m);
     if (!warning.empty()) std::cerr << "hapnav " << command << ": " << warning << '\n';
@@ -176,6 +187,9 @@ void AddCommand(CLI::App& app, int* exit_code, bool compare) {
                   compare ? "output directory (default: the scenario's output.dir/compare)"
                           : "output directory (default: the scenario's output.dir)");
   cmd->add_flag("--no-plot", flags->no_plot, "write the tables only, no forces.png (an earlier one is removed)");
+  cmd->add_flag("--timings", flags->timings,
+                "after the summary, print how long each setup step and the tick loop took (wall clock; the output "
+                "files do not change)");
   cmd->add_flag("--strict", flags->strict,
                 "exit 3 (after writing everything) when the tool did not follow its trajectory within "
                 "run.tracking_tolerance or the arm did not settle at its last waypoint (both are warned of on "

@@ -209,7 +209,42 @@ def dense_layout_no_unfelt_warning(hapnav, scenarios, tmp):
     check(r.stderr == "", "a warning without unfelt contacts: " + r.stderr)
 
 
-CASES = {f.__name__: f for f in [run_writes_its_files, compare_writes_its_files, default_out_dir_is_the_scenarios,
+def timings_change_no_output(hapnav, scenarios, tmp):
+    # --timings prints each setup step's and the loop's wall-clock time after the summary, and
+    # leaves every output file byte for byte as it is without the flag.
+    scenario = os.path.join(scenarios, "facial_nerve_head_on.yaml")
+    plain, timed = os.path.join(tmp, "plain"), os.path.join(tmp, "timed")
+    r0 = run(hapnav, "run", scenario, "--out", plain, "--no-plot")
+    r1 = run(hapnav, "run", scenario, "--out", timed, "--no-plot", "--timings")
+    check(r0.returncode == 0 and r1.returncode == 0, f"exit {r0.returncode}, {r1.returncode}: {r1.stderr}")
+    for name in ["ticks.csv", "summary.json"]:
+        with open(os.path.join(plain, name), "rb") as a, open(os.path.join(timed, name), "rb") as b:
+            check(a.read() == b.read(), f"{name} differs with --timings")
+    check("timings" not in r0.stdout, "timings printed without --timings")
+    lines = r1.stdout.splitlines()
+    start = next((i for i, l in enumerate(lines) if l.startswith("timings (wall clock")), None)
+    check(start is not None, f"no timings block: {r1.stdout}")
+    setup = float(lines[start + 1].split()[1])
+    steps = {}
+    for line in lines[start + 2:]:
+        if not line.startswith("    "):
+            break
+        name, seconds = line.strip().rsplit(None, 2)[0], float(line.split()[-2])
+        steps[name] = seconds
+    for step in ["scenario file", "robot microsurgery_arm.urdf: loading with its meshes", "mesh facial_nerve: loading",
+                 "untouchable field of facial_nerve"]:
+        check(step in steps, f"setup step '{step}' missing from {sorted(steps)}")
+    check(all(s >= 0 for s in steps.values()), "a negative step time")
+    # The steps follow one another: together they are the setup, to the printed millisecond.
+    check(abs(sum(steps.values()) - setup) <= 1e-3 * (len(steps) + 1), f"steps sum {sum(steps.values())} != {setup}")
+    loop = next(l for l in lines if l.startswith("  tick loop "))
+    ticks = int(loop.split(" for ")[1].split()[0])
+    summary = json.load(open(os.path.join(timed, "summary.json")))
+    check(ticks == summary['ticks'], f"the loop's {ticks} ticks against the run's {summary['ticks']}")
+    check("µs per tick" in loop and "× real time" in loop, loop)
+
+
+CASES = {f.__name__: f for f in [timings_change_no_output, run_writes_its_files, compare_writes_its_files, default_out_dir_is_the_scenarios,
                                   bad_scenario_exits_2_and_writes_nothing, same_bytes_twice, unfelt_contacts_warn,
                                   dense_layout_no_unfelt_warning]}
 
