@@ -187,7 +187,7 @@ struct LabelFlags {
   std::string image;
   std::string depth;
   std::string out;
-  int min_region = perception::RegionLabelerSettings{}.min_region_pixels;
+  int min_region = perception::RegionLabelerConfig{}.min_region_pixels;
 };
 
 // Refuses an image whose header claims more pixels than the memory budget holds decoded, with
@@ -231,7 +231,7 @@ int Label(const LabelFlags& f) {
     // Without depth every pixel is a surface at one depth: colour alone separates regions.
     depth = cv::Mat(colour.size(), CV_32FC1, cv::Scalar(1.0f));
   }
-  perception::RegionLabelerSettings settings;
+  perception::RegionLabelerConfig settings;
   settings.min_region_pixels = f.min_region;
   perception::RegionLabeler labeler(settings);
   const perception::RegionMap regions = labeler.Label(colour, depth);

@@ -70,7 +70,7 @@ void BM_RenderFrame(benchmark::State& state) {
   for (const RenderObject& o : scene) triangles += o.mesh.triangles.size();
   const std::uint16_t tool_id = scene.back().object_id;
   renderer.SetObjects(std::move(scene));
-  const LightSettings light;
+  const LightConfig light;
   std::size_t frame = 0;
   RenderedView view;
   for (auto _ : state) {

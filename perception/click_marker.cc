@@ -16,20 +16,20 @@ void AppendWhere(std::string* out, int u, int v, int region_id) {
 
 }  // namespace
 
-void ValidateClickSettings(const ClickSettings& settings) {
+void ValidateClickConfig(const ClickConfig& settings) {
   if (!(settings.min_share > 0.5 && settings.min_share <= 1.0)) {
-    throw std::invalid_argument("ClickSettings.min_share must lie in (0.5, 1], got " +
+    throw std::invalid_argument("ClickConfig.min_share must lie in (0.5, 1], got " +
                                 std::to_string(settings.min_share));
   }
   if (settings.min_pixels < 1) {
-    throw std::invalid_argument("ClickSettings.min_pixels must be >= 1, got " + std::to_string(settings.min_pixels));
+    throw std::invalid_argument("ClickConfig.min_pixels must be >= 1, got " + std::to_string(settings.min_pixels));
   }
 }
 
 ClickMarker::ClickMarker(const VoxelMap& map, haptics::UntouchableField& field,
-                         const std::unordered_map<int, int>& field_of_object, const ClickSettings& settings)
+                         const std::unordered_map<int, int>& field_of_object, const ClickConfig& settings)
     : map_(map), field_(field), settings_(settings) {
-  ValidateClickSettings(settings);
+  ValidateClickConfig(settings);
   std::vector<int> table(static_cast<std::size_t>(map.object_count) + 1, -1);
   for (const auto& [object_id, index] : field_of_object) {
     if (object_id < 1 || object_id > map.object_count) {

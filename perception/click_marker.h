@@ -20,7 +20,7 @@
 
 namespace hapnav::perception {
 
-struct ClickSettings {
+struct ClickConfig {
   /// Least share of a region's object-meeting pixels its winner must hold, ∈ (0.5, 1]. 0.6: a
   /// region that the labeler joined across two objects splits them far from this; one object's
   /// region loses only its silhouette ring to neighbours (share ≳ 1 − 2/R for a disc of R px).
@@ -29,8 +29,8 @@ struct ClickSettings {
   int min_pixels = 20;
 };
 
-/// Throws std::invalid_argument naming "ClickSettings.<field>" for a value out of range.
-void ValidateClickSettings(const ClickSettings& settings);
+/// Throws std::invalid_argument naming "ClickConfig.<field>" for a value out of range.
+void ValidateClickConfig(const ClickConfig& settings);
 
 enum class ClickOutcome {
   kMarked,      ///< the winner's field was unmarked and is now marked
@@ -60,7 +60,7 @@ class ClickMarker {
   /// settings, an object id outside [1, map.object_count] or a field index outside
   /// [0, field.object_count()), naming the entry.
   ClickMarker(const VoxelMap& map, haptics::UntouchableField& field,
-              const std::unordered_map<int, int>& field_of_object, const ClickSettings& settings = {});
+              const std::unordered_map<int, int>& field_of_object, const ClickConfig& settings = {});
 
   /// Clicks column u, row v. Throws std::out_of_range outside the image.
   ClickResult Click(int u, int v);
@@ -78,7 +78,7 @@ class ClickMarker {
 
   const VoxelMap& map_;
   haptics::UntouchableField& field_;
-  ClickSettings settings_;
+  ClickConfig settings_;
   std::vector<Decision> decisions_;  // per region, index id − 1
 };
 

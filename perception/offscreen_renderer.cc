@@ -198,7 +198,7 @@ std::uint64_t SplitMix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-void AddSensorNoise(const LightSettings& light, cv::Mat& colour) {
+void AddSensorNoise(const LightConfig& light, cv::Mat& colour) {
   if (light.sensor_noise_levels <= 0.0f) return;
   const double sigma = light.sensor_noise_levels;
   const std::uint64_t seed = SplitMix64(light.sensor_noise_seed);
@@ -224,7 +224,7 @@ float ShininessFromRoughness(float roughness) { return 2.0f / (roughness * rough
 
 namespace {
 
-void ValidateLight(const LightSettings& light) {
+void ValidateLight(const LightConfig& light) {
   const auto fail = [](const std::string& what) {
     throw std::invalid_argument("OffscreenRenderer::Render: light " + what);
   };
@@ -436,7 +436,7 @@ struct OffscreenRenderer::Impl {
     return o;
   }
 
-  void Draw(const PinholeCamera& camera, const LightSettings& light) {
+  void Draw(const PinholeCamera& camera, const LightConfig& light) {
     const Eigen::Vector4f background(light.background.x(), light.background.y(),
                                      light.background.z(), 1.0f);
     const GLuint no_object[4] = {0, 0, 0, 0};
@@ -552,13 +552,13 @@ void OffscreenRenderer::SetObjectPose(std::uint16_t object_id, const Pose& X_WO)
                               std::to_string(object_id));
 }
 
-RenderedView OffscreenRenderer::Render(const PinholeCamera& camera, const LightSettings& light) {
+RenderedView OffscreenRenderer::Render(const PinholeCamera& camera, const LightConfig& light) {
   RenderedView view;
   RenderInto(camera, light, view);
   return view;
 }
 
-void OffscreenRenderer::RenderInto(const PinholeCamera& camera, const LightSettings& light,
+void OffscreenRenderer::RenderInto(const PinholeCamera& camera, const LightConfig& light,
                                    RenderedView& view) {
   ValidateCamera(camera);
   const CameraIntrinsics& k = camera.intrinsics;

@@ -13,7 +13,7 @@
 //   colour = clamp(s · [(ambient + (1 − ambient)·max(0, n·l)) · albedo'
 //                       + (1 − ambient) · k_s · (m + 8)/8 · max(0, n·h)^m · max(0, n·l)], 0, 1)
 //   s = intensity · (falloff_reference_m / |p_C|)²   (falloff on; else s = intensity)
-// with l = LightSettings::direction_C (unit), h the unit half vector between l and the direction
+// with l = LightConfig::direction_C (unit), h the unit half vector between l and the direction
 // to the camera −p_C/|p_C|, k_s = Material::specular, m = ShininessFromRoughness(roughness) (the
 // (m + 8)/8 factor keeps the highlight's energy about constant as it narrows), albedo' the
 // object's albedo times a deterministic surface noise (RenderObject::texture_noise), and n the
@@ -22,7 +22,7 @@
 // turned toward the camera. The inverse-square falloff stands for the microscope's lamp at the
 // lens: a surface at falloff_reference_m receives `intensity`, one 10 % farther 17 % less.
 // Written linearly to 8 bits: no gamma encoding, so scaling `intensity` scales the unclamped pixel
-// values by the same factor. Then sensor noise (LightSettings::sensor_noise_levels): a Gaussian
+// values by the same factor. Then sensor noise (LightConfig::sensor_noise_levels): a Gaussian
 // of that σ in 8-bit levels added to every channel of every pixel, rounded and clipped to
 // [0, 255], drawn from a hash of (sensor_noise_seed, pixel, channel) — the same seed gives the
 // same noise, frame after frame.
@@ -90,7 +90,7 @@ struct RenderObject {
 };
 
 /// Light and background of a frame.
-struct LightSettings {
+struct LightConfig {
   /// Scales the light (ambient and direct alike), ≥ 0; 1 = a surface facing the light shows its
   /// albedo. ±10 % here is the lighting change the labelling tests use.
   float intensity = 1.0f;
@@ -155,14 +155,14 @@ class OffscreenRenderer {
   /// intensity, ambient outside [0, 1], a zero or non-finite direction, a background outside
   /// [0, 1], a negative or non-finite falloff_reference_m or sensor_noise_levels outside [0, 64];
   /// std::runtime_error on an OpenGL error.
-  RenderedView Render(const PinholeCamera& camera, const LightSettings& light);
+  RenderedView Render(const PinholeCamera& camera, const LightConfig& light);
 
   /// As Render, but writes into `view`, reusing its matrices' memory when they already have the
   /// renderer's size and type and are continuous (fresh matrices cost page faults: ~8 ms a
   /// 640×480 frame on the CI machine). The pixels are overwritten in place, so clone what must
   /// outlive the next call. Same throws as Render; on a throw `view` is unchanged or partly
   /// overwritten.
-  void RenderInto(const PinholeCamera& camera, const LightSettings& light, RenderedView& view);
+  void RenderInto(const PinholeCamera& camera, const LightConfig& light, RenderedView& view);
 
  private:
   struct Impl;

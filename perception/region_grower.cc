@@ -17,24 +17,24 @@ std::string PixelText(int u, int v) {
 
 }  // namespace
 
-void ValidateRegionGrowerSettings(const RegionGrowerSettings& settings) {
-  ValidateEdgeTolerances(settings.edges, "RegionGrowerSettings.edges.");
+void ValidateRegionGrowerConfig(const RegionGrowerConfig& settings) {
+  ValidateEdgeTolerances(settings.edges, "RegionGrowerConfig.edges.");
   if (settings.max_seed_hue_angle_rad) {
     const double a = *settings.max_seed_hue_angle_rad;
     if (!(std::isfinite(a) && a >= 0.0 && a <= M_PI / 2)) {
-      throw std::invalid_argument("RegionGrowerSettings.max_seed_hue_angle_rad must lie in [0, pi/2] rad, got " +
+      throw std::invalid_argument("RegionGrowerConfig.max_seed_hue_angle_rad must lie in [0, pi/2] rad, got " +
                                   std::to_string(a));
     }
   }
   const double n = settings.seed_noise_levels;
   if (!(std::isfinite(n) && n >= 0.0 && n <= 255.0)) {
-    throw std::invalid_argument("RegionGrowerSettings.seed_noise_levels must lie in [0, 255] levels, got " +
+    throw std::invalid_argument("RegionGrowerConfig.seed_noise_levels must lie in [0, 255] levels, got " +
                                 std::to_string(n));
   }
 }
 
-RegionGrower::RegionGrower(const RegionGrowerSettings& settings)
-    : settings_((ValidateRegionGrowerSettings(settings), settings)), edge_(settings.edges) {}
+RegionGrower::RegionGrower(const RegionGrowerConfig& settings)
+    : settings_((ValidateRegionGrowerConfig(settings), settings)), edge_(settings.edges) {}
 
 GrownRegion RegionGrower::Grow(const cv::Mat& colour, const cv::Mat& depth_m, int u, int v) {
   const char* who = "RegionGrower::Grow";

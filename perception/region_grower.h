@@ -35,7 +35,7 @@
 
 namespace hapnav::perception {
 
-struct RegionGrowerSettings {
+struct RegionGrowerConfig {
   /// The neighbour-to-neighbour rule, the labeler's by default.
   EdgeTolerances edges;
   /// Largest angle between a pixel's colour and the seed's, rad, ∈ [0, π/2]; nullopt = no bound.
@@ -48,8 +48,8 @@ struct RegionGrowerSettings {
   double seed_noise_levels = 3.0;
 };
 
-/// Throws std::invalid_argument naming the field ("RegionGrowerSettings.edges.depth_rel", …).
-void ValidateRegionGrowerSettings(const RegionGrowerSettings& settings);
+/// Throws std::invalid_argument naming the field ("RegionGrowerConfig.edges.depth_rel", …).
+void ValidateRegionGrowerConfig(const RegionGrowerConfig& settings);
 
 enum class GrowOutcome {
   kGrown,      ///< mask and stats hold the region (≥ 1 pixel: the seed)
@@ -69,7 +69,7 @@ struct GrownRegion {
 class RegionGrower {
  public:
   /// Throws std::invalid_argument for invalid settings.
-  explicit RegionGrower(const RegionGrowerSettings& settings = {});
+  explicit RegionGrower(const RegionGrowerConfig& settings = {});
 
   /// Grows the region around column u, row v of a view (`colour` CV_8UC3 RGB read as sRGB and
   /// converted to CIELAB whole, ~1 ms for 640×480; `depth_m` CV_32FC1
@@ -77,10 +77,10 @@ class RegionGrower {
   /// std::invalid_argument on wrong image types or sizes.
   GrownRegion Grow(const cv::Mat& colour, const cv::Mat& depth_m, int u, int v);
 
-  const RegionGrowerSettings& settings() const { return settings_; }
+  const RegionGrowerConfig& settings() const { return settings_; }
 
  private:
-  RegionGrowerSettings settings_;
+  RegionGrowerConfig settings_;
   EdgeTest edge_;
   std::vector<int> queue_;
   cv::Mat lab_, lab_scratch_;

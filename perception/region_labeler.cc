@@ -164,17 +164,17 @@ EdgeTest::EdgeTest(const EdgeTolerances& t)
       crease_rel_(t.crease_rel),
       crease_rel_f_(static_cast<float>(t.crease_rel)) {}
 
-void ValidateRegionLabelerSettings(const RegionLabelerSettings& s) {
-  ValidateEdgeTolerances(s.edges, "RegionLabelerSettings.edges.");
-  Require(s.min_region_pixels >= 1, "RegionLabelerSettings.min_region_pixels", "be >= 1",
+void ValidateRegionLabelerConfig(const RegionLabelerConfig& s) {
+  ValidateEdgeTolerances(s.edges, "RegionLabelerConfig.edges.");
+  Require(s.min_region_pixels >= 1, "RegionLabelerConfig.min_region_pixels", "be >= 1",
           s.min_region_pixels);
   Require(s.small_regions == SmallRegionPolicy::kMergeIntoNeighbour || s.small_regions == SmallRegionPolicy::kDrop,
-          "RegionLabelerSettings.small_regions", "be kMergeIntoNeighbour or kDrop",
+          "RegionLabelerConfig.small_regions", "be kMergeIntoNeighbour or kDrop",
           static_cast<double>(static_cast<int>(s.small_regions)));
 }
 
-RegionLabeler::RegionLabeler(const RegionLabelerSettings& settings)
-    : settings_((ValidateRegionLabelerSettings(settings), settings)), edge_(settings.edges) {}
+RegionLabeler::RegionLabeler(const RegionLabelerConfig& settings)
+    : settings_((ValidateRegionLabelerConfig(settings), settings)), edge_(settings.edges) {}
 
 RegionMap RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m) {
   RegionMap map;

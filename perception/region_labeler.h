@@ -168,15 +168,15 @@ enum class SmallRegionPolicy {
   kDrop,                ///< every region below min_region_pixels becomes 0
 };
 
-struct RegionLabelerSettings {
+struct RegionLabelerConfig {
   EdgeTolerances edges;
   /// Regions with fewer pixels are small (step 4). ≥ 1; 1 keeps every region.
   int min_region_pixels = 50;
   SmallRegionPolicy small_regions = SmallRegionPolicy::kMergeIntoNeighbour;
 };
 
-/// Throws std::invalid_argument naming the field ("RegionLabelerSettings.edges.delta_e", …).
-void ValidateRegionLabelerSettings(const RegionLabelerSettings& settings);
+/// Throws std::invalid_argument naming the field ("RegionLabelerConfig.edges.delta_e", …).
+void ValidateRegionLabelerConfig(const RegionLabelerConfig& settings);
 
 /// What the last Label call did, for diagnostics and tests.
 struct LabelingReport {
@@ -197,8 +197,8 @@ struct LabelingReport {
 /// one thread); the colour conversion and the median are hapnav's own, on the calling thread.
 class RegionLabeler {
  public:
-  /// Throws std::invalid_argument for invalid settings (see ValidateRegionLabelerSettings).
-  explicit RegionLabeler(const RegionLabelerSettings& settings = {});
+  /// Throws std::invalid_argument for invalid settings (see ValidateRegionLabelerConfig).
+  explicit RegionLabeler(const RegionLabelerConfig& settings = {});
 
   /// Labels a view: `colour` CV_8UC3 (RGB, read as sRGB), `depth_m` CV_32FC1 (z_C in metres,
   /// 0 = no surface), same non-empty size. Writes `out->labels` (reusing its buffer unless another cv::Mat shares
@@ -206,7 +206,7 @@ class RegionLabeler {
   void Label(const cv::Mat& colour, const cv::Mat& depth_m, RegionMap* out);
   RegionMap Label(const cv::Mat& colour, const cv::Mat& depth_m);
 
-  const RegionLabelerSettings& settings() const { return settings_; }
+  const RegionLabelerConfig& settings() const { return settings_; }
   const LabelingReport& last_report() const { return report_; }
   /// The last call's interior mask (CV_8UC1, 255 = interior pixel, step 1).
   const cv::Mat& interior_mask() const { return interior_; }
@@ -227,7 +227,7 @@ class RegionLabeler {
   int Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, cv::Mat& labels);
   void ResolveSmallRegions(const cv::Mat& lab_image, const cv::Mat& depth_m, const cv::Mat& labels, int label_count);
 
-  RegionLabelerSettings settings_;
+  RegionLabelerConfig settings_;
   EdgeTest edge_;
   LabelingReport report_;
 

@@ -16,10 +16,10 @@ std::string SizeText(const cv::Mat& m) { return std::to_string(m.cols) + "×" + 
 
 }  // namespace
 
-void ValidateVoxelMapSettings(const VoxelMapSettings& settings) {
+void ValidateVoxelMapSettings(const VoxelMapConfig& settings) {
   const double r = settings.search_radius_voxel_diagonals;
   if (!std::isfinite(r) || r < 0.0) {
-    throw std::invalid_argument("VoxelMapSettings.search_radius_voxel_diagonals must be finite and >= 0, got " +
+    throw std::invalid_argument("VoxelMapConfig.search_radius_voxel_diagonals must be finite and >= 0, got " +
                                 std::to_string(r));
   }
 }
@@ -34,7 +34,7 @@ const RegionLink& VoxelMap::link(int region_id) const {
 
 VoxelMap BuildVoxelMap(const RegionMap& regions, const cv::Mat& depth_m, const PinholeCamera& camera,
                        const haptics::LabelVolume& volume, const haptics::ObjectMap& objects,
-                       const VoxelMapSettings& settings) {
+                       const VoxelMapConfig& settings) {
   ValidateVoxelMapSettings(settings);
   ValidateCamera(camera);
   const cv::Mat& labels = regions.labels;

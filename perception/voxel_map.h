@@ -25,15 +25,15 @@
 
 namespace hapnav::perception {
 
-struct VoxelMapSettings {
+struct VoxelMapConfig {
   /// Search radius for the nearest labelled voxel, in voxel diagonals |spacing| (finite, ≥ 0;
   /// 0 = only the voxel containing the point). See the file comment for 1.5.
   double search_radius_voxel_diagonals = 1.5;
 };
 
-/// Throws std::invalid_argument naming "VoxelMapSettings.search_radius_voxel_diagonals" when it is
+/// Throws std::invalid_argument naming "VoxelMapConfig.search_radius_voxel_diagonals" when it is
 /// negative or not finite.
-void ValidateVoxelMapSettings(const VoxelMapSettings& settings);
+void ValidateVoxelMapSettings(const VoxelMapConfig& settings);
 
 /// One object met by a region's pixels.
 struct ObjectSupport {
@@ -75,6 +75,6 @@ struct VoxelMap {
 /// out of range, or invalid settings.
 VoxelMap BuildVoxelMap(const RegionMap& regions, const cv::Mat& depth_m, const PinholeCamera& camera,
                        const haptics::LabelVolume& volume, const haptics::ObjectMap& objects,
-                       const VoxelMapSettings& settings = {});
+                       const VoxelMapConfig& settings = {});
 
 }  // namespace hapnav::perception

@@ -103,7 +103,7 @@ void CheckPlyHeader(const std::filesystem::path& path) {
 
 }  // namespace
 
-LoadedMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
+LoadedMesh LoadMesh(const std::filesystem::path& path, const MeshLoadConfig& options) {
   const haptics::Vec3& s = options.scale;
   if (!s.allFinite() || (s.array() <= 0.0).any()) {
     Fail(path, fmt::format("scale ({}, {}, {}) must be finite and positive", s.x(), s.y(), s.z()));

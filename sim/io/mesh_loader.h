@@ -18,7 +18,7 @@ class MeshLoadError : public InputError {
       : InputError(InputPlace{file, 0, 0, ""}, reason, "LoadMesh") {}
 };
 
-struct MeshLoadOptions {
+struct MeshLoadConfig {
   /// Multiplies every coordinate after loading: the file's unit in metres (1 for SI files such
   /// as URDF meshes, 1e-3 for meshes in millimetres). Per axis, as URDF's <mesh scale>.
   haptics::Vec3 scale = haptics::Vec3::Ones();
@@ -44,6 +44,6 @@ struct LoadedMesh {
 /// a corrupt file (a face index past its mesh's vertices, a bad PLY header), a file without
 /// triangles, non-finite coordinates, or a scale that is not finite and positive.
 /// tests/sim/scenario/loader_fuzz_test.cc mutates valid files to hold it to that.
-LoadedMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& options = {});
+LoadedMesh LoadMesh(const std::filesystem::path& path, const MeshLoadConfig& options = {});
 
 }  // namespace hapnav::sim

@@ -194,7 +194,7 @@ btCollisionShape* BulletRobot::MakeShape(const RobotGeometry& g) {
       break;
     case RobotGeometry::kSphere: shape = std::make_unique<btSphereShape>(btScalar(g.size.x())); break;
     case RobotGeometry::kMesh: {
-      MeshLoadOptions options;
+      MeshLoadConfig options;
       options.scale = g.mesh_scale;
       const LoadedMesh loaded = LoadMesh(g.mesh_path, options);
       auto hull = std::make_unique<btConvexHullShape>();

@@ -52,7 +52,7 @@ struct Evaluation {
 bool IsFinitePose(const Pose& X) { return X.matrix().allFinite(); }
 
 void CheckOption(bool ok, const char* field, double value) {
-  if (!ok) throw std::invalid_argument(fmt::format("SolveIk: IkOptions::{} = {} is out of range", field, value));
+  if (!ok) throw std::invalid_argument(fmt::format("SolveIk: IkConfig::{} = {} is out of range", field, value));
 }
 
 void CheckLinkAndFrames(const RobotModel& model, int tool_link, const Pose& X_LT, const Pose& X_WB) {
@@ -64,7 +64,7 @@ void CheckLinkAndFrames(const RobotModel& model, int tool_link, const Pose& X_LT
 }
 
 void CheckProblem(const RobotModel& model, const Pose& X_WT_target, const std::vector<double>& q_start,
-                  const IkOptions& options) {
+                  const IkConfig& options) {
   if (q_start.size() != model.joints.size())
     throw std::invalid_argument(fmt::format("SolveIk: q_start has {} entries, model '{}' has {} joints",
                                             q_start.size(), model.name, model.joints.size()));
@@ -102,7 +102,7 @@ class IkSolver::Impl {
   }
 
   // The solve; every buffer below keeps its capacity between calls.
-  void Solve(const Pose& X_WT_target, const std::vector<double>& q_start, const IkOptions& options, IkResult* result) {
+  void Solve(const Pose& X_WT_target, const std::vector<double>& q_start, const IkConfig& options, IkResult* result) {
     target_ = X_WT_target;
     options_ = options;
     std::vector<double>& q = q_;
@@ -255,7 +255,7 @@ class IkSolver::Impl {
   const int tool_link_;
   const Pose X_LT_, X_WB_;
   Pose target_ = Pose::Identity();
-  IkOptions options_;
+  IkConfig options_;
   std::vector<int> chain_;                  // movable joints between the root and the tool link
   std::vector<int> column_of_chain_joint_;  // their variable (the master for a mimic)
   std::vector<Variable> variables_;         // in joint order
@@ -274,7 +274,7 @@ IkSolver::IkSolver(const RobotModel& model, int tool_link, const Pose& X_LT, con
 
 IkSolver::~IkSolver() = default;
 
-const IkResult& IkSolver::Solve(const Pose& X_WT_target, const std::vector<double>& q_start, const IkOptions& options,
+const IkResult& IkSolver::Solve(const Pose& X_WT_target, const std::vector<double>& q_start, const IkConfig& options,
                                 IkResult* result) {
   CheckProblem(impl_->model(), X_WT_target, q_start, options);
   impl_->Solve(X_WT_target, q_start, options, result);
@@ -282,7 +282,7 @@ const IkResult& IkSolver::Solve(const Pose& X_WT_target, const std::vector<doubl
 }
 
 IkResult SolveIk(const RobotModel& model, int tool_link, const haptics::Pose& X_LT, const haptics::Pose& X_WB,
-                 const haptics::Pose& X_WT_target, const std::vector<double>& q_start, const IkOptions& options) {
+                 const haptics::Pose& X_WT_target, const std::vector<double>& q_start, const IkConfig& options) {
   CheckLinkAndFrames(model, tool_link, X_LT, X_WB);
   CheckProblem(model, X_WT_target, q_start, options);
   IkSolver solver(model, tool_link, X_LT, X_WB);

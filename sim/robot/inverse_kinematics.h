@@ -15,7 +15,7 @@ namespace hapnav::sim {
 ///   e = [position_weight · (p_target − p_T);  orientation_weight · rotvec(R_target · R_Tᵀ)]
 /// in the world frame W (position in m, rotation vector in rad), so its norm is in "weighted
 /// metres"; with the defaults, 1 rad of orientation error weighs as much as 20 mm of position.
-struct IkOptions {
+struct IkConfig {
   double damping = 1e-4;            ///< λ of (JᵀWJ + λ²I)⁻¹JᵀW (same units as the weighted task), ≥ 0
   double position_weight = 1.0;     ///< per metre of position error, ≥ 0
   double orientation_weight = 0.02; ///< per radian of orientation error (≈ 20 mm per rad), ≥ 0
@@ -56,7 +56,7 @@ struct IkResult {
 /// value) for a bad link index, a q_start of the wrong size or with a non-finite entry for a
 /// movable non-mimic joint, a non-finite pose, or an option out of its range.
 IkResult SolveIk(const RobotModel& model, int tool_link, const haptics::Pose& X_LT, const haptics::Pose& X_WB,
-                 const haptics::Pose& X_WT_target, const std::vector<double>& q_start, const IkOptions& options = {});
+                 const haptics::Pose& X_WT_target, const std::vector<double>& q_start, const IkConfig& options = {});
 
 /// SolveIk for one robot, tool link, X_LT and X_WB, solved again and again (one target per tick):
 /// the chain, its variables and bounds are found once, and the iterates, link poses, Jacobian and
@@ -74,7 +74,7 @@ class IkSolver {
   /// returns *result. Throws std::invalid_argument as SolveIk does for q_start, the target or the
   /// options.
   const IkResult& Solve(const haptics::Pose& X_WT_target, const std::vector<double>& q_start,
-                        const IkOptions& options, IkResult* result);
+                        const IkConfig& options, IkResult* result);
 
  private:
   class Impl;

@@ -42,7 +42,7 @@ std::vector<std::vector<double>> StartingPostures(const ArmGeometry& arm, const 
 // The best of the solves from every start (the first that converges), as ArmTracker always did:
 // the position error plus the orientation error weighed at 20 mm per rad.
 IkResult BestSolve(const ArmGeometry& arm, const Vec3& p_W, const Vec3& z_W,
-                   const std::vector<std::vector<double>>& starts, const IkOptions& options) {
+                   const std::vector<std::vector<double>>& starts, const IkConfig& options) {
   IkResult best;
   bool have = false;
   for (const std::vector<double>& q0 : starts) {
@@ -96,7 +96,7 @@ std::string UnreachableReason(const std::string& which, const Vec3& p_W, const V
 ReachResult ReachTarget(const ArmGeometry& arm, const Vec3& p_W, const Vec3& z_W, const std::vector<double>* q_from,
                         const char* axis_key) {
   const std::vector<std::vector<double>> starts = StartingPostures(arm, q_from);
-  IkOptions full;
+  IkConfig full;
   full.max_iterations = kReachIkIterations;
   ReachResult r;
   r.ik = BestSolve(arm, p_W, z_W, starts, full);
@@ -104,7 +104,7 @@ ReachResult ReachTarget(const ArmGeometry& arm, const Vec3& p_W, const Vec3& z_W
   if (r.reached) return r;
 
   // Why not: the position alone, from the same postures.
-  IkOptions position_only = full;
+  IkConfig position_only = full;
   position_only.orientation_weight = 0.0;
   const IkResult p = BestSolve(arm, p_W, z_W, starts, position_only);
   if (p.converged) {

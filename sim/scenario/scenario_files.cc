@@ -45,7 +45,7 @@ void CheckRobotMeshes(const Scenario& s, const RobotModel& robot) {
   for (const RobotLink& link : robot.links) {
     for (const RobotGeometry& g : link.collisions) {
       if (g.kind != RobotGeometry::kMesh) continue;
-      MeshLoadOptions options;
+      MeshLoadConfig options;
       options.scale = g.mesh_scale;
       try {
         LoadMesh(g.mesh_path, options);
@@ -58,7 +58,7 @@ void CheckRobotMeshes(const Scenario& s, const RobotModel& robot) {
 
 LoadedMesh LoadScenarioMesh(const Scenario& s, std::size_t i) {
   const AnatomyMeshSpec& m = s.meshes.at(i);
-  MeshLoadOptions options;
+  MeshLoadConfig options;
   options.scale = haptics::Vec3::Constant(m.scale);
   LoadedMesh mesh = [&] {
     try {

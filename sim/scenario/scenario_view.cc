@@ -186,7 +186,7 @@ SceneTissue SceneTissueOf(const Scenario& s, const ScenarioAnatomy& anatomy, con
 }
 
 ScenarioView PerceiveScenario(const CameraSpec& camera, SceneTissue tissue, std::optional<SceneVolume> volume,
-                              const ViewStyle& style, const perception::RegionLabelerSettings& labeling) {
+                              const ViewStyle& style, const perception::RegionLabelerConfig& labeling) {
   ScenarioView out;
   out.camera = camera;
   out.tissue = std::move(tissue);
@@ -205,7 +205,7 @@ ScenarioView PerceiveScenario(const CameraSpec& camera, SceneTissue tissue, std:
 }
 
 ScenarioView PerceiveScenario(const Scenario& s, const ScenarioAnatomy& anatomy, const std::string& camera_name,
-                              const ViewStyle& style, const perception::RegionLabelerSettings& labeling) {
+                              const ViewStyle& style, const perception::RegionLabelerConfig& labeling) {
   const CameraSpec& camera = FindCamera(s, camera_name);
   std::optional<SceneVolume> volume;
   if (anatomy.volume) volume = SceneVolumeOf(anatomy);
@@ -218,7 +218,7 @@ ScenarioView PerceiveScenario(const Scenario& s, const ScenarioAnatomy& anatomy,
 }
 
 ScenarioView PerceiveScenario(const Scenario& s, const std::string& camera_name, const ViewStyle& style,
-                              const perception::RegionLabelerSettings& labeling) {
+                              const perception::RegionLabelerConfig& labeling) {
   FindCamera(s, camera_name);  // an unknown camera is refused before any file is loaded
   return PerceiveScenario(s, LoadScenarioAnatomy(s), camera_name, style, labeling);
 }

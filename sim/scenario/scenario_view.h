@@ -54,7 +54,7 @@ struct ViewStyle {
   float texture_noise = 0.08f;
   /// Noise lattice spacing, m: 1 mm is ≈ 8 pixels at the default camera (0.12 mm per pixel).
   float texture_cell_m = 1e-3f;
-  perception::LightSettings light;
+  perception::LightConfig light;
 };
 
 /// The realistic palette's albedo (sRGB-looking values in [0, 1], written linearly by the renderer)
@@ -121,7 +121,7 @@ SceneTissue SceneTissueOf(const Scenario& scenario, const ScenarioAnatomy& anato
 /// (moved into the result). Throws std::runtime_error when EGL/OpenGL fails, and what the
 /// renderer, labeller and BuildVoxelMap throw.
 ScenarioView PerceiveScenario(const CameraSpec& camera, SceneTissue tissue, std::optional<SceneVolume> volume,
-                              const ViewStyle& style = {}, const perception::RegionLabelerSettings& labeling = {});
+                              const ViewStyle& style = {}, const perception::RegionLabelerConfig& labeling = {});
 
 /// The style the scenario's `view` key asks for: Palette::kRealistic with texture noise 0.04
 /// (palette: realistic) or the label table's colours with 0.08, the light's intensity, falloff
@@ -132,12 +132,12 @@ ViewStyle ScenarioViewStyle(const Scenario& scenario);
 /// scenario's files `anatomy` (LoadScenarioAnatomy). Throws ConfigError for an unknown camera or a
 /// scenario without cameras.
 ScenarioView PerceiveScenario(const Scenario& scenario, const ScenarioAnatomy& anatomy, const std::string& camera_name,
-                              const ViewStyle& style, const perception::RegionLabelerSettings& labeling = {});
+                              const ViewStyle& style, const perception::RegionLabelerConfig& labeling = {});
 /// The same in the scenario's own style (ScenarioViewStyle): what `snapshot`, `click` and runs see.
 ScenarioView PerceiveScenario(const Scenario& scenario, const ScenarioAnatomy& anatomy, const std::string& camera_name);
 /// The same after LoadScenarioAnatomy(scenario), which throws what the loaders throw.
 ScenarioView PerceiveScenario(const Scenario& scenario, const std::string& camera_name, const ViewStyle& style,
-                              const perception::RegionLabelerSettings& labeling = {});
+                              const perception::RegionLabelerConfig& labeling = {});
 ScenarioView PerceiveScenario(const Scenario& scenario, const std::string& camera_name);
 
 }  // namespace hapnav::sim

@@ -253,7 +253,7 @@ ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3
 
 double ArmTracker::Track(const Vec3& p_W, const Vec3& z_W) {
   const IkResult& ik =
-      ik_.Solve(ToolTargetPose(p_W, z_W, X_solution_.linear().col(0)), q_ik_, IkOptions{}, &solution_);
+      ik_.Solve(ToolTargetPose(p_W, z_W, X_solution_.linear().col(0)), q_ik_, IkConfig{}, &solution_);
   for (std::size_t j = 0; j < q_cmd_.size(); ++j) {
     const double qdot = (ik.q[j] - q_ik_[j]) / SlaveWorld::kStepS;
     q_cmd_[j] = ik.q[j] + (kp_[j] > 0 ? kd_[j] / kp_[j] * qdot : 0.0);

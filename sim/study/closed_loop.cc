@@ -61,7 +61,7 @@ std::vector<Vec3> TaskTargetsInDevice(const TrialTask& task, const TeleopMapping
 }
 
 TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig& config,
-                               const OperatorParams& operator_params, const TrialTask& task) {
+                               const OperatorTraits& operator_params, const TrialTask& task) {
   config.Validate();
   ValidateTask(task);
   operator_params.Validate();
@@ -70,7 +70,7 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig&
 }
 
 TrialResult RunClosedLoopTrial(const Scenario& scenario, std::shared_ptr<const ScenarioAssets> assets,
-                               const ClosedLoopConfig& config, const OperatorParams& operator_params,
+                               const ClosedLoopConfig& config, const OperatorTraits& operator_params,
                                const TrialTask& task) {
   config.Validate();
   ValidateTask(task);

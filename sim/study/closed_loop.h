@@ -109,11 +109,11 @@ std::vector<haptics::Vec3> TaskTargetsInDevice(const TrialTask& task, const Tele
 /// Throws std::invalid_argument for an invalid configuration or task (naming the field), and
 /// what BuildScenarioWorld and ArmTracker throw.
 TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig& config,
-                               const OperatorParams& operator_params, const TrialTask& task);
+                               const OperatorTraits& operator_params, const TrialTask& task);
 /// The same on the scenario's files `assets` (LoadScenarioAssets), which trials on several threads
 /// may share.
 TrialResult RunClosedLoopTrial(const Scenario& scenario, std::shared_ptr<const ScenarioAssets> assets,
                                const ClosedLoopConfig& config,
-                               const OperatorParams& operator_params, const TrialTask& task);
+                               const OperatorTraits& operator_params, const TrialTask& task);
 
 }  // namespace hapnav::sim

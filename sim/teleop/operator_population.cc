@@ -45,7 +45,7 @@ void OperatorPopulation::Validate() const {
   base.Validate();
   // Every operator the ranges allow must be valid: check the parameters at both ends of each range.
   for (int corner = 0; corner < 2; ++corner) {
-    OperatorParams p = base;
+    OperatorTraits p = base;
     const auto pick = [corner](const TruncatedNormal& d) { return corner == 0 ? d.min : d.max; };
     p.hand.mass_kg = pick(hand_mass_kg);
     p.hand.stiffness_N_per_m = pick(hand_stiffness_N_per_m);
@@ -64,10 +64,10 @@ void OperatorPopulation::Validate() const {
   }
 }
 
-OperatorParams OperatorPopulation::Draw(std::uint64_t seed, std::uint64_t index) const {
+OperatorTraits OperatorPopulation::Draw(std::uint64_t seed, std::uint64_t index) const {
   Validate();
   SplitMix64 rng(DeriveSeed(seed, index));
-  OperatorParams p = base;
+  OperatorTraits p = base;
   // A fixed order of draws: adding a field at the end keeps the earlier ones of every operator.
   p.hand.mass_kg = DrawTruncated(hand_mass_kg, rng);
   p.hand.stiffness_N_per_m = DrawTruncated(hand_stiffness_N_per_m, rng);

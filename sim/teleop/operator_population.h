@@ -40,16 +40,16 @@ struct OperatorPopulation {
   /// Everything else (tremor band and components, reaction full-force margin, retreat, relax,
   /// min movement time). The drawn operator's F_full is threshold + (base.full_N −
   /// base.threshold_N): the same margin above its own threshold.
-  OperatorParams base;
+  OperatorTraits base;
 
   /// Throws std::invalid_argument naming the distribution (e.g. "hand_stiffness_N_per_m.sd") and
-  /// the value, or base's field (OperatorParams::Validate); also when a distribution's range lets
-  /// a drawn operator fail OperatorParams::Validate (e.g. a stiffness range reaching 0).
+  /// the value, or base's field (OperatorTraits::Validate); also when a distribution's range lets
+  /// a drawn operator fail OperatorTraits::Validate (e.g. a stiffness range reaching 0).
   void Validate() const;
 
   /// Operator `index` of `seed`: base with the drawn values, and its own tremor seed. The same
   /// (seed, index) gives the same operator. Throws what Validate throws.
-  OperatorParams Draw(std::uint64_t seed, std::uint64_t index) const;
+  OperatorTraits Draw(std::uint64_t seed, std::uint64_t index) const;
 };
 
 }  // namespace hapnav::sim

@@ -14,14 +14,14 @@ namespace {
 using haptics::Vec3;
 
 using haptics::RequireField;
-constexpr haptics::ConfigCheck RequireParam("OperatorParams");
+constexpr haptics::ConfigCheck RequireParam("OperatorTraits");
 
 bool FiniteAtLeast(double v, double lo) { return std::isfinite(v) && v >= lo; }
 bool FinitePositive(double v) { return std::isfinite(v) && v > 0.0; }
 
 }  // namespace
 
-void OperatorParams::Validate() const {
+void OperatorTraits::Validate() const {
   RequireParam(FiniteAtLeast(hand.mass_kg, 0.0), "hand.mass_kg", "finite and >= 0", hand.mass_kg);
   RequireParam(FinitePositive(hand.stiffness_N_per_m), "hand.stiffness_N_per_m", "finite and > 0", hand.stiffness_N_per_m);
   RequireParam(FiniteAtLeast(hand.damping_N_s_per_m, 0.0), "hand.damping_N_s_per_m", "finite and >= 0",
@@ -61,7 +61,7 @@ VirtualOperator::VirtualOperator(const VirtualOperatorConfig& config)
 
 const Vec3& VirtualOperator::Step(const Vec3& p_DH, const Vec3& v_DH, const Vec3& applied_force_D) noexcept {
   const double T = config_.period_s;
-  const OperatorParams& op = config_.params;
+  const OperatorTraits& op = config_.params;
   const bool force_ok = applied_force_D.allFinite();
   const bool handle_ok = p_DH.allFinite() && v_DH.allFinite();
   if (!force_ok || !handle_ok) ++bad_inputs_;

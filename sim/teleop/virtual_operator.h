@@ -59,7 +59,7 @@ struct ReactionConfig {
 };
 
 /// Everything that makes one operator (OperatorPopulation draws these, sim/teleop/operator_population.h).
-struct OperatorParams {
+struct OperatorTraits {
   HandImpedance hand;
   TremorConfig tremor;
   ReactionConfig reaction;
@@ -67,18 +67,18 @@ struct OperatorParams {
   double min_movement_s = 0.2;          ///< shortest movement time, finite and ≥ 0
   std::uint64_t seed = 0;               ///< the tremor's draws
 
-  /// Throws std::invalid_argument naming "OperatorParams", the field (e.g. "hand.stiffness_N_per_m")
+  /// Throws std::invalid_argument naming "OperatorTraits", the field (e.g. "hand.stiffness_N_per_m")
   /// and the value; the tremor through TremorConfig::Validate.
   void Validate() const;
 };
 
 struct VirtualOperatorConfig {
   double period_s = 1e-3;  ///< T, finite and > 0
-  OperatorParams params;
+  OperatorTraits params;
   haptics::Vec3 start_D = haptics::Vec3::Zero();  ///< where the path starts (m, in D)
   std::vector<PathTarget> targets;                ///< the movements, in order (may be empty: hold the start)
 
-  /// Throws std::invalid_argument: the period, the params (OperatorParams::Validate), a reaction
+  /// Throws std::invalid_argument: the period, the params (OperatorTraits::Validate), a reaction
   /// delay of more than 1e6 periods, and the path (MinimumJerkPath's constructor).
   void Validate() const;
 };

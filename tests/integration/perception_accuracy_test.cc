@@ -167,7 +167,7 @@ TEST_P(BundledView, AClickInsideAnObjectMarksIt) {
     // small regions that stays below min_region_pixels and has no large neighbour (step 4): on
     // the voxel-terraced rim of a surface extracted from the volume. At most one such group per
     // object, so fewer than min_region_pixels (50) pixels.
-    EXPECT_LT(unlabelled, perception::RegionLabelerSettings{}.min_region_pixels) << view.tissue.names[k];
+    EXPECT_LT(unlabelled, perception::RegionLabelerConfig{}.min_region_pixels) << view.tissue.names[k];
     if (unlabelled > 0) std::printf("  %d inside pixels unlabelled (a click there changes nothing)\n", unlabelled);
     // On the mesh view no click may go wrong. On the volume view, whose surfaces are smoothed
     // voxel terraces (sim/scenario/scenario_view.h), a tissue may lose the few pixels of a shaded junction

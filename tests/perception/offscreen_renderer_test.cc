@@ -109,7 +109,7 @@ TEST(OffscreenRenderer, CreatesAnEglContext) {
     EXPECT_FALSE(other.version().empty());
     EXPECT_TRUE(other.platform() == "surfaceless" || other.platform() == "device");
   }
-  const RenderedView view = renderer.Render(TestCamera(), LightSettings{});
+  const RenderedView view = renderer.Render(TestCamera(), LightConfig{});
   EXPECT_EQ(view.colour.type(), CV_8UC3);
   EXPECT_EQ(view.depth.type(), CV_32FC1);
   EXPECT_EQ(view.object_ids.type(), CV_16UC1);
@@ -124,7 +124,7 @@ TEST(OffscreenRenderer, ProjectionPutsPixelCentresWherePinholeCameraDoes) {
   // also pins row 0 to the top.
   OffscreenRenderer renderer(kWidth, kHeight);
   renderer.SetObjects({RectangleOverPixels(10.25, 50.75, 20.25, 40.75, 0.2, 3)});
-  const RenderedView view = renderer.Render(TestCamera(), LightSettings{});
+  const RenderedView view = renderer.Render(TestCamera(), LightConfig{});
   for (int v = 0; v < kHeight; ++v) {
     for (int u = 0; u < kWidth; ++u) {
       const bool inside = u >= 11 && u <= 50 && v >= 21 && v <= 40;
@@ -150,7 +150,7 @@ TEST(OffscreenRenderer, SphereDepthIsDistanceMinusRadius) {
     }
   }
   renderer.SetObjects({sphere});
-  const RenderedView view = renderer.Render(camera, LightSettings{});
+  const RenderedView view = renderer.Render(camera, LightConfig{});
 
   // The pole (a vertex, on the exact sphere) faces the camera and lies on pixel (80, 60)'s ray.
   const double front = distance - radius;
@@ -184,9 +184,9 @@ TEST(OffscreenRenderer, ClosedMeshesShowTheirNearSideWhicheverTheirOrientation) 
   for (Eigen::Vector3i& t : inward.mesh.triangles) std::swap(t[1], t[2]);
   OffscreenRenderer renderer(kWidth, kHeight);
   renderer.SetObjects({outward});
-  const RenderedView a = renderer.Render(TestCamera(), LightSettings{});
+  const RenderedView a = renderer.Render(TestCamera(), LightConfig{});
   renderer.SetObjects({inward});
-  const RenderedView b = renderer.Render(TestCamera(), LightSettings{});
+  const RenderedView b = renderer.Render(TestCamera(), LightConfig{});
   EXPECT_TRUE(Identical(a.object_ids, b.object_ids));
   // Reversed vertex order changes the float rounding of the interpolated positions that the
   // derivative normals come from (relative 1e-7), hence at most one 8-bit unit of colour, and
@@ -199,9 +199,9 @@ TEST(OffscreenRenderer, ClosedMeshesShowTheirNearSideWhicheverTheirOrientation) 
   RenderObject toward = away;
   for (Eigen::Vector3i& t : toward.mesh.triangles) std::swap(t[1], t[2]);
   renderer.SetObjects({away});
-  const RenderedView c = renderer.Render(TestCamera(), LightSettings{});
+  const RenderedView c = renderer.Render(TestCamera(), LightConfig{});
   renderer.SetObjects({toward});
-  const RenderedView d = renderer.Render(TestCamera(), LightSettings{});
+  const RenderedView d = renderer.Render(TestCamera(), LightConfig{});
   EXPECT_EQ(cv::countNonZero(c.object_ids), 40 * 60);  // u ∈ [21, 60], v ∈ [31, 90]
   EXPECT_TRUE(Identical(c.object_ids, d.object_ids));
   EXPECT_LE(MaxAbsDiff(c.colour, d.colour), 1.0);
@@ -211,13 +211,13 @@ TEST(OffscreenRenderer, RenderIntoReusesTheImages) {
   OffscreenRenderer renderer(kWidth, kHeight);
   renderer.SetObjects({Sphere(0.02, Vec3(0.0, 0.0, 0.15), 1)});
   RenderedView view;
-  renderer.RenderInto(TestCamera(), LightSettings{}, view);
+  renderer.RenderInto(TestCamera(), LightConfig{}, view);
   const uchar* colour = view.colour.data;
   const uchar* depth = view.depth.data;
-  renderer.RenderInto(TestCamera(), LightSettings{}, view);
+  renderer.RenderInto(TestCamera(), LightConfig{}, view);
   EXPECT_EQ(view.colour.data, colour);
   EXPECT_EQ(view.depth.data, depth);
-  const RenderedView fresh = renderer.Render(TestCamera(), LightSettings{});
+  const RenderedView fresh = renderer.Render(TestCamera(), LightConfig{});
   EXPECT_TRUE(Identical(view.colour, fresh.colour));
   EXPECT_TRUE(Identical(view.depth, fresh.depth));
   EXPECT_TRUE(Identical(view.object_ids, fresh.object_ids));
@@ -232,7 +232,7 @@ TEST(OffscreenRenderer, SilhouetteCentroidMatchesTheProjectedCentre) {
   const double radius = 0.015;
   OffscreenRenderer renderer(kWidth, kHeight);
   renderer.SetObjects({Sphere(radius, centre_W, 5, 96, 48)});
-  const RenderedView view = renderer.Render(camera, LightSettings{});
+  const RenderedView view = renderer.Render(camera, LightConfig{});
   int count = 0;
   const Eigen::Vector2d centroid = Centroid(view.object_ids, 5, &count);
   const auto projected = ProjectToPixel(camera, centre_W);
@@ -265,7 +265,7 @@ TEST(OffscreenRenderer, IdsMarkExactlyTheObjectPixels) {
     o.object_id = 300;
     return o;
   }();
-  LightSettings light;
+  LightConfig light;
   light.background = Eigen::Vector3f(0.2f, 0.4f, 0.6f);
   OffscreenRenderer renderer(kWidth, kHeight);
   renderer.SetObjects({sphere});
@@ -308,11 +308,11 @@ TEST(OffscreenRenderer, RenderingIsDeterministic) {
   scene[1].texture_cell_m = 2e-3f;
   OffscreenRenderer first(kWidth, kHeight);
   first.SetObjects(scene);
-  const RenderedView a = first.Render(TestCamera(), LightSettings{});
-  const RenderedView b = first.Render(TestCamera(), LightSettings{});
+  const RenderedView a = first.Render(TestCamera(), LightConfig{});
+  const RenderedView b = first.Render(TestCamera(), LightConfig{});
   OffscreenRenderer second(kWidth, kHeight);
   second.SetObjects(scene);
-  const RenderedView c = second.Render(TestCamera(), LightSettings{});
+  const RenderedView c = second.Render(TestCamera(), LightConfig{});
   for (const RenderedView* other : {&b, &c}) {
     EXPECT_TRUE(Identical(a.colour, other->colour));
     EXPECT_TRUE(Identical(a.depth, other->depth));
@@ -326,13 +326,13 @@ TEST(OffscreenRenderer, NearerObjectOccludes) {
   const RenderObject near = Sphere(0.01, Vec3(0.005, 0.0, 0.15), 2);
   OffscreenRenderer renderer(kWidth, kHeight);
   renderer.SetObjects({far});
-  const cv::Mat far_alone = renderer.Render(camera, LightSettings{}).object_ids.clone();
+  const cv::Mat far_alone = renderer.Render(camera, LightConfig{}).object_ids.clone();
   renderer.SetObjects({near});
-  const cv::Mat near_alone = renderer.Render(camera, LightSettings{}).object_ids.clone();
+  const cv::Mat near_alone = renderer.Render(camera, LightConfig{}).object_ids.clone();
   renderer.SetObjects({far, near});
-  const RenderedView far_first = renderer.Render(camera, LightSettings{});
+  const RenderedView far_first = renderer.Render(camera, LightConfig{});
   renderer.SetObjects({near, far});
-  const RenderedView near_first = renderer.Render(camera, LightSettings{});
+  const RenderedView near_first = renderer.Render(camera, LightConfig{});
 
   // The spheres are ≥ 6 cm apart in depth, far beyond depth precision: the result cannot depend
   // on draw order, and the near sphere wins every pixel it covers.
@@ -363,7 +363,7 @@ TEST(OffscreenRenderer, LambertShadingOfAFrontoParallelPlane) {
   RenderObject plane = RectangleOverPixels(20.5, 140.5, 20.5, 100.5, 0.2, 1);
   plane.albedo = Eigen::Vector3f(0.8f, 0.4f, 0.2f);
   renderer.SetObjects({plane});
-  LightSettings light;
+  LightConfig light;
   light.direction_C = Vec3(0.0, 0.0, -1.0);
   // 8-bit conversion of x: 255·x within one unit whatever the rounding rule.
   const auto expect_colour = [](const cv::Vec3b& c, const Eigen::Vector3f& expected) {
@@ -387,7 +387,7 @@ TEST(OffscreenRenderer, SpecularHighlightAddsWhiteByBlinnPhong) {
   OffscreenRenderer renderer(kWidth, kHeight);
   RenderObject plane = RectangleOverPixels(0.5, 159.5, 0.5, 119.5, 0.2, 1);
   plane.albedo = Eigen::Vector3f(0.5f, 0.4f, 0.3f);
-  LightSettings light;
+  LightConfig light;
   light.direction_C = Vec3(0.0, 0.0, -1.0);
   renderer.SetObjects({plane});
   const RenderedView matte = renderer.Render(TestCamera(), light);
@@ -408,7 +408,7 @@ TEST(OffscreenRenderer, LampFallsOffAsTheInverseSquareOfDistance) {
   RenderObject plane = RectangleOverPixels(0.5, 159.5, 0.5, 119.5, 0.2, 1);
   plane.albedo = Eigen::Vector3f(0.8f, 0.6f, 0.4f);
   renderer.SetObjects({plane});
-  LightSettings light;
+  LightConfig light;
   light.direction_C = Vec3(0.0, 0.0, -1.0);
   const cv::Vec3b none = renderer.Render(TestCamera(), light).colour.at<cv::Vec3b>(60, 80);
   light.falloff_reference_m = 0.2f;
@@ -430,7 +430,7 @@ TEST(OffscreenRenderer, SensorNoiseIsSeededAndHasItsSigma) {
   RenderObject plane = RectangleOverPixels(-0.5, 160.5, -0.5, 120.5, 0.2, 1);
   plane.albedo = Eigen::Vector3f(0.5f, 0.5f, 0.5f);
   renderer.SetObjects({plane});
-  LightSettings light;
+  LightConfig light;
   light.direction_C = Vec3(0.0, 0.0, -1.0);
   const cv::Mat clean = renderer.Render(TestCamera(), light).colour;
   light.sensor_noise_levels = 4.0f;
@@ -452,7 +452,7 @@ TEST(OffscreenRenderer, SensorNoiseIsSeededAndHasItsSigma) {
 TEST(OffscreenRenderer, IntensityScalesLitPixels) {
   OffscreenRenderer renderer(kWidth, kHeight);
   renderer.SetObjects({Sphere(0.03, Vec3(0.0, 0.0, 0.2), 1)});
-  LightSettings light;
+  LightConfig light;
   const RenderedView base = renderer.Render(TestCamera(), light);
   light.intensity = 1.1f;
   const RenderedView brighter = renderer.Render(TestCamera(), light);
@@ -495,7 +495,7 @@ TEST(OffscreenRenderer, SetObjectPoseMovesTheSilhouetteByTheProjectedAmount) {
   const Pose X_WO_before = rect.X_WO;
   OffscreenRenderer renderer(kWidth, kHeight);
   renderer.SetObjects({rect});
-  LightSettings light;
+  LightConfig light;
   light.direction_C = Vec3(0.0, 0.0, -1.0);
   const RenderedView before = renderer.Render(TestCamera(), light);
   Pose X_WO_after = X_WO_before;
@@ -527,7 +527,7 @@ TEST(OffscreenRenderer, TextureNoiseVariesColourWithinItsAmplitude) {
   plane.albedo = Eigen::Vector3f(0.5f, 0.5f, 0.5f);
   plane.texture_noise = 0.2f;
   renderer.SetObjects({plane});
-  LightSettings light;
+  LightConfig light;
   light.direction_C = Vec3(0.0, 0.0, -1.0);
   const RenderedView view = renderer.Render(TestCamera(), light);
   // Albedo 0.5 · (1 ± 0.2) → 8-bit values within [255·0.4 − 1, 255·0.6 + 1].
@@ -551,16 +551,16 @@ TEST(OffscreenRenderer, BadInputsThrow) {
   camera.intrinsics.width = 320;
   camera.intrinsics.height = 240;
   try {
-    renderer.Render(camera, LightSettings{});
+    renderer.Render(camera, LightConfig{});
     FAIL() << "wrong camera size accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("320x240"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("161x121"), std::string::npos) << e.what();
   }
-  LightSettings light;
+  LightConfig light;
   light.intensity = -1.0f;
   EXPECT_THROW(renderer.Render(TestCamera(), light), std::invalid_argument);
-  light = LightSettings{};
+  light = LightConfig{};
   light.direction_C = Vec3::Zero();
   EXPECT_THROW(renderer.Render(TestCamera(), light), std::invalid_argument);
 
@@ -589,10 +589,10 @@ TEST(OffscreenRenderer, BadInputsThrow) {
   shiny = good;
   shiny.material.roughness = 0.0f;
   EXPECT_NE(message([&] { renderer.SetObjects({shiny}); }).find("material.roughness"), std::string::npos);
-  light = LightSettings{};
+  light = LightConfig{};
   light.falloff_reference_m = -0.1f;
   EXPECT_NE(message([&] { renderer.Render(TestCamera(), light); }).find("falloff_reference_m"), std::string::npos);
-  light = LightSettings{};
+  light = LightConfig{};
   light.sensor_noise_levels = 100.0f;
   EXPECT_NE(message([&] { renderer.Render(TestCamera(), light); }).find("sensor_noise_levels"), std::string::npos);
   EXPECT_THROW(OffscreenRenderer(0, 10), std::invalid_argument);

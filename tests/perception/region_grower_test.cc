@@ -164,11 +164,11 @@ TEST(RegionGrower, SeedHueBoundStopsASlowHueDrift) {
     const cv::Vec3d c = 230.0 * (std::cos(phi) * a + std::sin(phi) * b);
     for (int v = 0; v < height; ++v) colour.at<cv::Vec3b>(v, u) = Shade(c, 1.0);
   }
-  RegionGrowerSettings unbounded;
+  RegionGrowerConfig unbounded;
   unbounded.max_seed_hue_angle_rad = std::nullopt;
   EXPECT_EQ(RegionGrower(unbounded).Grow(colour, depth, 30, 10).stats.pixel_count, width * height);
 
-  RegionGrowerSettings bounded;
+  RegionGrowerConfig bounded;
   bounded.max_seed_hue_angle_rad = 14.5 * M_PI / 180.0;
   const GrownRegion r = RegionGrower(bounded).Grow(colour, depth, 30, 10);
   EXPECT_EQ(r.stats.bounds, cv::Rect(16, 0, 29, height));
@@ -207,17 +207,17 @@ TEST(RegionGrower, SettingsAndImagesAreValidated) {
     }
     return "<no throw>";
   };
-  RegionGrowerSettings s;
+  RegionGrowerConfig s;
   s.edges.depth_rel = -0.1;
-  EXPECT_NE(message([&] { RegionGrower g(s); }).find("RegionGrowerSettings.edges.depth_rel"), std::string::npos);
-  s = RegionGrowerSettings{};
+  EXPECT_NE(message([&] { RegionGrower g(s); }).find("RegionGrowerConfig.edges.depth_rel"), std::string::npos);
+  s = RegionGrowerConfig{};
   s.max_seed_hue_angle_rad = 2.0;
-  EXPECT_NE(message([&] { RegionGrower g(s); }).find("RegionGrowerSettings.max_seed_hue_angle_rad"), std::string::npos);
+  EXPECT_NE(message([&] { RegionGrower g(s); }).find("RegionGrowerConfig.max_seed_hue_angle_rad"), std::string::npos);
   s.max_seed_hue_angle_rad = NAN;
   EXPECT_NE(message([&] { RegionGrower g(s); }).find("max_seed_hue_angle_rad"), std::string::npos);
-  s = RegionGrowerSettings{};
+  s = RegionGrowerConfig{};
   s.seed_noise_levels = -1.0;
-  EXPECT_NE(message([&] { RegionGrower g(s); }).find("RegionGrowerSettings.seed_noise_levels"), std::string::npos);
+  EXPECT_NE(message([&] { RegionGrower g(s); }).find("RegionGrowerConfig.seed_noise_levels"), std::string::npos);
 
   RegionGrower grower;
   const cv::Mat rgb(4, 5, CV_8UC3, cv::Scalar(1, 2, 3));

@@ -243,7 +243,7 @@ TEST(RegionLabelerPhotographs, ShadingAndHighlightDoNotSplitOneSurface) {
     for (const cv::Vec3d& rgb : {cv::Vec3d(0.78, 0.66, 0.64), cv::Vec3d(0.9, 0.9, 0.9)}) {
       const Photo p = Photograph(cv::Vec3d(0.2, 0.25, 0.3), {{160, 120, radius, rgb}}, Look{true, 1.0, 0});
       EXPECT_EQ(labeler.Label(p.rgb, depth).region_count(), 2) << "radius " << radius;
-      RegionLabelerSettings strict;
+      RegionLabelerConfig strict;
       strict.edges.delta_e = 0.5;
       EXPECT_GT(RegionLabeler(strict).Label(p.rgb, depth).region_count(), 2) << "radius " << radius;
     }

@@ -455,7 +455,7 @@ TEST(RegionLabeler, DepthStepSplitsObjectsOfTheSameColour) {
                                     Capsule(Mm(-20, 1, 52), Mm(2, 0, 51), 1.0 * kMm, kTumour, 2)};
   const View view = Render(scene, Camera640(), Light{}, Look{0.0, 3e-3, 1.0, 3});
   ExpectObjectsConnected(view.ids);
-  RegionLabelerSettings settings;
+  RegionLabelerConfig settings;
   settings.edges.delta_e = 400.0;
   RegionLabeler labeler(settings);
   const RegionMap map = labeler.Label(view.colour, view.depth);
@@ -497,7 +497,7 @@ TEST(RegionLabeler, HueStepSplitsObjectsAtTheSameDepth) {
   ExpectAccepted(map, view.ids, "hue step");
   EXPECT_EQ(map.region_count(), 2);
 
-  RegionLabelerSettings blind;
+  RegionLabelerConfig blind;
   blind.edges.delta_e = 400.0;
   EXPECT_EQ(RegionLabeler(blind).Label(view.colour, view.depth).region_count(), 1);
 }
@@ -529,7 +529,7 @@ TEST(RegionLabeler, StatisticsAreExactOnASimpleImage) {
   depth(b).setTo(0.07f);
   colour(c).setTo(cv::Scalar(180, 40, 90));
   depth(c).setTo(0.07f);
-  RegionLabelerSettings settings;
+  RegionLabelerConfig settings;
   settings.min_region_pixels = 1;
   RegionLabeler labeler(settings);
   const RegionMap map = labeler.Label(colour, depth);
@@ -576,7 +576,7 @@ TEST(RegionLabeler, SmallRegionsMergeIntoTheirNeighbourOrAreDropped) {
   colour(speck).setTo(cv::Scalar(60, 160, 200));
   colour(island).setTo(cv::Scalar(60, 160, 200));
   depth(island).setTo(0.06f);
-  RegionLabelerSettings settings;
+  RegionLabelerConfig settings;
   settings.min_region_pixels = 10;  // both 9-pixel regions are small
 
   RegionLabeler merge(settings);
@@ -737,15 +737,15 @@ TEST(RegionLabeler, IdsFollowRasterOrderAndCallsAreRepeatable) {
 }
 
 TEST(RegionLabeler, SettingsAndImagesAreValidated) {
-  auto with = [](const std::function<void(RegionLabelerSettings&)>& change) {
-    RegionLabelerSettings s;
+  auto with = [](const std::function<void(RegionLabelerConfig&)>& change) {
+    RegionLabelerConfig s;
     change(s);
     return InvalidMessage([&] { RegionLabeler labeler(s); });
   };
   const auto contains = [](const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
   };
-  EXPECT_TRUE(contains(with([](auto& s) { s.edges.delta_e = -0.1; }), "RegionLabelerSettings.edges.delta_e"));
+  EXPECT_TRUE(contains(with([](auto& s) { s.edges.delta_e = -0.1; }), "RegionLabelerConfig.edges.delta_e"));
   EXPECT_TRUE(contains(with([](auto& s) { s.edges.delta_e = 401; }), "delta_e"));
   EXPECT_TRUE(contains(with([](auto& s) { s.edges.delta_e = NAN; }), "delta_e"));
   EXPECT_TRUE(contains(with([](auto& s) { s.edges.depth_abs_m = NAN; }), "depth_abs_m"));
@@ -764,12 +764,12 @@ TEST(RegionLabeler, SettingsAndImagesAreValidated) {
   EXPECT_TRUE(contains(InvalidMessage([&] { labeler.Label(rgb, cv::Mat(5, 4, CV_32FC1)); }), "5x4"));
   EXPECT_TRUE(contains(InvalidMessage([&] { labeler.Label(rgb, z, nullptr); }), "null"));
   // Degenerate sizes work: one pixel, one row, one column.
-  EXPECT_EQ(RegionLabeler(RegionLabelerSettings{EdgeTolerances{}, 1, SmallRegionPolicy::kMergeIntoNeighbour})
+  EXPECT_EQ(RegionLabeler(RegionLabelerConfig{EdgeTolerances{}, 1, SmallRegionPolicy::kMergeIntoNeighbour})
                 .Label(rgb(cv::Rect(0, 0, 1, 1)), z(cv::Rect(0, 0, 1, 1)))
                 .region_count(),
             1);
   EXPECT_EQ(labeler.Label(rgb.row(0), z.row(0)).region_count(), 0);  // 5 pixels < 50: dropped, no neighbour
-  EXPECT_EQ(RegionLabeler(RegionLabelerSettings{EdgeTolerances{}, 1, SmallRegionPolicy::kMergeIntoNeighbour})
+  EXPECT_EQ(RegionLabeler(RegionLabelerConfig{EdgeTolerances{}, 1, SmallRegionPolicy::kMergeIntoNeighbour})
                 .Label(rgb.col(2), z.col(2))
                 .region(1)
                 .pixel_count,

@@ -82,7 +82,7 @@ const Scene& TheScene() {
     }
     OffscreenRenderer renderer(200, 150);
     renderer.SetObjects(s->objects);
-    s->view = renderer.Render(SceneCamera(), LightSettings{});
+    s->view = renderer.Render(SceneCamera(), LightConfig{});
     return s;
   }();
   return *scene;
@@ -253,7 +253,7 @@ TEST(VoxelMapTest, SplitRegionWithoutClearWinnerChangesNothing) {
   ASSERT_LT(share, 0.95);
 
   auto f = MakeFields(s);
-  ClickSettings settings;
+  ClickConfig settings;
   settings.min_share = std::max(0.6, share + 0.05);
   ClickMarker marker(map, f->field, f->index_of_object, settings);
   const cv::Point click = regions.region(1).representative;
@@ -284,7 +284,7 @@ TEST(VoxelMapTest, RejectsBadInput) {
   EXPECT_THROW(BuildVoxelMap(regions, s.view.depth, wrong, s.volume, s.object_map), std::invalid_argument);
   EXPECT_THROW(BuildVoxelMap(regions, cv::Mat(150, 200, CV_64FC1), SceneCamera(), s.volume, s.object_map),
                std::invalid_argument);
-  VoxelMapSettings bad;
+  VoxelMapConfig bad;
   bad.search_radius_voxel_diagonals = -1.0;
   EXPECT_THROW(BuildVoxelMap(regions, s.view.depth, SceneCamera(), s.volume, s.object_map, bad),
                std::invalid_argument);

@@ -90,7 +90,7 @@ TEST_F(MeshLoaderTest, AsciiStlSoupIsWelded) {
 
 TEST_F(MeshLoaderTest, ScaleIsPerAxis) {
   const Vec3 scale(1e-3, 2e-3, 0.5);
-  MeshLoadOptions options;
+  MeshLoadConfig options;
   options.scale = scale;
   ExpectCube(LoadMesh(WriteAsciiStl("cube.STL", Cube()), options), scale);
 }
@@ -177,7 +177,7 @@ TEST_F(MeshLoaderTest, ColladaNodeTransformIsApplied) {
 TEST_F(MeshLoaderTest, ColladaUnitIsApplied) {
   // <unit meter="0.5"> scales the whole scene (translation included) about the origin, then
   // options.scale multiplies on top. 0.5 and 0.25 are exact, so ExpectCube's tolerance holds.
-  MeshLoadOptions options;
+  MeshLoadConfig options;
   options.scale = Vec3(1.0, 0.5, 1.0);
   ExpectCube(LoadMesh(Write("half.dae", CubeDae("0.5")), options), Vec3(0.5, 0.25, 0.5));
 }
@@ -189,7 +189,7 @@ TEST_F(MeshLoaderTest, HoleIsReportedNotHidden) {
 }
 
 // Every failure is a MeshLoadError whose message names the file.
-void ExpectLoadError(const fs::path& path, const MeshLoadOptions& options = {}) {
+void ExpectLoadError(const fs::path& path, const MeshLoadConfig& options = {}) {
   try {
     LoadMesh(path, options);
     ADD_FAILURE() << "no MeshLoadError for " << path;
@@ -214,11 +214,11 @@ TEST_F(MeshLoaderTest, BadScaleThrowsNamingTheFile) {
   const fs::path path = WriteAsciiStl("cube.stl", Cube());
   for (const Vec3& scale : {Vec3(0, 1, 1), Vec3(1, -1, 1), Vec3(1, 1, std::numeric_limits<double>::quiet_NaN()),
                             Vec3(std::numeric_limits<double>::infinity(), 1, 1)}) {
-    MeshLoadOptions options;
+    MeshLoadConfig options;
     options.scale = scale;
     ExpectLoadError(path, options);
   }
-  MeshLoadOptions options;
+  MeshLoadConfig options;
   options.weld_tolerance_m = 0.0;
   ExpectLoadError(path, options);
 }
@@ -273,7 +273,7 @@ TEST(MeshLoaderReal, KidneyStlSoupIsWelded) {
   EXPECT_EQ(loaded.file_vertices, 3u * file_triangles);
   EXPECT_LT(loaded.mesh.vertices.size(), loaded.file_vertices);
   // Welded: a second weld at the same tolerance merges nothing more.
-  EXPECT_EQ(haptics::WeldVertices(loaded.mesh, MeshLoadOptions{}.weld_tolerance_m).vertices.size(),
+  EXPECT_EQ(haptics::WeldVertices(loaded.mesh, MeshLoadConfig{}.weld_tolerance_m).vertices.size(),
             loaded.mesh.vertices.size());
   ExpectConsistentReport(loaded);
 }

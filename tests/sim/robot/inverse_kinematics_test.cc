@@ -25,7 +25,7 @@ fs::path KukaUrdf() { return fs::path(HAPNAV_REAL_DATA_DIR) / "kuka_iiwa/model.u
 
 // A converged solve has |e| ≤ tolerance_m with e = [w_p·dp; w_o·dθ], so |dp| ≤ tol / w_p and
 // |dθ| ≤ tol / w_o: with the defaults 1e-7 m and 5e-6 rad, inside the required 1e-6 m / 1e-5 rad.
-const IkOptions kDefaults;
+const IkConfig kDefaults;
 const double kPositionTol = kDefaults.tolerance_m / kDefaults.position_weight;
 const double kOrientationTol = kDefaults.tolerance_m / kDefaults.orientation_weight;
 
@@ -81,7 +81,7 @@ void ExpectReportedErrorsMatch(const RobotModel& model, int tool_link, const Pos
 // Weighted task Jacobian by central differences of FK (independent of the solver's analytic one),
 // one column per joint (all joints of the arm and the iiwa are movable and on the tool's chain).
 Eigen::MatrixXd NumericJacobian(const RobotModel& model, int tool_link, const Pose& X_LT, const std::vector<double>& q,
-                                const IkOptions& options) {
+                                const IkConfig& options) {
   constexpr double h = 1e-6;
   Eigen::MatrixXd J(6, static_cast<Eigen::Index>(q.size()));
   for (std::size_t j = 0; j < q.size(); ++j) {
@@ -171,7 +171,7 @@ TEST_F(MicrosurgeryArm, ReportedErrorsAreThoseOfTheReturnedJoints) {
   for (int trial = 0; trial < 20; ++trial) {
     const Pose target = ToolPose(model_, tool_link_, X_LT_, Pose::Identity(), RandomWithinLimits(model_, rng, 0.0));
     // Two iterations from a far start: not converged, so the errors are non-trivial.
-    IkOptions few;
+    IkConfig few;
     few.max_iterations = 2;
     const IkResult r = SolveIk(model_, tool_link_, X_LT_, Pose::Identity(), target, Home(), few);
     EXPECT_LE(r.iterations, 2);
@@ -199,7 +199,7 @@ TEST_F(MicrosurgeryArm, TargetBeyondTheWorkspaceKeepsLimitsAndReportsTheGap) {
 
 TEST_F(MicrosurgeryArm, StartOutsideTheLimitsIsClamped) {
   // The first iterate is clamped too: even with no iteration allowed, q is inside the limits.
-  IkOptions none;
+  IkConfig none;
   none.max_iterations = 0;
   const std::vector<double> wild = {5.0, -5.0, 5.0, -5.0, 5.0, -5.0};
   const IkResult r = SolveIk(model_, tool_link_, X_LT_, Pose::Identity(), Target(Vec3(0.25, 0, 0.05)), wild, none);
@@ -280,7 +280,7 @@ TEST_F(MicrosurgeryArm, SameInputGivesTheSameBits) {
 
 TEST_F(MicrosurgeryArm, StepLimitBoundsEveryIteration) {
   // With one iteration allowed, no joint moves further than max_step_rad from the start.
-  IkOptions one;
+  IkConfig one;
   one.max_iterations = 1;
   one.max_step_rad = 0.05;
   const std::vector<double> q0 = Home();
@@ -304,7 +304,7 @@ TEST_F(MicrosurgeryArm, BadInputThrows) {
   Pose bad_target = target;
   bad_target.translation().x() = std::numeric_limits<double>::infinity();
   EXPECT_THROW(SolveIk(model_, tool_link_, X_LT_, Pose::Identity(), bad_target, Home()), std::invalid_argument);
-  IkOptions bad;
+  IkConfig bad;
   bad.max_step_rad = 0;
   EXPECT_THROW(SolveIk(model_, tool_link_, X_LT_, Pose::Identity(), target, Home(), bad), std::invalid_argument);
   try {

@@ -67,7 +67,7 @@ TEST_F(ClosedLoopTest, TargetsMapToTheDeviceThroughTheInverseMotionScale) {
 }
 
 TEST_F(ClosedLoopTest, WithoutSupportTheDeviceSendsNoForceAndTheToolFollowsTheHand) {
-  const TrialResult r = RunClosedLoopTrial(scenario(), Config(false), OperatorParams{}, Task());
+  const TrialResult r = RunClosedLoopTrial(scenario(), Config(false), OperatorTraits{}, Task());
   EXPECT_TRUE(r.completed);
   EXPECT_EQ(r.max_applied_force_N, 0.0);
   EXPECT_EQ(r.device_faults, 0);
@@ -83,7 +83,7 @@ TEST_F(ClosedLoopTest, WithoutSupportTheDeviceSendsNoForceAndTheToolFollowsTheHa
 TEST_F(ClosedLoopTest, WithSupportEveryForceIsFiniteAndWithinTheDeviceLimits) {
   ClosedLoopConfig c = Config(true);
   c.link.mapping.force_scale = 20.0;  // far more than the device may give: saturation must hold it
-  const TrialResult r = RunClosedLoopTrial(scenario(), c, OperatorParams{}, Task());
+  const TrialResult r = RunClosedLoopTrial(scenario(), c, OperatorTraits{}, Task());
   const double f_max = c.device.profile.max_force_N;
   const double rate_step = c.device.profile.force_rate_limit_N_per_s * c.device.period_s;
   double largest_step = 0.0;
@@ -99,8 +99,8 @@ TEST_F(ClosedLoopTest, WithSupportEveryForceIsFiniteAndWithinTheDeviceLimits) {
 }
 
 TEST_F(ClosedLoopTest, TheSameTrialGivesTheSameTrace) {
-  const TrialResult a = RunClosedLoopTrial(scenario(), Config(true), OperatorParams{}, Task());
-  const TrialResult b = RunClosedLoopTrial(scenario(), Config(true), OperatorParams{}, Task());
+  const TrialResult a = RunClosedLoopTrial(scenario(), Config(true), OperatorTraits{}, Task());
+  const TrialResult b = RunClosedLoopTrial(scenario(), Config(true), OperatorTraits{}, Task());
   ASSERT_EQ(a.ticks.size(), b.ticks.size());
   for (std::size_t i = 0; i < a.ticks.size(); ++i) {
     ASSERT_EQ(a.ticks[i].tip_W, b.ticks[i].tip_W) << "tick " << i;
@@ -113,17 +113,17 @@ TEST_F(ClosedLoopTest, TheSameTrialGivesTheSameTrace) {
 TEST_F(ClosedLoopTest, RejectsABadConfigurationOrTask) {
   ClosedLoopConfig c = Config(false);
   c.max_duration_s = 0.0;
-  EXPECT_THROW(RunClosedLoopTrial(scenario(), c, OperatorParams{}, Task()), std::invalid_argument);
+  EXPECT_THROW(RunClosedLoopTrial(scenario(), c, OperatorTraits{}, Task()), std::invalid_argument);
   c = Config(false);
   c.device.period_s = 2e-3;
   c.device.substeps = 10;
-  EXPECT_THROW(RunClosedLoopTrial(scenario(), c, OperatorParams{}, Task()), std::invalid_argument);
+  EXPECT_THROW(RunClosedLoopTrial(scenario(), c, OperatorTraits{}, Task()), std::invalid_argument);
   TrialTask t = Task();
   t.targets_W.clear();
-  EXPECT_THROW(RunClosedLoopTrial(scenario(), Config(false), OperatorParams{}, t), std::invalid_argument);
+  EXPECT_THROW(RunClosedLoopTrial(scenario(), Config(false), OperatorTraits{}, t), std::invalid_argument);
   t = Task();
   t.targets_W[0].x() = std::nan("");
-  EXPECT_THROW(RunClosedLoopTrial(scenario(), Config(false), OperatorParams{}, t), std::invalid_argument);
+  EXPECT_THROW(RunClosedLoopTrial(scenario(), Config(false), OperatorTraits{}, t), std::invalid_argument);
 }
 
 }  // namespace
@@ -154,8 +154,8 @@ double HandleVelocityRms(const TrialResult& r, double window_s) {
   return std::sqrt(sum / static_cast<double>(count));
 }
 
-OperatorParams SteadyOperator() {
-  OperatorParams op;
+OperatorTraits SteadyOperator() {
+  OperatorTraits op;
   op.tremor.rms_m = 0.0;  // no tremor: what is left after settling is the loop's own motion
   return op;
 }

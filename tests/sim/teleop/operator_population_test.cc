@@ -9,7 +9,7 @@
 namespace hapnav::sim {
 namespace {
 
-bool SameOperator(const OperatorParams& a, const OperatorParams& b) {
+bool SameOperator(const OperatorTraits& a, const OperatorTraits& b) {
   return a.hand.mass_kg == b.hand.mass_kg && a.hand.stiffness_N_per_m == b.hand.stiffness_N_per_m &&
          a.hand.damping_N_s_per_m == b.hand.damping_N_s_per_m && a.tremor.rms_m == b.tremor.rms_m &&
          a.reaction.delay_s == b.reaction.delay_s && a.reaction.threshold_N == b.reaction.threshold_N &&
@@ -19,7 +19,7 @@ bool SameOperator(const OperatorParams& a, const OperatorParams& b) {
 
 TEST(OperatorPopulation, OperatorIOfSeedSIsReproducibleOnItsOwn) {
   const OperatorPopulation population;
-  const OperatorParams third = population.Draw(16, 3);
+  const OperatorTraits third = population.Draw(16, 3);
   // Drawn again, alone or after others, in another population object: the same operator.
   for (int i = 0; i < 8; ++i) population.Draw(16, i);
   EXPECT_TRUE(SameOperator(population.Draw(16, 3), third));
@@ -46,7 +46,7 @@ TEST(OperatorPopulation, DrawsStayInTheirRangesWithTheTruncatedMoments) {
   const int N = 4000;
   double sum = 0.0, sum2 = 0.0;
   for (int i = 0; i < N; ++i) {
-    const OperatorParams p = population.Draw(5, i);
+    const OperatorTraits p = population.Draw(5, i);
     ASSERT_GE(p.hand.stiffness_N_per_m, 7.0);
     ASSERT_LE(p.hand.stiffness_N_per_m, 13.0);
     // Every default distribution stays in its range too.
@@ -71,7 +71,7 @@ TEST(OperatorPopulation, DegenerateSpreadsAndNarrowRanges) {
   population.hand_damping_N_s_per_m = {4.0, 0.0, 4.0, 4.0};  // sd = 0: the mean
   population.reaction_delay_s = {0.1, 0.05, 0.1, 0.1 + 1e-12};  // acceptance ~1e-11: the uniform fallback
   for (int i = 0; i < 20; ++i) {
-    const OperatorParams p = population.Draw(1, i);
+    const OperatorTraits p = population.Draw(1, i);
     EXPECT_EQ(p.hand.damping_N_s_per_m, 4.0);
     EXPECT_GE(p.reaction.delay_s, 0.1);
     EXPECT_LE(p.reaction.delay_s, 0.1 + 1e-12);
