@@ -13,12 +13,13 @@ namespace hapnav::apps {
 void AddCheckCommand(CLI::App& app, int* exit_code) {
   auto file = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand(
-      "check", "Validate a scenario file: every key, type, unit and range, and every file it refers to (robot URDF, "
-               "anatomy meshes, label volume, label table) is loaded, and the arm's inverse kinematics is solved for every "
-               "waypoint. Prints what it found; exits 2 on the first problem (an unreachable first waypoint too), "
-               "naming the file, line and key; warns on stderr of a later waypoint the arm cannot reach. Also prints "
-               "what placing a trajectory needs: the robot's degrees of freedom, links and tool home pose, and the "
-               "world bounds (mm) of every mesh, the volume and each label. Keys: docs/scenarios.md.");
+      "check",
+      "Validate a scenario file: every key, type, unit and range, and every file it refers to (robot URDF, "
+      "anatomy meshes, label volume, label table) is loaded, and the arm's inverse kinematics is solved for every "
+      "waypoint. Prints what it found; exits 2 on the first problem (an unreachable first waypoint too), "
+      "naming the file, line and key; warns on stderr of a later waypoint the arm cannot reach. Also prints "
+      "what placing a trajectory needs: the robot's degrees of freedom, links and tool home pose, and the "
+      "world bounds (mm) of every mesh, the volume and each label. Keys: docs/scenarios.md.");
   cmd->add_option("SCENARIO", *file, "scenario YAML file")->required();
   auto json = std::make_shared<bool>(false);
   cmd->add_flag("--json", *json,

@@ -10,10 +10,10 @@
 #include "apps/command_output.h"
 #include "apps/option_parsing.h"
 #include "apps/usage_error.h"
+#include "sim/common/staged_output.h"
 #include "sim/curve/curve_report.h"
 #include "sim/curve/curve_runner.h"
 #include "sim/scenario/scenario_limits.h"
-#include "sim/common/staged_output.h"
 
 namespace hapnav::apps {
 namespace {
@@ -49,7 +49,8 @@ struct CurveFlags {
 sim::CurveConfig ToConfig(const CurveFlags& f) {
   sim::CurveConfig c;
   const auto region = haptics::ParseRegionShape(f.region);
-  if (!region) throw UsageError("--region: unknown region '" + f.region + "' (plane, sphere, cylinder, corner, gap, oblique)");
+  if (!region)
+    throw UsageError("--region: unknown region '" + f.region + "' (plane, sphere, cylinder, corner, gap, oblique)");
   c.region = *region;
   RequireNonNegative("--voxel-size", f.voxel_size);
   c.voxel_size_m = f.voxel_size;
@@ -92,8 +93,10 @@ sim::CurveConfig ToConfig(const CurveFlags& f) {
   c.haptics.layout.kind = *layout;
   if (f.satellites_given) {
     if (*layout != haptics::LayoutKind::kFibonacci && *layout != haptics::LayoutKind::kSurface) {
-      throw UsageError(fmt::format("--satellites: the {} layout has a fixed number of points; use --layout fibonacci "
-                                   "(or --rings/--per-ring for rings), got {}", f.layout, f.satellites));
+      throw UsageError(
+          fmt::format("--satellites: the {} layout has a fixed number of points; use --layout fibonacci "
+                      "(or --rings/--per-ring for rings), got {}",
+                      f.layout, f.satellites));
     }
     RequireAtLeast("--satellites", f.satellites, 1);
     c.haptics.layout.count = f.satellites;
@@ -155,9 +158,10 @@ sim::CurveConfig ToConfig(const CurveFlags& f) {
   const double shell_points = std::ceil(haptics::AuraProfile(c.haptics.tool, 0.0).area() /
                                         (c.haptics.pointshell_spacing_m * c.haptics.pointshell_spacing_m));
   if (!(shell_points <= haptics::kMaxPointShellPoints)) {
-    throw UsageError(fmt::format("--pointshell-spacing: {} m gives {} points on this tool, more than the {} hapnav "
-                                 "accepts; use a coarser spacing", c.haptics.pointshell_spacing_m, shell_points,
-                                 haptics::kMaxPointShellPoints));
+    throw UsageError(
+        fmt::format("--pointshell-spacing: {} m gives {} points on this tool, more than the {} hapnav "
+                    "accepts; use a coarser spacing",
+                    c.haptics.pointshell_spacing_m, shell_points, haptics::kMaxPointShellPoints));
   }
   return c;
 }
@@ -211,11 +215,16 @@ void AddCurveCommand(CLI::App& app, int* exit_code) {
       "and writes OUT/forces.csv, OUT/metrics.csv and OUT/forces.png. All lengths in metres, forces in "
       "newtons (SI). The defaults are the paper's setting: a cylinder tool of radius 1 mm, 26 satellites "
       "(cube26), k = 350 N/m, a head-on approach to a voxelised 1 mm-radius nerve, all models.");
-  cmd->add_option("--region", flags->region, "plane | sphere | cylinder (1 mm nerve) | corner (concave 90°) | gap "
-                                             "(two parallel nerves) | oblique (off-grid wall)")->capture_default_str();
+  cmd->add_option("--region", flags->region,
+                  "plane | sphere | cylinder (1 mm nerve) | corner (concave 90°) | gap "
+                  "(two parallel nerves) | oblique (off-grid wall)")
+      ->capture_default_str();
   cmd->add_option("--voxel-size", flags->voxel_size, "voxel size of the voxelised region (m); 0 = exact analytic field")
       ->capture_default_str();
-  cmd->add_option("--smoothing", flags->smoothing, "[1 2 1] smoothing passes on the voxel fields' φ (0-8; a sample keeps the lower of its exact and smoothed values)")->capture_default_str();
+  cmd->add_option("--smoothing", flags->smoothing,
+                  "[1 2 1] smoothing passes on the voxel fields' φ (0-8; a sample keeps the lower of its exact and "
+                  "smoothed values)")
+      ->capture_default_str();
   cmd->add_option("--tool", flags->tool, "tool shape: cylinder | capsule")->capture_default_str();
   cmd->add_option("--tool-radius", flags->tool_radius, "tool radius r (m)")->capture_default_str();
   cmd->add_option("--tool-length", flags->tool_length, "tool length along its axis (m)")->capture_default_str();
@@ -226,13 +235,17 @@ void AddCurveCommand(CLI::App& app, int* exit_code) {
           ->capture_default_str();
   cmd->add_option("--rings", flags->rings, "rings layout: rings along the side")->capture_default_str();
   cmd->add_option("--per-ring", flags->per_ring, "rings layout: points per ring")->capture_default_str();
-  cmd->add_option("--aura", flags->aura, "aura offset δ of the satellites from the tool surface (m)")->capture_default_str();
+  cmd->add_option("--aura", flags->aura, "aura offset δ of the satellites from the tool surface (m)")
+      ->capture_default_str();
   cmd->add_option("--margin", flags->margin, "field margin m (m): force starts when φ < m")->capture_default_str();
   cmd->add_option("--pointshell-spacing", flags->pointshell_spacing,
                   "spacing of the surface models' point shell (m), a point per spacing² of tool surface; 0 = the "
-                  "voxel size (0.25 mm on the exact field)")->capture_default_str();
-  cmd->add_option("--stiffness", flags->stiffness, "slope k of the linear mapping function (N/m); the paper's "
-                                                   "y = 0.35 x [N, mm] is 350")->capture_default_str();
+                  "voxel size (0.25 mm on the exact field)")
+      ->capture_default_str();
+  cmd->add_option("--stiffness", flags->stiffness,
+                  "slope k of the linear mapping function (N/m); the paper's "
+                  "y = 0.35 x [N, mm] is 350")
+      ->capture_default_str();
   cmd->add_option("--saturation", flags->saturation, "saturate each satellite force at this many N");
   cmd->add_option("--mapping-table", flags->mapping_table, "piecewise-linear mapping 'x:f,x:f,...' (m:N)");
   cmd->add_option("--models", flags->models, "comma-separated list of " + haptics::ForceModelNames() + ", or all")
@@ -240,8 +253,9 @@ void AddCurveCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--start", flags->start, "tool-tip start 'x,y,z' (m); default: the region's approach");
   cmd->add_option("--end", flags->end, "tool-tip end 'x,y,z' (m)");
   cmd->add_option("--path", flags->path, "polyline of tool-tip points 'x,y,z;x,y,z;...' (m)");
-  cmd->add_option("--axis", flags->axis, "tool shaft direction 'x,y,z' (the tip points the other way); default: "
-                                         "the region's normal");
+  cmd->add_option("--axis", flags->axis,
+                  "tool shaft direction 'x,y,z' (the tip points the other way); default: "
+                  "the region's normal");
   cmd->add_option("--speed", flags->speed, "tool speed along the path (m/s)")->capture_default_str();
   cmd->add_option("--rate", flags->rate, "sample rate (Hz)")->capture_default_str();
   cmd->add_option("--out", flags->out, "output directory (created if missing)")->capture_default_str();

@@ -8,11 +8,11 @@
 #include "apps/command_output.h"
 #include "apps/option_parsing.h"
 #include "apps/usage_error.h"
-#include "sim/scenario/cpa_anatomy.h"
+#include "sim/common/staged_output.h"
 #include "sim/io/label_table_file.h"
 #include "sim/io/mesh_writer.h"
-#include "sim/common/staged_output.h"
 #include "sim/io/volume_writer.h"
+#include "sim/scenario/cpa_anatomy.h"
 
 namespace hapnav::apps {
 namespace {

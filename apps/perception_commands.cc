@@ -17,14 +17,14 @@
 #include "perception/click_marker.h"
 #include "perception/region_images.h"
 #include "perception/region_labeler.h"
-#include "sim/io/image_header.h"
 #include "sim/common/input_file.h"
 #include "sim/common/memory_budget.h"
+#include "sim/common/staged_output.h"
+#include "sim/io/image_header.h"
+#include "sim/io/yaml_reader.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/scenario_view.h"
-#include "sim/common/staged_output.h"
 #include "sim/scenario/view_report.h"
-#include "sim/io/yaml_reader.h"
 
 namespace hapnav::apps {
 namespace {
@@ -100,9 +100,10 @@ int Snapshot(const SnapshotFlags& f) {
   if (view.map) std::cout << fmt::format(", {} of them on untouchable objects", marked_regions);
   std::cout << '\n';
   if (clipped > 0) {
-    std::cerr << fmt::format("hapnav snapshot: {} pixels lie deeper than 65.535 mm and are 0 in depth_um.png "
-                             "(depth.tiff has them)\n",
-                             clipped);
+    std::cerr << fmt::format(
+        "hapnav snapshot: {} pixels lie deeper than 65.535 mm and are 0 in depth_um.png "
+        "(depth.tiff has them)\n",
+        clipped);
   }
   if (!view.map) std::cerr << "hapnav snapshot: the scenario has no label volume: no marked.png, no object columns\n";
   for (const std::string& name : written) std::cout << "wrote " << out->FinalPath(name).string() << '\n';
@@ -143,7 +144,8 @@ int Click(const ClickFlags& f) {
                                  k.height, camera.name));
   }
   if (s.volume.file.empty()) {
-    throw UsageError(s.file.string() + ": world.anatomy.volume: a click needs a label volume to link regions to objects");
+    throw UsageError(s.file.string() +
+                     ": world.anatomy.volume: a click needs a label volume to link regions to objects");
   }
   const sim::ScenarioView view = Perceive(s, camera.name);
   const int region = view.regions.RegionAt(u, v);
@@ -153,11 +155,11 @@ int Click(const ClickFlags& f) {
     return 0;
   }
   const perception::RegionStats& r = view.regions.region(region);
-  std::cout << fmt::format("region {}: {} px, bounds x {}..{}, y {}..{}, mean colour ({:.0f}, {:.0f}, {:.0f}), mean "
-                           "depth {:.3f} mm\n",
-                           region, r.pixel_count, r.bounds.x, r.bounds.x + r.bounds.width - 1, r.bounds.y,
-                           r.bounds.y + r.bounds.height - 1, r.mean_rgb[0], r.mean_rgb[1], r.mean_rgb[2],
-                           r.mean_depth_m * 1e3);
+  std::cout << fmt::format(
+      "region {}: {} px, bounds x {}..{}, y {}..{}, mean colour ({:.0f}, {:.0f}, {:.0f}), mean "
+      "depth {:.3f} mm\n",
+      region, r.pixel_count, r.bounds.x, r.bounds.x + r.bounds.width - 1, r.bounds.y, r.bounds.y + r.bounds.height - 1,
+      r.mean_rgb[0], r.mean_rgb[1], r.mean_rgb[2], r.mean_depth_m * 1e3);
   const perception::RegionLink& link = view.map->link(region);
   for (const perception::ObjectSupport& o : link.objects) {
     std::cout << fmt::format("  meets object {} ({}): {} px ({:.0f} %)\n", o.object_id, view.ObjectName(o.object_id),
@@ -173,10 +175,11 @@ int Click(const ClickFlags& f) {
   }
   // Against untouchable.labels and .objects only: the file's own clicks are what is being designed.
   const bool marked = sim::MarkedAtStart(s, view, false)[static_cast<std::size_t>(winner)];
-  std::cout << fmt::format("object {} ({}): a click {} (it is {} by untouchable.labels/objects; the file's own "
-                           "clicks are not applied here)\n",
-                           winner, view.ObjectName(winner), marked ? "releases it" : "marks it untouchable",
-                           marked ? "untouchable" : "not untouchable");
+  std::cout << fmt::format(
+      "object {} ({}): a click {} (it is {} by untouchable.labels/objects; the file's own "
+      "clicks are not applied here)\n",
+      winner, view.ObjectName(winner), marked ? "releases it" : "marks it untouchable",
+      marked ? "untouchable" : "not untouchable");
   return 0;
 }
 
@@ -195,9 +198,9 @@ struct LabelFlags {
 void RefuseImagePastBudget(const std::string& flag, const std::string& file, double channels) {
   const std::optional<sim::ImageSize> size = sim::ReadImageSize(file);
   if (!size) return;  // not a header hapnav reads: OpenCV says what is wrong
-  if (const auto over = sim::OverMemoryBudget(sim::DecodedImageBytes(size->width, size->height, channels),
-                                              fmt::format("its {:.0f} x {:.0f} pixels (the header)", size->width,
-                                                          size->height))) {
+  if (const auto over =
+          sim::OverMemoryBudget(sim::DecodedImageBytes(size->width, size->height, channels),
+                                fmt::format("its {:.0f} x {:.0f} pixels (the header)", size->width, size->height))) {
     throw UsageError(flag + ": " + file + ": " + *over);
   }
 }

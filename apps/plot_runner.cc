@@ -104,9 +104,7 @@ PlotScript FindPlotScript(const char* override_variable, const std::string& name
 
 }  // namespace
 
-PlotScript PlotForcesScript() {
-  return FindPlotScript("HAPNAV_PLOT_SCRIPT", "plot_forces.py", HAPNAV_PLOT_SCRIPT);
-}
+PlotScript PlotForcesScript() { return FindPlotScript("HAPNAV_PLOT_SCRIPT", "plot_forces.py", HAPNAV_PLOT_SCRIPT); }
 
 PlotScript StudyPlotScript() {
   return FindPlotScript("HAPNAV_STUDY_PLOT_SCRIPT", "plot_study.py", HAPNAV_STUDY_PLOT_SCRIPT);

@@ -20,7 +20,7 @@ int RunPythonScript(const std::string& script, const std::vector<std::string>& a
 /// installed copy beside this executable (PREFIX/bin/hapnav → PREFIX/share/hapnav/scripts/NAME,
 /// put there by `cmake --install`); for the executable in the build tree, the source tree.
 struct PlotScript {
-  std::string path;                     ///< the first that exists; empty when none does
+  std::string path;                    ///< the first that exists; empty when none does
   std::vector<std::string> looked_in;  ///< every place tried, for the message when none exists
 };
 

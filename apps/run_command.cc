@@ -15,12 +15,12 @@
 #include "apps/progress_bar.h"
 #include "apps/run_timings.h"
 #include "apps/usage_error.h"
+#include "sim/common/staged_output.h"
+#include "sim/io/yaml_reader.h"
 #include "sim/scenario/run_report.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/scenario_runner.h"
-#include "sim/common/staged_output.h"
 #include "sim/scenario/ticks_csv.h"
-#include "sim/io/yaml_reader.h"
 
 namespace hapnav::apps {
 namespace {
@@ -30,7 +30,7 @@ struct RunFlags {
   std::string out;  // empty: the scenario's output.dir
   bool no_plot = false;
   bool timings = false;  // print the setup's and the loop's wall-clock times after the summary
-  bool strict = false;  // exit kExitNotFollowed when the trajectory was not followed or the arm did not settle
+  bool strict = false;   // exit kExitNotFollowed when the trajectory was not followed or the arm did not settle
 };
 
 // `--strict`: the run completed and wrote its outputs, but the tool did not follow its trajectory
@@ -90,16 +90,17 @@ sim::RunOutput Run(const sim::Scenario& scenario, const char* command, sim::Tick
   return out;
 }
 
-
 void PrintSummary(const sim::RunOutput& r, std::ostream& out) {
-  out << fmt::format("{}: {} ticks ({:.3f} s simulated), tracking error max {:.4f} mm (tolerance {:g} mm), rms "
-                     "{:.4f} mm, {} contact events\n",
-                     r.scenario_name, r.tick_count, r.duration_s, r.tracking.max_m * 1e3, r.tracking.tolerance_m * 1e3,
-                     r.tracking.rms_m * 1e3, r.contacts.size());
-  out << fmt::format("  held {:.3f} s after the trajectory's end: {} ({:.4f} mm from the last waypoint, settle tolerance "
-                     "{:g} mm)\n",
-                     r.hold.hold_s, r.hold.settled ? "settled" : "not settled", r.hold.final_distance_m * 1e3,
-                     r.hold.settle_tolerance_m * 1e3);
+  out << fmt::format(
+      "{}: {} ticks ({:.3f} s simulated), tracking error max {:.4f} mm (tolerance {:g} mm), rms "
+      "{:.4f} mm, {} contact events\n",
+      r.scenario_name, r.tick_count, r.duration_s, r.tracking.max_m * 1e3, r.tracking.tolerance_m * 1e3,
+      r.tracking.rms_m * 1e3, r.contacts.size());
+  out << fmt::format(
+      "  held {:.3f} s after the trajectory's end: {} ({:.4f} mm from the last waypoint, settle tolerance "
+      "{:g} mm)\n",
+      r.hold.hold_s, r.hold.settled ? "settled" : "not settled", r.hold.final_distance_m * 1e3,
+      r.hold.settle_tolerance_m * 1e3);
   constexpr std::size_t kListed = 5;  // the full list is in summary.json
   for (std::size_t i = 0; i < r.contacts.size() && i < kListed; ++i) {
     const sim::ContactEvent& e = r.contacts[i];
@@ -137,7 +138,8 @@ int RunCommand(const RunFlags& flags, bool compare) {
   StagedTicks sink(dir, files);
   const sim::RunOutput run = Run(scenario, command, sink, timings ? &*timings : nullptr);
   std::unique_ptr<sim::StagedOutput> output = sink.TakeOutput();
-  for (const sim::ClickRecord& c : run.clicks) std::cerr << "hapnav " << command << ": " << sim::DescribeClick(c) << '\n';
+  for (const sim::ClickRecord& c : run.clicks)
+    std::cerr << "hapnav " << command << ": " << sim::DescribeClick(c) << '\n';
   sim::WriteSummaryJson(run, output->Open("summary.json"));
   if (compare) sim::WriteModelMetricsCsv(run, output->Open("metrics.csv"));
   for (const std::string& name : tables) output->Close(name);
@@ -165,23 +167,22 @@ int RunCommand(const RunFlags& flags, bool compare) {
 void AddCommand(CLI::App& app, int* exit_code, bool compare) {
   auto flags = std::make_shared<RunFlags>();
   CLI::App* cmd =
-      compare
-          ? app.add_subcommand(
-                "compare",
-                "Run a scenario with all eight force models (whatever it lists) and compare them, as the paper's "
-                "Fig. 6: writes OUT/metrics.csv (per model: jump_N_per_mm, jitter_deg_per_mm, onset_mm, peak_N, "
-                "contacts, contact_ticks, unfelt_contact_ticks), OUT/summary.json, OUT/ticks.csv and "
-                "OUT/forces.png. Warns on stderr for every model with unfelt contact ticks. Exits 2 on a bad "
-                "scenario, naming the file, line and key. Keys: docs/scenarios.md.")
-          : app.add_subcommand(
-                "run",
-                "Run a scenario in the Bullet world at 1 kHz: the slave arm follows the trajectory (IK + joint "
-                "PD control) and every listed force model reads the untouchable field at the tool pose. Writes "
-                "OUT/ticks.csv (one row per tick), OUT/summary.json (tracking error, per-model metrics, contact "
-                "events) and OUT/forces.png. Warns on stderr, per model, when the tool's surface was in "
-                "untouchable tissue with the model's force below half of what it owes (unfelt_contact_ticks, "
-                "docs/force-models.md), and when the tool did not follow its trajectory or did not settle. Exits 2 "
-                "on a bad scenario, naming the file, line and key (an unreachable first waypoint too).");
+      compare ? app.add_subcommand(
+                    "compare",
+                    "Run a scenario with all eight force models (whatever it lists) and compare them, as the paper's "
+                    "Fig. 6: writes OUT/metrics.csv (per model: jump_N_per_mm, jitter_deg_per_mm, onset_mm, peak_N, "
+                    "contacts, contact_ticks, unfelt_contact_ticks), OUT/summary.json, OUT/ticks.csv and "
+                    "OUT/forces.png. Warns on stderr for every model with unfelt contact ticks. Exits 2 on a bad "
+                    "scenario, naming the file, line and key. Keys: docs/scenarios.md.")
+              : app.add_subcommand(
+                    "run",
+                    "Run a scenario in the Bullet world at 1 kHz: the slave arm follows the trajectory (IK + joint "
+                    "PD control) and every listed force model reads the untouchable field at the tool pose. Writes "
+                    "OUT/ticks.csv (one row per tick), OUT/summary.json (tracking error, per-model metrics, contact "
+                    "events) and OUT/forces.png. Warns on stderr, per model, when the tool's surface was in "
+                    "untouchable tissue with the model's force below half of what it owes (unfelt_contact_ticks, "
+                    "docs/force-models.md), and when the tool did not follow its trajectory or did not settle. Exits 2 "
+                    "on a bad scenario, naming the file, line and key (an unreachable first waypoint too).");
   cmd->add_option("SCENARIO", flags->scenario, "scenario YAML file")->required();
   cmd->add_option("--out", flags->out,
                   compare ? "output directory (default: the scenario's output.dir/compare)"

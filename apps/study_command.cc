@@ -14,18 +14,18 @@
 #include "apps/progress_bar.h"
 #include "apps/usage_error.h"
 #include "sim/common/staged_output.h"
+#include "sim/io/yaml_reader.h"
 #include "sim/study/study_report.h"
 #include "sim/study/study_runner.h"
 #include "sim/study/study_spec.h"
-#include "sim/io/yaml_reader.h"
 
 namespace hapnav::apps {
 namespace {
 
 struct StudyFlags {
   std::string study;
-  std::string out;                  // empty: the study's output.dir
-  int operators = 0;                // when operators_option was given; else the study's
+  std::string out;    // empty: the study's output.dir
+  int operators = 0;  // when operators_option was given; else the study's
   CLI::Option* operators_option = nullptr;
   std::vector<std::string> models;  // empty: the study's
   int threads = 0;                  // 0: every core
@@ -121,9 +121,9 @@ void AddStudyCommand(CLI::App& app, int* exit_code) {
       "line and key. Keys: docs/study.md.");
   cmd->add_option("STUDY", flags->study, "study YAML file (e.g. scenarios/studies/cpa_tumour_study.yaml)")->required();
   cmd->add_option("--out", flags->out, "output directory (default: the study's output.dir)");
-  flags->operators_option = cmd->add_option("--operators", flags->operators,
-                  fmt::format("number of operators, even, 2 to {} as the file's key (default: the study's)",
-                              sim::kMaxOperators));
+  flags->operators_option = cmd->add_option(
+      "--operators", flags->operators,
+      fmt::format("number of operators, even, 2 to {} as the file's key (default: the study's)", sim::kMaxOperators));
   cmd->add_option("--models", flags->models, "support force models to compare (default: the study's list)")
       ->delimiter(',');
   cmd->add_option("--threads", flags->threads, "worker threads (default 0: every core)");

@@ -63,8 +63,7 @@ std::unique_ptr<Setup> MakeSetup() {
   s->map = BuildVoxelMap(s->regions, s->depth, s->camera, *s->volume, s->objects);
   for (const haptics::VolumeObject& o : s->objects.objects) {
     s->index_of_object[o.id] = s->field.AddObject(
-        std::make_shared<haptics::SphereField>(Vec3(o.label == 1 ? -0.02 : 0.02, 0.0, kDepth_m + 0.01), 0.01),
-        "slab");
+        std::make_shared<haptics::SphereField>(Vec3(o.label == 1 ? -0.02 : 0.02, 0.0, kDepth_m + 0.01), 0.01), "slab");
   }
   return s;
 }

@@ -3,8 +3,8 @@
 // Scene: the default scenario (scenarios/facial_nerve_head_on.yaml): the 6-DoF arm, the six
 // tissue colliders of the synthetic anatomy, 26 satellites.
 
-#include <benchmark/benchmark.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,9 +15,9 @@
 #include "haptics/voxel_distance_field.h"
 #include "sim/io/mesh_loader.h"
 #include "sim/robot/robot_model.h"
+#include "sim/robot/slave_world.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/scenario_runner.h"
-#include "sim/robot/slave_world.h"
 
 namespace hapnav {
 namespace {
@@ -66,9 +66,9 @@ void BM_ScenarioTickLoop(benchmark::State& state) {
       last_t = now;
     });
     // The fractions are of the most ticks the run may take (the hold may end sooner).
-    const double most = std::max(1.0, std::round((s.duration_s > 0 ? s.duration_s : sim::TrajectoryEnd(s.trajectory) +
-                                                                                       s.max_hold_s) /
-                                                 sim::SlaveWorld::kStepS));
+    const double most =
+        std::max(1.0, std::round((s.duration_s > 0 ? s.duration_s : sim::TrajectoryEnd(s.trajectory) + s.max_hold_s) /
+                                 sim::SlaveWorld::kStepS));
     const double ticks = static_cast<double>(out.ticks.size()) - first_fraction * most;
     per_tick = (last_t - first_t) / ticks;
     state.SetIterationTime(per_tick);

@@ -62,15 +62,16 @@ struct BulletScene {
   std::vector<btCollisionObject*> spheres;
 
   BulletScene() {
-    for (const char* name : {"brainstem", "facial_nerve", "vestibulocochlear_nerve", "trigeminal_nerve", "vessel",
-                             "tumour"}) {
+    for (const char* name :
+         {"brainstem", "facial_nerve", "vestibulocochlear_nerve", "trigeminal_nerve", "vessel", "tumour"}) {
       const sim::LoadedMesh m = sim::LoadMesh(kAnatomy + name + ".obj");
       auto tri = std::make_unique<btTriangleMesh>();
       for (const auto& t : m.mesh.triangles) {
         const Vec3& a = m.mesh.vertices[t.x()];
         const Vec3& b = m.mesh.vertices[t.y()];
         const Vec3& c = m.mesh.vertices[t.z()];
-        tri->addTriangle(btVector3(a.x(), a.y(), a.z()), btVector3(b.x(), b.y(), b.z()), btVector3(c.x(), c.y(), c.z()));
+        tri->addTriangle(btVector3(a.x(), a.y(), a.z()), btVector3(b.x(), b.y(), b.z()),
+                         btVector3(c.x(), c.y(), c.z()));
       }
       auto shape = std::make_unique<btBvhTriangleMeshShape>(tri.get(), true);
       shape->setMargin(1e-4f);  // millimetre geometry: Bullet's 4 cm default is larger than a nerve

@@ -33,8 +33,7 @@ SphereVolume MakeSphere(int n) {
   std::size_t v = 0;
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i, ++v)
-        s.mask[v] = (s.volume.IndexToWorld(Vec3(i, j, k)) - s.centre).norm() <= s.radius;
+      for (int i = 0; i < n; ++i, ++v) s.mask[v] = (s.volume.IndexToWorld(Vec3(i, j, k)) - s.centre).norm() <= s.radius;
   return s;
 }
 

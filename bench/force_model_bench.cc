@@ -1,7 +1,6 @@
-// Force update cost per model and satellite count (for the surface models, points of the shell) (docs/design.md §9: max_normal at 26 satellites
-// ≤ 1 µs; ≤ 10 ns per point at 10 000 points), over the voxelised 1 mm nerve (or its exact
-// field), in contact and on the approach. Args: model, N, voxelised, contact; items/s counts
-// satellites.
+// Force update cost per model and satellite count (for the surface models, points of the shell) (docs/design.md §9:
+// max_normal at 26 satellites ≤ 1 µs; ≤ 10 ns per point at 10 000 points), over the voxelised 1 mm nerve (or its
+// exact field), in contact and on the approach. Args: model, N, voxelised, contact; items/s counts satellites.
 
 #include <benchmark/benchmark.h>
 

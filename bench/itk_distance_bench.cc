@@ -50,8 +50,7 @@ Case& GetCase(int n) {
   std::size_t v = 0;
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i, ++v)
-        c.mask[v] = Vec3(i - centre, j - centre, k - centre).norm() <= radius ? 1 : 0;
+      for (int i = 0; i < n; ++i, ++v) c.mask[v] = Vec3(i - centre, j - centre, k - centre).norm() <= radius ? 1 : 0;
   c.image = MaskImage::New();
   MaskImage::RegionType region;
   const auto un = static_cast<itk::SizeValueType>(n);

@@ -154,9 +154,10 @@ void BM_GrowRegion(benchmark::State& state) {
   const bool plane = state.range(1) != 0;
   // Click points: the plane in the lower right corner; the vestibular nerve's middle, projected.
   const Vec3 nerve_mid = 0.5 * (Vec3(-28, 9, 63) + Vec3(4, 5, 55.5)) * kMm;
-  const cv::Point click = plane ? cv::Point(view.k.width * 9 / 10, view.k.height * 9 / 10)
-                                : cv::Point(static_cast<int>(std::lround(view.k.fx * nerve_mid.x() / nerve_mid.z() + view.k.cx)),
-                                            static_cast<int>(std::lround(view.k.fy * nerve_mid.y() / nerve_mid.z() + view.k.cy)));
+  const cv::Point click =
+      plane ? cv::Point(view.k.width * 9 / 10, view.k.height * 9 / 10)
+            : cv::Point(static_cast<int>(std::lround(view.k.fx * nerve_mid.x() / nerve_mid.z() + view.k.cx)),
+                        static_cast<int>(std::lround(view.k.fy * nerve_mid.y() / nerve_mid.z() + view.k.cy)));
   RegionGrower grower;
   int pixels = 0;
   for (auto _ : state) {
@@ -171,7 +172,12 @@ void BM_GrowRegion(benchmark::State& state) {
 }
 
 BENCHMARK(BM_LabelView)->Arg(640)->Arg(1280)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_GrowRegion)->Args({640, 0})->Args({640, 1})->Args({1280, 0})->Args({1280, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GrowRegion)
+    ->Args({640, 0})
+    ->Args({640, 1})
+    ->Args({1280, 0})
+    ->Args({1280, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hapnav::perception

@@ -27,9 +27,7 @@ std::size_t FindRoot(std::vector<int>& forest, std::size_t v) {
 // `forest` receives the object id per voxel.
 void FindLayerObjects(const Index3& dims, const std::vector<Label>& labels, int layer, Connectivity connectivity,
                       std::vector<VolumeObject>& objects, std::vector<int>& forest) {
-  const auto contains = [&](const Index3& p) {
-    return (p.array() >= 0).all() && (p.array() < dims.array()).all();
-  };
+  const auto contains = [&](const Index3& p) { return (p.array() >= 0).all() && (p.array() < dims.array()).all(); };
   const auto nx = static_cast<std::ptrdiff_t>(dims.x());
   const auto nxy = nx * static_cast<std::ptrdiff_t>(dims.y());
 
@@ -113,7 +111,8 @@ void FindLayerObjects(const Index3& dims, const std::vector<Label>& labels, int 
 
 void CheckVoxelCount(std::size_t count) {
   if (count > static_cast<std::size_t>(INT_MAX)) {
-    throw std::invalid_argument("FindObjects: " + std::to_string(count) + " voxels, more than INT_MAX (object ids are int)");
+    throw std::invalid_argument("FindObjects: " + std::to_string(count) +
+                                " voxels, more than INT_MAX (object ids are int)");
   }
 }
 

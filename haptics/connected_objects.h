@@ -13,19 +13,19 @@ enum class Connectivity { k6 = 6, k26 = 26 };
 
 /// One connected component of voxels sharing a non-zero label.
 struct VolumeObject {
-  int id = 0;             ///< 1-based, stable: objects are numbered in scan order of their first voxel
-  Label label = 0;        ///< the label value all its voxels carry
+  int id = 0;       ///< 1-based, stable: objects are numbered in scan order of their first voxel
+  Label label = 0;  ///< the label value all its voxels carry
   std::size_t voxel_count = 0;
   Index3 min_index = Index3::Zero();  ///< inclusive index bounds of its voxels
   Index3 max_index = Index3::Zero();
-  int layer = 0;          ///< the layer whose voxels it is (0 for a volume of one layer)
+  int layer = 0;  ///< the layer whose voxels it is (0 for a volume of one layer)
 };
 
 /// All objects of a volume and, per layer and voxel, the id of the object it belongs to in that
 /// layer (0 = background). Objects of layer 0 come first, then those of layer 1, …
 struct ObjectMap {
-  std::vector<VolumeObject> objects;      ///< objects[id - 1] has that id
-  std::vector<int> object_of_voxel;       ///< layer 0; same storage order as LabelVolume::labels()
+  std::vector<VolumeObject> objects;           ///< objects[id - 1] has that id
+  std::vector<int> object_of_voxel;            ///< layer 0; same storage order as LabelVolume::labels()
   std::vector<std::vector<int>> upper_layers;  ///< layers 1, 2, …: same meaning and order as object_of_voxel
   const VolumeObject& object(int id) const { return objects.at(static_cast<std::size_t>(id - 1)); }
   int layer_count() const { return 1 + static_cast<int>(upper_layers.size()); }

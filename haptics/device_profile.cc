@@ -68,8 +68,8 @@ const std::array<DeviceProfile, 4>& Table() {
   return table;
 }
 
-[[noreturn]] void Fail(std::string_view context, const DeviceProfile& p, std::string_view field,
-                       std::string_view rule, double value) {
+[[noreturn]] void Fail(std::string_view context, const DeviceProfile& p, std::string_view field, std::string_view rule,
+                       double value) {
   std::ostringstream msg;
   msg << context << ": profile '" << p.name << "': " << field << " must be " << rule << ", got " << value;
   throw std::invalid_argument(msg.str());

@@ -24,18 +24,18 @@ namespace hapnav::haptics {
 /// One device's limits and physics. All SI; forces at the handle (the stylus tip).
 struct DeviceProfile {
   std::string name;
-  double max_force_N = 0.0;                       ///< peak force, saturation of the commanded force
-  std::optional<double> continuous_force_N;       ///< continuous (thermal) force where given; reported, not enforced
-  std::optional<double> max_torque_N_m;           ///< 6-DoF force devices only; reported (the simulator renders force)
-  double max_stiffness_N_per_m = 0.0;             ///< largest virtual stiffness the vendor recommends
+  double max_force_N = 0.0;                  ///< peak force, saturation of the commanded force
+  std::optional<double> continuous_force_N;  ///< continuous (thermal) force where given; reported, not enforced
+  std::optional<double> max_torque_N_m;      ///< 6-DoF force devices only; reported (the simulator renders force)
+  double max_stiffness_N_per_m = 0.0;        ///< largest virtual stiffness the vendor recommends
   std::optional<double> max_angular_stiffness_N_m_per_rad;  ///< 6-DoF force devices only
-  double max_damping_N_s_per_m = 0.0;             ///< largest virtual damping the vendor recommends
-  double workspace_radius_m = 0.0;                ///< radius of the usable workspace sphere
-  double handle_mass_kg = 0.0;                    ///< apparent mass at the handle
-  double viscous_friction_N_s_per_m = 0.0;        ///< physical damping b of the mechanism
-  double coulomb_friction_N = 0.0;                ///< physical dry friction f_c (static = kinetic)
-  double encoder_resolution_m = 0.0;              ///< Δ, position quantum per axis; 0 is an ideal encoder
-  double force_rate_limit_N_per_s = 0.0;          ///< largest |dF/dt| of the force the motors apply
+  double max_damping_N_s_per_m = 0.0;                       ///< largest virtual damping the vendor recommends
+  double workspace_radius_m = 0.0;                          ///< radius of the usable workspace sphere
+  double handle_mass_kg = 0.0;                              ///< apparent mass at the handle
+  double viscous_friction_N_s_per_m = 0.0;                  ///< physical damping b of the mechanism
+  double coulomb_friction_N = 0.0;                          ///< physical dry friction f_c (static = kinetic)
+  double encoder_resolution_m = 0.0;                        ///< Δ, position quantum per axis; 0 is an ideal encoder
+  double force_rate_limit_N_per_s = 0.0;                    ///< largest |dF/dt| of the force the motors apply
 };
 
 /// The four profiles of docs/design.md §6, in the order touch, omni, desktop, premium15_6dof.

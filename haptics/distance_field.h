@@ -7,9 +7,9 @@ namespace hapnav::haptics {
 
 /// Signed distance φ at a point and the unit normal of the field there.
 struct FieldSample {
-  double phi_m = 0.0;             ///< signed distance to the region's surface, negative inside (m)
-  Vec3 normal_W = Vec3::Zero();   ///< unit ∇φ/|∇φ| in world coordinates, pointing out of the region
-  bool in_bounds = true;          ///< false where φ is a lower bound (outside a sampled field's box)
+  double phi_m = 0.0;            ///< signed distance to the region's surface, negative inside (m)
+  Vec3 normal_W = Vec3::Zero();  ///< unit ∇φ/|∇φ| in world coordinates, pointing out of the region
+  bool in_bounds = true;         ///< false where φ is a lower bound (outside a sampled field's box)
 };
 
 /// A signed distance field over the world frame. Implementations are immutable after

@@ -13,8 +13,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::size_t CheckedVoxelCount(const char* function, const Index3& dims, const Vec3& spacing_m,
-                              std::size_t mask_size) {
+std::size_t CheckedVoxelCount(const char* function, const Index3& dims, const Vec3& spacing_m, std::size_t mask_size) {
   for (int a = 0; a < 3; ++a) {
     if (dims[a] < 1) {
       std::ostringstream msg;
@@ -201,7 +200,7 @@ void SignedDistanceFromMaskInto(const std::vector<std::uint8_t>& inside, const I
   if (inside_count == 0) throw std::invalid_argument("SignedDistanceFromMask: mask has no inside voxel");
   if (inside_count == count) throw std::invalid_argument("SignedDistanceFromMask: mask has no outside voxel");
 
-  const std::unique_ptr<double[]> d2(new double[count]);   // uninitialised: every entry is written
+  const std::unique_ptr<double[]> d2(new double[count]);                      // uninitialised: every entry is written
   SeparableTransform<CubeEnvelope>(inside, dims, spacing_m, true, d2.get());  // outside: to inside cubes
   for (std::size_t v = 0; v < count; ++v) {
     if (inside[v] == 0) out[v * stride] = static_cast<float>(std::sqrt(d2[v]));

@@ -10,29 +10,35 @@
 namespace hapnav::haptics {
 namespace {
 
-constexpr std::array<ForceModelKind, 8> kAll = {
-    ForceModelKind::kMaxNormal,  ForceModelKind::kSum,         ForceModelKind::kVps10,
-    ForceModelKind::kMean,       ForceModelKind::kSurfaceSum,  ForceModelKind::kSurfaceMean,
-    ForceModelKind::kTipProbe,   ForceModelKind::kContinuousAura};
+constexpr std::array<ForceModelKind, 8> kAll = {ForceModelKind::kMaxNormal,  ForceModelKind::kSum,
+                                                ForceModelKind::kVps10,      ForceModelKind::kMean,
+                                                ForceModelKind::kSurfaceSum, ForceModelKind::kSurfaceMean,
+                                                ForceModelKind::kTipProbe,   ForceModelKind::kContinuousAura};
 
 bool Finite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
-bool FinitePose(const Pose& X) {
-  return X.matrix().allFinite();
-}
+bool FinitePose(const Pose& X) { return X.matrix().allFinite(); }
 
 }  // namespace
 
 std::string_view ToString(ForceModelKind kind) {
   switch (kind) {
-    case ForceModelKind::kMaxNormal: return "max_normal";
-    case ForceModelKind::kSum: return "sum";
-    case ForceModelKind::kVps10: return "vps10";
-    case ForceModelKind::kMean: return "mean";
-    case ForceModelKind::kSurfaceSum: return "surface_sum";
-    case ForceModelKind::kSurfaceMean: return "surface_mean";
-    case ForceModelKind::kTipProbe: return "tip_probe";
-    case ForceModelKind::kContinuousAura: return "continuous_aura";
+    case ForceModelKind::kMaxNormal:
+      return "max_normal";
+    case ForceModelKind::kSum:
+      return "sum";
+    case ForceModelKind::kVps10:
+      return "vps10";
+    case ForceModelKind::kMean:
+      return "mean";
+    case ForceModelKind::kSurfaceSum:
+      return "surface_sum";
+    case ForceModelKind::kSurfaceMean:
+      return "surface_mean";
+    case ForceModelKind::kTipProbe:
+      return "tip_probe";
+    case ForceModelKind::kContinuousAura:
+      return "continuous_aura";
   }
   return "?";
 }
@@ -52,12 +58,10 @@ std::string ForceModelNames() {
   return names;
 }
 
-ForceModel::ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunction mapping,
-                       double margin_m)
+ForceModel::ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunction mapping, double margin_m)
     : kind_(kind), satellites_(std::move(satellites)), mapping_(std::move(mapping)), margin_m_(margin_m) {
   if (satellites_.points.empty()) {
-    throw std::invalid_argument("ForceModel: the satellite set of model " + std::string(ToString(kind)) +
-                                " is empty");
+    throw std::invalid_argument("ForceModel: the satellite set of model " + std::string(ToString(kind)) + " is empty");
   }
   if (!std::isfinite(margin_m) || margin_m < 0.0) {
     std::ostringstream msg;
@@ -184,7 +188,8 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
       const double phi_centre = field.Phi(X_WT * clusters_.centres_T[c]);
       ++out.field_queries;
       if (phi_centre - lipschitz * clusters_.radii_m[c] >= cull_at) continue;
-      for (std::size_t k = clusters_.begin[c]; k < clusters_.begin[c + 1]; ++k) in_live_cluster_[clusters_.order[k]] = 1;
+      for (std::size_t k = clusters_.begin[c]; k < clusters_.begin[c + 1]; ++k)
+        in_live_cluster_[clusters_.order[k]] = 1;
     }
   }
 
@@ -374,11 +379,15 @@ bool SameReadings(ForceModelKind a, ForceModelKind b) {
       case ForceModelKind::kMaxNormal:
       case ForceModelKind::kSum:
       case ForceModelKind::kVps10:
-      case ForceModelKind::kMean: return 0;
+      case ForceModelKind::kMean:
+        return 0;
       case ForceModelKind::kSurfaceSum:
-      case ForceModelKind::kSurfaceMean: return 1;
-      case ForceModelKind::kTipProbe: return 2;
-      case ForceModelKind::kContinuousAura: return 3;
+      case ForceModelKind::kSurfaceMean:
+        return 1;
+      case ForceModelKind::kTipProbe:
+        return 2;
+      case ForceModelKind::kContinuousAura:
+        return 3;
     }
     return 4;
   };

@@ -13,9 +13,9 @@
 
 #include "haptics/culling_clusters.h"
 #include "haptics/distance_field.h"
+#include "haptics/entry_side.h"
 #include "haptics/mapping_function.h"
 #include "haptics/satellite_layout.h"
-#include "haptics/entry_side.h"
 #include "haptics/stalk_march.h"
 #include "haptics/tool_shape.h"
 #include "haptics/tool_surface_distance.h"
@@ -24,10 +24,10 @@ namespace hapnav::haptics {
 
 /// The force models of docs/design.md §4.
 enum class ForceModelKind {
-  kMaxNormal,    ///< the paper's: F = max_i|f_i| · Σf_i/|Σf_i| (net-limited, see ForceModel)
-  kSum,          ///< Voxmap-PointShell (McNeely et al. 1999): F = Σf_i
-  kVps10,        ///< VPS averaging: F = Σf_i / max(1, N_c/10)
-  kMean,         ///< normalised by contacts (Renz et al. 2001): F = Σf_i / N_c
+  kMaxNormal,  ///< the paper's: F = max_i|f_i| · Σf_i/|Σf_i| (net-limited, see ForceModel)
+  kSum,        ///< Voxmap-PointShell (McNeely et al. 1999): F = Σf_i
+  kVps10,      ///< VPS averaging: F = Σf_i / max(1, N_c/10)
+  kMean,       ///< normalised by contacts (Renz et al. 2001): F = Σf_i / N_c
   /// Voxmap-PointShell proper (McNeely et al. 1999): F = Σf_i over a point shell on the whole tool
   /// surface (MakePointShell), each point's tangent-plane force (see ForceModel); margin 0
   kSurfaceSum,
@@ -49,27 +49,27 @@ std::string ForceModelNames();
 /// The per-satellite state of the last update, in world coordinates.
 struct SatelliteState {
   Vec3 p_W = Vec3::Zero();
-  double penetration_m = 0.0;   ///< x_i = max(0, m − φ(p_i)), or its crossed-medial replacement
-  Vec3 normal_W = Vec3::Zero(); ///< n_i (unit, out of the region), zero when not in contact
-  Vec3 force_W = Vec3::Zero();  ///< f_i = g(x_i) n_i
-  bool crossed = false;         ///< the thin-structure rule replaced this satellite's reading
-  bool in_bounds = true;        ///< false where φ was a field's lower bound
+  double penetration_m = 0.0;    ///< x_i = max(0, m − φ(p_i)), or its crossed-medial replacement
+  Vec3 normal_W = Vec3::Zero();  ///< n_i (unit, out of the region), zero when not in contact
+  Vec3 force_W = Vec3::Zero();   ///< f_i = g(x_i) n_i
+  bool crossed = false;          ///< the thin-structure rule replaced this satellite's reading
+  bool in_bounds = true;         ///< false where φ was a field's lower bound
 };
 
 /// The result of one update.
 struct ForceResult {
-  Vec3 force_W = Vec3::Zero();   ///< N, on the tool, world coordinates
-  Vec3 torque_W = Vec3::Zero();  ///< N·m about the tool frame origin (the tip), world coordinates
-  int contacts = 0;              ///< N_c: satellites with x_i > 0
+  Vec3 force_W = Vec3::Zero();         ///< N, on the tool, world coordinates
+  Vec3 torque_W = Vec3::Zero();        ///< N·m about the tool frame origin (the tip), world coordinates
+  int contacts = 0;                    ///< N_c: satellites with x_i > 0
   double max_satellite_force_N = 0.0;  ///< max_i |f_i|
   double net_force_N = 0.0;            ///< |Σ f_i|
-  bool opposed = false;    ///< |Σf_i| < max_i|f_i|: contributions oppose (tool between regions)
-  int crossed = 0;         ///< satellites handled by the thin-structure rule
-  int out_of_bounds = 0;   ///< satellites that read a field's lower bound
-  bool fault = false;      ///< a non-finite pose or reading: the force was set to zero
-  int field_queries = 0;   ///< distance-field evaluations this update took
-  Vec3 sum_force_W = Vec3::Zero();   ///< Σf_i before the model's scaling, N (ForceModel::FromReadings)
-  Vec3 sum_torque_W = Vec3::Zero();  ///< its torque about the tip, N·m
+  bool opposed = false;                ///< |Σf_i| < max_i|f_i|: contributions oppose (tool between regions)
+  int crossed = 0;                     ///< satellites handled by the thin-structure rule
+  int out_of_bounds = 0;               ///< satellites that read a field's lower bound
+  bool fault = false;                  ///< a non-finite pose or reading: the force was set to zero
+  int field_queries = 0;               ///< distance-field evaluations this update took
+  Vec3 sum_force_W = Vec3::Zero();     ///< Σf_i before the model's scaling, N (ForceModel::FromReadings)
+  Vec3 sum_torque_W = Vec3::Zero();    ///< its torque about the tip, N·m
 };
 
 /// One force model with its own satellites. Construction allocates; Evaluate does not.
@@ -208,9 +208,9 @@ class ForceModel {
   std::vector<EntrySide> entry_;
   const DistanceField* entry_field_ = nullptr;
   std::vector<std::size_t> marching_;
-  std::vector<Vec3> references_T_;  // culling reference points on the tool axis
-  std::vector<double> reach_;       // |p_i − ref_r|, satellite-major
-  CullingClusters clusters_;        // empty below kMinPointsForClusters
+  std::vector<Vec3> references_T_;             // culling reference points on the tool axis
+  std::vector<double> reach_;                  // |p_i − ref_r|, satellite-major
+  CullingClusters clusters_;                   // empty below kMinPointsForClusters
   std::vector<std::uint8_t> in_live_cluster_;  // scratch: per satellite, its cluster was not ruled out
   // kContinuousAura: the tool's surface sample and the per-object nearest points of an update.
   static constexpr std::size_t kMaxContinuousObjects = 256;

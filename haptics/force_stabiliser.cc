@@ -17,7 +17,8 @@ bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
 
 void ForceStabiliserConfig::Validate() const {
   Require(Positive(period_s), "period_s", "finite and > 0", period_s);
-  Require(Positive(coupling.stiffness_N_per_m), "coupling.stiffness_N_per_m", "finite and > 0", coupling.stiffness_N_per_m);
+  Require(Positive(coupling.stiffness_N_per_m), "coupling.stiffness_N_per_m", "finite and > 0",
+          coupling.stiffness_N_per_m);
   Require(std::isfinite(coupling.damping_N_s_per_m) && coupling.damping_N_s_per_m >= 0.0, "coupling.damping_N_s_per_m",
           "finite and >= 0", coupling.damping_N_s_per_m);
   Require(Positive(coupling.proxy_mass_kg), "coupling.proxy_mass_kg", "finite and > 0", coupling.proxy_mass_kg);

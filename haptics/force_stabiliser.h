@@ -25,9 +25,9 @@ namespace hapnav::haptics {
 /// stiffness and damping and a proxy critically damped at 32 Hz.
 struct VirtualCouplingConfig {
   bool enabled = false;
-  double stiffness_N_per_m = 400.0;   ///< K_c, finite and > 0
-  double damping_N_s_per_m = 4.0;     ///< B_c, finite and ≥ 0
-  double proxy_mass_kg = 0.01;        ///< m_p, finite and > 0
+  double stiffness_N_per_m = 400.0;  ///< K_c, finite and > 0
+  double damping_N_s_per_m = 4.0;    ///< B_c, finite and ≥ 0
+  double proxy_mass_kg = 0.01;       ///< m_p, finite and > 0
 };
 
 /// First-order low-pass y⁺ = y + a·(u − y), a = 1 − exp(−2π·f_c·T): the exact sampling of
@@ -66,10 +66,11 @@ class ForceStabiliser {
   /// One period: the model force (N, in D) and the device handle's position (m) and velocity
   /// (m/s) as the device reports them (read only by the coupling). Returns the force to command.
   /// A non-finite input that is read (the force always; position and velocity with the coupling),
-  /// or a stage overflowing on absurd finite inputs, gives zero with fault() set and counted, and restarts every stage from rest (the proxy at the
-  /// device's next finite reading, the filter and the limiter at zero) — the caller should fault
-  /// the device (MasterDevice::Fault), which then ramps its own output to zero.
-  const Vec3& Update(const Vec3& model_force_N, const Vec3& device_position_m, const Vec3& device_velocity_m_per_s) noexcept;
+  /// or a stage overflowing on absurd finite inputs, gives zero with fault() set and counted, and restarts every
+  /// stage from rest (the proxy at the device's next finite reading, the filter and the limiter at zero) — the caller
+  /// should fault the device (MasterDevice::Fault), which then ramps its own output to zero.
+  const Vec3& Update(const Vec3& model_force_N, const Vec3& device_position_m,
+                     const Vec3& device_velocity_m_per_s) noexcept;
   /// Back to rest (as constructed).
   void Reset() noexcept;
 

@@ -13,8 +13,8 @@ void LabelTable::Add(LabelInfo info) {
     throw std::invalid_argument("LabelTable::Add: label " + std::to_string(info.id) + " has an empty name");
   }
   if (const LabelInfo* other = Find(info.id)) {
-    throw std::invalid_argument("LabelTable::Add: duplicate label id " + std::to_string(info.id) + " ('" +
-                                info.name + "', already used by '" + other->name + "')");
+    throw std::invalid_argument("LabelTable::Add: duplicate label id " + std::to_string(info.id) + " ('" + info.name +
+                                "', already used by '" + other->name + "')");
   }
   if (const LabelInfo* other = FindByName(info.name)) {
     throw std::invalid_argument("LabelTable::Add: duplicate label name '" + info.name + "' (id " +

@@ -13,9 +13,9 @@ namespace hapnav::haptics {
 
 /// One label: its value in the volume, a unique human-readable name and an 8-bit sRGB colour.
 struct LabelInfo {
-  Label id = 0;                          ///< label value, non-zero (0 is background)
-  std::string name;                      ///< unique, non-empty, compared exactly (case-sensitive)
-  std::array<std::uint8_t, 3> rgb{};     ///< display colour, sRGB 0–255
+  Label id = 0;                       ///< label value, non-zero (0 is background)
+  std::string name;                   ///< unique, non-empty, compared exactly (case-sensitive)
+  std::array<std::uint8_t, 3> rgb{};  ///< display colour, sRGB 0–255
 };
 
 /// A small table of labels kept in insertion order. Lookups are linear scans: tables hold tens of

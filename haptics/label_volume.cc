@@ -35,15 +35,15 @@ void CheckPose(const Pose& X_WV, const char* function) {
       R.determinant() < 0.0) {
     throw std::invalid_argument(std::string(function) +
                                 ": X_WV must be a finite rigid transform (orthonormal rotation, det +1), got "
-                                "rotation " + FormatMatrix(R) + " and translation " +
-                                FormatVector(X_WV.translation()));
+                                "rotation " +
+                                FormatMatrix(R) + " and translation " + FormatVector(X_WV.translation()));
   }
 }
 
 }  // namespace
 
-LabelVolume::LabelVolume(const Index3& dims, const Vec3& origin_V, const Vec3& spacing_m,
-                         const Mat3& direction, const Pose& X_WV)
+LabelVolume::LabelVolume(const Index3& dims, const Vec3& origin_V, const Vec3& spacing_m, const Mat3& direction,
+                         const Pose& X_WV)
     : dims_(dims), origin_V_(origin_V), spacing_m_(spacing_m), direction_(direction), X_WV_(X_WV) {
   if ((dims.array() < 1).any()) {
     throw std::invalid_argument("LabelVolume: dims must all be >= 1, got " + FormatVector(dims));
@@ -68,9 +68,9 @@ LabelVolume::LabelVolume(const Index3& dims, const Vec3& origin_V, const Vec3& s
   CheckPose(X_WV, "LabelVolume");
   index_to_volume_ = direction * spacing_m.asDiagonal();
   volume_to_index_ = index_to_volume_.inverse();
-  labels_.assign(static_cast<std::size_t>(dims.x()) * static_cast<std::size_t>(dims.y()) *
-                     static_cast<std::size_t>(dims.z()),
-                 Label{0});
+  labels_.assign(
+      static_cast<std::size_t>(dims.x()) * static_cast<std::size_t>(dims.y()) * static_cast<std::size_t>(dims.z()),
+      Label{0});
 }
 
 void LabelVolume::set_X_WV(const Pose& X_WV) {

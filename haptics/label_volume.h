@@ -21,8 +21,8 @@ class LabelVolume {
  public:
   /// Throws std::invalid_argument (naming the bad value) when a dimension is < 1, a spacing is
   /// not finite and positive, or the direction matrix is singular or not finite.
-  LabelVolume(const Index3& dims, const Vec3& origin_V, const Vec3& spacing_m,
-              const Mat3& direction = Mat3::Identity(), const Pose& X_WV = Pose::Identity());
+  LabelVolume(const Index3& dims, const Vec3& origin_V, const Vec3& spacing_m, const Mat3& direction = Mat3::Identity(),
+              const Pose& X_WV = Pose::Identity());
 
   const Index3& dims() const { return dims_; }
   const Vec3& origin() const { return origin_V_; }
@@ -36,7 +36,8 @@ class LabelVolume {
   std::size_t LinearIndex(const Index3& ijk) const {
     return static_cast<std::size_t>(ijk.x()) +
            static_cast<std::size_t>(dims_.x()) *
-               (static_cast<std::size_t>(ijk.y()) + static_cast<std::size_t>(dims_.y()) * static_cast<std::size_t>(ijk.z()));
+               (static_cast<std::size_t>(ijk.y()) +
+                static_cast<std::size_t>(dims_.y()) * static_cast<std::size_t>(ijk.z()));
   }
   Label at(const Index3& ijk) const { return labels_[LinearIndex(ijk)]; }
   void set(const Index3& ijk, Label label) { labels_[LinearIndex(ijk)] = label; }

@@ -60,8 +60,10 @@ MappingFunction MappingFunction::Table(std::vector<std::pair<double, double>> po
 double MappingFunction::operator()(double x_m) const noexcept {
   if (!(x_m > 0.0)) return 0.0;
   switch (kind_) {
-    case Kind::kLinear: return k_ * x_m;
-    case Kind::kSaturatingLinear: return std::min(k_ * x_m, f_max_);
+    case Kind::kLinear:
+      return k_ * x_m;
+    case Kind::kSaturatingLinear:
+      return std::min(k_ * x_m, f_max_);
     case Kind::kTable: {
       // First segment whose right end is at or beyond x; the last one extrapolates.
       std::size_t i = 1;
@@ -79,9 +81,15 @@ double MappingFunction::initial_stiffness_N_per_m() const noexcept { return k_; 
 std::string MappingFunction::Describe() const {
   std::ostringstream out;
   switch (kind_) {
-    case Kind::kLinear: out << "linear k=" << k_ << " N/m"; break;
-    case Kind::kSaturatingLinear: out << "saturating k=" << k_ << " N/m, max " << f_max_ << " N"; break;
-    case Kind::kTable: out << "table of " << table_.size() << " points"; break;
+    case Kind::kLinear:
+      out << "linear k=" << k_ << " N/m";
+      break;
+    case Kind::kSaturatingLinear:
+      out << "saturating k=" << k_ << " N/m, max " << f_max_ << " N";
+      break;
+    case Kind::kTable:
+      out << "table of " << table_.size() << " points";
+      break;
   }
   return out.str();
 }

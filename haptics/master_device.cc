@@ -40,22 +40,32 @@ Vec3 ClampNorm(const Vec3& f, double limit) noexcept {
 
 std::string_view ToString(DeviceState state) {
   switch (state) {
-    case DeviceState::kDisabled: return "disabled";
-    case DeviceState::kRamping: return "ramping";
-    case DeviceState::kEnabled: return "enabled";
-    case DeviceState::kFaulted: return "faulted";
+    case DeviceState::kDisabled:
+      return "disabled";
+    case DeviceState::kRamping:
+      return "ramping";
+    case DeviceState::kEnabled:
+      return "enabled";
+    case DeviceState::kFaulted:
+      return "faulted";
   }
   return "?";
 }
 
 std::string_view ToString(DeviceFault fault) {
   switch (fault) {
-    case DeviceFault::kNone: return "none";
-    case DeviceFault::kNonFiniteCommand: return "non_finite_command";
-    case DeviceFault::kStaleCommand: return "stale_command";
-    case DeviceFault::kBadHandInput: return "bad_hand_input";
-    case DeviceFault::kWorkspace: return "workspace";
-    case DeviceFault::kExternal: return "external";
+    case DeviceFault::kNone:
+      return "none";
+    case DeviceFault::kNonFiniteCommand:
+      return "non_finite_command";
+    case DeviceFault::kStaleCommand:
+      return "stale_command";
+    case DeviceFault::kBadHandInput:
+      return "bad_hand_input";
+    case DeviceFault::kWorkspace:
+      return "workspace";
+    case DeviceFault::kExternal:
+      return "external";
   }
   return "?";
 }
@@ -74,8 +84,8 @@ void MasterDeviceConfig::Validate() const {
     Fail("stop_stiffness_N_per_m", "finite and > 0", stop_stiffness_N_per_m);
   }
   if (stop_stiffness_N_per_m * h * h > m) {
-    Fail("stop_stiffness_N_per_m", "<= handle_mass_kg/h^2 = " + std::to_string(m / (h * h)) + " (h = period_s/substeps)",
-         stop_stiffness_N_per_m);
+    Fail("stop_stiffness_N_per_m",
+         "<= handle_mass_kg/h^2 = " + std::to_string(m / (h * h)) + " (h = period_s/substeps)", stop_stiffness_N_per_m);
   }
   if (!std::isfinite(stop_damping_N_s_per_m) || stop_damping_N_s_per_m < 0.0) {
     Fail("stop_damping_N_s_per_m", "finite and >= 0", stop_damping_N_s_per_m);
@@ -84,7 +94,8 @@ void MasterDeviceConfig::Validate() const {
     Fail("stop_damping_N_s_per_m", "<= handle_mass_kg/h = " + std::to_string(m / h) + " (h = period_s/substeps)",
          stop_damping_N_s_per_m);
   }
-  if (!std::isfinite(max_hand_force_N) || max_hand_force_N <= 0.0) Fail("max_hand_force_N", "finite and > 0", max_hand_force_N);
+  if (!std::isfinite(max_hand_force_N) || max_hand_force_N <= 0.0)
+    Fail("max_hand_force_N", "finite and > 0", max_hand_force_N);
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(initial_position_m[i])) {
       Fail("initial_position_m[" + std::to_string(i) + "]", "finite", initial_position_m[i]);
@@ -140,8 +151,9 @@ void MasterDevice::RaiseFault(DeviceFault fault, const char* format, ...) noexce
 void MasterDevice::SetHandOrientation(const Eigen::Quaterniond& q_DH) noexcept {
   const double n = q_DH.norm();
   if (!std::isfinite(n) || n < 1e-6) {
-    RaiseFault(DeviceFault::kBadHandInput, "hand orientation (%g, %g, %g, %g) is not a finite non-zero quaternion at t = %.9g s",
-               q_DH.w(), q_DH.x(), q_DH.y(), q_DH.z(), time_s());
+    RaiseFault(DeviceFault::kBadHandInput,
+               "hand orientation (%g, %g, %g, %g) is not a finite non-zero quaternion at t = %.9g s", q_DH.w(),
+               q_DH.x(), q_DH.y(), q_DH.z(), time_s());
     return;
   }
   orientation_ = Eigen::Quaterniond(q_DH.coeffs() / n);
@@ -157,7 +169,9 @@ void MasterDevice::Step(const Vec3& hand_force_N, const Vec3& commanded_force_N,
 
 void MasterDevice::StepWithoutCommand(const Vec3& hand_force_N) noexcept { Tick(hand_force_N, nullptr, 0.0); }
 
-Vec3 MasterDevice::Saturate(const Vec3& force_N) const noexcept { return ClampNorm(force_N, config_.profile.max_force_N); }
+Vec3 MasterDevice::Saturate(const Vec3& force_N) const noexcept {
+  return ClampNorm(force_N, config_.profile.max_force_N);
+}
 
 void MasterDevice::Tick(const Vec3& hand_force_N, const Vec3* command_N, double command_time_s) noexcept {
   const double t = time_s();
@@ -170,8 +184,8 @@ void MasterDevice::Tick(const Vec3& hand_force_N, const Vec3* command_N, double 
                hand.z(), t);
     hand.setZero();
   } else if (hand.norm() > config_.max_hand_force_N) {
-    RaiseFault(DeviceFault::kBadHandInput, "hand force of %g N exceeds max_hand_force_N = %g N at t = %.9g s", hand.norm(),
-               config_.max_hand_force_N, t);
+    RaiseFault(DeviceFault::kBadHandInput, "hand force of %g N exceeds max_hand_force_N = %g N at t = %.9g s",
+               hand.norm(), config_.max_hand_force_N, t);
     hand = ClampNorm(hand, config_.max_hand_force_N);
   }
   if (command_N != nullptr) {
@@ -195,8 +209,8 @@ void MasterDevice::Tick(const Vec3& hand_force_N, const Vec3* command_N, double 
     }
   }
   if (active() && config_.workspace_fault && workspace_excess_m_ > 0.0) {
-    RaiseFault(DeviceFault::kWorkspace, "handle %.9g m beyond the workspace radius %g m at t = %.9g s", workspace_excess_m_,
-               p.workspace_radius_m, t);
+    RaiseFault(DeviceFault::kWorkspace, "handle %.9g m beyond the workspace radius %g m at t = %.9g s",
+               workspace_excess_m_, p.workspace_radius_m, t);
   }
 
   // 2–3. Target, then the slew-rate limit.

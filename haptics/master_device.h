@@ -29,12 +29,12 @@ class HapticDevice {
   /// for `commanded_force_N` (both in D, N, held over the period).
   virtual void Step(const Vec3& hand_force_N, const Vec3& commanded_force_N) noexcept = 0;
 
-  virtual const Vec3& position() const noexcept = 0;                  ///< p_DH as reported (m)
-  virtual const Vec3& velocity() const noexcept = 0;                  ///< as reported (m/s, in D)
-  virtual const Eigen::Quaterniond& orientation() const noexcept = 0; ///< R_DH (unit)
-  virtual const Vec3& applied_force() const noexcept = 0;             ///< force on the handle over the last Step (N, in D)
-  virtual double time_s() const noexcept = 0;                         ///< time of the readings
-  virtual double period_s() const noexcept = 0;                       ///< T
+  virtual const Vec3& position() const noexcept = 0;                   ///< p_DH as reported (m)
+  virtual const Vec3& velocity() const noexcept = 0;                   ///< as reported (m/s, in D)
+  virtual const Eigen::Quaterniond& orientation() const noexcept = 0;  ///< R_DH (unit)
+  virtual const Vec3& applied_force() const noexcept = 0;  ///< force on the handle over the last Step (N, in D)
+  virtual double time_s() const noexcept = 0;              ///< time of the readings
+  virtual double period_s() const noexcept = 0;            ///< T
 
   /// X_DH from orientation() and position().
   Pose pose() const noexcept {
@@ -64,14 +64,14 @@ std::string_view ToString(DeviceFault fault);
 
 struct MasterDeviceConfig {
   DeviceProfile profile = FindDeviceProfile("touch");
-  double period_s = 1e-3;        ///< T, the servo period (the force is held over it)
+  double period_s = 1e-3;  ///< T, the servo period (the force is held over it)
   /// Physics substeps per period. The handle moves continuously while the force is held; one
   /// substep per period would hide the sample-and-hold energy leak of Colgate–Schenkel (the
   /// symplectic step cancels it), so the default integrates at h = T/10: the simulated handle then
   /// loses about K·(T − h)/2 of damping (first order in ωT) to a sampled wall of stiffness K, a
   /// real device's K·T/2 to within h (docs/device.md).
   int substeps = 10;
-  double enable_ramp_s = 0.1;    ///< Enable(): force gain 0 → 1 linearly over this time (0: at once)
+  double enable_ramp_s = 0.1;  ///< Enable(): force gain 0 → 1 linearly over this time (0: at once)
   /// A held command older than this faults the device (Step with a stamp, StepWithoutCommand).
   double command_timeout_s = 0.01;
   bool workspace_fault = false;  ///< leaving the workspace sphere is a fault (else only reported)

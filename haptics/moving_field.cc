@@ -39,8 +39,6 @@ FieldSample MovingField::Evaluate(const Vec3& p_W) const noexcept {
   return s;
 }
 
-double MovingField::Phi(const Vec3& p_W) const noexcept {
-  return inner_->Phi(R_OW_ * (p_W - X_WO_.translation()));
-}
+double MovingField::Phi(const Vec3& p_W) const noexcept { return inner_->Phi(R_OW_ * (p_W - X_WO_.translation())); }
 
 }  // namespace hapnav::haptics

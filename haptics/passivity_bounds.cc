@@ -59,7 +59,8 @@ PassivityReport CheckVirtualWall(const VirtualWallCheck& c) {
   RequirePeriod(kFn, c.period_s);
 
   PassivityReport r;
-  r.sampling_limit_N_per_m = SamplingStiffnessLimit(c.device_damping_N_s_per_m, c.period_s, c.virtual_damping_N_s_per_m);
+  r.sampling_limit_N_per_m =
+      SamplingStiffnessLimit(c.device_damping_N_s_per_m, c.period_s, c.virtual_damping_N_s_per_m);
   r.quantisation_limit_N_per_m = QuantisationStiffnessLimit(c.coulomb_friction_N, c.encoder_resolution_m);
   r.limiting = r.quantisation_limit_N_per_m < r.sampling_limit_N_per_m ? PassivityBound::kQuantisation
                                                                        : PassivityBound::kSampling;
@@ -72,9 +73,8 @@ PassivityReport CheckVirtualWall(const VirtualWallCheck& c) {
   std::ostringstream msg;
   msg << "virtual wall of stiffness " << c.stiffness_N_per_m << " N/m";
   if (c.virtual_damping_N_s_per_m != 0.0) msg << " and virtual damping " << c.virtual_damping_N_s_per_m << " N*s/m";
-  msg << " on a device of damping " << c.device_damping_N_s_per_m << " N*s/m, Coulomb friction "
-      << c.coulomb_friction_N << " N, encoder resolution " << c.encoder_resolution_m << " m, at period "
-      << c.period_s << " s: ";
+  msg << " on a device of damping " << c.device_damping_N_s_per_m << " N*s/m, Coulomb friction " << c.coulomb_friction_N
+      << " N, encoder resolution " << c.encoder_resolution_m << " m, at period " << c.period_s << " s: ";
   if (r.passive) {
     msg << "passive (limit " << r.limit_N_per_m << " N/m, set by the "
         << (r.limiting == PassivityBound::kSampling ? "Colgate-Schenkel sampling bound 2(b-|B|)/T"
@@ -87,8 +87,8 @@ PassivityReport CheckVirtualWall(const VirtualWallCheck& c) {
           << " N/m, i.e. device damping b > K*T/2 + |B| = " << r.required_damping_N_s_per_m << " N*s/m;";
     }
     if (!quantisation_ok) {
-      msg << " Abbott-Okamura needs K < 2*fc/delta = " << r.quantisation_limit_N_per_m << " N/m, i.e. fc > K*delta/2 = "
-          << c.stiffness_N_per_m * c.encoder_resolution_m / 2.0 << " N;";
+      msg << " Abbott-Okamura needs K < 2*fc/delta = " << r.quantisation_limit_N_per_m
+          << " N/m, i.e. fc > K*delta/2 = " << c.stiffness_N_per_m * c.encoder_resolution_m / 2.0 << " N;";
     }
   }
   r.message = msg.str();

@@ -45,10 +45,10 @@ enum class PassivityBound {
 struct PassivityReport {
   bool passive = false;
   PassivityBound limiting = PassivityBound::kSampling;  ///< the smaller of the two stiffness limits
-  double sampling_limit_N_per_m = 0.0;      ///< 2(b − |B|)/T, may be ≤ 0 (then no K > 0 is passive)
-  double quantisation_limit_N_per_m = 0.0;  ///< 2f_c/Δ; +∞ for Δ = 0
-  double limit_N_per_m = 0.0;               ///< min of the two
-  double required_damping_N_s_per_m = 0.0;  ///< K·T/2 + |B|: the b the sampling bound asks for
+  double sampling_limit_N_per_m = 0.0;                  ///< 2(b − |B|)/T, may be ≤ 0 (then no K > 0 is passive)
+  double quantisation_limit_N_per_m = 0.0;              ///< 2f_c/Δ; +∞ for Δ = 0
+  double limit_N_per_m = 0.0;                           ///< min of the two
+  double required_damping_N_s_per_m = 0.0;              ///< K·T/2 + |B|: the b the sampling bound asks for
   std::string message;  ///< names stiffness, damping, friction, resolution and period, and the verdict
 };
 

@@ -52,8 +52,7 @@ ShapeSpec Spec(RegionShape shape) {
       break;
     }
     case RegionShape::kGap: {
-      std::vector<std::shared_ptr<const DistanceField>> nerves = {Nerve(-kGapNerveOffset_m),
-                                                                  Nerve(kGapNerveOffset_m)};
+      std::vector<std::shared_ptr<const DistanceField>> nerves = {Nerve(-kGapNerveOffset_m), Nerve(kGapNerveOffset_m)};
       s.exact = std::make_shared<UnionField>(nerves);
       s.voxel_box = {Vec3(-11 * mm, -4 * mm, -2.5 * mm), Vec3(11 * mm, 4 * mm, 0.5 * mm)};
       break;
@@ -71,19 +70,25 @@ ShapeSpec Spec(RegionShape shape) {
 
 std::string_view ToString(RegionShape shape) {
   switch (shape) {
-    case RegionShape::kPlane: return "plane";
-    case RegionShape::kSphere: return "sphere";
-    case RegionShape::kCylinder: return "cylinder";
-    case RegionShape::kCorner: return "corner";
-    case RegionShape::kGap: return "gap";
-    case RegionShape::kOblique: return "oblique";
+    case RegionShape::kPlane:
+      return "plane";
+    case RegionShape::kSphere:
+      return "sphere";
+    case RegionShape::kCylinder:
+      return "cylinder";
+    case RegionShape::kCorner:
+      return "corner";
+    case RegionShape::kGap:
+      return "gap";
+    case RegionShape::kOblique:
+      return "oblique";
   }
   return "?";
 }
 
 std::optional<RegionShape> ParseRegionShape(std::string_view name) {
-  for (RegionShape s : {RegionShape::kPlane, RegionShape::kSphere, RegionShape::kCylinder,
-                        RegionShape::kCorner, RegionShape::kGap, RegionShape::kOblique}) {
+  for (RegionShape s : {RegionShape::kPlane, RegionShape::kSphere, RegionShape::kCylinder, RegionShape::kCorner,
+                        RegionShape::kGap, RegionShape::kOblique}) {
     if (ToString(s) == name) return s;
   }
   return std::nullopt;
@@ -136,10 +141,10 @@ Region MakeRegion(const RegionOptions& options) {
   field_options.padding_m = options.padding_m;
   field_options.smoothing_passes = options.smoothing_passes;
   for (const VolumeObject& object : objects.objects) {
-    auto field = std::make_shared<VoxelDistanceField>(
-        VoxelDistanceField::FromObject(volume, objects, object.id, field_options));
-    region.field->Mark(region.field->AddObject(
-        field, std::string(ToString(options.shape)) + "#" + std::to_string(object.id)));
+    auto field =
+        std::make_shared<VoxelDistanceField>(VoxelDistanceField::FromObject(volume, objects, object.id, field_options));
+    region.field->Mark(
+        region.field->AddObject(field, std::string(ToString(options.shape)) + "#" + std::to_string(object.id)));
   }
   region.object_count = static_cast<int>(objects.objects.size());
   return region;

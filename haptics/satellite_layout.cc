@@ -40,8 +40,7 @@ std::vector<Satellite> Spiral(const RevolutionProfile& profile, int count, doubl
 
 void RequireAtLeastOne(const char* field, int value) {
   if (value < 1) {
-    throw std::invalid_argument(std::string("MakeLayout: ") + field + " must be >= 1, got " +
-                                std::to_string(value));
+    throw std::invalid_argument(std::string("MakeLayout: ") + field + " must be >= 1, got " + std::to_string(value));
   }
 }
 
@@ -49,18 +48,23 @@ void RequireAtLeastOne(const char* field, int value) {
 
 std::string_view ToString(LayoutKind kind) {
   switch (kind) {
-    case LayoutKind::kCube26: return "cube26";
-    case LayoutKind::kRings: return "rings";
-    case LayoutKind::kFibonacci: return "fibonacci";
-    case LayoutKind::kSurface: return "surface";
-    case LayoutKind::kTip: return "tip";
+    case LayoutKind::kCube26:
+      return "cube26";
+    case LayoutKind::kRings:
+      return "rings";
+    case LayoutKind::kFibonacci:
+      return "fibonacci";
+    case LayoutKind::kSurface:
+      return "surface";
+    case LayoutKind::kTip:
+      return "tip";
   }
   return "?";
 }
 
 std::optional<LayoutKind> ParseLayoutKind(std::string_view name) {
-  for (LayoutKind k : {LayoutKind::kCube26, LayoutKind::kRings, LayoutKind::kFibonacci,
-                       LayoutKind::kSurface, LayoutKind::kTip}) {
+  for (LayoutKind k :
+       {LayoutKind::kCube26, LayoutKind::kRings, LayoutKind::kFibonacci, LayoutKind::kSurface, LayoutKind::kTip}) {
     if (ToString(k) == name) return k;
   }
   return std::nullopt;
@@ -68,11 +72,15 @@ std::optional<LayoutKind> ParseLayoutKind(std::string_view name) {
 
 double LayoutSatelliteCount(const LayoutOptions& options) {
   switch (options.kind) {
-    case LayoutKind::kCube26: return 26.0;
-    case LayoutKind::kRings: return static_cast<double>(options.rings) * options.per_ring + 2.0;
+    case LayoutKind::kCube26:
+      return 26.0;
+    case LayoutKind::kRings:
+      return static_cast<double>(options.rings) * options.per_ring + 2.0;
     case LayoutKind::kFibonacci:
-    case LayoutKind::kSurface: return static_cast<double>(options.count);
-    case LayoutKind::kTip: return 1.0;
+    case LayoutKind::kSurface:
+      return static_cast<double>(options.count);
+    case LayoutKind::kTip:
+      return 1.0;
   }
   return 0.0;
 }
@@ -100,9 +108,8 @@ SatelliteSet MakeLayout(const ToolShape& tool, const LayoutOptions& options) {
       RequireAtLeastOne("per_ring", options.per_ring);
       const double rho = profile.a + profile.b;
       for (int r = 0; r < options.rings; ++r) {
-        const double z = options.rings == 1
-                             ? 0.5 * (profile.z0 + profile.z1)
-                             : profile.z0 + (profile.z1 - profile.z0) * r / (options.rings - 1);
+        const double z = options.rings == 1 ? 0.5 * (profile.z0 + profile.z1)
+                                            : profile.z0 + (profile.z1 - profile.z0) * r / (options.rings - 1);
         const double stagger = (r % 2 == 1) ? std::numbers::pi / options.per_ring : 0.0;
         for (int m = 0; m < options.per_ring; ++m) {
           const double theta = 2.0 * std::numbers::pi * m / options.per_ring + stagger;

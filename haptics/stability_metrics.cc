@@ -20,7 +20,8 @@ void RunMetricsAccumulator::Add(const RunSample& s) {
   has_prev_ = true;
   if (first) return;
   const Eigen::AngleAxisd turn(prev.R_WT.transpose() * s.R_WT);
-  const double step_mm = ((s.p_WTo - prev.p_WTo).norm() + 2.0 * reach_m_ * std::sin(0.5 * std::abs(turn.angle()))) * 1e3;
+  const double step_mm =
+      ((s.p_WTo - prev.p_WTo).norm() + 2.0 * reach_m_ * std::sin(0.5 * std::abs(turn.angle()))) * 1e3;
   if (step_mm < kMinStep_mm) return;
   m.jump_N_per_mm = std::max(m.jump_N_per_mm, (s.force_W - prev.force_W).norm() / step_mm);
   const double prev_mag = prev.force_W.norm();

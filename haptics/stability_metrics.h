@@ -12,10 +12,10 @@ namespace hapnav::haptics {
 /// One sample of a run for one force model.
 struct RunSample {
   double t_s = 0.0;
-  Vec3 p_WTo = Vec3::Zero();    ///< tool frame origin (m)
-  Vec3 force_W = Vec3::Zero();  ///< the model's force (N)
-  double tool_distance_m = 0.0; ///< signed distance from the tool's surface to the region (m)
-  Mat3 R_WT = Mat3::Identity(); ///< tool orientation (for the motion of points off the tip)
+  Vec3 p_WTo = Vec3::Zero();     ///< tool frame origin (m)
+  Vec3 force_W = Vec3::Zero();   ///< the model's force (N)
+  double tool_distance_m = 0.0;  ///< signed distance from the tool's surface to the region (m)
+  Mat3 R_WT = Mat3::Identity();  ///< tool orientation (for the motion of points off the tip)
 };
 
 struct RunMetrics {

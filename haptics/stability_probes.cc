@@ -67,8 +67,8 @@ Pose HeadOnPose(RegionShape shape, const ToolShape& tool, double depth_m) {
   throw std::invalid_argument("HeadOnPose: the gap has no head-on pose");
 }
 
-Spread CountSpread(ForceModelKind kind, const HapticsConfig& config, const DistanceField& field,
-                   const Pose& X_WT, const ProbeSettings& settings) {
+Spread CountSpread(ForceModelKind kind, const HapticsConfig& config, const DistanceField& field, const Pose& X_WT,
+                   const ProbeSettings& settings) {
   std::vector<double> magnitudes;
   for (int n : settings.counts) {
     HapticsConfig c = config;
@@ -119,8 +119,8 @@ double Ripple(ForceModelKind kind, const HapticsConfig& config, const ProbeRegio
   return std::sqrt(var) / mean;
 }
 
-double LoopEnergy(ForceModelKind kind, const HapticsConfig& config, const DistanceField& field,
-                  const Pose& X_WT, const Vec3& u_in, const Vec3& v_in, const ProbeSettings& settings) {
+double LoopEnergy(ForceModelKind kind, const HapticsConfig& config, const DistanceField& field, const Pose& X_WT,
+                  const Vec3& u_in, const Vec3& v_in, const ProbeSettings& settings) {
   ForceModel model = MakeForceModel(kind, config);
   const Vec3 u = u_in.normalized();
   const Vec3 v = (v_in - v_in.dot(u) * u).normalized();

@@ -21,9 +21,9 @@ struct ProbeRegions {
 ProbeRegions MakeProbeRegions(const RegionOptions& base);
 
 struct ProbeSettings {
-  double depth_m = 0.25e-3;          ///< how far the tool's surface is inside the region
+  double depth_m = 0.25e-3;  ///< how far the tool's surface is inside the region
   std::array<int, 4> counts = {6, 26, 98, 386};
-  double ripple_length_m = 6e-3;     ///< sliding distance
+  double ripple_length_m = 6e-3;  ///< sliding distance
   int ripple_samples = 600;
   double loop_radius_m = 0.5e-3;
   int loop_steps = 2000;
@@ -36,14 +36,14 @@ Pose HeadOnPose(RegionShape shape, const ToolShape& tool, double depth_m);
 
 /// A value and the per-case magnitudes it was computed from.
 struct Spread {
-  double value = 1.0;             ///< max/min; +∞ when some case gives no force
-  std::vector<double> magnitudes; ///< N, in the order of the cases
+  double value = 1.0;              ///< max/min; +∞ when some case gives no force
+  std::vector<double> magnitudes;  ///< N, in the order of the cases
 };
 
 /// |F| at pose X_WT for fibonacci layouts (surface layouts for the surface models) of each count.
 /// The tip probe has one point whatever N is: its spread is 1 by definition.
-Spread CountSpread(ForceModelKind kind, const HapticsConfig& config, const DistanceField& field,
-                   const Pose& X_WT, const ProbeSettings& settings = {});
+Spread CountSpread(ForceModelKind kind, const HapticsConfig& config, const DistanceField& field, const Pose& X_WT,
+                   const ProbeSettings& settings = {});
 /// |F| at HeadOnPose for plane, sphere, cylinder and corner (in that order).
 Spread ShapeSpread(ForceModelKind kind, const HapticsConfig& config, const ProbeRegions& regions,
                    const ProbeSettings& settings = {});
@@ -53,8 +53,8 @@ double Ripple(ForceModelKind kind, const HapticsConfig& config, const ProbeRegio
               const ProbeSettings& settings = {});
 /// |∮ F·dx| (J) around a circle of radius settings.loop_radius_m centred at the tool origin of
 /// X_WT, in the plane spanned by the world directions u and v (orthonormalised).
-double LoopEnergy(ForceModelKind kind, const HapticsConfig& config, const DistanceField& field,
-                  const Pose& X_WT, const Vec3& u, const Vec3& v, const ProbeSettings& settings = {});
+double LoopEnergy(ForceModelKind kind, const HapticsConfig& config, const DistanceField& field, const Pose& X_WT,
+                  const Vec3& u, const Vec3& v, const ProbeSettings& settings = {});
 
 /// The rotation whose z axis is `axis_W` (the tool's shaft direction, tip at −axis), with its x axis
 /// chosen deterministically.

@@ -91,12 +91,12 @@ class StalkMarch {
 
   int step_ = 0;
   double t_ = 0.0;
-  double gap_ = 0.0;     // φ − m at t_
-  double cos_in_ = 0.0;  // −n·s at t_
+  double gap_ = 0.0;                            // φ − m at t_
+  double cos_in_ = 0.0;                         // −n·s at t_
   double t_before_ = 0.0, gap_before_ = 0.0;    // the previous outside point (secant)
   double t_earlier_ = 0.0, gap_earlier_ = 0.0;  // the one before it (the grazing parabola)
   Vec3 last_normal_W_ = Vec3::Zero();
-  double t_out_ = 0.0, gap_out_ = 0.0;        // the bracket: φ − m > 0 at t_out, < 0 at t_in
+  double t_out_ = 0.0, gap_out_ = 0.0;  // the bracket: φ − m > 0 at t_out, < 0 at t_in
   double t_in_ = 0.0, gap_in_ = 0.0;
   bool bracketed_ = false;
   int kept_side_ = 0;  // Illinois: which end stayed put in the last step (+1 outside, −1 inside)

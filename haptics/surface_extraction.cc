@@ -14,7 +14,8 @@ namespace {
 using Int3 = std::array<std::int64_t, 3>;
 
 // The 6 Kuhn tetrahedra of a unit cube: paths 0 → e_a → e_a + e_b → (1,1,1) over permutations.
-constexpr std::array<std::array<int, 3>, 6> kAxisOrders = {{{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
+constexpr std::array<std::array<int, 3>, 6> kAxisOrders = {
+    {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
 
 class Extractor {
  public:
@@ -105,7 +106,9 @@ class Extractor {
     }
   }
 
-  static Int3 Doubled(const Edge& e) { return {e.first[0] + e.second[0], e.first[1] + e.second[1], e.first[2] + e.second[2]}; }
+  static Int3 Doubled(const Edge& e) {
+    return {e.first[0] + e.second[0], e.first[1] + e.second[1], e.first[2] + e.second[2]};
+  }
 
   // One vertex per lattice edge: Kuhn edges are monotone, so (componentwise min, |difference|
   // bits) names the edge uniquely.

@@ -26,16 +26,14 @@ void ValidateToolShape(const ToolShape& tool) {
   }
   if (tool.kind == ToolShapeKind::kCapsule && tool.length_m < 2.0 * tool.radius_m) {
     throw std::invalid_argument("ToolShape: a capsule needs length_m >= 2 * radius_m, got length " +
-                                std::to_string(tool.length_m) + " and radius " +
-                                std::to_string(tool.radius_m));
+                                std::to_string(tool.length_m) + " and radius " + std::to_string(tool.radius_m));
   }
 }
 
 RevolutionProfile AuraProfile(const ToolShape& tool, double aura_m) {
   ValidateToolShape(tool);
   if (!std::isfinite(aura_m) || aura_m < 0.0) {
-    throw std::invalid_argument("AuraProfile: aura must be finite and >= 0, got " +
-                                std::to_string(aura_m));
+    throw std::invalid_argument("AuraProfile: aura must be finite and >= 0, got " + std::to_string(aura_m));
   }
   RevolutionProfile p;
   if (tool.kind == ToolShapeKind::kCylinder) {

@@ -35,7 +35,8 @@ ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
     }
   }
   // Reference points on the axis, about one diameter apart, for the Lipschitz bound.
-  const int refs = std::clamp(static_cast<int>(std::ceil(tool.length_m / (2.0 * tool.radius_m))), 1, kMaxReferencePoints);
+  const int refs =
+      std::clamp(static_cast<int>(std::ceil(tool.length_m / (2.0 * tool.radius_m))), 1, kMaxReferencePoints);
   for (int r = 0; r < refs; ++r) refs_T_.push_back(Vec3(0, 0, tool.length_m * (r + 0.5) / refs));
   const std::size_t ref_count = refs_T_.size();
   cover_.assign(ref_count, 0.0);
@@ -101,8 +102,8 @@ void ToolSurfaceDistance::ReadReferences(const Pose& X_WT, const DistanceField& 
   for (std::size_t r = 0; r < refs_T_.size(); ++r) phi_ref[r] = field.Phi(X_WT * refs_T_[r]);
 }
 
-double ToolSurfaceDistance::MinOverPart(const Pose& X_WT, const DistanceField& part, const double* phi_ref,
-                                        double best, const ClusterPoint** argmin) const {
+double ToolSurfaceDistance::MinOverPart(const Pose& X_WT, const DistanceField& part, const double* phi_ref, double best,
+                                        const ClusterPoint** argmin) const {
   auto take = [&](const ClusterPoint& p) {
     const double phi = part.Phi(X_WT * p.p_T);
     if (phi < best) {

@@ -47,18 +47,18 @@ class ToolSurfaceDistance {
   double Depth(const Pose& X_WT, const DistanceField& field) const;
   /// Where the tool's surface comes nearest one part of a union field (DistanceField::part).
   struct PartNearest {
-    int part = 0;              ///< the part's index
-    double phi_m = 0.0;        ///< min of the part's φ over the sample, m
-    Vec3 p_T = Vec3::Zero();   ///< the sample point where it is taken, tool frame
-    Vec3 n_T = Vec3::Zero();   ///< the tool surface's outward unit normal there (a rim: the bisector)
+    int part = 0;             ///< the part's index
+    double phi_m = 0.0;       ///< min of the part's φ over the sample, m
+    Vec3 p_T = Vec3::Zero();  ///< the sample point where it is taken, tool frame
+    Vec3 n_T = Vec3::Zero();  ///< the tool surface's outward unit normal there (a rim: the bisector)
   };
   /// For every part whose φ over the sample goes below `below_m`: its minimum and the point where
   /// it is taken (the first such sample point in the reading order; the same sample and culling
   /// as operator(), part by part, each part's minimum the brute-force one wherever the Lipschitz
   /// bounds hold). Fills out[0, n) in part order and returns n; parts beyond out.size() are left
   /// out and counted in *dropped (when given). Allocates nothing.
-  std::size_t NearestPerPart(const Pose& X_WT, const DistanceField& field, double below_m,
-                             std::span<PartNearest> out, int* dropped = nullptr) const;
+  std::size_t NearestPerPart(const Pose& X_WT, const DistanceField& field, double below_m, std::span<PartNearest> out,
+                             int* dropped = nullptr) const;
   /// The surface sample, in the tool frame T.
   const std::vector<Vec3>& points_T() const { return points_T_; }
 
@@ -86,9 +86,9 @@ class ToolSurfaceDistance {
                      const ClusterPoint** argmin = nullptr) const;
 
   std::vector<Vec3> points_T_;
-  std::vector<Vec3> normals_T_;  // outward unit normal at each point of points_T_
-  std::vector<Vec3> refs_T_;    // reference points on the tool axis
-  std::vector<double> cover_;   // per reference: max |p_i − ref_r| over the points nearest to it
+  std::vector<Vec3> normals_T_;               // outward unit normal at each point of points_T_
+  std::vector<Vec3> refs_T_;                  // reference points on the tool axis
+  std::vector<double> cover_;                 // per reference: max |p_i − ref_r| over the points nearest to it
   std::vector<ClusterPoint> cluster_points_;  // the sample, cluster by cluster
   std::vector<std::size_t> cluster_begin_;    // cluster r is [cluster_begin_[r], cluster_begin_[r + 1])
   // A node of the coarse-to-fine tree over clusters [first, last): read at reference `ref`,
@@ -97,12 +97,12 @@ class ToolSurfaceDistance {
     std::size_t first = 0, last = 0, ref = 0;
     double radius = 0.0;
   };
-  std::vector<Node> nodes_;  // nodes_[0] is the root; children of node k at 2k + 1, 2k + 2
-  mutable std::vector<double> phi_ref_;      // kSortedParts × references, part-major
-  mutable std::vector<char> have_ref_;       // Depth: whether phi_ref_[r] was read this call
-  mutable std::vector<double> cluster_low_;  // φ(ref_r) − L·cover_r
+  std::vector<Node> nodes_;                         // nodes_[0] is the root; children of node k at 2k + 1, 2k + 2
+  mutable std::vector<double> phi_ref_;             // kSortedParts × references, part-major
+  mutable std::vector<char> have_ref_;              // Depth: whether phi_ref_[r] was read this call
+  mutable std::vector<double> cluster_low_;         // φ(ref_r) − L·cover_r
   mutable std::vector<std::size_t> cluster_order_;  // clusters by increasing cluster_low_
-  mutable std::vector<double> point_bound_;  // bounds of one cluster's points
+  mutable std::vector<double> point_bound_;         // bounds of one cluster's points
 };
 
 }  // namespace hapnav::haptics

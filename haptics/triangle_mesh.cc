@@ -61,9 +61,8 @@ void ValidateMesh(const TriangleMesh& mesh, std::string_view function) {
     for (int c = 0; c < 3; ++c) {
       const int v = mesh.triangles[t][c];
       if (v < 0 || v >= n) {
-        throw std::invalid_argument(std::string(function) + ": triangle " + std::to_string(t) +
-                                    " references vertex " + std::to_string(v) + ", but the mesh has " +
-                                    std::to_string(n) + " vertices");
+        throw std::invalid_argument(std::string(function) + ": triangle " + std::to_string(t) + " references vertex " +
+                                    std::to_string(v) + ", but the mesh has " + std::to_string(n) + " vertices");
       }
     }
   }
@@ -172,7 +171,8 @@ TriangleMesh WeldVertices(const TriangleMesh& mesh, double tolerance_m) {
           const auto it = cell_head.find(CellKey{key.x + dx, key.y + dy, key.z + dz});
           if (it == cell_head.end()) continue;
           for (int r = it->second; r >= 0; r = next_in_cell[static_cast<std::size_t>(r)]) {
-            if ((best < 0 || r < best) && (mesh.vertices[static_cast<std::size_t>(r)] - p).squaredNorm() <= tolerance_sq) {
+            if ((best < 0 || r < best) &&
+                (mesh.vertices[static_cast<std::size_t>(r)] - p).squaredNorm() <= tolerance_sq) {
               best = r;
             }
           }

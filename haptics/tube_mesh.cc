@@ -46,7 +46,8 @@ TriangleMesh MakeTubeMesh(const std::vector<Vec3>& c, double radius, int sides, 
   std::vector<Vec3> tangent(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 a = c[i == 0 ? 0 : i - 1], b = c[i + 1 < n ? i + 1 : n - 1];
-    if ((b - a).norm() == 0.0) throw std::invalid_argument("MakeTubeMesh: consecutive points coincide at " + std::to_string(i));
+    if ((b - a).norm() == 0.0)
+      throw std::invalid_argument("MakeTubeMesh: consecutive points coincide at " + std::to_string(i));
     tangent[i] = (b - a).normalized();
   }
   // Parallel transport of the cross-section frame along the curve.

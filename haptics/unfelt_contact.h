@@ -61,9 +61,9 @@ class UnfeltContactRule {
 
 /// One model's tally over a run or a trial.
 struct UnfeltContactCount {
-  std::int64_t contact_ticks = 0;  ///< ticks with the tool's surface in the region (d > 0)
-  std::int64_t unfelt_ticks = 0;   ///< of those, the unfelt ones (UnfeltContactRule::Unfelt)
-  double deepest_unfelt_m = 0.0;   ///< the greatest d of an unfelt tick, m (0 when there is none)
+  std::int64_t contact_ticks = 0;        ///< ticks with the tool's surface in the region (d > 0)
+  std::int64_t unfelt_ticks = 0;         ///< of those, the unfelt ones (UnfeltContactRule::Unfelt)
+  double deepest_unfelt_m = 0.0;         ///< the greatest d of an unfelt tick, m (0 when there is none)
   std::optional<double> first_unfelt_s;  ///< the time of the first unfelt tick, s
 
   /// Counts one tick at time t_s (s) with depth d = `depth_m` and force magnitude `force_N`.

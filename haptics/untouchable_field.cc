@@ -27,9 +27,8 @@ int UntouchableField::AddObject(std::shared_ptr<const DistanceField> field, std:
 
 void UntouchableField::CheckIndex(const char* function, int index) const {
   if (index < 0 || index >= object_count()) {
-    throw std::out_of_range(std::string("UntouchableField::") + function + ": object index " +
-                            std::to_string(index) + " is out of range (object count " +
-                            std::to_string(object_count()) + ")");
+    throw std::out_of_range(std::string("UntouchableField::") + function + ": object index " + std::to_string(index) +
+                            " is out of range (object count " + std::to_string(object_count()) + ")");
   }
 }
 

@@ -201,7 +201,8 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
           double steepest = 0.0;
           for (int e = 0; e < 4; ++e) {
             const std::size_t from = base + (e & 1 ? stride[b] : 0) + (e & 2 ? stride[c] : 0);
-            steepest = std::max(steepest, static_cast<double>(std::abs(samples[4 * (from + stride[a])] - samples[4 * from])));
+            steepest =
+                std::max(steepest, static_cast<double>(std::abs(samples[4 * (from + stride[a])] - samples[4 * from])));
           }
           const double slope = steepest / metres_per_index[a];
           cell2 += slope * slope;
@@ -235,13 +236,13 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
   return field;
 }
 
-VoxelDistanceField VoxelDistanceField::FromObject(const LabelVolume& volume, const ObjectMap& objects,
-                                                  int object_id, const VoxelFieldOptions& options) {
+VoxelDistanceField VoxelDistanceField::FromObject(const LabelVolume& volume, const ObjectMap& objects, int object_id,
+                                                  const VoxelFieldOptions& options) {
   constexpr const char* kFunction = "VoxelDistanceField::FromObject";
   if (object_id < 1 || static_cast<std::size_t>(object_id) > objects.objects.size()) {
     std::ostringstream msg;
-    msg << "object id " << object_id << " does not exist (the map has " << objects.objects.size()
-        << " objects, ids 1.." << objects.objects.size() << ")";
+    msg << "object id " << object_id << " does not exist (the map has " << objects.objects.size() << " objects, ids 1.."
+        << objects.objects.size() << ")";
     Fail(kFunction, msg.str());
   }
   const VolumeObject& object = objects.object(object_id);
@@ -265,8 +266,7 @@ VoxelDistanceField VoxelDistanceField::FromObject(const LabelVolume& volume, con
       options);
 }
 
-VoxelDistanceField VoxelDistanceField::FromMask(const LabelVolume& geometry,
-                                                const std::vector<std::uint8_t>& inside,
+VoxelDistanceField VoxelDistanceField::FromMask(const LabelVolume& geometry, const std::vector<std::uint8_t>& inside,
                                                 const VoxelFieldOptions& options) {
   constexpr const char* kFunction = "VoxelDistanceField::FromMask";
   if (inside.size() != geometry.voxel_count()) {
@@ -327,9 +327,9 @@ inline void VoxelDistanceField::Interpolate(const Vec3& r, double* acc) const no
   const int k = std::min(static_cast<int>(r.z()), dims_.z() - 2);
   const double tx = r.x() - i, ty = r.y() - j, tz = r.z() - k;
   const float* base =
-      samples_.data() + 4 * (static_cast<std::size_t>(i) +
-                             static_cast<std::size_t>(dims_.x()) *
-                                 (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_.y()) * k));
+      samples_.data() +
+      4 * (static_cast<std::size_t>(i) + static_cast<std::size_t>(dims_.x()) *
+                                             (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_.y()) * k));
   // Along x, then y, then z, channel by channel (the same operations for every channel count,
   // so Phi's φ has Evaluate's bits).
   const float* c[8];

@@ -14,7 +14,6 @@ namespace {
 const double kRayOffsetI = 1e-7 * std::sqrt(2.0);
 const double kRayOffsetJ = 1e-7 * std::sqrt(3.0);
 
-
 struct Point2 {
   double x, y;
 };

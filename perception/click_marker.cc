@@ -38,8 +38,8 @@ ClickMarker::ClickMarker(const VoxelMap& map, haptics::UntouchableField& field,
     }
     if (index < 0 || index >= field.object_count()) {
       throw std::invalid_argument("ClickMarker: field index " + std::to_string(index) + " of object " +
-                                  std::to_string(object_id) + " outside [0, " +
-                                  std::to_string(field.object_count()) + ")");
+                                  std::to_string(object_id) + " outside [0, " + std::to_string(field.object_count()) +
+                                  ")");
     }
     table[static_cast<std::size_t>(object_id)] = index;
   }

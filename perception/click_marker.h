@@ -43,11 +43,11 @@ enum class ClickOutcome {
 
 struct ClickResult {
   ClickOutcome outcome = ClickOutcome::kBackground;
-  int region_id = 0;    ///< 0 on background
-  int object_id = 0;    ///< the winner (or the leading object for kNoWinner), 0 if none
-  int field_index = -1; ///< UntouchableField index toggled; −1 unless marked or released
-  double share = 0.0;   ///< the (leading) object's share of the region's object-meeting pixels
-  std::string message;  ///< what happened or why nothing did, naming the pixel
+  int region_id = 0;     ///< 0 on background
+  int object_id = 0;     ///< the winner (or the leading object for kNoWinner), 0 if none
+  int field_index = -1;  ///< UntouchableField index toggled; −1 unless marked or released
+  double share = 0.0;    ///< the (leading) object's share of the region's object-meeting pixels
+  std::string message;   ///< what happened or why nothing did, naming the pixel
   bool changed() const { return outcome == ClickOutcome::kMarked || outcome == ClickOutcome::kReleased; }
 };
 

@@ -25,17 +25,28 @@ constexpr std::string_view kHint =
 
 std::string EglErrorName(EGLint code) {
   switch (code) {
-    case EGL_SUCCESS: return "EGL_SUCCESS";
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-    case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
+    case EGL_SUCCESS:
+      return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED:
+      return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS:
+      return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC:
+      return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE:
+      return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG:
+      return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT:
+      return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY:
+      return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH:
+      return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER:
+      return "EGL_BAD_PARAMETER";
+    case EGL_BAD_SURFACE:
+      return "EGL_BAD_SURFACE";
     default: {
       char buffer[32];
       std::snprintf(buffer, sizeof buffer, "EGL error 0x%04x", static_cast<unsigned>(code));
@@ -89,8 +100,7 @@ OpenedDisplay OpenDisplay() {
   } else {
     tried += "no EGL_MESA_platform_surfaceless; ";
   }
-  const auto query_devices =
-      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  const auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
   if (HasExtension(client, "EGL_EXT_platform_device") && query_devices != nullptr) {
     EGLDeviceEXT devices[16];
     EGLint count = 0;
@@ -125,21 +135,29 @@ EglContext::EglContext() {
     EGLConfig config = nullptr;
     EGLint count = 0;
     for (EGLint surface_type : {EGL_PBUFFER_BIT, 0}) {
-      const EGLint attributes[] = {EGL_SURFACE_TYPE, surface_type, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                   EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_NONE};
+      const EGLint attributes[] = {EGL_SURFACE_TYPE,
+                                   surface_type,
+                                   EGL_RENDERABLE_TYPE,
+                                   EGL_OPENGL_BIT,
+                                   EGL_RED_SIZE,
+                                   8,
+                                   EGL_GREEN_SIZE,
+                                   8,
+                                   EGL_BLUE_SIZE,
+                                   8,
+                                   EGL_NONE};
       if (eglChooseConfig(display, attributes, &config, 1, &count) == EGL_TRUE && count > 0) break;
     }
     if (count < 1) Fail("no EGL config with OpenGL and 8-bit RGB on the " + platform_ + " display");
-    const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                                         EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                         EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+    const EGLint context_attributes[] = {
+        EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     context_ = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attributes);
     if (context_ == EGL_NO_CONTEXT) {
       context_ = nullptr;
       Fail("context creation failed: no OpenGL 3.3 core context (" + LastEglError() + ")");
     }
-    if (eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, static_cast<EGLContext>(context_)) !=
-        EGL_TRUE) {
+    if (eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, static_cast<EGLContext>(context_)) != EGL_TRUE) {
       Fail("eglMakeCurrent of the new context without a surface failed (" + LastEglError() + ")");
     }
     GLint major = 0, minor = 0;
@@ -153,8 +171,8 @@ EglContext::EglContext() {
     vendor_ = text(GL_VENDOR);
     version_ = text(GL_VERSION);
     if (major * 10 + minor < 33) {
-      Fail("context creation gave OpenGL " + std::to_string(major) + "." + std::to_string(minor) +
-           " (" + version_ + "), need 3.3 core");
+      Fail("context creation gave OpenGL " + std::to_string(major) + "." + std::to_string(minor) + " (" + version_ +
+           "), need 3.3 core");
     }
   } catch (...) {
     if (context_ != nullptr) {
@@ -178,8 +196,7 @@ EglContext::~EglContext() {
 void EglContext::MakeCurrent() const {
   if (eglGetCurrentContext() == context_) return;
   if (eglQueryAPI() != EGL_OPENGL_API && eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) {
-    throw std::runtime_error("EglContext::MakeCurrent: eglBindAPI(EGL_OPENGL_API) failed (" +
-                             LastEglError() + ")");
+    throw std::runtime_error("EglContext::MakeCurrent: eglBindAPI(EGL_OPENGL_API) failed (" + LastEglError() + ")");
   }
   if (eglMakeCurrent(static_cast<EGLDisplay>(display_), EGL_NO_SURFACE, EGL_NO_SURFACE,
                      static_cast<EGLContext>(context_)) != EGL_TRUE) {

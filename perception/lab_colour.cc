@@ -26,8 +26,8 @@ void Unshare(cv::Mat& out, const cv::Mat& keep) {
 }
 
 HAPNAV_VECTOR_CLONES
-void InterleaveRow(const std::uint8_t* __restrict l, const std::uint8_t* __restrict a,
-                   const std::uint8_t* __restrict b, int n, std::uint8_t* __restrict lab) {
+void InterleaveRow(const std::uint8_t* __restrict l, const std::uint8_t* __restrict a, const std::uint8_t* __restrict b,
+                   int n, std::uint8_t* __restrict lab) {
   for (int i = 0; i < n; ++i) {
     lab[3 * i] = l[i];
     lab[3 * i + 1] = a[i];
@@ -80,9 +80,7 @@ void ToEdgeLab8(const cv::Mat& rgb, cv::Mat& lab, cv::Mat& planes) {
 }
 
 cv::Vec3b Lab8FromRgb(double r, double g, double b) {
-  const auto level = [](double v) {
-    return static_cast<std::uint8_t>(std::clamp(std::lround(v * 255.0), 0l, 255l));
-  };
+  const auto level = [](double v) { return static_cast<std::uint8_t>(std::clamp(std::lround(v * 255.0), 0l, 255l)); };
   const std::uint8_t rgb[3] = {level(r), level(g), level(b)};
   cv::Vec3b lab;
   SrgbToLab8Row(rgb, 1, lab.val);

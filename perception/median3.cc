@@ -53,8 +53,7 @@ void InteriorRow(const std::uint8_t* __restrict up, const std::uint8_t* __restri
 
 }  // namespace
 
-void Median3x3Row(const std::uint8_t* up, const std::uint8_t* cur, const std::uint8_t* down, int n,
-                  std::uint8_t* out) {
+void Median3x3Row(const std::uint8_t* up, const std::uint8_t* cur, const std::uint8_t* down, int n, std::uint8_t* out) {
   InteriorRow(up, cur, down, n, out);
   out[0] = Median9(up, cur, down, 0, 0, std::min(1, n - 1));
   if (n > 1) out[n - 1] = Median9(up, cur, down, n - 2, n - 1, n - 1);

@@ -16,7 +16,6 @@ namespace hapnav::perception {
 /// out[x] = the median of the 3×3 window of (up, cur, down) at columns x − 1, x, x + 1, columns
 /// outside [0, n) replaced by the nearest one (cv::BORDER_REPLICATE); rows are the caller's (pass
 /// cur as up or down at the image border). n ≥ 1; out must not overlap the inputs.
-void Median3x3Row(const std::uint8_t* up, const std::uint8_t* cur, const std::uint8_t* down, int n,
-                  std::uint8_t* out);
+void Median3x3Row(const std::uint8_t* up, const std::uint8_t* cur, const std::uint8_t* down, int n, std::uint8_t* out);
 
 }  // namespace hapnav::perception

@@ -41,7 +41,8 @@ haptics::TriangleMesh TaubinSmooth(haptics::TriangleMesh mesh, int passes) {
         continue;
       }
       haptics::Vec3 mean = haptics::Vec3::Zero();
-      for (int k = b; k < e; ++k) mean += mesh.vertices[static_cast<std::size_t>(edges[static_cast<std::size_t>(k)].second)];
+      for (int k = b; k < e; ++k)
+        mean += mesh.vertices[static_cast<std::size_t>(edges[static_cast<std::size_t>(k)].second)];
       mean /= static_cast<double>(e - b);
       next[static_cast<std::size_t>(i)] = p + factor * (mean - p);
     }

@@ -134,8 +134,7 @@ GLuint CompileShader(GLenum stage, const char* source) {
     char log[2048] = {};
     glGetShaderInfoLog(shader, sizeof log, nullptr, log);
     glDeleteShader(shader);
-    throw std::runtime_error(std::string("OffscreenRenderer: ") +
-                             (stage == GL_VERTEX_SHADER ? "vertex" : "fragment") +
+    throw std::runtime_error(std::string("OffscreenRenderer: ") + (stage == GL_VERTEX_SHADER ? "vertex" : "fragment") +
                              " shader does not compile: " + log);
   }
   return shader;
@@ -185,9 +184,7 @@ Eigen::Matrix4d ProjectionFromCamera(const PinholeCamera& camera) {
   return P;
 }
 
-bool InUnitRange(const Eigen::Vector3f& v) {
-  return v.allFinite() && v.minCoeff() >= 0.0f && v.maxCoeff() <= 1.0f;
-}
+bool InUnitRange(const Eigen::Vector3f& v) { return v.allFinite() && v.minCoeff() >= 0.0f && v.maxCoeff() <= 1.0f; }
 
 // Sensor noise: a standard normal per (seed, pixel, channel) from a counter-based hash (SplitMix64)
 // and Box–Muller, so it is the same for the same seed whatever else was rendered before.
@@ -216,7 +213,6 @@ void AddSensorNoise(const LightConfig& light, cv::Mat& colour) {
     }
   }
 }
-
 
 }  // namespace
 
@@ -287,7 +283,7 @@ struct OffscreenRenderer::Impl {
   struct SceneObject {
     GLuint vao = 0, vbo = 0, ebo = 0;
     GLsizei index_count = 0;
-    GLenum cull = GL_NONE;  // GL_BACK, GL_FRONT (closed mesh oriented inward) or none (open mesh)
+    GLenum cull = GL_NONE;     // GL_BACK, GL_FRONT (closed mesh oriented inward) or none (open mesh)
     RenderObject description;  // mesh emptied once uploaded
   };
 
@@ -295,9 +291,9 @@ struct OffscreenRenderer::Impl {
   int width = 0, height = 0;
   GLuint framebuffer = 0, colour_buffer = 0, id_buffer = 0, depth_buffer = 0;
   GLuint program = 0;
-  GLint clip_from_object = -1, camera_from_object = -1, albedo = -1, noise_amplitude = -1,
-        noise_cells_per_m = -1, object_id = -1, to_light_C = -1, intensity = -1, ambient = -1,
-        smooth_normals = -1, specular = -1, shininess = -1, falloff_reference_m = -1;
+  GLint clip_from_object = -1, camera_from_object = -1, albedo = -1, noise_amplitude = -1, noise_cells_per_m = -1,
+        object_id = -1, to_light_C = -1, intensity = -1, ambient = -1, smooth_normals = -1, specular = -1,
+        shininess = -1, falloff_reference_m = -1;
   std::vector<SceneObject> objects;
 
   Impl(int w, int h) : width(w), height(h) {
@@ -404,22 +400,21 @@ struct OffscreenRenderer::Impl {
       const Vec3& v = vertices[i];
       const double len = normals[i].norm();
       const Vec3 n = len > 0.0 ? Vec3(normals[i] / len) : Vec3::Zero();
-      positions.insert(positions.end(), {static_cast<float>(v.x()), static_cast<float>(v.y()),
-                                         static_cast<float>(v.z()), static_cast<float>(n.x()),
-                                         static_cast<float>(n.y()), static_cast<float>(n.z())});
+      positions.insert(positions.end(),
+                       {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()),
+                        static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())});
     }
     std::vector<GLuint> indices;
     indices.reserve(3 * description.mesh.triangles.size());
     for (const Eigen::Vector3i& t : description.mesh.triangles) {
-      indices.insert(indices.end(), {static_cast<GLuint>(t[0]), static_cast<GLuint>(t[1]),
-                                     static_cast<GLuint>(t[2])});
+      indices.insert(indices.end(), {static_cast<GLuint>(t[0]), static_cast<GLuint>(t[1]), static_cast<GLuint>(t[2])});
     }
     glGenVertexArrays(1, &o.vao);
     glBindVertexArray(o.vao);
     glGenBuffers(1, &o.vbo);
     glBindBuffer(GL_ARRAY_BUFFER, o.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(positions.size() * sizeof(float)),
-                 positions.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(positions.size() * sizeof(float)), positions.data(),
+                 GL_STATIC_DRAW);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
@@ -427,8 +422,8 @@ struct OffscreenRenderer::Impl {
     glEnableVertexAttribArray(1);
     glGenBuffers(1, &o.ebo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, o.ebo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(GLuint)),
-                 indices.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(GLuint)), indices.data(),
+                 GL_STATIC_DRAW);
     glBindVertexArray(0);
     o.index_count = static_cast<GLsizei>(indices.size());
     description.mesh = {};
@@ -437,8 +432,7 @@ struct OffscreenRenderer::Impl {
   }
 
   void Draw(const PinholeCamera& camera, const LightConfig& light) {
-    const Eigen::Vector4f background(light.background.x(), light.background.y(),
-                                     light.background.z(), 1.0f);
+    const Eigen::Vector4f background(light.background.x(), light.background.y(), light.background.z(), 1.0f);
     const GLuint no_object[4] = {0, 0, 0, 0};
     const GLfloat far_depth = 1.0f;
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
@@ -539,8 +533,8 @@ void OffscreenRenderer::SetObjects(std::vector<RenderObject> objects) {
 
 void OffscreenRenderer::SetObjectPose(std::uint16_t object_id, const Pose& X_WO) {
   if (!X_WO.matrix().allFinite()) {
-    throw std::invalid_argument("OffscreenRenderer::SetObjectPose: X_WO of object id " +
-                                std::to_string(object_id) + " is not finite");
+    throw std::invalid_argument("OffscreenRenderer::SetObjectPose: X_WO of object id " + std::to_string(object_id) +
+                                " is not finite");
   }
   for (Impl::SceneObject& o : impl_->objects) {
     if (o.description.object_id == object_id) {
@@ -548,8 +542,7 @@ void OffscreenRenderer::SetObjectPose(std::uint16_t object_id, const Pose& X_WO)
       return;
     }
   }
-  throw std::invalid_argument("OffscreenRenderer::SetObjectPose: no object has id " +
-                              std::to_string(object_id));
+  throw std::invalid_argument("OffscreenRenderer::SetObjectPose: no object has id " + std::to_string(object_id));
 }
 
 RenderedView OffscreenRenderer::Render(const PinholeCamera& camera, const LightConfig& light) {
@@ -558,14 +551,13 @@ RenderedView OffscreenRenderer::Render(const PinholeCamera& camera, const LightC
   return view;
 }
 
-void OffscreenRenderer::RenderInto(const PinholeCamera& camera, const LightConfig& light,
-                                   RenderedView& view) {
+void OffscreenRenderer::RenderInto(const PinholeCamera& camera, const LightConfig& light, RenderedView& view) {
   ValidateCamera(camera);
   const CameraIntrinsics& k = camera.intrinsics;
   if (k.width != impl_->width || k.height != impl_->height) {
-    throw std::invalid_argument("OffscreenRenderer::Render: camera image is " + std::to_string(k.width) +
-                                "x" + std::to_string(k.height) + " but the renderer is " +
-                                std::to_string(impl_->width) + "x" + std::to_string(impl_->height));
+    throw std::invalid_argument("OffscreenRenderer::Render: camera image is " + std::to_string(k.width) + "x" +
+                                std::to_string(k.height) + " but the renderer is " + std::to_string(impl_->width) +
+                                "x" + std::to_string(impl_->height));
   }
   ValidateLight(light);
   impl_->context.MakeCurrent();

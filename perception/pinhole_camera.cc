@@ -47,8 +47,8 @@ Pose LookAt(const Vec3& p_W_eye, const Vec3& p_W_target, const Vec3& up_W) {
 
 void ValidateCamera(const PinholeCamera& camera) {
   const CameraIntrinsics& k = camera.intrinsics;
-  Require(k.width > 0 && k.height > 0, "camera: width and height must be positive, got " +
-                                           std::to_string(k.width) + "x" + std::to_string(k.height));
+  Require(k.width > 0 && k.height > 0,
+          "camera: width and height must be positive, got " + std::to_string(k.width) + "x" + std::to_string(k.height));
   Require(std::isfinite(k.fx) && std::isfinite(k.fy) && k.fx > 0.0 && k.fy > 0.0,
           "camera: fx and fy must be finite and positive");
   Require(std::isfinite(k.cx) && std::isfinite(k.cy), "camera: cx and cy must be finite");

@@ -22,8 +22,8 @@ namespace hapnav::perception {
 
 /// One world point and the pixel where the snapshot shows it.
 struct PointPair {
-  Vec3 p_W;              ///< metres, world frame
-  Eigen::Vector2d uv;    ///< pixels, (column, row)
+  Vec3 p_W;            ///< metres, world frame
+  Eigen::Vector2d uv;  ///< pixels, (column, row)
 };
 
 struct PnpFit {
@@ -52,10 +52,12 @@ PnpFit FitCameraPose(const CameraIntrinsics& intrinsics, const std::vector<Point
 
 /// The result of CountEmptySpacePixels.
 struct EmptySpaceCount {
-  int checked_pixels = 0;     ///< labelled pixels (of the chosen region, or all) with a surface
-  int empty_pixels = 0;       ///< of those, back-projected farther than the tolerance from tissue
+  int checked_pixels = 0;       ///< labelled pixels (of the chosen region, or all) with a surface
+  int empty_pixels = 0;         ///< of those, back-projected farther than the tolerance from tissue
   double max_distance_m = 0.0;  ///< largest |distance| seen over the checked pixels
-  double empty_fraction() const { return checked_pixels == 0 ? 0.0 : static_cast<double>(empty_pixels) / checked_pixels; }
+  double empty_fraction() const {
+    return checked_pixels == 0 ? 0.0 : static_cast<double>(empty_pixels) / checked_pixels;
+  }
 };
 
 /// Counts the labelled pixels of `map` whose surface point, back-projected through `camera` (its

@@ -56,8 +56,8 @@ GrownRegion RegionGrower::Grow(const cv::Mat& colour, const cv::Mat& depth_m, in
   result.mask = cv::Mat::zeros(height, width, CV_8UC1);
   const float z_seed = depth_m.at<float>(v, u);
   if (!HasSurface(z_seed)) {
-    result.reason = std::string(who) + ": pixel " + PixelText(u, v) + " shows no surface (depth " +
-                    std::to_string(z_seed) + " m)";
+    result.reason =
+        std::string(who) + ": pixel " + PixelText(u, v) + " shows no surface (depth " + std::to_string(z_seed) + " m)";
     return result;
   }
 

@@ -58,10 +58,10 @@ enum class GrowOutcome {
 
 struct GrownRegion {
   GrowOutcome outcome = GrowOutcome::kNoSurface;
-  std::string reason;     ///< empty when grown; otherwise why not, naming the pixel
-  cv::Mat mask;           ///< CV_8UC1, image size, 255 on the region's pixels
-  RegionStats stats;      ///< id 1 when grown; pixel_count 0 otherwise
-  cv::Point seed;         ///< the clicked pixel (u, v)
+  std::string reason;  ///< empty when grown; otherwise why not, naming the pixel
+  cv::Mat mask;        ///< CV_8UC1, image size, 255 on the region's pixels
+  RegionStats stats;   ///< id 1 when grown; pixel_count 0 otherwise
+  cv::Point seed;      ///< the clicked pixel (u, v)
   bool grown() const { return outcome == GrowOutcome::kGrown; }
 };
 

@@ -31,12 +31,36 @@ cv::Vec3b RegionColour(int id) {
   const double p = 0.0, q = value * (1.0 - f), t = value * f;
   double r = 0, g = 0, b = 0;
   switch (sector) {
-    case 0: r = value; g = t; b = p; break;
-    case 1: r = q; g = value; b = p; break;
-    case 2: r = p; g = value; b = t; break;
-    case 3: r = p; g = q; b = value; break;
-    case 4: r = t; g = p; b = value; break;
-    default: r = value; g = p; b = q; break;
+    case 0:
+      r = value;
+      g = t;
+      b = p;
+      break;
+    case 1:
+      r = q;
+      g = value;
+      b = p;
+      break;
+    case 2:
+      r = p;
+      g = value;
+      b = t;
+      break;
+    case 3:
+      r = p;
+      g = q;
+      b = value;
+      break;
+    case 4:
+      r = t;
+      g = p;
+      b = value;
+      break;
+    default:
+      r = value;
+      g = p;
+      b = q;
+      break;
   }
   auto level = [](double x) { return static_cast<std::uint8_t>(x * 255.0 + 0.5); };
   return {level(r), level(g), level(b)};
@@ -63,15 +87,16 @@ cv::Mat DrawRegionBorders(const cv::Mat& colour, const cv::Mat& labels, const cv
     cv::Vec3b* o = out.ptr<cv::Vec3b>(v);
     for (int u = 0; u < labels.cols; ++u) {
       const int l = row[u];
-      const bool edge = (u > 0 && row[u - 1] != l) || (u + 1 < labels.cols && row[u + 1] != l) ||
-                        (up && up[u] != l) || (down && down[u] != l);
+      const bool edge = (u > 0 && row[u - 1] != l) || (u + 1 < labels.cols && row[u + 1] != l) || (up && up[u] != l) ||
+                        (down && down[u] != l);
       if (edge) o[u] = border;
     }
   }
   return out;
 }
 
-cv::Mat TintRegions(const cv::Mat& colour, const cv::Mat& labels, const std::vector<bool>& tinted, const cv::Vec3b& tint) {
+cv::Mat TintRegions(const cv::Mat& colour, const cv::Mat& labels, const std::vector<bool>& tinted,
+                    const cv::Vec3b& tint) {
   Check(colour, labels, "TintRegions");
   cv::Mat out = colour.clone();
   for (int v = 0; v < labels.rows; ++v) {

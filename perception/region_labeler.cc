@@ -30,8 +30,8 @@ void CheckImages(const cv::Mat& colour, const cv::Mat& depth_m, const char* who)
   }
   if (depth_m.size() != colour.size()) {
     throw std::invalid_argument(std::string(who) + ": colour is " + std::to_string(colour.cols) + "x" +
-                                std::to_string(colour.rows) + " but depth is " + std::to_string(depth_m.cols) +
-                                "x" + std::to_string(depth_m.rows));
+                                std::to_string(colour.rows) + " but depth is " + std::to_string(depth_m.cols) + "x" +
+                                std::to_string(depth_m.rows));
   }
 }
 
@@ -56,11 +56,10 @@ struct LabRow {
 
 // Edges (p_i, q_i), i < n: colour from the Lab rows, depth z0[i], z1[i].
 HAPNAV_VECTOR_CLONES
-void EdgeKernel(const std::uint8_t* __restrict pl, const std::uint8_t* __restrict pa,
-                const std::uint8_t* __restrict pb, const std::uint8_t* __restrict ql,
-                const std::uint8_t* __restrict qa, const std::uint8_t* __restrict qb, const float* __restrict z0,
-                const float* __restrict z1, int n, KernelParams k, std::uint8_t* __restrict sep,
-                std::uint8_t* __restrict doubt) {
+void EdgeKernel(const std::uint8_t* __restrict pl, const std::uint8_t* __restrict pa, const std::uint8_t* __restrict pb,
+                const std::uint8_t* __restrict ql, const std::uint8_t* __restrict qa, const std::uint8_t* __restrict qb,
+                const float* __restrict z0, const float* __restrict z1, int n, KernelParams k,
+                std::uint8_t* __restrict sep, std::uint8_t* __restrict doubt) {
   constexpr float kMax = std::numeric_limits<float>::max();
   constexpr float kUp = 1.0f + kSlack;
   for (int i = 0; i < n; ++i) {
@@ -92,8 +91,8 @@ void CreaseKernel(const float* __restrict za, const float* __restrict zb, const 
   constexpr float kMax = std::numeric_limits<float>::max();
   for (int i = 0; i < n; ++i) {
     const float a = za[i], b = zb[i], c = zc[i], d = zd[i];
-    const bool valid = (a > 0.0f) & (a <= kMax) & (b > 0.0f) & (b <= kMax) & (c > 0.0f) & (c <= kMax) &
-                       (d > 0.0f) & (d <= kMax);
+    const bool valid =
+        (a > 0.0f) & (a <= kMax) & (b > 0.0f) & (b <= kMax) & (c > 0.0f) & (c <= kMax) & (d > 0.0f) & (d <= kMax);
     const float bend = std::fabs((d - c) - (b - a));
     const float limit = crease_rel * std::min(b, c);
     out[i] |= static_cast<std::uint8_t>(valid & (bend > limit));
@@ -115,8 +114,8 @@ void InChunksOf32(int n, Run&& run) {
 }
 
 // Decides the doubtful edges exactly. Edge i joins the Lab bytes p + 3i, q + 3i and z0[i], z1[i].
-void ResolveDoubts(const std::uint8_t* doubt, int n, const EdgeTest& edge, const std::uint8_t* p,
-                   const std::uint8_t* q, const float* z0, const float* z1, std::uint8_t* sep) {
+void ResolveDoubts(const std::uint8_t* doubt, int n, const EdgeTest& edge, const std::uint8_t* p, const std::uint8_t* q,
+                   const float* z0, const float* z1, std::uint8_t* sep) {
   for (int i = 0; i < n; i += 8) {
     const int end = std::min(n, i + 8);
     if (end - i == 8) {
@@ -150,8 +149,7 @@ void ValidateEdgeTolerances(const EdgeTolerances& t, const std::string& prefix) 
           "lie in [0, 400] (CIE76 Delta E)", t.delta_e);
   Require(std::isfinite(t.depth_abs_m) && t.depth_abs_m >= 0.0, prefix + "depth_abs_m", "be finite and >= 0 m",
           t.depth_abs_m);
-  Require(std::isfinite(t.depth_rel) && t.depth_rel >= 0.0, prefix + "depth_rel", "be finite and >= 0",
-          t.depth_rel);
+  Require(std::isfinite(t.depth_rel) && t.depth_rel >= 0.0, prefix + "depth_rel", "be finite and >= 0", t.depth_rel);
   Require(t.crease_rel > 0.0, prefix + "crease_rel", "be > 0 (inf: no crease rule)", t.crease_rel);
 }
 
@@ -166,8 +164,7 @@ EdgeTest::EdgeTest(const EdgeTolerances& t)
 
 void ValidateRegionLabelerConfig(const RegionLabelerConfig& s) {
   ValidateEdgeTolerances(s.edges, "RegionLabelerConfig.edges.");
-  Require(s.min_region_pixels >= 1, "RegionLabelerConfig.min_region_pixels", "be >= 1",
-          s.min_region_pixels);
+  Require(s.min_region_pixels >= 1, "RegionLabelerConfig.min_region_pixels", "be >= 1", s.min_region_pixels);
   Require(s.small_regions == SmallRegionPolicy::kMergeIntoNeighbour || s.small_regions == SmallRegionPolicy::kDrop,
           "RegionLabelerConfig.small_regions", "be kMergeIntoNeighbour or kDrop",
           static_cast<double>(static_cast<int>(s.small_regions)));
@@ -233,9 +230,8 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
       if (crease && y >= 1 && y + 2 < height) {
         const float* z_up = depth_m.ptr<float>(y - 1);
         const float* z_down2 = depth_m.ptr<float>(y + 2);
-        InChunksOf32(width, [&](int o, int m) {
-          CreaseKernel(z_up + o, z + o, z1 + o, z_down2 + o, m, crease_rel, down + o);
-        });
+        InChunksOf32(
+            width, [&](int o, int m) { CreaseKernel(z_up + o, z + o, z1 + o, z_down2 + o, m, crease_rel, down + o); });
       }
     } else {
       std::fill(sep_down_.begin(), sep_down_.end(), std::uint8_t{0});
@@ -537,8 +533,8 @@ void RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m, RegionM
     report_.joined_depth_compatible = Propagate<1>(lab_, depth_m, labels);
     report_.joined_nearest = Propagate<2>(lab_, depth_m, labels);
   }
-  report_.left_unlabelled = report_.boundary_pixels - report_.joined_compatible -
-                            report_.joined_depth_compatible - report_.joined_nearest;
+  report_.left_unlabelled =
+      report_.boundary_pixels - report_.joined_compatible - report_.joined_depth_compatible - report_.joined_nearest;
 
   // Step 4.
   ResolveSmallRegions(lab_, depth_m, labels, label_count);

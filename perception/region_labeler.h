@@ -3,14 +3,14 @@
 // docs/design.md §8, §9: ≤ 3 ms for 640×480 on one core). Never reads an object-id image.
 //
 // The edge rule. Two 4-neighbouring pixels p, q (colours in CIELAB after a 3×3 median of each
-// channel, perception/lab_colour.h ToEdgeLab8; depths z in metres) lie in different regions ("the edge p–q is separating") when either has no
-// surface (depth 0, NaN or inf), or
+// channel, perception/lab_colour.h ToEdgeLab8; depths z in metres) lie in different regions ("the edge p–q is
+// separating") when either has no surface (depth 0, NaN or inf), or
 //   colour:  ΔE*ab(p, q)  >  T                       (CIE76, the Euclidean distance in L*a*b*)
 //   depth:   |z_p − z_q|  >  depth_abs_m + depth_rel · min(z_p, z_q)
 //   crease:  |(z_q' − z_q) − (z_p − z_p')|  >  crease_rel · min(z_p, z_q)
 // with T = delta_e, and p', q' the pixels beyond p and q on the line through them (all four with a
-// surface; near the image border the crease rule is skipped). The colour rule sees every difference a person sees — lightness, saturation
-// (chroma) and hue alike — in one unit: ΔE ≈ 2.3 is a just-noticeable difference between two
+// surface; near the image border the crease rule is skipped). The colour rule sees every difference a person sees —
+// lightness, saturation (chroma) and hue alike — in one unit: ΔE ≈ 2.3 is a just-noticeable difference between two
 // patches side by side, ΔE ≈ 5 one noticed at a glance.
 //
 // Why CIE76 and not CIEDE2000: the rule compares *neighbours*, and the question at an edge is
@@ -69,13 +69,14 @@
 //     labels of earlier waves, so the result does not depend on scan order): first through
 //     non-separating edges, then through edges that only colour separates (a pixel straddling a
 //     colour edge, a noise speck), each to the neighbour nearest in ΔE, then — for pixels still
-//     cut off, e.g. steep patches — to the neighbour nearest in depth (ΔE breaks ties). Regions thus cover their objects up to their edges.
+//     cut off, e.g. steep patches — to the neighbour nearest in depth (ΔE breaks ties). Regions
+//     thus cover their objects up to their edges.
 //     Surface pixels with no path to any region (an isolated speck thinner than 3 pixels) stay 0.
 //  4. Regions of fewer than min_region_pixels pixels merge into a neighbouring region: one sharing
 //     border that the edge rule does not separate before others (a piece cut off by noise rejoins
 //     its own tissue, even when that piece is small too), then large neighbours before small ones,
-//     then the most such border, the most border depth does not separate, the most border; groups of small regions that stay small and have
-//     no large neighbour are dropped to 0. Or, with SmallRegionPolicy::kDrop, all are dropped.
+//     then the most such border, the most border depth does not separate, the most border; groups
+//     of small regions that stay small and have no large neighbour are dropped to 0. Or, with SmallRegionPolicy::kDrop, all are dropped.
 //  5. Ids are renumbered 1..N in raster order of each region's first pixel; statistics computed.
 //
 // Known limits: a structure at most 2 pixels wide has no interior and is absorbed by a neighbour
@@ -180,15 +181,15 @@ void ValidateRegionLabelerConfig(const RegionLabelerConfig& settings);
 
 /// What the last Label call did, for diagnostics and tests.
 struct LabelingReport {
-  int interior_components = 0;     ///< step 2
-  int boundary_pixels = 0;         ///< surface pixels outside the interior (step 1)
-  int joined_compatible = 0;       ///< step 3, through non-separating edges
-  int joined_depth_compatible = 0; ///< step 3, through edges that only colour separates
-  int joined_nearest = 0;          ///< step 3, to the nearest neighbour in depth and colour
-  int left_unlabelled = 0;         ///< surface pixels that no region reached
-  int small_regions_merged = 0;    ///< step 4
+  int interior_components = 0;      ///< step 2
+  int boundary_pixels = 0;          ///< surface pixels outside the interior (step 1)
+  int joined_compatible = 0;        ///< step 3, through non-separating edges
+  int joined_depth_compatible = 0;  ///< step 3, through edges that only colour separates
+  int joined_nearest = 0;           ///< step 3, to the nearest neighbour in depth and colour
+  int left_unlabelled = 0;          ///< surface pixels that no region reached
+  int small_regions_merged = 0;     ///< step 4
   int small_regions_dropped = 0;
-  int dropped_pixels = 0;          ///< surface pixels of dropped regions
+  int dropped_pixels = 0;  ///< surface pixels of dropped regions
 };
 
 /// Labels views; holds scratch buffers so that repeated calls on one image size allocate only

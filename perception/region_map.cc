@@ -106,8 +106,7 @@ cv::Mat RegionMap::Mask(int id) const {
   return mask;
 }
 
-std::vector<RegionStats> ComputeRegionStats(const cv::Mat& labels, const cv::Mat& colour,
-                                            const cv::Mat& depth_m) {
+std::vector<RegionStats> ComputeRegionStats(const cv::Mat& labels, const cv::Mat& colour, const cv::Mat& depth_m) {
   const char* who = "ComputeRegionStats: ";
   if (labels.type() != CV_32SC1) throw std::invalid_argument(std::string(who) + "labels must be CV_32SC1");
   if (colour.type() != CV_8UC3) throw std::invalid_argument(std::string(who) + "colour must be CV_8UC3");
@@ -180,8 +179,8 @@ std::vector<RegionStats> ComputeRegionStats(const cv::Mat& labels, const cv::Mat
     r.id = static_cast<int>(id);
     r.pixel_count = static_cast<int>(s.count);
     r.bounds = cv::Rect(s.x_min, s.y_min, s.x_max - s.x_min + 1, s.y_max - s.y_min + 1);
-    r.mean_rgb = cv::Vec3d(static_cast<double>(s.r) / count, static_cast<double>(s.g) / count,
-                           static_cast<double>(s.b) / count);
+    r.mean_rgb =
+        cv::Vec3d(static_cast<double>(s.r) / count, static_cast<double>(s.g) / count, static_cast<double>(s.b) / count);
     r.mean_depth_m = s.depth / count;
     cx[id] = static_cast<double>(s.x) / count;
     cy[id] = static_cast<double>(s.y) / count;

@@ -19,11 +19,11 @@ namespace hapnav::perception {
 
 /// Statistics of one region of a RegionMap.
 struct RegionStats {
-  int id = 0;                ///< 1..N, the value its pixels carry in RegionMap::labels
-  int pixel_count = 0;       ///< ≥ 1
-  cv::Rect bounds;           ///< smallest rectangle holding every pixel (x, y, width, height)
-  cv::Vec3d mean_rgb;        ///< mean colour, 8-bit levels, channel order of the input image
-  double mean_depth_m = 0.0; ///< mean z_C of its pixels, metres (every labelled pixel has a surface)
+  int id = 0;                 ///< 1..N, the value its pixels carry in RegionMap::labels
+  int pixel_count = 0;        ///< ≥ 1
+  cv::Rect bounds;            ///< smallest rectangle holding every pixel (x, y, width, height)
+  cv::Vec3d mean_rgb;         ///< mean colour, 8-bit levels, channel order of the input image
+  double mean_depth_m = 0.0;  ///< mean z_C of its pixels, metres (every labelled pixel has a surface)
   /// The region's pixel nearest to its centroid (ties: the first in raster order). Always a pixel
   /// of the region, also for non-convex ones: a safe place to click or to back-project.
   cv::Point representative;
@@ -31,8 +31,8 @@ struct RegionStats {
 
 /// Labels 1..N on an image (0 = unlabelled: no surface, or nothing assigned) and their statistics.
 struct RegionMap {
-  cv::Mat labels;                   ///< CV_32SC1, image size, values 0..N
-  std::vector<RegionStats> regions; ///< regions[i].id == i + 1
+  cv::Mat labels;                    ///< CV_32SC1, image size, values 0..N
+  std::vector<RegionStats> regions;  ///< regions[i].id == i + 1
 
   int region_count() const { return static_cast<int>(regions.size()); }
 
@@ -52,8 +52,7 @@ struct RegionMap {
 /// and every labelled pixel must have a surface (finite depth > 0). Two passes over the image.
 /// Throws std::invalid_argument on wrong types or sizes, a negative label, a missing id, or a
 /// labelled pixel without a surface, naming the value.
-std::vector<RegionStats> ComputeRegionStats(const cv::Mat& labels, const cv::Mat& colour,
-                                            const cv::Mat& depth_m);
+std::vector<RegionStats> ComputeRegionStats(const cv::Mat& labels, const cv::Mat& colour, const cv::Mat& depth_m);
 
 /// The end (exclusive) of the run of labels equal to row[x] that starts at column x of a label
 /// row of `width` entries. Compares eight labels at a time where SSE2 is there (always on x86-64):

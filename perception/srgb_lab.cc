@@ -21,8 +21,7 @@ constexpr std::int32_t kInverseCubeRootMagic = 0x54a21d2a;
 constexpr int kNewtonSteps = 2;
 
 // IEC 61966-2-1's matrix, each row divided by its sum (the D65 white: 0.9505, 1, 1.0890).
-constexpr double kMatrix[3][3] = {
-    {0.4124, 0.3576, 0.1805}, {0.2126, 0.7152, 0.0722}, {0.0193, 0.1192, 0.9505}};
+constexpr double kMatrix[3][3] = {{0.4124, 0.3576, 0.1805}, {0.2126, 0.7152, 0.0722}, {0.0193, 0.1192, 0.9505}};
 constexpr double kWhite[3] = {0.9505, 1.0, 1.0890};
 #define HAPNAV_M(i, j) static_cast<float>(kMatrix[i][j] / kWhite[i])
 constexpr float kXr = HAPNAV_M(0, 0), kXg = HAPNAV_M(0, 1), kXb = HAPNAV_M(0, 2);
@@ -114,8 +113,8 @@ void LabKernel(const std::uint8_t* __restrict rgb, const float* __restrict table
 // kStride 1: three planes; 3: interleaved (l8, a8, b8 = lab, lab + 1, lab + 2).
 // Inlined into each clone below, so that it is compiled for that clone's target.
 template <int kStride>
-[[gnu::always_inline]] inline void Lab8Kernel(const std::uint8_t* __restrict rgb, const float* __restrict table,
-                                              int n, std::uint8_t* __restrict l8, std::uint8_t* __restrict a8,
+[[gnu::always_inline]] inline void Lab8Kernel(const std::uint8_t* __restrict rgb, const float* __restrict table, int n,
+                                              std::uint8_t* __restrict l8, std::uint8_t* __restrict a8,
                                               std::uint8_t* __restrict b8) {
   if (n < kChunk) {
     for (int i = 0; i < n; ++i) {

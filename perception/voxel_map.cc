@@ -82,8 +82,8 @@ VoxelMap BuildVoxelMap(const RegionMap& regions, const cv::Mat& depth_m, const P
   for (int a = 0; a < 3; ++a) reach[a] = static_cast<int>(std::ceil(A.row(a).norm() * radius_m));
   const auto linear = [&](int i, int j, int k) {
     return static_cast<std::size_t>(i) +
-           static_cast<std::size_t>(dims.x()) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims.y()) *
-                                                                                 static_cast<std::size_t>(k));
+           static_cast<std::size_t>(dims.x()) *
+               (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims.y()) * static_cast<std::size_t>(k));
   };
   const auto object_at = [&](std::size_t index) {
     const int id = objects.FirstObjectAt(index);  // overlapping segments: the lowest layer's

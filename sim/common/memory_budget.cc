@@ -75,9 +75,10 @@ std::string FormatBytes(double bytes) {
 
 std::optional<std::string> OverMemoryBudget(double bytes, const std::string& what) {
   if (bytes <= g_budget_bytes) return std::nullopt;  // NaN is refused too
-  return fmt::format("{} would need about {}, more than the memory budget of {} (raise it with `hapnav "
-                     "--memory-budget GIB`)",
-                     what, FormatBytes(bytes), FormatBytes(g_budget_bytes));
+  return fmt::format(
+      "{} would need about {}, more than the memory budget of {} (raise it with `hapnav "
+      "--memory-budget GIB`)",
+      what, FormatBytes(bytes), FormatBytes(g_budget_bytes));
 }
 
 }  // namespace hapnav::sim

@@ -2,9 +2,10 @@
 // What hapnav will allocate, estimated before it allocates, and the budget it must stay within
 // (docs/scenarios.md "Memory budget"). Small inputs can ask for a lot: a 1 KB NRRD header can
 // claim 17 GB of voxels, a mesh in millimetres read as metres a 10⁹-voxel field, a camera view
-// gigabytes of images (a run's per-tick table is streamed to disk, not held: sim/scenario/scenario_runner.h). Every command that loads such an input checks its estimate here
-// first — `check` the same as `run` — and refuses past the budget with the estimate in the
-// message, so a mistake is a one-line refusal (exit status 2) instead of a machine that swaps.
+// gigabytes of images (a run's per-tick table is streamed to disk, not held: sim/scenario/scenario_runner.h). Every
+// command that loads such an input checks its estimate here first — `check` the same as `run` — and refuses past the
+// budget with the estimate in the message, so a mistake is a one-line refusal (exit status 2) instead of a machine
+// that swaps.
 //
 // The estimates count the large buffers (voxels, samples, per-tick records, satellites) with
 // their element sizes; they are upper bounds of the peak to within the small fixed overhead.

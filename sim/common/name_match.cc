@@ -45,9 +45,10 @@ NameMatch MatchName(std::string_view wanted, std::span<const std::string> names)
 std::string AmbiguousNameMessage(std::string_view wanted, std::span<const std::string> names, const NameMatch& match) {
   std::string listed;
   for (std::size_t i : match.candidates) listed += fmt::format("{}'{}'", listed.empty() ? "" : ", ", names[i]);
-  return fmt::format("'{}' matches {} names when letter case is ignored and none exactly: {}; write one of them as it "
-                     "is",
-                     wanted, match.candidates.size(), listed);
+  return fmt::format(
+      "'{}' matches {} names when letter case is ignored and none exactly: {}; write one of them as it "
+      "is",
+      wanted, match.candidates.size(), listed);
 }
 
 }  // namespace hapnav::sim

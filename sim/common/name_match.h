@@ -29,8 +29,8 @@ struct NameMatch {
     kNone,          ///< rule 4
   };
   Kind kind = Kind::kNone;
-  std::size_t index = 0;               ///< kExact, kIgnoringCase: the name matched
-  std::vector<std::size_t> candidates; ///< kAmbiguous: the names equal ignoring case, in order
+  std::size_t index = 0;                ///< kExact, kIgnoringCase: the name matched
+  std::vector<std::size_t> candidates;  ///< kAmbiguous: the names equal ignoring case, in order
   bool matched() const { return kind == Kind::kExact || kind == Kind::kIgnoringCase; }
 };
 

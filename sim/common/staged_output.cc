@@ -24,7 +24,8 @@ fs::path WithoutTrailingSeparator(fs::path path) {
 
 bool Exists(const fs::path& p) {
   std::error_code ec;
-  return fs::symlink_status(p, ec).type() != fs::file_type::not_found || (ec && ec != std::errc::no_such_file_or_directory);
+  return fs::symlink_status(p, ec).type() != fs::file_type::not_found ||
+         (ec && ec != std::errc::no_such_file_or_directory);
 }
 
 }  // namespace

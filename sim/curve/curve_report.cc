@@ -29,8 +29,9 @@ void WriteForcesCsv(const CurveResult& r, std::ostream& out) {
     }
     for (const ModelTrace& m : r.models) {
       const haptics::ForceResult& f = m.results[i];
-      line += fmt::format(",{},{},{},{},{},{},{}", FormatNumber(f.force_W.x()), FormatNumber(f.force_W.y()), FormatNumber(f.force_W.z()),
-                          FormatNumber(f.force_W.norm()), f.contacts, f.opposed ? 1 : 0, f.crossed);
+      line += fmt::format(",{},{},{},{},{},{},{}", FormatNumber(f.force_W.x()), FormatNumber(f.force_W.y()),
+                          FormatNumber(f.force_W.z()), FormatNumber(f.force_W.norm()), f.contacts, f.opposed ? 1 : 0,
+                          f.crossed);
     }
     out << line << '\n';
   }
@@ -41,8 +42,10 @@ void WriteMetricsCsv(const CurveResult& r, std::ostream& out) {
   for (const ModelTrace& m : r.models) {
     const auto& rm = m.run_metrics;
     out << fmt::format("{},{},{},{},{},{},{},{},{}\n", haptics::ToString(m.kind), FormatNumber(m.count_spread.value),
-                       FormatNumber(m.shape_spread.value), FormatNumber(m.ripple), FormatNumber(rm.jump_N_per_mm), FormatNumber(rm.jitter_deg_per_mm),
-                       rm.onset_mm ? FormatNumber(*rm.onset_mm) : std::string("none"), FormatNumber(m.loop_energy_J), FormatNumber(rm.peak_N));
+                       FormatNumber(m.shape_spread.value), FormatNumber(m.ripple), FormatNumber(rm.jump_N_per_mm),
+                       FormatNumber(rm.jitter_deg_per_mm),
+                       rm.onset_mm ? FormatNumber(*rm.onset_mm) : std::string("none"), FormatNumber(m.loop_energy_J),
+                       FormatNumber(rm.peak_N));
   }
 }
 

@@ -79,8 +79,7 @@ void CurveConfig::Validate() const {
   for (const Vec3& p : path_W) {
     for (int a = 0; a < 3; ++a) Require(std::isfinite(p[a]), "path_W", "finite points", p[a]);
   }
-  Require(path_W.size() != 1, "path_W", "empty (the default) or at least 2 points",
-          static_cast<double>(path_W.size()));
+  Require(path_W.size() != 1, "path_W", "empty (the default) or at least 2 points", static_cast<double>(path_W.size()));
   Require(std::isfinite(haptics.margin_m) && haptics.margin_m >= 0.0, "haptics.margin_m", "finite and >= 0",
           haptics.margin_m);
 }
@@ -88,9 +87,9 @@ void CurveConfig::Validate() const {
 CurveResult RunCurve(const CurveConfig& config) {
   config.Validate();
   const std::vector<ForceModelKind> kinds =
-      config.models.empty() ? std::vector<ForceModelKind>(haptics::AllForceModels().begin(),
-                                                          haptics::AllForceModels().end())
-                            : config.models;
+      config.models.empty()
+          ? std::vector<ForceModelKind>(haptics::AllForceModels().begin(), haptics::AllForceModels().end())
+          : config.models;
   // What the curve will hold, before anything is built: the satellites of every model and, per
   // sample of the path at speed / rate, a pose and one result per model.
   const double model_count = static_cast<double>(kinds.size());
@@ -105,10 +104,10 @@ CurveResult RunCurve(const CurveConfig& config) {
     double length = 0.0;
     for (std::size_t i = 1; i < p.size(); ++i) length += (p[i] - p[i - 1]).norm();
     const double samples = std::floor(length / (config.speed_m_per_s / config.rate_hz)) + 2.0;
-    if (const auto over = OverMemoryBudget(
-            CurveSampleBytes(samples, model_count),
-            fmt::format("{:.4g} samples ({:.4g} m at {:g} m/s, {:g} Hz) for {:g} force models", samples, length,
-                        config.speed_m_per_s, config.rate_hz, model_count))) {
+    if (const auto over =
+            OverMemoryBudget(CurveSampleBytes(samples, model_count),
+                             fmt::format("{:.4g} samples ({:.4g} m at {:g} m/s, {:g} Hz) for {:g} force models",
+                                         samples, length, config.speed_m_per_s, config.rate_hz, model_count))) {
       throw std::invalid_argument("--speed/--rate: " + *over);
     }
   }
@@ -124,12 +123,14 @@ CurveResult RunCurve(const CurveConfig& config) {
   const haptics::Region region = haptics::MakeRegion(region_options);
   if (region_options.voxelised && region.labelled_voxels == 0) {
     std::ostringstream msg;
-    msg << "--voxel-size: at " << config.voxel_size_m * 1e3 << " mm no voxel centre of the " << haptics::ToString(config.region)
+    msg << "--voxel-size: at " << config.voxel_size_m * 1e3 << " mm no voxel centre of the "
+        << haptics::ToString(config.region)
         << " region is inside it, so there is nothing to feel; voxel sizes are in metres (0.00025 is 0.25 mm)";
     throw std::invalid_argument(msg.str());
   }
 
-  const std::vector<Vec3> path = config.path_W.empty() ? DefaultPath(config.region, config.haptics.tool) : config.path_W;
+  const std::vector<Vec3> path =
+      config.path_W.empty() ? DefaultPath(config.region, config.haptics.tool) : config.path_W;
   Vec3 axis = config.tool_axis_W.norm() > 0.0 ? config.tool_axis_W.normalized() : DefaultToolAxis(config.region);
   Pose X = Pose::Identity();
   X.linear() = haptics::RotationWithZAxis(axis);

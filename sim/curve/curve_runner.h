@@ -62,5 +62,4 @@ struct CurveResult {
 /// Validates the config (CurveConfig::Validate) and runs it.
 CurveResult RunCurve(const CurveConfig& config);
 
-
 }  // namespace hapnav::sim

@@ -69,8 +69,10 @@ std::optional<ImageSize> ReadImageSize(const std::filesystem::path& file) {
   in.read(b.data(), static_cast<std::streamsize>(b.size()));
   b.resize(static_cast<std::size_t>(in.gcount()));
   if (b.size() >= 8 && b.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0) return Png(b);
-  if (b.size() >= 3 && static_cast<unsigned char>(b[0]) == 0xFF && static_cast<unsigned char>(b[1]) == 0xD8) return Jpeg(b);
-  if (b.size() >= 8 && (b.compare(0, 4, std::string("II*\0", 4)) == 0 || b.compare(0, 4, std::string("MM\0*", 4)) == 0)) {
+  if (b.size() >= 3 && static_cast<unsigned char>(b[0]) == 0xFF && static_cast<unsigned char>(b[1]) == 0xD8)
+    return Jpeg(b);
+  if (b.size() >= 8 &&
+      (b.compare(0, 4, std::string("II*\0", 4)) == 0 || b.compare(0, 4, std::string("MM\0*", 4)) == 0)) {
     return Tiff(b);
   }
   return std::nullopt;

@@ -9,11 +9,11 @@
 #include <string>
 #include <system_error>
 
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
+#include <assimp/Importer.hpp>
 
 #include "sim/common/input_file.h"
 
@@ -44,7 +44,8 @@ void AppendNode(const std::filesystem::path& path, const aiScene& scene, const a
   if (depth > kMaxNodeDepth) Fail(path, fmt::format("the scene's node tree is deeper than {}", kMaxNodeDepth));
   const aiMatrix4x4 node_to_file = parent_to_file * node.mTransformation;
   for (unsigned k = 0; k < node.mNumMeshes; ++k) {
-    if (node.mMeshes[k] >= scene.mNumMeshes) Fail(path, fmt::format("node '{}' names mesh {} of {}", node.mName.C_Str(), node.mMeshes[k], scene.mNumMeshes));
+    if (node.mMeshes[k] >= scene.mNumMeshes)
+      Fail(path, fmt::format("node '{}' names mesh {} of {}", node.mName.C_Str(), node.mMeshes[k], scene.mNumMeshes));
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[k]];
     const int base = static_cast<int>(out->vertices.size());
     *file_vertices += mesh.mNumVertices;
@@ -56,11 +57,13 @@ void AppendNode(const std::filesystem::path& path, const aiScene& scene, const a
       const aiFace& face = mesh.mFaces[f];
       for (unsigned c = 0; c < face.mNumIndices; ++c) {
         if (face.mIndices[c] >= mesh.mNumVertices) {
-          Fail(path, fmt::format("face {} of mesh {} uses vertex {} of {}", f, node.mMeshes[k], face.mIndices[c], mesh.mNumVertices));
+          Fail(path, fmt::format("face {} of mesh {} uses vertex {} of {}", f, node.mMeshes[k], face.mIndices[c],
+                                 mesh.mNumVertices));
         }
       }
       for (unsigned c = 2; c < face.mNumIndices; ++c) {
-        out->triangles.emplace_back(base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[c - 1]),
+        out->triangles.emplace_back(base + static_cast<int>(face.mIndices[0]),
+                                    base + static_cast<int>(face.mIndices[c - 1]),
                                     base + static_cast<int>(face.mIndices[c]));
       }
     }

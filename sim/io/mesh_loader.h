@@ -27,10 +27,10 @@ struct MeshLoadConfig {
 };
 
 struct LoadedMesh {
-  haptics::TriangleMesh mesh;        ///< all of the file's meshes merged, in the file's frame, scaled (m)
-  haptics::MeshTopology topology;    ///< after welding; a non-watertight mesh is reported, not hidden
-  std::size_t file_vertices = 0;     ///< vertex count as stored in the file, before welding
-  std::string format;                ///< the file's extension, lower case
+  haptics::TriangleMesh mesh;      ///< all of the file's meshes merged, in the file's frame, scaled (m)
+  haptics::MeshTopology topology;  ///< after welding; a non-watertight mesh is reported, not hidden
+  std::size_t file_vertices = 0;   ///< vertex count as stored in the file, before welding
+  std::string format;              ///< the file's extension, lower case
 };
 
 /// Loads and welds a mesh. assimp parses the file and validates its data structure

@@ -3,8 +3,8 @@
 #include <zlib.h>
 
 #include <climits>
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -67,25 +67,38 @@ bool FloatingDatatype(int datatype) {
 std::optional<Nifti2Volume::Component> IntegerComponent(int datatype) {
   using C = Nifti2Volume::Component;
   switch (datatype) {
-    case NIFTI_TYPE_INT8: return C::kInt8;
-    case NIFTI_TYPE_UINT8: return C::kUInt8;
-    case NIFTI_TYPE_INT16: return C::kInt16;
-    case NIFTI_TYPE_UINT16: return C::kUInt16;
-    case NIFTI_TYPE_INT32: return C::kInt32;
-    case NIFTI_TYPE_UINT32: return C::kUInt32;
-    case NIFTI_TYPE_INT64: return C::kInt64;
-    case NIFTI_TYPE_UINT64: return C::kUInt64;
-    default: return std::nullopt;
+    case NIFTI_TYPE_INT8:
+      return C::kInt8;
+    case NIFTI_TYPE_UINT8:
+      return C::kUInt8;
+    case NIFTI_TYPE_INT16:
+      return C::kInt16;
+    case NIFTI_TYPE_UINT16:
+      return C::kUInt16;
+    case NIFTI_TYPE_INT32:
+      return C::kInt32;
+    case NIFTI_TYPE_UINT32:
+      return C::kUInt32;
+    case NIFTI_TYPE_INT64:
+      return C::kInt64;
+    case NIFTI_TYPE_UINT64:
+      return C::kUInt64;
+    default:
+      return std::nullopt;
   }
 }
 
 // Metres per unit of the header's lengths (pixdim, qoffset, srow).
 double MetresPerUnit(const nifti_image& image, const std::filesystem::path& path) {
   switch (image.xyz_units) {
-    case NIFTI_UNITS_METER: return 1.0;
-    case NIFTI_UNITS_MM: return 1e-3;
-    case NIFTI_UNITS_MICRON: return 1e-6;
-    case NIFTI_UNITS_UNKNOWN: return 1e-3;  // unset: the medical convention, mm (ITK does the same)
+    case NIFTI_UNITS_METER:
+      return 1.0;
+    case NIFTI_UNITS_MM:
+      return 1e-3;
+    case NIFTI_UNITS_MICRON:
+      return 1e-6;
+    case NIFTI_UNITS_UNKNOWN:
+      return 1e-3;  // unset: the medical convention, mm (ITK does the same)
     default:
       Fail(path, Str("xyzt_units spatial code ", image.xyz_units,
                      " is not a NIfTI length unit (0 unknown = mm, 1 metre, 2 mm, 3 micron)"));
@@ -122,9 +135,10 @@ std::optional<Affine> ChosenAffine(const nifti_image& image, const Vec3& pixdim,
     const bool usable = IsRotationTimesPixdim(sform, pixdim);
     if (usable && (!has_qform || image.sform_code == NIFTI_XFORM_SCANNER_ANAT)) return sform;
     if (!has_qform) {
-      Fail(path, "the sform (the only transform: qform_code 0) is not a rotation times pixdim[1..3] "
-                 "(column lengths within 1e-3 of pixdim, orthonormal within 1e-4); ITK 5.2 refuses such "
-                 "NIfTI-1 files too");
+      Fail(path,
+           "the sform (the only transform: qform_code 0) is not a rotation times pixdim[1..3] "
+           "(column lengths within 1e-3 of pixdim, orthonormal within 1e-4); ITK 5.2 refuses such "
+           "NIfTI-1 files too");
     }
   }
   if (has_qform) return TopRows(image.qto_xyz);
@@ -201,16 +215,17 @@ Nifti2Volume ReadNifti2Volume(const std::filesystem::path& path) {
 
   const std::optional<Nifti2Volume::Component> component = IntegerComponent(image->datatype);
   if (!component) {
-    Fail(path, Str("datatype ", nifti_datatype_string(image->datatype), " (code ", image->datatype,
-                   ") is not an integer type: labels must be integers, one per voxel",
-                   FloatingDatatype(image->datatype) ? "; float voxels are what an intensity image (CT/MRI) holds, not a "
-                                                "label map"
-                                              : ""));
+    Fail(path,
+         Str("datatype ", nifti_datatype_string(image->datatype), " (code ", image->datatype,
+             ") is not an integer type: labels must be integers, one per voxel",
+             FloatingDatatype(image->datatype) ? "; float voxels are what an intensity image (CT/MRI) holds, not a "
+                                                 "label map"
+                                               : ""));
   }
   // ITK's test for rescaling (NiftiImageIO::MustRescale), under which it reports float.
   const double eps = std::numeric_limits<double>::epsilon();
-  const bool scaled = std::abs(image->scl_slope) > eps &&
-                      (std::abs(image->scl_slope - 1.0) > eps || std::abs(image->scl_inter) > eps);
+  const bool scaled =
+      std::abs(image->scl_slope) > eps && (std::abs(image->scl_slope - 1.0) > eps || std::abs(image->scl_inter) > eps);
   if (scaled) {
     Fail(path, Str("datatype ", nifti_datatype_string(image->datatype), " is scaled (scl_slope ", image->scl_slope,
                    ", scl_inter ", image->scl_inter, "): labels must be integers, unscaled"));
@@ -222,8 +237,8 @@ Nifti2Volume ReadNifti2Volume(const std::filesystem::path& path) {
   if (ndim > 3) {
     std::ostringstream dims;
     for (std::int64_t d = 1; d <= image->ndim; ++d) dims << (d > 1 ? " x " : "") << image->dim[d];
-    Fail(path, Str("image has ", ndim, " dimensions (", dims.str(),
-                   "); a label volume must be 3D, one label per voxel"));
+    Fail(path,
+         Str("image has ", ndim, " dimensions (", dims.str(), "); a label volume must be 3D, one label per voxel"));
   }
   Nifti2Volume volume;
   for (int a = 0; a < 3; ++a) {

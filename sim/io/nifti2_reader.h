@@ -19,12 +19,12 @@ struct Nifti2Volume {
   /// The integer voxel types a label volume accepts, as NIfTI names them (DT_INT8 … DT_UINT64).
   enum class Component { kInt8, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kInt64, kUInt64 };
 
-  haptics::Index3 dims;       ///< voxels along i, j, k (each ≥ 1)
-  haptics::Vec3 origin_m;     ///< centre of voxel (0, 0, 0) in the volume frame V (LPS), metres
-  haptics::Vec3 spacing_m;    ///< voxel size along i, j, k, metres (> 0)
-  haptics::Mat3 direction;    ///< columns: unit i, j, k axes in V (LPS); orthonormal within 1e-4
+  haptics::Index3 dims;     ///< voxels along i, j, k (each ≥ 1)
+  haptics::Vec3 origin_m;   ///< centre of voxel (0, 0, 0) in the volume frame V (LPS), metres
+  haptics::Vec3 spacing_m;  ///< voxel size along i, j, k, metres (> 0)
+  haptics::Mat3 direction;  ///< columns: unit i, j, k axes in V (LPS); orthonormal within 1e-4
   Component component = Component::kUInt8;
-  std::vector<char> voxels;   ///< dims.prod() values of `component`, native byte order, i fastest
+  std::vector<char> voxels;  ///< dims.prod() values of `component`, native byte order, i fastest
 };
 
 /// Reads a NIfTI-2 file (.nii, .nii.gz, or a .hdr/.img pair) whose voxels are integer labels.

@@ -10,8 +10,8 @@
 #include <memory>
 #include <optional>
 #include <set>
-#include <type_traits>
 #include <sstream>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -118,9 +118,12 @@ double NiftiOriginMetresPerUnit(const itk::MetaDataDictionary& dict) {
   const std::string units = DictString(dict, "xyzt_units");
   const int code = units.empty() ? 0 : (std::stoi(units) & 0x07);
   switch (code) {
-    case 1: return 1.0;   // NIFTI_UNITS_METER
-    case 3: return 1e-6;  // NIFTI_UNITS_MICRON
-    default: return 1e-3; // NIFTI_UNITS_MM or unknown: mm
+    case 1:
+      return 1.0;  // NIFTI_UNITS_METER
+    case 3:
+      return 1e-6;  // NIFTI_UNITS_MICRON
+    default:
+      return 1e-3;  // NIFTI_UNITS_MM or unknown: mm
   }
 }
 
@@ -143,8 +146,8 @@ void ConvertLabels(const std::vector<char>& buffer, std::vector<Label>& out, con
       if (!std::isfinite(value) || value != std::floor(value)) {
         std::ostringstream text;
         text << value;
-        Fail(path, "float voxels with non-integer values (" + text.str() + " at voxel " + VoxelAt(v / static_cast<std::size_t>(layers), dims) + "); " +
-                       kIntensityHint);
+        Fail(path, "float voxels with non-integer values (" + text.str() + " at voxel " +
+                       VoxelAt(v / static_cast<std::size_t>(layers), dims) + "); " + kIntensityHint);
       }
       if (value < 0) {
         Fail(path, "float voxels with negative values (" + std::to_string(static_cast<long long>(value)) +
@@ -158,7 +161,8 @@ void ConvertLabels(const std::vector<char>& buffer, std::vector<Label>& out, con
     } else {
       if constexpr (std::is_signed_v<T>) {
         if (value < 0) {
-          Fail(path, "voxel " + VoxelAt(v / static_cast<std::size_t>(layers), dims) + " holds " + std::to_string(value) +
+          Fail(path, "voxel " + VoxelAt(v / static_cast<std::size_t>(layers), dims) + " holds " +
+                         std::to_string(value) +
                          ": labels are 0 (background) or positive, and negative values are what a CT holds "
                          "(Hounsfield units): " +
                          kIntensityHint);
@@ -166,7 +170,8 @@ void ConvertLabels(const std::vector<char>& buffer, std::vector<Label>& out, con
       }
       if constexpr (std::cmp_greater(std::numeric_limits<T>::max(), std::numeric_limits<Label>::max())) {
         if (std::cmp_greater(value, std::numeric_limits<Label>::max())) {
-          Fail(path, "label value " + std::to_string(value) + " at voxel " + VoxelAt(v / static_cast<std::size_t>(layers), dims) + " does not fit in int32");
+          Fail(path, "label value " + std::to_string(value) + " at voxel " +
+                         VoxelAt(v / static_cast<std::size_t>(layers), dims) + " does not fit in int32");
         }
       }
     }
@@ -179,18 +184,30 @@ void ConvertBuffer(itk::IOComponentEnum type, const std::vector<char>& buffer, s
                    const haptics::Index3& dims, const std::filesystem::path& path, int layers = 1) {
   using C = itk::IOComponentEnum;
   switch (type) {
-    case C::UCHAR: return ConvertLabels<unsigned char>(buffer, out, dims, path, layers);
-    case C::CHAR: return ConvertLabels<signed char>(buffer, out, dims, path, layers);
-    case C::USHORT: return ConvertLabels<unsigned short>(buffer, out, dims, path, layers);
-    case C::SHORT: return ConvertLabels<short>(buffer, out, dims, path, layers);
-    case C::UINT: return ConvertLabels<unsigned int>(buffer, out, dims, path, layers);
-    case C::INT: return ConvertLabels<int>(buffer, out, dims, path, layers);
-    case C::ULONG: return ConvertLabels<unsigned long>(buffer, out, dims, path, layers);
-    case C::LONG: return ConvertLabels<long>(buffer, out, dims, path, layers);
-    case C::ULONGLONG: return ConvertLabels<unsigned long long>(buffer, out, dims, path, layers);
-    case C::LONGLONG: return ConvertLabels<long long>(buffer, out, dims, path, layers);
-    case C::FLOAT: return ConvertLabels<float>(buffer, out, dims, path, layers);
-    case C::DOUBLE: return ConvertLabels<double>(buffer, out, dims, path, layers);
+    case C::UCHAR:
+      return ConvertLabels<unsigned char>(buffer, out, dims, path, layers);
+    case C::CHAR:
+      return ConvertLabels<signed char>(buffer, out, dims, path, layers);
+    case C::USHORT:
+      return ConvertLabels<unsigned short>(buffer, out, dims, path, layers);
+    case C::SHORT:
+      return ConvertLabels<short>(buffer, out, dims, path, layers);
+    case C::UINT:
+      return ConvertLabels<unsigned int>(buffer, out, dims, path, layers);
+    case C::INT:
+      return ConvertLabels<int>(buffer, out, dims, path, layers);
+    case C::ULONG:
+      return ConvertLabels<unsigned long>(buffer, out, dims, path, layers);
+    case C::LONG:
+      return ConvertLabels<long>(buffer, out, dims, path, layers);
+    case C::ULONGLONG:
+      return ConvertLabels<unsigned long long>(buffer, out, dims, path, layers);
+    case C::LONGLONG:
+      return ConvertLabels<long long>(buffer, out, dims, path, layers);
+    case C::FLOAT:
+      return ConvertLabels<float>(buffer, out, dims, path, layers);
+    case C::DOUBLE:
+      return ConvertLabels<double>(buffer, out, dims, path, layers);
     default:
       Fail(path, "pixel type '" + itk::ImageIOBase::GetComponentTypeAsString(type) +
                      "' is not an integer type: labels must be integers");
@@ -206,14 +223,30 @@ LoadedVolume LoadNifti2(const std::filesystem::path& path) {
   // The component types ITK 5.2 reports for these NIfTI-1 datatypes (64-bit ones as long).
   C component = C::UCHAR;
   switch (file.component) {
-    case N::kInt8: component = C::CHAR; break;
-    case N::kUInt8: component = C::UCHAR; break;
-    case N::kInt16: component = C::SHORT; break;
-    case N::kUInt16: component = C::USHORT; break;
-    case N::kInt32: component = C::INT; break;
-    case N::kUInt32: component = C::UINT; break;
-    case N::kInt64: component = C::LONG; break;
-    case N::kUInt64: component = C::ULONG; break;
+    case N::kInt8:
+      component = C::CHAR;
+      break;
+    case N::kUInt8:
+      component = C::UCHAR;
+      break;
+    case N::kInt16:
+      component = C::SHORT;
+      break;
+    case N::kUInt16:
+      component = C::USHORT;
+      break;
+    case N::kInt32:
+      component = C::INT;
+      break;
+    case N::kUInt32:
+      component = C::UINT;
+      break;
+    case N::kInt64:
+      component = C::LONG;
+      break;
+    case N::kUInt64:
+      component = C::ULONG;
+      break;
   }
   std::optional<haptics::LabelVolume> volume;
   try {
@@ -227,10 +260,10 @@ LoadedVolume LoadNifti2(const std::filesystem::path& path) {
 
 // One 3D Slicer segment as its header keys give it (SegmentN_Name/_Color/_LabelValue/_Layer).
 struct Segment {
-  int index = 0;     // N of SegmentN_
-  int layer = 0;     // SegmentN_Layer (0 when the key is absent)
+  int index = 0;  // N of SegmentN_
+  int layer = 0;  // SegmentN_Layer (0 when the key is absent)
   bool layer_given = false;
-  Label value = 0;   // SegmentN_LabelValue: its voxels' value in its layer
+  Label value = 0;          // SegmentN_LabelValue: its voxels' value in its layer
   haptics::LabelInfo info;  // id not yet assigned
 };
 
@@ -241,7 +274,8 @@ std::vector<Segment> ReadSegments(const itk::MetaDataDictionary& dict, const std
     if (key.rfind("Segment", 0) != 0) continue;
     std::size_t end = 7;
     while (end < key.size() && std::isdigit(static_cast<unsigned char>(key[end]))) ++end;
-    if (end > 7 && end < key.size() && key[end] == '_' && end - 7 < 9) indices.insert(std::stoi(key.substr(7, end - 7)));
+    if (end > 7 && end < key.size() && key[end] == '_' && end - 7 < 9)
+      indices.insert(std::stoi(key.substr(7, end - 7)));
   }
   const auto parse_int = [&](const std::string& key, const std::string& text, long long lo, long long hi,
                              const char* what) {
@@ -261,8 +295,8 @@ std::vector<Segment> ReadSegments(const itk::MetaDataDictionary& dict, const std
     segment.index = s;
     const std::string value_text = DictString(dict, prefix + "LabelValue");
     if (value_text.empty()) Fail(path, "segment " + std::to_string(s) + " has no " + prefix + "LabelValue");
-    segment.value = static_cast<Label>(parse_int(prefix + "LabelValue", value_text, 1,
-                                                 std::numeric_limits<Label>::max(), "a positive int32 label"));
+    segment.value = static_cast<Label>(
+        parse_int(prefix + "LabelValue", value_text, 1, std::numeric_limits<Label>::max(), "a positive int32 label"));
     const std::string layer_text = DictString(dict, prefix + "Layer");
     if (!layer_text.empty()) {
       segment.layer = static_cast<int>(parse_int(prefix + "Layer", layer_text, 0, 1 << 20, "a layer index ≥ 0"));
@@ -278,7 +312,8 @@ std::vector<Segment> ReadSegments(const itk::MetaDataDictionary& dict, const std
       std::istringstream in(colour);
       for (auto& c : segment.info.rgb) {
         double f = -1.0;
-        if (!(in >> f) || !(f >= 0.0 && f <= 1.0)) Fail(path, prefix + "Color '" + colour + "' is not three floats in 0..1");
+        if (!(in >> f) || !(f >= 0.0 && f <= 1.0))
+          Fail(path, prefix + "Color '" + colour + "' is not three floats in 0..1");
         c = static_cast<std::uint8_t>(std::lround(f * 255.0));
       }
     }
@@ -293,7 +328,8 @@ std::vector<Segment> ReadSegments(const itk::MetaDataDictionary& dict, const std
 // takes the next id above the file's largest LabelValue (docs/scenarios.md, "Label volumes").
 haptics::LabelTable SegmentTable(std::vector<Segment> segments, int layer_count,
                                  std::vector<std::map<Label, Label>>* id_of_value, const std::filesystem::path& path) {
-  std::stable_sort(segments.begin(), segments.end(), [](const Segment& a, const Segment& b) { return a.layer < b.layer; });
+  std::stable_sort(segments.begin(), segments.end(),
+                   [](const Segment& a, const Segment& b) { return a.layer < b.layer; });
   id_of_value->assign(static_cast<std::size_t>(layer_count), {});
   Label largest = 0;
   for (const Segment& s : segments) largest = std::max(largest, s.value);
@@ -307,11 +343,12 @@ haptics::LabelTable SegmentTable(std::vector<Segment> segments, int layer_count,
       Fail(path, prefix + "Layer is " + std::to_string(s.layer) + " but the file has " + std::to_string(layer_count) +
                      " layer(s) (layers 0.." + std::to_string(layer_count - 1) + ")");
     }
-    if (layer_count > 1 && !s.layer_given) Fail(path, "segment " + std::to_string(s.index) + " has no " + prefix + "Layer");
+    if (layer_count > 1 && !s.layer_given)
+      Fail(path, "segment " + std::to_string(s.index) + " has no " + prefix + "Layer");
     const auto [it, fresh] = first_with.emplace(std::make_pair(s.layer, s.value), s.index);
     if (!fresh) {
-      Fail(path, "segments " + std::to_string(it->second) + " and " + std::to_string(s.index) + " both have LabelValue " +
-                     std::to_string(s.value) + " in layer " + std::to_string(s.layer));
+      Fail(path, "segments " + std::to_string(it->second) + " and " + std::to_string(s.index) +
+                     " both have LabelValue " + std::to_string(s.value) + " in layer " + std::to_string(s.layer));
     }
     Label id = s.value;
     if (layer_count > 1 && used.count(id)) {
@@ -389,7 +426,8 @@ void CheckMetaImageDimensions(const std::filesystem::path& path) {
     long n = 0;
     std::string rest;
     if (!(value >> n) || (value >> rest) || n < 1 || n > kMaxDims) {
-      Fail(path, "MetaImage NDims '" + line.substr(eq + 1) + "' is not a dimension count in 1.." + std::to_string(kMaxDims));
+      Fail(path,
+           "MetaImage NDims '" + line.substr(eq + 1) + "' is not a dimension count in 1.." + std::to_string(kMaxDims));
     }
   }
 }
@@ -470,8 +508,8 @@ LoadedVolume LoadLabelVolume(const std::filesystem::path& path) {
   if (const auto over = OverMemoryBudget(
           LabelVolumeBytes(static_cast<double>(values), static_cast<double>(io->GetComponentSize())),
           fmt::format("the volume's {} x {} x {} voxels{} of {} ({} bytes each, its header)", dims.x(), dims.y(),
-                      dims.z(), layer_count > 1 ? fmt::format(" in {} layers", layer_count) : std::string(),
-                      pixel_type, io->GetComponentSize()))) {
+                      dims.z(), layer_count > 1 ? fmt::format(" in {} layers", layer_count) : std::string(), pixel_type,
+                      io->GetComponentSize()))) {
     Fail(path, *over);
   }
 

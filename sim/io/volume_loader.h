@@ -59,12 +59,12 @@ struct LoadedVolume {
 /// message says whether they hold fractions — an intensity image — or whole numbers, to be saved
 /// as an integer type). Before a voxel is read, the voxel count and size the header claims are
 /// checked against the memory budget (sim/common/memory_budget.h LabelVolumeBytes): a 1 KB header that
-/// claims 17 GB is refused with the estimate. Throws VolumeLoadError (naming the file and the reason) when the path is not a
-/// regular file (sim/common/input_file.h: a directory, a FIFO, a link loop; checked before it is
-/// opened), the file is empty or unreadable by every reader, the header or data are truncated or corrupt, the image
-/// is not 3D, pixels are floating point, scaled (NIfTI scl_slope/scl_inter) or have several
-/// components ("labels must be integers"), a value does not fit in int32, a unit is unknown, the
-/// geometry is invalid, or its segment metadata are bad.
+/// claims 17 GB is refused with the estimate. Throws VolumeLoadError (naming the file and the reason) when the path
+/// is not a regular file (sim/common/input_file.h: a directory, a FIFO, a link loop; checked before it is opened),
+/// the file is empty or unreadable by every reader, the header or data are truncated or corrupt, the image is not 3D,
+/// pixels are floating point, scaled (NIfTI scl_slope/scl_inter) or have several components ("labels must be
+/// integers"), a value does not fit in int32, a unit is unknown, the geometry is invalid, or its segment metadata are
+/// bad.
 ///
 /// Layered segmentations (3D Slicer 5 with overlapping segments): a 4D NRRD whose first axis, of
 /// kind "list", holds the layers (ITK reports it as one component per layer) and whose header has

@@ -23,7 +23,8 @@ itk::ImageIOBase::Pointer IoFor(const std::filesystem::path& file) {
   if (ends(".nrrd") || ends(".nhdr")) return itk::NrrdImageIO::New().GetPointer();
   if (ends(".nii") || ends(".nii.gz")) return itk::NiftiImageIO::New().GetPointer();
   if (ends(".mha") || ends(".mhd")) return itk::MetaImageIO::New().GetPointer();
-  throw std::runtime_error("WriteLabelVolume: " + file.string() + ": unknown volume format (.nrrd, .nii, .nii.gz, .mha, .mhd)");
+  throw std::runtime_error("WriteLabelVolume: " + file.string() +
+                           ": unknown volume format (.nrrd, .nii, .nii.gz, .mha, .mhd)");
 }
 
 template <typename Pixel>

@@ -63,9 +63,9 @@ void RefuseDuplicateKeys(const std::string& file, const YAML::Node& root) {
         const std::string key = entry.first.Scalar();
         const auto [at, inserted] = first.emplace(key, entry.first.Mark());
         if (!inserted) {
-          throw ConfigError(At(file, entry.first.Mark(), join(item.path, key)),
-                            "duplicate key (first given at line " + LineColumn(at->second) +
-                                "); a key may appear once in a map");
+          throw ConfigError(
+              At(file, entry.first.Mark(), join(item.path, key)),
+              "duplicate key (first given at line " + LineColumn(at->second) + "); a key may appear once in a map");
         }
         children.push_back({entry.second, join(item.path, key)});
       }
@@ -151,9 +151,7 @@ double YamlMap::ToNumber(const YAML::Node& n, const std::string& key) const {
 
 double YamlMap::Number(const std::string& key) const { return ToNumber(Get(key), key); }
 
-double YamlMap::Number(const std::string& key, double fallback) const {
-  return Has(key) ? Number(key) : fallback;
-}
+double YamlMap::Number(const std::string& key, double fallback) const { return Has(key) ? Number(key) : fallback; }
 
 int YamlMap::Integer(const std::string& key) const {
   const YAML::Node n = Get(key);

@@ -57,7 +57,8 @@ Pose PrincipalFrame(const RobotLink& link, Vec3& moments) {
 
 void CheckVector(const std::vector<double>& v, std::size_t n, const char* what, bool non_negative) {
   if (v.size() != n)
-    throw std::invalid_argument(fmt::format("BulletRobot::SetJointTargets: {} has {} entries, expected {}", what, v.size(), n));
+    throw std::invalid_argument(
+        fmt::format("BulletRobot::SetJointTargets: {} has {} entries, expected {}", what, v.size(), n));
   for (std::size_t i = 0; i < n; ++i)
     if (!std::isfinite(v[i]) || (non_negative && v[i] < 0))
       throw std::invalid_argument(fmt::format("BulletRobot::SetJointTargets: {}[{}] = {} is invalid", what, i, v[i]));
@@ -71,9 +72,7 @@ struct BulletRobot::ForwardKinematicsScratch {
 };
 
 BulletRobot::BulletRobot(const RobotModel& model, btMultiBodyDynamicsWorld* world, const Pose& X_WRoot)
-    : model_(model),
-      world_(world),
-      fk_scratch_(std::make_unique<ForwardKinematicsScratch>()) {
+    : model_(model), world_(world), fk_scratch_(std::make_unique<ForwardKinematicsScratch>()) {
   if (!world_) throw std::invalid_argument("BulletRobot: world is null");
   const int n = static_cast<int>(model_.joints.size());
   X_LC_.assign(model_.links.size(), Pose::Identity());
@@ -88,8 +87,8 @@ BulletRobot::BulletRobot(const RobotModel& model, btMultiBodyDynamicsWorld* worl
     const auto c = static_cast<std::size_t>(joint.child_link), p = static_cast<std::size_t>(joint.parent_link);
     const RobotLink& link = model_.links[c];
     if (joint.type != RobotJoint::kFixed && link.mass <= 0)
-      throw std::invalid_argument(fmt::format("BulletRobot: link '{}' (child of movable joint '{}') has zero mass",
-                                              link.name, joint.name));
+      throw std::invalid_argument(
+          fmt::format("BulletRobot: link '{}' (child of movable joint '{}') has zero mass", link.name, joint.name));
     const Pose X_CpJ = X_LC_[p].inverse() * joint.X_PJ;  // joint frame in the parent's COM frame
     const Pose X_CcJ = X_LC_[c].inverse();               // child link frame = J at q = 0
     const btQuaternion rot_parent_to_this = ToBtQuat(X_CcJ.linear() * X_CpJ.linear().transpose());
@@ -105,11 +104,13 @@ BulletRobot::BulletRobot(const RobotModel& model, btMultiBodyDynamicsWorld* worl
         break;
       case RobotJoint::kRevolute:
       case RobotJoint::kContinuous:
-        body_->setupRevolute(j, mass, inertia, parent, rot_parent_to_this, axis, parent_com_to_pivot, pivot_to_com, true);
+        body_->setupRevolute(j, mass, inertia, parent, rot_parent_to_this, axis, parent_com_to_pivot, pivot_to_com,
+                             true);
         ++dof_;
         break;
       case RobotJoint::kPrismatic:
-        body_->setupPrismatic(j, mass, inertia, parent, rot_parent_to_this, axis, parent_com_to_pivot, pivot_to_com, true);
+        body_->setupPrismatic(j, mass, inertia, parent, rot_parent_to_this, axis, parent_com_to_pivot, pivot_to_com,
+                              true);
         ++dof_;
         break;
     }
@@ -157,8 +158,8 @@ BulletRobot::BulletRobot(const RobotModel& model, btMultiBodyDynamicsWorld* worl
   for (int j = 0; j < n; ++j) {
     const RobotJoint& joint = model_.joints[static_cast<std::size_t>(j)];
     if (joint.type == RobotJoint::kRevolute || joint.type == RobotJoint::kPrismatic)
-      constraints_.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(
-          body_, j, btScalar(joint.lower), btScalar(joint.upper)));
+      constraints_.push_back(
+          std::make_unique<btMultiBodyJointLimitConstraint>(body_, j, btScalar(joint.lower), btScalar(joint.upper)));
     if (joint.has_mimic) {
       auto gear = std::make_unique<btMultiBodyGearConstraint>(body_, j, body_, joint.mimic_master, btVector3(0, 0, 0),
                                                               btVector3(0, 0, 0), btMatrix3x3::getIdentity(),
@@ -188,11 +189,16 @@ BulletRobot::~BulletRobot() {
 btCollisionShape* BulletRobot::MakeShape(const RobotGeometry& g) {
   std::unique_ptr<btCollisionShape> shape;
   switch (g.kind) {
-    case RobotGeometry::kBox: shape = std::make_unique<btBoxShape>(ToBt(0.5 * g.size)); break;
-    case RobotGeometry::kCylinder:
-      shape = std::make_unique<btCylinderShapeZ>(btVector3(btScalar(g.size.x()), btScalar(g.size.x()), btScalar(0.5 * g.size.y())));
+    case RobotGeometry::kBox:
+      shape = std::make_unique<btBoxShape>(ToBt(0.5 * g.size));
       break;
-    case RobotGeometry::kSphere: shape = std::make_unique<btSphereShape>(btScalar(g.size.x())); break;
+    case RobotGeometry::kCylinder:
+      shape = std::make_unique<btCylinderShapeZ>(
+          btVector3(btScalar(g.size.x()), btScalar(g.size.x()), btScalar(0.5 * g.size.y())));
+      break;
+    case RobotGeometry::kSphere:
+      shape = std::make_unique<btSphereShape>(btScalar(g.size.x()));
+      break;
     case RobotGeometry::kMesh: {
       MeshLoadConfig options;
       options.scale = g.mesh_scale;
@@ -213,8 +219,8 @@ btCollisionShape* BulletRobot::MakeShape(const RobotGeometry& g) {
 
 void BulletRobot::SetJointPositions(const std::vector<double>& q) {
   if (q.size() != model_.joints.size())
-    throw std::invalid_argument(fmt::format("BulletRobot::SetJointPositions: q has {} entries, expected {}", q.size(),
-                                            model_.joints.size()));
+    throw std::invalid_argument(
+        fmt::format("BulletRobot::SetJointPositions: q has {} entries, expected {}", q.size(), model_.joints.size()));
   body_->clearForcesAndTorques();
   body_->clearVelocities();
   for (std::size_t j = 0; j < q.size(); ++j) {
@@ -255,8 +261,8 @@ Pose BulletRobot::LinkPose(int link_index) const {
     return FromBt(X.getBasis(), X.getOrigin());
   }
   const int i = link_index - 1;
-  const Pose X_WC = FromBt(body_->localFrameToWorld(i, btMatrix3x3::getIdentity()),
-                           body_->localPosToWorld(i, btVector3(0, 0, 0)));
+  const Pose X_WC =
+      FromBt(body_->localFrameToWorld(i, btMatrix3x3::getIdentity()), body_->localPosToWorld(i, btVector3(0, 0, 0)));
   return X_WC * X_LC_[static_cast<std::size_t>(link_index)].inverse();
 }
 
@@ -280,14 +286,15 @@ void BulletRobot::GravityCompensation(std::vector<double>* G_out) const {
     const Vec3 p_WCom = X_WL[k] * link.com_L;
     const Vec3 F_W = link.mass * g_W;
     // The weight of link k loads every joint between it and the root.
-    for (int j = link.parent_joint; j >= 0; j = model_.links[static_cast<std::size_t>(model_.joints[static_cast<std::size_t>(j)].parent_link)].parent_joint) {
+    for (int j = link.parent_joint; j >= 0;
+         j = model_.links[static_cast<std::size_t>(model_.joints[static_cast<std::size_t>(j)].parent_link)]
+                 .parent_joint) {
       const RobotJoint& joint = model_.joints[static_cast<std::size_t>(j)];
       if (joint.type == RobotJoint::kFixed) continue;
       const Pose& X_WJ = X_WL[static_cast<std::size_t>(joint.child_link)];
       const Vec3 axis_W = X_WJ.linear() * joint.axis_J;
-      const double generalized = joint.type == RobotJoint::kPrismatic
-                                     ? axis_W.dot(F_W)
-                                     : axis_W.dot((p_WCom - X_WJ.translation()).cross(F_W));
+      const double generalized =
+          joint.type == RobotJoint::kPrismatic ? axis_W.dot(F_W) : axis_W.dot((p_WCom - X_WJ.translation()).cross(F_W));
       G[static_cast<std::size_t>(j)] -= generalized;
     }
   }

@@ -20,8 +20,8 @@
 // subtracts the margin inside); a sphere's margin is its whole radius (Bullet's convention).
 // A link without <collision> gets a placeholder collider (a sphere of one margin, empty collision
 // mask: it never collides), because Bullet only solves limits and gears of links whose colliders
-// are registered in the world. Self-collision is off. URDF <dynamics> damping/friction are not applied; Bullet's default
-// link damping (0.04) is set to zero so that the dynamics are those of the URDF.
+// are registered in the world. Self-collision is off. URDF <dynamics> damping/friction are not applied; Bullet's
+// default link damping (0.04) is set to zero so that the dynamics are those of the URDF.
 //
 // Joint limits: one btMultiBodyJointLimitConstraint per revolute and prismatic joint.
 // Mimic: a btMultiBodyGearConstraint between the mimic joint (A) and its master (B) with ratio

@@ -66,8 +66,8 @@ void CheckLinkAndFrames(const RobotModel& model, int tool_link, const Pose& X_LT
 void CheckProblem(const RobotModel& model, const Pose& X_WT_target, const std::vector<double>& q_start,
                   const IkConfig& options) {
   if (q_start.size() != model.joints.size())
-    throw std::invalid_argument(fmt::format("SolveIk: q_start has {} entries, model '{}' has {} joints",
-                                            q_start.size(), model.name, model.joints.size()));
+    throw std::invalid_argument(fmt::format("SolveIk: q_start has {} entries, model '{}' has {} joints", q_start.size(),
+                                            model.name, model.joints.size()));
   for (std::size_t j = 0; j < model.joints.size(); ++j) {
     const RobotJoint& joint = model.joints[j];
     if (IsMovable(joint) && !joint.has_mimic && !std::isfinite(q_start[j]))
@@ -129,7 +129,8 @@ class IkSolver::Impl {
       for (std::size_t round = 0; round <= n; ++round) {
         Mat6 A = options_.damping * options_.damping * Mat6::Identity();
         for (std::size_t k = 0; k < n; ++k)
-          if (free[k]) A.noalias() += J.col(static_cast<Eigen::Index>(k)) * J.col(static_cast<Eigen::Index>(k)).transpose();
+          if (free[k])
+            A.noalias() += J.col(static_cast<Eigen::Index>(k)) * J.col(static_cast<Eigen::Index>(k)).transpose();
         const Vec6 y = A.ldlt().solve(current.error_weighted);
         bool changed = false;
         for (std::size_t k = 0; k < n; ++k) {
@@ -213,7 +214,8 @@ class IkSolver::Impl {
     column_of_chain_joint_.resize(chain_.size());
     for (std::size_t c = 0; c < chain_.size(); ++c) {
       const RobotJoint& joint = model_.joints[static_cast<std::size_t>(chain_[c])];
-      column_of_chain_joint_[c] = variable_of_joint[static_cast<std::size_t>(joint.has_mimic ? joint.mimic_master : chain_[c])];
+      column_of_chain_joint_[c] =
+          variable_of_joint[static_cast<std::size_t>(joint.has_mimic ? joint.mimic_master : chain_[c])];
     }
   }
 

@@ -16,14 +16,14 @@ namespace hapnav::sim {
 /// in the world frame W (position in m, rotation vector in rad), so its norm is in "weighted
 /// metres"; with the defaults, 1 rad of orientation error weighs as much as 20 mm of position.
 struct IkConfig {
-  double damping = 1e-4;            ///< λ of (JᵀWJ + λ²I)⁻¹JᵀW (same units as the weighted task), ≥ 0
-  double position_weight = 1.0;     ///< per metre of position error, ≥ 0
-  double orientation_weight = 0.02; ///< per radian of orientation error (≈ 20 mm per rad), ≥ 0
-  int max_iterations = 50;          ///< accepted steps at most, ≥ 0
+  double damping = 1e-4;             ///< λ of (JᵀWJ + λ²I)⁻¹JᵀW (same units as the weighted task), ≥ 0
+  double position_weight = 1.0;      ///< per metre of position error, ≥ 0
+  double orientation_weight = 0.02;  ///< per radian of orientation error (≈ 20 mm per rad), ≥ 0
+  int max_iterations = 50;           ///< accepted steps at most, ≥ 0
   /// Stop when |e| ≤ tolerance_m (weighted task error): then |p_target − p_T| ≤ tolerance_m /
   /// position_weight and the rotation angle ≤ tolerance_m / orientation_weight (1e-7 m, 5e-6 rad).
   double tolerance_m = 1e-7;
-  double max_step_rad = 0.2;        ///< per-iteration joint step limit (rad or m), > 0; the whole step is scaled
+  double max_step_rad = 0.2;  ///< per-iteration joint step limit (rad or m), > 0; the whole step is scaled
 };
 
 struct IkResult {
@@ -31,11 +31,11 @@ struct IkResult {
   /// movable joints and fixed entries as in q_start; mimic entries set to multiplier · q_master +
   /// offset.
   std::vector<double> q;
-  double position_error_m = 0.0;       ///< |p_target − p_T| at the returned q, m
-  double orientation_error_rad = 0.0;  ///< angle of R_target · R_Tᵀ at the returned q, rad in [0, π]
+  double position_error_m = 0.0;                   ///< |p_target − p_T| at the returned q, m
+  double orientation_error_rad = 0.0;              ///< angle of R_target · R_Tᵀ at the returned q, rad in [0, π]
   haptics::Pose X_WT = haptics::Pose::Identity();  ///< tool pose at the returned q (forward kinematics)
-  int iterations = 0;                  ///< accepted steps
-  bool converged = false;              ///< the weighted task error is ≤ options.tolerance_m
+  int iterations = 0;                              ///< accepted steps
+  bool converged = false;                          ///< the weighted task error is ≤ options.tolerance_m
 };
 
 /// Solves for the joint positions that put the tool frame T (fixed at X_LT in link `tool_link`)
@@ -73,8 +73,8 @@ class IkSolver {
   /// Solves toward X_WT_target from q_start into *result (q_start may be result->q);
   /// returns *result. Throws std::invalid_argument as SolveIk does for q_start, the target or the
   /// options.
-  const IkResult& Solve(const haptics::Pose& X_WT_target, const std::vector<double>& q_start,
-                        const IkConfig& options, IkResult* result);
+  const IkResult& Solve(const haptics::Pose& X_WT_target, const std::vector<double>& q_start, const IkConfig& options,
+                        IkResult* result);
 
  private:
   class Impl;

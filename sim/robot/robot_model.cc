@@ -3,6 +3,7 @@
 #include <console_bridge/console.h>
 #include <fmt/format.h>
 
+#include <urdf_parser/urdf_parser.h>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
@@ -11,7 +12,6 @@
 #include <mutex>
 #include <set>
 #include <sstream>
-#include <urdf_parser/urdf_parser.h>
 
 #include "sim/common/input_file.h"
 
@@ -50,9 +50,7 @@ Vec3 ToVec3(const urdf::Vector3& v) { return Vec3(v.x, v.y, v.z); }
 struct Context {
   fs::path urdf;
   std::vector<fs::path> search_path;
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw RobotModelError(urdf, what);
-  }
+  [[noreturn]] void Fail(const std::string& what) const { throw RobotModelError(urdf, what); }
 };
 
 // Resolves a URDF mesh filename; returns the candidates tried when nothing exists.
@@ -81,7 +79,8 @@ fs::path ResolveMesh(const Context& cx, const std::string& filename, const std::
     const auto problem = InputFileProblem(p);
     if (!problem) return p.lexically_normal();
     // Something is there but cannot be read as a mesh (a directory, a FIFO, a link loop): say so.
-    if (problem->rfind("no such file", 0) != 0) cx.Fail(fmt::format("{}: mesh '{}': {} {}", where, filename, p.string(), *problem));
+    if (problem->rfind("no such file", 0) != 0)
+      cx.Fail(fmt::format("{}: mesh '{}': {} {}", where, filename, p.string(), *problem));
   }
   std::string list;
   for (const auto& p : tried) list += (list.empty() ? "" : ", ") + p.string();
@@ -153,15 +152,16 @@ void ReadInertial(const Context& cx, const urdf::Link& l, bool is_root, RobotLin
   // rounding of the file's digits; a shortfall beyond the eigen solver's 1e-9 is warned about.
   const double shortfall = d(2) - (d(0) + d(1));
   if (shortfall > kInertiaTriangleTolerance * d(2)) {
-    cx.Fail(fmt::format("{}: principal moments {} {} {} kg·m² violate the triangle inequality: the two smaller "
-                        "fall short of the largest by {:.3g} of it (accepted up to {:g}, rounding)",
-                        where, d(0), d(1), d(2), shortfall / d(2), kInertiaTriangleTolerance));
+    cx.Fail(
+        fmt::format("{}: principal moments {} {} {} kg·m² violate the triangle inequality: the two smaller "
+                    "fall short of the largest by {:.3g} of it (accepted up to {:g}, rounding)",
+                    where, d(0), d(1), d(2), shortfall / d(2), kInertiaTriangleTolerance));
   }
   if (shortfall > tol) {
-    warnings.push_back(fmt::format("{}: {}: principal moments {} {} {} kg·m² miss the triangle inequality by {:.3g} "
-                                   "of the largest (accepted up to {:g}: rounding in the file)",
-                                   cx.urdf.string(), where, d(0), d(1), d(2), shortfall / d(2),
-                                   kInertiaTriangleTolerance));
+    warnings.push_back(
+        fmt::format("{}: {}: principal moments {} {} {} kg·m² miss the triangle inequality by {:.3g} "
+                    "of the largest (accepted up to {:g}: rounding in the file)",
+                    cx.urdf.string(), where, d(0), d(1), d(2), shortfall / d(2), kInertiaTriangleTolerance));
   }
 }
 
@@ -171,13 +171,24 @@ RobotJoint ToJoint(const Context& cx, const urdf::Joint& j) {
   out.X_PJ = ToPose(j.parent_to_joint_origin_transform);
   const std::string where = fmt::format("joint '{}'", j.name);
   switch (j.type) {
-    case urdf::Joint::FIXED: out.type = RobotJoint::kFixed; break;
-    case urdf::Joint::REVOLUTE: out.type = RobotJoint::kRevolute; break;
-    case urdf::Joint::CONTINUOUS: out.type = RobotJoint::kContinuous; break;
-    case urdf::Joint::PRISMATIC: out.type = RobotJoint::kPrismatic; break;
-    case urdf::Joint::FLOATING: cx.Fail(where + " of type floating is not supported");
-    case urdf::Joint::PLANAR: cx.Fail(where + " of type planar is not supported");
-    default: cx.Fail(where + " has an unknown type");
+    case urdf::Joint::FIXED:
+      out.type = RobotJoint::kFixed;
+      break;
+    case urdf::Joint::REVOLUTE:
+      out.type = RobotJoint::kRevolute;
+      break;
+    case urdf::Joint::CONTINUOUS:
+      out.type = RobotJoint::kContinuous;
+      break;
+    case urdf::Joint::PRISMATIC:
+      out.type = RobotJoint::kPrismatic;
+      break;
+    case urdf::Joint::FLOATING:
+      cx.Fail(where + " of type floating is not supported");
+    case urdf::Joint::PLANAR:
+      cx.Fail(where + " of type planar is not supported");
+    default:
+      cx.Fail(where + " has an unknown type");
   }
   if (out.type == RobotJoint::kFixed) return out;
   const Vec3 axis = ToVec3(j.axis);
@@ -238,7 +249,8 @@ void AddTree(const Context& cx, const urdf::Link& root, RobotModel& model) {
     ReadInertial(cx, l, parent_joint < 0, link, warnings);
     for (const auto& c : l.collision_array)
       if (c && c->geometry)
-        link.collisions.push_back(ToGeometry(cx, *c->geometry, c->origin, fmt::format("link '{}' <collision>", l.name)));
+        link.collisions.push_back(
+            ToGeometry(cx, *c->geometry, c->origin, fmt::format("link '{}' <collision>", l.name)));
     for (const auto& v : l.visual_array)
       if (v && v->geometry)
         link.visuals.push_back(ToGeometry(cx, *v->geometry, v->origin, fmt::format("link '{}' <visual>", l.name)));
@@ -317,7 +329,8 @@ RobotModel LoadRobotModel(const fs::path& urdf, const std::vector<fs::path>& pac
     }
     console_bridge::useOutputHandler(previous);
   }
-  if (!parsed) cx.Fail(fmt::format("URDF parse failed: {}", capture.messages.empty() ? "(no message)" : capture.messages));
+  if (!parsed)
+    cx.Fail(fmt::format("URDF parse failed: {}", capture.messages.empty() ? "(no message)" : capture.messages));
   if (!parsed->getRoot()) cx.Fail("no root link");
 
   // urdfdom's links own their children (shared_ptr): releasing a long chain would recurse down
@@ -358,8 +371,8 @@ std::vector<Pose> LinkPoses(const RobotModel& model, const std::vector<double>& 
 
 void LinkPoses(const RobotModel& model, const std::vector<double>& q, std::vector<Pose>* X_WL_out) {
   if (q.size() != model.joints.size())
-    throw std::invalid_argument(
-        fmt::format("LinkPoses: q has {} entries, model '{}' has {} joints", q.size(), model.name, model.joints.size()));
+    throw std::invalid_argument(fmt::format("LinkPoses: q has {} entries, model '{}' has {} joints", q.size(),
+                                            model.name, model.joints.size()));
   std::vector<Pose>& X_WL = *X_WL_out;
   X_WL.resize(model.links.size());
   X_WL[0] = Pose::Identity();  // the root; every other link is written below (depth-first order)

@@ -96,7 +96,8 @@ SlaveWorld::SlaveWorld(const RobotModel& model, const SlaveWorldConfig& config, 
     tool_shape_->setMargin(btScalar(kToolMarginM));  // btCylinderShape keeps its extents
   } else {
     // btCapsuleShapeZ(radius, height of the straight part): the margin is the radius.
-    tool_shape_ = std::make_unique<btCapsuleShapeZ>(btScalar(tool.radius_m), btScalar(tool.length_m - 2 * tool.radius_m));
+    tool_shape_ =
+        std::make_unique<btCapsuleShapeZ>(btScalar(tool.radius_m), btScalar(tool.length_m - 2 * tool.radius_m));
   }
   tool_object_ = std::make_unique<btCollisionObject>();
   tool_object_->setCollisionShape(tool_shape_.get());
@@ -125,9 +126,11 @@ SlaveWorld::~SlaveWorld() {
 int SlaveWorld::AddTissue(std::string name, const haptics::TriangleMesh& mesh_O,
                           std::shared_ptr<const haptics::DistanceField> field_O) {
   if (name.empty()) throw std::invalid_argument("SlaveWorld::AddTissue: empty tissue name");
-  if (!field_O) throw std::invalid_argument(fmt::format("SlaveWorld::AddTissue: tissue '{}' has no distance field", name));
+  if (!field_O)
+    throw std::invalid_argument(fmt::format("SlaveWorld::AddTissue: tissue '{}' has no distance field", name));
   for (const auto& t : tissues_)
-    if (t->name == name) throw std::invalid_argument(fmt::format("SlaveWorld::AddTissue: tissue '{}' already exists", name));
+    if (t->name == name)
+      throw std::invalid_argument(fmt::format("SlaveWorld::AddTissue: tissue '{}' already exists", name));
   if (mesh_O.triangles.empty())
     throw std::invalid_argument(fmt::format("SlaveWorld::AddTissue: tissue '{}' has no triangles", name));
   haptics::ValidateMesh(mesh_O, "SlaveWorld::AddTissue");
@@ -139,7 +142,8 @@ int SlaveWorld::AddTissue(std::string name, const haptics::TriangleMesh& mesh_O,
   for (const auto& tri : mesh_O.triangles) {
     tissue->mesh->addTriangle(ToBt(mesh_O.vertices[static_cast<std::size_t>(tri[0])]),
                               ToBt(mesh_O.vertices[static_cast<std::size_t>(tri[1])]),
-                              ToBt(mesh_O.vertices[static_cast<std::size_t>(tri[2])]), /*removeDuplicateVertices=*/false);
+                              ToBt(mesh_O.vertices[static_cast<std::size_t>(tri[2])]),
+                              /*removeDuplicateVertices=*/false);
   }
   tissue->shape = std::make_unique<btBvhTriangleMeshShape>(tissue->mesh.get(), /*useQuantizedAabbCompression=*/true);
   tissue->shape->setMargin(btScalar(kTissueMarginM));
@@ -154,13 +158,15 @@ int SlaveWorld::AddTissue(std::string name, const haptics::TriangleMesh& mesh_O,
 
 void SlaveWorld::CheckTissue(int id, const char* function) const {
   if (id < 0 || id >= tissue_count())
-    throw std::out_of_range(fmt::format("SlaveWorld::{}: tissue id {} out of range (count {})", function, id, tissue_count()));
+    throw std::out_of_range(
+        fmt::format("SlaveWorld::{}: tissue id {} out of range (count {})", function, id, tissue_count()));
 }
 
 void SlaveWorld::SetTissuePose(int id, const Pose& X_WO) {
   CheckTissue(id, "SetTissuePose");
   if (!X_WO.matrix().allFinite())
-    throw std::invalid_argument(fmt::format("SlaveWorld::SetTissuePose: pose of tissue '{}' is not finite", tissues_[static_cast<std::size_t>(id)]->name));
+    throw std::invalid_argument(fmt::format("SlaveWorld::SetTissuePose: pose of tissue '{}' is not finite",
+                                            tissues_[static_cast<std::size_t>(id)]->name));
   Tissue& t = *tissues_[static_cast<std::size_t>(id)];
   if (!t.kinematic) {
     int flags = t.object->getCollisionFlags();

@@ -47,8 +47,8 @@
 #include "haptics/distance_field.h"
 #include "haptics/moving_field.h"
 #include "haptics/satellite_layout.h"
-#include "haptics/tool_surface_distance.h"
 #include "haptics/tool_shape.h"
+#include "haptics/tool_surface_distance.h"
 #include "haptics/triangle_mesh.h"
 #include "sim/robot/bullet_robot.h"
 #include "sim/robot/robot_model.h"
@@ -65,10 +65,10 @@ namespace hapnav::sim {
 /// One contact of the tool with one tissue object: from the first step with penetration > 0 to
 /// the first step without (or Finish()). Times are the world time after the step, s.
 struct ContactEvent {
-  std::string tissue;     ///< the name given to AddTissue
-  double start_s = 0.0;   ///< time of the first step in contact
-  double end_s = 0.0;     ///< time of the first step out of contact, or of Finish()
-  double deepest_m = 0.0; ///< largest penetration of the tool's surface into the tissue, m
+  std::string tissue;      ///< the name given to AddTissue
+  double start_s = 0.0;    ///< time of the first step in contact
+  double end_s = 0.0;      ///< time of the first step out of contact, or of Finish()
+  double deepest_m = 0.0;  ///< largest penetration of the tool's surface into the tissue, m
 };
 
 struct SlaveWorldConfig {

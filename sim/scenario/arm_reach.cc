@@ -47,8 +47,8 @@ IkResult BestSolve(const ArmGeometry& arm, const Vec3& p_W, const Vec3& z_W,
   bool have = false;
   for (const std::vector<double>& q0 : starts) {
     const Pose X_start = ToolPoseAt(arm, q0);
-    IkResult r = SolveIk(*arm.model, arm.tool_link, arm.X_LT, arm.X_WB, ToolTargetPose(p_W, z_W, X_start.linear().col(0)),
-                         q0, options);
+    IkResult r = SolveIk(*arm.model, arm.tool_link, arm.X_LT, arm.X_WB,
+                         ToolTargetPose(p_W, z_W, X_start.linear().col(0)), q0, options);
     const double score = r.position_error_m + options.orientation_weight * r.orientation_error_rad;
     const double best_score = best.position_error_m + options.orientation_weight * best.orientation_error_rad;
     if (!have || score < best_score) {
@@ -83,14 +83,15 @@ std::string JointsAtLimits(const ArmGeometry& arm, const std::vector<double>& q)
     if (std::isfinite(joint.lower) && v <= joint.lower + kAtLimit) side = "lower", limit = joint.lower;
     if (std::isfinite(joint.upper) && v >= joint.upper - kAtLimit) side = "upper", limit = joint.upper;
     if (!side) continue;
-    out += fmt::format("{}joint {} rests on its {} limit {:.4g} {}", out.empty() ? "" : ", ", joint.name, side, limit, unit);
+    out += fmt::format("{}joint {} rests on its {} limit {:.4g} {}", out.empty() ? "" : ", ", joint.name, side, limit,
+                       unit);
   }
   return out;
 }
 
 std::string UnreachableReason(const std::string& which, const Vec3& p_W, const Vec3& z_W, const ReachResult& r) {
-  return fmt::format("the arm cannot reach the {}target (tip {} m, tool along {}): {}", which.empty() ? "" : which + " ",
-                     Vector(p_W), Vector(z_W.normalized()), r.cause);
+  return fmt::format("the arm cannot reach the {}target (tip {} m, tool along {}): {}",
+                     which.empty() ? "" : which + " ", Vector(p_W), Vector(z_W.normalized()), r.cause);
 }
 
 ReachResult ReachTarget(const ArmGeometry& arm, const Vec3& p_W, const Vec3& z_W, const std::vector<double>* q_from,

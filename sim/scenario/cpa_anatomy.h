@@ -20,8 +20,8 @@
 namespace hapnav::sim {
 
 struct AnatomyPart {
-  haptics::LabelInfo label;     ///< id, name (e.g. "facial_nerve"), display colour
-  haptics::TriangleMesh mesh;   ///< closed, outward, in frame A (m)
+  haptics::LabelInfo label;    ///< id, name (e.g. "facial_nerve"), display colour
+  haptics::TriangleMesh mesh;  ///< closed, outward, in frame A (m)
 };
 
 /// The six parts, in label order 1..6: brainstem, facial_nerve, vestibulocochlear_nerve,
@@ -34,8 +34,8 @@ haptics::LabelTable AnatomyLabelTable(const std::vector<AnatomyPart>& parts);
 /// Voxelises the parts into one axis-aligned label volume (identity direction, X_WV identity)
 /// covering their bounds grown by `padding_m`, with voxel size `voxel_size_m`. Parts are written
 /// from the largest volume to the smallest, so where meshes overlap the thinner structure wins:
-/// the nerves and the vessel stay intact where they enter the brainstem or touch the tumour. Throws std::invalid_argument for a bad voxel size or a mesh that is
-/// not watertight.
+/// the nerves and the vessel stay intact where they enter the brainstem or touch the tumour. Throws
+/// std::invalid_argument for a bad voxel size or a mesh that is not watertight.
 haptics::LabelVolume VoxelizeAnatomy(const std::vector<AnatomyPart>& parts, double voxel_size_m,
                                      double padding_m = 2e-3);
 

@@ -14,10 +14,11 @@ namespace {
 
 std::string UnfeltJson(const haptics::UnfeltContactCount& u) {
   const bool any = u.unfelt_ticks > 0;
-  return fmt::format(", \"contact_ticks\": {}, \"unfelt_contact_ticks\": {}, \"deepest_unfelt_m\": {}, "
-                     "\"first_unfelt_s\": {}",
-                     u.contact_ticks, u.unfelt_ticks, any ? JsonNumber(u.deepest_unfelt_m) : std::string("null"),
-                     u.first_unfelt_s ? JsonNumber(*u.first_unfelt_s) : std::string("null"));
+  return fmt::format(
+      ", \"contact_ticks\": {}, \"unfelt_contact_ticks\": {}, \"deepest_unfelt_m\": {}, "
+      "\"first_unfelt_s\": {}",
+      u.contact_ticks, u.unfelt_ticks, any ? JsonNumber(u.deepest_unfelt_m) : std::string("null"),
+      u.first_unfelt_s ? JsonNumber(*u.first_unfelt_s) : std::string("null"));
 }
 
 }  // namespace
@@ -43,15 +44,16 @@ void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
   out << "  \"tracking\": {\"max_m\": " << JsonNumber(tr.max_m) << ", \"rms_m\": " << JsonNumber(tr.rms_m)
       << ", \"tolerance_m\": " << JsonNumber(tr.tolerance_m) << ", \"ticks_beyond_tolerance\": " << tr.ticks_beyond
       << ", \"first_beyond_s\": " << (tr.ticks_beyond > 0 ? JsonNumber(tr.first_beyond_s) : std::string("null"))
-      << ", \"max_at_s\": " << JsonNumber(tr.max_at_s) << ", \"cause\": "
-      << (tr.followed ? std::string("null") : JsonString(tr.cause)) << "},\n";
+      << ", \"max_at_s\": " << JsonNumber(tr.max_at_s)
+      << ", \"cause\": " << (tr.followed ? std::string("null") : JsonString(tr.cause)) << "},\n";
   out << "  \"tracking_error_max_mm\": " << JsonNumber(tr.max_m * 1e3) << ",\n";
   out << "  \"tracking_tolerance_mm\": " << JsonNumber(tr.tolerance_m * 1e3) << ",\n";
   out << "  \"trajectory_followed\": " << (tr.followed ? "true" : "false") << ",\n";
   const HoldStats& h = run.hold;
   out << "  \"hold\": {\"until_settled\": " << (h.until_settled ? "true" : "false")
       << ", \"trajectory_end_s\": " << JsonNumber(h.trajectory_end_s) << ", \"hold_s\": " << JsonNumber(h.hold_s)
-      << ", \"max_hold_s\": " << JsonNumber(h.max_hold_s) << ", \"settle_tolerance_m\": " << JsonNumber(h.settle_tolerance_m)
+      << ", \"max_hold_s\": " << JsonNumber(h.max_hold_s)
+      << ", \"settle_tolerance_m\": " << JsonNumber(h.settle_tolerance_m)
       << ", \"settled\": " << (h.settled ? "true" : "false")
       << ", \"settled_after_s\": " << (h.settled ? JsonNumber(h.settled_after_s) : std::string("null"))
       << ", \"final_distance_m\": " << JsonNumber(h.final_distance_m) << "},\n";
@@ -87,8 +89,9 @@ void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
   out << "  \"contacts\": [";
   for (std::size_t i = 0; i < run.contacts.size(); ++i) {
     const ContactEvent& e = run.contacts[i];
-    out << (i ? ",\n" : "\n") << "    {\"tissue\": " << JsonString(e.tissue) << ", \"start_s\": " << JsonNumber(e.start_s)
-        << ", \"end_s\": " << JsonNumber(e.end_s) << ", \"deepest_m\": " << JsonNumber(e.deepest_m) << "}";
+    out << (i ? ",\n" : "\n") << "    {\"tissue\": " << JsonString(e.tissue)
+        << ", \"start_s\": " << JsonNumber(e.start_s) << ", \"end_s\": " << JsonNumber(e.end_s)
+        << ", \"deepest_m\": " << JsonNumber(e.deepest_m) << "}";
   }
   out << (run.contacts.empty() ? "],\n" : "\n  ],\n");
   out << "  \"clicks\": [";
@@ -96,10 +99,10 @@ void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
     const ClickRecord& c = run.clicks[i];
     out << (i ? ",\n" : "\n") << "    {\"u\": " << c.click.u << ", \"v\": " << c.click.v
         << ", \"t_s\": " << (c.click.timed ? JsonNumber(c.click.t_s) : std::string("null")) << ", \"tick\": " << c.tick
-        << ", \"outcome\": " << JsonString(ToString(c.result.outcome)) << ", \"changed\": " << (c.result.changed() ? "true" : "false")
-        << ", \"region\": " << c.result.region_id << ", \"object\": " << c.result.object_id
-        << ", \"object_name\": " << JsonString(c.object_name) << ", \"share\": " << JsonNumber(c.result.share)
-        << ", \"message\": " << JsonString(DescribeClick(c)) << "}";
+        << ", \"outcome\": " << JsonString(ToString(c.result.outcome))
+        << ", \"changed\": " << (c.result.changed() ? "true" : "false") << ", \"region\": " << c.result.region_id
+        << ", \"object\": " << c.result.object_id << ", \"object_name\": " << JsonString(c.object_name)
+        << ", \"share\": " << JsonNumber(c.result.share) << ", \"message\": " << JsonString(DescribeClick(c)) << "}";
   }
   out << (run.clicks.empty() ? "]\n" : "\n  ]\n");
   out << "}\n";
@@ -111,7 +114,8 @@ std::string TrackingWarning(const RunOutput& run) {
   const haptics::Vec3& p = tr.max_target_W;
   return fmt::format(
       "warning: the tool did not follow its trajectory: its tip was farther than run.tracking_tolerance ({:g} mm) "
-      "from its target on {} of {} ticks from {:.3f} s, up to {:.3g} mm at {:.3f} s (target [{:.4g}, {:.4g}, {:.4g}] m): "
+      "from its target on {} of {} ticks from {:.3f} s, up to {:.3g} mm at {:.3f} s (target [{:.4g}, {:.4g}, {:.4g}] "
+      "m): "
       "{}",
       tr.tolerance_m * 1e3, tr.ticks_beyond, run.tick_count, tr.first_beyond_s, tr.max_m * 1e3, tr.max_at_s, p.x(),
       p.y(), p.z(), tr.cause);

@@ -62,13 +62,16 @@ void ReadTool(const YamlMap& m, haptics::ToolShape* tool) {
   }
   tool->radius_m = m.Number("radius", tool->radius_m);
   if (!(tool->radius_m >= kMinToolRadiusM && tool->radius_m <= kMaxToolRadiusM)) {
-    m.Fail("radius", fmt::format("must lie in [{:g}, {:g}] m, from a microsurgical needle to past the largest laparoscopic "
-                                 "instrument; got {:g}", kMinToolRadiusM, kMaxToolRadiusM, tool->radius_m));
+    m.Fail("radius",
+           fmt::format("must lie in [{:g}, {:g}] m, from a microsurgical needle to past the largest laparoscopic "
+                       "instrument; got {:g}",
+                       kMinToolRadiusM, kMaxToolRadiusM, tool->radius_m));
   }
   tool->length_m = m.Number("length", tool->length_m);
   if (!(tool->length_m >= kMinToolLengthM && tool->length_m <= kMaxToolLengthM)) {
-    m.Fail("length", fmt::format("must lie in [{:g}, {:g}] m, from a tip to past the longest laparoscopic shaft; got {:g}",
-                                 kMinToolLengthM, kMaxToolLengthM, tool->length_m));
+    m.Fail("length",
+           fmt::format("must lie in [{:g}, {:g}] m, from a tip to past the longest laparoscopic shaft; got {:g}",
+                       kMinToolLengthM, kMaxToolLengthM, tool->length_m));
   }
   if (tool->kind == haptics::ToolShapeKind::kCapsule && tool->length_m < 2 * tool->radius_m) {
     m.Fail("length", "a capsule must be at least twice as long as its radius");
@@ -210,12 +213,12 @@ void ReadHaptics(const YamlMap& m, Scenario* s) {
   }
   s->pointshell_spacing_m = NonNegative(m, "pointshell_spacing", 0.0);
   if (s->pointshell_spacing_m > 0.0) {
-    const double points = std::ceil(haptics::AuraProfile(s->tool, 0.0).area() /
-                                    (s->pointshell_spacing_m * s->pointshell_spacing_m));
+    const double points =
+        std::ceil(haptics::AuraProfile(s->tool, 0.0).area() / (s->pointshell_spacing_m * s->pointshell_spacing_m));
     if (!(points <= haptics::kMaxPointShellPoints)) {
-      m.Fail("pointshell_spacing", "gives " + std::to_string(static_cast<long long>(points)) +
-                                       " points on this tool, more than the " +
-                                       std::to_string(haptics::kMaxPointShellPoints) + " hapnav accepts; use a coarser spacing");
+      m.Fail("pointshell_spacing",
+             "gives " + std::to_string(static_cast<long long>(points)) + " points on this tool, more than the " +
+                 std::to_string(haptics::kMaxPointShellPoints) + " hapnav accepts; use a coarser spacing");
     }
   }
   if (m.Has("mapping")) ReadMapping(m.Map("mapping"), &h.mapping);
@@ -226,14 +229,16 @@ void ReadHaptics(const YamlMap& m, Scenario* s) {
   }
   // The satellites, counted before a layout is made: each force model keeps per-satellite state.
   const double satellites = LayoutSatelliteCount(h.layout);
-  const double models = s->models.empty() ? static_cast<double>(haptics::AllForceModels().size())
-                                          : static_cast<double>(s->models.size());
-  if (const auto over = OverMemoryBudget(SatelliteBytes(satellites, models),
-                                         fmt::format("{:.0f} satellites for {:.0f} force models", satellites, models))) {
-    const bool counted = h.layout.kind == haptics::LayoutKind::kFibonacci || h.layout.kind == haptics::LayoutKind::kSurface;
-    m.Fail(counted ? "satellites"
-                   : h.layout.kind == haptics::LayoutKind::kRings ? (m.Has("per_ring") ? "per_ring" : "rings")
-                                                                  : (m.Has("models") ? "models" : "layout"),
+  const double models =
+      s->models.empty() ? static_cast<double>(haptics::AllForceModels().size()) : static_cast<double>(s->models.size());
+  if (const auto over =
+          OverMemoryBudget(SatelliteBytes(satellites, models),
+                           fmt::format("{:.0f} satellites for {:.0f} force models", satellites, models))) {
+    const bool counted =
+        h.layout.kind == haptics::LayoutKind::kFibonacci || h.layout.kind == haptics::LayoutKind::kSurface;
+    m.Fail(counted                                        ? "satellites"
+           : h.layout.kind == haptics::LayoutKind::kRings ? (m.Has("per_ring") ? "per_ring" : "rings")
+                                                          : (m.Has("models") ? "models" : "layout"),
            *over);
   }
   m.Finish();
@@ -324,14 +329,17 @@ void ReadClicks(const YamlMap& m, Scenario* s, std::vector<YamlMap>* timed) {
     std::tie(click.u, click.v) = c.IntegerPair("at");
     if (click.u < 0 || click.u >= k.width || click.v < 0 || click.v >= k.height) {
       c.Fail("at", "pixel (" + std::to_string(click.u) + ", " + std::to_string(click.v) + ") lies outside the " +
-                       std::to_string(k.width) + "x" + std::to_string(k.height) + " image of camera '" + u.camera + "'");
+                       std::to_string(k.width) + "x" + std::to_string(k.height) + " image of camera '" + u.camera +
+                       "'");
     }
     if (c.Has("t")) {
       click.timed = true;
       click.t_s = c.Number("t");
       click.tick = std::lround(click.t_s / kTickS);
       if (click.tick < 1) {
-        c.Fail("t", "rounds to tick 0: a timed click needs t >= 0.0005 s (tick 1 is at 1 ms); a click before the run has no t");
+        c.Fail(
+            "t",
+            "rounds to tick 0: a timed click needs t >= 0.0005 s (tick 1 is at 1 ms); a click before the run has no t");
       }
       timed->push_back(c);
     }
@@ -352,9 +360,10 @@ void ReadTrajectory(const YamlMap& m, const haptics::ToolShape& tool, Trajectory
   if (t->tool_axis_W.norm() == 0.0) m.Fail("tool_axis", "must be a non-zero direction");
   t->tool_axis_W.normalize();
   const double v_max = MaxToolSpeed_m_per_s(tool);
-  const std::string why_fast = fmt::format("the tool (radius {:g} mm) would move more than its radius in one {:g} ms "
-                                           "tick and could pass through tissue thinner than itself unseen",
-                                           tool.radius_m * 1e3, kTickS * 1e3);
+  const std::string why_fast = fmt::format(
+      "the tool (radius {:g} mm) would move more than its radius in one {:g} ms "
+      "tick and could pass through tissue thinner than itself unseen",
+      tool.radius_m * 1e3, kTickS * 1e3);
   if (kind == "approach") {
     t->points_W = {m.Vector3("from"), m.Vector3("to")};
     t->point_at = {m.Place("from"), m.Place("to")};
@@ -372,7 +381,8 @@ void ReadTrajectory(const YamlMap& m, const haptics::ToolShape& tool, Trajectory
       const double time = w.Number("t");
       const Vec3 tip = w.Vector3("tip");
       w.Finish();
-      if (t->times_s.empty() && !(time >= 0.0)) w.Fail("t", fmt::format("must be >= 0 s (the run starts at 0), got {:g}", time));
+      if (t->times_s.empty() && !(time >= 0.0))
+        w.Fail("t", fmt::format("must be >= 0 s (the run starts at 0), got {:g}", time));
       if (!t->times_s.empty() && !(time > t->times_s.back())) {
         w.Fail("t", fmt::format("times must increase: {:g} s follows {:g} s", time, t->times_s.back()));
       }
@@ -382,8 +392,9 @@ void ReadTrajectory(const YamlMap& m, const haptics::ToolShape& tool, Trajectory
       if (!t->times_s.empty()) {
         const double v = (tip - t->points_W.back()).norm() / (time - t->times_s.back());
         if (v > v_max) {
-          w.Fail("t", fmt::format("the tip would move at {:.3g} m/s from the previous waypoint; at most {:g} m/s, else {}",
-                                  v, v_max, why_fast));
+          w.Fail("t",
+                 fmt::format("the tip would move at {:.3g} m/s from the previous waypoint; at most {:g} m/s, else {}",
+                             v, v_max, why_fast));
         }
       }
       t->times_s.push_back(time);
@@ -460,7 +471,8 @@ Scenario LoadScenario(const fs::path& file) {
   for (const YamlMap& c : root.Maps("cameras")) {
     s.cameras.push_back(ReadCamera(c));
     for (std::size_t i = 0; i + 1 < s.cameras.size(); ++i) {
-      if (s.cameras[i].name == s.cameras.back().name) c.Fail("name", "a camera named '" + s.cameras[i].name + "' comes earlier");
+      if (s.cameras[i].name == s.cameras.back().name)
+        c.Fail("name", "a camera named '" + s.cameras[i].name + "' comes earlier");
     }
   }
 

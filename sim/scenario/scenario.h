@@ -11,8 +11,8 @@
 #include "haptics/voxel_distance_field.h"
 #include "perception/pinhole_camera.h"
 #include "sim/common/input_error.h"
-#include "sim/scenario/scenario_limits.h"
 #include "sim/io/yaml_reader.h"
+#include "sim/scenario/scenario_limits.h"
 
 namespace hapnav::sim {
 
@@ -24,8 +24,8 @@ struct RobotSpec {
   std::filesystem::path urdf;                       ///< resolved against the scenario's folder
   std::string tool_link;                            ///< the link that carries the tool
   std::vector<std::filesystem::path> package_path;  ///< where package:// URIs are searched
-  haptics::Pose X_WB = haptics::Pose::Identity();  ///< robot base in the world
-  haptics::Pose X_LT = haptics::Pose::Identity();  ///< tool frame (tip) in the tool link's frame
+  haptics::Pose X_WB = haptics::Pose::Identity();   ///< robot base in the world
+  haptics::Pose X_LT = haptics::Pose::Identity();   ///< tool frame (tip) in the tool link's frame
   InputPlace urdf_at, tool_link_at;                 ///< where the keys stand, for later errors
 };
 
@@ -39,10 +39,10 @@ struct AnatomyMeshSpec {
 };
 
 struct AnatomyVolumeSpec {
-  std::filesystem::path file;                       ///< empty: no volume
-  std::filesystem::path label_table;                ///< optional YAML of {id, name, color}
+  std::filesystem::path file;                      ///< empty: no volume
+  std::filesystem::path label_table;               ///< optional YAML of {id, name, color}
   haptics::Pose X_WV = haptics::Pose::Identity();  ///< registration of the volume in the world
-  InputPlace file_at, label_table_at;               ///< where the keys stand
+  InputPlace file_at, label_table_at;              ///< where the keys stand
 };
 
 /// `tissue_motion.kind`.
@@ -53,7 +53,7 @@ enum class TissueMotionKind {
 
 struct TissueMotionSpec {
   TissueMotionKind kind = TissueMotionKind::kNone;
-  std::vector<std::string> labels;         ///< tissue that moves
+  std::vector<std::string> labels;  ///< tissue that moves
   haptics::Vec3 direction = haptics::Vec3::UnitZ();
   double amplitude_m = 0.0;
   double frequency_hz = 1.0;
@@ -68,12 +68,12 @@ struct CameraSpec {
 
 /// One click of `untouchable.clicks` on the view of `untouchable.camera`.
 struct ClickSpec {
-  int u = 0;            ///< column, pixels, in [0, width)
-  int v = 0;            ///< row, pixels, in [0, height)
-  bool timed = false;   ///< false: before the run; true: at tick `tick` of the run
-  double t_s = 0.0;     ///< timed only: the time written in the file, s
-  long tick = 0;        ///< timed only: round(t_s / 1 ms) ≥ 1, the first tick that feels it
-  std::string where;    ///< "FILE:LINE:COL: untouchable.clicks[i]", for messages
+  int u = 0;           ///< column, pixels, in [0, width)
+  int v = 0;           ///< row, pixels, in [0, height)
+  bool timed = false;  ///< false: before the run; true: at tick `tick` of the run
+  double t_s = 0.0;    ///< timed only: the time written in the file, s
+  long tick = 0;       ///< timed only: round(t_s / 1 ms) ≥ 1, the first tick that feels it
+  std::string where;   ///< "FILE:LINE:COL: untouchable.clicks[i]", for messages
 };
 
 /// `view`: how the scenario's cameras draw the tissue (sim/scenario/scenario_view.h ViewStyle). Keys:
@@ -89,12 +89,12 @@ struct ViewSpec {
 };
 
 struct UntouchableSpec {
-  std::vector<std::string> labels;  ///< by label name
-  std::vector<int> objects;         ///< by object id of the label volume
-  std::string camera;               ///< the camera `clicks` are made on (empty: no clicks)
-  std::vector<ClickSpec> clicks;    ///< file order; each toggles the winning object of its region
-  std::vector<InputPlace> label_at; ///< where each of `labels` stands (same order)
-  InputPlace objects_at;            ///< where `objects` stands
+  std::vector<std::string> labels;   ///< by label name
+  std::vector<int> objects;          ///< by object id of the label volume
+  std::string camera;                ///< the camera `clicks` are made on (empty: no clicks)
+  std::vector<ClickSpec> clicks;     ///< file order; each toggles the winning object of its region
+  std::vector<InputPlace> label_at;  ///< where each of `labels` stands (same order)
+  InputPlace objects_at;             ///< where `objects` stands
 };
 
 /// `trajectory.kind`.
@@ -105,9 +105,9 @@ enum class TrajectoryKind {
 
 struct TrajectorySpec {
   TrajectoryKind kind = TrajectoryKind::kApproach;
-  std::vector<haptics::Vec3> points_W;    ///< approach: from, to; waypoints: the tip positions
-  std::vector<double> times_s;            ///< waypoints only: when each point is reached
-  double speed_m_per_s = 5e-3;            ///< approach only
+  std::vector<haptics::Vec3> points_W;  ///< approach: from, to; waypoints: the tip positions
+  std::vector<double> times_s;          ///< waypoints only: when each point is reached
+  double speed_m_per_s = 5e-3;          ///< approach only
   haptics::Vec3 tool_axis_W = haptics::Vec3::UnitZ();
   InputPlace at;  ///< the `trajectory` section, for errors about reaching it
   /// Where each of points_W stands (approach: `from`, `to`; waypoints: `points[i].tip`), for

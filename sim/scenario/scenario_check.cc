@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "haptics/connected_objects.h"
+#include "sim/common/setup_progress.h"
 #include "sim/scenario/arm_reach.h"
 #include "sim/scenario/scenario_files.h"
 #include "sim/scenario/scenario_runner.h"
-#include "sim/common/setup_progress.h"
 
 namespace hapnav::sim {
 namespace {
@@ -45,10 +45,14 @@ Bounds IndexBoxBounds(const haptics::LabelVolume& volume, const haptics::Index3&
 
 const char* JointType(RobotJoint::Type t) {
   switch (t) {
-    case RobotJoint::kRevolute: return "revolute";
-    case RobotJoint::kContinuous: return "continuous";
-    case RobotJoint::kPrismatic: return "prismatic";
-    case RobotJoint::kFixed: return "fixed";
+    case RobotJoint::kRevolute:
+      return "revolute";
+    case RobotJoint::kContinuous:
+      return "continuous";
+    case RobotJoint::kPrismatic:
+      return "prismatic";
+    case RobotJoint::kFixed:
+      return "fixed";
   }
   return "fixed";
 }
@@ -66,11 +70,12 @@ void ReportRobot(const Scenario& s, const RobotModel& robot, ScenarioReport& rep
     const RobotJoint& joint = robot.joints[j];
     if (joint.type == RobotJoint::kFixed) continue;
     r.home_q[j] = std::clamp(0.0, joint.lower, joint.upper);
-    ScenarioReport::Joint out{joint.name, JointType(joint.type), joint.lower, joint.upper, joint.has_mimic,
-                              joint.mimic_joint, joint.multiplier, joint.offset};
+    ScenarioReport::Joint out{joint.name,      JointType(joint.type), joint.lower,      joint.upper,
+                              joint.has_mimic, joint.mimic_joint,     joint.multiplier, joint.offset};
     if (joint.has_mimic) {
       ++r.mimic_dof;
-      mimics.push_back(fmt::format("{} = {:g}·{} + {:g}", joint.name, joint.multiplier, joint.mimic_joint, joint.offset));
+      mimics.push_back(
+          fmt::format("{} = {:g}·{} + {:g}", joint.name, joint.multiplier, joint.mimic_joint, joint.offset));
     } else {
       ++r.independent_dof;
       independent.push_back(joint.name);
@@ -87,9 +92,10 @@ void ReportRobot(const Scenario& s, const RobotModel& robot, ScenarioReport& rep
   report.lines.push_back("robot links: " + NameList(r.links));
   const Vec3 tip_mm = r.X_WT_home.translation() * 1e3;
   const Vec3 axis = r.X_WT_home.linear().col(2);
-  report.lines.push_back(fmt::format("tool home (movable joints at 0 within their limits): tip at {} mm, tool axis z "
-                                     "({:.6g}, {:.6g}, {:.6g}) in the world",
-                                     MmText(tip_mm), axis.x(), axis.y(), axis.z()));
+  report.lines.push_back(
+      fmt::format("tool home (movable joints at 0 within their limits): tip at {} mm, tool axis z "
+                  "({:.6g}, {:.6g}, {:.6g}) in the world",
+                  MmText(tip_mm), axis.x(), axis.y(), axis.z()));
 }
 
 void ReportVolume(const Scenario& s, const LoadedVolume& v, const haptics::ObjectMap& objects, ScenarioReport& report) {
@@ -161,10 +167,10 @@ void CheckWaypointsReached(const Scenario& s, const RobotModel& robot, ScenarioR
     ++reached;
     previous = std::move(r);
   }
-  report->lines.push_back(fmt::format("trajectory: {} of {} waypoints within the arm's reach, tool along [{:.4g}, {:.4g}, "
-                                      "{:.4g}]",
-                                      reached, t.points_W.size(), t.tool_axis_W.x(), t.tool_axis_W.y(),
-                                      t.tool_axis_W.z()));
+  report->lines.push_back(
+      fmt::format("trajectory: {} of {} waypoints within the arm's reach, tool along [{:.4g}, {:.4g}, "
+                  "{:.4g}]",
+                  reached, t.points_W.size(), t.tool_axis_W.x(), t.tool_axis_W.y(), t.tool_axis_W.z()));
 }
 
 }  // namespace

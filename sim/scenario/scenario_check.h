@@ -14,16 +14,16 @@ namespace hapnav::sim {
 
 /// What `check` found. Frames: W is the world; lengths in the report are millimetres.
 struct ScenarioReport {
-  std::vector<std::string> lines;     ///< what was loaded, one line each, for the user
+  std::vector<std::string> lines;  ///< what was loaded, one line each, for the user
   /// "warning: FILE:LINE:COL: KEY: reason", one line each: what `run` would warn of (a later
   /// waypoint the arm cannot reach, which `run` would not follow).
   std::vector<std::string> warnings;
 
   struct Joint {
     std::string name;
-    std::string type;        ///< "revolute", "continuous" or "prismatic" (fixed joints are not listed)
+    std::string type;             ///< "revolute", "continuous" or "prismatic" (fixed joints are not listed)
     double lower = 0, upper = 0;  ///< limits: rad or m (±inf for a continuous joint)
-    bool mimic = false;      ///< driven by `master`: q = multiplier · q_master + offset
+    bool mimic = false;           ///< driven by `master`: q = multiplier · q_master + offset
     std::string master;
     double multiplier = 1, offset = 0;
   };
@@ -39,7 +39,7 @@ struct ScenarioReport {
     /// RobotModel joint (0 for fixed ones) — the first posture a run starts its IK from.
     std::vector<double> home_q;
     haptics::Pose X_WT_home = haptics::Pose::Identity();  ///< the tool frame (tip) at home, in W (m)
-    std::vector<std::string> warnings;  ///< RobotModel::warnings
+    std::vector<std::string> warnings;                    ///< RobotModel::warnings
   } robot;
 
   struct Bounds {
@@ -55,11 +55,11 @@ struct ScenarioReport {
 
   struct Label {
     int id = 0;
-    std::string name;      ///< the table's name, or "label_<id>" for a value it does not name
-    int layer = 0;         ///< the layer of a layered segmentation its voxels are in
+    std::string name;  ///< the table's name, or "label_<id>" for a value it does not name
+    int layer = 0;     ///< the layer of a layered segmentation its voxels are in
     std::size_t voxels = 0;
-    int objects = 0;       ///< connected components (6-connectivity)
-    Bounds bounds_W;       ///< of its voxel cubes (centres ± half a spacing)
+    int objects = 0;  ///< connected components (6-connectivity)
+    Bounds bounds_W;  ///< of its voxel cubes (centres ± half a spacing)
   };
   struct Volume {
     bool present = false;

@@ -58,12 +58,11 @@ Vec3 Rpy(const haptics::Mat3& R) {
 }
 
 std::string Joint(const ScenarioReport::Joint& j) {
-  const std::string mimic =
-      j.mimic ? fmt::format("{{\"joint\": {}, \"multiplier\": {}, \"offset\": {}}}", JsonString(j.master),
-                            JsonNumber(j.multiplier), JsonNumber(j.offset))
-              : std::string("null");
-  return fmt::format("{{\"name\": {}, \"type\": {}, \"lower\": {}, \"upper\": {}, \"mimic\": {}}}",
-                     JsonString(j.name), JsonString(j.type), JsonNumber(j.lower), JsonNumber(j.upper), mimic);
+  const std::string mimic = j.mimic ? fmt::format("{{\"joint\": {}, \"multiplier\": {}, \"offset\": {}}}",
+                                                  JsonString(j.master), JsonNumber(j.multiplier), JsonNumber(j.offset))
+                                    : std::string("null");
+  return fmt::format("{{\"name\": {}, \"type\": {}, \"lower\": {}, \"upper\": {}, \"mimic\": {}}}", JsonString(j.name),
+                     JsonString(j.type), JsonNumber(j.lower), JsonNumber(j.upper), mimic);
 }
 
 std::string Robot(const ScenarioReport::Robot& r) {

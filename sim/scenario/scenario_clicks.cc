@@ -10,12 +10,18 @@ namespace hapnav::sim {
 
 const char* ToString(perception::ClickOutcome outcome) {
   switch (outcome) {
-    case perception::ClickOutcome::kMarked: return "marked";
-    case perception::ClickOutcome::kReleased: return "released";
-    case perception::ClickOutcome::kBackground: return "background";
-    case perception::ClickOutcome::kEmptySpace: return "empty_space";
-    case perception::ClickOutcome::kNoWinner: return "no_winner";
-    case perception::ClickOutcome::kNoField: return "no_field";
+    case perception::ClickOutcome::kMarked:
+      return "marked";
+    case perception::ClickOutcome::kReleased:
+      return "released";
+    case perception::ClickOutcome::kBackground:
+      return "background";
+    case perception::ClickOutcome::kEmptySpace:
+      return "empty_space";
+    case perception::ClickOutcome::kNoWinner:
+      return "no_winner";
+    case perception::ClickOutcome::kNoField:
+      return "no_field";
   }
   return "unknown";
 }
@@ -80,7 +86,8 @@ std::unique_ptr<ScenarioClicks> MakeScenarioClicks(const Scenario& s, const Scen
 
 std::string DescribeClick(const ClickRecord& r) {
   const perception::ClickResult& res = r.result;
-  const std::string when = r.tick == 0 ? "before the run" : fmt::format("at t = {:g} s (tick {})", r.tick * 1e-3, r.tick);
+  const std::string when =
+      r.tick == 0 ? "before the run" : fmt::format("at t = {:g} s (tick {})", r.tick * 1e-3, r.tick);
   std::string what;
   switch (res.outcome) {
     case perception::ClickOutcome::kMarked:

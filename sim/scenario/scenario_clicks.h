@@ -27,9 +27,9 @@ namespace hapnav::sim {
 /// What one click of the scenario did.
 struct ClickRecord {
   ClickSpec click;
-  long tick = 0;                      ///< 0: before the run; else the tick it was applied at
-  perception::ClickResult result;     ///< outcome, region, object, message
-  std::string object_name;            ///< the (leading) object's name, "" when none
+  long tick = 0;                   ///< 0: before the run; else the tick it was applied at
+  perception::ClickResult result;  ///< outcome, region, object, message
+  std::string object_name;         ///< the (leading) object's name, "" when none
 };
 
 /// The scenario's clicks, ready to apply.
@@ -59,11 +59,11 @@ class ScenarioClicks {
 
   std::unique_ptr<ScenarioView> view_;  // the marker refers to its map
   std::unique_ptr<perception::ClickMarker> marker_;
-  std::vector<ClickSpec> clicks_;       // untouchable.clicks, file order
-  std::vector<std::size_t> before_;     // indices into clicks_
-  std::vector<std::size_t> timed_;      // by tick, file order within a tick
+  std::vector<ClickSpec> clicks_;    // untouchable.clicks, file order
+  std::vector<std::size_t> before_;  // indices into clicks_
+  std::vector<std::size_t> timed_;   // by tick, file order within a tick
   std::size_t next_timed_ = 0;
-  std::vector<ClickRecord> records_;    // reserved; `click` filled in by Finish
+  std::vector<ClickRecord> records_;       // reserved; `click` filled in by Finish
   std::vector<std::size_t> record_click_;  // per record, its index into clicks_
 };
 

@@ -8,11 +8,11 @@
 
 #include "haptics/voxel_distance_field.h"
 #include "haptics/voxelize.h"
-#include "sim/io/label_table_file.h"
 #include "sim/common/memory_budget.h"
 #include "sim/common/name_hint.h"
 #include "sim/common/name_match.h"
 #include "sim/common/setup_progress.h"
+#include "sim/io/label_table_file.h"
 
 namespace hapnav::sim {
 
@@ -26,8 +26,8 @@ RobotModel LoadScenarioRobot(const Scenario& s) {
   if (robot.FindLink(s.robot.tool_link) < 0) {
     std::vector<std::string> names;
     for (const RobotLink& l : robot.links) names.push_back(l.name);
-    throw ConfigError(s.robot.tool_link_at, "the robot has no link '" + s.robot.tool_link + "'" +
-                                                NameHint(s.robot.tool_link, names));
+    throw ConfigError(s.robot.tool_link_at,
+                      "the robot has no link '" + s.robot.tool_link + "'" + NameHint(s.robot.tool_link, names));
   }
   for (const RobotJoint& joint : robot.joints) {
     const RobotLink& child = robot.links[static_cast<std::size_t>(joint.child_link)];
@@ -97,17 +97,20 @@ void CheckMeshFieldSize(const Scenario& s, std::size_t i, const haptics::Triangl
                                 "0.001` for a file in millimetres)? Else "
                               : "",
       m.voxel_m);
-  const std::string lattice = fmt::format("the distance field of mesh '{}' ({}) would be {:.0f} x {:.0f} x {:.0f} = "
-                                          "{:.0f} voxels",
-                                          m.label, m.file.filename().string(), n.x(), n.y(), n.z(), voxels);
+  const std::string lattice = fmt::format(
+      "the distance field of mesh '{}' ({}) would be {:.0f} x {:.0f} x {:.0f} = "
+      "{:.0f} voxels",
+      m.label, m.file.filename().string(), n.x(), n.y(), n.z(), voxels);
   if (!(voxels <= haptics::kMaxVoxelizeVoxels)) {
     throw ConfigError(m.voxel_at, lattice + ", more than 512^3 = 134217728: " + why);
   }
   // An untouchable mesh gets two fields of this lattice (contact monitor and untouchable field),
   // built one after the other: the peak is one build while the other is held (16 bytes a voxel).
-  const double bytes = voxels * static_cast<double>(haptics::VoxelDistanceField::kBytesPerSample) + MeshFieldBytes(voxels);
-  const std::string field = fmt::format("the distance fields of mesh '{}' ({}), {:.0f} x {:.0f} x {:.0f} = {:.0f} voxels,",
-                                        m.label, m.file.filename().string(), n.x(), n.y(), n.z(), voxels);
+  const double bytes =
+      voxels * static_cast<double>(haptics::VoxelDistanceField::kBytesPerSample) + MeshFieldBytes(voxels);
+  const std::string field =
+      fmt::format("the distance fields of mesh '{}' ({}), {:.0f} x {:.0f} x {:.0f} = {:.0f} voxels,", m.label,
+                  m.file.filename().string(), n.x(), n.y(), n.z(), voxels);
   if (const auto over = OverMemoryBudget(bytes, field)) throw ConfigError(m.voxel_at, *over + ": " + why);
 }
 

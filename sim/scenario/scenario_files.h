@@ -12,9 +12,9 @@
 
 #include "haptics/connected_objects.h"
 #include "sim/io/mesh_loader.h"
+#include "sim/io/volume_loader.h"
 #include "sim/robot/robot_model.h"
 #include "sim/scenario/scenario.h"
-#include "sim/io/volume_loader.h"
 
 namespace hapnav::sim {
 
@@ -106,8 +106,8 @@ ScenarioAnatomy LoadScenarioAnatomy(const Scenario& scenario);
 /// camera views (PerceiveScenario) and the clicks take it, so that a run reads each file once and
 /// every command refuses a bad file with the same message at its key.
 struct ScenarioAssets {
-  RobotModel robot;          ///< world.robot (LoadScenarioRobot), its link meshes checked (CheckRobotMeshes)
-  ScenarioAnatomy anatomy;   ///< world.anatomy (LoadScenarioAnatomy)
+  RobotModel robot;         ///< world.robot (LoadScenarioRobot), its link meshes checked (CheckRobotMeshes)
+  ScenarioAnatomy anatomy;  ///< world.anatomy (LoadScenarioAnatomy)
 };
 
 /// LoadScenarioRobot and CheckRobotMeshes, then LoadScenarioAnatomy. Throws what they throw.

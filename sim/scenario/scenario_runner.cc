@@ -19,18 +19,19 @@ namespace {
 
 using haptics::ForceModelKind;
 
-std::string Where(const Scenario& s, const char* key) { return fmt::format("RunScenario: {}: {}", s.file.string(), key); }
+std::string Where(const Scenario& s, const char* key) {
+  return fmt::format("RunScenario: {}: {}", s.file.string(), key);
+}
 
 }  // namespace
 
 void CheckRunTableMemory(const Scenario& s, int joints, int tissues) {
-  const double models =
-      static_cast<double>(s.models.empty() ? haptics::AllForceModels().size() : s.models.size());
+  const double models = static_cast<double>(s.models.empty() ? haptics::AllForceModels().size() : s.models.size());
   const long ticks = RunLengthOf(s).longest;
-  const std::string what = fmt::format("the run's table of {} ticks ({:g} s at 1 kHz) x ({} joints, {} tissues, {:g} "
-                                       "force models)",
-                                       ticks, static_cast<double>(ticks) * SlaveWorld::kStepS, joints, tissues,
-                                       models);
+  const std::string what = fmt::format(
+      "the run's table of {} ticks ({:g} s at 1 kHz) x ({} joints, {} tissues, {:g} "
+      "force models)",
+      ticks, static_cast<double>(ticks) * SlaveWorld::kStepS, joints, tissues, models);
   if (const auto over = OverMemoryBudget(RunTableBytes(static_cast<double>(ticks), joints, tissues, models), what)) {
     throw ConfigError(s.duration_at, *over + "; a shorter run.duration, fewer models or fewer tissues need less");
   }
@@ -45,7 +46,8 @@ RunOutput RunTicks(const Scenario& s, TickSink* sink, bool hold, const std::func
   if (traj.kind == TrajectoryKind::kApproach && traj.points_W.size() != 2) {
     throw std::invalid_argument(Where(s, "trajectory") + ": an approach needs `from` and `to`");
   }
-  if (traj.kind == TrajectoryKind::kWaypoints && (traj.points_W.empty() || traj.points_W.size() != traj.times_s.size())) {
+  if (traj.kind == TrajectoryKind::kWaypoints &&
+      (traj.points_W.empty() || traj.points_W.size() != traj.times_s.size())) {
     throw std::invalid_argument(Where(s, "trajectory.points") + ": needs timed points");
   }
 
@@ -144,7 +146,8 @@ RunOutput RunTicks(const Scenario& s, TickSink* sink, bool hold, const std::func
     rec.R_WT = X_WT.linear();
     rec.tracking_error_m = (rec.tip_W - target).norm();
     rec.tool_distance_m = tool_distance(X_WT, w.field);
-    for (int id = 0; id < slave.tissue_count(); ++id) rec.penetration_m[static_cast<std::size_t>(id)] = slave.CurrentPenetration(id);
+    for (int id = 0; id < slave.tissue_count(); ++id)
+      rec.penetration_m[static_cast<std::size_t>(id)] = slave.CurrentPenetration(id);
     if (k == ik_missed_tick) ik_missed_q = rec.q;
     const double depth_m = std::max(0.0, -rec.tool_distance_m);
     haptics::RunSample sample;
@@ -154,7 +157,8 @@ RunOutput RunTicks(const Scenario& s, TickSink* sink, bool hold, const std::func
     sample.R_WT = rec.R_WT;
     sample.tool_distance_m = rec.tool_distance_m;
     for (std::size_t i = 0; i < models.size(); ++i) {
-      results[i] = reads_from[i] == i ? models[i].Evaluate(X_WT, w.field) : models[i].FromReadings(results[reads_from[i]]);
+      results[i] =
+          reads_from[i] == i ? models[i].Evaluate(X_WT, w.field) : models[i].FromReadings(results[reads_from[i]]);
       sample.force_W = results[i].force_W;
       metrics[i].Add(sample);
       out.models[i].max_contacts = std::max(out.models[i].max_contacts, results[i].contacts);
@@ -192,13 +196,14 @@ RunOutput RunTicks(const Scenario& s, TickSink* sink, bool hold, const std::func
   out.hold.final_distance_m = (final_tip_W - last_W).norm();
   if (!out.tracking.followed) {
     // Why: the first target out of reach, or a lag behind reachable targets.
-    out.tracking.cause = "the arm reaches its targets, but lagged behind a trajectory too fast or too sharp for its "
-                         "joint loops: slow it down";
+    out.tracking.cause =
+        "the arm reaches its targets, but lagged behind a trajectory too fast or too sharp for its "
+        "joint loops: slow it down";
     if (out.tracking.ik_missed) {
       const TrackingStats& tr = out.tracking;
       const SlaveWorldConfig& c = slave.config();
-      const ReachResult reach = ReachTarget(ArmGeometry{&w.model, w.tool_link, c.X_LT, c.X_WB}, tr.ik_missed_target_W,
-                                            axis, &ik_missed_q);
+      const ReachResult reach =
+          ReachTarget(ArmGeometry{&w.model, w.tool_link, c.X_LT, c.X_WB}, tr.ik_missed_target_W, axis, &ik_missed_q);
       if (!reach.reached) {
         out.tracking.cause = fmt::format("from {:.3f} s {}", tr.ik_missed_at_s,
                                          UnreachableReason("", tr.ik_missed_target_W, axis, reach));

@@ -53,24 +53,24 @@
 #include "haptics/force_model.h"
 #include "haptics/stability_metrics.h"
 #include "haptics/unfelt_contact.h"
+#include "sim/robot/slave_world.h"
 #include "sim/scenario/run_timing.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/scenario_clicks.h"
 #include "sim/scenario/scenario_world.h"
-#include "sim/robot/slave_world.h"
 
 namespace hapnav::sim {
 
 /// One tick of a run.
 struct TickRecord {
-  double t_s = 0.0;                ///< world time after the step, s
-  std::vector<double> q;           ///< joint positions from Bullet, one per RobotModel joint
+  double t_s = 0.0;                                ///< world time after the step, s
+  std::vector<double> q;                           ///< joint positions from Bullet, one per RobotModel joint
   haptics::Vec3 target_W = haptics::Vec3::Zero();  ///< trajectory tip target, m
   haptics::Vec3 tip_W = haptics::Vec3::Zero();     ///< the tool tip Bullet reports, m
   haptics::Mat3 R_WT = haptics::Mat3::Identity();  ///< the tool orientation Bullet reports
-  double tracking_error_m = 0.0;   ///< |tip − target|, m
-  double tool_distance_m = 0.0;    ///< exact tool-surface distance to the untouchable region, m
-  std::vector<double> penetration_m;  ///< contact monitor, per tissue collider (SlaveWorld ids), m
+  double tracking_error_m = 0.0;                   ///< |tip − target|, m
+  double tool_distance_m = 0.0;                    ///< exact tool-surface distance to the untouchable region, m
+  std::vector<double> penetration_m;               ///< contact monitor, per tissue collider (SlaveWorld ids), m
 };
 
 /// One force model over the run.
@@ -91,13 +91,13 @@ struct ModelRun {
 
 /// How closely the tool tip followed its targets (TickRecord::tracking_error_m), over every tick.
 struct TrackingStats {
-  double max_m = 0.0;  ///< max over ticks of |tip − target|, m
-  double rms_m = 0.0;  ///< root mean square over ticks, m
-  double tolerance_m = 0.0;       ///< run.tracking_tolerance, m
-  bool followed = true;           ///< max_m ≤ tolerance_m
-  long ticks_beyond = 0;          ///< ticks with |tip − target| > tolerance_m
-  double first_beyond_s = 0.0;    ///< the first of them (0 when none), s
-  double max_at_s = 0.0;          ///< the tick of max_m, s
+  double max_m = 0.0;                                  ///< max over ticks of |tip − target|, m
+  double rms_m = 0.0;                                  ///< root mean square over ticks, m
+  double tolerance_m = 0.0;                            ///< run.tracking_tolerance, m
+  bool followed = true;                                ///< max_m ≤ tolerance_m
+  long ticks_beyond = 0;                               ///< ticks with |tip − target| > tolerance_m
+  double first_beyond_s = 0.0;                         ///< the first of them (0 when none), s
+  double max_at_s = 0.0;                               ///< the tick of max_m, s
   haptics::Vec3 max_target_W = haptics::Vec3::Zero();  ///< its target, m
   /// The first tick whose inverse kinematics missed its target by more than tolerance_m (the
   /// target is out of the arm's reach from where it is), and that target; none when ik_missed is false.
@@ -113,18 +113,18 @@ struct TrackingStats {
 
 /// The hold after the trajectory ends (sim/scenario/scenario_limits.h run.settle_tolerance, run.max_hold).
 struct HoldStats {
-  bool until_settled = true;       ///< run.duration 0: the run held until settled, at most max_hold_s
-  double trajectory_end_s = 0.0;   ///< when the trajectory ends, s
-  double hold_s = 0.0;             ///< simulated time after it (0 when the run ends earlier), s
-  double max_hold_s = 0.0;         ///< run.max_hold, s
-  double settle_tolerance_m = 0.0; ///< run.settle_tolerance, m
+  bool until_settled = true;        ///< run.duration 0: the run held until settled, at most max_hold_s
+  double trajectory_end_s = 0.0;    ///< when the trajectory ends, s
+  double hold_s = 0.0;              ///< simulated time after it (0 when the run ends earlier), s
+  double max_hold_s = 0.0;          ///< run.max_hold, s
+  double settle_tolerance_m = 0.0;  ///< run.settle_tolerance, m
   /// The tip stayed within settle_tolerance_m of the last waypoint over the run's last
   /// kSettleWindowS (and the trajectory had ended by then).
   bool settled = false;
   /// Settled: the time of the last tick outside the band, after the trajectory's end (0 when the
   /// tip was inside it at the end), s; the hold ran kSettleWindowS past it.
   double settled_after_s = 0.0;
-  double final_distance_m = 0.0;   ///< |tip − last waypoint| at the last tick, m
+  double final_distance_m = 0.0;  ///< |tip − last waypoint| at the last tick, m
 };
 
 struct RunOutput {
@@ -138,7 +138,7 @@ struct RunOutput {
   std::vector<ContactEvent> contacts;     ///< the contact monitor's events, in opening order
   TrackingStats tracking;
   HoldStats hold;
-  double duration_s = 0.0;                ///< simulated time, s
+  double duration_s = 0.0;  ///< simulated time, s
   /// Lipschitz bound of the untouchable field (DistanceField::lipschitz_bound): how much steeper
   /// than an exact distance its voxel interpolation may be; the force models' culling uses it.
   double untouchable_lipschitz = 1.0;
@@ -146,7 +146,6 @@ struct RunOutput {
   /// The clicks of untouchable.clicks in the order applied (sim/scenario/scenario_clicks.h).
   std::vector<ClickRecord> clicks;
 };
-
 
 /// Receives a streamed run's ticks as they are made (RunScenario with a sink).
 class TickSink {
@@ -165,15 +164,14 @@ class TickSink {
 /// Runs `scenario` (as LoadScenario returns it), holding every tick (RunOutput::ticks,
 /// ModelRun::results; refused past the memory budget by CheckRunTableMemory). Duration: run.duration; when it is 0, the
 /// trajectory's end and then a hold at the last waypoint until the tip has stayed within
-/// run.settle_tolerance of it for kSettleWindowS (sim/scenario/scenario_limits.h), at most run.max_hold. `progress`, when set, is called with the fraction done (0 < f ≤ 1)
-/// about every 1 % of the ticks and with 1 at the end; holding until settled, the fraction is of
-/// the most ticks the run may take (the trajectory and run.max_hold), so it may jump to 1.
-/// Throws ConfigError (bad input, sim/common/input_error.h) at the scenario key for what the world
-/// cannot be built from (sim/scenario/scenario_files.h: a file that fails to load, a name that matches
-/// nothing) and at the first waypoint (trajectory.from or trajectory.points[0].tip) when the arm
-/// cannot reach it (sim/scenario/arm_reach.h: IK does not converge; the reason says why), and
-/// std::invalid_argument for a Scenario that LoadScenario would not have returned (run.rate not
-/// 1000 Hz, a degenerate trajectory).
+/// run.settle_tolerance of it for kSettleWindowS (sim/scenario/scenario_limits.h), at most run.max_hold. `progress`,
+/// when set, is called with the fraction done (0 < f ≤ 1) about every 1 % of the ticks and with 1 at the end; holding
+/// until settled, the fraction is of the most ticks the run may take (the trajectory and run.max_hold), so it may
+/// jump to 1. Throws ConfigError (bad input, sim/common/input_error.h) at the scenario key for what the world cannot
+/// be built from (sim/scenario/scenario_files.h: a file that fails to load, a name that matches nothing) and at the
+/// first waypoint (trajectory.from or trajectory.points[0].tip) when the arm cannot reach it
+/// (sim/scenario/arm_reach.h: IK does not converge; the reason says why), and std::invalid_argument for a Scenario
+/// that LoadScenario would not have returned (run.rate not 1000 Hz, a degenerate trajectory).
 RunOutput RunScenario(const Scenario& scenario, const std::function<void(double fraction)>& progress = {});
 
 /// The same run streamed: every tick goes to `sink` and is not kept (RunOutput::ticks and

@@ -163,8 +163,8 @@ SceneTissue SceneTissueOf(const Scenario& s, const ScenarioAnatomy& anatomy, con
     for (std::size_t i = 0; i < s.meshes.size(); ++i) {
       const AnatomyMeshSpec& m = s.meshes[i];
       const std::size_t index = t.objects.size();
-      t.objects.push_back(Tissue(anatomy.meshes[i].mesh, haptics::Pose::Identity(), colour(m.label, 0, index),
-                                 m.label, index, style));
+      t.objects.push_back(
+          Tissue(anatomy.meshes[i].mesh, haptics::Pose::Identity(), colour(m.label, 0, index), m.label, index, style));
       t.names.push_back(m.label);
     }
     return t;
@@ -176,10 +176,10 @@ SceneTissue SceneTissueOf(const Scenario& s, const ScenarioAnatomy& anatomy, con
     const haptics::LabelInfo* info = volume->labels.Find(o.label);
     // Drawn smoothed (perception/mesh_smoothing.h): the voxel surface's terraces would shade as
     // stripes that the CIELAB edge rule separates. 60 passes damp features several voxels long.
-    t.objects.push_back(Tissue(perception::TaubinSmooth(
-                                   haptics::ExtractObjectSurface(volume->volume, volume->objects, o.id), kViewSmoothingPasses),
-                               haptics::Pose::Identity(), colour("", o.label, index), info ? info->name : "", index,
-                               style));
+    t.objects.push_back(
+        Tissue(perception::TaubinSmooth(haptics::ExtractObjectSurface(volume->volume, volume->objects, o.id),
+                                        kViewSmoothingPasses),
+               haptics::Pose::Identity(), colour("", o.label, index), info ? info->name : "", index, style));
     t.names.push_back(volume->object_names[index]);
   }
   return t;
@@ -198,8 +198,8 @@ ScenarioView PerceiveScenario(const CameraSpec& camera, SceneTissue tissue, std:
   perception::RegionLabeler labeler(labeling);
   out.regions = labeler.Label(out.view.colour, out.view.depth);
   if (out.volume) {
-    out.map = perception::BuildVoxelMap(out.regions, out.view.depth, camera.camera, out.volume->volume,
-                                        out.volume->objects);
+    out.map =
+        perception::BuildVoxelMap(out.regions, out.view.depth, camera.camera, out.volume->volume, out.volume->objects);
   }
   return out;
 }

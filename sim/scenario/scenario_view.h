@@ -75,9 +75,9 @@ struct SceneTissue {
 
 /// The volume of a scenario, placed in the world, with its objects.
 struct SceneVolume {
-  haptics::LabelVolume volume;      ///< X_WV = world.anatomy.volume.registration
-  haptics::LabelTable labels;       ///< the file's, or world.anatomy.volume.label_table
-  haptics::ObjectMap objects;       ///< haptics::FindObjects over every layer of the file
+  haptics::LabelVolume volume;            ///< X_WV = world.anatomy.volume.registration
+  haptics::LabelTable labels;             ///< the file's, or world.anatomy.volume.label_table
+  haptics::ObjectMap objects;             ///< haptics::FindObjects over every layer of the file
   std::vector<std::string> object_names;  ///< per object id − 1: "label", or "label#id" when a label has several
 };
 
@@ -87,8 +87,8 @@ struct ScenarioView {
   SceneTissue tissue;
   perception::RenderedView view;
   perception::RegionMap regions;
-  std::optional<SceneVolume> volume;       ///< when the scenario has a volume
-  std::optional<perception::VoxelMap> map; ///< against `volume`, when there is one
+  std::optional<SceneVolume> volume;        ///< when the scenario has a volume
+  std::optional<perception::VoxelMap> map;  ///< against `volume`, when there is one
 
   /// The name of ObjectMap object `id` ("" for 0 or no volume).
   std::string ObjectName(int id) const;

@@ -10,11 +10,11 @@
 
 #include "haptics/surface_extraction.h"
 #include "haptics/voxel_distance_field.h"
-#include "sim/scenario/arm_reach.h"
+#include "sim/common/setup_progress.h"
 #include "sim/robot/inverse_kinematics.h"
 #include "sim/robot/joint_gains.h"
+#include "sim/scenario/arm_reach.h"
 #include "sim/scenario/scenario_files.h"
-#include "sim/common/setup_progress.h"
 
 namespace hapnav::sim {
 namespace {
@@ -34,10 +34,12 @@ std::shared_ptr<const haptics::VoxelDistanceField> MeshField(const haptics::Tria
                                                              const haptics::VoxelFieldOptions& fo,
                                                              const InputPlace& at) {
   try {
-    return std::make_shared<haptics::VoxelDistanceField>(haptics::VoxelDistanceField::FromClosedMesh(mesh, voxel_m, fo));
+    return std::make_shared<haptics::VoxelDistanceField>(
+        haptics::VoxelDistanceField::FromClosedMesh(mesh, voxel_m, fo));
   } catch (const std::invalid_argument& e) {
-    throw ConfigError(at, std::string(e.what()) + " (is `scale` the file's unit in metres? a larger `voxel` gives "
-                                                  "fewer samples)");
+    throw ConfigError(at, std::string(e.what()) +
+                              " (is `scale` the file's unit in metres? a larger `voxel` gives "
+                              "fewer samples)");
   }
 }
 
@@ -52,9 +54,9 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
   const int mesh_count = static_cast<int>(s.meshes.size());
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     const AnatomyMeshSpec& m = s.meshes[i];
-    ReportSetupStep("mesh " + m.label + ": voxelising at " + fmt::format("{:g}", m.voxel_m * 1e3) +
-                        " mm and its distance field",
-                    static_cast<int>(i) + 1, mesh_count);
+    ReportSetupStep(
+        "mesh " + m.label + ": voxelising at " + fmt::format("{:g}", m.voxel_m * 1e3) + " mm and its distance field",
+        static_cast<int>(i) + 1, mesh_count);
     const haptics::TriangleMesh& mesh = anatomy.meshes[i].mesh;
     // The untouchable field's padding: a mesh's voxel lattice depends on the padding, and the
     // contact monitor must read the same voxels as the untouchable field (docs/force-models.md).
@@ -161,7 +163,8 @@ haptics::HapticsConfig ModelConfig(const Scenario& scenario, const ScenarioWorld
 
 Vec3 ScenarioWorld::PulseOffset(double t_s) const {
   if (motion.kind != TissueMotionKind::kPulsation) return Vec3::Zero();
-  return motion.amplitude_m * std::sin(2.0 * std::numbers::pi * motion.frequency_hz * t_s) * motion.direction.normalized();
+  return motion.amplitude_m * std::sin(2.0 * std::numbers::pi * motion.frequency_hz * t_s) *
+         motion.direction.normalized();
 }
 
 void ScenarioWorld::PlaceTissue(double t_s) {
@@ -234,8 +237,7 @@ Pose ToolTargetPose(const Vec3& p_W, const Vec3& z_W, const Vec3& x_hint_W) {
 
 ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3& tool_axis_W, const InputPlace& at,
                        const char* axis_key)
-    : world_(world),
-      ik_(world.model, world.tool_link, world.slave->config().X_LT, world.slave->config().X_WB) {
+    : world_(world), ik_(world.model, world.tool_link, world.slave->config().X_LT, world.slave->config().X_WB) {
   const SlaveWorldConfig& c = world.slave->config();
   const ArmGeometry geometry{&world.model, world.tool_link, c.X_LT, c.X_WB};
   ReachResult first = ReachTarget(geometry, first_tip_W, tool_axis_W, nullptr, axis_key);
@@ -252,8 +254,7 @@ ArmTracker::ArmTracker(ScenarioWorld& world, const Vec3& first_tip_W, const Vec3
 }
 
 double ArmTracker::Track(const Vec3& p_W, const Vec3& z_W) {
-  const IkResult& ik =
-      ik_.Solve(ToolTargetPose(p_W, z_W, X_solution_.linear().col(0)), q_ik_, IkConfig{}, &solution_);
+  const IkResult& ik = ik_.Solve(ToolTargetPose(p_W, z_W, X_solution_.linear().col(0)), q_ik_, IkConfig{}, &solution_);
   for (std::size_t j = 0; j < q_cmd_.size(); ++j) {
     const double qdot = (ik.q[j] - q_ik_[j]) / SlaveWorld::kStepS;
     q_cmd_[j] = ik.q[j] + (kp_[j] > 0 ? kd_[j] / kp_[j] * qdot : 0.0);

@@ -39,12 +39,12 @@
 #include "haptics/moving_field.h"
 #include "haptics/satellite_layout.h"
 #include "haptics/untouchable_field.h"
+#include "sim/io/volume_loader.h"
 #include "sim/robot/inverse_kinematics.h"
 #include "sim/robot/robot_model.h"
-#include "sim/scenario/scenario_clicks.h"
-#include "sim/scenario/scenario.h"
 #include "sim/robot/slave_world.h"
-#include "sim/io/volume_loader.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_clicks.h"
 #include "sim/scenario/scenario_files.h"
 
 namespace hapnav::sim {
@@ -55,8 +55,8 @@ inline constexpr double kControlOmega = 30.0;
 struct ScenarioWorld {
   RobotModel model;
   int tool_link = -1;
-  haptics::SatelliteSet layout;              ///< the haptics layout's satellites, in T
-  double reach_m = 0.0;                      ///< farthest satellite from the tip, m
+  haptics::SatelliteSet layout;  ///< the haptics layout's satellites, in T
+  double reach_m = 0.0;          ///< farthest satellite from the tip, m
   std::unique_ptr<SlaveWorld> slave;
   std::vector<std::string> collider_labels;  ///< per SlaveWorld tissue id: the label it carries
   haptics::UntouchableField field;           ///< the untouchable regions, all marked
@@ -64,7 +64,7 @@ struct ScenarioWorld {
   std::vector<std::pair<std::string, std::shared_ptr<haptics::MovingField>>> fields;
   /// The scenario's files (LoadScenarioAssets), shared: the world reads them, never changes them.
   std::shared_ptr<const ScenarioAssets> assets;
-  const LoadedVolume* volume = nullptr;      ///< the label volume in `assets`, null without one
+  const LoadedVolume* volume = nullptr;         ///< the label volume in `assets`, null without one
   const haptics::ObjectMap* objects = nullptr;  ///< its connected objects, null without a volume
   TissueMotionSpec motion;
   /// The scenario's clicks (untouchable.camera, untouchable.clicks), ready to apply; null without

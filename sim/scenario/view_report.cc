@@ -49,14 +49,16 @@ cv::Mat DepthToMicrometres16(const cv::Mat& depth_m, int* clipped) {
 
 cv::Mat ReadDepthImage(const std::string& file) {
   const cv::Mat raw = cv::imread(file, cv::IMREAD_UNCHANGED);
-  if (raw.empty()) throw std::invalid_argument(file + ": cannot read the depth image (16-bit PNG in um or float TIFF in m)");
+  if (raw.empty())
+    throw std::invalid_argument(file + ": cannot read the depth image (16-bit PNG in um or float TIFF in m)");
   cv::Mat depth;
   if (raw.type() == CV_16UC1) {
     raw.convertTo(depth, CV_32FC1, 1e-6);
   } else if (raw.type() == CV_32FC1) {
     depth = raw;
   } else {
-    throw std::invalid_argument(file + ": a depth image must be one channel of 16-bit integers (um) or 32-bit floats (m)");
+    throw std::invalid_argument(file +
+                                ": a depth image must be one channel of 16-bit integers (um) or 32-bit floats (m)");
   }
   return depth;
 }

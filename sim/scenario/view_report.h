@@ -35,10 +35,10 @@ cv::Mat ReadDepthImage(const std::string& file);
 
 /// One object column set per region: the winner (0 when none), its name and support.
 struct RegionObjectColumns {
-  int object = 0;            ///< the clear winner (ClickMarker::winner), 0 when none
-  std::string object_name;   ///< "" when none
-  int support_pixels = 0;    ///< pixels of the region meeting its leading object
-  int object_pixels = 0;     ///< pixels of the region meeting any object
+  int object = 0;           ///< the clear winner (ClickMarker::winner), 0 when none
+  std::string object_name;  ///< "" when none
+  int support_pixels = 0;   ///< pixels of the region meeting its leading object
+  int object_pixels = 0;    ///< pixels of the region meeting any object
   int empty_space_pixels = 0;
 };
 

@@ -109,7 +109,8 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, std::shared_ptr<const S
   const haptics::ToolSurfaceDistance tool_surface(scenario.tool);
 
   std::vector<bool> untouchable(static_cast<std::size_t>(slave.tissue_count()));
-  for (int id = 0; id < slave.tissue_count(); ++id) untouchable[static_cast<std::size_t>(id)] = w.IsUntouchableCollider(id);
+  for (int id = 0; id < slave.tissue_count(); ++id)
+    untouchable[static_cast<std::size_t>(id)] = w.IsUntouchableCollider(id);
   std::vector<double> closest(task.targets_W.size(), std::numeric_limits<double>::infinity());
 
   TrialResult result;
@@ -143,7 +144,8 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, std::shared_ptr<const S
       ++result.unfelt.contact_ticks;
     }
 
-    for (std::size_t i = 0; i < closest.size(); ++i) closest[i] = std::min(closest[i], (tip - task.targets_W[i]).norm());
+    for (std::size_t i = 0; i < closest.size(); ++i)
+      closest[i] = std::min(closest[i], (tip - task.targets_W[i]).norm());
     result.max_applied_force_N = std::max(result.max_applied_force_N, device.applied_force().norm());
     if (config.record_ticks) {
       double depth = 0.0;

@@ -37,9 +37,9 @@
 #include "haptics/force_stabiliser.h"
 #include "haptics/master_device.h"
 #include "haptics/unfelt_contact.h"
+#include "sim/robot/slave_world.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/scenario_files.h"
-#include "sim/robot/slave_world.h"
 #include "sim/teleop/teleop_link.h"
 #include "sim/teleop/virtual_operator.h"
 
@@ -47,9 +47,9 @@ namespace hapnav::sim {
 
 /// The task of one trial, in the world frame W (m).
 struct TrialTask {
-  haptics::Vec3 start_W = haptics::Vec3::Zero();  ///< where the tool tip starts (at rest)
-  std::vector<haptics::Vec3> targets_W;           ///< the points the operator moves the tip to, in order
-  double dwell_s = 0.5;                           ///< rest at each target, s
+  haptics::Vec3 start_W = haptics::Vec3::Zero();       ///< where the tool tip starts (at rest)
+  std::vector<haptics::Vec3> targets_W;                ///< the points the operator moves the tip to, in order
+  double dwell_s = 0.5;                                ///< rest at each target, s
   haptics::Vec3 tool_axis_W = haptics::Vec3::UnitZ();  ///< the tool's axis (tip → shaft), held
   /// Where start_W was given (a study's task.start), for the refusal of a start the arm cannot
   /// reach; without a file, the refusal names the scenario and "the study's task.start".
@@ -57,12 +57,12 @@ struct TrialTask {
 };
 
 struct ClosedLoopConfig {
-  haptics::MasterDeviceConfig device;        ///< the hand's mass is added to the handle (WithHandMass)
+  haptics::MasterDeviceConfig device;         ///< the hand's mass is added to the handle (WithHandMass)
   haptics::ForceStabiliserConfig stabiliser;  ///< off by default (the paper's setting)
   TeleopLinkConfig link;                      ///< channels, mapping (motion scale, force scale), passivity
   /// The haptic support: the force model fed to the master; none = no support (zero force).
   std::optional<haptics::ForceModelKind> support;
-  double max_duration_s = 120.0;  ///< a trial still running then is stopped (not completed), s
+  double max_duration_s = 120.0;    ///< a trial still running then is stopped (not completed), s
   double reach_tolerance_m = 1e-3;  ///< a target counts as reached when the tip came this close, m
   bool record_ticks = false;        ///< keep the per-tick trace (TrialResult::ticks)
   /// Throws std::invalid_argument naming the field: the parts' own Validate, positive finite
@@ -73,27 +73,27 @@ struct ClosedLoopConfig {
 /// One tick of the trace, when recorded.
 struct ClosedLoopTick {
   double t_s = 0.0;
-  haptics::Vec3 handle_D = haptics::Vec3::Zero();      ///< true handle position (m, D)
-  haptics::Vec3 intent_D = haptics::Vec3::Zero();      ///< the operator's intended position (m, D)
-  haptics::Vec3 tip_W = haptics::Vec3::Zero();         ///< tool tip Bullet reports (m, W)
-  haptics::Vec3 target_W = haptics::Vec3::Zero();      ///< the link's slave target (m, W)
-  haptics::Vec3 force_W = haptics::Vec3::Zero();       ///< support force on the slave side (N, W)
-  haptics::Vec3 applied_D = haptics::Vec3::Zero();     ///< the force the device applied (N, D)
-  double penetration_m = 0.0;                          ///< deepest penetration into untouchable tissue now
+  haptics::Vec3 handle_D = haptics::Vec3::Zero();   ///< true handle position (m, D)
+  haptics::Vec3 intent_D = haptics::Vec3::Zero();   ///< the operator's intended position (m, D)
+  haptics::Vec3 tip_W = haptics::Vec3::Zero();      ///< tool tip Bullet reports (m, W)
+  haptics::Vec3 target_W = haptics::Vec3::Zero();   ///< the link's slave target (m, W)
+  haptics::Vec3 force_W = haptics::Vec3::Zero();    ///< support force on the slave side (N, W)
+  haptics::Vec3 applied_D = haptics::Vec3::Zero();  ///< the force the device applied (N, D)
+  double penetration_m = 0.0;                       ///< deepest penetration into untouchable tissue now
 };
 
 struct TrialResult {
-  int errors = 0;                    ///< contact onsets with untouchable tissue
-  double error_time_s = 0.0;         ///< summed duration of those contacts, s
-  double deepest_m = 0.0;            ///< deepest penetration into untouchable tissue, m
-  double elapsed_s = 0.0;            ///< time to finish the path (or max_duration_s), s
-  bool completed = false;            ///< the operator finished within max_duration_s
-  int reached_targets = 0;           ///< targets the tip came within reach_tolerance_m of
+  int errors = 0;                           ///< contact onsets with untouchable tissue
+  double error_time_s = 0.0;                ///< summed duration of those contacts, s
+  double deepest_m = 0.0;                   ///< deepest penetration into untouchable tissue, m
+  double elapsed_s = 0.0;                   ///< time to finish the path (or max_duration_s), s
+  bool completed = false;                   ///< the operator finished within max_duration_s
+  int reached_targets = 0;                  ///< targets the tip came within reach_tolerance_m of
   std::vector<ContactEvent> errors_detail;  ///< the untouchable contacts
-  double max_applied_force_N = 0.0;  ///< largest |force| the device applied
-  double master_energy_J = 0.0;      ///< the passivity observer's E at the end (J)
-  double min_master_energy_J = 0.0;  ///< its minimum over the trial (J)
-  std::int64_t device_faults = 0;    ///< times the device faulted (0 in a healthy trial)
+  double max_applied_force_N = 0.0;         ///< largest |force| the device applied
+  double master_energy_J = 0.0;             ///< the passivity observer's E at the end (J)
+  double min_master_energy_J = 0.0;         ///< its minimum over the trial (J)
+  std::int64_t device_faults = 0;           ///< times the device faulted (0 in a healthy trial)
   std::int64_t ticks_run = 0;
   /// contact_ticks: the ticks with the tool's surface in the untouchable region, in every trial;
   /// with support, unfelt_ticks and the rest: the support model's unfelt contacts
@@ -113,7 +113,7 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig&
 /// The same on the scenario's files `assets` (LoadScenarioAssets), which trials on several threads
 /// may share.
 TrialResult RunClosedLoopTrial(const Scenario& scenario, std::shared_ptr<const ScenarioAssets> assets,
-                               const ClosedLoopConfig& config,
-                               const OperatorTraits& operator_params, const TrialTask& task);
+                               const ClosedLoopConfig& config, const OperatorTraits& operator_params,
+                               const TrialTask& task);
 
 }  // namespace hapnav::sim

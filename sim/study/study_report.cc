@@ -24,7 +24,9 @@ ConditionComparison Compare(std::vector<double> without, std::vector<double> wit
 
 const char* PhaseName(StudyPhase p) { return p == StudyPhase::kPractice ? "practice" : "task"; }
 
-std::string MeanSd(const SampleSummary& s, const char* unit) { return fmt::format("{:.2f}{} ({:.2f})", s.mean, unit, s.sd); }
+std::string MeanSd(const SampleSummary& s, const char* unit) {
+  return fmt::format("{:.2f}{} ({:.2f})", s.mean, unit, s.sd);
+}
 
 std::string P(double p) { return p < 0.001 ? std::string("<0.001") : fmt::format("{:.3f}", p); }
 
@@ -36,18 +38,18 @@ void ComparisonJson(const ConditionComparison& c, std::ostream& out) {
   out << fmt::format(
       "{{\"without\": {}, \"with\": {}, \"mean_difference\": {}, \"t\": {}, \"df\": {}, \"t_test_p\": {}, "
       "\"wilcoxon_w_plus\": {}, \"wilcoxon_w_minus\": {}, \"wilcoxon_p\": {}, \"wilcoxon_method\": {}}}",
-      summary(c.without_summary), summary(c.with_summary), JsonNumber(c.t_test.mean_difference),
-      JsonNumber(c.t_test.t), c.t_test.df, JsonNumber(c.t_test.p_two_sided), JsonNumber(c.wilcoxon.w_plus),
-      JsonNumber(c.wilcoxon.w_minus), JsonNumber(c.wilcoxon.p_two_sided),
-      JsonString(std::string(ToString(c.wilcoxon.method))));
+      summary(c.without_summary), summary(c.with_summary), JsonNumber(c.t_test.mean_difference), JsonNumber(c.t_test.t),
+      c.t_test.df, JsonNumber(c.t_test.p_two_sided), JsonNumber(c.wilcoxon.w_plus), JsonNumber(c.wilcoxon.w_minus),
+      JsonNumber(c.wilcoxon.p_two_sided), JsonString(std::string(ToString(c.wilcoxon.method))));
 }
 
 // The fields of a DeviceSummary, without braces.
 std::string DeviceJson(const DeviceSummary& d) {
-  return fmt::format("\"trials\": {}, \"max_applied_force_N\": {}, \"trials_at_force_limit\": {}, "
-                     "\"device_faults\": {}, \"trials_with_device_faults\": {}",
-                     d.trials, JsonNumber(d.max_applied_force_N), d.trials_at_force_limit, d.device_faults,
-                     d.trials_with_device_faults);
+  return fmt::format(
+      "\"trials\": {}, \"max_applied_force_N\": {}, \"trials_at_force_limit\": {}, "
+      "\"device_faults\": {}, \"trials_with_device_faults\": {}",
+      d.trials, JsonNumber(d.max_applied_force_N), d.trials_at_force_limit, d.device_faults,
+      d.trials_with_device_faults);
 }
 
 }  // namespace
@@ -89,7 +91,8 @@ std::vector<ModelComparison> CompareConditions(const StudySpec& spec, const Stud
       m.reached_with += t.result.reached_targets;
     }
     for (int s : seen) {
-      if (s != 1) throw std::invalid_argument("CompareConditions: every operator needs one task trial per support model");
+      if (s != 1)
+        throw std::invalid_argument("CompareConditions: every operator needs one task trial per support model");
     }
     for (const StudyTrial& t : study.trials) {
       if (!t.support || *t.support != kind) continue;
@@ -115,8 +118,8 @@ void WriteTrialsCsv(const StudyOutput& study, std::ostream& out) {
          "device_faults\n";
   for (const StudyTrial& t : study.trials) {
     const TrialResult& r = t.result;
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.operator_index, t.group, t.procedure,
-                       t.order, PhaseName(t.phase), t.support ? "with" : "without",
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.operator_index, t.group,
+                       t.procedure, t.order, PhaseName(t.phase), t.support ? "with" : "without",
                        t.support ? std::string(haptics::ToString(*t.support)) : std::string("none"), r.errors,
                        FormatNumber(r.error_time_s), FormatNumber(r.deepest_m * 1e3), FormatNumber(r.elapsed_s),
                        r.reached_targets, r.completed ? 1 : 0, r.unfelt.contact_ticks,
@@ -136,9 +139,9 @@ std::string FormatTable2(const std::vector<ModelComparison>& comparisons) {
                      meaningful ? "" : " — NOT MEANINGFUL: the task trials of a condition reached no target");
     s += fmt::format("  {:<20} {:>16} {:>16} {:>10} {:>11}\n", "", "no support", "haptic support", "t-test p",
                      "Wilcoxon p");
-    s += fmt::format("  {:<20} {:>16} {:>16} {:>10} {:>11}\n", "Elapsed time (s)", MeanSd(m.elapsed.without_summary, ""),
-                     MeanSd(m.elapsed.with_summary, ""), p(m.elapsed.t_test.p_two_sided),
-                     p(m.elapsed.wilcoxon.p_two_sided));
+    s += fmt::format("  {:<20} {:>16} {:>16} {:>10} {:>11}\n", "Elapsed time (s)",
+                     MeanSd(m.elapsed.without_summary, ""), MeanSd(m.elapsed.with_summary, ""),
+                     p(m.elapsed.t_test.p_two_sided), p(m.elapsed.wilcoxon.p_two_sided));
     s += fmt::format("  {:<20} {:>16} {:>16} {:>10} {:>11}\n", "Number of errors", MeanSd(m.errors.without_summary, ""),
                      MeanSd(m.errors.with_summary, ""), p(m.errors.t_test.p_two_sided),
                      p(m.errors.wilcoxon.p_two_sided));
@@ -166,15 +169,17 @@ std::vector<std::string> DeviceWarnings(const StudySpec& spec, const StudyOutput
   const DeviceSummary d = SummariseDevice(study, profile.max_force_N, [](const StudyTrial&) { return true; });
   std::vector<std::string> warnings;
   if (d.device_faults > 0) {
-    warnings.push_back(fmt::format("warning: the master device faulted in {} of {} trials (trials.csv "
-                                   "device_faults): after a fault it renders no force for the rest of the trial",
-                                   d.trials_with_device_faults, d.trials));
+    warnings.push_back(
+        fmt::format("warning: the master device faulted in {} of {} trials (trials.csv "
+                    "device_faults): after a fault it renders no force for the rest of the trial",
+                    d.trials_with_device_faults, d.trials));
   }
   if (d.trials_at_force_limit > 0) {
-    warnings.push_back(fmt::format("warning: the master device's force limit ({} N, profile {}) was reached in {} of "
-                                   "{} trials: the force the operators felt was saturated (trials.csv "
-                                   "max_applied_force_N)",
-                                   FormatNumber(profile.max_force_N), profile.name, d.trials_at_force_limit, d.trials));
+    warnings.push_back(
+        fmt::format("warning: the master device's force limit ({} N, profile {}) was reached in {} of "
+                    "{} trials: the force the operators felt was saturated (trials.csv "
+                    "max_applied_force_N)",
+                    FormatNumber(profile.max_force_N), profile.name, d.trials_at_force_limit, d.trials));
   }
   return warnings;
 }
@@ -229,9 +234,10 @@ void WriteStudySummaryJson(const StudySpec& spec, const StudyOutput& study,
     const ModelComparison& m = comparisons[i];
     out << fmt::format("    {{\"model\": {}, \"completed_without\": {}, \"completed_with\": {},\n",
                        JsonString(std::string(haptics::ToString(m.model))), m.completed_without, m.completed_with);
-    out << fmt::format("     \"targets\": {{\"owed\": {}, \"reached_without\": {}, \"reached_with\": {}}}, "
-                       "\"comparable\": {},\n     \"errors\": ",
-                       m.targets_owed, m.reached_without, m.reached_with, m.comparable() ? "true" : "false");
+    out << fmt::format(
+        "     \"targets\": {{\"owed\": {}, \"reached_without\": {}, \"reached_with\": {}}}, "
+        "\"comparable\": {},\n     \"errors\": ",
+        m.targets_owed, m.reached_without, m.reached_with, m.comparable() ? "true" : "false");
     ComparisonJson(m.errors, out);
     out << ",\n     \"elapsed_s\": ";
     ComparisonJson(m.elapsed, out);

@@ -20,14 +20,14 @@ namespace hapnav::sim {
 struct ConditionComparison {
   std::vector<double> without, with;  ///< per operator, operator order
   SampleSummary without_summary, with_summary;
-  PairedTTestResult t_test;           ///< without − with
-  WilcoxonResult wilcoxon;            ///< without − with
+  PairedTTestResult t_test;  ///< without − with
+  WilcoxonResult wilcoxon;   ///< without − with
 };
 
 /// A support model's unfelt contacts (haptics/unfelt_contact.h) summed over trials.
 struct UnfeltSummary {
-  int trials = 0;              ///< the trials summed: every trial with this model's support
-  int trials_with_unfelt = 0;  ///< of those, the trials with an unfelt contact tick
+  int trials = 0;                  ///< the trials summed: every trial with this model's support
+  int trials_with_unfelt = 0;      ///< of those, the trials with an unfelt contact tick
   std::int64_t contact_ticks = 0;  ///< ticks with the tool's surface in the untouchable region
   std::int64_t unfelt_ticks = 0;   ///< of those, the ticks where the model's force was below half
   double deepest_unfelt_m = 0.0;   ///< the deepest unfelt tick's depth, m (0 when none)
@@ -67,8 +67,8 @@ DeviceSummary SummariseDevice(const StudyOutput& study, double max_force_N, Incl
 /// Table 2 for one support model.
 struct ModelComparison {
   haptics::ForceModelKind model = haptics::ForceModelKind::kMaxNormal;
-  ConditionComparison errors;   ///< error count per task trial
-  ConditionComparison elapsed;  ///< elapsed time per task trial, s
+  ConditionComparison errors;                     ///< error count per task trial
+  ConditionComparison elapsed;                    ///< elapsed time per task trial, s
   int completed_without = 0, completed_with = 0;  ///< task trials whose operator finished the path within max_duration
   /// The targets the task trials reached (TrialResult::reached_targets summed), of targets_owed
   /// per condition (the task's targets times the operators).

@@ -52,8 +52,8 @@ TrialTask TrialTaskFor(const StudySpec& spec, int operator_index, int procedure)
   TrialTask task = spec.task.task;
   const int k = procedure - 1;
   const double sd = spec.task.aim_error_m * std::pow(spec.task.learning, k);
-  SplitMix64 rng(DeriveSeed(DeriveSeed(spec.seed, static_cast<std::uint64_t>(operator_index)),
-                            static_cast<std::uint64_t>(k)));
+  SplitMix64 rng(
+      DeriveSeed(DeriveSeed(spec.seed, static_cast<std::uint64_t>(operator_index)), static_cast<std::uint64_t>(k)));
   for (haptics::Vec3& p : task.targets_W) {
     const double dx = rng.Normal(), dy = rng.Normal(), dz = rng.Normal();
     p += sd * haptics::Vec3(dx, dy, dz);
@@ -81,8 +81,9 @@ StudyOutput RunStudy(const StudySpec& spec, int threads, const std::function<voi
       try {
         ClosedLoopConfig config = spec.loop;
         config.support = trial.support;
-        trial.result = RunClosedLoopTrial(spec.scenario, assets, config, spec.population.Draw(spec.seed, trial.operator_index),
-                                          TrialTaskFor(spec, trial.operator_index, trial.procedure));
+        trial.result =
+            RunClosedLoopTrial(spec.scenario, assets, config, spec.population.Draw(spec.seed, trial.operator_index),
+                               TrialTaskFor(spec, trial.operator_index, trial.procedure));
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!first_error) first_error = std::current_exception();

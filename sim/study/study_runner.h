@@ -32,9 +32,9 @@ enum class StudyPhase { kPractice, kTask };
 
 struct StudyTrial {
   int operator_index = 0;
-  int group = 1;        ///< 1 or 2 (Table 1)
-  int procedure = 1;    ///< Proc. 1–4 (1–2 without practice: the task trials)
-  int order = 1;        ///< 1 or 2: the trial's place within its phase
+  int group = 1;      ///< 1 or 2 (Table 1)
+  int procedure = 1;  ///< Proc. 1–4 (1–2 without practice: the task trials)
+  int order = 1;      ///< 1 or 2: the trial's place within its phase
   StudyPhase phase = StudyPhase::kTask;
   std::optional<haptics::ForceModelKind> support;  ///< none: without support
   TrialResult result;
@@ -54,7 +54,6 @@ TrialTask TrialTaskFor(const StudySpec& spec, int operator_index, int procedure)
 /// Runs every trial of PlanStudy on `threads` threads (≥ 1). `progress`, when set, is called from
 /// the calling thread with (trials done, trials in all) after each trial. Throws the first
 /// exception a trial threw (after the others have stopped).
-StudyOutput RunStudy(const StudySpec& spec, int threads,
-                     const std::function<void(int done, int total)>& progress = {});
+StudyOutput RunStudy(const StudySpec& spec, int threads, const std::function<void(int done, int total)>& progress = {});
 
 }  // namespace hapnav::sim

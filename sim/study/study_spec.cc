@@ -103,8 +103,9 @@ void ReadPopulation(const YamlMap& m, OperatorPopulation* p) {
   ReadDistribution(m, "reaction_delay", &p->reaction_delay_s);
   ReadDistribution(m, "reaction_threshold", &p->reaction_threshold_N);
   ReadDistribution(m, "nominal_speed", &p->nominal_speed_m_per_s);
-  p->base.reaction.full_N = p->base.reaction.threshold_N + Positive(m, "reaction_full_above_threshold",
-                                                                    p->base.reaction.full_N - p->base.reaction.threshold_N);
+  p->base.reaction.full_N =
+      p->base.reaction.threshold_N +
+      Positive(m, "reaction_full_above_threshold", p->base.reaction.full_N - p->base.reaction.threshold_N);
   m.Finish();
 }
 
@@ -122,10 +123,11 @@ void CheckTaskFitsTheMaster(const StudySpec& s, const YamlMap& at) {
       "at motion scale {:g} the farthest target ({:.3g} mm from task.start) is {:.3g} mm from the start at the master, "
       "beyond the {} device's {:.3g} mm workspace radius: {}",
       scale, farthest * 1e3, farthest / scale * 1e3, s.loop.device.profile.name, radius * 1e3,
-      needed <= kMaxMotionScale ? fmt::format("give a motion scale of at least {:.3g}", needed)
-                                : fmt::format("even at the largest motion scale, {:g}, it would not fit: bring task.start "
-                                              "and task.targets closer together",
-                                              kMaxMotionScale));
+      needed <= kMaxMotionScale
+          ? fmt::format("give a motion scale of at least {:.3g}", needed)
+          : fmt::format("even at the largest motion scale, {:g}, it would not fit: bring task.start "
+                        "and task.targets closer together",
+                        kMaxMotionScale));
   if (at.Has("motion_scale")) at.Fail("motion_scale", message);
   throw ConfigError(InputPlace{s.file, 0, 0, "teleop.motion_scale"}, message);
 }

@@ -9,14 +9,14 @@
 #include <vector>
 
 #include "haptics/force_model.h"
+#include "sim/scenario/scenario.h"
 #include "sim/study/closed_loop.h"
 #include "sim/teleop/operator_population.h"
-#include "sim/scenario/scenario.h"
 
 namespace hapnav::sim {
 
 struct StudyTaskSpec {
-  TrialTask task;                 ///< start, targets (return_to_start appends the start), dwell, tool axis
+  TrialTask task;  ///< start, targets (return_to_start appends the start), dwell, tool axis
   /// SD of an operator's aim at each target, per axis, per trial (m): where a person means to put
   /// the tool is not exactly the target. Drawn per (operator, trial) from the study's seed.
   double aim_error_m = 0.8e-3;
@@ -28,14 +28,14 @@ struct StudyTaskSpec {
 struct StudySpec {
   std::filesystem::path file;
   std::filesystem::path scenario_file;
-  Scenario scenario;               ///< as LoadScenario read it
-  int operators = 16;              ///< even: two groups of operators / 2 (Table 1)
+  Scenario scenario;   ///< as LoadScenario read it
+  int operators = 16;  ///< even: two groups of operators / 2 (Table 1)
   std::uint64_t seed = 1;
-  bool practice = true;            ///< the practice trials of Table 1 (Proc. 1–2)
+  bool practice = true;  ///< the practice trials of Table 1 (Proc. 1–2)
   /// The support conditions: each model is a study of its own against the shared no-support trials.
   std::vector<haptics::ForceModelKind> models{haptics::ForceModelKind::kMaxNormal};
   StudyTaskSpec task;
-  ClosedLoopConfig loop;           ///< device, stabiliser (off), link; support set per trial
+  ClosedLoopConfig loop;  ///< device, stabiliser (off), link; support set per trial
   OperatorPopulation population;
   std::filesystem::path output_dir;
 };

@@ -52,8 +52,8 @@ std::vector<double> Differences(std::string_view function, const std::vector<dou
   for (std::size_t i = 0; i < a.size(); ++i) {
     d[i] = a[i] - b[i];
     if (!std::isfinite(d[i])) {
-      Fail(function, "a[" + std::to_string(i) + "] - b[" + std::to_string(i) + "] overflows (" + Number(a[i]) +
-                         " - " + Number(b[i]) + ")");
+      Fail(function, "a[" + std::to_string(i) + "] - b[" + std::to_string(i) + "] overflows (" + Number(a[i]) + " - " +
+                         Number(b[i]) + ")");
     }
   }
   return d;
@@ -105,7 +105,8 @@ double ExactP(const std::vector<std::int64_t>& ranks, std::int64_t w2) {
   std::int64_t reach = 0;
   for (const std::int64_t r : ranks) {
     reach += r;
-    for (std::int64_t s = reach; s >= r; --s) count[static_cast<std::size_t>(s)] += count[static_cast<std::size_t>(s - r)];
+    for (std::int64_t s = reach; s >= r; --s)
+      count[static_cast<std::size_t>(s)] += count[static_cast<std::size_t>(s - r)];
   }
   std::uint64_t lower = 0;  // patterns with W+ ≤ w+
   std::uint64_t upper = 0;  // patterns with W+ ≥ w+
@@ -185,8 +186,9 @@ WilcoxonResult Wilcoxon(const std::vector<double>& a, const std::vector<double>&
   WilcoxonResult r;
   r.n = static_cast<int>(d.size());
   r.n_zero = static_cast<int>(all.size() - d.size());
-  r.method = forced != nullptr ? *forced
-                               : (r.n <= kWilcoxonExactMaxN ? WilcoxonMethod::kExact : WilcoxonMethod::kNormalApproximation);
+  r.method = forced != nullptr
+                 ? *forced
+                 : (r.n <= kWilcoxonExactMaxN ? WilcoxonMethod::kExact : WilcoxonMethod::kNormalApproximation);
   if (r.method == WilcoxonMethod::kExact && r.n > kWilcoxonExactLimitN) {
     Fail("WilcoxonSignedRank", "the exact method takes at most " + std::to_string(kWilcoxonExactLimitN) +
                                    " non-zero differences, got " + std::to_string(r.n));

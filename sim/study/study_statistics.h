@@ -19,11 +19,11 @@ namespace hapnav::sim {
 
 /// Summary of one sample x[0…n−1].
 struct SampleSummary {
-  int n = 0;                    ///< number of values, ≥ 1
-  double mean = 0.0;            ///< x̄ = Σx/n
-  double sd = 0.0;              ///< sample SD s = √(Σ(x − x̄)²/(n − 1)); 0 for n = 1 or when all values are equal
-  double min = 0.0;             ///< smallest value
-  double max = 0.0;             ///< largest value
+  int n = 0;          ///< number of values, ≥ 1
+  double mean = 0.0;  ///< x̄ = Σx/n
+  double sd = 0.0;    ///< sample SD s = √(Σ(x − x̄)²/(n − 1)); 0 for n = 1 or when all values are equal
+  double min = 0.0;   ///< smallest value
+  double max = 0.0;   ///< largest value
   double standard_error = 0.0;  ///< s/√n, the standard error of the mean
 };
 

@@ -21,8 +21,8 @@ namespace hapnav::sim {
 /// One target of the path.
 struct PathTarget {
   haptics::Vec3 p_D = haptics::Vec3::Zero();  ///< where the handle should go (m, in D), finite
-  double duration_s = 0.0;  ///< movement time T_i, finite and ≥ 0; 0: from distance / nominal speed
-  double dwell_s = 0.0;     ///< time to rest at the target before the next movement, finite and ≥ 0
+  double duration_s = 0.0;                    ///< movement time T_i, finite and ≥ 0; 0: from distance / nominal speed
+  double dwell_s = 0.0;                       ///< time to rest at the target before the next movement, finite and ≥ 0
 };
 
 /// Position, velocity and acceleration of the path at one time (D, SI).
@@ -48,7 +48,7 @@ class MinimumJerkPath {
   double duration_s() const noexcept { return end_s_; }  ///< end of the last movement and dwell
   std::size_t size() const noexcept { return segments_.size(); }
   double segment_duration_s(std::size_t i) const noexcept { return segments_[i].T; }  ///< T_i
-  double segment_start_s(std::size_t i) const noexcept { return segments_[i].t0; }     ///< t_i
+  double segment_start_s(std::size_t i) const noexcept { return segments_[i].t0; }    ///< t_i
   const haptics::Vec3& start() const noexcept { return start_; }
 
  private:

@@ -58,8 +58,8 @@ void OperatorPopulation::Validate() const {
     try {
       p.Validate();
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("OperatorPopulation: the range ") + (corner == 0 ? "minimum" : "maximum") +
-                                  " gives an invalid operator: " + e.what());
+      throw std::invalid_argument(std::string("OperatorPopulation: the range ") +
+                                  (corner == 0 ? "minimum" : "maximum") + " gives an invalid operator: " + e.what());
     }
   }
 }

@@ -32,13 +32,15 @@ PhysiologicalTremor::PhysiologicalTremor(const TremorConfig& config, std::uint64
   SplitMix64 rng(seed);
   for (int axis = 0; axis < 3; ++axis) {
     for (int i = 0; i < n; ++i) {
-      frequency_Hz_[Index(axis, i)] = rng.Uniform(config_.low_Hz + (i + 0.1) * width, config_.low_Hz + (i + 0.9) * width);
+      frequency_Hz_[Index(axis, i)] =
+          rng.Uniform(config_.low_Hz + (i + 0.1) * width, config_.low_Hz + (i + 0.9) * width);
       phase_rad_[Index(axis, i)] = rng.Uniform(0.0, kTwoPi);
     }
   }
 }
 
-void PhysiologicalTremor::Evaluate(double t_s, haptics::Vec3& displacement_m, haptics::Vec3& velocity_m_per_s) const noexcept {
+void PhysiologicalTremor::Evaluate(double t_s, haptics::Vec3& displacement_m,
+                                   haptics::Vec3& velocity_m_per_s) const noexcept {
   displacement_m.setZero();
   velocity_m_per_s.setZero();
   if (amplitude_m_ == 0.0) return;

@@ -13,9 +13,7 @@ namespace {
 constexpr haptics::ConfigCheck Require("TeleopChannelConfig");
 
 // Seconds → whole periods, rounded up with a tolerance of 1e-9 period (0.005 s at 1 ms is 5).
-int ToTicks(double seconds, double period_s) noexcept {
-  return static_cast<int>(std::ceil(seconds / period_s - 1e-9));
-}
+int ToTicks(double seconds, double period_s) noexcept { return static_cast<int>(std::ceil(seconds / period_s - 1e-9)); }
 
 }  // namespace
 

@@ -70,8 +70,10 @@ struct TeleopChannelStats {
   std::int64_t lost = 0;       ///< lost in the channel (probability p)
   std::int64_t delivered = 0;  ///< became the receiver's held message
   std::int64_t dropped = 0;    ///< arrived, but older than the held message or than another arriving by the same tick
-  std::int64_t rejected = 0;   ///< calls refused: Send at a tick not after the last Send or before the last Receive, Receive at a tick before the latest seen
-  int max_delay_ticks = 0;     ///< largest arrival − send tick of a delivered packet (0 before any)
+  /// Calls refused: Send at a tick not after the last Send or before the last Receive, Receive at a
+  /// tick before the latest seen.
+  std::int64_t rejected = 0;
+  int max_delay_ticks = 0;  ///< largest arrival − send tick of a delivered packet (0 before any)
 
   std::int64_t in_flight() const noexcept { return sent - lost - delivered - dropped; }
 };

@@ -38,8 +38,8 @@
 namespace hapnav::sim {
 
 struct TeleopLinkConfig {
-  double period_s = 1e-3;                       ///< T; every part's period must equal it
-  TeleopChannelConfig master_to_slave;          ///< carries PoseMessage
+  double period_s = 1e-3;                          ///< T; every part's period must equal it
+  TeleopChannelConfig master_to_slave;             ///< carries PoseMessage
   TeleopChannelConfig slave_to_master{.seed = 1};  ///< carries ForceMessage (another seed: independent losses)
   TeleopMappingConfig mapping;
   /// The master-side observer (always on: it logs E_m) and controller (controller_enabled, off

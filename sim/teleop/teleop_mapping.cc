@@ -17,7 +17,9 @@ using haptics::Vec3;
 constexpr haptics::ConfigCheck Require("TeleopMappingConfig");
 
 // The worst entry of RᵀR − I (or NaN): what the error message shows for a bad rotation.
-double OrthonormalityError(const Mat3& R) noexcept { return (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff(); }
+double OrthonormalityError(const Mat3& R) noexcept {
+  return (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff();
+}
 
 bool FinitePose(const Pose& X) noexcept { return X.matrix().allFinite(); }
 
@@ -42,7 +44,8 @@ TeleopMapping::TeleopMapping(const TeleopMappingConfig& config, const Pose& X_WT
   config_.Validate();
   if (!FinitePose(X_WT_initial) || !IsRotation(X_WT_initial.linear())) {
     std::ostringstream msg;
-    msg << "TeleopMapping: X_WT_initial must be finite with a rotation as its linear part, got\n" << X_WT_initial.matrix();
+    msg << "TeleopMapping: X_WT_initial must be finite with a rotation as its linear part, got\n"
+        << X_WT_initial.matrix();
     throw std::invalid_argument(msg.str());
   }
 }

@@ -43,9 +43,9 @@ struct TeleopMappingConfig {
   /// has not been cycled (default: the device centre, identity orientation). Finite, its linear
   /// part a rotation.
   haptics::Pose X_DH_anchor = haptics::Pose::Identity();
-  bool map_orientation = true;         ///< false: the slave keeps its anchor orientation (3-DoF master)
-  double force_scale = 1.0;            ///< k: master force per slave force, finite and ≥ 0
-  bool force_while_clutched = false;   ///< render the slave force while the clutch is disengaged
+  bool map_orientation = true;        ///< false: the slave keeps its anchor orientation (3-DoF master)
+  double force_scale = 1.0;           ///< k: master force per slave force, finite and ≥ 0
+  bool force_while_clutched = false;  ///< render the slave force while the clutch is disengaged
 
   /// Throws std::invalid_argument naming "TeleopMappingConfig", the field and the bad value.
   void Validate() const;

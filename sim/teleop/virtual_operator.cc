@@ -23,13 +23,15 @@ bool FinitePositive(double v) { return std::isfinite(v) && v > 0.0; }
 
 void OperatorTraits::Validate() const {
   RequireParam(FiniteAtLeast(hand.mass_kg, 0.0), "hand.mass_kg", "finite and >= 0", hand.mass_kg);
-  RequireParam(FinitePositive(hand.stiffness_N_per_m), "hand.stiffness_N_per_m", "finite and > 0", hand.stiffness_N_per_m);
+  RequireParam(FinitePositive(hand.stiffness_N_per_m), "hand.stiffness_N_per_m", "finite and > 0",
+               hand.stiffness_N_per_m);
   RequireParam(FiniteAtLeast(hand.damping_N_s_per_m, 0.0), "hand.damping_N_s_per_m", "finite and >= 0",
                hand.damping_N_s_per_m);
   tremor.Validate();
   RequireParam(FiniteAtLeast(reaction.delay_s, 0.0) && reaction.delay_s <= 10.0, "reaction.delay_s", "in [0, 10]",
                reaction.delay_s);
-  RequireParam(FiniteAtLeast(reaction.threshold_N, 0.0), "reaction.threshold_N", "finite and >= 0", reaction.threshold_N);
+  RequireParam(FiniteAtLeast(reaction.threshold_N, 0.0), "reaction.threshold_N", "finite and >= 0",
+               reaction.threshold_N);
   RequireParam(std::isfinite(reaction.full_N) && reaction.full_N > reaction.threshold_N, "reaction.full_N",
                "finite and > reaction.threshold_N", reaction.full_N);
   RequireParam(FiniteAtLeast(reaction.retreat_speed_m_per_s, 0.0), "reaction.retreat_speed_m_per_s", "finite and >= 0",

@@ -96,17 +96,17 @@ class VirtualOperator {
   const haptics::Vec3& Step(const haptics::Vec3& p_DH, const haptics::Vec3& v_DH,
                             const haptics::Vec3& applied_force_D) noexcept;
 
-  const haptics::Vec3& hand_force() const noexcept { return hand_force_; }             ///< F_hand of the last Step (N)
-  const haptics::Vec3& intent_position() const noexcept { return intent_p_; }          ///< x_i of the last Step (m)
-  const haptics::Vec3& intent_velocity() const noexcept { return intent_v_; }          ///< v_i of the last Step (m/s)
-  const haptics::Vec3& tremor_displacement() const noexcept { return tremor_p_; }      ///< x_tremor of the last Step (m)
-  const haptics::Vec3& retreat_offset() const noexcept { return offset_; }             ///< o after the last Step (m)
-  const haptics::Vec3& delayed_force() const noexcept { return delayed_force_; }       ///< F_d of the last Step (N)
-  double reaction_gain() const noexcept { return gain_; }                              ///< g of the last Step, in [0, 1]
-  double phase_s() const noexcept { return phase_s_; }                                 ///< φ, the path time reached
+  const haptics::Vec3& hand_force() const noexcept { return hand_force_; }         ///< F_hand of the last Step (N)
+  const haptics::Vec3& intent_position() const noexcept { return intent_p_; }      ///< x_i of the last Step (m)
+  const haptics::Vec3& intent_velocity() const noexcept { return intent_v_; }      ///< v_i of the last Step (m/s)
+  const haptics::Vec3& tremor_displacement() const noexcept { return tremor_p_; }  ///< x_tremor of the last Step (m)
+  const haptics::Vec3& retreat_offset() const noexcept { return offset_; }         ///< o after the last Step (m)
+  const haptics::Vec3& delayed_force() const noexcept { return delayed_force_; }   ///< F_d of the last Step (N)
+  double reaction_gain() const noexcept { return gain_; }                          ///< g of the last Step, in [0, 1]
+  double phase_s() const noexcept { return phase_s_; }                             ///< φ, the path time reached
   double time_s() const noexcept { return static_cast<double>(ticks_) * config_.period_s; }  ///< t of the next Step
   std::int64_t tick_count() const noexcept { return ticks_; }
-  int reaction_delay_ticks() const noexcept { return delay_ticks_; }                   ///< D
+  int reaction_delay_ticks() const noexcept { return delay_ticks_; }  ///< D
   /// The path's end has been reached (φ ≥ its duration).
   bool finished() const noexcept { return phase_s_ >= path_.duration_s(); }
   std::int64_t bad_inputs() const noexcept { return bad_inputs_; }

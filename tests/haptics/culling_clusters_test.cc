@@ -82,8 +82,8 @@ TEST(CullingClusters, SkipNoSatelliteThatReads) {
     const ForceResult r = whole.Evaluate(X, *nerve.field);
     contacts += r.contacts;
     for (std::size_t c = 0; c < clusters.size(); ++c) {
-      ruled_out += nerve.field->Phi(X * clusters.centres_T[c]) - lipschitz * clusters.radii_m[c] >=
-                   config.margin_m + all.aura_m;
+      ruled_out +=
+          nerve.field->Phi(X * clusters.centres_T[c]) - lipschitz * clusters.radii_m[c] >= config.margin_m + all.aura_m;
     }
     for (std::size_t c = 0; c < chunks.size(); ++c) {
       chunks[c].Evaluate(X, *nerve.field);

@@ -53,7 +53,8 @@ TEST(DeviceProfile, PlausibleValuesAgreeWithTheTable) {
   for (const DeviceProfile& p : DeviceProfiles()) {
     // Friction and encoder were chosen so that the Abbott–Okamura quantisation bound 2f_c/Δ does
     // not undercut the vendor's recommended stiffness: the table's limit stays the binding one.
-    EXPECT_GT(QuantisationStiffnessLimit(p.coulomb_friction_N, p.encoder_resolution_m), p.max_stiffness_N_per_m) << p.name;
+    EXPECT_GT(QuantisationStiffnessLimit(p.coulomb_friction_N, p.encoder_resolution_m), p.max_stiffness_N_per_m)
+        << p.name;
     // The rate limit slews from zero to the max force in 2–4 ms (the header's stated choice).
     const double slew_s = p.max_force_N / p.force_rate_limit_N_per_s;
     EXPECT_GE(slew_s, 2e-3) << p.name;

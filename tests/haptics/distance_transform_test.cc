@@ -161,7 +161,7 @@ TEST(SignedDistanceFromMask, RandomMasksMatchTheDefinition) {
   for (int trial = 0; trial < 40; ++trial) {
     std::uniform_int_distribution<int> dim(2, 9);
     const Index3 d(dim(rng), dim(rng), dim(rng));
-    const Vec3 s = trial % 3 == 1 ? Vec3(1e-3, 0.6e-3, 1.7e-3)
+    const Vec3 s = trial % 3 == 1   ? Vec3(1e-3, 0.6e-3, 1.7e-3)
                    : trial % 3 == 2 ? Vec3(0.5e-3, 0.5e-3, 3e-3)
                                     : Vec3::Constant(1e-3);
     auto mask = RandomMask(rng, d, trial % 4 == 0 ? 0.1 : 0.4);

@@ -94,7 +94,8 @@ std::vector<Shape> Shapes(int n, std::uint32_t seed) {
 
 std::size_t Linear(const Index3& d, const Index3& ijk) {
   return static_cast<std::size_t>(ijk.x()) +
-         static_cast<std::size_t>(d.x()) * (static_cast<std::size_t>(ijk.y()) + static_cast<std::size_t>(d.y()) * ijk.z());
+         static_cast<std::size_t>(d.x()) *
+             (static_cast<std::size_t>(ijk.y()) + static_cast<std::size_t>(d.y()) * ijk.z());
 }
 
 TEST(FieldGuarantee, LabelledCentresAreInsideAndTheZeroLevelIsNeverInsideTheirFaces) {
@@ -128,8 +129,8 @@ TEST(FieldGuarantee, LabelledCentresAreInsideAndTheZeroLevelIsNeverInsideTheirFa
                 for (int side : {-1, 1}) {
                   Index3 next = ijk;
                   next[a] += side;
-                  const bool outside = (next.array() < 0).any() || (next.array() >= n).any() ||
-                                       shape.mask[Linear(d, next)] == 0;
+                  const bool outside =
+                      (next.array() < 0).any() || (next.array() >= n).any() || shape.mask[Linear(d, next)] == 0;
                   if (!outside) continue;
                   Vec3 face = centre;
                   face[a] += 0.5 * side;

@@ -30,8 +30,8 @@ Pose SomeVolumePose() {
 }
 
 LabelVolume TiltedVolume() {
-  return LabelVolume(Index3(40, 30, 20), Vec3(-0.02, 0.015, 0.004), Vec3(0.7e-3, 0.5e-3, 1.2e-3),
-                     TiltedLpsDirection(), SomeVolumePose());
+  return LabelVolume(Index3(40, 30, 20), Vec3(-0.02, 0.015, 0.004), Vec3(0.7e-3, 0.5e-3, 1.2e-3), TiltedLpsDirection(),
+                     SomeVolumePose());
 }
 
 void ExpectInvalid(const std::function<void()>& make, const std::string& fragment) {

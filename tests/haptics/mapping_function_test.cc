@@ -29,9 +29,9 @@ TEST(MappingFunction, SaturatingLinear) {
 
 TEST(MappingFunction, TableInterpolatesAndExtrapolates) {
   const MappingFunction g = MappingFunction::Table({{1e-3, 0.1}, {2e-3, 0.5}});
-  EXPECT_DOUBLE_EQ(g(0.5e-3), 0.05);            // through the implied (0, 0)
-  EXPECT_DOUBLE_EQ(g(1.5e-3), 0.3);             // between the points
-  EXPECT_NEAR(g(3e-3), 0.9, 1e-12);             // beyond: the last slope, 400 N/m
+  EXPECT_DOUBLE_EQ(g(0.5e-3), 0.05);  // through the implied (0, 0)
+  EXPECT_DOUBLE_EQ(g(1.5e-3), 0.3);   // between the points
+  EXPECT_NEAR(g(3e-3), 0.9, 1e-12);   // beyond: the last slope, 400 N/m
   EXPECT_DOUBLE_EQ(g.initial_stiffness_N_per_m(), 100.0);
 }
 
@@ -43,7 +43,7 @@ TEST(MappingFunction, RejectsBadParameters) {
   EXPECT_THROW(MappingFunction::Table({{0.0, 0.1}, {1e-3, 0.2}}), std::invalid_argument);   // jump at contact
   EXPECT_THROW(MappingFunction::Table({{2e-3, 0.1}, {1e-3, 0.2}}), std::invalid_argument);  // x not increasing
   EXPECT_THROW(MappingFunction::Table({{1e-3, 0.3}, {2e-3, 0.2}}), std::invalid_argument);  // decreasing force
-  EXPECT_THROW(MappingFunction::Table({{0.0, 0.0}}), std::invalid_argument);               // no slope
+  EXPECT_THROW(MappingFunction::Table({{0.0, 0.0}}), std::invalid_argument);                // no slope
 }
 
 }  // namespace

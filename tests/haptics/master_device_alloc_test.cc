@@ -65,12 +65,24 @@ TEST(DevicePathAllocations, DeviceStabiliserAndObserverAllocateNothing) {
         device.SetHandOrientation(Eigen::Quaterniond(Eigen::AngleAxisd(t, Vec3::UnitZ())));
         const Vec3 hand(0.5 * std::sin(3.0 * t) + 0.3, 0.2 * std::cos(2.0 * t), 0.0);
         switch (n % 1000) {
-          case 100: device.Step(hand, Vec3(kNaN, 0, 0)); break;                   // fault: non-finite
-          case 300: device.Step(hand, command, device.time_s() - 1.0); break;      // fault: stale stamp
-          case 500: device.Fault("scripted fault with a long reason text"); break;  // fault: explicit
-          case 600: device.Step(Vec3(kNaN, 0, 0), command); break;                 // fault: hand input
-          case 700: stabiliser.Update(Vec3(kNaN, 0, 0), device.position(), device.velocity()); break;
-          case 800: device.Disable(); break;
+          case 100:
+            device.Step(hand, Vec3(kNaN, 0, 0));
+            break;  // fault: non-finite
+          case 300:
+            device.Step(hand, command, device.time_s() - 1.0);
+            break;  // fault: stale stamp
+          case 500:
+            device.Fault("scripted fault with a long reason text");
+            break;  // fault: explicit
+          case 600:
+            device.Step(Vec3(kNaN, 0, 0), command);
+            break;  // fault: hand input
+          case 700:
+            stabiliser.Update(Vec3(kNaN, 0, 0), device.position(), device.velocity());
+            break;
+          case 800:
+            device.Disable();
+            break;
           default:
             if (n % 7 == 0) {
               device.StepWithoutCommand(hand);

@@ -291,7 +291,8 @@ TEST(MasterDevice, AppliedForceIsAlwaysFiniteBoundedAndRateLimited) {
     MasterDevice d(c);
     // Bounds to a few roundings: the clamp's scale factor and the sum each round once (ε each).
     const double f_max = profile.max_force_N * (1.0 + 8 * kEps);
-    const double step_max = profile.force_rate_limit_N_per_s * c.period_s * (1.0 + 8 * kEps) + 8 * kEps * profile.max_force_N;
+    const double step_max =
+        profile.force_rate_limit_N_per_s * c.period_s * (1.0 + 8 * kEps) + 8 * kEps * profile.max_force_N;
     Vec3 previous = d.applied_force();
     for (int i = 0; i < 20000; ++i) {
       const int action = pick(rng);
@@ -464,11 +465,11 @@ struct WallRun {
   double port_scale_J = 0.0;  // Σ|terms| of E_port: the rounding scale
   bool unsaturated = true;    // the device applied exactly the wall force every period
   double final_speed = 0.0;
-  double path_m = 0.0;        // Σ|Δx_k|
+  double path_m = 0.0;  // Σ|Δx_k|
 };
 
-constexpr double kWallK = 1000.0;   // N/m: K·T/2 = 0.5 N·s/m at T = 1 ms
-constexpr double kPush_N = 0.5;     // the hand's push into the wall
+constexpr double kWallK = 1000.0;     // N/m: K·T/2 = 0.5 N·s/m at T = 1 ms
+constexpr double kPush_N = 0.5;       // the hand's push into the wall
 constexpr double kStart_m = -0.5e-3;  // at rest, 0.5 mm outside the wall
 
 WallRun RunWall(double b, double fc, double delta, int periods, double push_N = kPush_N) {

@@ -65,7 +65,7 @@ TEST(PassivityObserver, ControllerDampsExactlyTheEnergyDeficit) {
   PassivityObserver po(WithController());
   const Vec3 v(0.2, 0.0, 0.0);
   const Vec3 F(1.0, 0.0, 0.0);  // pushes along the motion: an active environment
-  po.Observe(F, v);              // E = −2e-4 J
+  po.Observe(F, v);             // E = −2e-4 J
   // Predicted with the coming period: E* = E − T·F·v = −4e-4 J → α = −E*/(T|v|²) = 10 N·s/m.
   const Vec3 out = po.Control(F, v);
   EXPECT_NEAR(po.alpha_N_s_per_m(), 10.0, 1e-12);

@@ -82,7 +82,8 @@ INSTANTIATE_TEST_SUITE_P(Tools, PointShellOnTool, ::testing::Values(ToolShapeKin
 
 TEST(PointShell, RefusesABadOrTooFineSpacing) {
   const ToolShape tool = Tool(ToolShapeKind::kCylinder);
-  for (double bad : {0.0, -1e-3, std::nan(""), std::numeric_limits<double>::infinity()}) EXPECT_THROW(MakePointShell(tool, bad), std::invalid_argument);
+  for (double bad : {0.0, -1e-3, std::nan(""), std::numeric_limits<double>::infinity()})
+    EXPECT_THROW(MakePointShell(tool, bad), std::invalid_argument);
   // 69 mm² of tool at 1 µm would be 6.9e7 points.
   try {
     MakePointShell(tool, 1e-6);

@@ -104,8 +104,8 @@ TEST(SatelliteLayout, RejectsBadOptions) {
 }
 
 TEST(SatelliteLayout, NamesRoundTrip) {
-  for (LayoutKind k : {LayoutKind::kCube26, LayoutKind::kRings, LayoutKind::kFibonacci, LayoutKind::kSurface,
-                       LayoutKind::kTip}) {
+  for (LayoutKind k :
+       {LayoutKind::kCube26, LayoutKind::kRings, LayoutKind::kFibonacci, LayoutKind::kSurface, LayoutKind::kTip}) {
     EXPECT_EQ(ParseLayoutKind(ToString(k)), k);
   }
   EXPECT_FALSE(ParseLayoutKind("cube27").has_value());

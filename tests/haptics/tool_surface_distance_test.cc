@@ -24,7 +24,8 @@ ToolShape Cylinder() {
 
 Pose Tilted(const Vec3& tip_W, double tilt_rad, double azimuth_rad) {
   Pose X = Pose::Identity();
-  X.linear() = (Eigen::AngleAxisd(azimuth_rad, Vec3::UnitZ()) * Eigen::AngleAxisd(tilt_rad, Vec3::UnitX())).toRotationMatrix();
+  X.linear() =
+      (Eigen::AngleAxisd(azimuth_rad, Vec3::UnitZ()) * Eigen::AngleAxisd(tilt_rad, Vec3::UnitX())).toRotationMatrix();
   X.translation() = tip_W;
   return X;
 }

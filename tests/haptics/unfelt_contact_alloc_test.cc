@@ -40,9 +40,8 @@ TEST(UnfeltContactAllocations, DepthAndTallyAllocateNothing) {
   o.shape = RegionShape::kCylinder;
   o.voxelised = true;
   const Region region = MakeRegion(o);
-  for (const MappingFunction& mapping :
-       {MappingFunction(), MappingFunction::SaturatingLinear(350.0, 0.5),
-        MappingFunction::Table({{1 * mm, 0.2}, {3 * mm, 1.5}, {6 * mm, 2.0}})}) {
+  for (const MappingFunction& mapping : {MappingFunction(), MappingFunction::SaturatingLinear(350.0, 0.5),
+                                         MappingFunction::Table({{1 * mm, 0.2}, {3 * mm, 1.5}, {6 * mm, 2.0}})}) {
     HapticsConfig config;
     config.mapping = mapping;
     const ToolSurfaceDistance surface(config.tool);

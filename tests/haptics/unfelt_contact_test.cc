@@ -88,8 +88,8 @@ TEST(UnfeltContactRule, SurfaceModelsAndTheTipProbeOweTheDepthAlone) {
     EXPECT_FALSE(rule.Unfelt(0.4 * mm, 0.5 * k * 0.4 * mm * (1 + kUlps))) << ToString(kind);
   }
   // The aura models keep the configuration's aura and margin: g(m + δ + d).
-  for (ForceModelKind kind : {ForceModelKind::kMaxNormal, ForceModelKind::kSum, ForceModelKind::kVps10,
-                              ForceModelKind::kMean}) {
+  for (ForceModelKind kind :
+       {ForceModelKind::kMaxNormal, ForceModelKind::kSum, ForceModelKind::kVps10, ForceModelKind::kMean}) {
     const UnfeltContactRule rule = UnfeltContactRule::For(MakeForceModel(kind, config));
     EXPECT_EQ(rule.aura_m(), 2 * mm) << ToString(kind);
     EXPECT_EQ(rule.margin_m(), 0.5 * mm) << ToString(kind);
@@ -107,13 +107,13 @@ TEST(UnfeltContactRule, RefusesABadMarginOrAura) {
 TEST(UnfeltContactCount, CountsContactTicksUnfeltTicksTheDeepestAndTheFirst) {
   const UnfeltContactRule rule(MappingFunction::Linear(k), 0.0, 2 * mm);
   UnfeltContactCount c;
-  c.Add(rule, 0.001, 0.0, 0.0);        // touching nothing
-  c.Add(rule, 0.002, -1 * mm, 0.0);    // a negative depth is no contact
-  c.Add(rule, 0.003, 0.2 * mm, 1.0);   // felt: 1 N ≥ ½·350·2.2 mm = 0.385 N
-  c.Add(rule, 0.004, 0.3 * mm, 0.1);   // unfelt
-  c.Add(rule, 0.005, 0.6 * mm, 0.0);   // unfelt, the deepest
-  c.Add(rule, 0.006, 0.4 * mm, 0.0);   // unfelt
-  c.Add(rule, 0.007, kNaN, 0.0);       // a faulted reading is no contact
+  c.Add(rule, 0.001, 0.0, 0.0);       // touching nothing
+  c.Add(rule, 0.002, -1 * mm, 0.0);   // a negative depth is no contact
+  c.Add(rule, 0.003, 0.2 * mm, 1.0);  // felt: 1 N ≥ ½·350·2.2 mm = 0.385 N
+  c.Add(rule, 0.004, 0.3 * mm, 0.1);  // unfelt
+  c.Add(rule, 0.005, 0.6 * mm, 0.0);  // unfelt, the deepest
+  c.Add(rule, 0.006, 0.4 * mm, 0.0);  // unfelt
+  c.Add(rule, 0.007, kNaN, 0.0);      // a faulted reading is no contact
   EXPECT_EQ(c.contact_ticks, 4);
   EXPECT_EQ(c.unfelt_ticks, 3);
   EXPECT_EQ(c.deepest_unfelt_m, 0.6 * mm);

@@ -81,8 +81,7 @@ std::vector<SphereCase> SphereCases() {
                    Vec3(0.31e-3, -0.44e-3, 0.12e-3), 9.6e-3});
   // Rotated and reflected lattice, anisotropic, placed by a non-identity X_WV.
   const Pose X_WV = SomePose();
-  LabelVolume rotated(Index3(36, 44, 30), Vec3(0.01, 0.02, -0.015), Vec3(1.0e-3, 0.8e-3, 1.2e-3), OddDirection(),
-                      X_WV);
+  LabelVolume rotated(Index3(36, 44, 30), Vec3(0.01, 0.02, -0.015), Vec3(1.0e-3, 0.8e-3, 1.2e-3), OddDirection(), X_WV);
   cases.push_back({rotated, rotated.IndexToWorld(Vec3(17.3, 21.6, 14.2)), 9.6e-3});
   return cases;
 }
@@ -344,8 +343,7 @@ TEST(VoxelDistanceField, PhiIsContinuousAcrossTheSampleBoxBorderInFrontOfAFace) 
   // across the border (2e-6 index units, ≤ 2.4e-9 m). The normals of φ's own central
   // differences are both the face's axis (float gradients normalised: 1e-5).
   const double h = 0.6e-3;
-  const LabelVolume volume(Index3(16, 16, 16), Vec3(0.01, 0.02, 0.03), Vec3::Constant(h), OddDirection(),
-                           SomePose());
+  const LabelVolume volume(Index3(16, 16, 16), Vec3(0.01, 0.02, 0.03), Vec3::Constant(h), OddDirection(), SomePose());
   const Index3 lo(5, 4, 6), hi(10, 11, 9);
   VoxelFieldOptions options;
   options.normal_smoothing_passes = 0;
@@ -522,17 +520,14 @@ TEST(VoxelDistanceField, BuildRejectsBadInputWithAClearMessage) {
   const ObjectMap objects = FindObjects(volume);
   std::vector<std::uint8_t> mask(volume.voxel_count(), 0);
   mask[volume.LinearIndex(Index3(2, 2, 2))] = 1;
-  auto contains = [](const std::string& text, const std::string& part) {
-    return text.find(part) != std::string::npos;
-  };
+  auto contains = [](const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; };
   EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromObject(volume, objects, 2); }), "object id 2"));
   EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromObject(volume, objects, 0); }), "object id 0"));
   EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromMask(volume, std::vector<std::uint8_t>(5, 1)); }),
                        "mask has 5 entries"));
-  EXPECT_TRUE(contains(ThrowMessage([&] {
-                         VoxelDistanceField::FromMask(volume, std::vector<std::uint8_t>(volume.voxel_count(), 0));
-                       }),
-                       "empty"));
+  EXPECT_TRUE(contains(
+      ThrowMessage([&] { VoxelDistanceField::FromMask(volume, std::vector<std::uint8_t>(volume.voxel_count(), 0)); }),
+      "empty"));
   for (double bad : {-1e-3, std::nan(""), std::numeric_limits<double>::infinity()}) {
     VoxelFieldOptions options;
     options.padding_m = bad;
@@ -540,8 +535,8 @@ TEST(VoxelDistanceField, BuildRejectsBadInputWithAClearMessage) {
   }
   VoxelFieldOptions negative_passes;
   negative_passes.smoothing_passes = -1;
-  EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromMask(volume, mask, negative_passes); }),
-                       "smoothing_passes"));
+  EXPECT_TRUE(
+      contains(ThrowMessage([&] { VoxelDistanceField::FromMask(volume, mask, negative_passes); }), "smoothing_passes"));
   Mat3 shear = Mat3::Identity();
   shear.col(2) = Vec3(0.0, 0.2, 1.0).normalized();  // gantry tilt: axes 1 and 2 not orthogonal
   const LabelVolume tilted(Index3(6, 6, 6), Vec3::Zero(), Vec3::Constant(1e-3), shear);

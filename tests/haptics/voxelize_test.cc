@@ -89,7 +89,8 @@ double InscribedRadius(const TriangleMesh& mesh) {
 }
 
 TEST(VoxelizeTest, VolumeCoversThePaddedBoundsAxisAligned) {
-  const TriangleMesh mesh = TransformMesh(MakeBoxMesh(Vec3(1e-3, 2e-3, 0.7e-3)), Pose(Eigen::Translation3d(0.1, 0, -0.05)));
+  const TriangleMesh mesh =
+      TransformMesh(MakeBoxMesh(Vec3(1e-3, 2e-3, 0.7e-3)), Pose(Eigen::Translation3d(0.1, 0, -0.05)));
   const VoxelizeOptions options{kH, 1e-3, 4};
   const VoxelizeResult result = VoxelizeMesh(mesh, options);
   const LabelVolume& v = result.volume;
@@ -222,8 +223,8 @@ TEST(VoxelizeTest, RaysExactlyThroughVerticesAndEdgesAreDecidedConsistently) {
 TEST(VoxelizeTest, IntoARotatedReflectedVolumeMatchesTheAnalyticInsideTest) {
   // Direction: a rotation times a reflection (det −1, negative entries), anisotropic spacing, a
   // volume pose off the origin, and a grid that clips the shapes.
-  const Mat3 direction = Eigen::AngleAxisd(0.6, Vec3(1.0, -2.0, 0.5).normalized()).toRotationMatrix() *
-                         Vec3(1.0, -1.0, 1.0).asDiagonal();
+  const Mat3 direction =
+      Eigen::AngleAxisd(0.6, Vec3(1.0, -2.0, 0.5).normalized()).toRotationMatrix() * Vec3(1.0, -1.0, 1.0).asDiagonal();
   ASSERT_LT(direction.minCoeff(), 0.0);
   Pose X_WV = Pose::Identity();
   X_WV.linear() = Eigen::AngleAxisd(-0.9, Vec3(0.2, 1.0, 0.3).normalized()).toRotationMatrix();

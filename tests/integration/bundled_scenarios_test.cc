@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "haptics/unfelt_contact.h"
+#include "sim/io/volume_loader.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/scenario_runner.h"
-#include "sim/io/volume_loader.h"
 
 namespace hapnav::sim {
 namespace {
@@ -146,7 +146,8 @@ TEST_P(BundledScenario, AuraModelsAreSilentBeyondTheAura) {
   ASSERT_GE(L, 1.0);
   const double reach = L * (b.scenario.haptics.layout.aura_m + kSurfaceSampleError_m) + b.scenario.haptics.margin_m;
   int far_ticks = 0;
-  for (ForceModelKind kind : {ForceModelKind::kMaxNormal, ForceModelKind::kSum, ForceModelKind::kVps10, ForceModelKind::kMean}) {
+  for (ForceModelKind kind :
+       {ForceModelKind::kMaxNormal, ForceModelKind::kSum, ForceModelKind::kVps10, ForceModelKind::kMean}) {
     const ModelRun* m = Find(b.run, kind);
     if (!m) continue;
     for (std::size_t i = 0; i < b.run.ticks.size(); ++i) {
@@ -241,8 +242,8 @@ TEST_P(BundledScenario, MaxNormalLeavesNoOneSidedContactUnfelt) {
   if (GetParam() == "nerve_gap_opposed") {
     EXPECT_GT(mn->unfelt.unfelt_ticks, 0) << "the gap's contacts between cube26's satellites went unreported";
   } else {
-    EXPECT_EQ(mn->unfelt.unfelt_ticks, 0) << mn->unfelt.contact_ticks << " ticks in contact, deepest unfelt "
-                                           << mn->unfelt.deepest_unfelt_m << " m";
+    EXPECT_EQ(mn->unfelt.unfelt_ticks, 0)
+        << mn->unfelt.contact_ticks << " ticks in contact, deepest unfelt " << mn->unfelt.deepest_unfelt_m << " m";
   }
 }
 
@@ -259,9 +260,10 @@ TEST(BundledShaftScenario, OnlyTheToolsShapeFeelsANerveAlongTheShaft) {
   EXPECT_EQ(tip->metrics.peak_N, 0.0);
   // The shaft goes into the nerve (tool distance < 0), so at least one satellite on the shaft side
   // reads its full aura δ: |F| ≥ k·δ·(1 − 0.1) with 10 % for the satellites' spacing.
-  EXPECT_LT(std::min_element(r.ticks.begin(), r.ticks.end(), [](const auto& a, const auto& b) {
-              return a.tool_distance_m < b.tool_distance_m;
-            })->tool_distance_m, 0.0);
+  EXPECT_LT(std::min_element(r.ticks.begin(), r.ticks.end(),
+                             [](const auto& a, const auto& b) { return a.tool_distance_m < b.tool_distance_m; })
+                ->tool_distance_m,
+            0.0);
   EXPECT_GT(mn->metrics.peak_N, 350.0 * 2e-3 * 0.9);
   EXPECT_FALSE(r.contacts.empty());
 }

@@ -22,19 +22,19 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "haptics/unfelt_contact.h"
-#include "sim/scenario/scenario.h"
-#include "sim/scenario/scenario_runner.h"
 #include "sim/io/volume_loader.h"
 #include "sim/io/volume_writer.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_runner.h"
 
 namespace hapnav::sim {
 namespace {
@@ -202,21 +202,25 @@ TEST_P(GeneratedVolume, EveryContactIsFeltAlongTheStructuresNormal) {
       if (continuous && !above_middle) continue;
       const Vec3& f = m.results[k].force_W;
       const double d = -r.ticks[k].tool_distance_m;
-      if (f.norm() > 1e-3) worst_deg = std::max(worst_deg, std::acos(std::clamp(f.normalized().dot(n), -1.0, 1.0)) * 180 / M_PI);
+      if (f.norm() > 1e-3)
+        worst_deg = std::max(worst_deg, std::acos(std::clamp(f.normalized().dot(n), -1.0, 1.0)) * 180 / M_PI);
       if (d > 0) worst_ratio = std::min(worst_ratio, f.norm() / rule.OwedForce_N(d));
     }
-    std::printf("%s, smoothing %d, %s: %ld of %ld contact ticks unfelt; off n by at most %.4f deg; in contact |F| >= %.4f "
-                "of g(m + delta + d)\n",
-                c.name.c_str(), smoothing, haptics::ToString(m.kind).data(), static_cast<long>(m.unfelt.unfelt_ticks),
-                static_cast<long>(m.unfelt.contact_ticks), worst_deg, worst_ratio);
+    std::printf(
+        "%s, smoothing %d, %s: %ld of %ld contact ticks unfelt; off n by at most %.4f deg; in contact |F| >= %.4f "
+        "of g(m + delta + d)\n",
+        c.name.c_str(), smoothing, haptics::ToString(m.kind).data(), static_cast<long>(m.unfelt.unfelt_ticks),
+        static_cast<long>(m.unfelt.contact_ticks), worst_deg, worst_ratio);
     EXPECT_LE(worst_deg, kDirectionBound_deg);
     EXPECT_GE(worst_ratio, kFeltWithin);
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Files, GeneratedVolume, ::testing::Combine(::testing::ValuesIn(Cases()), ::testing::Values(0, 1)),
+INSTANTIATE_TEST_SUITE_P(Files, GeneratedVolume,
+                         ::testing::Combine(::testing::ValuesIn(Cases()), ::testing::Values(0, 1)),
                          [](const auto& info) {
-                           return std::get<0>(info.param).name + "_smoothing_" + std::to_string(std::get<1>(info.param));
+                           return std::get<0>(info.param).name + "_smoothing_" +
+                                  std::to_string(std::get<1>(info.param));
                          });
 
 }  // namespace

@@ -42,8 +42,6 @@ constexpr double kAcceptIoU = 0.9;
 
 fs::path Bundled(const std::string& name) { return fs::path(HAPNAV_SOURCE_DIR) / "scenarios" / (name + ".yaml"); }
 
-
-
 struct Score {
   std::string name;
   int visible = 0;
@@ -83,7 +81,8 @@ TEST_P(BundledView, EveryVisibleObjectHasIoUAtLeast0_9) {
   std::printf("  %-26s %9s %7s\n", "object", "visible", "IoU");
   int scored = 0;
   for (const Score& s : ScoreView(view)) {
-    std::printf("  %-26s %9d %7.4f%s\n", s.name.c_str(), s.visible, s.iou, s.visible < kMinVisible ? "  (not scored)" : "");
+    std::printf("  %-26s %9d %7.4f%s\n", s.name.c_str(), s.visible, s.iou,
+                s.visible < kMinVisible ? "  (not scored)" : "");
     if (s.visible < kMinVisible) continue;
     ++scored;
     EXPECT_GE(s.iou, kAcceptIoU) << s.name << " (" << s.visible << " px)";
@@ -185,9 +184,9 @@ TEST_P(BundledView, AClickInsideAnObjectMarksIt) {
 // and under ±10 % light gives the same regions for every scored object: IoU ≥ 0.93 between the
 // object's masks (MajorityMasks) of the two labellings. Why: ±10 % light changes the tissues'
 // pairwise CIELAB ΔE by ≲ 10 % (each touching pair stays above T = 6), texture noise changes colour
-// by ≲ 1.5 ΔE per pixel against T, and the depth image is the same, so the maps may differ only in the silhouette ring that step 3 assigns
-// by waves: a one-pixel shift of one border of the thinnest scored object (the vessel, 1.2 mm =
-// 16 px wide at 0.075 mm/px) changes 1/16 of its mask: IoU 1 − 1/16 ≈ 0.94.
+// by ≲ 1.5 ΔE per pixel against T, and the depth image is the same, so the maps may differ only in the silhouette
+// ring that step 3 assigns by waves: a one-pixel shift of one border of the thinnest scored object (the vessel, 1.2
+// mm = 16 px wide at 0.075 mm/px) changes 1/16 of its mask: IoU 1 − 1/16 ≈ 0.94.
 TEST_P(BundledView, LabellingIsStableUnderTextureNoiseAndLighting) {
   const Scenario s = LoadScenario(Bundled(GetParam()));
   const ScenarioView& base = ViewOf(GetParam());
@@ -198,9 +197,9 @@ TEST_P(BundledView, LabellingIsStableUnderTextureNoiseAndLighting) {
     float light;
   };
   const ViewStyle bundled;
-  for (const Variant& var : {Variant{"no texture", 0.0f, 1.0f}, Variant{"double texture", 2 * bundled.texture_noise, 1.0f},
-                             Variant{"light -10 %", bundled.texture_noise, 0.9f},
-                             Variant{"light +10 %", bundled.texture_noise, 1.1f}}) {
+  for (const Variant& var :
+       {Variant{"no texture", 0.0f, 1.0f}, Variant{"double texture", 2 * bundled.texture_noise, 1.0f},
+        Variant{"light -10 %", bundled.texture_noise, 0.9f}, Variant{"light +10 %", bundled.texture_noise, 1.1f}}) {
     ViewStyle style;
     style.texture_noise = var.noise;
     style.light.intensity = var.light;
@@ -222,8 +221,7 @@ TEST_P(BundledView, LabellingIsStableUnderTextureNoiseAndLighting) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Views, BundledView,
-                         ::testing::Values("facial_nerve_head_on", "volume_only_vestibulocochlear"),
+INSTANTIATE_TEST_SUITE_P(Views, BundledView, ::testing::Values("facial_nerve_head_on", "volume_only_vestibulocochlear"),
                          [](const auto& info) { return info.param; });
 
 }  // namespace

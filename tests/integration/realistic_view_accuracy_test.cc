@@ -37,12 +37,11 @@ namespace {
 namespace fs = std::filesystem;
 using accuracy::MajorityMasks;
 
-constexpr int kMinVisible = 200;      // as perception_accuracy_test.cc
-constexpr double kAcceptIoU = 0.9;    // the issue's
+constexpr int kMinVisible = 200;    // as perception_accuracy_test.cc
+constexpr double kAcceptIoU = 0.9;  // the issue's
 constexpr double kClickHitRate = 0.99;
 
 fs::path Bundled(const std::string& name) { return fs::path(HAPNAV_SOURCE_DIR) / "scenarios" / (name + ".yaml"); }
-
 
 std::string LabelOf(const std::string& name) { return name.substr(0, name.find('#')); }
 
@@ -93,8 +92,8 @@ TEST_P(RealisticView, ObjectsAreFoundAndClicksMarkThem) {
       }
     }
     const double rate = tried ? static_cast<double>(hit) / tried : 0.0;
-    std::printf("  %-26s %6d px  IoU %.4f  clicks %d of %d mark it (%.2f %%)\n", name.c_str(), visible, iou, hit,
-                tried, 100.0 * rate);
+    std::printf("  %-26s %6d px  IoU %.4f  clicks %d of %d mark it (%.2f %%)\n", name.c_str(), visible, iou, hit, tried,
+                100.0 * rate);
     EXPECT_GE(iou, kAcceptIoU) << name << " at light x" << intensity;
     EXPECT_GT(tried, 0) << name;
     EXPECT_GE(rate, kClickHitRate) << name << " at light x" << intensity << ", first miss " << first_miss;

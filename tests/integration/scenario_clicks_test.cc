@@ -77,7 +77,8 @@ TEST(ScenarioClicks, ForcesComeFromExactlyTheClickedNerve) {
       if (released) {
         ASSERT_EQ(click.results[i].force_W.norm(), 0.0) << haptics::ToString(click.kind) << " tick " << tick;
       } else {
-        ASSERT_EQ(click.results[i].force_W, label.results[i].force_W) << haptics::ToString(click.kind) << " tick " << tick;
+        ASSERT_EQ(click.results[i].force_W, label.results[i].force_W)
+            << haptics::ToString(click.kind) << " tick " << tick;
       }
       if (click.kind == haptics::ForceModelKind::kMaxNormal && click.results[i].force_W.norm() > 0) {
         (tick < 950 ? felt_before : felt_after) += 1;

@@ -82,19 +82,18 @@ TEST(UnfeltContacts, TheRunsCountsAreTheRuleOverItsTicks) {
   s.models.clear();  // all seven
   const RunOutput r = RunScenario(s);
   for (const ModelRun& m : r.models) {
-    const haptics::UnfeltContactRule rule =
-        haptics::UnfeltContactRule::For(haptics::MakeForceModel(m.kind, s.haptics));
+    const haptics::UnfeltContactRule rule = haptics::UnfeltContactRule::For(haptics::MakeForceModel(m.kind, s.haptics));
     long contact = 0, unfelt = 0;
     for (std::size_t i = 0; i < r.ticks.size(); ++i) {
       const double d = -r.ticks[i].tool_distance_m;
       if (!(d > 0)) continue;
       ++contact;
       // Unfelt exactly when |F| < ½ g(m + δ + d).
-      const double owed = s.haptics.mapping(
-          (m.kind == ForceModelKind::kSurfaceSum || m.kind == ForceModelKind::kSurfaceMean ||
-           m.kind == ForceModelKind::kTipProbe)
-              ? d
-              : s.haptics.margin_m + s.haptics.layout.aura_m + d);
+      const double owed =
+          s.haptics.mapping((m.kind == ForceModelKind::kSurfaceSum || m.kind == ForceModelKind::kSurfaceMean ||
+                             m.kind == ForceModelKind::kTipProbe)
+                                ? d
+                                : s.haptics.margin_m + s.haptics.layout.aura_m + d);
       EXPECT_DOUBLE_EQ(rule.OwedForce_N(d), owed) << haptics::ToString(m.kind);
       unfelt += m.results[i].force_W.norm() < 0.5 * owed ? 1 : 0;
     }

@@ -33,7 +33,8 @@ int Differences(const cv::Mat& a, const cv::Mat& b) { return cv::countNonZero(cv
 TEST(Median3, EqualsOpenCvsMedianBlurWithItsReplicatedBorder) {
   // Random planes (every pixel's window a different multiset) and sizes with 1- and 2-pixel sides.
   unsigned seed = 1;
-  for (const auto& [rows, cols] : std::vector<std::pair<int, int>>{{1, 1}, {1, 9}, {9, 1}, {2, 2}, {3, 40}, {37, 23}, {64, 97}}) {
+  for (const auto& [rows, cols] :
+       std::vector<std::pair<int, int>>{{1, 1}, {1, 9}, {9, 1}, {2, 2}, {3, 40}, {37, 23}, {64, 97}}) {
     const cv::Mat plane = RandomImage(rows, cols, CV_8UC1, seed++);
     cv::Mat expected;
     cv::medianBlur(plane, expected, 3);

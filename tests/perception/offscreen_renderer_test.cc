@@ -76,8 +76,7 @@ RenderObject RectangleOverPixels(double u0, double u1, double v0, double v1, dou
 }
 
 bool Identical(const cv::Mat& a, const cv::Mat& b) {
-  return a.type() == b.type() && a.size() == b.size() &&
-         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
+  return a.type() == b.type() && a.size() == b.size() && std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
 }
 
 double MaxAbsDiff(const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_INF); }
@@ -248,9 +247,8 @@ TEST(OffscreenRenderer, SilhouetteCentroidMatchesTheProjectedCentre) {
   const double theta = std::atan2(std::hypot(p_C.x(), p_C.y()), p_C.z());
   const double beta = std::asin(radius / p_C.norm());
   const Eigen::Vector2d radial = Eigen::Vector2d(p_C.x(), p_C.y()).normalized();
-  const Eigen::Vector2d ellipse_centre =
-      Eigen::Vector2d(camera.intrinsics.cx, camera.intrinsics.cy) +
-      kFocal * 0.5 * (std::tan(theta + beta) + std::tan(theta - beta)) * radial;
+  const Eigen::Vector2d ellipse_centre = Eigen::Vector2d(camera.intrinsics.cx, camera.intrinsics.cy) +
+                                         kFocal * 0.5 * (std::tan(theta + beta) + std::tan(theta - beta)) * radial;
   EXPECT_LT((centroid - ellipse_centre).norm(), 0.2);
 }
 
@@ -374,8 +372,7 @@ TEST(OffscreenRenderer, LambertShadingOfAFrontoParallelPlane) {
   const float lit = light.ambient + (1.0f - light.ambient) * 0.5f;
   expect_colour(renderer.Render(TestCamera(), light).colour.at<cv::Vec3b>(60, 80), lit * plane.albedo);
   light.direction_C = Vec3(0.0, 0.0, 1.0);  // from behind: ambient only
-  expect_colour(renderer.Render(TestCamera(), light).colour.at<cv::Vec3b>(60, 80),
-                light.ambient * plane.albedo);
+  expect_colour(renderer.Render(TestCamera(), light).colour.at<cv::Vec3b>(60, 80), light.ambient * plane.albedo);
 }
 
 TEST(OffscreenRenderer, SpecularHighlightAddsWhiteByBlinnPhong) {

@@ -75,10 +75,10 @@ TEST(PinholeCamera, LookAtIsOrthonormalAndLooksAtTheTarget) {
   const Pose X_WC = LookAt(eye, target, up);
   const Mat3 R = X_WC.linear();
   EXPECT_LT((R.transpose() * R - Mat3::Identity()).norm(), 1e-12);
-  EXPECT_NEAR(R.determinant(), 1.0, 1e-12);  // right-handed
+  EXPECT_NEAR(R.determinant(), 1.0, 1e-12);                           // right-handed
   EXPECT_LT((R.col(2) - (target - eye).normalized()).norm(), 1e-12);  // z_C toward the target
-  EXPECT_NEAR(R.col(0).dot(up), 0.0, 1e-12);                         // image x level
-  EXPECT_LT(R.col(1).dot(up), 0.0);                                  // image y (down) opposes up
+  EXPECT_NEAR(R.col(0).dot(up), 0.0, 1e-12);                          // image x level
+  EXPECT_LT(R.col(1).dot(up), 0.0);                                   // image y (down) opposes up
   EXPECT_LT((X_WC.translation() - eye).norm(), 1e-15);
   PinholeCamera camera;
   camera.X_WC = X_WC;

@@ -119,7 +119,8 @@ TEST(PnpRegistration, BadInputsThrowClearly) {
   const std::vector<PointPair> good = ExactPairs(camera, BoxPoints(6, 7));
 
   std::vector<PointPair> three(good.begin(), good.begin() + 3);
-  EXPECT_TRUE(Contains(InvalidMessage([&] { FitCameraPose(camera.intrinsics, three); }), "at least 4 point pairs, got 3"));
+  EXPECT_TRUE(
+      Contains(InvalidMessage([&] { FitCameraPose(camera.intrinsics, three); }), "at least 4 point pairs, got 3"));
 
   std::vector<PointPair> nan = good;
   nan[2].p_W.y() = std::numeric_limits<double>::quiet_NaN();
@@ -213,15 +214,17 @@ TEST(EmptySpaceCount, BadInputsThrow) {
                        "callback is empty"));
   EXPECT_THROW(CountEmptySpacePixels(view.map, view.depth, view.camera, DistanceToPlane, 1e-3, 3), std::out_of_range);
   EXPECT_TRUE(Contains(InvalidMessage([&] {
-                         CountEmptySpacePixels(view.map, view.depth.colRange(0, 32), view.camera, DistanceToPlane, 1e-3);
+                         CountEmptySpacePixels(view.map, view.depth.colRange(0, 32), view.camera, DistanceToPlane,
+                                               1e-3);
                        }),
                        "labels' size"));
   PinholeCamera other = view.camera;
   other.intrinsics.width = 65;
-  EXPECT_TRUE(Contains(InvalidMessage([&] { CountEmptySpacePixels(view.map, view.depth, other, DistanceToPlane, 1e-3); }),
-                       "65x48"));
+  EXPECT_TRUE(Contains(
+      InvalidMessage([&] { CountEmptySpacePixels(view.map, view.depth, other, DistanceToPlane, 1e-3); }), "65x48"));
   try {
-    CountEmptySpacePixels(view.map, view.depth, view.camera, [](const Vec3&) { return NAN; }, 1e-3);
+    CountEmptySpacePixels(
+        view.map, view.depth, view.camera, [](const Vec3&) { return NAN; }, 1e-3);
     ADD_FAILURE() << "no throw";
   } catch (const std::runtime_error& e) {
     EXPECT_TRUE(Contains(e.what(), "pixel (0, 0)")) << e.what();

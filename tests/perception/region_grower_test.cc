@@ -75,7 +75,8 @@ TEST(RegionGrower, GrowsExactlyTheClickedDisc) {
   EXPECT_EQ(r.stats.pixel_count, cv::countNonZero(d.truth));
   EXPECT_EQ(r.stats.bounds, cv::Rect(36, 26, 49, 49));  // the nubs at x = 35, 85 and y = 25, 75 gone
   const cv::Scalar mean = cv::mean(d.colour, d.truth);
-  for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(r.stats.mean_rgb[ch], mean[ch], 1e-9);  // sums of integers: only the division rounds
+  for (int ch = 0; ch < 3; ++ch)
+    EXPECT_NEAR(r.stats.mean_rgb[ch], mean[ch], 1e-9);  // sums of integers: only the division rounds
   EXPECT_EQ(r.stats.mean_depth_m, static_cast<double>(0.08f));
   EXPECT_EQ(r.stats.representative, cv::Point(60, 50));  // the centroid of a symmetric disc
 
@@ -102,8 +103,8 @@ TEST(RegionGrower, NoiseLeavesTheDiscIntact) {
 
 TEST(RegionGrower, NerveAndTumourOfSimilarColourSeparateByDepth) {
   // A tumour (flattened dome, 35.5 px radius, front 58.9 mm) and a nerve of nearly its colour
-  // (ΔE ≈ 3 at the tumour's brightest, below T = 6) lying 1.4 mm or more in front of it: a band of 11 rows ending over the
-  // tumour's centre, with a tube's depth profile (radius 5.5 px). No surface elsewhere.
+  // (ΔE ≈ 3 at the tumour's brightest, below T = 6) lying 1.4 mm or more in front of it: a band of 11 rows ending
+  // over the tumour's centre, with a tube's depth profile (radius 5.5 px). No surface elsewhere.
   const int width = 120, height = 100;
   cv::Mat colour(height, width, CV_8UC3, cv::Scalar(13, 13, 13));
   cv::Mat depth(height, width, CV_32FC1, cv::Scalar(0.0f));

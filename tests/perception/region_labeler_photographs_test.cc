@@ -8,7 +8,8 @@
 // even when JPEG or antialiasing spreads the step over two pixel pairs. Inside one disc or the
 // background the steps stay below T: the shaded dome changes by ≤ 3 levels per pixel (derived at
 // Photograph), the highlight by ≤ 5 levels (ΔE ≤ 2.5), noise σ = 2 levels gives neighbour
-// differences of ΔE ≈ 2 rms (≈ 1 after the labeller's 3×3 median), and JPEG at quality 95 rings by a few levels near the edges only.
+// differences of ΔE ≈ 2 rms (≈ 1 after the labeller's 3×3 median), and JPEG at quality 95 rings by a few levels near
+// the edges only.
 
 #include <gtest/gtest.h>
 
@@ -64,11 +65,10 @@ double Normal(std::uint64_t seed, std::uint64_t i) {
 // 25 % ambient, exposed so that its rim shows the disc's colour: shade = (0.25 + 0.75·cos θ) /
 // (0.25 + 0.75·cos 50°), from 1.38 at the centre (clipped at white) to 1 at the rim, so the
 // contrast at the rim is the flat one (times the lamp's ≥ 0.85 there). Its slope peaks at the rim,
-// 0.75·tan 50°·sin 50°/r / 0.73 per px: 1.6 % a pixel for r = 60 px (≤ 4 levels). A white highlight of peak 0.25 and σ = r/5 px at the centre adds at
-// most 0.25·e^(−½)/σ per px: 1.3 % (3.4 levels) for r = 60 px. The lamp falls off across the
-// image as 1 − 0.3·(d/d_corner)², ≤ 0.3·2/200 = 0.3 % a pixel. The background is flat, under the
-// falloff. Edges are antialiased: each pixel on a rim is the area-weighted mix of both sides
-// (4×4 supersampling).
+// 0.75·tan 50°·sin 50°/r / 0.73 per px: 1.6 % a pixel for r = 60 px (≤ 4 levels). A white highlight of peak 0.25 and
+// σ = r/5 px at the centre adds at most 0.25·e^(−½)/σ per px: 1.3 % (3.4 levels) for r = 60 px. The lamp falls off
+// across the image as 1 − 0.3·(d/d_corner)², ≤ 0.3·2/200 = 0.3 % a pixel. The background is flat, under the falloff.
+// Edges are antialiased: each pixel on a rim is the area-weighted mix of both sides (4×4 supersampling).
 Photo Photograph(const cv::Vec3d& background, const std::vector<DiscSpec>& discs, const Look& look,
                  std::uint64_t seed = 1) {
   Photo p{cv::Mat(kHeight, kWidth, CV_8UC3), {}};
@@ -163,7 +163,9 @@ std::vector<Case> Cases() {
       // Low contrasts: lightness only, saturation only (same hue and lightness), and whitish nerve
       // tissue on pinkish-grey brainstem, touching and nested.
       {"grey 0.6 disc on grey 0.45", cv::Vec3d(0.45, 0.45, 0.45), {{160, 120, 60, cv::Vec3d(0.6, 0.6, 0.6)}}},
-      {"pink disc on grey of its lightness", cv::Vec3d(0.62, 0.62, 0.62), {{160, 120, 60, cv::Vec3d(0.75, 0.57, 0.57)}},
+      {"pink disc on grey of its lightness",
+       cv::Vec3d(0.62, 0.62, 0.62),
+       {{160, 120, 60, cv::Vec3d(0.75, 0.57, 0.57)}},
        false},
       {"whitish nerve and greyish tumour on pinkish-grey brainstem",
        cv::Vec3d(0.78, 0.66, 0.64),
@@ -215,7 +217,7 @@ TEST(RegionLabelerPhotographs, EveryContrastIsAtLeastTwiceTheThreshold) {
 TEST(RegionLabelerPhotographs, RegionCountIsWhatAPersonSees) {
   const cv::Mat depth(kHeight, kWidth, CV_32FC1, cv::Scalar(1.0f));  // colour only
   const std::vector<Look> looks = {{false, 0.0, 0}, {false, 2.0, 0}, {false, 0.0, 95}, {false, 2.0, 95},
-                                   {true, 0.0, 0},  {true, 2.0, 0},  {true, 0.0, 95}, {true, 2.0, 95}};
+                                   {true, 0.0, 0},  {true, 2.0, 0},  {true, 0.0, 95},  {true, 2.0, 95}};
   RegionLabeler labeler;
   for (const Case& c : Cases()) {
     for (const Look& look : looks) {

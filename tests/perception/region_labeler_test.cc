@@ -37,12 +37,12 @@ struct Paint {
 
 struct Shape {
   enum Kind { kSphere, kCapsule, kPlane } kind;
-  Vec3 a;              // sphere centre, capsule end, plane point
-  Vec3 b;              // capsule other end, plane normal
-  double radius = 0;   // sphere, capsule
+  Vec3 a;             // sphere centre, capsule end, plane point
+  Vec3 b;             // capsule other end, plane normal
+  double radius = 0;  // sphere, capsule
   Vec3 albedo;
   int id;
-  int facets = 0;      // > 0: flat-shaded, this many sides around the axis (capsule; sphere: slices)
+  int facets = 0;            // > 0: flat-shaded, this many sides around the axis (capsule; sphere: slices)
   std::vector<Paint> paint;  // plane only
 };
 
@@ -53,9 +53,9 @@ struct Light {
 };
 
 struct Look {
-  double texture = 0.0;          // relative amplitude per channel
+  double texture = 0.0;  // relative amplitude per channel
   double texture_period_m = 3e-3;
-  double noise_sigma = 0.0;      // additive, levels
+  double noise_sigma = 0.0;  // additive, levels
   unsigned seed = 1;
 };
 
@@ -113,7 +113,7 @@ struct Prepared {
   const Shape* shape = nullptr;
   V3 a, b, w, albedo;
   double len = 0;
-  std::vector<std::pair<V3, double>> paint_centres;  // plane paint: centre, radius
+  std::vector<std::pair<V3, double>> paint_centres;                                // plane paint: centre, radius
   int u0 = std::numeric_limits<int>::max(), u1 = std::numeric_limits<int>::min();  // inclusive;
   int v0 = std::numeric_limits<int>::max(), v1 = std::numeric_limits<int>::min();  // planes: all
 };
@@ -130,8 +130,10 @@ void GrowBox(const CameraIntrinsics& k, V3 c, double r, Prepared* p) {
       y_hi = std::max(y_hi, (c.y + sx) / zs);
     }
   }
-  const int u0 = static_cast<int>(std::floor(k.fx * x_lo + k.cx)) - 1, u1 = static_cast<int>(std::ceil(k.fx * x_hi + k.cx)) + 1;
-  const int v0 = static_cast<int>(std::floor(k.fy * y_lo + k.cy)) - 1, v1 = static_cast<int>(std::ceil(k.fy * y_hi + k.cy)) + 1;
+  const int u0 = static_cast<int>(std::floor(k.fx * x_lo + k.cx)) - 1,
+            u1 = static_cast<int>(std::ceil(k.fx * x_hi + k.cx)) + 1;
+  const int v0 = static_cast<int>(std::floor(k.fy * y_lo + k.cy)) - 1,
+            v1 = static_cast<int>(std::ceil(k.fy * y_hi + k.cy)) + 1;
   p->u0 = std::min(p->u0, u0);
   p->u1 = std::max(p->u1, u1);
   p->v0 = std::min(p->v0, v0);
@@ -376,8 +378,8 @@ void ExpectAccepted(const RegionMap& map, const cv::Mat& ids, const std::string&
   const std::vector<ObjectScore> scores = Score(map, ids);
   std::vector<int> used;
   for (const ObjectScore& s : scores) {
-    EXPECT_GE(s.iou, kAcceptIoU) << what << ": object " << s.id << " (" << s.visible << " px) best region "
-                                 << s.region << " IoU " << s.iou;
+    EXPECT_GE(s.iou, kAcceptIoU) << what << ": object " << s.id << " (" << s.visible << " px) best region " << s.region
+                                 << " IoU " << s.iou;
     for (int r : used) EXPECT_NE(r, s.region) << what << ": two objects share region " << r;
     used.push_back(s.region);
   }
@@ -509,8 +511,8 @@ TEST(RegionLabeler, ShadingGradientDoesNotSplitAnObject) {
   Light side;
   side.to_light = Vec3(0.8, 0.0, -0.6);
   for (const int facets : {0}) {
-    const View view = Render({Sphere(Mm(0, 0, 80), 15 * kMm, kBrainstem, 1, facets)}, Camera640(), side,
-                             Look{0.05, 3e-3, 1.0, 6});
+    const View view =
+        Render({Sphere(Mm(0, 0, 80), 15 * kMm, kBrainstem, 1, facets)}, Camera640(), side, Look{0.05, 3e-3, 1.0, 6});
     const RegionMap map = RegionLabeler().Label(view.colour, view.depth);
     ASSERT_EQ(map.region_count(), 1) << "facets " << facets;
     EXPECT_EQ(Score(map, view.ids)[0].iou, 1.0) << "facets " << facets;
@@ -543,11 +545,12 @@ TEST(RegionLabeler, StatisticsAreExactOnASimpleImage) {
     EXPECT_EQ(r.id, i + 1);
     EXPECT_EQ(r.pixel_count, rects[i].area());
     EXPECT_EQ(r.bounds, rects[i]);
-    EXPECT_EQ(r.mean_rgb, colours[i]);  // sums of equal integers: exact
+    EXPECT_EQ(r.mean_rgb, colours[i]);     // sums of equal integers: exact
     EXPECT_EQ(r.mean_depth_m, depths[i]);  // n equal floats summed in double: exact
     // Centroid of a w×h rectangle: (x + (w−1)/2, y + (h−1)/2); the nearest pixel, ties to the
     // first in raster order, rounds both halves down.
-    EXPECT_EQ(r.representative, cv::Point(rects[i].x + (rects[i].width - 1) / 2, rects[i].y + (rects[i].height - 1) / 2));
+    EXPECT_EQ(r.representative,
+              cv::Point(rects[i].x + (rects[i].width - 1) / 2, rects[i].y + (rects[i].height - 1) / 2));
     EXPECT_EQ(cv::countNonZero(map.Mask(i + 1)(rects[i]) == 0), 0);
   }
   EXPECT_EQ(cv::countNonZero(map.labels), a.area() + b.area() + c.area());
@@ -621,9 +624,12 @@ TEST(RegionLabeler, InteriorMaskFollowsTheEdgeRuleExactly) {
       }
       float z = static_cast<float>(0.05 + 0.002 * ((u / 13 + v / 11) % 3) + 0.0003 * unit(rng));
       const double r = unit(rng);
-      if (r < 0.02) z = 0.0f;
-      else if (r < 0.025) z = std::numeric_limits<float>::quiet_NaN();
-      else if (r < 0.03) z = std::numeric_limits<float>::infinity();
+      if (r < 0.02)
+        z = 0.0f;
+      else if (r < 0.025)
+        z = std::numeric_limits<float>::quiet_NaN();
+      else if (r < 0.03)
+        z = std::numeric_limits<float>::infinity();
       depth.at<float>(v, u) = z;
     }
   }
@@ -648,14 +654,15 @@ TEST(RegionLabeler, InteriorMaskFollowsTheEdgeRuleExactly) {
       for (int i = 0; i < 4; ++i) {
         const int x = u + du[i], y = v + dv[i];
         if (!in(x, y)) continue;
-        if (edge.Separated(lab.ptr<std::uint8_t>(v) + 3 * u, lab.ptr<std::uint8_t>(y) + 3 * x,
-                           depth.at<float>(v, u), depth.at<float>(y, x))) {
+        if (edge.Separated(lab.ptr<std::uint8_t>(v) + 3 * u, lab.ptr<std::uint8_t>(y) + 3 * x, depth.at<float>(v, u),
+                           depth.at<float>(y, x))) {
           interior = false;
         }
         // The crease rule needs the pixels beyond both ends.
         const int bx = u - du[i], by = v - dv[i], fx = x + du[i], fy = y + dv[i];
         if (in(bx, by) && in(fx, fy) &&
-            edge.Creased(depth.at<float>(by, bx), depth.at<float>(v, u), depth.at<float>(y, x), depth.at<float>(fy, fx))) {
+            edge.Creased(depth.at<float>(by, bx), depth.at<float>(v, u), depth.at<float>(y, x),
+                         depth.at<float>(fy, fx))) {
           interior = false;
           ++creased;
         }
@@ -781,7 +788,8 @@ TEST(RegionStats, ComputeRegionStatsRejectsBadLabels) {
   const cv::Mat z(3, 3, CV_32FC1, cv::Scalar(0.1f));
   cv::Mat labels(3, 3, CV_32SC1, cv::Scalar(0));
   labels.at<int>(1, 1) = 2;  // id 1 missing
-  EXPECT_NE(InvalidMessage([&] { ComputeRegionStats(labels, rgb, z); }).find("label 1 does not occur"), std::string::npos);
+  EXPECT_NE(InvalidMessage([&] { ComputeRegionStats(labels, rgb, z); }).find("label 1 does not occur"),
+            std::string::npos);
   labels.at<int>(1, 1) = -1;
   EXPECT_NE(InvalidMessage([&] { ComputeRegionStats(labels, rgb, z); }).find("negative"), std::string::npos);
   labels.at<int>(1, 1) = 1;

@@ -286,8 +286,7 @@ TEST(VoxelMapTest, RejectsBadInput) {
                std::invalid_argument);
   VoxelMapConfig bad;
   bad.search_radius_voxel_diagonals = -1.0;
-  EXPECT_THROW(BuildVoxelMap(regions, s.view.depth, SceneCamera(), s.volume, s.object_map, bad),
-               std::invalid_argument);
+  EXPECT_THROW(BuildVoxelMap(regions, s.view.depth, SceneCamera(), s.volume, s.object_map, bad), std::invalid_argument);
   const VoxelMap map = BuildVoxelMap(regions, s.view.depth, SceneCamera(), s.volume, s.object_map);
   haptics::UntouchableField field;
   EXPECT_THROW(ClickMarker(map, field, {{1, 0}}), std::invalid_argument);  // no field index 0

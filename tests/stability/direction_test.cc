@@ -113,8 +113,8 @@ TEST(DirectionStability, MaxNormalIsSteadyOnCompactVoxelRegionsAtATenthOfAMillim
 
 TEST(DirectionStability, TheContinuousAuraIsSteadyOnEveryVoxelRegionIncludingTheGapAndTheCorner) {
   for (double voxel : {0.25 * mm, 1 * mm}) {
-    for (RegionShape shape : {RegionShape::kPlane, RegionShape::kOblique, RegionShape::kSphere,
-                              RegionShape::kCylinder, RegionShape::kGap, RegionShape::kCorner}) {
+    for (RegionShape shape : {RegionShape::kPlane, RegionShape::kOblique, RegionShape::kSphere, RegionShape::kCylinder,
+                              RegionShape::kGap, RegionShape::kCorner}) {
       for (int smoothing : {0, 1}) {
         SCOPED_TRACE(std::string(ToString(shape)) + " at " + std::to_string(voxel / mm) + " mm, smoothing " +
                      std::to_string(smoothing));

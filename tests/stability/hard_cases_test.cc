@@ -124,7 +124,7 @@ TEST(LeavingTheField, NoForceJumpsWhereSatellitesCrossTheFieldBorder) {
     outside_readings += r.out_of_bounds;
     for (const SatelliteState& s : model.satellite_states()) {
       if (s.in_bounds) continue;
-      EXPECT_EQ(s.penetration_m, 0.0);                         // no force from a lower bound
+      EXPECT_EQ(s.penetration_m, 0.0);                                                    // no force from a lower bound
       EXPECT_LE(field.Evaluate(s.p_W).phi_m, exact.Evaluate(s.p_W).phi_m + kVoxelError);  // a lower bound
     }
     // Same bound as the head-on approach: k per mm, plus turning of the normal over one voxel.

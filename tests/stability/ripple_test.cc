@@ -48,8 +48,8 @@ TEST(RippleStability, OneSmoothingPassLowersTheRippleOnAnObliqueVoxelWall) {
   for (ForceModelKind kind : {ForceModelKind::kMaxNormal, ForceModelKind::kSum, ForceModelKind::kMean}) {
     const double before = Ripple(kind, PaperConfig(), raw_regions);
     const double after = Ripple(kind, PaperConfig(), smoothed_regions);
-    std::cout << "ripple on the oblique voxel wall, " << ToString(kind) << ": raw " << before << ", one pass "
-              << after << '\n';
+    std::cout << "ripple on the oblique voxel wall, " << ToString(kind) << ": raw " << before << ", one pass " << after
+              << '\n';
     EXPECT_LT(after, before) << ToString(kind);
     if (kind == ForceModelKind::kMaxNormal) {
       EXPECT_LE(after, 0.02);

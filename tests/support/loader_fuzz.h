@@ -8,9 +8,9 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <iterator>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 
@@ -29,7 +29,9 @@ inline std::string Mutate(std::string bytes, std::mt19937& rng, std::size_t span
       for (std::size_t i = 0; i < count; ++i) bytes[at(size)] = static_cast<char>(at(256));
       break;
     }
-    case 1: bytes.resize(at(size)); break;
+    case 1:
+      bytes.resize(at(size));
+      break;
     case 2: {
       const std::size_t from = at(size);
       bytes.erase(from, 1 + at(std::min<std::size_t>(64, size - from)));
@@ -41,7 +43,8 @@ inline std::string Mutate(std::string bytes, std::mt19937& rng, std::size_t span
       break;
     }
     default: {
-      static const char* const kNumbers[] = {"99999999999999999999", "-1", "nan", "1e308", "-0", "inf", "x", "4294967297"};
+      static const char* const kNumbers[] = {
+          "99999999999999999999", "-1", "nan", "1e308", "-0", "inf", "x", "4294967297"};
       const std::string number = kNumbers[at(8)];
       const std::size_t from = at(size);
       bytes.replace(from, std::min(number.size(), size - from), number);
@@ -65,8 +68,8 @@ inline std::string ReadFile(const std::filesystem::path& path) {
 /// name at least). Returns how many mutations loaded, so a caller can see both outcomes occur.
 /// `span` limits the edits to the file's first bytes (see Mutate).
 template <typename Load>
-int FuzzLoader(const std::string& valid, const std::filesystem::path& path, int iterations, unsigned seed,
-               Load load, std::size_t span = std::string::npos) {
+int FuzzLoader(const std::string& valid, const std::filesystem::path& path, int iterations, unsigned seed, Load load,
+               std::size_t span = std::string::npos) {
   std::mt19937 rng(seed);
   int loaded = 0;
   for (int i = 0; i < iterations; ++i) {

@@ -12,15 +12,15 @@ namespace {
 TEST(NameHint, EditDistanceIgnoresCaseAndCountsEachEdit) {
   EXPECT_EQ(CaselessEditDistance("vessel", "vessel"), 0);
   EXPECT_EQ(CaselessEditDistance("Vessel", "vESSEL"), 0);
-  EXPECT_EQ(CaselessEditDistance("facial_nerv", "facial_nerve"), 1);      // one insertion
-  EXPECT_EQ(CaselessEditDistance("tool_link", "tool_lnk"), 1);            // one deletion
+  EXPECT_EQ(CaselessEditDistance("facial_nerv", "facial_nerve"), 1);  // one insertion
+  EXPECT_EQ(CaselessEditDistance("tool_link", "tool_lnk"), 1);        // one deletion
   EXPECT_EQ(CaselessEditDistance("left lungs", "left lung"), 1);
-  EXPECT_EQ(CaselessEditDistance("kitten", "sitting"), 3);                // the textbook case
+  EXPECT_EQ(CaselessEditDistance("kitten", "sitting"), 3);  // the textbook case
   EXPECT_EQ(CaselessEditDistance("", "abc"), 3);
 }
 
-const std::vector<std::string> kTissues = {"brainstem", "facial_nerve", "vestibulocochlear_nerve", "trigeminal_nerve",
-                                           "vessel", "tumour"};
+const std::vector<std::string> kTissues = {"brainstem",        "facial_nerve", "vestibulocochlear_nerve",
+                                           "trigeminal_nerve", "vessel",       "tumour"};
 
 TEST(NameHint, OnlyTheCaseDiffers) {
   EXPECT_EQ(NameHint("Facial_Nerve", kTissues).rfind("; names are case-sensitive: did you mean 'facial_nerve'?", 0), 0u)

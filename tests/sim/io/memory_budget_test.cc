@@ -23,8 +23,9 @@ TEST(MemoryBudgetTest, RefusesPastTheBudgetWithTheEstimate) {
   EXPECT_FALSE(OverMemoryBudget(4.0 * kBytesPerGiB, "x"));  // the budget itself fits
   const auto over = OverMemoryBudget(5.0 * kBytesPerGiB, "the thing");
   ASSERT_TRUE(over);
-  EXPECT_EQ(*over, "the thing would need about 5 GiB, more than the memory budget of 4 GiB (raise it with `hapnav "
-                   "--memory-budget GIB`)");
+  EXPECT_EQ(*over,
+            "the thing would need about 5 GiB, more than the memory budget of 4 GiB (raise it with `hapnav "
+            "--memory-budget GIB`)");
   EXPECT_TRUE(OverMemoryBudget(std::numeric_limits<double>::quiet_NaN(), "nan"));  // no estimate: refused
   EXPECT_TRUE(OverMemoryBudget(std::numeric_limits<double>::infinity(), "inf"));
 

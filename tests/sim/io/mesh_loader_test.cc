@@ -49,7 +49,8 @@ class MeshLoaderTest : public ::testing::Test {
   }
 
   // ASCII STL of the triangles of `mesh` (a soup: each facet lists its own three vertices).
-  fs::path WriteAsciiStl(const std::string& name, const haptics::TriangleMesh& mesh, std::size_t skip = SIZE_MAX) const {
+  fs::path WriteAsciiStl(const std::string& name, const haptics::TriangleMesh& mesh,
+                         std::size_t skip = SIZE_MAX) const {
     std::string s = "solid cube\n";
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
       if (t == skip) continue;
@@ -124,8 +125,9 @@ TEST_F(MeshLoaderTest, ObjWithQuadsIsTriangulated) {
   ExpectCube(loaded);
 
   // Same faces as PLY (0-based indices).
-  std::string ply = "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
-                    "element face 6\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 6\nproperty list uchar int vertex_indices\nend_header\n";
   for (int b = 0; b < 8; ++b) {
     const Vec3 v = kCentre + Vec3(b & 1 ? 1 : -1, b & 2 ? 1 : -1, b & 4 ? 1 : -1).cwiseProduct(kHalf);
     ply += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
@@ -141,12 +143,15 @@ TEST_F(MeshLoaderTest, ObjWithQuadsIsTriangulated) {
 std::string CubeDae(const std::string& meter) {
   const haptics::TriangleMesh box = haptics::MakeBoxMesh(kHalf);
   std::string positions, indices;
-  for (const Vec3& v : box.vertices) positions += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + " ";
-  for (const Eigen::Vector3i& t : box.triangles) indices += std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + " ";
+  for (const Vec3& v : box.vertices)
+    positions += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + " ";
+  for (const Eigen::Vector3i& t : box.triangles)
+    indices += std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + " ";
   const std::string dae =
       R"(<?xml version="1.0" encoding="utf-8"?>
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
-  <asset><unit name="unit" meter=")" + meter + R"("/><up_axis>Z_UP</up_axis></asset>
+  <asset><unit name="unit" meter=")" +
+      meter + R"("/><up_axis>Z_UP</up_axis></asset>
   <library_geometries><geometry id="cube" name="cube"><mesh>
     <source id="cube-pos"><float_array id="cube-pos-array" count="24">)" +
       positions + R"(</float_array>
@@ -204,7 +209,7 @@ TEST_F(MeshLoaderTest, BadFilesThrowNamingTheFile) {
   ExpectLoadError(Write("garbage.stl", std::string("\x01\x02garbage\xff\xfe not a mesh at all")));
   ExpectLoadError(Write("cube.notamesh", "solid x\nendsolid x\n"));
   ExpectLoadError(Write("noextension", "solid x\nendsolid x\n"));
-  ExpectLoadError(Write("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n"));  // no triangles
+  ExpectLoadError(Write("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n"));               // no triangles
   ExpectLoadError(Write("huge.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n"));  // float overflow: inf
   fs::create_directories(dir_ / "folder.stl");
   ExpectLoadError(dir_ / "folder.stl");

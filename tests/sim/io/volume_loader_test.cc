@@ -239,9 +239,10 @@ TEST_F(VolumeLoaderTest, NrrdSpaceUnitsMetresAreHonoured) {
   const haptics::LabelVolume v = LoadLabelVolume(p).volume;
   EXPECT_TRUE(v.spacing().isApprox(Vec3(0.001, 0.001, 0.002), 1e-12));
   EXPECT_TRUE(v.origin().isApprox(Vec3(0.01, 0.02, 0.03), 1e-12));
-  ExpectLoadError(WriteText("bad_unit.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nspace: left-posterior-superior\n"
-                                             "sizes: 1 1 1\nspace directions: (1,0,0) (0,1,0) (0,0,1)\n"
-                                             "space units: \"s\" \"s\" \"s\"\nencoding: ascii\n\n1\n"),
+  ExpectLoadError(WriteText("bad_unit.nrrd",
+                            "NRRD0004\ntype: uchar\ndimension: 3\nspace: left-posterior-superior\n"
+                            "sizes: 1 1 1\nspace directions: (1,0,0) (0,1,0) (0,0,1)\n"
+                            "space units: \"s\" \"s\" \"s\"\nencoding: ascii\n\n1\n"),
                   "not a length unit");
 }
 
@@ -383,14 +384,18 @@ nifti_dmat44 ToNifti(const Affine& a) {
 std::int64_t WideLabel(int datatype, int i, int j, int k) {
   const std::int64_t p = Pattern(i, j, k);  // 0 … 106
   switch (datatype) {
-    case NIFTI_TYPE_INT8: return p;
+    case NIFTI_TYPE_INT8:
+      return p;
     case NIFTI_TYPE_INT16:
-    case NIFTI_TYPE_UINT16: return p * 257;
+    case NIFTI_TYPE_UINT16:
+      return p * 257;
     case NIFTI_TYPE_INT32:
     case NIFTI_TYPE_INT64:
     case NIFTI_TYPE_UINT32:
-    case NIFTI_TYPE_UINT64: return p * 16777259;
-    default: return p;
+    case NIFTI_TYPE_UINT64:
+      return p * 16777259;
+    default:
+      return p;
   }
 }
 
@@ -407,7 +412,7 @@ struct Nifti2File {
   double scl_inter = 0.0;
   bool big_endian = false;
   bool gzip = false;
-  bool pair = false;  // a .hdr (the path) and .img pair instead of one .nii
+  bool pair = false;                                 // a .hdr (the path) and .img pair instead of one .nii
   std::function<std::int64_t(int, int, int)> label;  // default: WideLabel for the datatype
 };
 
@@ -432,17 +437,38 @@ nifti_image* MakeNiftiImage(const Nifti2File& spec) {
   nifti_image* image = nifti_make_new_nim(spec.dim.data(), spec.datatype, /*data_fill=*/1);
   const auto label = spec.label ? spec.label : [&](int i, int j, int k) { return WideLabel(spec.datatype, i, j, k); };
   switch (spec.datatype) {
-    case NIFTI_TYPE_INT8: FillVoxels<std::int8_t>(image, label); break;
-    case NIFTI_TYPE_UINT8: FillVoxels<std::uint8_t>(image, label); break;
-    case NIFTI_TYPE_INT16: FillVoxels<std::int16_t>(image, label); break;
-    case NIFTI_TYPE_UINT16: FillVoxels<std::uint16_t>(image, label); break;
-    case NIFTI_TYPE_INT32: FillVoxels<std::int32_t>(image, label); break;
-    case NIFTI_TYPE_UINT32: FillVoxels<std::uint32_t>(image, label); break;
-    case NIFTI_TYPE_INT64: FillVoxels<std::int64_t>(image, label); break;
-    case NIFTI_TYPE_UINT64: FillVoxels<std::uint64_t>(image, label); break;
-    case NIFTI_TYPE_FLOAT32: FillVoxels<float>(image, label); break;
-    case NIFTI_TYPE_FLOAT64: FillVoxels<double>(image, label); break;
-    default: ADD_FAILURE() << "no test data for datatype " << spec.datatype;
+    case NIFTI_TYPE_INT8:
+      FillVoxels<std::int8_t>(image, label);
+      break;
+    case NIFTI_TYPE_UINT8:
+      FillVoxels<std::uint8_t>(image, label);
+      break;
+    case NIFTI_TYPE_INT16:
+      FillVoxels<std::int16_t>(image, label);
+      break;
+    case NIFTI_TYPE_UINT16:
+      FillVoxels<std::uint16_t>(image, label);
+      break;
+    case NIFTI_TYPE_INT32:
+      FillVoxels<std::int32_t>(image, label);
+      break;
+    case NIFTI_TYPE_UINT32:
+      FillVoxels<std::uint32_t>(image, label);
+      break;
+    case NIFTI_TYPE_INT64:
+      FillVoxels<std::int64_t>(image, label);
+      break;
+    case NIFTI_TYPE_UINT64:
+      FillVoxels<std::uint64_t>(image, label);
+      break;
+    case NIFTI_TYPE_FLOAT32:
+      FillVoxels<float>(image, label);
+      break;
+    case NIFTI_TYPE_FLOAT64:
+      FillVoxels<double>(image, label);
+      break;
+    default:
+      ADD_FAILURE() << "no test data for datatype " << spec.datatype;
   }
   double qb, qc, qd, qx, qy, qz, dx, dy, dz, qfac;
   nifti_dmat44_to_quatern(ToNifti(spec.qform), &qb, &qc, &qd, &qx, &qy, &qz, &dx, &dy, &dz, &qfac);
@@ -486,9 +512,9 @@ void SwapNifti2Header(std::string& bytes) {
   SwapBytes(bytes, offsetof(H, scl_slope), 8, 6);  // scl_slope … toffset
   SwapBytes(bytes, offsetof(H, slice_start), 8, 2);
   SwapBytes(bytes, offsetof(H, qform_code), 4, 2);
-  SwapBytes(bytes, offsetof(H, quatern_b), 8, 6);  // quatern_b … qoffset_z
-  SwapBytes(bytes, offsetof(H, srow_x), 8, 12);    // srow_x, srow_y, srow_z
-  SwapBytes(bytes, offsetof(H, slice_code), 4, 3); // slice_code, xyzt_units, intent_code
+  SwapBytes(bytes, offsetof(H, quatern_b), 8, 6);   // quatern_b … qoffset_z
+  SwapBytes(bytes, offsetof(H, srow_x), 8, 12);     // srow_x, srow_y, srow_z
+  SwapBytes(bytes, offsetof(H, slice_code), 4, 3);  // slice_code, xyzt_units, intent_code
 }
 
 void WriteBytes(const std::string& bytes, const fs::path& path, bool gzip) {
@@ -557,8 +583,9 @@ constexpr double kNifti2TolDir = 1e-12;
 
 TEST_F(VolumeLoaderTest, Nifti2EveryIntegerTypeBothByteOrdersRawAndGzip) {
   const std::pair<int, const char*> types[] = {
-      {NIFTI_TYPE_INT8, "char"},   {NIFTI_TYPE_UINT8, "unsigned_char"}, {NIFTI_TYPE_INT16, "short"},
-      {NIFTI_TYPE_UINT16, "unsigned_short"}, {NIFTI_TYPE_INT32, "int"}, {NIFTI_TYPE_UINT32, "unsigned_int"},
+      {NIFTI_TYPE_INT8, "char"},   {NIFTI_TYPE_UINT8, "unsigned_char"},
+      {NIFTI_TYPE_INT16, "short"}, {NIFTI_TYPE_UINT16, "unsigned_short"},
+      {NIFTI_TYPE_INT32, "int"},   {NIFTI_TYPE_UINT32, "unsigned_int"},
       {NIFTI_TYPE_INT64, "long"},  {NIFTI_TYPE_UINT64, "unsigned_long"},
   };
   for (const auto& [datatype, itk_name] : types) {
@@ -624,7 +651,8 @@ TEST_F(VolumeLoaderTest, Nifti2HeaderAndImagePair) {
 
 TEST_F(VolumeLoaderTest, Nifti2IsDetectedByContentNotByName) {
   WriteImage<itk::Image<std::uint8_t, 3>>(MakeImage<std::uint8_t>(), dir_ / "one.nii", itk::NiftiImageIO::New(), false);
-  WriteImage<itk::Image<std::uint8_t, 3>>(MakeImage<std::uint8_t>(), dir_ / "one.nii.gz", itk::NiftiImageIO::New(), true);
+  WriteImage<itk::Image<std::uint8_t, 3>>(MakeImage<std::uint8_t>(), dir_ / "one.nii.gz", itk::NiftiImageIO::New(),
+                                          true);
   WriteImage<itk::Image<std::uint8_t, 3>>(MakeImage<std::uint8_t>(), dir_ / "a.nrrd", itk::NrrdImageIO::New(), false);
   EXPECT_FALSE(IsNifti2File(dir_ / "one.nii"));  // sizeof_hdr 348
   EXPECT_FALSE(IsNifti2File(dir_ / "one.nii.gz"));
@@ -874,8 +902,9 @@ TEST_F(VolumeLoaderTest, HeaderPastTheMemoryBudgetIsRefusedBeforeReading) {
       "space origin: (0,0,0)\n\n";
   text.append(1000, '\0');
   const fs::path p = WriteText("huge.nrrd", text);
-  ExpectLoadError(p, "the volume's 1290 x 1290 x 1290 voxels of long_long (8 bytes each, its header) would need about "
-                     "32 GiB, more than the memory budget of 4 GiB");
+  ExpectLoadError(p,
+                  "the volume's 1290 x 1290 x 1290 voxels of long_long (8 bytes each, its header) would need about "
+                  "32 GiB, more than the memory budget of 4 GiB");
 }
 
 }  // namespace

@@ -61,8 +61,8 @@ TEST_F(YamlFiles, DuplicateKeysAreRefusedWithBothPlaces) {
       {"haptics:\n  aura: 0.002\n  margin: 0\n  aura: 0.003\n", "aura:", "haptics.aura"},
       {"haptics: {aura: 0.002, aura: 0.003}\n", "aura:", "haptics.aura"},
       // Inside a map that is an element of a list.
-      {"world:\n  meshes:\n    - {file: a.stl, label: x}\n    - {file: b.stl, label: y, file: c.stl}\n", "file:",
-       "world.meshes[1].file"},
+      {"world:\n  meshes:\n    - {file: a.stl, label: x}\n    - {file: b.stl, label: y, file: c.stl}\n",
+       "file:", "world.meshes[1].file"},
   };
   for (const Case& c : cases) {
     const std::string error = ErrorOf(Write(c.text));
@@ -106,7 +106,8 @@ TEST_F(YamlFiles, DeepNestingIsWalkedOrRefusedWithoutACrash) {
 TEST_F(YamlFiles, NotARegularFileIsRefusedBeforeItIsOpened) {
   ASSERT_EQ(::mkfifo((dir_ / "fifo.yaml").c_str(), 0600), 0);  // opening it to read would block
   fs::create_directory(dir_ / "folder.yaml");
-  EXPECT_EQ(ErrorOf(dir_ / "fifo.yaml"), (dir_ / "fifo.yaml").string() + ": is a FIFO (named pipe), not a regular file");
+  EXPECT_EQ(ErrorOf(dir_ / "fifo.yaml"),
+            (dir_ / "fifo.yaml").string() + ": is a FIFO (named pipe), not a regular file");
   EXPECT_EQ(ErrorOf(dir_ / "folder.yaml"), (dir_ / "folder.yaml").string() + ": is a directory, not a file");
   EXPECT_EQ(ErrorOf(dir_ / "missing.yaml"), (dir_ / "missing.yaml").string() + ": no such file");
 }

@@ -108,7 +108,8 @@ TEST(BulletRobot, MimicJointFollowsMasterThroughGearConstraint) {
   World w(0);
   const RobotModel model = LoadRobotModel(UrdfDir() / "mimic.urdf");
   BulletRobot robot(model, &w.world);
-  const int master = model.FindJoint("j_master"), slave = model.FindJoint("j_slave"), chain = model.FindJoint("j_chain");
+  const int master = model.FindJoint("j_master"), slave = model.FindJoint("j_slave"),
+            chain = model.FindJoint("j_chain");
   std::vector<double> q(model.joints.size(), 0.0);
   q[static_cast<std::size_t>(master)] = 0.3;
   robot.SetJointPositions(q);
@@ -133,8 +134,8 @@ TEST(BulletRobot, MimicJointFollowsMasterThroughGearConstraint) {
   }
   // The gear removes erp_world = 0.2 of the error per step: after 3000 steps the initial 0.2 rad
   // is 0.2·0.8^3000 ≈ 0, and the master is at rest (below), so the lag of the iterative solver
-  // behind a moving master (two gears share it) is gone; what remains is float rounding of q (≈ 6e-8) amplified by 1/0.2 and the
-  // solver's residual while the master moved — 1e-5 is > 30× that floor.
+  // behind a moving master (two gears share it) is gone; what remains is float rounding of q (≈ 6e-8) amplified by
+  // 1/0.2 and the solver's residual while the master moved — 1e-5 is > 30× that floor.
   EXPECT_NEAR(error(slave), 0, 1e-5);
   EXPECT_NEAR(error(chain), 0, 1e-5);
   // The master reached its target: critically damped, ω ≈ 4 rad/s, the 0.3 rad step decays as

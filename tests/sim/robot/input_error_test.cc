@@ -7,9 +7,9 @@
 #include <type_traits>
 
 #include "sim/io/mesh_loader.h"
-#include "sim/robot/robot_model.h"
 #include "sim/io/volume_loader.h"
 #include "sim/io/yaml_reader.h"
+#include "sim/robot/robot_model.h"
 
 namespace hapnav::sim {
 namespace {

@@ -41,7 +41,8 @@ Pose ArmTipInToolLink() {
 // along +x needs a roll of ±π, just past tool_roll's ±3.1 limit.)
 Mat3 ToolDown() { return Eigen::AngleAxisd(kPi, Vec3::UnitY()).toRotationMatrix(); }
 
-Pose ToolPose(const RobotModel& model, int tool_link, const Pose& X_LT, const Pose& X_WB, const std::vector<double>& q) {
+Pose ToolPose(const RobotModel& model, int tool_link, const Pose& X_LT, const Pose& X_WB,
+              const std::vector<double>& q) {
   return X_WB * LinkPoses(model, q)[static_cast<std::size_t>(tool_link)] * X_LT;
 }
 
@@ -347,7 +348,8 @@ TEST(InverseKinematics, MimicJointsFollowTheirMaster) {
   std::vector<double> q_true(m.joints.size(), 0.0);
   q_true[static_cast<std::size_t>(master)] = 0.3;
   const Pose target = ToolPose(m, pad, Pose::Identity(), Pose::Identity(), q_true);
-  const IkResult s = SolveIk(m, pad, Pose::Identity(), Pose::Identity(), target, std::vector<double>(m.joints.size(), 0.0));
+  const IkResult s =
+      SolveIk(m, pad, Pose::Identity(), Pose::Identity(), target, std::vector<double>(m.joints.size(), 0.0));
   EXPECT_TRUE(s.converged);
   // Through the prismatic mimic the pad moves ≥ 1 m per rad of q_master, so a converged pose
   // error ≤ 1e-7 m bounds the error of q_master by 1e-7 rad; 1e-6 leaves a decade.

@@ -210,8 +210,9 @@ TEST(RobotModel, DeepChainLoadsInOrderWithoutRecursion) {
           << "ixz=\"0\" iyy=\"1e-6\" iyz=\"0\" izz=\"1e-6\"/></inertial></link>\n";
     }
     for (int i = 0; i + 1 < kLinks; ++i) {
-      out << "<joint name=\"j" << i << "\" type=\"prismatic\"><parent link=\"l" << i << "\"/><child link=\"l"
-          << i + 1 << "\"/><origin xyz=\"0 0 0.001\"/><axis xyz=\"1 0 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n";
+      out << "<joint name=\"j" << i << "\" type=\"prismatic\"><parent link=\"l" << i << "\"/><child link=\"l" << i + 1
+          << "\"/><origin xyz=\"0 0 0.001\"/><axis xyz=\"1 0 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
+             "velocity=\"1\"/></joint>\n";
     }
     out << "</robot>\n";
   }

@@ -151,7 +151,10 @@ TEST(SlaveWorld, SatelliteSpheresAndToolObjectFollowTheTool) {
     EXPECT_LE((w.ToolObjectPose().translation() - centre).norm(), 1.01 * kUnitRoundoffFloat * centre.norm());
   }
   // The arm really moved (the check above is not vacuous): > 1 cm.
-  EXPECT_GT((w.ToolPose().translation() - LinkPoses(model, q0)[static_cast<std::size_t>(model.FindLink("tool_link"))].translation()).norm(), 1e-2);
+  EXPECT_GT((w.ToolPose().translation() -
+             LinkPoses(model, q0)[static_cast<std::size_t>(model.FindLink("tool_link"))].translation())
+                .norm(),
+            1e-2);
 }
 
 // A scripted approach: the targets go from q_above to q_contact (smoothstep, 300 ms), hold
@@ -170,7 +173,8 @@ ApproachRun RunApproach(const RobotModel& model) {
   const SlaveWorldConfig config = ArmConfig();
   SlaveWorld w(model, config, Cube26(config));
   const auto q_contact = DownPose(model, 0.9, 1.6), q_above = DownPose(model, 0.9, 1.56);
-  const Pose X_WT_contact = LinkPoses(model, q_contact)[static_cast<std::size_t>(model.FindLink("tool_link"))] * config.X_LT;
+  const Pose X_WT_contact =
+      LinkPoses(model, q_contact)[static_cast<std::size_t>(model.FindLink("tool_link"))] * config.X_LT;
   const double z_top = X_WT_contact.translation().z() + kDepth;
   // Box centre such that the tip sits at (+20, −20) mm from it: 28 mm from the top face's
   // diagonal (vertex (−,−) to (+,+)) and 30 mm from its edges.
@@ -182,7 +186,10 @@ ApproachRun RunApproach(const RobotModel& model) {
   w.robot().SetJointPositions(q_above);
   w.Refresh();
   ApproachRun run;
-  auto smooth = [](double s) { s = std::clamp(s, 0.0, 1.0); return s * s * (3 - 2 * s); };
+  auto smooth = [](double s) {
+    s = std::clamp(s, 0.0, 1.0);
+    return s * s * (3 - 2 * s);
+  };
   for (int i = 0; i < 1100; ++i) {
     const double t = i * 1e-3;
     const double s = t < 0.6 ? smooth(t / 0.3) : 1.0 - smooth((t - 0.6) / 0.3);
@@ -204,8 +211,15 @@ TEST(SlaveWorld, ContactMonitorReportsOneEventWithTheKnownDepth) {
   const RobotModel model = LoadRobotModel(ArmUrdf());
   // q_above must start the tool clear of the box (≥ 1 mm above its top).
   const SlaveWorldConfig config = ArmConfig();
-  const double z_contact = (LinkPoses(model, DownPose(model, 0.9, 1.6))[static_cast<std::size_t>(model.FindLink("tool_link"))] * config.X_LT).translation().z();
-  const double z_above = (LinkPoses(model, DownPose(model, 0.9, 1.56))[static_cast<std::size_t>(model.FindLink("tool_link"))] * config.X_LT).translation().z();
+  const double z_contact =
+      (LinkPoses(model, DownPose(model, 0.9, 1.6))[static_cast<std::size_t>(model.FindLink("tool_link"))] * config.X_LT)
+          .translation()
+          .z();
+  const double z_above =
+      (LinkPoses(model, DownPose(model, 0.9, 1.56))[static_cast<std::size_t>(model.FindLink("tool_link"))] *
+       config.X_LT)
+          .translation()
+          .z();
   ASSERT_GT(z_above - (z_contact + kDepth), 1e-3);
 
   const ApproachRun run = RunApproach(model);
@@ -274,7 +288,8 @@ TEST(SlaveWorld, TissueNeverPushesTheRobot) {
     const auto q0 = DownPose(model, 0.9, 1.6), q1 = DownPose(model, 0.6, 1.4);
     if (with_tissue) {
       // Its top face cuts the tool 20 mm above the tip and the tool link's own collider.
-      const Vec3 tip = (LinkPoses(model, q0)[static_cast<std::size_t>(model.FindLink("tool_link"))] * config.X_LT).translation();
+      const Vec3 tip =
+          (LinkPoses(model, q0)[static_cast<std::size_t>(model.FindLink("tool_link"))] * config.X_LT).translation();
       const Pose X_WO(Eigen::Translation3d(tip + Vec3(0, 0, 20e-3 - 0.1)));
       w.AddTissue("block", haptics::TransformMesh(haptics::MakeBoxMesh(Vec3(0.1, 0.1, 0.1)), X_WO),
                   std::make_shared<haptics::BoxField>(X_WO, Vec3(0.1, 0.1, 0.1)));
@@ -321,7 +336,8 @@ TEST(SlaveWorld, SetTissuePoseMovesTheCollider) {
   w.SetTissuePose(id, X_WO);
   // Bullet holds the collider's pose in float: ≤ u·|p| in position, a few u in the rotation. The
   // field is placed at X_WO exactly.
-  EXPECT_LE((w.TissuePose(id).translation() - X_WO.translation()).norm(), 1.01 * kUnitRoundoffFloat * X_WO.translation().norm());
+  EXPECT_LE((w.TissuePose(id).translation() - X_WO.translation()).norm(),
+            1.01 * kUnitRoundoffFloat * X_WO.translation().norm());
   EXPECT_LT((w.TissuePose(id).linear() - R).norm(), 1e-6);
   w.Step();
   const double z_top = X_WO.translation().z() + kBoxHalf.z();

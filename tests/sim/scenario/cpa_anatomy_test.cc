@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <unistd.h>
 
 #include "haptics/connected_objects.h"
 #include "sim/io/volume_loader.h"
@@ -25,7 +25,8 @@ double DistanceToMesh(const haptics::TriangleMesh& m, const haptics::Vec3& p) {
 TEST(CpaAnatomy, PartsAreClosedOutwardAndNamed) {
   const auto parts = MakeCpaAnatomy();
   ASSERT_EQ(parts.size(), 6u);
-  const char* names[] = {"brainstem", "facial_nerve", "vestibulocochlear_nerve", "trigeminal_nerve", "vessel", "tumour"};
+  const char* names[] = {"brainstem",        "facial_nerve", "vestibulocochlear_nerve",
+                         "trigeminal_nerve", "vessel",       "tumour"};
   for (std::size_t i = 0; i < parts.size(); ++i) {
     EXPECT_EQ(parts[i].label.id, static_cast<haptics::Label>(i + 1));
     EXPECT_EQ(parts[i].label.name, names[i]);
@@ -54,7 +55,8 @@ TEST(CpaAnatomy, VoxelisedNervesAreSingleObjectsOfTheRightThickness) {
   for (haptics::Label l = 2; l <= 5; ++l) {
     const double mesh_volume = haptics::SignedVolume(parts[static_cast<std::size_t>(l - 1)].mesh);
     const double bound = std::sqrt(3.0) * 0.25 / radius_mm[l];
-    EXPECT_NEAR(voxels[l] * voxel_volume / mesh_volume, 1.0, bound) << parts[static_cast<std::size_t>(l - 1)].label.name;
+    EXPECT_NEAR(voxels[l] * voxel_volume / mesh_volume, 1.0, bound)
+        << parts[static_cast<std::size_t>(l - 1)].label.name;
   }
 }
 

@@ -12,10 +12,10 @@
 #include "haptics/label_volume.h"
 #include "sim/io/label_table_file.h"
 #include "sim/io/mesh_loader.h"
-#include "sim/robot/robot_model.h"
-#include "sim/scenario/scenario.h"
 #include "sim/io/volume_loader.h"
 #include "sim/io/volume_writer.h"
+#include "sim/robot/robot_model.h"
+#include "sim/scenario/scenario.h"
 #include "tests/support/loader_fuzz.h"
 
 namespace hapnav::sim {
@@ -82,20 +82,24 @@ TEST_F(LoaderFuzz, Scenario) {
   ASSERT_FALSE(valid.empty());
   fs::create_directories(dir_ / "scenarios");
   fs::create_directory_symlink(kSource / "models", dir_ / "models");
-  const int loaded = FuzzLoader(valid, dir_ / "scenarios/s.yaml", kIterations, 30, [](const fs::path& p) { LoadScenario(p); });
+  const int loaded =
+      FuzzLoader(valid, dir_ / "scenarios/s.yaml", kIterations, 30, [](const fs::path& p) { LoadScenario(p); });
   EXPECT_LT(loaded, kIterations);
 }
 
 // A small volume written in every format the ITK reader takes, raw and compressed.
 TEST_F(LoaderFuzz, LabelVolumes) {
-  haptics::LabelVolume volume(haptics::Index3(6, 5, 4), haptics::Vec3(1e-3, -2e-3, 0), haptics::Vec3(0.5e-3, 0.6e-3, 0.7e-3));
-  for (std::size_t v = 0; v < volume.voxel_count(); ++v) volume.mutable_labels()[v] = static_cast<haptics::Label>(v % 3);
+  haptics::LabelVolume volume(haptics::Index3(6, 5, 4), haptics::Vec3(1e-3, -2e-3, 0),
+                              haptics::Vec3(0.5e-3, 0.6e-3, 0.7e-3));
+  for (std::size_t v = 0; v < volume.voxel_count(); ++v)
+    volume.mutable_labels()[v] = static_cast<haptics::Label>(v % 3);
   unsigned seed = 40;
   for (const char* name : {"v.nrrd", "v.nii", "v.nii.gz", "v.mha"}) {
     for (bool compress : {false, true}) {
       const fs::path valid_path = dir_ / (std::string("valid_") + name);
       WriteLabelVolume(volume, valid_path, compress);
-      FuzzLoader(ReadFile(valid_path), dir_ / name, kIterations / 2, seed++, [](const fs::path& p) { LoadLabelVolume(p); });
+      FuzzLoader(ReadFile(valid_path), dir_ / name, kIterations / 2, seed++,
+                 [](const fs::path& p) { LoadLabelVolume(p); });
     }
   }
 }

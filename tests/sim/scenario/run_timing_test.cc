@@ -42,7 +42,7 @@ TEST(RunLength, AShortTrajectoryRunsAtLeastTheSettleWindowUnlessTheHoldIsShorter
   Scenario s = Approach(0.05e-3, 5e-3);  // 10 ms
   s.max_hold_s = 1.0;
   EXPECT_EQ(RunLengthOf(s).shortest, 50);  // the band is counted from tick 1: 50 ticks at least
-  s.max_hold_s = 0.02;  // the whole run is 10 + 20 ticks, shorter than the window
+  s.max_hold_s = 0.02;                     // the whole run is 10 + 20 ticks, shorter than the window
   EXPECT_EQ(RunLengthOf(s).longest, 30);
   EXPECT_EQ(RunLengthOf(s).shortest, 30);
 }

@@ -68,8 +68,8 @@ TEST_F(ScenarioFilesTest, AFileThatFailsToLoadIsReportedAtItsKey) {
   const std::string robot = ErrorOf([&] { LoadScenarioRobot(scenario_); });
   EXPECT_EQ(robot.rfind(file + ":" + At("arm.urdf") + ": world.robot.urdf: LoadRobotModel: ", 0), 0u) << robot;
   const std::string mesh = ErrorOf([&] { LoadScenarioMesh(scenario_, 1); });
-  EXPECT_EQ(mesh.rfind(file + ":" + At("nerve.stl, label: vessel") + ": world.anatomy.meshes[1].file: LoadMesh: " +
-                           (dir_ / "nerve.stl").string() + ": ",
+  EXPECT_EQ(mesh.rfind(file + ":" + At("nerve.stl, label: vessel") +
+                           ": world.anatomy.meshes[1].file: LoadMesh: " + (dir_ / "nerve.stl").string() + ": ",
                        0),
             0u)
       << mesh;

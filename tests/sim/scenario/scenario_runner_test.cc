@@ -204,7 +204,7 @@ TEST_F(BundledRun, MaxNormalIsZeroFarFromTheNerveAndPositiveAtTheEnd) {
   // (less the 0.18 mm tracking bound) must be felt at the very least.
   const double k = 350.0;
   EXPECT_GT(mn.results.back().force_W.norm(), k * (0.5e-3 - 0.18e-3));
-  EXPECT_GT(mn.results.back().force_W.z(), 0.0);  // pushes the tool back up, out of the nerve
+  EXPECT_GT(mn.results.back().force_W.z(), 0.0);       // pushes the tool back up, out of the nerve
   EXPECT_LT(run_->ticks.back().tool_distance_m, 0.0);  // the tool is inside U
   EXPECT_TRUE(mn.metrics.onset_mm.has_value());
 }

@@ -217,7 +217,8 @@ TEST_F(ScenarioFiles, BadCamerasAndClicksNameLineAndKey) {
       {"t: 0.25}", "t: 0.25, when: 3}", "untouchable.clicks[1].when", "unknown key"},
       {"t: 0.0006}", "t: 0.0004}", "untouchable.clicks[2].t", "rounds to tick 0"},
       {"t: 0.25}", "t: 2.0}", "untouchable.clicks[1].t", "the run may end at 1.5 s"},
-      {"camera: microscope", "camera: endoscope", "untouchable.camera", "no camera named 'endoscope' (cameras: microscope, wide)"},
+      {"camera: microscope", "camera: endoscope", "untouchable.camera",
+       "no camera named 'endoscope' (cameras: microscope, wide)"},
       {"    fx: 400\n", "    fx: 400\n    fov_y: 0.5\n", "cameras[0].fov_y", "either fov_y or fx and fy"},
       {"    fov_y: 1.0\n", "", "cameras[1]", "either fov_y or fx and fy"},
       {"    fov_y: 1.0\n", "    fov_y: 3.5\n", "cameras[1].fov_y", "must lie in (0, pi)"},
@@ -227,12 +228,13 @@ TEST_F(ScenarioFiles, BadCamerasAndClicksNameLineAndKey) {
       {"    fx: 400\n", "    fx: -400\n", "cameras[0].fx", "must be > 0"},
       {"up: [0, 1, 0]", "up: [0, 1, -5]", "cameras[0].look_at", "parallel to the view direction"},
       {"  - name: wide", "  - name: microscope", "cameras[1].name", "comes earlier"},
-      {"    pose: {xyz", "    look_at: {eye: [0, 0, 1], target: [0, 0, 0]}\n    pose: {xyz", "cameras[1].pose", "either pose"},
+      {"    pose: {xyz", "    look_at: {eye: [0, 0, 1], target: [0, 0, 0]}\n    pose: {xyz", "cameras[1].pose",
+       "either pose"},
   };
   for (const Case& c : cases) {
     const std::string text = WithCameras(c.from, c.to);
     const std::string error = ErrorOf(text);
-    EXPECT_NE(error.find(c.key + ": " ), std::string::npos) << "for '" << c.to << "': " << error;
+    EXPECT_NE(error.find(c.key + ": "), std::string::npos) << "for '" << c.to << "': " << error;
     EXPECT_NE(error.find(c.expect), std::string::npos) << "for '" << c.to << "': " << error;
     EXPECT_EQ(error.rfind((dir_ / "scenario.yaml").string() + ":", 0), 0u) << error;
     // file:LINE: — every such error points into the file.
@@ -287,7 +289,9 @@ TEST_F(ScenarioFiles, BadViewNamesLineAndKey) {
 
 TEST_F(ScenarioFiles, ClicksNeedAVolume) {
   std::string text = WithCameras();
-  const std::string volume = "    volume:\n      file: models/labels.nrrd\n      registration: {xyz: [0.01, 0, 0], rpy: [0, 0, 1.5707963267948966]}\n";
+  const std::string volume =
+      "    volume:\n      file: models/labels.nrrd\n      registration: {xyz: [0.01, 0, 0], rpy: [0, 0, "
+      "1.5707963267948966]}\n";
   text.erase(text.find(volume), volume.size());
   const std::string error = ErrorOf(text);
   EXPECT_NE(error.find("untouchable.camera: clicks need world.anatomy.volume"), std::string::npos) << error;
@@ -324,7 +328,8 @@ TEST_F(ScenarioFiles, NumbersOutsideTheirPhysicalRangeAreRefused) {
   };
   const std::string saturating = "mapping: {kind: saturating, stiffness: 350, max_force: 2.0}";
   const Case cases[] = {
-      {"duration: 1.5", "duration: 1e300", "run.duration", "must be 0 (until the trajectory ends) or lie in [0.001, 3600] s"},
+      {"duration: 1.5", "duration: 1e300", "run.duration",
+       "must be 0 (until the trajectory ends) or lie in [0.001, 3600] s"},
       {"duration: 1.5", "duration: 0.0004", "run.duration", "lie in [0.001, 3600] s"},
       {"duration: 1.5", "duration: -1", "run.duration", "lie in [0.001, 3600] s"},
       {"seed: 7}", "seed: 7, rate: 999}", "run.rate", "must be 1000 Hz, got 999"},
@@ -359,7 +364,8 @@ TEST_F(ScenarioFiles, NumbersOutsideTheirPhysicalRangeAreRefused) {
   }
   // What lies inside the ranges loads.
   std::string table = kValid;
-  table.replace(table.find(saturating), saturating.size(), "mapping: {kind: table, points: [[0.001, 0.35], [0.003, 2]]}");
+  table.replace(table.find(saturating), saturating.size(),
+                "mapping: {kind: table, points: [[0.001, 0.35], [0.003, 2]]}");
   EXPECT_DOUBLE_EQ(LoadScenario(Write(table)).haptics.mapping(0.002), 0.35 + 0.5 * 1.65);
 }
 
@@ -387,7 +393,8 @@ TEST_F(ScenarioFiles, WaypointTimesStartAtZeroIncreaseAndKeepTheToolSlow) {
     const std::string error = ErrorOf(with_times(c.points));
     EXPECT_NE(error.find(c.key + ": " + c.expect), std::string::npos) << c.points << "→ " << error;
   }
-  const Scenario ok = LoadScenario(Write(with_times("    - {t: 0, tip: [0, 0, 0.006]}\n    - {t: 2, tip: [0, 0, 0]}\n")));
+  const Scenario ok =
+      LoadScenario(Write(with_times("    - {t: 0, tip: [0, 0, 0.006]}\n    - {t: 2, tip: [0, 0, 0]}\n")));
   EXPECT_EQ(ok.trajectory.times_s.size(), 2u);
 }
 

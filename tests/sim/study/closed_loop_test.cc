@@ -7,14 +7,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <string>
 
-#include "sim/teleop/operator_population.h"
 #include "sim/scenario/scenario.h"
+#include "sim/teleop/operator_population.h"
 
 namespace hapnav::sim {
 namespace {
@@ -179,11 +179,14 @@ constexpr double kSettledRms = 1e-3;
 
 TEST_F(ClosedLoopTest, PressingIntoANerveAndHoldingSettles) {
   for (double latency : {0.0, 0.05}) {
-    const TrialResult r = RunClosedLoopTrial(scenario(), PressConfig(1.0, latency, false), SteadyOperator(), PressIntoNerve());
+    const TrialResult r =
+        RunClosedLoopTrial(scenario(), PressConfig(1.0, latency, false), SteadyOperator(), PressIntoNerve());
     ASSERT_TRUE(r.completed);
     const double rms = HandleVelocityRms(r, 1.0);
-    std::printf("press and hold, latency %.0f ms: handle velocity RMS (last 1 s) %.3g m/s, max force %.3f N, "
-                "E_min %.3g J\n", latency * 1e3, rms, r.max_applied_force_N, r.min_master_energy_J);
+    std::printf(
+        "press and hold, latency %.0f ms: handle velocity RMS (last 1 s) %.3g m/s, max force %.3f N, "
+        "E_min %.3g J\n",
+        latency * 1e3, rms, r.max_applied_force_N, r.min_master_energy_J);
     EXPECT_GT(r.max_applied_force_N, 0.1) << latency;  // the support pushed back
     EXPECT_LT(rms, kSettledRms) << latency;
     EXPECT_EQ(r.device_faults, 0);
@@ -194,8 +197,10 @@ TEST_F(ClosedLoopTest, AStiffLoopLimitCyclesAndThePassivityControllerDampsIt) {
   // Force scale 3 behind a 50 ms channel: the slave's lag and the delay make the loop active. The
   // observer sees the energy it generates (E < 0) and the handle keeps moving: the settling
   // metric above must see it, or it could not fail.
-  const TrialResult active = RunClosedLoopTrial(scenario(), PressConfig(3.0, 0.05, false), SteadyOperator(), PressIntoNerve());
-  const TrialResult damped = RunClosedLoopTrial(scenario(), PressConfig(3.0, 0.05, true), SteadyOperator(), PressIntoNerve());
+  const TrialResult active =
+      RunClosedLoopTrial(scenario(), PressConfig(3.0, 0.05, false), SteadyOperator(), PressIntoNerve());
+  const TrialResult damped =
+      RunClosedLoopTrial(scenario(), PressConfig(3.0, 0.05, true), SteadyOperator(), PressIntoNerve());
   const double rms_active = HandleVelocityRms(active, 1.0), rms_damped = HandleVelocityRms(damped, 1.0);
   std::printf("force scale 3, 50 ms: without controller RMS %.3g m/s E_min %.3g J; with it RMS %.3g m/s E_min %.3g J\n",
               rms_active, active.min_master_energy_J, rms_damped, damped.min_master_energy_J);
@@ -240,11 +245,12 @@ TrialResult ShaftTrial(std::optional<haptics::ForceModelKind> support, haptics::
   c.support = support;
   c.record_ticks = true;
   const TrialResult r = RunClosedLoopTrial(s, c, SteadyOperator(), LowerShaftOntoNerve());
-  std::printf("shaft onto the nerve, %s, %d satellites: %lld of %lld ticks in contact unfelt, deepest %.3f mm, "
-              "max force %.3f N\n",
-              support ? std::string(haptics::ToString(*support)).c_str() : "no support", count,
-              static_cast<long long>(r.unfelt.unfelt_ticks), static_cast<long long>(r.unfelt.contact_ticks),
-              r.unfelt.deepest_unfelt_m * 1e3, r.max_applied_force_N);
+  std::printf(
+      "shaft onto the nerve, %s, %d satellites: %lld of %lld ticks in contact unfelt, deepest %.3f mm, "
+      "max force %.3f N\n",
+      support ? std::string(haptics::ToString(*support)).c_str() : "no support", count,
+      static_cast<long long>(r.unfelt.unfelt_ticks), static_cast<long long>(r.unfelt.contact_ticks),
+      r.unfelt.deepest_unfelt_m * 1e3, r.max_applied_force_N);
   return r;
 }
 

@@ -160,7 +160,11 @@ TEST(PairedTTest, RefusesBadInput) {
   ExpectInvalid([] { PairedTTest({1, 2}, {1, kNaN}); }, {"PairedTTest", "b[1]", "not finite"});
   ExpectInvalid([] { PairedTTest({kInf, 2}, {1, 1}); }, {"PairedTTest", "a[0]", "not finite"});
   ExpectInvalid([] { PairedTTest({1e308, 2}, {-1e308, 1}); }, {"PairedTTest", "a[0] - b[0]", "overflows"});
-  ExpectInvalid([] { PairedTTest({1e308, 1e308, 0}, {0, 0, 0}); }, {"PairedTTest", "sum of the differences", "overflows"});
+  ExpectInvalid(
+      [] {
+        PairedTTest({1e308, 1e308, 0}, {0, 0, 0});
+      },
+      {"PairedTTest", "sum of the differences", "overflows"});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -398,7 +402,8 @@ TEST(WilcoxonSignedRank, NormalApproximationIsCloseToExactAtFifty) {
 TEST(WilcoxonSignedRank, ExactCanBeForcedUpToItsLimit) {
   std::vector<double> a(63), b(63, 0.0);
   for (int i = 0; i < 63; ++i) a[i] = i + 1.0;
-  ExpectInvalid([&] { WilcoxonSignedRank(a, b, WilcoxonMethod::kExact); }, {"WilcoxonSignedRank", "at most 62", "got 63"});
+  ExpectInvalid([&] { WilcoxonSignedRank(a, b, WilcoxonMethod::kExact); },
+                {"WilcoxonSignedRank", "at most 62", "got 63"});
   a.pop_back();
   b.pop_back();
   // 62 positive differences: p = 2/2⁶², the count fits the 64-bit DP.

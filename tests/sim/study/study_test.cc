@@ -11,9 +11,9 @@
 
 #include <unistd.h>
 
+#include "sim/io/yaml_reader.h"
 #include "sim/study/study_report.h"
 #include "sim/study/study_spec.h"
-#include "sim/io/yaml_reader.h"
 
 namespace hapnav::sim {
 namespace {
@@ -29,7 +29,8 @@ class StudyFile {
       : path_(fs::temp_directory_path() / ("hapnav_study_test_" + std::to_string(::getpid()) + ".yaml")) {
     const std::string key = "scenario: cpa_tumour_world.yaml";
     const std::size_t at = text.find(key);
-    if (at != std::string::npos) text.replace(at, key.size(), "scenario: " + (kStudies / "cpa_tumour_world.yaml").string());
+    if (at != std::string::npos)
+      text.replace(at, key.size(), "scenario: " + (kStudies / "cpa_tumour_world.yaml").string());
     std::ofstream(path_) << text;
   }
   ~StudyFile() { fs::remove(path_); }

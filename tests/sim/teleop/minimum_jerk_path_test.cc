@@ -72,10 +72,10 @@ TEST(MinimumJerkPath, VelocityAndAccelerationAreTheDerivatives) {
 TEST(MinimumJerkPath, DurationsFromDistanceAndSpeedOrGivenWithDwells) {
   const Vec3 a(0, 0, 0), b(0.02, 0, 0), c(0.02, 0.001, 0), d(0.02, 0.001, 0);
   const MinimumJerkPath path(a,
-                             {PathTarget{b, 0.0, 0.5},    // 20 mm at 0.05 m/s: 0.4 s, then 0.5 s of rest
-                              PathTarget{c, 0.0, 0.0},    // 1 mm: 0.02 s, raised to the 0.1 s minimum
-                              PathTarget{d, 0.0, 0.0},    // no distance: 0.1 s at rest
-                              PathTarget{a, 2.0, 0.0}},   // given: 2 s
+                             {PathTarget{b, 0.0, 0.5},   // 20 mm at 0.05 m/s: 0.4 s, then 0.5 s of rest
+                              PathTarget{c, 0.0, 0.0},   // 1 mm: 0.02 s, raised to the 0.1 s minimum
+                              PathTarget{d, 0.0, 0.0},   // no distance: 0.1 s at rest
+                              PathTarget{a, 2.0, 0.0}},  // given: 2 s
                              0.05, 0.1);
   ASSERT_EQ(path.size(), 4u);
   EXPECT_NEAR(path.segment_duration_s(0), 0.4, 1e-15);
@@ -113,12 +113,21 @@ TEST(MinimumJerkPath, BadInputsNameTheValue) {
   expect_message([&] { MinimumJerkPath(Vec3(nan, 0, 0), {}, 0.05, 0.1); }, "start_D");
   expect_message([&] { MinimumJerkPath(Vec3::Zero(), {}, 0.0, 0.1); }, "nominal_speed_m_per_s");
   expect_message([&] { MinimumJerkPath(Vec3::Zero(), {}, 0.05, -1.0); }, "min_duration_s");
-  expect_message([&] { MinimumJerkPath(Vec3::Zero(), {PathTarget{}, PathTarget{Vec3(nan, 0, 0)}}, 0.05, 0.1); },
-                 "targets[1].p_D");
-  expect_message([&] { MinimumJerkPath(Vec3::Zero(), {PathTarget{Vec3::Zero(), -1.0}}, 0.05, 0.1); },
-                 "targets[0].duration_s");
-  expect_message([&] { MinimumJerkPath(Vec3::Zero(), {PathTarget{Vec3::Zero(), 0.0, nan}}, 0.05, 0.1); },
-                 "targets[0].dwell_s");
+  expect_message(
+      [&] {
+        MinimumJerkPath(Vec3::Zero(), {PathTarget{}, PathTarget{Vec3(nan, 0, 0)}}, 0.05, 0.1);
+      },
+      "targets[1].p_D");
+  expect_message(
+      [&] {
+        MinimumJerkPath(Vec3::Zero(), {PathTarget{Vec3::Zero(), -1.0}}, 0.05, 0.1);
+      },
+      "targets[0].duration_s");
+  expect_message(
+      [&] {
+        MinimumJerkPath(Vec3::Zero(), {PathTarget{Vec3::Zero(), 0.0, nan}}, 0.05, 0.1);
+      },
+      "targets[0].dwell_s");
 }
 
 }  // namespace

@@ -68,7 +68,7 @@ TEST(OperatorPopulation, DrawsStayInTheirRangesWithTheTruncatedMoments) {
 
 TEST(OperatorPopulation, DegenerateSpreadsAndNarrowRanges) {
   OperatorPopulation population;
-  population.hand_damping_N_s_per_m = {4.0, 0.0, 4.0, 4.0};  // sd = 0: the mean
+  population.hand_damping_N_s_per_m = {4.0, 0.0, 4.0, 4.0};     // sd = 0: the mean
   population.reaction_delay_s = {0.1, 0.05, 0.1, 0.1 + 1e-12};  // acceptance ~1e-11: the uniform fallback
   for (int i = 0; i < 20; ++i) {
     const OperatorTraits p = population.Draw(1, i);

@@ -14,8 +14,8 @@ namespace {
 
 using haptics::Vec3;
 
-constexpr double kFs = 1000.0;     // sampled at the 1 kHz tick
-constexpr int kSamples = 60000;    // 60 s: DFT bins of 1/60 Hz
+constexpr double kFs = 1000.0;   // sampled at the 1 kHz tick
+constexpr int kSamples = 60000;  // 60 s: DFT bins of 1/60 Hz
 
 // w_n = sin²(π n/N), the (periodic) Hann window.
 double Hann(int n) {
@@ -84,7 +84,8 @@ TEST(PhysiologicalTremor, SpectrumLiesInTheBand) {
   // 6 Hz carries 1/5 of the power, out of band (to within the cross terms, ~1e-3 relative as in
   // RmsIsTheConfiguredOne, and the leakage above; ±0.01 is loose).
   std::vector<double> control = axis[0];
-  for (int n = 0; n < kSamples; ++n) control[n] += tremor.amplitude_m() * std::sin(2 * std::numbers::pi * 6.0 * n / kFs);
+  for (int n = 0; n < kSamples; ++n)
+    control[n] += tremor.amplitude_m() * std::sin(2 * std::numbers::pi * 6.0 * n / kFs);
   const BandPower q = PowerIn(control, 8.0, 12.0);
   EXPECT_NEAR((q.total - q.in_band) / q.total, 0.2, 0.01);
 }

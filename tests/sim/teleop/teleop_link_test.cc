@@ -153,13 +153,13 @@ TEST(TeleopLink, SlavePortEnergyPairsTheHeldForceWithTheNextPeriodsVelocity) {
 // Rounding: the sums are of terms T·|F·v|, so 1e-12 of their total bounds it.
 struct DelayedWallRun {
   double min_energy = 0.0;
-  double worst_dip_bound = 0.0;     // max_n T·|F'(n)|·|v(n+1) − v(n)|
-  double worst_clamp_deficit = 0.0; // max_n −min(0, P(n)) over clamped periods
-  double scale = 0.0;               // Σ T·|F'·v|
+  double worst_dip_bound = 0.0;      // max_n T·|F'(n)|·|v(n+1) − v(n)|
+  double worst_clamp_deficit = 0.0;  // max_n −min(0, P(n)) over clamped periods
+  double scale = 0.0;                // Σ T·|F'·v|
   int clamped_periods = 0;
-  bool predicted_ok = true;         // (a) every unclamped period
-  bool dips_bounded = true;         // (b) every period
-  bool unsaturated = true;          // the device applied exactly what it was sent
+  bool predicted_ok = true;  // (a) every unclamped period
+  bool dips_bounded = true;  // (b) every period
+  bool unsaturated = true;   // the device applied exactly what it was sent
 };
 
 DelayedWallRun RunDelayedWall(bool controller) {
@@ -229,8 +229,10 @@ TEST(TeleopLink, PassivityControllerKeepsTheDelayedWallPassive) {
   EXPECT_GT(with.min_energy, -hand_input);
 
   const DelayedWallRun without = RunDelayedWall(false);
-  std::printf("delayed wall (5 + 5 ticks): min master energy with the controller %.4g J, without %.4g J "
-              "(hand input %.4g J)\n", with.min_energy, without.min_energy, hand_input);
+  std::printf(
+      "delayed wall (5 + 5 ticks): min master energy with the controller %.4g J, without %.4g J "
+      "(hand input %.4g J)\n",
+      with.min_energy, without.min_energy, hand_input);
   ASSERT_TRUE(without.unsaturated);
   EXPECT_TRUE(without.dips_bounded);  // (b) holds without the controller too (P(n) unconstrained)
   EXPECT_LT(without.min_energy, -hand_input);

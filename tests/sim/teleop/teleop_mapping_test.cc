@@ -97,7 +97,8 @@ TEST(TeleopMapping, OrientationFollowsTheMasterInTheWorldUnscaled) {
   // The handle turns 30° about x_D; seen in W that is 30° about R_WD·x_D = y_W, applied on the left.
   const Eigen::Quaterniond q(Eigen::AngleAxisd(std::numbers::pi / 6, Vec3::UnitX()));
   const Mat3 R_WT = mapping.Update(Vec3::Zero(), q, true).linear();
-  const Mat3 expected = Eigen::AngleAxisd(std::numbers::pi / 6, Vec3::UnitY()).toRotationMatrix() * SlaveStart().linear();
+  const Mat3 expected =
+      Eigen::AngleAxisd(std::numbers::pi / 6, Vec3::UnitY()).toRotationMatrix() * SlaveStart().linear();
   // A few 3×3 products of unit-norm entries: ≤ 1e-15 per entry.
   EXPECT_NEAR((R_WT - expected).cwiseAbs().maxCoeff(), 0.0, 1e-15);
 

@@ -107,7 +107,7 @@ TEST(VirtualOperator, ReactionToFeltForceStartsAfterTheDelay) {
   c.params.tremor.rms_m = 0.0;
   VirtualOperator felt(c), unfelt(c);
   const int D = felt.reaction_delay_ticks();
-  ASSERT_EQ(D, 150);  // 0.15 s at 1 kHz
+  ASSERT_EQ(D, 150);             // 0.15 s at 1 kHz
   const int n0 = 100, n1 = 400;  // the device pushes 2 N along −x from tick n0 to n1
   const Vec3 push(-2.0, 0.0, 0.0);
   const double relax = std::exp(-T / c.params.reaction.relax_time_s);
