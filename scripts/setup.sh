@@ -4,8 +4,8 @@
 set -euo pipefail
 
 PACKAGES=(
-  # toolchain
-  build-essential cmake ninja-build pkg-config ccache
+  # toolchain (clang-format: the house style, .clang-format, checked by the test suite)
+  build-essential cmake ninja-build pkg-config ccache clang-format
   # haptics core
   libeigen3-dev
   # command line

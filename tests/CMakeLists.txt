@@ -99,6 +99,16 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
   add_subdirectory(apps)
 endif()
+# The house style: every C++ file as .clang-format lays it out (clang-format from scripts/setup.sh).
+find_program(HAPNAV_CLANG_FORMAT NAMES clang-format-14 clang-format REQUIRED)
+set(style_sources "")
+foreach(folder haptics perception sim apps bench tests examples)
+  file(GLOB_RECURSE found CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${folder}/*.h ${PROJECT_SOURCE_DIR}/${folder}/*.cc)
+  list(APPEND style_sources ${found})
+endforeach()
+add_test(NAME style.clang_format COMMAND ${HAPNAV_CLANG_FORMAT} --dry-run -Werror ${style_sources})
+set_tests_properties(style.clang_format PROPERTIES LABELS style)
+
 # The installed package and a program built against it.
 add_subdirectory(install)
 # Hostile inputs through every command (issue 13); they also drive `hapnav`.
