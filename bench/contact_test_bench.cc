@@ -155,6 +155,34 @@ void BM_FieldReadingsOfOneUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_FieldReadingsOfOneUpdate)->Unit(benchmark::kNanosecond);
 
+// The same readings as one batch (DistanceField::EvaluateMany), as the update takes each stage's.
+void BM_FieldReadingsOfOneUpdateBatched(benchmark::State& state) {
+  static FieldScene scene(1);
+  struct RecordingField final : haptics::DistanceField {
+    explicit RecordingField(const haptics::DistanceField& f) : inner(f) {}
+    const haptics::DistanceField& inner;
+    mutable std::vector<Vec3> points;
+    haptics::FieldSample Evaluate(const Vec3& p) const noexcept override {
+      points.push_back(p);
+      return inner.Evaluate(p);
+    }
+    double Phi(const Vec3& p) const noexcept override { return inner.Phi(p); }
+    double lipschitz_bound() const noexcept override { return inner.lipschitz_bound(); }
+  };
+  const RecordingField recording(scene.field);
+  scene.model.Evaluate(ToolPose(), recording);
+  std::vector<haptics::FieldSample> out(recording.points.size());
+  double sink = 0.0;
+  for (auto _ : state) {
+    scene.field.EvaluateMany(recording.points.data(), static_cast<int>(recording.points.size()), out.data());
+    sink += out.back().phi_m + out.front().normal_W.x();
+    benchmark::DoNotOptimize(sink);
+  }
+  state.counters["readings"] = static_cast<double>(recording.points.size());
+  state.SetLabel("the readings (with normal) of one smoothed-field update, as one batch");
+}
+BENCHMARK(BM_FieldReadingsOfOneUpdateBatched)->Unit(benchmark::kNanosecond);
+
 void BM_BulletContactTest26Spheres(benchmark::State& state) {
   static BulletScene scene;
   int contacts = 0;

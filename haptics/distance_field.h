@@ -33,6 +33,17 @@ class DistanceField {
   /// φ alone: Evaluate(p_W).phi_m, bit for bit. Fields override it to skip the normal, for the
   /// culling and tool-distance readings that need only φ. noexcept, allocation free.
   virtual double Phi(const Vec3& p_W) const noexcept { return Evaluate(p_W).phi_m; }
+  /// Evaluate at each of p_W[0 .. n): out[m] = Evaluate(p_W[m]), bit for bit. Readings that do
+  /// not depend on each other, taken together so that a field can overlap their memory loads
+  /// (the force update reads its satellites and its stalks' steps this way). noexcept,
+  /// allocation free; out must not alias p_W.
+  virtual void EvaluateMany(const Vec3* p_W, int n, FieldSample* out) const noexcept {
+    for (int m = 0; m < n; ++m) out[m] = Evaluate(p_W[m]);
+  }
+  /// Phi at each of p_W[0 .. n): phi_m[m] = Phi(p_W[m]), bit for bit. noexcept, allocation free.
+  virtual void PhiMany(const Vec3* p_W, int n, double* phi_m) const noexcept {
+    for (int m = 0; m < n; ++m) phi_m[m] = Phi(p_W[m]);
+  }
   /// An upper bound L ≥ 1 of |φ(a) − φ(b)| / |a − b| for a, b where `in_bounds` holds (outside a
   /// sampled field's box φ is a lower bound ≥ its padding instead, which no force rule needs to
   /// link to the inside).

@@ -93,6 +93,10 @@ ForceModel::ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunc
     clusters_ = CullingClusters::Build(satellites_, kClusterSize);
     in_live_cluster_.resize(satellites_.points.size());
   }
+  const std::size_t batch = std::max(satellites_.points.size(), clusters_.size());
+  query_W_.resize(batch);
+  reading_.resize(batch);
+  query_phi_.resize(batch);
 }
 
 ForceModel::ForceModel(const ToolShape& tool, double aura_m, MappingFunction mapping, double margin_m)
@@ -169,20 +173,23 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
   // Culling: φ is L-Lipschitz (L = field.lipschitz_bound()), so φ(p_i) ≥ φ(ref) − L·|p_i − ref|
   // for every reference point on the tool axis. A satellite whose bound reaches m + δ can neither
   // touch nor need its stalk.
+  // The readings of each stage are independent of each other and taken as one batch.
   std::array<double, kMaxReferences> phi_ref{};
+  std::array<Vec3, kMaxReferences> ref_W;
   const std::size_t refs = references_T_.size();
-  for (std::size_t r = 0; r < refs; ++r) {
-    phi_ref[r] = field.Phi(X_WT * references_T_[r]);
-    ++out.field_queries;
-  }
+  for (std::size_t r = 0; r < refs; ++r) ref_W[r] = X_WT * references_T_[r];
+  field.PhiMany(ref_W.data(), static_cast<int>(refs), phi_ref.data());
+  out.field_queries += static_cast<int>(refs);
   const double cull_at = margin_m_ + aura;
   const double lipschitz = field.lipschitz_bound();
   const bool clustered = clusters_.size() > 0;
   if (clustered) {
     std::fill(in_live_cluster_.begin(), in_live_cluster_.end(), std::uint8_t{0});
+    for (std::size_t c = 0; c < clusters_.size(); ++c) query_W_[c] = X_WT * clusters_.centres_T[c];
+    field.PhiMany(query_W_.data(), static_cast<int>(clusters_.size()), query_phi_.data());
+    out.field_queries += static_cast<int>(clusters_.size());
     for (std::size_t c = 0; c < clusters_.size(); ++c) {
-      const double phi_centre = field.Phi(X_WT * clusters_.centres_T[c]);
-      ++out.field_queries;
+      const double phi_centre = query_phi_[c];
       if (phi_centre - lipschitz * clusters_.radii_m[c] >= cull_at) continue;
       for (std::size_t k = clusters_.begin[c]; k < clusters_.begin[c + 1]; ++k) in_live_cluster_[clusters_.order[k]] = 1;
     }
@@ -212,10 +219,12 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
   }
 
   // Direct readings.
+  for (std::size_t k = 0; k < active; ++k) query_W_[k] = states_[active_[k]].p_W;
+  field.EvaluateMany(query_W_.data(), static_cast<int>(active), reading_.data());
+  out.field_queries += static_cast<int>(active);
   for (std::size_t k = 0; k < active; ++k) {
     const std::size_t i = active_[k];
-    const FieldSample at = field.Evaluate(states_[i].p_W);
-    ++out.field_queries;
+    const FieldSample& at = reading_[k];
     DirectReading& d = direct_[k];
     d.s_W = R_WT * satellites_.points[i].n_T;
     d.x = margin_m_ - at.phi_m;
@@ -242,11 +251,13 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     }
   }
   while (marching > 0) {
+    for (std::size_t j = 0; j < marching; ++j) query_W_[j] = marches_[marching_[j]].pending_W();
+    field.EvaluateMany(query_W_.data(), static_cast<int>(marching), reading_.data());
+    out.field_queries += static_cast<int>(marching);
     std::size_t still = 0;
     for (std::size_t j = 0; j < marching; ++j) {
       StalkMarch& march = marches_[marching_[j]];
-      march.Feed(field.Evaluate(march.pending_W()));
-      ++out.field_queries;
+      march.Feed(reading_[j]);
       if (!march.done()) marching_[still++] = marching_[j];
     }
     marching = still;

@@ -208,6 +208,11 @@ class ForceModel {
   std::vector<EntrySide> entry_;
   const DistanceField* entry_field_ = nullptr;
   std::vector<std::size_t> marching_;
+  // Scratch of Evaluate: the points of one batch of field readings and what they read (one per
+  // satellite or cluster centre).
+  std::vector<Vec3> query_W_;
+  std::vector<FieldSample> reading_;
+  std::vector<double> query_phi_;
   std::vector<Vec3> references_T_;  // culling reference points on the tool axis
   std::vector<double> reach_;       // |p_i − ref_r|, satellite-major
   CullingClusters clusters_;        // empty below kMinPointsForClusters

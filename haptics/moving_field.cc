@@ -43,4 +43,23 @@ double MovingField::Phi(const Vec3& p_W) const noexcept {
   return inner_->Phi(R_OW_ * (p_W - X_WO_.translation()));
 }
 
+void MovingField::EvaluateMany(const Vec3* p_W, int n, FieldSample* out) const noexcept {
+  Vec3 p_O[kChunk];
+  for (int first = 0; first < n; first += kChunk) {
+    const int count = n - first < kChunk ? n - first : kChunk;
+    for (int m = 0; m < count; ++m) p_O[m] = R_OW_ * (p_W[first + m] - X_WO_.translation());
+    inner_->EvaluateMany(p_O, count, out + first);
+    for (int m = 0; m < count; ++m) out[first + m].normal_W = X_WO_.linear() * out[first + m].normal_W;
+  }
+}
+
+void MovingField::PhiMany(const Vec3* p_W, int n, double* phi_m) const noexcept {
+  Vec3 p_O[kChunk];
+  for (int first = 0; first < n; first += kChunk) {
+    const int count = n - first < kChunk ? n - first : kChunk;
+    for (int m = 0; m < count; ++m) p_O[m] = R_OW_ * (p_W[first + m] - X_WO_.translation());
+    inner_->PhiMany(p_O, count, phi_m + first);
+  }
+}
+
 }  // namespace hapnav::haptics

@@ -35,6 +35,11 @@ class MovingField final : public DistanceField {
   FieldSample Evaluate(const Vec3& p_W) const noexcept override;
   /// The inner field's Phi at X_WO⁻¹ · p_W.
   double Phi(const Vec3& p_W) const noexcept override;
+  /// Evaluate / Phi of each point, bit for bit: the points moved to O (kChunk at a time, on the
+  /// stack), the inner field's EvaluateMany / PhiMany, the normals rotated back.
+  void EvaluateMany(const Vec3* p_W, int n, FieldSample* out) const noexcept override;
+  void PhiMany(const Vec3* p_W, int n, double* phi_m) const noexcept override;
+  static constexpr int kChunk = 16;
   /// The inner field's (a rigid motion keeps distances).
   double lipschitz_bound() const noexcept override { return inner_->lipschitz_bound(); }
 

@@ -107,4 +107,70 @@ double UntouchableField::Phi(const Vec3& p_W) const noexcept {
   return best;
 }
 
+void UntouchableField::EvaluateMany(const Vec3* p_W, int n, FieldSample* out) const noexcept {
+  if (marked_count_ == 1) {
+    fields_[marked_[0]]->EvaluateMany(p_W, n, out);
+    return;
+  }
+  for (int first = 0; first < n; first += kChunk) {
+    const int count = std::min(kChunk, n - first);
+    FieldSample* best = out + first;
+    int best_index[kChunk];
+    bool nan[kChunk];
+    for (int m = 0; m < count; ++m) {
+      best[m] = FieldSample{std::numeric_limits<double>::infinity(), Vec3::Zero(), true};
+      best_index[m] = std::numeric_limits<int>::max();
+      nan[m] = false;
+    }
+    FieldSample sample[kChunk];
+    for (int s = 0; s < marked_count_; ++s) {
+      const int index = marked_[s];
+      fields_[index]->EvaluateMany(p_W + first, count, sample);
+      for (int m = 0; m < count; ++m) {
+        if (nan[m]) continue;  // Evaluate returns the first NaN sample in marking order
+        if (std::isnan(sample[m].phi_m)) {
+          best[m] = sample[m];
+          nan[m] = true;
+        } else if (sample[m].phi_m < best[m].phi_m || (sample[m].phi_m == best[m].phi_m && index < best_index[m])) {
+          best[m] = sample[m];
+          best_index[m] = index;
+        }
+      }
+    }
+  }
+}
+
+void UntouchableField::PhiMany(const Vec3* p_W, int n, double* phi_m) const noexcept {
+  if (marked_count_ == 1) {
+    fields_[marked_[0]]->PhiMany(p_W, n, phi_m);
+    return;
+  }
+  for (int first = 0; first < n; first += kChunk) {
+    const int count = std::min(kChunk, n - first);
+    double* best = phi_m + first;
+    bool nan[kChunk];
+    for (int m = 0; m < count; ++m) {
+      best[m] = std::numeric_limits<double>::infinity();
+      nan[m] = false;
+    }
+    int best_index[kChunk];
+    for (int m = 0; m < count; ++m) best_index[m] = std::numeric_limits<int>::max();
+    double phi[kChunk];
+    for (int s = 0; s < marked_count_; ++s) {
+      const int index = marked_[s];
+      fields_[index]->PhiMany(p_W + first, count, phi);
+      for (int m = 0; m < count; ++m) {
+        if (nan[m]) continue;
+        if (std::isnan(phi[m])) {
+          best[m] = phi[m];
+          nan[m] = true;
+        } else if (phi[m] < best[m] || (phi[m] == best[m] && index < best_index[m])) {
+          best[m] = phi[m];
+          best_index[m] = index;
+        }
+      }
+    }
+  }
+}
+
 }  // namespace hapnav::haptics

@@ -51,6 +51,11 @@ class UntouchableField final : public DistanceField {
   FieldSample Evaluate(const Vec3& p_W) const noexcept override;
   /// Evaluate(p_W).phi_m from the marked objects' Phi (same choice, same bits).
   double Phi(const Vec3& p_W) const noexcept override;
+  /// Evaluate / Phi of each point, bit for bit: each marked object's EvaluateMany / PhiMany over
+  /// the points (in chunks of kChunk on the stack), combined by the same rule.
+  void EvaluateMany(const Vec3* p_W, int n, FieldSample* out) const noexcept override;
+  void PhiMany(const Vec3* p_W, int n, double* phi_m) const noexcept override;
+  static constexpr int kChunk = 16;
   /// The largest bound of any object added (marked or not), so marking never loosens it.
   double lipschitz_bound() const noexcept override { return lipschitz_; }
   /// The marked objects' fields, in marking order (U is their union; none when nothing is marked).

@@ -35,11 +35,11 @@ void CheckOptions(const char* function, const VoxelFieldOptions& options) {
   }
 }
 
-// One pass of [1 2 1]/4 along every axis on φ = phi[4 v]; the first and last sample of each
-// line are held.
+// One pass of [1 2 1]/4 along every axis on φ (x-fastest over dims); the first and last
+// sample of each line are held.
 void Smooth(float* phi, const Index3& dims) {
-  const std::size_t stride[3] = {4, 4 * static_cast<std::size_t>(dims.x()),
-                                 4 * static_cast<std::size_t>(dims.x()) * static_cast<std::size_t>(dims.y())};
+  const std::size_t stride[3] = {1, static_cast<std::size_t>(dims.x()),
+                                 static_cast<std::size_t>(dims.x()) * static_cast<std::size_t>(dims.y())};
   for (int axis = 0; axis < 3; ++axis) {
     const int n = dims[axis];
     const std::size_t s = stride[axis];
@@ -58,27 +58,34 @@ void Smooth(float* phi, const Index3& dims) {
   }
 }
 
-// The central-difference gradient of φ = phi[4 v] in index units into phi[4 v + 1 .. 3]
-// (one-sided on the sample-box faces).
-void CentralDifferences(float* samples, const Index3& d) {
+// The central-difference gradient of psi in index units (one-sided on the sample-box faces),
+// taken to the world by the chain rule (∇_W = Aᵀ ∇_ijk), into gradient_W[3 v .. 3 v + 2].
+void WorldGradients(const std::vector<float>& psi, const Index3& d, const Mat3& A, std::vector<float>* gradient_W) {
   const std::size_t stride[3] = {1, static_cast<std::size_t>(d.x()),
                                  static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(d.y())};
+  gradient_W->resize(3 * psi.size());
+  const Mat3 At = A.transpose();
   std::size_t v = 0;
   for (int k = 0; k < d.z(); ++k) {
     for (int j = 0; j < d.y(); ++j) {
       for (int i = 0; i < d.x(); ++i, ++v) {
         const int ijk[3] = {i, j, k};
-        float* out = samples + 4 * v;
+        const float* at = psi.data() + v;
+        Vec3 g;
         for (int a = 0; a < 3; ++a) {
-          const std::size_t s = 4 * stride[a];
+          const std::ptrdiff_t s = static_cast<std::ptrdiff_t>(stride[a]);
+          float ga;
           if (ijk[a] == 0) {
-            out[1 + a] = out[s] - out[0];
+            ga = at[s] - at[0];
           } else if (ijk[a] == d[a] - 1) {
-            out[1 + a] = out[0] - out[-static_cast<std::ptrdiff_t>(s)];
+            ga = at[0] - at[-s];
           } else {
-            out[1 + a] = 0.5f * (out[s] - out[-static_cast<std::ptrdiff_t>(s)]);
+            ga = 0.5f * (at[s] - at[-s]);
           }
+          g[a] = ga;
         }
+        const Vec3 g_W = At * g;
+        for (int a = 0; a < 3; ++a) (*gradient_W)[3 * v + a] = static_cast<float>(g_W[a]);
       }
     }
   }
@@ -154,40 +161,42 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
   }
   if (inside_count == 0) Fail(function, "the object has no voxel (empty mask)");
 
-  // φ into slot 0 of each interleaved sample, its central-difference gradient in index units
-  // into slots 1..3.
-  field.samples_.resize(4 * count);
-  float* samples = field.samples_.data();
-  SignedDistanceFromMaskInto(mask, field.dims_, metric_spacing, samples, 4);
-  mask = {};
-  // The gradients come from φ smoothed over normal_smoothing_passes; φ itself keeps
+  // The exact φ; the gradients come from φ smoothed over normal_smoothing_passes; φ itself keeps
   // min(exact, smoothed over smoothing_passes), so smoothing never shrinks the region: {φ ≤ 0}
   // holds the exact field's zero set (a thin plate keeps its depth).
+  std::vector<float> phi(count);
+  SignedDistanceFromMaskInto(mask, field.dims_, metric_spacing, phi.data(), 1);
+  mask = {};
   const int passes = std::max(options.smoothing_passes, options.normal_smoothing_passes);
-  std::vector<float> exact, smoothed;
-  if (passes > 0) {
-    exact.resize(count);
-    for (std::size_t v = 0; v < count; ++v) exact[v] = samples[4 * v];
-  }
-  for (int pass = 0; pass <= passes; ++pass) {
-    if (pass == options.normal_smoothing_passes) CentralDifferences(samples, field.dims_);
-    if (pass == options.smoothing_passes && pass > 0) {
-      smoothed.resize(count);
-      for (std::size_t v = 0; v < count; ++v) smoothed[v] = samples[4 * v];
+  std::vector<float> gradient_W;
+  {
+    std::vector<float> work, smoothed;
+    if (passes > 0) work = phi;
+    for (int pass = 0; pass <= passes; ++pass) {
+      if (pass == options.normal_smoothing_passes) WorldGradients(passes > 0 ? work : phi, field.dims_, field.A_, &gradient_W);
+      if (pass == options.smoothing_passes && pass > 0) smoothed = work;
+      if (pass < passes) Smooth(work.data(), field.dims_);
     }
-    if (pass < passes) Smooth(samples, field.dims_);
-  }
-  if (passes > 0) {
-    for (std::size_t v = 0; v < count; ++v) {
-      samples[4 * v] = options.smoothing_passes > 0 ? std::min(smoothed[v], exact[v]) : exact[v];
+    if (options.smoothing_passes > 0) {
+      for (std::size_t v = 0; v < count; ++v) phi[v] = std::min(smoothed[v], phi[v]);
     }
   }
 
+  // The band: every cell with a corner below padding + the cell diagonal D. Outside it every
+  // corner is ≥ padding + D, so the interpolant is too, and the distance is ≥ padding (the
+  // samples do not exceed the exact distance, and every point is within D of its corners).
   const Index3& d = field.dims_;
+  field.bricks_ = FieldBricks::Pack(d, phi, gradient_W, options.padding_m + metric_spacing.norm(),
+                                    metric_spacing.minCoeff());
+  gradient_W = {};
+
   const std::size_t stride[3] = {1, static_cast<std::size_t>(d.x()),
                                  static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(d.y())};
-  // Lipschitz bound of the trilinear interpolant (see the header): per cell, the steepest edge
-  // along each axis.
+  // Lipschitz bound of the trilinear interpolant of the stored (quantised) values over every cell
+  // of the box, band or not (see the header): per cell, the steepest edge along each axis.
+  // (In steps, not clamped to the stored range: the band's samples are those values.)
+  const double step = field.bricks_.phi_step_m();
+  for (float& value : phi) value = static_cast<float>(std::round(value / step));
   double lipschitz2 = 1.0;
   const Vec3& metres_per_index = metric_spacing;
   for (int k = 0; k + 1 < d.z(); ++k) {
@@ -201,9 +210,9 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
           double steepest = 0.0;
           for (int e = 0; e < 4; ++e) {
             const std::size_t from = base + (e & 1 ? stride[b] : 0) + (e & 2 ? stride[c] : 0);
-            steepest = std::max(steepest, static_cast<double>(std::abs(samples[4 * (from + stride[a])] - samples[4 * from])));
+            steepest = std::max(steepest, static_cast<double>(std::abs(phi[from + stride[a]] - phi[from])));
           }
-          const double slope = steepest / metres_per_index[a];
+          const double slope = steepest * step / metres_per_index[a];
           cell2 += slope * slope;
         }
         lipschitz2 = std::max(lipschitz2, cell2);
@@ -218,9 +227,6 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
   field.upper_ = (d - Index3::Ones()).cast<double>();
   field.box_lo_ = (object_min - field.origin_index_).cast<double>() - Vec3::Constant(0.5);
   field.box_hi_ = (object_max - field.origin_index_).cast<double>() + Vec3::Constant(0.5);
-  for (int c = 0; c < 8; ++c) {
-    field.corner_offset_[c] = (c & 1 ? stride[0] : 0) + (c & 2 ? stride[1] : 0) + (c & 4 ? stride[2] : 0);
-  }
   Vec3 lo_W = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 hi_W = -lo_W;
   for (int c = 0; c < 8; ++c) {
@@ -320,71 +326,124 @@ inline bool VoxelDistanceField::InSampleBox(const Vec3& r) const noexcept {
          r.z() <= upper_.z();
 }
 
-template <int Channels>
-inline void VoxelDistanceField::Interpolate(const Vec3& r, double* acc) const noexcept {
-  const int i = std::min(static_cast<int>(r.x()), dims_.x() - 2);
-  const int j = std::min(static_cast<int>(r.y()), dims_.y() - 2);
-  const int k = std::min(static_cast<int>(r.z()), dims_.z() - 2);
-  const double tx = r.x() - i, ty = r.y() - j, tz = r.z() - k;
-  const float* base =
-      samples_.data() + 4 * (static_cast<std::size_t>(i) +
-                             static_cast<std::size_t>(dims_.x()) *
-                                 (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_.y()) * k));
-  // Along x, then y, then z, channel by channel (the same operations for every channel count,
-  // so Phi's φ has Evaluate's bits).
-  const float* c[8];
-  for (int n = 0; n < 8; ++n) c[n] = base + 4 * corner_offset_[static_cast<std::size_t>(n)];
-  for (int ch = 0; ch < Channels; ++ch) {
-    const double x00 = c[0][ch] + tx * (c[1][ch] - c[0][ch]);
-    const double x10 = c[2][ch] + tx * (c[3][ch] - c[2][ch]);
-    const double x01 = c[4][ch] + tx * (c[5][ch] - c[4][ch]);
-    const double x11 = c[6][ch] + tx * (c[7][ch] - c[6][ch]);
-    const double y0 = x00 + ty * (x10 - x00);
-    const double y1 = x01 + ty * (x11 - x01);
-    acc[ch] = y0 + tz * (y1 - y0);
+namespace {
+
+// 1/√x for x ≥ 1e-12: a float estimate (IEEE square root and division: the same bits on every
+// processor) and one Newton step in double, relative error ≤ 1.5·(2e-7)² < 1e-13.
+inline double InverseSqrt(double x) {
+  const double y = 1.0f / std::sqrt(static_cast<float>(x));
+  return y * (1.5 - 0.5 * x * y * y);
+}
+
+}  // namespace
+
+inline void VoxelDistanceField::Locate(const Vec3& p_W, Located* at) const noexcept {
+  at->r = A_ * p_W + b_;
+  const Vec3& r = at->r;
+  if (!InSampleBox(r)) {
+    at->where = r.allFinite() ? Where::kOutsideBox : Where::kNotFinite;
+    return;
+  }
+  int ijk[3];
+  for (int a = 0; a < 3; ++a) {
+    ijk[a] = std::min(static_cast<int>(r[a]), dims_[a] - 2);
+    at->t[a] = static_cast<float>(r[a] - ijk[a]);
+  }
+  at->where = bricks_.Corners(ijk[0], ijk[1], ijk[2], at->corner) ? Where::kBand : Where::kOutsideBand;
+}
+
+void VoxelDistanceField::OutsideBand(const Vec3& r, double* phi_m, Vec3* normal_W) const noexcept {
+  BoxDistance(r, phi_m, normal_W);
+  *phi_m = std::max(*phi_m, padding_m_);
+}
+
+inline void VoxelDistanceField::Finish(const Located& at, const float blend[4], FieldSample* out) const noexcept {
+  switch (at.where) {
+    case Where::kBand: {
+      out->phi_m = blend[0] * bricks_.phi_step_m();
+      const double step = bricks_.gradient_step();
+      const Vec3 g_W(blend[1] * step, blend[2] * step, blend[3] * step);
+      const double norm2 = g_W.squaredNorm();
+      if (norm2 >= kMinGradientNorm * kMinGradientNorm) {
+        out->normal_W = g_W * InverseSqrt(norm2);
+      } else {
+        double unused;
+        BoxDistance(at.r, &unused, &out->normal_W);
+      }
+      out->in_bounds = true;
+      return;
+    }
+    case Where::kOutsideBand:
+      OutsideBand(at.r, &out->phi_m, &out->normal_W);
+      break;
+    case Where::kOutsideBox:
+      BoxDistance(at.r, &out->phi_m, &out->normal_W);
+      break;
+    case Where::kNotFinite:  // a non-finite query: say so rather than invent a distance
+      out->phi_m = std::numeric_limits<double>::quiet_NaN();
+      out->normal_W.setZero();
+      break;
+  }
+  out->in_bounds = false;
+}
+
+inline double VoxelDistanceField::FinishPhi(const Located& at, const float blend[4]) const noexcept {
+  double phi = 0.0;
+  Vec3 unused;
+  switch (at.where) {
+    case Where::kBand: return blend[0] * bricks_.phi_step_m();
+    case Where::kOutsideBand: OutsideBand(at.r, &phi, &unused); return phi;
+    case Where::kOutsideBox: BoxDistance(at.r, &phi, &unused); return phi;
+    case Where::kNotFinite: return std::numeric_limits<double>::quiet_NaN();
+  }
+  return phi;
+}
+
+// In chunks of kChunk points: locate all, blend all, finish all, so that the loads of different
+// points are in flight together (one point's chain of loads and arithmetic is ~100 cycles long).
+void VoxelDistanceField::EvaluateMany(const Vec3* p_W, int n, FieldSample* out) const noexcept {
+  for (int first = 0; first < n; first += kChunk) {
+    const int count = std::min(kChunk, n - first);
+    Located at[kChunk];
+    float blend[kChunk][4];
+    for (int m = 0; m < count; ++m) Locate(p_W[first + m], &at[m]);
+    for (int m = 0; m < count; ++m) {
+      if (at[m].where == Where::kBand) FieldBricks::BlendCorners(at[m].corner, at[m].t[0], at[m].t[1], at[m].t[2], blend[m]);
+    }
+    for (int m = 0; m < count; ++m) Finish(at[m], blend[m], &out[first + m]);
+  }
+}
+
+void VoxelDistanceField::PhiMany(const Vec3* p_W, int n, double* phi_m) const noexcept {
+  for (int first = 0; first < n; first += kChunk) {
+    const int count = std::min(kChunk, n - first);
+    Located at[kChunk];
+    float blend[kChunk][4];
+    for (int m = 0; m < count; ++m) Locate(p_W[first + m], &at[m]);
+    for (int m = 0; m < count; ++m) {
+      if (at[m].where == Where::kBand) FieldBricks::BlendCorners(at[m].corner, at[m].t[0], at[m].t[1], at[m].t[2], blend[m]);
+    }
+    for (int m = 0; m < count; ++m) phi_m[first + m] = FinishPhi(at[m], blend[m]);
   }
 }
 
 FieldSample VoxelDistanceField::Evaluate(const Vec3& p_W) const noexcept {
-  const Vec3 r = A_ * p_W + b_;
+  Located at;
+  float blend[4];
+  Locate(p_W, &at);
+  if (at.where == Where::kBand) FieldBricks::BlendCorners(at.corner, at.t[0], at.t[1], at.t[2], blend);
   FieldSample out;
-  if (InSampleBox(r)) {
-    double acc[4];
-    Interpolate<4>(r, acc);
-    out.phi_m = acc[0];
-    const Vec3 g_W = A_.transpose() * Vec3(acc[1], acc[2], acc[3]);
-    const double norm = g_W.norm();
-    if (norm >= kMinGradientNorm) {
-      out.normal_W = g_W / norm;
-    } else {
-      double unused;
-      BoxDistance(r, &unused, &out.normal_W);
-    }
-    out.in_bounds = true;
-    return out;
-  }
-  out.in_bounds = false;
-  if (!r.allFinite()) {  // a non-finite query: say so rather than invent a distance
-    out.phi_m = std::numeric_limits<double>::quiet_NaN();
-    return out;
-  }
-  BoxDistance(r, &out.phi_m, &out.normal_W);
+  Finish(at, blend, &out);
   return out;
 }
 
 double VoxelDistanceField::Phi(const Vec3& p_W) const noexcept {
-  // Evaluate's φ: the same interpolation, so the same bits.
-  const Vec3 r = A_ * p_W + b_;
-  if (InSampleBox(r)) {
-    double phi;
-    Interpolate<1>(r, &phi);
-    return phi;
-  }
-  if (!r.allFinite()) return std::numeric_limits<double>::quiet_NaN();
-  double phi = 0.0;
-  Vec3 unused;
-  BoxDistance(r, &phi, &unused);
-  return phi;
+  // Evaluate's φ: the same blend, so the same bits.
+  Located at;
+  float blend[4];
+  Locate(p_W, &at);
+  if (at.where == Where::kBand) FieldBricks::BlendCorners(at.corner, at.t[0], at.t[1], at.t[2], blend);
+  return FinishPhi(at, blend);
 }
 
 VoxelDistanceField VoxelDistanceField::FromClosedMesh(const TriangleMesh& mesh_W, double voxel_size_m,

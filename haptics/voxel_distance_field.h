@@ -5,11 +5,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <new>
 #include <vector>
 
 #include "haptics/connected_objects.h"
 #include "haptics/distance_field.h"
+#include "haptics/field_bricks.h"
 #include "haptics/label_volume.h"
 #include "haptics/triangle_mesh.h"
 
@@ -50,21 +50,30 @@ struct VoxelFieldOptions {
 /// lattice indices (it may reach outside the volume; voxels there are outside the object).
 /// φ at a sample is SignedDistanceFromMask (the exact signed distance from the centre to the
 /// surface of the object's union of voxel cubes), optionally smoothed (never shrinking); beside
-/// it the central-difference gradient, in index units (one-sided on the sample-box faces), of φ
-/// smoothed over normal_smoothing_passes.
-/// Memory per voxel of the sample box: 16 bytes, interleaved float {φ, gx, gy, gz}.
+/// it the central-difference gradient (one-sided on the sample-box faces) of φ smoothed over
+/// normal_smoothing_passes, taken to the world (∇_W φ = Aᵀ ∇_ijk φ).
+///
+/// Storage (haptics/field_bricks.h): only the *band* is kept — the 8³-sample bricks holding a
+/// corner of a cell with a corner φ < padding_m + D (D = |spacing|, the cell diagonal), which
+/// includes the whole inside of the object — each sample 8 bytes, four int16 {φ, ∇_W φ} in
+/// fixed point. φ's step is phi_step_m() = (h_min/2)·2^−k (error ≤ phi_step_m()/2, e.g. 0.06 µm
+/// for a 1 mm nerve at 0.25 mm voxels); the gradient's is gradient_step() (≤ √3/32 767; error ≤
+/// half a step per component). Rounding is symmetric and monotone, so centres at −h_min/2 or
+/// deeper stay there, faces between ∓s/2 samples read 0, and smoothing still only lowers φ.
 ///
 /// Evaluate(p_W), frames: p_W is in the world; the volume's direction matrix and X_WV are
 /// folded into one world → index affine ijk = A p_W + b (LabelVolume::WorldToIndexAffine).
-///  - Inside the sample box: φ trilinear in the 8 corner samples; the normal is the trilinear
-///    blend of the 8 corner gradients, taken to the world by the chain rule (∇_W φ = Aᵀ ∇_ijk φ)
-///    and normalised, so it is continuous across cell borders. Where the blend is ~0 (|∇_W φ| <
-///    1e-6, e.g. on a medial plane) the normal falls back to that of the signed distance to the
-///    object's box (below). `in_bounds` = true.
-///  - Outside it: φ = the Euclidean distance (m) from p to the object's voxel box (an oriented
-///    box in the world; exact, since the lattice axes are orthogonal), normal = unit direction
-///    from the box's closest point to p, `in_bounds` = false. This is a lower bound of the
-///    distance to the object, ≥ padding_m + half the smallest spacing, so no force arises
+///  - In a band cell (all 8 corners stored): φ trilinear in the 8 corner samples; the normal is
+///    the trilinear blend of the 8 corner world gradients, normalised, so it is continuous across
+///    cell borders. Where the blend is ~0 (|∇_W φ| < 1e-6, e.g. on a medial plane) the normal
+///    falls back to that of the signed distance to the object's box (below). `in_bounds` = true.
+///  - In the sample box but outside the band: φ = max(padding_m, distance to the object's
+///    voxel box), a lower bound of the distance (every corner there reads ≥ padding_m + D and no
+///    sample exceeds the exact distance), normal = the box distance's, `in_bounds` = false.
+///  - Outside the sample box: φ = the Euclidean distance (m) from p to the object's voxel box (an
+///    oriented box in the world; exact, since the lattice axes are orthogonal), normal = unit
+///    direction from the box's closest point to p, `in_bounds` = false. This is a lower bound of
+///    the distance to the object, ≥ padding_m + half the smallest spacing, so no force arises
 ///    there. It equals the sampled φ across a sample-box face in front of a flat object face;
 ///    elsewhere φ drops from the sampled value to this lower bound at the border, both
 ///    ≥ padding_m.
@@ -76,7 +85,8 @@ struct VoxelFieldOptions {
 /// separable exact EDT; resample it first. Build throws std::invalid_argument for it.
 class VoxelDistanceField final : public DistanceField {
  public:
-  static constexpr std::size_t kBytesPerSample = 4 * sizeof(float);
+  /// Bytes per stored sample (the band's; the sample box outside the band holds none).
+  static constexpr std::size_t kBytesPerSample = FieldBricks::kBytesPerSample;
 
   /// The field of object `object_id` (1-based, see ObjectMap) of `volume`: the voxels of its
   /// layer that carry its id.
@@ -100,11 +110,18 @@ class VoxelDistanceField final : public DistanceField {
                                            const VoxelFieldOptions& options = {});
 
   FieldSample Evaluate(const Vec3& p_W) const noexcept override;
-  /// Evaluate(p_W).phi_m without the normal (one trilinear channel instead of four).
+  /// Evaluate(p_W).phi_m, bit for bit.
   double Phi(const Vec3& p_W) const noexcept override;
-  /// max over the sample cells of √(Σ_a (max |Δ_a φ| over the cell's four a-edges / s_a)²), which
-  /// bounds |∇φ| of the trilinear interpolant in each cell, and at least 1 (the box distance
-  /// outside). Computed once at construction.
+  /// Evaluate / Phi of each point, bit for bit, taken kChunk points at a time (each stage over
+  /// the chunk before the next), so that the loads of different points overlap.
+  void EvaluateMany(const Vec3* p_W, int n, FieldSample* out) const noexcept override;
+  void PhiMany(const Vec3* p_W, int n, double* phi_m) const noexcept override;
+  static constexpr int kChunk = 8;
+  /// max over the sample cells (band or not) of √(Σ_a (max |Δ_a φ| over the cell's four a-edges /
+  /// s_a)²) of the quantised samples, which bounds |∇φ| of the trilinear interpolant in each
+  /// cell, and at least 1 (the box distance outside). Outside the band φ reads a lower bound of
+  /// that interpolant, so culling by φ(ref) − L·|p − ref| stays exact. Computed once at
+  /// construction.
   double lipschitz_bound() const noexcept override { return lipschitz_; }
 
   /// Number of samples per axis of the sample box.
@@ -119,8 +136,13 @@ class VoxelDistanceField final : public DistanceField {
   /// Voxel spacing of the lattice (m), per index axis.
   const Vec3& spacing() const { return spacing_m_; }
   double padding_m() const { return padding_m_; }
-  /// Bytes held by the samples (kBytesPerSample per sample) plus the object itself.
-  std::size_t memory_bytes() const { return samples_.size() * sizeof(float) + sizeof(*this); }
+  /// Bytes held by the band's bricks (kBytesPerSample per sample), their table and the object.
+  std::size_t memory_bytes() const { return bricks_.memory_bytes() + sizeof(*this); }
+  /// Samples kept (the band's bricks, 512 samples each).
+  std::size_t band_sample_count() const { return bricks_.brick_count() * FieldBricks::kBrickSamples; }
+  /// The fixed-point steps of φ (m) and of the world gradient's components (see above).
+  double phi_step_m() const { return bricks_.phi_step_m(); }
+  double gradient_step() const { return bricks_.gradient_step(); }
 
  private:
   VoxelDistanceField() = default;
@@ -132,10 +154,20 @@ class VoxelDistanceField final : public DistanceField {
   void BoxDistance(const Vec3& r, double* phi_m, Vec3* normal_W) const noexcept;
   // Whether sample-box-relative index r lies in the sample box (false for NaN).
   bool InSampleBox(const Vec3& r) const noexcept;
-  // The trilinear blend of the first `Channels` of the 8 corner samples {φ, gx, gy, gz} of r's
-  // cell (r in the box), into acc[0 .. Channels).
-  template <int Channels>
-  void Interpolate(const Vec3& r, double* acc) const noexcept;
+  // φ and normal in the sample box outside the band (see above).
+  void OutsideBand(const Vec3& r, double* phi_m, Vec3* normal_W) const noexcept;
+  // A reading in three stages: where the point is (and, in the band, its cell's 8 samples), the
+  // blend of those samples, and the result.
+  enum class Where : std::uint8_t { kBand, kOutsideBand, kOutsideBox, kNotFinite };
+  struct Located {
+    Vec3 r;                           // sample-box-relative index
+    const std::int16_t* corner[8];    // in the band: the cell's samples
+    float t[3];                       // in the band: r's fractions in its cell
+    Where where;
+  };
+  void Locate(const Vec3& p_W, Located* at) const noexcept;
+  void Finish(const Located& at, const float blend[4], FieldSample* out) const noexcept;
+  double FinishPhi(const Located& at, const float blend[4]) const noexcept;
 
   Index3 dims_ = Index3::Zero();
   Index3 origin_index_ = Index3::Zero();
@@ -152,17 +184,7 @@ class VoxelDistanceField final : public DistanceField {
   Vec3 upper_ = Vec3::Zero();              // dims − 1
   Vec3 box_lo_ = Vec3::Zero();             // object's voxel box, sample-box-relative index
   Vec3 box_hi_ = Vec3::Zero();
-  std::array<std::size_t, 8> corner_offset_{};  // sample offsets of the 8 cell corners
-  // resize() without zero-filling: every sample is written by Build.
-  template <typename T>
-  struct DefaultInitAllocator : std::allocator<T> {
-    using std::allocator<T>::allocator;
-    template <typename U>
-    void construct(U* p) noexcept {
-      ::new (static_cast<void*>(p)) U;
-    }
-  };
-  std::vector<float, DefaultInitAllocator<float>> samples_;  // {φ, gx, gy, gz} per sample, x-fastest
+  FieldBricks bricks_;
 };
 
 }  // namespace hapnav::haptics

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <random>
@@ -93,7 +94,8 @@ TEST(VoxelDistanceField, VoxelisedSphereMatchesAnalyticWithinStaircaseBound) {
   // inside, ψ − (|s| − h/2) ≤ φ ≤ ψ + h/2 (h = min spacing). Between samples φ is the
   // trilinear blend, so |φ − I ψ| ≤ B = |s| − h/2, and trilinear interpolation of ψ errs by
   // ≤ Σ_a s_a²/8 · max|∂²ψ/∂x_a²| ≤ |s|²/(8 r_min), |∇²ψ| ≤ 1/r, r_min ≥ |p − c0| − |s|.
-  // Float storage adds ≤ 2^-24 |φ| < 1e-9 m.
+  // Fixed-point storage adds ≤ phi_step/2 (a convex blend of samples each within it), float
+  // blending ≤ 2^-24 |φ| < 1e-9 m.
   std::mt19937 rng(10);
   for (const SphereCase& c : SphereCases()) {
     const auto field = VoxelDistanceField::FromMask(c.volume, SphereMask(c.volume, c.c0, c.R));
@@ -108,23 +110,30 @@ TEST(VoxelDistanceField, VoxelisedSphereMatchesAnalyticWithinStaircaseBound) {
       const FieldSample f = field.Evaluate(p);
       ASSERT_TRUE(f.in_bounds);
       const double r_min = c.R + psi - s.norm();
-      ASSERT_NEAR(f.phi_m, psi, B + s.squaredNorm() / (8 * r_min) + 1e-9);
+      ASSERT_NEAR(f.phi_m, psi, B + s.squaredNorm() / (8 * r_min) + field.phi_step_m() / 2 + 1e-9);
       ASSERT_NEAR(f.normal_W.norm(), 1.0, 1e-12);
     }
     // At the lattice centres φ is the distance to the surface of the labelled cubes, which lies
     // between the spheres R ∓ |s|/2 (a cube's points are within half its diagonal of its centre,
     // labelled centres are within R, unlabelled ones beyond it): |φ − ψ| ≤ |s|/2 (no
     // interpolation; the affine's rounding moves r by ~1e-14 index units, far below the 1e-9 m
-    // slack). The outermost layer is skipped: rounding may put it just outside the sample box,
-    // where φ is the lower bound.
+    // slack), plus half a fixed-point step. The outermost layer is skipped: rounding may put it
+    // just outside the sample box, where φ is the lower bound. Centres outside the band read the
+    // band's lower bound: at least the padding, at most the distance to the labelled cubes
+    // (≤ ψ + |s|/2).
     const Index3 o = field.sample_origin_index(), d = field.sample_dims();
     for (int k = 1; k < d.z() - 1; ++k)
       for (int j = 1; j < d.y() - 1; ++j)
         for (int i = 1; i < d.x() - 1; ++i) {
           const Vec3 p = c.volume.IndexToWorld((o + Index3(i, j, k)).cast<double>());
           const double psi = (p - c.c0).norm() - c.R;
-          const double err = field.Evaluate(p).phi_m - psi;
-          ASSERT_LE(std::abs(err), s.norm() / 2 + 1e-9);
+          const FieldSample f = field.Evaluate(p);
+          if (!f.in_bounds) {
+            ASSERT_GE(f.phi_m, field.padding_m());
+            ASSERT_LE(f.phi_m, psi + s.norm() / 2 + 1e-9);
+            continue;
+          }
+          ASSERT_LE(std::abs(f.phi_m - psi), s.norm() / 2 + field.phi_step_m() / 2 + 1e-9);
         }
   }
 }
@@ -133,8 +142,11 @@ TEST(VoxelDistanceField, RotatedVolumeGivesTheSameWorldFieldAsTheAxisAlignedOne)
   // The same index mask placed by two lattices that differ by an isometry T (here with a
   // reflection): both store the same samples (identical EDT input; the metric spacings agree
   // to 1 ulp, so floats differ by ≤ 1 ulp of |φ| ≤ 0.05 m, 6e-9 m), and the world → index
-  // maps agree to ~1e-14 index units. Hence φ₂(T p) = φ₁(p) within 1e-8 m and n₂ = L n₁
-  // within 1e-5 (normalised float gradients, ulp-level differences).
+  // maps agree to ~1e-14 index units. Hence φ₂(T p) = φ₁(p) within 1e-8 m plus one fixed-point
+  // step (a float ulp apart may round to neighbouring steps), and n₂ = L n₁ within 1e-5
+  // (normalised float gradients, ulp-level differences) plus the gradients' rounding: each
+  // field's world gradient is within √3·step/2 of the exact one, and a normalised vector moves by
+  // ≤ 2|Δg|/|g|; |g| ≥ 1/2 here (a smoothed sphere distance, |∇| ≈ 1 off its centre).
   const Index3 dims(28, 30, 26);
   const Vec3 s(1.0e-3, 0.8e-3, 1.2e-3);
   const LabelVolume axis(dims, Vec3(-14e-3, -12e-3, -15e-3), s);
@@ -150,9 +162,10 @@ TEST(VoxelDistanceField, RotatedVolumeGivesTheSameWorldFieldAsTheAxisAlignedOne)
     const Vec3 p1(coord(rng), coord(rng), coord(rng));
     const Vec3 p2 = rotated.IndexToWorld(axis.WorldToIndex(p1));
     const FieldSample a = f1.Evaluate(p1), b = f2.Evaluate(p2);
-    ASSERT_NEAR(a.phi_m, b.phi_m, 1e-8);
+    ASSERT_NEAR(a.phi_m, b.phi_m, 1e-8 + f1.phi_step_m());
     ASSERT_EQ(a.in_bounds, b.in_bounds);
-    ASSERT_LT((b.normal_W - lin * a.normal_W).norm(), 1e-5);
+    ASSERT_LT((b.normal_W - lin * a.normal_W).norm(),
+              1e-5 + 4 * kSqrt3 * (f1.gradient_step() + f2.gradient_step()) / 2);
     outside += !a.in_bounds;
   }
   EXPECT_GT(outside, 100);
@@ -258,13 +271,16 @@ TEST(VoxelDistanceField, NormalMatchesTheGradientOfPhi) {
   // (a) In front of the +y face the samples are exactly linear, (j − j_max − ½) s_y (for
   // i, k ∈ [lo, hi]; cells with r_x, r_z ∈ [lo + 1, hi − 1] keep their stencil there): φ and
   // its trilinear interpolant are that linear function, and the normal is the world +y index
-  // axis. Float samples (|φ| ≤ 0.05 m, ulp 4e-9 m) give gradient noise ≤ 2·4e-9/s_min = 1e-5.
+  // axis. Float samples (|φ| ≤ 0.05 m, ulp 4e-9 m) give gradient noise ≤ 2·4e-9/s_min = 1e-5;
+  // the stored gradient's rounding (≤ √3·gradient_step/2, |g| = 1) moves the normal by ≤ 2× that;
+  // φ's rounding (≤ phi_step/2 per sample) tilts the trilinear gradient by ≤ √3·phi_step/s_min.
   const Vec3 y_axis = (volume.IndexToWorld(Vec3::UnitY()) - origin_W).normalized();
   for (int n = 0; n < 200; ++n) {
     const Vec3 p = volume.IndexToWorld(Vec3(lo.x() + mid(rng), hi.y() + off(rng), lo.z() + mid(rng)));
     const FieldSample f = field.Evaluate(p);
-    ASSERT_LT((f.normal_W - y_axis).norm(), 1e-5);
-    ASSERT_LT((FiniteDifferenceGradient(field, p, 1e-5) - y_axis).norm(), 1e-4);
+    ASSERT_LT((f.normal_W - y_axis).norm(), 1e-5 + kSqrt3 * field.gradient_step());
+    ASSERT_LT((FiniteDifferenceGradient(field, p, 1e-5) - y_axis).norm(),
+              1e-4 + kSqrt3 * field.phi_step_m() / s.minCoeff());
   }
 
   // (b) Beyond the corner the nearest point of the labelled cubes is the corner q of the corner
@@ -272,19 +288,60 @@ TEST(VoxelDistanceField, NormalMatchesTheGradientOfPhi) {
   // is Σ w_c ∂_a f(ξ_c), ξ_c on [c − e_a, c + e_a], |ξ_c − p| ≤ 2|s|: its error ≤ √6 |s|/r_min
   // (vector); the trilinear gradient is Σ w ∂_a f(ξ) on cell edges, |ξ − p| ≤ |s|: error
   // ≤ √3 |s|/r_min; r_min = |p − q| − 2|s|. Each is an angle ≤ asin(error) from ∇f = unit
-  // (p − q); float noise as in (a) adds 1e-4.
+  // (p − q); float noise and the fixed-point rounding as in (a) add 1e-4 + the two steps' terms.
+  // Offsets of 20–30 voxels keep p within 30|s| = 53 mm of q, inside the band (padding 55 mm).
   const Vec3 q = volume.IndexToWorld(hi.cast<double>() + Vec3::Constant(0.5));
+  std::uniform_real_distribution<double> beyond(20.0, 30.0);
   for (int n = 0; n < 300; ++n) {
-    const Vec3 p = volume.IndexToWorld(hi.cast<double>() + Vec3(off(rng), off(rng), off(rng)));
+    const Vec3 p = volume.IndexToWorld(hi.cast<double>() + Vec3(beyond(rng), beyond(rng), beyond(rng)));
     const double r_min = (p - q).norm() - 2 * s.norm();
     const double e_blend = std::sqrt(6.0) * s.norm() / r_min, e_tri = kSqrt3 * s.norm() / r_min;
     const FieldSample f = field.Evaluate(p);
     ASSERT_TRUE(f.in_bounds);
     const Vec3 fd = FiniteDifferenceGradient(field, p, 1e-5);
-    ASSERT_LE(Angle(f.normal_W, p - q), std::asin(e_blend) + 1e-4);
-    ASSERT_LE(Angle(f.normal_W, fd), std::asin(e_blend) + std::asin(e_tri) + 1e-4);
-    ASSERT_NEAR(fd.norm(), 1.0, e_tri + 1e-4);
+    const double e_q = kSqrt3 * field.gradient_step(), e_fd = kSqrt3 * field.phi_step_m() / s.minCoeff();
+    ASSERT_LE(Angle(f.normal_W, p - q), std::asin(e_blend) + 1e-4 + e_q);
+    ASSERT_LE(Angle(f.normal_W, fd), std::asin(e_blend) + std::asin(e_tri) + 1e-4 + e_q + 2 * e_fd);
+    ASSERT_NEAR(fd.norm(), 1.0, e_tri + 1e-4 + e_fd);
   }
+}
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST(VoxelDistanceField, PhiAndTheBatchedReadingsAreEvaluateBitForBit) {
+  // Points in the band, outside it in the sample box, outside the box, and not finite; the batch
+  // runs in chunks (kChunk), so its length is not a multiple of one.
+  const Vec3 s(1.0e-3, 0.8e-3, 1.2e-3);
+  const LabelVolume volume(Index3(30, 36, 26), Vec3(-0.01, 0.02, 0.0), s, OddDirection(), SomePose());
+  const Vec3 c0 = volume.IndexToWorld(Vec3(14.6, 17.2, 12.9));
+  VoxelFieldOptions options;
+  options.padding_m = 2e-3;
+  const auto field = VoxelDistanceField::FromMask(volume, SphereMask(volume, c0, 7.5e-3), options);
+  std::mt19937 rng(31);
+  std::normal_distribution<double> gauss;
+  std::uniform_real_distribution<double> dist(0.0, 0.03);
+  std::vector<Vec3> points;
+  for (int n = 0; n < 1001; ++n) points.push_back(c0 + dist(rng) * Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized());
+  points[17] = Vec3(std::nan(""), 0, 0);
+  points[500] = Vec3::Constant(std::numeric_limits<double>::infinity());
+  std::vector<FieldSample> many(points.size());
+  std::vector<double> phis(points.size());
+  field.EvaluateMany(points.data(), static_cast<int>(points.size()), many.data());
+  field.PhiMany(points.data(), static_cast<int>(points.size()), phis.data());
+  int band = 0, outside = 0;
+  for (std::size_t m = 0; m < points.size(); ++m) {
+    const FieldSample one = field.Evaluate(points[m]);
+    ASSERT_TRUE(SameBits(one.phi_m, field.Phi(points[m]))) << m;
+    ASSERT_TRUE(SameBits(one.phi_m, many[m].phi_m)) << m;
+    ASSERT_TRUE(SameBits(one.phi_m, phis[m])) << m;
+    ASSERT_EQ(one.in_bounds, many[m].in_bounds);
+    for (int a = 0; a < 3; ++a) ASSERT_TRUE(SameBits(one.normal_W[a], many[m].normal_W[a])) << m;
+    band += one.in_bounds;
+    outside += !one.in_bounds && std::isfinite(one.phi_m);
+  }
+  EXPECT_GT(band, 100);
+  EXPECT_GT(outside, 100);
+  EXPECT_TRUE(std::isnan(many[17].phi_m) && std::isnan(phis[500]));
 }
 
 TEST(VoxelDistanceField, OutsideTheSampleBoxPhiIsTheDistanceToTheObjectBox) {
@@ -341,8 +398,9 @@ TEST(VoxelDistanceField, PhiIsContinuousAcrossTheSampleBoxBorderInFrontOfAFace) 
   // In front of a flat face of a cuboid the samples are exactly (i − i_max) h − h/2, which is
   // also the distance to the object box; trilinear interpolation reproduces it, so the two
   // sides of the border differ only by float rounding (≤ 1e-9 m at |φ| ≤ 0.01 m) and the step
-  // across the border (2e-6 index units, ≤ 2.4e-9 m). The normals of φ's own central
-  // differences are both the face's axis (float gradients normalised: 1e-5).
+  // across the border (2e-6 index units, ≤ 2.4e-9 m), plus half a fixed-point step of φ. The
+  // normals of φ's own central differences are both the face's axis (float gradients
+  // normalised: 1e-5; rounded to gradient_step: ≤ √3·step of the unit gradient).
   const double h = 0.6e-3;
   const LabelVolume volume(Index3(16, 16, 16), Vec3(0.01, 0.02, 0.03), Vec3::Constant(h), OddDirection(),
                            SomePose());
@@ -357,9 +415,9 @@ TEST(VoxelDistanceField, PhiIsContinuousAcrossTheSampleBoxBorderInFrontOfAFace) 
     const FieldSample a = field.Evaluate(in), b = field.Evaluate(out);
     EXPECT_TRUE(a.in_bounds);
     EXPECT_FALSE(b.in_bounds);
-    EXPECT_NEAR(a.phi_m, b.phi_m, 4e-9);
+    EXPECT_NEAR(a.phi_m, b.phi_m, 4e-9 + field.phi_step_m() / 2);
     EXPECT_NEAR(b.phi_m, (border - hi.x() - 0.5) * h, 4e-9);
-    EXPECT_LT((a.normal_W - b.normal_W).norm(), 1e-5);
+    EXPECT_LT((a.normal_W - b.normal_W).norm(), 1e-5 + kSqrt3 * field.gradient_step());
   }
 }
 
@@ -404,7 +462,8 @@ TEST(VoxelDistanceField, SmoothingPreservesALinearFieldExactly) {
   // samples; the trilinear cell and its central differences reach one more on each side, so
   // r_x ≥ 6 + n, r_y,z ∈ [7 + n, 22 − n] is exact (the held sample-box faces extrapolate
   // linearly); the normals come from normal_smoothing_passes passes, so their exact range is
-  // narrowed by those. Float rounding: ≤ 2^-24·0.012 m per stored value, ≤ 10 roundings → 1e-8 m.
+  // narrowed by those. Float rounding: ≤ 2^-24·0.012 m per stored value, ≤ 10 roundings → 1e-8 m;
+  // the fixed point adds phi_step/2 to φ and √3·gradient_step to the unit normal (1e-6 before).
   const Vec3 s(0.8e-3, 1.0e-3, 1.2e-3);
   const LabelVolume volume(Index3(30, 30, 30), Vec3(-0.01, 0.0, 0.01), s, OddDirection(), SomePose());
   const auto mask = CuboidMask(volume, Index3(0, 0, 0), Index3(9, 29, 29));
@@ -420,8 +479,8 @@ TEST(VoxelDistanceField, SmoothingPreservesALinearFieldExactly) {
     for (int n = 0; n < 500; ++n) {
       const Vec3 r(rx(rng), ryz(rng), ryz(rng));
       const FieldSample f = field.Evaluate(volume.IndexToWorld(r));
-      ASSERT_NEAR(f.phi_m, (r.x() - 9.5) * s.x(), 1e-8) << passes;
-      ASSERT_LT((f.normal_W - x_axis).norm(), 1e-6);
+      ASSERT_NEAR(f.phi_m, (r.x() - 9.5) * s.x(), 1e-8 + field.phi_step_m() / 2) << passes;
+      ASSERT_LT((f.normal_W - x_axis).norm(), 1e-6 + kSqrt3 * field.gradient_step());
     }
   }
   // On a curved surface smoothing does act: the values change.
@@ -487,9 +546,12 @@ TEST(VoxelDistanceField, FromObjectMatchesFromMaskAndReportsItsGeometry) {
   const Index3 pad(4, 6, 3);  // ceil(2.2/1) + 1, ceil(2.2/0.5) + 1, ceil(2.2/2) + 1
   EXPECT_EQ(from_object.sample_dims(), Index3(8, 7, 3) + 2 * pad);
   EXPECT_EQ(from_object.sample_origin_index(), Index3(10, 14, 6) - pad);
-  EXPECT_EQ(from_object.memory_bytes(),
-            VoxelDistanceField::kBytesPerSample * static_cast<std::size_t>(from_object.sample_dims().prod()) +
-                sizeof(VoxelDistanceField));
+  // Memory: the band's samples, one int32 per 8³ brick of the box, the object.
+  const Index3 bricks = (from_object.sample_dims() + Index3::Constant(7)) / 8;
+  EXPECT_EQ(from_object.memory_bytes(), VoxelDistanceField::kBytesPerSample * from_object.band_sample_count() +
+                                            sizeof(std::int32_t) * static_cast<std::size_t>(bricks.prod()) +
+                                            sizeof(VoxelDistanceField));
+  EXPECT_EQ(from_object.band_sample_count() % 512, 0u);
   EXPECT_EQ(from_object.spacing(), s);
   EXPECT_DOUBLE_EQ(from_object.padding_m(), 2.2e-3);
   const Vec3 lo_W = Vec3(0.1, 0.2, 0.3) + (Vec3(10, 14, 6) - Vec3::Constant(0.5)).cwiseProduct(s);

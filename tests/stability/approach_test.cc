@@ -24,13 +24,16 @@ std::vector<RunSample> HeadOnApproach(ForceModel& model, const DistanceField& fi
 // Head-on over the nerve the deepest satellite is the one on the tool axis, and every reading
 // (direct, or along its stalk) changes at most as fast as the tool moves: φ sampled at voxel
 // centres is 1-Lipschitz, and trilinear interpolation along a grid axis stays within the sample
-// differences. So |ΔF| ≤ k·|Δp|; the direction is +z by the symmetry of the voxelised nerve about
-// the approach line, up to float rounding of the stored gradients (~1e-7 rad per step).
+// differences. The samples are stored in fixed point, each within half a step q of its value, so
+// a sample difference exceeds the exact one by at most q and the slope along an axis by q/h:
+// |ΔF| ≤ k·(1 + q/h)·|Δp|. The direction is +z by the symmetry of the voxelised nerve about the
+// approach line, up to float rounding of the stored gradients (~1e-7 rad per step; the fixed
+// point rounds mirrored gradients to mirrored steps).
 TEST(ApproachStability, NoJumpOrTurnOnTheHeadOnApproachToAVoxelNerve) {
   const Region nerve = MakeTestRegion(RegionShape::kCylinder, true);
   ForceModel model = MakeForceModel(ForceModelKind::kMaxNormal, PaperConfig());
   const RunMetrics m = ComputeRunMetrics(HeadOnApproach(model, *nerve.field));
-  EXPECT_LE(m.jump_N_per_mm, kStiffness * mm * (1 + 1e-6));
+  EXPECT_LE(m.jump_N_per_mm, kStiffness * mm * (1 + StepsOf(nerve).phi_m / kVoxel + 1e-6));
   EXPECT_LE(m.jitter_deg_per_mm, Degrees(1e-7) / 0.005);
   // The force ends at k(δ + 0.5 mm): the tool's surface finishes 0.5 mm inside the nerve.
   EXPECT_NEAR(m.peak_N, kStiffness * (2.5 * mm), kStiffness * kVoxelError);

@@ -39,8 +39,13 @@ TEST(OpposedContacts, ForceFadesThroughTheCentreOfTheGapAndIsFlagged) {
       EXPECT_LE(r.force_W.norm(), r.net_force_N + 1e-12);
       EXPECT_LE(r.force_W.y() * y, 1e-15) << "pushes away from the centre at y = " << y;
       if (i == 0) {
+        // The two sides mirror each other up to float rounding (1e-9 N) and, on voxels, one
+        // fixed-point step of each contact's φ (k·q) and of its gradient (a unit normal moves by
+        // ≤ 2√3 steps), times the contacts.
+        const FieldSteps q = StepsOf(gap);
         flagged_at_centre = r.opposed;
-        EXPECT_LT(std::abs(r.force_W.y()), 1e-9);
+        EXPECT_LT(std::abs(r.force_W.y()),
+                  1e-9 + r.contacts * (kStiffness * q.phi_m + kStiffness * 3 * mm * 2 * std::sqrt(3.0) * q.gradient));
       }
       if (i > -60) worst_jump = std::max(worst_jump, (r.force_W - previous).norm() / (step / mm));
       previous = r.force_W;

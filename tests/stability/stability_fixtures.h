@@ -1,12 +1,14 @@
 #pragma once
 // Shared settings of the force-stability suite: the paper's setting (DESIGN §4) and helpers.
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "haptics/force_model.h"
 #include "haptics/region_library.h"
 #include "haptics/stability_probes.h"
+#include "haptics/voxel_distance_field.h"
 
 namespace hapnav::haptics::stability {
 
@@ -28,6 +30,23 @@ inline Region MakeTestRegion(RegionShape shape, bool voxelised) {
   o.voxel_size_m = kVoxel;
   o.padding_m = 3 * mm;
   return MakeRegion(o);
+}
+
+/// The fixed-point steps of a voxelised region's fields (the largest over its objects; 0 for an
+/// analytic region): φ's (m) and the world gradient's (haptics/voxel_distance_field.h).
+struct FieldSteps {
+  double phi_m = 0.0;
+  double gradient = 0.0;
+};
+inline FieldSteps StepsOf(const Region& region) {
+  FieldSteps steps;
+  for (int i = 0; i < region.field->object_count(); ++i) {
+    if (const auto* voxels = dynamic_cast<const VoxelDistanceField*>(&region.field->field(i))) {
+      steps.phi_m = std::max(steps.phi_m, voxels->phi_step_m());
+      steps.gradient = std::max(steps.gradient, voxels->gradient_step());
+    }
+  }
+  return steps;
 }
 
 inline Pose TipAt(const Vec3& p, const Mat3& R = Mat3::Identity()) {

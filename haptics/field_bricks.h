@@ -1,0 +1,129 @@
+#pragma once
+// The sample storage of a voxel distance field: a narrow band of 8³-sample bricks, each sample
+// four 16-bit fixed-point channels {φ, ∂x φ, ∂y φ, ∂z φ} (DESIGN §5, §9 field memory;
+// docs/benchmarks.md "Distance fields").
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "haptics/geometry_types.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace hapnav::haptics {
+
+/// The samples of one field's sample box (dims per axis, x-fastest lattice), kept only in the
+/// bricks that hold a corner of a *needed* cell, and read as the trilinear blend of a cell's 8
+/// corners.
+///
+/// Layout: the box is cut into bricks of kBrick³ samples (brick b holds samples 8b .. 8b + 7 per
+/// axis, no overlap); a table with one int32 per brick gives its first sample in the pool, or
+/// kAbsent. A sample is 8 bytes, {φ/phi_step, g_x/gradient_step, g_y/…, g_z/…} as int16, so the
+/// two corners of a cell along x are one 16-byte load when they share a brick.
+///
+/// Quantisation: φ (m) is rounded to the nearest multiple of phi_step (ties away from zero, so
+/// Q(−a) = −Q(a) and a face between ∓s/2 samples still reads 0), phi_step = (h_min/2)·2^−k with
+/// the largest k for which every stored |φ| fits in 32 767 steps: −h_min/2 is a step, so every
+/// value ≤ −h_min/2 stays ≤ −h_min/2, and rounding is monotone, so min(exact, smoothed) stays ≤
+/// exact. Error ≤ phi_step/2 per sample, and so per reading (a convex blend). The gradient (world
+/// frame, dimensionless, |components| ≤ √3 for the samples' central differences) is rounded to
+/// gradient_step = max |component| / 32 767: error ≤ gradient_step/2 per component.
+///
+/// Reading: Corners finds a cell's 8 samples, BlendCorners blends them (trilinear, in float on the
+/// exact int16 values), the caller scales by the steps. Both
+/// are noexcept and allocation free.
+class FieldBricks {
+ public:
+  static constexpr int kBrick = 8;
+  static constexpr int kBrickSamples = kBrick * kBrick * kBrick;
+  static constexpr std::int32_t kAbsent = -1;
+  static constexpr std::size_t kBytesPerSample = 4 * sizeof(std::int16_t);
+
+  FieldBricks() = default;
+
+  /// Quantises and packs the dense samples: phi_m and gradient_W (3 per sample) over `dims`
+  /// (x-fastest), keeping the bricks that hold a corner of a cell with a corner φ < band_m. h_min_m: the lattice's finest spacing (> 0).
+  static FieldBricks Pack(const Index3& dims, const std::vector<float>& phi_m, const std::vector<float>& gradient_W,
+                          double band_m, double h_min_m);
+
+  /// φ_m rounded as the samples are (to the nearest multiple of phi_step_m()).
+  double Quantise(double phi_m) const noexcept;
+
+  double phi_step_m() const noexcept { return phi_step_; }
+  double gradient_step() const noexcept { return gradient_step_; }
+  std::size_t brick_count() const noexcept { return pool_.size() / (4 * kBrickSamples); }
+  std::size_t table_size() const noexcept { return table_.size(); }
+  /// Bytes of the pool and the table.
+  std::size_t memory_bytes() const noexcept {
+    return pool_.size() * sizeof(std::int16_t) + table_.size() * sizeof(std::int32_t);
+  }
+
+  /// The 8 corners of the cell with lower corner (i, j, k) (0 ≤ i ≤ dims.x − 2, …), corner c =
+  /// x + 2y + 4z; false where one is in an absent brick (the cell is outside the band).
+  /// Inline, as BlendCorners: they are the haptic read's inner loop.
+  bool Corners(int i, int j, int k, const std::int16_t* corner[8]) const noexcept {
+    constexpr int kMask = kBrick - 1;
+    const std::size_t bx = static_cast<std::size_t>(bricks_.x()), bxy = bx * static_cast<std::size_t>(bricks_.y());
+    const int li = i & kMask, lj = j & kMask, lk = k & kMask;
+    if (li != kMask && lj != kMask && lk != kMask) [[likely]] {
+      // The whole cell in one brick: corners at fixed offsets from the first.
+      const std::int32_t first = table_[static_cast<std::size_t>(i >> 3) + bx * static_cast<std::size_t>(j >> 3) +
+                                        bxy * static_cast<std::size_t>(k >> 3)];
+      if (first == kAbsent) return false;
+      const std::int16_t* base = pool_.data() + first + 4 * (li + kBrick * (lj + kBrick * lk));
+      constexpr int kStep[3] = {4, 4 * kBrick, 4 * kBrick * kBrick};
+      for (int c = 0; c < 8; ++c) {
+        corner[c] = base + (c & 1 ? kStep[0] : 0) + (c & 2 ? kStep[1] : 0) + (c & 4 ? kStep[2] : 0);
+      }
+      return true;
+    }
+    bool present = true;
+    for (int c = 0; c < 8; ++c) {
+      const int x = i + (c & 1), y = j + ((c >> 1) & 1), z = k + ((c >> 2) & 1);
+      const std::int32_t first = table_[static_cast<std::size_t>(x >> 3) + bx * static_cast<std::size_t>(y >> 3) +
+                                        bxy * static_cast<std::size_t>(z >> 3)];
+      present &= first != kAbsent;
+      corner[c] = pool_.data() + (first == kAbsent ? 0 : first) + 4 * ((x & kMask) + kBrick * ((y & kMask) + kBrick * (z & kMask)));
+    }
+    return present;
+  }
+
+#if defined(__SSE2__)
+  /// The four channels of one sample as floats (steps, unscaled).
+  static __m128 Load(const std::int16_t* s) noexcept {
+    const __m128i v = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(s));
+    return _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(v, v), 16));
+  }
+  static __m128 Lerp(__m128 a, __m128 b, __m128 t) noexcept { return _mm_add_ps(a, _mm_mul_ps(t, _mm_sub_ps(b, a))); }
+  /// The trilinear blend of the 8 corners in steps (scale by phi_step_m(), gradient_step()), all
+  /// four channels at once: along x, then y, then z.
+  static void BlendCorners(const std::int16_t* const c[8], float tx, float ty, float tz, float out[4]) noexcept {
+    const __m128 x = _mm_set1_ps(tx), y = _mm_set1_ps(ty), z = _mm_set1_ps(tz);
+    const __m128 x00 = Lerp(Load(c[0]), Load(c[1]), x), x10 = Lerp(Load(c[2]), Load(c[3]), x);
+    const __m128 x01 = Lerp(Load(c[4]), Load(c[5]), x), x11 = Lerp(Load(c[6]), Load(c[7]), x);
+    _mm_storeu_ps(out, Lerp(Lerp(x00, x10, y), Lerp(x01, x11, y), z));
+  }
+#else
+  static float Lerp(float a, float b, float t) noexcept { return a + t * (b - a); }
+  static void BlendCorners(const std::int16_t* const c[8], float tx, float ty, float tz, float out[4]) noexcept {
+    for (int ch = 0; ch < 4; ++ch) {
+      const float x00 = Lerp(c[0][ch], c[1][ch], tx), x10 = Lerp(c[2][ch], c[3][ch], tx);
+      const float x01 = Lerp(c[4][ch], c[5][ch], tx), x11 = Lerp(c[6][ch], c[7][ch], tx);
+      out[ch] = Lerp(Lerp(x00, x10, ty), Lerp(x01, x11, ty), tz);
+    }
+  }
+#endif
+
+ private:
+  Index3 dims_ = Index3::Zero();
+  Index3 bricks_ = Index3::Zero();  // bricks per axis
+  double phi_step_ = 1.0;
+  double gradient_step_ = 1.0;
+  std::vector<std::int32_t> table_;  // per brick, x-fastest: first int16 of the brick in pool_, or kAbsent
+  std::vector<std::int16_t> pool_;   // per brick, per sample (x-fastest in the brick): φ, g_x, g_y, g_z
+};
+
+}  // namespace hapnav::haptics
