@@ -32,8 +32,8 @@ namespace hapnav::haptics {
 /// frame, dimensionless, |components| ≤ √3 for the samples' central differences) is rounded to
 /// gradient_step = max |component| / 32 767: error ≤ gradient_step/2 per component.
 ///
-/// Reading: Corners finds a cell's 8 samples, BlendCorners blends them (trilinear, in float on the
-/// exact int16 values), the caller scales by the steps. Both
+/// Reading: Corners finds a cell's 8 samples, Blend blends them (trilinear, in float on the exact
+/// int16 values), the caller scales by the steps. Both
 /// are noexcept and allocation free.
 class FieldBricks {
  public:
@@ -45,7 +45,8 @@ class FieldBricks {
   FieldBricks() = default;
 
   /// Quantises and packs the dense samples: phi_m and gradient_W (3 per sample) over `dims`
-  /// (x-fastest), keeping the bricks that hold a corner of a cell with a corner φ < band_m. h_min_m: the lattice's finest spacing (> 0).
+  /// (x-fastest), keeping the bricks that hold a corner of a cell with a corner φ < band_m.
+  /// h_min_m: the lattice's finest spacing (> 0).
   static FieldBricks Pack(const Index3& dims, const std::vector<float>& phi_m, const std::vector<float>& gradient_W,
                           double band_m, double h_min_m);
 
@@ -61,10 +62,16 @@ class FieldBricks {
     return pool_.size() * sizeof(std::int16_t) + table_.size() * sizeof(std::int32_t);
   }
 
+  /// Where the 8 corners of a cell are (Corners).
+  enum class Cell : std::uint8_t {
+    kAbsent,    ///< a corner is in an absent brick: the cell is outside the band
+    kOneBrick,  ///< all in one brick, at fixed offsets from corner[0] (the only one set)
+    kSpread,    ///< across bricks: corner[0 .. 8) set
+  };
+
   /// The 8 corners of the cell with lower corner (i, j, k) (0 ≤ i ≤ dims.x − 2, …), corner c =
-  /// x + 2y + 4z; false where one is in an absent brick (the cell is outside the band).
-  /// Inline, as BlendCorners: they are the haptic read's inner loop.
-  bool Corners(int i, int j, int k, const std::int16_t* corner[8]) const noexcept {
+  /// x + 2y + 4z. Inline, as Blend: they are the haptic read's inner loop.
+  Cell Corners(int i, int j, int k, const std::int16_t* corner[8]) const noexcept {
     constexpr int kMask = kBrick - 1;
     const std::size_t bx = static_cast<std::size_t>(bricks_.x()), bxy = bx * static_cast<std::size_t>(bricks_.y());
     const int li = i & kMask, lj = j & kMask, lk = k & kMask;
@@ -72,13 +79,9 @@ class FieldBricks {
       // The whole cell in one brick: corners at fixed offsets from the first.
       const std::int32_t first = table_[static_cast<std::size_t>(i >> 3) + bx * static_cast<std::size_t>(j >> 3) +
                                         bxy * static_cast<std::size_t>(k >> 3)];
-      if (first == kAbsent) return false;
-      const std::int16_t* base = pool_.data() + first + 4 * (li + kBrick * (lj + kBrick * lk));
-      constexpr int kStep[3] = {4, 4 * kBrick, 4 * kBrick * kBrick};
-      for (int c = 0; c < 8; ++c) {
-        corner[c] = base + (c & 1 ? kStep[0] : 0) + (c & 2 ? kStep[1] : 0) + (c & 4 ? kStep[2] : 0);
-      }
-      return true;
+      if (first == kAbsent) return Cell::kAbsent;
+      corner[0] = pool_.data() + first + 4 * (li + kBrick * (lj + kBrick * lk));
+      return Cell::kOneBrick;
     }
     bool present = true;
     for (int c = 0; c < 8; ++c) {
@@ -86,9 +89,21 @@ class FieldBricks {
       const std::int32_t first = table_[static_cast<std::size_t>(x >> 3) + bx * static_cast<std::size_t>(y >> 3) +
                                         bxy * static_cast<std::size_t>(z >> 3)];
       present &= first != kAbsent;
-      corner[c] = pool_.data() + (first == kAbsent ? 0 : first) + 4 * ((x & kMask) + kBrick * ((y & kMask) + kBrick * (z & kMask)));
+      const int local = (x & kMask) + kBrick * ((y & kMask) + kBrick * (z & kMask));
+      corner[c] = pool_.data() + (first == kAbsent ? 0 : first) + 4 * local;
     }
-    return present;
+    return present ? Cell::kSpread : Cell::kAbsent;
+  }
+
+  /// The trilinear blend of a cell's 8 corners (as Corners gave them, `cell` not kAbsent) in steps
+  /// (scale by phi_step_m(), gradient_step()), all four channels at once: along x, then y, then
+  /// z, the same operations whichever the layout.
+  static void Blend(Cell cell, const std::int16_t* const c[8], float tx, float ty, float tz, float out[4]) noexcept {
+    if (cell == Cell::kOneBrick) {
+      BlendOneBrick(c[0], tx, ty, tz, out);
+    } else {
+      BlendCorners(c, tx, ty, tz, out);
+    }
   }
 
 #if defined(__SSE2__)
@@ -98,8 +113,23 @@ class FieldBricks {
     return _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(v, v), 16));
   }
   static __m128 Lerp(__m128 a, __m128 b, __m128 t) noexcept { return _mm_add_ps(a, _mm_mul_ps(t, _mm_sub_ps(b, a))); }
-  /// The trilinear blend of the 8 corners in steps (scale by phi_step_m(), gradient_step()), all
-  /// four channels at once: along x, then y, then z.
+  // Corners (x, x + 1) of a row of one brick: one 16-byte load.
+  static void LoadPair(const std::int16_t* s, __m128* lo, __m128* hi) noexcept {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s));
+    *lo = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(v, v), 16));
+    *hi = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpackhi_epi16(v, v), 16));
+  }
+  static void BlendOneBrick(const std::int16_t* c0, float tx, float ty, float tz, float out[4]) noexcept {
+    const __m128 x = _mm_set1_ps(tx), y = _mm_set1_ps(ty), z = _mm_set1_ps(tz);
+    __m128 c[8];
+    LoadPair(c0, &c[0], &c[1]);
+    LoadPair(c0 + 4 * kBrick, &c[2], &c[3]);
+    LoadPair(c0 + 4 * kBrick * kBrick, &c[4], &c[5]);
+    LoadPair(c0 + 4 * kBrick * (kBrick + 1), &c[6], &c[7]);
+    const __m128 x00 = Lerp(c[0], c[1], x), x10 = Lerp(c[2], c[3], x);
+    const __m128 x01 = Lerp(c[4], c[5], x), x11 = Lerp(c[6], c[7], x);
+    _mm_storeu_ps(out, Lerp(Lerp(x00, x10, y), Lerp(x01, x11, y), z));
+  }
   static void BlendCorners(const std::int16_t* const c[8], float tx, float ty, float tz, float out[4]) noexcept {
     const __m128 x = _mm_set1_ps(tx), y = _mm_set1_ps(ty), z = _mm_set1_ps(tz);
     const __m128 x00 = Lerp(Load(c[0]), Load(c[1]), x), x10 = Lerp(Load(c[2]), Load(c[3]), x);
@@ -108,6 +138,11 @@ class FieldBricks {
   }
 #else
   static float Lerp(float a, float b, float t) noexcept { return a + t * (b - a); }
+  static void BlendOneBrick(const std::int16_t* c0, float tx, float ty, float tz, float out[4]) noexcept {
+    const std::int16_t* c[8];
+    for (int n = 0; n < 8; ++n) c[n] = c0 + 4 * ((n & 1) + kBrick * (((n >> 1) & 1) + kBrick * ((n >> 2) & 1)));
+    BlendCorners(c, tx, ty, tz, out);
+  }
   static void BlendCorners(const std::int16_t* const c[8], float tx, float ty, float tz, float out[4]) noexcept {
     for (int ch = 0; ch < 4; ++ch) {
       const float x00 = Lerp(c[0][ch], c[1][ch], tx), x10 = Lerp(c[2][ch], c[3][ch], tx);

@@ -173,7 +173,9 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
     std::vector<float> work, smoothed;
     if (passes > 0) work = phi;
     for (int pass = 0; pass <= passes; ++pass) {
-      if (pass == options.normal_smoothing_passes) WorldGradients(passes > 0 ? work : phi, field.dims_, field.A_, &gradient_W);
+      if (pass == options.normal_smoothing_passes) {
+        WorldGradients(passes > 0 ? work : phi, field.dims_, field.A_, &gradient_W);
+      }
       if (pass == options.smoothing_passes && pass > 0) smoothed = work;
       if (pass < passes) Smooth(work.data(), field.dims_);
     }
@@ -349,7 +351,8 @@ inline void VoxelDistanceField::Locate(const Vec3& p_W, Located* at) const noexc
     ijk[a] = std::min(static_cast<int>(r[a]), dims_[a] - 2);
     at->t[a] = static_cast<float>(r[a] - ijk[a]);
   }
-  at->where = bricks_.Corners(ijk[0], ijk[1], ijk[2], at->corner) ? Where::kBand : Where::kOutsideBand;
+  at->cell = bricks_.Corners(ijk[0], ijk[1], ijk[2], at->corner);
+  at->where = at->cell != FieldBricks::Cell::kAbsent ? Where::kBand : Where::kOutsideBand;
 }
 
 void VoxelDistanceField::OutsideBand(const Vec3& r, double* phi_m, Vec3* normal_W) const noexcept {
@@ -408,7 +411,8 @@ void VoxelDistanceField::EvaluateMany(const Vec3* p_W, int n, FieldSample* out) 
     float blend[kChunk][4];
     for (int m = 0; m < count; ++m) Locate(p_W[first + m], &at[m]);
     for (int m = 0; m < count; ++m) {
-      if (at[m].where == Where::kBand) FieldBricks::BlendCorners(at[m].corner, at[m].t[0], at[m].t[1], at[m].t[2], blend[m]);
+      if (at[m].where != Where::kBand) continue;
+      FieldBricks::Blend(at[m].cell, at[m].corner, at[m].t[0], at[m].t[1], at[m].t[2], blend[m]);
     }
     for (int m = 0; m < count; ++m) Finish(at[m], blend[m], &out[first + m]);
   }
@@ -421,7 +425,8 @@ void VoxelDistanceField::PhiMany(const Vec3* p_W, int n, double* phi_m) const no
     float blend[kChunk][4];
     for (int m = 0; m < count; ++m) Locate(p_W[first + m], &at[m]);
     for (int m = 0; m < count; ++m) {
-      if (at[m].where == Where::kBand) FieldBricks::BlendCorners(at[m].corner, at[m].t[0], at[m].t[1], at[m].t[2], blend[m]);
+      if (at[m].where != Where::kBand) continue;
+      FieldBricks::Blend(at[m].cell, at[m].corner, at[m].t[0], at[m].t[1], at[m].t[2], blend[m]);
     }
     for (int m = 0; m < count; ++m) phi_m[first + m] = FinishPhi(at[m], blend[m]);
   }
@@ -431,7 +436,7 @@ FieldSample VoxelDistanceField::Evaluate(const Vec3& p_W) const noexcept {
   Located at;
   float blend[4];
   Locate(p_W, &at);
-  if (at.where == Where::kBand) FieldBricks::BlendCorners(at.corner, at.t[0], at.t[1], at.t[2], blend);
+  if (at.where == Where::kBand) FieldBricks::Blend(at.cell, at.corner, at.t[0], at.t[1], at.t[2], blend);
   FieldSample out;
   Finish(at, blend, &out);
   return out;
@@ -442,7 +447,7 @@ double VoxelDistanceField::Phi(const Vec3& p_W) const noexcept {
   Located at;
   float blend[4];
   Locate(p_W, &at);
-  if (at.where == Where::kBand) FieldBricks::BlendCorners(at.corner, at.t[0], at.t[1], at.t[2], blend);
+  if (at.where == Where::kBand) FieldBricks::Blend(at.cell, at.corner, at.t[0], at.t[1], at.t[2], blend);
   return FinishPhi(at, blend);
 }
 

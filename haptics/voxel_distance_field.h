@@ -56,7 +56,7 @@ struct VoxelFieldOptions {
 /// Storage (haptics/field_bricks.h): only the *band* is kept — the 8³-sample bricks holding a
 /// corner of a cell with a corner φ < padding_m + D (D = |spacing|, the cell diagonal), which
 /// includes the whole inside of the object — each sample 8 bytes, four int16 {φ, ∇_W φ} in
-/// fixed point. φ's step is phi_step_m() = (h_min/2)·2^−k (error ≤ phi_step_m()/2, e.g. 0.06 µm
+/// fixed point. φ's step is phi_step_m() = (h_min/2)·2^−k (error ≤ phi_step_m()/2, e.g. 0.12 µm
 /// for a 1 mm nerve at 0.25 mm voxels); the gradient's is gradient_step() (≤ √3/32 767; error ≤
 /// half a step per component). Rounding is symmetric and monotone, so centres at −h_min/2 or
 /// deeper stay there, faces between ∓s/2 samples read 0, and smoothing still only lowers φ.
@@ -163,6 +163,7 @@ class VoxelDistanceField final : public DistanceField {
     Vec3 r;                           // sample-box-relative index
     const std::int16_t* corner[8];    // in the band: the cell's samples
     float t[3];                       // in the band: r's fractions in its cell
+    FieldBricks::Cell cell;           // in the band: how its samples lie
     Where where;
   };
   void Locate(const Vec3& p_W, Located* at) const noexcept;

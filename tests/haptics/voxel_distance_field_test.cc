@@ -321,7 +321,9 @@ TEST(VoxelDistanceField, PhiAndTheBatchedReadingsAreEvaluateBitForBit) {
   std::normal_distribution<double> gauss;
   std::uniform_real_distribution<double> dist(0.0, 0.03);
   std::vector<Vec3> points;
-  for (int n = 0; n < 1001; ++n) points.push_back(c0 + dist(rng) * Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized());
+  for (int n = 0; n < 1001; ++n) {
+    points.push_back(c0 + dist(rng) * Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized());
+  }
   points[17] = Vec3(std::nan(""), 0, 0);
   points[500] = Vec3::Constant(std::numeric_limits<double>::infinity());
   std::vector<FieldSample> many(points.size());
