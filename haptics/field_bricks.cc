@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace hapnav::haptics {
 namespace {
@@ -15,6 +16,25 @@ int BricksFor(int samples) { return (samples + FieldBricks::kBrick - 1) / FieldB
 }  // namespace
 
 double FieldBricks::Quantise(double phi_m) const noexcept { return Round16(phi_m / phi_step_) * phi_step_; }
+
+double FieldBricks::CornerMinimum(int i, int j, int k) const noexcept {
+  const std::size_t bx = static_cast<std::size_t>(bricks_.x()), bxy = bx * static_cast<std::size_t>(bricks_.y());
+  constexpr int kMask = kBrick - 1;
+  double least = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < 8; ++c) {
+    const int x = i + (c & 1), y = j + ((c >> 1) & 1), z = k + ((c >> 2) & 1);
+    const std::size_t brick = static_cast<std::size_t>(x / kBrick) + bx * static_cast<std::size_t>(y / kBrick) +
+                              bxy * static_cast<std::size_t>(z / kBrick);
+    const std::int32_t first = table_[brick];
+    const double value = first == kAbsent
+                             ? static_cast<double>(absent_min_m_[brick])
+                             : pool_[static_cast<std::size_t>(first) +
+                                     4 * static_cast<std::size_t>((x & kMask) + kBrick * ((y & kMask) + kBrick * (z & kMask)))] *
+                                   phi_step_;
+    least = std::min(least, value);
+  }
+  return least;
+}
 
 FieldBricks FieldBricks::Pack(const Index3& dims, const std::vector<float>& phi_m,
                               const std::vector<float>& gradient_W, double band_m, double h_min_m) {
@@ -72,6 +92,19 @@ FieldBricks FieldBricks::Pack(const Index3& dims, const std::vector<float>& phi_
   out.phi_step_ = std::ldexp(h_min_m / 2, -static_cast<int>(std::floor(std::log2(kSteps * (h_min_m / 2) / phi_max))));
   while (phi_max > kSteps * out.phi_step_) out.phi_step_ *= 2;  // log2 rounding
   out.gradient_step_ = g_max / kSteps;
+
+  // The least φ of each absent brick: a lower bound for the cells that touch it.
+  out.absent_min_m_.assign(out.table_.size(), std::numeric_limits<float>::infinity());
+  v = 0;
+  for (int k = 0; k < dims.z(); ++k) {
+    for (int j = 0; j < dims.y(); ++j) {
+      for (int i = 0; i < dims.x(); ++i, ++v) {
+        const std::size_t brick = static_cast<std::size_t>(i / kBrick) + bx * static_cast<std::size_t>(j / kBrick) +
+                                  bxy * static_cast<std::size_t>(k / kBrick);
+        if (out.table_[brick] == kAbsent) out.absent_min_m_[brick] = std::min(out.absent_min_m_[brick], phi_m[v]);
+      }
+    }
+  }
 
   std::size_t bricks = 0;
   for (std::int32_t& t : out.table_) {

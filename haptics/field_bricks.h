@@ -50,6 +50,10 @@ class FieldBricks {
   static FieldBricks Pack(const Index3& dims, const std::vector<float>& phi_m, const std::vector<float>& gradient_W,
                           double band_m, double h_min_m);
 
+  /// For any cell: the least over its 8 corners of the stored φ (m), or for a corner in an absent
+  /// brick the least unquantised φ of that brick. Every corner's value, stored or not, is ≥ it
+  /// − phi_step/2. For reading outside the band (VoxelDistanceField), not the inner loop.
+  double CornerMinimum(int i, int j, int k) const noexcept;
   /// φ_m rounded as the samples are (to the nearest multiple of phi_step_m()).
   double Quantise(double phi_m) const noexcept;
 
@@ -57,9 +61,9 @@ class FieldBricks {
   double gradient_step() const noexcept { return gradient_step_; }
   std::size_t brick_count() const noexcept { return pool_.size() / (4 * kBrickSamples); }
   std::size_t table_size() const noexcept { return table_.size(); }
-  /// Bytes of the pool and the table.
+  /// Bytes of the pool, the table and the absent bricks' minima.
   std::size_t memory_bytes() const noexcept {
-    return pool_.size() * sizeof(std::int16_t) + table_.size() * sizeof(std::int32_t);
+    return pool_.size() * sizeof(std::int16_t) + table_.size() * (sizeof(std::int32_t) + sizeof(float));
   }
 
   /// Where the 8 corners of a cell are (Corners).
@@ -105,6 +109,20 @@ class FieldBricks {
       BlendCorners(c, tx, ty, tz, out);
     }
   }
+
+  /// Blend's φ channel alone (the same bits: the same float operations on lane 0), in steps.
+  static float BlendPhi(Cell cell, const std::int16_t* const c[8], float tx, float ty, float tz) noexcept {
+    float v[8];
+    if (cell == Cell::kOneBrick) {
+      for (int n = 0; n < 8; ++n) v[n] = c[0][4 * ((n & 1) + kBrick * (((n >> 1) & 1) + kBrick * ((n >> 2) & 1)))];
+    } else {
+      for (int n = 0; n < 8; ++n) v[n] = c[n][0];
+    }
+    const float x00 = LerpScalar(v[0], v[1], tx), x10 = LerpScalar(v[2], v[3], tx);
+    const float x01 = LerpScalar(v[4], v[5], tx), x11 = LerpScalar(v[6], v[7], tx);
+    return LerpScalar(LerpScalar(x00, x10, ty), LerpScalar(x01, x11, ty), tz);
+  }
+  static float LerpScalar(float a, float b, float t) noexcept { return a + t * (b - a); }
 
 #if defined(__SSE2__)
   /// The four channels of one sample as floats (steps, unscaled).
@@ -157,6 +175,7 @@ class FieldBricks {
   Index3 bricks_ = Index3::Zero();  // bricks per axis
   double phi_step_ = 1.0;
   double gradient_step_ = 1.0;
+  std::vector<float> absent_min_m_;  // per brick: for an absent one, its least φ (m)
   std::vector<std::int32_t> table_;  // per brick, x-fastest: first int16 of the brick in pool_, or kAbsent
   std::vector<std::int16_t> pool_;   // per brick, per sample (x-fastest in the brick): φ, g_x, g_y, g_z
 };

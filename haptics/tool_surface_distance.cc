@@ -66,6 +66,9 @@ ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
   phi_ref_.resize(kSortedParts * ref_count);
   have_ref_.resize(ref_count);
   point_bound_.resize(*std::max_element(members.begin(), members.end()));
+  batch_index_.resize(point_bound_.size());
+  batch_W_.resize(std::max(point_bound_.size(), ref_count));
+  batch_phi_.resize(batch_W_.size());
   // The coarse-to-fine tree: a complete binary tree stored heap-style, each node halving its
   // range of clusters; a node's reference is the middle one of its range.
   std::size_t capacity = 1;
@@ -98,7 +101,8 @@ inline double ToolSurfaceDistance::Bound(const ClusterPoint& p, std::size_t r, d
 }
 
 void ToolSurfaceDistance::ReadReferences(const Pose& X_WT, const DistanceField& field, double* phi_ref) const {
-  for (std::size_t r = 0; r < refs_T_.size(); ++r) phi_ref[r] = field.Phi(X_WT * refs_T_[r]);
+  for (std::size_t r = 0; r < refs_T_.size(); ++r) batch_W_[r] = X_WT * refs_T_[r];
+  field.PhiMany(batch_W_.data(), static_cast<int>(refs_T_.size()), phi_ref);
 }
 
 double ToolSurfaceDistance::MinOverPart(const Pose& X_WT, const DistanceField& part, const double* phi_ref,
@@ -135,9 +139,20 @@ double ToolSurfaceDistance::MinOverPart(const Pose& X_WT, const DistanceField& p
     }
     if (count == 0 || !(point_bound_[seed] < best)) continue;
     take(cluster_points_[begin + seed]);
+    // The rest as one batch: a point the one-by-one order would skip (its bound ≥ a minimum
+    // found meanwhile) reads φ ≥ that bound, so it never wins; the result is the same.
+    std::size_t batch = 0;
     for (std::size_t i = 0; i < count; ++i) {
       if (i == seed || !(point_bound_[i] < best)) continue;
-      take(cluster_points_[begin + i]);
+      batch_index_[batch] = i;
+      batch_W_[batch++] = X_WT * cluster_points_[begin + i].p_T;
+    }
+    part.PhiMany(batch_W_.data(), static_cast<int>(batch), batch_phi_.data());
+    for (std::size_t b = 0; b < batch; ++b) {
+      if (batch_phi_[b] < best) {
+        best = batch_phi_[b];
+        if (argmin) *argmin = &cluster_points_[begin + batch_index_[b]];
+      }
     }
   }
   return best;
@@ -232,10 +247,14 @@ double ToolSurfaceDistance::Depth(const Pose& X_WT, const DistanceField& field) 
     phi_ref(r > 0 ? r - 1 : r);
     phi_ref(r + 1 < refs ? r + 1 : r);
     if (!(phi_ref_[r] - lipschitz * cover_[r] < best)) continue;
+    // As one batch (see MinOverPart: the minimum is the same).
+    std::size_t batch = 0;
     for (std::size_t i = cluster_begin_[r]; i < cluster_begin_[r + 1]; ++i) {
       if (!(Bound(cluster_points_[i], r, lipschitz, phi_ref_.data()) < best)) continue;
-      best = std::min(best, field.Phi(X_WT * cluster_points_[i].p_T));
+      batch_W_[batch++] = X_WT * cluster_points_[i].p_T;
     }
+    field.PhiMany(batch_W_.data(), static_cast<int>(batch), batch_phi_.data());
+    for (std::size_t b = 0; b < batch; ++b) best = std::min(best, batch_phi_[b]);
   }
   return best < 0.0 ? -best : 0.0;
 }

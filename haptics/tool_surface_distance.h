@@ -103,6 +103,11 @@ class ToolSurfaceDistance {
   mutable std::vector<double> cluster_low_;  // φ(ref_r) − L·cover_r
   mutable std::vector<std::size_t> cluster_order_;  // clusters by increasing cluster_low_
   mutable std::vector<double> point_bound_;  // bounds of one cluster's points
+  // One cluster's points still to read (indices into the cluster, world points, their φ), read as
+  // one batch (DistanceField::PhiMany).
+  mutable std::vector<std::size_t> batch_index_;
+  mutable std::vector<Vec3> batch_W_;
+  mutable std::vector<double> batch_phi_;
 };
 
 }  // namespace hapnav::haptics

@@ -188,7 +188,8 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
   // corner is ≥ padding + D, so the interpolant is too, and the distance is ≥ padding (the
   // samples do not exceed the exact distance, and every point is within D of its corners).
   const Index3& d = field.dims_;
-  field.bricks_ = FieldBricks::Pack(d, phi, gradient_W, options.padding_m + metric_spacing.norm(),
+  field.cell_diagonal_m_ = metric_spacing.norm();
+  field.bricks_ = FieldBricks::Pack(d, phi, gradient_W, options.padding_m + field.cell_diagonal_m_,
                                     metric_spacing.minCoeff());
   gradient_W = {};
 
@@ -357,7 +358,11 @@ inline void VoxelDistanceField::Locate(const Vec3& p_W, Located* at) const noexc
 
 void VoxelDistanceField::OutsideBand(const Vec3& r, double* phi_m, Vec3* normal_W) const noexcept {
   BoxDistance(r, phi_m, normal_W);
-  *phi_m = std::max(*phi_m, padding_m_);
+  int ijk[3];
+  for (int a = 0; a < 3; ++a) ijk[a] = std::min(static_cast<int>(r[a]), dims_[a] - 2);
+  // Every corner c reads ≥ m − q/2 and the distance is ≥ φ(c) − D from any point of the cell.
+  const double corners = bricks_.CornerMinimum(ijk[0], ijk[1], ijk[2]) - cell_diagonal_m_ - bricks_.phi_step_m();
+  *phi_m = std::max({*phi_m, padding_m_, corners});
 }
 
 inline void VoxelDistanceField::Finish(const Located& at, const float blend[4], FieldSample* out) const noexcept {
@@ -390,11 +395,12 @@ inline void VoxelDistanceField::Finish(const Located& at, const float blend[4], 
   out->in_bounds = false;
 }
 
-inline double VoxelDistanceField::FinishPhi(const Located& at, const float blend[4]) const noexcept {
+inline double VoxelDistanceField::FinishPhi(const Located& at) const noexcept {
   double phi = 0.0;
   Vec3 unused;
   switch (at.where) {
-    case Where::kBand: return blend[0] * bricks_.phi_step_m();
+    case Where::kBand:
+      return FieldBricks::BlendPhi(at.cell, at.corner, at.t[0], at.t[1], at.t[2]) * bricks_.phi_step_m();
     case Where::kOutsideBand: OutsideBand(at.r, &phi, &unused); return phi;
     case Where::kOutsideBox: BoxDistance(at.r, &phi, &unused); return phi;
     case Where::kNotFinite: return std::numeric_limits<double>::quiet_NaN();
@@ -422,13 +428,8 @@ void VoxelDistanceField::PhiMany(const Vec3* p_W, int n, double* phi_m) const no
   for (int first = 0; first < n; first += kChunk) {
     const int count = std::min(kChunk, n - first);
     Located at[kChunk];
-    float blend[kChunk][4];
     for (int m = 0; m < count; ++m) Locate(p_W[first + m], &at[m]);
-    for (int m = 0; m < count; ++m) {
-      if (at[m].where != Where::kBand) continue;
-      FieldBricks::Blend(at[m].cell, at[m].corner, at[m].t[0], at[m].t[1], at[m].t[2], blend[m]);
-    }
-    for (int m = 0; m < count; ++m) phi_m[first + m] = FinishPhi(at[m], blend[m]);
+    for (int m = 0; m < count; ++m) phi_m[first + m] = FinishPhi(at[m]);
   }
 }
 
@@ -443,12 +444,10 @@ FieldSample VoxelDistanceField::Evaluate(const Vec3& p_W) const noexcept {
 }
 
 double VoxelDistanceField::Phi(const Vec3& p_W) const noexcept {
-  // Evaluate's φ: the same blend, so the same bits.
+  // Evaluate's φ: the same operations on the φ channel, so the same bits.
   Located at;
-  float blend[4];
   Locate(p_W, &at);
-  if (at.where == Where::kBand) FieldBricks::Blend(at.cell, at.corner, at.t[0], at.t[1], at.t[2], blend);
-  return FinishPhi(at, blend);
+  return FinishPhi(at);
 }
 
 VoxelDistanceField VoxelDistanceField::FromClosedMesh(const TriangleMesh& mesh_W, double voxel_size_m,

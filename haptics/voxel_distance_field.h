@@ -68,8 +68,11 @@ struct VoxelFieldOptions {
 ///    cell borders. Where the blend is ~0 (|∇_W φ| < 1e-6, e.g. on a medial plane) the normal
 ///    falls back to that of the signed distance to the object's box (below). `in_bounds` = true.
 ///  - In the sample box but outside the band: φ = max(padding_m, distance to the object's
-///    voxel box), a lower bound of the distance (every corner there reads ≥ padding_m + D and no
-///    sample exceeds the exact distance), normal = the box distance's, `in_bounds` = false.
+///    voxel box, m − D − phi_step_m()) with m the least value of the cell's corners (for those in
+///    absent bricks, the least of the brick; FieldBricks::CornerMinimum): a lower bound of the
+///    distance (every corner there reads ≥ padding_m + D, no sample exceeds the exact distance,
+///    and the distance changes by ≤ D across a cell) and of the samples' interpolant (so culling
+///    by the Lipschitz bound stays exact); normal = the box distance's, `in_bounds` = false.
 ///  - Outside the sample box: φ = the Euclidean distance (m) from p to the object's voxel box (an
 ///    oriented box in the world; exact, since the lattice axes are orthogonal), normal = unit
 ///    direction from the box's closest point to p, `in_bounds` = false. This is a lower bound of
@@ -168,7 +171,7 @@ class VoxelDistanceField final : public DistanceField {
   };
   void Locate(const Vec3& p_W, Located* at) const noexcept;
   void Finish(const Located& at, const float blend[4], FieldSample* out) const noexcept;
-  double FinishPhi(const Located& at, const float blend[4]) const noexcept;
+  double FinishPhi(const Located& at) const noexcept;
 
   Index3 dims_ = Index3::Zero();
   Index3 origin_index_ = Index3::Zero();
@@ -177,6 +180,7 @@ class VoxelDistanceField final : public DistanceField {
   Box3 object_bounds_W_;
   Vec3 spacing_m_ = Vec3::Ones();
   double padding_m_ = 0.0;
+  double cell_diagonal_m_ = 0.0;  // |metric spacing|
   double lipschitz_ = 1.0;
   Mat3 A_ = Mat3::Identity();              // world → index, linear part
   Vec3 b_ = Vec3::Zero();                  // world → sample-box-relative index, offset

@@ -346,6 +346,38 @@ TEST(VoxelDistanceField, PhiAndTheBatchedReadingsAreEvaluateBitForBit) {
   EXPECT_TRUE(std::isnan(many[17].phi_m) && std::isnan(phis[500]));
 }
 
+TEST(VoxelDistanceField, OutsideTheBandPhiBoundsTheBandFromBelow) {
+  // Culling reads φ at a reference point that may lie outside the band and rules out a point p
+  // in it when φ(ref) − L·|p − ref| ≥ the cull level. That is exact when φ(p) ≥ φ(ref) −
+  // L·|p − ref| for p in the band and any ref: outside the band φ is at most the interpolant of
+  // all the box's samples (its corners' least value less a cell diagonal), whose Lipschitz bound
+  // L is. Also there φ ≥ the padding and ≤ the distance to the labelled cubes (≤ ψ + |s|/2 for
+  // the ball ψ they voxelise). 1e-8 m: float blending.
+  const Vec3 s(1.0e-3, 0.8e-3, 1.2e-3);
+  const LabelVolume volume(Index3(40, 44, 36), Vec3(0.01, -0.02, 0.0), s, OddDirection(), SomePose());
+  const Vec3 c0 = volume.IndexToWorld(Vec3(19.6, 21.2, 17.9));
+  const double R = 7.5e-3;
+  VoxelFieldOptions options;
+  options.padding_m = 2e-3;
+  const auto field = VoxelDistanceField::FromMask(volume, SphereMask(volume, c0, R), options);
+  const double L = field.lipschitz_bound();
+  std::mt19937 rng(32);
+  std::normal_distribution<double> gauss;
+  std::uniform_real_distribution<double> near(R - 3e-3, R + 2e-3), far(R + 4e-3, R + 20e-3);
+  int pairs = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const Vec3 p = c0 + near(rng) * Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+    const Vec3 ref = c0 + far(rng) * Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+    const FieldSample a = field.Evaluate(p), b = field.Evaluate(ref);
+    if (!a.in_bounds || b.in_bounds || !std::isfinite(b.phi_m)) continue;
+    ++pairs;
+    ASSERT_GE(a.phi_m, b.phi_m - L * (p - ref).norm() - 1e-8);
+    ASSERT_GE(b.phi_m, options.padding_m);
+    ASSERT_LE(b.phi_m, (ref - c0).norm() - R + s.norm() / 2 + 1e-9);
+  }
+  EXPECT_GT(pairs, 1000);
+}
+
 TEST(VoxelDistanceField, OutsideTheSampleBoxPhiIsTheDistanceToTheObjectBox) {
   const Vec3 s(1.0e-3, 0.8e-3, 1.2e-3);
   const LabelVolume volume(Index3(30, 36, 26), Vec3(-0.01, 0.02, 0.0), s, OddDirection(), SomePose());
@@ -548,10 +580,12 @@ TEST(VoxelDistanceField, FromObjectMatchesFromMaskAndReportsItsGeometry) {
   const Index3 pad(4, 6, 3);  // ceil(2.2/1) + 1, ceil(2.2/0.5) + 1, ceil(2.2/2) + 1
   EXPECT_EQ(from_object.sample_dims(), Index3(8, 7, 3) + 2 * pad);
   EXPECT_EQ(from_object.sample_origin_index(), Index3(10, 14, 6) - pad);
-  // Memory: the band's samples, one int32 per 8³ brick of the box, the object.
+  // Memory: the band's samples, per 8³ brick of the box an int32 (its place) and a float (an
+  // absent brick's least φ), the object.
   const Index3 bricks = (from_object.sample_dims() + Index3::Constant(7)) / 8;
   EXPECT_EQ(from_object.memory_bytes(), VoxelDistanceField::kBytesPerSample * from_object.band_sample_count() +
-                                            sizeof(std::int32_t) * static_cast<std::size_t>(bricks.prod()) +
+                                            (sizeof(std::int32_t) + sizeof(float)) *
+                                                static_cast<std::size_t>(bricks.prod()) +
                                             sizeof(VoxelDistanceField));
   EXPECT_EQ(from_object.band_sample_count() % 512, 0u);
   EXPECT_EQ(from_object.spacing(), s);
