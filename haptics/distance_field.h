@@ -9,7 +9,7 @@ namespace hapnav::haptics {
 struct FieldSample {
   double phi_m = 0.0;             ///< signed distance to the region's surface, negative inside (m)
   Vec3 normal_W = Vec3::Zero();   ///< unit ∇φ/|∇φ| in world coordinates, pointing out of the region
-  bool in_bounds = true;          ///< false where φ is a lower bound (outside a sampled field's box)
+  bool in_bounds = true;          ///< false where φ is a lower bound (outside a sampled field's samples)
 };
 
 /// A signed distance field over the world frame. Implementations are immutable after
@@ -22,9 +22,10 @@ struct FieldSample {
 ///    corner, and near 2 across the faces of a coarse anisotropic axis). Culling rules that bound
 ///    φ at one point from its value at another use that constant. The normal is continuous
 ///    wherever φ is differentiable.
-///  - Outside the box where a sampled field holds samples, φ is a valid lower bound of the true
-///    distance (never a sentinel), `in_bounds` is false, and φ there is ≥ the field's padding, so
-///    no force arises from it (DESIGN §4 "leaving the field").
+///  - Outside the region where a sampled field holds samples (its box, or its band within the
+///    box), φ is a valid lower bound of the true distance (never a sentinel), `in_bounds` is
+///    false, and φ there is ≥ the field's padding, so no force arises from it (DESIGN §4
+///    "leaving the field").
 ///  - For the empty region, φ = +∞ and the normal is zero.
 class DistanceField {
  public:
