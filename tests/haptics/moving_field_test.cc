@@ -46,6 +46,21 @@ void ExpectSameField(const DistanceField& moved, const DistanceField& exact) {
   }
 }
 
+TEST(MovingField, BatchedReadingsAreEvaluateBitForBit) {
+  const MovingField moved(std::make_shared<SphereField>(Vec3(0.01, 0.02, -0.03), 0.04), SomePose());
+  const std::vector<Vec3> points = QueryPoints();  // more than a chunk
+  std::vector<FieldSample> many(points.size());
+  std::vector<double> phis(points.size());
+  moved.EvaluateMany(points.data(), static_cast<int>(points.size()), many.data());
+  moved.PhiMany(points.data(), static_cast<int>(points.size()), phis.data());
+  for (std::size_t m = 0; m < points.size(); ++m) {
+    const FieldSample one = moved.Evaluate(points[m]);
+    ASSERT_EQ(one.phi_m, many[m].phi_m);
+    ASSERT_EQ(one.phi_m, phis[m]);
+    ASSERT_EQ(one.normal_W, many[m].normal_W);
+  }
+}
+
 TEST(MovingField, TranslatedSphereIsTheSphereAtTheMovedCentre) {
   const Vec3 c_O(0.01, 0.0, -0.02);
   auto sphere_O = std::make_shared<SphereField>(c_O, 0.015);

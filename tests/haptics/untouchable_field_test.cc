@@ -140,6 +140,36 @@ TEST(UntouchableField, NonFiniteQueryPropagatesNaN) {
   EXPECT_TRUE(std::isnan(u.Evaluate(Vec3(0, std::nan(""), 0)).phi_m));
 }
 
+TEST(UntouchableField, BatchedReadingsAreEvaluateBitForBit) {
+  // EvaluateMany / PhiMany combine the marked objects' batches by Evaluate's rule: nothing, one
+  // and several objects marked, ties on the shared plane, NaN queries, more points than a chunk.
+  std::vector<Vec3> points;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-0.2, 0.4);
+  for (int n = 0; n < 3 * UntouchableField::kChunk + 5; ++n) points.emplace_back(u(rng), u(rng), u(rng));
+  points[3] = Vec3(0.3, 0.05, 0);  // on both planes 6 and 7
+  points[20] = Vec3(std::nan(""), 0, 0);
+  for (const std::vector<int>& marks : std::vector<std::vector<int>>{{}, {4}, {7, 6}, {1, 4, 6, 7}}) {
+    Scene scene;
+    for (int m : marks) scene.field.Mark(m);
+    std::vector<FieldSample> many(points.size());
+    std::vector<double> phis(points.size());
+    scene.field.EvaluateMany(points.data(), static_cast<int>(points.size()), many.data());
+    scene.field.PhiMany(points.data(), static_cast<int>(points.size()), phis.data());
+    for (std::size_t m = 0; m < points.size(); ++m) {
+      const FieldSample one = scene.field.Evaluate(points[m]);
+      if (std::isnan(one.phi_m)) {
+        ASSERT_TRUE(std::isnan(many[m].phi_m) && std::isnan(phis[m]));
+        continue;
+      }
+      ASSERT_EQ(one.phi_m, many[m].phi_m);
+      ASSERT_EQ(one.phi_m, phis[m]);
+      ASSERT_EQ(one.normal_W, many[m].normal_W);
+      ASSERT_EQ(one.in_bounds, many[m].in_bounds);
+    }
+  }
+}
+
 TEST(UntouchableField, BadIndicesThrowOutOfRangeNamingIndexAndCount) {
   Scene scene;
   auto message = [&](auto&& f) {
