@@ -16,8 +16,8 @@
 namespace hapnav::haptics {
 
 /// The samples of one field's sample box (dims per axis, x-fastest lattice), kept only in the
-/// bricks that hold a corner of a *needed* cell, and read as the trilinear blend of a cell's 8
-/// corners.
+/// bricks that hold a corner of a cell with a corner below the band (Pack), and read as the
+/// trilinear blend of a cell's 8 corners.
 ///
 /// Layout: the box is cut into bricks of kBrick³ samples (brick b holds samples 8b .. 8b + 7 per
 /// axis, no overlap); a table with one int32 per brick gives its first sample in the pool, or
@@ -30,11 +30,16 @@ namespace hapnav::haptics {
 /// value ≤ −h_min/2 stays ≤ −h_min/2, and rounding is monotone, so min(exact, smoothed) stays ≤
 /// exact. Error ≤ phi_step/2 per sample, and so per reading (a convex blend). The gradient (world
 /// frame, dimensionless, |components| ≤ √3 for the samples' central differences) is rounded to
-/// gradient_step = max |component| / 32 767: error ≤ gradient_step/2 per component.
+/// gradient_step = max |component| / 32 767: error ≤ gradient_step/2 per component. (The band's
+/// φ near its outer edge is padding + a cell diagonal; the step is set by the larger of that and
+/// the deepest inside sample, e.g. 0.24 µm for a 1 mm nerve at 0.25 mm voxels.)
 ///
 /// Reading: Corners finds a cell's 8 samples, Blend blends them (trilinear, in float on the exact
-/// int16 values), the caller scales by the steps. Both
-/// are noexcept and allocation free.
+/// int16 values), the caller scales by the steps; BlendPhi is Blend's φ alone, the same bits.
+/// All are noexcept and allocation free; the storage is immutable after Pack.
+///
+/// Memory: kBytesPerSample per sample of a kept brick, plus 8 bytes per brick of the box (its
+/// place in the pool, and for an absent brick its least φ, CornerMinimum).
 class FieldBricks {
  public:
   static constexpr int kBrick = 8;
