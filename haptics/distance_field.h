@@ -9,7 +9,7 @@ namespace hapnav::haptics {
 struct FieldSample {
   double phi_m = 0.0;            ///< signed distance to the region's surface, negative inside (m)
   Vec3 normal_W = Vec3::Zero();  ///< unit ∇φ/|∇φ| in world coordinates, pointing out of the region
-  bool in_bounds = true;         ///< false where φ is a lower bound (outside a sampled field's box)
+  bool in_bounds = true;         ///< false where φ is a lower bound (outside a sampled field's samples)
 };
 
 /// A signed distance field over the world frame. Implementations are immutable after
@@ -22,9 +22,10 @@ struct FieldSample {
 ///    corner, and near 2 across the faces of a coarse anisotropic axis). Culling rules that bound
 ///    φ at one point from its value at another use that constant. The normal is continuous
 ///    wherever φ is differentiable.
-///  - Outside the box where a sampled field holds samples, φ is a valid lower bound of the true
-///    distance (never a sentinel), `in_bounds` is false, and φ there is ≥ the field's padding, so
-///    no force arises from it (docs/design.md §4 "leaving the field").
+///  - Outside the region where a sampled field holds samples (its box, or its band within the
+///    box), φ is a valid lower bound of the true distance (never a sentinel), `in_bounds` is
+///    false, and φ there is ≥ the field's padding, so no force arises from it (docs/design.md §4
+///    "leaving the field").
 ///  - For the empty region, φ = +∞ and the normal is zero.
 class DistanceField {
  public:
@@ -33,6 +34,17 @@ class DistanceField {
   /// φ alone: Evaluate(p_W).phi_m, bit for bit. Fields override it to skip the normal, for the
   /// culling and tool-distance readings that need only φ. noexcept, allocation free.
   virtual double Phi(const Vec3& p_W) const noexcept { return Evaluate(p_W).phi_m; }
+  /// Evaluate at each of p_W[0 .. n): out[m] = Evaluate(p_W[m]), bit for bit. Readings that do
+  /// not depend on each other, taken together so that a field can overlap their memory loads
+  /// (the force update reads its satellites and its stalks' steps this way). noexcept,
+  /// allocation free; out must not alias p_W.
+  virtual void EvaluateMany(const Vec3* p_W, int n, FieldSample* out) const noexcept {
+    for (int m = 0; m < n; ++m) out[m] = Evaluate(p_W[m]);
+  }
+  /// Phi at each of p_W[0 .. n): phi_m[m] = Phi(p_W[m]), bit for bit. noexcept, allocation free.
+  virtual void PhiMany(const Vec3* p_W, int n, double* phi_m) const noexcept {
+    for (int m = 0; m < n; ++m) phi_m[m] = Phi(p_W[m]);
+  }
   /// An upper bound L ≥ 1 of |φ(a) − φ(b)| / |a − b| for a, b where `in_bounds` holds (outside a
   /// sampled field's box φ is a lower bound ≥ its padding instead, which no force rule needs to
   /// link to the inside).
