@@ -166,14 +166,22 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     return out;
   }
   if (kind_ == ForceModelKind::kContinuousAura) return EvaluateContinuousAura(X_WT, field);
-  const Mat3 R_WT = X_WT.linear();
-  const Vec3 p_WTo = X_WT.translation();
-  const double aura = satellites_.aura_m;
   if (&field != entry_field_) {
     ForgetEntrySides();
     entry_field_ = &field;
   }
+  // In passes over the satellites the culling keeps (active_), so that the field readings of
+  // different satellites, which do not depend on each other, are taken as one batch each.
+  const std::size_t active = CullSatellites(X_WT, field, &out);
+  ReadDirect(X_WT, field, active, &out);
+  MarchStalks(X_WT, field, active, &out);
+  CombineReadings(X_WT, active, &out);
+  Aggregate(&out);
+  return out;
+}
 
+std::size_t ForceModel::CullSatellites(const Pose& X_WT, const DistanceField& field, ForceResult* out) noexcept {
+  const double aura = satellites_.aura_m;
   // Culling: φ is L-Lipschitz (L = field.lipschitz_bound()), so φ(p_i) ≥ φ(ref) − L·|p_i − ref|
   // for every reference point on the tool axis. A satellite whose bound reaches m + δ can neither
   // touch nor need its stalk.
@@ -183,7 +191,7 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
   const std::size_t refs = references_T_.size();
   for (std::size_t r = 0; r < refs; ++r) ref_W[r] = X_WT * references_T_[r];
   field.PhiMany(ref_W.data(), static_cast<int>(refs), phi_ref.data());
-  out.field_queries += static_cast<int>(refs);
+  out->field_queries += static_cast<int>(refs);
   const double cull_at = margin_m_ + aura;
   const double lipschitz = field.lipschitz_bound();
   const bool clustered = clusters_.size() > 0;
@@ -191,7 +199,7 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     std::fill(in_live_cluster_.begin(), in_live_cluster_.end(), std::uint8_t{0});
     for (std::size_t c = 0; c < clusters_.size(); ++c) query_W_[c] = X_WT * clusters_.centres_T[c];
     field.PhiMany(query_W_.data(), static_cast<int>(clusters_.size()), query_phi_.data());
-    out.field_queries += static_cast<int>(clusters_.size());
+    out->field_queries += static_cast<int>(clusters_.size());
     for (std::size_t c = 0; c < clusters_.size(); ++c) {
       const double phi_centre = query_phi_[c];
       if (phi_centre - lipschitz * clusters_.radii_m[c] >= cull_at) continue;
@@ -223,10 +231,18 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     active_[active++] = i;
   }
 
+  return active;
+}
+
+void ForceModel::ReadDirect(const Pose& X_WT, const DistanceField& field, std::size_t active,
+                            ForceResult* out) noexcept {
+  const Mat3 R_WT = X_WT.linear();
+  const double aura = satellites_.aura_m;
+  const double lipschitz = field.lipschitz_bound();
   // Direct readings.
   for (std::size_t k = 0; k < active; ++k) query_W_[k] = states_[active_[k]].p_W;
   field.EvaluateMany(query_W_.data(), static_cast<int>(active), reading_.data());
-  out.field_queries += static_cast<int>(active);
+  out->field_queries += static_cast<int>(active);
   for (std::size_t k = 0; k < active; ++k) {
     const std::size_t i = active_[k];
     const FieldSample& at = reading_[k];
@@ -236,7 +252,7 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     d.n = at.normal_W;
     d.c = d.n.dot(d.s_W);
     states_[i].in_bounds = at.in_bounds;
-    if (!at.in_bounds) ++out.out_of_bounds;
+    if (!at.in_bounds) ++out->out_of_bounds;
     // Thin-structure rule (see the header): read the stalk too where the direct reading may be
     // short — inside the region, or with the region behind the satellite.
     // Outside with the region behind: the stalk lies within δ of the satellite, so it can meet the
@@ -245,7 +261,11 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     const bool stalk_may_hit = d.c > 0.0 && d.x > -lipschitz * aura;
     d.stalk = d.x > 0.0 || stalk_may_hit || entry_[i].active();
   }
+}
 
+void ForceModel::MarchStalks(const Pose& X_WT, const DistanceField& field, std::size_t active,
+                             ForceResult* out) noexcept {
+  const double aura = satellites_.aura_m;
   // The stalks, marched in lockstep: one reading of every unfinished march per round.
   std::size_t marching = 0;
   if (aura > 0.0) {
@@ -258,7 +278,7 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
   while (marching > 0) {
     for (std::size_t j = 0; j < marching; ++j) query_W_[j] = marches_[marching_[j]].pending_W();
     field.EvaluateMany(query_W_.data(), static_cast<int>(marching), reading_.data());
-    out.field_queries += static_cast<int>(marching);
+    out->field_queries += static_cast<int>(marching);
     std::size_t still = 0;
     for (std::size_t j = 0; j < marching; ++j) {
       StalkMarch& march = marches_[marching_[j]];
@@ -267,7 +287,11 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     }
     marching = still;
   }
+}
 
+void ForceModel::CombineReadings(const Pose& X_WT, std::size_t active, ForceResult* out) noexcept {
+  const Vec3 p_WTo = X_WT.translation();
+  const double aura = satellites_.aura_m;
   Vec3 sum = Vec3::Zero();
   Vec3 torque = Vec3::Zero();
   double max_f = 0.0;
@@ -313,7 +337,7 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
       }
       if (crossed) {
         st.crossed = true;
-        ++out.crossed;
+        ++out->crossed;
       }
     }
     if (!(x > 0.0)) continue;
@@ -321,17 +345,15 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
     st.normal_W = n;
     const double magnitude = mapping_(x);
     st.force_W = magnitude * n;
-    ++out.contacts;
+    ++out->contacts;
     if (magnitude > max_f) max_f = magnitude;
     sum += st.force_W;
     torque += (st.p_W - p_WTo).cross(st.force_W);
   }
 
-  out.max_satellite_force_N = max_f;
-  out.sum_force_W = sum;
-  out.sum_torque_W = torque;
-  Aggregate(&out);
-  return out;
+  out->max_satellite_force_N = max_f;
+  out->sum_force_W = sum;
+  out->sum_torque_W = torque;
 }
 
 void ForceModel::ForgetEntrySides() noexcept {

@@ -175,6 +175,17 @@ class ForceModel {
  private:
   // Evaluate for kContinuousAura.
   ForceResult EvaluateContinuousAura(const Pose& X_WT, const DistanceField& field) noexcept;
+  // The steps of Evaluate for the satellite and point models, in order. CullSatellites keeps the
+  // satellites whose Lipschitz bound from the tool axis's reference points (and their clusters')
+  // lets them reach m + δ, or that remember an entry side, in active_ and returns their count;
+  // ReadDirect reads φ and the normal at each and decides which need their stalk; MarchStalks
+  // marches those stalks in lockstep; CombineReadings takes each satellite's reading (direct,
+  // stalk, entry side, or VPS's tangent plane), maps it through g and sums forces and torques into
+  // `out` for Aggregate.
+  std::size_t CullSatellites(const Pose& X_WT, const DistanceField& field, ForceResult* out) noexcept;
+  void ReadDirect(const Pose& X_WT, const DistanceField& field, std::size_t active, ForceResult* out) noexcept;
+  void MarchStalks(const Pose& X_WT, const DistanceField& field, std::size_t active, ForceResult* out) noexcept;
+  void CombineReadings(const Pose& X_WT, std::size_t active, ForceResult* out) noexcept;
   // The model's scaling of out->sum_force_W / sum_torque_W (given contacts and
   // max_satellite_force_N) into force_W, torque_W, net_force_N, opposed and fault.
   void Aggregate(ForceResult* out) const noexcept;

@@ -93,6 +93,95 @@ void WorldGradients(const std::vector<float>& psi, const Index3& d, const Mat3& 
 
 }  // namespace
 
+namespace {
+// Build's steps, in order after the lattice checks.
+
+// The object's voxels as a mask over the sample box (dims, its corner at `origin` in volume
+// indices); voxels outside the volume are outside the object. Fails for an empty object.
+template <typename InsideFn>
+std::vector<std::uint8_t> ObjectMask(const char* function, const LabelVolume& geometry, const Index3& object_min,
+                                     const Index3& object_max, InsideFn inside, const Index3& origin,
+                                     const Index3& dims) {
+  const std::size_t count =
+      static_cast<std::size_t>(dims.x()) * static_cast<std::size_t>(dims.y()) * static_cast<std::size_t>(dims.z());
+  std::vector<std::uint8_t> mask(count, 0);
+  const Index3 lo = object_min.cwiseMax(Index3::Zero());
+  const Index3 hi = object_max.cwiseMin(geometry.dims() - Index3::Ones());
+  std::size_t inside_count = 0;
+  for (int k = lo.z(); k <= hi.z(); ++k) {
+    for (int j = lo.y(); j <= hi.y(); ++j) {
+      for (int i = lo.x(); i <= hi.x(); ++i) {
+        const Index3 ijk(i, j, k);
+        if (!inside(geometry.LinearIndex(ijk))) continue;
+        const Index3 s = ijk - origin;
+        mask[static_cast<std::size_t>(s.x()) +
+             static_cast<std::size_t>(dims.x()) *
+                 (static_cast<std::size_t>(s.y()) + static_cast<std::size_t>(dims.y()) * s.z())] = 1;
+        ++inside_count;
+      }
+    }
+  }
+  if (inside_count == 0) Fail(function, "the object has no voxel (empty mask)");
+  return mask;
+}
+
+// The exact φ of `mask`; the gradients (world frame) come from φ smoothed over
+// normal_smoothing_passes; φ itself keeps min(exact, smoothed over smoothing_passes), so
+// smoothing never shrinks the region: {φ ≤ 0} holds the exact field's zero set (a thin plate
+// keeps its depth).
+std::vector<float> SmoothedPhiAndGradients(const std::vector<std::uint8_t>& mask, const Index3& dims,
+                                           const Vec3& metric_spacing, const Mat3& A, const VoxelFieldOptions& options,
+                                           std::vector<float>* gradient_W) {
+  std::vector<float> phi(mask.size());
+  SignedDistanceFromMaskInto(mask, dims, metric_spacing, phi.data(), 1);
+  const int passes = std::max(options.smoothing_passes, options.normal_smoothing_passes);
+  std::vector<float> work, smoothed;
+  if (passes > 0) work = phi;
+  for (int pass = 0; pass <= passes; ++pass) {
+    if (pass == options.normal_smoothing_passes) WorldGradients(passes > 0 ? work : phi, dims, A, gradient_W);
+    if (pass == options.smoothing_passes && pass > 0) smoothed = work;
+    if (pass < passes) Smooth(work.data(), dims);
+  }
+  if (options.smoothing_passes > 0) {
+    for (std::size_t v = 0; v < phi.size(); ++v) phi[v] = std::min(smoothed[v], phi[v]);
+  }
+  return phi;
+}
+
+// Lipschitz bound of the trilinear interpolant of the stored (quantised, step `step`) values of
+// `phi` over every cell of the box, band or not (see the header): per cell, the steepest edge
+// along each axis. (In steps, not clamped to the stored range: the band's samples are those
+// values.) At least 1.
+double QuantisedLipschitzBound(std::vector<float> phi, const Index3& d, double step, const Vec3& metres_per_index) {
+  const std::size_t stride[3] = {1, static_cast<std::size_t>(d.x()),
+                                 static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(d.y())};
+  for (float& value : phi) value = static_cast<float>(std::round(value / step));
+  double lipschitz2 = 1.0;
+  for (int k = 0; k + 1 < d.z(); ++k) {
+    for (int j = 0; j + 1 < d.y(); ++j) {
+      for (int i = 0; i + 1 < d.x(); ++i) {
+        const std::size_t base = static_cast<std::size_t>(i) + stride[1] * static_cast<std::size_t>(j) +
+                                 stride[2] * static_cast<std::size_t>(k);
+        double cell2 = 0.0;
+        for (int a = 0; a < 3; ++a) {
+          const int b = (a + 1) % 3, c = (a + 2) % 3;
+          double steepest = 0.0;
+          for (int e = 0; e < 4; ++e) {
+            const std::size_t from = base + (e & 1 ? stride[b] : 0) + (e & 2 ? stride[c] : 0);
+            steepest = std::max(steepest, static_cast<double>(std::abs(phi[from + stride[a]] - phi[from])));
+          }
+          const double slope = steepest * step / metres_per_index[a];
+          cell2 += slope * slope;
+        }
+        lipschitz2 = std::max(lipschitz2, cell2);
+      }
+    }
+  }
+  return std::sqrt(lipschitz2);
+}
+
+}  // namespace
+
 template <typename InsideFn>
 VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVolume& geometry,
                                              const Index3& object_min, const Index3& object_max, InsideFn inside,
@@ -140,48 +229,11 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
     Fail(function, msg.str());
   }
 
-  // Mask over the sample box; voxels outside the volume are outside the object.
-  const Index3& vd = geometry.dims();
-  std::vector<std::uint8_t> mask(count, 0);
-  const Index3 lo = object_min.cwiseMax(Index3::Zero());
-  const Index3 hi = object_max.cwiseMin(vd - Index3::Ones());
-  std::size_t inside_count = 0;
-  for (int k = lo.z(); k <= hi.z(); ++k) {
-    for (int j = lo.y(); j <= hi.y(); ++j) {
-      for (int i = lo.x(); i <= hi.x(); ++i) {
-        const Index3 ijk(i, j, k);
-        if (!inside(geometry.LinearIndex(ijk))) continue;
-        const Index3 s = ijk - field.origin_index_;
-        mask[static_cast<std::size_t>(s.x()) +
-             static_cast<std::size_t>(field.dims_.x()) *
-                 (static_cast<std::size_t>(s.y()) + static_cast<std::size_t>(field.dims_.y()) * s.z())] = 1;
-        ++inside_count;
-      }
-    }
-  }
-  if (inside_count == 0) Fail(function, "the object has no voxel (empty mask)");
-
-  // The exact φ; the gradients come from φ smoothed over normal_smoothing_passes; φ itself keeps
-  // min(exact, smoothed over smoothing_passes), so smoothing never shrinks the region: {φ ≤ 0}
-  // holds the exact field's zero set (a thin plate keeps its depth).
-  std::vector<float> phi(count);
-  SignedDistanceFromMaskInto(mask, field.dims_, metric_spacing, phi.data(), 1);
-  mask = {};
-  const int passes = std::max(options.smoothing_passes, options.normal_smoothing_passes);
-  std::vector<float> gradient_W;
+  std::vector<float> phi, gradient_W;
   {
-    std::vector<float> work, smoothed;
-    if (passes > 0) work = phi;
-    for (int pass = 0; pass <= passes; ++pass) {
-      if (pass == options.normal_smoothing_passes) {
-        WorldGradients(passes > 0 ? work : phi, field.dims_, field.A_, &gradient_W);
-      }
-      if (pass == options.smoothing_passes && pass > 0) smoothed = work;
-      if (pass < passes) Smooth(work.data(), field.dims_);
-    }
-    if (options.smoothing_passes > 0) {
-      for (std::size_t v = 0; v < count; ++v) phi[v] = std::min(smoothed[v], phi[v]);
-    }
+    const std::vector<std::uint8_t> mask =
+        ObjectMask(function, geometry, object_min, object_max, inside, field.origin_index_, field.dims_);
+    phi = SmoothedPhiAndGradients(mask, field.dims_, metric_spacing, field.A_, options, &gradient_W);
   }
 
   // The band: every cell with a corner below padding + the cell diagonal D. Outside it every
@@ -193,36 +245,7 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
       FieldBricks::Pack(d, phi, gradient_W, options.padding_m + field.cell_diagonal_m_, metric_spacing.minCoeff());
   gradient_W = {};
 
-  const std::size_t stride[3] = {1, static_cast<std::size_t>(d.x()),
-                                 static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(d.y())};
-  // Lipschitz bound of the trilinear interpolant of the stored (quantised) values over every cell
-  // of the box, band or not (see the header): per cell, the steepest edge along each axis.
-  // (In steps, not clamped to the stored range: the band's samples are those values.)
-  const double step = field.bricks_.phi_step_m();
-  for (float& value : phi) value = static_cast<float>(std::round(value / step));
-  double lipschitz2 = 1.0;
-  const Vec3& metres_per_index = metric_spacing;
-  for (int k = 0; k + 1 < d.z(); ++k) {
-    for (int j = 0; j + 1 < d.y(); ++j) {
-      for (int i = 0; i + 1 < d.x(); ++i) {
-        const std::size_t base = static_cast<std::size_t>(i) + stride[1] * static_cast<std::size_t>(j) +
-                                 stride[2] * static_cast<std::size_t>(k);
-        double cell2 = 0.0;
-        for (int a = 0; a < 3; ++a) {
-          const int b = (a + 1) % 3, c = (a + 2) % 3;
-          double steepest = 0.0;
-          for (int e = 0; e < 4; ++e) {
-            const std::size_t from = base + (e & 1 ? stride[b] : 0) + (e & 2 ? stride[c] : 0);
-            steepest = std::max(steepest, static_cast<double>(std::abs(phi[from + stride[a]] - phi[from])));
-          }
-          const double slope = steepest * step / metres_per_index[a];
-          cell2 += slope * slope;
-        }
-        lipschitz2 = std::max(lipschitz2, cell2);
-      }
-    }
-  }
-  field.lipschitz_ = std::sqrt(lipschitz2);
+  field.lipschitz_ = QuantisedLipschitzBound(std::move(phi), d, field.bricks_.phi_step_m(), metric_spacing);
 
   field.spacing_m_ = geometry.spacing();
   field.padding_m_ = options.padding_m;

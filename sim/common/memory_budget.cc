@@ -14,8 +14,9 @@ double g_budget_bytes = kDefaultMemoryBudgetGiB * kBytesPerGiB;
 constexpr double kInt32 = 4.0;
 // A mesh field's peak per lattice voxel: int32 labels (4) and the byte inside-mask (1) of the
 // voxelised mesh, the field's byte mask (1), the distance transform's squared distances (double,
-// 8) inside and outside (16), and the field's interleaved {φ, gx, gy, gz} floats (16) with the
-// exact-φ copy smoothing keeps (4).
+// 8) inside and outside (16), and the build's float φ and world gradient over the whole box (16)
+// with the exact-φ copy smoothing keeps (4), before the field keeps its narrow band (8 B a sample,
+// VoxelDistanceField::kBytesPerSample, counted apart).
 constexpr double kMeshFieldBytesPerVoxel = 4 + 1 + 1 + 16 + 16 + 4;
 // One tick of a held run: TickRecord (t, target, tip, R_WT, errors, two vector headers: ~200
 // bytes, and a heap block of 16 bytes' overhead per vector) plus per model one ForceResult (~136
