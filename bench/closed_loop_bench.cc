@@ -93,7 +93,7 @@ struct World {
     wc.X_LT = s.robot.X_LT;
     wc.tool = s.tool;
     slave = std::make_unique<sim::SlaveWorld>(model, wc, haptics::MakeLayout(s.haptics.tool, s.haptics.layout));
-    haptics::VoxelFieldOptions fo;
+    haptics::VoxelFieldConfig fo;
     fo.padding_m = 1e-3;
     for (const sim::AnatomyMeshSpec& m : s.meshes) {
       const haptics::TriangleMesh mesh = sim::LoadMesh(m.file).mesh;

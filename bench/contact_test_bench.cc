@@ -39,7 +39,7 @@ struct FieldScene {
   explicit FieldScene(int smoothing_passes) {
     const sim::LoadedVolume v = sim::LoadLabelVolume(kAnatomy + "cpa_labels.nrrd");
     const haptics::ObjectMap objects = haptics::FindObjects(v.volume);
-    haptics::VoxelFieldOptions options;
+    haptics::VoxelFieldConfig options;
     options.padding_m = 3e-3;
     options.smoothing_passes = smoothing_passes;
     for (const auto& o : objects.objects) {
@@ -82,7 +82,7 @@ struct BulletScene {
       shapes.push_back(std::move(shape));
       objects.push_back(std::move(object));
     }
-    const haptics::SatelliteSet set = haptics::MakeLayout(haptics::ToolShape{}, haptics::LayoutOptions{});
+    const haptics::SatelliteSet set = haptics::MakeLayout(haptics::ToolShape{}, haptics::LayoutConfig{});
     auto sphere = std::make_unique<btSphereShape>(0.25e-3f);
     for (const auto& s : set.points) {
       const Vec3 p = ToolPose() * s.p_T;

@@ -131,7 +131,7 @@ void BM_ClinicalVolumeFields(benchmark::State& state) {
       {c + Vec3(0, 20e-3, -40e-3), Vec3(30e-3, 2.5e-3, 2.5e-3), true},
       {c + Vec3(0, -20e-3, -40e-3), Vec3(30e-3, 2.5e-3, 2.5e-3), true},
   };
-  VoxelFieldOptions options;
+  VoxelFieldConfig options;
   options.padding_m = 3e-3;
   options.smoothing_passes = 1;
   std::vector<std::uint8_t> mask(volume.voxel_count(), 0);

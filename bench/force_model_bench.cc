@@ -14,12 +14,12 @@ namespace {
 
 const Region& Nerve(bool voxelised) {
   static const Region voxel = [] {
-    RegionOptions o;
+    RegionConfig o;
     o.shape = RegionShape::kCylinder;
     return MakeRegion(o);
   }();
   static const Region exact = [] {
-    RegionOptions o;
+    RegionConfig o;
     o.shape = RegionShape::kCylinder;
     o.voxelised = false;
     return MakeRegion(o);

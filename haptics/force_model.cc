@@ -438,7 +438,7 @@ ForceModel MakeForceModel(ForceModelKind kind, const HapticsConfig& config) {
     case ForceModelKind::kSurfaceMean:
       return ForceModel(kind, MakePointShell(config.tool, config.pointshell_spacing_m), config.mapping, 0.0);
     case ForceModelKind::kTipProbe: {
-      LayoutOptions tip = config.layout;
+      LayoutConfig tip = config.layout;
       tip.kind = LayoutKind::kTip;
       tip.aura_m = 0.0;
       return ForceModel(kind, MakeLayout(config.tool, tip), config.mapping, 0.0);

@@ -241,7 +241,7 @@ constexpr double kDefaultPointShellSpacing_m = 0.25e-3;
 
 struct HapticsConfig {
   ToolShape tool;
-  LayoutOptions layout;
+  LayoutConfig layout;
   MappingFunction mapping;
   double margin_m = 0.0;
   /// The surface models' point-shell spacing (MakePointShell): a point per surface voxel when it

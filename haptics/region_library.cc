@@ -96,7 +96,7 @@ std::optional<RegionShape> ParseRegionShape(std::string_view name) {
 
 Vec3 ObliqueWallNormal() { return Vec3(0.3, 0.2, 1.0).normalized(); }
 
-Region MakeRegion(const RegionOptions& options) {
+Region MakeRegion(const RegionConfig& options) {
   if (!std::isfinite(options.padding_m) || options.padding_m < 0.0) {
     std::ostringstream msg;
     msg << "MakeRegion: padding must be finite and >= 0, got " << options.padding_m;
@@ -137,7 +137,7 @@ Region MakeRegion(const RegionOptions& options) {
     }
   }
   const ObjectMap objects = FindObjects(volume, Connectivity::k6);
-  VoxelFieldOptions field_options;
+  VoxelFieldConfig field_options;
   field_options.padding_m = options.padding_m;
   field_options.smoothing_passes = options.smoothing_passes;
   for (const VolumeObject& object : objects.objects) {

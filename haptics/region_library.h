@@ -36,12 +36,12 @@ inline constexpr double kGapNerveOffset_m = 2.5e-3;
 /// Unit normal of the oblique wall.
 Vec3 ObliqueWallNormal();
 
-struct RegionOptions {
+struct RegionConfig {
   RegionShape shape = RegionShape::kCylinder;
   bool voxelised = true;
   double voxel_size_m = 0.25e-3;
   double padding_m = 3e-3;   ///< per-object field padding: ≥ the largest aura + margin (docs/design.md §5)
-  int smoothing_passes = 0;  ///< see VoxelFieldOptions
+  int smoothing_passes = 0;  ///< see VoxelFieldConfig
 };
 
 struct Region {
@@ -57,6 +57,6 @@ struct Region {
 
 /// Builds the region. Throws std::invalid_argument for a voxel size that is not finite and > 0
 /// (when voxelised) or a negative padding.
-Region MakeRegion(const RegionOptions& options);
+Region MakeRegion(const RegionConfig& options);
 
 }  // namespace hapnav::haptics

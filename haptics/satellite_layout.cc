@@ -70,7 +70,7 @@ std::optional<LayoutKind> ParseLayoutKind(std::string_view name) {
   return std::nullopt;
 }
 
-double LayoutSatelliteCount(const LayoutOptions& options) {
+double LayoutSatelliteCount(const LayoutConfig& options) {
   switch (options.kind) {
     case LayoutKind::kCube26:
       return 26.0;
@@ -85,7 +85,7 @@ double LayoutSatelliteCount(const LayoutOptions& options) {
   return 0.0;
 }
 
-SatelliteSet MakeLayout(const ToolShape& tool, const LayoutOptions& options) {
+SatelliteSet MakeLayout(const ToolShape& tool, const LayoutConfig& options) {
   const double aura = options.kind == LayoutKind::kSurface ? 0.0 : options.aura_m;
   const RevolutionProfile profile = AuraProfile(tool, aura);  // validates tool and aura
   SatelliteSet set;

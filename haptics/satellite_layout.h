@@ -27,7 +27,7 @@ enum class LayoutKind {
 std::string_view ToString(LayoutKind kind);
 std::optional<LayoutKind> ParseLayoutKind(std::string_view name);
 
-struct LayoutOptions {
+struct LayoutConfig {
   LayoutKind kind = LayoutKind::kCube26;
   double aura_m = 2e-3;  ///< δ: how far the satellites stand off the tool surface (ignored by kSurface)
   int count = 26;        ///< N for kFibonacci and kSurface
@@ -45,7 +45,7 @@ struct SatelliteSet {
 /// How many satellites MakeLayout places for `options` (26, rings·per_ring + 2, count or 1), as a
 /// double so that counts past int (10⁵ × 10⁵ rings) are counted without overflow; for the memory
 /// estimate made before the layout is (sim/common/memory_budget.h).
-double LayoutSatelliteCount(const LayoutOptions& options);
+double LayoutSatelliteCount(const LayoutConfig& options);
 
 /// Places the satellites. Layout rules (all on the aura profile of tool ⊕ ball(δ)):
 ///  - kCube26: for each d ∈ {−1,0,1}³ \ {0}, the aura's support point in direction d (ties resolve
@@ -57,7 +57,7 @@ double LayoutSatelliteCount(const LayoutOptions& options);
 ///  - kTip: the aura's lowest point on the axis, normal −z.
 /// Throws std::invalid_argument naming the field for a bad tool, a negative or non-finite aura,
 /// or counts < 1.
-SatelliteSet MakeLayout(const ToolShape& tool, const LayoutOptions& options);
+SatelliteSet MakeLayout(const ToolShape& tool, const LayoutConfig& options);
 
 /// Most points a point shell may have: 200 000 covers a 45 mm × 1 mm tool at 0.04 mm spacing, and
 /// its readings, held by a force model, stay below 40 MB.

@@ -9,8 +9,8 @@
 namespace hapnav::haptics {
 namespace {
 
-Region RegionLike(const RegionOptions& base, RegionShape shape) {
-  RegionOptions o = base;
+Region RegionLike(const RegionConfig& base, RegionShape shape) {
+  RegionConfig o = base;
   o.shape = shape;
   return MakeRegion(o);
 }
@@ -25,7 +25,7 @@ Spread SpreadOf(std::vector<double> magnitudes) {
 
 }  // namespace
 
-ProbeRegions MakeProbeRegions(const RegionOptions& base) {
+ProbeRegions MakeProbeRegions(const RegionConfig& base) {
   return ProbeRegions{RegionLike(base, RegionShape::kPlane), RegionLike(base, RegionShape::kSphere),
                       RegionLike(base, RegionShape::kCylinder), RegionLike(base, RegionShape::kCorner),
                       RegionLike(base, RegionShape::kOblique)};
@@ -68,7 +68,7 @@ Pose HeadOnPose(RegionShape shape, const ToolShape& tool, double depth_m) {
 }
 
 Spread CountSpread(ForceModelKind kind, const HapticsConfig& config, const DistanceField& field, const Pose& X_WT,
-                   const ProbeSettings& settings) {
+                   const ProbeConfig& settings) {
   std::vector<double> magnitudes;
   for (int n : settings.counts) {
     HapticsConfig c = config;
@@ -87,7 +87,7 @@ Spread CountSpread(ForceModelKind kind, const HapticsConfig& config, const Dista
 }
 
 Spread ShapeSpread(ForceModelKind kind, const HapticsConfig& config, const ProbeRegions& regions,
-                   const ProbeSettings& settings) {
+                   const ProbeConfig& settings) {
   ForceModel model = MakeForceModel(kind, config);
   std::vector<double> magnitudes;
   for (const Region* r : {&regions.plane, &regions.sphere, &regions.cylinder, &regions.corner}) {
@@ -98,7 +98,7 @@ Spread ShapeSpread(ForceModelKind kind, const HapticsConfig& config, const Probe
 }
 
 double Ripple(ForceModelKind kind, const HapticsConfig& config, const ProbeRegions& regions,
-              const ProbeSettings& settings) {
+              const ProbeConfig& settings) {
   ForceModel model = MakeForceModel(kind, config);
   const Vec3 n = ObliqueWallNormal();
   const Vec3 t(1.0, 0.37, 0.0);
@@ -120,7 +120,7 @@ double Ripple(ForceModelKind kind, const HapticsConfig& config, const ProbeRegio
 }
 
 double LoopEnergy(ForceModelKind kind, const HapticsConfig& config, const DistanceField& field, const Pose& X_WT,
-                  const Vec3& u_in, const Vec3& v_in, const ProbeSettings& settings) {
+                  const Vec3& u_in, const Vec3& v_in, const ProbeConfig& settings) {
   ForceModel model = MakeForceModel(kind, config);
   const Vec3 u = u_in.normalized();
   const Vec3 v = (v_in - v_in.dot(u) * u).normalized();

@@ -18,9 +18,9 @@ struct ProbeRegions {
   Region plane, sphere, cylinder, corner, oblique;
 };
 /// `base` gives voxelisation, voxel size, padding and smoothing; its shape is ignored.
-ProbeRegions MakeProbeRegions(const RegionOptions& base);
+ProbeRegions MakeProbeRegions(const RegionConfig& base);
 
-struct ProbeSettings {
+struct ProbeConfig {
   double depth_m = 0.25e-3;  ///< how far the tool's surface is inside the region
   std::array<int, 4> counts = {6, 26, 98, 386};
   double ripple_length_m = 6e-3;  ///< sliding distance
@@ -43,18 +43,18 @@ struct Spread {
 /// |F| at pose X_WT for fibonacci layouts (surface layouts for the surface models) of each count.
 /// The tip probe has one point whatever N is: its spread is 1 by definition.
 Spread CountSpread(ForceModelKind kind, const HapticsConfig& config, const DistanceField& field, const Pose& X_WT,
-                   const ProbeSettings& settings = {});
+                   const ProbeConfig& settings = {});
 /// |F| at HeadOnPose for plane, sphere, cylinder and corner (in that order).
 Spread ShapeSpread(ForceModelKind kind, const HapticsConfig& config, const ProbeRegions& regions,
-                   const ProbeSettings& settings = {});
+                   const ProbeConfig& settings = {});
 /// std/mean of |F| sliding along the oblique wall, tool head-on at constant depth. +∞ when the
 /// mean is 0.
 double Ripple(ForceModelKind kind, const HapticsConfig& config, const ProbeRegions& regions,
-              const ProbeSettings& settings = {});
+              const ProbeConfig& settings = {});
 /// |∮ F·dx| (J) around a circle of radius settings.loop_radius_m centred at the tool origin of
 /// X_WT, in the plane spanned by the world directions u and v (orthonormalised).
 double LoopEnergy(ForceModelKind kind, const HapticsConfig& config, const DistanceField& field, const Pose& X_WT,
-                  const Vec3& u, const Vec3& v, const ProbeSettings& settings = {});
+                  const Vec3& u, const Vec3& v, const ProbeConfig& settings = {});
 
 /// The rotation whose z axis is `axis_W` (the tool's shaft direction, tip at −axis), with its x axis
 /// chosen deterministically.

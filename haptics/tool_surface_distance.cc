@@ -18,7 +18,7 @@ constexpr int kMaxReferencePoints = 16;
 
 ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
   ValidateToolShape(tool);
-  LayoutOptions surface;
+  LayoutConfig surface;
   surface.kind = LayoutKind::kSurface;
   surface.count = kSurfacePoints;
   for (const auto& s : MakeLayout(tool, surface).points) {

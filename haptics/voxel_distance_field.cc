@@ -21,7 +21,7 @@ constexpr std::size_t kMaxSamples = std::size_t{1} << 31;
   throw std::invalid_argument(std::string(function) + ": " + what);
 }
 
-void CheckOptions(const char* function, const VoxelFieldOptions& options) {
+void CheckOptions(const char* function, const VoxelFieldConfig& options) {
   if (!std::isfinite(options.padding_m) || options.padding_m < 0.0) {
     std::ostringstream msg;
     msg << "padding_m = " << options.padding_m << " must be finite and >= 0";
@@ -130,7 +130,7 @@ std::vector<std::uint8_t> ObjectMask(const char* function, const LabelVolume& ge
 // smoothing never shrinks the region: {φ ≤ 0} holds the exact field's zero set (a thin plate
 // keeps its depth).
 std::vector<float> SmoothedPhiAndGradients(const std::vector<std::uint8_t>& mask, const Index3& dims,
-                                           const Vec3& metric_spacing, const Mat3& A, const VoxelFieldOptions& options,
+                                           const Vec3& metric_spacing, const Mat3& A, const VoxelFieldConfig& options,
                                            std::vector<float>* gradient_W) {
   std::vector<float> phi(mask.size());
   SignedDistanceFromMaskInto(mask, dims, metric_spacing, phi.data(), 1);
@@ -185,7 +185,7 @@ double QuantisedLipschitzBound(std::vector<float> phi, const Index3& d, double s
 template <typename InsideFn>
 VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVolume& geometry,
                                              const Index3& object_min, const Index3& object_max, InsideFn inside,
-                                             const VoxelFieldOptions& options) {
+                                             const VoxelFieldConfig& options) {
   CheckOptions(function, options);
   const Eigen::Matrix<double, 3, 4> affine = geometry.WorldToIndexAffine();
   VoxelDistanceField field;
@@ -268,7 +268,7 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
 }
 
 VoxelDistanceField VoxelDistanceField::FromObject(const LabelVolume& volume, const ObjectMap& objects, int object_id,
-                                                  const VoxelFieldOptions& options) {
+                                                  const VoxelFieldConfig& options) {
   constexpr const char* kFunction = "VoxelDistanceField::FromObject";
   if (object_id < 1 || static_cast<std::size_t>(object_id) > objects.objects.size()) {
     std::ostringstream msg;
@@ -298,7 +298,7 @@ VoxelDistanceField VoxelDistanceField::FromObject(const LabelVolume& volume, con
 }
 
 VoxelDistanceField VoxelDistanceField::FromMask(const LabelVolume& geometry, const std::vector<std::uint8_t>& inside,
-                                                const VoxelFieldOptions& options) {
+                                                const VoxelFieldConfig& options) {
   constexpr const char* kFunction = "VoxelDistanceField::FromMask";
   if (inside.size() != geometry.voxel_count()) {
     std::ostringstream msg;
@@ -478,8 +478,8 @@ double VoxelDistanceField::Phi(const Vec3& p_W) const noexcept {
 }
 
 VoxelDistanceField VoxelDistanceField::FromClosedMesh(const TriangleMesh& mesh_W, double voxel_size_m,
-                                                      const VoxelFieldOptions& options) {
-  VoxelizeOptions vo;
+                                                      const VoxelFieldConfig& options) {
+  VoxelizeConfig vo;
   vo.voxel_size_m = voxel_size_m;
   vo.padding_m = options.padding_m;
   const VoxelizeResult vox = VoxelizeMesh(mesh_W, vo);

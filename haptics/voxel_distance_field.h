@@ -20,7 +20,7 @@ namespace hapnav::haptics {
 inline constexpr int kDefaultFieldSmoothingPasses = 1;
 inline constexpr int kMaxFieldSmoothingPasses = 8;
 
-struct VoxelFieldOptions {
+struct VoxelFieldConfig {
   /// How far (m) the samples reach beyond the object's voxels: the largest aura + margin that
   /// will query this field (docs/design.md §5). Finite and ≥ 0.
   double padding_m = 3e-3;
@@ -96,21 +96,21 @@ class VoxelDistanceField final : public DistanceField {
   /// Throws std::invalid_argument when the id does not exist, the map does not match the
   /// volume, the object has no voxel, the options are invalid or the lattice is sheared.
   static VoxelDistanceField FromObject(const LabelVolume& volume, const ObjectMap& objects, int object_id,
-                                       const VoxelFieldOptions& options = {});
+                                       const VoxelFieldConfig& options = {});
 
   /// The field of the voxels where `inside` is non-zero; `inside` is in the storage order of
   /// `geometry` (x-fastest) with geometry.voxel_count() entries; only the geometry of `geometry`
   /// is used, not its labels. Throws std::invalid_argument for a mask of the wrong size, an
   /// empty mask, invalid options or a sheared lattice.
   static VoxelDistanceField FromMask(const LabelVolume& geometry, const std::vector<std::uint8_t>& inside,
-                                     const VoxelFieldOptions& options = {});
+                                     const VoxelFieldConfig& options = {});
 
   /// The field of a closed mesh (vertices in W), voxelised at `voxel_size_m` over the mesh's bounds
   /// grown by options.padding_m (VoxelizeMesh, haptics/voxelize.h). Throws std::invalid_argument
   /// naming the edge counts when the mesh is not watertight — its inside is then undefined — and
   /// what VoxelizeMesh and FromMask throw.
   static VoxelDistanceField FromClosedMesh(const TriangleMesh& mesh_W, double voxel_size_m,
-                                           const VoxelFieldOptions& options = {});
+                                           const VoxelFieldConfig& options = {});
 
   FieldSample Evaluate(const Vec3& p_W) const noexcept override;
   /// Evaluate(p_W).phi_m, bit for bit.
@@ -151,7 +151,7 @@ class VoxelDistanceField final : public DistanceField {
   VoxelDistanceField() = default;
   template <typename InsideFn>
   static VoxelDistanceField Build(const char* function, const LabelVolume& geometry, const Index3& object_min,
-                                  const Index3& object_max, InsideFn inside, const VoxelFieldOptions& options);
+                                  const Index3& object_max, InsideFn inside, const VoxelFieldConfig& options);
   // The signed distance to the object's box (index coordinates r relative to the sample box)
   // and its normal; used outside the sample box and as the normal of last resort.
   void BoxDistance(const Vec3& r, double* phi_m, Vec3* normal_W) const noexcept;

@@ -156,7 +156,7 @@ Vec3 VoxelizeLatticeDims(const Box3& bounds, double voxel_size_m, double padding
   return ((extent / voxel_size_m).array().ceil() + 1.0).matrix();
 }
 
-VoxelizeResult VoxelizeMesh(const TriangleMesh& mesh_W, const VoxelizeOptions& options) {
+VoxelizeResult VoxelizeMesh(const TriangleMesh& mesh_W, const VoxelizeConfig& options) {
   if (!std::isfinite(options.voxel_size_m) || options.voxel_size_m <= 0.0) {
     throw std::invalid_argument("VoxelizeMesh: voxel_size_m must be finite and positive, got " +
                                 FormatNumber(options.voxel_size_m));

@@ -7,7 +7,7 @@
 namespace hapnav::haptics {
 
 /// How VoxelizeMesh lays out its volume.
-struct VoxelizeOptions {
+struct VoxelizeConfig {
   double voxel_size_m = 0.25e-3;  ///< isotropic spacing (m), finite and > 0
   double padding_m = 1e-3;        ///< voxel centres cover the mesh bounds grown by this (m), finite and ≥ 0
   Label label = 1;                ///< value written inside the mesh, non-zero
@@ -36,7 +36,7 @@ Vec3 VoxelizeLatticeDims(const Box3& bounds, double voxel_size_m, double padding
 /// Throws std::invalid_argument when voxel_size_m is not finite and positive, padding_m is not
 /// finite and non-negative, label is 0, the mesh has no triangles or is invalid (ValidateMesh), or
 /// the volume would exceed 512³ voxels (the message gives the computed dims).
-VoxelizeResult VoxelizeMesh(const TriangleMesh& mesh_W, const VoxelizeOptions& options = {});
+VoxelizeResult VoxelizeMesh(const TriangleMesh& mesh_W, const VoxelizeConfig& options = {});
 
 /// Writes `label` into every voxel of `*volume` (any direction, spacing and X_WV) whose centre is
 /// inside the mesh; other voxels are left as they are. Returns AnalyzeTopology(mesh_W).

@@ -114,7 +114,7 @@ CurveResult RunCurve(const CurveConfig& config) {
   std::vector<haptics::ForceModel> models;
   for (ForceModelKind k : kinds) models.push_back(haptics::MakeForceModel(k, config.haptics));
 
-  haptics::RegionOptions region_options;
+  haptics::RegionConfig region_options;
   region_options.shape = config.region;
   region_options.voxelised = config.voxel_size_m > 0.0;
   region_options.voxel_size_m = config.voxel_size_m > 0.0 ? config.voxel_size_m : 0.25e-3;

@@ -68,7 +68,7 @@ haptics::LabelVolume VoxelizeAnatomy(const std::vector<AnatomyPart>& parts, doub
     box.hi = box.hi.cwiseMax(b.hi);
   }
   // The first part sets up the grid over all bounds; every part then writes into it in order.
-  haptics::VoxelizeOptions options;
+  haptics::VoxelizeConfig options;
   options.voxel_size_m = voxel_size_m;
   options.padding_m = padding_m;
   haptics::TriangleMesh bounds = haptics::MakeBoxMesh(0.5 * (box.hi - box.lo));

@@ -128,7 +128,7 @@ struct Scenario {
   haptics::HapticsConfig haptics;
   std::vector<haptics::ForceModelKind> models;  ///< all eight when the file lists none
   /// Passes of the [1 2 1]/4 filter over each untouchable field's φ before its gradient is taken
-  /// (haptics::VoxelFieldOptions::smoothing_passes; `haptics.field_smoothing`). 0 keeps the exact
+  /// (haptics::VoxelFieldConfig::smoothing_passes; `haptics.field_smoothing`). 0 keeps the exact
   /// distance transform of the voxel mask, staircase and all.
   int field_smoothing_passes = haptics::kDefaultFieldSmoothingPasses;
   /// haptics.pointshell_spacing (m): the surface models' point-shell spacing; 0 (the default) uses

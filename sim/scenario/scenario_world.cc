@@ -31,7 +31,7 @@ double UntouchablePadding(const Scenario& s) { return MeshFieldPadding(s); }
 // Signed distance to a closed mesh, voxelised at voxel_m. The mesh and the voxel size are the
 // user's (its scale, `voxel`, the padding from the aura): a refusal is a ConfigError at `at`.
 std::shared_ptr<const haptics::VoxelDistanceField> MeshField(const haptics::TriangleMesh& mesh, double voxel_m,
-                                                             const haptics::VoxelFieldOptions& fo,
+                                                             const haptics::VoxelFieldConfig& fo,
                                                              const InputPlace& at) {
   try {
     return std::make_shared<haptics::VoxelDistanceField>(
@@ -60,7 +60,7 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
     const haptics::TriangleMesh& mesh = anatomy.meshes[i].mesh;
     // The untouchable field's padding: a mesh's voxel lattice depends on the padding, and the
     // contact monitor must read the same voxels as the untouchable field (docs/force-models.md).
-    haptics::VoxelFieldOptions contact;
+    haptics::VoxelFieldConfig contact;
     contact.padding_m = UntouchablePadding(s);
     w.slave->AddTissue(m.label, mesh, MeshField(mesh, m.voxel_m, contact, m.voxel_at));
     w.collider_labels.push_back(m.label);
@@ -74,7 +74,7 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
     const std::string& name = anatomy.object_names[static_cast<std::size_t>(o.id - 1)];
     ReportSetupStep("volume object " + name + ": surface and distance field", o.id,
                     static_cast<int>(w.objects->objects.size()));
-    haptics::VoxelFieldOptions contact;
+    haptics::VoxelFieldConfig contact;
     contact.padding_m = kContactFieldPaddingM;
     w.slave->AddTissue(name, haptics::ExtractObjectSurface(w.volume->volume, *w.objects, o.id),
                        std::make_shared<haptics::VoxelDistanceField>(
@@ -86,7 +86,7 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
 // `labels`: untouchable.labels as the files name them (CheckScenarioNames).
 void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::string>& labels,
                     const std::map<std::string, std::pair<const haptics::TriangleMesh*, double>>& mesh_of_label) {
-  haptics::VoxelFieldOptions field_options;
+  haptics::VoxelFieldConfig field_options;
   field_options.padding_m = UntouchablePadding(s);
   field_options.smoothing_passes = s.field_smoothing_passes;
   std::map<int, int> field_of_object;  // volume object id → field index

@@ -12,7 +12,7 @@ namespace hapnav::haptics {
 namespace {
 
 SatelliteSet Fibonacci(int count) {
-  LayoutOptions options;
+  LayoutConfig options;
   options.kind = LayoutKind::kFibonacci;
   options.count = count;
   return MakeLayout(ToolShape{}, options);
@@ -49,7 +49,7 @@ TEST(CullingClusters, PartitionTheSatellitesIntoBallsThatHoldTheirStalks) {
 // clustering threshold, culled by the axis references alone): every satellite's reading must
 // agree bit for bit, since a satellite's reading depends on nothing but its own position.
 TEST(CullingClusters, SkipNoSatelliteThatReads) {
-  RegionOptions nerve_options;
+  RegionConfig nerve_options;
   nerve_options.shape = RegionShape::kCylinder;
   const Region nerve = MakeRegion(nerve_options);
   HapticsConfig config;

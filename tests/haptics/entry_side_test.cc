@@ -122,7 +122,7 @@ TEST(EntrySide, MaxNormalPushesBackThroughTheEntryFaceOfAPiercedPlate) {
       std::vector<std::uint8_t> mask(volume.voxel_count(), 0);
       for (int j = 0; j < across; ++j)
         for (int i = 0; i < across; ++i) mask[static_cast<std::size_t>(i + across * (j + across))] = 1;
-      VoxelFieldOptions options;
+      VoxelFieldConfig options;
       options.padding_m = 3 * mm;
       const VoxelDistanceField plate = VoxelDistanceField::FromMask(volume, mask, options);
       const Vec3 top = volume.IndexToWorld(Vec3(0.5 * (across - 1), 0.5 * (across - 1), 1.5));

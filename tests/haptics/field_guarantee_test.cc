@@ -108,7 +108,7 @@ TEST(FieldGuarantee, LabelledCentresAreInsideAndTheZeroLevelIsNeverInsideTheirFa
     for (const Shape& shape : Shapes(n, 11)) {
       for (int passes : {0, 1, 3}) {
         SCOPED_TRACE(lattice.name + ", " + shape.name + ", smoothing " + std::to_string(passes));
-        VoxelFieldOptions options;
+        VoxelFieldConfig options;
         options.padding_m = 2.5 * mm;
         options.smoothing_passes = passes;
         const VoxelDistanceField field = VoxelDistanceField::FromMask(volume, shape.mask, options);
@@ -174,7 +174,7 @@ TEST(FieldGuarantee, APlateOneVoxelThickIsFeltWithTheAuraPlusTheContactDepth) {
     for (int j = 0; j < across; ++j)
       for (int i = 0; i < across; ++i) mask[Linear(dims, Index3(i, j, 1))] = 1;
     for (int passes : {0, 1}) {
-      VoxelFieldOptions options;
+      VoxelFieldConfig options;
       options.padding_m = 3 * mm;
       options.smoothing_passes = passes;
       const VoxelDistanceField plate = VoxelDistanceField::FromMask(volume, mask, options);

@@ -36,7 +36,7 @@ TEST(HapticPathAllocations, TheCounterSeesAnAllocation) {
 void ExpectUpdatesAllocateNothing(const HapticsConfig& config, const std::string& layout) {
   for (bool voxelised : {false, true}) {
     for (RegionShape shape : {RegionShape::kCylinder, RegionShape::kGap, RegionShape::kCorner}) {
-      RegionOptions o;
+      RegionConfig o;
       o.shape = shape;
       o.voxelised = voxelised;
       const Region region = MakeRegion(o);
@@ -72,7 +72,7 @@ TEST(HapticPathAllocations, ClusterCulledUpdatesAllocateNothing) {
 }
 
 TEST(HapticPathAllocations, MarkAndReleaseAllocateNothing) {
-  RegionOptions o;
+  RegionConfig o;
   o.shape = RegionShape::kGap;  // two objects
   const Region region = MakeRegion(o);
   UntouchableField& field = *region.field;

@@ -126,7 +126,7 @@ TEST(ForceModel, NonFinitePoseIsAFaultWithZeroForce) {
 
 TEST(ForceModel, RejectsBadConstruction) {
   EXPECT_THROW(ForceModel(ForceModelKind::kSum, SatelliteSet{}, MappingFunction(), 0.0), std::invalid_argument);
-  EXPECT_THROW(ForceModel(ForceModelKind::kSum, MakeLayout(ToolShape{}, LayoutOptions{}), MappingFunction(), -1.0),
+  EXPECT_THROW(ForceModel(ForceModelKind::kSum, MakeLayout(ToolShape{}, LayoutConfig{}), MappingFunction(), -1.0),
                std::invalid_argument);
 }
 

@@ -143,7 +143,7 @@ TEST(PointShellForce, TheVoxelNerveIsFeltHeadOn) {
   // the voxels at a convex edge (docs/force-models.md), so each reads ≥ 0.39 mm: the sum is at
   // least one point's k·0.39 mm, the mean positive, both pushing the tool back up (+z) within a
   // few degrees (the tip disc's points all push along +z; side points add little sideways).
-  const Region nerve = MakeRegion(RegionOptions{});
+  const Region nerve = MakeRegion(RegionConfig{});
   HapticsConfig config;
   config.pointshell_spacing_m = 0.25 * mm;
   for (ForceModelKind kind : {ForceModelKind::kSurfaceSum, ForceModelKind::kSurfaceMean}) {

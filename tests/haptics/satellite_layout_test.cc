@@ -29,7 +29,7 @@ void ExpectOnAura(const SatelliteSet& set, double aura) {
 }
 
 TEST(SatelliteLayout, Cube26HasTheNeighbourhoodDirections) {
-  LayoutOptions o;
+  LayoutConfig o;
   o.aura_m = 2 * mm;
   const SatelliteSet set = MakeLayout(kTool, o);
   ASSERT_EQ(set.points.size(), 26u);
@@ -48,7 +48,7 @@ TEST(SatelliteLayout, Cube26HasTheNeighbourhoodDirections) {
 }
 
 TEST(SatelliteLayout, RingsCount) {
-  LayoutOptions o;
+  LayoutConfig o;
   o.kind = LayoutKind::kRings;
   o.rings = 4;
   o.per_ring = 6;
@@ -58,7 +58,7 @@ TEST(SatelliteLayout, RingsCount) {
 }
 
 TEST(SatelliteLayout, FibonacciIsAreaUniform) {
-  LayoutOptions o;
+  LayoutConfig o;
   o.kind = LayoutKind::kFibonacci;
   o.count = 2000;
   const SatelliteSet set = MakeLayout(kTool, o);
@@ -74,7 +74,7 @@ TEST(SatelliteLayout, FibonacciIsAreaUniform) {
 }
 
 TEST(SatelliteLayout, SurfaceAndTip) {
-  LayoutOptions o;
+  LayoutConfig o;
   o.kind = LayoutKind::kSurface;
   o.count = 50;
   const SatelliteSet surface = MakeLayout(kTool, o);
@@ -89,7 +89,7 @@ TEST(SatelliteLayout, SurfaceAndTip) {
 }
 
 TEST(SatelliteLayout, RejectsBadOptions) {
-  LayoutOptions o;
+  LayoutConfig o;
   o.aura_m = -1.0;
   EXPECT_THROW(MakeLayout(kTool, o), std::invalid_argument);
   o = {};
@@ -100,7 +100,7 @@ TEST(SatelliteLayout, RejectsBadOptions) {
   o.kind = LayoutKind::kRings;
   o.per_ring = 0;
   EXPECT_THROW(MakeLayout(kTool, o), std::invalid_argument);
-  EXPECT_THROW(MakeLayout(ToolShape{ToolShapeKind::kCylinder, 0.0, 1.0}, LayoutOptions{}), std::invalid_argument);
+  EXPECT_THROW(MakeLayout(ToolShape{ToolShapeKind::kCylinder, 0.0, 1.0}, LayoutConfig{}), std::invalid_argument);
 }
 
 TEST(SatelliteLayout, NamesRoundTrip) {
@@ -112,7 +112,7 @@ TEST(SatelliteLayout, NamesRoundTrip) {
 }
 
 TEST(SatelliteLayout, DenserLayoutsHaveSmallerGaps) {
-  LayoutOptions o;
+  LayoutConfig o;
   o.kind = LayoutKind::kFibonacci;
   o.count = 26;
   const double g26 = LargestNormalGap(MakeLayout(kTool, o));

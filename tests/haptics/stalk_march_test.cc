@@ -97,7 +97,7 @@ TEST(StalkMarch, MeetsTheToleranceOnAVoxelNerveAtObliqueIncidence) {
         const Vec3 p = volume.IndexToWorld(Vec3(i, j, k));
         mask[n] = std::hypot(p.y() - axis_point.y(), p.z() - axis_point.z()) <= R;
       }
-  VoxelFieldOptions options;
+  VoxelFieldConfig options;
   options.padding_m = 3e-3;
   options.smoothing_passes = 1;
   const VoxelDistanceField nerve = VoxelDistanceField::FromMask(volume, mask, options);

@@ -36,7 +36,7 @@ TEST(UnfeltContactAllocations, TheCounterSeesAnAllocation) {
 }
 
 TEST(UnfeltContactAllocations, DepthAndTallyAllocateNothing) {
-  RegionOptions o;
+  RegionConfig o;
   o.shape = RegionShape::kCylinder;
   o.voxelised = true;
   const Region region = MakeRegion(o);

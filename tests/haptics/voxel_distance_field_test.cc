@@ -259,7 +259,7 @@ TEST(VoxelDistanceField, NormalMatchesTheGradientOfPhi) {
   const Vec3 s(1.0e-3, 0.8e-3, 1.2e-3);
   const LabelVolume volume(Index3(20, 20, 20), Vec3(0.01, 0.0, -0.02), s, OddDirection(), SomePose());
   const Index3 lo(6, 9, 6), hi(13, 11, 13);
-  VoxelFieldOptions options;
+  VoxelFieldConfig options;
   options.padding_m = 0.055;
   options.normal_smoothing_passes = 0;  // the normal of φ's own central differences
   const auto field = VoxelDistanceField::FromMask(volume, CuboidMask(volume, lo, hi), options);
@@ -313,7 +313,7 @@ TEST(VoxelDistanceField, PhiAndTheBatchedReadingsAreEvaluateBitForBit) {
   const Vec3 s(1.0e-3, 0.8e-3, 1.2e-3);
   const LabelVolume volume(Index3(30, 36, 26), Vec3(-0.01, 0.02, 0.0), s, OddDirection(), SomePose());
   const Vec3 c0 = volume.IndexToWorld(Vec3(14.6, 17.2, 12.9));
-  VoxelFieldOptions options;
+  VoxelFieldConfig options;
   options.padding_m = 2e-3;
   const auto field = VoxelDistanceField::FromMask(volume, SphereMask(volume, c0, 7.5e-3), options);
   std::mt19937 rng(31);
@@ -356,7 +356,7 @@ TEST(VoxelDistanceField, OutsideTheBandPhiBoundsTheBandFromBelow) {
   const LabelVolume volume(Index3(40, 44, 36), Vec3(0.01, -0.02, 0.0), s, OddDirection(), SomePose());
   const Vec3 c0 = volume.IndexToWorld(Vec3(19.6, 21.2, 17.9));
   const double R = 7.5e-3;
-  VoxelFieldOptions options;
+  VoxelFieldConfig options;
   options.padding_m = 2e-3;
   const auto field = VoxelDistanceField::FromMask(volume, SphereMask(volume, c0, R), options);
   const double L = field.lipschitz_bound();
@@ -382,7 +382,7 @@ TEST(VoxelDistanceField, OutsideTheSampleBoxPhiIsTheDistanceToTheObjectBox) {
   const LabelVolume volume(Index3(30, 36, 26), Vec3(-0.01, 0.02, 0.0), s, OddDirection(), SomePose());
   const Vec3 c0 = volume.IndexToWorld(Vec3(14.6, 17.2, 12.9));
   const auto mask = SphereMask(volume, c0, 7.5e-3);
-  VoxelFieldOptions options;
+  VoxelFieldConfig options;
   options.padding_m = 2e-3;
   const auto field = VoxelDistanceField::FromMask(volume, mask, options);
   const Vec3 box_lo = field.object_min_index().cast<double>() - Vec3::Constant(0.5);
@@ -437,7 +437,7 @@ TEST(VoxelDistanceField, PhiIsContinuousAcrossTheSampleBoxBorderInFrontOfAFace) 
   const double h = 0.6e-3;
   const LabelVolume volume(Index3(16, 16, 16), Vec3(0.01, 0.02, 0.03), Vec3::Constant(h), OddDirection(), SomePose());
   const Index3 lo(5, 4, 6), hi(10, 11, 9);
-  VoxelFieldOptions options;
+  VoxelFieldConfig options;
   options.normal_smoothing_passes = 0;
   const auto field = VoxelDistanceField::FromMask(volume, CuboidMask(volume, lo, hi), options);
   const double border = field.sample_origin_index().x() + field.sample_dims().x() - 1;
@@ -464,7 +464,7 @@ TEST(VoxelDistanceField, PhiStaysAbovePaddingOnBothSidesOfTheBorder) {
   const LabelVolume volume(Index3(30, 30, 30), Vec3::Zero(), Vec3::Constant(h));
   const Vec3 c0(15.2e-3, 14.9e-3, 15.1e-3);
   const auto mask = SphereMask(volume, c0, 8e-3);
-  VoxelFieldOptions options;
+  VoxelFieldConfig options;
   options.padding_m = 2.5e-3;
   const auto field = VoxelDistanceField::FromMask(volume, mask, options);
   std::mt19937 rng(14);
@@ -501,7 +501,7 @@ TEST(VoxelDistanceField, SmoothingPreservesALinearFieldExactly) {
   const auto mask = CuboidMask(volume, Index3(0, 0, 0), Index3(9, 29, 29));
   const Vec3 x_axis = (volume.IndexToWorld(Vec3::UnitX()) - volume.IndexToWorld(Vec3::Zero())).normalized();
   for (int passes : {0, 1, 3}) {
-    VoxelFieldOptions options;
+    VoxelFieldConfig options;
     options.smoothing_passes = passes;
     const auto field = VoxelDistanceField::FromMask(volume, mask, options);
     const double x_end = field.sample_origin_index().x() + field.sample_dims().x() - 1;
@@ -518,7 +518,7 @@ TEST(VoxelDistanceField, SmoothingPreservesALinearFieldExactly) {
   // On a curved surface smoothing does act: the values change.
   const LabelVolume iso(Index3(24, 24, 24), Vec3::Zero(), Vec3::Constant(1e-3));
   const auto sphere = SphereMask(iso, Vec3(12.2e-3, 11.7e-3, 12.4e-3), 6.3e-3);
-  VoxelFieldOptions smooth;
+  VoxelFieldConfig smooth;
   smooth.smoothing_passes = 2;
   const auto raw = VoxelDistanceField::FromMask(iso, sphere),
              smoothed = VoxelDistanceField::FromMask(iso, sphere, smooth);
@@ -565,7 +565,7 @@ TEST(VoxelDistanceField, FromObjectMatchesFromMaskAndReportsItsGeometry) {
   const ObjectMap objects = FindObjects(volume);
   ASSERT_EQ(objects.objects.size(), 2u);
   const int second = objects.object_of_voxel[volume.LinearIndex(Index3(12, 15, 7))];
-  VoxelFieldOptions options;
+  VoxelFieldConfig options;
   options.padding_m = 2.2e-3;
   const auto from_object = VoxelDistanceField::FromObject(volume, objects, second, options);
   std::vector<std::uint8_t> mask(volume.voxel_count());
@@ -627,11 +627,11 @@ TEST(VoxelDistanceField, BuildRejectsBadInputWithAClearMessage) {
       ThrowMessage([&] { VoxelDistanceField::FromMask(volume, std::vector<std::uint8_t>(volume.voxel_count(), 0)); }),
       "empty"));
   for (double bad : {-1e-3, std::nan(""), std::numeric_limits<double>::infinity()}) {
-    VoxelFieldOptions options;
+    VoxelFieldConfig options;
     options.padding_m = bad;
     EXPECT_TRUE(contains(ThrowMessage([&] { VoxelDistanceField::FromMask(volume, mask, options); }), "padding_m"));
   }
-  VoxelFieldOptions negative_passes;
+  VoxelFieldConfig negative_passes;
   negative_passes.smoothing_passes = -1;
   EXPECT_TRUE(
       contains(ThrowMessage([&] { VoxelDistanceField::FromMask(volume, mask, negative_passes); }), "smoothing_passes"));
@@ -684,7 +684,7 @@ VoxelDistanceField BallField(const Vec3& spacing) {
     for (int j = 0; j < dims.y(); ++j)
       for (int i = 0; i < dims.x(); ++i)
         inside[v.LinearIndex(Index3(i, j, k))] = v.IndexToWorld(Vec3(i, j, k)).norm() < 4e-3 ? 1 : 0;
-  VoxelFieldOptions o;
+  VoxelFieldConfig o;
   o.padding_m = 2e-3;
   return VoxelDistanceField::FromMask(v, inside, o);
 }

@@ -91,7 +91,7 @@ double InscribedRadius(const TriangleMesh& mesh) {
 TEST(VoxelizeTest, VolumeCoversThePaddedBoundsAxisAligned) {
   const TriangleMesh mesh =
       TransformMesh(MakeBoxMesh(Vec3(1e-3, 2e-3, 0.7e-3)), Pose(Eigen::Translation3d(0.1, 0, -0.05)));
-  const VoxelizeOptions options{kH, 1e-3, 4};
+  const VoxelizeConfig options{kH, 1e-3, 4};
   const VoxelizeResult result = VoxelizeMesh(mesh, options);
   const LabelVolume& v = result.volume;
   EXPECT_EQ(v.spacing(), Vec3::Constant(kH));

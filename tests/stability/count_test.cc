@@ -15,7 +15,7 @@ namespace {
 // Largest distance from any aura point to its nearest satellite (the covering radius), on a
 // dense sample of the aura.
 double CoveringRadius(const ToolShape& tool, const SatelliteSet& set, double aura) {
-  LayoutOptions dense;
+  LayoutConfig dense;
   dense.kind = LayoutKind::kFibonacci;
   dense.aura_m = aura;
   dense.count = 20000;

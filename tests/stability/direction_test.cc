@@ -30,7 +30,7 @@ struct Approach {
 };
 
 Approach RunApproach(RegionShape shape, double voxel_m, int smoothing, ForceModelKind kind) {
-  RegionOptions o;
+  RegionConfig o;
   o.shape = shape;
   o.voxelised = voxel_m > 0.0;
   o.voxel_size_m = voxel_m > 0.0 ? voxel_m : kVoxel;

@@ -114,7 +114,7 @@ TEST(LeavingTheField, NoForceJumpsWhereSatellitesCrossTheFieldBorder) {
       for (int i = 0; i < dims.x(); ++i)
         if (volume.IndexToWorld(Vec3(i, j, k)).norm() < radius) volume.set({i, j, k}, 1);
   const ObjectMap objects = FindObjects(volume);
-  VoxelFieldOptions options;
+  VoxelFieldConfig options;
   options.padding_m = 1.0 * mm;
   const VoxelDistanceField field = VoxelDistanceField::FromObject(volume, objects, 1, options);
 

@@ -12,7 +12,7 @@ namespace {
 // On the exact plane every satellite keeps its depth while sliding parallel to it, so the
 // max-normal force is constant: ripple 0 up to rounding.
 TEST(RippleStability, MaxNormalHasNoRippleOnAnExactWall) {
-  RegionOptions base;
+  RegionConfig base;
   base.voxelised = false;
   EXPECT_LT(Ripple(ForceModelKind::kMaxNormal, PaperConfig(), MakeProbeRegions(base)), 1e-9);
 }
@@ -21,7 +21,7 @@ TEST(RippleStability, MaxNormalHasNoRippleOnAnExactWall) {
 // shows through the distance field; hapnav's requirement is ≤ 2 % for the paper's model at the
 // default voxel size. The other models are reported, not bounded.
 TEST(RippleStability, MaxNormalRippleOnAnObliqueVoxelWallIsAtMostTwoPercent) {
-  RegionOptions base;
+  RegionConfig base;
   base.voxel_size_m = kVoxel;
   const ProbeRegions regions = MakeProbeRegions(base);
   const double ripple = Ripple(ForceModelKind::kMaxNormal, PaperConfig(), regions);
@@ -39,9 +39,9 @@ TEST(RippleStability, MaxNormalRippleOnAnObliqueVoxelWallIsAtMostTwoPercent) {
 // source of the ripple: every model's ripple must drop, and the paper's model must stay within
 // its 2 % with it.
 TEST(RippleStability, OneSmoothingPassLowersTheRippleOnAnObliqueVoxelWall) {
-  RegionOptions raw;
+  RegionConfig raw;
   raw.voxel_size_m = kVoxel;
-  RegionOptions smoothed = raw;
+  RegionConfig smoothed = raw;
   smoothed.smoothing_passes = 1;
   const ProbeRegions raw_regions = MakeProbeRegions(raw);
   const ProbeRegions smoothed_regions = MakeProbeRegions(smoothed);

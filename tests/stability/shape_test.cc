@@ -15,9 +15,9 @@ constexpr double kDepth = 0.25 * mm;  // the tool's surface this far inside each
 TEST(ShapeStability, MaxNormalAgreesAcrossShapesOnAnalyticFields) {
   const HapticsConfig config = PaperConfig();
   const double expected = kStiffness * (config.layout.aura_m + kDepth);
-  ProbeSettings settings;
+  ProbeConfig settings;
   settings.depth_m = kDepth;
-  RegionOptions base;
+  RegionConfig base;
   base.voxelised = false;
   const Spread s = ShapeSpread(ForceModelKind::kMaxNormal, config, MakeProbeRegions(base), settings);
   for (double f : s.magnitudes) EXPECT_NEAR(f, expected, 1e-9 * expected);
@@ -29,9 +29,9 @@ TEST(ShapeStability, MaxNormalAgreesAcrossShapesOnAnalyticFields) {
 TEST(ShapeStability, MaxNormalAgreesAcrossVoxelisedShapesWithinTheVoxelError) {
   const HapticsConfig config = PaperConfig();
   const double x = config.layout.aura_m + kDepth;
-  ProbeSettings settings;
+  ProbeConfig settings;
   settings.depth_m = kDepth;
-  RegionOptions base;
+  RegionConfig base;
   base.voxel_size_m = kVoxel;
   const Spread s = ShapeSpread(ForceModelKind::kMaxNormal, config, MakeProbeRegions(base), settings);
   for (double f : s.magnitudes) EXPECT_NEAR(f, kStiffness * x, kStiffness * kVoxelError);
@@ -45,9 +45,9 @@ TEST(ShapeStability, MaxNormalAgreesAcrossVoxelisedShapesWithinTheVoxelError) {
 // more than twice as much. The mean divides by those counts and so also differs across shapes.
 TEST(ShapeStability, SumAndMeanDependOnTheShape) {
   const HapticsConfig config = PaperConfig();
-  ProbeSettings settings;
+  ProbeConfig settings;
   settings.depth_m = kDepth;
-  RegionOptions base;
+  RegionConfig base;
   base.voxelised = false;
   const ProbeRegions regions = MakeProbeRegions(base);
   const Spread sum = ShapeSpread(ForceModelKind::kSum, config, regions, settings);

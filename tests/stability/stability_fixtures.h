@@ -24,7 +24,7 @@ inline const double kVoxelError = 0.5 * std::sqrt(3.0) * kVoxel;
 inline HapticsConfig PaperConfig() { return HapticsConfig{}; }
 
 inline Region MakeTestRegion(RegionShape shape, bool voxelised) {
-  RegionOptions o;
+  RegionConfig o;
   o.shape = shape;
   o.voxelised = voxelised;
   o.voxel_size_m = kVoxel;

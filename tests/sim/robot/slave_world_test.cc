@@ -42,7 +42,7 @@ SlaveWorldConfig ArmConfig() {
 }
 
 haptics::SatelliteSet Cube26(const SlaveWorldConfig& c) {
-  haptics::LayoutOptions o;
+  haptics::LayoutConfig o;
   o.kind = haptics::LayoutKind::kCube26;
   o.aura_m = 2e-3;
   return haptics::MakeLayout(c.tool, o);
