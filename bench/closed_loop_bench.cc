@@ -40,7 +40,7 @@ void BM_ScenarioRun(benchmark::State& state) {
   }
   state.counters["ticks"] = static_cast<double>(ticks);
   state.counters["simulated_s"] = simulated;
-  state.SetLabel(std::string(state.range(0) == 1 ? "max_normal only" : "all seven models") +
+  state.SetLabel(std::string(state.range(0) == 1 ? "max_normal only" : "the scenario's models") +
                  (setup_only ? ", setup and one tick" : ", whole run"));
 }
 BENCHMARK(BM_ScenarioRun)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -74,7 +74,7 @@ void BM_ScenarioTickLoop(benchmark::State& state) {
     state.SetIterationTime(per_tick);
   }
   state.counters["x_real_time"] = sim::SlaveWorld::kStepS / per_tick;
-  state.SetLabel(std::string(state.range(0) == 1 ? "max_normal only" : "all seven models") +
+  state.SetLabel(std::string(state.range(0) == 1 ? "max_normal only" : "the scenario's models") +
                  ", CPU time per tick of the run's loop");
 }
 BENCHMARK(BM_ScenarioTickLoop)->Arg(0)->Arg(1)->UseManualTime()->Unit(benchmark::kMicrosecond)->Iterations(3);
