@@ -124,12 +124,9 @@ void BM_SatelliteForceUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_SatelliteForceUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
 
-// The field readings one update of BM_SatelliteForceUpdate/1 takes (culling references aside),
-// read one after the other with no reading depending on another: the time the update would take
-// if nothing but its readings cost anything, and none had to wait for the one before.
-void BM_FieldReadingsOfOneUpdate(benchmark::State& state) {
-  static FieldScene scene(1);
-  // A field that forwards to the nerve's and notes where it was read (set-up only).
+// The points one update of `scene`'s model reads its field at with Evaluate (culling references
+// aside), recorded by a field that forwards to the nerve's (set-up only).
+std::vector<Vec3> PointsReadByOneUpdate(FieldScene& scene) {
   struct RecordingField final : haptics::DistanceField {
     explicit RecordingField(const haptics::DistanceField& f) : inner(f) {}
     const haptics::DistanceField& inner;
@@ -143,15 +140,24 @@ void BM_FieldReadingsOfOneUpdate(benchmark::State& state) {
   };
   const RecordingField recording(scene.field);
   scene.model.Evaluate(ToolPose(), recording);
+  return recording.points;
+}
+
+// The field readings one update of BM_SatelliteForceUpdate/1 takes (culling references aside),
+// read one after the other with no reading depending on another: the time the update would take
+// if nothing but its readings cost anything, and none had to wait for the one before.
+void BM_FieldReadingsOfOneUpdate(benchmark::State& state) {
+  static FieldScene scene(1);
+  const std::vector<Vec3> points = PointsReadByOneUpdate(scene);
   double sink = 0.0;
   for (auto _ : state) {
-    for (const Vec3& p : recording.points) {
+    for (const Vec3& p : points) {
       const haptics::FieldSample r = scene.field.Evaluate(p);
       sink += r.phi_m + r.normal_W.x();
     }
     benchmark::DoNotOptimize(sink);
   }
-  state.counters["readings"] = static_cast<double>(recording.points.size());
+  state.counters["readings"] = static_cast<double>(points.size());
   state.SetLabel("the readings (with normal) of one smoothed-field update, independent of each other");
 }
 BENCHMARK(BM_FieldReadingsOfOneUpdate)->Unit(benchmark::kNanosecond);
@@ -159,27 +165,15 @@ BENCHMARK(BM_FieldReadingsOfOneUpdate)->Unit(benchmark::kNanosecond);
 // The same readings as one batch (DistanceField::EvaluateMany), as the update takes each stage's.
 void BM_FieldReadingsOfOneUpdateBatched(benchmark::State& state) {
   static FieldScene scene(1);
-  struct RecordingField final : haptics::DistanceField {
-    explicit RecordingField(const haptics::DistanceField& f) : inner(f) {}
-    const haptics::DistanceField& inner;
-    mutable std::vector<Vec3> points;
-    haptics::FieldSample Evaluate(const Vec3& p) const noexcept override {
-      points.push_back(p);
-      return inner.Evaluate(p);
-    }
-    double Phi(const Vec3& p) const noexcept override { return inner.Phi(p); }
-    double lipschitz_bound() const noexcept override { return inner.lipschitz_bound(); }
-  };
-  const RecordingField recording(scene.field);
-  scene.model.Evaluate(ToolPose(), recording);
-  std::vector<haptics::FieldSample> out(recording.points.size());
+  const std::vector<Vec3> points = PointsReadByOneUpdate(scene);
+  std::vector<haptics::FieldSample> out(points.size());
   double sink = 0.0;
   for (auto _ : state) {
-    scene.field.EvaluateMany(recording.points.data(), static_cast<int>(recording.points.size()), out.data());
+    scene.field.EvaluateMany(points.data(), static_cast<int>(points.size()), out.data());
     sink += out.back().phi_m + out.front().normal_W.x();
     benchmark::DoNotOptimize(sink);
   }
-  state.counters["readings"] = static_cast<double>(recording.points.size());
+  state.counters["readings"] = static_cast<double>(points.size());
   state.SetLabel("the readings (with normal) of one smoothed-field update, as one batch");
 }
 BENCHMARK(BM_FieldReadingsOfOneUpdateBatched)->Unit(benchmark::kNanosecond);

@@ -23,10 +23,13 @@
 
 namespace hh = hapnav::haptics;
 
-// The volume at `path`, or exit 2 with the loader's message (file and reason).
+// The label volume at `path`, or exit 2 with the loader's message (file and reason): an intensity
+// image (a CT or MR scan given by mistake) is refused as hapnav's commands refuse it.
 hapnav::sim::LoadedVolume LoadOrExit(const char* path) {
   try {
-    return hapnav::sim::LoadLabelVolume(path);
+    hapnav::sim::LoadedVolume volume = hapnav::sim::LoadLabelVolume(path);
+    hapnav::sim::CheckLabelMap(volume, path);
+    return volume;
   } catch (const hapnav::sim::InputError& e) {
     std::cerr << e.what() << '\n';
     std::exit(2);

@@ -62,9 +62,6 @@ std::vector<Vec3> TaskTargetsInDevice(const TrialTask& task, const TeleopMapping
 
 TrialResult RunClosedLoopTrial(const Scenario& scenario, const ClosedLoopConfig& config,
                                const OperatorTraits& operator_params, const TrialTask& task) {
-  config.Validate();
-  ValidateTask(task);
-  operator_params.Validate();
   return RunClosedLoopTrial(scenario, std::make_shared<const ScenarioAssets>(LoadScenarioAssets(scenario)), config,
                             operator_params, task);
 }

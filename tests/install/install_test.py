@@ -77,6 +77,18 @@ def embed_program_builds_and_feels_the_label(build, source, tmp):
     r = run([program, volume, "99"])
     if r.returncode != 2 or "99" not in r.stderr:
         sys.exit(f"FAIL: absent label gave {r.returncode}: {r.stderr}")
+    # A real label map written elsewhere, and the intensity image beside it (skipped without them).
+    real = os.path.join(source, "..", "shared", "data", "real", "brain1")
+    if not os.path.isdir(real):
+        print(f"skip: {real} is absent, the real-file checks of the example are not run")
+        return
+    r = must([program, os.path.join(real, "brain1_label.nrrd"), "1"])
+    force = [float(row["force_N"]) for row in csv.DictReader(io.StringIO(r.stdout))]
+    if not all(math.isfinite(f) for f in force) or force[0] != 0.0 or force[-1] <= 0.0:
+        sys.exit("FAIL: on brain1's label 1 the force is not 0 far away and felt at its box centre")
+    r = run([program, os.path.join(real, "brain1_image.nrrd"), "1"])
+    if r.returncode != 2 or "intensity image" not in r.stderr:
+        sys.exit(f"FAIL: an intensity image gave {r.returncode}: {r.stderr}")
 
 
 def installed_hapnav_draws_with_its_own_script(build, source, tmp):
