@@ -118,6 +118,7 @@ ForceModel::ForceModel(const ToolShape& tool, double aura_m, MappingFunction map
   satellites_.aura_m = aura_m;
   surface_.emplace(tool);
   nearest_.resize(kMaxContinuousObjects);
+  window_.resize(surface_->points_T().size());
 }
 
 ForceResult ForceModel::EvaluateContinuousAura(const Pose& X_WT, const DistanceField& field) noexcept {
@@ -133,11 +134,37 @@ ForceResult ForceModel::EvaluateContinuousAura(const Pose& X_WT, const DistanceF
   for (std::size_t j = 0; j < n; ++j) {
     const ToolSurfaceDistance::PartNearest& q = nearest_[j];
     const double x = reach - q.phi_m;
-    const Vec3 q_W = X_WT * q.p_T;
-    Vec3 normal = field.part(q.part).Evaluate(q_W).normal_W;
-    const Vec3 s_W = R_WT * q.n_T;
-    const double c = normal.dot(s_W);
-    if (c > 0.0) normal -= 2.0 * c * s_W;
+    const DistanceField& part = field.part(q.part);
+    // The normal blended over the sample points within the window of the minimum (the minimum's
+    // own point has weight 1; the window holds every sample point, so nothing is dropped).
+    const std::size_t in_window = surface_->PointsBelow(X_WT, part, q.phi_m + kContinuousAuraBlend_m, window_);
+    Vec3 blended = Vec3::Zero(), at_W = Vec3::Zero();
+    double weights = 0.0;
+    for (std::size_t i = 0; i < in_window; ++i) {
+      const ToolSurfaceDistance::PointReading& p = window_[i];
+      const double closeness = std::max(0.0, 1.0 - (p.phi_m - q.phi_m) / kContinuousAuraBlend_m);
+      const double w = closeness * closeness;
+      const Vec3 p_W = X_WT * p.p_T;
+      Vec3 n = part.Evaluate(p_W).normal_W;
+      const Vec3 s_W = R_WT * p.n_T;
+      const double c = n.dot(s_W);
+      if (c > 0.0) n -= 2.0 * c * s_W;
+      blended += w * n;
+      at_W += w * p_W;
+      weights += w;
+    }
+    Vec3 normal;
+    Vec3 q_W = X_WT * q.p_T;
+    if (weights > 0.0 && blended.squaredNorm() > 1e-24) {
+      normal = blended.normalized();
+      q_W = at_W / weights;
+    } else {
+      // Opposed normals cancelling (or no point read, which the minimum's own point rules out).
+      normal = part.Evaluate(q_W).normal_W;
+      const Vec3 s_W = R_WT * q.n_T;
+      const double c = normal.dot(s_W);
+      if (c > 0.0) normal -= 2.0 * c * s_W;
+    }
     const double magnitude = mapping_(x);
     const Vec3 f = magnitude * normal;
     if (!std::isfinite(x) || !Finite(f)) finite = false;

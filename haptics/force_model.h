@@ -131,6 +131,12 @@ class ForceModel {
   static constexpr int kStalkTraceSteps = StalkMarch::kTraceSteps;
   /// Depth difference over which a satellite's normal turns from the direct to the stalk reading.
   static constexpr double kStalkBlend_m = 0.1e-3;
+  /// continuous_aura: the φ window (m) over which an object's normal is blended near its minimum
+  /// over the tool's surface sample. The blended direction turns at most as fast as the weights
+  /// change, ≈ 2L/w per mm of travel (L the field's Lipschitz bound), so a wide window keeps it
+  /// steady where the minimum switches sides (a concave corner: 192 °/mm at w = 0.1 mm, 33 °/mm at
+  /// 0.3 mm, under 8 °/mm at 1 mm on the direction suite), while the magnitude stays the minimum's.
+  static constexpr double kContinuousAuraBlend_m = 1e-3;
 
   /// `margin_m` ≥ 0 is the field margin m. Surface and tip models force aura and margin to 0 by
   /// the satellites they are given. Throws std::invalid_argument for an empty satellite set or a
@@ -138,11 +144,16 @@ class ForceModel {
   ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunction mapping, double margin_m);
   /// The continuous-aura model (kContinuousAura) of `tool` with aura δ = aura_m ≥ 0 and margin
   /// m ≥ 0: for each object k of the field (DistanceField::part) whose φ over the tool's surface
-  /// sample (ToolSurfaceDistance) falls below m + δ, at its nearest point q_k with tool-surface
-  /// normal s_k: x_k = m + δ − φ_k(q_k), n_k = ∇φ_k(q_k)/|∇φ_k(q_k)| reflected to n_k − 2c s_k where
-  /// c = n_k·s_k > 0 (the region lies behind that surface point: a thin structure the tool has
-  /// pushed past its medial axis; the face that meets the tool is the other one), f_k = g(x_k) n_k
-  /// at q_k; then F = min(max_k|f_k|, |Σf_k|)·Σf_k/|Σf_k| and τ = the same scaling of Σ (q_k − tip)×f_k.
+  /// sample (ToolSurfaceDistance) falls below m + δ, at its nearest point q_k: x_k = m + δ − φ_k(q_k),
+  /// f_k = g(x_k) n_k. The direction n_k is the field normal near the minimum, blended over the
+  /// sample points p whose φ is within w = kContinuousAuraBlend_m of it, with weights
+  /// (1 − (φ(p) − φ_k(q_k))/w)²: each normal ∇φ_k(p)/|∇φ_k(p)| reflected to n − 2c s where
+  /// c = n·s > 0, s the tool surface's normal at p (the region lies behind that surface point: a
+  /// thin structure the tool has pushed past its medial axis; the face that meets the tool is the
+  /// other one). A point's weight falls to 0 as its φ leaves the window, so n_k turns continuously
+  /// when the minimum passes from one sample point to another (or spreads over a flat contact)
+  /// instead of jumping; f_k acts at the weights' mean point. Then F = min(max_k|f_k|, |Σf_k|)·
+  /// Σf_k/|Σf_k| and τ = the same scaling of Σ (q_k − tip)×f_k.
   /// With one object this is g(m + δ − tool distance) along the nearest point's normal: the
   /// paper's max-normal magnitude for satellites covering the whole aura, so it neither depends
   /// on a satellite count nor has gaps between satellites. satellite_states() is empty; contacts
@@ -232,6 +243,7 @@ class ForceModel {
   static constexpr std::size_t kMaxContinuousObjects = 256;
   std::optional<ToolSurfaceDistance> surface_;
   std::vector<ToolSurfaceDistance::PartNearest> nearest_;
+  std::vector<ToolSurfaceDistance::PointReading> window_;  // one object's points near its minimum
 };
 
 /// What every model of a comparison shares: the tool, the main layout, the mapping and margin.

@@ -218,6 +218,35 @@ std::size_t ToolSurfaceDistance::NearestPerPart(const Pose& X_WT, const Distance
   return n;
 }
 
+std::size_t ToolSurfaceDistance::PointsBelow(const Pose& X_WT, const DistanceField& part, double below_m,
+                                             std::span<PointReading> out, int* dropped) const {
+  if (dropped) *dropped = 0;
+  if (!X_WT.matrix().allFinite()) return 0;
+  ReadReferences(X_WT, part, phi_ref_.data());
+  const double lipschitz = part.lipschitz_bound();
+  std::size_t n = 0;
+  for (std::size_t r = 0; r + 1 < cluster_begin_.size(); ++r) {
+    if (!(phi_ref_[r] - lipschitz * cover_[r] < below_m)) continue;
+    std::size_t batch = 0;
+    for (std::size_t i = cluster_begin_[r]; i < cluster_begin_[r + 1]; ++i) {
+      if (!(Bound(cluster_points_[i], r, lipschitz, phi_ref_.data()) < below_m)) continue;
+      batch_index_[batch] = i;
+      batch_W_[batch++] = X_WT * cluster_points_[i].p_T;
+    }
+    part.PhiMany(batch_W_.data(), static_cast<int>(batch), batch_phi_.data());
+    for (std::size_t b = 0; b < batch; ++b) {
+      if (!(batch_phi_[b] < below_m)) continue;
+      if (n == out.size()) {
+        if (dropped) ++*dropped;
+        continue;
+      }
+      const ClusterPoint& p = cluster_points_[batch_index_[b]];
+      out[n++] = PointReading{p.p_T, p.n_T, batch_phi_[b]};
+    }
+  }
+  return n;
+}
+
 double ToolSurfaceDistance::Depth(const Pose& X_WT, const DistanceField& field) const {
   const double lipschitz = field.lipschitz_bound();
   const std::size_t refs = refs_T_.size();

@@ -59,6 +59,18 @@ class ToolSurfaceDistance {
   /// out and counted in *dropped (when given). Allocates nothing.
   std::size_t NearestPerPart(const Pose& X_WT, const DistanceField& field, double below_m, std::span<PartNearest> out,
                              int* dropped = nullptr) const;
+  /// A point of the sample and φ there.
+  struct PointReading {
+    Vec3 p_T = Vec3::Zero();  ///< tool frame
+    Vec3 n_T = Vec3::Zero();  ///< the tool surface's outward unit normal there
+    double phi_m = 0.0;
+  };
+  /// Every point of the sample where φ of `part` (one field, not a union) is below `below_m`, with
+  /// its φ, in the reading order (the same culling: a point is skipped only when its bound is not
+  /// below below_m). Fills out[0, n) and returns n; points beyond out.size() are left out and
+  /// counted in *dropped (when given). Allocates nothing.
+  std::size_t PointsBelow(const Pose& X_WT, const DistanceField& part, double below_m, std::span<PointReading> out,
+                          int* dropped = nullptr) const;
   /// The surface sample, in the tool frame T.
   const std::vector<Vec3>& points_T() const { return points_T_; }
 

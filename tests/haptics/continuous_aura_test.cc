@@ -86,7 +86,11 @@ TEST(ContinuousAura, AThinNervePushedPastItsAxisStillPushesTheToolAway) {
 // max-normal rule limits the magnitude to the net force, so it fades to zero at the centre instead
 // of taking a full magnitude along an ill-conditioned direction, and reports the case as opposed.
 // The nerves run along the tool's axis, so the rim points facing them (64 per rim, two of them at
-// azimuths 0 and π) are the exact nearest points and the readings are exact.
+// azimuths 0 and π) are the exact nearest points and the magnitudes are exact. Each direction is
+// blended over the sample points near its nerve (ForceModel::kContinuousAuraBlend_m); the
+// area-uniform sample is not mirror-symmetric about the tool's axis, so the two blended normals
+// cancel only up to that asymmetry: the stated tolerance of the fade is a thousandth of the aura
+// force k·δ at the centre and of the net force off it.
 TEST(ContinuousAura, OpposedObjectsFadeToZeroAtTheCentre) {
   HapticsConfig config;
   config.tool.length_m = 20 * mm;
@@ -98,13 +102,13 @@ TEST(ContinuousAura, OpposedObjectsFadeToZeroAtTheCentre) {
   const ForceResult centred = model.Evaluate(Pose::Identity(), gap);
   EXPECT_EQ(centred.contacts, 2);
   EXPECT_TRUE(centred.opposed);
-  EXPECT_LT(centred.force_W.norm(), 1e-12);
+  EXPECT_LT(centred.force_W.norm(), 1e-3 * k * config.layout.aura_m);
   // Off centre by e: each nerve is 0.5 mm ∓ e from the tool, so the net force is 2k·e toward the
   // centre (one side gains k·e, the other loses it).
   const double e = 0.1 * mm;
   const ForceResult off = model.Evaluate(TipAt(Vec3(e, 0, 0)), gap);
-  EXPECT_NEAR(off.force_W.x(), -2.0 * k * e, 1e-9);
-  EXPECT_NEAR(off.force_W.norm(), 2.0 * k * e, 1e-9);
+  EXPECT_NEAR(off.force_W.x(), -2.0 * k * e, 1e-3 * 2.0 * k * e);
+  EXPECT_NEAR(off.force_W.norm(), 2.0 * k * e, 1e-3 * 2.0 * k * e);
 }
 
 TEST(ContinuousAura, RejectsABadAuraOrMarginAndFaultsOnANonFinitePose) {

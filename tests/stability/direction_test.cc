@@ -8,9 +8,12 @@
 // (measured 0–4 °/mm). Both hold for max_normal where the exact field is smooth (plane, oblique
 // wall, sphere, nerve). The gap and the corner have medial planes: there max_normal's satellites
 // switch sides and its metrics are large on the exact field itself (jump 7.9 N/mm on the gap,
-// jitter 98 °/mm at the corner), and the voxel fields make them larger; the continuous aura
-// reads one nearest point per object and stays steady there: two opposed objects change the net
-// force by at most 2·k·L ≤ 2√3·k per mm, bounded here by 4k.
+// jitter 98 °/mm at the corner), and the voxel fields make them larger. The continuous aura reads
+// one minimum per object, its magnitude Lipschitz in the tool's position, and blends its direction
+// over the sample points within 1 mm of that minimum (ForceModel::kContinuousAuraBlend_m), so the
+// direction turns continuously where the minimum passes from one point to another, on a medial
+// plane too: the 20 °/mm bound holds for it on every region, the gap and the corner included,
+// and two opposed objects change the net force by at most 2·k·L ≤ 2√3·k per mm, bounded by 4k.
 
 #include <gtest/gtest.h>
 
@@ -62,14 +65,6 @@ constexpr double kJitterBound_deg_per_mm = 20.0;
 constexpr double kJumpBound_N_per_mm = 2.0 * kStiffness * mm;         // 2k
 constexpr double kOpposedJumpBound_N_per_mm = 4.0 * kStiffness * mm;  // 4k ≥ 2√3·k
 
-// The continuous aura's direction is the field normal at the tool surface's nearest sample point:
-// when the nearest point hops to a neighbouring sample point (≈ 0.38 mm apart) the direction
-// steps by the normal's change over that distance — smooth, so small, but a step: its jitter per
-// mm is that step over the 5 µm of one tick. Its bound is therefore per step: 0.5° (the 4-pass
-// normals turn by well under a degree over a sample spacing on these regions; measured ≤ 0.2°).
-constexpr double kContinuousAuraStep_deg = 0.5;
-constexpr double kStep_mm = 5e-3;
-
 void ExpectSteady(RegionShape shape, double voxel_m, int smoothing, ForceModelKind kind) {
   const Approach a = RunApproach(shape, voxel_m, smoothing, kind);
   const bool opposed = shape == RegionShape::kGap || shape == RegionShape::kCorner;
@@ -77,11 +72,7 @@ void ExpectSteady(RegionShape shape, double voxel_m, int smoothing, ForceModelKi
             << ": jitter " << a.metrics.jitter_deg_per_mm << " deg/mm, jump " << a.metrics.jump_N_per_mm
             << " N/mm, peak " << a.metrics.peak_N << " N\n";
   EXPECT_GT(a.metrics.peak_N, 0.1);  // the approach reached the region
-  if (kind == ForceModelKind::kContinuousAura) {
-    EXPECT_LE(a.metrics.jitter_deg_per_mm * kStep_mm, kContinuousAuraStep_deg);
-  } else {
-    EXPECT_LE(a.metrics.jitter_deg_per_mm, kJitterBound_deg_per_mm);
-  }
+  EXPECT_LE(a.metrics.jitter_deg_per_mm, kJitterBound_deg_per_mm);
   EXPECT_LE(a.metrics.jump_N_per_mm, opposed ? kOpposedJumpBound_N_per_mm : kJumpBound_N_per_mm);
 }
 
