@@ -71,7 +71,7 @@ add_subdirectory(apps)
 # (find_package(hapnav): hapnav::haptics, hapnav::perception, hapnav::sim and hapnav::sim_<package>),
 # the command line and its plot scripts (share/hapnav/scripts, where an installed `hapnav` looks).
 set(HAPNAV_LIBRARIES hapnav_haptics hapnav_perception hapnav_sim)
-foreach(package common io robot teleop curve scenario study)
+foreach(package common io robot teleop curve scenario study device live)
   list(APPEND HAPNAV_LIBRARIES hapnav_sim_${package})
 endforeach()
 foreach(target ${HAPNAV_LIBRARIES})

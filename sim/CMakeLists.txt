@@ -8,6 +8,8 @@
 #   curve     force against distance on the analytic and voxel regions
 #   scenario  a scenario file, its world, view, clicks, run and reports
 #   study     the closed loop and the operator study
+#   device    the network device bridge: UDP messages with CRTK names, the watchdog, the network master
+#   live      the real-time 1 kHz loop with a device in it (`hapnav serve`) and its recording
 
 # hapnav_add_sim_package(<name> [PUBLIC targets…] [PRIVATE targets…]): the library
 # hapnav_sim_<name> from the *.cc files of the folder that calls it (sim/<name>).
@@ -26,8 +28,10 @@ add_subdirectory(teleop)
 add_subdirectory(curve)
 add_subdirectory(scenario)
 add_subdirectory(study)
+add_subdirectory(device)
+add_subdirectory(live)
 
 add_library(hapnav_sim INTERFACE)
 target_link_libraries(hapnav_sim INTERFACE
   hapnav_sim_common hapnav_sim_io hapnav_sim_robot hapnav_sim_teleop hapnav_sim_curve
-  hapnav_sim_scenario hapnav_sim_study)
+  hapnav_sim_scenario hapnav_sim_study hapnav_sim_device hapnav_sim_live)

@@ -51,7 +51,7 @@ target_compile_definitions(hapnav_test_support INTERFACE
 hapnav_add_test_folder(hapnav_haptics_tests haptics hapnav_haptics)
 hapnav_add_test_folder(hapnav_perception_tests perception hapnav_perception)
 # One test executable per sim package, linking that package only (tests/sim/<package>).
-foreach(package common io robot teleop curve scenario study)
+foreach(package common io robot teleop curve scenario study device live)
   hapnav_add_test_folder(hapnav_sim_${package}_tests sim/${package} hapnav_sim_${package})
 endforeach()
 # The agreement test with ITK's Maurer distance map calls ITK itself.

@@ -1,0 +1,352 @@
+#include "sim/live/live_session.h"
+
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "haptics/tool_surface_distance.h"
+#include "sim/live/spsc_ring.h"
+#include "sim/robot/slave_world.h"
+#include "sim/scenario/run_timing.h"
+
+namespace hapnav::sim {
+namespace {
+
+using haptics::Vec3;
+
+double Now() noexcept {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+void SleepUntil(double t_s) noexcept {
+  timespec ts;
+  ts.tv_sec = static_cast<time_t>(std::floor(t_s));
+  ts.tv_nsec = static_cast<long>((t_s - std::floor(t_s)) * 1e9);
+  if (ts.tv_nsec >= 1000000000L) ts.tv_nsec = 999999999L;
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+}  // namespace
+
+struct LiveSession::Ring {
+  Ring(std::size_t capacity, const LiveTick& prototype) : ring(capacity, prototype) {}
+  SpscRing<LiveTick> ring;
+};
+
+void LiveConfig::Validate() const {
+  device.Validate();
+  link.Validate();
+  if (device.period_s != SlaveWorld::kStepS || link.period_s != SlaveWorld::kStepS) {
+    throw std::invalid_argument(fmt::format("LiveConfig: device.period_s ({}) and link.period_s ({}) must be the slave "
+                                            "world's step, {} s",
+                                            device.period_s, link.period_s, SlaveWorld::kStepS));
+  }
+  if (!std::isfinite(duration_s) || duration_s < 0) {
+    throw std::invalid_argument(fmt::format("LiveConfig: duration_s must be finite and >= 0, got {}", duration_s));
+  }
+  if (realtime_priority < 0 || realtime_priority > 99) {
+    throw std::invalid_argument(fmt::format("LiveConfig: realtime_priority must be in [0, 99], got {}", realtime_priority));
+  }
+  if (ring_ticks < 1) throw std::invalid_argument("LiveConfig: ring_ticks must be >= 1");
+}
+
+LiveSession::LiveSession(const Scenario& scenario, const LiveConfig& config)
+    : scenario_(scenario), config_((config.Validate(), config)), timing_(SlaveWorld::kStepS) {
+  device_ = std::make_unique<NetworkMasterDevice>(config_.device);
+  world_ = BuildScenarioWorld(scenario);
+  const TrajectorySpec& traj = scenario.trajectory;
+  start_W_ = TrajectoryTarget(traj, 0.0);
+  axis_W_ = traj.tool_axis_W.normalized();
+  const InputPlace first_at = traj.point_at.empty() ? traj.at : traj.point_at.front();
+  arm_ = std::make_unique<ArmTracker>(*world_, start_W_, axis_W_, first_at);
+  link_ = std::make_unique<TeleopLink>(config_.link,
+                                       ToolTargetPose(start_W_, axis_W_, arm_->SolutionToolPose().linear().col(0)));
+
+  kinds_ = scenario.models.empty()
+               ? std::vector<haptics::ForceModelKind>(haptics::AllForceModels().begin(), haptics::AllForceModels().end())
+               : scenario.models;
+  const haptics::HapticsConfig model_config = ModelConfig(scenario, *world_);
+  for (haptics::ForceModelKind kind : kinds_) {
+    std::size_t from = models_.size();
+    for (std::size_t j = 0; j < models_.size(); ++j) {
+      if (reads_from_[j] == j && haptics::SameReadings(kinds_[j], kind)) {
+        from = j;
+        break;
+      }
+    }
+    reads_from_.push_back(from);
+    models_.push_back(haptics::MakeForceModel(kind, model_config));
+  }
+  if (config_.support) {
+    const auto it = std::find(kinds_.begin(), kinds_.end(), *config_.support);
+    if (it == kinds_.end()) {
+      std::string names;
+      for (haptics::ForceModelKind k : kinds_) names += (names.empty() ? "" : ", ") + std::string(haptics::ToString(k));
+      throw std::invalid_argument(fmt::format("the support model {} is not one of the scenario's models ({})",
+                                              haptics::ToString(*config_.support), names));
+    }
+    support_ = static_cast<std::size_t>(it - kinds_.begin());
+  }
+  for (const haptics::ForceModel& m : models_) {
+    metrics_.emplace_back(world_->reach_m);
+    unfelt_rules_.push_back(haptics::UnfeltContactRule::For(m));
+  }
+
+  LiveTick prototype;
+  prototype.record.q.assign(world_->model.joints.size(), 0.0);
+  prototype.record.penetration_m.assign(static_cast<std::size_t>(world_->slave->tissue_count()), 0.0);
+  prototype.results.assign(models_.size(), haptics::ForceResult{});
+  ring_ = std::make_unique<Ring>(config_.ring_ticks, prototype);
+}
+
+LiveSession::~LiveSession() = default;
+
+Vec3 LiveSession::DevicePointFor(const Vec3& p_W) const noexcept { return link_->mapping().MasterPointFor(p_W); }
+
+void LiveSession::Loop(std::int64_t max_ticks) {
+  ScenarioWorld& w = *world_;
+  SlaveWorld& slave = *w.slave;
+  const haptics::ToolSurfaceDistance tool_distance(scenario_.tool);
+  const double T = SlaveWorld::kStepS;
+  // The loop's own record and results, filled each tick and copied into the ring's slot.
+  LiveTick tick;
+  tick.record.q.assign(w.model.joints.size(), 0.0);
+  tick.record.penetration_m.assign(static_cast<std::size_t>(slave.tissue_count()), 0.0);
+  tick.results.assign(models_.size(), haptics::ForceResult{});
+  Vec3 command_D = Vec3::Zero(), force_W = Vec3::Zero(), velocity_W = Vec3::Zero();
+  Vec3 tip_prev = slave.ToolPose().translation();
+  const double t0 = Now();
+  double deadline = t0;
+  for (std::int64_t k = 1; k <= max_ticks && !stop_.load(std::memory_order_relaxed); ++k) {
+    SleepUntil(deadline);
+    const double start = Now();
+    if (start - deadline > LoopTiming::kResyncPeriods * T) {
+      const auto behind = static_cast<std::int64_t>(std::floor((start - deadline) / T));
+      timing_.AddSkipped(behind);
+      deadline += static_cast<double>(behind) * T;
+    }
+
+    // 1–2: the device's period, then the link with its fresh readings.
+    device_->Step(Vec3::Zero(), command_D);
+    const NetworkMasterDevice& d = *device_;
+    const TeleopLinkOutput& out =
+        link_->Step(MasterSample::FromDevice(d, !d.clutch()), SlaveSample{force_W, velocity_W});
+    command_D = out.force_command_D;
+
+    // 3–4: the slave half and the force models.
+    const Vec3 target = out.X_WT_target.translation();
+    StepSlaveTick(w, *arm_, static_cast<long>(k), target, out.X_WT_target.linear().col(2));
+    const haptics::Pose X_WT = slave.ToolPose();
+    for (std::size_t i = 0; i < models_.size(); ++i) {
+      tick.results[i] = reads_from_[i] == i ? models_[i].Evaluate(X_WT, w.field)
+                                            : models_[i].FromReadings(tick.results[reads_from_[i]]);
+    }
+    force_W = tick.results[support_].force_W;
+    const Vec3 tip = X_WT.translation();
+    velocity_W = (tip - tip_prev) / T;
+    tip_prev = tip;
+
+    TickRecord& rec = tick.record;
+    rec.t_s = slave.time_s();
+    slave.robot().JointPositions(&rec.q);
+    rec.target_W = target;
+    rec.tip_W = tip;
+    rec.R_WT = X_WT.linear();
+    rec.tracking_error_m = (tip - target).norm();
+    rec.tool_distance_m = tool_distance(X_WT, w.field);
+    for (int id = 0; id < slave.tissue_count(); ++id)
+      rec.penetration_m[static_cast<std::size_t>(id)] = slave.CurrentPenetration(id);
+    LiveDeviceTick& dev = tick.device;
+    dev.wall_s = start - t0;
+    dev.p_DH_m = d.position();
+    dev.q_DH = d.orientation();
+    dev.v_DH_m_per_s = d.velocity();
+    dev.clutch = d.clutch();
+    dev.coag = d.coag();
+    dev.sent_force_N = d.applied_force();
+    dev.gain = d.watchdog().gain();
+    dev.state = d.state();
+    dev.answers = d.last_command().answers;
+    dev.state_age_s = d.state_age_s();
+    dev.refused = d.counters().refused_total();
+    dev.late_s = start - deadline;
+
+    // 5: hand the record over; never wait for the recorder.
+    if (!ring_->ring.TryPush([&tick](LiveTick& slot) noexcept {
+          slot.record.t_s = tick.record.t_s;
+          std::copy(tick.record.q.begin(), tick.record.q.end(), slot.record.q.begin());
+          slot.record.target_W = tick.record.target_W;
+          slot.record.tip_W = tick.record.tip_W;
+          slot.record.R_WT = tick.record.R_WT;
+          slot.record.tracking_error_m = tick.record.tracking_error_m;
+          slot.record.tool_distance_m = tick.record.tool_distance_m;
+          std::copy(tick.record.penetration_m.begin(), tick.record.penetration_m.end(),
+                    slot.record.penetration_m.begin());
+          std::copy(tick.results.begin(), tick.results.end(), slot.results.begin());
+          slot.device = tick.device;
+        })) {
+      dropped_.fetch_add(1, std::memory_order_relaxed);
+    }
+    timing_.Add(deadline, start, Now());
+    deadline += T;
+  }
+  slave.Finish();
+  done_.store(true, std::memory_order_release);
+}
+
+void LiveSession::Record(const LiveTick& tick, LiveResult& result, LiveTickSink* sink,
+                         const std::function<void(std::string_view)>& event) {
+  RunOutput& out = result.run;
+  const TickRecord& rec = tick.record;
+  haptics::RunSample sample;
+  sample.t_s = rec.t_s;
+  sample.p_WTo = rec.tip_W - world_->PulseOffset(rec.t_s);
+  sample.R_WT = rec.R_WT;
+  sample.tool_distance_m = rec.tool_distance_m;
+  const double depth_m = std::max(0.0, -rec.tool_distance_m);
+  for (std::size_t i = 0; i < models_.size(); ++i) {
+    sample.force_W = tick.results[i].force_W;
+    metrics_[i].Add(sample);
+    out.models[i].max_contacts = std::max(out.models[i].max_contacts, tick.results[i].contacts);
+    out.models[i].unfelt.Add(unfelt_rules_[i], rec.t_s, depth_m, tick.results[i].force_W.norm());
+  }
+  TrackingStats& tr = out.tracking;
+  if (rec.tracking_error_m > tr.max_m) {
+    tr.max_m = rec.tracking_error_m;
+    tr.max_at_s = rec.t_s;
+    tr.max_target_W = rec.target_W;
+  }
+  if (rec.tracking_error_m > tr.tolerance_m && tr.ticks_beyond++ == 0) tr.first_beyond_s = rec.t_s;
+  sum_sq_ += rec.tracking_error_m * rec.tracking_error_m;
+  ++out.tick_count;
+  out.duration_s = rec.t_s;
+  out.hold.final_distance_m = rec.tracking_error_m;
+
+  const LiveDeviceTick& dev = tick.device;
+  result.max_sent_force_N = std::max(result.max_sent_force_N, dev.sent_force_N.norm());
+  result.clutch_ticks += dev.clutch ? 1 : 0;
+  result.coag_ticks += dev.coag ? 1 : 0;
+  if (dev.state != last_state_) {
+    result.events.push_back(BridgeEvent{rec.t_s, last_state_, dev.state, dev.state_age_s});
+    if (event) {
+      std::string line;
+      switch (dev.state) {
+        case BridgeState::kEnabled:
+          line = fmt::format("device enabled at {:.3f} s: valid states arrive, the force ramps up over {:g} s", rec.t_s,
+                             config_.device.watchdog.enable_ramp_s);
+          break;
+        case BridgeState::kRamping:
+          line = fmt::format("watchdog at {:.3f} s: no valid state for {:.1f} ms (timeout {:g} ms), the force ramps to "
+                             "zero over {:g} ms",
+                             rec.t_s, dev.state_age_s * 1e3, config_.device.watchdog.timeout_s * 1e3,
+                             config_.device.watchdog.ramp_s * 1e3);
+          break;
+        case BridgeState::kFault:
+          line = fmt::format("watchdog at {:.3f} s: the force is zero (FAULT) until valid states arrive again", rec.t_s);
+          break;
+        case BridgeState::kDisabled: line = fmt::format("device disabled at {:.3f} s", rec.t_s); break;
+      }
+      event(line);
+    }
+    last_state_ = dev.state;
+  }
+  if (sink) sink->Tick(tick);
+}
+
+LiveResult LiveSession::Run(LiveTickSink* sink, const std::function<bool()>& stop,
+                            const std::function<void(std::string_view)>& event) {
+  if (done_.load() || stop_.load()) throw std::logic_error("LiveSession::Run: runs once");
+  LiveResult result;
+  RunOutput& out = result.run;
+  out.scenario_name = scenario_.file.stem().string();
+  const ScenarioWorld& w = *world_;
+  for (std::size_t j = 0; j < w.model.joints.size(); ++j) {
+    out.joint_names.push_back(w.model.joints[j].name);
+    if (w.model.joints[j].type != RobotJoint::kFixed) out.movable_joints.push_back(static_cast<int>(j));
+  }
+  for (int id = 0; id < w.slave->tissue_count(); ++id) out.tissue_names.push_back(w.slave->tissue_name(id));
+  for (haptics::ForceModelKind kind : kinds_) out.models.push_back(ModelRun{kind, {}, 0, {}, {}});
+  out.tracking.tolerance_m = scenario_.tracking_tolerance_m;
+  // A live run has no scripted trajectory to settle at the end of (live_report.h).
+  out.hold.until_settled = false;
+  out.hold.max_hold_s = 0.0;
+  out.hold.settle_tolerance_m = scenario_.settle_tolerance_m;
+  result.support = kinds_[support_];
+  if (world_->clicks) world_->clicks->ApplyBeforeRun();
+  if (sink) sink->Begin(out);
+
+  const std::int64_t max_ticks = config_.duration_s > 0
+                                     ? std::llround(config_.duration_s / SlaveWorld::kStepS)
+                                     : std::numeric_limits<std::int64_t>::max();
+  std::thread loop([this, max_ticks] { Loop(max_ticks); });
+  if (config_.realtime_priority > 0) {
+    sched_param param{};
+    param.sched_priority = config_.realtime_priority;
+    const int e = pthread_setschedparam(loop.native_handle(), SCHED_FIFO, &param);
+    result.realtime_priority = e == 0;
+    result.scheduling = e == 0 ? fmt::format("SCHED_FIFO priority {}", config_.realtime_priority)
+                               : fmt::format("normal (SCHED_FIFO priority {} refused: {})", config_.realtime_priority,
+                                             std::strerror(e));
+  } else {
+    result.scheduling = "normal";
+  }
+
+  // Record until the loop is done and the ring is empty. An exception here (a full disk under the
+  // sink) stops the loop first, so the thread is always joined.
+  const auto drain = [&] {
+    int n = 0;
+    while (ring_->ring.TryPop([&](const LiveTick& t) { Record(t, result, sink, event); })) ++n;
+    return n;
+  };
+  try {
+    while (true) {
+      const bool finished = done_.load(std::memory_order_acquire);
+      drain();
+      if (finished) break;
+      if (stop && stop()) stop_.store(true);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  } catch (...) {
+    stop_.store(true);
+    loop.join();
+    throw;
+  }
+  loop.join();
+  drain();
+
+  out.contacts = w.slave->contacts();
+  TrackingStats& tr = out.tracking;
+  tr.followed = tr.ticks_beyond == 0;
+  if (!tr.followed) {
+    tr.cause = "a live run: the tip lagged the target the device's motion set (a fast hand, or the watchdog)";
+  }
+  tr.rms_m = out.tick_count > 0 ? std::sqrt(sum_sq_ / static_cast<double>(out.tick_count)) : 0.0;
+  out.hold.hold_s = 0.0;
+  out.untouchable_lipschitz = w.field.lipschitz_bound();
+  out.untouchable_smoothing_passes = scenario_.field_smoothing_passes;
+  if (world_->clicks) out.clicks = world_->clicks->Finish();
+  for (std::size_t i = 0; i < models_.size(); ++i) out.models[i].metrics = metrics_[i].metrics();
+
+  result.timing = timing_.Summary();
+  result.device = device_->counters();
+  result.watchdog_trips = device_->watchdog().trips();
+  result.final_state = device_->state();
+  result.dropped_records = dropped_.load();
+  result.master_energy_J = link_->master_energy_J();
+  return result;
+}
+
+}  // namespace hapnav::sim

@@ -1,0 +1,155 @@
+#pragma once
+// The live run behind `hapnav serve` (docs/device.md "hapnav serve"): a scenario's slave arm and
+// force models on a dedicated 1 kHz thread with a real master device in the loop — the network
+// bridge (sim/device/network_master_device.h) — through the teleoperation link the study uses
+// (sim/teleop/teleop_link.h: motion scale, clutch, force mapping, the master-side passivity
+// observer), recorded in the run format.
+//
+// One tick k = 1, 2, … on the real-time thread, deadline t0 + (k − 1)·T (T = 1 ms), slept to with
+// clock_nanosleep(TIMER_ABSTIME); nothing allocated, nothing thrown:
+//  1. device.Step(F_D of tick k − 1): the force goes to the device; the newest valid state is taken;
+//  2. link.Step(the device's readings with its clutch, the slave's F_W and tool velocity of tick
+//     k − 1) → the slave target X_WT* and the force command F_D for tick k + 1;
+//  3. StepSlaveTick toward X_WT* (IK + PD, clicks due, tissue motion, the Bullet step);
+//  4. every model of the scenario reads the untouchable field at the tool pose Bullet reports
+//     (models reading the same satellites share their readings); F_W = the support model's force;
+//     the tool's surface distance and the contact monitor's depths;
+//  5. the tick's record goes into a lock-free ring (sim/live/spsc_ring.h) to the recording thread;
+//     a full ring drops it (counted, said in summary.json).
+// So a state that arrives during period k moves the slave in period k + 1 and its force is sent
+// at the start of period k + 3: 2 to 3 periods from the state to its force, plus the network.
+// A tick that starts more than LoopTiming::kResyncPeriods late restarts the schedule from now
+// (the periods given up are counted); the watchdog runs on the wall clock, so a stalled loop
+// still ramps the force down on the device's side of the clock.
+//
+// The recording thread (the caller of Run) takes the records: the run's statistics as
+// `hapnav run` keeps them (each model's metrics and unfelt contacts, the tracking of the teleop
+// target), the sink (ticks.csv), and the device's state changes as events. The run is not
+// deterministic: it follows a person (or a client) in real time over a network.
+//
+// The arm starts at the scenario's first trajectory point with its tool axis, and the device
+// frame's origin maps to it (TeleopMappingConfig::X_DH_anchor = identity): the handle at D's
+// origin puts the tool tip there; moving the handle by d moves the tip by s·R_WD·d.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "haptics/force_model.h"
+#include "sim/device/network_master_device.h"
+#include "sim/live/live_tick.h"
+#include "sim/live/loop_timing.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_runner.h"
+#include "sim/scenario/scenario_world.h"
+#include "sim/teleop/teleop_link.h"
+
+namespace hapnav::sim {
+
+struct LiveConfig {
+  NetworkDeviceConfig device;  ///< its period_s must be the slave world's step (1 ms)
+  TeleopLinkConfig link;       ///< mapping: motion scale (the study's 1:5 is 0.2), force scale; channels ideal
+  /// The model whose force goes to the device; none: the scenario's first (Scenario::models, all
+  /// eight when it lists none). Must be one of the scenario's models.
+  std::optional<haptics::ForceModelKind> support;
+  double duration_s = 0.0;        ///< run this long, s; 0: until Run's `stop` says so
+  int realtime_priority = 0;      ///< SCHED_FIFO priority of the loop thread (1–99); 0: normal scheduling
+  std::size_t ring_ticks = 8192;  ///< records the ring holds (8 s at 1 kHz) before it drops
+  /// Throws std::invalid_argument naming the field: the parts' Validate, periods equal to the
+  /// slave world's step, duration finite and ≥ 0, priority in [0, 99], ring_ticks ≥ 1.
+  void Validate() const;
+};
+
+/// Receives the records on the recording thread, in tick order.
+class LiveTickSink {
+ public:
+  virtual ~LiveTickSink() = default;
+  /// Once, before the loop starts (what TickSink::Begin gets).
+  virtual void Begin(const RunOutput& run) = 0;
+  virtual void Tick(const LiveTick& tick) = 0;
+};
+
+/// A change of the bridge's operating state, as the recording thread saw it.
+struct BridgeEvent {
+  double t_s = 0.0;  ///< the tick's time, s
+  BridgeState from = BridgeState::kDisabled, to = BridgeState::kDisabled;
+  double state_age_s = 0.0;  ///< the newest valid state's age then, s
+};
+
+struct LiveResult {
+  RunOutput run;  ///< the run format's statistics (hold: not applicable, see live_report.h)
+  LoopTimingSummary timing;
+  BridgeCounters device;
+  std::int64_t watchdog_trips = 0;
+  BridgeState final_state = BridgeState::kDisabled;
+  std::vector<BridgeEvent> events;
+  haptics::ForceModelKind support = haptics::ForceModelKind::kMaxNormal;
+  std::int64_t dropped_records = 0;  ///< ticks the ring had no room for (not in ticks.csv or the metrics)
+  bool realtime_priority = false;    ///< SCHED_FIFO was granted
+  std::string scheduling;            ///< how the loop thread was scheduled, or why not as asked
+  double max_sent_force_N = 0.0;     ///< largest |servo_cf.force| sent
+  std::int64_t clutch_ticks = 0;     ///< ticks with the clutch pressed
+  std::int64_t coag_ticks = 0;       ///< ticks with coag pressed
+  double master_energy_J = 0.0;      ///< the link's master-port energy at the end (J)
+};
+
+class LiveSession {
+ public:
+  /// Binds the device's socket first (so a port in use fails before the world is built), then
+  /// builds the scenario's world and places the arm. Throws what NetworkMasterDevice,
+  /// BuildScenarioWorld and ArmTracker throw, and std::invalid_argument for a bad config.
+  LiveSession(const Scenario& scenario, const LiveConfig& config);
+  ~LiveSession();
+
+  /// Runs the loop on its own thread until duration_s or until `stop()` returns true (polled by
+  /// the calling thread about every 2 ms), recording on the calling thread; `event`, when set, is
+  /// called there with each line worth telling (the watchdog's trips and recoveries). Once only.
+  LiveResult Run(LiveTickSink* sink, const std::function<bool()>& stop,
+                 const std::function<void(std::string_view)>& event = {});
+
+  int port() const noexcept { return device_->port(); }
+  const haptics::Vec3& start_tip_W() const noexcept { return start_W_; }
+  haptics::ForceModelKind support() const noexcept { return kinds_[support_]; }
+  const std::vector<haptics::ForceModelKind>& models() const noexcept { return kinds_; }
+  const LiveConfig& config() const noexcept { return config_; }
+  /// The device point that maps to the world point p_W at the start (the inverse motion map).
+  haptics::Vec3 DevicePointFor(const haptics::Vec3& p_W) const noexcept;
+
+ private:
+  void Loop(std::int64_t max_ticks);
+  void Record(const LiveTick& tick, LiveResult& result, LiveTickSink* sink,
+              const std::function<void(std::string_view)>& event);
+
+  const Scenario& scenario_;
+  LiveConfig config_;
+  std::unique_ptr<NetworkMasterDevice> device_;
+  std::unique_ptr<ScenarioWorld> world_;
+  std::unique_ptr<ArmTracker> arm_;
+  std::unique_ptr<TeleopLink> link_;
+  haptics::Vec3 start_W_ = haptics::Vec3::Zero();
+  haptics::Vec3 axis_W_ = haptics::Vec3::UnitZ();
+  std::vector<haptics::ForceModelKind> kinds_;
+  std::vector<haptics::ForceModel> models_;
+  std::vector<std::size_t> reads_from_;
+  std::size_t support_ = 0;
+  LoopTiming timing_;
+
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> done_{false};
+  std::atomic<std::int64_t> dropped_{0};
+  struct Ring;
+  std::unique_ptr<Ring> ring_;
+
+  // The recording thread's running statistics.
+  std::vector<haptics::RunMetricsAccumulator> metrics_;
+  std::vector<haptics::UnfeltContactRule> unfelt_rules_;
+  double sum_sq_ = 0.0;
+  BridgeState last_state_ = BridgeState::kDisabled;
+};
+
+}  // namespace hapnav::sim
