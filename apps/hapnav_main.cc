@@ -13,6 +13,7 @@
 #include "apps/make_anatomy_command.h"
 #include "apps/perception_commands.h"
 #include "apps/run_command.h"
+#include "apps/serve_command.h"
 #include "apps/study_command.h"
 #include "apps/usage_error.h"
 #include "sim/common/input_error.h"
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
   hapnav::apps::AddRunCommand(app, &exit_code);
   hapnav::apps::AddCompareCommand(app, &exit_code);
   hapnav::apps::AddStudyCommand(app, &exit_code);
+  hapnav::apps::AddServeCommand(app, &exit_code);
   hapnav::apps::AddPerceptionCommands(app, &exit_code);
   try {
     app.parse(argc, argv);

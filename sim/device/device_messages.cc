@@ -55,10 +55,14 @@ class Writer {
 
 std::string_view ToString(BridgeState state) noexcept {
   switch (state) {
-    case BridgeState::kDisabled: return "DISABLED";
-    case BridgeState::kEnabled: return "ENABLED";
-    case BridgeState::kRamping: return "RAMPING";
-    case BridgeState::kFault: return "FAULT";
+    case BridgeState::kDisabled:
+      return "DISABLED";
+    case BridgeState::kEnabled:
+      return "ENABLED";
+    case BridgeState::kRamping:
+      return "RAMPING";
+    case BridgeState::kFault:
+      return "FAULT";
   }
   return "FAULT";
 }

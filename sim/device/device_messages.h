@@ -47,20 +47,20 @@ std::string_view ToString(BridgeState state) noexcept;
 struct DeviceStateMessage {
   std::uint64_t seq = 0;  ///< increases by ≥ 1 per datagram; ≤ kMaxSequence
   double t_s = 0.0;       ///< the device's send time on its own clock, s (echoed back as answers_t)
-  haptics::Vec3 p_DH_m = haptics::Vec3::Zero();                   ///< measured_cp.position (m, D)
-  Eigen::Quaterniond q_DH = Eigen::Quaterniond::Identity();       ///< measured_cp.orientation R_DH (unit)
-  haptics::Vec3 v_DH_m_per_s = haptics::Vec3::Zero();             ///< measured_cv, linear (m/s, D)
+  haptics::Vec3 p_DH_m = haptics::Vec3::Zero();              ///< measured_cp.position (m, D)
+  Eigen::Quaterniond q_DH = Eigen::Quaterniond::Identity();  ///< measured_cp.orientation R_DH (unit)
+  haptics::Vec3 v_DH_m_per_s = haptics::Vec3::Zero();        ///< measured_cv, linear (m/s, D)
   bool clutch = false;  ///< buttons.clutch: pressed = the master is disengaged from the slave
   bool coag = false;    ///< buttons.coag: the coagulation pedal (recorded, no effect on the slave)
 };
 
 /// One command to the master device: servo_cf and operating_state.
 struct DeviceCommandMessage {
-  std::uint64_t seq = 0;                            ///< the bridge's own counter, +1 per datagram
-  double t_s = 0.0;                                 ///< the bridge's send time since it started, s
-  std::uint64_t answers = 0;                        ///< seq of the newest valid state the bridge had taken
-  double answers_t_s = 0.0;                         ///< that state's t, echoed (round trip = now − answers_t)
-  haptics::Vec3 force_N = haptics::Vec3::Zero();    ///< servo_cf.force (N, D); the torque is sent as zero
+  std::uint64_t seq = 0;                          ///< the bridge's own counter, +1 per datagram
+  double t_s = 0.0;                               ///< the bridge's send time since it started, s
+  std::uint64_t answers = 0;                      ///< seq of the newest valid state the bridge had taken
+  double answers_t_s = 0.0;                       ///< that state's t, echoed (round trip = now − answers_t)
+  haptics::Vec3 force_N = haptics::Vec3::Zero();  ///< servo_cf.force (N, D); the torque is sent as zero
   BridgeState operating_state = BridgeState::kDisabled;
   double gain = 0.0;  ///< the watchdog's gain in [0, 1] the force was multiplied by
 };

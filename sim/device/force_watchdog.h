@@ -20,9 +20,9 @@
 namespace hapnav::sim {
 
 struct WatchdogConfig {
-  double timeout_s = 0.05;      ///< no valid state for longer than this trips the watchdog, s
-  double ramp_s = 0.05;         ///< then the gain falls from 1 to 0 linearly over this, s
-  double enable_ramp_s = 0.1;   ///< the gain rises from 0 to 1 over this after enabling, s (0: at once)
+  double timeout_s = 0.05;     ///< no valid state for longer than this trips the watchdog, s
+  double ramp_s = 0.05;        ///< then the gain falls from 1 to 0 linearly over this, s
+  double enable_ramp_s = 0.1;  ///< the gain rises from 0 to 1 over this after enabling, s (0: at once)
   /// Throws std::invalid_argument naming the field: timeout finite and > 0, ramps finite and ≥ 0.
   void Validate() const;
 };
@@ -38,7 +38,7 @@ class ForceWatchdog {
 
   double gain() const noexcept { return gain_; }
   BridgeState state() const noexcept { return state_; }
-  std::int64_t trips() const noexcept { return trips_; }  ///< entries into RAMPING
+  std::int64_t trips() const noexcept { return trips_; }   ///< entries into RAMPING
   double last_trip_s() const noexcept { return trip_s_; }  ///< t_trip of the last trip (0 before one)
   const WatchdogConfig& config() const noexcept { return config_; }
 

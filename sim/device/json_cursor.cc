@@ -192,8 +192,8 @@ Refusal JsonCursor::Sequence(std::uint64_t& out, RefusalDetail& why, std::string
   if (const Refusal r = Number(value, why, field); r != Refusal::kNone) return r;
   const std::string_view token = text_.substr(begin, at_ - begin);
   if (token.find_first_of(".eE") != std::string_view::npos || value < 0) {
-    why.Set("%.*s: expected a non-negative integer, got %.*s", Width(field), field.data(), static_cast<int>(token.size()),
-            token.data());
+    why.Set("%.*s: expected a non-negative integer, got %.*s", Width(field), field.data(),
+            static_cast<int>(token.size()), token.data());
     return Refusal::kWrongType;
   }
   if (value > static_cast<double>(kMaxSequence)) {

@@ -93,19 +93,32 @@ Refusal CheckSize(std::string_view datagram, RefusalDetail& why) noexcept {
 
 std::string_view ToString(Refusal refusal) noexcept {
   switch (refusal) {
-    case Refusal::kNone: return "none";
-    case Refusal::kOversize: return "oversize";
-    case Refusal::kSyntax: return "syntax";
-    case Refusal::kUnknownField: return "unknown_field";
-    case Refusal::kDuplicateField: return "duplicate_field";
-    case Refusal::kMissingField: return "missing_field";
-    case Refusal::kWrongType: return "wrong_type";
-    case Refusal::kNonFinite: return "non_finite";
-    case Refusal::kBadQuaternion: return "bad_quaternion";
-    case Refusal::kOutOfRange: return "out_of_range";
-    case Refusal::kStaleSequence: return "stale_sequence";
-    case Refusal::kForeignSender: return "foreign_sender";
-    case Refusal::kSocketError: return "socket_error";
+    case Refusal::kNone:
+      return "none";
+    case Refusal::kOversize:
+      return "oversize";
+    case Refusal::kSyntax:
+      return "syntax";
+    case Refusal::kUnknownField:
+      return "unknown_field";
+    case Refusal::kDuplicateField:
+      return "duplicate_field";
+    case Refusal::kMissingField:
+      return "missing_field";
+    case Refusal::kWrongType:
+      return "wrong_type";
+    case Refusal::kNonFinite:
+      return "non_finite";
+    case Refusal::kBadQuaternion:
+      return "bad_quaternion";
+    case Refusal::kOutOfRange:
+      return "out_of_range";
+    case Refusal::kStaleSequence:
+      return "stale_sequence";
+    case Refusal::kForeignSender:
+      return "foreign_sender";
+    case Refusal::kSocketError:
+      return "socket_error";
   }
   return "unknown";
 }
@@ -125,8 +138,10 @@ Refusal ParseDeviceState(std::string_view datagram, DeviceStateMessage& out, Ref
   FieldSet<5> top{"", {"seq", "t", "measured_cp", "measured_cv", "buttons"}};
   const Refusal r = ReadObject(c, top, why, [&](int field) noexcept -> Refusal {
     switch (field) {
-      case 0: return c.Sequence(out.seq, why, "seq");
-      case 1: return c.Number(out.t_s, why, "t");
+      case 0:
+        return c.Sequence(out.seq, why, "seq");
+      case 1:
+        return c.Number(out.t_s, why, "t");
       case 2: {
         FieldSet<2> cp{"measured_cp", {"position", "orientation"}};
         return ReadObject(c, cp, why, [&](int f) noexcept -> Refusal {
@@ -143,7 +158,8 @@ Refusal ParseDeviceState(std::string_view datagram, DeviceStateMessage& out, Ref
           return Refusal::kNone;
         });
       }
-      case 3: return ReadVec3(c, out.v_DH_m_per_s, why, "measured_cv");
+      case 3:
+        return ReadVec3(c, out.v_DH_m_per_s, why, "measured_cv");
       default: {
         FieldSet<2> buttons{"buttons", {"clutch", "coag"}};
         return ReadObject(c, buttons, why, [&](int f) noexcept -> Refusal {
@@ -163,10 +179,14 @@ Refusal ParseDeviceCommand(std::string_view datagram, DeviceCommandMessage& out,
   FieldSet<7> top{"", {"seq", "t", "answers", "answers_t", "servo_cf", "operating_state", "gain"}};
   const Refusal r = ReadObject(c, top, why, [&](int field) noexcept -> Refusal {
     switch (field) {
-      case 0: return c.Sequence(out.seq, why, "seq");
-      case 1: return c.Number(out.t_s, why, "t");
-      case 2: return c.Sequence(out.answers, why, "answers");
-      case 3: return c.Number(out.answers_t_s, why, "answers_t");
+      case 0:
+        return c.Sequence(out.seq, why, "seq");
+      case 1:
+        return c.Number(out.t_s, why, "t");
+      case 2:
+        return c.Sequence(out.answers, why, "answers");
+      case 3:
+        return c.Number(out.answers_t_s, why, "answers_t");
       case 4: {
         FieldSet<2> cf{"servo_cf", {"force", "torque"}};
         return ReadObject(c, cf, why, [&](int f) noexcept -> Refusal {
@@ -184,7 +204,8 @@ Refusal ParseDeviceCommand(std::string_view datagram, DeviceCommandMessage& out,
       case 5: {
         std::string_view name;
         if (const Refusal rs = c.String(name, why, "operating_state"); rs != Refusal::kNone) return rs;
-        for (BridgeState s : {BridgeState::kDisabled, BridgeState::kEnabled, BridgeState::kRamping, BridgeState::kFault}) {
+        for (BridgeState s :
+             {BridgeState::kDisabled, BridgeState::kEnabled, BridgeState::kRamping, BridgeState::kFault}) {
           if (ToString(s) == name) {
             out.operating_state = s;
             return Refusal::kNone;

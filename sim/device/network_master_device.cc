@@ -60,8 +60,8 @@ void NetworkMasterDevice::Take(std::string_view datagram, const UdpPeer& from) n
   if (const Refusal r = ParseDeviceState(datagram, candidate_, why_); r != Refusal::kNone) return Refuse(r);
   const double p = candidate_.p_DH_m.norm(), v = candidate_.v_DH_m_per_s.norm();
   if (!(p <= config_.max_position_m)) {
-    why_.Set("measured_cp.position: %.6g m from the origin, beyond max_position_m %g (millimetres sent as metres?)",
-             p, config_.max_position_m);
+    why_.Set("measured_cp.position: %.6g m from the origin, beyond max_position_m %g (millimetres sent as metres?)", p,
+             config_.max_position_m);
     return Refuse(Refusal::kOutOfRange);
   }
   if (!(v <= config_.max_speed_m_per_s)) {

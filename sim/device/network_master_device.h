@@ -68,8 +68,8 @@ struct NetworkDeviceConfig {
 
 /// What the bridge has seen and done so far.
 struct BridgeCounters {
-  std::int64_t datagrams = 0;  ///< datagrams read (accepted + refused)
-  std::int64_t accepted = 0;   ///< valid states taken
+  std::int64_t datagrams = 0;                         ///< datagrams read (accepted + refused)
+  std::int64_t accepted = 0;                          ///< valid states taken
   std::array<std::int64_t, kRefusalKinds> refused{};  ///< by Refusal (index = its value)
   std::int64_t sent = 0;                              ///< commands sent
   std::int64_t send_failures = 0;                     ///< commands the socket did not take

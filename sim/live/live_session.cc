@@ -50,15 +50,17 @@ void LiveConfig::Validate() const {
   device.Validate();
   link.Validate();
   if (device.period_s != SlaveWorld::kStepS || link.period_s != SlaveWorld::kStepS) {
-    throw std::invalid_argument(fmt::format("LiveConfig: device.period_s ({}) and link.period_s ({}) must be the slave "
-                                            "world's step, {} s",
-                                            device.period_s, link.period_s, SlaveWorld::kStepS));
+    throw std::invalid_argument(
+        fmt::format("LiveConfig: device.period_s ({}) and link.period_s ({}) must be the slave "
+                    "world's step, {} s",
+                    device.period_s, link.period_s, SlaveWorld::kStepS));
   }
   if (!std::isfinite(duration_s) || duration_s < 0) {
     throw std::invalid_argument(fmt::format("LiveConfig: duration_s must be finite and >= 0, got {}", duration_s));
   }
   if (realtime_priority < 0 || realtime_priority > 99) {
-    throw std::invalid_argument(fmt::format("LiveConfig: realtime_priority must be in [0, 99], got {}", realtime_priority));
+    throw std::invalid_argument(
+        fmt::format("LiveConfig: realtime_priority must be in [0, 99], got {}", realtime_priority));
   }
   if (ring_ticks < 1) throw std::invalid_argument("LiveConfig: ring_ticks must be >= 1");
 }
@@ -75,9 +77,9 @@ LiveSession::LiveSession(const Scenario& scenario, const LiveConfig& config)
   link_ = std::make_unique<TeleopLink>(config_.link,
                                        ToolTargetPose(start_W_, axis_W_, arm_->SolutionToolPose().linear().col(0)));
 
-  kinds_ = scenario.models.empty()
-               ? std::vector<haptics::ForceModelKind>(haptics::AllForceModels().begin(), haptics::AllForceModels().end())
-               : scenario.models;
+  kinds_ = scenario.models.empty() ? std::vector<haptics::ForceModelKind>(haptics::AllForceModels().begin(),
+                                                                          haptics::AllForceModels().end())
+                                   : scenario.models;
   const haptics::HapticsConfig model_config = ModelConfig(scenario, *world_);
   for (haptics::ForceModelKind kind : kinds_) {
     std::size_t from = models_.size();
@@ -249,15 +251,19 @@ void LiveSession::Record(const LiveTick& tick, LiveResult& result, LiveTickSink*
                              config_.device.watchdog.enable_ramp_s);
           break;
         case BridgeState::kRamping:
-          line = fmt::format("watchdog at {:.3f} s: no valid state for {:.1f} ms (timeout {:g} ms), the force ramps to "
-                             "zero over {:g} ms",
-                             rec.t_s, dev.state_age_s * 1e3, config_.device.watchdog.timeout_s * 1e3,
-                             config_.device.watchdog.ramp_s * 1e3);
+          line = fmt::format(
+              "watchdog at {:.3f} s: no valid state for {:.1f} ms (timeout {:g} ms), the force ramps to "
+              "zero over {:g} ms",
+              rec.t_s, dev.state_age_s * 1e3, config_.device.watchdog.timeout_s * 1e3,
+              config_.device.watchdog.ramp_s * 1e3);
           break;
         case BridgeState::kFault:
-          line = fmt::format("watchdog at {:.3f} s: the force is zero (FAULT) until valid states arrive again", rec.t_s);
+          line =
+              fmt::format("watchdog at {:.3f} s: the force is zero (FAULT) until valid states arrive again", rec.t_s);
           break;
-        case BridgeState::kDisabled: line = fmt::format("device disabled at {:.3f} s", rec.t_s); break;
+        case BridgeState::kDisabled:
+          line = fmt::format("device disabled at {:.3f} s", rec.t_s);
+          break;
       }
       event(line);
     }
@@ -288,9 +294,8 @@ LiveResult LiveSession::Run(LiveTickSink* sink, const std::function<bool()>& sto
   if (world_->clicks) world_->clicks->ApplyBeforeRun();
   if (sink) sink->Begin(out);
 
-  const std::int64_t max_ticks = config_.duration_s > 0
-                                     ? std::llround(config_.duration_s / SlaveWorld::kStepS)
-                                     : std::numeric_limits<std::int64_t>::max();
+  const std::int64_t max_ticks = config_.duration_s > 0 ? std::llround(config_.duration_s / SlaveWorld::kStepS)
+                                                        : std::numeric_limits<std::int64_t>::max();
   std::thread loop([this, max_ticks] { Loop(max_ticks); });
   if (config_.realtime_priority > 0) {
     sched_param param{};

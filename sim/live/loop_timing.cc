@@ -24,7 +24,8 @@ double DurationHistogram::Quantile(double q) const noexcept {
   if (count_ == 0) return 0.0;
   if (q >= 1.0) return max_s_;
   // The smallest bin edge with at least ceil(q·n) samples at or below it.
-  const std::int64_t rank = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(q * static_cast<double>(count_))));
+  const std::int64_t rank =
+      std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(q * static_cast<double>(count_))));
   std::int64_t seen = 0;
   for (std::size_t i = 0; i < bins_.size(); ++i) {
     seen += bins_[i];

@@ -37,9 +37,9 @@ struct LoopTimingSummary {
   std::int64_t ticks = 0;
   double period_p50_s = 0.0, period_p99_s = 0.0, period_max_s = 0.0, period_mean_s = 0.0;
   double work_p50_s = 0.0, work_p99_s = 0.0, work_max_s = 0.0;
-  std::int64_t overruns = 0;          ///< ticks whose work ended after the next deadline
-  std::int64_t skipped_periods = 0;   ///< deadlines given up after falling behind by more than kResyncPeriods
-  double wall_s = 0.0;                ///< from the first tick's start to the last one's end, s
+  std::int64_t overruns = 0;         ///< ticks whose work ended after the next deadline
+  std::int64_t skipped_periods = 0;  ///< deadlines given up after falling behind by more than kResyncPeriods
+  double wall_s = 0.0;               ///< from the first tick's start to the last one's end, s
 };
 
 class LoopTiming {

@@ -35,7 +35,7 @@ std::string UnfeltContactWarning(const ModelRun& m) {
       u.first_unfelt_s.value_or(0.0));
 }
 
-void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
+void WriteSummaryJson(const RunOutput& run, std::ostream& out, const std::function<void(std::ostream&)>& extra) {
   out << "{\n";
   out << "  \"scenario\": " << JsonString(run.scenario_name) << ",\n";
   out << "  \"ticks\": " << run.tick_count << ",\n";
@@ -104,8 +104,12 @@ void WriteSummaryJson(const RunOutput& run, std::ostream& out) {
         << ", \"object\": " << c.result.object_id << ", \"object_name\": " << JsonString(c.object_name)
         << ", \"share\": " << JsonNumber(c.result.share) << ", \"message\": " << JsonString(DescribeClick(c)) << "}";
   }
-  out << (run.clicks.empty() ? "]\n" : "\n  ]\n");
-  out << "}\n";
+  out << (run.clicks.empty() ? "]" : "\n  ]");
+  if (extra) {
+    out << ",\n";
+    extra(out);
+  }
+  out << "\n}\n";
 }
 
 std::string TrackingWarning(const RunOutput& run) {

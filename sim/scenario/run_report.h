@@ -5,6 +5,7 @@
 // reads only what a streamed run keeps (no per-tick table). Numbers use FormatNumber
 // (sim/common/number_format.h), so equal runs give equal bytes.
 
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -29,8 +30,10 @@ namespace hapnav::sim {
 /// contact_count, contacts: [{tissue, start_s, end_s, deepest_m}], clicks: [{u, v, t_s (null
 /// before the run), tick (0 before the run), outcome (marked, released, background, empty_space,
 /// no_winner, no_field), changed, region, object, object_name, share, message}]. Non-finite
-/// numbers are null.
-void WriteSummaryJson(const RunOutput& run, std::ostream& out);
+/// numbers are null. `extra`, when set, writes more members after clicks (each `  "key": value`,
+/// separated by ",\n", without a trailing comma or newline): a live run's loop and device
+/// (sim/live/live_report.h).
+void WriteSummaryJson(const RunOutput& run, std::ostream& out, const std::function<void(std::ostream&)>& extra = {});
 
 /// Columns: model, jump_N_per_mm, jitter_deg_per_mm, onset_mm (`none` when never felt), peak_N,
 /// contacts (the most satellites in contact at once over the run), contact_ticks,
