@@ -43,7 +43,8 @@ void ForceWatchdog::Update(double now_s, bool has_state, double last_valid_s) no
   }
   if (state_ == BridgeState::kRamping) {
     gain_ = config_.ramp_s > 0 ? trip_gain_ - (now_s - trip_s_) / config_.ramp_s : 0.0;
-    if (gain_ <= 0.0) {
+    // Zero at t_trip + g_trip·ramp_s, to rounding: the time sums carry a few ε.
+    if (gain_ <= 1e-12) {
       gain_ = 0.0;
       state_ = BridgeState::kFault;
     }

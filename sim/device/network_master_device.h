@@ -114,6 +114,8 @@ class NetworkMasterDevice final : public haptics::HapticDevice {
   const DeviceCommandMessage& last_command() const noexcept { return sent_; }  ///< the last command built
   const BridgeCounters& counters() const noexcept { return counters_; }
   int port() const noexcept { return socket_.port(); }
+  /// The socket's descriptor, for a caller that waits for datagrams with poll() (tests).
+  int socket_fd() const noexcept { return socket_.fd(); }
   const NetworkDeviceConfig& config() const noexcept { return config_; }
 
  private:
