@@ -14,7 +14,6 @@
 
 #include <fmt/format.h>
 
-#include "haptics/tool_surface_distance.h"
 #include "sim/live/spsc_ring.h"
 #include "sim/robot/slave_world.h"
 #include "sim/scenario/run_timing.h"
@@ -107,29 +106,76 @@ LiveSession::LiveSession(const Scenario& scenario, const LiveConfig& config)
     unfelt_rules_.push_back(haptics::UnfeltContactRule::For(m));
   }
 
-  LiveTick prototype;
-  prototype.record.q.assign(world_->model.joints.size(), 0.0);
-  prototype.record.penetration_m.assign(static_cast<std::size_t>(world_->slave->tissue_count()), 0.0);
-  prototype.results.assign(models_.size(), haptics::ForceResult{});
-  ring_ = std::make_unique<Ring>(config_.ring_ticks, prototype);
+  tool_distance_ = std::make_unique<haptics::ToolSurfaceDistance>(scenario.tool);
+  tip_prev_W_ = world_->slave->ToolPose().translation();
+  ring_ = std::make_unique<Ring>(config_.ring_ticks, MakeTick());
 }
 
 LiveSession::~LiveSession() = default;
 
 Vec3 LiveSession::DevicePointFor(const Vec3& p_W) const noexcept { return link_->mapping().MasterPointFor(p_W); }
 
-void LiveSession::Loop(std::int64_t max_ticks) {
+LiveTick LiveSession::MakeTick() const {
+  LiveTick tick;
+  tick.record.q.assign(world_->model.joints.size(), 0.0);
+  tick.record.penetration_m.assign(static_cast<std::size_t>(world_->slave->tissue_count()), 0.0);
+  tick.results.assign(models_.size(), haptics::ForceResult{});
+  return tick;
+}
+
+void LiveSession::Tick(std::int64_t k, double wall_s, double late_s, LiveTick& tick) noexcept {
   ScenarioWorld& w = *world_;
   SlaveWorld& slave = *w.slave;
-  const haptics::ToolSurfaceDistance tool_distance(scenario_.tool);
   const double T = SlaveWorld::kStepS;
-  // The loop's own record and results, filled each tick and copied into the ring's slot.
-  LiveTick tick;
-  tick.record.q.assign(w.model.joints.size(), 0.0);
-  tick.record.penetration_m.assign(static_cast<std::size_t>(slave.tissue_count()), 0.0);
-  tick.results.assign(models_.size(), haptics::ForceResult{});
-  Vec3 command_D = Vec3::Zero(), force_W = Vec3::Zero(), velocity_W = Vec3::Zero();
-  Vec3 tip_prev = slave.ToolPose().translation();
+  // 1–2: the device's period, then the link with its fresh readings.
+  device_->Step(Vec3::Zero(), command_D_);
+  const NetworkMasterDevice& d = *device_;
+  const TeleopLinkOutput& out =
+      link_->Step(MasterSample::FromDevice(d, !d.clutch()), SlaveSample{force_W_, velocity_W_});
+  command_D_ = out.force_command_D;
+
+  // 3–4: the slave half and the force models.
+  const Vec3 target = out.X_WT_target.translation();
+  StepSlaveTick(w, *arm_, static_cast<long>(k), target, out.X_WT_target.linear().col(2));
+  const haptics::Pose X_WT = slave.ToolPose();
+  for (std::size_t i = 0; i < models_.size(); ++i) {
+    tick.results[i] = reads_from_[i] == i ? models_[i].Evaluate(X_WT, w.field)
+                                          : models_[i].FromReadings(tick.results[reads_from_[i]]);
+  }
+  force_W_ = tick.results[support_].force_W;
+  const Vec3 tip = X_WT.translation();
+  velocity_W_ = (tip - tip_prev_W_) / T;
+  tip_prev_W_ = tip;
+
+  TickRecord& rec = tick.record;
+  rec.t_s = slave.time_s();
+  slave.robot().JointPositions(&rec.q);
+  rec.target_W = target;
+  rec.tip_W = tip;
+  rec.R_WT = X_WT.linear();
+  rec.tracking_error_m = (tip - target).norm();
+  rec.tool_distance_m = (*tool_distance_)(X_WT, w.field);
+  for (int id = 0; id < slave.tissue_count(); ++id)
+    rec.penetration_m[static_cast<std::size_t>(id)] = slave.CurrentPenetration(id);
+  LiveDeviceTick& dev = tick.device;
+  dev.wall_s = wall_s;
+  dev.p_DH_m = d.position();
+  dev.q_DH = d.orientation();
+  dev.v_DH_m_per_s = d.velocity();
+  dev.clutch = d.clutch();
+  dev.coag = d.coag();
+  dev.sent_force_N = d.applied_force();
+  dev.gain = d.watchdog().gain();
+  dev.state = d.state();
+  dev.answers = d.last_command().answers;
+  dev.state_age_s = d.state_age_s();
+  dev.refused = d.counters().refused_total();
+  dev.late_s = late_s;
+}
+
+void LiveSession::Loop(std::int64_t max_ticks) {
+  const double T = SlaveWorld::kStepS;
+  LiveTick tick = MakeTick();
   const double t0 = Now();
   double deadline = t0;
   for (std::int64_t k = 1; k <= max_ticks && !stop_.load(std::memory_order_relaxed); ++k) {
@@ -140,53 +186,9 @@ void LiveSession::Loop(std::int64_t max_ticks) {
       timing_.AddSkipped(behind);
       deadline += static_cast<double>(behind) * T;
     }
-
-    // 1–2: the device's period, then the link with its fresh readings.
-    device_->Step(Vec3::Zero(), command_D);
-    const NetworkMasterDevice& d = *device_;
-    const TeleopLinkOutput& out =
-        link_->Step(MasterSample::FromDevice(d, !d.clutch()), SlaveSample{force_W, velocity_W});
-    command_D = out.force_command_D;
-
-    // 3–4: the slave half and the force models.
-    const Vec3 target = out.X_WT_target.translation();
-    StepSlaveTick(w, *arm_, static_cast<long>(k), target, out.X_WT_target.linear().col(2));
-    const haptics::Pose X_WT = slave.ToolPose();
-    for (std::size_t i = 0; i < models_.size(); ++i) {
-      tick.results[i] = reads_from_[i] == i ? models_[i].Evaluate(X_WT, w.field)
-                                            : models_[i].FromReadings(tick.results[reads_from_[i]]);
-    }
-    force_W = tick.results[support_].force_W;
-    const Vec3 tip = X_WT.translation();
-    velocity_W = (tip - tip_prev) / T;
-    tip_prev = tip;
-
-    TickRecord& rec = tick.record;
-    rec.t_s = slave.time_s();
-    slave.robot().JointPositions(&rec.q);
-    rec.target_W = target;
-    rec.tip_W = tip;
-    rec.R_WT = X_WT.linear();
-    rec.tracking_error_m = (tip - target).norm();
-    rec.tool_distance_m = tool_distance(X_WT, w.field);
-    for (int id = 0; id < slave.tissue_count(); ++id)
-      rec.penetration_m[static_cast<std::size_t>(id)] = slave.CurrentPenetration(id);
-    LiveDeviceTick& dev = tick.device;
-    dev.wall_s = start - t0;
-    dev.p_DH_m = d.position();
-    dev.q_DH = d.orientation();
-    dev.v_DH_m_per_s = d.velocity();
-    dev.clutch = d.clutch();
-    dev.coag = d.coag();
-    dev.sent_force_N = d.applied_force();
-    dev.gain = d.watchdog().gain();
-    dev.state = d.state();
-    dev.answers = d.last_command().answers;
-    dev.state_age_s = d.state_age_s();
-    dev.refused = d.counters().refused_total();
-    dev.late_s = start - deadline;
-
-    // 5: hand the record over; never wait for the recorder.
+    Tick(k, start - t0, start - deadline, tick);
+    // 5: hand the record over; never wait for the recorder. The slot's vectors have the record's
+    // sizes (the ring's prototype), so the copies allocate nothing.
     if (!ring_->ring.TryPush([&tick](LiveTick& slot) noexcept {
           slot.record.t_s = tick.record.t_s;
           std::copy(tick.record.q.begin(), tick.record.q.end(), slot.record.q.begin());
@@ -205,7 +207,7 @@ void LiveSession::Loop(std::int64_t max_ticks) {
     timing_.Add(deadline, start, Now());
     deadline += T;
   }
-  slave.Finish();
+  world_->slave->Finish();
   done_.store(true, std::memory_order_release);
 }
 

@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "haptics/force_model.h"
+#include "haptics/tool_surface_distance.h"
 #include "sim/device/network_master_device.h"
 #include "sim/live/live_tick.h"
 #include "sim/live/loop_timing.h"
@@ -112,7 +113,16 @@ class LiveSession {
   LiveResult Run(LiveTickSink* sink, const std::function<bool()>& stop,
                  const std::function<void(std::string_view)>& event = {});
 
+  /// One tick k (steps 1–4 of the file comment) on the calling thread, its record written into
+  /// `tick` (sized for this session: MakeTick); `wall_s` and `late_s` are the tick's start on the
+  /// loop's clock and its lateness, s, recorded as given. Run calls it on the loop thread; a test
+  /// may call it instead of Run. Allocates nothing, throws nothing.
+  void Tick(std::int64_t k, double wall_s, double late_s, LiveTick& tick) noexcept;
+  /// A record sized for this session's joints, tissues and models.
+  LiveTick MakeTick() const;
+
   int port() const noexcept { return device_->port(); }
+  const NetworkMasterDevice& device() const noexcept { return *device_; }
   const haptics::Vec3& start_tip_W() const noexcept { return start_W_; }
   haptics::ForceModelKind support() const noexcept { return kinds_[support_]; }
   const std::vector<haptics::ForceModelKind>& models() const noexcept { return kinds_; }
@@ -137,7 +147,12 @@ class LiveSession {
   std::vector<haptics::ForceModel> models_;
   std::vector<std::size_t> reads_from_;
   std::size_t support_ = 0;
+  std::unique_ptr<haptics::ToolSurfaceDistance> tool_distance_;
   LoopTiming timing_;
+  // The loop's state between ticks: the force command for the next device Step, the support
+  // model's force and the tool's velocity for the next link Step, the last tip.
+  haptics::Vec3 command_D_ = haptics::Vec3::Zero(), force_W_ = haptics::Vec3::Zero();
+  haptics::Vec3 velocity_W_ = haptics::Vec3::Zero(), tip_prev_W_ = haptics::Vec3::Zero();
 
   std::atomic<bool> stop_{false};
   std::atomic<bool> done_{false};

@@ -1,0 +1,90 @@
+// One tick of the live loop allocates nothing once warmed up (docs/design.md §10): the network
+// device's Step, the teleoperation link, the slave half (IK, PD, Bullet) and all eight force models
+// of the bundled scenario, with the tool brought down onto the facial nerve by a device on
+// loopback — contact onsets, the watchdog's trip and ramp included.
+//
+// Bullet's btAlignedAlloc is routed through operator new so that the count covers it too (as in
+// tests/sim/scenario/slave_tick_alloc_test.cc). Own executable: the counter replaces the global
+// operator new (tests/CMakeLists.txt).
+
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <unistd.h>
+
+#include <LinearMath/btAlignedAllocator.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "sim/live/live_session.h"
+#include "sim/scenario/scenario.h"
+#include "tests/support/allocation_counter.h"
+
+namespace hapnav::sim {
+namespace {
+
+void* BulletAlloc(std::size_t size) { return ::operator new(size); }
+void BulletFree(void* p) { ::operator delete(p); }
+const bool kBulletHooked = (btAlignedAllocSetCustom(&BulletAlloc, &BulletFree), true);
+
+using haptics::Vec3;
+
+TEST(LiveTickAllocations, ATickAllocatesNothing) {
+  ASSERT_TRUE(kBulletHooked);
+  const Scenario s = LoadScenario(std::string(HAPNAV_SOURCE_DIR) + "/scenarios/facial_nerve_head_on.yaml");
+  LiveConfig config;
+  config.device.port = 0;
+  config.link.mapping.motion_scale = 0.2;
+  LiveSession session(s, config);
+  UdpSocket device("127.0.0.1", 0);
+  const UdpPeer bridge = UdpSocket::Peer("127.0.0.1", session.port());
+  // The handle from D's origin down to the scenario's last waypoint (1:5) in 1.35 s, then held for
+  // 0.2 s; then silent for 0.2 s (the watchdog trips and ramps the force to zero).
+  const Vec3 end_D = session.DevicePointFor(s.trajectory.points_W.back());
+  constexpr int kMoving = 1350, kHeld = 200, kSilent = 200, kWarmUp = 20;
+  std::vector<std::string> states;
+  for (int k = 0; k < kMoving + kHeld; ++k) {
+    DeviceStateMessage m;
+    m.seq = static_cast<std::uint64_t>(k + 1);
+    m.p_DH_m = end_D * std::min(1.0, static_cast<double>(k) / kMoving);
+    std::array<char, kMaxDatagramBytes> buffer{};
+    states.emplace_back(buffer.data(), EncodeDeviceState(m, buffer));
+  }
+  LiveTick tick = session.MakeTick();
+  std::array<char, 2048> sink{};
+  double max_force = 0.0;
+  long contacts_ticks = 0;
+  const auto step = [&](int k) {
+    if (k < kMoving + kHeld) {
+      const std::string& d = states[static_cast<std::size_t>(k)];
+      device.Send(std::span<const char>(d.data(), d.size()), bridge);
+      pollfd p{session.device().socket_fd(), POLLIN, 0};
+      ::poll(&p, 1, 1000);
+    } else {
+      ::usleep(1000);  // the watchdog runs on the wall clock: let silence last
+    }
+    session.Tick(k + 1, 0.0, 0.0, tick);
+    UdpPeer from;
+    while (device.Receive(sink, from) >= 0) {
+    }
+    max_force = std::max(max_force, tick.device.sent_force_N.norm());
+    contacts_ticks += tick.results[0].contacts > 0 ? 1 : 0;
+  };
+  for (int k = 0; k < kWarmUp; ++k) step(k);
+  long allocations = 0;
+  {
+    test::CountAllocations counter;
+    for (int k = kWarmUp; k < kMoving + kHeld + kSilent; ++k) step(k);
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  // The paths were taken: the tool touched the nerve, a force was sent, the watchdog ramped it off.
+  EXPECT_GT(contacts_ticks, 0);
+  EXPECT_GT(max_force, 0.1);
+  EXPECT_EQ(tick.device.state, BridgeState::kFault);
+  EXPECT_EQ(tick.device.sent_force_N.norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace hapnav::sim
