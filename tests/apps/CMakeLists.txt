@@ -95,3 +95,17 @@ set_tests_properties(cli.run.same_bytes_twice cli.study.same_bytes_twice cli.cur
 # The longest command-line tests start first (see HAPNAV_LONG_TESTS in tests/CMakeLists.txt).
 set_tests_properties(cli.plot_study.malformed_csv_exits_2 PROPERTIES COST 45)
 set_tests_properties(cli.study.same_bytes_twice PROPERTIES COST 30)
+
+# serve: the live loop with the reference device client over loopback (recording, forces, latency,
+# watchdog, malformed datagrams), SIGINT, --help and bad input. The round trips measure real time:
+# the asan stage, several times slower, leaves them out (docs/testing.md).
+set(serve_cases loopback_round_trip sigint_writes_the_recording bad_input_exits_2_and_writes_nothing
+    help_documents_flags)
+foreach(case ${serve_cases})
+  add_test(NAME cli.serve.${case}
+           COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/serve_cli_test.py $<TARGET_FILE:hapnav>
+                   ${PROJECT_SOURCE_DIR}/scenarios ${PROJECT_SOURCE_DIR}/scripts/device_client.py ${case})
+  set_tests_properties(cli.serve.${case} PROPERTIES LABELS cli TIMEOUT 300)
+endforeach()
+set_tests_properties(cli.serve.loopback_round_trip cli.serve.sigint_writes_the_recording
+                     PROPERTIES LABELS "cli;asan_skip")

@@ -1,0 +1,196 @@
+#!/usr/bin/python3
+"""Command-line tests of `hapnav serve` with the reference device client over loopback
+(scripts/device_client.py): the recording, the forces the client receives, the round-trip
+latency, the watchdog's ramp, the refusal of malformed datagrams, SIGINT, and bad input.
+
+usage: serve_cli_test.py HAPNAV SCENARIOS_DIR DEVICE_CLIENT CASE
+"""
+import csv
+import json
+import math
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+BUNDLED = "facial_nerve_head_on.yaml"
+PERIOD = 1e-3          # the bridge's period T
+TIMEOUT = 0.05         # the watchdog's defaults (docs/device.md)
+RAMP = 0.05
+MAX_FORCE = 3.3        # the touch profile's max force, N
+
+
+def check(cond, message):
+    if not cond:
+        raise SystemExit("FAIL: " + message)
+
+
+def start_serve(hapnav, *args):
+    """`hapnav serve` started, and the port it printed once it listens."""
+    p = subprocess.Popen([hapnav, "serve", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    line = p.stdout.readline()
+    m = re.search(r"listening on udp 127\.0\.0\.1:(\d+)", line)
+    if not m:
+        p.kill()
+        _, err = p.communicate()
+        raise SystemExit(f"FAIL: no listening line: {line!r} {err!r}")
+    d = re.search(r"is the handle at \[([-0-9., ]+)\] m \(D\)", line)
+    end_D = [float(v) for v in d.group(1).split(",")] if d else None
+    return p, int(m.group(1)), end_D, line
+
+
+def loopback_round_trip(hapnav, scenarios, client, tmp):
+    rec = os.path.join(tmp, "rec")
+    p, port, end_D, _ = start_serve(hapnav, os.path.join(scenarios, BUNDLED), "--port", "0", "--exit-after", "4",
+                                    "--record", rec)
+    check(end_D is not None and abs(end_D[2] + 6.75e-3 / 0.2) < 1e-6, f"the last waypoint in D: {end_D}")
+    # The hand goes to the scenario's last waypoint (33.75 mm down at 1:5, 0.5 mm into the facial
+    # nerve) at 25 mm/s (1.35 s), holds, and stops sending at 2.0 s; the client listens to 2.3 s.
+    # Every 50th datagram is malformed (four kinds in turn).
+    log, summary_path = os.path.join(tmp, "client.csv"), os.path.join(tmp, "client.json")
+    c = subprocess.run([sys.executable, client, "--port", str(port), "--line", ",".join(map(str, end_D)),
+                        "--speed", "0.025", "--duration", "2.3", "--send-for", "2.0", "--bad-every", "50",
+                        "--log", log, "--summary", summary_path], capture_output=True, text=True, timeout=60)
+    check(c.returncode == 0, "device_client.py failed: " + c.stderr)
+    out, err = p.communicate(timeout=60)
+    check(p.returncode == 0, f"hapnav serve exited {p.returncode}: {err}")
+    print(c.stdout + out + err)
+    with open(summary_path) as f:
+        cs = json.load(f)
+    with open(os.path.join(rec, "summary.json")) as f:
+        s = json.load(f)
+    live = s["live"]
+
+    # The recording is the run format: ticks.csv one row per tick, every field a number; the tip
+    # moved down by the hand's 33.75 mm at 1:5 = 6.75 mm, less the nerve's push back on the tool
+    # (it ends 0.5 mm into the nerve's collider: at least 5 mm of the 6.75 mm).
+    for name in ["ticks.csv", "device.csv", "summary.json", "forces.png"]:
+        check(os.path.isfile(os.path.join(rec, name)), "missing " + name)
+    with open(os.path.join(rec, "ticks.csv"), newline="") as f:
+        rows = list(csv.reader(f))
+    header = rows[0]
+    for col in ["t", "tip_z", "tool_distance", "max_normal_mag"]:
+        check(col in header, "ticks.csv lacks " + col)
+    check(len(rows) - 1 == s["ticks"] == live["loop"]["ticks"], f"ticks.csv rows {len(rows) - 1}, summary {s['ticks']}")
+    check(live["dropped_records"] == 0, "records dropped")
+    values = [[float(v) for v in r] for r in rows[1:]]
+    z = header.index("tip_z")
+    check(values[0][z] - min(r[z] for r in values) > 5e-3, "the tool did not move down 5 mm")
+    check(any(e["tissue"] == "facial_nerve" for e in s["contacts"]), "no contact with the facial nerve")
+
+    # The client's forces: finite, within the profile, and felt (the nerve pushes back).
+    check(cs["all_finite"], "a non-finite force")
+    check(0.1 < cs["max_force_N"] <= MAX_FORCE + 1e-9, f"max force {cs['max_force_N']}")
+    check(live["device"]["max_sent_force_N"] <= MAX_FORCE + 1e-9, "the bridge sent beyond the profile")
+
+    # Every malformed datagram was refused and counted; every other one accepted.
+    d = live["device"]
+    check(d["refused_total"] == cs["bad_sent"] > 0, f"refused {d['refused_total']} of {cs['bad_sent']} malformed")
+    for reason in ["non_finite", "missing_field", "bad_quaternion", "syntax"]:
+        check(d["refused"][reason] > 0, "no refusal for " + reason)
+    check(d["accepted"] == cs["sent"] - cs["bad_sent"], f"accepted {d['accepted']}")
+
+    # Round trip over loopback. A state waits for the bridge's next period to be read and answered
+    # (< T), plus the bridge's own lateness in starting that period (its loop's p99 period beyond
+    # T, measured in the same run), plus the client's wake-up and the two datagrams' passage.
+    # Loopback passes a datagram in tens of µs; the client is woken from select() at once unless
+    # descheduled, and under ctest -j2 the other core runs another test, so allow 2 ms for it (two
+    # of CFS's 0.75 ms minimum slices and the client's Python work of about 0.1 ms per datagram).
+    bound = PERIOD + max(0.0, live["loop"]["period_p99_s"] - PERIOD) + 2e-3
+    check(cs["rtt_samples"] > 1000, "too few round trips")
+    check(cs["rtt_p99_s"] < bound, f"round trip p99 {cs['rtt_p99_s']} s >= bound {bound} s")
+
+    # The watchdog: after the client's last valid state the bridge keeps the force for the timeout,
+    # then ramps it to zero over the ramp. Seen from the client, zero arrives by timeout + ramp + the
+    # bridge's read of the last state (< T) + the reply's period (< T) + the round-trip allowance
+    # above (2 ms) + 5 ms of margin for a late loop tick on a loaded machine.
+    check(cs["ramping_after_s"] is not None and cs["ramping_after_s"] >= TIMEOUT,
+          f"RAMPING after {cs['ramping_after_s']}")
+    margin = 2 * PERIOD + 2e-3 + 5e-3
+    check(cs["zero_after_s"] is not None and cs["zero_after_s"] <= TIMEOUT + RAMP + margin,
+          f"zero force after {cs['zero_after_s']} s, more than {TIMEOUT + RAMP + margin}")
+    check(live["device"]["watchdog"]["trips"] == 1, "watchdog trips")
+    check(live["device"]["final_state"] == "FAULT", "final state")
+    # During the ramp the gain only falls (loopback keeps the order of the datagrams).
+    with open(log, newline="") as f:
+        ramp = [float(r["gain"]) for r in csv.DictReader(f) if r["state"] == "RAMPING"]
+    check(len(ramp) > 20 and all(b <= a for a, b in zip(ramp, ramp[1:])), "the gain did not fall monotonically")
+    for k in ["period_p50_s", "period_p99_s", "period_max_s", "overruns"]:
+        check(k in live["loop"], "summary.json live.loop lacks " + k)
+
+
+def sigint_writes_the_recording(hapnav, scenarios, client, tmp):
+    rec = os.path.join(tmp, "rec")
+    p, port, _, _ = start_serve(hapnav, os.path.join(scenarios, BUNDLED), "--port", "0", "--record", rec, "--no-plot")
+    time.sleep(0.5)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    check(p.returncode == 0, f"exit {p.returncode} on SIGINT: {err}")
+    with open(os.path.join(rec, "summary.json")) as f:
+        s = json.load(f)
+    check(s["ticks"] > 100 and s["live"]["device"]["final_state"] == "DISABLED", "summary after SIGINT")
+    check(not os.path.exists(os.path.join(rec, "forces.png")), "--no-plot drew forces.png")
+
+
+def bad_input_exits_2_and_writes_nothing(hapnav, scenarios, client, tmp):
+    scenario = os.path.join(scenarios, BUNDLED)
+    # A copy listing max_normal only, its files found from the temporary directory.
+    with open(scenario) as f:
+        text = f.read().replace("../models/", os.path.join(scenarios, "..", "models") + "/")
+    one_model = os.path.join(tmp, "one_model.yaml")
+    with open(one_model, "w") as f:
+        f.write(re.sub(r"models: \[.*\]", "models: [max_normal]", text))
+    held = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    held.bind(("127.0.0.1", 0))
+    busy = held.getsockname()[1]
+    cases = [
+        (["--port", "70000"], "--port"),
+        (["--motion-scale", "5"], "--motion-scale"),
+        (["--exit-after", "-1"], "--exit-after"),
+        (["--profile", "nope"], "--profile"),
+        (["--support", "nope"], "--support"),
+        (["--host", "localhost"], "--host"),
+        (["--watchdog-timeout", "0"], "--watchdog-timeout"),
+        (["--rt-priority", "100"], "--rt-priority"),
+        (["--port", str(busy)], f"--port: cannot bind UDP 127.0.0.1:{busy}"),
+    ]
+    for args, expected in cases:
+        rec = os.path.join(tmp, "rec")
+        duration = [] if "--exit-after" in args else ["--exit-after", "1"]
+        r = subprocess.run([hapnav, "serve", scenario, *duration, "--record", rec, *args],
+                           capture_output=True, text=True, timeout=120)
+        check(r.returncode == 2, f"{args}: exit {r.returncode}: {r.stderr}")
+        lines = r.stderr.strip().splitlines()
+        check(len(lines) == 1 and lines[0].startswith("hapnav: ") and expected in lines[0], f"{args}: {r.stderr!r}")
+        check(not os.path.exists(rec), f"{args}: wrote {rec}")
+    for args, expected in [([one_model, "--support", "sum"], "--support: sum is not one of the models"),
+                           ([os.path.join(tmp, "missing.yaml")], "missing.yaml")]:
+        r = subprocess.run([hapnav, "serve", *args, "--exit-after", "1"], capture_output=True, text=True, timeout=120)
+        check(r.returncode == 2 and expected in r.stderr and len(r.stderr.strip().splitlines()) == 1,
+              f"{args}: exit {r.returncode}: {r.stderr!r}")
+    held.close()
+
+
+def help_documents_flags(hapnav, scenarios, client, tmp):
+    r = subprocess.run([hapnav, "serve", "--help"], capture_output=True, text=True, timeout=60)
+    check(r.returncode == 0, "serve --help failed")
+    for flag in ["--port", "--host", "--exit-after", "--record", "--profile", "--support", "--motion-scale",
+                 "--watchdog-timeout", "--watchdog-ramp", "--rt-priority", "docs/device.md", "device_client.py"]:
+        check(flag in r.stdout, "serve --help lacks " + flag)
+    r = subprocess.run([sys.executable, client, "--help"], capture_output=True, text=True, timeout=60)
+    check(r.returncode == 0 and "--send-for" in r.stdout, "device_client.py --help")
+
+
+def main():
+    hapnav, scenarios, client, case = sys.argv[1:5]
+    with tempfile.TemporaryDirectory() as tmp:
+        globals()[case](hapnav, scenarios, client, tmp)
+    print("ok", case)
+
+
+if __name__ == "__main__":
+    main()
