@@ -140,7 +140,7 @@ def bad_input_exits_2_and_writes_nothing(hapnav, scenarios, client, tmp):
     scenario = os.path.join(scenarios, BUNDLED)
     # A copy listing max_normal only, its files found from the temporary directory.
     with open(scenario) as f:
-        text = f.read().replace("../models/", os.path.join(scenarios, "..", "models") + "/")
+        text = f.read().replace("../models/", os.path.abspath(os.path.join(scenarios, "..", "models")) + "/")
     one_model = os.path.join(tmp, "one_model.yaml")
     with open(one_model, "w") as f:
         f.write(re.sub(r"models: \[.*\]", "models: [max_normal]", text))
