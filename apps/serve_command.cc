@@ -210,7 +210,7 @@ int Serve(const ServeFlags& flags) {
                    Point(session->DevicePointFor(traj.points_W.back())), haptics::ToString(session->support()))
             << std::flush;
 
-  std::vector<std::string> tables = {"ticks.csv", "device.csv", "summary.json"};
+  std::vector<std::string> tables = {"ticks.csv", "device.csv", "summary.json", "metrics.csv"};
   std::vector<std::string> files = tables;
   files.push_back("forces.png");
   std::optional<Recording> recording;
@@ -225,6 +225,7 @@ int Serve(const ServeFlags& flags) {
   sim::StagedOutput& output = recording->output();
   sim::WriteSummaryJson(result.run, output.Open("summary.json"),
                         [&](std::ostream& out) { sim::WriteLiveSummary(result, config, session->port(), out); });
+  sim::WriteModelMetricsCsv(result.run, output.Open("metrics.csv"));
   for (const std::string& name : tables) output.Close(name);
   const PlotOutcome plotted =
       flags.no_plot || !scenario.plots ? PlotOutcome::kNotAsked : PlotForces("serve", output, "ticks.csv");
@@ -246,15 +247,17 @@ void AddServeCommand(CLI::App& app, int* exit_code) {
       "operating_state), clamped to the device profile, ramped to zero by the watchdog when valid datagrams stop. "
       "The message contract: docs/device.md; a reference client: scripts/device_client.py. Prints the loop's "
       "period p50/p99/max and overruns. With --record DIR writes DIR/ticks.csv and DIR/summary.json in the run "
-      "format, DIR/device.csv and DIR/forces.png. Ends after --exit-after seconds, or on SIGINT/SIGTERM (the "
+      "format, DIR/metrics.csv as `compare` writes it, DIR/device.csv and DIR/forces.png. Ends after --exit-after "
+      "seconds, or on SIGINT/SIGTERM (the "
       "recording is still written). Exits 2 on a bad scenario or option, or a port that cannot be bound.");
   cmd->add_option("SCENARIO", f->scenario, "scenario YAML file")->required();
   cmd->add_option("--host", f->host, "IPv4 address to bind (0.0.0.0: every interface)")->capture_default_str();
   cmd->add_option("--port", f->port, "UDP port to bind (0: a free one, printed)")->capture_default_str();
   cmd->add_option("--exit-after", f->exit_after_s, "stop after this many seconds of the loop (0: on SIGINT/SIGTERM)")
       ->capture_default_str();
-  cmd->add_option("--record", f->record,
-                  "write ticks.csv, device.csv, summary.json and forces.png to this directory (whole or not at all)");
+  cmd->add_option(
+      "--record", f->record,
+      "write ticks.csv, summary.json, metrics.csv, device.csv and forces.png to this directory (whole or not at all)");
   cmd->add_flag("--no-plot", f->no_plot, "with --record: no forces.png (an earlier one is removed)");
   cmd->add_option("--profile", f->profile, "device profile whose max force clamps the force sent (docs/device.md)")
       ->capture_default_str();

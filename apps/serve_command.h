@@ -7,8 +7,8 @@
 
 namespace hapnav::apps {
 
-/// Adds `serve`. With --record DIR it writes DIR/ticks.csv, DIR/device.csv, DIR/summary.json and
-/// (unless --no-plot) DIR/forces.png, whole or not at all. Its callback sets `exit_code`.
+/// Adds `serve`. With --record DIR it writes DIR/ticks.csv, DIR/summary.json, DIR/metrics.csv,
+/// DIR/device.csv and (unless --no-plot) DIR/forces.png, whole or not at all. Its callback sets `exit_code`.
 void AddServeCommand(CLI::App& app, int* exit_code);
 
 }  // namespace hapnav::apps

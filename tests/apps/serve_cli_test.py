@@ -68,8 +68,12 @@ def loopback_round_trip(hapnav, scenarios, client, tmp):
     # The recording is the run format: ticks.csv one row per tick, every field a number; the tip
     # moved down by the hand's 33.75 mm at 1:5 = 6.75 mm, less the nerve's push back on the tool
     # (it ends 0.5 mm into the nerve's collider: at least 5 mm of the 6.75 mm).
-    for name in ["ticks.csv", "device.csv", "summary.json", "forces.png"]:
+    for name in ["ticks.csv", "device.csv", "summary.json", "metrics.csv", "forces.png"]:
         check(os.path.isfile(os.path.join(rec, name)), "missing " + name)
+    # compare's table: one row per model of the scenario (all eight), as `compare` writes it.
+    with open(os.path.join(rec, "metrics.csv"), newline="") as f:
+        metrics = list(csv.DictReader(f))
+    check([m["model"] for m in metrics] == [m["model"] for m in s["models"]] and len(metrics) == 8, "metrics.csv")
     with open(os.path.join(rec, "ticks.csv"), newline="") as f:
         rows = list(csv.reader(f))
     header = rows[0]
@@ -124,16 +128,32 @@ def loopback_round_trip(hapnav, scenarios, client, tmp):
 
 
 def sigint_writes_the_recording(hapnav, scenarios, client, tmp):
+    """No --exit-after: SIGINT ends the run and the recording is still written. The client plays
+    timed points from a CSV: 10 mm down in D over 0.3 s, held to 0.5 s."""
     rec = os.path.join(tmp, "rec")
     p, port, _, _ = start_serve(hapnav, os.path.join(scenarios, BUNDLED), "--port", "0", "--record", rec, "--no-plot")
-    time.sleep(0.5)
+    points = os.path.join(tmp, "points.csv")
+    with open(points, "w") as f:
+        f.write("t,x,y,z\n0,0,0,0\n0.3,0,0,-0.01\n")
+    c = subprocess.run([sys.executable, client, "--port", str(port), "--csv", points, "--duration", "0.5"],
+                       capture_output=True, text=True, timeout=60)
+    check(c.returncode == 0, "device_client.py --csv failed: " + c.stderr)
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=60)
     check(p.returncode == 0, f"exit {p.returncode} on SIGINT: {err}")
     with open(os.path.join(rec, "summary.json")) as f:
         s = json.load(f)
-    check(s["ticks"] > 100 and s["live"]["device"]["final_state"] == "DISABLED", "summary after SIGINT")
+    check(s["ticks"] > 500 and s["live"]["events"][0]["to"] == "ENABLED", "summary after SIGINT")
     check(not os.path.exists(os.path.join(rec, "forces.png")), "--no-plot drew forces.png")
+    with open(os.path.join(rec, "device.csv"), newline="") as f:
+        pz = [float(r["pz"]) for r in csv.DictReader(f)]
+    # The handle reached the CSV's last point (10 mm down), exactly as sent.
+    check(min(pz) == -0.01, f"the handle went to {min(pz)} m, not -0.01 m")
+    with open(os.path.join(rec, "ticks.csv"), newline="") as f:
+        tip_z = [float(r["tip_z"]) for r in csv.DictReader(f)]
+    # 10 mm at 1:5 is 2 mm at the tip; the arm's joint loops (time constant 33 ms) follow within
+    # the 0.2 s hold to a tenth of that.
+    check(abs((tip_z[0] - min(tip_z)) - 2e-3) < 0.2e-3, f"the tip moved {tip_z[0] - min(tip_z)} m, not 2 mm")
 
 
 def bad_input_exits_2_and_writes_nothing(hapnav, scenarios, client, tmp):
