@@ -49,12 +49,20 @@ struct ServeFlags {
 constexpr const char* kCommand = "hapnav serve";
 
 // The recording: ticks.csv (the run format) and device.csv streamed into the staging directory,
-// opened once the world is built (Begin) so that a scenario that fails to build writes nothing.
+// opened once the world is built (Open, before the loop) so that a scenario that fails to build
+// writes nothing.
 class Recording final : public sim::LiveTickSink {
  public:
   Recording(std::string dir, std::vector<std::string> files) : dir_(std::move(dir)), files_(std::move(files)) {}
+  /// Opens the staged output directory: an unusable --record is refused before the loop starts.
+  void Open() {
+    try {
+      output_ = std::make_unique<sim::StagedOutput>(dir_, files_);
+    } catch (const sim::OutputError& e) {
+      throw UsageError(std::string("--record: ") + e.what());
+    }
+  }
   void Begin(const sim::RunOutput& run) override {
-    output_ = OpenOutputDir(dir_, files_);
     ticks_ = std::make_unique<sim::TicksCsvWriter>(output_->Open("ticks.csv"));
     ticks_->Begin(run);
     device_ = &output_->Open("device.csv");
@@ -199,6 +207,14 @@ int Serve(const ServeFlags& flags) {
   } catch (const std::system_error& e) {
     throw UsageError(std::string(flags.port == 0 ? "--host" : "--port") + ": " + e.what());
   }
+  std::vector<std::string> tables = {"ticks.csv", "device.csv", "summary.json", "metrics.csv"};
+  std::vector<std::string> files = tables;
+  files.push_back("forces.png");
+  std::optional<Recording> recording;
+  if (!flags.record.empty()) {
+    recording.emplace(flags.record, files);
+    recording->Open();
+  }
   const sim::TrajectorySpec& traj = scenario.trajectory;
   std::cout << fmt::format(
                    "{}: listening on udp {}:{} (device profile {}, forces clamped to {:g} N; watchdog {:g} ms, ramp "
@@ -210,11 +226,6 @@ int Serve(const ServeFlags& flags) {
                    Point(session->DevicePointFor(traj.points_W.back())), haptics::ToString(session->support()))
             << std::flush;
 
-  std::vector<std::string> tables = {"ticks.csv", "device.csv", "summary.json", "metrics.csv"};
-  std::vector<std::string> files = tables;
-  files.push_back("forces.png");
-  std::optional<Recording> recording;
-  if (!flags.record.empty()) recording.emplace(flags.record, files);
   const sim::LiveResult result = session->Run(
       recording ? &*recording : nullptr, [&signals] { return signals.Poll() != 0; },
       [](std::string_view line) { std::cerr << kCommand << ": " << line << '\n'; });

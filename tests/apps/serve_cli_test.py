@@ -187,7 +187,11 @@ def bad_input_exits_2_and_writes_nothing(hapnav, scenarios, client, tmp):
         lines = r.stderr.strip().splitlines()
         check(len(lines) == 1 and lines[0].startswith("hapnav: ") and expected in lines[0], f"{args}: {r.stderr!r}")
         check(not os.path.exists(rec), f"{args}: wrote {rec}")
+    a_file = os.path.join(tmp, "a_file")
+    with open(a_file, "w") as f:
+        f.write("not a directory\n")
     for args, expected in [([one_model, "--support", "sum"], "--support: sum is not one of the models"),
+                           ([scenario, "--port", "0", "--record", os.path.join(a_file, "rec")], "--record: "),
                            ([os.path.join(tmp, "missing.yaml")], "missing.yaml")]:
         r = subprocess.run([hapnav, "serve", *args, "--exit-after", "1"], capture_output=True, text=True, timeout=120)
         check(r.returncode == 2 and expected in r.stderr and len(r.stderr.strip().splitlines()) == 1,
