@@ -205,7 +205,9 @@ int Serve(const ServeFlags& flags) {
   try {
     session = std::make_unique<sim::LiveSession>(scenario, config);
   } catch (const std::system_error& e) {
-    throw UsageError(std::string(flags.port == 0 ? "--host" : "--port") + ": " + e.what());
+    // No such local address: the host's fault; anything else (in use, no permission): the port's.
+    const bool host = e.code() == std::errc::address_not_available;
+    throw UsageError(std::string(host ? "--host" : "--port") + ": " + e.what());
   }
   std::vector<std::string> tables = {"ticks.csv", "device.csv", "summary.json", "metrics.csv"};
   std::vector<std::string> files = tables;

@@ -174,6 +174,7 @@ def bad_input_exits_2_and_writes_nothing(hapnav, scenarios, client, tmp):
         (["--profile", "nope"], "--profile"),
         (["--support", "nope"], "--support"),
         (["--host", "localhost"], "--host"),
+        (["--host", "192.0.2.1"], "--host: cannot bind UDP 192.0.2.1:47011"),  # TEST-NET-1: no local address
         (["--watchdog-timeout", "0"], "--watchdog-timeout"),
         (["--rt-priority", "100"], "--rt-priority"),
         (["--port", str(busy)], f"--port: cannot bind UDP 127.0.0.1:{busy}"),
