@@ -19,8 +19,9 @@ namespace hapnav::sim {
 /// (rounding ~1e-7) or printed to six digits (~1e-6) passes; an unnormalised or zero one does not.
 inline constexpr double kQuaternionNormTolerance = 1e-4;
 
-/// Why a datagram was refused. The last four are the bridge's checks (NetworkMasterDevice), not
-/// the parser's.
+/// Why a datagram was refused. kStaleSequence, kForeignSender and kSocketError are the bridge's
+/// (NetworkMasterDevice), as is kOutOfRange for positions and speeds; the parser's kOutOfRange is
+/// a seq beyond kMaxSequence (and, in commands, a bad operating_state, gain or torque).
 enum class Refusal {
   kNone,
   kOversize,        ///< longer than kMaxDatagramBytes
