@@ -136,6 +136,26 @@ TEST(DeviceMessages, TheQuaternionIsInRosOrderAndNormalised) {
   EXPECT_LT((x - Vec3::UnitY()).norm(), 1e-6);  // to_string's six decimals: 1e-6
 }
 
+TEST(DeviceMessages, TheExamplesOfDocsDeviceMdParse) {
+  // docs/device.md, "The message contract": both examples as printed there.
+  const std::string state = R"({"seq": 1042, "t": 1.0417,
+ "measured_cp": {"position": [0.0012, -0.0031, -0.0204], "orientation": [0, 0, 0, 1]},
+ "measured_cv": [0.0, 0.0, -0.025],
+ "buttons": {"clutch": false, "coag": false}})";
+  const std::string command = R"({"seq": 977, "t": 1.0433, "answers": 1042, "answers_t": 1.0417,
+ "servo_cf": {"force": [0.0, 0.0, 0.8731], "torque": [0, 0, 0]},
+ "operating_state": "ENABLED", "gain": 1})";
+  DeviceStateMessage m;
+  DeviceCommandMessage c;
+  RefusalDetail why;
+  ASSERT_EQ(ParseDeviceState(state, m, why), Refusal::kNone) << why.text();
+  EXPECT_EQ(m.seq, 1042u);
+  EXPECT_EQ(m.v_DH_m_per_s.z(), -0.025);
+  ASSERT_EQ(ParseDeviceCommand(command, c, why), Refusal::kNone) << why.text();
+  EXPECT_EQ(c.answers, 1042u);
+  EXPECT_EQ(c.force_N.z(), 0.8731);
+}
+
 TEST(DeviceMessages, NonFiniteNumbersAreRefused) {
   for (const char* bad : {"NaN", "Infinity", "-Infinity", "nan", "inf", "1e999", "-1e400"}) {
     RefusalDetail why;
