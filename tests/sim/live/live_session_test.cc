@@ -1,0 +1,149 @@
+#include "sim/live/live_session.h"
+
+#include <gtest/gtest.h>
+#include <poll.h>
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sim/scenario/scenario.h"
+
+namespace hapnav::sim {
+namespace {
+
+using haptics::Vec3;
+
+Scenario Bundled() { return LoadScenario(std::string(HAPNAV_SOURCE_DIR) + "/scenarios/facial_nerve_head_on.yaml"); }
+
+LiveConfig Config() {
+  LiveConfig c;
+  c.device.port = 0;
+  c.device.watchdog.enable_ramp_s = 0.0;
+  c.link.mapping.motion_scale = 0.2;  // the study's 1:5
+  return c;
+}
+
+// A device on loopback that sends one state per call, waiting until the bridge's socket has it.
+class Device {
+ public:
+  explicit Device(const LiveSession& session)
+      : session_(session), socket_("127.0.0.1", 0), bridge_(UdpSocket::Peer("127.0.0.1", session.port())) {}
+  void Send(const Vec3& p_D, bool clutch = false) {
+    DeviceStateMessage m;
+    m.seq = ++seq_;
+    m.p_DH_m = p_D;
+    m.clutch = clutch;
+    std::array<char, kMaxDatagramBytes> buffer{};
+    const std::size_t n = EncodeDeviceState(m, buffer);
+    ASSERT_TRUE(socket_.Send(std::span<const char>(buffer.data(), n), bridge_));
+    pollfd p{session_.device().socket_fd(), POLLIN, 0};
+    ASSERT_EQ(::poll(&p, 1, 1000), 1);
+  }
+
+ private:
+  const LiveSession& session_;
+  UdpSocket socket_;
+  UdpPeer bridge_;
+  std::uint64_t seq_ = 0;
+};
+
+TEST(LiveSession, TheHandlesMotionReachesTheSlaveThroughTheStudysMapping) {
+  const Scenario s = Bundled();
+  LiveSession session(s, Config());
+  Device device(session);
+  LiveTick tick = session.MakeTick();
+  std::int64_t k = 0;
+  // Before any state the target is the start (D's origin maps to the first trajectory point).
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_LT((tick.record.target_W - session.start_tip_W()).norm(), 1e-12);
+  EXPECT_EQ(tick.device.state, BridgeState::kDisabled);
+  // The handle 10 mm along −z_D: at 1:5 with R_WD = I the target is 2 mm below the start. The
+  // mapping is a handful of roundings of millimetre numbers: 1e-12 m.
+  const Vec3 d(0.0, 0.0, -0.01);
+  for (int i = 0; i < 5; ++i) {
+    device.Send(d);
+    session.Tick(++k, 0, 0, tick);
+  }
+  EXPECT_LT((tick.record.target_W - (session.start_tip_W() + 0.2 * d)).norm(), 1e-12);
+  EXPECT_EQ(tick.device.p_DH_m, d);
+  EXPECT_EQ(session.DevicePointFor(session.start_tip_W() + 0.2 * d), d);
+  // Clutch pressed: the handle moves on, the target holds, the force sent is zero.
+  for (int i = 0; i < 5; ++i) {
+    device.Send(d + Vec3(0.02, 0, 0), true);
+    session.Tick(++k, 0, 0, tick);
+  }
+  EXPECT_LT((tick.record.target_W - (session.start_tip_W() + 0.2 * d)).norm(), 1e-12);
+  EXPECT_TRUE(tick.device.clutch);
+  EXPECT_EQ(tick.device.sent_force_N, Vec3::Zero());
+  // Released: the target continues from where it was held (no jump), then follows the handle.
+  device.Send(d + Vec3(0.02, 0, 0), false);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_LT((tick.record.target_W - (session.start_tip_W() + 0.2 * d)).norm(), 1e-12);
+  device.Send(d + Vec3(0.025, 0, 0), false);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_LT((tick.record.target_W - (session.start_tip_W() + 0.2 * d + Vec3(0.001, 0, 0))).norm(), 1e-12);
+}
+
+// Counts the records the recording thread gets, and checks their order.
+class CountingSink final : public LiveTickSink {
+ public:
+  void Begin(const RunOutput& run) override { models = run.models.size(); }
+  void Tick(const LiveTick& tick) override {
+    in_order = in_order && tick.record.t_s > last_t;
+    last_t = tick.record.t_s;
+    ++ticks;
+  }
+  std::size_t models = 0;
+  std::int64_t ticks = 0;
+  double last_t = 0.0;
+  bool in_order = true;
+};
+
+TEST(LiveSession, RunHandsEveryTickToTheRecordingThreadInOrder) {
+  const Scenario s = Bundled();
+  LiveConfig config = Config();
+  config.duration_s = 0.3;
+  LiveSession session(s, config);
+  CountingSink sink;
+  const LiveResult r = session.Run(&sink, [] { return false; });
+  // 0.3 s at 1 kHz: 300 ticks, each recorded (none dropped: the ring holds 8 s), in order.
+  EXPECT_EQ(sink.models, 8u);
+  EXPECT_EQ(r.timing.ticks, 300);
+  EXPECT_EQ(sink.ticks + r.dropped_records, 300);
+  EXPECT_EQ(r.dropped_records, 0);
+  EXPECT_TRUE(sink.in_order);
+  EXPECT_EQ(r.run.tick_count, sink.ticks);
+  EXPECT_NEAR(sink.last_t, 0.3, 1e-9);
+  // The wall time is at least the 299 periods between the first tick's start and the last's.
+  EXPECT_GE(r.timing.wall_s, 0.299 - 1e-6);
+  EXPECT_GT(r.timing.period_p50_s, 0.0);
+  EXPECT_EQ(r.final_state, BridgeState::kDisabled);  // no device spoke
+  EXPECT_EQ(r.device.sent, 0);
+  EXPECT_THROW(session.Run(&sink, [] { return false; }), std::logic_error);
+}
+
+TEST(LiveSession, StopEndsARunWithoutADuration) {
+  const Scenario s = Bundled();
+  LiveSession session(s, Config());
+  int polls = 0;
+  const LiveResult r = session.Run(nullptr, [&polls] { return ++polls > 20; });
+  EXPECT_GT(r.timing.ticks, 0);
+  EXPECT_LT(r.timing.ticks, 10000);  // about 20 polls of 2 ms, far below 10 s
+}
+
+TEST(LiveSession, ASupportModelTheScenarioDoesNotListIsRefused) {
+  Scenario s = Bundled();
+  s.models = {haptics::ForceModelKind::kMaxNormal};
+  LiveConfig c = Config();
+  c.support = haptics::ForceModelKind::kSum;
+  EXPECT_THROW(LiveSession(s, c), std::invalid_argument);
+  c = Config();
+  c.device.period_s = 2e-3;
+  EXPECT_THROW(LiveSession(s, c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hapnav::sim
