@@ -15,6 +15,14 @@ int BricksFor(int samples) { return (samples + FieldBricks::kBrick - 1) / FieldB
 
 }  // namespace
 
+double FieldBricks::PhiStepBound(const std::vector<float>& phi_m, double band_m, double h_min_m) {
+  // Pack's step is the finest (h_min/2)·2^−k with the stored maximum within kSteps steps, so it is
+  // below 2·maximum/kSteps; the maximum over all samples bounds the stored one.
+  double phi_max = std::max(h_min_m / 2, band_m);
+  for (float value : phi_m) phi_max = std::max(phi_max, std::abs(static_cast<double>(value)));
+  return 2.0 * phi_max / kSteps;
+}
+
 double FieldBricks::Quantise(double phi_m) const noexcept { return Round16(phi_m / phi_step_) * phi_step_; }
 
 double FieldBricks::CornerMinimum(int i, int j, int k) const noexcept {

@@ -55,6 +55,11 @@ class FieldBricks {
   static FieldBricks Pack(const Index3& dims, const std::vector<float>& phi_m, const std::vector<float>& gradient_W,
                           double band_m, double h_min_m);
 
+  /// An upper bound of the phi_step_m() that Pack(…, phi_m, …, band_m, h_min_m) chooses (twice the
+  /// largest |φ| it may store over the steps): for a caller that must keep a margin of the
+  /// rounding before packing.
+  static double PhiStepBound(const std::vector<float>& phi_m, double band_m, double h_min_m);
+
   /// For any cell: the least over its 8 corners of the stored φ (m), or for a corner in an absent
   /// brick the least unquantised φ of that brick. Every corner's value, stored or not, is ≥ it
   /// − phi_step/2. For reading outside the band (VoxelDistanceField), not the inner loop.

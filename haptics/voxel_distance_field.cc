@@ -8,6 +8,7 @@
 #include <string>
 
 #include "haptics/distance_transform.h"
+#include "haptics/labelled_voxel_hold.h"
 #include "haptics/voxelize.h"
 
 namespace hapnav::haptics {
@@ -229,20 +230,32 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
     Fail(function, msg.str());
   }
 
-  std::vector<float> phi, gradient_W;
-  {
-    const std::vector<std::uint8_t> mask =
-        ObjectMask(function, geometry, object_min, object_max, inside, field.origin_index_, field.dims_);
-    phi = SmoothedPhiAndGradients(mask, field.dims_, metric_spacing, field.A_, options, &gradient_W);
-  }
-
   // The band: every cell with a corner below padding + the cell diagonal D. Outside it every
   // corner is ≥ padding + D, so the interpolant is too, and the distance is ≥ padding (the
   // samples do not exceed the exact distance, and every point is within D of its corners).
   const Index3& d = field.dims_;
   field.cell_diagonal_m_ = metric_spacing.norm();
-  field.bricks_ =
-      FieldBricks::Pack(d, phi, gradient_W, options.padding_m + field.cell_diagonal_m_, metric_spacing.minCoeff());
+  const double band_m = options.padding_m + field.cell_diagonal_m_, h_min = metric_spacing.minCoeff();
+  std::vector<float> phi, gradient_W;
+  {
+    const std::vector<std::uint8_t> mask =
+        ObjectMask(function, geometry, object_min, object_max, inside, field.origin_index_, field.dims_);
+    phi = SmoothedPhiAndGradients(mask, field.dims_, metric_spacing, field.A_, options, &gradient_W);
+    // The zero level within a tenth of the finest spacing of the labelled voxels' boundary, also
+    // at edges, corners and coarse-axis ends; with a margin of the fixed-point step, so that the
+    // stored samples' interpolant holds it too (every reading is within half a step). The offset
+    // deepens inside samples, which may coarsen the step: then again with the coarser margin.
+    const std::vector<float> unheld = phi;
+    for (double margin = FieldBricks::PhiStepBound(phi, band_m, h_min);;) {
+      field.zero_level_offset_m_ =
+          HoldLabelledVoxelsInside(mask, d, metric_spacing, kZeroLevelDepthInSpacings * h_min, margin, &phi);
+      const double step_bound = FieldBricks::PhiStepBound(phi, band_m, h_min);
+      if (step_bound <= margin) break;
+      margin = step_bound;
+      phi = unheld;
+    }
+  }
+  field.bricks_ = FieldBricks::Pack(d, phi, gradient_W, band_m, h_min);
   gradient_W = {};
 
   field.lipschitz_ = QuantisedLipschitzBound(std::move(phi), d, field.bricks_.phi_step_m(), metric_spacing);

@@ -20,6 +20,11 @@ namespace hapnav::haptics {
 inline constexpr int kDefaultFieldSmoothingPasses = 1;
 inline constexpr int kMaxFieldSmoothingPasses = 8;
 
+/// How deep (in the lattice's finest spacing h_min) the zero level may lie inside the labelled
+/// voxels' boundary at most: every point of the labelled voxels deeper than this reads φ ≤ 0
+/// (haptics/labelled_voxel_hold.h; docs/force-models.md, "What a voxel field guarantees").
+inline constexpr double kZeroLevelDepthInSpacings = 0.1;
+
 struct VoxelFieldConfig {
   /// How far (m) the samples reach beyond the object's voxels: the largest aura + margin that
   /// will query this field (docs/design.md §5). Finite and ≥ 0.
@@ -49,7 +54,9 @@ struct VoxelFieldConfig {
 /// i.e. centres ± half a spacing) grown by padding_m on every side plus one extra voxel, in
 /// lattice indices (it may reach outside the volume; voxels there are outside the object).
 /// φ at a sample is SignedDistanceFromMask (the exact signed distance from the centre to the
-/// surface of the object's union of voxel cubes), optionally smoothed (never shrinking); beside
+/// surface of the object's union of voxel cubes), optionally smoothed (never shrinking), then
+/// lowered near convex voxel edges and corners by the zero-level hold (haptics/labelled_voxel_hold.h:
+/// every point of the voxels deeper than kZeroLevelDepthInSpacings·h_min reads φ ≤ 0); beside
 /// it the central-difference gradient (one-sided on the sample-box faces) of φ smoothed over
 /// normal_smoothing_passes, taken to the world (∇_W φ = Aᵀ ∇_ijk φ).
 ///
@@ -143,6 +150,10 @@ class VoxelDistanceField final : public DistanceField {
   std::size_t memory_bytes() const { return bricks_.memory_bytes() + sizeof(*this); }
   /// Samples kept (the band's bricks, 512 samples each).
   std::size_t band_sample_count() const { return bricks_.brick_count() * FieldBricks::kBrickSamples; }
+  /// The largest amount (m) by which the zero-level hold lowered a sample (HoldLabelledVoxelsInside,
+  /// haptics/labelled_voxel_hold.h): 0 for an object without convex voxel edges, about 0.3–0.45 of
+  /// a spacing for most objects; the field reads at most this below its unheld value.
+  double zero_level_offset_m() const { return zero_level_offset_m_; }
   /// The fixed-point steps of φ (m) and of the world gradient's components (see above).
   double phi_step_m() const { return bricks_.phi_step_m(); }
   double gradient_step() const { return bricks_.gradient_step(); }
@@ -182,6 +193,7 @@ class VoxelDistanceField final : public DistanceField {
   double padding_m_ = 0.0;
   double cell_diagonal_m_ = 0.0;  // |metric spacing|
   double lipschitz_ = 1.0;
+  double zero_level_offset_m_ = 0.0;
   Mat3 A_ = Mat3::Identity();              // world → index, linear part
   Vec3 b_ = Vec3::Zero();                  // world → sample-box-relative index, offset
   Mat3 M_ = Mat3::Identity();              // index → world, linear part (A⁻¹)

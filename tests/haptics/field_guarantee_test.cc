@@ -7,10 +7,14 @@
 //      normal to a finest axis between a labelled voxel and an unlabelled 6-neighbour φ ≤ 0, so
 //      the region never shrinks inside those faces (smoothing may only round it outward); across
 //      a coarser axis a, φ there is at most (s_a − h_min)/4;
+//  (2') everywhere else too — at convex edges and corners and at the ends of a structure thinner
+//      than a coarse spacing — every point of the labelled voxels more than 0.1·h_min from
+//      their boundary reads φ ≤ 0;
 //  (3) a structure one voxel thick is felt there by max_normal with k·(δ + d) at contact depth d.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -84,6 +88,13 @@ std::vector<Shape> Shapes(int n, std::uint32_t seed) {
                         return ijk[(a + 1) % 3] == c && ijk[(a + 2) % 3] == c && ijk[a] > 0 && ijk[a] < n - 1;
                       })});
   }
+  // Convex edges and corners everywhere: one voxel alone, and a staircase (an oblique wall as
+  // voxels), its treads one voxel deep.
+  shapes.push_back({"single voxel", make([&](const Index3& ijk) { return ijk == Index3::Constant(c); })});
+  shapes.push_back({"staircase", make([&](const Index3& ijk) {
+                      return ijk.x() > 0 && ijk.x() < n - 1 && ijk.y() > 0 && ijk.z() > 0 && ijk.z() < n - 1 &&
+                             ijk.y() <= ijk.x() / 2 + 1;
+                    })});
   std::mt19937 rng(seed);
   std::bernoulli_distribution on(0.35);
   shapes.push_back({"random blob", make([&](const Index3& ijk) {
@@ -151,13 +162,90 @@ TEST(FieldGuarantee, LabelledCentresAreInsideAndTheZeroLevelIsNeverInsideTheirFa
   EXPECT_GT(faces_checked, 10000);  // the sweep reached the faces of every shape
 }
 
+// Whether the labelled voxel `ijk` is within `depth_m` of the labelled voxels' boundary at index
+// point x (inside its cube): a cube that is not labelled (or the outside of the volume) closer
+// than depth_m < h_min/2 can only be one of the 26 neighbours.
+bool NearTheBoundary(const std::vector<std::uint8_t>& mask, const Index3& d, const Vec3& spacing_m, const Index3& ijk,
+                     const Vec3& x, double depth_m) {
+  for (int c = 0; c < 27; ++c) {
+    const Index3 q = ijk + Index3(c % 3 - 1, (c / 3) % 3 - 1, c / 9 - 1);
+    const bool outside = (q.array() < 0).any() || (q.array() >= d.array()).any() || mask[Linear(d, q)] == 0;
+    if (!outside) continue;
+    double gap2 = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double gap = spacing_m[a] * std::max(0.0, std::abs(x[a] - q[a]) - 0.5);
+      gap2 += gap * gap;
+    }
+    if (gap2 < depth_m * depth_m) return true;
+  }
+  return false;
+}
+
+// (2'). The points tried in each labelled voxel: the 27 with per-axis offsets {0, ±(½ − 0.1·h_min/s_a)}
+// (the voxel's centre, and its face centres, edges and corners pulled 0.1·h_min inward along
+// each axis — where the trilinear interpolant of one sample per voxel rounds a convex edge or
+// corner inward, or lags at a coarse axis' end) and 8 random ones; each is checked where its
+// Euclidean depth is at least 0.1·h_min.
+TEST(FieldGuarantee, EveryPointDeeperThanATenthOfTheFinestSpacingReadsInside) {
+  constexpr int n = 9;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-0.5, 0.5);
+  int points_checked = 0, at_edges_checked = 0;
+  for (const Lattice& lattice : Lattices()) {
+    LabelVolume volume(Index3::Constant(n), Vec3(0.01, -0.02, 0.005), lattice.spacing_m, lattice.direction,
+                       lattice.X_WV);
+    const double h_min = lattice.spacing_m.minCoeff();
+    const double depth = 0.1 * h_min;
+    for (const Shape& shape : Shapes(n, 11)) {
+      for (int passes : {0, 1, 3}) {
+        SCOPED_TRACE(lattice.name + ", " + shape.name + ", smoothing " + std::to_string(passes));
+        VoxelFieldConfig options;
+        options.padding_m = 2.5 * mm;
+        options.smoothing_passes = passes;
+        const VoxelDistanceField field = VoxelDistanceField::FromMask(volume, shape.mask, options);
+        // The world ↔ index round trip moves a point by ~1e-15 m, which changes φ by at most
+        // the Lipschitz bound times that: 1e-12 of the largest spacing covers it. The field keeps
+        // a margin of its fixed-point step, so no rounding needs to be allowed for.
+        const double tol = 1e-12 * lattice.spacing_m.maxCoeff();
+        const Index3 d = volume.dims();
+        for (int v = 0; v < n * n * n; ++v) {
+          const Index3 ijk(v % n, (v / n) % n, v / (n * n));
+          if (shape.mask[Linear(d, ijk)] == 0) continue;
+          for (int p = 0; p < 27 + 8; ++p) {
+            Vec3 x = ijk.cast<double>();
+            int pulled = 0;
+            for (int a = 0; a < 3; ++a) {
+              if (p < 27) {
+                const int side = (a == 0 ? p % 3 : a == 1 ? (p / 3) % 3 : p / 9) - 1;
+                x[a] += side * (0.5 - (1 + 1e-9) * depth / lattice.spacing_m[a]);
+                pulled += side != 0;
+              } else {
+                x[a] += unit(rng);
+              }
+            }
+            if (NearTheBoundary(shape.mask, d, lattice.spacing_m, ijk, x, depth)) continue;
+            ASSERT_LE(field.Phi(volume.IndexToWorld(x)), tol) << "voxel " << ijk.transpose() << " at " << x.transpose();
+            ++points_checked;
+            at_edges_checked += pulled >= 2;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(points_checked, 100000);   // every shape's voxels were tried
+  EXPECT_GT(at_edges_checked, 20000);  // and their edges and corners
+}
+
 // A plate one voxel thick, normal to the lattice's third index axis, 14 voxels across: the tool
 // comes head-on along the plate's world normal with its tip d into the plate. The satellite
 // below the tip has its root in the plate at depth d: its reading is d + δ (ForceModel's
 // thin-structure rule, root inside), and max_normal's magnitude is the largest satellite force,
 // so |F| = k·(δ + d) up to the field's error at the root: on one plate face the field is linear
-// between the face (0) and the plate's centre (−s/2), so it is exact there; 10 % is the
-// guarantee's stated tolerance and holds with room.
+// between the face (0) and the plate's centre (−s/2), so it is exact there. The plate is at least
+// 14 voxels across: its middle is 7 voxels from the rim, beyond the reach of the zero-level hold's
+// offset at the rim's convex edges (kHoldOffsetPasses dilations and as many smoothing passes, 4
+// voxels), so its samples there are the exact ones; 10 % is the guarantee's stated tolerance and
+// holds with room.
 TEST(FieldGuarantee, APlateOneVoxelThickIsFeltWithTheAuraPlusTheContactDepth) {
   HapticsConfig config;  // the paper's: cube26 on a 2 mm aura, k = 350 N/m, margin 0
   const double k = 350.0, aura = config.layout.aura_m;
@@ -167,7 +255,7 @@ TEST(FieldGuarantee, APlateOneVoxelThickIsFeltWithTheAuraPlusTheContactDepth) {
        {Lattice{"0.25 mm", Vec3::Constant(0.25 * mm)}, Lattice{"1 mm", Vec3::Constant(1 * mm), OddDirection()},
         Lattice{"2 mm", Vec3::Constant(2 * mm), Mat3::Identity(), SomePose()},
         Lattice{"0.5 x 0.5 x 3 mm", Vec3(0.5 * mm, 0.5 * mm, 3 * mm), OddDirection(), SomePose()}}) {
-    const int across = static_cast<int>(std::ceil(14 * mm / lattice.spacing_m.x()));
+    const int across = std::max(14, static_cast<int>(std::ceil(14 * mm / lattice.spacing_m.x())));
     const Index3 dims(across, across, 3);
     const LabelVolume volume(dims, Vec3::Zero(), lattice.spacing_m, lattice.direction, lattice.X_WV);
     std::vector<std::uint8_t> mask(volume.voxel_count(), 0);

@@ -94,7 +94,8 @@ TEST(VoxelDistanceField, VoxelisedSphereMatchesAnalyticWithinStaircaseBound) {
   // trilinear blend, so |φ − I ψ| ≤ B = |s| − h/2, and trilinear interpolation of ψ errs by
   // ≤ Σ_a s_a²/8 · max|∂²ψ/∂x_a²| ≤ |s|²/(8 r_min), |∇²ψ| ≤ 1/r, r_min ≥ |p − c0| − |s|.
   // Fixed-point storage adds ≤ phi_step/2 (a convex blend of samples each within it), float
-  // blending ≤ 2^-24 |φ| < 1e-9 m.
+  // blending ≤ 2^-24 |φ| < 1e-9 m. The zero-level hold lowers samples by at most
+  // zero_level_offset_m(), so φ may read that much lower (never higher).
   std::mt19937 rng(10);
   for (const SphereCase& c : SphereCases()) {
     const auto field = VoxelDistanceField::FromMask(c.volume, SphereMask(c.volume, c.c0, c.R));
@@ -109,7 +110,9 @@ TEST(VoxelDistanceField, VoxelisedSphereMatchesAnalyticWithinStaircaseBound) {
       const FieldSample f = field.Evaluate(p);
       ASSERT_TRUE(f.in_bounds);
       const double r_min = c.R + psi - s.norm();
-      ASSERT_NEAR(f.phi_m, psi, B + s.squaredNorm() / (8 * r_min) + field.phi_step_m() / 2 + 1e-9);
+      const double tolerance = B + s.squaredNorm() / (8 * r_min) + field.phi_step_m() / 2 + 1e-9;
+      ASSERT_LE(f.phi_m, psi + tolerance);
+      ASSERT_GE(f.phi_m, psi - tolerance - field.zero_level_offset_m());
       ASSERT_NEAR(f.normal_W.norm(), 1.0, 1e-12);
     }
     // At the lattice centres φ is the distance to the surface of the labelled cubes, which lies
@@ -119,7 +122,7 @@ TEST(VoxelDistanceField, VoxelisedSphereMatchesAnalyticWithinStaircaseBound) {
     // slack), plus half a fixed-point step. The outermost layer is skipped: rounding may put it
     // just outside the sample box, where φ is the lower bound. Centres outside the band read the
     // band's lower bound: at least the padding, at most the distance to the labelled cubes
-    // (≤ ψ + |s|/2).
+    // (≤ ψ + |s|/2). The zero-level hold may lower a centre by up to zero_level_offset_m().
     const Index3 o = field.sample_origin_index(), d = field.sample_dims();
     for (int k = 1; k < d.z() - 1; ++k)
       for (int j = 1; j < d.y() - 1; ++j)
@@ -132,7 +135,9 @@ TEST(VoxelDistanceField, VoxelisedSphereMatchesAnalyticWithinStaircaseBound) {
             ASSERT_LE(f.phi_m, psi + s.norm() / 2 + 1e-9);
             continue;
           }
-          ASSERT_LE(std::abs(f.phi_m - psi), s.norm() / 2 + field.phi_step_m() / 2 + 1e-9);
+          const double tolerance = s.norm() / 2 + field.phi_step_m() / 2 + 1e-9;
+          ASSERT_LE(f.phi_m, psi + tolerance);
+          ASSERT_GE(f.phi_m, psi - tolerance - field.zero_level_offset_m());
         }
   }
 }

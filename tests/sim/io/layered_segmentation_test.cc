@@ -203,9 +203,11 @@ TEST_F(LayeredSegmentationTest, OverlappingSegmentsAreSeparateObjectsWithTheirOw
     EXPECT_EQ(objects.layer_objects(1)[overlap], core);
     EXPECT_EQ(objects.FirstObjectAt(overlap), lung);
 
-    // Each object's field sees its own mask: inside (φ < 0) at the overlap for both, and each
-    // outside at the other's private voxel — by at least half a voxel (0.35 mm, the smallest
-    // half spacing), far beyond float rounding.
+    // Each object's field sees its own mask: inside (φ < 0) at the overlap for both; at the
+    // other's private voxel its exact samples read half a voxel outside (0.35 mm, the smallest
+    // half spacing), and the zero-level hold lowers them by at most the field's
+    // zero_level_offset_m() (these objects are 2–3 voxels of 0.7 × 1.1 × 2.5 mm, so their
+    // rounding outward is large); the object that owns that voxel reads deeper there still.
     const haptics::VoxelDistanceField lung_field =
         haptics::VoxelDistanceField::FromObject(loaded.volume, objects, lung);
     const haptics::VoxelDistanceField core_field =
@@ -215,8 +217,10 @@ TEST_F(LayeredSegmentationTest, OverlappingSegmentsAreSeparateObjectsWithTheirOw
     };
     EXPECT_LT(phi(lung_field, 2, 2, 1), 0.0);
     EXPECT_LT(phi(core_field, 2, 2, 1), 0.0);
-    EXPECT_GE(phi(core_field, 1, 2, 1), 0.35e-3 - 1e-6);
-    EXPECT_GE(phi(lung_field, 3, 2, 1), 0.35e-3 - 1e-6);
+    EXPECT_GE(phi(core_field, 1, 2, 1), 0.35e-3 - core_field.zero_level_offset_m() - 1e-6);
+    EXPECT_GE(phi(lung_field, 3, 2, 1), 0.35e-3 - lung_field.zero_level_offset_m() - 1e-6);
+    EXPECT_LT(phi(lung_field, 1, 2, 1), phi(core_field, 1, 2, 1));
+    EXPECT_LT(phi(core_field, 3, 2, 1), phi(lung_field, 3, 2, 1));
 
     // The core's collider surface is its own voxels' (i 2..3, j 1..3, k 1..2), overlap included:
     // every vertex within its voxel cubes (index box ± ½), and the face at i = 1.5 — inside the
