@@ -2,10 +2,11 @@
 // approach (the curve command's default), at 0.1–1 mm voxels, with and without smoothing of φ.
 //
 // Bounds. One object's contribution g(x) n changes in magnitude at most k·L per mm of travel, L
-// the field's Lipschitz bound, ≤ √3 on every voxel field (docs/force-models.md): ≤ 0.61 N/mm for
-// k = 0.35 N/mm, under hapnav's stated bound of 2k = 0.7 N/mm. Its direction turns with the
-// normal, which on a voxel field comes from φ smoothed over 4 passes; the stated bound is 20 °/mm
-// (measured 0–4 °/mm). Both hold for max_normal where the exact field is smooth (plane, oblique
+// the field's Lipschitz bound: ≤ √3 for the samples of an exact distance field, and the zero-level
+// hold's offset adds its slope near convex voxel features (docs/force-models.md): √3·k = 0.61 N/mm
+// for k = 0.35 N/mm, and any field with L ≤ 2 stays within hapnav's stated bound of 2k = 0.7 N/mm.
+// Its direction turns with the normal, which on a voxel field comes from φ smoothed over 4 passes;
+// the stated bound is 20 °/mm (measured 0–7 °/mm). Both hold for max_normal where the exact field is smooth (plane, oblique
 // wall, sphere, nerve). The gap and the corner have medial planes: there max_normal's satellites
 // switch sides and its metrics are large on the exact field itself (jump 7.9 N/mm on the gap,
 // jitter 98 °/mm at the corner), and the voxel fields make them larger. The continuous aura reads
