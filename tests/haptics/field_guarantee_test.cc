@@ -109,20 +109,31 @@ std::size_t Linear(const Index3& d, const Index3& ijk) {
              (static_cast<std::size_t>(ijk.y()) + static_cast<std::size_t>(d.y()) * ijk.z());
 }
 
-TEST(FieldGuarantee, LabelledCentresAreInsideAndTheZeroLevelIsNeverInsideTheirFaces) {
-  constexpr int n = 9;
-  int faces_checked = 0;
+// Every lattice × shape × smoothing setting of the guarantee: check(lattice, volume, shape, field)
+// on the field of each (n³ voxels, padding 2.5 mm).
+template <typename Check>
+void ForEachGuaranteeField(int n, Check check) {
   for (const Lattice& lattice : Lattices()) {
-    LabelVolume volume(Index3::Constant(n), Vec3(0.01, -0.02, 0.005), lattice.spacing_m, lattice.direction,
-                       lattice.X_WV);
-    const double h_min = lattice.spacing_m.minCoeff();
+    const LabelVolume volume(Index3::Constant(n), Vec3(0.01, -0.02, 0.005), lattice.spacing_m, lattice.direction,
+                             lattice.X_WV);
     for (const Shape& shape : Shapes(n, 11)) {
       for (int passes : {0, 1, 3}) {
         SCOPED_TRACE(lattice.name + ", " + shape.name + ", smoothing " + std::to_string(passes));
         VoxelFieldConfig options;
         options.padding_m = 2.5 * mm;
         options.smoothing_passes = passes;
-        const VoxelDistanceField field = VoxelDistanceField::FromMask(volume, shape.mask, options);
+        check(lattice, volume, shape, VoxelDistanceField::FromMask(volume, shape.mask, options));
+      }
+    }
+  }
+}
+
+TEST(FieldGuarantee, LabelledCentresAreInsideAndTheZeroLevelIsNeverInsideTheirFaces) {
+  constexpr int n = 9;
+  int faces_checked = 0;
+  ForEachGuaranteeField(
+      n, [&](const Lattice& lattice, const LabelVolume& volume, const Shape& shape, const VoxelDistanceField& field) {
+        const double h_min = lattice.spacing_m.minCoeff();
         // Float storage of φ (|φ| ≤ a few spacings) and the world ↔ index round trip (1e-15 m at
         // metres): 1e-6 of the largest spacing covers both.
         const double tol = 1e-6 * lattice.spacing_m.maxCoeff();
@@ -156,9 +167,7 @@ TEST(FieldGuarantee, LabelledCentresAreInsideAndTheZeroLevelIsNeverInsideTheirFa
                   ++faces_checked;
                 }
             }
-      }
-    }
-  }
+      });
   EXPECT_GT(faces_checked, 10000);  // the sweep reached the faces of every shape
 }
 
@@ -191,18 +200,9 @@ TEST(FieldGuarantee, EveryPointDeeperThanATenthOfTheFinestSpacingReadsInside) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> unit(-0.5, 0.5);
   int points_checked = 0, at_edges_checked = 0;
-  for (const Lattice& lattice : Lattices()) {
-    LabelVolume volume(Index3::Constant(n), Vec3(0.01, -0.02, 0.005), lattice.spacing_m, lattice.direction,
-                       lattice.X_WV);
-    const double h_min = lattice.spacing_m.minCoeff();
-    const double depth = 0.1 * h_min;
-    for (const Shape& shape : Shapes(n, 11)) {
-      for (int passes : {0, 1, 3}) {
-        SCOPED_TRACE(lattice.name + ", " + shape.name + ", smoothing " + std::to_string(passes));
-        VoxelFieldConfig options;
-        options.padding_m = 2.5 * mm;
-        options.smoothing_passes = passes;
-        const VoxelDistanceField field = VoxelDistanceField::FromMask(volume, shape.mask, options);
+  ForEachGuaranteeField(
+      n, [&](const Lattice& lattice, const LabelVolume& volume, const Shape& shape, const VoxelDistanceField& field) {
+        const double depth = 0.1 * lattice.spacing_m.minCoeff();
         // The world ↔ index round trip moves a point by ~1e-15 m, which changes φ by at most
         // the Lipschitz bound times that: 1e-12 of the largest spacing covers it. The field keeps
         // a margin of its fixed-point step, so no rounding needs to be allowed for.
@@ -229,9 +229,7 @@ TEST(FieldGuarantee, EveryPointDeeperThanATenthOfTheFinestSpacingReadsInside) {
             at_edges_checked += pulled >= 2;
           }
         }
-      }
-    }
-  }
+      });
   EXPECT_GT(points_checked, 100000);   // every shape's voxels were tried
   EXPECT_GT(at_edges_checked, 20000);  // and their edges and corners
 }
