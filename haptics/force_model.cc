@@ -121,6 +121,16 @@ ForceModel::ForceModel(const ToolShape& tool, double aura_m, MappingFunction map
   window_.resize(surface_->points_T().size());
 }
 
+namespace {
+// The field normal n at a tool-surface point with outward normal s, reflected about the surface
+// (n − 2c·s) where it points along s (c = n·s > 0: the region lies behind that point, a thin
+// structure pushed past its medial axis; the face that meets the tool is the other one).
+Vec3 FacingNormal(const Vec3& n, const Vec3& s) {
+  const double c = n.dot(s);
+  return c > 0.0 ? Vec3(n - 2.0 * c * s) : n;
+}
+}  // namespace
+
 ForceResult ForceModel::EvaluateContinuousAura(const Pose& X_WT, const DistanceField& field) noexcept {
   ForceResult out;
   const double reach = margin_m_ + satellites_.aura_m;
@@ -145,11 +155,7 @@ ForceResult ForceModel::EvaluateContinuousAura(const Pose& X_WT, const DistanceF
       const double closeness = std::max(0.0, 1.0 - (p.phi_m - q.phi_m) / kContinuousAuraBlend_m);
       const double w = closeness * closeness;
       const Vec3 p_W = X_WT * p.p_T;
-      Vec3 n = part.Evaluate(p_W).normal_W;
-      const Vec3 s_W = R_WT * p.n_T;
-      const double c = n.dot(s_W);
-      if (c > 0.0) n -= 2.0 * c * s_W;
-      blended += w * n;
+      blended += w * FacingNormal(part.Evaluate(p_W).normal_W, R_WT * p.n_T);
       at_W += w * p_W;
       weights += w;
     }
@@ -160,10 +166,7 @@ ForceResult ForceModel::EvaluateContinuousAura(const Pose& X_WT, const DistanceF
       q_W = at_W / weights;
     } else {
       // Opposed normals cancelling (or no point read, which the minimum's own point rules out).
-      normal = part.Evaluate(q_W).normal_W;
-      const Vec3 s_W = R_WT * q.n_T;
-      const double c = normal.dot(s_W);
-      if (c > 0.0) normal -= 2.0 * c * s_W;
+      normal = FacingNormal(part.Evaluate(q_W).normal_W, R_WT * q.n_T);
     }
     const double magnitude = mapping_(x);
     const Vec3 f = magnitude * normal;
