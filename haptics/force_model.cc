@@ -344,14 +344,19 @@ void ForceModel::CombineReadings(const Pose& X_WT, std::size_t active, ForceResu
       // there, ramped in over kStalkBlend_m of direct depth: on a curved face the stalk meets the
       // surface sooner than the tangent plane, so taking it in full the moment the satellite
       // enters would make the reading jump from 0.
-      const double ramp = c > 0.0 ? 1.0 : std::clamp(x / kStalkBlend_m, 0.0, 1.0);
-      const double extra = ramp * std::max(0.0, x_stalk - x);
-      if (c > 0.0) {
-        // The region is behind the satellite: only the stalk knows which face meets the tool.
-        n = x_stalk > 0.0 ? n_stalk : Vec3(n - 2.0 * c * d.s_W);
-      } else if (extra > 0.0) {
-        // The stalk reads deeper: turn to its normal over a band of kStalkBlend_m.
-        const double w = std::min(1.0, extra / kStalkBlend_m);
+      // With the region behind (c > 0) the stalk counts in full from c = kStalkBlendCosine on,
+      // and from c = 0 up to there it is ramped in, so that the reading and its normal do not
+      // jump where c changes sign (a ray grazing one face may meet another head-on).
+      const double ramp_by_depth = std::clamp(x / kStalkBlend_m, 0.0, 1.0);
+      const double ramp_by_cosine = c > 0.0 ? std::min(1.0, c / kStalkBlendCosine) : 0.0;
+      const double extra = std::max(ramp_by_depth, ramp_by_cosine) * std::max(0.0, x_stalk - x);
+      // The region behind: the direct normal reflected, n − 2c·s (the face that meets the tool).
+      if (c > 0.0) n -= 2.0 * c * d.s_W;
+      if (c > 0.0 ? x_stalk > 0.0 : extra > 0.0) {
+        // The stalk meets the region (behind) or reads deeper (in front): turn to its normal as
+        // its excess grows over kStalkBlend_m, and with the region behind also as c grows to
+        // kStalkBlendCosine.
+        const double w = std::max(std::min(1.0, extra / kStalkBlend_m), ramp_by_cosine);
         const Vec3 blend = (1.0 - w) * n + w * n_stalk;
         n = blend.norm() > 1e-12 ? Vec3(blend.normalized()) : n_stalk;
       }

@@ -94,13 +94,16 @@ struct ForceResult {
 ///    x_stalk = m − φ(root) + δ|n_root·s_i|. The stalk is read for every satellite inside the
 ///    region and for those outside with the region behind them (c_i > 0) whose stalk reaches the
 ///    level φ = m within their reach (φ(p_i) < m + L·δ, L the field's Lipschitz bound), and
-///    x_i = max(x_direct, x_stalk) for a satellite with the region behind it; with the region in
-///    front (c_i ≤ 0, inside) the stalk's excess is ramped in over the first kStalkBlend_m of
-///    direct depth, so a satellite entering a curved face starts from zero. Normal: with the
-///    region behind (c_i > 0) the stalk's normal, the face that meets the tool (the direct normal
-///    reflected, n_i − 2c_i s_i, if the stalk finds nothing); otherwise the
-///    direct normal turning to the stalk's as x_stalk − x_direct grows from 0 to kStalkBlend_m
-///    (near a medial axis the direct normal is ill-defined while the stalk's is not).
+///    x_i = max(x_direct, x_stalk) for a satellite with the region behind it (c_i ≥
+///    kStalkBlendCosine; from c_i = 0 up to there the stalk's excess is ramped in linearly in c_i,
+///    so nothing jumps where c_i changes sign — on a voxel staircase a ray grazing one face may
+///    meet the next head-on); with the region in front (c_i ≤ 0, inside) the stalk's excess is
+///    ramped in over the first kStalkBlend_m of direct depth, so a satellite entering a curved
+///    face starts from zero. Normal: with the region behind the stalk's normal, the face that
+///    meets the tool, blended in from the direct normal reflected (n_i − 2c_i s_i, which is also
+///    the normal when the stalk finds nothing) over the same ramp; otherwise the direct normal
+///    turning to the stalk's as x_stalk − x_direct grows from 0 to kStalkBlend_m (near a medial
+///    axis the direct normal is ill-defined while the stalk's is not).
 ///    Satellites outside the region and facing it (the approach) pay nothing.
 ///  - Past the middle of a thin structure: each satellite remembers the face its root came in
 ///    through (EntrySide, haptics/entry_side.h) and, once its root's normal has turned more than
@@ -131,6 +134,9 @@ class ForceModel {
   static constexpr int kStalkTraceSteps = StalkMarch::kTraceSteps;
   /// Depth difference over which a satellite's normal turns from the direct to the stalk reading.
   static constexpr double kStalkBlend_m = 0.1e-3;
+  /// c_i = n_i·s_i over which a satellite with the region behind it takes its stalk in: the stalk's
+  /// excess and normal are ramped in from c_i = 0 (where the direct reading holds) to this value.
+  static constexpr double kStalkBlendCosine = 0.1;
   /// continuous_aura: the φ window (m) over which an object's normal is blended near its minimum
   /// over the tool's surface sample. The blended direction turns at most as fast as the weights
   /// change, ≈ 2L/w per mm of travel (L the field's Lipschitz bound), so a wide window keeps it
