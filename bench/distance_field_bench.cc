@@ -7,8 +7,10 @@
 #include <vector>
 
 #include "haptics/analytic_fields.h"
+#include "haptics/connected_objects.h"
 #include "haptics/untouchable_field.h"
 #include "haptics/voxel_distance_field.h"
+#include "sim/common/parallel_builds.h"
 
 namespace hapnav::haptics {
 namespace {
@@ -102,16 +104,19 @@ void BM_EvaluateOutsideSampleBox(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateOutsideSampleBox);
 
-// Purpose: docs/design.md §9 "a 512³ clinical label volume's fields ≤ 100 MB": a 512³ lattice of
-// 0.45 mm voxels (a 230 mm head) holding a dozen objects of clinical size — two cerebellar
-// hemispheres (ellipsoids 30 × 25 × 25 mm), the brainstem (12 × 12 × 25 mm), a tumour (r 15 mm),
-// two small masses (r 5 mm), four nerves (r 1–1.5 mm, 30 mm long) and two vessels (r 2.5 mm,
-// 60 mm) — each field built as the scenarios build the untouchable field (padding 3 mm, one
-// smoothing pass). Counters: the fields' bytes, and the dense 16-byte sample boxes they replace.
+// Purpose: docs/design.md §9 "a 512³ clinical label volume's fields ≤ 100 MB" and issue 15's
+// field builds on both cores: a 512³ lattice of 0.45 mm voxels (a 230 mm head) holding a dozen
+// objects of clinical size — two cerebellar hemispheres (ellipsoids 30 × 25 × 25 mm), the
+// brainstem (12 × 12 × 25 mm), a tumour (r 15 mm), two small masses (r 5 mm), four nerves
+// (r 1–1.5 mm, 30 mm long) and two vessels (r 2.5 mm, 60 mm), one label each — whose objects'
+// fields are built as `hapnav run` builds the untouchable fields (padding 3 mm, one smoothing
+// pass, FromObject on sim::BuildInParallel), on state.range(0) threads. Wall time (the volume and
+// its objects are made once, outside the timing). Counters: the objects, the fields' bytes, and
+// the dense 16-byte sample boxes they replace.
 void BM_ClinicalVolumeFields(benchmark::State& state) {
   constexpr int n = 512;
   constexpr double h = 0.45e-3;
-  const LabelVolume volume(Index3(n, n, n), Vec3::Zero(), Vec3::Constant(h));
+  LabelVolume volume(Index3(n, n, n), Vec3::Zero(), Vec3::Constant(h));
   const Vec3 c = Vec3::Constant(0.5 * n * h);
   struct Shape {
     Vec3 centre, radii;  // an ellipsoid, or a tube along x (radii.x = half length)
@@ -131,38 +136,43 @@ void BM_ClinicalVolumeFields(benchmark::State& state) {
       {c + Vec3(0, 20e-3, -40e-3), Vec3(30e-3, 2.5e-3, 2.5e-3), true},
       {c + Vec3(0, -20e-3, -40e-3), Vec3(30e-3, 2.5e-3, 2.5e-3), true},
   };
+  Label label = 0;
+  for (const Shape& shape : shapes) {
+    ++label;
+    const Index3 lo = volume.WorldToIndex(shape.centre - shape.radii).array().floor().cast<int>().max(0);
+    const Index3 hi = volume.WorldToIndex(shape.centre + shape.radii).array().ceil().cast<int>().min(n - 1);
+    for (int k = lo.z(); k <= hi.z(); ++k)
+      for (int j = lo.y(); j <= hi.y(); ++j)
+        for (int i = lo.x(); i <= hi.x(); ++i) {
+          const Vec3 d = (volume.IndexToWorld(Vec3(i, j, k)) - shape.centre).cwiseQuotient(shape.radii);
+          const bool inside =
+              shape.tube ? std::abs(d.x()) <= 1.0 && d.y() * d.y() + d.z() * d.z() <= 1.0 : d.squaredNorm() <= 1.0;
+          if (inside) volume.set(Index3(i, j, k), label);
+        }
+  }
+  const ObjectMap objects = FindObjects(volume);
   VoxelFieldConfig options;
   options.padding_m = 3e-3;
   options.smoothing_passes = 1;
-  std::vector<std::uint8_t> mask(volume.voxel_count(), 0);
+  const int threads = static_cast<int>(state.range(0));
+  const int count = static_cast<int>(objects.objects.size());
   double bytes = 0.0, dense = 0.0, band = 0.0;
   for (auto _ : state) {
+    const std::vector<VoxelDistanceField> fields = sim::BuildInParallel<VoxelDistanceField>(
+        count, [&](int i) { return VoxelDistanceField::FromObject(volume, objects, i + 1, options); }, threads);
     bytes = dense = band = 0.0;
-    for (const Shape& shape : shapes) {
-      const Index3 lo = volume.WorldToIndex(shape.centre - shape.radii).array().floor().cast<int>().max(0);
-      const Index3 hi = volume.WorldToIndex(shape.centre + shape.radii).array().ceil().cast<int>().min(n - 1);
-      auto inside = [&](const Vec3& p) {
-        const Vec3 d = (p - shape.centre).cwiseQuotient(shape.radii);
-        return shape.tube ? std::abs(d.x()) <= 1.0 && d.y() * d.y() + d.z() * d.z() <= 1.0 : d.squaredNorm() <= 1.0;
-      };
-      for (int k = lo.z(); k <= hi.z(); ++k)
-        for (int j = lo.y(); j <= hi.y(); ++j)
-          for (int i = lo.x(); i <= hi.x(); ++i)
-            mask[volume.LinearIndex(Index3(i, j, k))] = inside(volume.IndexToWorld(Vec3(i, j, k)));
-      const VoxelDistanceField field = VoxelDistanceField::FromMask(volume, mask, options);
+    for (const VoxelDistanceField& field : fields) {
       bytes += static_cast<double>(field.memory_bytes());
       band += static_cast<double>(field.band_sample_count());
       dense += 16.0 * static_cast<double>(field.sample_dims().prod());
-      for (int k = lo.z(); k <= hi.z(); ++k)
-        for (int j = lo.y(); j <= hi.y(); ++j)
-          for (int i = lo.x(); i <= hi.x(); ++i) mask[volume.LinearIndex(Index3(i, j, k))] = 0;
     }
   }
+  state.counters["objects"] = count;
   state.counters["fields_MB"] = bytes / 1e6;
   state.counters["dense_16B_boxes_MB"] = dense / 1e6;
   state.counters["bytes_per_band_sample"] = bytes / band;
 }
-BENCHMARK(BM_ClinicalVolumeFields)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_ClinicalVolumeFields)->Arg(1)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 // Purpose: docs/design.md §9 "mark/release a region ≤ 1 ms from click to the new force field": one
 // Mark plus one Release of an UntouchableField with 32 objects (16 already marked), per

@@ -1,5 +1,6 @@
 #include "sim/common/setup_progress.h"
 
+#include <mutex>
 #include <utility>
 
 namespace hapnav::sim {
@@ -10,11 +11,21 @@ SetupListener& Listener() {
   return listener;
 }
 
+// Steps of parallel builds are reported from their worker threads: one call at a time.
+std::mutex& ListenerMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 }  // namespace
 
-void SetSetupListener(SetupListener listener) { Listener() = std::move(listener); }
+void SetSetupListener(SetupListener listener) {
+  const std::lock_guard<std::mutex> lock(ListenerMutex());
+  Listener() = std::move(listener);
+}
 
 void ReportSetupStep(const std::string& step, int index, int count) {
+  const std::lock_guard<std::mutex> lock(ListenerMutex());
   if (Listener()) Listener()(step, index, count);
 }
 

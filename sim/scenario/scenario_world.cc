@@ -10,6 +10,7 @@
 
 #include "haptics/surface_extraction.h"
 #include "haptics/voxel_distance_field.h"
+#include "sim/common/parallel_builds.h"
 #include "sim/common/setup_progress.h"
 #include "sim/robot/inverse_kinematics.h"
 #include "sim/robot/joint_gains.h"
@@ -70,16 +71,35 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
   w.volume = &*anatomy.volume;
   w.objects = &anatomy.objects;
   if (!s.meshes.empty()) return;
-  for (const haptics::VolumeObject& o : w.objects->objects) {
-    const std::string& name = anatomy.object_names[static_cast<std::size_t>(o.id - 1)];
-    ReportSetupStep("volume object " + name + ": surface and distance field", o.id,
-                    static_cast<int>(w.objects->objects.size()));
-    haptics::VoxelFieldConfig contact;
-    contact.padding_m = kContactFieldPaddingM;
-    w.slave->AddTissue(name, haptics::ExtractObjectSurface(w.volume->volume, *w.objects, o.id),
-                       std::make_shared<haptics::VoxelDistanceField>(
-                           haptics::VoxelDistanceField::FromObject(w.volume->volume, *w.objects, o.id, contact)));
-    w.collider_labels.push_back(anatomy.object_labels[static_cast<std::size_t>(o.id - 1)]);
+  // Each object's surface and contact field, built on the machine's cores (sim/common/parallel_builds.h).
+  struct Collider {
+    haptics::TriangleMesh surface;
+    std::shared_ptr<haptics::VoxelDistanceField> field;
+  };
+  const std::vector<haptics::VolumeObject>& objects = w.objects->objects;
+  const int count = static_cast<int>(objects.size());
+  const int threads = SetupBuildThreads();
+  ReportSetupStep("volume objects: " + std::to_string(count) + " surfaces and distance fields on " +
+                  std::to_string(threads) + (threads == 1 ? " thread" : " threads"));
+  std::vector<Collider> colliders = BuildInParallel<Collider>(
+      count,
+      [&](int i) {
+        const int id = objects[static_cast<std::size_t>(i)].id;
+        ReportSetupStep(
+            "volume object " + anatomy.object_names[static_cast<std::size_t>(id - 1)] + ": surface and distance field",
+            i + 1, count);
+        haptics::VoxelFieldConfig contact;
+        contact.padding_m = kContactFieldPaddingM;
+        return Collider{haptics::ExtractObjectSurface(w.volume->volume, *w.objects, id),
+                        std::make_shared<haptics::VoxelDistanceField>(
+                            haptics::VoxelDistanceField::FromObject(w.volume->volume, *w.objects, id, contact))};
+      },
+      threads);
+  for (int i = 0; i < count; ++i) {
+    const int id = objects[static_cast<std::size_t>(i)].id;
+    Collider& c = colliders[static_cast<std::size_t>(i)];
+    w.slave->AddTissue(anatomy.object_names[static_cast<std::size_t>(id - 1)], c.surface, std::move(c.field));
+    w.collider_labels.push_back(anatomy.object_labels[static_cast<std::size_t>(id - 1)]);
   }
 }
 
@@ -101,32 +121,63 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::
     w.fields.emplace_back(label, moving);
     return index;
   };
+  auto build_object_field = [&](int id) {
+    return std::make_shared<haptics::VoxelDistanceField>(
+        haptics::VoxelDistanceField::FromObject(w.volume->volume, *w.objects, id, field_options));
+  };
+  // The volume objects the labels and ids mark, in the order they are added.
+  auto objects_of_label = [&](const std::string& label) {
+    std::vector<int> ids;
+    const haptics::LabelInfo* info = w.volume ? w.volume->labels.FindByName(label) : nullptr;
+    if (!info) return ids;
+    for (const haptics::VolumeObject& o : w.objects->objects) {
+      if (o.label == info->id) ids.push_back(o.id);
+    }
+    return ids;
+  };
+  std::vector<int> marked_ids;
+  for (const std::string& label : labels) {
+    for (const int id : objects_of_label(label)) marked_ids.push_back(id);
+  }
+  for (const int id : s.untouchable.objects) marked_ids.push_back(id);  // ids checked by CheckScenarioNames
+  std::sort(marked_ids.begin(), marked_ids.end());
+  marked_ids.erase(std::unique(marked_ids.begin(), marked_ids.end()), marked_ids.end());
+  // Their fields, built on the machine's cores (sim/common/parallel_builds.h).
+  const int threads = SetupBuildThreads();
+  if (!marked_ids.empty()) {
+    ReportSetupStep("untouchable fields of " + std::to_string(marked_ids.size()) + " volume objects on " +
+                    std::to_string(threads) + (threads == 1 ? " thread" : " threads"));
+  }
+  const int marked_count = static_cast<int>(marked_ids.size());
+  std::vector<std::shared_ptr<haptics::VoxelDistanceField>> built =
+      BuildInParallel<std::shared_ptr<haptics::VoxelDistanceField>>(
+          marked_count,
+          [&](int i) {
+            const int id = marked_ids[static_cast<std::size_t>(i)];
+            ReportSetupStep("untouchable field of " + w.assets->anatomy.object_names[static_cast<std::size_t>(id - 1)],
+                            i + 1, marked_count);
+            return build_object_field(id);
+          },
+          threads);
+  std::map<int, std::shared_ptr<haptics::VoxelDistanceField>> prebuilt;
+  for (std::size_t i = 0; i < marked_ids.size(); ++i) prebuilt.emplace(marked_ids[i], std::move(built[i]));
   auto add_object = [&](int id, bool mark) {
     const auto known = field_of_object.find(id);
     if (known != field_of_object.end()) return known->second;
+    const auto ready = prebuilt.find(id);
     const int index = add_field(w.assets->anatomy.object_labels[static_cast<std::size_t>(id - 1)],
-                                std::make_shared<haptics::VoxelDistanceField>(haptics::VoxelDistanceField::FromObject(
-                                    w.volume->volume, *w.objects, id, field_options)),
-                                mark);
+                                ready != prebuilt.end() ? ready->second : build_object_field(id), mark);
     field_of_object.emplace(id, index);
     return index;
   };
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const std::string& label = labels[i];
-    ReportSetupStep("untouchable field of " + label, static_cast<int>(i) + 1, static_cast<int>(labels.size()));
     const InputPlace at =
         i < s.untouchable.label_at.size() ? s.untouchable.label_at[i] : InputPlace{s.file, 0, 0, "untouchable.labels"};
-    const haptics::LabelInfo* info = w.volume ? w.volume->labels.FindByName(label) : nullptr;
-    bool found = false;
-    if (info) {
-      for (const haptics::VolumeObject& o : w.objects->objects) {
-        if (o.label == info->id) {
-          add_object(o.id, true);
-          found = true;
-        }
-      }
-    }
-    if (found) continue;
+    const std::vector<int> ids = objects_of_label(label);
+    for (const int id : ids) add_object(id, true);
+    if (!ids.empty()) continue;
+    ReportSetupStep("untouchable field of " + label, static_cast<int>(i) + 1, static_cast<int>(labels.size()));
     const auto mesh = mesh_of_label.find(label);
     if (mesh == mesh_of_label.end()) {
       // Unreachable after CheckScenarioNames (a volume label counts only when it marks an object).
@@ -134,12 +185,7 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::
     }
     add_field(label, MeshField(*mesh->second.first, mesh->second.second, field_options, at), true);
   }
-  for (std::size_t i = 0; i < s.untouchable.objects.size(); ++i) {  // ids checked by CheckScenarioNames
-    const int id = s.untouchable.objects[i];
-    ReportSetupStep("untouchable field of volume object " + std::to_string(id), static_cast<int>(i) + 1,
-                    static_cast<int>(s.untouchable.objects.size()));
-    add_object(id, true);
-  }
+  for (const int id : s.untouchable.objects) add_object(id, true);
   // Clicks: the camera's view at time 0 and a field (unmarked) for each clicked object; the
   // callback is called only here.
   w.clicks = MakeScenarioClicks(s, w.assets->anatomy, w.field, [&](int id) { return add_object(id, false); });

@@ -26,7 +26,7 @@ set_tests_properties(cli.check.bundled_and_broken_scenarios PROPERTIES LABELS cl
 
 # run and compare: outputs, default folder, bad scenarios, determinism.
 set(run_cases run_writes_its_files compare_writes_its_files default_out_dir_is_the_scenarios
-    bad_scenario_exits_2_and_writes_nothing same_bytes_twice timings_change_no_output)
+    bad_scenario_exits_2_and_writes_nothing same_bytes_twice timings_change_no_output build_threads_change_no_output)
 foreach(case ${run_cases})
   add_test(NAME cli.run.${case}
            COMMAND ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_cli_test.py $<TARGET_FILE:hapnav>

@@ -14,8 +14,8 @@ MODELS = ["max_normal", "sum", "vps10", "mean", "surface_sum", "surface_mean", "
 BUNDLED = "facial_nerve_head_on.yaml"
 
 
-def run(hapnav, *args, cwd=None):
-    return subprocess.run([hapnav, *args], capture_output=True, text=True, timeout=240, cwd=cwd)
+def run(hapnav, *args, cwd=None, env=None):
+    return subprocess.run([hapnav, *args], capture_output=True, text=True, timeout=240, cwd=cwd, env=env)
 
 
 def check(cond, message):
@@ -244,7 +244,24 @@ def timings_change_no_output(hapnav, scenarios, tmp):
     check("µs per tick" in loop and "× real time" in loop, loop)
 
 
-CASES = {f.__name__: f for f in [timings_change_no_output, run_writes_its_files, compare_writes_its_files, default_out_dir_is_the_scenarios,
+def build_threads_change_no_output(hapnav, scenarios, tmp):
+    # A volume's object fields are built on HAPNAV_BUILD_THREADS threads (all cores by default):
+    # one thread or two give the same bytes, and --timings names the thread count.
+    scenario = os.path.join(scenarios, "volume_only_vestibulocochlear.yaml")
+    outs = {}
+    for threads in ["1", "2"]:
+        out = os.path.join(tmp, "threads" + threads)
+        env = dict(os.environ, HAPNAV_BUILD_THREADS=threads)
+        r = run(hapnav, "run", scenario, "--out", out, "--no-plot", "--timings", env=env)
+        check(r.returncode == 0, f"exit {r.returncode} on {threads} threads: {r.stderr}")
+        check(f"surfaces and distance fields on {threads} thread" in r.stdout, "no thread count: " + r.stdout)
+        outs[threads] = out
+    for name in ["ticks.csv", "summary.json"]:
+        with open(os.path.join(outs["1"], name), "rb") as a, open(os.path.join(outs["2"], name), "rb") as b:
+            check(a.read() == b.read(), f"{name} differs between 1 and 2 build threads")
+
+
+CASES = {f.__name__: f for f in [timings_change_no_output, build_threads_change_no_output, run_writes_its_files, compare_writes_its_files, default_out_dir_is_the_scenarios,
                                   bad_scenario_exits_2_and_writes_nothing, same_bytes_twice, unfelt_contacts_warn,
                                   dense_layout_no_unfelt_warning]}
 
