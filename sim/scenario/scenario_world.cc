@@ -53,17 +53,30 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
                   std::map<std::string, std::pair<const haptics::TriangleMesh*, double>>& mesh_of_label) {
   const ScenarioAnatomy& anatomy = w.assets->anatomy;
   const int mesh_count = static_cast<int>(s.meshes.size());
+  const int threads = SetupBuildThreads();
+  // The untouchable field's padding: a mesh's voxel lattice depends on the padding, and the
+  // contact monitor must read the same voxels as the untouchable field (docs/force-models.md).
+  haptics::VoxelFieldConfig contact;
+  contact.padding_m = UntouchablePadding(s);
+  if (mesh_count > 0) {
+    ReportSetupStep("meshes: " + std::to_string(mesh_count) + " distance fields on " + std::to_string(threads) +
+                    (threads == 1 ? " thread" : " threads"));
+  }
+  std::vector<std::shared_ptr<const haptics::VoxelDistanceField>> fields =
+      BuildInParallel<std::shared_ptr<const haptics::VoxelDistanceField>>(
+          mesh_count,
+          [&](int i) {
+            const AnatomyMeshSpec& m = s.meshes[static_cast<std::size_t>(i)];
+            ReportSetupStep("mesh " + m.label + ": voxelising at " + fmt::format("{:g}", m.voxel_m * 1e3) +
+                                " mm and its distance field",
+                            i + 1, mesh_count);
+            return MeshField(anatomy.meshes[static_cast<std::size_t>(i)].mesh, m.voxel_m, contact, m.voxel_at);
+          },
+          threads);
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     const AnatomyMeshSpec& m = s.meshes[i];
-    ReportSetupStep(
-        "mesh " + m.label + ": voxelising at " + fmt::format("{:g}", m.voxel_m * 1e3) + " mm and its distance field",
-        static_cast<int>(i) + 1, mesh_count);
     const haptics::TriangleMesh& mesh = anatomy.meshes[i].mesh;
-    // The untouchable field's padding: a mesh's voxel lattice depends on the padding, and the
-    // contact monitor must read the same voxels as the untouchable field (docs/force-models.md).
-    haptics::VoxelFieldConfig contact;
-    contact.padding_m = UntouchablePadding(s);
-    w.slave->AddTissue(m.label, mesh, MeshField(mesh, m.voxel_m, contact, m.voxel_at));
+    w.slave->AddTissue(m.label, mesh, std::move(fields[i]));
     w.collider_labels.push_back(m.label);
     mesh_of_label.emplace(m.label, std::make_pair(&mesh, m.voxel_m));
   }
@@ -78,7 +91,6 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
   };
   const std::vector<haptics::VolumeObject>& objects = w.objects->objects;
   const int count = static_cast<int>(objects.size());
-  const int threads = SetupBuildThreads();
   ReportSetupStep("volume objects: " + std::to_string(count) + " surfaces and distance fields on " +
                   std::to_string(threads) + (threads == 1 ? " thread" : " threads"));
   std::vector<Collider> colliders = BuildInParallel<Collider>(
@@ -170,20 +182,33 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::
     field_of_object.emplace(id, index);
     return index;
   };
+  // The labels that name meshes, not volume objects: their fields, also built on the cores.
+  std::vector<std::size_t> mesh_labels;
   for (std::size_t i = 0; i < labels.size(); ++i) {
-    const std::string& label = labels[i];
-    const InputPlace at =
-        i < s.untouchable.label_at.size() ? s.untouchable.label_at[i] : InputPlace{s.file, 0, 0, "untouchable.labels"};
-    const std::vector<int> ids = objects_of_label(label);
-    for (const int id : ids) add_object(id, true);
-    if (!ids.empty()) continue;
-    ReportSetupStep("untouchable field of " + label, static_cast<int>(i) + 1, static_cast<int>(labels.size()));
-    const auto mesh = mesh_of_label.find(label);
-    if (mesh == mesh_of_label.end()) {
+    if (!objects_of_label(labels[i]).empty()) continue;
+    if (mesh_of_label.find(labels[i]) == mesh_of_label.end()) {
       // Unreachable after CheckScenarioNames (a volume label counts only when it marks an object).
-      throw std::logic_error("AddUntouchable: label '" + label + "' passed CheckScenarioNames but marks nothing");
+      throw std::logic_error("AddUntouchable: label '" + labels[i] + "' passed CheckScenarioNames but marks nothing");
     }
-    add_field(label, MeshField(*mesh->second.first, mesh->second.second, field_options, at), true);
+    mesh_labels.push_back(i);
+  }
+  const int mesh_count = static_cast<int>(mesh_labels.size());
+  std::vector<std::shared_ptr<const haptics::VoxelDistanceField>> mesh_fields =
+      BuildInParallel<std::shared_ptr<const haptics::VoxelDistanceField>>(
+          mesh_count,
+          [&](int k) {
+            const std::size_t i = mesh_labels[static_cast<std::size_t>(k)];
+            ReportSetupStep("untouchable field of " + labels[i], k + 1, mesh_count);
+            const InputPlace at = i < s.untouchable.label_at.size() ? s.untouchable.label_at[i]
+                                                                    : InputPlace{s.file, 0, 0, "untouchable.labels"};
+            const auto& [mesh, voxel_m] = mesh_of_label.at(labels[i]);
+            return MeshField(*mesh, voxel_m, field_options, at);
+          },
+          threads);
+  for (std::size_t i = 0, k = 0; i < labels.size(); ++i) {
+    const std::vector<int> ids = objects_of_label(labels[i]);
+    for (const int id : ids) add_object(id, true);
+    if (ids.empty()) add_field(labels[i], std::move(mesh_fields[k++]), true);
   }
   for (const int id : s.untouchable.objects) add_object(id, true);
   // Clicks: the camera's view at time 0 and a field (unmarked) for each clicked object; the
