@@ -152,8 +152,12 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::
     for (const int id : objects_of_label(label)) marked_ids.push_back(id);
   }
   for (const int id : s.untouchable.objects) marked_ids.push_back(id);  // ids checked by CheckScenarioNames
-  std::sort(marked_ids.begin(), marked_ids.end());
-  marked_ids.erase(std::unique(marked_ids.begin(), marked_ids.end()), marked_ids.end());
+  // Each once, in the scenario's order (the order the progress line shows them in).
+  std::vector<int> first_seen;
+  for (const int id : marked_ids) {
+    if (std::find(first_seen.begin(), first_seen.end(), id) == first_seen.end()) first_seen.push_back(id);
+  }
+  marked_ids = std::move(first_seen);
   // Their fields, built on the machine's cores (sim/common/parallel_builds.h).
   const int threads = SetupBuildThreads();
   if (!marked_ids.empty()) {
