@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::haptics {
 namespace {
 
@@ -18,33 +20,13 @@ constexpr double kMedialEpsilon = 1e-100;
   throw std::invalid_argument(std::string(where) + ": " + what);
 }
 
-void CheckFinite(const char* where, const char* name, const Vec3& v) {
-  if (!v.allFinite()) {
-    std::ostringstream msg;
-    msg << name << " = (" << v.transpose() << ") must be finite";
-    Fail(where, msg.str());
-  }
-}
-
-void CheckPositive(const char* where, const char* name, double value) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream msg;
-    msg << name << " = " << value << " must be finite and > 0";
-    Fail(where, msg.str());
-  }
-}
-
 }  // namespace
 
 PlaneField::PlaneField(const Vec3& point_W, const Vec3& normal_W) : point_W_(point_W) {
-  CheckFinite("PlaneField", "point_W", point_W);
-  CheckFinite("PlaneField", "normal_W", normal_W);
+  ConfigCheck("PlaneField").Finite("point_W", point_W);
+  ConfigCheck("PlaneField").Finite("normal_W", normal_W);
   const double norm = normal_W.norm();
-  if (!(norm > 0.0) || !std::isfinite(norm)) {
-    std::ostringstream msg;
-    msg << "normal_W = (" << normal_W.transpose() << ") must be non-zero";
-    Fail("PlaneField", msg.str());
-  }
+  RequireField(norm > 0.0 && std::isfinite(norm), "PlaneField", "normal_W", "non-zero", normal_W);
   normal_W_ = normal_W / norm;
 }
 
@@ -53,8 +35,8 @@ FieldSample PlaneField::Evaluate(const Vec3& p_W) const noexcept {
 }
 
 SphereField::SphereField(const Vec3& centre_W, double radius_m) : centre_W_(centre_W), radius_m_(radius_m) {
-  CheckFinite("SphereField", "centre_W", centre_W);
-  CheckPositive("SphereField", "radius_m", radius_m);
+  ConfigCheck("SphereField").Finite("centre_W", centre_W);
+  ConfigCheck("SphereField").Positive("radius_m", radius_m);
 }
 
 FieldSample SphereField::Evaluate(const Vec3& p_W) const noexcept {
@@ -65,9 +47,9 @@ FieldSample SphereField::Evaluate(const Vec3& p_W) const noexcept {
 
 CapsuleField::CapsuleField(const Vec3& a_W, const Vec3& b_W, double radius_m)
     : a_W_(a_W), b_W_(b_W), radius_m_(radius_m) {
-  CheckFinite("CapsuleField", "a_W", a_W);
-  CheckFinite("CapsuleField", "b_W", b_W);
-  CheckPositive("CapsuleField", "radius_m", radius_m);
+  ConfigCheck("CapsuleField").Finite("a_W", a_W);
+  ConfigCheck("CapsuleField").Finite("b_W", b_W);
+  ConfigCheck("CapsuleField").Positive("radius_m", radius_m);
   axis_ = b_W - a_W;
   const double length2 = axis_.squaredNorm();
   if (!std::isfinite(length2)) Fail("CapsuleField", "the segment a_W–b_W is too long to represent");
@@ -101,7 +83,7 @@ BoxField::BoxField(const Pose& X_WB, const Vec3& half_extents_m) : X_WB_(X_WB), 
     Fail("BoxField", msg.str());
   }
   for (int a = 0; a < 3; ++a) {
-    CheckPositive("BoxField", ("half_extents_m[" + std::to_string(a) + "]").c_str(), half_extents_m[a]);
+    ConfigCheck("BoxField").Positive("half_extents_m[" + std::to_string(a) + "]", half_extents_m[a]);
   }
   X_BW_ = X_WB.inverse(Eigen::Isometry);
 }

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::haptics {
 namespace {
 
@@ -68,21 +70,6 @@ const std::array<DeviceProfile, 4>& Table() {
   return table;
 }
 
-[[noreturn]] void Fail(std::string_view context, const DeviceProfile& p, std::string_view field, std::string_view rule,
-                       double value) {
-  std::ostringstream msg;
-  msg << context << ": profile '" << p.name << "': " << field << " must be " << rule << ", got " << value;
-  throw std::invalid_argument(msg.str());
-}
-
-void RequirePositive(std::string_view context, const DeviceProfile& p, std::string_view field, double v) {
-  if (!std::isfinite(v) || v <= 0.0) Fail(context, p, field, "finite and > 0", v);
-}
-
-void RequireNonNegative(std::string_view context, const DeviceProfile& p, std::string_view field, double v) {
-  if (!std::isfinite(v) || v < 0.0) Fail(context, p, field, "finite and >= 0", v);
-}
-
 }  // namespace
 
 std::span<const DeviceProfile> DeviceProfiles() { return Table(); }
@@ -97,26 +84,26 @@ const DeviceProfile& FindDeviceProfile(std::string_view name) {
   throw std::invalid_argument(msg.str());
 }
 
-void ValidateDeviceProfile(const DeviceProfile& p, std::string_view context) {
-  if (p.name.empty()) throw std::invalid_argument(std::string(context) + ": profile name must not be empty");
-  RequirePositive(context, p, "max_force_N", p.max_force_N);
-  RequirePositive(context, p, "max_stiffness_N_per_m", p.max_stiffness_N_per_m);
-  RequireNonNegative(context, p, "max_damping_N_s_per_m", p.max_damping_N_s_per_m);
-  RequirePositive(context, p, "workspace_radius_m", p.workspace_radius_m);
-  RequirePositive(context, p, "handle_mass_kg", p.handle_mass_kg);
-  RequireNonNegative(context, p, "viscous_friction_N_s_per_m", p.viscous_friction_N_s_per_m);
-  RequireNonNegative(context, p, "coulomb_friction_N", p.coulomb_friction_N);
-  RequireNonNegative(context, p, "encoder_resolution_m", p.encoder_resolution_m);
-  RequirePositive(context, p, "force_rate_limit_N_per_s", p.force_rate_limit_N_per_s);
-  if (p.continuous_force_N) {
-    RequirePositive(context, p, "continuous_force_N", *p.continuous_force_N);
-    if (*p.continuous_force_N > p.max_force_N) {
-      Fail(context, p, "continuous_force_N", "<= max_force_N", *p.continuous_force_N);
-    }
+void DeviceProfile::Validate(std::string_view context) const {
+  RequireField(!name.empty(), context, "profile name", "non-empty", name);
+  const std::string owner = std::string(context) + ": profile '" + name + "'";
+  const ConfigCheck Require(owner);
+  Require.Positive("max_force_N", max_force_N);
+  Require.Positive("max_stiffness_N_per_m", max_stiffness_N_per_m);
+  Require.NonNegative("max_damping_N_s_per_m", max_damping_N_s_per_m);
+  Require.Positive("workspace_radius_m", workspace_radius_m);
+  Require.Positive("handle_mass_kg", handle_mass_kg);
+  Require.NonNegative("viscous_friction_N_s_per_m", viscous_friction_N_s_per_m);
+  Require.NonNegative("coulomb_friction_N", coulomb_friction_N);
+  Require.NonNegative("encoder_resolution_m", encoder_resolution_m);
+  Require.Positive("force_rate_limit_N_per_s", force_rate_limit_N_per_s);
+  if (continuous_force_N) {
+    Require.Positive("continuous_force_N", *continuous_force_N);
+    Require(*continuous_force_N <= max_force_N, "continuous_force_N", "<= max_force_N", *continuous_force_N);
   }
-  if (p.max_torque_N_m) RequirePositive(context, p, "max_torque_N_m", *p.max_torque_N_m);
-  if (p.max_angular_stiffness_N_m_per_rad) {
-    RequirePositive(context, p, "max_angular_stiffness_N_m_per_rad", *p.max_angular_stiffness_N_m_per_rad);
+  if (max_torque_N_m) Require.Positive("max_torque_N_m", *max_torque_N_m);
+  if (max_angular_stiffness_N_m_per_rad) {
+    Require.Positive("max_angular_stiffness_N_m_per_rad", *max_angular_stiffness_N_m_per_rad);
   }
 }
 

@@ -36,6 +36,12 @@ struct DeviceProfile {
   double coulomb_friction_N = 0.0;                          ///< physical dry friction f_c (static = kinetic)
   double encoder_resolution_m = 0.0;                        ///< Δ, position quantum per axis; 0 is an ideal encoder
   double force_rate_limit_N_per_s = 0.0;                    ///< largest |dF/dt| of the force the motors apply
+
+  /// Checks a (possibly hand-made) profile: max force, max stiffness, workspace radius, handle
+  /// mass and rate limit finite and > 0; max damping, friction and encoder resolution finite and
+  /// ≥ 0; optional values finite and > 0; continuous force ≤ max force; name not empty. Throws
+  /// std::invalid_argument "CONTEXT: profile 'NAME': FIELD must be RULE, got VALUE".
+  void Validate(std::string_view context = "DeviceProfile") const;
 };
 
 /// The four profiles of docs/design.md §6, in the order touch, omni, desktop, premium15_6dof.
@@ -44,11 +50,5 @@ std::span<const DeviceProfile> DeviceProfiles();
 /// The profile called `name`. Throws std::invalid_argument naming `name` and listing the valid
 /// names when there is none.
 const DeviceProfile& FindDeviceProfile(std::string_view name);
-
-/// Checks a (possibly hand-made) profile: max force, max stiffness, workspace radius, handle mass
-/// and rate limit finite and > 0; max damping, friction and encoder resolution finite and ≥ 0;
-/// optional values finite and > 0; continuous force ≤ max force; name not empty. Throws
-/// std::invalid_argument naming `context`, the field and the bad value.
-void ValidateDeviceProfile(const DeviceProfile& profile, std::string_view context = "DeviceProfile");
 
 }  // namespace hapnav::haptics

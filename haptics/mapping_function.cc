@@ -6,27 +6,23 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::haptics {
 namespace {
 
-void RequirePositive(const char* what, double v) {
-  if (!std::isfinite(v) || v <= 0.0) {
-    std::ostringstream msg;
-    msg << "MappingFunction: " << what << " must be finite and > 0, got " << v;
-    throw std::invalid_argument(msg.str());
-  }
-}
+constexpr ConfigCheck Require("MappingFunction");
 
 }  // namespace
 
 MappingFunction MappingFunction::Linear(double k_N_per_m) {
-  RequirePositive("stiffness", k_N_per_m);
+  Require.Positive("stiffness", k_N_per_m);
   return MappingFunction(Kind::kLinear, k_N_per_m, std::numeric_limits<double>::infinity(), {});
 }
 
 MappingFunction MappingFunction::SaturatingLinear(double k_N_per_m, double f_max_N) {
-  RequirePositive("stiffness", k_N_per_m);
-  RequirePositive("saturation force", f_max_N);
+  Require.Positive("stiffness", k_N_per_m);
+  Require.Positive("saturation force", f_max_N);
   return MappingFunction(Kind::kSaturatingLinear, k_N_per_m, f_max_N, {});
 }
 

@@ -8,14 +8,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::haptics {
 namespace {
 
-[[noreturn]] void Fail(std::string_view field, std::string_view rule, double value) {
-  std::ostringstream msg;
-  msg << "MasterDeviceConfig: " << field << " must be " << rule << ", got " << value;
-  throw std::invalid_argument(msg.str());
-}
+constexpr ConfigCheck Require("MasterDeviceConfig");
 
 bool Finite(const Vec3& v) noexcept { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
@@ -71,40 +69,27 @@ std::string_view ToString(DeviceFault fault) {
 }
 
 void MasterDeviceConfig::Validate() const {
-  ValidateDeviceProfile(profile, "MasterDeviceConfig.profile");
-  if (!std::isfinite(period_s) || period_s <= 0.0) Fail("period_s", "finite and > 0", period_s);
-  if (substeps < 1 || substeps > 1000) Fail("substeps", "in [1, 1000]", substeps);
-  if (!std::isfinite(enable_ramp_s) || enable_ramp_s < 0.0) Fail("enable_ramp_s", "finite and >= 0", enable_ramp_s);
-  if (!std::isfinite(command_timeout_s) || command_timeout_s < 0.0) {
-    Fail("command_timeout_s", "finite and >= 0", command_timeout_s);
-  }
+  profile.Validate("MasterDeviceConfig.profile");
+  Require.Positive("period_s", period_s);
+  Require(substeps >= 1 && substeps <= 1000, "substeps", "in [1, 1000]", substeps);
+  Require.NonNegative("enable_ramp_s", enable_ramp_s);
+  Require.NonNegative("command_timeout_s", command_timeout_s);
   const double h = period_s / substeps;
   const double m = profile.handle_mass_kg;
-  if (!std::isfinite(stop_stiffness_N_per_m) || stop_stiffness_N_per_m <= 0.0) {
-    Fail("stop_stiffness_N_per_m", "finite and > 0", stop_stiffness_N_per_m);
-  }
-  if (stop_stiffness_N_per_m * h * h > m) {
-    Fail("stop_stiffness_N_per_m",
-         "<= handle_mass_kg/h^2 = " + std::to_string(m / (h * h)) + " (h = period_s/substeps)", stop_stiffness_N_per_m);
-  }
-  if (!std::isfinite(stop_damping_N_s_per_m) || stop_damping_N_s_per_m < 0.0) {
-    Fail("stop_damping_N_s_per_m", "finite and >= 0", stop_damping_N_s_per_m);
-  }
-  if (stop_damping_N_s_per_m * h > m) {
-    Fail("stop_damping_N_s_per_m", "<= handle_mass_kg/h = " + std::to_string(m / h) + " (h = period_s/substeps)",
-         stop_damping_N_s_per_m);
-  }
-  if (!std::isfinite(max_hand_force_N) || max_hand_force_N <= 0.0)
-    Fail("max_hand_force_N", "finite and > 0", max_hand_force_N);
+  Require.Positive("stop_stiffness_N_per_m", stop_stiffness_N_per_m);
+  Require(stop_stiffness_N_per_m * h * h <= m, "stop_stiffness_N_per_m",
+          "<= handle_mass_kg/h^2 = " + std::to_string(m / (h * h)) + " (h = period_s/substeps)",
+          stop_stiffness_N_per_m);
+  Require.NonNegative("stop_damping_N_s_per_m", stop_damping_N_s_per_m);
+  Require(stop_damping_N_s_per_m * h <= m, "stop_damping_N_s_per_m",
+          "<= handle_mass_kg/h = " + std::to_string(m / h) + " (h = period_s/substeps)", stop_damping_N_s_per_m);
+  Require.Positive("max_hand_force_N", max_hand_force_N);
   for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(initial_position_m[i])) {
-      Fail("initial_position_m[" + std::to_string(i) + "]", "finite", initial_position_m[i]);
-    }
+    Require.Finite("initial_position_m[" + std::to_string(i) + "]", initial_position_m[i]);
   }
-  if (initial_position_m.norm() > profile.workspace_radius_m) {
-    Fail("|initial_position_m|", "<= the profile's workspace_radius_m = " + std::to_string(profile.workspace_radius_m),
-         initial_position_m.norm());
-  }
+  Require(initial_position_m.norm() <= profile.workspace_radius_m, "|initial_position_m|",
+          "<= the profile's workspace_radius_m = " + std::to_string(profile.workspace_radius_m),
+          initial_position_m.norm());
 }
 
 MasterDevice::MasterDevice(const MasterDeviceConfig& config) : config_(config) {

@@ -85,7 +85,7 @@ struct MasterDeviceConfig {
   Vec3 initial_position_m = Vec3::Zero();  ///< p_DH at time 0, inside the workspace sphere
 
   /// Throws std::invalid_argument naming the field and the value (the profile through
-  /// ValidateDeviceProfile): period finite and > 0; substeps in [1, 1000]; ramp, timeout finite and
+  /// DeviceProfile::Validate): period finite and > 0; substeps in [1, 1000]; ramp, timeout finite and
   /// ≥ 0; stop stiffness finite, > 0 and k_s·h² ≤ m; stop damping finite, ≥ 0 and b_s·h ≤ m; max
   /// hand force finite and > 0; initial position finite and within the workspace radius.
   void Validate() const;

@@ -6,57 +6,33 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::haptics {
-namespace {
-
-void RequireNonNegative(const char* function, const char* field, double v) {
-  if (!std::isfinite(v) || v < 0.0) {
-    std::ostringstream msg;
-    msg << function << ": " << field << " must be finite and >= 0, got " << v;
-    throw std::invalid_argument(msg.str());
-  }
-}
-
-void RequirePeriod(const char* function, double period_s) {
-  if (!std::isfinite(period_s) || period_s <= 0.0) {
-    std::ostringstream msg;
-    msg << function << ": period_s must be finite and > 0, got " << period_s;
-    throw std::invalid_argument(msg.str());
-  }
-}
-
-}  // namespace
-
 double SamplingStiffnessLimit(double device_damping_N_s_per_m, double period_s, double virtual_damping_N_s_per_m) {
-  RequireNonNegative("SamplingStiffnessLimit", "device damping", device_damping_N_s_per_m);
-  RequirePeriod("SamplingStiffnessLimit", period_s);
-  if (!std::isfinite(virtual_damping_N_s_per_m)) {
-    std::ostringstream msg;
-    msg << "SamplingStiffnessLimit: virtual damping must be finite, got " << virtual_damping_N_s_per_m;
-    throw std::invalid_argument(msg.str());
-  }
+  constexpr ConfigCheck Require("SamplingStiffnessLimit");
+  Require.NonNegative("device damping", device_damping_N_s_per_m);
+  Require.Positive("period_s", period_s);
+  Require.Finite("virtual damping", virtual_damping_N_s_per_m);
   return 2.0 * (device_damping_N_s_per_m - std::abs(virtual_damping_N_s_per_m)) / period_s;
 }
 
 double QuantisationStiffnessLimit(double coulomb_friction_N, double encoder_resolution_m) {
-  RequireNonNegative("QuantisationStiffnessLimit", "Coulomb friction", coulomb_friction_N);
-  RequireNonNegative("QuantisationStiffnessLimit", "encoder resolution", encoder_resolution_m);
+  constexpr ConfigCheck Require("QuantisationStiffnessLimit");
+  Require.NonNegative("Coulomb friction", coulomb_friction_N);
+  Require.NonNegative("encoder resolution", encoder_resolution_m);
   if (encoder_resolution_m == 0.0) return std::numeric_limits<double>::infinity();
   return 2.0 * coulomb_friction_N / encoder_resolution_m;
 }
 
 PassivityReport CheckVirtualWall(const VirtualWallCheck& c) {
-  constexpr const char* kFn = "CheckVirtualWall";
-  RequireNonNegative(kFn, "stiffness_N_per_m", c.stiffness_N_per_m);
-  if (!std::isfinite(c.virtual_damping_N_s_per_m)) {
-    std::ostringstream msg;
-    msg << kFn << ": virtual_damping_N_s_per_m must be finite, got " << c.virtual_damping_N_s_per_m;
-    throw std::invalid_argument(msg.str());
-  }
-  RequireNonNegative(kFn, "device_damping_N_s_per_m", c.device_damping_N_s_per_m);
-  RequireNonNegative(kFn, "coulomb_friction_N", c.coulomb_friction_N);
-  RequireNonNegative(kFn, "encoder_resolution_m", c.encoder_resolution_m);
-  RequirePeriod(kFn, c.period_s);
+  constexpr ConfigCheck Require("CheckVirtualWall");
+  Require.NonNegative("stiffness_N_per_m", c.stiffness_N_per_m);
+  Require.Finite("virtual_damping_N_s_per_m", c.virtual_damping_N_s_per_m);
+  Require.NonNegative("device_damping_N_s_per_m", c.device_damping_N_s_per_m);
+  Require.NonNegative("coulomb_friction_N", c.coulomb_friction_N);
+  Require.NonNegative("encoder_resolution_m", c.encoder_resolution_m);
+  Require.Positive("period_s", c.period_s);
 
   PassivityReport r;
   r.sampling_limit_N_per_m =

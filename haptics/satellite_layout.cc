@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::haptics {
 namespace {
 
@@ -25,6 +27,8 @@ double ArcForArea(const RevolutionProfile& profile, double target) {
   return 0.5 * (lo + hi);
 }
 
+constexpr ConfigCheck Require("MakeLayout");
+
 std::vector<Satellite> Spiral(const RevolutionProfile& profile, int count, double aura_m) {
   std::vector<Satellite> points;
   points.reserve(static_cast<std::size_t>(count));
@@ -36,12 +40,6 @@ std::vector<Satellite> Spiral(const RevolutionProfile& profile, int count, doubl
     points.push_back(MakeSatellite(p, n, aura_m));
   }
   return points;
-}
-
-void RequireAtLeastOne(const char* field, int value) {
-  if (value < 1) {
-    throw std::invalid_argument(std::string("MakeLayout: ") + field + " must be >= 1, got " + std::to_string(value));
-  }
 }
 
 }  // namespace
@@ -104,8 +102,8 @@ SatelliteSet MakeLayout(const ToolShape& tool, const LayoutConfig& options) {
       }
       break;
     case LayoutKind::kRings: {
-      RequireAtLeastOne("rings", options.rings);
-      RequireAtLeastOne("per_ring", options.per_ring);
+      Require(options.rings >= 1, "rings", ">= 1", options.rings);
+      Require(options.per_ring >= 1, "per_ring", ">= 1", options.per_ring);
       const double rho = profile.a + profile.b;
       for (int r = 0; r < options.rings; ++r) {
         const double z = options.rings == 1 ? 0.5 * (profile.z0 + profile.z1)
@@ -123,7 +121,7 @@ SatelliteSet MakeLayout(const ToolShape& tool, const LayoutConfig& options) {
     }
     case LayoutKind::kFibonacci:
     case LayoutKind::kSurface:
-      RequireAtLeastOne("count", options.count);
+      Require(options.count >= 1, "count", ">= 1", options.count);
       set.points = Spiral(profile, options.count, aura);
       break;
     case LayoutKind::kTip:

@@ -6,32 +6,27 @@
 #include <stdexcept>
 #include <string>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::haptics {
 namespace {
 
 constexpr double kHalfPi = std::numbers::pi / 2.0;
 
-bool FinitePositive(double v) { return std::isfinite(v) && v > 0.0; }
-
 }  // namespace
 
-void ValidateToolShape(const ToolShape& tool) {
-  if (!FinitePositive(tool.radius_m)) {
-    throw std::invalid_argument("ToolShape: radius_m must be finite and positive, got " +
-                                std::to_string(tool.radius_m));
-  }
-  if (!FinitePositive(tool.length_m)) {
-    throw std::invalid_argument("ToolShape: length_m must be finite and positive, got " +
-                                std::to_string(tool.length_m));
-  }
-  if (tool.kind == ToolShapeKind::kCapsule && tool.length_m < 2.0 * tool.radius_m) {
-    throw std::invalid_argument("ToolShape: a capsule needs length_m >= 2 * radius_m, got length " +
-                                std::to_string(tool.length_m) + " and radius " + std::to_string(tool.radius_m));
+void ToolShape::Validate() const {
+  constexpr ConfigCheck Require("ToolShape");
+  Require.Positive("radius_m", radius_m);
+  Require.Positive("length_m", length_m);
+  if (kind == ToolShapeKind::kCapsule) {
+    Require(length_m >= 2.0 * radius_m, "length_m", "for a capsule >= 2 * radius_m = " + std::to_string(2.0 * radius_m),
+            length_m);
   }
 }
 
 RevolutionProfile AuraProfile(const ToolShape& tool, double aura_m) {
-  ValidateToolShape(tool);
+  tool.Validate();
   if (!std::isfinite(aura_m) || aura_m < 0.0) {
     throw std::invalid_argument("AuraProfile: aura must be finite and >= 0, got " + std::to_string(aura_m));
   }

@@ -15,11 +15,11 @@ struct ToolShape {
   ToolShapeKind kind = ToolShapeKind::kCylinder;
   double radius_m = 1e-3;   ///< the paper's microsurgery tool: 1 mm radius
   double length_m = 10e-3;  ///< body length along the axis, tip to back
-};
 
-/// Throws std::invalid_argument naming the field when a dimension is not finite and positive,
-/// or a capsule is shorter than its diameter.
-void ValidateToolShape(const ToolShape& tool);
+  /// Throws std::invalid_argument "ToolShape: FIELD must be RULE, got VALUE" when a dimension is
+  /// not finite and > 0, or a capsule is shorter than its diameter.
+  void Validate() const;
+};
 
 /// A convex surface of revolution about the tool axis: a core segment z ∈ [z0, z1] carrying a
 /// disc of radius a, grown by a ball of radius b. The tool itself and its aura (the tool grown

@@ -17,7 +17,7 @@ constexpr int kMaxReferencePoints = 16;
 }  // namespace
 
 ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
-  ValidateToolShape(tool);
+  tool.Validate();
   LayoutConfig surface;
   surface.kind = LayoutKind::kSurface;
   surface.count = kSurfacePoints;

@@ -34,7 +34,7 @@ namespace hapnav::haptics {
 /// Keeps scratch buffers sized at construction, so calls do not allocate; not thread-safe.
 class ToolSurfaceDistance {
  public:
-  /// Throws std::invalid_argument for an invalid tool (ValidateToolShape).
+  /// Throws std::invalid_argument for an invalid tool (ToolShape::Validate).
   explicit ToolSurfaceDistance(const ToolShape& tool);
   /// Signed distance, m, with the tool at X_WT in the field's world frame: the minimum of φ over
   /// the sample; +∞ for the empty region, NaN for a non-finite pose.

@@ -10,6 +10,8 @@
 #include <string>
 #include <unordered_map>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::haptics {
 namespace {
 
@@ -44,13 +46,6 @@ void AddQuad(TriangleMesh* mesh, int a, int b, int c, int d) {
   // a, b, c, d counter-clockwise seen from outside.
   mesh->triangles.emplace_back(a, b, c);
   mesh->triangles.emplace_back(a, c, d);
-}
-
-void CheckSize(double value, const char* function, const char* name) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw std::invalid_argument(std::string(function) + ": " + name + " must be finite and positive, got " +
-                                FormatNumber(value));
-  }
 }
 
 }  // namespace
@@ -146,7 +141,7 @@ double SignedVolume(const TriangleMesh& mesh) {
 }
 
 TriangleMesh WeldVertices(const TriangleMesh& mesh, double tolerance_m) {
-  CheckSize(tolerance_m, "WeldVertices", "tolerance_m");
+  ConfigCheck("WeldVertices").Positive("tolerance_m", tolerance_m);
   ValidateMesh(mesh, "WeldVertices");
   constexpr double kMaxCell = 4.6e18;  // < 2⁶², so ±1 neighbours stay inside int64
   const std::size_t n = mesh.vertices.size();
@@ -222,7 +217,7 @@ TriangleMesh TransformMesh(const TriangleMesh& mesh_B, const Pose& X_AB) {
 }
 
 TriangleMesh MakeBoxMesh(const Vec3& half_extents) {
-  for (int a = 0; a < 3; ++a) CheckSize(half_extents[a], "MakeBoxMesh", "each half extent");
+  for (int a = 0; a < 3; ++a) ConfigCheck("MakeBoxMesh").Positive("each half extent", half_extents[a]);
   TriangleMesh mesh;
   // Vertex v has coordinate +h on axis a when bit a of v is set, −h otherwise.
   for (int v = 0; v < 8; ++v) {
@@ -240,7 +235,7 @@ TriangleMesh MakeBoxMesh(const Vec3& half_extents) {
 }
 
 TriangleMesh MakeUvSphereMesh(double radius, int slices, int stacks) {
-  CheckSize(radius, "MakeUvSphereMesh", "radius");
+  ConfigCheck("MakeUvSphereMesh").Positive("radius", radius);
   if (slices < 3 || stacks < 2) {
     throw std::invalid_argument("MakeUvSphereMesh: need slices >= 3 and stacks >= 2, got slices " +
                                 std::to_string(slices) + ", stacks " + std::to_string(stacks));
@@ -268,8 +263,8 @@ TriangleMesh MakeUvSphereMesh(double radius, int slices, int stacks) {
 }
 
 TriangleMesh MakeCylinderMesh(double radius, double length, int slices) {
-  CheckSize(radius, "MakeCylinderMesh", "radius");
-  CheckSize(length, "MakeCylinderMesh", "length");
+  ConfigCheck("MakeCylinderMesh").Positive("radius", radius);
+  ConfigCheck("MakeCylinderMesh").Positive("length", length);
   if (slices < 3) {
     throw std::invalid_argument("MakeCylinderMesh: need slices >= 3, got " + std::to_string(slices));
   }

@@ -5,23 +5,19 @@
 #include <stdexcept>
 #include <utility>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::haptics {
 namespace {
 
-void RequireNonNegative(const char* what, double v) {
-  if (!std::isfinite(v) || v < 0.0) {
-    std::ostringstream msg;
-    msg << "UnfeltContactRule: " << what << " must be finite and >= 0, got " << v;
-    throw std::invalid_argument(msg.str());
-  }
-}
+constexpr ConfigCheck Require("UnfeltContactRule");
 
 }  // namespace
 
 UnfeltContactRule::UnfeltContactRule(MappingFunction mapping, double margin_m, double aura_m)
     : mapping_(std::move(mapping)), margin_m_(margin_m), aura_m_(aura_m) {
-  RequireNonNegative("margin", margin_m);
-  RequireNonNegative("aura", aura_m);
+  Require.NonNegative("margin", margin_m);
+  Require.NonNegative("aura", aura_m);
 }
 
 UnfeltContactRule UnfeltContactRule::For(const ForceModel& model) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "haptics/config_check.h"
 #include "haptics/distance_transform.h"
 #include "haptics/labelled_voxel_hold.h"
 #include "haptics/voxelize.h"
@@ -20,20 +21,6 @@ constexpr std::size_t kMaxSamples = std::size_t{1} << 31;
 
 [[noreturn]] void Fail(const char* function, const std::string& what) {
   throw std::invalid_argument(std::string(function) + ": " + what);
-}
-
-void CheckOptions(const char* function, const VoxelFieldConfig& options) {
-  if (!std::isfinite(options.padding_m) || options.padding_m < 0.0) {
-    std::ostringstream msg;
-    msg << "padding_m = " << options.padding_m << " must be finite and >= 0";
-    Fail(function, msg.str());
-  }
-  if (options.smoothing_passes < 0) {
-    Fail(function, "smoothing_passes = " + std::to_string(options.smoothing_passes) + " must be >= 0");
-  }
-  if (options.normal_smoothing_passes < 0) {
-    Fail(function, "normal_smoothing_passes = " + std::to_string(options.normal_smoothing_passes) + " must be >= 0");
-  }
 }
 
 // One pass of [1 2 1]/4 along every axis on φ (x-fastest over dims); the first and last
@@ -93,6 +80,13 @@ void WorldGradients(const std::vector<float>& psi, const Index3& d, const Mat3& 
 }
 
 }  // namespace
+
+void VoxelFieldConfig::Validate() const {
+  constexpr ConfigCheck Require("VoxelFieldConfig");
+  Require.NonNegative("padding_m", padding_m);
+  Require(smoothing_passes >= 0, "smoothing_passes", ">= 0", smoothing_passes);
+  Require(normal_smoothing_passes >= 0, "normal_smoothing_passes", ">= 0", normal_smoothing_passes);
+}
 
 namespace {
 // Build's steps, in order after the lattice checks.
@@ -187,7 +181,7 @@ template <typename InsideFn>
 VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVolume& geometry,
                                              const Index3& object_min, const Index3& object_max, InsideFn inside,
                                              const VoxelFieldConfig& options) {
-  CheckOptions(function, options);
+  options.Validate();
   const Eigen::Matrix<double, 3, 4> affine = geometry.WorldToIndexAffine();
   VoxelDistanceField field;
   field.A_ = affine.leftCols<3>();

@@ -46,6 +46,10 @@ struct VoxelFieldConfig {
   /// 1 175 to 4 °/mm at 0.1 mm (docs/force-models.md). ≥ 0.
   int normal_smoothing_passes = kDefaultNormalSmoothingPasses;
   static constexpr int kDefaultNormalSmoothingPasses = 4;
+
+  /// Throws std::invalid_argument "VoxelFieldConfig: FIELD must be RULE, got VALUE" for a padding
+  /// that is not finite and ≥ 0 or a negative pass count.
+  void Validate() const;
 };
 
 /// Signed distance to one object, sampled on the volume's own index lattice.

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::haptics {
 namespace {
 
@@ -156,16 +158,15 @@ Vec3 VoxelizeLatticeDims(const Box3& bounds, double voxel_size_m, double padding
   return ((extent / voxel_size_m).array().ceil() + 1.0).matrix();
 }
 
+void VoxelizeConfig::Validate() const {
+  constexpr ConfigCheck Require("VoxelizeConfig");
+  Require.Positive("voxel_size_m", voxel_size_m);
+  Require.NonNegative("padding_m", padding_m);
+  Require(label != 0, "label", "non-zero (0 is background)", label);
+}
+
 VoxelizeResult VoxelizeMesh(const TriangleMesh& mesh_W, const VoxelizeConfig& options) {
-  if (!std::isfinite(options.voxel_size_m) || options.voxel_size_m <= 0.0) {
-    throw std::invalid_argument("VoxelizeMesh: voxel_size_m must be finite and positive, got " +
-                                FormatNumber(options.voxel_size_m));
-  }
-  if (!std::isfinite(options.padding_m) || options.padding_m < 0.0) {
-    throw std::invalid_argument("VoxelizeMesh: padding_m must be finite and non-negative, got " +
-                                FormatNumber(options.padding_m));
-  }
-  if (options.label == 0) throw std::invalid_argument("VoxelizeMesh: label must be non-zero (0 is background)");
+  options.Validate();
   if (mesh_W.triangles.empty()) throw std::invalid_argument("VoxelizeMesh: the mesh has no triangles");
   const Box3 bounds = MeshBounds(mesh_W);  // validates the mesh too
 

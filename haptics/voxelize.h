@@ -11,6 +11,10 @@ struct VoxelizeConfig {
   double voxel_size_m = 0.25e-3;  ///< isotropic spacing (m), finite and > 0
   double padding_m = 1e-3;        ///< voxel centres cover the mesh bounds grown by this (m), finite and ≥ 0
   Label label = 1;                ///< value written inside the mesh, non-zero
+
+  /// Throws std::invalid_argument "VoxelizeConfig: FIELD must be RULE, got VALUE" for a value
+  /// outside the ranges above.
+  void Validate() const;
 };
 
 /// A new volume and the topology report of the mesh it came from. A mesh that is not watertight
@@ -33,9 +37,9 @@ Vec3 VoxelizeLatticeDims(const Box3& bounds, double voxel_size_m, double padding
 /// direction, X_WV identity, spacing `voxel_size_m`, dims and origin chosen so the voxel centres
 /// cover MeshBounds(mesh_W) grown by `padding_m` (centred on the bounds). Voxels whose centre is
 /// inside get `options.label`, the rest 0 (see VoxelizeMeshInto for the inside test).
-/// Throws std::invalid_argument when voxel_size_m is not finite and positive, padding_m is not
-/// finite and non-negative, label is 0, the mesh has no triangles or is invalid (ValidateMesh), or
-/// the volume would exceed 512³ voxels (the message gives the computed dims).
+/// Throws std::invalid_argument for an invalid config (VoxelizeConfig::Validate), a mesh without
+/// triangles or an invalid one (ValidateMesh), or a volume that would exceed 512³ voxels (the
+/// message gives the computed dims).
 VoxelizeResult VoxelizeMesh(const TriangleMesh& mesh_W, const VoxelizeConfig& options = {});
 
 /// Writes `label` into every voxel of `*volume` (any direction, spacing and X_WV) whose centre is

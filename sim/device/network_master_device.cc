@@ -20,7 +20,7 @@ const SteadyClock& SteadyClock::Instance() noexcept {
 
 void NetworkDeviceConfig::Validate() const {
   constexpr haptics::ConfigCheck Require("NetworkDeviceConfig");
-  haptics::ValidateDeviceProfile(profile, "NetworkDeviceConfig.profile");
+  profile.Validate("NetworkDeviceConfig.profile");
   Require(port >= 0 && port <= 65535, "port", "in [0, 65535]", port);
   Require(std::isfinite(period_s) && period_s > 0, "period_s", "finite and > 0", period_s);
   Require(std::isfinite(max_position_m) && max_position_m > 0, "max_position_m", "finite and > 0", max_position_m);

@@ -62,7 +62,7 @@ struct NetworkDeviceConfig {
   WatchdogConfig watchdog;
   double max_position_m = 1.0;      ///< |measured_cp.position| beyond this is refused, m
   double max_speed_m_per_s = 10.0;  ///< |measured_cv| beyond this is refused, m/s
-  /// Throws std::invalid_argument naming the field (the profile through ValidateDeviceProfile).
+  /// Throws std::invalid_argument naming the field (the profile through DeviceProfile::Validate).
   void Validate() const;
 };
 

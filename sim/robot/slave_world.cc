@@ -66,7 +66,7 @@ SlaveWorld::SlaveWorld(const RobotModel& model, const SlaveWorldConfig& config, 
   if (tool_link_ < 0)
     throw std::invalid_argument(
         fmt::format("SlaveWorld: tool_link '{}' is not a link of robot '{}'", config_.tool_link, model.name));
-  haptics::ValidateToolShape(config_.tool);
+  config_.tool.Validate();
   if (!config_.X_WB.matrix().allFinite()) throw std::invalid_argument("SlaveWorld: X_WB is not finite");
   if (!config_.X_LT.matrix().allFinite()) throw std::invalid_argument("SlaveWorld: X_LT is not finite");
   if (!std::isfinite(config_.satellite_radius_m) || config_.satellite_radius_m <= 0)

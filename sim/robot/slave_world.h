@@ -95,7 +95,7 @@ class SlaveWorld {
   /// Builds the world, the robot (BulletRobot of `model` at config.X_WB), the tool object and
   /// one sphere per satellite of `satellites` (positions in T), all placed at the robot's
   /// initial state. Throws std::invalid_argument when config.tool_link is not a link of the
-  /// model, the tool shape is invalid (haptics::ValidateToolShape), X_WB / X_LT are not finite,
+  /// model, the tool shape is invalid (haptics::ToolShape::Validate), X_WB / X_LT are not finite,
   /// the satellite radius is not finite and > 0, or a satellite position is not finite; and
   /// what BulletRobot's constructor throws.
   SlaveWorld(const RobotModel& model, const SlaveWorldConfig& config, const haptics::SatelliteSet& satellites = {});

@@ -186,13 +186,15 @@ TEST(AnalyticFields, ConstructorsRejectBadParametersNamingClassAndValue) {
   EXPECT_TRUE(Contains(InvalidMessage([] { PlaneField(Vec3::Zero(), Vec3::Zero()); }), "PlaneField"));
   EXPECT_TRUE(Contains(InvalidMessage([&] { PlaneField(Vec3(nan, 0, 0), Vec3::UnitX()); }), "point_W"));
   EXPECT_TRUE(Contains(InvalidMessage([&] { PlaneField(Vec3::Zero(), Vec3(0, inf, 0)); }), "normal_W"));
-  EXPECT_TRUE(Contains(InvalidMessage([] { SphereField(Vec3::Zero(), -0.25); }), "SphereField: radius_m = -0.25"));
-  EXPECT_TRUE(Contains(InvalidMessage([] { SphereField(Vec3::Zero(), 0.0); }), "radius_m = 0"));
+  EXPECT_TRUE(Contains(InvalidMessage([] { SphereField(Vec3::Zero(), -0.25); }),
+                       "SphereField: radius_m must be finite and > 0, got -0.25"));
+  EXPECT_TRUE(
+      Contains(InvalidMessage([] { SphereField(Vec3::Zero(), 0.0); }), "radius_m must be finite and > 0, got 0"));
   EXPECT_TRUE(Contains(InvalidMessage([&] { SphereField(Vec3(0, 0, inf), 1.0); }), "centre_W"));
   EXPECT_TRUE(Contains(InvalidMessage([&] { CapsuleField(Vec3::Zero(), Vec3::UnitX(), nan); }), "CapsuleField"));
   EXPECT_TRUE(Contains(InvalidMessage([&] { CapsuleField(Vec3(nan, 0, 0), Vec3::UnitX(), 1.0); }), "a_W"));
-  EXPECT_TRUE(
-      Contains(InvalidMessage([] { BoxField(Pose::Identity(), Vec3(1, 0, 1)); }), "BoxField: half_extents_m[1] = 0"));
+  EXPECT_TRUE(Contains(InvalidMessage([] { BoxField(Pose::Identity(), Vec3(1, 0, 1)); }),
+                       "BoxField: half_extents_m[1] must be finite and > 0, got 0"));
   Pose scaled = Pose::Identity();
   scaled.linear() *= 2.0;
   EXPECT_TRUE(Contains(InvalidMessage([&] { BoxField(scaled, Vec3::Ones()); }), "orthonormal"));

@@ -46,7 +46,7 @@ TEST(DeviceProfile, TheFourProfilesCarryTheDesignTable) {
 }
 
 TEST(DeviceProfile, EveryProfileValidates) {
-  for (const DeviceProfile& p : DeviceProfiles()) EXPECT_NO_THROW(ValidateDeviceProfile(p)) << p.name;
+  for (const DeviceProfile& p : DeviceProfiles()) EXPECT_NO_THROW(p.Validate()) << p.name;
 }
 
 TEST(DeviceProfile, PlausibleValuesAgreeWithTheTable) {
@@ -82,7 +82,7 @@ TEST(DeviceProfile, UnknownNameListsTheValidOnes) {
 TEST(DeviceProfile, ValidateNamesTheBadField) {
   auto expect_field = [](DeviceProfile p, const std::string& field) {
     try {
-      ValidateDeviceProfile(p, "test");
+      p.Validate("test");
       ADD_FAILURE() << "no throw for " << field;
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
@@ -111,7 +111,7 @@ TEST(DeviceProfile, ValidateNamesTheBadField) {
   p = touch;
   p.encoder_resolution_m = 0.0;
   p.coulomb_friction_N = 0.0;
-  EXPECT_NO_THROW(ValidateDeviceProfile(p));
+  EXPECT_NO_THROW(p.Validate());
 }
 
 }  // namespace

@@ -25,12 +25,12 @@ double DistanceToBody(const ToolShape& tool, const Vec3& p) {
 }
 
 TEST(ToolShape, RejectsBadDimensions) {
-  EXPECT_THROW(ValidateToolShape({ToolShapeKind::kCylinder, 0.0, 10 * mm}), std::invalid_argument);
-  EXPECT_THROW(ValidateToolShape({ToolShapeKind::kCylinder, 1 * mm, -1.0}), std::invalid_argument);
-  EXPECT_THROW(ValidateToolShape({ToolShapeKind::kCylinder, NAN, 10 * mm}), std::invalid_argument);
-  EXPECT_THROW(ValidateToolShape({ToolShapeKind::kCapsule, 1 * mm, 1.5 * mm}), std::invalid_argument);
+  EXPECT_THROW((ToolShape{ToolShapeKind::kCylinder, 0.0, 10 * mm}).Validate(), std::invalid_argument);
+  EXPECT_THROW((ToolShape{ToolShapeKind::kCylinder, 1 * mm, -1.0}).Validate(), std::invalid_argument);
+  EXPECT_THROW((ToolShape{ToolShapeKind::kCylinder, NAN, 10 * mm}).Validate(), std::invalid_argument);
+  EXPECT_THROW((ToolShape{ToolShapeKind::kCapsule, 1 * mm, 1.5 * mm}).Validate(), std::invalid_argument);
   EXPECT_THROW(AuraProfile(ToolShape{}, -1e-3), std::invalid_argument);
-  EXPECT_NO_THROW(ValidateToolShape({ToolShapeKind::kCapsule, 1 * mm, 2 * mm}));
+  EXPECT_NO_THROW((ToolShape{ToolShapeKind::kCapsule, 1 * mm, 2 * mm}).Validate());
 }
 
 TEST(ToolShape, CylinderAuraAreaMatchesClosedForm) {
