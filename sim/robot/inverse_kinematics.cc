@@ -10,6 +10,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::sim {
 namespace {
 
@@ -51,10 +53,6 @@ struct Evaluation {
 
 bool IsFinitePose(const Pose& X) { return X.matrix().allFinite(); }
 
-void CheckOption(bool ok, const char* field, double value) {
-  if (!ok) throw std::invalid_argument(fmt::format("SolveIk: IkConfig::{} = {} is out of range", field, value));
-}
-
 void CheckLinkAndFrames(const RobotModel& model, int tool_link, const Pose& X_LT, const Pose& X_WB) {
   if (tool_link < 0 || static_cast<std::size_t>(tool_link) >= model.links.size())
     throw std::invalid_argument(fmt::format("SolveIk: tool link index {} is out of range for model '{}' ({} links)",
@@ -76,17 +74,20 @@ void CheckProblem(const RobotModel& model, const Pose& X_WT_target, const std::v
   }
   if (!IsFinitePose(X_WT_target))
     throw std::invalid_argument("SolveIk: X_LT, X_WB or X_WT_target has a non-finite entry");
-  CheckOption(std::isfinite(options.damping) && options.damping >= 0, "damping", options.damping);
-  CheckOption(std::isfinite(options.position_weight) && options.position_weight >= 0, "position_weight",
-              options.position_weight);
-  CheckOption(std::isfinite(options.orientation_weight) && options.orientation_weight >= 0, "orientation_weight",
-              options.orientation_weight);
-  CheckOption(options.max_iterations >= 0, "max_iterations", options.max_iterations);
-  CheckOption(std::isfinite(options.tolerance_m) && options.tolerance_m >= 0, "tolerance_m", options.tolerance_m);
-  CheckOption(std::isfinite(options.max_step_rad) && options.max_step_rad > 0, "max_step_rad", options.max_step_rad);
+  options.Validate();
 }
 
 }  // namespace
+
+void IkConfig::Validate() const {
+  constexpr haptics::ConfigCheck Require("IkConfig");
+  Require.NonNegative("damping", damping);
+  Require.NonNegative("position_weight", position_weight);
+  Require.NonNegative("orientation_weight", orientation_weight);
+  Require(max_iterations >= 0, "max_iterations", ">= 0", max_iterations);
+  Require.NonNegative("tolerance_m", tolerance_m);
+  Require.Positive("max_step_rad", max_step_rad);
+}
 
 class IkSolver::Impl {
  public:

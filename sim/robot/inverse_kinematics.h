@@ -11,7 +11,7 @@
 
 namespace hapnav::sim {
 
-/// Settings of SolveIk. The task error is the 6-vector
+/// Configuration of SolveIk. The task error is the 6-vector
 ///   e = [position_weight · (p_target − p_T);  orientation_weight · rotvec(R_target · R_Tᵀ)]
 /// in the world frame W (position in m, rotation vector in rad), so its norm is in "weighted
 /// metres"; with the defaults, 1 rad of orientation error weighs as much as 20 mm of position.
@@ -24,6 +24,10 @@ struct IkConfig {
   /// position_weight and the rotation angle ≤ tolerance_m / orientation_weight (1e-7 m, 5e-6 rad).
   double tolerance_m = 1e-7;
   double max_step_rad = 0.2;  ///< per-iteration joint step limit (rad or m), > 0; the whole step is scaled
+
+  /// Throws std::invalid_argument "IkConfig: FIELD must be RULE, got VALUE" for a value outside
+  /// the ranges above (every one finite). Allocation free when the config is valid.
+  void Validate() const;
 };
 
 struct IkResult {

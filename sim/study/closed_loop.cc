@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "haptics/config_check.h"
 #include "haptics/tool_surface_distance.h"
 #include "sim/scenario/scenario_world.h"
 
@@ -15,40 +16,30 @@ namespace {
 
 using haptics::Vec3;
 
-void RequirePositive(double value, const char* field) {
-  if (!std::isfinite(value) || value <= 0) {
-    throw std::invalid_argument(fmt::format("ClosedLoopConfig: {} must be finite and > 0, got {}", field, value));
-  }
-}
-
-void ValidateTask(const TrialTask& task) {
-  if (!task.start_W.allFinite()) throw std::invalid_argument("TrialTask: start_W is not finite");
-  if (task.targets_W.empty()) throw std::invalid_argument("TrialTask: no targets");
-  for (const Vec3& p : task.targets_W) {
-    if (!p.allFinite()) throw std::invalid_argument("TrialTask: a target is not finite");
-  }
-  if (!std::isfinite(task.dwell_s) || task.dwell_s < 0) {
-    throw std::invalid_argument(fmt::format("TrialTask: dwell_s must be finite and >= 0, got {}", task.dwell_s));
-  }
-  if (!task.tool_axis_W.allFinite() || task.tool_axis_W.norm() < 1e-9) {
-    throw std::invalid_argument("TrialTask: tool_axis_W must be a finite non-zero vector");
-  }
-}
-
 }  // namespace
 
+void TrialTask::Validate() const {
+  constexpr haptics::ConfigCheck Require("TrialTask");
+  Require.Finite("start_W", start_W);
+  Require(!targets_W.empty(), "targets_W", "non-empty (one target at least)", targets_W.size());
+  for (std::size_t i = 0; i < targets_W.size(); ++i) {
+    Require.Finite("targets_W[" + std::to_string(i) + "]", targets_W[i]);
+  }
+  Require.NonNegative("dwell_s", dwell_s);
+  Require(tool_axis_W.allFinite() && tool_axis_W.norm() >= 1e-9, "tool_axis_W", "finite and non-zero", tool_axis_W);
+}
+
 void ClosedLoopConfig::Validate() const {
+  constexpr haptics::ConfigCheck Require("ClosedLoopConfig");
   device.Validate();
   stabiliser.Validate();
   link.Validate();
-  RequirePositive(max_duration_s, "max_duration_s");
-  RequirePositive(reach_tolerance_m, "reach_tolerance_m");
-  if (device.period_s != link.period_s || stabiliser.period_s != link.period_s || link.period_s != SlaveWorld::kStepS) {
-    throw std::invalid_argument(fmt::format(
-        "ClosedLoopConfig: device.period_s ({}), stabiliser.period_s ({}) and link.period_s ({}) must all be the "
-        "slave world's step, {} s",
-        device.period_s, stabiliser.period_s, link.period_s, SlaveWorld::kStepS));
-  }
+  Require.Positive("max_duration_s", max_duration_s);
+  Require.Positive("reach_tolerance_m", reach_tolerance_m);
+  const std::string step = "the slave world's step, " + fmt::format("{}", SlaveWorld::kStepS) + " s";
+  Require(device.period_s == SlaveWorld::kStepS, "device.period_s", step, device.period_s);
+  Require(stabiliser.period_s == SlaveWorld::kStepS, "stabiliser.period_s", step, stabiliser.period_s);
+  Require(link.period_s == SlaveWorld::kStepS, "link.period_s", step, link.period_s);
 }
 
 std::vector<Vec3> TaskTargetsInDevice(const TrialTask& task, const TeleopMappingConfig& mapping) {
@@ -70,7 +61,7 @@ TrialResult RunClosedLoopTrial(const Scenario& scenario, std::shared_ptr<const S
                                const ClosedLoopConfig& config, const OperatorTraits& operator_params,
                                const TrialTask& task) {
   config.Validate();
-  ValidateTask(task);
+  task.Validate();
   operator_params.Validate();
 
   std::unique_ptr<ScenarioWorld> world = BuildScenarioWorld(scenario, std::move(assets));

@@ -54,6 +54,10 @@ struct TrialTask {
   /// Where start_W was given (a study's task.start), for the refusal of a start the arm cannot
   /// reach; without a file, the refusal names the scenario and "the study's task.start".
   InputPlace start_at;
+
+  /// Throws std::invalid_argument "TrialTask: FIELD must be RULE, got VALUE": start and targets
+  /// finite, one target at least, dwell finite and ≥ 0, tool axis finite and non-zero.
+  void Validate() const;
 };
 
 struct ClosedLoopConfig {
@@ -65,8 +69,8 @@ struct ClosedLoopConfig {
   double max_duration_s = 120.0;    ///< a trial still running then is stopped (not completed), s
   double reach_tolerance_m = 1e-3;  ///< a target counts as reached when the tip came this close, m
   bool record_ticks = false;        ///< keep the per-tick trace (TrialResult::ticks)
-  /// Throws std::invalid_argument naming the field: the parts' own Validate, positive finite
-  /// durations and tolerance.
+  /// Throws std::invalid_argument "ClosedLoopConfig: FIELD must be RULE, got VALUE": the parts'
+  /// own Validate, positive finite duration and tolerance, every period the slave world's step.
   void Validate() const;
 };
 

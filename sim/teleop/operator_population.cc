@@ -5,16 +5,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "haptics/config_check.h"
 #include "sim/teleop/random.h"
 
 namespace hapnav::sim {
 namespace {
-
-void Fail(const char* field, const char* part, const char* rule, double value) {
-  std::ostringstream msg;
-  msg << "OperatorPopulation: " << field << "." << part << " must be " << rule << ", got " << value;
-  throw std::invalid_argument(msg.str());
-}
 
 double DrawTruncated(const TruncatedNormal& d, SplitMix64& rng) {
   if (d.sd == 0.0) return d.mean;
@@ -28,10 +23,12 @@ double DrawTruncated(const TruncatedNormal& d, SplitMix64& rng) {
 }  // namespace
 
 void TruncatedNormal::Validate(const char* field) const {
-  if (!std::isfinite(sd) || sd < 0.0) Fail(field, "sd", "finite and >= 0", sd);
-  if (!std::isfinite(min)) Fail(field, "min", "finite", min);
-  if (!std::isfinite(max)) Fail(field, "max", "finite", max);
-  if (!std::isfinite(mean) || mean < min || mean > max) Fail(field, "mean", "finite and in [min, max]", mean);
+  constexpr haptics::ConfigCheck Require("OperatorPopulation");
+  const std::string f(field);
+  Require.NonNegative(f + ".sd", sd);
+  Require.Finite(f + ".min", min);
+  Require.Finite(f + ".max", max);
+  Require(std::isfinite(mean) && mean >= min && mean <= max, f + ".mean", "finite and in [min, max]", mean);
 }
 
 void OperatorPopulation::Validate() const {

@@ -5,16 +5,18 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::sim {
 namespace {
 
 using haptics::Vec3;
 
-void RequireSamePeriod(double period_s, double value, std::string_view field) {
-  if (value == period_s) return;
-  std::ostringstream msg;
-  msg << "TeleopLinkConfig: " << field << " must equal period_s = " << period_s << ", got " << value;
-  throw std::invalid_argument(msg.str());
+// period_s as the messages print a double (std::ostream, 6 significant digits).
+std::string FormatPeriod(double period_s) {
+  std::ostringstream out;
+  out << period_s;
+  return out.str();
 }
 
 PoseMessage InitialPose(const TeleopMappingConfig& mapping) {
@@ -28,18 +30,16 @@ PoseMessage InitialPose(const TeleopMappingConfig& mapping) {
 }  // namespace
 
 void TeleopLinkConfig::Validate() const {
-  if (!(std::isfinite(period_s) && period_s > 0.0)) {
-    std::ostringstream msg;
-    msg << "TeleopLinkConfig: period_s must be finite and > 0, got " << period_s;
-    throw std::invalid_argument(msg.str());
-  }
+  constexpr haptics::ConfigCheck Require("TeleopLinkConfig");
+  Require.Positive("period_s", period_s);
   master_to_slave.Validate();
   slave_to_master.Validate();
   mapping.Validate();
   passivity.Validate();
-  RequireSamePeriod(period_s, master_to_slave.period_s, "master_to_slave.period_s");
-  RequireSamePeriod(period_s, slave_to_master.period_s, "slave_to_master.period_s");
-  RequireSamePeriod(period_s, passivity.period_s, "passivity.period_s");
+  const std::string same = "equal to period_s = " + FormatPeriod(period_s);
+  Require(master_to_slave.period_s == period_s, "master_to_slave.period_s", same, master_to_slave.period_s);
+  Require(slave_to_master.period_s == period_s, "slave_to_master.period_s", same, slave_to_master.period_s);
+  Require(passivity.period_s == period_s, "passivity.period_s", same, passivity.period_s);
 }
 
 MasterSample MasterSample::FromDevice(const haptics::HapticDevice& device, bool clutch_engaged) noexcept {
