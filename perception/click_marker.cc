@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::perception {
 namespace {
 
@@ -16,20 +18,16 @@ void AppendWhere(std::string* out, int u, int v, int region_id) {
 
 }  // namespace
 
-void ValidateClickConfig(const ClickConfig& settings) {
-  if (!(settings.min_share > 0.5 && settings.min_share <= 1.0)) {
-    throw std::invalid_argument("ClickConfig.min_share must lie in (0.5, 1], got " +
-                                std::to_string(settings.min_share));
-  }
-  if (settings.min_pixels < 1) {
-    throw std::invalid_argument("ClickConfig.min_pixels must be >= 1, got " + std::to_string(settings.min_pixels));
-  }
+void ClickConfig::Validate() const {
+  constexpr haptics::ConfigCheck Require("ClickConfig");
+  Require(min_share > 0.5 && min_share <= 1.0, "min_share", "in (0.5, 1]", min_share);
+  Require(min_pixels >= 1, "min_pixels", ">= 1", min_pixels);
 }
 
 ClickMarker::ClickMarker(const VoxelMap& map, haptics::UntouchableField& field,
-                         const std::unordered_map<int, int>& field_of_object, const ClickConfig& settings)
-    : map_(map), field_(field), settings_(settings) {
-  ValidateClickConfig(settings);
+                         const std::unordered_map<int, int>& field_of_object, const ClickConfig& config)
+    : map_(map), field_(field), config_(config) {
+  config_.Validate();
   std::vector<int> table(static_cast<std::size_t>(map.object_count) + 1, -1);
   for (const auto& [object_id, index] : field_of_object) {
     if (object_id < 1 || object_id > map.object_count) {
@@ -50,7 +48,7 @@ ClickMarker::ClickMarker(const VoxelMap& map, haptics::UntouchableField& field,
       const ObjectSupport& lead = link.objects.front();
       d.object_id = lead.object_id;
       d.share = static_cast<double>(lead.pixel_count) / link.object_pixels;
-      if (d.share < settings.min_share || lead.pixel_count < settings.min_pixels) {
+      if (d.share < config_.min_share || lead.pixel_count < config_.min_pixels) {
         d.outcome = ClickOutcome::kNoWinner;
       } else {
         d.field_index = table[static_cast<std::size_t>(lead.object_id)];
@@ -90,8 +88,8 @@ ClickResult ClickMarker::Click(int u, int v) {
       m.append(" has no clear winner: its leading object ").append(std::to_string(d.object_id)).append(" holds ");
       m.append(std::to_string(static_cast<int>(std::lround(100.0 * d.share))));
       m.append(" % of its object-meeting pixels (need ");
-      m.append(std::to_string(static_cast<int>(std::lround(100.0 * settings_.min_share))));
-      m.append(" % and ").append(std::to_string(settings_.min_pixels)).append(" px); nothing changed");
+      m.append(std::to_string(static_cast<int>(std::lround(100.0 * config_.min_share))));
+      m.append(" % and ").append(std::to_string(config_.min_pixels)).append(" px); nothing changed");
       return result;
     case ClickOutcome::kNoField:
       result.outcome = d.outcome;

@@ -27,10 +27,11 @@ struct ClickConfig {
   double min_share = 0.6;
   /// Least pixels the winner must hold, ≥ 1: fewer are too little evidence to act on.
   int min_pixels = 20;
-};
 
-/// Throws std::invalid_argument naming "ClickConfig.<field>" for a value out of range.
-void ValidateClickConfig(const ClickConfig& settings);
+  /// Throws std::invalid_argument "ClickConfig: FIELD must be RULE, got VALUE" for a value out of
+  /// range.
+  void Validate() const;
+};
 
 enum class ClickOutcome {
   kMarked,      ///< the winner's field was unmarked and is now marked
@@ -56,11 +57,11 @@ struct ClickResult {
 class ClickMarker {
  public:
   /// `field_of_object`: VoxelMap/ObjectMap object id → UntouchableField index. Objects without an
-  /// entry can win but change nothing (kNoField). Throws std::invalid_argument for invalid
-  /// settings, an object id outside [1, map.object_count] or a field index outside
+  /// entry can win but change nothing (kNoField). Throws std::invalid_argument for an invalid
+  /// config (ClickConfig::Validate), an object id outside [1, map.object_count] or a field index outside
   /// [0, field.object_count()), naming the entry.
   ClickMarker(const VoxelMap& map, haptics::UntouchableField& field,
-              const std::unordered_map<int, int>& field_of_object, const ClickConfig& settings = {});
+              const std::unordered_map<int, int>& field_of_object, const ClickConfig& config = {});
 
   /// Clicks column u, row v. Throws std::out_of_range outside the image.
   ClickResult Click(int u, int v);
@@ -78,7 +79,7 @@ class ClickMarker {
 
   const VoxelMap& map_;
   haptics::UntouchableField& field_;
-  ClickConfig settings_;
+  ClickConfig config_;
   std::vector<Decision> decisions_;  // per region, index id − 1
 };
 

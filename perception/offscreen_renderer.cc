@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "haptics/config_check.h"
 #include "perception/egl_context.h"
 
 namespace hapnav::perception {
@@ -216,32 +217,20 @@ void AddSensorNoise(const LightConfig& light, cv::Mat& colour) {
 
 }  // namespace
 
+void LightConfig::Validate() const {
+  constexpr haptics::ConfigCheck Require("LightConfig");
+  Require.NonNegative("intensity", intensity);
+  Require(ambient >= 0.0f && ambient <= 1.0f, "ambient", "in [0, 1]", ambient);
+  Require(direction_C.allFinite() && direction_C.norm() != 0.0, "direction_C", "finite and non-zero", direction_C);
+  Require(InUnitRange(background), "background", "in [0, 1] per channel", Vec3(background.cast<double>()));
+  Require.NonNegative("falloff_reference_m", falloff_reference_m);
+  Require(std::isfinite(sensor_noise_levels) && sensor_noise_levels >= 0.0f && sensor_noise_levels <= 64.0f,
+          "sensor_noise_levels", "in [0, 64] levels", sensor_noise_levels);
+}
+
 float ShininessFromRoughness(float roughness) { return 2.0f / (roughness * roughness) - 2.0f; }
 
 namespace {
-
-void ValidateLight(const LightConfig& light) {
-  const auto fail = [](const std::string& what) {
-    throw std::invalid_argument("OffscreenRenderer::Render: light " + what);
-  };
-  if (!std::isfinite(light.intensity) || light.intensity < 0.0f) {
-    fail("intensity must be finite and >= 0, got " + std::to_string(light.intensity));
-  }
-  if (!(light.ambient >= 0.0f && light.ambient <= 1.0f)) {
-    fail("ambient must lie in [0, 1], got " + std::to_string(light.ambient));
-  }
-  if (!light.direction_C.allFinite() || light.direction_C.norm() == 0.0) {
-    fail("direction_C must be finite and non-zero");
-  }
-  if (!InUnitRange(light.background)) fail("background must lie in [0, 1] per channel");
-  if (!std::isfinite(light.falloff_reference_m) || light.falloff_reference_m < 0.0f) {
-    fail("falloff_reference_m must be finite and >= 0 m, got " + std::to_string(light.falloff_reference_m));
-  }
-  if (!std::isfinite(light.sensor_noise_levels) || light.sensor_noise_levels < 0.0f ||
-      light.sensor_noise_levels > 64.0f) {
-    fail("sensor_noise_levels must lie in [0, 64] levels, got " + std::to_string(light.sensor_noise_levels));
-  }
-}
 
 std::string Describe(std::size_t index, std::uint16_t id) {
   return "object " + std::to_string(index) + " (id " + std::to_string(id) + ")";
@@ -552,14 +541,14 @@ RenderedView OffscreenRenderer::Render(const PinholeCamera& camera, const LightC
 }
 
 void OffscreenRenderer::RenderInto(const PinholeCamera& camera, const LightConfig& light, RenderedView& view) {
-  ValidateCamera(camera);
+  camera.Validate();
   const CameraIntrinsics& k = camera.intrinsics;
   if (k.width != impl_->width || k.height != impl_->height) {
     throw std::invalid_argument("OffscreenRenderer::Render: camera image is " + std::to_string(k.width) + "x" +
                                 std::to_string(k.height) + " but the renderer is " + std::to_string(impl_->width) +
                                 "x" + std::to_string(impl_->height));
   }
-  ValidateLight(light);
+  light.Validate();
   impl_->context.MakeCurrent();
   impl_->Draw(camera, light);
   impl_->ReadBack(camera, view);

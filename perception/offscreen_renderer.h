@@ -109,6 +109,10 @@ struct LightConfig {
   float sensor_noise_levels = 0.0f;
   /// Seed of the sensor noise: the same seed, the same noise.
   std::uint64_t sensor_noise_seed = 1;
+
+  /// Throws std::invalid_argument "LightConfig: FIELD must be RULE, got VALUE" for a value outside
+  /// the ranges above.
+  void Validate() const;
 };
 
 /// Renders a scene of meshes for a pinhole camera of a fixed image size.
@@ -150,10 +154,8 @@ class OffscreenRenderer {
 
   /// Draws the scene seen by `camera` and reads back all three images (fresh matrices each call).
   /// Surfaces nearer than camera.near_m or beyond camera.far_m are clipped. Throws
-  /// std::invalid_argument when the camera is invalid (ValidateCamera) or its image size differs
-  /// from the renderer's, naming both sizes, or when `light` has a negative or non-finite
-  /// intensity, ambient outside [0, 1], a zero or non-finite direction, a background outside
-  /// [0, 1], a negative or non-finite falloff_reference_m or sensor_noise_levels outside [0, 64];
+  /// std::invalid_argument when the camera is invalid (PinholeCamera::Validate) or its image size
+  /// differs from the renderer's, naming both sizes, or when `light` is (LightConfig::Validate);
   /// std::runtime_error on an OpenGL error.
   RenderedView Render(const PinholeCamera& camera, const LightConfig& light);
 

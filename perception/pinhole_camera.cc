@@ -4,20 +4,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::perception {
-namespace {
-
-void Require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
-}
-
-}  // namespace
-
 CameraIntrinsics IntrinsicsFromFieldOfView(int width, int height, double fov_y_rad) {
-  Require(width > 0 && height > 0, "IntrinsicsFromFieldOfView: image size must be positive, got " +
-                                       std::to_string(width) + "x" + std::to_string(height));
-  Require(std::isfinite(fov_y_rad) && fov_y_rad > 0.0 && fov_y_rad < M_PI,
-          "IntrinsicsFromFieldOfView: fov_y must lie in (0, pi) rad, got " + std::to_string(fov_y_rad));
+  constexpr haptics::ConfigCheck Require("IntrinsicsFromFieldOfView");
+  Require(width > 0, "width", "> 0", width);
+  Require(height > 0, "height", "> 0", height);
+  Require(std::isfinite(fov_y_rad) && fov_y_rad > 0.0 && fov_y_rad < M_PI, "fov_y_rad", "in (0, pi) rad", fov_y_rad);
   CameraIntrinsics k;
   k.width = width;
   k.height = height;
@@ -30,11 +24,12 @@ CameraIntrinsics IntrinsicsFromFieldOfView(int width, int height, double fov_y_r
 
 Pose LookAt(const Vec3& p_W_eye, const Vec3& p_W_target, const Vec3& up_W) {
   const Vec3 forward = p_W_target - p_W_eye;
-  Require(forward.norm() > 1e-12, "LookAt: eye and target coincide");
+  if (!(forward.norm() > 1e-12)) throw std::invalid_argument("LookAt: eye and target coincide");
   const Vec3 z = forward.normalized();
   const Vec3 x_raw = z.cross(up_W);  // image right = forward × up
-  Require(up_W.allFinite() && x_raw.norm() > 1e-9 * up_W.norm() && up_W.norm() > 0.0,
-          "LookAt: up direction is zero or parallel to the view direction");
+  if (!(up_W.allFinite() && x_raw.norm() > 1e-9 * up_W.norm() && up_W.norm() > 0.0)) {
+    throw std::invalid_argument("LookAt: up direction is zero or parallel to the view direction");
+  }
   const Vec3 x = x_raw.normalized();
   const Vec3 y = z.cross(x);  // image down
   Pose X_WC = Pose::Identity();
@@ -45,18 +40,19 @@ Pose LookAt(const Vec3& p_W_eye, const Vec3& p_W_target, const Vec3& up_W) {
   return X_WC;
 }
 
-void ValidateCamera(const PinholeCamera& camera) {
-  const CameraIntrinsics& k = camera.intrinsics;
-  Require(k.width > 0 && k.height > 0,
-          "camera: width and height must be positive, got " + std::to_string(k.width) + "x" + std::to_string(k.height));
-  Require(std::isfinite(k.fx) && std::isfinite(k.fy) && k.fx > 0.0 && k.fy > 0.0,
-          "camera: fx and fy must be finite and positive");
-  Require(std::isfinite(k.cx) && std::isfinite(k.cy), "camera: cx and cy must be finite");
-  Require(camera.X_WC.matrix().allFinite(), "camera: pose is not finite");
-  Require(std::isfinite(camera.near_m) && std::isfinite(camera.far_m) && camera.near_m > 0.0 &&
-              camera.near_m < camera.far_m,
-          "camera: need 0 < near < far, got near " + std::to_string(camera.near_m) + " m, far " +
-              std::to_string(camera.far_m) + " m");
+void PinholeCamera::Validate() const {
+  constexpr haptics::ConfigCheck Require("PinholeCamera");
+  const CameraIntrinsics& k = intrinsics;
+  Require(k.width > 0, "intrinsics.width", "> 0", k.width);
+  Require(k.height > 0, "intrinsics.height", "> 0", k.height);
+  Require.Positive("intrinsics.fx", k.fx);
+  Require.Positive("intrinsics.fy", k.fy);
+  Require.Finite("intrinsics.cx", k.cx);
+  Require.Finite("intrinsics.cy", k.cy);
+  const auto non_finite = (!X_WC.matrix().array().isFinite()).count();
+  Require(non_finite == 0, "X_WC", "finite (the count of non-finite entries shown)", non_finite);
+  Require.Positive("near_m", near_m);
+  Require(std::isfinite(far_m) && far_m > near_m, "far_m", "finite and > near_m", far_m);
 }
 
 std::optional<Eigen::Vector2d> ProjectToPixel(const PinholeCamera& camera, const Vec3& p_W) {

@@ -31,6 +31,10 @@ struct PinholeCamera {
   Pose X_WC = Pose::Identity();
   double near_m = 0.005;
   double far_m = 1.0;
+
+  /// Throws std::invalid_argument "PinholeCamera: FIELD must be RULE, got VALUE" when the camera
+  /// is unusable: non-positive size or focal length, non-finite values, or not 0 < near < far.
+  void Validate() const;
 };
 
 /// Intrinsics for a vertical field of view `fov_y_rad` ∈ (0, π) on a width×height image with
@@ -42,10 +46,6 @@ CameraIntrinsics IntrinsicsFromFieldOfView(int width, int height, double fov_y_r
 /// to `up_W` as possible (image y, pointing down, is then opposite to up). Throws
 /// std::invalid_argument when eye and target coincide or `up_W` is parallel to the view direction.
 Pose LookAt(const Vec3& p_W_eye, const Vec3& p_W_target, const Vec3& up_W);
-
-/// Throws std::invalid_argument naming the field when a camera is unusable: non-positive size or
-/// focal length, non-finite values, or not 0 < near < far.
-void ValidateCamera(const PinholeCamera& camera);
 
 /// The pixel (u, v) that world point p_W projects to, or nothing when it lies at or behind the
 /// camera's plane z_C ≤ 0. The pixel may lie outside the image.

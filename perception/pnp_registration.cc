@@ -41,7 +41,7 @@ PnpFit FitCameraPose(const CameraIntrinsics& intrinsics, const std::vector<Point
   PinholeCamera camera;
   camera.intrinsics = intrinsics;
   try {
-    ValidateCamera(camera);
+    camera.Validate();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(who + e.what());
   }
@@ -125,7 +125,7 @@ EmptySpaceCount CountEmptySpacePixels(const RegionMap& map, const cv::Mat& depth
                                       double tolerance_m, std::optional<int> region) {
   const std::string who = "CountEmptySpacePixels: ";
   try {
-    ValidateCamera(camera);
+    camera.Validate();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(who + e.what());
   }

@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::perception {
 namespace {
 
@@ -17,24 +19,19 @@ std::string PixelText(int u, int v) {
 
 }  // namespace
 
-void ValidateRegionGrowerConfig(const RegionGrowerConfig& settings) {
-  ValidateEdgeTolerances(settings.edges, "RegionGrowerConfig.edges.");
-  if (settings.max_seed_hue_angle_rad) {
-    const double a = *settings.max_seed_hue_angle_rad;
-    if (!(std::isfinite(a) && a >= 0.0 && a <= M_PI / 2)) {
-      throw std::invalid_argument("RegionGrowerConfig.max_seed_hue_angle_rad must lie in [0, pi/2] rad, got " +
-                                  std::to_string(a));
-    }
+void RegionGrowerConfig::Validate() const {
+  constexpr haptics::ConfigCheck Require("RegionGrowerConfig");
+  edges.Validate(Require.owner(), "edges.");
+  if (max_seed_hue_angle_rad) {
+    const double a = *max_seed_hue_angle_rad;
+    Require(std::isfinite(a) && a >= 0.0 && a <= M_PI / 2, "max_seed_hue_angle_rad", "in [0, pi/2] rad", a);
   }
-  const double n = settings.seed_noise_levels;
-  if (!(std::isfinite(n) && n >= 0.0 && n <= 255.0)) {
-    throw std::invalid_argument("RegionGrowerConfig.seed_noise_levels must lie in [0, 255] levels, got " +
-                                std::to_string(n));
-  }
+  const double n = seed_noise_levels;
+  Require(std::isfinite(n) && n >= 0.0 && n <= 255.0, "seed_noise_levels", "in [0, 255] levels", n);
 }
 
-RegionGrower::RegionGrower(const RegionGrowerConfig& settings)
-    : settings_((ValidateRegionGrowerConfig(settings), settings)), edge_(settings.edges) {}
+RegionGrower::RegionGrower(const RegionGrowerConfig& config)
+    : config_((config.Validate(), config)), edge_(config.edges) {}
 
 GrownRegion RegionGrower::Grow(const cv::Mat& colour, const cv::Mat& depth_m, int u, int v) {
   const char* who = "RegionGrower::Grow";
@@ -65,9 +62,9 @@ GrownRegion RegionGrower::Grow(const cv::Mat& colour, const cv::Mat& depth_m, in
   const std::uint8_t* s = colour.ptr<std::uint8_t>(v) + 3 * u;
   const double sr = s[0], sg = s[1], sb = s[2];
   const double ns2 = sr * sr + sg * sg + sb * sb;
-  const bool seed_bound = settings_.max_seed_hue_angle_rad.has_value();
-  const double seed_sin2 = seed_bound ? std::pow(std::sin(*settings_.max_seed_hue_angle_rad), 2) : 0.0;
-  const double half_noise2 = 0.5 * settings_.seed_noise_levels * settings_.seed_noise_levels;
+  const bool seed_bound = config_.max_seed_hue_angle_rad.has_value();
+  const double seed_sin2 = seed_bound ? std::pow(std::sin(*config_.max_seed_hue_angle_rad), 2) : 0.0;
+  const double half_noise2 = 0.5 * config_.seed_noise_levels * config_.seed_noise_levels;
   auto near_seed_hue = [&](const std::uint8_t* c) {
     if (!seed_bound) return true;
     const double r = c[0], g = c[1], b = c[2];

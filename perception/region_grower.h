@@ -46,10 +46,11 @@ struct RegionGrowerConfig {
   std::optional<double> max_seed_hue_angle_rad = 0.25;
   /// n of the to-seed bound, levels, ∈ [0, 255]: 8-bit rounding and noise of dark pixels.
   double seed_noise_levels = 3.0;
-};
 
-/// Throws std::invalid_argument naming the field ("RegionGrowerConfig.edges.depth_rel", …).
-void ValidateRegionGrowerConfig(const RegionGrowerConfig& settings);
+  /// Throws std::invalid_argument "RegionGrowerConfig: FIELD must be RULE, got VALUE" (e.g. the
+  /// field "edges.depth_rel").
+  void Validate() const;
+};
 
 enum class GrowOutcome {
   kGrown,      ///< mask and stats hold the region (≥ 1 pixel: the seed)
@@ -68,8 +69,8 @@ struct GrownRegion {
 /// Grows regions; holds its queue between calls. Not thread-safe: one grower per thread.
 class RegionGrower {
  public:
-  /// Throws std::invalid_argument for invalid settings.
-  explicit RegionGrower(const RegionGrowerConfig& settings = {});
+  /// Throws std::invalid_argument for an invalid config (RegionGrowerConfig::Validate).
+  explicit RegionGrower(const RegionGrowerConfig& config = {});
 
   /// Grows the region around column u, row v of a view (`colour` CV_8UC3 RGB read as sRGB and
   /// converted to CIELAB whole, ~1 ms for 640×480; `depth_m` CV_32FC1
@@ -77,10 +78,10 @@ class RegionGrower {
   /// std::invalid_argument on wrong image types or sizes.
   GrownRegion Grow(const cv::Mat& colour, const cv::Mat& depth_m, int u, int v);
 
-  const RegionGrowerConfig& settings() const { return settings_; }
+  const RegionGrowerConfig& config() const { return config_; }
 
  private:
-  RegionGrowerConfig settings_;
+  RegionGrowerConfig config_;
   EdgeTest edge_;
   std::vector<int> queue_;
   cv::Mat lab_, lab_scratch_;

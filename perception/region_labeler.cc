@@ -9,14 +9,11 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "haptics/config_check.h"
 #include "perception/vector_clones.h"
 
 namespace hapnav::perception {
 namespace {
-
-void Require(bool ok, const std::string& field, const std::string& rule, double value) {
-  if (!ok) throw std::invalid_argument(field + " must " + rule + ", got " + std::to_string(value));
-}
 
 void CheckImages(const cv::Mat& colour, const cv::Mat& depth_m, const char* who) {
   if (colour.empty()) throw std::invalid_argument(std::string(who) + ": the colour image is empty");
@@ -144,17 +141,18 @@ void MaskRow(const float* __restrict z, const std::uint8_t* __restrict h, const 
 
 }  // namespace
 
-void ValidateEdgeTolerances(const EdgeTolerances& t, const std::string& prefix) {
-  Require(std::isfinite(t.delta_e) && t.delta_e >= 0.0 && t.delta_e <= 400.0, prefix + "delta_e",
-          "lie in [0, 400] (CIE76 Delta E)", t.delta_e);
-  Require(std::isfinite(t.depth_abs_m) && t.depth_abs_m >= 0.0, prefix + "depth_abs_m", "be finite and >= 0 m",
-          t.depth_abs_m);
-  Require(std::isfinite(t.depth_rel) && t.depth_rel >= 0.0, prefix + "depth_rel", "be finite and >= 0", t.depth_rel);
-  Require(t.crease_rel > 0.0, prefix + "crease_rel", "be > 0 (inf: no crease rule)", t.crease_rel);
+void EdgeTolerances::Validate(std::string_view owner, std::string_view prefix) const {
+  const haptics::ConfigCheck Require(owner);
+  const std::string at(prefix);
+  Require(std::isfinite(delta_e) && delta_e >= 0.0 && delta_e <= 400.0, at + "delta_e", "in [0, 400] (CIE76 Delta E)",
+          delta_e);
+  Require.NonNegative(at + "depth_abs_m", depth_abs_m);
+  Require.NonNegative(at + "depth_rel", depth_rel);
+  Require(crease_rel > 0.0, at + "crease_rel", "> 0 (inf: no crease rule)", crease_rel);
 }
 
 EdgeTest::EdgeTest(const EdgeTolerances& t)
-    : delta_e_((ValidateEdgeTolerances(t, "EdgeTolerances."), t.delta_e)),
+    : delta_e_((t.Validate(), t.delta_e)),
       // 2601·T² ≤ 2601·400² < 2³¹; ScaledDeltaE2 < 2601·ΔE_max² as well, so T = 400 never separates.
       scaled_threshold_(static_cast<std::int32_t>(std::floor(2601.0 * t.delta_e * t.delta_e))),
       depth_abs_m_(t.depth_abs_m),
@@ -162,16 +160,16 @@ EdgeTest::EdgeTest(const EdgeTolerances& t)
       crease_rel_(t.crease_rel),
       crease_rel_f_(static_cast<float>(t.crease_rel)) {}
 
-void ValidateRegionLabelerConfig(const RegionLabelerConfig& s) {
-  ValidateEdgeTolerances(s.edges, "RegionLabelerConfig.edges.");
-  Require(s.min_region_pixels >= 1, "RegionLabelerConfig.min_region_pixels", "be >= 1", s.min_region_pixels);
-  Require(s.small_regions == SmallRegionPolicy::kMergeIntoNeighbour || s.small_regions == SmallRegionPolicy::kDrop,
-          "RegionLabelerConfig.small_regions", "be kMergeIntoNeighbour or kDrop",
-          static_cast<double>(static_cast<int>(s.small_regions)));
+void RegionLabelerConfig::Validate() const {
+  constexpr haptics::ConfigCheck Require("RegionLabelerConfig");
+  edges.Validate(Require.owner(), "edges.");
+  Require(min_region_pixels >= 1, "min_region_pixels", ">= 1", min_region_pixels);
+  Require(small_regions == SmallRegionPolicy::kMergeIntoNeighbour || small_regions == SmallRegionPolicy::kDrop,
+          "small_regions", "kMergeIntoNeighbour or kDrop", static_cast<int>(small_regions));
 }
 
-RegionLabeler::RegionLabeler(const RegionLabelerConfig& settings)
-    : settings_((ValidateRegionLabelerConfig(settings), settings)), edge_(settings.edges) {}
+RegionLabeler::RegionLabeler(const RegionLabelerConfig& config)
+    : config_((config.Validate(), config)), edge_(config.edges) {}
 
 RegionMap RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m) {
   RegionMap map;
@@ -346,7 +344,7 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
 void RegionLabeler::ResolveSmallRegions(const cv::Mat& lab_image, const cv::Mat& depth_m, const cv::Mat& labels,
                                         int label_count) {
   const auto n = static_cast<std::size_t>(label_count);  // labels 1..n-1
-  const int min_pixels = settings_.min_region_pixels;
+  const int min_pixels = config_.min_region_pixels;
   final_of_.resize(n);
   final_of_[0] = 0;
   bool any_small = false;
@@ -357,7 +355,7 @@ void RegionLabeler::ResolveSmallRegions(const cv::Mat& lab_image, const cv::Mat&
   if (!any_small) return;
 
   auto is_small = [&](int l) { return area_[static_cast<std::size_t>(l)] < min_pixels; };
-  if (settings_.small_regions == SmallRegionPolicy::kDrop) {
+  if (config_.small_regions == SmallRegionPolicy::kDrop) {
     for (std::size_t l = 1; l < n; ++l) {
       if (!is_small(static_cast<int>(l))) continue;
       final_of_[l] = 0;

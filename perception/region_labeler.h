@@ -92,6 +92,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -112,16 +113,17 @@ struct EdgeTolerances {
   /// > 0, times the nearer depth: the largest change of the depth's slope (m per pixel) across an
   /// edge within a region; +inf switches the crease rule off.
   double crease_rel = 0.002;
-};
 
-/// Throws std::invalid_argument naming `prefix` + the field when a tolerance is out of range.
-void ValidateEdgeTolerances(const EdgeTolerances& tolerances, const std::string& prefix);
+  /// Throws std::invalid_argument "OWNER: PREFIXFIELD must be RULE, got VALUE" when a tolerance is
+  /// out of range; a config holding tolerances passes its own name and "edges.".
+  void Validate(std::string_view owner = "EdgeTolerances", std::string_view prefix = "") const;
+};
 
 /// The edge rule: the single definition that the labeler and the grower apply. Colours are 8-bit
 /// Lab pixels (3 bytes, perception/lab_colour.h: ToLab8 of the RGB8 view).
 class EdgeTest {
  public:
-  /// Throws std::invalid_argument (fields named "EdgeTolerances.…") for bad tolerances.
+  /// Throws std::invalid_argument (EdgeTolerances::Validate) for bad tolerances.
   explicit EdgeTest(const EdgeTolerances& tolerances);
 
   /// Colour rule on two 8-bit Lab pixels: ΔE*ab > T, decided exactly in integers.
@@ -174,10 +176,11 @@ struct RegionLabelerConfig {
   /// Regions with fewer pixels are small (step 4). ≥ 1; 1 keeps every region.
   int min_region_pixels = 50;
   SmallRegionPolicy small_regions = SmallRegionPolicy::kMergeIntoNeighbour;
-};
 
-/// Throws std::invalid_argument naming the field ("RegionLabelerConfig.edges.delta_e", …).
-void ValidateRegionLabelerConfig(const RegionLabelerConfig& settings);
+  /// Throws std::invalid_argument "RegionLabelerConfig: FIELD must be RULE, got VALUE" (e.g. the
+  /// field "edges.delta_e").
+  void Validate() const;
+};
 
 /// What the last Label call did, for diagnostics and tests.
 struct LabelingReport {
@@ -198,8 +201,8 @@ struct LabelingReport {
 /// one thread); the colour conversion and the median are hapnav's own, on the calling thread.
 class RegionLabeler {
  public:
-  /// Throws std::invalid_argument for invalid settings (see ValidateRegionLabelerConfig).
-  explicit RegionLabeler(const RegionLabelerConfig& settings = {});
+  /// Throws std::invalid_argument for an invalid config (RegionLabelerConfig::Validate).
+  explicit RegionLabeler(const RegionLabelerConfig& config = {});
 
   /// Labels a view: `colour` CV_8UC3 (RGB, read as sRGB), `depth_m` CV_32FC1 (z_C in metres,
   /// 0 = no surface), same non-empty size. Writes `out->labels` (reusing its buffer unless another cv::Mat shares
@@ -207,7 +210,7 @@ class RegionLabeler {
   void Label(const cv::Mat& colour, const cv::Mat& depth_m, RegionMap* out);
   RegionMap Label(const cv::Mat& colour, const cv::Mat& depth_m);
 
-  const RegionLabelerConfig& settings() const { return settings_; }
+  const RegionLabelerConfig& config() const { return config_; }
   const LabelingReport& last_report() const { return report_; }
   /// The last call's interior mask (CV_8UC1, 255 = interior pixel, step 1).
   const cv::Mat& interior_mask() const { return interior_; }
@@ -228,7 +231,7 @@ class RegionLabeler {
   int Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, cv::Mat& labels);
   void ResolveSmallRegions(const cv::Mat& lab_image, const cv::Mat& depth_m, const cv::Mat& labels, int label_count);
 
-  RegionLabelerConfig settings_;
+  RegionLabelerConfig config_;
   EdgeTest edge_;
   LabelingReport report_;
 

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "haptics/config_check.h"
+
 namespace hapnav::perception {
 namespace {
 
@@ -16,12 +18,8 @@ std::string SizeText(const cv::Mat& m) { return std::to_string(m.cols) + "×" + 
 
 }  // namespace
 
-void ValidateVoxelMapSettings(const VoxelMapConfig& settings) {
-  const double r = settings.search_radius_voxel_diagonals;
-  if (!std::isfinite(r) || r < 0.0) {
-    throw std::invalid_argument("VoxelMapConfig.search_radius_voxel_diagonals must be finite and >= 0, got " +
-                                std::to_string(r));
-  }
+void VoxelMapConfig::Validate() const {
+  haptics::ConfigCheck("VoxelMapConfig").NonNegative("search_radius_voxel_diagonals", search_radius_voxel_diagonals);
 }
 
 const RegionLink& VoxelMap::link(int region_id) const {
@@ -34,9 +32,9 @@ const RegionLink& VoxelMap::link(int region_id) const {
 
 VoxelMap BuildVoxelMap(const RegionMap& regions, const cv::Mat& depth_m, const PinholeCamera& camera,
                        const haptics::LabelVolume& volume, const haptics::ObjectMap& objects,
-                       const VoxelMapConfig& settings) {
-  ValidateVoxelMapSettings(settings);
-  ValidateCamera(camera);
+                       const VoxelMapConfig& config) {
+  config.Validate();
+  camera.Validate();
   const cv::Mat& labels = regions.labels;
   if (labels.empty() || labels.type() != CV_32SC1) {
     throw std::invalid_argument("BuildVoxelMap: region labels must be a non-empty CV_32SC1 image");
@@ -75,7 +73,7 @@ VoxelMap BuildVoxelMap(const RegionMap& regions, const cv::Mat& depth_m, const P
   const Vec3 b = affine.col(3);
   const Mat3 M = A.inverse();  // index → world, linear part
   const Index3& dims = volume.dims();
-  const double radius_m = settings.search_radius_voxel_diagonals * volume.spacing().norm();
+  const double radius_m = config.search_radius_voxel_diagonals * volume.spacing().norm();
   const double radius2 = radius_m * radius_m;
   // |Δi_a| = |row a of A · Δp| ≤ |row a of A| · radius.
   Index3 reach;

@@ -29,11 +29,11 @@ struct VoxelMapConfig {
   /// Search radius for the nearest labelled voxel, in voxel diagonals |spacing| (finite, ≥ 0;
   /// 0 = only the voxel containing the point). See the file comment for 1.5.
   double search_radius_voxel_diagonals = 1.5;
-};
 
-/// Throws std::invalid_argument naming "VoxelMapConfig.search_radius_voxel_diagonals" when it is
-/// negative or not finite.
-void ValidateVoxelMapSettings(const VoxelMapConfig& settings);
+  /// Throws std::invalid_argument "VoxelMapConfig: search_radius_voxel_diagonals must be finite
+  /// and >= 0, got VALUE".
+  void Validate() const;
+};
 
 /// One object met by a region's pixels.
 struct ObjectSupport {
@@ -72,9 +72,9 @@ struct VoxelMap {
 /// is unlabelled, a scan of the voxels within the search radius.
 /// Throws std::invalid_argument (naming "BuildVoxelMap" and the value) for wrong image types or
 /// sizes, a camera size that differs, an object map that does not fit the volume, an object id
-/// out of range, or invalid settings.
+/// out of range, or an invalid config (VoxelMapConfig::Validate).
 VoxelMap BuildVoxelMap(const RegionMap& regions, const cv::Mat& depth_m, const PinholeCamera& camera,
                        const haptics::LabelVolume& volume, const haptics::ObjectMap& objects,
-                       const VoxelMapConfig& settings = {});
+                       const VoxelMapConfig& config = {});
 
 }  // namespace hapnav::perception

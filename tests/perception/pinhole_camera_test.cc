@@ -96,11 +96,11 @@ TEST(PinholeCamera, BadInputsThrow) {
   EXPECT_THROW(IntrinsicsFromFieldOfView(640, 480, 0.0), std::invalid_argument);
   EXPECT_THROW(IntrinsicsFromFieldOfView(640, 480, M_PI), std::invalid_argument);
 
-  EXPECT_NO_THROW(ValidateCamera(PinholeCamera{}));
+  EXPECT_NO_THROW(PinholeCamera{}.Validate());
   const auto expect_bad = [](auto&& change) {
     PinholeCamera camera;
     change(camera);
-    EXPECT_THROW(ValidateCamera(camera), std::invalid_argument);
+    EXPECT_THROW(camera.Validate(), std::invalid_argument);
   };
   expect_bad([](PinholeCamera& c) { c.intrinsics.width = 0; });
   expect_bad([](PinholeCamera& c) { c.intrinsics.fx = -1.0; });

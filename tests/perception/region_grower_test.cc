@@ -199,7 +199,7 @@ TEST(RegionGrower, BackgroundClickIsAnOutcomeAndOutsideIsAnError) {
   EXPECT_THROW(grower.Grow(colour, depth, 0, 10), std::out_of_range);
 }
 
-TEST(RegionGrower, SettingsAndImagesAreValidated) {
+TEST(RegionGrower, ConfigAndImagesAreValidated) {
   auto message = [](const std::function<void()>& f) -> std::string {
     try {
       f();
@@ -210,15 +210,20 @@ TEST(RegionGrower, SettingsAndImagesAreValidated) {
   };
   RegionGrowerConfig s;
   s.edges.depth_rel = -0.1;
-  EXPECT_NE(message([&] { RegionGrower g(s); }).find("RegionGrowerConfig.edges.depth_rel"), std::string::npos);
+  EXPECT_NE(
+      message([&] { RegionGrower g(s); }).find("RegionGrowerConfig: edges.depth_rel must be finite and >= 0, got -0.1"),
+      std::string::npos);
   s = RegionGrowerConfig{};
   s.max_seed_hue_angle_rad = 2.0;
-  EXPECT_NE(message([&] { RegionGrower g(s); }).find("RegionGrowerConfig.max_seed_hue_angle_rad"), std::string::npos);
+  EXPECT_NE(message([&] {
+              RegionGrower g(s);
+            }).find("RegionGrowerConfig: max_seed_hue_angle_rad must be in [0, pi/2] rad, got 2"),
+            std::string::npos);
   s.max_seed_hue_angle_rad = NAN;
   EXPECT_NE(message([&] { RegionGrower g(s); }).find("max_seed_hue_angle_rad"), std::string::npos);
   s = RegionGrowerConfig{};
   s.seed_noise_levels = -1.0;
-  EXPECT_NE(message([&] { RegionGrower g(s); }).find("RegionGrowerConfig.seed_noise_levels"), std::string::npos);
+  EXPECT_NE(message([&] { RegionGrower g(s); }).find("RegionGrowerConfig: seed_noise_levels"), std::string::npos);
 
   RegionGrower grower;
   const cv::Mat rgb(4, 5, CV_8UC3, cv::Scalar(1, 2, 3));

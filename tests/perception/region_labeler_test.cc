@@ -642,7 +642,7 @@ TEST(RegionLabeler, InteriorMaskFollowsTheEdgeRuleExactly) {
   }
   RegionLabeler labeler;
   labeler.Label(colour, depth);
-  const EdgeTest edge(labeler.settings().edges);
+  const EdgeTest edge(labeler.config().edges);
   cv::Mat lab, scratch;
   ToEdgeLab8(colour, lab, scratch);
   auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < width && y < height; };
@@ -743,7 +743,7 @@ TEST(RegionLabeler, IdsFollowRasterOrderAndCallsAreRepeatable) {
   EXPECT_EQ(map.region_count(), 1);
 }
 
-TEST(RegionLabeler, SettingsAndImagesAreValidated) {
+TEST(RegionLabeler, ConfigAndImagesAreValidated) {
   auto with = [](const std::function<void(RegionLabelerConfig&)>& change) {
     RegionLabelerConfig s;
     change(s);
@@ -752,7 +752,8 @@ TEST(RegionLabeler, SettingsAndImagesAreValidated) {
   const auto contains = [](const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
   };
-  EXPECT_TRUE(contains(with([](auto& s) { s.edges.delta_e = -0.1; }), "RegionLabelerConfig.edges.delta_e"));
+  EXPECT_TRUE(contains(with([](auto& s) { s.edges.delta_e = -0.1; }),
+                       "RegionLabelerConfig: edges.delta_e must be in [0, 400]"));
   EXPECT_TRUE(contains(with([](auto& s) { s.edges.delta_e = 401; }), "delta_e"));
   EXPECT_TRUE(contains(with([](auto& s) { s.edges.delta_e = NAN; }), "delta_e"));
   EXPECT_TRUE(contains(with([](auto& s) { s.edges.depth_abs_m = NAN; }), "depth_abs_m"));
@@ -760,7 +761,10 @@ TEST(RegionLabeler, SettingsAndImagesAreValidated) {
   EXPECT_TRUE(contains(with([](auto& s) { s.min_region_pixels = 0; }), "min_region_pixels"));
   EXPECT_TRUE(contains(with([](auto& s) { s.small_regions = static_cast<SmallRegionPolicy>(7); }), "small_regions"));
   EXPECT_EQ(with([](auto&) {}), "<no throw>");
-  EXPECT_TRUE(contains(InvalidMessage([] { EdgeTest e(EdgeTolerances{-1, 0, 0}); }), "EdgeTolerances.delta_e"));
+  EXPECT_TRUE(contains(InvalidMessage([] {
+                         EdgeTest e(EdgeTolerances{-1, 0, 0});
+                       }),
+                       "EdgeTolerances: delta_e must be"));
 
   RegionLabeler labeler;
   const cv::Mat rgb(4, 5, CV_8UC3, cv::Scalar(1, 2, 3));
