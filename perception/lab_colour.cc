@@ -79,6 +79,41 @@ void ToEdgeLab8(const cv::Mat& rgb, cv::Mat& lab, cv::Mat& planes) {
   interleave(h - 1);
 }
 
+void EdgeLab8Rows::Reset(const cv::Mat& rgb) {
+  CheckRgb8(rgb, "EdgeLab8Rows::Reset");
+  rgb_ = rgb;
+  Unshare(raw_, rgb_);
+  Unshare(lab_, rgb_);
+  raw_.create(rgb_.rows, 3 * rgb_.cols, CV_8UC1);
+  lab_.create(rgb_.rows, rgb_.cols, CV_8UC3);
+  raw_done_.assign(static_cast<std::size_t>(rgb_.rows), 0);
+  done_.assign(static_cast<std::size_t>(rgb_.rows), 0);
+  median_.resize(3 * static_cast<std::size_t>(rgb_.cols));
+}
+
+const std::uint8_t* EdgeLab8Rows::Raw(int y) {
+  std::uint8_t* row = raw_.ptr<std::uint8_t>(y);
+  if (!raw_done_[static_cast<std::size_t>(y)]) {
+    const int w = rgb_.cols;
+    SrgbToLab8Planes(rgb_.ptr<std::uint8_t>(y), w, row, row + w, row + 2 * w);
+    raw_done_[static_cast<std::size_t>(y)] = 1;
+  }
+  return row;
+}
+
+// As ToEdgeLab8's loop body for row y (the same kernels on the same rows, so the same bytes).
+void EdgeLab8Rows::Convert(int y) {
+  const int w = rgb_.cols;
+  const int h = rgb_.rows;
+  const std::uint8_t* up = Raw(std::max(y - 1, 0));
+  const std::uint8_t* cur = Raw(y);
+  const std::uint8_t* down = Raw(std::min(y + 1, h - 1));
+  std::uint8_t* m = median_.data();
+  for (int c = 0; c < 3; ++c) Median3x3Row(up + c * w, cur + c * w, down + c * w, w, m + c * w);
+  InterleaveRow(m, m + w, m + 2 * w, w, lab_.ptr<std::uint8_t>(y));
+  done_[static_cast<std::size_t>(y)] = 1;
+}
+
 cv::Vec3b Lab8FromRgb(double r, double g, double b) {
   const auto level = [](double v) { return static_cast<std::uint8_t>(std::clamp(std::lround(v * 255.0), 0l, 255l)); };
   const std::uint8_t rgb[3] = {level(r), level(g), level(b)};

@@ -23,6 +23,7 @@
 // give the same answer in vectorised and scalar code.
 
 #include <cstdint>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -52,6 +53,31 @@ void ToLab8(const cv::Mat& rgb, cv::Mat& lab);
 /// planes to `planes` (CV_8UC1, 3·rows × cols: the L8 rows, then the a8 rows, then the b8 rows), in
 /// one pass over the image (conversion, median and interleaving row by row). Throws as ToLab8.
 void ToEdgeLab8(const cv::Mat& rgb, cv::Mat& lab, cv::Mat& planes);
+
+/// ToEdgeLab8's interleaved output one row at a time, converted when first asked for: for callers
+/// that read only some rows of a view (the click-seeded grower, region_grower.h). Row y holds the
+/// same bytes as row y of ToEdgeLab8's `lab`; it costs the conversion of rows y − 1 … y + 1 (each
+/// converted once per Reset) and the median of row y.
+class EdgeLab8Rows {
+ public:
+  /// Starts on a new image (kept by reference count until the next Reset), reusing the buffers
+  /// when the size is unchanged. Throws as ToLab8.
+  void Reset(const cv::Mat& rgb);
+  /// The 3·cols bytes L8 a8 b8 … of row y, 0 ≤ y < rows; valid until the next Reset.
+  const std::uint8_t* Row(int y) {
+    if (!done_[static_cast<std::size_t>(y)]) Convert(y);
+    return lab_.ptr<std::uint8_t>(y);
+  }
+
+ private:
+  void Convert(int y);
+  const std::uint8_t* Raw(int y);
+
+  cv::Mat rgb_;
+  cv::Mat raw_;  // row y: the unfiltered L8, a8 and b8 planes of the image's row y
+  cv::Mat lab_;
+  std::vector<std::uint8_t> raw_done_, done_, median_;
+};
 
 /// One colour (R, G, B in [0, 1], sRGB-encoded as stored in an 8-bit image, before rounding) as
 /// 8-bit Lab: rounds to RGB8 and converts as ToLab8 does.

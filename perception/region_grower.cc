@@ -76,7 +76,7 @@ GrownRegion RegionGrower::Grow(const cv::Mat& colour, const cv::Mat& depth_m, in
     return cx * cx + cy * cy + cz * cz <= seed_sin2 * (nc2 * ns2) + half_noise2 * (nc2 + ns2);
   };
 
-  ToEdgeLab8(colour, lab_, lab_scratch_);
+  lab_rows_.Reset(colour);
   std::uint8_t* mask = result.mask.ptr<std::uint8_t>(0);  // freshly allocated: continuous
   queue_.clear();
   queue_.push_back(v * width + u);
@@ -89,7 +89,11 @@ GrownRegion RegionGrower::Grow(const cv::Mat& colour, const cv::Mat& depth_m, in
     const int y = p / width;
     const int x = p - y * width;
     const std::uint8_t* c_p = colour.ptr<std::uint8_t>(y) + 3 * x;
-    const std::uint8_t* lab_p = lab_.ptr<std::uint8_t>(y) + 3 * x;
+    // The Lab rows of p and its vertical neighbours (the only rows this pixel's edges read).
+    const std::uint8_t* lab_row = lab_rows_.Row(y);
+    const std::uint8_t* lab_up = y > 0 ? lab_rows_.Row(y - 1) : nullptr;
+    const std::uint8_t* lab_down = y + 1 < height ? lab_rows_.Row(y + 1) : nullptr;
+    const std::uint8_t* lab_p = lab_row + 3 * x;
     const float z_p = depth_m.ptr<float>(y)[x];
     sum_r += c_p[0];
     sum_g += c_p[1];
@@ -104,7 +108,7 @@ GrownRegion RegionGrower::Grow(const cv::Mat& colour, const cv::Mat& depth_m, in
     auto visit = [&](int q, int qx, int qy) {
       if (mask[q] != 0) return;
       const std::uint8_t* c_q = colour.ptr<std::uint8_t>(qy) + 3 * qx;
-      const std::uint8_t* lab_q = lab_.ptr<std::uint8_t>(qy) + 3 * qx;
+      const std::uint8_t* lab_q = (qy < y ? lab_up : qy > y ? lab_down : lab_row) + 3 * qx;
       if (edge_.Separated(lab_p, lab_q, z_p, depth_m.ptr<float>(qy)[qx]) || !near_seed_hue(c_q)) return;
       mask[q] = 255;
       queue_.push_back(q);

@@ -72,7 +72,8 @@ class RegionGrower {
   explicit RegionGrower(const RegionGrowerConfig& settings = {});
 
   /// Grows the region around column u, row v of a view (`colour` CV_8UC3 RGB read as sRGB and
-  /// converted to CIELAB whole, ~1 ms for 640×480; `depth_m` CV_32FC1
+  /// converted to the edge rule's CIELAB only in the rows the region reaches and their neighbours
+  /// (lab_colour.h EdgeLab8Rows: the bytes of ToEdgeLab8); `depth_m` CV_32FC1
   /// metres, same non-empty size). Throws std::out_of_range when (u, v) lies outside the image and
   /// std::invalid_argument on wrong image types or sizes.
   GrownRegion Grow(const cv::Mat& colour, const cv::Mat& depth_m, int u, int v);
@@ -83,7 +84,7 @@ class RegionGrower {
   RegionGrowerConfig settings_;
   EdgeTest edge_;
   std::vector<int> queue_;
-  cv::Mat lab_, lab_scratch_;
+  EdgeLab8Rows lab_rows_;
 };
 
 }  // namespace hapnav::perception

@@ -66,5 +66,22 @@ TEST(Median3, EdgeLabIsTheMedianOfTheLabImageInBothLayouts) {
   }
 }
 
+TEST(Median3, EdgeLabRowsGiveToEdgeLab8sRowsInAnyOrder) {
+  // The grower's row-by-row conversion: each row asked for, in a scattered order and repeatedly,
+  // holds ToEdgeLab8's bytes; a second image of another size after Reset as well.
+  for (const auto& [rows, cols] : std::vector<std::pair<int, int>>{{1, 1}, {2, 5}, {31, 1}, {48, 64}, {7, 33}}) {
+    const cv::Mat rgb = RandomImage(rows, cols, CV_8UC3, 11);
+    cv::Mat expected, planes;
+    ToEdgeLab8(rgb, expected, planes);
+    EdgeLab8Rows lazy;
+    lazy.Reset(rgb);
+    for (int k = 0; k < 2 * rows; ++k) {
+      const int y = (k * 17 + 3) % rows;
+      const cv::Mat row(1, cols, CV_8UC3, const_cast<std::uint8_t*>(lazy.Row(y)));
+      EXPECT_EQ(Differences(row, expected.row(y)), 0) << rows << "x" << cols << " row " << y;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hapnav::perception
