@@ -82,7 +82,7 @@ void EdgeKernel(const std::uint8_t* __restrict pl, const std::uint8_t* __restric
 }
 
 // Crease rule on the edges (b_i, c_i) with outer neighbours a_i, d_i along the edge's direction:
-// out[i] |= EdgeTest::Creased(a_i, b_i, c_i, d_i), evaluated in the same single-precision
+// out[i] = EdgeTest::Creased(a_i, b_i, c_i, d_i), evaluated in the same single-precision
 // operations (no fused multiply-add in either clone: GCC's avx2 target does not enable FMA), so
 // vectorised and scalar agree bit for bit.
 HAPNAV_VECTOR_CLONES
@@ -95,13 +95,13 @@ void CreaseKernel(const float* __restrict za, const float* __restrict zb, const 
         (a > 0.0f) & (a <= kMax) & (b > 0.0f) & (b <= kMax) & (c > 0.0f) & (c <= kMax) & (d > 0.0f) & (d <= kMax);
     const float bend = std::fabs((d - c) - (b - a));
     const float limit = crease_rel * std::min(b, c);
-    out[i] |= static_cast<std::uint8_t>(valid & (bend > limit));
+    out[i] = static_cast<std::uint8_t>(valid & (bend > limit));
   }
 }
 
 // Runs run(offset, count) over [0, n) in calls whose counts are multiples of 32 (the kernels'
 // vectorised loops then leave no scalar tail): [0, ⌊n/32⌋·32), then [n − 32, n), which redoes a
-// few elements — harmless, as the kernels write a function of their inputs or OR one in.
+// few elements — harmless, as the kernels write a function of their inputs.
 template <typename Run>
 void InChunksOf32(int n, Run&& run) {
   const int head = n / 32 * 32;
@@ -129,18 +129,43 @@ void ResolveDoubts(const std::uint8_t* doubt, int n, const EdgeTest& edge, const
   }
 }
 
-// Interior mask of one row: a surface and no separating edge. h[x] | h[x+1] are the horizontal
-// edges left and right of x (h padded with 0 at both ends), up and down the vertical ones.
+// Interior mask and step 3's pixel states of one row: a surface and no separating edge. h[x] and
+// h[x+1] are the horizontal edges left and right of x (h padded with 0 at both ends), up and down
+// the vertical ones, each separated by colour or depth; ch, cup, cdown the same edges' creases.
 HAPNAV_VECTOR_CLONES
 void MaskRow(const float* __restrict z, const std::uint8_t* __restrict h, const std::uint8_t* __restrict up,
-             const std::uint8_t* __restrict down, int n, std::uint8_t* __restrict mask) {
+             const std::uint8_t* __restrict down, const std::uint8_t* __restrict ch, const std::uint8_t* __restrict cup,
+             const std::uint8_t* __restrict cdown, int n, std::uint8_t* __restrict mask,
+             std::uint8_t* __restrict state) {
   constexpr float kMax = std::numeric_limits<float>::max();
   for (int x = 0; x < n; ++x) {
     const bool surface = (z[x] > 0.0f) & (z[x] <= kMax);
-    const bool bad = !surface | (h[x] != 0) | (h[x + 1] != 0) | (up[x] != 0) | (down[x] != 0);
-    mask[x] = static_cast<std::uint8_t>(bad ? 0 : 255);
+    const bool sep = (h[x] != 0) | (h[x + 1] != 0) | (up[x] != 0) | (down[x] != 0);
+    const bool creased = (ch[x] != 0) | (ch[x + 1] != 0) | (cup[x] != 0) | (cdown[x] != 0);
+    mask[x] = static_cast<std::uint8_t>(!surface | sep | creased ? 0 : 255);
+    state[x] = static_cast<std::uint8_t>((h[x] != 0) | (h[x + 1] != 0) << 1 | (up[x] != 0) << 2 | (down[x] != 0) << 3 |
+                                         surface << 4);
   }
 }
+
+// p / width for 0 ≤ p < 2³¹ by a multiplication and a shift (step 3 finds each pixel's row):
+// with l = ⌈log₂ width⌉ and m = ⌈2^(31+l) / width⌉ ≤ 2³², m·width = 2^(31+l) + e with 0 ≤ e <
+// width, so p·m / 2^(31+l) = p/width + p·e/(width·2^(31+l)), and the second term is below
+// 2⁻ˡ ≤ 1/width: it never reaches the next integer, and the quotient is exact.
+class RowOf {
+ public:
+  explicit RowOf(int width) : shift_(31 + CeilLog2(width)), m_(((std::uint64_t{1} << shift_) + width - 1) / width) {}
+  int operator()(int p) const { return static_cast<int>((static_cast<std::uint64_t>(p) * m_) >> shift_); }
+
+ private:
+  static int CeilLog2(int v) {
+    int l = 0;
+    while ((std::int64_t{1} << l) < v) ++l;
+    return l;
+  }
+  int shift_;
+  std::uint64_t m_;
+};
 
 }  // namespace
 
@@ -187,6 +212,10 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
   sep_h_.assign(n + 1, 0);  // padded: sep_h_[x + 1] is the edge (x, x+1)
   sep_up_.assign(n, 0);
   sep_down_.assign(n, 0);
+  crease_h_.assign(n + 1, 0);  // as sep_h_; entries the crease rule skips stay 0
+  crease_up_.assign(n, 0);
+  crease_down_.assign(n, 0);
+  state_.create(height, width, CV_8UC1);
   doubt_.resize(n);
   const KernelParams k{edge_.scaled_threshold(), static_cast<float>(edge_.depth_abs_m()),
                        static_cast<float>(edge_.depth_rel())};
@@ -213,7 +242,7 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
       // Creases: edges (x, x+1) for 1 ≤ x ≤ width − 3.
       if (crease && width > 3) {
         InChunksOf32(width - 3, [&](int o, int m) {
-          CreaseKernel(z + o, z + 1 + o, z + 2 + o, z + 3 + o, m, crease_rel, h + 1 + o);
+          CreaseKernel(z + o, z + 1 + o, z + 2 + o, z + 3 + o, m, crease_rel, crease_h_.data() + 2 + o);
         });
       }
     }
@@ -230,14 +259,21 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
       if (crease && y >= 1 && y + 2 < height) {
         const float* z_up = depth_m.ptr<float>(y - 1);
         const float* z_down2 = depth_m.ptr<float>(y + 2);
-        InChunksOf32(
-            width, [&](int o, int m) { CreaseKernel(z_up + o, z + o, z1 + o, z_down2 + o, m, crease_rel, down + o); });
+        std::uint8_t* crease_down = crease_down_.data();
+        InChunksOf32(width, [&](int o, int m) {
+          CreaseKernel(z_up + o, z + o, z1 + o, z_down2 + o, m, crease_rel, crease_down + o);
+        });
+      } else {
+        std::fill(crease_down_.begin(), crease_down_.end(), std::uint8_t{0});
       }
     } else {
       std::fill(sep_down_.begin(), sep_down_.end(), std::uint8_t{0});
+      std::fill(crease_down_.begin(), crease_down_.end(), std::uint8_t{0});
     }
-    MaskRow(z, sep_h_.data(), sep_up_.data(), sep_down_.data(), width, interior_.ptr<std::uint8_t>(y));
+    MaskRow(z, sep_h_.data(), sep_up_.data(), sep_down_.data(), crease_h_.data(), crease_up_.data(),
+            crease_down_.data(), width, interior_.ptr<std::uint8_t>(y), state_.ptr<std::uint8_t>(y));
     std::swap(sep_up_, sep_down_);
+    std::swap(crease_up_, crease_down_);
   }
 }
 
@@ -249,10 +285,11 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
   const int width = labels.cols;
   const int height = labels.rows;
   int* lab = labels.ptr<int>(0);
-  std::uint8_t* queued = queued_.ptr<std::uint8_t>(0);
-  // Pixels are indices p = y·width + x; rows are addressed by y (no division per neighbour).
-  auto lab_at = [&](int y, int x) { return lab_image.ptr<std::uint8_t>(y) + 3 * x; };
-  auto z_at = [&](int y, int x) { return depth_m.ptr<float>(y)[x]; };
+  std::uint8_t* state = state_.ptr<std::uint8_t>(0);
+  // Pixels are indices p = y·width + x; rows are addressed by y, found without a division.
+  const RowOf row_of(width);
+  auto lab_row = [&](int y) { return lab_image.ptr<std::uint8_t>(y); };
+  auto z_row = [&](int y) { return depth_m.ptr<float>(y); };
 
   // Seeds: pending pixels with a labelled 4-neighbour; pending keeps the still unlabelled ones.
   wave_.clear();
@@ -260,13 +297,13 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
   for (const int p : pending_) {
     if (lab[p] != 0) continue;
     pending_[keep++] = p;
-    const int y = p / width;
+    const int y = row_of(p);
     const int x = p - y * width;
     const bool touches = (x > 0 && lab[p - 1] != 0) || (x + 1 < width && lab[p + 1] != 0) ||
                          (y > 0 && lab[p - width] != 0) || (y + 1 < height && lab[p + width] != 0);
     if (touches) {
       wave_.push_back(p);
-      queued[p] = 1;
+      state[p] |= kQueued;
     }
   }
   pending_.resize(keep);
@@ -275,46 +312,69 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
   while (!wave_.empty()) {
     assigned_.clear();
     for (const int p : wave_) {
-      queued[p] = 0;
-      const int y = p / width;
+      state[p] &= static_cast<std::uint8_t>(~kQueued);
+      const int y = row_of(p);
       const int x = p - y * width;
-      const std::uint8_t* c_p = lab_at(y, x);
-      const float z_p = z_at(y, x);
+      const std::uint8_t* c_row = lab_row(y);
+      const float* z_here = z_row(y);
+      const std::uint8_t* c_p = c_row + 3 * x;
+      const float z_p = z_here[x];
       int best_label = 0;
-      double best_cost = std::numeric_limits<double>::infinity();
-      auto consider = [&](int q, int qy, int qx) {
-        const int l = lab[q];
-        if (l == 0) return;
-        const std::uint8_t* c_q = lab_at(qy, qx);
-        const float z_q = z_at(qy, qx);
-        if constexpr (kStage == 0) {
-          if (edge_.Separated(c_p, c_q, z_p, z_q)) return;
-        } else if constexpr (kStage == 1) {
-          if (edge_.DepthSeparated(z_p, z_q)) return;
+      if constexpr (kStage < 2) {
+        // Nearest in ΔE, compared as the exact integer 2601·ΔE² (< 3.7e8); the first of equal
+        // candidates wins. Without branches: a neighbour outside the image is replaced by p itself,
+        // which is unlabelled (it is in the wave), and a candidate that may not be joined costs
+        // more than any that may.
+        const int qs[4] = {x > 0 ? p - 1 : p, x + 1 < width ? p + 1 : p, y > 0 ? p - width : p,
+                           y + 1 < height ? p + width : p};
+        const std::uint8_t* cs[4] = {x > 0 ? c_p - 3 : c_p, x + 1 < width ? c_p + 3 : c_p,
+                                     y > 0 ? lab_row(y - 1) + 3 * x : c_p,
+                                     y + 1 < height ? lab_row(y + 1) + 3 * x : c_p};
+        const float zs[4] = {x > 0 ? z_here[x - 1] : z_p, x + 1 < width ? z_here[x + 1] : z_p,
+                             y > 0 ? z_row(y - 1)[x] : z_p, y + 1 < height ? z_row(y + 1)[x] : z_p};
+        std::int32_t best_scaled = std::numeric_limits<std::int32_t>::max();
+        const unsigned separated = state[p];
+        for (int k = 0; k < 4; ++k) {
+          const int l = lab[qs[k]];
+          const std::int32_t scaled = ScaledDeltaE2(c_p, cs[k]);
+          bool ok = l != 0;
+          // Stage 0: the edge rule's answer without creases, kept by step 1 (bit k: neighbour k).
+          if constexpr (kStage == 0) {
+            ok = ok & !((separated >> k) & 1u);
+          } else {
+            ok = ok & !edge_.DepthSeparated(z_p, zs[k]);
+          }
+          const std::int32_t cost = ok ? scaled : std::numeric_limits<std::int32_t>::max();
+          const bool take = cost < best_scaled;
+          best_scaled = take ? cost : best_scaled;
+          best_label = take ? l : best_label;
         }
-        // Nearest in ΔE (2601·ΔE², at most 3.4e8); in stage 2 nearest in depth, in units of the
-        // depth tolerance, with ΔE breaking ties (its share below 0.35).
-        double cost = static_cast<double>(ScaledDeltaE2(c_p, c_q));
-        if constexpr (kStage == 2) {
-          cost = cost * 1e-9 +
-                 std::fabs(static_cast<double>(z_p) - z_q) / std::max(edge_.DepthTolerance(std::min(z_p, z_q)), 1e-12);
-        }
-        if (cost < best_cost) {
-          best_cost = cost;
-          best_label = l;
-        }
-      };
-      if (x > 0) consider(p - 1, y, x - 1);
-      if (x + 1 < width) consider(p + 1, y, x + 1);
-      if (y > 0) consider(p - width, y - 1, x);
-      if (y + 1 < height) consider(p + width, y + 1, x);
+      } else {
+        // Nearest in depth, in units of the depth tolerance, with ΔE breaking ties (its share
+        // below 0.35).
+        double best_cost = std::numeric_limits<double>::infinity();
+        auto consider = [&](int l, const std::uint8_t* c_q, float z_q) {
+          if (l == 0) return;
+          const double cost =
+              static_cast<double>(ScaledDeltaE2(c_p, c_q)) * 1e-9 +
+              std::fabs(static_cast<double>(z_p) - z_q) / std::max(edge_.DepthTolerance(std::min(z_p, z_q)), 1e-12);
+          if (cost < best_cost) {
+            best_cost = cost;
+            best_label = l;
+          }
+        };
+        if (x > 0) consider(lab[p - 1], c_p - 3, z_here[x - 1]);
+        if (x + 1 < width) consider(lab[p + 1], c_p + 3, z_here[x + 1]);
+        if (y > 0) consider(lab[p - width], lab_row(y - 1) + 3 * x, z_row(y - 1)[x]);
+        if (y + 1 < height) consider(lab[p + width], lab_row(y + 1) + 3 * x, z_row(y + 1)[x]);
+      }
       if (best_label != 0) assigned_.emplace_back(p, best_label);
     }
 
     // Apply the whole wave first, then queue the neighbours still unlabelled.
     for (const auto& [p, l] : assigned_) {
       lab[p] = l;
-      const int y = p / width;
+      const int y = row_of(p);
       const int x = p - y * width;
       ++area_[static_cast<std::size_t>(l)];
       Box& box = box_[static_cast<std::size_t>(l)];
@@ -325,17 +385,17 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
     }
     next_wave_.clear();
     for (const auto& [p, l] : assigned_) {
-      const int y = p / width;
+      const int y = row_of(p);
       const int x = p - y * width;
-      auto enqueue = [&](int q, int qy, int qx) {
-        if (lab[q] != 0 || queued[q] || !HasSurface(z_at(qy, qx))) return;
-        queued[q] = 1;
+      auto enqueue = [&](int q) {
+        if (lab[q] != 0 || (state[q] & (kQueued | kSurface)) != kSurface) return;
+        state[q] |= kQueued;
         next_wave_.push_back(q);
       };
-      if (x > 0) enqueue(p - 1, y, x - 1);
-      if (x + 1 < width) enqueue(p + 1, y, x + 1);
-      if (y > 0) enqueue(p - width, y - 1, x);
-      if (y + 1 < height) enqueue(p + width, y + 1, x);
+      if (x > 0) enqueue(p - 1);
+      if (x + 1 < width) enqueue(p + 1);
+      if (y > 0) enqueue(p - width);
+      if (y + 1 < height) enqueue(p + width);
     }
     labelled += static_cast<int>(assigned_.size());
     std::swap(wave_, next_wave_);
@@ -526,8 +586,6 @@ void RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m, RegionM
   }
 
   report_.boundary_pixels = static_cast<int>(pending_.size());
-  queued_.create(height, width, CV_8UC1);
-  queued_.setTo(0);
   if (label_count > 1) {
     report_.joined_compatible = Propagate<0>(lab_, depth_m, labels);
     report_.joined_depth_compatible = Propagate<1>(lab_, depth_m, labels);

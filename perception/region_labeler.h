@@ -130,9 +130,11 @@ class EdgeTest {
   }
   /// Depth rule; true when either pixel has no surface.
   bool DepthSeparated(float z_p, float z_q) const {
-    if (!HasSurface(z_p) || !HasSurface(z_q)) return true;
+    // Without branches (step 3 calls it for every neighbour): the step is computed for any
+    // depths, and ignored when either has no surface.
     const double a = z_p, b = z_q;
-    return (a > b ? a - b : b - a) > depth_abs_m_ + depth_rel_ * (a < b ? a : b);
+    const bool step = (a > b ? a - b : b - a) > depth_abs_m_ + depth_rel_ * (a < b ? a : b);
+    return !(HasSurface(z_p) & HasSurface(z_q)) | step;
   }
   bool Separated(const std::uint8_t* lab_p, const std::uint8_t* lab_q, float z_p, float z_q) const {
     return DepthSeparated(z_p, z_q) || ColourSeparated(lab_p, lab_q);
@@ -235,9 +237,12 @@ class RegionLabeler {
   // Scratch, reused between calls.
   cv::Mat lab_, lab_planes_;  // ToEdgeLab8's interleaved and planar outputs
   cv::Mat interior_;
-  cv::Mat queued_;
+  // Step 3's per-pixel state, written by step 1: bits 0–3 the edges to the left, right, upper and
+  // lower neighbour separated by colour or depth (not creases), kSurface, and kQueued.
+  static constexpr std::uint8_t kSurface = 16, kQueued = 32;
+  cv::Mat state_;
   std::vector<std::int32_t> scaled_;
-  std::vector<std::uint8_t> sep_h_, sep_up_, sep_down_, doubt_;
+  std::vector<std::uint8_t> sep_h_, sep_up_, sep_down_, crease_h_, crease_up_, crease_down_, doubt_;
   std::vector<int> pending_, wave_, next_wave_;
   std::vector<std::pair<int, int>> assigned_;
   std::vector<int> area_;
