@@ -142,9 +142,10 @@ void MaskRow(const float* __restrict z, const std::uint8_t* __restrict h, const 
     const bool surface = (z[x] > 0.0f) & (z[x] <= kMax);
     const bool sep = (h[x] != 0) | (h[x + 1] != 0) | (up[x] != 0) | (down[x] != 0);
     const bool creased = (ch[x] != 0) | (ch[x + 1] != 0) | (cup[x] != 0) | (cdown[x] != 0);
-    mask[x] = static_cast<std::uint8_t>(!surface | sep | creased ? 0 : 255);
+    const bool interior = !(!surface | sep | creased);
+    mask[x] = static_cast<std::uint8_t>(interior ? 255 : 0);
     state[x] = static_cast<std::uint8_t>((h[x] != 0) | (h[x + 1] != 0) << 1 | (up[x] != 0) << 2 | (down[x] != 0) << 3 |
-                                         surface << 4);
+                                         surface << 4 | interior << 6);
   }
 }
 
@@ -295,12 +296,14 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
   wave_.clear();
   std::size_t keep = 0;
   for (const int p : pending_) {
-    if (lab[p] != 0) continue;
+    if (state[p] & kLabelled) continue;
     pending_[keep++] = p;
     const int y = row_of(p);
     const int x = p - y * width;
-    const bool touches = (x > 0 && lab[p - 1] != 0) || (x + 1 < width && lab[p + 1] != 0) ||
-                         (y > 0 && lab[p - width] != 0) || (y + 1 < height && lab[p + width] != 0);
+    // A neighbour outside the image is replaced by p itself, which is unlabelled.
+    const int touches = (state[x > 0 ? p - 1 : p] | state[x + 1 < width ? p + 1 : p] | state[y > 0 ? p - width : p] |
+                         state[y + 1 < height ? p + width : p]) &
+                        kLabelled;
     if (touches) {
       wave_.push_back(p);
       state[p] |= kQueued;
@@ -322,9 +325,8 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
       int best_label = 0;
       if constexpr (kStage < 2) {
         // Nearest in ΔE, compared as the exact integer 2601·ΔE² (< 3.7e8); the first of equal
-        // candidates wins. Without branches: a neighbour outside the image is replaced by p itself,
-        // which is unlabelled (it is in the wave), and a candidate that may not be joined costs
-        // more than any that may.
+        // candidates wins. A neighbour outside the image is replaced by p itself, which is
+        // unlabelled (it is in the wave).
         const int qs[4] = {x > 0 ? p - 1 : p, x + 1 < width ? p + 1 : p, y > 0 ? p - width : p,
                            y + 1 < height ? p + width : p};
         const std::uint8_t* cs[4] = {x > 0 ? c_p - 3 : c_p, x + 1 < width ? c_p + 3 : c_p,
@@ -333,22 +335,24 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
         const float zs[4] = {x > 0 ? z_here[x - 1] : z_p, x + 1 < width ? z_here[x + 1] : z_p,
                              y > 0 ? z_row(y - 1)[x] : z_p, y + 1 < height ? z_row(y + 1)[x] : z_p};
         std::int32_t best_scaled = std::numeric_limits<std::int32_t>::max();
+        int best = -1;
         const unsigned separated = state[p];
         for (int k = 0; k < 4; ++k) {
-          const int l = lab[qs[k]];
-          const std::int32_t scaled = ScaledDeltaE2(c_p, cs[k]);
-          bool ok = l != 0;
+          bool ok = (state[qs[k]] & kLabelled) != 0;
           // Stage 0: the edge rule's answer without creases, kept by step 1 (bit k: neighbour k).
           if constexpr (kStage == 0) {
             ok = ok & !((separated >> k) & 1u);
           } else {
             ok = ok & !edge_.DepthSeparated(z_p, zs[k]);
           }
-          const std::int32_t cost = ok ? scaled : std::numeric_limits<std::int32_t>::max();
-          const bool take = cost < best_scaled;
-          best_scaled = take ? cost : best_scaled;
-          best_label = take ? l : best_label;
+          if (!ok) continue;
+          const std::int32_t scaled = ScaledDeltaE2(c_p, cs[k]);
+          if (scaled < best_scaled) {
+            best_scaled = scaled;
+            best = k;
+          }
         }
+        if (best >= 0) best_label = lab[qs[best]];
       } else {
         // Nearest in depth, in units of the depth tolerance, with ΔE breaking ties (its share
         // below 0.35).
@@ -374,6 +378,7 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
     // Apply the whole wave first, then queue the neighbours still unlabelled.
     for (const auto& [p, l] : assigned_) {
       lab[p] = l;
+      state[p] |= kLabelled;
       const int y = row_of(p);
       const int x = p - y * width;
       ++area_[static_cast<std::size_t>(l)];
@@ -388,7 +393,7 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
       const int y = row_of(p);
       const int x = p - y * width;
       auto enqueue = [&](int q) {
-        if (lab[q] != 0 || (state[q] & (kQueued | kSurface)) != kSurface) return;
+        if ((state[q] & (kLabelled | kQueued | kSurface)) != kSurface) return;
         state[q] |= kQueued;
         next_wave_.push_back(q);
       };

@@ -238,8 +238,10 @@ class RegionLabeler {
   cv::Mat lab_, lab_planes_;  // ToEdgeLab8's interleaved and planar outputs
   cv::Mat interior_;
   // Step 3's per-pixel state, written by step 1: bits 0–3 the edges to the left, right, upper and
-  // lower neighbour separated by colour or depth (not creases), kSurface, and kQueued.
-  static constexpr std::uint8_t kSurface = 16, kQueued = 32;
+  // lower neighbour separated by colour or depth (not creases), kSurface, kQueued, and kLabelled
+  // (label ≠ 0: the interior, then each pixel step 3 joins to a region). Step 3 reads its
+  // neighbours here, a byte each, and a label only for the one it joins.
+  static constexpr std::uint8_t kSurface = 16, kQueued = 32, kLabelled = 64;
   cv::Mat state_;
   std::vector<std::int32_t> scaled_;
   std::vector<std::uint8_t> sep_h_, sep_up_, sep_down_, crease_h_, crease_up_, crease_down_, doubt_;
