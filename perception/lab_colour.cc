@@ -101,8 +101,19 @@ const std::uint8_t* EdgeLab8Rows::Raw(int y) {
   return row;
 }
 
-// As ToEdgeLab8's loop body for row y (the same kernels on the same rows, so the same bytes).
+// Rows come in aligned blocks of kBlock (a region reaching a row mostly reaches its neighbours
+// too; converting them together keeps the work streaming, as in ToEdgeLab8).
 void EdgeLab8Rows::Convert(int y) {
+  constexpr int kBlock = 8;
+  const int first = y / kBlock * kBlock;
+  const int last = std::min(first + kBlock, rgb_.rows);
+  for (int r = first; r < last; ++r) {
+    if (!done_[static_cast<std::size_t>(r)]) ConvertRow(r);
+  }
+}
+
+// As ToEdgeLab8's loop body for row y (the same kernels on the same rows, so the same bytes).
+void EdgeLab8Rows::ConvertRow(int y) {
   const int w = rgb_.cols;
   const int h = rgb_.rows;
   const std::uint8_t* up = Raw(std::max(y - 1, 0));

@@ -56,8 +56,8 @@ void ToEdgeLab8(const cv::Mat& rgb, cv::Mat& lab, cv::Mat& planes);
 
 /// ToEdgeLab8's interleaved output one row at a time, converted when first asked for: for callers
 /// that read only some rows of a view (the click-seeded grower, region_grower.h). Row y holds the
-/// same bytes as row y of ToEdgeLab8's `lab`; it costs the conversion of rows y − 1 … y + 1 (each
-/// converted once per Reset) and the median of row y.
+/// same bytes as row y of ToEdgeLab8's `lab`. Rows are converted in aligned blocks of 8 (with
+/// the unfiltered rows around them, each converted once per Reset).
 class EdgeLab8Rows {
  public:
   /// Starts on a new image (kept by reference count until the next Reset), reusing the buffers
@@ -71,6 +71,7 @@ class EdgeLab8Rows {
 
  private:
   void Convert(int y);
+  void ConvertRow(int y);
   const std::uint8_t* Raw(int y);
 
   cv::Mat rgb_;
