@@ -122,11 +122,31 @@ template <int kStride>
     }
     return;
   }
+  // Stage by stage over the chunk (the same operations per pixel as Lab8Pixel, so the same
+  // bytes): the vectors of one stage are independent, which keeps more of them in flight than
+  // one pixel group's chain of dependent steps.
   for (int start = 0; start < n; start += kChunk) {
     const int s = std::min(start, n - kChunk);
+    float t[3][kChunk];
+    for (int k = 0; k < kChunk; ++k) {
+      const std::uint8_t* px = rgb + 3 * (s + k);
+      const float lr = table[px[0]], lg = table[px[1]], lb = table[px[2]];
+      t[0][k] = kXr * lr + kXg * lg + kXb * lb;
+      t[1][k] = kYr * lr + kYg * lg + kYb * lb;
+      t[2][k] = kZr * lr + kZg * lg + kZb * lb;
+    }
+    for (int c = 0; c < 3; ++c) {
+      for (int k = 0; k < kChunk; ++k) t[c][k] = LabF(t[c][k]);
+    }
     for (int k = 0; k < kChunk; ++k) {
       const int i = s + k;
-      Lab8Pixel(rgb + 3 * i, table, l8 + kStride * i, a8 + kStride * i, b8 + kStride * i);
+      const float fx = t[0][k], fy = t[1][k], fz = t[2][k];
+      const float l = 116.0f * fy - 16.0f;
+      const float a = 500.0f * (fx - fy);
+      const float b = 200.0f * (fy - fz);
+      l8[kStride * i] = Byte(l * (255.0f / 100.0f) + 0.5f);
+      a8[kStride * i] = Byte(a + 128.5f);
+      b8[kStride * i] = Byte(b + 128.5f);
     }
   }
 }
