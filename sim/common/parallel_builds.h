@@ -5,7 +5,6 @@
 // finish in.
 #include <algorithm>
 #include <atomic>
-#include <cstdlib>
 #include <exception>
 #include <functional>
 #include <optional>

@@ -147,10 +147,10 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::
     }
     return ids;
   };
+  std::vector<std::vector<int>> label_objects;  // per label, once
+  for (const std::string& label : labels) label_objects.push_back(objects_of_label(label));
   std::vector<int> marked_ids;
-  for (const std::string& label : labels) {
-    for (const int id : objects_of_label(label)) marked_ids.push_back(id);
-  }
+  for (const std::vector<int>& ids : label_objects) marked_ids.insert(marked_ids.end(), ids.begin(), ids.end());
   for (const int id : s.untouchable.objects) marked_ids.push_back(id);  // ids checked by CheckScenarioNames
   // Each once, in the scenario's order (the order the progress line shows them in).
   std::vector<int> first_seen;
@@ -189,7 +189,7 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::
   // The labels that name meshes, not volume objects: their fields, also built on the cores.
   std::vector<std::size_t> mesh_labels;
   for (std::size_t i = 0; i < labels.size(); ++i) {
-    if (!objects_of_label(labels[i]).empty()) continue;
+    if (!label_objects[i].empty()) continue;
     if (mesh_of_label.find(labels[i]) == mesh_of_label.end()) {
       // Unreachable after CheckScenarioNames (a volume label counts only when it marks an object).
       throw std::logic_error("AddUntouchable: label '" + labels[i] + "' passed CheckScenarioNames but marks nothing");
@@ -210,9 +210,8 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::
           },
           threads);
   for (std::size_t i = 0, k = 0; i < labels.size(); ++i) {
-    const std::vector<int> ids = objects_of_label(labels[i]);
-    for (const int id : ids) add_object(id, true);
-    if (ids.empty()) add_field(labels[i], std::move(mesh_fields[k++]), true);
+    for (const int id : label_objects[i]) add_object(id, true);
+    if (label_objects[i].empty()) add_field(labels[i], std::move(mesh_fields[k++]), true);
   }
   for (const int id : s.untouchable.objects) add_object(id, true);
   // Clicks: the camera's view at time 0 and a field (unmarked) for each clicked object; the
