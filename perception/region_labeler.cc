@@ -1,6 +1,7 @@
 #include "perception/region_labeler.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -51,24 +52,25 @@ struct LabRow {
   const std::uint8_t* b;
 };
 
-// Edges (p_i, q_i), i < n: colour from the Lab rows, depth z0[i], z1[i].
+// Edges (p_i, q_i), i < n: colour from the Lab rows, depth z0[i], z1[i] from SurfaceDepthRow (NaN
+// where there is no surface).
 HAPNAV_VECTOR_CLONES
 void EdgeKernel(const std::uint8_t* __restrict pl, const std::uint8_t* __restrict pa, const std::uint8_t* __restrict pb,
                 const std::uint8_t* __restrict ql, const std::uint8_t* __restrict qa, const std::uint8_t* __restrict qb,
                 const float* __restrict z0, const float* __restrict z1, int n, KernelParams k,
                 std::uint8_t* __restrict sep, std::uint8_t* __restrict doubt) {
-  constexpr float kMax = std::numeric_limits<float>::max();
   constexpr float kUp = 1.0f + kSlack;
   for (int i = 0; i < n; ++i) {
-    // 2601·ΔE², exact (lab_colour.h).
-    const std::int32_t dl = static_cast<std::int32_t>(pl[i]) - ql[i];
-    const std::int32_t da = static_cast<std::int32_t>(pa[i]) - qa[i];
-    const std::int32_t db = static_cast<std::int32_t>(pb[i]) - qb[i];
-    const std::int32_t scaled = 400 * dl * dl + 2601 * (da * da + db * db);
+    // 2601·ΔE² = (20·ΔL8)² + (51·Δa8)² + (51·Δb8)², exact (lab_colour.h); each scaled
+    // difference fits 16 bits (|51·255| < 2¹⁵), so GCC multiplies in 16-bit lanes.
+    const auto dl = static_cast<std::int16_t>(20 * (static_cast<std::int16_t>(pl[i]) - ql[i]));
+    const auto da = static_cast<std::int16_t>(51 * (static_cast<std::int16_t>(pa[i]) - qa[i]));
+    const auto db = static_cast<std::int16_t>(51 * (static_cast<std::int16_t>(pb[i]) - qb[i]));
+    const std::int32_t scaled = std::int32_t{dl} * dl + std::int32_t{da} * da + std::int32_t{db} * db;
     const bool colour = scaled > k.scaled_threshold;
     const float a = z0[i];
     const float b = z1[i];
-    const bool valid = (a > 0.0f) & (a <= kMax) & (b > 0.0f) & (b <= kMax);
+    const bool valid = (a == a) & (b == b);
     const float dz = std::fabs(a - b);
     const float tol = k.depth_abs_m + k.depth_rel * std::min(a, b);
     const bool sure = colour | !valid | (dz > tol * kUp);
@@ -81,18 +83,28 @@ void EdgeKernel(const std::uint8_t* __restrict pl, const std::uint8_t* __restric
 // Crease rule on the edges (b_i, c_i) with outer neighbours a_i, d_i along the edge's direction:
 // out[i] = EdgeTest::Creased(a_i, b_i, c_i, d_i), evaluated in the same single-precision
 // operations (no fused multiply-add in either clone: GCC's avx2 target does not enable FMA), so
-// vectorised and scalar agree bit for bit.
+// vectorised and scalar agree bit for bit. Depths from SurfaceDepthRow: a NaN (no surface) makes
+// the bend NaN, and a NaN bend is no crease, as EdgeTest::Creased says for a missing surface.
 HAPNAV_VECTOR_CLONES
 void CreaseKernel(const float* __restrict za, const float* __restrict zb, const float* __restrict zc,
                   const float* __restrict zd, int n, float crease_rel, std::uint8_t* __restrict out) {
-  constexpr float kMax = std::numeric_limits<float>::max();
   for (int i = 0; i < n; ++i) {
     const float a = za[i], b = zb[i], c = zc[i], d = zd[i];
-    const bool valid =
-        (a > 0.0f) & (a <= kMax) & (b > 0.0f) & (b <= kMax) & (c > 0.0f) & (c <= kMax) & (d > 0.0f) & (d <= kMax);
     const float bend = std::fabs((d - c) - (b - a));
     const float limit = crease_rel * std::min(b, c);
-    out[i] = static_cast<std::uint8_t>(valid & (bend > limit));
+    out[i] = static_cast<std::uint8_t>(bend > limit);
+  }
+}
+
+// out[x] = z[x] where the pixel has a surface (HasSurface), NaN elsewhere: the kernels then test
+// for a surface with one comparison, or not at all where a NaN decides by itself.
+HAPNAV_VECTOR_CLONES
+void SurfaceDepthRow(const float* __restrict z, int n, float* __restrict out) {
+  constexpr float kMax = std::numeric_limits<float>::max();
+  const auto nan = std::bit_cast<std::int32_t>(std::numeric_limits<float>::quiet_NaN());
+  for (int x = 0; x < n; ++x) {
+    const std::int32_t surface = -static_cast<std::int32_t>((z[x] > 0.0f) & (z[x] <= kMax));
+    out[x] = std::bit_cast<float>((std::bit_cast<std::int32_t>(z[x]) & surface) | (nan & ~surface));
   }
 }
 
@@ -134,9 +146,8 @@ void MaskRow(const float* __restrict z, const std::uint8_t* __restrict h, const 
              const std::uint8_t* __restrict down, const std::uint8_t* __restrict ch, const std::uint8_t* __restrict cup,
              const std::uint8_t* __restrict cdown, int n, std::uint8_t* __restrict mask,
              std::uint8_t* __restrict state) {
-  constexpr float kMax = std::numeric_limits<float>::max();
   for (int x = 0; x < n; ++x) {
-    const bool surface = (z[x] > 0.0f) & (z[x] <= kMax);
+    const bool surface = z[x] == z[x];  // SurfaceDepthRow: NaN where there is none
     const bool sep = (h[x] != 0) | (h[x + 1] != 0) | (up[x] != 0) | (down[x] != 0);
     const bool creased = (ch[x] != 0) | (ch[x + 1] != 0) | (cup[x] != 0) | (cdown[x] != 0);
     const bool interior = !(!surface | sep | creased);
@@ -225,8 +236,14 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
                   lab_planes_.ptr<std::uint8_t>(2 * height + y)};
   };
 
+  // Rows y − 1 … y + 2 of the depth as SurfaceDepthRow gives them, in a ring of four.
+  surface_z_.resize(4 * n);
+  auto zrow = [&](int y) { return surface_z_.data() + static_cast<std::size_t>(y & 3) * n; };
+  for (int y = 0; y < std::min(height, 2); ++y) SurfaceDepthRow(depth_m.ptr<float>(y), width, zrow(y));
+
   for (int y = 0; y < height; ++y) {
-    const float* z = depth_m.ptr<float>(y);
+    if (y + 2 < height) SurfaceDepthRow(depth_m.ptr<float>(y + 2), width, zrow(y + 2));
+    const float* z = zrow(y);
     const std::uint8_t* px = lab.ptr<std::uint8_t>(y);
     const LabRow c = row(y);
     // Horizontal edges (x, x+1) of row y.
@@ -248,7 +265,7 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
     // Vertical edges (y, y+1); sep_up_ holds those of (y−1, y).
     if (y + 1 < height) {
       const LabRow d = row(y + 1);
-      const float* z1 = depth_m.ptr<float>(y + 1);
+      const float* z1 = zrow(y + 1);
       std::uint8_t* down = sep_down_.data();
       std::uint8_t* doubt = doubt_.data();
       InChunksOf32(width, [&](int o, int m) {
@@ -256,8 +273,8 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
       });
       ResolveDoubts(doubt, width, edge_, px, lab.ptr<std::uint8_t>(y + 1), z, z1, down);
       if (crease && y >= 1 && y + 2 < height) {
-        const float* z_up = depth_m.ptr<float>(y - 1);
-        const float* z_down2 = depth_m.ptr<float>(y + 2);
+        const float* z_up = zrow(y - 1);
+        const float* z_down2 = zrow(y + 2);
         std::uint8_t* crease_down = crease_down_.data();
         InChunksOf32(width, [&](int o, int m) {
           CreaseKernel(z_up + o, z + o, z1 + o, z_down2 + o, m, crease_rel, crease_down + o);
@@ -558,7 +575,9 @@ void RegionLabeler::Label(const cv::Mat& colour, const cv::Mat& depth_m, RegionM
   // that step 4 needs, and the unlabelled surface pixels for step 3, in one sweep.
   cv::Mat& labels = out->labels;
   if (labels.u != nullptr && labels.u->refcount > 1) labels.release();
-  const int label_count = cv::connectedComponents(interior_, labels, 8, CV_32S);
+  // Grana's block-based BBDT: 15 % faster here than OpenCV's default for 8-connectivity
+  // (Spaghetti), and the same labels (identical on 300 random masks of 1×1 to 700×500).
+  const int label_count = cv::connectedComponents(interior_, labels, 8, CV_32S, cv::CCL_BBDT);
   if (!labels.isContinuous()) labels = labels.clone();
   report_.interior_components = label_count - 1;
   const auto n = static_cast<std::size_t>(label_count);

@@ -248,6 +248,7 @@ class RegionLabeler {
   cv::Mat state_;
   std::vector<std::int32_t> scaled_;
   std::vector<std::uint8_t> sep_h_, sep_up_, sep_down_, crease_h_, crease_up_, crease_down_, doubt_;
+  std::vector<float> surface_z_;  // step 1: four depth rows, NaN where there is no surface
   std::vector<int> pending_, wave_, next_wave_;
   std::vector<std::pair<int, int>> assigned_;
   std::vector<int> area_;

@@ -17,8 +17,7 @@ constexpr float kLinearOffset = 4.0f / 29.0f;
 // r₀ = t^(−1/3) to 3.5 %: a float's bits read as an integer are ≈ 2²³·(log₂ t + 127), so this
 // constant minus a third of them is ≈ 2²³·(−log₂ t / 3 + 127), the bits of t^(−1/3) (the
 // constant's low bits are tuned for the smallest maximum error over a binade).
-constexpr std::int32_t kInverseCubeRootMagic = 0x54a21d2a;
-constexpr int kNewtonSteps = 2;
+constexpr std::int32_t kCubeRootMagic = 0x2a511800;
 
 // IEC 61966-2-1's matrix, each row divided by its sum (the D65 white: 0.9505, 1, 1.0890).
 constexpr double kMatrix[3][3] = {{0.4124, 0.3576, 0.1805}, {0.2126, 0.7152, 0.0722}, {0.0193, 0.1192, 0.9505}};
@@ -55,13 +54,10 @@ inline float LabF(float t) {
   const std::int32_t cube = -static_cast<std::int32_t>(t > kEpsilon);
   const float tc = Select(cube, t, kEpsilon);
   const float third = static_cast<float>(std::bit_cast<std::int32_t>(tc)) * (1.0f / 3.0f);
-  float r = std::bit_cast<float>(kInverseCubeRootMagic - static_cast<std::int32_t>(third));
-  const float tc3 = tc * (1.0f / 3.0f);
-  for (int k = 0; k < kNewtonSteps; ++k) {
-    const float r2 = r * r;
-    r = r * (4.0f / 3.0f - tc3 * (r2 * r));
-  }
-  return Select(cube, tc * (r * r), t * kLinearSlope + kLinearOffset);
+  const float y = std::bit_cast<float>(kCubeRootMagic + static_cast<std::int32_t>(third));
+  const float y3 = y * y * y;
+  const float root = y * (y3 + (tc + tc)) / ((y3 + y3) + tc);
+  return Select(cube, root, t * kLinearSlope + kLinearOffset);
 }
 
 // One pixel: decoding (three table look-ups), XYZ and L*a*b*.

@@ -11,16 +11,18 @@
 //        Z = 0.0193 R + 0.1192 G + 0.9505 B.
 //   3. CIE 15: f(t) = t^(1/3) for t > (6/29)³, else t/(3·(6/29)²) + 4/29;
 //      L* = 116 f(Y/Yn) − 16,  a* = 500 (f(X/Xn) − f(Y/Yn)),  b* = 200 (f(Y/Yn) − f(Z/Zn)).
-//      The cube root is t·r² with r = t^(−1/3) from an exponent-dividing bit estimate (≤ 3.5 %
-//      off) and two Newton steps r ← r(4 − t r³)/3 (relative error e → 2e²: 3.5e-2, 2.5e-3,
-//      1.2e-5); no division, no branch (both segments are computed and one selected by a bit
-//      mask), so GCC vectorises the loop.
-// Accuracy against the same formulas in double: the root is at most 2.4e-5 (relative) low, which
-// gives |ΔL*| ≤ 116·2.5e-5 = 2.9e-3, |Δa*| ≤ 500·2.5e-5 = 0.0125, |Δb*| ≤ 200·2.5e-5 = 5e-3
-// (float rounding of the table, matrix and steps adds a few 1e-7); measured over every grey and
-// a sampled RGB cube (tests/perception/srgb_lab_test.cc): 0.0025, 0.011 and 0.0043. A third
-// Newton step (four more multiplications per channel) would leave float rounding only; the two
-// steps' error is small next to the 8-bit rounding (0.2 in L*, 0.5 in a*, b*).
+//      The cube root starts from an exponent-dividing bit estimate y (≤ 3.2 % off) and takes one
+//      Halley step y ← y(y³ + 2t)/(2y³ + t) (cubic convergence: every float t in the cube segment
+//      comes out within ±2.1e-5, relative, measured over all of them); no branch (both segments
+//      are computed and one selected by a bit mask), so GCC vectorises the loop. One division
+//      replaces the two Newton steps of an inverse root (ten multiplications per channel).
+// Accuracy against the same formulas in double: each root is within 2.2e-5 (relative, with the
+// float rounding of the table and matrix), so |ΔL*| ≤ 116·2.2e-5 = 2.6e-3, and a* and b*, which
+// take the difference of two roots erring either way, |Δa*| ≤ 500·4.4e-5 = 0.022 and
+// |Δb*| ≤ 200·4.4e-5 = 8.8e-3; measured over every grey and a sampled RGB cube
+// (tests/perception/srgb_lab_test.cc): 1.5e-3, 0.012 and 4.7e-3. These are small next to the 8-bit
+// rounding (0.2 in L*, 0.5 in a*, b*): 0.2 % of the 2²⁴ colours' bytes differ by one level from
+// those of the two-Newton-step root (2.4e-5) it replaced.
 //
 // On x86-64 GCC builds an AVX2 clone of the kernel next to the baseline one and picks it at load
 // time; neither uses fused multiply-add (GCC's avx2 target has no FMA), so both give the same

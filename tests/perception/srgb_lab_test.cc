@@ -45,11 +45,12 @@ std::vector<std::uint8_t> TestColours() {
   return rgb;
 }
 
-// Tolerances of the float conversion. The cube root's r = t^(−1/3) starts ≤ 3.5 % off and two
-// Newton steps leave 2·(2·0.035²)² = 1.2e-5, so f = t·r² is within 2.4e-5 (relative, f ≤ 1) below
-// the exact root; float rounding of the table, the matrix and the steps adds a few 1e-7. Hence
-// |ΔL*| ≤ 116·2.5e-5 = 2.9e-3, |Δa*| ≤ 500·2.5e-5 = 0.0125, |Δb*| ≤ 200·2.5e-5 = 5e-3.
-constexpr double kTolL = 2.9e-3, kTolA = 0.0125, kTolB = 5e-3;
+// Tolerances of the float conversion. The cube root (one Halley step from a bit estimate) is
+// within ±2.1e-5 (relative, f ≤ 1) of the exact root over every float of its segment; float
+// rounding of the table and the matrix adds a few 1e-7, so |Δf| ≤ 2.2e-5. L* = 116 f_y − 16, and
+// a* = 500 (f_x − f_y), b* = 200 (f_y − f_z) take the errors of two roots of either sign: hence
+// |ΔL*| ≤ 116·2.2e-5 = 2.6e-3, |Δa*| ≤ 500·4.4e-5 = 0.022, |Δb*| ≤ 200·4.4e-5 = 8.8e-3.
+constexpr double kTolL = 2.6e-3, kTolA = 0.022, kTolB = 8.8e-3;
 
 TEST(SrgbLab, FloatConversionMatchesTheCieFormulasInDouble) {
   const std::vector<std::uint8_t> rgb = TestColours();
