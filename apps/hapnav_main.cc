@@ -10,6 +10,7 @@
 
 #include "apps/check_command.h"
 #include "apps/curve_command.h"
+#include "apps/live_command.h"
 #include "apps/make_anatomy_command.h"
 #include "apps/perception_commands.h"
 #include "apps/run_command.h"
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
   hapnav::apps::AddCompareCommand(app, &exit_code);
   hapnav::apps::AddStudyCommand(app, &exit_code);
   hapnav::apps::AddServeCommand(app, &exit_code);
+  hapnav::apps::AddLiveCommand(app, &exit_code);
   hapnav::apps::AddPerceptionCommands(app, &exit_code);
   try {
     app.parse(argc, argv);

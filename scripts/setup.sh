@@ -16,6 +16,9 @@ PACKAGES=(
   # perception: region labelling and registration, offscreen OpenGL through EGL (Mesa's
   # llvmpipe when there is no GPU; no display needed)
   libopencv-dev libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
+  # the live window (`hapnav live`): GLFW and Dear ImGui (its GLFW and OpenGL 3 backends are in
+  # libimgui.a); Xvfb and xauth for `xvfb-run`, under which the window's tests run headless
+  libglfw3-dev libimgui-dev xvfb xauth
   # study statistics: Student's t and normal distributions (Boost.Math, header-only)
   libboost-dev
   # tests and benchmarks

@@ -45,6 +45,15 @@ struct LiveSession::Ring {
   SpscRing<LiveTick> ring;
 };
 
+struct LiveSession::Requests {
+  static constexpr std::size_t kToggles = 64;
+  explicit Requests(int fields) : marked(static_cast<std::size_t>(fields)) {}
+  SpscRing<int> toggles{kToggles, 0};
+  std::vector<std::atomic<bool>> marked;  // per field, as of the last tick
+  std::atomic<std::size_t> support_request{std::numeric_limits<std::size_t>::max()};
+  SpscRing<LoopTimingSummary> timing{4, LoopTimingSummary{}};
+};
+
 void LiveConfig::Validate() const {
   device.Validate();
   link.Validate();
@@ -99,7 +108,7 @@ LiveSession::LiveSession(const Scenario& scenario, const LiveConfig& config)
       throw std::invalid_argument(fmt::format("the support model {} is not one of the scenario's models ({})",
                                               haptics::ToString(*config_.support), names));
     }
-    support_ = static_cast<std::size_t>(it - kinds_.begin());
+    support_.store(static_cast<std::size_t>(it - kinds_.begin()));
   }
   for (const haptics::ForceModel& m : models_) {
     metrics_.emplace_back(world_->reach_m);
@@ -109,6 +118,36 @@ LiveSession::LiveSession(const Scenario& scenario, const LiveConfig& config)
   tool_distance_ = std::make_unique<haptics::ToolSurfaceDistance>(scenario.tool);
   tip_prev_W_ = world_->slave->ToolPose().translation();
   ring_ = std::make_unique<Ring>(config_.ring_ticks, MakeTick());
+  PublishFields();
+}
+
+void LiveSession::PublishFields() {
+  field_count_ = world_->field.object_count();
+  requests_ = std::make_unique<Requests>(field_count_);
+  for (int i = 0; i < field_count_; ++i) requests_->marked[static_cast<std::size_t>(i)] = world_->field.IsMarked(i);
+}
+
+int LiveSession::AddObjectField(int object_id) {
+  if (done_.load() || running_.load()) throw std::logic_error("LiveSession::AddObjectField: only before Run");
+  const int index = sim::AddObjectField(scenario_, *world_, object_id);
+  PublishFields();
+  return index;
+}
+
+bool LiveSession::RequestToggle(int field_index) noexcept {
+  if (field_index < 0 || field_index >= field_count_) return false;
+  return requests_->toggles.TryPush([field_index](int& slot) noexcept { slot = field_index; });
+}
+
+bool LiveSession::IsMarked(int field_index) const noexcept {
+  if (field_index < 0 || field_index >= field_count_) return false;
+  return requests_->marked[static_cast<std::size_t>(field_index)].load(std::memory_order_relaxed);
+}
+
+bool LiveSession::RequestSupport(std::size_t model_index) noexcept {
+  if (model_index >= kinds_.size()) return false;
+  requests_->support_request.store(model_index, std::memory_order_relaxed);
+  return true;
 }
 
 LiveSession::~LiveSession() = default;
@@ -127,6 +166,13 @@ void LiveSession::Tick(std::int64_t k, double wall_s, double late_s, LiveTick& t
   ScenarioWorld& w = *world_;
   SlaveWorld& slave = *w.slave;
   const double T = SlaveWorld::kStepS;
+  // 0: what the window asked for since the last tick (indices checked when asked).
+  Requests& asked = *requests_;
+  while (asked.toggles.TryPop([&w](const int& index) { w.field.Toggle(index); })) {
+  }
+  const std::size_t support =
+      asked.support_request.exchange(std::numeric_limits<std::size_t>::max(), std::memory_order_relaxed);
+  if (support < kinds_.size()) support_.store(support, std::memory_order_relaxed);
   // 1–2: the device's period, then the link with its fresh readings.
   device_->Step(Vec3::Zero(), command_D_);
   const NetworkMasterDevice& d = *device_;
@@ -142,7 +188,10 @@ void LiveSession::Tick(std::int64_t k, double wall_s, double late_s, LiveTick& t
     tick.results[i] = reads_from_[i] == i ? models_[i].Evaluate(X_WT, w.field)
                                           : models_[i].FromReadings(tick.results[reads_from_[i]]);
   }
-  force_W_ = tick.results[support_].force_W;
+  force_W_ = tick.results[support_.load(std::memory_order_relaxed)].force_W;
+  for (int i = 0; i < field_count_; ++i) {
+    asked.marked[static_cast<std::size_t>(i)].store(w.field.IsMarked(i), std::memory_order_relaxed);
+  }
   const Vec3 tip = X_WT.translation();
   velocity_W_ = (tip - tip_prev_W_) / T;
   tip_prev_W_ = tip;
@@ -205,6 +254,9 @@ void LiveSession::Loop(std::int64_t max_ticks) {
       dropped_.fetch_add(1, std::memory_order_relaxed);
     }
     timing_.Add(deadline, start, Now());
+    if (k % kTimingEveryTicks == 0) {
+      requests_->timing.TryPush([this](LoopTimingSummary& slot) noexcept { slot = timing_.Summary(); });
+    }
     deadline += T;
   }
   world_->slave->Finish();
@@ -292,7 +344,8 @@ LiveResult LiveSession::Run(LiveTickSink* sink, const std::function<bool()>& sto
   out.hold.until_settled = false;
   out.hold.max_hold_s = 0.0;
   out.hold.settle_tolerance_m = scenario_.settle_tolerance_m;
-  result.support = kinds_[support_];
+  result.support = kinds_[support_.load()];
+  running_.store(true);
   if (world_->clicks) world_->clicks->ApplyBeforeRun();
   if (sink) sink->Begin(out);
 
@@ -316,6 +369,10 @@ LiveResult LiveSession::Run(LiveTickSink* sink, const std::function<bool()>& sto
   const auto drain = [&] {
     int n = 0;
     while (ring_->ring.TryPop([&](const LiveTick& t) { Record(t, result, sink, event); })) ++n;
+    while (requests_->timing.TryPop([&](const LoopTimingSummary& t) {
+      if (sink) sink->Timing(t);
+    })) {
+    }
     return n;
   };
   try {

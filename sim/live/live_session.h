@@ -7,6 +7,9 @@
 //
 // One tick k = 1, 2, … on the real-time thread, deadline t0 + (k − 1)·T (T = 1 ms), slept to with
 // clock_nanosleep(TIMER_ABSTIME); nothing allocated, nothing thrown:
+//  0. what a window asked for since the last tick, through lock-free hand-overs: the untouchable
+//     objects to toggle (a click on the view, RequestToggle) and the support model
+//     (RequestSupport); the field's marked state is published back after step 4 (IsMarked);
 //  1. device.Step(F_D of tick k − 1): the force goes to the device; the newest valid state is taken;
 //  2. link.Step(the device's readings with its clutch, the slave's F_W and tool velocity of tick
 //     k − 1) → the slave target X_WT* and the force command F_D for tick k + 1;
@@ -73,6 +76,9 @@ class LiveTickSink {
   /// Once, before the loop starts (what TickSink::Begin gets).
   virtual void Begin(const RunOutput& run) = 0;
   virtual void Tick(const LiveTick& tick) = 0;
+  /// The loop's timing so far, about every LiveSession::kTimingEveryTicks ticks (after the ticks it
+  /// covers); nothing by default.
+  virtual void Timing(const LoopTimingSummary& /*so_far*/) {}
 };
 
 /// A change of the bridge's operating state, as the recording thread saw it.
@@ -121,10 +127,33 @@ class LiveSession {
   /// A record sized for this session's joints, tissues and models.
   LiveTick MakeTick() const;
 
+  /// How often the loop hands its timing so far to the sink (LiveTickSink::Timing), ticks.
+  static constexpr std::int64_t kTimingEveryTicks = 100;
+
+  /// Before Run: the untouchable field index of volume object `object_id`, adding an unmarked
+  /// field for it when it has none (AddObjectField, sim/scenario/scenario_world.h), so that a click
+  /// during the run can mark it. Throws what AddObjectField throws, std::logic_error once running.
+  int AddObjectField(int object_id);
+  /// While running, from one thread (the window's): asks the loop to toggle untouchable field
+  /// `field_index` at the start of its next tick (UntouchableField::Toggle, O(1)), so that tick is
+  /// the first whose force reads the new field. False (nothing asked) for an index outside the
+  /// field or when 64 requests are already waiting.
+  bool RequestToggle(int field_index) noexcept;
+  /// Whether field `field_index` is marked as of the last tick (before Run: now); any thread.
+  bool IsMarked(int field_index) const noexcept;
+  int field_count() const noexcept { return field_count_; }
+  /// While running, from any thread: the model (index into models()) whose force goes to the
+  /// device from the next tick on. False for an index out of range. The recording's summary keeps
+  /// the support model the run started with.
+  bool RequestSupport(std::size_t model_index) noexcept;
+  /// The scenario's world; only what does not change while running (files, names) may be read
+  /// from another thread then.
+  const ScenarioWorld& world() const noexcept { return *world_; }
+
   int port() const noexcept { return device_->port(); }
   const NetworkMasterDevice& device() const noexcept { return *device_; }
   const haptics::Vec3& start_tip_W() const noexcept { return start_W_; }
-  haptics::ForceModelKind support() const noexcept { return kinds_[support_]; }
+  haptics::ForceModelKind support() const noexcept { return kinds_[support_.load(std::memory_order_relaxed)]; }
   const std::vector<haptics::ForceModelKind>& models() const noexcept { return kinds_; }
   const LiveConfig& config() const noexcept { return config_; }
   /// The device point that maps to the world point p_W at the start (the inverse motion map).
@@ -132,6 +161,7 @@ class LiveSession {
 
  private:
   void Loop(std::int64_t max_ticks);
+  void PublishFields();
   void Record(const LiveTick& tick, LiveResult& result, LiveTickSink* sink,
               const std::function<void(std::string_view)>& event);
 
@@ -146,7 +176,7 @@ class LiveSession {
   std::vector<haptics::ForceModelKind> kinds_;
   std::vector<haptics::ForceModel> models_;
   std::vector<std::size_t> reads_from_;
-  std::size_t support_ = 0;
+  std::atomic<std::size_t> support_{0};
   std::unique_ptr<haptics::ToolSurfaceDistance> tool_distance_;
   LoopTiming timing_;
   // The loop's state between ticks: the force command for the next device Step, the support
@@ -156,9 +186,14 @@ class LiveSession {
 
   std::atomic<bool> stop_{false};
   std::atomic<bool> done_{false};
+  std::atomic<bool> running_{false};
   std::atomic<std::int64_t> dropped_{0};
   struct Ring;
   std::unique_ptr<Ring> ring_;
+  // The window's side: toggles asked for, the marked state published each tick, the timing so far.
+  struct Requests;
+  std::unique_ptr<Requests> requests_;
+  int field_count_ = 0;
 
   // The recording thread's running statistics.
   std::vector<haptics::RunMetricsAccumulator> metrics_;

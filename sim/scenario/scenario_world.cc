@@ -115,28 +115,39 @@ void AddColliders(const Scenario& s, ScenarioWorld& w,
   }
 }
 
+haptics::VoxelFieldConfig UntouchableFieldOptions(const Scenario& s) {
+  haptics::VoxelFieldConfig options;
+  options.padding_m = UntouchablePadding(s);
+  options.smoothing_passes = s.field_smoothing_passes;
+  return options;
+}
+
+// Adds `inner` to the world's untouchable field as a moving object named `label`, marked or not.
+int AddField(ScenarioWorld& w, const std::string& label, std::shared_ptr<const haptics::VoxelDistanceField> inner,
+             bool mark) {
+  const double finest = inner->spacing().minCoeff();
+  w.finest_field_spacing_m = w.fields.empty() ? finest : std::min(w.finest_field_spacing_m, finest);
+  auto moving = std::make_shared<haptics::MovingField>(std::move(inner));
+  const int index = w.field.AddObject(moving, label);
+  if (mark) w.field.Mark(index);
+  w.fields.emplace_back(label, moving);
+  return index;
+}
+
+std::shared_ptr<haptics::VoxelDistanceField> BuildObjectField(const Scenario& s, const ScenarioWorld& w, int id) {
+  return std::make_shared<haptics::VoxelDistanceField>(
+      haptics::VoxelDistanceField::FromObject(w.volume->volume, *w.objects, id, UntouchableFieldOptions(s)));
+}
+
 // `labels`: untouchable.labels as the files name them (CheckScenarioNames).
 void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::string>& labels,
                     const std::map<std::string, std::pair<const haptics::TriangleMesh*, double>>& mesh_of_label) {
-  haptics::VoxelFieldConfig field_options;
-  field_options.padding_m = UntouchablePadding(s);
-  field_options.smoothing_passes = s.field_smoothing_passes;
-  std::map<int, int> field_of_object;  // volume object id → field index
-  bool any_field = false;
+  const haptics::VoxelFieldConfig field_options = UntouchableFieldOptions(s);
+  std::map<int, int>& field_of_object = w.field_of_object;
   auto add_field = [&](const std::string& label, std::shared_ptr<const haptics::VoxelDistanceField> inner, bool mark) {
-    const double finest = inner->spacing().minCoeff();
-    w.finest_field_spacing_m = any_field ? std::min(w.finest_field_spacing_m, finest) : finest;
-    any_field = true;
-    auto moving = std::make_shared<haptics::MovingField>(std::move(inner));
-    const int index = w.field.AddObject(moving, label);
-    if (mark) w.field.Mark(index);
-    w.fields.emplace_back(label, moving);
-    return index;
+    return AddField(w, label, std::move(inner), mark);
   };
-  auto build_object_field = [&](int id) {
-    return std::make_shared<haptics::VoxelDistanceField>(
-        haptics::VoxelDistanceField::FromObject(w.volume->volume, *w.objects, id, field_options));
-  };
+  auto build_object_field = [&](int id) { return BuildObjectField(s, w, id); };
   // The volume objects the labels and ids mark, in the order they are added.
   auto objects_of_label = [&](const std::string& label) {
     std::vector<int> ids;
@@ -220,6 +231,20 @@ void AddUntouchable(const Scenario& s, ScenarioWorld& w, const std::vector<std::
 }
 
 }  // namespace
+
+int AddObjectField(const Scenario& scenario, ScenarioWorld& world, int object_id) {
+  const auto known = world.field_of_object.find(object_id);
+  if (known != world.field_of_object.end()) return known->second;
+  if (!world.objects || object_id < 1 || object_id > static_cast<int>(world.objects->objects.size())) {
+    throw std::invalid_argument(fmt::format("AddObjectField: {}: no volume object {} (the volume has {})",
+                                            scenario.file.string(), object_id,
+                                            world.objects ? world.objects->objects.size() : 0));
+  }
+  const int index = AddField(world, world.assets->anatomy.object_labels[static_cast<std::size_t>(object_id - 1)],
+                             BuildObjectField(scenario, world, object_id), false);
+  world.field_of_object.emplace(object_id, index);
+  return index;
+}
 
 haptics::HapticsConfig ModelConfig(const Scenario& scenario, const ScenarioWorld& world) {
   haptics::HapticsConfig config = scenario.haptics;

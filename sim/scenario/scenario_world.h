@@ -30,6 +30,7 @@
 // subtree beyond joint j about its axis (critically damped, time constant 1/ω ≈ 33 ms).
 // Initial state: q0 = SolveIk(first target, up to 500 iterations) from the home postures
 // q_j = c · upper_j for c = 0, 0.2, 0.4, 0.6, 0.8 in turn (the first that converges).
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -70,6 +71,8 @@ struct ScenarioWorld {
   /// The scenario's clicks (untouchable.camera, untouchable.clicks), ready to apply; null without
   /// them. Every clicked object already has a field (unmarked unless the scenario marks it).
   std::unique_ptr<ScenarioClicks> clicks;
+  /// Volume object id → its index in `field`, for every volume object that has a field.
+  std::map<int, int> field_of_object;
   /// The finest voxel spacing over the untouchable fields (every object's, marked or not), m.
   double finest_field_spacing_m = haptics::kDefaultPointShellSpacing_m;
 
@@ -89,6 +92,12 @@ std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& scenario,
                                                   std::shared_ptr<const ScenarioAssets> assets);
 /// The same after LoadScenarioAssets(scenario), which throws what the loaders throw.
 std::unique_ptr<ScenarioWorld> BuildScenarioWorld(const Scenario& scenario);
+
+/// The untouchable field index of volume object `object_id`, adding an unmarked field for it (built
+/// as the scenario's untouchable objects are, aura + margin + 1 mm of padding) when it has none.
+/// Not for the hot path: it builds a distance field. Throws std::invalid_argument for a world
+/// without a volume or an id outside [1, object count], and what VoxelDistanceField::FromObject throws.
+int AddObjectField(const Scenario& scenario, ScenarioWorld& world, int object_id);
 
 /// The scenario's haptics with the surface models' point-shell spacing resolved: the scenario's
 /// haptics.pointshell_spacing, else the world's finest field spacing (a point per surface voxel,

@@ -1,0 +1,171 @@
+#include "apps/live/live_script.h"
+
+#include <algorithm>
+#include <array>
+
+#include "sim/io/yaml_reader.h"
+
+namespace hapnav::apps {
+namespace {
+
+constexpr std::array<const char*, 10> kNamedKeys = {"space", "escape", "tab",   "enter",   "up",
+                                                    "down",  "left",   "right", "page_up", "page_down"};
+
+struct ActionKey {
+  const char* key;
+  ScriptAction action;
+};
+constexpr std::array<ActionKey, 9> kActions = {{{"move", ScriptAction::kMove},
+                                                {"click", ScriptAction::kClick},
+                                                {"press", ScriptAction::kPress},
+                                                {"release", ScriptAction::kRelease},
+                                                {"scroll", ScriptAction::kScroll},
+                                                {"key_down", ScriptAction::kKeyDown},
+                                                {"key_up", ScriptAction::kKeyUp},
+                                                {"key", ScriptAction::kKeyTap},
+                                                {"support", ScriptAction::kSupport}}};
+
+int Button(const sim::YamlMap& m, const std::string& key) {
+  const std::string name = m.String(key);
+  if (name == "left") return 0;
+  if (name == "right") return 1;
+  m.Fail(key, "expected left or right, got '" + name + "'");
+}
+
+ScriptEvent ReadEvent(const sim::YamlMap& m) {
+  ScriptEvent e;
+  e.t_s = m.Number("t");
+  if (e.t_s < 0) m.Fail("t", "must be >= 0 (seconds since the first frame)");
+  const ActionKey* found = nullptr;
+  for (const ActionKey& a : kActions) {
+    if (!m.Has(a.key)) continue;
+    if (found) m.Fail(a.key, std::string("one action per event, this one also has ") + found->key);
+    found = &a;
+  }
+  if (!found) {
+    m.Fail("", "expected one action: move, click, press, release, scroll, key_down, key_up, key or support");
+  }
+  e.action = found->action;
+  e.place = m.Place(found->key);
+  switch (e.action) {
+    case ScriptAction::kMove:
+    case ScriptAction::kClick: {
+      const auto [u, v] = m.IntegerPair(found->key);
+      e.u = u;
+      e.v = v;
+      break;
+    }
+    case ScriptAction::kPress:
+    case ScriptAction::kRelease:
+      e.button = Button(m, found->key);
+      break;
+    case ScriptAction::kScroll:
+      e.scroll = m.Number(found->key);
+      break;
+    case ScriptAction::kKeyDown:
+    case ScriptAction::kKeyUp:
+    case ScriptAction::kKeyTap:
+      e.name = m.String(found->key);
+      if (!IsScriptKey(e.name)) {
+        m.Fail(found->key, "unknown key '" + e.name +
+                               "' (space, escape, tab, enter, up, down, left, right, page_up, page_down, a-z, 0-9)");
+      }
+      break;
+    case ScriptAction::kSupport:
+      e.name = m.String(found->key);
+      break;
+  }
+  m.Finish();
+  return e;
+}
+
+}  // namespace
+
+bool IsScriptKey(const std::string& name) {
+  if (name.size() == 1) return (name[0] >= 'a' && name[0] <= 'z') || (name[0] >= '0' && name[0] <= '9');
+  return std::find(kNamedKeys.begin(), kNamedKeys.end(), name) != kNamedKeys.end();
+}
+
+LiveScript LoadLiveScript(const std::filesystem::path& file) {
+  const sim::YamlMap root = sim::YamlMap::LoadFile(file);
+  if (!root.Has("events")) root.Fail("events", "missing (required): the list of timed events");
+  LiveScript script;
+  script.file = file;
+  for (const sim::YamlMap& m : root.Maps("events")) script.events.push_back(ReadEvent(m));
+  root.Finish();
+  std::stable_sort(script.events.begin(), script.events.end(),
+                   [](const ScriptEvent& a, const ScriptEvent& b) { return a.t_s < b.t_s; });
+  return script;
+}
+
+bool ScriptInput::KeyDown(const std::string& name) const {
+  return std::find(keys_down.begin(), keys_down.end(), name) != keys_down.end();
+}
+
+const ScriptInput& ScriptPlayer::Advance(double t_s) {
+  ScriptInput& in = input_;
+  in.scroll = 0.0;
+  in.supports.clear();
+  auto release_key = [&in](const std::string& name) {
+    const auto it = std::find(in.keys_down.begin(), in.keys_down.end(), name);
+    if (it != in.keys_down.end()) in.keys_down.erase(it);
+  };
+  // A release still to come has this frame to itself.
+  if (!pending_release_.empty()) {
+    const Release r = pending_release_.front();
+    pending_release_.pop_front();
+    if (r.key) {
+      release_key(r.name);
+    } else {
+      in.buttons[r.button] = false;
+    }
+    return in;
+  }
+  while (next_ < events_.size() && events_[next_].t_s <= t_s) {
+    const ScriptEvent& e = events_[next_++];
+    bool changed = false;
+    switch (e.action) {
+      case ScriptAction::kMove:
+        in.has_pointer = true;
+        in.u = e.u + 0.5;
+        in.v = e.v + 0.5;
+        break;
+      case ScriptAction::kClick:
+        in.has_pointer = true;
+        in.u = e.u + 0.5;
+        in.v = e.v + 0.5;
+        in.buttons[0] = true;
+        pending_release_.push_back({false, 0, {}});
+        changed = true;
+        break;
+      case ScriptAction::kPress:
+      case ScriptAction::kRelease:
+        in.buttons[e.button] = e.action == ScriptAction::kPress;
+        changed = true;
+        break;
+      case ScriptAction::kScroll:
+        in.scroll += e.scroll;
+        break;
+      case ScriptAction::kKeyDown:
+        if (!in.KeyDown(e.name)) in.keys_down.push_back(e.name);
+        changed = true;
+        break;
+      case ScriptAction::kKeyUp:
+        release_key(e.name);
+        changed = true;
+        break;
+      case ScriptAction::kKeyTap:
+        if (!in.KeyDown(e.name)) in.keys_down.push_back(e.name);
+        pending_release_.push_back({true, 0, e.name});
+        changed = true;
+        break;
+      case ScriptAction::kSupport:
+        in.supports.push_back(e.name);
+        break;
+    }
+    if (changed) break;
+  }
+  return in;
+}
+
+}  // namespace hapnav::apps

@@ -1,0 +1,390 @@
+#include "apps/live/live_workstation.h"
+
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+
+#include <fmt/format.h>
+#include <imgui.h>
+
+#include "haptics/satellite_layout.h"
+#include "perception/pinhole_camera.h"
+
+namespace hapnav::apps {
+namespace {
+
+using haptics::Vec3;
+using Clock = std::chrono::steady_clock;
+
+constexpr std::size_t kMessages = 8;
+constexpr ImGuiWindowFlags kFixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                                    ImGuiWindowFlags_NoSavedSettings;
+
+// A distinct colour per model in the plot's legend.
+ImU32 ModelColour(std::size_t i) {
+  static constexpr ImU32 kColours[] = {IM_COL32(255, 170, 60, 255),  IM_COL32(90, 180, 255, 255),
+                                       IM_COL32(120, 220, 120, 255), IM_COL32(230, 100, 230, 255),
+                                       IM_COL32(250, 250, 110, 255), IM_COL32(110, 230, 230, 255),
+                                       IM_COL32(250, 120, 120, 255), IM_COL32(200, 200, 200, 255)};
+  return kColours[i % (sizeof(kColours) / sizeof(kColours[0]))];
+}
+
+int GlfwKey(const std::string& name) {
+  if (name == "space") return GLFW_KEY_SPACE;
+  if (name == "escape") return GLFW_KEY_ESCAPE;
+  if (name == "page_up") return GLFW_KEY_PAGE_UP;
+  if (name == "page_down") return GLFW_KEY_PAGE_DOWN;
+  if (name.size() == 1 && name[0] >= 'a' && name[0] <= 'z') return GLFW_KEY_A + (name[0] - 'a');
+  return GLFW_KEY_UNKNOWN;
+}
+
+}  // namespace
+
+struct LiveWorkstation::State {
+  State(int models, int samples, int tissues) : history(models, samples, 10), contacts(tissues) {}
+  ForceHistory history;
+  ContactLog contacts;
+  sim::LiveTick latest;
+  bool have_tick = false;
+  sim::LoopTimingSummary timing;
+  bool have_timing = false;
+  std::vector<std::string> messages;
+  std::vector<char> plotted;  // per model (char: ImGui::Checkbox takes bool*, vector<bool> has none)
+  std::size_t support = 0;
+  // The mouse master's hand in D and the linear map of tool motion in W to handle motion in D.
+  Vec3 hand_D = Vec3::Zero();
+  haptics::Mat3 D_per_W = haptics::Mat3::Identity();
+  bool clutch = false, coag = false, close = false, page_up = false, page_down = false;
+  Clock::time_point first_frame, last_frame;
+  bool started = false;
+};
+
+LiveWorkstation::LiveWorkstation(LiveWindow& window, const WorkstationLayout& layout, const sim::Scenario& scenario,
+                                 sim::LiveSession& session, const sim::ScenarioView& view, ViewClicks& clicks,
+                                 MouseMaster* mouse, const LiveScript* script, std::ostream& log,
+                                 const WorkstationConfig& config)
+    : window_(window),
+      layout_(layout),
+      scenario_(scenario),
+      session_(session),
+      view_(view),
+      view_clicks_(clicks),
+      mouse_(mouse),
+      log_(log),
+      config_(config) {
+  const int samples = std::max(2, static_cast<int>(std::lround(config.plot_span_s / 0.01)));
+  state_ = std::make_unique<State>(static_cast<int>(session.models().size()), samples,
+                                   session.world().slave->tissue_count());
+  State& s = *state_;
+  s.plotted.assign(session.models().size(), 0);
+  const auto support = std::find(session.models().begin(), session.models().end(), session.support());
+  s.support = static_cast<std::size_t>(support - session.models().begin());
+  s.plotted[s.support] = 1;
+  // The motion map is affine (scale, rotation, anchor): its linear part from three differences.
+  const Vec3 start = session.start_tip_W();
+  const Vec3 d0 = session.DevicePointFor(start);
+  for (int i = 0; i < 3; ++i) s.D_per_W.col(i) = (session.DevicePointFor(start + 1e-3 * Vec3::Unit(i)) - d0) / 1e-3;
+  s.hand_D = d0;
+  s.latest = session.MakeTick();
+  if (script) script_.emplace(*script);
+  texture_.Upload(view_clicks_.Picture());
+}
+
+LiveWorkstation::~LiveWorkstation() = default;
+
+void LiveWorkstation::Begin(const sim::RunOutput& /*run*/) {}
+
+void LiveWorkstation::Tick(const sim::LiveTick& tick) {
+  State& s = *state_;
+  s.history.Add(tick.record.t_s, tick.results);
+  const std::size_t before = s.contacts.events().size();
+  s.contacts.Add(tick.record.t_s, tick.record.penetration_m);
+  for (std::size_t i = before; i < s.contacts.events().size(); ++i) {
+    const ContactEvent& e = s.contacts.events()[i];
+    Say(fmt::format("contact with {} {} at {:.3f} s{}", session_.world().slave->tissue_name(e.tissue),
+                    e.begins ? "begins" : "ends", e.t_s,
+                    e.begins ? std::string() : fmt::format(" ({:.3f} mm deep)", e.depth_m * 1e3)));
+  }
+  s.latest = tick;
+  s.have_tick = true;
+}
+
+void LiveWorkstation::Timing(const sim::LoopTimingSummary& so_far) {
+  state_->timing = so_far;
+  state_->have_timing = true;
+}
+
+void LiveWorkstation::Say(const std::string& line) {
+  log_ << "hapnav live: " << line << '\n' << std::flush;
+  std::vector<std::string>& m = state_->messages;
+  m.push_back(line);
+  if (m.size() > kMessages) m.erase(m.begin());
+}
+
+double LiveWorkstation::fps() const {
+  const State& s = *state_;
+  const double span = std::chrono::duration<double>(s.last_frame - s.first_frame).count();
+  return frames_ > 1 && span > 0 ? static_cast<double>(frames_ - 1) / span : 0.0;
+}
+
+bool LiveWorkstation::Frame(bool force, cv::Mat* screenshot) {
+  State& s = *state_;
+  const Clock::time_point now = Clock::now();
+  if (!force && s.started && std::chrono::duration<double>(now - s.last_frame).count() < config_.frame_period_s) {
+    return s.close;
+  }
+  if (!s.started) {
+    s.started = true;
+    s.first_frame = s.last_frame = now;
+  }
+  const double t = std::chrono::duration<double>(now - s.first_frame).count();
+  const double dt = std::chrono::duration<double>(now - s.last_frame).count();
+  s.last_frame = now;
+  window_.BeginFrame();
+  ApplyInput(t, dt);
+  ImGui::NewFrame();
+  MoveMaster(dt);
+  DrawView();
+  DrawPlot();
+  DrawPanels();
+  window_.Render();
+  if (screenshot) *screenshot = window_.ReadPixels();
+  window_.Present();
+  ++frames_;
+  return s.close || window_.ShouldClose();
+}
+
+void LiveWorkstation::ApplyInput(double t_s, double dt_s) {
+  State& s = *state_;
+  ImGuiIO& io = ImGui::GetIO();
+  bool page_up = false, page_down = false, escape = false;
+  if (script_) {
+    // Only the script's input: the pointer in view pixels is the window's (the view sits at its origin, 1:1).
+    const ScriptInput& in = script_->Advance(t_s);
+    io.MousePos =
+        in.has_pointer ? ImVec2(static_cast<float>(in.u), static_cast<float>(in.v)) : ImVec2(-FLT_MAX, -FLT_MAX);
+    io.MouseDown[0] = in.buttons[0];
+    io.MouseDown[1] = in.buttons[1];
+    io.MouseWheel = static_cast<float>(in.scroll);
+    s.clutch = in.KeyDown("space");
+    s.coag = in.KeyDown("c");
+    page_up = in.KeyDown("page_up");
+    page_down = in.KeyDown("page_down");
+    escape = in.KeyDown("escape");
+    for (const std::string& name : in.supports) {
+      const auto kind = haptics::ParseForceModelKind(name);
+      const auto it = std::find(session_.models().begin(), session_.models().end(), *kind);  // names checked at load
+      if (session_.RequestSupport(static_cast<std::size_t>(it - session_.models().begin()))) {
+        s.support = static_cast<std::size_t>(it - session_.models().begin());
+        Say(fmt::format("support model {} from the next tick", name));
+      }
+    }
+  } else {
+    const bool keys = !io.WantCaptureKeyboard;
+    s.clutch = keys && window_.KeyHeld(GlfwKey("space"));
+    s.coag = keys && window_.KeyHeld(GlfwKey("c"));
+    page_up = keys && window_.KeyHeld(GlfwKey("page_up"));
+    page_down = keys && window_.KeyHeld(GlfwKey("page_down"));
+    escape = keys && window_.KeyHeld(GlfwKey("escape"));
+  }
+  if (escape) s.close = true;
+  s.page_up = page_up;
+  s.page_down = page_down;
+  static_cast<void>(dt_s);
+}
+
+void LiveWorkstation::MoveMaster(double dt_s) {
+  State& s = *state_;
+  const ImGuiIO& io = ImGui::GetIO();
+  const ImVec2 mouse = io.MousePos;
+  const bool in_view = !io.WantCaptureMouse && mouse.x >= 0 && mouse.y >= 0 && mouse.x < layout_.view_width &&
+                       mouse.y < layout_.view_height;
+  // A left click on the view: the region's object, as `hapnav click` finds it.
+  if (in_view && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    ++clicks_;
+    Say(view_clicks_.Click(static_cast<int>(mouse.x), static_cast<int>(mouse.y)));
+  }
+  if (!mouse_) return;
+  // The mouse master: motion in the view's plane at the tool tip's depth, and along its axis.
+  const perception::PinholeCamera& cam = view_.camera.camera;
+  const haptics::Mat3 R_WC = cam.X_WC.linear();
+  const Vec3 tip_C = cam.X_WC.inverse() * s.latest.record.tip_W;
+  const double m_per_px = std::max(tip_C.z(), cam.near_m) / cam.intrinsics.fx;
+  Vec3 move_W = Vec3::Zero();
+  if (in_view && ImGui::IsMouseDragging(ImGuiMouseButton_Right, 0.0f)) {
+    move_W += m_per_px * (io.MouseDelta.x * R_WC.col(0) + io.MouseDelta.y * R_WC.col(1));
+  }
+  if (in_view) move_W += config_.scroll_step_m * io.MouseWheel * R_WC.col(2);
+  const double key_step = config_.key_speed_m_per_s * dt_s;
+  if (s.page_down) move_W += key_step * R_WC.col(2);
+  if (s.page_up) move_W -= key_step * R_WC.col(2);
+  s.hand_D += s.D_per_W * move_W;
+  mouse_->SetHand(s.hand_D, s.clutch, s.coag);
+}
+
+namespace {
+
+ImVec2 At(const Eigen::Vector2d& p) { return ImVec2(static_cast<float>(p.x()), static_cast<float>(p.y())); }
+
+// An arrow from `a` to `b` with a head of `head` px.
+void Arrow(ImDrawList* draw, ImVec2 a, ImVec2 b, ImU32 colour, float thickness, float head) {
+  draw->AddLine(a, b, colour, thickness);
+  const float dx = b.x - a.x, dy = b.y - a.y, len = std::sqrt(dx * dx + dy * dy);
+  if (len < 1e-3f) return;
+  const float ux = dx / len, uy = dy / len;
+  draw->AddTriangleFilled(b, ImVec2(b.x - head * ux + 0.5f * head * uy, b.y - head * uy - 0.5f * head * ux),
+                          ImVec2(b.x - head * ux - 0.5f * head * uy, b.y - head * uy + 0.5f * head * ux), colour);
+}
+
+// Green at no force to red at the device's largest.
+ImU32 ForceColour(double f_N, double max_N) {
+  const float a = static_cast<float>(std::clamp(max_N > 0 ? f_N / max_N : 0.0, 0.0, 1.0));
+  return ImGui::ColorConvertFloat4ToU32(ImVec4(0.2f + 0.8f * a, 0.9f - 0.7f * a, 0.2f, 1.0f));
+}
+
+}  // namespace
+
+void LiveWorkstation::DrawView() {
+  State& s = *state_;
+  if (view_clicks_.Changed()) texture_.Upload(view_clicks_.Picture());
+  ImDrawList* draw = ImGui::GetBackgroundDrawList();
+  const ImVec2 size(static_cast<float>(layout_.view_width), static_cast<float>(layout_.view_height));
+  draw->AddImage(texture_.id(), ImVec2(0, 0), size);
+  if (!s.have_tick) return;
+  // The tool over the view: its shaft (20 mm up the tool's z), its tip coloured by the force sent,
+  // and the support model's force as an arrow in the world (arrow_m_per_N).
+  draw->PushClipRect(ImVec2(0, 0), size);
+  const perception::PinholeCamera& cam = view_.camera.camera;
+  const sim::TickRecord& rec = s.latest.record;
+  const Vec3 tip = rec.tip_W;
+  const Vec3 up = tip + 0.02 * rec.R_WT.col(2);
+  const auto tip_px = perception::ProjectToPixel(cam, tip);
+  const auto up_px = perception::ProjectToPixel(cam, up);
+  const Vec3 tip_C = cam.X_WC.inverse() * tip;
+  const double m_per_px = std::max(tip_C.z(), cam.near_m) / cam.intrinsics.fx;
+  const float shaft_px = static_cast<float>(std::max(2.0, 2.0 * scenario_.tool.radius_m / m_per_px));
+  if (tip_px && up_px) draw->AddLine(At(*tip_px), At(*up_px), IM_COL32(170, 175, 185, 230), shaft_px);
+  const Vec3 F = s.latest.results[s.support].force_W;
+  const double max_N = session_.config().device.profile.max_force_N;
+  if (tip_px) {
+    draw->AddCircleFilled(At(*tip_px), 0.5f * shaft_px + 2.0f, ForceColour(F.norm(), max_N));
+    if (F.norm() > 1e-3) {
+      const auto end_px = perception::ProjectToPixel(cam, tip + config_.arrow_m_per_N * F);
+      if (end_px) Arrow(draw, At(*tip_px), At(*end_px), IM_COL32(255, 60, 40, 255), 4.0f, 14.0f);
+    }
+  }
+  draw->PopClipRect();
+}
+
+void LiveWorkstation::DrawPlot() {
+  State& s = *state_;
+  ImGui::SetNextWindowPos(ImVec2(0, static_cast<float>(layout_.view_height)));
+  ImGui::SetNextWindowSize(ImVec2(static_cast<float>(layout_.view_width), static_cast<float>(layout_.plot_height)));
+  ImGui::Begin("Force |F| of the plotted models", nullptr, kFixed);
+  const ForceHistory& h = s.history;
+  const float top = std::max(0.1f, 1.1f * h.max_N());
+  std::vector<std::size_t> shown;
+  for (std::size_t m = 0; m < s.plotted.size(); ++m) {
+    if (s.plotted[m]) shown.push_back(m);
+  }
+  const float width = ImGui::GetContentRegionAvail().x;
+  const float each =
+      shown.empty()
+          ? 0.0f
+          : std::max(28.0f, (ImGui::GetContentRegionAvail().y - 4.0f) / static_cast<float>(shown.size()) - 4.0f);
+  for (const std::size_t m : shown) {
+    const std::string name(haptics::ToString(session_.models()[m]));
+    const std::vector<float>& v = h.values(static_cast<int>(m));
+    const float now = h.count() > 0 ? v[static_cast<std::size_t>((h.offset() + h.count() - 1) % h.samples())] : 0.0f;
+    const std::string overlay = fmt::format("{}{}: {:.3f} N (0..{:.2f} N over {:g} s)", name,
+                                            m == s.support ? " (to the device)" : "", now, top, h.span_s());
+    ImGui::PushStyleColor(ImGuiCol_PlotLines, ModelColour(m));
+    ImGui::PlotLines(("##" + name).c_str(), v.data(), h.count(), h.offset(), overlay.c_str(), 0.0f, top,
+                     ImVec2(width, each));
+    ImGui::PopStyleColor();
+    // The contact events in the plot's window, as vertical marks (red: begins, grey: ends).
+    const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+    const double t_end = h.newest_t_s(), t_begin = t_end - h.span_s() * h.count() / h.samples();
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    for (const ContactEvent& e : s.contacts.events()) {
+      if (e.t_s < t_begin || e.t_s > t_end || t_end <= t_begin) continue;
+      const float x = lo.x + static_cast<float>((e.t_s - t_begin) / (t_end - t_begin)) * (hi.x - lo.x);
+      draw->AddLine(ImVec2(x, lo.y), ImVec2(x, hi.y),
+                    e.begins ? IM_COL32(255, 70, 70, 255) : IM_COL32(150, 150, 150, 255), 2.0f);
+    }
+  }
+  if (shown.empty()) ImGui::TextDisabled("No model plotted: tick one under Models.");
+  ImGui::End();
+}
+
+void LiveWorkstation::DrawPanels() {
+  State& s = *state_;
+  const sim::LiveConfig& config = session_.config();
+  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(layout_.view_width), 0));
+  ImGui::SetNextWindowSize(
+      ImVec2(static_cast<float>(layout_.panel_width), static_cast<float>(layout_.window_height())));
+  ImGui::Begin(("hapnav live: " + scenario_.file.stem().string()).c_str(), nullptr, kFixed);
+
+  if (ImGui::CollapsingHeader("Models", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::TextDisabled("the force to the device (switch live), and the plotted ones");
+    const std::vector<haptics::ForceModelKind>& models = session_.models();
+    for (std::size_t m = 0; m < models.size(); ++m) {
+      const std::string name(haptics::ToString(models[m]));
+      ImGui::PushID(static_cast<int>(m));
+      if (ImGui::RadioButton(name.c_str(), s.support == m) && s.support != m && session_.RequestSupport(m)) {
+        s.support = m;
+        Say(fmt::format("support model {} from the next tick", name));
+      }
+      ImGui::SameLine(200);
+      bool plotted = s.plotted[m] != 0;
+      if (ImGui::Checkbox("plot", &plotted)) s.plotted[m] = plotted ? 1 : 0;
+      ImGui::PopID();
+    }
+  }
+  if (ImGui::CollapsingHeader("Parameters (read-only while running)", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const haptics::HapticsConfig& h = scenario_.haptics;
+    ImGui::Text("layout %s, aura %.2f mm, margin %.2f mm", std::string(haptics::ToString(h.layout.kind)).c_str(),
+                h.layout.aura_m * 1e3, h.margin_m * 1e3);
+    ImGui::Text("mapping %s", h.mapping.Describe().c_str());
+    ImGui::Text("motion scale %.3g, force scale %.3g", config.link.mapping.motion_scale,
+                config.link.mapping.force_scale);
+    ImGui::Text("device profile %s (max %.2f N), passivity controller %s", config.device.profile.name.c_str(),
+                config.device.profile.max_force_N, config.link.passivity.controller_enabled ? "on" : "off");
+    ImGui::TextDisabled("they are fixed for the run: the models and the link are built once (set them by flags)");
+  }
+  if (ImGui::CollapsingHeader("Device", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const sim::LiveDeviceTick& d = s.latest.device;
+    ImGui::Text("%s on udp port %d: %s, gain %.2f", mouse_ ? "mouse master" : "network device", session_.port(),
+                std::string(sim::ToString(d.state)).c_str(), d.gain);
+    ImGui::Text("handle [%.1f, %.1f, %.1f] mm (D)%s%s", d.p_DH_m.x() * 1e3, d.p_DH_m.y() * 1e3, d.p_DH_m.z() * 1e3,
+                d.clutch ? ", clutch" : "", d.coag ? ", coag" : "");
+    ImGui::Text("force sent [%.3f, %.3f, %.3f] N, |F| %.3f N", d.sent_force_N.x(), d.sent_force_N.y(),
+                d.sent_force_N.z(), d.sent_force_N.norm());
+    ImGui::Text("tool surface to the untouchable region %.3f mm", s.latest.record.tool_distance_m * 1e3);
+    if (mouse_) {
+      ImGui::TextDisabled("right drag: move in the view; wheel, page up/down: depth; space: clutch");
+    }
+  }
+  if (ImGui::CollapsingHeader("Haptic loop", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const sim::LoopTimingSummary& t = s.timing;
+    if (s.have_timing) {
+      ImGui::Text("period p50 %.3f ms, p99 %.3f ms, max %.3f ms", t.period_p50_s * 1e3, t.period_p99_s * 1e3,
+                  t.period_max_s * 1e3);
+      ImGui::Text("work p99 %.3f ms; %lld overruns, %lld periods skipped", t.work_p99_s * 1e3,
+                  static_cast<long long>(t.overruns), static_cast<long long>(t.skipped_periods));
+      ImGui::Text("%lld ticks in %.2f s; window %.0f frames/s", static_cast<long long>(t.ticks), t.wall_s, fps());
+    } else {
+      ImGui::TextDisabled("waiting for the first %lld ticks",
+                          static_cast<long long>(sim::LiveSession::kTimingEveryTicks));
+    }
+  }
+  if (ImGui::CollapsingHeader("Clicks and contacts", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::TextDisabled("left click on the view marks or releases the object behind it");
+    for (const std::string& line : s.messages) ImGui::TextWrapped("%s", line.c_str());
+  }
+  ImGui::End();
+}
+
+}  // namespace hapnav::apps
