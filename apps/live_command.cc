@@ -35,6 +35,7 @@ struct LiveCommandFlags {
   std::string script;
   std::string screenshot;
   double hand_stiffness_N_per_m = MouseMasterConfig{}.hand_stiffness_N_per_m;
+  double fps = 60.0;
   bool port_given = false;
   LiveFlags live;
 };
@@ -72,6 +73,8 @@ int Live(const LiveCommandFlags& flags) {
   if (!(flags.hand_stiffness_N_per_m > 0 && std::isfinite(flags.hand_stiffness_N_per_m))) {
     throw UsageError(fmt::format("--hand-stiffness: must be finite and > 0, got {}", flags.hand_stiffness_N_per_m));
   }
+  if (!(flags.fps >= 1 && flags.fps <= 240))
+    throw UsageError(fmt::format("--fps: must be in [1, 240], got {}", flags.fps));
   CheckScreenshot(flags.screenshot);
   std::optional<LiveScript> script;
   if (!flags.script.empty()) script = LoadLiveScript(flags.script);  // sim::ConfigError: exit 2 (main)
@@ -130,8 +133,10 @@ int Live(const LiveCommandFlags& flags) {
     m.hand_stiffness_N_per_m = flags.hand_stiffness_N_per_m;
     mouse = std::make_unique<MouseMaster>(session->port(), m);
   }
+  WorkstationConfig look;
+  look.frame_period_s = 1.0 / flags.fps;
   LiveWorkstation station(*window, layout, scenario, *session, view, clicks, mouse.get(), script ? &*script : nullptr,
-                          std::cout);
+                          std::cout, look);
   std::cout << fmt::format(
                    "{}: a {}x{} window; the camera view '{}' ({}x{} px) at its origin; {} on udp {}:{}; support "
                    "model {}{}\n",
@@ -187,6 +192,7 @@ void AddLiveCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--hand-stiffness", f->hand_stiffness_N_per_m,
                   "the mouse master's hand, N/m: the force moves the handle by F/k")
       ->capture_default_str();
+  cmd->add_option("--fps", f->fps, "frames per second at most (the loop keeps its 1 kHz)")->capture_default_str();
   AddLiveFlags(*cmd, f->live, "close after this many seconds of the loop (0: when the window closes, or on SIGINT)");
   cmd->callback([f, exit_code, cmd] {
     f->port_given = cmd->count("--port") > 0;

@@ -62,6 +62,9 @@ void LiveWindow::CheckDisplay() {
 }
 
 LiveWindow::LiveWindow(int width, int height, const std::string& title) {
+  // Mesa's software rasteriser draws on one thread unless told otherwise: its default, a thread
+  // per core, takes the cores the 1 kHz loop needs.
+  setenv("LP_NUM_THREADS", "1", 0);
   glfwSetErrorCallback(OnGlfwError);
   LastGlfwError().clear();
   if (!glfwInit()) {

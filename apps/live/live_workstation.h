@@ -38,7 +38,7 @@ namespace hapnav::apps {
 struct WorkstationConfig {
   double frame_period_s = 1.0 / 60.0;  ///< a frame at most this often, s
   double plot_span_s = 5.0;            ///< the plot's window, s
-  double arrow_m_per_N = 4e-3;         ///< the force arrow's length per newton, drawn in the world, m/N
+  double arrow_m_per_N = 15e-3;        ///< the force arrow's length per newton, drawn in the world, m/N
   double scroll_step_m = 0.5e-3;       ///< tool motion per wheel notch along the view's axis, m
   double key_speed_m_per_s = 5e-3;     ///< tool speed with page up/down held, m/s
 };

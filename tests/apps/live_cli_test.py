@@ -1,0 +1,204 @@
+#!/usr/bin/python3
+"""Command-line tests of `hapnav live`, the live window, driven by scripts (docs/live.md) under
+Xvfb (ctest runs this file through xvfb-run): the screenshot checked by content — the nerve's
+region tinted after a scripted click on its pixel, the force arrow drawn once the tool is brought
+near the marked nerve — the window closing after --exit-after, and bad input (scripts, flags, a
+display that cannot open) exiting 2 with one line.
+
+usage: live_cli_test.py HAPNAV SCENARIOS_DIR DOCS_DIR CASE
+"""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+import matplotlib.image
+import numpy as np
+
+CLICKED = "click_marks_facial_nerve.yaml"
+TINT = np.array([0, 230, 255])   # perception::TintRegions's default tint
+ARROW = np.array([255, 60, 40])  # the force arrow's colour (apps/live/live_workstation.cc)
+
+
+def check(cond, message):
+    if not cond:
+        raise SystemExit("FAIL: " + message)
+
+
+def run(hapnav, *args, env=None, timeout=240):
+    return subprocess.run([hapnav, *args], capture_output=True, text=True, env=env, timeout=timeout)
+
+
+def first_click(scenarios):
+    """The pixel (u, v) of the bundled click scenario's first click: the facial nerve."""
+    with open(os.path.join(scenarios, CLICKED)) as f:
+        m = re.search(r"clicks:\n\s+- \[(\d+), (\d+)\]", f.read())
+    check(m is not None, "no [u, v] click in " + CLICKED)
+    return int(m.group(1)), int(m.group(2))
+
+
+def unclicked_scenario(scenarios, tmp):
+    """The click scenario with no clicks of its own and only the vessel untouchable: the facial
+    nerve is unmarked until the window's click."""
+    with open(os.path.join(scenarios, CLICKED)) as f:
+        text = f.read().replace("../models", os.path.join(os.path.dirname(os.path.abspath(scenarios)), "models"))
+    start, end = text.index("untouchable:"), text.index("haptics:")
+    path = os.path.join(tmp, "unclicked.yaml")
+    with open(path, "w") as f:
+        f.write(text[:start] + "untouchable:\n  labels: [vessel]\n" + text[end:])
+    return path
+
+
+def write(tmp, name, text):
+    path = os.path.join(tmp, name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def rgb8(path):
+    image = matplotlib.image.imread(path)
+    return np.round(image[:, :, :3] * 255).astype(np.int32)
+
+
+def region_mask(labels, u, v):
+    """The pixels of the labels.png region holding pixel (u, v), less a 2-pixel rim (its border,
+    drawn white in the window)."""
+    mask = np.all(labels == labels[v, u], axis=2)
+    for _ in range(2):
+        inner = mask.copy()
+        inner[1:, :] &= mask[:-1, :]
+        inner[:-1, :] &= mask[1:, :]
+        inner[:, 1:] &= mask[:, :-1]
+        inner[:, :-1] &= mask[:, 1:]
+        mask = inner
+    return mask
+
+
+def live(hapnav, scenario, tmp, events, exit_after, *extra):
+    script = write(tmp, "events.yaml", events)
+    shot = os.path.join(tmp, "shot.png")
+    r = run(hapnav, "live", scenario, "--script", script, "--screenshot", shot, "--exit-after", str(exit_after), *extra)
+    check(r.returncode == 0, f"live: exit {r.returncode}: {r.stderr}")
+    check(os.path.exists(shot), "no screenshot")
+    return r, rgb8(shot)
+
+
+def click_tints_the_nerve(hapnav, scenarios, docs, tmp):
+    scenario = unclicked_scenario(scenarios, tmp)
+    snap = os.path.join(tmp, "snap")
+    r = run(hapnav, "snapshot", scenario, "--out", snap)
+    check(r.returncode == 0, f"snapshot: {r.stderr}")
+    colour = rgb8(os.path.join(snap, "colour.png"))
+    labels = rgb8(os.path.join(snap, "labels.png"))
+    u, v = first_click(scenarios)
+    r, shot = live(hapnav, scenario, tmp, f"events:\n  - {{t: 0.3, click: [{u}, {v}]}}\n", 1.5)
+    check(re.search(r"object \d+ \(facial_nerve\): marked untouchable", r.stdout), f"no marking line: {r.stdout}")
+    # The window closed by itself after --exit-after: 1.5 s of 1 kHz ticks.
+    m = re.search(r"(\d+) ticks in", r.stdout)
+    check(m and int(m.group(1)) == 1500, f"expected 1500 ticks: {r.stdout}")
+    h, w = colour.shape[:2]
+    view = shot[:h, :w]  # the view sits at the window's origin, 1:1
+    # The nerve's region: half the view's colour and half the tint (TintRegions), to rounding —
+    # on most of its pixels (the tool's shaft, drawn over the view, covers some of them).
+    nerve = region_mask(labels, u, v)
+    check(nerve.sum() > 200, f"the nerve's region has {nerve.sum()} inner pixels")
+    expected = (colour + TINT) / 2
+    tinted = np.all(np.abs(view - expected) <= 2, axis=2)[nerve].mean()
+    untinted = np.all(np.abs(view - colour) <= 2, axis=2)[nerve].mean()
+    check(tinted > 0.8, f"only {tinted:.2f} of the nerve's pixels are tinted")
+    check(untinted < 0.05, f"{untinted:.2f} of the nerve's pixels kept their colour")
+    # The brainstem (left of the view), not clicked and not untouchable: untinted.
+    stem = region_mask(labels, 60, 260)
+    kept = np.all(np.abs(view - colour) <= 2, axis=2)[stem].mean()
+    check(stem.sum() > 1000 and kept > 0.95, f"the brainstem changed: {kept:.2f} of it kept its colour")
+
+
+def force_arrow_near_the_marked_nerve(hapnav, scenarios, docs, tmp):
+    scenario = unclicked_scenario(scenarios, tmp)
+    u, v = first_click(scenarios)
+    # Mark the nerve, then bring the tool 5.5 mm along the view's axis (0.5 mm a notch): its aura
+    # reaches the nerve, 6.25 mm below the start.
+    events = f"events:\n  - {{t: 0.2, click: [{u}, {v}]}}\n" + "".join(
+        f"  - {{t: {0.4 + 0.1 * i:.1f}, scroll: 1}}\n" for i in range(11))
+    r, shot = live(hapnav, scenario, tmp, events, 2.5)
+    m = re.search(r"largest force sent ([0-9.]+) N", r.stdout)
+    check(m and float(m.group(1)) > 0.05, f"no force sent: {r.stdout}")
+    h, w = 480, 640
+    arrow = np.all(np.abs(shot[:h, :w] - ARROW) <= 3, axis=2).sum()
+    check(arrow >= 20, f"the force arrow has {arrow} pixels")
+
+
+def docs_demo_plays(hapnav, scenarios, docs, tmp):
+    """The script that draws docs/images/live.png (scripts/live_figure.sh) plays."""
+    shot = os.path.join(tmp, "live.png")
+    r = run(hapnav, "live", os.path.join(scenarios, "facial_nerve_head_on.yaml"), "--script",
+            os.path.join(docs, "live_demo.yaml"), "--screenshot", shot, "--exit-after", "3")
+    check(r.returncode == 0, f"live: exit {r.returncode}: {r.stderr}")
+    check(rgb8(shot).shape[:2] == (730, 1080), "the screenshot is not the 1080x730 window")
+
+
+def one_line_exit_2(r, what, needle):
+    check(r.returncode == 2, f"{what}: exit {r.returncode}, expected 2: {r.stderr}")
+    lines = r.stderr.strip().splitlines()
+    check(len(lines) == 1, f"{what}: expected one line, got {r.stderr!r}")
+    check(needle in lines[0], f"{what}: {needle!r} not in {lines[0]!r}")
+
+
+def bad_input_exits_2(hapnav, scenarios, docs, tmp):
+    scenario = os.path.join(scenarios, "facial_nerve_head_on.yaml")
+    bad_scripts = [
+        ("events:\n  - {click: [1, 2]}\n", 2, "t"),
+        ("events:\n  - {t: 1, click: [1, 2], move: [3, 4]}\n", 2, "one action per event"),
+        ("events:\n  - {t: 0.5, key: hyper}\n", 2, "unknown key 'hyper'"),
+        ("events:\n  - {t: 0.5, press: middle}\n", 2, "expected left or right"),
+        ("events:\n  - {t: -1, move: [1, 2]}\n", 2, "must be >= 0"),
+        ("events:\n  - {t: 1, move: [1.5, 2]}\n", 2, "expected an integer"),
+        ("events:\n  - {t: 1, jump: 3}\n", 2, "expected one action"),
+        ("events:\n  - {t: 1, move: [1, 2], speed: 3}\n", 2, "unknown key"),
+        ("events: 3\n", 1, "expected a list"),
+        ("event: []\n", 1, "events"),
+        ("events:\n  - {t: 1, support: sum}\n  - {t: 2, support: nonsense}\n", 3, "nonsense"),
+    ]
+    for text, line, needle in bad_scripts:
+        path = write(tmp, "bad.yaml", text)
+        r = run(hapnav, "live", scenario, "--script", path, "--exit-after", "1")
+        one_line_exit_2(r, repr(text), needle)
+        check(f"bad.yaml:{line}:" in r.stderr, f"{text!r}: no bad.yaml:{line}: in {r.stderr!r}")
+    for args, needle in [(["--device", "joystick"], "--device"),
+                         (["--screenshot", os.path.join(tmp, "no", "such", "shot.png")], "--screenshot"),
+                         (["--fps", "0"], "--fps"),
+                         (["--script", os.path.join(tmp, "missing.yaml")], "missing.yaml"),
+                         (["--camera", "endoscope"], "--camera")]:
+        r = run(hapnav, "live", scenario, *args, "--exit-after", "1")
+        one_line_exit_2(r, " ".join(args), needle)
+    # A display that cannot open (none at :999, whatever xvfb-run started).
+    env = dict(os.environ, DISPLAY=":999")
+    env.pop("WAYLAND_DISPLAY", None)
+    r = run(hapnav, "live", scenario, "--exit-after", "1", env=env)
+    one_line_exit_2(r, "DISPLAY=:999", "cannot open a window on display ':999'")
+
+
+def help_documents_flags(hapnav, scenarios, docs, tmp):
+    r = run(hapnav, "live", "--help")
+    check(r.returncode == 0, r.stderr)
+    for flag in ["--script", "--screenshot", "--exit-after", "--device", "--camera", "--fps", "--hand-stiffness",
+                 "--support", "--motion-scale", "--port"]:
+        check(flag in r.stdout, f"--help does not document {flag}")
+
+
+CASES = {f.__name__: f for f in [click_tints_the_nerve, force_arrow_near_the_marked_nerve, docs_demo_plays,
+                                  bad_input_exits_2, help_documents_flags]}
+
+
+def main():
+    hapnav, scenarios, docs, case = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
+    with tempfile.TemporaryDirectory() as tmp:
+        CASES[case](hapnav, scenarios, docs, tmp)
+    print("ok", case)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
