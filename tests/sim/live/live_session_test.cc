@@ -96,7 +96,13 @@ class CountingSink final : public LiveTickSink {
     last_t = tick.record.t_s;
     ++ticks;
   }
+  void Timing(const LoopTimingSummary& so_far) override {
+    ++timings;
+    timed_ticks = so_far.ticks;
+  }
   std::size_t models = 0;
+  int timings = 0;
+  std::int64_t timed_ticks = 0;
   std::int64_t ticks = 0;
   double last_t = 0.0;
   bool in_order = true;
@@ -117,12 +123,64 @@ TEST(LiveSession, RunHandsEveryTickToTheRecordingThreadInOrder) {
   EXPECT_TRUE(sink.in_order);
   EXPECT_EQ(r.run.tick_count, sink.ticks);
   EXPECT_NEAR(sink.last_t, 0.3, 1e-9);
+  // The timing so far after ticks 100, 200 and 300 (the 4-slot hand-over is drained every 2 ms).
+  EXPECT_EQ(sink.timings, 3);
+  EXPECT_EQ(sink.timed_ticks, 300);
   // The wall time is at least the 299 periods between the first tick's start and the last's.
   EXPECT_GE(r.timing.wall_s, 0.299 - 1e-6);
   EXPECT_GT(r.timing.period_p50_s, 0.0);
   EXPECT_EQ(r.final_state, BridgeState::kDisabled);  // no device spoke
   EXPECT_EQ(r.device.sent, 0);
   EXPECT_THROW(session.Run(&sink, [] { return false; }), std::logic_error);
+}
+
+TEST(LiveSession, AWindowsTogglesAndSupportSwitchReachTheNextTick) {
+  const Scenario s = Bundled();  // four nerves and the vessel's fields, all marked
+  LiveSession session(s, Config());
+  LiveTick tick = session.MakeTick();
+  ASSERT_GE(session.field_count(), 1);
+  EXPECT_TRUE(session.IsMarked(0));
+  EXPECT_TRUE(session.RequestToggle(0));
+  EXPECT_TRUE(session.IsMarked(0));  // asked, not yet done: the loop toggles
+  session.Tick(1, 0, 0, tick);
+  EXPECT_FALSE(session.IsMarked(0));
+  EXPECT_FALSE(session.RequestToggle(-1));
+  EXPECT_FALSE(session.RequestToggle(session.field_count()));
+  EXPECT_FALSE(session.IsMarked(session.field_count()));
+  // The support model switches at the next tick; an index past the models is refused.
+  ASSERT_GE(session.models().size(), 2u);
+  EXPECT_TRUE(session.RequestSupport(1));
+  EXPECT_EQ(session.support(), session.models()[0]);
+  session.Tick(2, 0, 0, tick);
+  EXPECT_EQ(session.support(), session.models()[1]);
+  EXPECT_FALSE(session.RequestSupport(session.models().size()));
+  // 64 toggles wait at most; the 65th is refused until a tick takes them (an even count: as before).
+  for (int i = 0; i < 64; ++i) EXPECT_TRUE(session.RequestToggle(0)) << i;
+  EXPECT_FALSE(session.RequestToggle(0));
+  session.Tick(3, 0, 0, tick);
+  EXPECT_FALSE(session.IsMarked(0));
+  EXPECT_TRUE(session.RequestToggle(0));
+}
+
+TEST(LiveSession, AnyVolumeObjectGetsAFieldBeforeTheRun) {
+  const Scenario s = Bundled();
+  LiveSession session(s, Config());
+  const ScenarioWorld& w = session.world();
+  ASSERT_NE(w.objects, nullptr);
+  int unfielded = 0;
+  for (const haptics::VolumeObject& o : w.objects->objects) {
+    if (w.field_of_object.count(o.id) == 0) unfielded = o.id;
+  }
+  ASSERT_NE(unfielded, 0) << "every object of the bundled volume already has a field";
+  const int before = session.field_count();
+  const int index = session.AddObjectField(unfielded);
+  EXPECT_EQ(index, before);
+  EXPECT_EQ(session.field_count(), before + 1);
+  EXPECT_FALSE(session.IsMarked(index));
+  EXPECT_EQ(session.AddObjectField(unfielded), index);  // once per object
+  EXPECT_THROW(session.AddObjectField(0), std::invalid_argument);
+  session.Run(nullptr, [] { return true; });
+  EXPECT_THROW(session.AddObjectField(unfielded), std::logic_error);
 }
 
 TEST(LiveSession, StopEndsARunWithoutADuration) {
