@@ -43,7 +43,7 @@ struct LiveCommandFlags {
 // Every `support` event names one of the session's models.
 void CheckScriptModels(const LiveScript& script, const std::vector<haptics::ForceModelKind>& models) {
   for (const ScriptEvent& e : script.events) {
-    if (e.action != ScriptAction::kSupport) continue;
+    if (e.action != ScriptAction::kSupport && e.action != ScriptAction::kPlot) continue;
     const auto kind = haptics::ParseForceModelKind(e.name);
     if (!kind || std::find(models.begin(), models.end(), *kind) == models.end()) {
       std::string names;

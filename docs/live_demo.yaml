@@ -1,9 +1,12 @@
 # The script behind docs/images/live.png (scripts/live_figure.sh): on the bundled head-on
-# scenario, where the facial nerve is untouchable from the start, the tool is brought down the
-# microscope's axis toward it, 0.5 mm a wheel notch, until its aura meets the nerve. The format:
+# scenario, where the facial nerve is untouchable from the start, three models are plotted and
+# the tool is brought down the microscope's axis toward the nerve, 0.5 mm a wheel notch, until
+# its aura meets it; the tumour is clicked (marked untouchable) on the way. The format:
 # docs/live.md "Scripts".
 events:
-  - {t: 0.3, move: [320, 240]}
+  - {t: 0.1, plot: sum}
+  - {t: 0.1, plot: tip_probe}
+  - {t: 0.3, click: [425, 322]}
   - {t: 0.5, scroll: 2}
   - {t: 0.7, scroll: 2}
   - {t: 0.9, scroll: 2}

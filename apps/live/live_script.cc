@@ -15,15 +15,16 @@ struct ActionKey {
   const char* key;
   ScriptAction action;
 };
-constexpr std::array<ActionKey, 9> kActions = {{{"move", ScriptAction::kMove},
-                                                {"click", ScriptAction::kClick},
-                                                {"press", ScriptAction::kPress},
-                                                {"release", ScriptAction::kRelease},
-                                                {"scroll", ScriptAction::kScroll},
-                                                {"key_down", ScriptAction::kKeyDown},
-                                                {"key_up", ScriptAction::kKeyUp},
-                                                {"key", ScriptAction::kKeyTap},
-                                                {"support", ScriptAction::kSupport}}};
+constexpr std::array<ActionKey, 10> kActions = {{{"move", ScriptAction::kMove},
+                                                 {"click", ScriptAction::kClick},
+                                                 {"press", ScriptAction::kPress},
+                                                 {"release", ScriptAction::kRelease},
+                                                 {"scroll", ScriptAction::kScroll},
+                                                 {"key_down", ScriptAction::kKeyDown},
+                                                 {"key_up", ScriptAction::kKeyUp},
+                                                 {"key", ScriptAction::kKeyTap},
+                                                 {"support", ScriptAction::kSupport},
+                                                 {"plot", ScriptAction::kPlot}}};
 
 int Button(const sim::YamlMap& m, const std::string& key) {
   const std::string name = m.String(key);
@@ -43,7 +44,7 @@ ScriptEvent ReadEvent(const sim::YamlMap& m) {
     found = &a;
   }
   if (!found) {
-    m.Fail("", "expected one action: move, click, press, release, scroll, key_down, key_up, key or support");
+    m.Fail("", "expected one action: move, click, press, release, scroll, key_down, key_up, key, support or plot");
   }
   e.action = found->action;
   e.place = m.Place(found->key);
@@ -72,6 +73,7 @@ ScriptEvent ReadEvent(const sim::YamlMap& m) {
       }
       break;
     case ScriptAction::kSupport:
+    case ScriptAction::kPlot:
       e.name = m.String(found->key);
       break;
   }
@@ -106,6 +108,7 @@ const ScriptInput& ScriptPlayer::Advance(double t_s) {
   ScriptInput& in = input_;
   in.scroll = 0.0;
   in.supports.clear();
+  in.plots.clear();
   auto release_key = [&in](const std::string& name) {
     const auto it = std::find(in.keys_down.begin(), in.keys_down.end(), name);
     if (it != in.keys_down.end()) in.keys_down.erase(it);
@@ -161,6 +164,9 @@ const ScriptInput& ScriptPlayer::Advance(double t_s) {
         break;
       case ScriptAction::kSupport:
         in.supports.push_back(e.name);
+        break;
+      case ScriptAction::kPlot:
+        in.plots.push_back(e.name);
         break;
     }
     if (changed) break;

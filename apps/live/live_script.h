@@ -12,6 +12,7 @@
 //     - {t: 2.0, key_down: space}     # a key held (space: the mouse master's clutch) ...
 //     - {t: 2.5, key_up: space}       # ... and let go; `key: NAME` taps it (down, then up)
 //     - {t: 3.0, support: sum}        # the force model whose force goes to the device
+//     - {t: 3.0, plot: sum}           # plot that model's |F| too (again: no longer)
 //
 // Times are seconds since the window's first frame, ≥ 0, in any order (played sorted, file
 // order among equal times). Pixels are the camera view's, so a script does not depend on the
@@ -33,7 +34,7 @@
 
 namespace hapnav::apps {
 
-enum class ScriptAction { kMove, kClick, kPress, kRelease, kScroll, kKeyDown, kKeyUp, kKeyTap, kSupport };
+enum class ScriptAction { kMove, kClick, kPress, kRelease, kScroll, kKeyDown, kKeyUp, kKeyTap, kSupport, kPlot };
 
 struct ScriptEvent {
   double t_s = 0.0;
@@ -68,6 +69,7 @@ struct ScriptInput {
   std::vector<std::string> keys_down;  ///< held keys, in the order pressed
   double scroll = 0.0;                 ///< notches turned in this frame
   std::vector<std::string> supports;   ///< models asked for in this frame, in order
+  std::vector<std::string> plots;      ///< models whose plotting is toggled in this frame, in order
   bool KeyDown(const std::string& name) const;
 };
 

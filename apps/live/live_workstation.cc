@@ -116,6 +116,13 @@ void LiveWorkstation::Timing(const sim::LoopTimingSummary& so_far) {
   state_->have_timing = true;
 }
 
+void LiveWorkstation::SwitchSupport(std::size_t model) {
+  State& s = *state_;
+  if (s.support == model || !session_.RequestSupport(model)) return;
+  s.support = model;
+  Say(fmt::format("support model {} from the next tick", haptics::ToString(session_.models()[model])));
+}
+
 void LiveWorkstation::Say(const std::string& line) {
   log_ << "hapnav live: " << line << '\n' << std::flush;
   std::vector<std::string>& m = state_->messages;
@@ -173,14 +180,14 @@ void LiveWorkstation::ApplyInput(double t_s, double dt_s) {
     page_up = in.KeyDown("page_up");
     page_down = in.KeyDown("page_down");
     escape = in.KeyDown("escape");
-    for (const std::string& name : in.supports) {
+    // Model names were checked against the session's when the script was loaded.
+    const auto model_index = [this](const std::string& name) {
       const auto kind = haptics::ParseForceModelKind(name);
-      const auto it = std::find(session_.models().begin(), session_.models().end(), *kind);  // names checked at load
-      if (session_.RequestSupport(static_cast<std::size_t>(it - session_.models().begin()))) {
-        s.support = static_cast<std::size_t>(it - session_.models().begin());
-        Say(fmt::format("support model {} from the next tick", name));
-      }
-    }
+      return static_cast<std::size_t>(std::find(session_.models().begin(), session_.models().end(), *kind) -
+                                      session_.models().begin());
+    };
+    for (const std::string& name : in.supports) SwitchSupport(model_index(name));
+    for (const std::string& name : in.plots) s.plotted[model_index(name)] ^= 1;
   } else {
     const bool keys = !io.WantCaptureKeyboard;
     s.clutch = keys && window_.KeyHeld(GlfwKey("space"));
@@ -333,10 +340,7 @@ void LiveWorkstation::DrawPanels() {
     for (std::size_t m = 0; m < models.size(); ++m) {
       const std::string name(haptics::ToString(models[m]));
       ImGui::PushID(static_cast<int>(m));
-      if (ImGui::RadioButton(name.c_str(), s.support == m) && s.support != m && session_.RequestSupport(m)) {
-        s.support = m;
-        Say(fmt::format("support model {} from the next tick", name));
-      }
+      if (ImGui::RadioButton(name.c_str(), s.support == m)) SwitchSupport(m);
       ImGui::SameLine(200);
       bool plotted = s.plotted[m] != 0;
       if (ImGui::Checkbox("plot", &plotted)) s.plotted[m] = plotted ? 1 : 0;
@@ -352,7 +356,9 @@ void LiveWorkstation::DrawPanels() {
                 config.link.mapping.force_scale);
     ImGui::Text("device profile %s (max %.2f N), passivity controller %s", config.device.profile.name.c_str(),
                 config.device.profile.max_force_N, config.link.passivity.controller_enabled ? "on" : "off");
-    ImGui::TextDisabled("they are fixed for the run: the models and the link are built once (set them by flags)");
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("fixed for the run: the models and the link are built once (set them by flags)");
+    ImGui::PopStyleColor();
   }
   if (ImGui::CollapsingHeader("Device", ImGuiTreeNodeFlags_DefaultOpen)) {
     const sim::LiveDeviceTick& d = s.latest.device;
@@ -364,7 +370,9 @@ void LiveWorkstation::DrawPanels() {
                 d.sent_force_N.z(), d.sent_force_N.norm());
     ImGui::Text("tool surface to the untouchable region %.3f mm", s.latest.record.tool_distance_m * 1e3);
     if (mouse_) {
-      ImGui::TextDisabled("right drag: move in the view; wheel, page up/down: depth; space: clutch");
+      ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+      ImGui::TextWrapped("right drag: move in the view; wheel, page up/down: depth; space: clutch");
+      ImGui::PopStyleColor();
     }
   }
   if (ImGui::CollapsingHeader("Haptic loop", ImGuiTreeNodeFlags_DefaultOpen)) {

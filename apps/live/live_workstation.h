@@ -79,6 +79,7 @@ class LiveWorkstation final : public sim::LiveTickSink {
   void DrawView();
   void DrawPlot();
   void DrawPanels();
+  void SwitchSupport(std::size_t model);
   void Say(const std::string& line);
 
   LiveWindow& window_;

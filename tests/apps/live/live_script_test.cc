@@ -121,7 +121,8 @@ TEST(ScriptPlayer, HeldKeysAndButtonsStayUntilReleased) {
       "  - {t: 0, press: right}\n"
       "  - {t: 1, release: right}\n"
       "  - {t: 1, key_up: space}\n"
-      "  - {t: 2, support: sum}\n");
+      "  - {t: 2, support: sum}\n"
+      "  - {t: 2, plot: vps10}\n");
   ScriptPlayer p(s);
   EXPECT_TRUE(p.Advance(0.0).KeyDown("space"));
   EXPECT_TRUE(p.Advance(0.5).buttons[1]);
@@ -132,7 +133,10 @@ TEST(ScriptPlayer, HeldKeysAndButtonsStayUntilReleased) {
   const ScriptInput& last = p.Advance(2.0);
   ASSERT_EQ(last.supports.size(), 1u);
   EXPECT_EQ(last.supports[0], "sum");
+  ASSERT_EQ(last.plots.size(), 1u);
+  EXPECT_EQ(last.plots[0], "vps10");
   EXPECT_TRUE(p.Advance(2.1).supports.empty());
+  EXPECT_TRUE(p.Advance(2.2).plots.empty());
 }
 
 }  // namespace
