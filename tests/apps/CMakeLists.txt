@@ -112,17 +112,18 @@ set_tests_properties(cli.serve.loopback_round_trip cli.serve.sigint_writes_the_r
 
 # live: the window under Xvfb (xvfb-run from scripts/setup.sh; no display needed), driven by
 # scripts: the nerve's region tinted after a click on its pixel, the force arrow once the tool is
-# near the marked nerve, the docs' demo script, and bad input (scripts, flags, a display that
+# near the marked nerve, the docs' demo script, the reference network device moving the tool, and bad input (scripts, flags, a display that
 # cannot open) exiting 2. Mesa's and X11's own allocations under a window are not hapnav's: the
 # asan stage leaves the window's cases out (docs/testing.md).
 find_program(HAPNAV_XVFB_RUN xvfb-run REQUIRED)
-set(live_cases click_tints_the_nerve force_arrow_near_the_marked_nerve docs_demo_plays bad_input_exits_2
-    help_documents_flags)
+set(live_cases click_tints_the_nerve force_arrow_near_the_marked_nerve docs_demo_plays network_device_moves_the_tool
+    bad_input_exits_2 help_documents_flags)
 foreach(case ${live_cases})
   add_test(NAME cli.live.${case}
            COMMAND ${HAPNAV_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
                    ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/live_cli_test.py $<TARGET_FILE:hapnav>
-                   ${PROJECT_SOURCE_DIR}/scenarios ${PROJECT_SOURCE_DIR}/docs ${case})
+                   ${PROJECT_SOURCE_DIR}/scenarios ${PROJECT_SOURCE_DIR}/docs ${PROJECT_SOURCE_DIR}/scripts/device_client.py
+                   ${case})
   set_tests_properties(cli.live.${case} PROPERTIES LABELS "cli;asan_skip" TIMEOUT 300)
 endforeach()
 set_tests_properties(cli.live.help_documents_flags PROPERTIES LABELS cli)

@@ -3,10 +3,12 @@
 Xvfb (ctest runs this file through xvfb-run): the screenshot checked by content — the nerve's
 region tinted after a scripted click on its pixel, the force arrow drawn once the tool is brought
 near the marked nerve — the window closing after --exit-after, and bad input (scripts, flags, a
-display that cannot open) exiting 2 with one line.
+display that cannot open) exiting 2 with one line; and a network device (the reference client,
+scripts/device_client.py) moving the tool instead of the mouse.
 
-usage: live_cli_test.py HAPNAV SCENARIOS_DIR DOCS_DIR CASE
+usage: live_cli_test.py HAPNAV SCENARIOS_DIR DOCS_DIR DEVICE_CLIENT CASE
 """
+import json
 import os
 import re
 import subprocess
@@ -85,7 +87,7 @@ def live(hapnav, scenario, tmp, events, exit_after, *extra):
     return r, rgb8(shot)
 
 
-def click_tints_the_nerve(hapnav, scenarios, docs, tmp):
+def click_tints_the_nerve(hapnav, scenarios, docs, client, tmp):
     scenario = unclicked_scenario(scenarios, tmp)
     snap = os.path.join(tmp, "snap")
     r = run(hapnav, "snapshot", scenario, "--out", snap)
@@ -115,7 +117,7 @@ def click_tints_the_nerve(hapnav, scenarios, docs, tmp):
     check(stem.sum() > 1000 and kept > 0.95, f"the brainstem changed: {kept:.2f} of it kept its colour")
 
 
-def force_arrow_near_the_marked_nerve(hapnav, scenarios, docs, tmp):
+def force_arrow_near_the_marked_nerve(hapnav, scenarios, docs, client, tmp):
     scenario = unclicked_scenario(scenarios, tmp)
     u, v = first_click(scenarios)
     # Mark the nerve, then bring the tool 5.5 mm along the view's axis (0.5 mm a notch): its aura
@@ -130,13 +132,42 @@ def force_arrow_near_the_marked_nerve(hapnav, scenarios, docs, tmp):
     check(arrow >= 20, f"the force arrow has {arrow} pixels")
 
 
-def docs_demo_plays(hapnav, scenarios, docs, tmp):
+def docs_demo_plays(hapnav, scenarios, docs, client, tmp):
     """The script that draws docs/images/live.png (scripts/live_figure.sh) plays."""
     shot = os.path.join(tmp, "live.png")
     r = run(hapnav, "live", os.path.join(scenarios, "facial_nerve_head_on.yaml"), "--script",
             os.path.join(docs, "live_demo.yaml"), "--screenshot", shot, "--exit-after", "3")
     check(r.returncode == 0, f"live: exit {r.returncode}: {r.stderr}")
     check(rgb8(shot).shape[:2] == (730, 1080), "the screenshot is not the 1080x730 window")
+
+
+def network_device_moves_the_tool(hapnav, scenarios, docs, client, tmp):
+    """`--device network`: the reference client's hand, not the mouse, brings the tool onto the
+    facial nerve (33.75 mm down at 1:5, as in tests of `serve`) and feels its force."""
+    shot = os.path.join(tmp, "shot.png")
+    p = subprocess.Popen([hapnav, "live", os.path.join(scenarios, "facial_nerve_head_on.yaml"), "--device", "network",
+                          "--port", "0", "--exit-after", "3.5", "--screenshot", shot],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    line = p.stdout.readline()
+    m = re.search(r"listening for a network device on udp 127\.0\.0\.1:(\d+)", line)
+    if not m:
+        p.kill()
+        _, err = p.communicate()
+        raise SystemExit(f"FAIL: no listening line: {line!r} {err!r}")
+    summary = os.path.join(tmp, "client.json")
+    c = subprocess.run([sys.executable, client, "--port", m.group(1), "--line", "0,0,-0.03375", "--speed", "0.025",
+                        "--duration", "2.3", "--summary", summary], capture_output=True, text=True, timeout=60)
+    check(c.returncode == 0, "device_client.py failed: " + c.stderr)
+    out, err = p.communicate(timeout=120)
+    check(p.returncode == 0, f"hapnav live exited {p.returncode}: {err}")
+    with open(summary) as f:
+        cs = json.load(f)
+    check(cs["all_finite"] and 0.1 < cs["max_force_N"] <= 3.3 + 1e-9, f"the client's max force {cs['max_force_N']}")
+    a = re.search(r"(\d+) accepted, 0 refused", out)
+    check(a and int(a.group(1)) > 1000, f"the bridge accepted too few states: {out}")
+    # The tool rests on the nerve at the end: the support model's force is drawn.
+    arrow = np.all(np.abs(rgb8(shot)[:480, :640] - ARROW) <= 3, axis=2).sum()
+    check(arrow >= 20, f"the force arrow has {arrow} pixels")
 
 
 def one_line_exit_2(r, what, needle):
@@ -146,7 +177,7 @@ def one_line_exit_2(r, what, needle):
     check(needle in lines[0], f"{what}: {needle!r} not in {lines[0]!r}")
 
 
-def bad_input_exits_2(hapnav, scenarios, docs, tmp):
+def bad_input_exits_2(hapnav, scenarios, docs, client, tmp):
     scenario = os.path.join(scenarios, "facial_nerve_head_on.yaml")
     bad_scripts = [
         ("events:\n  - {click: [1, 2]}\n", 2, "t"),
@@ -180,7 +211,7 @@ def bad_input_exits_2(hapnav, scenarios, docs, tmp):
     one_line_exit_2(r, "DISPLAY=:999", "cannot open a window on display ':999'")
 
 
-def help_documents_flags(hapnav, scenarios, docs, tmp):
+def help_documents_flags(hapnav, scenarios, docs, client, tmp):
     r = run(hapnav, "live", "--help")
     check(r.returncode == 0, r.stderr)
     for flag in ["--script", "--screenshot", "--exit-after", "--device", "--camera", "--fps", "--hand-stiffness",
@@ -189,13 +220,13 @@ def help_documents_flags(hapnav, scenarios, docs, tmp):
 
 
 CASES = {f.__name__: f for f in [click_tints_the_nerve, force_arrow_near_the_marked_nerve, docs_demo_plays,
-                                  bad_input_exits_2, help_documents_flags]}
+                                  network_device_moves_the_tool, bad_input_exits_2, help_documents_flags]}
 
 
 def main():
-    hapnav, scenarios, docs, case = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
+    hapnav, scenarios, docs, client, case = sys.argv[1:6]
     with tempfile.TemporaryDirectory() as tmp:
-        CASES[case](hapnav, scenarios, docs, tmp)
+        CASES[case](hapnav, scenarios, docs, client, tmp)
     print("ok", case)
     return 0
 
