@@ -16,6 +16,7 @@
 #include "apps/live/mouse_master.h"
 #include "apps/live/view_clicks.h"
 #include "apps/live_options.h"
+#include "apps/live_recording.h"
 #include "apps/usage_error.h"
 #include "haptics/force_model.h"
 #include "sim/common/input_file.h"
@@ -34,10 +35,32 @@ struct LiveCommandFlags {
   std::string device = "mouse";
   std::string script;
   std::string screenshot;
+  std::string record;
+  bool no_plot = false;
   double hand_stiffness_N_per_m = MouseMasterConfig{}.hand_stiffness_N_per_m;
   double fps = 60.0;
   bool port_given = false;
   LiveFlags live;
+};
+
+// The window and, with --record, the recording: each tick to both, the window last (a recording
+// that cannot be written stops the run before the window shows the tick).
+class BothSinks final : public sim::LiveTickSink {
+ public:
+  BothSinks(sim::LiveTickSink& window, sim::LiveTickSink* recording) : window_(window), recording_(recording) {}
+  void Begin(const sim::RunOutput& run) override {
+    if (recording_) recording_->Begin(run);
+    window_.Begin(run);
+  }
+  void Tick(const sim::LiveTick& tick) override {
+    if (recording_) recording_->Tick(tick);
+    window_.Tick(tick);
+  }
+  void Timing(const sim::LoopTimingSummary& so_far) override { window_.Timing(so_far); }
+
+ private:
+  sim::LiveTickSink& window_;
+  sim::LiveTickSink* recording_;
 };
 
 // Every `support` event names one of the session's models.
@@ -117,6 +140,11 @@ int Live(const LiveCommandFlags& flags) {
   // The view, rendered offscreen before the window's context exists.
   const sim::ScenarioView view = sim::PerceiveScenario(scenario, session->world().assets->anatomy, camera.name);
   ViewClicks clicks(view, *session);
+  std::optional<LiveRecording> recording;
+  if (!flags.record.empty()) {
+    recording.emplace(flags.record);
+    recording->Open();
+  }
 
   WorkstationLayout layout;
   layout.view_width = view.view.colour.cols;
@@ -147,8 +175,9 @@ int Live(const LiveCommandFlags& flags) {
             << std::flush;
 
   bool closed = false;
+  BothSinks sinks(station, recording ? &*recording : nullptr);
   const sim::LiveResult result = session->Run(
-      &station,
+      &sinks,
       [&] {
         closed = station.Frame() || closed;
         return closed || signals.Poll() != 0;
@@ -166,7 +195,8 @@ int Live(const LiveCommandFlags& flags) {
     WritePng(pixels, flags.screenshot);
     std::cout << "wrote " << flags.screenshot << '\n';
   }
-  return 0;
+  if (!recording) return 0;
+  return recording->Finish(result, config, session->port(), !flags.no_plot && scenario.plots, "live");
 }
 
 }  // namespace
@@ -189,6 +219,10 @@ void AddLiveCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--script", f->script, "play these timed mouse and key events instead of the window's input");
   cmd->add_option("--screenshot", f->screenshot, "write the last frame of the window to this PNG file");
+  cmd->add_option(
+      "--record", f->record,
+      "write ticks.csv, summary.json, metrics.csv, device.csv and forces.png to this directory, as `serve` does");
+  cmd->add_flag("--no-plot", f->no_plot, "with --record: no forces.png (an earlier one is removed)");
   cmd->add_option("--hand-stiffness", f->hand_stiffness_N_per_m,
                   "the mouse master's hand, N/m: the force moves the handle by F/k")
       ->capture_default_str();

@@ -1,31 +1,18 @@
 #include "apps/serve_command.h"
 
-#include <signal.h>
-
-#include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <system_error>
-#include <vector>
 
 #include <fmt/format.h>
 
-#include "apps/command_output.h"
 #include "apps/live_options.h"
-#include "apps/option_parsing.h"
+#include "apps/live_recording.h"
 #include "apps/usage_error.h"
-#include "haptics/device_profile.h"
-#include "haptics/force_model.h"
-#include "sim/common/staged_output.h"
-#include "sim/live/live_report.h"
 #include "sim/live/live_session.h"
-#include "sim/scenario/run_report.h"
 #include "sim/scenario/scenario.h"
-#include "sim/scenario/ticks_csv.h"
-#include "sim/study/study_spec.h"
 
 namespace hapnav::apps {
 namespace {
@@ -38,41 +25,6 @@ struct ServeFlags {
 };
 
 constexpr const char* kCommand = "hapnav serve";
-
-// The recording: ticks.csv (the run format) and device.csv streamed into the staging directory,
-// opened once the world is built (Open, before the loop) so that a scenario that fails to build
-// writes nothing.
-class Recording final : public sim::LiveTickSink {
- public:
-  Recording(std::string dir, std::vector<std::string> files) : dir_(std::move(dir)), files_(std::move(files)) {}
-  /// Opens the staged output directory: an unusable --record is refused before the loop starts.
-  void Open() {
-    try {
-      output_ = std::make_unique<sim::StagedOutput>(dir_, files_);
-    } catch (const sim::OutputError& e) {
-      throw UsageError(std::string("--record: ") + e.what());
-    }
-  }
-  void Begin(const sim::RunOutput& run) override {
-    ticks_ = std::make_unique<sim::TicksCsvWriter>(output_->Open("ticks.csv"));
-    ticks_->Begin(run);
-    device_ = &output_->Open("device.csv");
-    *device_ << sim::DeviceCsvHeader();
-  }
-  void Tick(const sim::LiveTick& tick) override {
-    ticks_->Tick(tick.record, tick.results);
-    *device_ << sim::DeviceCsvRow(tick);
-    if (!*device_) throw sim::OutputError("device.csv: writing failed");
-  }
-  sim::StagedOutput& output() { return *output_; }
-
- private:
-  std::string dir_;
-  std::vector<std::string> files_;
-  std::unique_ptr<sim::StagedOutput> output_;
-  std::unique_ptr<sim::TicksCsvWriter> ticks_;
-  std::ostream* device_ = nullptr;
-};
 
 std::string Point(const haptics::Vec3& p) { return fmt::format("[{:.5f}, {:.5f}, {:.5f}]", p.x(), p.y(), p.z()); }
 
@@ -94,12 +46,9 @@ int Serve(const ServeFlags& flags) {
     const bool host = e.code() == std::errc::address_not_available;
     throw UsageError(std::string(host ? "--host" : "--port") + ": " + e.what());
   }
-  std::vector<std::string> tables = {"ticks.csv", "device.csv", "summary.json", "metrics.csv"};
-  std::vector<std::string> files = tables;
-  files.push_back("forces.png");
-  std::optional<Recording> recording;
+  std::optional<LiveRecording> recording;
   if (!flags.record.empty()) {
-    recording.emplace(flags.record, files);
+    recording.emplace(flags.record);
     recording->Open();
   }
   const sim::TrajectorySpec& traj = scenario.trajectory;
@@ -120,18 +69,7 @@ int Serve(const ServeFlags& flags) {
   signals.Restore();
   PrintLiveSummary(result, kCommand, std::cout);
   if (!recording) return 0;
-
-  sim::StagedOutput& output = recording->output();
-  sim::WriteSummaryJson(result.run, output.Open("summary.json"),
-                        [&](std::ostream& out) { sim::WriteLiveSummary(result, config, session->port(), out); });
-  sim::WriteModelMetricsCsv(result.run, output.Open("metrics.csv"));
-  for (const std::string& name : tables) output.Close(name);
-  const PlotOutcome plotted =
-      flags.no_plot || !scenario.plots ? PlotOutcome::kNotAsked : PlotForces("serve", output, "ticks.csv");
-  output.Commit();
-  if (plotted == PlotOutcome::kDrawn) tables.push_back("forces.png");
-  PrintWritten(output, tables);
-  return plotted == PlotOutcome::kFailed ? 1 : 0;
+  return recording->Finish(result, config, session->port(), !flags.no_plot && scenario.plots, "serve");
 }
 
 }  // namespace

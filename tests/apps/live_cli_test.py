@@ -95,11 +95,18 @@ def click_tints_the_nerve(hapnav, scenarios, docs, client, tmp):
     colour = rgb8(os.path.join(snap, "colour.png"))
     labels = rgb8(os.path.join(snap, "labels.png"))
     u, v = first_click(scenarios)
-    r, shot = live(hapnav, scenario, tmp, f"events:\n  - {{t: 0.3, click: [{u}, {v}]}}\n", 1.5)
+    rec = os.path.join(tmp, "rec")
+    r, shot = live(hapnav, scenario, tmp, f"events:\n  - {{t: 0.3, click: [{u}, {v}]}}\n", 1.5, "--record", rec)
     check(re.search(r"object \d+ \(facial_nerve\): marked untouchable", r.stdout), f"no marking line: {r.stdout}")
     # The window closed by itself after --exit-after: 1.5 s of 1 kHz ticks.
     m = re.search(r"(\d+) ticks in", r.stdout)
     check(m and int(m.group(1)) == 1500, f"expected 1500 ticks: {r.stdout}")
+    # --record: the run format, one row per tick, the loop's timing in summary.json.
+    with open(os.path.join(rec, "ticks.csv")) as f:
+        check(len(f.read().splitlines()) == 1 + 1500, "ticks.csv: not one row per tick")
+    with open(os.path.join(rec, "summary.json")) as f:
+        loop = json.load(f)["live"]["loop"]
+    check(loop["ticks"] == 1500 and loop["period_p50_s"] > 0, f"summary.json's loop: {loop}")
     h, w = colour.shape[:2]
     view = shot[:h, :w]  # the view sits at the window's origin, 1:1
     # The nerve's region: half the view's colour and half the tint (TintRegions), to rounding —
