@@ -15,7 +15,7 @@ struct ActionKey {
   const char* key;
   ScriptAction action;
 };
-constexpr std::array<ActionKey, 10> kActions = {{{"move", ScriptAction::kMove},
+constexpr std::array<ActionKey, 12> kActions = {{{"move", ScriptAction::kMove},
                                                  {"click", ScriptAction::kClick},
                                                  {"press", ScriptAction::kPress},
                                                  {"release", ScriptAction::kRelease},
@@ -24,7 +24,9 @@ constexpr std::array<ActionKey, 10> kActions = {{{"move", ScriptAction::kMove},
                                                  {"key_up", ScriptAction::kKeyUp},
                                                  {"key", ScriptAction::kKeyTap},
                                                  {"support", ScriptAction::kSupport},
-                                                 {"plot", ScriptAction::kPlot}}};
+                                                 {"plot", ScriptAction::kPlot},
+                                                 {"motion_scale", ScriptAction::kMotionScale},
+                                                 {"force_scale", ScriptAction::kForceScale}}};
 
 int Button(const sim::YamlMap& m, const std::string& key) {
   const std::string name = m.String(key);
@@ -44,7 +46,9 @@ ScriptEvent ReadEvent(const sim::YamlMap& m) {
     found = &a;
   }
   if (!found) {
-    m.Fail("", "expected one action: move, click, press, release, scroll, key_down, key_up, key, support or plot");
+    m.Fail("",
+           "expected one action: move, click, press, release, scroll, key_down, key_up, key, support, plot, "
+           "motion_scale or force_scale");
   }
   e.action = found->action;
   e.place = m.Place(found->key);
@@ -62,6 +66,14 @@ ScriptEvent ReadEvent(const sim::YamlMap& m) {
       break;
     case ScriptAction::kScroll:
       e.scroll = m.Number(found->key);
+      break;
+    case ScriptAction::kMotionScale:
+      e.value = m.Number(found->key);
+      if (!(e.value > 0 && e.value <= 1)) m.Fail(found->key, "must be in (0, 1] (slave motion per master motion)");
+      break;
+    case ScriptAction::kForceScale:
+      e.value = m.Number(found->key);
+      if (!(e.value >= 0 && e.value <= 100)) m.Fail(found->key, "must be in [0, 100] (master force per slave force)");
       break;
     case ScriptAction::kKeyDown:
     case ScriptAction::kKeyUp:
@@ -109,6 +121,8 @@ const ScriptInput& ScriptPlayer::Advance(double t_s) {
   in.scroll = 0.0;
   in.supports.clear();
   in.plots.clear();
+  in.motion_scale.reset();
+  in.force_scale.reset();
   auto release_key = [&in](const std::string& name) {
     const auto it = std::find(in.keys_down.begin(), in.keys_down.end(), name);
     if (it != in.keys_down.end()) in.keys_down.erase(it);
@@ -167,6 +181,12 @@ const ScriptInput& ScriptPlayer::Advance(double t_s) {
         break;
       case ScriptAction::kPlot:
         in.plots.push_back(e.name);
+        break;
+      case ScriptAction::kMotionScale:
+        in.motion_scale = e.value;
+        break;
+      case ScriptAction::kForceScale:
+        in.force_scale = e.value;
         break;
     }
     if (changed) break;

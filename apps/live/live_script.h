@@ -13,6 +13,8 @@
 //     - {t: 2.5, key_up: space}       # ... and let go; `key: NAME` taps it (down, then up)
 //     - {t: 3.0, support: sum}        # the force model whose force goes to the device
 //     - {t: 3.0, plot: sum}           # plot that model's |F| too (again: no longer)
+//     - {t: 3.5, motion_scale: 0.5}   # the teleoperation scales (as the panel's sliders)
+//     - {t: 3.5, force_scale: 2}
 //
 // Times are seconds since the window's first frame, ≥ 0, in any order (played sorted, file
 // order among equal times). Pixels are the camera view's, so a script does not depend on the
@@ -34,7 +36,20 @@
 
 namespace hapnav::apps {
 
-enum class ScriptAction { kMove, kClick, kPress, kRelease, kScroll, kKeyDown, kKeyUp, kKeyTap, kSupport, kPlot };
+enum class ScriptAction {
+  kMove,
+  kClick,
+  kPress,
+  kRelease,
+  kScroll,
+  kKeyDown,
+  kKeyUp,
+  kKeyTap,
+  kSupport,
+  kPlot,
+  kMotionScale,
+  kForceScale
+};
 
 struct ScriptEvent {
   double t_s = 0.0;
@@ -42,6 +57,7 @@ struct ScriptEvent {
   int u = 0, v = 0;       ///< move, click: the camera view's pixel (column, row)
   int button = 0;         ///< click, press, release: 0 left, 1 right
   double scroll = 0.0;    ///< scroll: notches
+  double value = 0.0;     ///< motion_scale, force_scale: the scale
   std::string name;       ///< key_*: the key's name; support: the model's name
   sim::InputPlace place;  ///< where the event stands in its file
 };
@@ -66,10 +82,11 @@ struct ScriptInput {
   bool has_pointer = false;  ///< false until the first move or click
   double u = 0.0, v = 0.0;   ///< the pointer, view pixels (the pixel's centre: column + 0.5)
   bool buttons[2] = {false, false};
-  std::vector<std::string> keys_down;  ///< held keys, in the order pressed
-  double scroll = 0.0;                 ///< notches turned in this frame
-  std::vector<std::string> supports;   ///< models asked for in this frame, in order
-  std::vector<std::string> plots;      ///< models whose plotting is toggled in this frame, in order
+  std::vector<std::string> keys_down;               ///< held keys, in the order pressed
+  double scroll = 0.0;                              ///< notches turned in this frame
+  std::vector<std::string> supports;                ///< models asked for in this frame, in order
+  std::vector<std::string> plots;                   ///< models whose plotting is toggled in this frame, in order
+  std::optional<double> motion_scale, force_scale;  ///< asked for in this frame (the last one of each)
   bool KeyDown(const std::string& name) const;
 };
 

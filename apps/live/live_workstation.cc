@@ -53,6 +53,8 @@ struct LiveWorkstation::State {
   std::vector<std::string> messages;
   std::vector<char> plotted;  // per model (char: ImGui::Checkbox takes bool*, vector<bool> has none)
   std::size_t support = 0;
+  double motion_scale = 1.0, force_scale = 1.0;  // the link's, as last asked
+  float motion_slider = 1.0f, force_slider = 1.0f;
   // The mouse master's hand in D and the linear map of tool motion in W to handle motion in D.
   Vec3 hand_D = Vec3::Zero();
   haptics::Mat3 D_per_W = haptics::Mat3::Identity();
@@ -87,6 +89,10 @@ LiveWorkstation::LiveWorkstation(LiveWindow& window, const WorkstationLayout& la
   const Vec3 d0 = session.DevicePointFor(start);
   for (int i = 0; i < 3; ++i) s.D_per_W.col(i) = (session.DevicePointFor(start + 1e-3 * Vec3::Unit(i)) - d0) / 1e-3;
   s.hand_D = d0;
+  s.motion_scale = session.config().link.mapping.motion_scale;
+  s.force_scale = session.config().link.mapping.force_scale;
+  s.motion_slider = static_cast<float>(s.motion_scale);
+  s.force_slider = static_cast<float>(s.force_scale);
   s.latest = session.MakeTick();
   if (script) script_.emplace(*script);
   texture_.Upload(view_clicks_.Picture());
@@ -121,6 +127,22 @@ void LiveWorkstation::SwitchSupport(std::size_t model) {
   if (s.support == model || !session_.RequestSupport(model)) return;
   s.support = model;
   Say(fmt::format("support model {} from the next tick", haptics::ToString(session_.models()[model])));
+}
+
+void LiveWorkstation::SetScales(double motion_scale, double force_scale) {
+  State& s = *state_;
+  if (!session_.RequestScales(motion_scale, force_scale)) {
+    Say(fmt::format("scales refused: motion {:g} (in (0, 1]), force {:g} (in [0, 100])", motion_scale, force_scale));
+    return;
+  }
+  // The mouse master's map of tool motion to handle motion is R_WDᵀ / s.
+  s.D_per_W *= s.motion_scale / motion_scale;
+  s.motion_scale = motion_scale;
+  s.force_scale = force_scale;
+  s.motion_slider = static_cast<float>(motion_scale);
+  s.force_slider = static_cast<float>(force_scale);
+  Say(fmt::format("motion scale {:g}, force scale {:g} from the next tick (re-anchored where the tool is)",
+                  motion_scale, force_scale));
 }
 
 void LiveWorkstation::Say(const std::string& line) {
@@ -188,6 +210,9 @@ void LiveWorkstation::ApplyInput(double t_s, double dt_s) {
     };
     for (const std::string& name : in.supports) SwitchSupport(model_index(name));
     for (const std::string& name : in.plots) s.plotted[model_index(name)] ^= 1;
+    if (in.motion_scale || in.force_scale) {
+      SetScales(in.motion_scale.value_or(s.motion_scale), in.force_scale.value_or(s.force_scale));
+    }
   } else {
     const bool keys = !io.WantCaptureKeyboard;
     s.clutch = keys && window_.KeyHeld(GlfwKey("space"));
@@ -347,17 +372,24 @@ void LiveWorkstation::DrawPanels() {
       ImGui::PopID();
     }
   }
-  if (ImGui::CollapsingHeader("Parameters (read-only while running)", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (ImGui::CollapsingHeader("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) {
+    // The scales change live (the link re-anchors where the tool is); the rest is fixed for the run.
+    ImGui::SetNextItemWidth(200);
+    ImGui::SliderFloat("motion scale", &s.motion_slider, 0.01f, 1.0f, "%.3f", ImGuiSliderFlags_Logarithmic);
+    if (ImGui::IsItemDeactivatedAfterEdit()) SetScales(s.motion_slider, s.force_scale);
+    ImGui::SetNextItemWidth(200);
+    ImGui::SliderFloat("force scale", &s.force_slider, 0.0f, 5.0f, "%.2f");
+    if (ImGui::IsItemDeactivatedAfterEdit()) SetScales(s.motion_scale, s.force_slider);
     const haptics::HapticsConfig& h = scenario_.haptics;
     ImGui::Text("layout %s, aura %.2f mm, margin %.2f mm", std::string(haptics::ToString(h.layout.kind)).c_str(),
                 h.layout.aura_m * 1e3, h.margin_m * 1e3);
     ImGui::Text("mapping %s", h.mapping.Describe().c_str());
-    ImGui::Text("motion scale %.3g, force scale %.3g", config.link.mapping.motion_scale,
-                config.link.mapping.force_scale);
     ImGui::Text("device profile %s (max %.2f N), passivity controller %s", config.device.profile.name.c_str(),
                 config.device.profile.max_force_N, config.link.passivity.controller_enabled ? "on" : "off");
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-    ImGui::TextWrapped("fixed for the run: the models and the link are built once (set them by flags)");
+    ImGui::TextWrapped(
+        "layout, aura, mapping, profile and passivity are fixed for the run (the models and the device are built "
+        "once; set them by the scenario and the flags)");
     ImGui::PopStyleColor();
   }
   if (ImGui::CollapsingHeader("Device", ImGuiTreeNodeFlags_DefaultOpen)) {

@@ -80,6 +80,7 @@ class LiveWorkstation final : public sim::LiveTickSink {
   void DrawPlot();
   void DrawPanels();
   void SwitchSupport(std::size_t model);
+  void SetScales(double motion_scale, double force_scale);
   void Say(const std::string& line);
 
   LiveWindow& window_;

@@ -52,6 +52,8 @@ struct LiveSession::Requests {
   std::vector<std::atomic<bool>> marked;  // per field, as of the last tick
   std::atomic<std::size_t> support_request{std::numeric_limits<std::size_t>::max()};
   SpscRing<LoopTimingSummary> timing{4, LoopTimingSummary{}};
+  std::atomic<double> motion_scale{0.0}, force_scale{0.0};
+  std::atomic<bool> scales_asked{false};  // set after the two scales (release), taken with them (acquire)
 };
 
 void LiveConfig::Validate() const {
@@ -144,6 +146,15 @@ bool LiveSession::IsMarked(int field_index) const noexcept {
   return requests_->marked[static_cast<std::size_t>(field_index)].load(std::memory_order_relaxed);
 }
 
+bool LiveSession::RequestScales(double motion_scale, double force_scale) noexcept {
+  if (!(std::isfinite(motion_scale) && motion_scale > 0 && motion_scale <= 1)) return false;
+  if (!(std::isfinite(force_scale) && force_scale >= 0 && force_scale <= 100)) return false;
+  requests_->motion_scale.store(motion_scale, std::memory_order_relaxed);
+  requests_->force_scale.store(force_scale, std::memory_order_relaxed);
+  requests_->scales_asked.store(true, std::memory_order_release);
+  return true;
+}
+
 bool LiveSession::RequestSupport(std::size_t model_index) noexcept {
   if (model_index >= kinds_.size()) return false;
   requests_->support_request.store(model_index, std::memory_order_relaxed);
@@ -173,6 +184,10 @@ void LiveSession::Tick(std::int64_t k, double wall_s, double late_s, LiveTick& t
   const std::size_t support =
       asked.support_request.exchange(std::numeric_limits<std::size_t>::max(), std::memory_order_relaxed);
   if (support < kinds_.size()) support_.store(support, std::memory_order_relaxed);
+  if (asked.scales_asked.exchange(false, std::memory_order_acquire)) {
+    link_->SetScales(asked.motion_scale.load(std::memory_order_relaxed),
+                     asked.force_scale.load(std::memory_order_relaxed));
+  }
   // 1–2: the device's period, then the link with its fresh readings.
   device_->Step(Vec3::Zero(), command_D_);
   const NetworkMasterDevice& d = *device_;

@@ -9,7 +9,7 @@
 // clock_nanosleep(TIMER_ABSTIME); nothing allocated, nothing thrown:
 //  0. what a window asked for since the last tick, through lock-free hand-overs: the untouchable
 //     objects to toggle (a click on the view, RequestToggle) and the support model
-//     (RequestSupport); the field's marked state is published back after step 4 (IsMarked);
+//     (RequestSupport), the teleoperation scales (RequestScales); the field's marked state is published back after step 4 (IsMarked);
 //  1. device.Step(F_D of tick k − 1): the force goes to the device; the newest valid state is taken;
 //  2. link.Step(the device's readings with its clutch, the slave's F_W and tool velocity of tick
 //     k − 1) → the slave target X_WT* and the force command F_D for tick k + 1;
@@ -146,6 +146,11 @@ class LiveSession {
   /// device from the next tick on. False for an index out of range. The recording's summary keeps
   /// the support model the run started with.
   bool RequestSupport(std::size_t model_index) noexcept;
+  /// While running, from one thread: the motion and force scales from the next tick on
+  /// (TeleopLink::SetScales: the target continues from where it is, re-anchored as after a clutch
+  /// cycle). False (nothing asked) unless motion_scale is finite and in (0, 1] and force_scale
+  /// finite and in [0, 100]. The recording's summary keeps the scales the run started with.
+  bool RequestScales(double motion_scale, double force_scale) noexcept;
   /// The scenario's world; only what does not change while running (files, names) may be read
   /// from another thread then.
   const ScenarioWorld& world() const noexcept { return *world_; }

@@ -98,6 +98,13 @@ class TeleopLink {
   /// velocity makes the command zero (observer().fault_count()).
   const TeleopLinkOutput& Step(const MasterSample& master, const SlaveSample& slave) noexcept;
 
+  /// TeleopMapping::SetScales, between two Steps (same preconditions); config() follows.
+  void SetScales(double motion_scale, double force_scale) noexcept {
+    mapping_.SetScales(motion_scale, force_scale);
+    config_.mapping.motion_scale = motion_scale;
+    config_.mapping.force_scale = force_scale;
+  }
+
   const TeleopLinkOutput& output() const noexcept { return output_; }
   std::int64_t tick() const noexcept { return tick_; }  ///< ticks stepped so far (the next Step is tick n = tick())
   double master_energy_J() const noexcept { return observer_.energy_J(); }  ///< E_m (J)

@@ -78,6 +78,12 @@ const Pose& TeleopMapping::Update(const Vec3& p_DH, const Eigen::Quaterniond& q_
   return X_WT_;
 }
 
+void TeleopMapping::SetScales(double motion_scale, double force_scale) noexcept {
+  config_.motion_scale = motion_scale;
+  config_.force_scale = force_scale;
+  engaged_ = false;  // re-anchor at the next engaged pose: the target continues from here
+}
+
 Vec3 TeleopMapping::ForceToMaster(const Vec3& F_W, bool clutch_engaged) const noexcept {
   if ((!clutch_engaged && !config_.force_while_clutched) || !F_W.allFinite()) return Vec3::Zero();
   return config_.force_scale * (config_.R_WD.transpose() * F_W);

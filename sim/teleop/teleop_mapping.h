@@ -67,6 +67,11 @@ class TeleopMapping {
   /// counted in bad_inputs(); the quaternion is normalised.
   const haptics::Pose& Update(const haptics::Vec3& p_DH, const Eigen::Quaterniond& q_DH, bool clutch_engaged) noexcept;
 
+  /// Changes the scales while running (preconditions: motion_scale finite and > 0, force_scale
+  /// finite and ≥ 0). The next engaged Update re-anchors as after a clutch cycle (and counts in
+  /// reanchor_count()), so the target continues from where it is — no jump — and the handle's
+  /// motion from there is scaled by the new motion scale; the force scale applies at once.
+  void SetScales(double motion_scale, double force_scale) noexcept;
   /// F_D = force_scale · R_WDᵀ · F_W (N), or zero while `clutch_engaged` is false (the master's
   /// own clutch, now) and !force_while_clutched. A non-finite F_W gives zero.
   haptics::Vec3 ForceToMaster(const haptics::Vec3& F_W, bool clutch_engaged) const noexcept;

@@ -96,7 +96,9 @@ def click_tints_the_nerve(hapnav, scenarios, docs, client, tmp):
     labels = rgb8(os.path.join(snap, "labels.png"))
     u, v = first_click(scenarios)
     rec = os.path.join(tmp, "rec")
-    r, shot = live(hapnav, scenario, tmp, f"events:\n  - {{t: 0.3, click: [{u}, {v}]}}\n", 1.5, "--record", rec)
+    r, shot = live(hapnav, scenario, tmp, f"events:\n  - {{t: 0.3, click: [{u}, {v}]}}\n  - {{t: 0.5, motion_scale: 0.5}}\n",
+                   1.5, "--record", rec)
+    check("motion scale 0.5, force scale 1 from the next tick" in r.stdout, f"no scales line: {r.stdout}")
     check(re.search(r"object \d+ \(facial_nerve\): marked untouchable", r.stdout), f"no marking line: {r.stdout}")
     # The window closed by itself after --exit-after: 1.5 s of 1 kHz ticks.
     m = re.search(r"(\d+) ticks in", r.stdout)
@@ -193,6 +195,7 @@ def bad_input_exits_2(hapnav, scenarios, docs, client, tmp):
         ("events:\n  - {t: 0.5, press: middle}\n", 2, "expected left or right"),
         ("events:\n  - {t: -1, move: [1, 2]}\n", 2, "must be >= 0"),
         ("events:\n  - {t: 1, move: [1.5, 2]}\n", 2, "expected an integer"),
+        ("events:\n  - {t: 1, motion_scale: 2}\n", 2, "must be in (0, 1]"),
         ("events:\n  - {t: 1, jump: 3}\n", 2, "expected one action"),
         ("events:\n  - {t: 1, move: [1, 2], speed: 3}\n", 2, "unknown key"),
         ("events: 3\n", 1, "expected a list"),

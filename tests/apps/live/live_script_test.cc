@@ -74,6 +74,8 @@ TEST(LiveScript, BadEventsNameTheFileLineAndKey) {
                         Case{"events:\n  - {t: 1}\n", "expected one action"},
                         Case{"events:\n  - {t: 1, move: [1, 2], at: 3}\n", "unknown key"},
                         Case{"events:\n  - {t: 1, move: [1, 2]}\nspeed: 2\n", "_script.yaml:3:"},
+                        Case{"events:\n  - {t: 1, motion_scale: 0}\n", "events[0].motion_scale: must be in (0, 1]"},
+                        Case{"events:\n  - {t: 1, force_scale: 101}\n", "events[0].force_scale: must be in [0, 100]"},
                         Case{"event: []\n", "events: missing"}}) {
     const std::string message = ErrorOf(c.text);
     EXPECT_NE(message.find("script.yaml:"), std::string::npos) << c.text << " -> " << message;
@@ -122,7 +124,9 @@ TEST(ScriptPlayer, HeldKeysAndButtonsStayUntilReleased) {
       "  - {t: 1, release: right}\n"
       "  - {t: 1, key_up: space}\n"
       "  - {t: 2, support: sum}\n"
-      "  - {t: 2, plot: vps10}\n");
+      "  - {t: 2, plot: vps10}\n"
+      "  - {t: 3, motion_scale: 0.5}\n"
+      "  - {t: 3, force_scale: 2}\n");
   ScriptPlayer p(s);
   EXPECT_TRUE(p.Advance(0.0).KeyDown("space"));
   EXPECT_TRUE(p.Advance(0.5).buttons[1]);
@@ -137,6 +141,10 @@ TEST(ScriptPlayer, HeldKeysAndButtonsStayUntilReleased) {
   EXPECT_EQ(last.plots[0], "vps10");
   EXPECT_TRUE(p.Advance(2.1).supports.empty());
   EXPECT_TRUE(p.Advance(2.2).plots.empty());
+  const ScriptInput& scales = p.Advance(3.0);
+  EXPECT_EQ(scales.motion_scale, 0.5);
+  EXPECT_EQ(scales.force_scale, 2.0);
+  EXPECT_FALSE(p.Advance(3.1).motion_scale.has_value());
 }
 
 }  // namespace

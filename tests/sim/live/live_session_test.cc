@@ -162,6 +162,34 @@ TEST(LiveSession, AWindowsTogglesAndSupportSwitchReachTheNextTick) {
   EXPECT_TRUE(session.RequestToggle(0));
 }
 
+TEST(LiveSession, NewScalesMoveTheSlaveFromWhereItIs) {
+  const Scenario s = Bundled();
+  LiveSession session(s, Config());  // 1:5
+  Device device(session);
+  LiveTick tick = session.MakeTick();
+  std::int64_t k = 0;
+  const Vec3 d(0.0, 0.0, -0.01);
+  for (int i = 0; i < 3; ++i) {
+    device.Send(d);
+    session.Tick(++k, 0, 0, tick);
+  }
+  const Vec3 held = tick.record.target_W;
+  EXPECT_FALSE(session.RequestScales(0.0, 1.0));
+  EXPECT_FALSE(session.RequestScales(1.5, 1.0));
+  EXPECT_FALSE(session.RequestScales(0.5, -1.0));
+  EXPECT_TRUE(session.RequestScales(0.5, 1.0));
+  // The tick that takes the new scales re-anchors: the target holds (to the mapping's roundings) ...
+  device.Send(d);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_LT((tick.record.target_W - held).norm(), 1e-12);
+  // ... and 4 mm more of the handle is 2 mm of the target at 1:2 (R_WD = I).
+  for (int i = 0; i < 3; ++i) {
+    device.Send(d + Vec3(0.004, 0, 0));
+    session.Tick(++k, 0, 0, tick);
+  }
+  EXPECT_LT((tick.record.target_W - (held + Vec3(0.002, 0, 0))).norm(), 1e-12);
+}
+
 TEST(LiveSession, AnyVolumeObjectGetsAFieldBeforeTheRun) {
   const Scenario s = Bundled();
   LiveSession session(s, Config());

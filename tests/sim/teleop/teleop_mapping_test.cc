@@ -81,6 +81,24 @@ TEST(TeleopMapping, ClutchReanchoringHasNoSlaveJump) {
   EXPECT_NEAR((p_after - held.translation() - Vec3(0, 0.001, 0)).norm(), 0.0, kPositionTol);
 }
 
+TEST(TeleopMapping, NewScalesApplyFromWhereTheTargetIsWithoutAJump) {
+  TeleopMappingConfig c;
+  c.motion_scale = 0.2;
+  c.R_WD = QuarterTurnAboutZ();
+  TeleopMapping mapping(c, SlaveStart());
+  const Pose held = mapping.Update(Vec3(0.02, 0.01, 0), kIdentity, true);
+  mapping.SetScales(0.5, 2.0);
+  // The next engaged pose re-anchors: the target is the one it was, bit for bit ...
+  EXPECT_EQ(mapping.Update(Vec3(0.02, 0.01, 0), kIdentity, true).matrix(), held.matrix());
+  EXPECT_EQ(mapping.reanchor_count(), 1);
+  // ... and 4 mm along x_D from there is 2 mm along y_W at 1:2.
+  const Vec3 p = mapping.Update(Vec3(0.024, 0.01, 0), kIdentity, true).translation();
+  EXPECT_NEAR((p - held.translation() - Vec3(0, 0.002, 0)).norm(), 0.0, kPositionTol);
+  // The force scale at once: 1 N along y_W is 2 N along x_D.
+  EXPECT_NEAR((mapping.ForceToMaster(Vec3(0, 1, 0), true) - Vec3(2, 0, 0)).norm(), 0.0, 1e-15);
+  EXPECT_EQ(mapping.config().motion_scale, 0.5);
+}
+
 TEST(TeleopMapping, StartingDisengagedHoldsThenAnchorsOnFirstEngage) {
   TeleopMapping mapping({}, SlaveStart());
   EXPECT_EQ(mapping.Update(Vec3(0.05, 0, 0), kIdentity, false).matrix(), SlaveStart().matrix());
