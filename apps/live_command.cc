@@ -14,6 +14,7 @@
 #include "apps/live/live_window.h"
 #include "apps/live/live_workstation.h"
 #include "apps/live/mouse_master.h"
+#include "apps/live/scene_view.h"
 #include "apps/live/view_clicks.h"
 #include "apps/live_options.h"
 #include "apps/live_recording.h"
@@ -39,6 +40,7 @@ struct LiveCommandFlags {
   bool no_plot = false;
   double hand_stiffness_N_per_m = MouseMasterConfig{}.hand_stiffness_N_per_m;
   double fps = 60.0;
+  bool no_3d = false;
   bool port_given = false;
   LiveFlags live;
 };
@@ -149,6 +151,7 @@ int Live(const LiveCommandFlags& flags) {
   WorkstationLayout layout;
   layout.view_width = view.view.colour.cols;
   layout.view_height = view.view.colour.rows;
+  if (flags.no_3d) layout.scene_size = 0;
   std::optional<LiveWindow> window;
   try {
     window.emplace(layout.window_width(), layout.window_height(), "hapnav live: " + scenario.file.stem().string());
@@ -161,10 +164,17 @@ int Live(const LiveCommandFlags& flags) {
     m.hand_stiffness_N_per_m = flags.hand_stiffness_N_per_m;
     mouse = std::make_unique<MouseMaster>(session->port(), m);
   }
+  // The 3D view's renderer on a thread of its own (its EGL context apart from the window's).
+  std::unique_ptr<SceneView> scene;
+  if (layout.scene_size > 0) {
+    scene =
+        std::make_unique<SceneView>(view.tissue.objects, session->world().model, session->world().slave->config().X_WB,
+                                    scenario.tool, layout.scene_size, layout.scene_size);
+  }
   WorkstationConfig look;
   look.frame_period_s = 1.0 / flags.fps;
-  LiveWorkstation station(*window, layout, scenario, *session, view, clicks, mouse.get(), script ? &*script : nullptr,
-                          std::cout, look);
+  LiveWorkstation station(*window, layout, scenario, *session, view, clicks, mouse.get(), scene.get(),
+                          script ? &*script : nullptr, std::cout, look);
   std::cout << fmt::format(
                    "{}: a {}x{} window; the camera view '{}' ({}x{} px) at its origin; {} on udp {}:{}; support "
                    "model {}{}\n",
@@ -188,6 +198,9 @@ int Live(const LiveCommandFlags& flags) {
   cv::Mat pixels;
   station.Frame(true, flags.screenshot.empty() ? nullptr : &pixels);
   mouse.reset();
+  if (scene)
+    std::cout << fmt::format("{}: the 3D view drew {} frames{}\n", kCommand, scene->frames(),
+                             scene->error().empty() ? "" : " (" + scene->error() + ")");
   PrintLiveSummary(result, kCommand, std::cout);
   std::cout << fmt::format("  window: {} frames ({:.0f} per second), {} clicks on the view\n", station.frames(),
                            station.fps(), station.clicks());
@@ -226,6 +239,7 @@ void AddLiveCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--hand-stiffness", f->hand_stiffness_N_per_m,
                   "the mouse master's hand, N/m: the force moves the handle by F/k")
       ->capture_default_str();
+  cmd->add_flag("--no-3d", f->no_3d, "no 3D view (it renders on a thread of its own: spare a slow machine)");
   cmd->add_option("--fps", f->fps, "frames per second at most (the loop keeps its 1 kHz)")->capture_default_str();
   AddLiveFlags(*cmd, f->live, "close after this many seconds of the loop (0: when the window closes, or on SIGINT)");
   cmd->callback([f, exit_code, cmd] {

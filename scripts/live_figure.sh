@@ -8,5 +8,5 @@
 set -eu
 hapnav=${1:-build/release/apps/hapnav}
 mkdir -p docs/images
-xvfb-run -a -s "-screen 0 1280x1024x24" "$hapnav" live scenarios/facial_nerve_head_on.yaml \
+xvfb-run -a -s "-screen 0 1920x1080x24" "$hapnav" live scenarios/facial_nerve_head_on.yaml \
   --script docs/live_demo.yaml --screenshot docs/images/live.png --exit-after 3

@@ -65,8 +65,8 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 target_include_directories(hapnav_sim_io_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(hapnav_sim_io_tests PRIVATE ${OpenCV_LIBS})
 hapnav_add_test_folder(hapnav_stability_tests stability hapnav_sim)
-# The live window's script format and display state (no window: apps/live/hapnav_live_script).
-hapnav_add_test_folder(hapnav_apps_live_tests apps/live hapnav_live_script)
+# The live window's script format, display state and 3D camera (no window opens).
+hapnav_add_test_folder(hapnav_apps_live_tests apps/live hapnav_live_window)
 # Under asan, the integration suite leaves out the study's outcome statistics (the study runner
 # runs under asan in tests/sim and cli.study), the texture-and-lighting sweep of the labelling
 # (each view's IoU and click tests stay) and the run-twice determinism check.

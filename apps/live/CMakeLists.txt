@@ -14,11 +14,11 @@ add_library(hapnav_live_script STATIC live_script.cc live_display.cc)
 hapnav_include_from_root(hapnav_live_script)
 target_link_libraries(hapnav_live_script PUBLIC hapnav_sim_io hapnav_sim_live PRIVATE hapnav_warnings)
 
-add_library(hapnav_live_window STATIC live_window.cc live_workstation.cc mouse_master.cc view_clicks.cc)
+add_library(hapnav_live_window STATIC live_window.cc live_workstation.cc mouse_master.cc scene_view.cc view_clicks.cc)
 hapnav_include_from_root(hapnav_live_window)
 # ImGui's and GLFW's headers are theirs: no warnings from them.
 target_include_directories(hapnav_live_window SYSTEM PRIVATE ${HAPNAV_IMGUI_INCLUDE_DIRS} ${HAPNAV_IMGUI_BACKENDS})
 target_link_libraries(hapnav_live_window
-  PUBLIC hapnav_live_script hapnav_sim_live hapnav_sim_scenario hapnav_sim_device hapnav_perception
+  PUBLIC hapnav_live_script hapnav_sim_live hapnav_sim_scenario hapnav_sim_device hapnav_sim_robot hapnav_perception
   PRIVATE PkgConfig::HAPNAV_IMGUI PkgConfig::HAPNAV_GLFW PkgConfig::HAPNAV_FREETYPE OpenGL::OpenGL ${CMAKE_DL_LIBS}
           hapnav_warnings)

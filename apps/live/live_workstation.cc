@@ -59,13 +59,17 @@ struct LiveWorkstation::State {
   Vec3 hand_D = Vec3::Zero();
   haptics::Mat3 D_per_W = haptics::Mat3::Identity();
   bool clutch = false, coag = false, close = false, page_up = false, page_down = false;
-  Clock::time_point first_frame, last_frame;
+  Clock::time_point first_frame, last_frame, last_scene_request;
+  OrbitCamera orbit;
+  perception::PinholeCamera scene_camera;  // the camera of the 3D frame shown
+  bool have_scene = false;
+  std::vector<int> tissue_fields;  // per field: the tissue object (index) it belongs to, −1 none
   bool started = false;
 };
 
 LiveWorkstation::LiveWorkstation(LiveWindow& window, const WorkstationLayout& layout, const sim::Scenario& scenario,
                                  sim::LiveSession& session, const sim::ScenarioView& view, ViewClicks& clicks,
-                                 MouseMaster* mouse, const LiveScript* script, std::ostream& log,
+                                 MouseMaster* mouse, SceneView* scene, const LiveScript* script, std::ostream& log,
                                  const WorkstationConfig& config)
     : window_(window),
       layout_(layout),
@@ -74,6 +78,7 @@ LiveWorkstation::LiveWorkstation(LiveWindow& window, const WorkstationLayout& la
       view_(view),
       view_clicks_(clicks),
       mouse_(mouse),
+      scene_(scene),
       log_(log),
       config_(config) {
   const int samples = std::max(2, static_cast<int>(std::lround(config.plot_span_s / 0.01)));
@@ -94,6 +99,17 @@ LiveWorkstation::LiveWorkstation(LiveWindow& window, const WorkstationLayout& la
   s.motion_slider = static_cast<float>(s.motion_scale);
   s.force_slider = static_cast<float>(s.force_scale);
   s.latest = session.MakeTick();
+  s.orbit.target_W = start;
+  // Which tissue each untouchable field is of: by label (a volume object's name is "label#id").
+  const haptics::UntouchableField& field = session.world().field;
+  for (int f = 0; f < field.object_count(); ++f) {
+    int tissue = -1;
+    for (std::size_t i = 0; i < view.tissue.names.size(); ++i) {
+      const std::string& name = view.tissue.names[i];
+      if (name == field.name(f) || name.substr(0, name.find('#')) == field.name(f)) tissue = static_cast<int>(i);
+    }
+    s.tissue_fields.push_back(tissue);
+  }
   if (script) script_.emplace(*script);
   texture_.Upload(view_clicks_.Picture());
 }
@@ -178,6 +194,7 @@ bool LiveWorkstation::Frame(bool force, cv::Mat* screenshot) {
   DrawView();
   DrawPlot();
   DrawPanels();
+  DrawScene();
   window_.Render();
   if (screenshot) *screenshot = window_.ReadPixels();
   window_.Present();
@@ -233,6 +250,17 @@ void LiveWorkstation::MoveMaster(double dt_s) {
   const ImVec2 mouse = io.MousePos;
   const bool in_view = !io.WantCaptureMouse && mouse.x >= 0 && mouse.y >= 0 && mouse.x < layout_.view_width &&
                        mouse.y < layout_.view_height;
+  // The 3D view: orbit, pan, zoom.
+  const float scene_x = static_cast<float>(layout_.view_width + layout_.panel_width);
+  const bool in_scene = scene_ && !io.WantCaptureMouse && mouse.x >= scene_x && mouse.y >= 0 &&
+                        mouse.x < scene_x + layout_.scene_size && mouse.y < layout_.scene_size;
+  if (in_scene) {
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.0f)) s.orbit.Orbit(io.MouseDelta.x, io.MouseDelta.y);
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Right, 0.0f)) {
+      s.orbit.Pan(io.MouseDelta.x, io.MouseDelta.y, layout_.scene_size);
+    }
+    if (io.MouseWheel != 0.0f) s.orbit.Zoom(io.MouseWheel);
+  }
   // A left click on the view: the region's object, as `hapnav click` finds it.
   if (in_view && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     ++clicks_;
@@ -308,6 +336,68 @@ void LiveWorkstation::DrawView() {
     }
   }
   draw->PopClipRect();
+}
+
+void LiveWorkstation::DrawScene() {
+  if (!scene_) return;
+  State& s = *state_;
+  const int n = layout_.scene_size;
+  const float x0 = static_cast<float>(layout_.view_width + layout_.panel_width);
+  cv::Mat rgb;
+  perception::PinholeCamera camera;
+  if (scene_->TakeFrame(&rgb, &camera)) {
+    scene_texture_.Upload(rgb);
+    s.scene_camera = camera;
+    s.have_scene = true;
+  }
+  // The next frame, at most every scene_period_s, of the latest tick.
+  const Clock::time_point now = Clock::now();
+  if (s.have_tick && std::chrono::duration<double>(now - s.last_scene_request).count() >= config_.scene_period_s) {
+    s.last_scene_request = now;
+    std::vector<bool> tinted(view_.tissue.objects.size(), false);
+    for (std::size_t f = 0; f < s.tissue_fields.size(); ++f) {
+      if (s.tissue_fields[f] >= 0 && session_.IsMarked(static_cast<int>(f))) {
+        tinted[static_cast<std::size_t>(s.tissue_fields[f])] = true;
+      }
+    }
+    haptics::Pose X_WT = haptics::Pose::Identity();
+    X_WT.linear() = s.latest.record.R_WT;
+    X_WT.translation() = s.latest.record.tip_W;
+    scene_->Request(s.orbit.Camera(n, n), s.latest.record.q, X_WT, tinted);
+  }
+  ImDrawList* draw = ImGui::GetBackgroundDrawList();
+  const ImVec2 lo(x0, 0), hi(x0 + static_cast<float>(n), static_cast<float>(n));
+  if (s.have_scene) {
+    draw->AddImage(scene_texture_.id(), lo, hi);
+    // The support model's force from the tip, as on the microscope's view.
+    const Vec3 tip = s.latest.record.tip_W;
+    const Vec3 F = s.latest.results[s.support].force_W;
+    const auto tip_px = perception::ProjectToPixel(s.scene_camera, tip);
+    draw->PushClipRect(lo, hi);
+    if (tip_px && F.norm() > 1e-3) {
+      const auto end_px = perception::ProjectToPixel(s.scene_camera, tip + config_.arrow_m_per_N * F);
+      if (end_px) {
+        Arrow(draw, ImVec2(x0 + static_cast<float>(tip_px->x()), static_cast<float>(tip_px->y())),
+              ImVec2(x0 + static_cast<float>(end_px->x()), static_cast<float>(end_px->y())), IM_COL32(255, 60, 40, 255),
+              4.0f, 14.0f);
+      }
+    }
+    draw->PopClipRect();
+  }
+  ImGui::SetNextWindowPos(ImVec2(x0, static_cast<float>(n)));
+  ImGui::SetNextWindowSize(ImVec2(static_cast<float>(n), static_cast<float>(layout_.window_height() - n)));
+  ImGui::Begin("3D view", nullptr, kFixed);
+  const std::string error = scene_->error();
+  if (!error.empty()) {
+    ImGui::TextWrapped("no 3D view: %s", error.c_str());
+  } else {
+    ImGui::TextWrapped(
+        "the arm, the tissue (untouchable tinted), the tool and its force; left drag: orbit, right "
+        "drag: pan, wheel: zoom");
+    ImGui::Text("%lld frames drawn; distance %.0f mm", static_cast<long long>(scene_->frames()),
+                s.orbit.distance_m * 1e3);
+  }
+  ImGui::End();
 }
 
 void LiveWorkstation::DrawPlot() {

@@ -28,6 +28,7 @@
 #include "apps/live/live_script.h"
 #include "apps/live/live_window.h"
 #include "apps/live/mouse_master.h"
+#include "apps/live/scene_view.h"
 #include "apps/live/view_clicks.h"
 #include "sim/live/live_session.h"
 #include "sim/scenario/scenario.h"
@@ -41,13 +42,16 @@ struct WorkstationConfig {
   double arrow_m_per_N = 15e-3;        ///< the force arrow's length per newton, drawn in the world, m/N
   double scroll_step_m = 0.5e-3;       ///< tool motion per wheel notch along the view's axis, m
   double key_speed_m_per_s = 5e-3;     ///< tool speed with page up/down held, m/s
+  double scene_period_s = 0.05;        ///< a 3D frame asked for at most this often, s
 };
 
-/// The window's layout: the view at the window's origin, 1:1; the plot below it; the panels right of both.
+/// The window's layout: the view at the window's origin, 1:1; the plot below it; the panels right of
+/// both; the 3D view right of the panels, its status below it.
 struct WorkstationLayout {
   int view_width = 0, view_height = 0;
   int panel_width = 440, plot_height = 250;
-  int window_width() const { return view_width + panel_width; }
+  int scene_size = 480;  ///< the 3D view's side, right of the panels; 0: no 3D view
+  int window_width() const { return view_width + panel_width + scene_size; }
   int window_height() const { return view_height + plot_height; }
 };
 
@@ -57,7 +61,7 @@ class LiveWorkstation final : public sim::LiveTickSink {
   /// for the window's own input. Uploads the view.
   LiveWorkstation(LiveWindow& window, const WorkstationLayout& layout, const sim::Scenario& scenario,
                   sim::LiveSession& session, const sim::ScenarioView& view, ViewClicks& clicks, MouseMaster* mouse,
-                  const LiveScript* script, std::ostream& log, const WorkstationConfig& config = {});
+                  SceneView* scene, const LiveScript* script, std::ostream& log, const WorkstationConfig& config = {});
   ~LiveWorkstation() override;
 
   void Begin(const sim::RunOutput& run) override;
@@ -79,6 +83,7 @@ class LiveWorkstation final : public sim::LiveTickSink {
   void DrawView();
   void DrawPlot();
   void DrawPanels();
+  void DrawScene();
   void SwitchSupport(std::size_t model);
   void SetScales(double motion_scale, double force_scale);
   void Say(const std::string& line);
@@ -90,11 +95,12 @@ class LiveWorkstation final : public sim::LiveTickSink {
   const sim::ScenarioView& view_;
   ViewClicks& view_clicks_;
   MouseMaster* mouse_;
+  SceneView* scene_;
   std::ostream& log_;
   WorkstationConfig config_;
   std::unique_ptr<State> state_;
   std::optional<ScriptPlayer> script_;
-  Texture texture_;
+  Texture texture_, scene_texture_;
   std::int64_t frames_ = 0;
   int clicks_ = 0;
 };

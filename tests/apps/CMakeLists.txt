@@ -120,7 +120,7 @@ set(live_cases click_tints_the_nerve force_arrow_near_the_marked_nerve docs_demo
     bad_input_exits_2 help_documents_flags)
 foreach(case ${live_cases})
   add_test(NAME cli.live.${case}
-           COMMAND ${HAPNAV_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+           COMMAND ${HAPNAV_XVFB_RUN} -a -s "-screen 0 1920x1080x24"
                    ${HAPNAV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/live_cli_test.py $<TARGET_FILE:hapnav>
                    ${PROJECT_SOURCE_DIR}/scenarios ${PROJECT_SOURCE_DIR}/docs ${PROJECT_SOURCE_DIR}/scripts/device_client.py
                    ${case})

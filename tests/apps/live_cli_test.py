@@ -147,7 +147,14 @@ def docs_demo_plays(hapnav, scenarios, docs, client, tmp):
     r = run(hapnav, "live", os.path.join(scenarios, "facial_nerve_head_on.yaml"), "--script",
             os.path.join(docs, "live_demo.yaml"), "--screenshot", shot, "--exit-after", "3")
     check(r.returncode == 0, f"live: exit {r.returncode}: {r.stderr}")
-    check(rgb8(shot).shape[:2] == (730, 1080), "the screenshot is not the 1080x730 window")
+    image = rgb8(shot)
+    check(image.shape[:2] == (730, 1560), f"the screenshot is not the 1560x730 window: {image.shape}")
+    # The 3D view (480x480 right of the panels) shows the scene: most of it is not the background.
+    scene = image[:480, 1080:1560]
+    background = np.array([13, 13, 20])  # LightConfig's default background, 8-bit
+    drawn = (np.abs(scene - background).max(axis=2) > 8).mean()
+    check(drawn > 0.1, f"the 3D view is {drawn:.2f} drawn")
+    check("the 3D view drew" in r.stdout and "drew 0 frames" not in r.stdout, f"3D view: {r.stdout}")
 
 
 def network_device_moves_the_tool(hapnav, scenarios, docs, client, tmp):
@@ -224,7 +231,7 @@ def bad_input_exits_2(hapnav, scenarios, docs, client, tmp):
 def help_documents_flags(hapnav, scenarios, docs, client, tmp):
     r = run(hapnav, "live", "--help")
     check(r.returncode == 0, r.stderr)
-    for flag in ["--script", "--screenshot", "--exit-after", "--device", "--camera", "--fps", "--hand-stiffness",
+    for flag in ["--script", "--screenshot", "--exit-after", "--device", "--camera", "--fps", "--hand-stiffness", "--no-3d",
                  "--support", "--motion-scale", "--port"]:
         check(flag in r.stdout, f"--help does not document {flag}")
 

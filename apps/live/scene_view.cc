@@ -1,0 +1,195 @@
+#include "apps/live/scene_view.h"
+
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+#include "haptics/triangle_mesh.h"
+
+namespace hapnav::apps {
+namespace {
+
+using haptics::Pose;
+using haptics::Vec3;
+
+constexpr double kMaxPitch = 1.5;
+
+// One drawn part of the arm: a collision geometry of a link.
+struct Part {
+  int link;
+  Pose X_LO;  // the mesh's frame in the link frame
+};
+
+// The mesh of a URDF geometry in a frame O, with O's pose in the geometry's frame; false for a
+// mesh file (not drawn).
+bool GeometryMesh(const sim::RobotGeometry& g, haptics::TriangleMesh* mesh, Pose* X_GO) {
+  *X_GO = Pose::Identity();
+  switch (g.kind) {
+    case sim::RobotGeometry::kBox:
+      *mesh = haptics::MakeBoxMesh(0.5 * g.size);
+      return true;
+    case sim::RobotGeometry::kCylinder:
+      // MakeCylinderMesh runs from z = 0 to the length; URDF's cylinder is centred.
+      *mesh = haptics::MakeCylinderMesh(g.size.x(), g.size.y(), 24);
+      X_GO->translation() = Vec3(0, 0, -0.5 * g.size.y());
+      return true;
+    case sim::RobotGeometry::kSphere:
+      *mesh = haptics::MakeUvSphereMesh(g.size.x(), 16, 8);
+      return true;
+    case sim::RobotGeometry::kMesh:
+      return false;
+  }
+  return false;
+}
+
+}  // namespace
+
+perception::PinholeCamera OrbitCamera::Camera(int width, int height) const {
+  perception::PinholeCamera c;
+  c.intrinsics = perception::IntrinsicsFromFieldOfView(width, height, fov_y_rad);
+  const Vec3 dir(std::cos(pitch_rad) * std::cos(yaw_rad), std::cos(pitch_rad) * std::sin(yaw_rad), std::sin(pitch_rad));
+  c.X_WC = perception::LookAt(target_W + distance_m * dir, target_W, Vec3::UnitZ());
+  c.near_m = 0.05 * distance_m;
+  c.far_m = 20.0 * distance_m + 1.0;
+  return c;
+}
+
+void OrbitCamera::Orbit(double dx_px, double dy_px) {
+  yaw_rad -= 0.01 * dx_px;
+  pitch_rad = std::clamp(pitch_rad + 0.01 * dy_px, -kMaxPitch, kMaxPitch);
+}
+
+void OrbitCamera::Pan(double dx_px, double dy_px, int height) {
+  const perception::PinholeCamera c = Camera(height, height);
+  const double m_per_px = distance_m / c.intrinsics.fy;
+  const haptics::Mat3 R = c.X_WC.linear();
+  target_W -= m_per_px * (dx_px * R.col(0) + dy_px * R.col(1));
+}
+
+void OrbitCamera::Zoom(double notches) { distance_m = std::clamp(distance_m * std::pow(0.85, notches), 0.005, 2.0); }
+
+SceneView::SceneView(std::vector<perception::RenderObject> tissue, sim::RobotModel model, const Pose& X_WB,
+                     const haptics::ToolShape& tool, int width, int height)
+    : tissue_(std::move(tissue)), model_(std::move(model)), X_WB_(X_WB), tool_(tool), width_(width), height_(height) {
+  thread_ = std::thread([this] { Run(); });
+}
+
+SceneView::~SceneView() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void SceneView::Request(const perception::PinholeCamera& camera, const std::vector<double>& q, const Pose& X_WT,
+                        const std::vector<bool>& tinted) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    job_ = Job{camera, q, X_WT, tinted};
+  }
+  wake_.notify_all();
+}
+
+bool SceneView::TakeFrame(cv::Mat* rgb, perception::PinholeCamera* camera) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!fresh_) return false;
+  fresh_ = false;
+  *rgb = frame_;
+  *camera = frame_camera_;
+  return true;
+}
+
+std::string SceneView::error() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return error_;
+}
+
+std::int64_t SceneView::frames() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return frames_;
+}
+
+void SceneView::Run() {
+  // The view yields to the 1 kHz loop (and to everything else): SCHED_IDLE runs it only on a core
+  // nothing else wants; on two cores the scheduler would otherwise share them evenly with the loop.
+  sched_param idle{};
+  idle.sched_priority = 0;
+  pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle);
+  try {
+    perception::OffscreenRenderer renderer(width_, height_);
+    // The scene: the tissue (ids 1..N), then the arm's parts, then the tool.
+    std::vector<perception::RenderObject> scene = tissue_;
+    const std::size_t tissues = scene.size();
+    std::vector<Part> parts;
+    for (std::size_t l = 0; l < model_.links.size(); ++l) {
+      for (const sim::RobotGeometry& g : model_.links[l].collisions) {
+        perception::RenderObject o;
+        Pose X_GO;
+        if (!GeometryMesh(g, &o.mesh, &X_GO)) continue;
+        o.albedo = Eigen::Vector3f(0.55f, 0.57f, 0.62f);
+        o.object_id = static_cast<std::uint16_t>(scene.size() + 1);
+        o.material.specular = 0.3f;
+        parts.push_back(Part{static_cast<int>(l), g.X_LG * X_GO});
+        scene.push_back(std::move(o));
+      }
+    }
+    perception::RenderObject tool;
+    tool.mesh = haptics::MakeCylinderMesh(tool_.radius_m, tool_.length_m, 24);
+    tool.albedo = Eigen::Vector3f(0.85f, 0.85f, 0.9f);
+    tool.material.specular = 0.5f;
+    const std::uint16_t tool_id = static_cast<std::uint16_t>(scene.size() + 1);
+    tool.object_id = tool_id;
+    scene.push_back(std::move(tool));
+    renderer.SetObjects(scene);
+
+    perception::LightConfig light;
+    light.ambient = 0.35f;
+    std::vector<bool> tinted_now(tissues, false);
+    std::vector<Pose> X_WL;
+    perception::RenderedView view;
+    while (true) {
+      Job job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [this] { return stop_ || job_.has_value(); });
+        if (stop_) return;
+        job = std::move(*job_);
+        job_.reset();
+      }
+      // The untouchable tint as the microscope's (perception::TintRegions's colour, half and half).
+      job.tinted.resize(tissues, false);
+      if (job.tinted != tinted_now) {
+        tinted_now = job.tinted;
+        for (std::size_t i = 0; i < tissues; ++i) {
+          const Eigen::Vector3f tint(0.0f, 0.9f, 1.0f);
+          scene[i].albedo = tinted_now[i] ? Eigen::Vector3f(0.5f * (tissue_[i].albedo + tint)) : tissue_[i].albedo;
+        }
+        renderer.SetObjects(scene);
+      }
+      if (job.q.size() == model_.joints.size()) {
+        sim::LinkPoses(model_, job.q, &X_WL);
+        for (std::size_t p = 0; p < parts.size(); ++p) {
+          renderer.SetObjectPose(static_cast<std::uint16_t>(tissues + p + 1),
+                                 X_WB_ * X_WL[static_cast<std::size_t>(parts[p].link)] * parts[p].X_LO);
+        }
+      }
+      renderer.SetObjectPose(tool_id, job.X_WT);
+      renderer.RenderInto(job.camera, light, view);
+      std::lock_guard<std::mutex> lock(mutex_);
+      frame_ = view.colour.clone();
+      frame_camera_ = job.camera;
+      fresh_ = true;
+      ++frames_;
+    }
+  } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    error_ = e.what();
+  }
+}
+
+}  // namespace hapnav::apps

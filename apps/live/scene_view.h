@@ -1,0 +1,94 @@
+#pragma once
+// The live window's free 3D view (docs/live.md "The 3D view"): the tissue as the microscope sees
+// it (its untouchable objects tinted), the slave arm's links (their URDF collision boxes,
+// cylinders and spheres) at the joint positions of the latest tick, and the tool — drawn by the
+// offscreen renderer (perception/offscreen_renderer.h, EGL) on a thread of its own, so that its
+// context never meets the window's and a slow frame never holds up the window. The window asks
+// for frames (Request: the latest wins) and takes them when they are ready (TakeFrame).
+//
+// OrbitCamera is the view's camera: it turns about a target point (yaw about the world's z,
+// pitch above the xy plane), pans the target in the image plane and zooms by distance.
+
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "haptics/tool_shape.h"
+#include "perception/offscreen_renderer.h"
+#include "perception/pinhole_camera.h"
+#include "sim/robot/robot_model.h"
+
+namespace hapnav::apps {
+
+struct OrbitCamera {
+  haptics::Vec3 target_W = haptics::Vec3::Zero();
+  double yaw_rad = -2.2;     ///< about the world's z, from +x
+  double pitch_rad = 0.6;    ///< above the world's xy plane, in (−π/2, π/2)
+  double distance_m = 0.12;  ///< from the target, > 0
+  double fov_y_rad = 0.7;
+
+  /// The camera for a width × height image (near 5 % of the distance, far 20× it).
+  perception::PinholeCamera Camera(int width, int height) const;
+  /// Left drag: turn by the pointer's motion (0.01 rad a pixel), the pitch kept within ±1.5 rad.
+  void Orbit(double dx_px, double dy_px);
+  /// Right drag: move the target with the pointer in the image plane at the target's depth.
+  void Pan(double dx_px, double dy_px, int height);
+  /// Wheel: each notch forward brings the camera 15 % nearer, within [5 mm, 2 m].
+  void Zoom(double notches);
+};
+
+class SceneView {
+ public:
+  /// What the view draws: the tissue (object ids 1..N), the robot `model` placed at X_WB, the
+  /// tool. Starts the rendering thread, which makes the renderer (width × height); if it cannot
+  /// (no EGL), error() says why and no frame ever comes.
+  SceneView(std::vector<perception::RenderObject> tissue, sim::RobotModel model, const haptics::Pose& X_WB,
+            const haptics::ToolShape& tool, int width, int height);
+  /// Stops the thread and joins it.
+  ~SceneView();
+  SceneView(const SceneView&) = delete;
+  SceneView& operator=(const SceneView&) = delete;
+
+  /// Asks for a frame of the arm at joint positions `q` (model.joints order) with the tool at
+  /// X_WT, seen by `camera` (its size the view's), the tissue objects whose `tinted` entry is true
+  /// (by index) tinted. Replaces a request not yet taken up.
+  void Request(const perception::PinholeCamera& camera, const std::vector<double>& q, const haptics::Pose& X_WT,
+               const std::vector<bool>& tinted);
+  /// The newest frame (RGB8) and its camera, once per frame drawn; false when none is new.
+  bool TakeFrame(cv::Mat* rgb, perception::PinholeCamera* camera);
+  /// Why the view draws nothing ("" while it works).
+  std::string error() const;
+  std::int64_t frames() const;
+
+ private:
+  struct Job {
+    perception::PinholeCamera camera;
+    std::vector<double> q;
+    haptics::Pose X_WT = haptics::Pose::Identity();
+    std::vector<bool> tinted;
+  };
+  void Run();
+
+  std::vector<perception::RenderObject> tissue_;
+  sim::RobotModel model_;
+  haptics::Pose X_WB_;
+  haptics::ToolShape tool_;
+  int width_, height_;
+  mutable std::mutex mutex_;  // guards everything below (the window's thread and the view's)
+  std::condition_variable wake_;
+  std::optional<Job> job_;
+  cv::Mat frame_;
+  perception::PinholeCamera frame_camera_;
+  bool fresh_ = false, stop_ = false;
+  std::string error_;
+  std::int64_t frames_ = 0;
+  std::thread thread_;
+};
+
+}  // namespace hapnav::apps
