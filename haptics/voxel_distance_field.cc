@@ -336,7 +336,7 @@ void VoxelDistanceField::BoxDistance(const Vec3& r, double* phi_m, Vec3* normal_
     // Orthogonal lattice: the index-space clamp is the world closest point.
     const Vec3 w = M_ * e;
     *phi_m = w.norm();
-    *normal_W = w / *phi_m;
+    if (normal_W != nullptr) *normal_W = w / *phi_m;
     return;
   }
   // Inside the box: the nearest face (ties: lowest axis, low side first).
@@ -350,7 +350,7 @@ void VoxelDistanceField::BoxDistance(const Vec3& r, double* phi_m, Vec3* normal_
     if (to_hi < best) best = to_hi, axis = a, side = 1.0;
   }
   *phi_m = -best;
-  *normal_W = (side / face_normal_scale_[axis]) * A_.row(axis).transpose();
+  if (normal_W != nullptr) *normal_W = (side / face_normal_scale_[axis]) * A_.row(axis).transpose();
 }
 
 inline bool VoxelDistanceField::InSampleBox(const Vec3& r) const noexcept {
@@ -426,15 +426,14 @@ inline void VoxelDistanceField::Finish(const Located& at, const float blend[4], 
 
 inline double VoxelDistanceField::FinishPhi(const Located& at) const noexcept {
   double phi = 0.0;
-  Vec3 unused;
   switch (at.where) {
     case Where::kBand:
       return FieldBricks::BlendPhi(at.cell, at.corner, at.t[0], at.t[1], at.t[2]) * bricks_.phi_step_m();
     case Where::kOutsideBand:
-      OutsideBand(at.r, &phi, &unused);
+      OutsideBand(at.r, &phi, nullptr);
       return phi;
     case Where::kOutsideBox:
-      BoxDistance(at.r, &phi, &unused);
+      BoxDistance(at.r, &phi, nullptr);
       return phi;
     case Where::kNotFinite:
       return std::numeric_limits<double>::quiet_NaN();

@@ -168,11 +168,12 @@ class VoxelDistanceField final : public DistanceField {
   static VoxelDistanceField Build(const char* function, const LabelVolume& geometry, const Index3& object_min,
                                   const Index3& object_max, InsideFn inside, const VoxelFieldConfig& options);
   // The signed distance to the object's box (index coordinates r relative to the sample box)
-  // and its normal; used outside the sample box and as the normal of last resort.
+  // and its normal (none asked for: normal_W null); used outside the sample box and as the normal
+  // of last resort.
   void BoxDistance(const Vec3& r, double* phi_m, Vec3* normal_W) const noexcept;
   // Whether sample-box-relative index r lies in the sample box (false for NaN).
   bool InSampleBox(const Vec3& r) const noexcept;
-  // φ and normal in the sample box outside the band (see above).
+  // φ and normal (none asked for: normal_W null) in the sample box outside the band (see above).
   void OutsideBand(const Vec3& r, double* phi_m, Vec3* normal_W) const noexcept;
   // A reading in three stages: where the point is (and, in the band, its cell's 8 samples), the
   // blend of those samples, and the result.
