@@ -95,7 +95,18 @@ ForceModel::ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunc
   }
   if (satellites_.points.size() >= kMinPointsForClusters) {
     clusters_ = CullingClusters::Build(satellites_, kClusterSize);
-    in_live_cluster_.resize(satellites_.points.size());
+    in_live_cluster_.resize(clusters_.size());
+    cluster_read_.resize(clusters_.size());
+    const std::size_t refs = references_T_.size();
+    cluster_reach_.assign(clusters_.size() * refs, 0.0);
+    for (std::size_t c = 0; c < clusters_.size(); ++c) {
+      for (std::size_t k = clusters_.begin[c]; k < clusters_.begin[c + 1]; ++k) {
+        const std::size_t i = clusters_.order[k];
+        for (std::size_t r = 0; r < refs; ++r) {
+          cluster_reach_[c * refs + r] = std::max(cluster_reach_[c * refs + r], reach_[i * refs + r]);
+        }
+      }
+    }
   }
   const std::size_t batch = std::max(satellites_.points.size(), clusters_.size());
   query_W_.resize(batch);
@@ -227,41 +238,78 @@ std::size_t ForceModel::CullSatellites(const Pose& X_WT, const DistanceField& fi
   const bool clustered = clusters_.size() > 0;
   if (clustered) {
     std::fill(in_live_cluster_.begin(), in_live_cluster_.end(), std::uint8_t{0});
-    for (std::size_t c = 0; c < clusters_.size(); ++c) query_W_[c] = X_WT * clusters_.centres_T[c];
-    field.PhiMany(query_W_.data(), static_cast<int>(clusters_.size()), query_phi_.data());
-    out->field_queries += static_cast<int>(clusters_.size());
+    // Clusters the references rule out need no reading of their own: each member's bound from
+    // the references is at least the cluster's, so the members would be culled below anyway.
+    std::size_t to_read = 0;
     for (std::size_t c = 0; c < clusters_.size(); ++c) {
-      const double phi_centre = query_phi_[c];
-      if (phi_centre - lipschitz * clusters_.radii_m[c] >= cull_at) continue;
-      for (std::size_t k = clusters_.begin[c]; k < clusters_.begin[c + 1]; ++k)
-        in_live_cluster_[clusters_.order[k]] = 1;
+      double bound = -std::numeric_limits<double>::infinity();
+      for (std::size_t r = 0; r < refs; ++r)
+        bound = std::max(bound, phi_ref[r] - lipschitz * cluster_reach_[c * refs + r]);
+      if (refs > 0 && bound >= cull_at) continue;
+      query_W_[to_read] = X_WT * clusters_.centres_T[c];
+      cluster_read_[to_read++] = c;
+    }
+    field.PhiMany(query_W_.data(), static_cast<int>(to_read), query_phi_.data());
+    out->field_queries += static_cast<int>(to_read);
+    for (std::size_t j = 0; j < to_read; ++j) {
+      const std::size_t c = cluster_read_[j];
+      if (query_phi_[j] - lipschitz * clusters_.radii_m[c] >= cull_at) continue;
+      in_live_cluster_[c] = 1;
     }
   }
 
   // The work comes in passes over the satellites that survive the culling (active_), so that the
   // field readings of different satellites, which do not depend on each other, follow one another
   // and overlap in the processor; each satellite's arithmetic is the same as in one pass.
-  std::size_t active = 0;
-  for (std::size_t i = 0; i < satellites_.points.size(); ++i) {
-    SatelliteState& st = states_[i];
-    st.p_W = X_WT * satellites_.points[i].p_T;
+  // Only the satellites read last time carry a reading to clear; the others are clear already.
+  for (std::size_t k = 0; k < read_count_; ++k) {
+    SatelliteState& st = states_[active_[k]];
     st.crossed = false;
     st.in_bounds = true;
     st.penetration_m = 0.0;
     st.normal_W.setZero();
     st.force_W.setZero();
+  }
+  std::size_t active = 0;
+  auto consider = [&](std::size_t i) {
     // A satellite that remembers its entry side is read wherever it is (haptics/entry_side.h).
     const bool remembered = entry_[i].active();
-    if (clustered && !in_live_cluster_[i] && !remembered) continue;
     if (refs > 0 && !remembered) {
       double bound = -std::numeric_limits<double>::infinity();
       for (std::size_t r = 0; r < refs; ++r) bound = std::max(bound, phi_ref[r] - lipschitz * reach_[i * refs + r]);
-      if (bound >= cull_at) continue;
+      if (bound >= cull_at) return;
     }
     active_[active++] = i;
+  };
+  if (clustered) {
+    // Cluster by cluster, so that a cluster ruled out costs nothing per member (unless some
+    // satellite remembers an entry side: those are read wherever they are); then in satellite
+    // order, the order of the sums.
+    for (std::size_t c = 0; c < clusters_.size(); ++c) {
+      const std::size_t* member = clusters_.order.data() + clusters_.begin[c];
+      const std::size_t* end = clusters_.order.data() + clusters_.begin[c + 1];
+      if (in_live_cluster_[c]) {
+        for (; member != end; ++member) consider(*member);
+      } else if (remembered_count_ > 0) {
+        for (; member != end; ++member) {
+          if (entry_[*member].active()) consider(*member);
+        }
+      }
+    }
+    std::sort(active_.begin(), active_.begin() + static_cast<std::ptrdiff_t>(active));
+  } else {
+    for (std::size_t i = 0; i < satellites_.points.size(); ++i) consider(i);
   }
-
+  for (std::size_t k = 0; k < active; ++k) states_[active_[k]].p_W = X_WT * satellites_.points[active_[k]].p_T;
+  read_count_ = active;
+  states_pose_ = X_WT;
   return active;
+}
+
+std::span<const SatelliteState> ForceModel::satellite_states() const {
+  // The satellites not read in the last update are where that pose put them.
+  for (std::size_t i = 0; i < states_.size(); ++i) states_[i].p_W = states_pose_ * satellites_.points[i].p_T;
+  return states_;
 }
 
 void ForceModel::ReadDirect(const Pose& X_WT, const DistanceField& field, std::size_t active,
@@ -365,10 +413,12 @@ void ForceModel::CombineReadings(const Pose& X_WT, std::size_t active, ForceResu
       // Past the middle of a thin structure, the face the root came in through.
       if (aura > 0.0) {
         const StalkMarch& march = marches_[k];
-        if (entry_[active_[k]].Update(march.root_W(), march.root_phi_m(), march.root_normal_W(), d.s_W, margin_m_, aura,
-                                      &x, &n)) {
+        EntrySide& entry = entry_[active_[k]];
+        const bool was_remembered = entry.active();
+        if (entry.Update(march.root_W(), march.root_phi_m(), march.root_normal_W(), d.s_W, margin_m_, aura, &x, &n)) {
           crossed = x > 0.0;
         }
+        remembered_count_ += static_cast<int>(entry.active()) - static_cast<int>(was_remembered);
       }
       if (crossed) {
         st.crossed = true;
@@ -393,6 +443,7 @@ void ForceModel::CombineReadings(const Pose& X_WT, std::size_t active, ForceResu
 
 void ForceModel::ForgetEntrySides() noexcept {
   for (EntrySide& e : entry_) e.Forget();
+  remembered_count_ = 0;
 }
 
 void ForceModel::Aggregate(ForceResult* result) const noexcept {

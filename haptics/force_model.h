@@ -116,8 +116,10 @@ struct ForceResult {
 ///    evaluated and read as no contact, with `in_bounds` true. Sets of kMinPointsForClusters or
 ///    more are first culled by clusters (CullingClusters): φ at a cluster's centre, less L times
 ///    its radius, bounds φ at its members and along their stalks, so a cluster whose bound reaches
-///    m + δ is skipped whole. Either way a culled satellite is one whose reading would add
-///    nothing.
+///    m + δ is skipped whole. A cluster whose members the reference points already rule out (the
+///    bound from each reference to the cluster's farthest member) is skipped without reading its
+///    centre: far from the region an update costs its reference readings only. Either way a
+///    culled satellite is one whose reading would add nothing.
 ///  - Point shells (kSurfaceSum, kSurfaceMean): each point p_i of the tool's surface, with inward
 ///    normal −s_i, reads VPS's tangent-plane force (McNeely et al. 1999, §4): the plane
 ///    perpendicular to −s_i through the region's surface point nearest p_i, q_i = p_i − φ(p_i)·n_i;
@@ -186,8 +188,9 @@ class ForceModel {
   /// model that has seen no earlier pose. Evaluate forgets by itself when the field changes or a
   /// root jumps; call this between unrelated runs on one field. noexcept.
   void ForgetEntrySides() noexcept;
-  /// Per-satellite states of the last Evaluate, same order as satellites().points.
-  std::span<const SatelliteState> satellite_states() const { return states_; }
+  /// Per-satellite states of the last Evaluate, same order as satellites().points (the positions
+  /// of satellites the culling skipped are filled in here, O(N)).
+  std::span<const SatelliteState> satellite_states() const;
 
  private:
   // Evaluate for kContinuousAura.
@@ -226,7 +229,10 @@ class ForceModel {
   SatelliteSet satellites_;
   MappingFunction mapping_;
   double margin_m_;
-  std::vector<SatelliteState> states_;
+  mutable std::vector<SatelliteState> states_;  // p_W set on reading; satellite_states() fills the rest
+  Pose states_pose_ = Pose::Identity();         // the pose of the last update
+  std::size_t read_count_ = 0;                  // satellites read in the last update: active_[0, n)
+  int remembered_count_ = 0;                    // satellites whose EntrySide is active
   // Scratch of Evaluate, sized at construction: the satellites the culling keeps, their direct
   // readings and stalk marches (by position in active_), and the marches still running.
   std::vector<std::size_t> active_;
@@ -241,10 +247,14 @@ class ForceModel {
   std::vector<Vec3> query_W_;
   std::vector<FieldSample> reading_;
   std::vector<double> query_phi_;
-  std::vector<Vec3> references_T_;             // culling reference points on the tool axis
-  std::vector<double> reach_;                  // |p_i − ref_r|, satellite-major
-  CullingClusters clusters_;                   // empty below kMinPointsForClusters
-  std::vector<std::uint8_t> in_live_cluster_;  // scratch: per satellite, its cluster was not ruled out
+  std::vector<Vec3> references_T_;  // culling reference points on the tool axis
+  std::vector<double> reach_;       // |p_i − ref_r|, satellite-major
+  CullingClusters clusters_;        // empty below kMinPointsForClusters
+  // Per cluster and reference, max over its members of reach_ (cluster-major): the reference's
+  // bound on the cluster, never above any member's own bound (the same floats, so exactly).
+  std::vector<double> cluster_reach_;
+  std::vector<std::size_t> cluster_read_;      // scratch: the clusters whose centre is read
+  std::vector<std::uint8_t> in_live_cluster_;  // scratch: per cluster, not ruled out
   // kContinuousAura: the tool's surface sample and the per-object nearest points of an update.
   static constexpr std::size_t kMaxContinuousObjects = 256;
   std::optional<ToolSurfaceDistance> surface_;
