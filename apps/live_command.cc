@@ -22,6 +22,7 @@
 #include "haptics/force_model.h"
 #include "sim/common/input_file.h"
 #include "sim/live/live_session.h"
+#include "sim/live/replay_master.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/scenario_view.h"
 
@@ -92,9 +93,7 @@ void CheckScreenshot(const std::string& file) {
 }
 
 int Live(const LiveCommandFlags& flags) {
-  if (flags.device != "mouse" && flags.device != "network") {
-    throw UsageError("--device: expected mouse or network, got '" + flags.device + "'");
-  }
+  const DeviceChoice device = ParseDeviceFlag(flags.device, true);
   if (!(flags.hand_stiffness_N_per_m > 0 && std::isfinite(flags.hand_stiffness_N_per_m))) {
     throw UsageError(fmt::format("--hand-stiffness: must be finite and > 0, got {}", flags.hand_stiffness_N_per_m));
   }
@@ -120,8 +119,8 @@ int Live(const LiveCommandFlags& flags) {
     throw UsageError(std::string("--camera: ") + e.what());
   }
   LiveFlags live = flags.live;
-  // The mouse master talks to the bridge over loopback on a free port unless one is asked for.
-  if (flags.device == "mouse" && !flags.port_given) live.port = 0;
+  // The mouse master and a replay talk to the bridge over loopback on a free port unless one is asked for.
+  std::optional<sim::RecordedHand> hand = PrepareMaster(device, flags.port_given, live);
   const sim::LiveConfig config = LiveConfigFrom(live, scenario);
   // A display that cannot open is said before anything is built.
   try {
@@ -159,7 +158,7 @@ int Live(const LiveCommandFlags& flags) {
     throw UsageError(e.what());
   }
   std::unique_ptr<MouseMaster> mouse;
-  if (flags.device == "mouse") {
+  if (device.kind == DeviceChoice::Kind::kMouse) {
     MouseMasterConfig m;
     m.hand_stiffness_N_per_m = flags.hand_stiffness_N_per_m;
     mouse = std::make_unique<MouseMaster>(session->port(), m);
@@ -179,11 +178,17 @@ int Live(const LiveCommandFlags& flags) {
                    "{}: a {}x{} window; the camera view '{}' ({}x{} px) at its origin; {} on udp {}:{}; support "
                    "model {}{}\n",
                    kCommand, layout.window_width(), layout.window_height(), camera.name, layout.view_width,
-                   layout.view_height, mouse ? "the mouse master" : "listening for a network device", live.host,
-                   session->port(), haptics::ToString(session->support()),
+                   layout.view_height,
+                   mouse  ? "the mouse master"
+                   : hand ? "replaying the hand of " + hand->file.string()
+                          : std::string("listening for a network device"),
+                   live.host, session->port(), haptics::ToString(session->support()),
                    script ? ", playing " + flags.script : std::string())
             << std::flush;
 
+  // A replay's client starts last, so its clock starts at the loop's first tick (replay_master.h).
+  std::optional<sim::ReplayMaster> replay;
+  if (hand) replay.emplace(std::move(*hand), session->port(), config.device.period_s);
   bool closed = false;
   BothSinks sinks(station, recording ? &*recording : nullptr);
   const sim::LiveResult result = session->Run(
@@ -198,6 +203,7 @@ int Live(const LiveCommandFlags& flags) {
   cv::Mat pixels;
   station.Frame(true, flags.screenshot.empty() ? nullptr : &pixels);
   mouse.reset();
+  replay.reset();
   if (scene)
     std::cout << fmt::format("{}: the 3D view drew {} frames{}\n", kCommand, scene->frames(),
                              scene->error().empty() ? "" : " (" + scene->error() + ")");
@@ -228,7 +234,9 @@ void AddLiveCommand(CLI::App& app, int* exit_code) {
       "scenario, script or option, or a display that cannot open.");
   cmd->add_option("SCENARIO", f->scenario, "scenario YAML file (with a label volume and a camera)")->required();
   cmd->add_option("--camera", f->camera, "the camera whose view is shown (default: the scenario's first)");
-  cmd->add_option("--device", f->device, "the master: mouse (the window's virtual master) or network")
+  cmd->add_option("--device", f->device,
+                  "the master: mouse (the window's virtual master), network, or replay:DIR (the hand of a recording, "
+                  "DIR/device.csv; the run lasts as long as the recording unless --exit-after says)")
       ->capture_default_str();
   cmd->add_option("--script", f->script, "play these timed mouse and key events instead of the window's input");
   cmd->add_option("--screenshot", f->screenshot, "write the last frame of the window to this PNG file");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <ostream>
 #include <stdexcept>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -89,6 +90,33 @@ sim::LiveConfig LiveConfigFrom(const LiveFlags& f, const sim::Scenario& scenario
     c.support = *kind;
   }
   return c;
+}
+
+DeviceChoice ParseDeviceFlag(const std::string& value, bool mouse_allowed) {
+  constexpr std::string_view kReplay = "replay:";
+  DeviceChoice d;
+  if (value == "network") return d;
+  if (mouse_allowed && value == "mouse") {
+    d.kind = DeviceChoice::Kind::kMouse;
+    return d;
+  }
+  if (value.rfind(kReplay, 0) == 0) {
+    d.kind = DeviceChoice::Kind::kReplay;
+    d.replay = value.substr(kReplay.size());
+    if (d.replay.empty()) throw UsageError("--device: replay: needs a recording's directory, e.g. replay:out/rec");
+    return d;
+  }
+  throw UsageError(
+      fmt::format("--device: expected {}network or replay:DIR, got '{}'", mouse_allowed ? "mouse, " : "", value));
+}
+
+std::optional<sim::RecordedHand> PrepareMaster(const DeviceChoice& device, bool port_given, LiveFlags& flags) {
+  if (device.loopback() && !port_given) flags.port = 0;
+  if (device.kind != DeviceChoice::Kind::kReplay) return std::nullopt;
+  const sim::NetworkDeviceConfig bridge;
+  sim::RecordedHand hand = sim::LoadRecordedHand(device.replay, bridge.max_position_m, bridge.max_speed_m_per_s);
+  if (flags.exit_after_s == 0) flags.exit_after_s = hand.duration_s(bridge.period_s);
+  return hand;
 }
 
 void PrintLiveSummary(const sim::LiveResult& r, const char* command, std::ostream& out) {

@@ -5,12 +5,15 @@
 
 #include <signal.h>
 
+#include <filesystem>
 #include <iosfwd>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "sim/live/live_session.h"
+#include "sim/live/recorded_hand.h"
 #include "sim/scenario/scenario.h"
 
 namespace hapnav::apps {
@@ -36,6 +39,26 @@ void AddLiveFlags(CLI::App& cmd, LiveFlags& f, const std::string& exit_after_hel
 /// The session's config from the flags, checked against `scenario` (--support one of its models).
 /// Throws UsageError naming the flag and the value.
 sim::LiveConfig LiveConfigFrom(const LiveFlags& f, const sim::Scenario& scenario);
+
+/// The master `--device` names: the live window's mouse, a network device, or a recording's hand
+/// played back ("replay:DIR", sim/live/replay_master.h).
+struct DeviceChoice {
+  enum class Kind { kMouse, kNetwork, kReplay };
+  Kind kind = Kind::kNetwork;
+  std::filesystem::path replay;  ///< the recording's directory (kReplay)
+  /// The master is a device client of the bridge over loopback (a free port unless --port says).
+  bool loopback() const noexcept { return kind != Kind::kNetwork; }
+};
+
+/// Parses --device: "network", "replay:DIR", and "mouse" when `mouse_allowed`. Throws UsageError
+/// naming the flag and the value.
+DeviceChoice ParseDeviceFlag(const std::string& value, bool mouse_allowed);
+
+/// What a loopback master changes in the flags before LiveConfigFrom: a free port unless
+/// `port_given`. For a replay, also loads the recording's hand (throws sim::InputError naming the
+/// file, line and column: exit 2) and, without --exit-after, sets the run's length to the
+/// recording's.
+std::optional<sim::RecordedHand> PrepareMaster(const DeviceChoice& device, bool port_given, LiveFlags& flags);
 
 /// Prints the run's loop timing, device counters and slave figures, prefixed with `command`.
 void PrintLiveSummary(const sim::LiveResult& r, const char* command, std::ostream& out);

@@ -12,6 +12,7 @@
 #include "apps/live_recording.h"
 #include "apps/usage_error.h"
 #include "sim/live/live_session.h"
+#include "sim/live/replay_master.h"
 #include "sim/scenario/scenario.h"
 
 namespace hapnav::apps {
@@ -20,7 +21,9 @@ namespace {
 struct ServeFlags {
   std::string scenario;
   std::string record;
+  std::string device = "network";
   bool no_plot = false;
+  bool port_given = false;
   LiveFlags live;
 };
 
@@ -35,7 +38,10 @@ int Serve(const ServeFlags& flags) {
   } catch (const sim::ConfigError& e) {
     throw UsageError(e.what());
   }
-  const sim::LiveConfig config = LiveConfigFrom(flags.live, scenario);
+  const DeviceChoice device = ParseDeviceFlag(flags.device, false);
+  LiveFlags live = flags.live;
+  std::optional<sim::RecordedHand> hand = PrepareMaster(device, flags.port_given, live);
+  const sim::LiveConfig config = LiveConfigFrom(live, scenario);
   // Blocked before any thread starts (threads inherit the mask).
   StopSignals signals;
   std::unique_ptr<sim::LiveSession> session;
@@ -56,17 +62,25 @@ int Serve(const ServeFlags& flags) {
                    "{}: listening on udp {}:{} (device profile {}, forces clamped to {:g} N; watchdog {:g} ms, ramp "
                    "{:g} ms); the handle at D's origin holds the tool tip at {} m (W), motion scale {:g}; the "
                    "scenario's last waypoint {} m is the handle at {} m (D); support model {}\n",
-                   kCommand, flags.live.host, session->port(), config.device.profile.name,
-                   config.device.profile.max_force_N, config.device.watchdog.timeout_s * 1e3,
-                   config.device.watchdog.ramp_s * 1e3, Point(session->start_tip_W()), config.link.mapping.motion_scale,
-                   Point(traj.points_W.back()), Point(session->DevicePointFor(traj.points_W.back())),
-                   haptics::ToString(session->support()))
+                   kCommand, live.host, session->port(), config.device.profile.name, config.device.profile.max_force_N,
+                   config.device.watchdog.timeout_s * 1e3, config.device.watchdog.ramp_s * 1e3,
+                   Point(session->start_tip_W()), config.link.mapping.motion_scale, Point(traj.points_W.back()),
+                   Point(session->DevicePointFor(traj.points_W.back())), haptics::ToString(session->support()))
             << std::flush;
+  // A replay's client starts last, so its clock starts at the loop's first tick (replay_master.h).
+  std::optional<sim::ReplayMaster> replay;
+  if (hand) {
+    std::cout << fmt::format("{}: replaying the hand of {} ({} ticks, {:.3f} s)\n", kCommand, hand->file.string(),
+                             hand->rows.size(), hand->duration_s(config.device.period_s))
+              << std::flush;
+    replay.emplace(std::move(*hand), session->port(), config.device.period_s);
+  }
 
   const sim::LiveResult result = session->Run(
       recording ? &*recording : nullptr, [&signals] { return signals.Poll() != 0; },
       [](std::string_view line) { std::cerr << kCommand << ": " << line << '\n'; });
   signals.Restore();
+  replay.reset();
   PrintLiveSummary(result, kCommand, std::cout);
   if (!recording) return 0;
   return recording->Finish(result, config, session->port(), !flags.no_plot && scenario.plots, "serve");
@@ -86,14 +100,25 @@ void AddServeCommand(CLI::App& app, int* exit_code) {
       "period p50/p99/max and overruns. With --record DIR writes DIR/ticks.csv and DIR/summary.json in the run "
       "format, DIR/metrics.csv as `compare` writes it, DIR/device.csv and DIR/forces.png. Ends after --exit-after "
       "seconds, or on SIGINT/SIGTERM (the "
-      "recording is still written). Exits 2 on a bad scenario or option, or a port that cannot be bound.");
+      "recording is still written). --device replay:DIR plays the hand of a recording (DIR/device.csv) as the "
+      "device instead, over loopback, for as long as the recording unless --exit-after says. Exits 2 on a bad scenario "
+      "or option, or a port that cannot be bound.");
   cmd->add_option("SCENARIO", f->scenario, "scenario YAML file")->required();
   AddLiveFlags(*cmd, f->live, "stop after this many seconds of the loop (0: on SIGINT/SIGTERM)");
   cmd->add_option(
       "--record", f->record,
       "write ticks.csv, summary.json, metrics.csv, device.csv and forces.png to this directory (whole or not at all)");
   cmd->add_flag("--no-plot", f->no_plot, "with --record: no forces.png (an earlier one is removed)");
-  cmd->callback([f, exit_code] { *exit_code = Serve(*f); });
+  cmd->add_option(
+         "--device", f->device,
+         "the master: network (a device on --host:--port) or replay:DIR (the hand of a recording, DIR/device.csv, "
+         "played over loopback on a free port unless --port says; the run lasts as long as the recording unless "
+         "--exit-after says)")
+      ->capture_default_str();
+  cmd->callback([f, exit_code, cmd] {
+    f->port_given = cmd->count("--port") > 0;
+    *exit_code = Serve(*f);
+  });
 }
 
 }  // namespace hapnav::apps

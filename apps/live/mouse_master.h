@@ -5,19 +5,20 @@
 // measured_cp, measured_cv and buttons out at 1 kHz, servo_cf and operating_state back). So the
 // session sees one kind of device, whichever moves it.
 //
+// The client's thread and socket are sim/device/device_client.h.
+//
 // The hand and the handle: the window sets where the hand puts the handle, p_hand (D, m); the
 // handle sent is p_DH = p_hand + F_D / k_hand, the last force received yielding against a hand
 // of stiffness k_hand, so a push of the virtual wall moves the handle back as it would move a
 // real handle in a relaxed grip. Its velocity is the backward difference over the send period.
 // The handle's orientation is the identity (the tool axis is the scenario's).
 
-#include <atomic>
 #include <cstdint>
-#include <memory>
 #include <mutex>
-#include <thread>
+#include <optional>
 
 #include "haptics/geometry_types.h"
+#include "sim/device/device_client.h"
 #include "sim/device/device_messages.h"
 
 namespace hapnav::apps {
@@ -35,7 +36,7 @@ class MouseMaster {
   /// std::invalid_argument for a bad config and std::system_error when no socket can be made.
   MouseMaster(int bridge_port, const MouseMasterConfig& config = {});
   /// Stops the thread and joins it.
-  ~MouseMaster();
+  ~MouseMaster() = default;
   MouseMaster(const MouseMaster&) = delete;
   MouseMaster& operator=(const MouseMaster&) = delete;
 
@@ -52,18 +53,17 @@ class MouseMaster {
   Reading reading() const;
 
  private:
-  void Run();
+  // The client's thread, each period: the state to send from the hand and the newest force.
+  void Fill(const sim::DeviceClientReceived& received, sim::DeviceStateMessage& state);
 
   MouseMasterConfig config_;
-  int bridge_port_;
   mutable std::mutex mutex_;  // guards hand_, clutch_, coag_ and reading_ (not the session's thread)
   haptics::Vec3 hand_D_ = haptics::Vec3::Zero();
   bool clutch_ = false, coag_ = false;
   Reading reading_;
-  std::atomic<bool> stop_{false};
-  struct Link;  // the socket and the bridge's address
-  std::unique_ptr<Link> link_;
-  std::thread thread_;
+  haptics::Vec3 previous_D_ = haptics::Vec3::Zero();  // the client's thread only
+  bool first_ = true;
+  std::optional<sim::DeviceClient> client_;  // last: started once the rest is built, stopped first
 };
 
 }  // namespace hapnav::apps

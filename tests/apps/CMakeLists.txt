@@ -99,7 +99,8 @@ set_tests_properties(cli.study.same_bytes_twice PROPERTIES COST 30)
 # serve: the live loop with the reference device client over loopback (recording, forces, latency,
 # watchdog, malformed datagrams), SIGINT, --help and bad input. The round trips measure real time:
 # the asan stage, several times slower, leaves them out (docs/testing.md).
-set(serve_cases loopback_round_trip sigint_writes_the_recording bad_input_exits_2_and_writes_nothing
+set(serve_cases loopback_round_trip sigint_writes_the_recording replay_reproduces_the_tool_path
+    bad_input_exits_2_and_writes_nothing
     help_documents_flags)
 foreach(case ${serve_cases})
   add_test(NAME cli.serve.${case}
@@ -107,7 +108,7 @@ foreach(case ${serve_cases})
                    ${PROJECT_SOURCE_DIR}/scenarios ${PROJECT_SOURCE_DIR}/scripts/device_client.py ${case})
   set_tests_properties(cli.serve.${case} PROPERTIES LABELS cli TIMEOUT 300)
 endforeach()
-set_tests_properties(cli.serve.loopback_round_trip cli.serve.sigint_writes_the_recording
+set_tests_properties(cli.serve.loopback_round_trip cli.serve.sigint_writes_the_recording cli.serve.replay_reproduces_the_tool_path
                      PROPERTIES LABELS "cli;asan_skip")
 
 # live: the window under Xvfb (xvfb-run from scripts/setup.sh; no display needed), driven by
@@ -117,6 +118,7 @@ set_tests_properties(cli.serve.loopback_round_trip cli.serve.sigint_writes_the_r
 # asan stage leaves the window's cases out (docs/testing.md).
 find_program(HAPNAV_XVFB_RUN xvfb-run REQUIRED)
 set(live_cases click_tints_the_nerve force_arrow_near_the_marked_nerve docs_demo_plays network_device_moves_the_tool
+    replay_plays_a_recorded_hand
     bad_input_exits_2 help_documents_flags)
 foreach(case ${live_cases})
   add_test(NAME cli.live.${case}

@@ -186,6 +186,31 @@ def network_device_moves_the_tool(hapnav, scenarios, docs, client, tmp):
     check(arrow >= 20, f"the force arrow has {arrow} pixels")
 
 
+def replay_plays_a_recorded_hand(hapnav, scenarios, docs, client, tmp):
+    """A scripted mouse run recorded, then replayed as the master in the window (--device
+    replay:DIR): the tool's path comes back (the check and its tolerance are serve's,
+    serve_cli_test.check_replay) and the recording's tables are compare's."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import serve_cli_test
+    scenario = os.path.join(scenarios, "facial_nerve_head_on.yaml")
+    # Down 6.5 mm onto the marked nerve (13 notches of 0.5 mm), a drag of 30 px sideways, then
+    # the clutch held while the wheel lifts the hand 2 mm (the slave holds).
+    events = "events:\n  - {t: 0.2, move: [320, 240]}\n" + "".join(
+        f"  - {{t: {0.3 + 0.08 * i:.2f}, scroll: 1}}\n" for i in range(13)) + (
+        "  - {t: 1.6, press: right}\n  - {t: 1.7, move: [335, 240]}\n  - {t: 1.8, move: [350, 240]}\n"
+        "  - {t: 1.9, release: right}\n  - {t: 2.1, key_down: space}\n  - {t: 2.2, scroll: -4}\n"
+        "  - {t: 2.5, key_up: space}\n")
+    rec, rep = os.path.join(tmp, "rec"), os.path.join(tmp, "rep")
+    r, _ = live(hapnav, scenario, tmp, events, 2.8, "--record", rec, "--no-3d")
+    r = run(hapnav, "live", scenario, "--device", "replay:" + rec, "--record", rep, "--no-3d")
+    print(r.stdout + r.stderr)
+    check(r.returncode == 0, f"live --device replay: exit {r.returncode}: {r.stderr}")
+    check("replaying the hand of " + os.path.join(rec, "device.csv") in r.stdout, "no replay line")
+    serve_cli_test.check = check
+    serve_cli_test.check_replay(rec, rep, "live --device replay")
+    serve_cli_test.check_recording_tables(rec)
+
+
 def one_line_exit_2(r, what, needle):
     check(r.returncode == 2, f"{what}: exit {r.returncode}, expected 2: {r.stderr}")
     lines = r.stderr.strip().splitlines()
@@ -237,7 +262,8 @@ def help_documents_flags(hapnav, scenarios, docs, client, tmp):
 
 
 CASES = {f.__name__: f for f in [click_tints_the_nerve, force_arrow_near_the_marked_nerve, docs_demo_plays,
-                                  network_device_moves_the_tool, bad_input_exits_2, help_documents_flags]}
+                                  network_device_moves_the_tool, replay_plays_a_recorded_hand, bad_input_exits_2,
+                                  help_documents_flags]}
 
 
 def main():

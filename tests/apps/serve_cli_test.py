@@ -156,6 +156,109 @@ def sigint_writes_the_recording(hapnav, scenarios, client, tmp):
     check(abs((tip_z[0] - min(tip_z)) - 2e-3) < 0.2e-3, f"the tip moved {tip_z[0] - min(tip_z)} m, not 2 mm")
 
 
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def record_a_hand(hapnav, scenarios, client, rec, seconds=3.0):
+    """A recording of `serve` driven by the reference client from timed points: down onto the
+    facial nerve (the scenario's last waypoint, 33.75 mm in D) in 1.35 s, held, 10 mm sideways,
+    then the clutch from 2.2 s while the hand lifts 13.75 mm (the slave holds)."""
+    p, port, end_D, _ = start_serve(hapnav, os.path.join(scenarios, BUNDLED), "--port", "0", "--exit-after",
+                                    str(seconds), "--record", rec)
+    points = rec + ".points.csv"
+    z = end_D[2]
+    with open(points, "w") as f:
+        f.write(f"t,x,y,z\n0,0,0,0\n1.35,0,0,{z}\n1.6,0,0,{z}\n2.0,0.01,0,{z}\n2.3,0.01,0,{z}\n2.6,0.01,0,-0.02\n")
+    c = subprocess.run([sys.executable, client, "--port", str(port), "--csv", points, "--duration",
+                        str(seconds - 0.2), "--clutch-from", "2.2"], capture_output=True, text=True, timeout=60)
+    check(c.returncode == 0, "device_client.py failed: " + c.stderr)
+    out, err = p.communicate(timeout=60)
+    check(p.returncode == 0, f"hapnav serve exited {p.returncode}: {err}")
+    return out + err
+
+
+def check_replay(rec, rep, what):
+    """The replay `rep` of recording `rec`: every tick, the watchdog never fired, and the tool's
+    path within the timing the replay cannot control of the recorded one."""
+    with open(os.path.join(rep, "summary.json")) as f:
+        live = json.load(f)["live"]
+    a, b = read_csv(os.path.join(rec, "ticks.csv")), read_csv(os.path.join(rep, "ticks.csv"))
+    # Without --exit-after the replay runs as long as the recording: the same ticks.
+    check(len(a) == len(b) > 1000, f"{what}: {len(b)} ticks replayed of {len(a)}")
+    # States from the first tick to the last, all valid: the force never ramped down.
+    d = live["device"]
+    check(d["watchdog"]["trips"] == 0 and d["refused_total"] == 0 and d["final_state"] == "ENABLED", f"{what}: {d}")
+    check([e["to"] for e in live["events"]] == ["ENABLED"], f"{what}: events {live['events']}")
+    # Which recorded row tick k reads is not exact (replay_master.h): row k or k − 1 by the
+    # client's phase, plus the replay loop's lateness (a late tick reads a newer state), plus a
+    # period per period the loop skipped, plus the replay client's own lateness in sending, which
+    # the 2-core test machine under ctest -j2 keeps within 5 ms. So W = 2T + max late + skipped·T +
+    # 5 ms, and the replayed tip at tick k is where the recorded tip was within W of k: at most the
+    # recorded tip's travel over W around k, plus its largest travel in one tick (the arm's
+    # response to a target that arrived a tick apart).
+    late = max(float(r["late"]) for r in read_csv(os.path.join(rep, "device.csv")))
+    window = 2 * PERIOD + late + live["loop"]["skipped_periods"] * PERIOD + 5e-3
+    n = math.ceil(window / PERIOD)
+    # The recorded clutch came back: pressed on the replay's ticks within the window of its press
+    # and of its release.
+    ca = sum(int(r["clutch"]) for r in read_csv(os.path.join(rec, "device.csv")))
+    cb = sum(int(r["clutch"]) for r in read_csv(os.path.join(rep, "device.csv")))
+    check(ca > 100 and abs(ca - cb) <= 2 * n, f"{what}: clutch ticks {cb}, recorded {ca} (window {n} ticks)")
+    tip = lambda r: (float(r["tip_x"]), float(r["tip_y"]), float(r["tip_z"]))
+    ta, tb = [tip(r) for r in a], [tip(r) for r in b]
+    step = max(math.dist(ta[k], ta[k + 1]) for k in range(len(ta) - 1))
+    worst = 0.0
+    for k in range(len(ta)):
+        travel = max(math.dist(ta[j], ta[k]) for j in range(max(0, k - n), min(len(ta), k + n + 1)))
+        err = math.dist(tb[k], ta[k])
+        worst = max(worst, err)
+        check(err <= travel + step, f"{what}: tick {k + 1}: the tip {err * 1e3:.4f} mm from the recorded, more than "
+                                    f"its travel over {window * 1e3:.1f} ms ({travel * 1e3:.4f} mm) + one tick's "
+                                    f"({step * 1e3:.4f} mm)")
+    moved = max(math.dist(t, ta[0]) for t in ta)
+    check(moved > 5e-3, f"{what}: the recorded tip moved only {moved} m")
+    print(f"{what}: the replayed tip at most {worst * 1e3:.4f} mm from the recorded (window {window * 1e3:.1f} ms, "
+          f"the tip moved {moved * 1e3:.2f} mm)")
+
+
+def replay_reproduces_the_tool_path(hapnav, scenarios, client, tmp):
+    rec, rep = os.path.join(tmp, "rec"), os.path.join(tmp, "rep")
+    print(record_a_hand(hapnav, scenarios, client, rec))
+    r = subprocess.run([hapnav, "serve", os.path.join(scenarios, BUNDLED), "--device", "replay:" + rec, "--record",
+                        rep], capture_output=True, text=True, timeout=60)
+    print(r.stdout + r.stderr)
+    check(r.returncode == 0, f"serve --device replay: exit {r.returncode}: {r.stderr}")
+    check("replaying the hand of " + os.path.join(rec, "device.csv") in r.stdout, "no replay line")
+    check_replay(rec, rep, "serve --device replay")
+    check_recording_tables(rec)
+
+
+def check_recording_tables(rec):
+    """compare's table, the plots and the metrics of what a person did: metrics.csv as `compare`
+    writes it, each model's peak force the largest in ticks.csv, and forces.png redrawn from the
+    recording's ticks.csv by the plot script."""
+    metrics = read_csv(os.path.join(rec, "metrics.csv"))
+    ticks = read_csv(os.path.join(rec, "ticks.csv"))
+    with open(os.path.join(rec, "metrics.csv")) as f:
+        header = f.readline().strip()
+    check(header == "model,jump_N_per_mm,jitter_deg_per_mm,onset_mm,peak_N,contacts,contact_ticks,"
+          "unfelt_contact_ticks", f"metrics.csv header {header}")
+    check(len(metrics) == 8, "metrics.csv: not the eight models")
+    for m in metrics:
+        # Both printed with 9 significant digits: equal to a relative 1e-8 (two roundings).
+        peak = max(float(r[m["model"] + "_mag"]) for r in ticks)
+        check(abs(float(m["peak_N"]) - peak) <= 1e-8 * max(peak, 1e-12) + 1e-15,
+              f"{m['model']}: peak_N {m['peak_N']}, ticks.csv's largest {peak}")
+    check(float(next(m for m in metrics if m["model"] == "max_normal")["peak_N"]) > 0.1, "no force felt")
+    png = os.path.join(rec, "again.png")
+    plot = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "plot_forces.py")
+    r = subprocess.run([sys.executable, plot, os.path.join(rec, "ticks.csv"), png], capture_output=True, text=True,
+                       timeout=120)
+    check(r.returncode == 0 and os.path.getsize(png) > 10000, f"plot_forces.py on the recording: {r.stderr}")
+
+
 def bad_input_exits_2_and_writes_nothing(hapnav, scenarios, client, tmp):
     scenario = os.path.join(scenarios, BUNDLED)
     # A copy listing max_normal only, its files found from the temporary directory.
@@ -164,6 +267,16 @@ def bad_input_exits_2_and_writes_nothing(hapnav, scenarios, client, tmp):
     one_model = os.path.join(tmp, "one_model.yaml")
     with open(one_model, "w") as f:
         f.write(re.sub(r"models: \[.*\]", "models: [max_normal]", text))
+    # A recording whose device.csv has a handle position that is not a number on its line 3.
+    broken = os.path.join(tmp, "broken")
+    os.makedirs(broken)
+    with open(os.path.join(broken, "device.csv"), "w") as f:
+        f.write("t,px,py,pz,qx,qy,qz,qw,vx,vy,vz,clutch,coag\n0.001,0,0,0,0,0,0,1,0,0,0,0,0\n"
+                "0.002,0,x,0,0,0,0,1,0,0,0,0,0\n")
+    no_clutch = os.path.join(tmp, "no_clutch")
+    os.makedirs(no_clutch)
+    with open(os.path.join(no_clutch, "device.csv"), "w") as f:
+        f.write("t,px,py,pz,qx,qy,qz,qw,vx,vy,vz,coag\n0.001,0,0,0,0,0,0,1,0,0,0,0\n")
     held = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     held.bind(("127.0.0.1", 0))
     busy = held.getsockname()[1]
@@ -178,6 +291,12 @@ def bad_input_exits_2_and_writes_nothing(hapnav, scenarios, client, tmp):
         (["--watchdog-timeout", "0"], "--watchdog-timeout"),
         (["--rt-priority", "100"], "--rt-priority"),
         (["--port", str(busy)], f"--port: cannot bind UDP 127.0.0.1:{busy}"),
+        (["--device", "mouse"], "--device: expected network or replay:DIR, got 'mouse'"),
+        (["--device", "replay:"], "--device: replay: needs a recording's directory"),
+        (["--device", "replay:" + os.path.join(tmp, "nowhere")], "nowhere: not a directory"),
+        (["--device", "replay:" + tmp], os.path.join(tmp, "device.csv") + ": no such file"),
+        (["--device", "replay:" + broken], os.path.join(broken, "device.csv") + ":3:9: py: 'x' is not a finite number"),
+        (["--device", "replay:" + no_clutch], os.path.join(no_clutch, "device.csv") + ":1:1: clutch: missing column"),
     ]
     for args, expected in cases:
         rec = os.path.join(tmp, "rec")
@@ -204,7 +323,8 @@ def help_documents_flags(hapnav, scenarios, client, tmp):
     r = subprocess.run([hapnav, "serve", "--help"], capture_output=True, text=True, timeout=60)
     check(r.returncode == 0, "serve --help failed")
     for flag in ["--port", "--host", "--exit-after", "--record", "--profile", "--support", "--motion-scale",
-                 "--watchdog-timeout", "--watchdog-ramp", "--rt-priority", "docs/device.md", "device_client.py"]:
+                 "--watchdog-timeout", "--watchdog-ramp", "--rt-priority", "--device", "replay:DIR", "docs/device.md",
+                 "device_client.py"]:
         check(flag in r.stdout, "serve --help lacks " + flag)
     r = subprocess.run([sys.executable, client, "--help"], capture_output=True, text=True, timeout=60)
     check(r.returncode == 0 and "--send-for" in r.stdout, "device_client.py --help")
