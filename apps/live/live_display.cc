@@ -1,9 +1,15 @@
 #include "apps/live/live_display.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace hapnav::apps {
+
+Rgb GreenToRed(double fraction) {
+  const float a = static_cast<float>(std::isfinite(fraction) ? std::clamp(fraction, 0.0, 1.0) : 1.0);
+  return Rgb{0.2f + 0.8f * a, 0.9f - 0.7f * a, 0.2f};
+}
 
 ForceHistory::ForceHistory(int models, int samples, int bin_ticks)
     : models_(models), samples_(samples), bin_ticks_(bin_ticks) {

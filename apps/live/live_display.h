@@ -45,6 +45,13 @@ class ForceHistory {
   double newest_t_s_ = 0.0;
 };
 
+/// A colour from green (`fraction` ≤ 0) to red (≥ 1), linearly between, as 0–1 RGB: the tool's
+/// tip by the force sent and the satellites by their penetration (docs/live.md).
+struct Rgb {
+  float r = 0, g = 0, b = 0;
+};
+Rgb GreenToRed(double fraction);
+
 /// A contact of the tool with a tissue collider beginning or ending (the contact monitor's
 /// penetration crossing zero), as `hapnav run` reports contacts.
 struct ContactEvent {

@@ -63,6 +63,7 @@ struct LiveWorkstation::State {
   OrbitCamera orbit;
   perception::PinholeCamera scene_camera;  // the camera of the 3D frame shown
   bool have_scene = false;
+  sim::LiveSatellites satellites;  // the support model's, as last handed over
   std::vector<int> tissue_fields;  // per field: the tissue object (index) it belongs to, −1 none
   bool started = false;
 };
@@ -99,6 +100,7 @@ LiveWorkstation::LiveWorkstation(LiveWindow& window, const WorkstationLayout& la
   s.motion_slider = static_cast<float>(s.motion_scale);
   s.force_slider = static_cast<float>(s.force_scale);
   s.latest = session.MakeTick();
+  s.satellites = session.MakeSatellites();
   s.orbit.target_W = start;
   // Which tissue each untouchable field is of: by label (a volume object's name is "label#id").
   const haptics::UntouchableField& field = session.world().field;
@@ -298,11 +300,10 @@ void Arrow(ImDrawList* draw, ImVec2 a, ImVec2 b, ImU32 colour, float thickness, 
                           ImVec2(b.x - head * ux - 0.5f * head * uy, b.y - head * uy + 0.5f * head * ux), colour);
 }
 
+ImU32 Colour(const Rgb& c, float alpha = 1.0f) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, alpha)); }
+
 // Green at no force to red at the device's largest.
-ImU32 ForceColour(double f_N, double max_N) {
-  const float a = static_cast<float>(std::clamp(max_N > 0 ? f_N / max_N : 0.0, 0.0, 1.0));
-  return ImGui::ColorConvertFloat4ToU32(ImVec4(0.2f + 0.8f * a, 0.9f - 0.7f * a, 0.2f, 1.0f));
-}
+ImU32 ForceColour(double f_N, double max_N) { return Colour(GreenToRed(max_N > 0 ? f_N / max_N : 0.0)); }
 
 }  // namespace
 
@@ -367,23 +368,34 @@ void LiveWorkstation::DrawScene() {
   }
   ImDrawList* draw = ImGui::GetBackgroundDrawList();
   const ImVec2 lo(x0, 0), hi(x0 + static_cast<float>(n), static_cast<float>(n));
-  if (s.have_scene) {
-    draw->AddImage(scene_texture_.id(), lo, hi);
-    // The support model's force from the tip, as on the microscope's view.
+  // Over the newest frame in its camera, or before the first frame (a renderer slow to start, a
+  // machine too busy for its idle thread) over the background in the camera asked for.
+  if (s.have_scene) draw->AddImage(scene_texture_.id(), lo, hi);
+  const perception::PinholeCamera camera_now = s.have_scene ? s.scene_camera : s.orbit.Camera(n, n);
+  const auto at = [&](const Vec3& p_W) -> std::optional<ImVec2> {
+    const auto px = perception::ProjectToPixel(camera_now, p_W);
+    if (!px) return std::nullopt;
+    return ImVec2(x0 + static_cast<float>(px->x()), static_cast<float>(px->y()));
+  };
+  draw->PushClipRect(lo, hi);
+  // The support model's satellites, green (no penetration) to red (LiveSatellites::full_m); those
+  // in contact larger.
+  session_.TakeSatellites(s.satellites);
+  const sim::LiveSatellites& sat = s.satellites;
+  for (std::size_t j = 0; j < sat.count; ++j) {
+    const double x = sat.penetration_m[j];
+    if (const auto px = at(sat.p_W[j]))
+      draw->AddCircleFilled(*px, x > 0 ? 3.5f : 2.0f, Colour(GreenToRed(x / sat.full_m)));
+  }
+  // The support model's force from the tip, as on the microscope's view.
+  if (s.have_tick) {
     const Vec3 tip = s.latest.record.tip_W;
     const Vec3 F = s.latest.results[s.support].force_W;
-    const auto tip_px = perception::ProjectToPixel(s.scene_camera, tip);
-    draw->PushClipRect(lo, hi);
-    if (tip_px && F.norm() > 1e-3) {
-      const auto end_px = perception::ProjectToPixel(s.scene_camera, tip + config_.arrow_m_per_N * F);
-      if (end_px) {
-        Arrow(draw, ImVec2(x0 + static_cast<float>(tip_px->x()), static_cast<float>(tip_px->y())),
-              ImVec2(x0 + static_cast<float>(end_px->x()), static_cast<float>(end_px->y())), IM_COL32(255, 60, 40, 255),
-              4.0f, 14.0f);
-      }
-    }
-    draw->PopClipRect();
+    const auto tip_px = at(tip);
+    const auto end_px = at(tip + config_.arrow_m_per_N * F);
+    if (tip_px && end_px && F.norm() > 1e-3) Arrow(draw, *tip_px, *end_px, IM_COL32(255, 60, 40, 255), 4.0f, 14.0f);
   }
+  draw->PopClipRect();
   ImGui::SetNextWindowPos(ImVec2(x0, static_cast<float>(n)));
   ImGui::SetNextWindowSize(ImVec2(static_cast<float>(n), static_cast<float>(layout_.window_height() - n)));
   ImGui::Begin("3D view", nullptr, kFixed);
@@ -392,8 +404,8 @@ void LiveWorkstation::DrawScene() {
     ImGui::TextWrapped("no 3D view: %s", error.c_str());
   } else {
     ImGui::TextWrapped(
-        "the arm, the tissue (untouchable tinted), the tool and its force; left drag: orbit, right "
-        "drag: pan, wheel: zoom");
+        "the arm, the tissue (untouchable tinted), the tool, its satellites (green to red by penetration) and "
+        "its force; left drag: orbit, right drag: pan, wheel: zoom");
     ImGui::Text("%lld frames drawn; distance %.0f mm", static_cast<long long>(scene_->frames()),
                 s.orbit.distance_m * 1e3);
   }
@@ -484,7 +496,8 @@ void LiveWorkstation::DrawPanels() {
   }
   if (ImGui::CollapsingHeader("Device", ImGuiTreeNodeFlags_DefaultOpen)) {
     const sim::LiveDeviceTick& d = s.latest.device;
-    ImGui::Text("%s on udp port %d: %s, gain %.2f", mouse_ ? "mouse master" : "network device", session_.port(),
+    const std::string master = !config_.master.empty() ? config_.master : (mouse_ ? "mouse master" : "network device");
+    ImGui::Text("%s on udp port %d: %s, gain %.2f", master.c_str(), session_.port(),
                 std::string(sim::ToString(d.state)).c_str(), d.gain);
     ImGui::Text("handle [%.1f, %.1f, %.1f] mm (D)%s%s", d.p_DH_m.x() * 1e3, d.p_DH_m.y() * 1e3, d.p_DH_m.z() * 1e3,
                 d.clutch ? ", clutch" : "", d.coag ? ", coag" : "");

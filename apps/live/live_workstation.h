@@ -43,6 +43,7 @@ struct WorkstationConfig {
   double scroll_step_m = 0.5e-3;       ///< tool motion per wheel notch along the view's axis, m
   double key_speed_m_per_s = 5e-3;     ///< tool speed with page up/down held, m/s
   double scene_period_s = 0.05;        ///< a 3D frame asked for at most this often, s
+  std::string master;                  ///< the Device panel's name of the master; empty: mouse or network
 };
 
 /// The window's layout: the view at the window's origin, 1:1; the plot below it; the panels right of

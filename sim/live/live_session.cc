@@ -9,11 +9,13 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <thread>
 
 #include <fmt/format.h>
 
+#include "sim/live/latest_slot.h"
 #include "sim/live/spsc_ring.h"
 #include "sim/robot/slave_world.h"
 #include "sim/scenario/run_timing.h"
@@ -54,6 +56,11 @@ struct LiveSession::Requests {
   SpscRing<LoopTimingSummary> timing{4, LoopTimingSummary{}};
   std::atomic<double> motion_scale{0.0}, force_scale{0.0};
   std::atomic<bool> scales_asked{false};  // set after the two scales (release), taken with them (acquire)
+};
+
+struct LiveSession::Satellites {
+  explicit Satellites(const LiveSatellites& prototype) : slot(prototype) {}
+  LatestSlot<LiveSatellites> slot;
 };
 
 void LiveConfig::Validate() const {
@@ -120,6 +127,7 @@ LiveSession::LiveSession(const Scenario& scenario, const LiveConfig& config)
   tool_distance_ = std::make_unique<haptics::ToolSurfaceDistance>(scenario.tool);
   tip_prev_W_ = world_->slave->ToolPose().translation();
   ring_ = std::make_unique<Ring>(config_.ring_ticks, MakeTick());
+  satellites_ = std::make_unique<Satellites>(MakeSatellites());
   PublishFields();
 }
 
@@ -171,6 +179,53 @@ LiveTick LiveSession::MakeTick() const {
   tick.record.penetration_m.assign(static_cast<std::size_t>(world_->slave->tissue_count()), 0.0);
   tick.results.assign(models_.size(), haptics::ForceResult{});
   return tick;
+}
+
+LiveSatellites LiveSession::MakeSatellites() const {
+  std::size_t most = 0;
+  for (const haptics::ForceModel& m : models_) most = std::max(most, m.satellite_states().size());
+  LiveSatellites s;
+  s.p_W.assign(std::min(most, kMaxShownSatellites), Vec3::Zero());
+  s.penetration_m.assign(s.p_W.size(), 0.0);
+  return s;
+}
+
+void LiveSession::HandOverSatellites(std::int64_t k, double t_s) noexcept {
+  const std::size_t support = support_.load(std::memory_order_relaxed);
+  // A model reading another's satellites (SameReadings) has that model's states.
+  const haptics::ForceModel& reader = models_[reads_from_[support]];
+  const std::span<const haptics::SatelliteState> states = reader.satellite_states();
+  const double aura = reader.satellites().aura_m;
+  satellites_->slot.Publish([&](LiveSatellites& slot) noexcept {
+    const std::size_t capacity = slot.p_W.size();
+    slot.tick = k;
+    slot.t_s = t_s;
+    slot.model = support;
+    slot.stride = capacity == 0 ? 1 : (states.size() + capacity - 1) / capacity;
+    if (slot.stride == 0) slot.stride = 1;
+    slot.count = capacity == 0 ? 0 : (states.size() + slot.stride - 1) / slot.stride;
+    slot.full_m = aura > 0 ? aura : kShellFullPenetration_m;
+    for (std::size_t j = 0; j < slot.count; ++j) {
+      const haptics::SatelliteState& st = states[j * slot.stride];
+      slot.p_W[j] = st.p_W;
+      slot.penetration_m[j] = st.penetration_m;
+    }
+  });
+}
+
+bool LiveSession::TakeSatellites(LiveSatellites& into) noexcept {
+  return satellites_->slot.Take([&into](const LiveSatellites& s) noexcept {
+    const std::size_t n = std::min(s.count, into.p_W.size());
+    into.tick = s.tick;
+    into.t_s = s.t_s;
+    into.model = s.model;
+    into.count = n;
+    into.stride = s.stride;
+    into.full_m = s.full_m;
+    std::copy(s.p_W.begin(), s.p_W.begin() + static_cast<std::ptrdiff_t>(n), into.p_W.begin());
+    std::copy(s.penetration_m.begin(), s.penetration_m.begin() + static_cast<std::ptrdiff_t>(n),
+              into.penetration_m.begin());
+  });
 }
 
 void LiveSession::Tick(std::int64_t k, double wall_s, double late_s, LiveTick& tick) noexcept {
@@ -235,6 +290,7 @@ void LiveSession::Tick(std::int64_t k, double wall_s, double late_s, LiveTick& t
   dev.state_age_s = d.state_age_s();
   dev.refused = d.counters().refused_total();
   dev.late_s = late_s;
+  if (k % kSatellitesEveryTicks == 0) HandOverSatellites(k, rec.t_s);
 }
 
 void LiveSession::Loop(std::int64_t max_ticks) {

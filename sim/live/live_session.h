@@ -18,7 +18,9 @@
 //     (models reading the same satellites share their readings); F_W = the support model's force;
 //     the tool's surface distance and the contact monitor's depths;
 //  5. the tick's record goes into a lock-free ring (sim/live/spsc_ring.h) to the recording thread;
-//     a full ring drops it (counted, said in summary.json).
+//     a full ring drops it (counted, said in summary.json); every kSatellitesEveryTicks ticks the
+//     support model's satellites are published for the window, the newest replacing one not yet
+//     taken (sim/live/latest_slot.h, TakeSatellites).
 // So a state that arrives during period k moves the slave in period k + 1 and its force is sent
 // at the start of period k + 3: 2 to 3 periods from the state to its force, plus the network.
 // A tick that starts more than LoopTiming::kResyncPeriods late restarts the schedule from now
@@ -129,6 +131,21 @@ class LiveSession {
 
   /// How often the loop hands its timing so far to the sink (LiveTickSink::Timing), ticks.
   static constexpr std::int64_t kTimingEveryTicks = 100;
+  /// How often a tick hands the support model's satellites over (TakeSatellites), ticks: 100 a
+  /// second, above any display's use of them.
+  static constexpr std::int64_t kSatellitesEveryTicks = 10;
+  /// The most satellites handed over per tick; a model with more hands every stride-th over.
+  static constexpr std::size_t kMaxShownSatellites = 4096;
+  /// LiveSatellites::full_m of a point shell (a model whose satellites have no aura), m.
+  static constexpr double kShellFullPenetration_m = 0.5e-3;
+  /// A hand-over of satellites sized for this session: the most satellites of its models, at most
+  /// kMaxShownSatellites.
+  LiveSatellites MakeSatellites() const;
+  /// From one thread (the window's): the newest satellites handed over since the last call, into
+  /// `into` (sized by MakeSatellites, so nothing is allocated); false when none came. Every
+  /// kSatellitesEveryTicks-th tick (k a multiple of it) hands them over, in Run or in a test's
+  /// Tick calls, replacing any not yet taken. Lock-free; the loop never waits for it.
+  bool TakeSatellites(LiveSatellites& into) noexcept;
 
   /// Before Run: the untouchable field index of volume object `object_id`, adding an unmarked
   /// field for it when it has none (AddObjectField, sim/scenario/scenario_world.h), so that a click
@@ -167,6 +184,7 @@ class LiveSession {
  private:
   void Loop(std::int64_t max_ticks);
   void PublishFields();
+  void HandOverSatellites(std::int64_t k, double t_s) noexcept;
   void Record(const LiveTick& tick, LiveResult& result, LiveTickSink* sink,
               const std::function<void(std::string_view)>& event);
 
@@ -198,6 +216,8 @@ class LiveSession {
   // The window's side: toggles asked for, the marked state published each tick, the timing so far.
   struct Requests;
   std::unique_ptr<Requests> requests_;
+  struct Satellites;
+  std::unique_ptr<Satellites> satellites_;
   int field_count_ = 0;
 
   // The recording thread's running statistics.

@@ -30,6 +30,23 @@ struct LiveDeviceTick {
   double late_s = 0.0;                                       ///< the tick's start after its deadline, s
 };
 
+/// The support model's satellites at one tick, for the live window's 3D view (LiveSession::
+/// TakeSatellites): their positions and penetrations x_i (haptics::SatelliteState), every
+/// `stride`-th of the model's satellites when it has more than the capacity. The vectors are
+/// sized once (LiveSession::MakeSatellites); `count` of them are filled.
+struct LiveSatellites {
+  std::int64_t tick = 0;   ///< the tick k they were read at
+  double t_s = 0.0;        ///< its time, s (TickRecord::t_s)
+  std::size_t model = 0;   ///< the support model then (index into LiveSession::models())
+  std::size_t count = 0;   ///< satellites filled; 0 for a model without satellites (continuous_aura)
+  std::size_t stride = 1;  ///< every stride-th satellite of the model's, from the first
+  /// The penetration drawn fully red, m: the model's aura δ (x_i = δ: the tool's surface at the
+  /// region's margin), or LiveSession::kShellFullPenetration_m for a point shell (no aura).
+  double full_m = 0.0;
+  std::vector<haptics::Vec3> p_W;     ///< positions, world, m (capacity entries, count valid)
+  std::vector<double> penetration_m;  ///< x_i ≥ 0, m (capacity entries, count valid)
+};
+
 struct LiveTick {
   TickRecord record;                          ///< as `hapnav run` records a tick (target: the teleop target)
   std::vector<haptics::ForceResult> results;  ///< one per model, RunOutput::models order

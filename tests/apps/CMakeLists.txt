@@ -129,3 +129,6 @@ foreach(case ${live_cases})
   set_tests_properties(cli.live.${case} PROPERTIES LABELS "cli;asan_skip" TIMEOUT 300)
 endforeach()
 set_tests_properties(cli.live.help_documents_flags PROPERTIES LABELS cli)
+# The 3D view renders on a SCHED_IDLE thread, which runs only on a core nothing else wants: the
+# cases that check it run alone (under ctest -j2 another test's loop would take its core).
+set_tests_properties(cli.live.force_arrow_near_the_marked_nerve cli.live.docs_demo_plays PROPERTIES RUN_SERIAL TRUE)

@@ -21,6 +21,7 @@ import numpy as np
 CLICKED = "click_marks_facial_nerve.yaml"
 TINT = np.array([0, 230, 255])   # perception::TintRegions's default tint
 ARROW = np.array([255, 60, 40])  # the force arrow's colour (apps/live/live_workstation.cc)
+SATELLITE_GREEN = np.array([51, 230, 51])  # GreenToRed(0) (apps/live/live_display.h), 8-bit
 
 
 def check(cond, message):
@@ -139,6 +140,17 @@ def force_arrow_near_the_marked_nerve(hapnav, scenarios, docs, client, tmp):
     h, w = 480, 640
     arrow = np.all(np.abs(shot[:h, :w] - ARROW) <= 3, axis=2).sum()
     check(arrow >= 20, f"the force arrow has {arrow} pixels")
+    # The 3D view (480x480 right of the panels) draws the support model's satellites (cube26),
+    # green out of contact, along the ramp to red (GreenToRed: b = 0.2, g = 0.9 − 0.875 (r − 0.2))
+    # in it. A satellite out of contact is a disc of radius 2 px (about 12 px): at least half of the
+    # 17 away from the nerve show; those in the aura of the nerve (the force is sent, so there are
+    # some) are discs of radius 3.5 px (about 35 px), at least one of them.
+    scene = shot[:480, 1080:1560]
+    green = np.all(np.abs(scene - SATELLITE_GREEN) <= 3, axis=2).sum()
+    r, g, b = scene[..., 0], scene[..., 1], scene[..., 2]
+    ramp = (np.abs(b - 51) <= 3) & (np.abs(g - (229.5 - 0.875 * (r - 51))) <= 4) & (r > 70)
+    check(green >= 8 * 12 // 2, f"the satellites out of contact have {green} pixels")
+    check(ramp.sum() >= 20, f"the satellites in contact have {ramp.sum()} pixels")
 
 
 def docs_demo_plays(hapnav, scenarios, docs, client, tmp):

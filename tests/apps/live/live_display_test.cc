@@ -58,5 +58,19 @@ TEST(ContactLog, OneEventWhenAContactBeginsAndOneWithItsDepthWhenItEnds) {
   EXPECT_FALSE(log.in_contact(1));
 }
 
+TEST(GreenToRed, RunsFromGreenToRedLinearlyAndClampsOutside) {
+  const Rgb green = GreenToRed(0.0), red = GreenToRed(1.0), half = GreenToRed(0.5);
+  EXPECT_GT(green.g, 0.8f);
+  EXPECT_LT(green.r, 0.3f);
+  EXPECT_GT(red.r, 0.9f);
+  EXPECT_LT(red.g, 0.3f);
+  // Linear: the middle is the mean of the ends (to float rounding).
+  EXPECT_NEAR(half.r, 0.5f * (green.r + red.r), 1e-6f);
+  EXPECT_NEAR(half.g, 0.5f * (green.g + red.g), 1e-6f);
+  EXPECT_EQ(GreenToRed(-3.0).g, green.g);
+  EXPECT_EQ(GreenToRed(7.0).r, red.r);
+  EXPECT_EQ(GreenToRed(std::nan("")).r, red.r);  // a reading that is not a number shows as the worst
+}
+
 }  // namespace
 }  // namespace hapnav::apps

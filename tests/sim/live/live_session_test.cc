@@ -162,6 +162,72 @@ TEST(LiveSession, AWindowsTogglesAndSupportSwitchReachTheNextTick) {
   EXPECT_TRUE(session.RequestToggle(0));
 }
 
+TEST(LiveSession, HandsTheSupportModelsSatellitesOverEveryTenTicksWithoutWaiting) {
+  const Scenario s = Bundled();  // cube26, aura 2 mm; the surface models' point shells; continuous_aura
+  LiveSession session(s, Config());
+  Device device(session);
+  LiveTick tick = session.MakeTick();
+  LiveSatellites shown = session.MakeSatellites();
+  const std::size_t capacity = shown.p_W.size();
+  EXPECT_GE(capacity, 26u);
+  EXPECT_LE(capacity, LiveSession::kMaxShownSatellites);
+  EXPECT_FALSE(session.TakeSatellites(shown));
+  std::int64_t k = 0;
+  for (; k < 9; ++k) session.Tick(k + 1, 0, 0, tick);
+  EXPECT_FALSE(session.TakeSatellites(shown));  // ticks 1–9: none yet
+  session.Tick(++k, 0, 0, tick);
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_EQ(shown.tick, 10);
+  EXPECT_EQ(shown.t_s, tick.record.t_s);
+  EXPECT_EQ(shown.model, 0u);  // max_normal: the 26 satellites of cube26, every one
+  EXPECT_EQ(shown.count, 26u);
+  EXPECT_EQ(shown.stride, 1u);
+  EXPECT_EQ(shown.full_m, 0.002);
+  // At the start, 6.25 mm above the nerve with a 2 mm aura: nothing in contact, and every
+  // satellite on the aura profile about the tool, within its length + radius + aura of the tip.
+  const double reach = s.tool.length_m + s.tool.radius_m + 0.002;
+  for (std::size_t j = 0; j < shown.count; ++j) {
+    EXPECT_EQ(shown.penetration_m[j], 0.0);
+    EXPECT_LE((shown.p_W[j] - tick.record.tip_W).norm(), reach + 1e-12);
+  }
+  // Five hand-overs not taken: the newest replaced the others (ticks 20 to 60).
+  for (int i = 0; i < 50; ++i) session.Tick(++k, 0, 0, tick);
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_EQ(shown.tick, 60);
+  EXPECT_FALSE(session.TakeSatellites(shown));
+  // The handle brought to the scenario's last waypoint (0.5 mm into the facial nerve) over 0.6 s
+  // and held 0.2 s: the satellites below the tool are within the aura of the nerve.
+  const Vec3 end_D = session.DevicePointFor(s.trajectory.points_W.back());
+  for (int i = 0; i <= 800; ++i) {
+    device.Send(end_D * std::min(1.0, i / 600.0));
+    session.Tick(++k, 0, 0, tick);
+  }
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_EQ(shown.tick, k / 10 * 10);  // the newest
+  double deepest = 0.0;
+  for (std::size_t j = 0; j < shown.count; ++j) deepest = std::max(deepest, shown.penetration_m[j]);
+  EXPECT_GT(deepest, 0.0);
+  EXPECT_GT(tick.results[0].contacts, 0);
+  // Another support model's satellites from the next hand-over: none for continuous_aura; for a
+  // point shell every stride-th, within the capacity, drawn red at kShellFullPenetration_m.
+  const auto index = [&](haptics::ForceModelKind kind) {
+    return static_cast<std::size_t>(std::find(session.models().begin(), session.models().end(), kind) -
+                                    session.models().begin());
+  };
+  ASSERT_TRUE(session.RequestSupport(index(haptics::ForceModelKind::kContinuousAura)));
+  for (int i = 0; i < 10; ++i) session.Tick(++k, 0, 0, tick);
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_EQ(shown.model, index(haptics::ForceModelKind::kContinuousAura));
+  EXPECT_EQ(shown.count, 0u);
+  ASSERT_TRUE(session.RequestSupport(index(haptics::ForceModelKind::kSurfaceSum)));
+  for (int i = 0; i < 10; ++i) session.Tick(++k, 0, 0, tick);
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_GT(shown.count, 26u);
+  EXPECT_LE(shown.count, capacity);
+  EXPECT_LE((shown.count - 1) * shown.stride, capacity * shown.stride);
+  EXPECT_EQ(shown.full_m, LiveSession::kShellFullPenetration_m);
+}
+
 TEST(LiveSession, NewScalesMoveTheSlaveFromWhereItIs) {
   const Scenario s = Bundled();
   LiveSession session(s, Config());  // 1:5

@@ -1,7 +1,9 @@
 // One tick of the live loop allocates nothing once warmed up (docs/design.md §10): the network
 // device's Step, the teleoperation link, the slave half (IK, PD, Bullet) and all eight force models
 // of the bundled scenario, with the tool brought down onto the facial nerve by a device on
-// loopback — contact onsets, the watchdog's trip and ramp included.
+// loopback — contact onsets, the watchdog's trip and ramp included — and the hand-over of the
+// support model's satellites every kSatellitesEveryTicks ticks, the window's side taking them
+// (TakeSatellites) and the support switched among the models while it runs.
 //
 // Bullet's btAlignedAlloc is routed through operator new so that the count covers it too (as in
 // tests/sim/scenario/slave_tick_alloc_test.cc). Own executable: the counter replaces the global
@@ -52,6 +54,8 @@ TEST(LiveTickAllocations, ATickAllocatesNothing) {
     states.emplace_back(buffer.data(), EncodeDeviceState(m, buffer));
   }
   LiveTick tick = session.MakeTick();
+  LiveSatellites shown = session.MakeSatellites();
+  long handed_over = 0, in_contact = 0;
   std::array<char, 2048> sink{};
   double max_force = 0.0;
   long contacts_ticks = 0;
@@ -69,6 +73,13 @@ TEST(LiveTickAllocations, ATickAllocatesNothing) {
     while (device.Receive(sink, from) >= 0) {
     }
     max_force = std::max(max_force, tick.device.sent_force_N.norm());
+    // The window's side, here on the same thread: the newest satellites, and every 300 ticks the
+    // next support model (all eight in turn: satellite layouts, point shells and none).
+    if (session.TakeSatellites(shown)) {
+      ++handed_over;
+      for (std::size_t j = 0; j < shown.count; ++j) in_contact += shown.penetration_m[j] > 0 ? 1 : 0;
+    }
+    if ((k + 1) % 300 == 0) session.RequestSupport(static_cast<std::size_t>((k + 1) / 300) % session.models().size());
     contacts_ticks += tick.results[0].contacts > 0 ? 1 : 0;
   };
   for (int k = 0; k < kWarmUp; ++k) step(k);
@@ -79,6 +90,9 @@ TEST(LiveTickAllocations, ATickAllocatesNothing) {
     allocations = counter.count();
   }
   EXPECT_EQ(allocations, 0);
+  // One hand-over per kSatellitesEveryTicks ticks, each taken before the next.
+  EXPECT_EQ(handed_over, (kMoving + kHeld + kSilent) / LiveSession::kSatellitesEveryTicks);
+  EXPECT_GT(in_contact, 0);
   // The paths were taken: the tool touched the nerve, a force was sent, the watchdog ramped it off.
   EXPECT_GT(contacts_ticks, 0);
   EXPECT_GT(max_force, 0.1);
