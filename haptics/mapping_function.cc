@@ -74,6 +74,22 @@ double MappingFunction::operator()(double x_m) const noexcept {
 
 double MappingFunction::initial_stiffness_N_per_m() const noexcept { return k_; }
 
+MappingFunction MappingFunction::WithStiffness(double k_N_per_m) const {
+  Require.Positive("stiffness", k_N_per_m);
+  switch (kind_) {
+    case Kind::kLinear:
+      return Linear(k_N_per_m);
+    case Kind::kSaturatingLinear:
+      return SaturatingLinear(k_N_per_m, f_max_);
+    case Kind::kTable: {
+      std::vector<std::pair<double, double>> points = table_;
+      for (auto& [x, f] : points) f *= k_N_per_m / k_;
+      return Table(std::move(points));
+    }
+  }
+  return Linear(k_N_per_m);
+}
+
 std::string MappingFunction::Describe() const {
   std::ostringstream out;
   switch (kind_) {

@@ -29,6 +29,10 @@ class MappingFunction {
   double operator()(double x_m) const noexcept;
   /// Slope at x = 0⁺ (N/m): the contact stiffness a device must render stably.
   double initial_stiffness_N_per_m() const noexcept;
+  /// The same kind of mapping with initial stiffness `k_N_per_m`: linear k·x; saturating
+  /// min(k·x, f_max) with the same f_max; a table with every force scaled by k / k₀ (its shape
+  /// kept). Throws std::invalid_argument unless k is finite and > 0.
+  MappingFunction WithStiffness(double k_N_per_m) const;
   Kind kind() const { return kind_; }
   std::string Describe() const;
 

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <array>
 
+#include <fmt/format.h>
+
 #include "sim/io/yaml_reader.h"
+#include "sim/live/live_session.h"
 
 namespace hapnav::apps {
 namespace {
@@ -15,7 +18,7 @@ struct ActionKey {
   const char* key;
   ScriptAction action;
 };
-constexpr std::array<ActionKey, 12> kActions = {{{"move", ScriptAction::kMove},
+constexpr std::array<ActionKey, 14> kActions = {{{"move", ScriptAction::kMove},
                                                  {"click", ScriptAction::kClick},
                                                  {"press", ScriptAction::kPress},
                                                  {"release", ScriptAction::kRelease},
@@ -26,7 +29,9 @@ constexpr std::array<ActionKey, 12> kActions = {{{"move", ScriptAction::kMove},
                                                  {"support", ScriptAction::kSupport},
                                                  {"plot", ScriptAction::kPlot},
                                                  {"motion_scale", ScriptAction::kMotionScale},
-                                                 {"force_scale", ScriptAction::kForceScale}}};
+                                                 {"force_scale", ScriptAction::kForceScale},
+                                                 {"aura", ScriptAction::kAura},
+                                                 {"stiffness", ScriptAction::kStiffness}}};
 
 int Button(const sim::YamlMap& m, const std::string& key) {
   const std::string name = m.String(key);
@@ -48,7 +53,7 @@ ScriptEvent ReadEvent(const sim::YamlMap& m) {
   if (!found) {
     m.Fail("",
            "expected one action: move, click, press, release, scroll, key_down, key_up, key, support, plot, "
-           "motion_scale or force_scale");
+           "motion_scale, force_scale, aura or stiffness");
   }
   e.action = found->action;
   e.place = m.Place(found->key);
@@ -74,6 +79,19 @@ ScriptEvent ReadEvent(const sim::YamlMap& m) {
     case ScriptAction::kForceScale:
       e.value = m.Number(found->key);
       if (!(e.value >= 0 && e.value <= 100)) m.Fail(found->key, "must be in [0, 100] (master force per slave force)");
+      break;
+    case ScriptAction::kAura:
+      e.value = m.Number(found->key);
+      if (!(e.value > 0 && e.value <= sim::LiveSession::kMaxAura_m)) {
+        m.Fail(found->key, fmt::format("must be in (0, {:g}] (the aura, m)", sim::LiveSession::kMaxAura_m));
+      }
+      break;
+    case ScriptAction::kStiffness:
+      e.value = m.Number(found->key);
+      if (!(e.value > 0 && e.value <= sim::LiveSession::kMaxStiffness_N_per_m)) {
+        m.Fail(found->key, fmt::format("must be in (0, {:g}] (the mapping's stiffness, N/m)",
+                                       sim::LiveSession::kMaxStiffness_N_per_m));
+      }
       break;
     case ScriptAction::kKeyDown:
     case ScriptAction::kKeyUp:
@@ -123,6 +141,8 @@ const ScriptInput& ScriptPlayer::Advance(double t_s) {
   in.plots.clear();
   in.motion_scale.reset();
   in.force_scale.reset();
+  in.aura_m.reset();
+  in.stiffness_N_per_m.reset();
   auto release_key = [&in](const std::string& name) {
     const auto it = std::find(in.keys_down.begin(), in.keys_down.end(), name);
     if (it != in.keys_down.end()) in.keys_down.erase(it);
@@ -187,6 +207,12 @@ const ScriptInput& ScriptPlayer::Advance(double t_s) {
         break;
       case ScriptAction::kForceScale:
         in.force_scale = e.value;
+        break;
+      case ScriptAction::kAura:
+        in.aura_m = e.value;
+        break;
+      case ScriptAction::kStiffness:
+        in.stiffness_N_per_m = e.value;
         break;
     }
     if (changed) break;

@@ -15,6 +15,8 @@
 //     - {t: 3.0, plot: sum}           # plot that model's |F| too (again: no longer)
 //     - {t: 3.5, motion_scale: 0.5}   # the teleoperation scales (as the panel's sliders)
 //     - {t: 3.5, force_scale: 2}
+//     - {t: 4.0, aura: 0.003}         # the force models rebuilt with this aura, m (the panel's slider)
+//     - {t: 4.0, stiffness: 500}      # ... and the mapping's stiffness, N/m
 //
 // Times are seconds since the window's first frame, ≥ 0, in any order (played sorted, file
 // order among equal times). Pixels are the camera view's, so a script does not depend on the
@@ -48,7 +50,9 @@ enum class ScriptAction {
   kSupport,
   kPlot,
   kMotionScale,
-  kForceScale
+  kForceScale,
+  kAura,
+  kStiffness
 };
 
 struct ScriptEvent {
@@ -57,7 +61,7 @@ struct ScriptEvent {
   int u = 0, v = 0;       ///< move, click: the camera view's pixel (column, row)
   int button = 0;         ///< click, press, release: 0 left, 1 right
   double scroll = 0.0;    ///< scroll: notches
-  double value = 0.0;     ///< motion_scale, force_scale: the scale
+  double value = 0.0;     ///< motion_scale, force_scale: the scale; aura (m), stiffness (N/m)
   std::string name;       ///< key_*: the key's name; support: the model's name
   sim::InputPlace place;  ///< where the event stands in its file
 };
@@ -87,6 +91,7 @@ struct ScriptInput {
   std::vector<std::string> supports;                ///< models asked for in this frame, in order
   std::vector<std::string> plots;                   ///< models whose plotting is toggled in this frame, in order
   std::optional<double> motion_scale, force_scale;  ///< asked for in this frame (the last one of each)
+  std::optional<double> aura_m, stiffness_N_per_m;  ///< asked for in this frame (the last one of each)
   bool KeyDown(const std::string& name) const;
 };
 

@@ -55,6 +55,7 @@ struct LiveWorkstation::State {
   std::size_t support = 0;
   double motion_scale = 1.0, force_scale = 1.0;  // the link's, as last asked
   float motion_slider = 1.0f, force_slider = 1.0f;
+  float aura_slider_mm = 2.0f, stiffness_slider = 350.0f;  // the models', as last asked
   // The mouse master's hand in D and the linear map of tool motion in W to handle motion in D.
   Vec3 hand_D = Vec3::Zero();
   haptics::Mat3 D_per_W = haptics::Mat3::Identity();
@@ -99,6 +100,8 @@ LiveWorkstation::LiveWorkstation(LiveWindow& window, const WorkstationLayout& la
   s.force_scale = session.config().link.mapping.force_scale;
   s.motion_slider = static_cast<float>(s.motion_scale);
   s.force_slider = static_cast<float>(s.force_scale);
+  s.aura_slider_mm = static_cast<float>(session.aura_m() * 1e3);
+  s.stiffness_slider = static_cast<float>(session.stiffness_N_per_m());
   s.latest = session.MakeTick();
   s.satellites = session.MakeSatellites();
   s.orbit.target_W = start;
@@ -161,6 +164,25 @@ void LiveWorkstation::SetScales(double motion_scale, double force_scale) {
   s.force_slider = static_cast<float>(force_scale);
   Say(fmt::format("motion scale {:g}, force scale {:g} from the next tick (re-anchored where the tool is)",
                   motion_scale, force_scale));
+}
+
+void LiveWorkstation::SetModelParameters(double aura_m, double stiffness_N_per_m) {
+  State& s = *state_;
+  const auto started = Clock::now();
+  try {
+    session_.RequestModelParameters(aura_m, stiffness_N_per_m);
+  } catch (const std::invalid_argument& e) {
+    Say(std::string("models not rebuilt: ") + e.what());
+    s.aura_slider_mm = static_cast<float>(session_.aura_m() * 1e3);
+    s.stiffness_slider = static_cast<float>(session_.stiffness_N_per_m());
+    return;
+  }
+  s.aura_slider_mm = static_cast<float>(aura_m * 1e3);
+  s.stiffness_slider = static_cast<float>(stiffness_N_per_m);
+  Say(fmt::format(
+      "force models rebuilt in {:.0f} ms with aura {:g} mm, stiffness {:g} N/m: the loop takes them at "
+      "its next tick",
+      std::chrono::duration<double>(Clock::now() - started).count() * 1e3, aura_m * 1e3, stiffness_N_per_m));
 }
 
 void LiveWorkstation::Say(const std::string& line) {
@@ -231,6 +253,10 @@ void LiveWorkstation::ApplyInput(double t_s, double dt_s) {
     for (const std::string& name : in.plots) s.plotted[model_index(name)] ^= 1;
     if (in.motion_scale || in.force_scale) {
       SetScales(in.motion_scale.value_or(s.motion_scale), in.force_scale.value_or(s.force_scale));
+    }
+    if (in.aura_m || in.stiffness_N_per_m) {
+      SetModelParameters(in.aura_m.value_or(session_.aura_m()),
+                         in.stiffness_N_per_m.value_or(session_.stiffness_N_per_m()));
     }
   } else {
     const bool keys = !io.WantCaptureKeyboard;
@@ -482,16 +508,24 @@ void LiveWorkstation::DrawPanels() {
     ImGui::SetNextItemWidth(200);
     ImGui::SliderFloat("force scale", &s.force_slider, 0.0f, 5.0f, "%.2f");
     if (ImGui::IsItemDeactivatedAfterEdit()) SetScales(s.motion_scale, s.force_slider);
+    // The aura and stiffness rebuild the models on release (this thread) and the loop swaps them in.
+    ImGui::SetNextItemWidth(200);
+    ImGui::SliderFloat("aura (mm)", &s.aura_slider_mm, 0.25f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+    if (ImGui::IsItemDeactivatedAfterEdit()) SetModelParameters(s.aura_slider_mm * 1e-3, session_.stiffness_N_per_m());
+    ImGui::SetNextItemWidth(200);
+    ImGui::SliderFloat("stiffness (N/m)", &s.stiffness_slider, 10.0f, 5000.0f, "%.0f", ImGuiSliderFlags_Logarithmic);
+    if (ImGui::IsItemDeactivatedAfterEdit()) SetModelParameters(session_.aura_m(), s.stiffness_slider);
     const haptics::HapticsConfig& h = scenario_.haptics;
-    ImGui::Text("layout %s, aura %.2f mm, margin %.2f mm", std::string(haptics::ToString(h.layout.kind)).c_str(),
-                h.layout.aura_m * 1e3, h.margin_m * 1e3);
-    ImGui::Text("mapping %s", h.mapping.Describe().c_str());
+    ImGui::Text("layout %s, margin %.2f mm; models now: aura %.2f mm, %.0f N/m",
+                std::string(haptics::ToString(h.layout.kind)).c_str(), h.margin_m * 1e3, session_.aura_m() * 1e3,
+                session_.stiffness_N_per_m());
+    ImGui::Text("mapping (as the scenario's) %s", h.mapping.Describe().c_str());
     ImGui::Text("device profile %s (max %.2f N), passivity controller %s", config.device.profile.name.c_str(),
                 config.device.profile.max_force_N, config.link.passivity.controller_enabled ? "on" : "off");
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
     ImGui::TextWrapped(
-        "layout, aura, mapping, profile and passivity are fixed for the run (the models and the device are built "
-        "once; set them by the scenario and the flags)");
+        "layout, margin, profile and passivity are fixed for the run (the device is built once; set them by the "
+        "scenario and the flags)");
     ImGui::PopStyleColor();
   }
   if (ImGui::CollapsingHeader("Device", ImGuiTreeNodeFlags_DefaultOpen)) {

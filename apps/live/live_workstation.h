@@ -87,6 +87,7 @@ class LiveWorkstation final : public sim::LiveTickSink {
   void DrawScene();
   void SwitchSupport(std::size_t model);
   void SetScales(double motion_scale, double force_scale);
+  void SetModelParameters(double aura_m, double stiffness_N_per_m);
   void Say(const std::string& line);
 
   LiveWindow& window_;

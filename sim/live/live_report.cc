@@ -58,7 +58,14 @@ void WriteLiveSummary(const LiveResult& r, const LiveConfig& config, int port, s
         << ", \"to\": " << JsonString(std::string(ToString(e.to))) << ", \"state_age_s\": " << JsonNumber(e.state_age_s)
         << "}";
   }
-  out << (r.events.empty() ? "]\n" : "\n    ]\n") << "  }";
+  out << (r.events.empty() ? "],\n" : "\n    ],\n");
+  out << "    \"model_changes\": [";
+  for (std::size_t i = 0; i < r.model_changes.size(); ++i) {
+    const ModelChange& c = r.model_changes[i];
+    out << (i ? ", " : "") << "{\"t_s\": " << JsonNumber(c.t_s) << ", \"aura_m\": " << JsonNumber(c.aura_m)
+        << ", \"stiffness_N_per_m\": " << JsonNumber(c.stiffness_N_per_m) << "}";
+  }
+  out << "]\n  }";
 }
 
 std::string DeviceCsvHeader() {

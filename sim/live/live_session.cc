@@ -58,6 +58,12 @@ struct LiveSession::Requests {
   std::atomic<bool> scales_asked{false};  // set after the two scales (release), taken with them (acquire)
 };
 
+struct LiveSession::ModelSet {
+  std::int64_t generation = 0;
+  double aura_m = 0.0, stiffness_N_per_m = 0.0;
+  std::vector<haptics::ForceModel> models;  // kinds_ order
+};
+
 struct LiveSession::Satellites {
   explicit Satellites(const LiveSatellites& prototype) : slot(prototype) {}
   LatestSlot<LiveSatellites> slot;
@@ -97,18 +103,18 @@ LiveSession::LiveSession(const Scenario& scenario, const LiveConfig& config)
   kinds_ = scenario.models.empty() ? std::vector<haptics::ForceModelKind>(haptics::AllForceModels().begin(),
                                                                           haptics::AllForceModels().end())
                                    : scenario.models;
-  const haptics::HapticsConfig model_config = ModelConfig(scenario, *world_);
-  for (haptics::ForceModelKind kind : kinds_) {
-    std::size_t from = models_.size();
-    for (std::size_t j = 0; j < models_.size(); ++j) {
-      if (reads_from_[j] == j && haptics::SameReadings(kinds_[j], kind)) {
+  model_config_ = ModelConfig(scenario, *world_);
+  for (std::size_t i = 0; i < kinds_.size(); ++i) {
+    std::size_t from = i;
+    for (std::size_t j = 0; j < i; ++j) {
+      if (reads_from_[j] == j && haptics::SameReadings(kinds_[j], kinds_[i])) {
         from = j;
         break;
       }
     }
     reads_from_.push_back(from);
-    models_.push_back(haptics::MakeForceModel(kind, model_config));
   }
+  active_ = BuildModels(model_config_.layout.aura_m, model_config_.mapping.initial_stiffness_N_per_m(), true).release();
   if (config_.support) {
     const auto it = std::find(kinds_.begin(), kinds_.end(), *config_.support);
     if (it == kinds_.end()) {
@@ -119,10 +125,8 @@ LiveSession::LiveSession(const Scenario& scenario, const LiveConfig& config)
     }
     support_.store(static_cast<std::size_t>(it - kinds_.begin()));
   }
-  for (const haptics::ForceModel& m : models_) {
-    metrics_.emplace_back(world_->reach_m);
-    unfelt_rules_.push_back(haptics::UnfeltContactRule::For(m));
-  }
+  for (std::size_t i = 0; i < kinds_.size(); ++i) metrics_.emplace_back(world_->reach_m);
+  unfelt_rules_ = generations_.front().rules;
 
   tool_distance_ = std::make_unique<haptics::ToolSurfaceDistance>(scenario.tool);
   tip_prev_W_ = world_->slave->ToolPose().translation();
@@ -169,7 +173,54 @@ bool LiveSession::RequestSupport(std::size_t model_index) noexcept {
   return true;
 }
 
-LiveSession::~LiveSession() = default;
+LiveSession::~LiveSession() {
+  CollectModels();
+  delete pending_.exchange(nullptr);
+  delete active_;
+}
+
+std::unique_ptr<LiveSession::ModelSet> LiveSession::BuildModels(double aura_m, double stiffness_N_per_m,
+                                                                bool as_scenario) {
+  haptics::HapticsConfig c = model_config_;
+  if (!as_scenario) {
+    c.layout.aura_m = aura_m;
+    c.mapping = c.mapping.WithStiffness(stiffness_N_per_m);
+  }
+  auto set = std::make_unique<ModelSet>();
+  set->aura_m = aura_m;
+  set->stiffness_N_per_m = stiffness_N_per_m;
+  Generation g{aura_m, stiffness_N_per_m, {}};
+  for (haptics::ForceModelKind kind : kinds_) {
+    set->models.push_back(haptics::MakeForceModel(kind, c));
+    g.rules.push_back(haptics::UnfeltContactRule::For(set->models.back()));
+  }
+  std::lock_guard<std::mutex> lock(generations_mutex_);
+  set->generation = static_cast<std::int64_t>(generations_.size());
+  generations_.push_back(std::move(g));
+  if (as_scenario) {
+    aura_now_.store(aura_m);
+    stiffness_now_.store(stiffness_N_per_m);
+  }
+  return set;
+}
+
+void LiveSession::RequestModelParameters(double aura_m, double stiffness_N_per_m) {
+  if (!(std::isfinite(aura_m) && aura_m > 0 && aura_m <= kMaxAura_m)) {
+    throw std::invalid_argument(fmt::format(
+        "LiveSession::RequestModelParameters: the aura must be in (0, {:g}] m, got {}", kMaxAura_m, aura_m));
+  }
+  if (!(std::isfinite(stiffness_N_per_m) && stiffness_N_per_m > 0 && stiffness_N_per_m <= kMaxStiffness_N_per_m)) {
+    throw std::invalid_argument(
+        fmt::format("LiveSession::RequestModelParameters: the stiffness must be in (0, {:g}] N/m, got {}",
+                    kMaxStiffness_N_per_m, stiffness_N_per_m));
+  }
+  CollectModels();
+  std::unique_ptr<ModelSet> set = BuildModels(aura_m, stiffness_N_per_m, false);
+  // A set the loop never took cannot be taken once exchanged out: it is ours to free.
+  delete pending_.exchange(set.release(), std::memory_order_acq_rel);
+}
+
+void LiveSession::CollectModels() noexcept { delete retired_.exchange(nullptr, std::memory_order_acq_rel); }
 
 Vec3 LiveSession::DevicePointFor(const Vec3& p_W) const noexcept { return link_->mapping().MasterPointFor(p_W); }
 
@@ -177,13 +228,13 @@ LiveTick LiveSession::MakeTick() const {
   LiveTick tick;
   tick.record.q.assign(world_->model.joints.size(), 0.0);
   tick.record.penetration_m.assign(static_cast<std::size_t>(world_->slave->tissue_count()), 0.0);
-  tick.results.assign(models_.size(), haptics::ForceResult{});
+  tick.results.assign(kinds_.size(), haptics::ForceResult{});
   return tick;
 }
 
 LiveSatellites LiveSession::MakeSatellites() const {
   std::size_t most = 0;
-  for (const haptics::ForceModel& m : models_) most = std::max(most, m.satellite_states().size());
+  for (const haptics::ForceModel& m : active_->models) most = std::max(most, m.satellite_states().size());
   LiveSatellites s;
   s.p_W.assign(std::min(most, kMaxShownSatellites), Vec3::Zero());
   s.penetration_m.assign(s.p_W.size(), 0.0);
@@ -193,7 +244,7 @@ LiveSatellites LiveSession::MakeSatellites() const {
 void LiveSession::HandOverSatellites(std::int64_t k, double t_s) noexcept {
   const std::size_t support = support_.load(std::memory_order_relaxed);
   // A model reading another's satellites (SameReadings) has that model's states.
-  const haptics::ForceModel& reader = models_[reads_from_[support]];
+  const haptics::ForceModel& reader = active_->models[reads_from_[support]];
   const std::span<const haptics::SatelliteState> states = reader.satellite_states();
   const double aura = reader.satellites().aura_m;
   satellites_->slot.Publish([&](LiveSatellites& slot) noexcept {
@@ -239,6 +290,16 @@ void LiveSession::Tick(std::int64_t k, double wall_s, double late_s, LiveTick& t
   const std::size_t support =
       asked.support_request.exchange(std::numeric_limits<std::size_t>::max(), std::memory_order_relaxed);
   if (support < kinds_.size()) support_.store(support, std::memory_order_relaxed);
+  // A new set of models, unless the one given up before is still to be freed (then next tick).
+  if (retired_.load(std::memory_order_acquire) == nullptr) {
+    if (ModelSet* next = pending_.exchange(nullptr, std::memory_order_acq_rel)) {
+      retired_.store(active_, std::memory_order_release);
+      active_ = next;
+      aura_now_.store(next->aura_m, std::memory_order_relaxed);
+      stiffness_now_.store(next->stiffness_N_per_m, std::memory_order_relaxed);
+    }
+  }
+  std::vector<haptics::ForceModel>& models = active_->models;
   if (asked.scales_asked.exchange(false, std::memory_order_acquire)) {
     link_->SetScales(asked.motion_scale.load(std::memory_order_relaxed),
                      asked.force_scale.load(std::memory_order_relaxed));
@@ -254,9 +315,9 @@ void LiveSession::Tick(std::int64_t k, double wall_s, double late_s, LiveTick& t
   const Vec3 target = out.X_WT_target.translation();
   StepSlaveTick(w, *arm_, static_cast<long>(k), target, out.X_WT_target.linear().col(2));
   const haptics::Pose X_WT = slave.ToolPose();
-  for (std::size_t i = 0; i < models_.size(); ++i) {
-    tick.results[i] = reads_from_[i] == i ? models_[i].Evaluate(X_WT, w.field)
-                                          : models_[i].FromReadings(tick.results[reads_from_[i]]);
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    tick.results[i] =
+        reads_from_[i] == i ? models[i].Evaluate(X_WT, w.field) : models[i].FromReadings(tick.results[reads_from_[i]]);
   }
   force_W_ = tick.results[support_.load(std::memory_order_relaxed)].force_W;
   for (int i = 0; i < field_count_; ++i) {
@@ -290,6 +351,7 @@ void LiveSession::Tick(std::int64_t k, double wall_s, double late_s, LiveTick& t
   dev.state_age_s = d.state_age_s();
   dev.refused = d.counters().refused_total();
   dev.late_s = late_s;
+  tick.model_generation = active_->generation;
   if (k % kSatellitesEveryTicks == 0) HandOverSatellites(k, rec.t_s);
 }
 
@@ -321,6 +383,7 @@ void LiveSession::Loop(std::int64_t max_ticks) {
                     slot.record.penetration_m.begin());
           std::copy(tick.results.begin(), tick.results.end(), slot.results.begin());
           slot.device = tick.device;
+          slot.model_generation = tick.model_generation;
         })) {
       dropped_.fetch_add(1, std::memory_order_relaxed);
     }
@@ -344,7 +407,19 @@ void LiveSession::Record(const LiveTick& tick, LiveResult& result, LiveTickSink*
   sample.R_WT = rec.R_WT;
   sample.tool_distance_m = rec.tool_distance_m;
   const double depth_m = std::max(0.0, -rec.tool_distance_m);
-  for (std::size_t i = 0; i < models_.size(); ++i) {
+  if (tick.model_generation != rules_generation_) {
+    // The rules of the models that computed this tick, and the change said once.
+    std::lock_guard<std::mutex> lock(generations_mutex_);
+    const Generation& g = generations_[static_cast<std::size_t>(tick.model_generation)];
+    unfelt_rules_ = g.rules;
+    rules_generation_ = tick.model_generation;
+    result.model_changes.push_back(ModelChange{rec.t_s, g.aura_m, g.stiffness_N_per_m});
+    if (event) {
+      event(fmt::format("force models rebuilt at {:.3f} s: aura {:g} mm, stiffness {:g} N/m", rec.t_s, g.aura_m * 1e3,
+                        g.stiffness_N_per_m));
+    }
+  }
+  for (std::size_t i = 0; i < kinds_.size(); ++i) {
     sample.force_W = tick.results[i].force_W;
     metrics_[i].Add(sample);
     out.models[i].max_contacts = std::max(out.models[i].max_contacts, tick.results[i].contacts);
@@ -440,6 +515,7 @@ LiveResult LiveSession::Run(LiveTickSink* sink, const std::function<bool()>& sto
   const auto drain = [&] {
     int n = 0;
     while (ring_->ring.TryPop([&](const LiveTick& t) { Record(t, result, sink, event); })) ++n;
+    CollectModels();
     while (requests_->timing.TryPop([&](const LoopTimingSummary& t) {
       if (sink) sink->Timing(t);
     })) {
@@ -473,7 +549,7 @@ LiveResult LiveSession::Run(LiveTickSink* sink, const std::function<bool()>& sto
   out.untouchable_lipschitz = w.field.lipschitz_bound();
   out.untouchable_smoothing_passes = scenario_.field_smoothing_passes;
   if (world_->clicks) out.clicks = world_->clicks->Finish();
-  for (std::size_t i = 0; i < models_.size(); ++i) out.models[i].metrics = metrics_[i].metrics();
+  for (std::size_t i = 0; i < kinds_.size(); ++i) out.models[i].metrics = metrics_[i].metrics();
 
   result.timing = timing_.Summary();
   result.device = device_->counters();

@@ -9,7 +9,9 @@
 // clock_nanosleep(TIMER_ABSTIME); nothing allocated, nothing thrown:
 //  0. what a window asked for since the last tick, through lock-free hand-overs: the untouchable
 //     objects to toggle (a click on the view, RequestToggle) and the support model
-//     (RequestSupport), the teleoperation scales (RequestScales); the field's marked state is published back after step 4 (IsMarked);
+//     (RequestSupport), the teleoperation scales (RequestScales), a set of force models rebuilt
+//     with another aura or stiffness (RequestModelParameters: a pointer swapped, nothing built or
+//     freed here); the field's marked state is published back after step 4 (IsMarked);
 //  1. device.Step(F_D of tick k − 1): the force goes to the device; the newest valid state is taken;
 //  2. link.Step(the device's readings with its clutch, the slave's F_W and tool velocity of tick
 //     k − 1) → the slave target X_WT* and the force command F_D for tick k + 1;
@@ -40,6 +42,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -90,6 +93,13 @@ struct BridgeEvent {
   double state_age_s = 0.0;  ///< the newest valid state's age then, s
 };
 
+/// A change of the force models' aura or stiffness while running, as the recording thread saw it.
+struct ModelChange {
+  double t_s = 0.0;  ///< the first tick whose forces the new models computed, s
+  double aura_m = 0.0;
+  double stiffness_N_per_m = 0.0;
+};
+
 struct LiveResult {
   RunOutput run;  ///< the run format's statistics (hold: not applicable, see live_report.h)
   LoopTimingSummary timing;
@@ -98,13 +108,14 @@ struct LiveResult {
   BridgeState final_state = BridgeState::kDisabled;
   std::vector<BridgeEvent> events;
   haptics::ForceModelKind support = haptics::ForceModelKind::kMaxNormal;
-  std::int64_t dropped_records = 0;  ///< ticks the ring had no room for (not in ticks.csv or the metrics)
-  bool realtime_priority = false;    ///< SCHED_FIFO was granted
-  std::string scheduling;            ///< how the loop thread was scheduled, or why not as asked
-  double max_sent_force_N = 0.0;     ///< largest |servo_cf.force| sent
-  std::int64_t clutch_ticks = 0;     ///< ticks with the clutch pressed
-  std::int64_t coag_ticks = 0;       ///< ticks with coag pressed
-  double master_energy_J = 0.0;      ///< the link's master-port energy at the end (J)
+  std::int64_t dropped_records = 0;        ///< ticks the ring had no room for (not in ticks.csv or the metrics)
+  bool realtime_priority = false;          ///< SCHED_FIFO was granted
+  std::string scheduling;                  ///< how the loop thread was scheduled, or why not as asked
+  double max_sent_force_N = 0.0;           ///< largest |servo_cf.force| sent
+  std::int64_t clutch_ticks = 0;           ///< ticks with the clutch pressed
+  std::int64_t coag_ticks = 0;             ///< ticks with coag pressed
+  double master_energy_J = 0.0;            ///< the link's master-port energy at the end (J)
+  std::vector<ModelChange> model_changes;  ///< RequestModelParameters taken by the loop, in order
 };
 
 class LiveSession {
@@ -168,6 +179,25 @@ class LiveSession {
   /// cycle). False (nothing asked) unless motion_scale is finite and in (0, 1] and force_scale
   /// finite and in [0, 100]. The recording's summary keeps the scales the run started with.
   bool RequestScales(double motion_scale, double force_scale) noexcept;
+  /// The aura and stiffness a window may ask for (RequestModelParameters), m and N/m.
+  static constexpr double kMaxAura_m = 0.01, kMaxStiffness_N_per_m = 10000.0;
+  /// While running, from one thread (the window's): rebuilds every force model of the scenario
+  /// with aura δ = `aura_m` (haptics::LayoutConfig::aura_m; the surface models and the tip probe
+  /// have none) and the mapping's initial stiffness `stiffness_N_per_m`
+  /// (MappingFunction::WithStiffness) on the calling thread, and hands the new set to the loop,
+  /// which takes it at the start of a tick, the first whose forces it computes. The loop only
+  /// swaps two pointers: the set it gives up is freed by the next call or by Run's recording
+  /// thread (CollectModels), never on the loop. A set the loop has not yet taken is replaced (and
+  /// freed). The new models start without the old ones' memory of entry sides
+  /// (haptics/entry_side.h). Throws std::invalid_argument naming the value: an aura or stiffness
+  /// not finite or not in (0, kMaxAura_m] or (0, kMaxStiffness_N_per_m]; and what MakeForceModel
+  /// throws.
+  void RequestModelParameters(double aura_m, double stiffness_N_per_m);
+  /// The aura and stiffness of the models of the last tick (before Run: the scenario's), any thread.
+  double aura_m() const noexcept { return aura_now_.load(std::memory_order_relaxed); }
+  double stiffness_N_per_m() const noexcept { return stiffness_now_.load(std::memory_order_relaxed); }
+  /// Frees the set of models the loop gave up, if any (not on the loop thread). Run calls it.
+  void CollectModels() noexcept;
   /// The scenario's world; only what does not change while running (files, names) may be read
   /// from another thread then.
   const ScenarioWorld& world() const noexcept { return *world_; }
@@ -197,8 +227,22 @@ class LiveSession {
   haptics::Vec3 start_W_ = haptics::Vec3::Zero();
   haptics::Vec3 axis_W_ = haptics::Vec3::UnitZ();
   std::vector<haptics::ForceModelKind> kinds_;
-  std::vector<haptics::ForceModel> models_;
   std::vector<std::size_t> reads_from_;
+  // The force models: the loop's set (active_, the loop's alone while running), the one asked for
+  // (pending_) and the one it gave up (retired_); each a generation with its unfelt-contact rules
+  // (generations_, for the recording thread).
+  struct ModelSet;
+  struct Generation {
+    double aura_m = 0.0, stiffness_N_per_m = 0.0;
+    std::vector<haptics::UnfeltContactRule> rules;
+  };
+  std::unique_ptr<ModelSet> BuildModels(double aura_m, double stiffness_N_per_m, bool as_scenario);
+  haptics::HapticsConfig model_config_;
+  ModelSet* active_ = nullptr;
+  std::atomic<ModelSet*> pending_{nullptr}, retired_{nullptr};
+  std::atomic<double> aura_now_{0.0}, stiffness_now_{0.0};
+  std::mutex generations_mutex_;
+  std::vector<Generation> generations_;  // by generation, guarded by generations_mutex_
   std::atomic<std::size_t> support_{0};
   std::unique_ptr<haptics::ToolSurfaceDistance> tool_distance_;
   LoopTiming timing_;
@@ -223,6 +267,7 @@ class LiveSession {
   // The recording thread's running statistics.
   std::vector<haptics::RunMetricsAccumulator> metrics_;
   std::vector<haptics::UnfeltContactRule> unfelt_rules_;
+  std::int64_t rules_generation_ = 0;
   double sum_sq_ = 0.0;
   BridgeState last_state_ = BridgeState::kDisabled;
 };

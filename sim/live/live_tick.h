@@ -51,6 +51,7 @@ struct LiveTick {
   TickRecord record;                          ///< as `hapnav run` records a tick (target: the teleop target)
   std::vector<haptics::ForceResult> results;  ///< one per model, RunOutput::models order
   LiveDeviceTick device;
+  std::int64_t model_generation = 0;  ///< which set of force models computed them (0: the scenario's)
 };
 
 }  // namespace hapnav::sim

@@ -97,9 +97,16 @@ def click_tints_the_nerve(hapnav, scenarios, docs, client, tmp):
     labels = rgb8(os.path.join(snap, "labels.png"))
     u, v = first_click(scenarios)
     rec = os.path.join(tmp, "rec")
-    r, shot = live(hapnav, scenario, tmp, f"events:\n  - {{t: 0.3, click: [{u}, {v}]}}\n  - {{t: 0.5, motion_scale: 0.5}}\n",
-                   1.5, "--record", rec)
+    r, shot = live(hapnav, scenario, tmp, f"events:\n  - {{t: 0.3, click: [{u}, {v}]}}\n  - {{t: 0.5, motion_scale: 0.5}}\n"
+                   "  - {t: 0.6, aura: 0.0025}\n  - {t: 0.6, stiffness: 500}\n", 1.5, "--record", rec)
     check("motion scale 0.5, force scale 1 from the next tick" in r.stdout, f"no scales line: {r.stdout}")
+    # The models rebuilt while running: said, taken by the loop, and kept in summary.json.
+    check("force models rebuilt in" in r.stdout and "aura 2.5 mm, stiffness 500 N/m" in r.stdout,
+          f"no rebuild line: {r.stdout}")
+    with open(os.path.join(rec, "summary.json")) as f:
+        changes = json.load(f)["live"]["model_changes"]
+    check(len(changes) == 1 and changes[0]["aura_m"] == 0.0025 and changes[0]["stiffness_N_per_m"] == 500
+          and 0 < changes[0]["t_s"] < 1.5, f"summary.json's model_changes: {changes}")
     check(re.search(r"object \d+ \(facial_nerve\): marked untouchable", r.stdout), f"no marking line: {r.stdout}")
     # The window closed by itself after --exit-after: 1.5 s of 1 kHz ticks.
     m = re.search(r"(\d+) ticks in", r.stdout)

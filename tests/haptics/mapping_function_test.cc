@@ -35,6 +35,24 @@ TEST(MappingFunction, TableInterpolatesAndExtrapolates) {
   EXPECT_DOUBLE_EQ(g.initial_stiffness_N_per_m(), 100.0);
 }
 
+TEST(MappingFunction, WithStiffnessKeepsTheKindAndItsShape) {
+  const MappingFunction linear = MappingFunction::Linear(350.0).WithStiffness(700.0);
+  EXPECT_EQ(linear.kind(), MappingFunction::Kind::kLinear);
+  EXPECT_DOUBLE_EQ(linear(1e-3), 0.7);
+  const MappingFunction saturating = MappingFunction::SaturatingLinear(350.0, 1.0).WithStiffness(100.0);
+  EXPECT_EQ(saturating.kind(), MappingFunction::Kind::kSaturatingLinear);
+  EXPECT_DOUBLE_EQ(saturating(1e-3), 0.1);
+  EXPECT_DOUBLE_EQ(saturating(1.0), 1.0);  // the same saturation
+  // A table of initial slope 100 N/m scaled to 300 N/m: every force × 3.
+  const MappingFunction table = MappingFunction::Table({{1e-3, 0.1}, {2e-3, 0.5}}).WithStiffness(300.0);
+  EXPECT_EQ(table.kind(), MappingFunction::Kind::kTable);
+  EXPECT_NEAR(table.initial_stiffness_N_per_m(), 300.0, 1e-9);
+  EXPECT_NEAR(table(1.5e-3), 3 * 0.3, 1e-12);
+  EXPECT_NEAR(table(3e-3), 3 * 0.9, 1e-12);
+  EXPECT_THROW(linear.WithStiffness(0.0), std::invalid_argument);
+  EXPECT_THROW(linear.WithStiffness(std::nan("")), std::invalid_argument);
+}
+
 TEST(MappingFunction, RejectsBadParameters) {
   EXPECT_THROW(MappingFunction::Linear(0.0), std::invalid_argument);
   EXPECT_THROW(MappingFunction::Linear(NAN), std::invalid_argument);

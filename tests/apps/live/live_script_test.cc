@@ -76,6 +76,8 @@ TEST(LiveScript, BadEventsNameTheFileLineAndKey) {
                         Case{"events:\n  - {t: 1, move: [1, 2]}\nspeed: 2\n", "_script.yaml:3:"},
                         Case{"events:\n  - {t: 1, motion_scale: 0}\n", "events[0].motion_scale: must be in (0, 1]"},
                         Case{"events:\n  - {t: 1, force_scale: 101}\n", "events[0].force_scale: must be in [0, 100]"},
+                        Case{"events:\n  - {t: 1, aura: 0}\n", "events[0].aura: must be in (0, 0.01]"},
+                        Case{"events:\n  - {t: 1, stiffness: 20000}\n", "events[0].stiffness: must be in (0, 10000]"},
                         Case{"event: []\n", "events: missing"}}) {
     const std::string message = ErrorOf(c.text);
     EXPECT_NE(message.find("script.yaml:"), std::string::npos) << c.text << " -> " << message;
@@ -126,7 +128,9 @@ TEST(ScriptPlayer, HeldKeysAndButtonsStayUntilReleased) {
       "  - {t: 2, support: sum}\n"
       "  - {t: 2, plot: vps10}\n"
       "  - {t: 3, motion_scale: 0.5}\n"
-      "  - {t: 3, force_scale: 2}\n");
+      "  - {t: 3, force_scale: 2}\n"
+      "  - {t: 4, aura: 0.003}\n"
+      "  - {t: 4, stiffness: 500}\n");
   ScriptPlayer p(s);
   EXPECT_TRUE(p.Advance(0.0).KeyDown("space"));
   EXPECT_TRUE(p.Advance(0.5).buttons[1]);
@@ -145,6 +149,11 @@ TEST(ScriptPlayer, HeldKeysAndButtonsStayUntilReleased) {
   EXPECT_EQ(scales.motion_scale, 0.5);
   EXPECT_EQ(scales.force_scale, 2.0);
   EXPECT_FALSE(p.Advance(3.1).motion_scale.has_value());
+  const ScriptInput& models = p.Advance(4.0);
+  EXPECT_EQ(models.aura_m, 0.003);
+  EXPECT_EQ(models.stiffness_N_per_m, 500.0);
+  EXPECT_FALSE(p.Advance(4.1).aura_m.has_value());
+  EXPECT_FALSE(p.Advance(4.2).stiffness_N_per_m.has_value());
 }
 
 }  // namespace

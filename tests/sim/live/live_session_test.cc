@@ -228,6 +228,89 @@ TEST(LiveSession, HandsTheSupportModelsSatellitesOverEveryTenTicksWithoutWaiting
   EXPECT_EQ(shown.full_m, LiveSession::kShellFullPenetration_m);
 }
 
+TEST(LiveSession, NewAuraAndStiffnessReachTheNextTickThroughASwap) {
+  const Scenario s = Bundled();  // aura 2 mm, linear 350 N/m
+  LiveSession session(s, Config());
+  Device device(session);
+  LiveTick tick = session.MakeTick();
+  LiveSatellites shown = session.MakeSatellites();
+  EXPECT_EQ(session.aura_m(), 0.002);
+  EXPECT_EQ(session.stiffness_N_per_m(), 350.0);
+  // The tool onto the facial nerve (the scenario's last waypoint) and held until the arm is still.
+  const Vec3 end_D = session.DevicePointFor(s.trajectory.points_W.back());
+  std::int64_t k = 0;
+  for (int i = 0; i <= 1200; ++i) {
+    device.Send(end_D * std::min(1.0, i / 600.0));
+    session.Tick(++k, 0, 0, tick);
+  }
+  EXPECT_EQ(tick.model_generation, 0);
+  const Vec3 tip1 = tick.record.tip_W;
+  const haptics::Mat3 R1 = tick.record.R_WT;
+  const double F1 = tick.results[0].force_W.norm();  // max_normal: max_i k·x_i
+  ASSERT_GT(F1, 0.05);
+  // Twice the stiffness, the same aura: asked, not yet taken; taken at the next tick.
+  session.RequestModelParameters(0.002, 700.0);
+  EXPECT_EQ(session.stiffness_N_per_m(), 350.0);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_EQ(tick.model_generation, 1);
+  EXPECT_EQ(session.stiffness_N_per_m(), 700.0);
+  // F = max_i k·x_i with x_i = m − φ(p_i) (φ L-Lipschitz): the satellites moved by at most
+  // d = |Δtip| + ‖ΔR‖·reach, so |F2 − 2·F1| ≤ k₂·L·d (plus rounding).
+  const double d =
+      (tick.record.tip_W - tip1).norm() + (tick.record.R_WT - R1).norm() * (s.tool.length_m + s.tool.radius_m + 0.002);
+  const double L = session.world().field.lipschitz_bound();
+  EXPECT_NEAR(tick.results[0].force_W.norm(), 2 * F1, 700.0 * L * d + 1e-9) << d;
+  // A larger aura: the satellites stand farther off (drawn red at the new δ), the force grows.
+  const double F2 = tick.results[0].force_W.norm();
+  session.RequestModelParameters(0.003, 700.0);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_EQ(tick.model_generation, 2);
+  EXPECT_EQ(session.aura_m(), 0.003);
+  EXPECT_GT(tick.results[0].force_W.norm(), F2);
+  for (int i = 0; i < 10; ++i) session.Tick(++k, 0, 0, tick);
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_EQ(shown.full_m, 0.003);
+  // Two asked before a tick: the newer wins (the older freed by the asking thread).
+  session.RequestModelParameters(0.001, 100.0);
+  session.RequestModelParameters(0.0025, 200.0);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_EQ(session.aura_m(), 0.0025);
+  EXPECT_EQ(session.stiffness_N_per_m(), 200.0);
+  EXPECT_EQ(tick.model_generation, 4);
+  // Bad values are refused, naming them; nothing changes.
+  EXPECT_THROW(session.RequestModelParameters(0.0, 350.0), std::invalid_argument);
+  EXPECT_THROW(session.RequestModelParameters(0.002, -1.0), std::invalid_argument);
+  EXPECT_THROW(session.RequestModelParameters(std::nan(""), 350.0), std::invalid_argument);
+  EXPECT_THROW(session.RequestModelParameters(0.002, LiveSession::kMaxStiffness_N_per_m * 2), std::invalid_argument);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_EQ(tick.model_generation, 4);
+}
+
+TEST(LiveSession, RunRecordsTheModelChangesAndTheirUnfeltRules) {
+  const Scenario s = Bundled();
+  LiveConfig c = Config();
+  c.duration_s = 0.3;
+  LiveSession session(s, c);
+  int asked = 0;
+  std::vector<std::string> lines;
+  const LiveResult r = session.Run(
+      nullptr,
+      [&] {
+        // The recording thread asks once, 50 ms in (as a window's slider would).
+        if (asked++ == 25) session.RequestModelParameters(0.003, 500.0);
+        return false;
+      },
+      [&](std::string_view line) { lines.emplace_back(line); });
+  ASSERT_EQ(r.model_changes.size(), 1u);
+  EXPECT_EQ(r.model_changes[0].aura_m, 0.003);
+  EXPECT_EQ(r.model_changes[0].stiffness_N_per_m, 500.0);
+  EXPECT_GT(r.model_changes[0].t_s, 0.0);
+  EXPECT_LT(r.model_changes[0].t_s, 0.3);
+  EXPECT_NE(std::find_if(lines.begin(), lines.end(),
+                         [](const std::string& l) { return l.find("force models rebuilt") != std::string::npos; }),
+            lines.end());
+}
+
 TEST(LiveSession, NewScalesMoveTheSlaveFromWhereItIs) {
   const Scenario s = Bundled();
   LiveSession session(s, Config());  // 1:5

@@ -3,7 +3,8 @@
 // of the bundled scenario, with the tool brought down onto the facial nerve by a device on
 // loopback — contact onsets, the watchdog's trip and ramp included — and the hand-over of the
 // support model's satellites every kSatellitesEveryTicks ticks, the window's side taking them
-// (TakeSatellites) and the support switched among the models while it runs.
+// (TakeSatellites), the support switched among the models while it runs, and new sets of models
+// (another aura and stiffness) taken over.
 //
 // Bullet's btAlignedAlloc is routed through operator new so that the count covers it too (as in
 // tests/sim/scenario/slave_tick_alloc_test.cc). Own executable: the counter replaces the global
@@ -83,13 +84,23 @@ TEST(LiveTickAllocations, ATickAllocatesNothing) {
     contacts_ticks += tick.results[0].contacts > 0 ? 1 : 0;
   };
   for (int k = 0; k < kWarmUp; ++k) step(k);
+  // Every 500 ticks, outside the counted ticks, the window's thread asks for the models rebuilt
+  // with another aura and stiffness (and frees the set given up before): the tick that takes
+  // the new set swaps a pointer, allocating and freeing nothing.
   long allocations = 0;
-  {
-    test::CountAllocations counter;
-    for (int k = kWarmUp; k < kMoving + kHeld + kSilent; ++k) step(k);
-    allocations = counter.count();
+  int rebuilt = 0;
+  for (int k = kWarmUp; k < kMoving + kHeld + kSilent;) {
+    {
+      test::CountAllocations counter;
+      for (const int end = std::min(k + 500, kMoving + kHeld + kSilent); k < end; ++k) step(k);
+      allocations += counter.count();
+    }
+    ++rebuilt;
+    session.RequestModelParameters(0.002 + 0.0005 * (rebuilt % 2), 350.0 + 100.0 * rebuilt);
   }
   EXPECT_EQ(allocations, 0);
+  EXPECT_GE(rebuilt, 3);
+  EXPECT_EQ(tick.model_generation, rebuilt - 1);  // the last one asked for comes after the last tick
   // One hand-over per kSatellitesEveryTicks ticks, each taken before the next.
   EXPECT_EQ(handed_over, (kMoving + kHeld + kSilent) / LiveSession::kSatellitesEveryTicks);
   EXPECT_GT(in_contact, 0);
