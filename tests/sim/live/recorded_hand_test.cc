@@ -97,42 +97,34 @@ TEST(RecordedHand, RefusesWhatCannotBeReplayedNamingFileLineAndColumn) {
   const fs::path empty_dir = Recording("empty_dir", "");
   fs::remove(empty_dir / "device.csv");
   EXPECT_NE(Refusal(empty_dir).find(file("empty_dir") + ": no such file"), std::string::npos);
-  EXPECT_NE(Refusal(Recording("empty", "")).find(file("empty") + ":1"), std::string::npos);
-  // A column missing from the header.
-  EXPECT_NE(Refusal(Recording("no_clutch", "t,px,py,pz,qx,qy,qz,qw,vx,vy,vz,coag\n"))
-                .find(file("no_clutch") + ":1:1: clutch: missing column"),
-            std::string::npos)
-      << Refusal(Recording("no_clutch", "t,px,py,pz,qx,qy,qz,qw,vx,vy,vz,coag\n"));
-  // Only the header.
-  EXPECT_NE(Refusal(Recording("header_only", kHeader)).find("no rows"), std::string::npos);
-  // Row 3 short of fields.
-  EXPECT_NE(Refusal(Recording("short", kHeader + good + "0.002,0,0\n"))
-                .find(file("short") + ":3:1: 3 fields, the header has 23"),
-            std::string::npos);
-  // Line 3, column 19 ("0.002,0,0,0,0,0,0," is 18 characters before qy's field): qy not a number.
-  const std::string bad_qy = "0.002,0,0,0,0,0,0,zz,0,1,0,0,0,0,0,0,0,0,0,DISABLED,0,,0\n";
-  EXPECT_NE(Refusal(Recording("bad_qy", kHeader + good + bad_qy))
-                .find(file("bad_qy") + ":3:19: qy: 'zz' is not a finite number"),
-            std::string::npos)
-      << Refusal(Recording("bad_qy", kHeader + good + bad_qy));
-  const std::string nan_px = "0.002,0,0,nan,0,0,0,0,0,1,0,0,0,0,0,0,0,0,0,DISABLED,0,,0\n";
-  EXPECT_NE(Refusal(Recording("nan_px", kHeader + good + nan_px)).find(":3:11: px: 'nan' is not a finite number"),
-            std::string::npos);
-  const std::string button = "0.002,0,0,0,0,0,0,0,0,1,0,0,0,2,0,0,0,0,0,DISABLED,0,,0\n";
-  EXPECT_NE(Refusal(Recording("button", kHeader + good + button)).find(":3:31: clutch: '2': a button is 0 or 1"),
-            std::string::npos);
-  // t repeated; a quaternion of norm 2; a handle 2 m away; 20 m/s.
-  EXPECT_NE(Refusal(Recording("repeat", kHeader + good + good)).find(":3:1: t: t 0.001 is not after"),
-            std::string::npos);
-  const std::string q2 = "0.002,0,0,0,0,0,0,0,0,2,0,0,0,0,0,0,0,0,0,DISABLED,0,,0\n";
-  EXPECT_NE(Refusal(Recording("q2", kHeader + good + q2)).find(":3:17: qx: the quaternion's norm is 2"),
-            std::string::npos);
-  const std::string far = "0.002,0,0,2,0,0,0,0,0,1,0,0,0,0,0,0,0,0,0,DISABLED,0,,0\n";
-  EXPECT_NE(Refusal(Recording("far", kHeader + good + far)).find(":3:11: px: the handle 2 m from D's origin"),
-            std::string::npos);
-  const std::string fast = "0.002,0,0,0,0,0,0,0,0,1,20,0,0,0,0,0,0,0,0,DISABLED,0,,0\n";
-  EXPECT_NE(Refusal(Recording("fast", kHeader + good + fast)).find(":3:25: vx: the handle's speed 20 m/s"),
-            std::string::npos);
+  // Each file's device.csv and what its refusal must say after the file's name: the line, the
+  // column (1-based, of the field: "0.002,0,0," is 10 characters before px's) and the column's name.
+  struct Case {
+    std::string name, device, says;
+  };
+  const std::string row = "0.002,0,0,0,0,0,0,0,0,1,0,0,0,0,0,0,0,0,0,DISABLED,0,,0\n";
+  const auto with = [&row](std::size_t column, const std::string& value) {
+    std::string r = row;  // the field starting at 1-based `column` replaced
+    const std::size_t at = column - 1, end = r.find(',', at);
+    return r.replace(at, end - at, value);
+  };
+  const std::vector<Case> cases = {
+      {"empty", "", ":1:1: empty"},
+      {"no_clutch", "t,px,py,pz,qx,qy,qz,qw,vx,vy,vz,coag\n", ":1:1: clutch: missing column"},
+      {"header_only", kHeader, ":2:1: no rows"},
+      {"short", kHeader + good + "0.002,0,0\n", ":3:1: 3 fields, the header has 23"},
+      {"bad_qy", kHeader + good + with(19, "zz"), ":3:19: qy: 'zz' is not a finite number"},
+      {"nan_px", kHeader + good + with(11, "nan"), ":3:11: px: 'nan' is not a finite number"},
+      {"button", kHeader + good + with(31, "2"), ":3:31: clutch: '2': a button is 0 or 1"},
+      {"repeat", kHeader + good + good, ":3:1: t: t 0.001 is not after"},
+      {"q2", kHeader + good + with(23, "2"), ":3:17: qx: the quaternion's norm is 2"},
+      {"far", kHeader + good + with(11, "2"), ":3:11: px: the handle 2 m from D's origin"},
+      {"fast", kHeader + good + with(25, "20"), ":3:25: vx: the handle's speed 20 m/s"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = Refusal(Recording(c.name, c.device));
+    EXPECT_EQ(message.find(file(c.name) + c.says), 0u) << c.name << ": " << message;
+  }
 }
 
 }  // namespace
