@@ -114,7 +114,7 @@ LiveSession::LiveSession(const Scenario& scenario, const LiveConfig& config)
     }
     reads_from_.push_back(from);
   }
-  active_ = BuildModels(model_config_.layout.aura_m, model_config_.mapping.initial_stiffness_N_per_m(), true).release();
+  active_ = BuildModels(model_config_.layout.aura_m, model_config_.mapping.initial_stiffness_N_per_m(), true);
   if (config_.support) {
     const auto it = std::find(kinds_.begin(), kinds_.end(), *config_.support);
     if (it == kinds_.end()) {
@@ -176,7 +176,6 @@ bool LiveSession::RequestSupport(std::size_t model_index) noexcept {
 LiveSession::~LiveSession() {
   CollectModels();
   delete pending_.exchange(nullptr);
-  delete active_;
 }
 
 std::unique_ptr<LiveSession::ModelSet> LiveSession::BuildModels(double aura_m, double stiffness_N_per_m,
@@ -293,8 +292,9 @@ void LiveSession::Tick(std::int64_t k, double wall_s, double late_s, LiveTick& t
   // A new set of models, unless the one given up before is still to be freed (then next tick).
   if (retired_.load(std::memory_order_acquire) == nullptr) {
     if (ModelSet* next = pending_.exchange(nullptr, std::memory_order_acq_rel)) {
-      retired_.store(active_, std::memory_order_release);
-      active_ = next;
+      // Ownership moves by pointer: release() and reset() of an empty pointer free nothing.
+      retired_.store(active_.release(), std::memory_order_release);
+      active_.reset(next);
       aura_now_.store(next->aura_m, std::memory_order_relaxed);
       stiffness_now_.store(next->stiffness_N_per_m, std::memory_order_relaxed);
     }

@@ -238,7 +238,7 @@ class LiveSession {
   };
   std::unique_ptr<ModelSet> BuildModels(double aura_m, double stiffness_N_per_m, bool as_scenario);
   haptics::HapticsConfig model_config_;
-  ModelSet* active_ = nullptr;
+  std::unique_ptr<ModelSet> active_;
   std::atomic<ModelSet*> pending_{nullptr}, retired_{nullptr};
   std::atomic<double> aura_now_{0.0}, stiffness_now_{0.0};
   std::mutex generations_mutex_;

@@ -126,8 +126,10 @@ TEST(LiveSession, RunHandsEveryTickToTheRecordingThreadInOrder) {
   // The timing so far after ticks 100, 200 and 300 (the 4-slot hand-over is drained every 2 ms).
   EXPECT_EQ(sink.timings, 3);
   EXPECT_EQ(sink.timed_ticks, 300);
-  // The wall time is at least the 299 periods between the first tick's start and the last's.
-  EXPECT_GE(r.timing.wall_s, 0.299 - 1e-6);
+  // The wall time, from the first tick's start to the last's end, is at least the last deadline,
+  // 299 periods after the first, less the first tick's lateness — below kResyncPeriods periods,
+  // or the schedule restarts from that start (a loaded machine makes it tens of µs).
+  EXPECT_GE(r.timing.wall_s, (299 - LoopTiming::kResyncPeriods) * 1e-3);
   EXPECT_GT(r.timing.period_p50_s, 0.0);
   EXPECT_EQ(r.final_state, BridgeState::kDisabled);  // no device spoke
   EXPECT_EQ(r.device.sent, 0);
@@ -288,24 +290,23 @@ TEST(LiveSession, NewAuraAndStiffnessReachTheNextTickThroughASwap) {
 
 TEST(LiveSession, RunRecordsTheModelChangesAndTheirUnfeltRules) {
   const Scenario s = Bundled();
-  LiveConfig c = Config();
-  c.duration_s = 0.3;
-  LiveSession session(s, c);
-  int asked = 0;
+  LiveSession session(s, Config());  // no duration: until the loop has taken the new models
+  bool asked = false;
   std::vector<std::string> lines;
   const LiveResult r = session.Run(
       nullptr,
       [&] {
-        // The recording thread asks once, 50 ms in (as a window's slider would).
-        if (asked++ == 25) session.RequestModelParameters(0.003, 500.0);
-        return false;
+        // The recording thread asks once (as a window's slider would), and stops once taken.
+        if (!asked) session.RequestModelParameters(0.003, 500.0);
+        asked = true;
+        return session.aura_m() == 0.003;
       },
       [&](std::string_view line) { lines.emplace_back(line); });
   ASSERT_EQ(r.model_changes.size(), 1u);
   EXPECT_EQ(r.model_changes[0].aura_m, 0.003);
   EXPECT_EQ(r.model_changes[0].stiffness_N_per_m, 500.0);
   EXPECT_GT(r.model_changes[0].t_s, 0.0);
-  EXPECT_LT(r.model_changes[0].t_s, 0.3);
+  EXPECT_LE(r.model_changes[0].t_s, r.run.duration_s);
   EXPECT_NE(std::find_if(lines.begin(), lines.end(),
                          [](const std::string& l) { return l.find("force models rebuilt") != std::string::npos; }),
             lines.end());
