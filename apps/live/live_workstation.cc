@@ -55,6 +55,7 @@ struct LiveWorkstation::State {
   std::size_t support = 0;
   double motion_scale = 1.0, force_scale = 1.0;  // the link's, as last asked
   float motion_slider = 1.0f, force_slider = 1.0f;
+  float aura_slider_mm = 2.0f, stiffness_slider = 350.0f;  // the models', as last asked
   // The mouse master's hand in D and the linear map of tool motion in W to handle motion in D.
   Vec3 hand_D = Vec3::Zero();
   haptics::Mat3 D_per_W = haptics::Mat3::Identity();
@@ -63,6 +64,7 @@ struct LiveWorkstation::State {
   OrbitCamera orbit;
   perception::PinholeCamera scene_camera;  // the camera of the 3D frame shown
   bool have_scene = false;
+  sim::LiveSatellites satellites;  // the support model's, as last handed over
   std::vector<int> tissue_fields;  // per field: the tissue object (index) it belongs to, −1 none
   bool started = false;
 };
@@ -98,7 +100,10 @@ LiveWorkstation::LiveWorkstation(LiveWindow& window, const WorkstationLayout& la
   s.force_scale = session.config().link.mapping.force_scale;
   s.motion_slider = static_cast<float>(s.motion_scale);
   s.force_slider = static_cast<float>(s.force_scale);
+  s.aura_slider_mm = static_cast<float>(session.aura_m() * 1e3);
+  s.stiffness_slider = static_cast<float>(session.stiffness_N_per_m());
   s.latest = session.MakeTick();
+  s.satellites = session.MakeSatellites();
   s.orbit.target_W = start;
   // Which tissue each untouchable field is of: by label (a volume object's name is "label#id").
   const haptics::UntouchableField& field = session.world().field;
@@ -159,6 +164,25 @@ void LiveWorkstation::SetScales(double motion_scale, double force_scale) {
   s.force_slider = static_cast<float>(force_scale);
   Say(fmt::format("motion scale {:g}, force scale {:g} from the next tick (re-anchored where the tool is)",
                   motion_scale, force_scale));
+}
+
+void LiveWorkstation::SetModelParameters(double aura_m, double stiffness_N_per_m) {
+  State& s = *state_;
+  const auto started = Clock::now();
+  try {
+    session_.RequestModelParameters(aura_m, stiffness_N_per_m);
+  } catch (const std::invalid_argument& e) {
+    Say(std::string("models not rebuilt: ") + e.what());
+    s.aura_slider_mm = static_cast<float>(session_.aura_m() * 1e3);
+    s.stiffness_slider = static_cast<float>(session_.stiffness_N_per_m());
+    return;
+  }
+  s.aura_slider_mm = static_cast<float>(aura_m * 1e3);
+  s.stiffness_slider = static_cast<float>(stiffness_N_per_m);
+  Say(fmt::format(
+      "force models rebuilt in {:.0f} ms with aura {:g} mm, stiffness {:g} N/m: the loop takes them at "
+      "its next tick",
+      std::chrono::duration<double>(Clock::now() - started).count() * 1e3, aura_m * 1e3, stiffness_N_per_m));
 }
 
 void LiveWorkstation::Say(const std::string& line) {
@@ -230,6 +254,10 @@ void LiveWorkstation::ApplyInput(double t_s, double dt_s) {
     if (in.motion_scale || in.force_scale) {
       SetScales(in.motion_scale.value_or(s.motion_scale), in.force_scale.value_or(s.force_scale));
     }
+    if (in.aura_m || in.stiffness_N_per_m) {
+      SetModelParameters(in.aura_m.value_or(session_.aura_m()),
+                         in.stiffness_N_per_m.value_or(session_.stiffness_N_per_m()));
+    }
   } else {
     const bool keys = !io.WantCaptureKeyboard;
     s.clutch = keys && window_.KeyHeld(GlfwKey("space"));
@@ -298,11 +326,10 @@ void Arrow(ImDrawList* draw, ImVec2 a, ImVec2 b, ImU32 colour, float thickness, 
                           ImVec2(b.x - head * ux - 0.5f * head * uy, b.y - head * uy + 0.5f * head * ux), colour);
 }
 
+ImU32 Colour(const Rgb& c, float alpha = 1.0f) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, alpha)); }
+
 // Green at no force to red at the device's largest.
-ImU32 ForceColour(double f_N, double max_N) {
-  const float a = static_cast<float>(std::clamp(max_N > 0 ? f_N / max_N : 0.0, 0.0, 1.0));
-  return ImGui::ColorConvertFloat4ToU32(ImVec4(0.2f + 0.8f * a, 0.9f - 0.7f * a, 0.2f, 1.0f));
-}
+ImU32 ForceColour(double f_N, double max_N) { return Colour(GreenToRed(max_N > 0 ? f_N / max_N : 0.0)); }
 
 }  // namespace
 
@@ -367,23 +394,34 @@ void LiveWorkstation::DrawScene() {
   }
   ImDrawList* draw = ImGui::GetBackgroundDrawList();
   const ImVec2 lo(x0, 0), hi(x0 + static_cast<float>(n), static_cast<float>(n));
-  if (s.have_scene) {
-    draw->AddImage(scene_texture_.id(), lo, hi);
-    // The support model's force from the tip, as on the microscope's view.
+  // Over the newest frame in its camera, or before the first frame (a renderer slow to start, a
+  // machine too busy for its idle thread) over the background in the camera asked for.
+  if (s.have_scene) draw->AddImage(scene_texture_.id(), lo, hi);
+  const perception::PinholeCamera camera_now = s.have_scene ? s.scene_camera : s.orbit.Camera(n, n);
+  const auto at = [&](const Vec3& p_W) -> std::optional<ImVec2> {
+    const auto px = perception::ProjectToPixel(camera_now, p_W);
+    if (!px) return std::nullopt;
+    return ImVec2(x0 + static_cast<float>(px->x()), static_cast<float>(px->y()));
+  };
+  draw->PushClipRect(lo, hi);
+  // The support model's satellites, green (no penetration) to red (LiveSatellites::full_m); those
+  // in contact larger.
+  session_.TakeSatellites(s.satellites);
+  const sim::LiveSatellites& sat = s.satellites;
+  for (std::size_t j = 0; j < sat.count; ++j) {
+    const double x = sat.penetration_m[j];
+    if (const auto px = at(sat.p_W[j]))
+      draw->AddCircleFilled(*px, x > 0 ? 3.5f : 2.0f, Colour(GreenToRed(x / sat.full_m)));
+  }
+  // The support model's force from the tip, as on the microscope's view.
+  if (s.have_tick) {
     const Vec3 tip = s.latest.record.tip_W;
     const Vec3 F = s.latest.results[s.support].force_W;
-    const auto tip_px = perception::ProjectToPixel(s.scene_camera, tip);
-    draw->PushClipRect(lo, hi);
-    if (tip_px && F.norm() > 1e-3) {
-      const auto end_px = perception::ProjectToPixel(s.scene_camera, tip + config_.arrow_m_per_N * F);
-      if (end_px) {
-        Arrow(draw, ImVec2(x0 + static_cast<float>(tip_px->x()), static_cast<float>(tip_px->y())),
-              ImVec2(x0 + static_cast<float>(end_px->x()), static_cast<float>(end_px->y())), IM_COL32(255, 60, 40, 255),
-              4.0f, 14.0f);
-      }
-    }
-    draw->PopClipRect();
+    const auto tip_px = at(tip);
+    const auto end_px = at(tip + config_.arrow_m_per_N * F);
+    if (tip_px && end_px && F.norm() > 1e-3) Arrow(draw, *tip_px, *end_px, IM_COL32(255, 60, 40, 255), 4.0f, 14.0f);
   }
+  draw->PopClipRect();
   ImGui::SetNextWindowPos(ImVec2(x0, static_cast<float>(n)));
   ImGui::SetNextWindowSize(ImVec2(static_cast<float>(n), static_cast<float>(layout_.window_height() - n)));
   ImGui::Begin("3D view", nullptr, kFixed);
@@ -392,8 +430,8 @@ void LiveWorkstation::DrawScene() {
     ImGui::TextWrapped("no 3D view: %s", error.c_str());
   } else {
     ImGui::TextWrapped(
-        "the arm, the tissue (untouchable tinted), the tool and its force; left drag: orbit, right "
-        "drag: pan, wheel: zoom");
+        "the arm, the tissue (untouchable tinted), the tool, its satellites (green to red by penetration) and "
+        "its force; left drag: orbit, right drag: pan, wheel: zoom");
     ImGui::Text("%lld frames drawn; distance %.0f mm", static_cast<long long>(scene_->frames()),
                 s.orbit.distance_m * 1e3);
   }
@@ -470,21 +508,30 @@ void LiveWorkstation::DrawPanels() {
     ImGui::SetNextItemWidth(200);
     ImGui::SliderFloat("force scale", &s.force_slider, 0.0f, 5.0f, "%.2f");
     if (ImGui::IsItemDeactivatedAfterEdit()) SetScales(s.motion_scale, s.force_slider);
+    // The aura and stiffness rebuild the models on release (this thread) and the loop swaps them in.
+    ImGui::SetNextItemWidth(200);
+    ImGui::SliderFloat("aura (mm)", &s.aura_slider_mm, 0.25f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+    if (ImGui::IsItemDeactivatedAfterEdit()) SetModelParameters(s.aura_slider_mm * 1e-3, session_.stiffness_N_per_m());
+    ImGui::SetNextItemWidth(200);
+    ImGui::SliderFloat("stiffness (N/m)", &s.stiffness_slider, 10.0f, 5000.0f, "%.0f", ImGuiSliderFlags_Logarithmic);
+    if (ImGui::IsItemDeactivatedAfterEdit()) SetModelParameters(session_.aura_m(), s.stiffness_slider);
     const haptics::HapticsConfig& h = scenario_.haptics;
-    ImGui::Text("layout %s, aura %.2f mm, margin %.2f mm", std::string(haptics::ToString(h.layout.kind)).c_str(),
-                h.layout.aura_m * 1e3, h.margin_m * 1e3);
-    ImGui::Text("mapping %s", h.mapping.Describe().c_str());
+    ImGui::Text("layout %s, margin %.2f mm; models now: aura %.2f mm, %.0f N/m",
+                std::string(haptics::ToString(h.layout.kind)).c_str(), h.margin_m * 1e3, session_.aura_m() * 1e3,
+                session_.stiffness_N_per_m());
+    ImGui::Text("mapping (as the scenario's) %s", h.mapping.Describe().c_str());
     ImGui::Text("device profile %s (max %.2f N), passivity controller %s", config.device.profile.name.c_str(),
                 config.device.profile.max_force_N, config.link.passivity.controller_enabled ? "on" : "off");
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
     ImGui::TextWrapped(
-        "layout, aura, mapping, profile and passivity are fixed for the run (the models and the device are built "
-        "once; set them by the scenario and the flags)");
+        "layout, margin, profile and passivity are fixed for the run (the device is built once; set them by the "
+        "scenario and the flags)");
     ImGui::PopStyleColor();
   }
   if (ImGui::CollapsingHeader("Device", ImGuiTreeNodeFlags_DefaultOpen)) {
     const sim::LiveDeviceTick& d = s.latest.device;
-    ImGui::Text("%s on udp port %d: %s, gain %.2f", mouse_ ? "mouse master" : "network device", session_.port(),
+    const std::string master = !config_.master.empty() ? config_.master : (mouse_ ? "mouse master" : "network device");
+    ImGui::Text("%s on udp port %d: %s, gain %.2f", master.c_str(), session_.port(),
                 std::string(sim::ToString(d.state)).c_str(), d.gain);
     ImGui::Text("handle [%.1f, %.1f, %.1f] mm (D)%s%s", d.p_DH_m.x() * 1e3, d.p_DH_m.y() * 1e3, d.p_DH_m.z() * 1e3,
                 d.clutch ? ", clutch" : "", d.coag ? ", coag" : "");

@@ -21,6 +21,7 @@ import numpy as np
 CLICKED = "click_marks_facial_nerve.yaml"
 TINT = np.array([0, 230, 255])   # perception::TintRegions's default tint
 ARROW = np.array([255, 60, 40])  # the force arrow's colour (apps/live/live_workstation.cc)
+SATELLITE_GREEN = np.array([51, 230, 51])  # GreenToRed(0) (apps/live/live_display.h), 8-bit
 
 
 def check(cond, message):
@@ -96,9 +97,16 @@ def click_tints_the_nerve(hapnav, scenarios, docs, client, tmp):
     labels = rgb8(os.path.join(snap, "labels.png"))
     u, v = first_click(scenarios)
     rec = os.path.join(tmp, "rec")
-    r, shot = live(hapnav, scenario, tmp, f"events:\n  - {{t: 0.3, click: [{u}, {v}]}}\n  - {{t: 0.5, motion_scale: 0.5}}\n",
-                   1.5, "--record", rec)
+    r, shot = live(hapnav, scenario, tmp, f"events:\n  - {{t: 0.3, click: [{u}, {v}]}}\n  - {{t: 0.5, motion_scale: 0.5}}\n"
+                   "  - {t: 0.6, aura: 0.0025}\n  - {t: 0.6, stiffness: 500}\n", 1.5, "--record", rec)
     check("motion scale 0.5, force scale 1 from the next tick" in r.stdout, f"no scales line: {r.stdout}")
+    # The models rebuilt while running: said, taken by the loop, and kept in summary.json.
+    check("force models rebuilt in" in r.stdout and "aura 2.5 mm, stiffness 500 N/m" in r.stdout,
+          f"no rebuild line: {r.stdout}")
+    with open(os.path.join(rec, "summary.json")) as f:
+        changes = json.load(f)["live"]["model_changes"]
+    check(len(changes) == 1 and changes[0]["aura_m"] == 0.0025 and changes[0]["stiffness_N_per_m"] == 500
+          and 0 < changes[0]["t_s"] < 1.5, f"summary.json's model_changes: {changes}")
     check(re.search(r"object \d+ \(facial_nerve\): marked untouchable", r.stdout), f"no marking line: {r.stdout}")
     # The window closed by itself after --exit-after: 1.5 s of 1 kHz ticks.
     m = re.search(r"(\d+) ticks in", r.stdout)
@@ -139,6 +147,17 @@ def force_arrow_near_the_marked_nerve(hapnav, scenarios, docs, client, tmp):
     h, w = 480, 640
     arrow = np.all(np.abs(shot[:h, :w] - ARROW) <= 3, axis=2).sum()
     check(arrow >= 20, f"the force arrow has {arrow} pixels")
+    # The 3D view (480x480 right of the panels) draws the support model's satellites (cube26),
+    # green out of contact, along the ramp to red (GreenToRed: b = 0.2, g = 0.9 − 0.875 (r − 0.2))
+    # in it. A satellite out of contact is a disc of radius 2 px (about 12 px): at least half of the
+    # 17 away from the nerve show; those in the aura of the nerve (the force is sent, so there are
+    # some) are discs of radius 3.5 px (about 35 px), at least one of them.
+    scene = shot[:480, 1080:1560]
+    green = np.all(np.abs(scene - SATELLITE_GREEN) <= 3, axis=2).sum()
+    r, g, b = scene[..., 0], scene[..., 1], scene[..., 2]
+    ramp = (np.abs(b - 51) <= 3) & (np.abs(g - (229.5 - 0.875 * (r - 51))) <= 4) & (r > 70)
+    check(green >= 8 * 12 // 2, f"the satellites out of contact have {green} pixels")
+    check(ramp.sum() >= 20, f"the satellites in contact have {ramp.sum()} pixels")
 
 
 def docs_demo_plays(hapnav, scenarios, docs, client, tmp):
@@ -184,6 +203,31 @@ def network_device_moves_the_tool(hapnav, scenarios, docs, client, tmp):
     # The tool rests on the nerve at the end: the support model's force is drawn.
     arrow = np.all(np.abs(rgb8(shot)[:480, :640] - ARROW) <= 3, axis=2).sum()
     check(arrow >= 20, f"the force arrow has {arrow} pixels")
+
+
+def replay_plays_a_recorded_hand(hapnav, scenarios, docs, client, tmp):
+    """A scripted mouse run recorded, then replayed as the master in the window (--device
+    replay:DIR): the tool's path comes back (the check and its tolerance are serve's,
+    serve_cli_test.check_replay) and the recording's tables are compare's."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import serve_cli_test
+    scenario = os.path.join(scenarios, "facial_nerve_head_on.yaml")
+    # Down 6.5 mm onto the marked nerve (13 notches of 0.5 mm), a drag of 30 px sideways, then
+    # the clutch held while the wheel lifts the hand 2 mm (the slave holds).
+    events = "events:\n  - {t: 0.2, move: [320, 240]}\n" + "".join(
+        f"  - {{t: {0.3 + 0.08 * i:.2f}, scroll: 1}}\n" for i in range(13)) + (
+        "  - {t: 1.6, press: right}\n  - {t: 1.7, move: [335, 240]}\n  - {t: 1.8, move: [350, 240]}\n"
+        "  - {t: 1.9, release: right}\n  - {t: 2.1, key_down: space}\n  - {t: 2.2, scroll: -4}\n"
+        "  - {t: 2.5, key_up: space}\n")
+    rec, rep = os.path.join(tmp, "rec"), os.path.join(tmp, "rep")
+    r, _ = live(hapnav, scenario, tmp, events, 2.8, "--record", rec, "--no-3d")
+    r = run(hapnav, "live", scenario, "--device", "replay:" + rec, "--record", rep, "--no-3d")
+    print(r.stdout + r.stderr)
+    check(r.returncode == 0, f"live --device replay: exit {r.returncode}: {r.stderr}")
+    check("replaying the hand of " + os.path.join(rec, "device.csv") in r.stdout, "no replay line")
+    serve_cli_test.check = check
+    serve_cli_test.check_replay(rec, rep, "live --device replay")
+    serve_cli_test.check_recording_tables(rec)
 
 
 def one_line_exit_2(r, what, needle):
@@ -237,7 +281,8 @@ def help_documents_flags(hapnav, scenarios, docs, client, tmp):
 
 
 CASES = {f.__name__: f for f in [click_tints_the_nerve, force_arrow_near_the_marked_nerve, docs_demo_plays,
-                                  network_device_moves_the_tool, bad_input_exits_2, help_documents_flags]}
+                                  network_device_moves_the_tool, replay_plays_a_recorded_hand, bad_input_exits_2,
+                                  help_documents_flags]}
 
 
 def main():

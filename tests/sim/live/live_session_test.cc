@@ -126,8 +126,10 @@ TEST(LiveSession, RunHandsEveryTickToTheRecordingThreadInOrder) {
   // The timing so far after ticks 100, 200 and 300 (the 4-slot hand-over is drained every 2 ms).
   EXPECT_EQ(sink.timings, 3);
   EXPECT_EQ(sink.timed_ticks, 300);
-  // The wall time is at least the 299 periods between the first tick's start and the last's.
-  EXPECT_GE(r.timing.wall_s, 0.299 - 1e-6);
+  // The wall time, from the first tick's start to the last's end, is at least the last deadline,
+  // 299 periods after the first, less the first tick's lateness — below kResyncPeriods periods,
+  // or the schedule restarts from that start (a loaded machine makes it tens of µs).
+  EXPECT_GE(r.timing.wall_s, (299 - LoopTiming::kResyncPeriods) * 1e-3);
   EXPECT_GT(r.timing.period_p50_s, 0.0);
   EXPECT_EQ(r.final_state, BridgeState::kDisabled);  // no device spoke
   EXPECT_EQ(r.device.sent, 0);
@@ -160,6 +162,154 @@ TEST(LiveSession, AWindowsTogglesAndSupportSwitchReachTheNextTick) {
   session.Tick(3, 0, 0, tick);
   EXPECT_FALSE(session.IsMarked(0));
   EXPECT_TRUE(session.RequestToggle(0));
+}
+
+TEST(LiveSession, HandsTheSupportModelsSatellitesOverEveryTenTicksWithoutWaiting) {
+  const Scenario s = Bundled();  // cube26, aura 2 mm; the surface models' point shells; continuous_aura
+  LiveSession session(s, Config());
+  Device device(session);
+  LiveTick tick = session.MakeTick();
+  LiveSatellites shown = session.MakeSatellites();
+  const std::size_t capacity = shown.p_W.size();
+  EXPECT_GE(capacity, 26u);
+  EXPECT_LE(capacity, LiveSession::kMaxShownSatellites);
+  EXPECT_FALSE(session.TakeSatellites(shown));
+  std::int64_t k = 0;
+  for (; k < 9; ++k) session.Tick(k + 1, 0, 0, tick);
+  EXPECT_FALSE(session.TakeSatellites(shown));  // ticks 1–9: none yet
+  session.Tick(++k, 0, 0, tick);
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_EQ(shown.tick, 10);
+  EXPECT_EQ(shown.t_s, tick.record.t_s);
+  EXPECT_EQ(shown.model, 0u);  // max_normal: the 26 satellites of cube26, every one
+  EXPECT_EQ(shown.count, 26u);
+  EXPECT_EQ(shown.stride, 1u);
+  EXPECT_EQ(shown.full_m, 0.002);
+  // At the start, 6.25 mm above the nerve with a 2 mm aura: nothing in contact, and every
+  // satellite on the aura profile about the tool, within its length + radius + aura of the tip.
+  const double reach = s.tool.length_m + s.tool.radius_m + 0.002;
+  for (std::size_t j = 0; j < shown.count; ++j) {
+    EXPECT_EQ(shown.penetration_m[j], 0.0);
+    EXPECT_LE((shown.p_W[j] - tick.record.tip_W).norm(), reach + 1e-12);
+  }
+  // Five hand-overs not taken: the newest replaced the others (ticks 20 to 60).
+  for (int i = 0; i < 50; ++i) session.Tick(++k, 0, 0, tick);
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_EQ(shown.tick, 60);
+  EXPECT_FALSE(session.TakeSatellites(shown));
+  // The handle brought to the scenario's last waypoint (0.5 mm into the facial nerve) over 0.6 s
+  // and held 0.2 s: the satellites below the tool are within the aura of the nerve.
+  const Vec3 end_D = session.DevicePointFor(s.trajectory.points_W.back());
+  for (int i = 0; i <= 800; ++i) {
+    device.Send(end_D * std::min(1.0, i / 600.0));
+    session.Tick(++k, 0, 0, tick);
+  }
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_EQ(shown.tick, k / 10 * 10);  // the newest
+  double deepest = 0.0;
+  for (std::size_t j = 0; j < shown.count; ++j) deepest = std::max(deepest, shown.penetration_m[j]);
+  EXPECT_GT(deepest, 0.0);
+  EXPECT_GT(tick.results[0].contacts, 0);
+  // Another support model's satellites from the next hand-over: none for continuous_aura; for a
+  // point shell every stride-th, within the capacity, drawn red at kShellFullPenetration_m.
+  const auto index = [&](haptics::ForceModelKind kind) {
+    return static_cast<std::size_t>(std::find(session.models().begin(), session.models().end(), kind) -
+                                    session.models().begin());
+  };
+  ASSERT_TRUE(session.RequestSupport(index(haptics::ForceModelKind::kContinuousAura)));
+  for (int i = 0; i < 10; ++i) session.Tick(++k, 0, 0, tick);
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_EQ(shown.model, index(haptics::ForceModelKind::kContinuousAura));
+  EXPECT_EQ(shown.count, 0u);
+  ASSERT_TRUE(session.RequestSupport(index(haptics::ForceModelKind::kSurfaceSum)));
+  for (int i = 0; i < 10; ++i) session.Tick(++k, 0, 0, tick);
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_GT(shown.count, 26u);
+  EXPECT_LE(shown.count, capacity);
+  EXPECT_LE((shown.count - 1) * shown.stride, capacity * shown.stride);
+  EXPECT_EQ(shown.full_m, LiveSession::kShellFullPenetration_m);
+}
+
+TEST(LiveSession, NewAuraAndStiffnessReachTheNextTickThroughASwap) {
+  const Scenario s = Bundled();  // aura 2 mm, linear 350 N/m
+  LiveSession session(s, Config());
+  Device device(session);
+  LiveTick tick = session.MakeTick();
+  LiveSatellites shown = session.MakeSatellites();
+  EXPECT_EQ(session.aura_m(), 0.002);
+  EXPECT_EQ(session.stiffness_N_per_m(), 350.0);
+  // The tool onto the facial nerve (the scenario's last waypoint) and held until the arm is still.
+  const Vec3 end_D = session.DevicePointFor(s.trajectory.points_W.back());
+  std::int64_t k = 0;
+  for (int i = 0; i <= 1200; ++i) {
+    device.Send(end_D * std::min(1.0, i / 600.0));
+    session.Tick(++k, 0, 0, tick);
+  }
+  EXPECT_EQ(tick.model_generation, 0);
+  const Vec3 tip1 = tick.record.tip_W;
+  const haptics::Mat3 R1 = tick.record.R_WT;
+  const double F1 = tick.results[0].force_W.norm();  // max_normal: max_i k·x_i
+  ASSERT_GT(F1, 0.05);
+  // Twice the stiffness, the same aura: asked, not yet taken; taken at the next tick.
+  session.RequestModelParameters(0.002, 700.0);
+  EXPECT_EQ(session.stiffness_N_per_m(), 350.0);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_EQ(tick.model_generation, 1);
+  EXPECT_EQ(session.stiffness_N_per_m(), 700.0);
+  // F = max_i k·x_i with x_i = m − φ(p_i) (φ L-Lipschitz): the satellites moved by at most
+  // d = |Δtip| + ‖ΔR‖·reach, so |F2 − 2·F1| ≤ k₂·L·d (plus rounding).
+  const double d =
+      (tick.record.tip_W - tip1).norm() + (tick.record.R_WT - R1).norm() * (s.tool.length_m + s.tool.radius_m + 0.002);
+  const double L = session.world().field.lipschitz_bound();
+  EXPECT_NEAR(tick.results[0].force_W.norm(), 2 * F1, 700.0 * L * d + 1e-9) << d;
+  // A larger aura: the satellites stand farther off (drawn red at the new δ), the force grows.
+  const double F2 = tick.results[0].force_W.norm();
+  session.RequestModelParameters(0.003, 700.0);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_EQ(tick.model_generation, 2);
+  EXPECT_EQ(session.aura_m(), 0.003);
+  EXPECT_GT(tick.results[0].force_W.norm(), F2);
+  for (int i = 0; i < 10; ++i) session.Tick(++k, 0, 0, tick);
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_EQ(shown.full_m, 0.003);
+  // Two asked before a tick: the newer wins (the older freed by the asking thread).
+  session.RequestModelParameters(0.001, 100.0);
+  session.RequestModelParameters(0.0025, 200.0);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_EQ(session.aura_m(), 0.0025);
+  EXPECT_EQ(session.stiffness_N_per_m(), 200.0);
+  EXPECT_EQ(tick.model_generation, 4);
+  // Bad values are refused, naming them; nothing changes.
+  EXPECT_THROW(session.RequestModelParameters(0.0, 350.0), std::invalid_argument);
+  EXPECT_THROW(session.RequestModelParameters(0.002, -1.0), std::invalid_argument);
+  EXPECT_THROW(session.RequestModelParameters(std::nan(""), 350.0), std::invalid_argument);
+  EXPECT_THROW(session.RequestModelParameters(0.002, LiveSession::kMaxStiffness_N_per_m * 2), std::invalid_argument);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_EQ(tick.model_generation, 4);
+}
+
+TEST(LiveSession, RunRecordsTheModelChangesAndTheirUnfeltRules) {
+  const Scenario s = Bundled();
+  LiveSession session(s, Config());  // no duration: until the loop has taken the new models
+  bool asked = false;
+  std::vector<std::string> lines;
+  const LiveResult r = session.Run(
+      nullptr,
+      [&] {
+        // The recording thread asks once (as a window's slider would), and stops once taken.
+        if (!asked) session.RequestModelParameters(0.003, 500.0);
+        asked = true;
+        return session.aura_m() == 0.003;
+      },
+      [&](std::string_view line) { lines.emplace_back(line); });
+  ASSERT_EQ(r.model_changes.size(), 1u);
+  EXPECT_EQ(r.model_changes[0].aura_m, 0.003);
+  EXPECT_EQ(r.model_changes[0].stiffness_N_per_m, 500.0);
+  EXPECT_GT(r.model_changes[0].t_s, 0.0);
+  EXPECT_LE(r.model_changes[0].t_s, r.run.duration_s);
+  EXPECT_NE(std::find_if(lines.begin(), lines.end(),
+                         [](const std::string& l) { return l.find("force models rebuilt") != std::string::npos; }),
+            lines.end());
 }
 
 TEST(LiveSession, NewScalesMoveTheSlaveFromWhereItIs) {
