@@ -60,32 +60,7 @@ ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
     const std::size_t lo = r > 0 ? r - 1 : r, hi = r + 1 < ref_count ? r + 1 : r;
     const Vec3& p = points_T_[i];
     cluster_points_[next[r]++] =
-        ClusterPoint{p,
-                     normals_T_[i],
-                     {(p - refs_T_[lo]).norm(), (p - refs_T_[r]).norm(), (p - refs_T_[hi]).norm()},
-                     {}};  // probe_reach: below, once the clusters are complete
-  }
-  // Each cluster's probes: its first point, then each time the point farthest from those chosen.
-  probes_.assign(ref_count * kProbes, 0);
-  for (std::size_t r = 0; r < ref_count; ++r) {
-    const std::size_t begin = cluster_begin_[r], count = cluster_begin_[r + 1] - begin;
-    if (count == 0) continue;
-    std::vector<double> gap(count, std::numeric_limits<double>::infinity());
-    std::size_t pick = 0;
-    for (std::size_t k = 0; k < kProbes; ++k) {
-      probes_[r * kProbes + k] = pick;
-      std::size_t farthest = 0;
-      for (std::size_t i = 0; i < count; ++i) {
-        gap[i] = std::min(gap[i], (cluster_points_[begin + i].p_T - cluster_points_[begin + pick].p_T).norm());
-        if (gap[i] > gap[farthest]) farthest = i;
-      }
-      pick = farthest;
-    }
-    for (std::size_t i = 0; i < count; ++i) {
-      ClusterPoint& p = cluster_points_[begin + i];
-      for (std::size_t k = 0; k < kProbes; ++k)
-        p.probe_reach[k] = (p.p_T - cluster_points_[begin + probes_[r * kProbes + k]].p_T).norm();
-    }
+        ClusterPoint{p, normals_T_[i], {(p - refs_T_[lo]).norm(), (p - refs_T_[r]).norm(), (p - refs_T_[hi]).norm()}};
   }
   cluster_low_.resize(ref_count);
   cluster_order_.resize(ref_count);
@@ -93,7 +68,7 @@ ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
   have_ref_.resize(ref_count);
   point_bound_.resize(*std::max_element(members.begin(), members.end()));
   batch_index_.resize(point_bound_.size());
-  batch_W_.resize(std::max({point_bound_.size(), ref_count, kProbes}));
+  batch_W_.resize(std::max(point_bound_.size(), ref_count));
   batch_phi_.resize(batch_W_.size());
   // The coarse-to-fine tree: a complete binary tree stored heap-style, each node halving its
   // range of clusters; a node's reference is the middle one of its range.
@@ -165,23 +140,6 @@ double ToolSurfaceDistance::MinOverPart(const Pose& X_WT, const DistanceField& p
     }
     if (count == 0 || !(point_bound_[seed] < best)) continue;
     take(cluster_points_[begin + seed]);
-    // The probes, then each point's bound from them as well: a point far from the probe nearest
-    // the region is ruled out by the farther probes' readings.
-    for (std::size_t k = 0; k < kProbes; ++k)
-      batch_W_[k] = X_WT * cluster_points_[begin + probes_[r * kProbes + k]].p_T;
-    part.PhiMany(batch_W_.data(), static_cast<int>(kProbes), probe_phi_.data());
-    for (std::size_t k = 0; k < kProbes; ++k) {
-      if (probe_phi_[k] < best) {
-        best = probe_phi_[k];
-        if (argmin) *argmin = &cluster_points_[begin + probes_[r * kProbes + k]];
-      }
-    }
-    for (std::size_t i = 0; i < count; ++i) {
-      const ClusterPoint& p = cluster_points_[begin + i];
-      double bound = point_bound_[i];
-      for (std::size_t k = 0; k < kProbes; ++k) bound = std::max(bound, probe_phi_[k] - lipschitz * p.probe_reach[k]);
-      point_bound_[i] = bound;
-    }
     // The rest as one batch: a point the one-by-one order would skip (its bound ≥ a minimum
     // found meanwhile) reads φ ≥ that bound, so it never wins; the result is the same.
     std::size_t batch = 0;

@@ -79,17 +79,12 @@ class ToolSurfaceDistance {
   // in their own order (still exact, only slower).
   static constexpr int kSortedParts = 16;
 
-  // Points of each cluster read first, spread over it (farthest-point order): their readings
-  // bound the cluster's other points more tightly than the axis references, which lie a tool
-  // radius or more away from every point.
-  static constexpr std::size_t kProbes = 6;
   // A point of the sample, grouped by its nearest reference point r, with its distances to the
-  // references r − 1, r, r + 1 (a missing neighbour repeats r) and to its cluster's probes.
+  // references r − 1, r, r + 1 (a missing neighbour repeats r).
   struct ClusterPoint {
     Vec3 p_T;
     Vec3 n_T;  // the surface's outward unit normal
     std::array<double, 3> reach;
-    std::array<double, kProbes> probe_reach;
   };
   // The greatest of the three bounds φ(ref) − L·|p − ref| of cluster point `p` in cluster r,
   // with φ at the references in `phi_ref`.
@@ -108,20 +103,18 @@ class ToolSurfaceDistance {
   std::vector<double> cover_;                 // per reference: max |p_i − ref_r| over the points nearest to it
   std::vector<ClusterPoint> cluster_points_;  // the sample, cluster by cluster
   std::vector<std::size_t> cluster_begin_;    // cluster r is [cluster_begin_[r], cluster_begin_[r + 1])
-  std::vector<std::size_t> probes_;           // per cluster, kProbes indices into it (repeats in small ones)
   // A node of the coarse-to-fine tree over clusters [first, last): read at reference `ref`,
   // whose distance to every point of those clusters is at most `radius`.
   struct Node {
     std::size_t first = 0, last = 0, ref = 0;
     double radius = 0.0;
   };
-  std::vector<Node> nodes_;                          // nodes_[0] is the root; children of node k at 2k + 1, 2k + 2
-  mutable std::vector<double> phi_ref_;              // kSortedParts × references, part-major
-  mutable std::vector<char> have_ref_;               // Depth: whether phi_ref_[r] was read this call
-  mutable std::vector<double> cluster_low_;          // φ(ref_r) − L·cover_r
-  mutable std::vector<std::size_t> cluster_order_;   // clusters by increasing cluster_low_
-  mutable std::vector<double> point_bound_;          // bounds of one cluster's points
-  mutable std::array<double, kProbes> probe_phi_{};  // φ at one cluster's probes
+  std::vector<Node> nodes_;                         // nodes_[0] is the root; children of node k at 2k + 1, 2k + 2
+  mutable std::vector<double> phi_ref_;             // kSortedParts × references, part-major
+  mutable std::vector<char> have_ref_;              // Depth: whether phi_ref_[r] was read this call
+  mutable std::vector<double> cluster_low_;         // φ(ref_r) − L·cover_r
+  mutable std::vector<std::size_t> cluster_order_;  // clusters by increasing cluster_low_
+  mutable std::vector<double> point_bound_;         // bounds of one cluster's points
   // One cluster's points still to read (indices into the cluster, world points, their φ), read as
   // one batch (DistanceField::PhiMany).
   mutable std::vector<std::size_t> batch_index_;
