@@ -19,6 +19,13 @@
 // Hannaford & Ryu's α = −E/(T·v²) with the coming period included, so that E stays at 0 if the
 // velocity holds. What is observed is the force actually applied, so a velocity change within one
 // period can still leave E(n+1) ≥ −T·|F'|·|v(n+1) − v(n)|, corrected in the period after.
+//
+// Switching the controller while running (SetController): it comes in and goes out over a ramp,
+// its damping weighted by w ∈ [0, 1] stepping 1/ramp_periods a period, so the switch changes the
+// force by at most α·|v|/ramp_periods a period (α ≤ max_damping) on top of what the controller
+// itself does. Switched on, it guards the energy from then on: it acts when E* falls below
+// E_ref = min(E, 0) of that moment (0 when the controller was on from the start), so the energy
+// a delayed channel generated while it was off is not dissipated at once in one period.
 
 #include <cstdint>
 #include <limits>
@@ -60,9 +67,18 @@ class PassivityObserver {
   /// E = 0 and the controller at rest; keeps the fault count.
   void Reset() noexcept;
 
+  /// Switches the controller on or off from the next Control on (config().controller_enabled
+  /// follows), its weight moving to 1 or 0 by 1/ramp_periods each Control (ramp_periods ≤ 1: at
+  /// once); switched on, the energy reference becomes min(E, 0) (see the file comment).
+  void SetController(bool enabled, int ramp_periods) noexcept;
+  /// α_max from the next Control on; a value not > 0 (or NaN) is ignored.
+  void SetMaxDamping(double max_damping_N_s_per_m) noexcept;
+
   double energy_J() const noexcept { return energy_J_; }          ///< E(n) (J)
   double min_energy_J() const noexcept { return min_energy_J_; }  ///< min over n of E(n), ≤ 0 (J)
   double alpha_N_s_per_m() const noexcept { return alpha_; }      ///< α of the last Control
+  double controller_weight() const noexcept { return weight_; }   ///< w of the last Control, in [0, 1]
+  double reference_J() const noexcept { return reference_J_; }    ///< E_ref (J), ≤ 0
   /// Σ T·α·|v|² over the Control calls: the dissipation the controller intended (J).
   double controller_energy_J() const noexcept { return controller_energy_J_; }
   const Vec3& output() const noexcept { return output_; }
@@ -75,6 +91,9 @@ class PassivityObserver {
   double energy_J_ = 0.0;
   double min_energy_J_ = 0.0;
   double alpha_ = 0.0;
+  double weight_ = 0.0;       // w: 1 when the controller is on from the start
+  double weight_step_ = 1.0;  // what w moves by per Control toward its target
+  double reference_J_ = 0.0;  // E_ref
   double controller_energy_J_ = 0.0;
   Vec3 output_ = Vec3::Zero();
   bool fault_ = false;

@@ -91,6 +91,66 @@ TEST(PassivityObserver, DampingIsClampedAndSlowMotionIsLeftAlone) {
   EXPECT_EQ(slow.alpha_N_s_per_m(), 0.0);
 }
 
+TEST(PassivityObserver, SwitchedOnTheControllerGuardsOnlyTheEnergyFromThen) {
+  PassivityObserver po;  // off: the observer logs, the controller does not act
+  const Vec3 F(1.0, 0.0, 0.0), v(0.2, 0.0, 0.0);
+  for (int i = 0; i < 10; ++i) po.Observe(F, v);  // an active environment: E = −10·T·F·v = −2e-3 J
+  EXPECT_NEAR(po.energy_J(), -2e-3, 1e-15);
+  po.SetController(true, 1);  // at once
+  EXPECT_TRUE(po.config().controller_enabled);
+  EXPECT_EQ(po.reference_J(), po.energy_J());
+  // A passive period (F against v) is left alone, though E < 0: the deficit before the switch is
+  // not dissipated in one period.
+  EXPECT_EQ(po.Control(-F, v), -F);
+  EXPECT_EQ(po.alpha_N_s_per_m(), 0.0);
+  // An active one: α damps what E* falls below the reference, (E_ref − E*)/(T|v|²) with
+  // E* = E − T·F·v: 2·T·F·v below it after one more observed period → α = 2·|F|/|v| = 10 N·s/m.
+  po.Observe(F, v);
+  po.Control(F, v);
+  EXPECT_NEAR(po.alpha_N_s_per_m(), 2.0 * F.norm() / v.norm(), 1e-9);
+  // Off again: the reference stays for the next switch; E is the observer's, never changed.
+  po.SetController(false, 1);
+  EXPECT_EQ(po.Control(F, v), F);
+  po.Reset();
+  EXPECT_EQ(po.reference_J(), 0.0);
+}
+
+TEST(PassivityObserver, ASwitchRampsTheDampingInAndOutAStepAPeriod) {
+  constexpr double kMax = 2.0;  // α_max: every active period below is clamped to it at full weight
+  constexpr int kRamp = 10;
+  PassivityObserverConfig off = WithController(kMax);
+  off.controller_enabled = false;
+  PassivityObserver po(off);
+  const Vec3 F(1.0, 0.0, 0.0), v(0.2, 0.0, 0.0);
+  po.SetController(true, kRamp);
+  // The weight steps 1/kRamp a period: α_k = min(k, kRamp)/kRamp · α_max, so a switch changes the
+  // force by at most α_max·|v|/kRamp a period.
+  double before = 0.0;
+  for (int k = 1; k <= kRamp + 3; ++k) {
+    po.Observe(F, v);
+    const Vec3 out = po.Control(F, v);
+    EXPECT_NEAR(po.alpha_N_s_per_m(), std::min(k, kRamp) * kMax / kRamp, 1e-12) << k;
+    EXPECT_NEAR(po.controller_weight(), std::min(k, kRamp) / static_cast<double>(kRamp), 1e-12) << k;
+    EXPECT_LE(std::abs(po.alpha_N_s_per_m() - before) * v.norm(), kMax * v.norm() / kRamp + 1e-12) << k;
+    EXPECT_NEAR((out - (F - po.alpha_N_s_per_m() * v)).norm(), 0.0, 1e-12);
+    before = po.alpha_N_s_per_m();
+  }
+  po.SetController(false, kRamp);
+  EXPECT_FALSE(po.config().controller_enabled);
+  for (int k = 1; k <= kRamp; ++k) {
+    po.Observe(F, v);
+    po.Control(F, v);
+    EXPECT_NEAR(po.alpha_N_s_per_m(), (kRamp - k) * kMax / kRamp, 1e-12) << k;
+  }
+  EXPECT_EQ(po.Control(F, v), F);
+  // The bound may change while running; a bad one is ignored.
+  po.SetMaxDamping(5.0);
+  EXPECT_EQ(po.config().max_damping_N_s_per_m, 5.0);
+  po.SetMaxDamping(-1.0);
+  po.SetMaxDamping(kNaN);
+  EXPECT_EQ(po.config().max_damping_N_s_per_m, 5.0);
+}
+
 TEST(PassivityObserver, NonFiniteInputsAreFaults) {
   PassivityObserver po(WithController());
   po.Observe(Vec3(-1.0, 0, 0), Vec3(0.1, 0, 0));
