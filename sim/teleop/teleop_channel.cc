@@ -41,6 +41,9 @@ void TeleopChannelConfig::Validate() const {
   const double jitter = jitter_ticks > 0 ? jitter_ticks : std::ceil(jitter_s / period_s - 1e-9);
   Require(latency + jitter <= kMaxDelayTicks, "latency + jitter (latency_ticks or latency_s, jitter_ticks or jitter_s)",
           "<= " + std::to_string(kMaxDelayTicks) + " ticks", latency + jitter);
+  Require(max_latency_ticks >= 0, "max_latency_ticks", ">= 0", max_latency_ticks);
+  Require(static_cast<double>(max_latency_ticks) + jitter <= kMaxDelayTicks, "max_latency_ticks + jitter",
+          "<= " + std::to_string(kMaxDelayTicks) + " ticks", static_cast<double>(max_latency_ticks) + jitter);
 }
 
 // Compiled once here, in full (every member), for the link's two message types.

@@ -23,7 +23,12 @@
 // Storage is a ring of L + J + 1 slots allocated at construction: a packet sent at tick n has
 // arrived by n + L + J, so its slot (n mod (L + J + 1)) is free again by the time tick
 // n + L + J + 1 sends; Send first settles arrivals up to the tick before, so this holds even when
-// Receive is not called every tick. Send and Receive allocate nothing and throw nothing; each
+// Receive is not called every tick. A latency changed while running (SetLatency, up to
+// max_latency_ticks, for which the ring is sized at construction) moves one tick per Send toward
+// the new value, so the delivered stream neither jumps nor stalls for longer than the change:
+// going down, packets sent one tick apart arrive in the same tick (the newest delivered, at most
+// two ticks of the stream a tick); going up, every other tick brings none (the receiver holds).
+// Send and Receive allocate nothing and throw nothing; each
 // costs O(L + J) (a scan of the ring). Deterministic: the same config (seed included) and the
 // same calls give the same deliveries. Not thread-safe (lockstep use, docs/design.md §2).
 
@@ -50,6 +55,9 @@ struct TeleopChannelConfig {
   double jitter_s = 0.0;          ///< J in seconds, finite and ≥ 0 (with jitter_ticks = 0)
   double loss_probability = 0.0;  ///< p, in [0, 1]: a lost packet never arrives (the receiver holds)
   std::uint64_t seed = 0;         ///< seeds the loss and jitter draws (SplitMix64, sim/teleop/random.h)
+  /// The largest latency SetLatency may set, ticks, ≥ 0: the ring holds max(L, this) + J + 1
+  /// slots (and Send and Receive cost as much); 0: L, the latency cannot be raised.
+  int max_latency_ticks = 0;
 
   /// L + J must stay at or below this many ticks (100 s at 1 kHz): the ring holds L + J + 1 slots.
   static constexpr int kMaxDelayTicks = 100000;
@@ -60,7 +68,8 @@ struct TeleopChannelConfig {
   int JitterTicks() const noexcept;
   /// Throws std::invalid_argument naming "TeleopChannelConfig", the field and the value: period
   /// finite and > 0; ticks ≥ 0; seconds finite and ≥ 0; ticks and seconds not both non-zero for
-  /// latency or for jitter; loss probability in [0, 1]; L + J ≤ kMaxDelayTicks.
+  /// latency or for jitter; loss probability in [0, 1]; max_latency_ticks ≥ 0; max(L,
+  /// max_latency_ticks) + J ≤ kMaxDelayTicks.
   void Validate() const;
 };
 
@@ -123,6 +132,11 @@ class TeleopChannel {
   /// next Send or Receive. noexcept, no allocation.
   const Message& Receive(std::int64_t tick) noexcept;
 
+  /// The latency L from the next Send on, moving one tick per Send from the current one to
+  /// `ticks` (see the file comment); packets in flight keep their arrival. False (nothing
+  /// changes) unless 0 ≤ ticks ≤ max(the configured L, max_latency_ticks). noexcept, no allocation.
+  bool SetLatency(int ticks) noexcept;
+
   const Message& held() const noexcept { return held_; }
   /// Send tick of the held message; −1 while the initial message is held.
   std::int64_t held_sent_tick() const noexcept { return held_seq_; }
@@ -130,8 +144,10 @@ class TeleopChannel {
   /// case for a delivery when Receive is called every tick).
   bool fresh() const noexcept { return fresh_; }
   const TeleopChannelStats& stats() const noexcept { return stats_; }
-  int latency_ticks() const noexcept { return latency_; }  ///< L
-  int jitter_ticks() const noexcept { return jitter_; }    ///< J
+  int latency_ticks() const noexcept { return latency_; }                ///< L of the next Send
+  int latency_target_ticks() const noexcept { return latency_target_; }  ///< L once SetLatency's change is done
+  int max_latency_ticks() const noexcept { return max_latency_; }        ///< the largest L SetLatency takes
+  int jitter_ticks() const noexcept { return jitter_; }                  ///< J
   const TeleopChannelConfig& config() const noexcept { return config_; }
 
  private:
@@ -146,6 +162,8 @@ class TeleopChannel {
 
   TeleopChannelConfig config_;
   int latency_ = 0;
+  int latency_target_ = 0;
+  int max_latency_ = 0;
   int jitter_ = 0;
   SplitMix64 rng_;
   std::vector<Slot> ring_;
@@ -162,10 +180,18 @@ template <class Message>
 TeleopChannel<Message>::TeleopChannel(const TeleopChannelConfig& config, const Message& initial)
     : config_(config), held_(initial) {
   config_.Validate();
-  latency_ = config_.LatencyTicks();
+  latency_ = latency_target_ = config_.LatencyTicks();
+  max_latency_ = latency_ > config_.max_latency_ticks ? latency_ : config_.max_latency_ticks;
   jitter_ = config_.JitterTicks();
   rng_ = SplitMix64(config_.seed);
-  ring_.resize(static_cast<std::size_t>(latency_) + static_cast<std::size_t>(jitter_) + 1);
+  ring_.resize(static_cast<std::size_t>(max_latency_) + static_cast<std::size_t>(jitter_) + 1);
+}
+
+template <class Message>
+bool TeleopChannel<Message>::SetLatency(int ticks) noexcept {
+  if (ticks < 0 || ticks > max_latency_) return false;
+  latency_target_ = ticks;
+  return true;
 }
 
 template <class Message>
@@ -184,12 +210,15 @@ bool TeleopChannel<Message>::Send(std::int64_t tick, const Message& message) noe
     return true;
   }
   Slot& slot = ring_[static_cast<std::size_t>(tick % static_cast<std::int64_t>(ring_.size()))];
-  // Its previous packet was sent at least L + J + 1 ticks ago: it has arrived by tick − 1.
+  // Its previous packet was sent at least max L + J + 1 ticks ago (every L ≤ max L): it has
+  // arrived by tick − 1.
   if (slot.occupied) Settle(tick - 1);
   slot.message = message;
   slot.seq = tick;
   slot.arrival = tick + latency_ + extra;
   slot.occupied = true;
+  // A latency being changed moves one tick per packet.
+  latency_ += latency_ < latency_target_ ? 1 : (latency_ > latency_target_ ? -1 : 0);
   return true;
 }
 

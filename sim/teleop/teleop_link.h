@@ -105,6 +105,28 @@ class TeleopLink {
     config_.mapping.force_scale = force_scale;
   }
 
+  /// Both channels' latency L from the next Step on (TeleopChannel::SetLatency: one tick per
+  /// tick toward `ticks`, so the target and the force neither jump nor skip more than a tick of
+  /// the stream). False (nothing changes) unless both channels take it: 0 ≤ ticks ≤ each one's
+  /// max_latency_ticks (or its configured L).
+  bool SetLatency(int ticks) noexcept {
+    if (ticks < 0 || ticks > pose_channel_.max_latency_ticks() || ticks > force_channel_.max_latency_ticks()) {
+      return false;
+    }
+    return pose_channel_.SetLatency(ticks) && force_channel_.SetLatency(ticks);
+  }
+  /// The passivity controller on or off from the next Step on, ramped in or out over
+  /// `ramp_periods` (haptics::PassivityObserver::SetController); config() follows.
+  void SetPassivityController(bool enabled, int ramp_periods) noexcept {
+    observer_.SetController(enabled, ramp_periods);
+    config_.passivity.controller_enabled = enabled;
+  }
+  /// The passivity controller's damping bound α_max (haptics::PassivityObserver::SetMaxDamping).
+  void SetPassivityMaxDamping(double max_damping_N_s_per_m) noexcept {
+    observer_.SetMaxDamping(max_damping_N_s_per_m);
+    config_.passivity.max_damping_N_s_per_m = observer_.config().max_damping_N_s_per_m;
+  }
+
   const TeleopLinkOutput& output() const noexcept { return output_; }
   std::int64_t tick() const noexcept { return tick_; }  ///< ticks stepped so far (the next Step is tick n = tick())
   double master_energy_J() const noexcept { return observer_.energy_J(); }  ///< E_m (J)

@@ -278,6 +278,64 @@ TEST(TeleopChannel, ValidateNamesTheBadField) {
   c = {};
   c.latency_s = 1e6;  // 1e9 ticks: more than the ring may hold
   expect_field(c, "latency + jitter");
+  c = {};
+  c.max_latency_ticks = -1;
+  expect_field(c, "max_latency_ticks");
+  c = {};
+  c.max_latency_ticks = TeleopChannelConfig::kMaxDelayTicks;
+  c.jitter_ticks = 1;
+  expect_field(c, "max_latency_ticks + jitter");
+}
+
+TEST(TeleopChannel, ALatencyChangedWhileRunningMovesATickPerTickWithoutSkippingOrStalling) {
+  TeleopChannelConfig c;
+  c.max_latency_ticks = 30;
+  ForceChannel channel(c);
+  EXPECT_EQ(channel.latency_ticks(), 0);
+  EXPECT_EQ(channel.max_latency_ticks(), 30);
+  EXPECT_FALSE(channel.SetLatency(31));  // beyond the ring it was sized for
+  EXPECT_FALSE(channel.SetLatency(-1));
+  std::int64_t n = 0;
+  const auto step = [&] {
+    EXPECT_TRUE(channel.Send(n, Stamped(n)));
+    channel.Receive(n);
+    ++n;
+    return channel.held_sent_tick();
+  };
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(step(), n - 1);
+  // Up to 20 ticks: a packet every other tick at most 1 newer than the last (the receiver holds in
+  // between: never a gap in the stream), until the delay is 20, after 20 packets.
+  ASSERT_TRUE(channel.SetLatency(20));
+  std::int64_t held = channel.held_sent_tick();
+  for (int i = 0; i < 60; ++i) {
+    const std::int64_t now = step();
+    EXPECT_GE(now - held, 0) << i;
+    EXPECT_LE(now - held, 1) << i;
+    held = now;
+  }
+  EXPECT_EQ(channel.latency_ticks(), 20);
+  EXPECT_EQ(n - 1 - channel.held_sent_tick(), 20);
+  // Down to 5: at most two ticks of the stream a tick (one packet of two dropped), never back.
+  ASSERT_TRUE(channel.SetLatency(5));
+  EXPECT_EQ(channel.latency_target_ticks(), 5);
+  for (int i = 0; i < 40; ++i) {
+    const std::int64_t now = step();
+    EXPECT_GE(now - held, 1) << i;
+    EXPECT_LE(now - held, 2) << i;
+    held = now;
+  }
+  EXPECT_EQ(channel.latency_ticks(), 5);
+  EXPECT_EQ(n - 1 - channel.held_sent_tick(), 5);
+  // Up to the most the ring holds, then down to none: every packet accounted for.
+  ASSERT_TRUE(channel.SetLatency(30));
+  for (int i = 0; i < 80; ++i) step();
+  EXPECT_EQ(n - 1 - channel.held_sent_tick(), 30);
+  ASSERT_TRUE(channel.SetLatency(0));
+  for (int i = 0; i < 80; ++i) step();
+  EXPECT_EQ(channel.held_sent_tick(), n - 1);
+  ExpectBalanced(channel.stats());
+  EXPECT_EQ(channel.stats().in_flight(), 0);
+  EXPECT_EQ(channel.stats().max_delay_ticks, 30);
 }
 
 }  // namespace
