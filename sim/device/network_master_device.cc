@@ -38,7 +38,8 @@ NetworkMasterDevice::NetworkMasterDevice(const NetworkDeviceConfig& config, cons
       clock_(clock ? *clock : SteadyClock::Instance()),
       t0_s_(clock_.now_s()),
       socket_(config_.host, config_.port),
-      watchdog_(config_.watchdog) {}
+      watchdog_(config_.watchdog),
+      max_force_N_(config_.profile.max_force_N) {}
 
 double NetworkMasterDevice::state_age_s() const noexcept {
   return has_state_ ? now_s_ - last_valid_s_ : std::numeric_limits<double>::infinity();
@@ -114,9 +115,9 @@ void NetworkMasterDevice::Step(const haptics::Vec3& /*hand_force_N*/, const hapt
     force.setZero();
   }
   const double magnitude = force.norm();
-  if (magnitude > config_.profile.max_force_N) {
+  if (magnitude > max_force_N_) {
     ++counters_.saturated_commands;
-    force *= config_.profile.max_force_N / magnitude;
+    force *= max_force_N_ / magnitude;
   }
   sent_.force_N = watchdog_.gain() * force;
   sent_.gain = watchdog_.gain();

@@ -13,8 +13,9 @@
 //     The newest accepted state becomes the readings.
 //  2. the watchdog (sim/device/force_watchdog.h) updates from the age of the newest accepted state.
 //  3. the force: the command — zero if it is not finite (counted) — saturated to the profile's
-//     max_force_N with its direction kept (counted when it was), times the watchdog's gain. So
-//     |F| ≤ max_force_N always, and F is zero unless valid states arrive.
+//     max_force_N (or what SetMaxForce set since) with its direction kept (counted when it was),
+//     times the watchdog's gain. So |F| ≤ max_force_N always, and F is zero unless valid states
+//     arrive.
 //  4. sent, with the operating state and the newest accepted seq, to the device's address. Nothing
 //     is sent before the first valid state (the device is not yet known).
 // The device is the sender of the first valid state. While it is live (ENABLED or RAMPING) another
@@ -28,6 +29,7 @@
 // used: the person's hand pushes the real handle.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -117,6 +119,12 @@ class NetworkMasterDevice final : public haptics::HapticDevice {
   /// The socket's descriptor, for a caller that waits for datagrams with poll() (tests).
   int socket_fd() const noexcept { return socket_.fd(); }
   const NetworkDeviceConfig& config() const noexcept { return config_; }
+  /// The force bound of step 3 from the next Step on (another profile's max_force_N, N);
+  /// config().profile stays the one it was built with. A value not finite or not > 0 is ignored.
+  void SetMaxForce(double max_force_N) noexcept {
+    if (std::isfinite(max_force_N) && max_force_N > 0) max_force_N_ = max_force_N;
+  }
+  double max_force_N() const noexcept { return max_force_N_; }  ///< the force bound of step 3, N
 
  private:
   void Take(std::string_view datagram, const UdpPeer& from) noexcept;
@@ -127,6 +135,7 @@ class NetworkMasterDevice final : public haptics::HapticDevice {
   double t0_s_;
   UdpSocket socket_;
   ForceWatchdog watchdog_;
+  double max_force_N_ = 0.0;
   double now_s_ = 0.0;
 
   bool has_state_ = false;
