@@ -63,9 +63,20 @@ void WriteLiveSummary(const LiveResult& r, const LiveConfig& config, int port, s
   for (std::size_t i = 0; i < r.model_changes.size(); ++i) {
     const ModelChange& c = r.model_changes[i];
     out << (i ? ", " : "") << "{\"t_s\": " << JsonNumber(c.t_s) << ", \"aura_m\": " << JsonNumber(c.aura_m)
-        << ", \"stiffness_N_per_m\": " << JsonNumber(c.stiffness_N_per_m) << "}";
+        << ", \"stiffness_N_per_m\": " << JsonNumber(c.stiffness_N_per_m)
+        << ", \"layout\": " << JsonString(std::string(haptics::ToString(c.layout)))
+        << ", \"margin_m\": " << JsonNumber(c.margin_m) << "}";
   }
-  out << "]\n  }";
+  out << "],\n";
+  out << "    \"link_changes\": [";
+  for (std::size_t i = 0; i < r.link_changes.size(); ++i) {
+    const LinkChange& c = r.link_changes[i];
+    out << (i ? ", " : "") << "{\"t_s\": " << JsonNumber(c.t_s) << ", \"profile\": " << JsonString(c.profile)
+        << ", \"max_force_N\": " << JsonNumber(c.max_force_N) << ", \"latency_s\": " << JsonNumber(c.latency_s)
+        << ", \"passivity\": " << (c.passivity ? "true" : "false") << "}";
+  }
+  out << "],\n";
+  out << "    \"profile_refusals\": " << r.profile_refusals << "\n  }";
 }
 
 std::string DeviceCsvHeader() {

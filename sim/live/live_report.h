@@ -21,8 +21,10 @@ namespace hapnav::sim {
 /// count per Refusal name but none}, refused_total, last_refusal ({reason, detail, t_s} or
 /// null), sent, send_failures, non_finite_commands, saturated_commands, peer_changes,
 /// longest_gap_s, max_sent_force_N, clutch_ticks, coag_ticks}, events [{t_s, from, to,
-/// state_age_s}], model_changes [{t_s, aura_m, stiffness_N_per_m}]
-/// (LiveSession::RequestModelParameters). Times in s, forces in N; non-finite numbers null.
+/// state_age_s}], model_changes [{t_s, aura_m, stiffness_N_per_m, layout, margin_m}]
+/// (LiveSession::RequestModelParameters), link_changes [{t_s, profile, max_force_N, latency_s,
+/// passivity}] (RequestProfile, RequestLatency, RequestPassivity), profile_refusals (the profile
+/// changes the loop refused). Times in s, forces in N; non-finite numbers null.
 void WriteLiveSummary(const LiveResult& result, const LiveConfig& config, int port, std::ostream& out);
 
 /// device.csv's header: t (s, the tick's simulated time as in ticks.csv), wall (s on the loop's

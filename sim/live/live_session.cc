@@ -25,6 +25,22 @@ namespace {
 
 using haptics::Vec3;
 
+// Seconds → whole ticks, rounded up with a tolerance of 1e-9 tick (as TeleopChannelConfig).
+int ToTicks(double seconds) noexcept { return static_cast<int>(std::ceil(seconds / SlaveWorld::kStepS - 1e-9)); }
+
+// The passivity controller's damping bound from a profile: the virtual damping its vendor
+// recommends, else the deadbeat damping m/T of its handle (teleop_link.h).
+double DampingBound(const haptics::DeviceProfile& p) {
+  return p.max_damping_N_s_per_m > 0 ? p.max_damping_N_s_per_m : p.handle_mass_kg / SlaveWorld::kStepS;
+}
+
+// Whether a switch of the force bound from `old_max_N` to `new_max_N` leaves the force sent as it
+// is: the gain is zero, or the command is within both bounds (the clamp is then the identity for
+// it under either). NaN commands are sent as zero under either.
+bool SwitchKeepsForce(double command_N, double gain, double old_max_N, double new_max_N) {
+  return gain == 0.0 || !(command_N > std::min(old_max_N, new_max_N));
+}
+
 double Now() noexcept {
   timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -56,11 +72,19 @@ struct LiveSession::Requests {
   SpscRing<LoopTimingSummary> timing{4, LoopTimingSummary{}};
   std::atomic<double> motion_scale{0.0}, force_scale{0.0};
   std::atomic<bool> scales_asked{false};  // set after the two scales (release), taken with them (acquire)
+  // −1: nothing asked; else the latency (ticks), the controller (0 off, 1 on), the profile (index).
+  std::atomic<int> latency_request{-1}, passivity_request{-1}, profile_request{-1};
+  // Published by the loop after each tick: |the command the next Step clamps| and the gain.
+  std::atomic<double> command_N{0.0}, gain{0.0};
+  // The newest profile change the loop refused: its fields, then the count (release).
+  std::atomic<int> refused_profile{-1};
+  std::atomic<double> refused_command_N{0.0}, refused_max_N{0.0};
+  std::atomic<std::int64_t> profile_refusals{0};
 };
 
 struct LiveSession::ModelSet {
   std::int64_t generation = 0;
-  double aura_m = 0.0, stiffness_N_per_m = 0.0;
+  LiveModelParameters parameters;
   std::vector<haptics::ForceModel> models;  // kinds_ order
 };
 
@@ -86,6 +110,10 @@ void LiveConfig::Validate() const {
         fmt::format("LiveConfig: realtime_priority must be in [0, 99], got {}", realtime_priority));
   }
   if (ring_ticks < 1) throw std::invalid_argument("LiveConfig: ring_ticks must be >= 1");
+  if (!(std::isfinite(max_latency_s) && max_latency_s >= 0 && max_latency_s <= kMaxLatencyLimit_s)) {
+    throw std::invalid_argument(
+        fmt::format("LiveConfig: max_latency_s must be in [0, {:g}] s, got {}", kMaxLatencyLimit_s, max_latency_s));
+  }
 }
 
 LiveSession::LiveSession(const Scenario& scenario, const LiveConfig& config)
@@ -97,6 +125,18 @@ LiveSession::LiveSession(const Scenario& scenario, const LiveConfig& config)
   axis_W_ = traj.tool_axis_W.normalized();
   const InputPlace first_at = traj.point_at.empty() ? traj.at : traj.point_at.front();
   arm_ = std::make_unique<ArmTracker>(*world_, start_W_, axis_W_, first_at);
+  // The channels' rings sized for the largest latency a window may ask for; the passivity
+  // controller's damping bounded by the profile's unless the config bounds it.
+  const int max_latency = ToTicks(config_.max_latency_s);
+  for (TeleopChannelConfig* c : {&config_.link.master_to_slave, &config_.link.slave_to_master}) {
+    c->max_latency_ticks = std::max(c->max_latency_ticks, max_latency);
+  }
+  if (!std::isfinite(config_.link.passivity.max_damping_N_s_per_m)) {
+    config_.link.passivity.max_damping_N_s_per_m = DampingBound(config_.device.profile);
+    damping_from_profile_ = true;
+  }
+  profile_now_.store(&config_.device.profile);
+  passivity_now_.store(config_.link.passivity.controller_enabled);
   link_ = std::make_unique<TeleopLink>(config_.link,
                                        ToolTargetPose(start_W_, axis_W_, arm_->SolutionToolPose().linear().col(0)));
 
@@ -114,7 +154,11 @@ LiveSession::LiveSession(const Scenario& scenario, const LiveConfig& config)
     }
     reads_from_.push_back(from);
   }
-  active_ = BuildModels(model_config_.layout.aura_m, model_config_.mapping.initial_stiffness_N_per_m(), true);
+  latency_now_ticks_.store(link_->master_to_slave().latency_ticks());
+  active_ =
+      BuildModels(LiveModelParameters{model_config_.layout.aura_m, model_config_.mapping.initial_stiffness_N_per_m(),
+                                      model_config_.layout.kind, model_config_.margin_m},
+                  true);
   if (config_.support) {
     const auto it = std::find(kinds_.begin(), kinds_.end(), *config_.support);
     if (it == kinds_.end()) {
@@ -178,17 +222,17 @@ LiveSession::~LiveSession() {
   delete pending_.exchange(nullptr);
 }
 
-std::unique_ptr<LiveSession::ModelSet> LiveSession::BuildModels(double aura_m, double stiffness_N_per_m,
-                                                                bool as_scenario) {
+std::unique_ptr<LiveSession::ModelSet> LiveSession::BuildModels(const LiveModelParameters& p, bool as_scenario) {
   haptics::HapticsConfig c = model_config_;
   if (!as_scenario) {
-    c.layout.aura_m = aura_m;
-    c.mapping = c.mapping.WithStiffness(stiffness_N_per_m);
+    c.layout.aura_m = p.aura_m;
+    c.layout.kind = p.layout;
+    c.margin_m = p.margin_m;
+    c.mapping = c.mapping.WithStiffness(p.stiffness_N_per_m);
   }
   auto set = std::make_unique<ModelSet>();
-  set->aura_m = aura_m;
-  set->stiffness_N_per_m = stiffness_N_per_m;
-  Generation g{aura_m, stiffness_N_per_m, {}};
+  set->parameters = p;
+  Generation g{p, {}};
   for (haptics::ForceModelKind kind : kinds_) {
     set->models.push_back(haptics::MakeForceModel(kind, c));
     g.rules.push_back(haptics::UnfeltContactRule::For(set->models.back()));
@@ -197,29 +241,130 @@ std::unique_ptr<LiveSession::ModelSet> LiveSession::BuildModels(double aura_m, d
   set->generation = static_cast<std::int64_t>(generations_.size());
   generations_.push_back(std::move(g));
   if (as_scenario) {
-    aura_now_.store(aura_m);
-    stiffness_now_.store(stiffness_N_per_m);
+    aura_now_.store(p.aura_m);
+    stiffness_now_.store(p.stiffness_N_per_m);
+    layout_now_.store(static_cast<int>(p.layout));
+    margin_now_.store(p.margin_m);
   }
   return set;
 }
 
+LiveModelParameters LiveSession::model_parameters() const noexcept {
+  return LiveModelParameters{aura_now_.load(std::memory_order_relaxed), stiffness_now_.load(std::memory_order_relaxed),
+                             static_cast<haptics::LayoutKind>(layout_now_.load(std::memory_order_relaxed)),
+                             margin_now_.load(std::memory_order_relaxed)};
+}
+
 void LiveSession::RequestModelParameters(double aura_m, double stiffness_N_per_m) {
-  if (!(std::isfinite(aura_m) && aura_m > 0 && aura_m <= kMaxAura_m)) {
-    throw std::invalid_argument(fmt::format(
-        "LiveSession::RequestModelParameters: the aura must be in (0, {:g}] m, got {}", kMaxAura_m, aura_m));
-  }
-  if (!(std::isfinite(stiffness_N_per_m) && stiffness_N_per_m > 0 && stiffness_N_per_m <= kMaxStiffness_N_per_m)) {
+  LiveModelParameters p = model_parameters();
+  p.aura_m = aura_m;
+  p.stiffness_N_per_m = stiffness_N_per_m;
+  RequestModelParameters(p);
+}
+
+void LiveSession::RequestModelParameters(const LiveModelParameters& p) {
+  constexpr const char* kWhere = "LiveSession::RequestModelParameters";
+  if (!(std::isfinite(p.aura_m) && p.aura_m > 0 && p.aura_m <= kMaxAura_m)) {
     throw std::invalid_argument(
-        fmt::format("LiveSession::RequestModelParameters: the stiffness must be in (0, {:g}] N/m, got {}",
-                    kMaxStiffness_N_per_m, stiffness_N_per_m));
+        fmt::format("{}: the aura must be in (0, {:g}] m, got {}", kWhere, kMaxAura_m, p.aura_m));
+  }
+  if (!(std::isfinite(p.stiffness_N_per_m) && p.stiffness_N_per_m > 0 &&
+        p.stiffness_N_per_m <= kMaxStiffness_N_per_m)) {
+    throw std::invalid_argument(fmt::format("{}: the stiffness must be in (0, {:g}] N/m, got {}", kWhere,
+                                            kMaxStiffness_N_per_m, p.stiffness_N_per_m));
+  }
+  if (!(std::isfinite(p.margin_m) && p.margin_m >= 0 && p.margin_m <= kMaxMargin_m)) {
+    throw std::invalid_argument(
+        fmt::format("{}: the margin must be in [0, {:g}] m, got {}", kWhere, kMaxMargin_m, p.margin_m));
+  }
+  haptics::LayoutConfig layout = model_config_.layout;
+  layout.kind = p.layout;
+  if (!(haptics::LayoutSatelliteCount(layout) <= haptics::kMaxPointShellPoints)) {
+    throw std::invalid_argument(fmt::format("{}: the layout {} would have {:.0f} satellites, more than {}", kWhere,
+                                            haptics::ToString(p.layout), haptics::LayoutSatelliteCount(layout),
+                                            haptics::kMaxPointShellPoints));
   }
   CollectModels();
-  std::unique_ptr<ModelSet> set = BuildModels(aura_m, stiffness_N_per_m, false);
+  std::unique_ptr<ModelSet> set = BuildModels(p, false);
   // A set the loop never took cannot be taken once exchanged out: it is ours to free.
   delete pending_.exchange(set.release(), std::memory_order_acq_rel);
 }
 
 void LiveSession::CollectModels() noexcept { delete retired_.exchange(nullptr, std::memory_order_acq_rel); }
+
+std::string LiveSession::RequestProfile(std::string_view name) {
+  const haptics::DeviceProfile& p = haptics::FindDeviceProfile(name);  // throws for an unknown name
+  const Requests& asked = *requests_;
+  const double command = asked.command_N.load(std::memory_order_relaxed);
+  const double max_now = profile().max_force_N;
+  if (!SwitchKeepsForce(command, asked.gain.load(std::memory_order_relaxed), max_now, p.max_force_N)) {
+    return fmt::format(
+        "the force command ({:.2f} N) is beyond {:.2f} N, the smaller of the two profiles' max force: the switch "
+        "would make the force sent jump; ease off the contact first",
+        command, std::min(max_now, p.max_force_N));
+  }
+  requests_->profile_request.store(static_cast<int>(&p - haptics::DeviceProfiles().data()), std::memory_order_relaxed);
+  return {};
+}
+
+bool LiveSession::TakeProfileRefusal(ProfileRefusal& into) {
+  const Requests& asked = *requests_;
+  const std::int64_t n = asked.profile_refusals.load(std::memory_order_acquire);
+  if (n == refusals_seen_) return false;
+  refusals_seen_ = n;
+  const int index = asked.refused_profile.load(std::memory_order_relaxed);
+  into.profile = index >= 0 ? haptics::DeviceProfiles()[static_cast<std::size_t>(index)].name : std::string();
+  into.command_N = asked.refused_command_N.load(std::memory_order_relaxed);
+  into.max_force_N = asked.refused_max_N.load(std::memory_order_relaxed);
+  return true;
+}
+
+double LiveSession::max_latency_s() const noexcept {
+  return std::min(link_->master_to_slave().max_latency_ticks(), link_->slave_to_master().max_latency_ticks()) *
+         SlaveWorld::kStepS;
+}
+
+bool LiveSession::RequestLatency(double latency_s) noexcept {
+  if (!(std::isfinite(latency_s) && latency_s >= 0 && latency_s <= max_latency_s() + 1e-12)) return false;
+  requests_->latency_request.store(ToTicks(latency_s), std::memory_order_relaxed);
+  return true;
+}
+
+double LiveSession::latency_s() const noexcept {
+  return latency_now_ticks_.load(std::memory_order_relaxed) * SlaveWorld::kStepS;
+}
+
+void LiveSession::RequestPassivity(bool on) noexcept {
+  requests_->passivity_request.store(on ? 1 : 0, std::memory_order_relaxed);
+}
+
+void LiveSession::TakeLinkRequests() noexcept {
+  Requests& asked = *requests_;
+  const int latency = asked.latency_request.exchange(-1, std::memory_order_relaxed);
+  if (latency >= 0 && link_->SetLatency(latency)) latency_now_ticks_.store(latency, std::memory_order_relaxed);
+  const int passivity = asked.passivity_request.exchange(-1, std::memory_order_relaxed);
+  if (passivity >= 0) {
+    link_->SetPassivityController(passivity == 1, kPassivityRampTicks);
+    passivity_now_.store(passivity == 1, std::memory_order_relaxed);
+  }
+  const int index = asked.profile_request.exchange(-1, std::memory_order_relaxed);
+  if (index < 0) return;
+  const haptics::DeviceProfile& p = haptics::DeviceProfiles()[static_cast<std::size_t>(index)];
+  // command_D_ is what this tick's device Step clamps.
+  const double command = command_D_.norm();
+  const double max_now = device_->max_force_N();
+  if (!SwitchKeepsForce(command, device_->watchdog().gain(), max_now, p.max_force_N)) {
+    asked.refused_profile.store(index, std::memory_order_relaxed);
+    asked.refused_command_N.store(command, std::memory_order_relaxed);
+    asked.refused_max_N.store(std::min(max_now, p.max_force_N), std::memory_order_relaxed);
+    asked.profile_refusals.fetch_add(1, std::memory_order_release);
+    return;
+  }
+  device_->SetMaxForce(p.max_force_N);
+  if (damping_from_profile_) link_->SetPassivityMaxDamping(DampingBound(p));
+  profile_index_ = index;
+  profile_now_.store(&p, std::memory_order_release);
+}
 
 Vec3 LiveSession::DevicePointFor(const Vec3& p_W) const noexcept { return link_->mapping().MasterPointFor(p_W); }
 
@@ -232,8 +377,17 @@ LiveTick LiveSession::MakeTick() const {
 }
 
 LiveSatellites LiveSession::MakeSatellites() const {
+  // The most of the models now and of any layout a window may switch to.
   std::size_t most = 0;
   for (const haptics::ForceModel& m : active_->models) most = std::max(most, m.satellite_states().size());
+  haptics::LayoutConfig layout = model_config_.layout;
+  for (haptics::LayoutKind kind :
+       {haptics::LayoutKind::kCube26, haptics::LayoutKind::kRings, haptics::LayoutKind::kFibonacci,
+        haptics::LayoutKind::kSurface, haptics::LayoutKind::kTip}) {
+    layout.kind = kind;
+    most = std::max(most, static_cast<std::size_t>(std::min(haptics::LayoutSatelliteCount(layout),
+                                                            static_cast<double>(kMaxShownSatellites))));
+  }
   LiveSatellites s;
   s.p_W.assign(std::min(most, kMaxShownSatellites), Vec3::Zero());
   s.penetration_m.assign(s.p_W.size(), 0.0);
@@ -295,10 +449,13 @@ void LiveSession::Tick(std::int64_t k, double wall_s, double late_s, LiveTick& t
       // Ownership moves by pointer: release() and reset() of an empty pointer free nothing.
       retired_.store(active_.release(), std::memory_order_release);
       active_.reset(next);
-      aura_now_.store(next->aura_m, std::memory_order_relaxed);
-      stiffness_now_.store(next->stiffness_N_per_m, std::memory_order_relaxed);
+      aura_now_.store(next->parameters.aura_m, std::memory_order_relaxed);
+      stiffness_now_.store(next->parameters.stiffness_N_per_m, std::memory_order_relaxed);
+      layout_now_.store(static_cast<int>(next->parameters.layout), std::memory_order_relaxed);
+      margin_now_.store(next->parameters.margin_m, std::memory_order_relaxed);
     }
   }
+  TakeLinkRequests();
   std::vector<haptics::ForceModel>& models = active_->models;
   if (asked.scales_asked.exchange(false, std::memory_order_acquire)) {
     link_->SetScales(asked.motion_scale.load(std::memory_order_relaxed),
@@ -351,6 +508,15 @@ void LiveSession::Tick(std::int64_t k, double wall_s, double late_s, LiveTick& t
   dev.state_age_s = d.state_age_s();
   dev.refused = d.counters().refused_total();
   dev.late_s = late_s;
+  dev.profile = profile_index_;
+  dev.max_force_N = d.max_force_N();
+  dev.latency_ticks = link_->master_to_slave().latency_ticks();
+  dev.latency_target_ticks = link_->master_to_slave().latency_target_ticks();
+  dev.passivity = link_->config().passivity.controller_enabled;
+  dev.passivity_weight = link_->observer().controller_weight();
+  dev.passivity_alpha = link_->observer().alpha_N_s_per_m();
+  asked.command_N.store(command_D_.norm(), std::memory_order_relaxed);
+  asked.gain.store(d.watchdog().gain(), std::memory_order_relaxed);
   tick.model_generation = active_->generation;
   if (k % kSatellitesEveryTicks == 0) HandOverSatellites(k, rec.t_s);
 }
@@ -413,11 +579,29 @@ void LiveSession::Record(const LiveTick& tick, LiveResult& result, LiveTickSink*
     const Generation& g = generations_[static_cast<std::size_t>(tick.model_generation)];
     unfelt_rules_ = g.rules;
     rules_generation_ = tick.model_generation;
-    result.model_changes.push_back(ModelChange{rec.t_s, g.aura_m, g.stiffness_N_per_m});
+    const LiveModelParameters& p = g.parameters;
+    result.model_changes.push_back(ModelChange{rec.t_s, p.aura_m, p.stiffness_N_per_m, p.layout, p.margin_m});
     if (event) {
-      event(fmt::format("force models rebuilt at {:.3f} s: aura {:g} mm, stiffness {:g} N/m", rec.t_s, g.aura_m * 1e3,
-                        g.stiffness_N_per_m));
+      event(fmt::format("force models rebuilt at {:.3f} s: layout {}, aura {:g} mm, margin {:g} mm, stiffness {:g} N/m",
+                        rec.t_s, haptics::ToString(p.layout), p.aura_m * 1e3, p.margin_m * 1e3, p.stiffness_N_per_m));
     }
+  }
+  const LiveDeviceTick& link = tick.device;
+  if (link.profile != last_profile_ || link.latency_target_ticks != last_latency_ticks_ ||
+      link.passivity != last_passivity_) {
+    const haptics::DeviceProfile& profile =
+        link.profile >= 0 ? haptics::DeviceProfiles()[static_cast<std::size_t>(link.profile)] : config_.device.profile;
+    const double latency_s = link.latency_target_ticks * SlaveWorld::kStepS;
+    result.link_changes.push_back(LinkChange{rec.t_s, profile.name, link.max_force_N, latency_s, link.passivity});
+    if (event) {
+      event(
+          fmt::format("link changed at {:.3f} s: device profile {} (max {:g} N), latency {:g} ms (one way), passivity "
+                      "controller {}",
+                      rec.t_s, profile.name, link.max_force_N, latency_s * 1e3, link.passivity ? "on" : "off"));
+    }
+    last_profile_ = link.profile;
+    last_latency_ticks_ = link.latency_target_ticks;
+    last_passivity_ = link.passivity;
   }
   for (std::size_t i = 0; i < kinds_.size(); ++i) {
     sample.force_W = tick.results[i].force_W;
@@ -491,6 +675,9 @@ LiveResult LiveSession::Run(LiveTickSink* sink, const std::function<bool()>& sto
   out.hold.max_hold_s = 0.0;
   out.hold.settle_tolerance_m = scenario_.settle_tolerance_m;
   result.support = kinds_[support_.load()];
+  last_profile_ = profile_index_;
+  last_latency_ticks_ = link_->master_to_slave().latency_target_ticks();
+  last_passivity_ = link_->config().passivity.controller_enabled;
   running_.store(true);
   if (world_->clicks) world_->clicks->ApplyBeforeRun();
   if (sink) sink->Begin(out);
@@ -557,6 +744,7 @@ LiveResult LiveSession::Run(LiveTickSink* sink, const std::function<bool()>& sto
   result.final_state = device_->state();
   result.dropped_records = dropped_.load();
   result.master_energy_J = link_->master_energy_J();
+  result.profile_refusals = requests_->profile_refusals.load();
   return result;
 }
 

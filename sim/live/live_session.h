@@ -10,8 +10,12 @@
 //  0. what a window asked for since the last tick, through lock-free hand-overs: the untouchable
 //     objects to toggle (a click on the view, RequestToggle) and the support model
 //     (RequestSupport), the teleoperation scales (RequestScales), a set of force models rebuilt
-//     with another aura or stiffness (RequestModelParameters: a pointer swapped, nothing built or
-//     freed here); the field's marked state is published back after step 4 (IsMarked);
+//     with another aura, stiffness, layout or margin (RequestModelParameters: a pointer swapped,
+//     nothing built or freed here), another device profile (RequestProfile: its force bound, taken
+//     only when it leaves this tick's force as it is), the channels' latency (RequestLatency: a
+//     tick per tick, in rings sized at the start) and the passivity controller
+//     (RequestPassivity: ramped in or out); the field's marked state is published back after
+//     step 4 (IsMarked);
 //  1. device.Step(F_D of tick k − 1): the force goes to the device; the newest valid state is taken;
 //  2. link.Step(the device's readings with its clutch, the slave's F_W and tool velocity of tick
 //     k − 1) → the slave target X_WT* and the force command F_D for tick k + 1;
@@ -48,7 +52,9 @@
 #include <string_view>
 #include <vector>
 
+#include "haptics/device_profile.h"
 #include "haptics/force_model.h"
+#include "haptics/satellite_layout.h"
 #include "haptics/tool_surface_distance.h"
 #include "sim/device/network_master_device.h"
 #include "sim/live/live_tick.h"
@@ -69,8 +75,13 @@ struct LiveConfig {
   double duration_s = 0.0;        ///< run this long, s; 0: until Run's `stop` says so
   int realtime_priority = 0;      ///< SCHED_FIFO priority of the loop thread (1–99); 0: normal scheduling
   std::size_t ring_ticks = 8192;  ///< records the ring holds (8 s at 1 kHz) before it drops
+  /// The largest one-way latency RequestLatency may set, s: both channels' rings are sized for it
+  /// at the start (TeleopChannelConfig::max_latency_ticks; each tick scans them).
+  double max_latency_s = 0.2;
+  static constexpr double kMaxLatencyLimit_s = 1.0;  ///< the largest max_latency_s accepted
   /// Throws std::invalid_argument naming the field: the parts' Validate, periods equal to the
-  /// slave world's step, duration finite and ≥ 0, priority in [0, 99], ring_ticks ≥ 1.
+  /// slave world's step, duration finite and ≥ 0, priority in [0, 99], ring_ticks ≥ 1,
+  /// max_latency_s finite and in [0, kMaxLatencyLimit_s].
   void Validate() const;
 };
 
@@ -93,11 +104,32 @@ struct BridgeEvent {
   double state_age_s = 0.0;  ///< the newest valid state's age then, s
 };
 
-/// A change of the force models' aura or stiffness while running, as the recording thread saw it.
+/// What the force models are built with (LiveSession::RequestModelParameters): the scenario's
+/// haptics with another aura δ (m), mapping stiffness (N/m), satellite layout and margin (m).
+struct LiveModelParameters {
+  double aura_m = 0.0;
+  double stiffness_N_per_m = 0.0;
+  haptics::LayoutKind layout = haptics::LayoutKind::kCube26;
+  double margin_m = 0.0;
+};
+
+/// A change of the force models' parameters while running, as the recording thread saw it.
 struct ModelChange {
   double t_s = 0.0;  ///< the first tick whose forces the new models computed, s
   double aura_m = 0.0;
   double stiffness_N_per_m = 0.0;
+  haptics::LayoutKind layout = haptics::LayoutKind::kCube26;
+  double margin_m = 0.0;
+};
+
+/// A change of the device profile, the latency or the passivity controller while running, as the
+/// recording thread saw it.
+struct LinkChange {
+  double t_s = 0.0;     ///< the first tick with it, s
+  std::string profile;  ///< the device profile's name then
+  double max_force_N = 0.0;
+  double latency_s = 0.0;  ///< the latency the channels move to, s (one way)
+  bool passivity = false;  ///< the passivity controller on
 };
 
 struct LiveResult {
@@ -116,6 +148,8 @@ struct LiveResult {
   std::int64_t coag_ticks = 0;             ///< ticks with coag pressed
   double master_energy_J = 0.0;            ///< the link's master-port energy at the end (J)
   std::vector<ModelChange> model_changes;  ///< RequestModelParameters taken by the loop, in order
+  std::vector<LinkChange> link_changes;    ///< RequestProfile, RequestLatency, RequestPassivity taken, in order
+  std::int64_t profile_refusals = 0;       ///< profile changes the loop refused (LiveSession::TakeProfileRefusal)
 };
 
 class LiveSession {
@@ -179,23 +213,74 @@ class LiveSession {
   /// cycle). False (nothing asked) unless motion_scale is finite and in (0, 1] and force_scale
   /// finite and in [0, 100]. The recording's summary keeps the scales the run started with.
   bool RequestScales(double motion_scale, double force_scale) noexcept;
-  /// The aura and stiffness a window may ask for (RequestModelParameters), m and N/m.
-  static constexpr double kMaxAura_m = 0.01, kMaxStiffness_N_per_m = 10000.0;
+  /// The aura, stiffness and margin a window may ask for (RequestModelParameters), m, N/m, m.
+  static constexpr double kMaxAura_m = 0.01, kMaxStiffness_N_per_m = 10000.0, kMaxMargin_m = 0.005;
   /// While running, from one thread (the window's): rebuilds every force model of the scenario
-  /// with aura δ = `aura_m` (haptics::LayoutConfig::aura_m; the surface models and the tip probe
-  /// have none) and the mapping's initial stiffness `stiffness_N_per_m`
-  /// (MappingFunction::WithStiffness) on the calling thread, and hands the new set to the loop,
+  /// with aura δ = `p.aura_m` (haptics::LayoutConfig::aura_m; the surface models and the tip probe
+  /// have none), the mapping's initial stiffness `p.stiffness_N_per_m`
+  /// (MappingFunction::WithStiffness), the satellite layout `p.layout` (the satellite models:
+  /// max_normal, sum, vps10, mean; with the scenario's satellite count, rings and points per ring)
+  /// and the field margin `p.margin_m` (the satellite and continuous-aura models; the surface
+  /// models and the tip probe have none) on the calling thread, and hands the new set to the loop,
   /// which takes it at the start of a tick, the first whose forces it computes. The loop only
   /// swaps two pointers: the set it gives up is freed by the next call or by Run's recording
   /// thread (CollectModels), never on the loop. A set the loop has not yet taken is replaced (and
   /// freed). The new models start without the old ones' memory of entry sides
-  /// (haptics/entry_side.h). Throws std::invalid_argument naming the value: an aura or stiffness
-  /// not finite or not in (0, kMaxAura_m] or (0, kMaxStiffness_N_per_m]; and what MakeForceModel
-  /// throws.
+  /// (haptics/entry_side.h). Throws std::invalid_argument naming the value: an aura, stiffness or
+  /// margin not finite or not in (0, kMaxAura_m], (0, kMaxStiffness_N_per_m] or [0,
+  /// kMaxMargin_m]; a layout of more than haptics::kMaxPointShellPoints satellites; and what
+  /// MakeForceModel throws.
+  void RequestModelParameters(const LiveModelParameters& p);
+  /// The same with the layout and margin of the last tick's models.
   void RequestModelParameters(double aura_m, double stiffness_N_per_m);
-  /// The aura and stiffness of the models of the last tick (before Run: the scenario's), any thread.
+  /// The parameters of the models of the last tick (before Run: the scenario's), any thread.
+  LiveModelParameters model_parameters() const noexcept;
   double aura_m() const noexcept { return aura_now_.load(std::memory_order_relaxed); }
   double stiffness_N_per_m() const noexcept { return stiffness_now_.load(std::memory_order_relaxed); }
+
+  /// While running, from one thread (the window's): the device profile `name`
+  /// (haptics::FindDeviceProfile) from the next tick on — its max_force_N bounds the force sent
+  /// (NetworkMasterDevice::SetMaxForce) and, when LiveConfig's passivity damping bound is not
+  /// finite, its max_damping_N_s_per_m the passivity controller's. The profiles are the static
+  /// table's, so the loop takes an index: nothing built or freed. A switch must not make the
+  /// force jump, so it is taken only when it leaves the force of that tick as it is: the watchdog's
+  /// gain is 0, or the command the device clamps is within both profiles' max force (the clamp is
+  /// then the identity for it under either; afterwards the clamp is 1-Lipschitz, so the switch adds
+  /// nothing to any tick's change of force). Returns "" when asked, else why it is refused now (the
+  /// last tick's command beyond the smaller max force); the loop checks again when it takes it and
+  /// refuses it then for the same reason (TakeProfileRefusal). Throws std::invalid_argument for an
+  /// unknown name (FindDeviceProfile's message).
+  std::string RequestProfile(std::string_view name);
+  /// The profile of the last tick (before Run: LiveConfig's), any thread.
+  const haptics::DeviceProfile& profile() const noexcept { return *profile_now_.load(std::memory_order_acquire); }
+  /// A profile change the loop refused: which, and the command it found.
+  struct ProfileRefusal {
+    std::string profile;
+    double command_N = 0.0;    ///< |the command| the device would have clamped, N
+    double max_force_N = 0.0;  ///< the smaller of the two profiles' max force, N
+  };
+  /// From the window's thread: the newest refusal by the loop since the last call; false when none.
+  bool TakeProfileRefusal(ProfileRefusal& into);
+
+  /// The one-way latency RequestLatency may ask for, s: LiveConfig::max_latency_s in ticks.
+  double max_latency_s() const noexcept;
+  /// While running, from any thread: both channels' one-way latency L = `latency_s` rounded up to
+  /// ticks (TeleopChannelConfig), reached from the next tick on one tick per tick
+  /// (TeleopLink::SetLatency): going up the slave and the force hold for as many ticks, going
+  /// down the stream plays at most two ticks a tick, so neither the target nor the force jumps.
+  /// False (nothing asked) unless finite and in [0, max_latency_s()].
+  bool RequestLatency(double latency_s) noexcept;
+  /// The latency the channels are at (or moving to) as of the last tick, s.
+  double latency_s() const noexcept;
+  /// How long the passivity controller takes to come in or go out (RequestPassivity), ticks.
+  static constexpr int kPassivityRampTicks = 100;
+  /// While running, from any thread: the passivity controller (Hannaford & Ryu, on the master
+  /// side, haptics/passivity_observer.h) on or off from the next tick on, its damping ramped in or
+  /// out over kPassivityRampTicks (PassivityObserver::SetController: a switch changes the force by
+  /// at most α_max·|v|/kPassivityRampTicks a tick; switched on, it guards the energy from then on).
+  void RequestPassivity(bool on) noexcept;
+  /// Whether the passivity controller is on as of the last tick (before Run: LiveConfig's), any thread.
+  bool passivity() const noexcept { return passivity_now_.load(std::memory_order_relaxed); }
   /// Frees the set of models the loop gave up, if any (not on the loop thread). Run calls it.
   void CollectModels() noexcept;
   /// The scenario's world; only what does not change while running (files, names) may be read
@@ -233,14 +318,22 @@ class LiveSession {
   // (generations_, for the recording thread).
   struct ModelSet;
   struct Generation {
-    double aura_m = 0.0, stiffness_N_per_m = 0.0;
+    LiveModelParameters parameters;
     std::vector<haptics::UnfeltContactRule> rules;
   };
-  std::unique_ptr<ModelSet> BuildModels(double aura_m, double stiffness_N_per_m, bool as_scenario);
+  std::unique_ptr<ModelSet> BuildModels(const LiveModelParameters& p, bool as_scenario);
+  void TakeLinkRequests() noexcept;
   haptics::HapticsConfig model_config_;
   std::unique_ptr<ModelSet> active_;
   std::atomic<ModelSet*> pending_{nullptr}, retired_{nullptr};
-  std::atomic<double> aura_now_{0.0}, stiffness_now_{0.0};
+  std::atomic<double> aura_now_{0.0}, stiffness_now_{0.0}, margin_now_{0.0};
+  std::atomic<int> layout_now_{0};
+  // The device profile, the latency and the passivity controller as of the last tick.
+  std::atomic<const haptics::DeviceProfile*> profile_now_{nullptr};
+  int profile_index_ = -1;  // the loop's: index into DeviceProfiles(), −1 LiveConfig's own
+  bool damping_from_profile_ = false;
+  std::atomic<int> latency_now_ticks_{0};
+  std::atomic<bool> passivity_now_{false};
   std::mutex generations_mutex_;
   std::vector<Generation> generations_;  // by generation, guarded by generations_mutex_
   std::atomic<std::size_t> support_{0};
@@ -268,6 +361,9 @@ class LiveSession {
   std::vector<haptics::RunMetricsAccumulator> metrics_;
   std::vector<haptics::UnfeltContactRule> unfelt_rules_;
   std::int64_t rules_generation_ = 0;
+  int last_profile_ = -1, last_latency_ticks_ = 0;
+  bool last_passivity_ = false;
+  std::int64_t refusals_seen_ = 0;
   double sum_sq_ = 0.0;
   BridgeState last_state_ = BridgeState::kDisabled;
 };

@@ -28,6 +28,15 @@ struct LiveDeviceTick {
   double state_age_s = 0.0;                                  ///< its age at the Step, s (+∞ before any)
   std::int64_t refused = 0;                                  ///< datagrams refused so far
   double late_s = 0.0;                                       ///< the tick's start after its deadline, s
+  /// The device profile this tick (index into haptics::DeviceProfiles(); −1: LiveConfig's own)
+  /// and its max_force_N, the bound on sent_force_N, N.
+  int profile = -1;
+  double max_force_N = 0.0;
+  int latency_ticks = 0;          ///< the channels' one-way latency L of this tick's packets, ticks
+  int latency_target_ticks = 0;   ///< the latency L is moving to (LiveSession::RequestLatency), ticks
+  bool passivity = false;         ///< the passivity controller asked on
+  double passivity_weight = 0.0;  ///< its weight, in [0, 1] (ramping in or out)
+  double passivity_alpha = 0.0;   ///< its damping this tick, N·s/m
 };
 
 /// The support model's satellites at one tick, for the live window's 3D view (LiveSession::

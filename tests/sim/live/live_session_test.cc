@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <poll.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -286,6 +287,244 @@ TEST(LiveSession, NewAuraAndStiffnessReachTheNextTickThroughASwap) {
   EXPECT_THROW(session.RequestModelParameters(0.002, LiveSession::kMaxStiffness_N_per_m * 2), std::invalid_argument);
   session.Tick(++k, 0, 0, tick);
   EXPECT_EQ(tick.model_generation, 4);
+}
+
+TEST(LiveSession, NewLayoutAndMarginReachTheNextTickThroughTheSwap) {
+  const Scenario s = Bundled();  // cube26, aura 2 mm, margin 0, linear 350 N/m
+  LiveSession session(s, Config());
+  Device device(session);
+  LiveTick tick = session.MakeTick();
+  LiveSatellites shown = session.MakeSatellites();
+  const LiveModelParameters start = session.model_parameters();
+  EXPECT_EQ(start.layout, haptics::LayoutKind::kCube26);
+  EXPECT_EQ(start.margin_m, 0.0);
+  EXPECT_EQ(start.aura_m, 0.002);
+  // The tool onto the facial nerve and held until the arm is still.
+  const Vec3 end_D = session.DevicePointFor(s.trajectory.points_W.back());
+  std::int64_t k = 0;
+  for (int i = 0; i <= 1200; ++i) {
+    device.Send(end_D * std::min(1.0, i / 600.0));
+    session.Tick(++k, 0, 0, tick);
+  }
+  const Vec3 tip1 = tick.record.tip_W;
+  const haptics::Mat3 R1 = tick.record.R_WT;
+  const double F1 = tick.results[0].force_W.norm();  // max_normal: max_i k·x_i, x_i = m − φ(p_i)
+  ASSERT_GT(F1, 0.05);
+  // A margin of 0.2 mm: every x_i grows by it, so the largest does, |F| by k·Δm — less what the
+  // satellites moved in the tick, d = |Δtip| + ‖ΔR‖·reach, at most k·L·d (φ L-Lipschitz).
+  LiveModelParameters p = start;
+  p.margin_m = 0.0002;
+  session.RequestModelParameters(p);
+  EXPECT_EQ(session.model_parameters().margin_m, 0.0);  // asked, not yet taken
+  device.Send(end_D);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_EQ(tick.model_generation, 1);
+  EXPECT_EQ(session.model_parameters().margin_m, 0.0002);
+  const double d =
+      (tick.record.tip_W - tip1).norm() + (tick.record.R_WT - R1).norm() * (s.tool.length_m + s.tool.radius_m + 0.002);
+  const double L = session.world().field.lipschitz_bound();
+  EXPECT_NEAR(tick.results[0].force_W.norm(), F1 + 350.0 * 0.0002, 350.0 * L * d + 1e-9) << d;
+  // The tip layout: one satellite from the next tick on, handed over as one (max_normal's).
+  p.layout = haptics::LayoutKind::kTip;
+  session.RequestModelParameters(p);
+  for (int i = 0; i < 10; ++i) {
+    device.Send(end_D);
+    session.Tick(++k, 0, 0, tick);
+  }
+  EXPECT_EQ(session.model_parameters().layout, haptics::LayoutKind::kTip);
+  EXPECT_EQ(tick.model_generation, 2);
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_EQ(shown.model, 0u);
+  EXPECT_EQ(shown.count, 1u);
+  EXPECT_EQ(shown.stride, 1u);
+  // Back to cube26: its 26 again, within the capacity sized at the start for every layout.
+  p.layout = haptics::LayoutKind::kCube26;
+  session.RequestModelParameters(p);
+  for (int i = 0; i < 10; ++i) {
+    device.Send(end_D);
+    session.Tick(++k, 0, 0, tick);
+  }
+  ASSERT_TRUE(session.TakeSatellites(shown));
+  EXPECT_EQ(shown.count, 26u);
+  // The two-value form keeps the layout and margin of the last tick's models.
+  session.RequestModelParameters(0.003, 350.0);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_EQ(session.model_parameters().margin_m, 0.0002);
+  EXPECT_EQ(session.model_parameters().aura_m, 0.003);
+  // Bad margins are refused, naming them.
+  for (const double bad : {-1e-4, LiveSession::kMaxMargin_m * 1.5, std::nan("")}) {
+    p.margin_m = bad;
+    try {
+      session.RequestModelParameters(p);
+      ADD_FAILURE() << "no throw for margin " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("margin"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The largest change of the force sent from one tick to the next over `ticks` ticks with the
+// handle at `p_D`, and checks that every force sent is finite and within the tick's bound.
+double HoldAndWatch(LiveSession& session, Device& device, LiveTick& tick, std::int64_t& k, const Vec3& p_D, int ticks) {
+  double largest = 0.0;
+  Vec3 before = tick.device.sent_force_N;
+  for (int i = 0; i < ticks; ++i) {
+    device.Send(p_D);
+    session.Tick(++k, 0, 0, tick);
+    const Vec3 F = tick.device.sent_force_N;
+    EXPECT_TRUE(F.allFinite()) << k;
+    EXPECT_LE(F.norm(), tick.device.max_force_N * (1 + 1e-12)) << k;
+    largest = std::max(largest, (F - before).norm());
+    before = F;
+  }
+  return largest;
+}
+
+TEST(LiveSession, ProfileLatencyAndPassivityReachTheLoopWithoutAJump) {
+  const Scenario s = Bundled();
+  LiveSession session(s, Config());  // touch, ideal channels, the passivity controller off
+  Device device(session);
+  LiveTick tick = session.MakeTick();
+  EXPECT_EQ(session.profile().name, "touch");
+  EXPECT_FALSE(session.passivity());
+  EXPECT_EQ(session.latency_s(), 0.0);
+  EXPECT_NEAR(session.max_latency_s(), LiveConfig{}.max_latency_s, 1e-12);
+  // Unbounded in the config: the passivity controller's damping is bounded by the profile's.
+  EXPECT_EQ(session.config().link.passivity.max_damping_N_s_per_m,
+            haptics::FindDeviceProfile("touch").max_damping_N_s_per_m);
+  // The tool onto the nerve, held: a force within every profile's max force.
+  const Vec3 end_D = session.DevicePointFor(s.trajectory.points_W.back());
+  std::int64_t k = 0;
+  for (int i = 0; i <= 1200; ++i) {
+    device.Send(end_D * std::min(1.0, i / 600.0));
+    session.Tick(++k, 0, 0, tick);
+  }
+  ASSERT_GT(tick.device.sent_force_N.norm(), 0.05);
+  ASSERT_LT(tick.device.sent_force_N.norm(), 3.3);
+  // Δ0: the largest change of the force sent a tick with the hand held, what the slave and its
+  // models do on their own. Each switch below must add nothing to it, so every tick across a
+  // switch changes by at most Δ0 — 2·Δ0 while the latency goes down, two ticks of the force
+  // stream a tick (TeleopChannel::SetLatency) — plus 1e-9 N of rounding.
+  const double delta0 = HoldAndWatch(session, device, tick, k, end_D, 100);
+  constexpr double kRounding = 1e-9;
+
+  // Another profile: its max force the bound from the next tick on; the command within both
+  // bounds, the clamp leaves it as it is.
+  const std::size_t desktop =
+      static_cast<std::size_t>(&haptics::FindDeviceProfile("desktop") - haptics::DeviceProfiles().data());
+  EXPECT_EQ(session.RequestProfile("desktop"), "");
+  EXPECT_EQ(session.profile().name, "touch");
+  EXPECT_LE(HoldAndWatch(session, device, tick, k, end_D, 1), delta0 + kRounding);
+  EXPECT_EQ(session.profile().name, "desktop");
+  EXPECT_EQ(tick.device.max_force_N, 7.9);
+  EXPECT_EQ(tick.device.profile, static_cast<int>(desktop));
+  EXPECT_THROW(session.RequestProfile("phantom"), std::invalid_argument);
+
+  // The latency up to 20 ms: a tick per tick, the slave and the force held meanwhile.
+  EXPECT_FALSE(session.RequestLatency(session.max_latency_s() + 0.001));
+  EXPECT_FALSE(session.RequestLatency(-0.001));
+  EXPECT_FALSE(session.RequestLatency(std::nan("")));
+  ASSERT_TRUE(session.RequestLatency(0.02));
+  EXPECT_LE(HoldAndWatch(session, device, tick, k, end_D, 1), delta0 + kRounding);
+  EXPECT_EQ(tick.device.latency_target_ticks, 20);
+  EXPECT_EQ(session.latency_s(), 0.02);
+  EXPECT_LE(HoldAndWatch(session, device, tick, k, end_D, 60), delta0 + kRounding);
+  EXPECT_EQ(tick.device.latency_ticks, 20);
+  // The delay: a handle moved 1 mm along x_D moves the target 0.2 mm (1:5, R_WD = I), 20 ticks on.
+  const Vec3 held = tick.record.target_W;
+  const Vec3 moved_D = end_D + Vec3(0.001, 0, 0);
+  for (int i = 0; i < 20; ++i) {
+    device.Send(moved_D);
+    session.Tick(++k, 0, 0, tick);
+    EXPECT_EQ(tick.record.target_W, held) << i;
+  }
+  device.Send(moved_D);
+  session.Tick(++k, 0, 0, tick);
+  EXPECT_LT((tick.record.target_W - (held + Vec3(0.0002, 0, 0))).norm(), 1e-12);
+  HoldAndWatch(session, device, tick, k, moved_D, 400);  // settled again
+  // Down to none with the handle moving at 10 µm a tick: the target moves at most two ticks of
+  // the handle's stream a tick, 2 · 0.2 · 10 µm, where dropping the delay at once would jump it
+  // 20 ticks of the stream.
+  ASSERT_TRUE(session.RequestLatency(0.0));
+  Vec3 target = tick.record.target_W;
+  for (int i = 1; i <= 30; ++i) {
+    device.Send(moved_D + Vec3(0, 1e-5 * i, 0));
+    session.Tick(++k, 0, 0, tick);
+    EXPECT_LE((tick.record.target_W - target).norm(), 2 * 0.2 * 1e-5 + 1e-12) << i;
+    EXPECT_LE(tick.device.sent_force_N.norm(), tick.device.max_force_N);
+    target = tick.record.target_W;
+  }
+  EXPECT_EQ(tick.device.latency_ticks, 0);
+  const Vec3 last_D = moved_D + Vec3(0, 3e-4, 0);
+  HoldAndWatch(session, device, tick, k, last_D, 400);
+  const double delta2 = HoldAndWatch(session, device, tick, k, last_D, 100);
+
+  // The passivity controller on: ramped in over kPassivityRampTicks. The handle is still (v = 0,
+  // below its least speed): it never damps, the force goes on as it was.
+  session.RequestPassivity(true);
+  EXPECT_LE(HoldAndWatch(session, device, tick, k, last_D, 1), delta2 + kRounding);
+  EXPECT_TRUE(session.passivity());
+  EXPECT_TRUE(tick.device.passivity);
+  EXPECT_NEAR(tick.device.passivity_weight, 1.0 / LiveSession::kPassivityRampTicks, 1e-12);
+  EXPECT_LE(HoldAndWatch(session, device, tick, k, last_D, LiveSession::kPassivityRampTicks), delta2 + kRounding);
+  EXPECT_EQ(tick.device.passivity_weight, 1.0);
+  EXPECT_EQ(tick.device.passivity_alpha, 0.0);
+  session.RequestPassivity(false);
+  EXPECT_LE(HoldAndWatch(session, device, tick, k, last_D, LiveSession::kPassivityRampTicks + 1), delta2 + kRounding);
+  EXPECT_FALSE(session.passivity());
+  EXPECT_EQ(tick.device.passivity_weight, 0.0);
+
+  // A command beyond touch's 3.3 N (100 times the force): back to touch would cut the force sent
+  // at once, so it is refused with the reason; the force stays within desktop's bound.
+  ASSERT_TRUE(session.RequestScales(0.2, 100.0));
+  HoldAndWatch(session, device, tick, k, last_D, 5);
+  ASSERT_GT(tick.device.sent_force_N.norm(), 3.3);
+  const std::string why = session.RequestProfile("touch");
+  EXPECT_NE(why.find("ease off"), std::string::npos) << why;
+  HoldAndWatch(session, device, tick, k, last_D, 2);
+  EXPECT_EQ(session.profile().name, "desktop");
+  // Eased off: taken.
+  ASSERT_TRUE(session.RequestScales(0.2, 1.0));
+  HoldAndWatch(session, device, tick, k, last_D, 5);
+  EXPECT_EQ(session.RequestProfile("touch"), "");
+  HoldAndWatch(session, device, tick, k, last_D, 1);
+  EXPECT_EQ(session.profile().name, "touch");
+  EXPECT_EQ(tick.device.max_force_N, 3.3);
+  LiveSession::ProfileRefusal refusal;
+  EXPECT_FALSE(session.TakeProfileRefusal(refusal));  // the loop refused none: the window's check did
+}
+
+TEST(LiveSession, RunRecordsTheLinkChanges) {
+  const Scenario s = Bundled();
+  LiveSession session(s, Config());  // no duration: until the loop has taken them
+  bool asked = false;
+  std::vector<std::string> lines;
+  const LiveResult r = session.Run(
+      nullptr,
+      [&] {
+        if (!asked) {
+          EXPECT_EQ(session.RequestProfile("desktop"), "");  // no device: the gain is 0
+          EXPECT_TRUE(session.RequestLatency(0.01));
+          session.RequestPassivity(true);
+        }
+        asked = true;
+        return session.profile().name == "desktop" && session.latency_s() == 0.01 && session.passivity();
+      },
+      [&](std::string_view line) { lines.emplace_back(line); });
+  // Taken in one tick or over up to three: the last change has all three.
+  ASSERT_GE(r.link_changes.size(), 1u);
+  ASSERT_LE(r.link_changes.size(), 3u);
+  const LinkChange& c = r.link_changes.back();
+  EXPECT_EQ(c.profile, "desktop");
+  EXPECT_EQ(c.max_force_N, 7.9);
+  EXPECT_NEAR(c.latency_s, 0.01, 1e-12);
+  EXPECT_TRUE(c.passivity);
+  EXPECT_GT(c.t_s, 0.0);
+  EXPECT_LE(c.t_s, r.run.duration_s);
+  EXPECT_EQ(r.profile_refusals, 0);
+  EXPECT_NE(std::find_if(lines.begin(), lines.end(),
+                         [](const std::string& l) { return l.find("link changed at") != std::string::npos; }),
+            lines.end());
 }
 
 TEST(LiveSession, RunRecordsTheModelChangesAndTheirUnfeltRules) {

@@ -3,8 +3,9 @@
 // of the bundled scenario, with the tool brought down onto the facial nerve by a device on
 // loopback — contact onsets, the watchdog's trip and ramp included — and the hand-over of the
 // support model's satellites every kSatellitesEveryTicks ticks, the window's side taking them
-// (TakeSatellites), the support switched among the models while it runs, and new sets of models
-// (another aura and stiffness) taken over.
+// (TakeSatellites), the support switched among the models while it runs, new sets of models
+// (another aura, stiffness, layout and margin) taken over, and the device profile, the channels'
+// latency and the passivity controller switched.
 //
 // Bullet's btAlignedAlloc is routed through operator new so that the count covers it too (as in
 // tests/sim/scenario/slave_tick_alloc_test.cc). Own executable: the counter replaces the global
@@ -16,6 +17,7 @@
 
 #include <LinearMath/btAlignedAllocator.h>
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
@@ -84,22 +86,38 @@ TEST(LiveTickAllocations, ATickAllocatesNothing) {
     contacts_ticks += tick.results[0].contacts > 0 ? 1 : 0;
   };
   for (int k = 0; k < kWarmUp; ++k) step(k);
-  // Every 500 ticks, outside the counted ticks, the window's thread asks for the models rebuilt
-  // with another aura and stiffness (and frees the set given up before): the tick that takes
-  // the new set swaps a pointer, allocating and freeing nothing.
+  // Every 250 ticks, outside the counted ticks, the window's thread asks for the models rebuilt
+  // with another aura, stiffness, layout and margin (and frees the set given up before), another
+  // device profile, another latency (up to 20 ms, in the rings sized at the start) and the
+  // passivity controller switched: the tick that takes them swaps a pointer and sets numbers,
+  // allocating and freeing nothing.
+  constexpr haptics::LayoutKind kLayouts[] = {haptics::LayoutKind::kTip, haptics::LayoutKind::kFibonacci,
+                                              haptics::LayoutKind::kRings, haptics::LayoutKind::kCube26};
   long allocations = 0;
   int rebuilt = 0;
+  std::vector<std::string> profiles_taken;
   for (int k = kWarmUp; k < kMoving + kHeld + kSilent;) {
     {
       test::CountAllocations counter;
-      for (const int end = std::min(k + 500, kMoving + kHeld + kSilent); k < end; ++k) step(k);
+      for (const int end = std::min(k + 250, kMoving + kHeld + kSilent); k < end; ++k) step(k);
       allocations += counter.count();
     }
     ++rebuilt;
-    session.RequestModelParameters(0.002 + 0.0005 * (rebuilt % 2), 350.0 + 100.0 * rebuilt);
+    LiveModelParameters p;
+    p.aura_m = 0.002 + 0.0005 * (rebuilt % 2);
+    p.stiffness_N_per_m = 350.0 + 100.0 * rebuilt;
+    p.layout = kLayouts[rebuilt % 4];
+    p.margin_m = 0.0001 * (rebuilt % 3);
+    session.RequestModelParameters(p);
+    // A profile refused (the force beyond the smaller bound) is said, not taken: either is a path.
+    if (session.RequestProfile(rebuilt % 2 ? "desktop" : "touch").empty())
+      profiles_taken.push_back(session.profile().name);
+    EXPECT_TRUE(session.RequestLatency(0.01 * (rebuilt % 3)));
+    session.RequestPassivity(rebuilt % 2 == 1);
   }
   EXPECT_EQ(allocations, 0);
-  EXPECT_GE(rebuilt, 3);
+  EXPECT_GE(rebuilt, 6);
+  EXPECT_FALSE(profiles_taken.empty());
   EXPECT_EQ(tick.model_generation, rebuilt - 1);  // the last one asked for comes after the last tick
   // One hand-over per kSatellitesEveryTicks ticks, each taken before the next.
   EXPECT_EQ(handed_over, (kMoving + kHeld + kSilent) / LiveSession::kSatellitesEveryTicks);
