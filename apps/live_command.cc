@@ -173,6 +173,7 @@ int Live(const LiveCommandFlags& flags) {
   WorkstationConfig look;
   look.frame_period_s = 1.0 / flags.fps;
   if (hand) look.master = "replay of " + device.replay.string();
+  look.real_device = device.kind == DeviceChoice::Kind::kNetwork;
   LiveWorkstation station(*window, layout, scenario, *session, view, clicks, mouse.get(), scene.get(),
                           script ? &*script : nullptr, std::cout, look);
   std::cout << fmt::format(

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <array>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "haptics/device_profile.h"
+#include "haptics/satellite_layout.h"
 #include "sim/io/yaml_reader.h"
 #include "sim/live/live_session.h"
 
@@ -18,7 +21,7 @@ struct ActionKey {
   const char* key;
   ScriptAction action;
 };
-constexpr std::array<ActionKey, 14> kActions = {{{"move", ScriptAction::kMove},
+constexpr std::array<ActionKey, 19> kActions = {{{"move", ScriptAction::kMove},
                                                  {"click", ScriptAction::kClick},
                                                  {"press", ScriptAction::kPress},
                                                  {"release", ScriptAction::kRelease},
@@ -31,7 +34,12 @@ constexpr std::array<ActionKey, 14> kActions = {{{"move", ScriptAction::kMove},
                                                  {"motion_scale", ScriptAction::kMotionScale},
                                                  {"force_scale", ScriptAction::kForceScale},
                                                  {"aura", ScriptAction::kAura},
-                                                 {"stiffness", ScriptAction::kStiffness}}};
+                                                 {"stiffness", ScriptAction::kStiffness},
+                                                 {"layout", ScriptAction::kLayout},
+                                                 {"margin", ScriptAction::kMargin},
+                                                 {"profile", ScriptAction::kProfile},
+                                                 {"latency", ScriptAction::kLatency},
+                                                 {"passivity", ScriptAction::kPassivity}}};
 
 int Button(const sim::YamlMap& m, const std::string& key) {
   const std::string name = m.String(key);
@@ -53,7 +61,7 @@ ScriptEvent ReadEvent(const sim::YamlMap& m) {
   if (!found) {
     m.Fail("",
            "expected one action: move, click, press, release, scroll, key_down, key_up, key, support, plot, "
-           "motion_scale, force_scale, aura or stiffness");
+           "motion_scale, force_scale, aura, stiffness, layout, margin, profile, latency or passivity");
   }
   e.action = found->action;
   e.place = m.Place(found->key);
@@ -93,6 +101,40 @@ ScriptEvent ReadEvent(const sim::YamlMap& m) {
                                        sim::LiveSession::kMaxStiffness_N_per_m));
       }
       break;
+    case ScriptAction::kLayout:
+      e.name = m.String(found->key);
+      if (!haptics::ParseLayoutKind(e.name)) {
+        m.Fail(found->key, "unknown layout '" + e.name + "' (cube26, rings, fibonacci, surface, tip)");
+      }
+      break;
+    case ScriptAction::kMargin:
+      e.value = m.Number(found->key);
+      if (!(e.value >= 0 && e.value <= sim::LiveSession::kMaxMargin_m)) {
+        m.Fail(found->key, fmt::format("must be in [0, {:g}] (the field margin, m)", sim::LiveSession::kMaxMargin_m));
+      }
+      break;
+    case ScriptAction::kProfile:
+      e.name = m.String(found->key);
+      try {
+        haptics::FindDeviceProfile(e.name);
+      } catch (const std::invalid_argument& error) {
+        m.Fail(found->key, error.what());
+      }
+      break;
+    case ScriptAction::kLatency: {
+      e.value = m.Number(found->key);
+      const double most = sim::LiveConfig{}.max_latency_s;
+      if (!(e.value >= 0 && e.value <= most)) {
+        m.Fail(found->key, fmt::format("must be in [0, {:g}] (the one-way latency, s)", most));
+      }
+      break;
+    }
+    case ScriptAction::kPassivity: {
+      const std::string v = m.String(found->key);
+      if (v != "on" && v != "off") m.Fail(found->key, "expected on or off, got '" + v + "'");
+      e.on = v == "on";
+      break;
+    }
     case ScriptAction::kKeyDown:
     case ScriptAction::kKeyUp:
     case ScriptAction::kKeyTap:
@@ -143,6 +185,11 @@ const ScriptInput& ScriptPlayer::Advance(double t_s) {
   in.force_scale.reset();
   in.aura_m.reset();
   in.stiffness_N_per_m.reset();
+  in.layout.reset();
+  in.margin_m.reset();
+  in.profile.reset();
+  in.latency_s.reset();
+  in.passivity.reset();
   auto release_key = [&in](const std::string& name) {
     const auto it = std::find(in.keys_down.begin(), in.keys_down.end(), name);
     if (it != in.keys_down.end()) in.keys_down.erase(it);
@@ -213,6 +260,21 @@ const ScriptInput& ScriptPlayer::Advance(double t_s) {
         break;
       case ScriptAction::kStiffness:
         in.stiffness_N_per_m = e.value;
+        break;
+      case ScriptAction::kLayout:
+        in.layout = e.name;
+        break;
+      case ScriptAction::kMargin:
+        in.margin_m = e.value;
+        break;
+      case ScriptAction::kProfile:
+        in.profile = e.name;
+        break;
+      case ScriptAction::kLatency:
+        in.latency_s = e.value;
+        break;
+      case ScriptAction::kPassivity:
+        in.passivity = e.on;
         break;
     }
     if (changed) break;

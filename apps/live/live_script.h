@@ -17,6 +17,11 @@
 //     - {t: 3.5, force_scale: 2}
 //     - {t: 4.0, aura: 0.003}         # the force models rebuilt with this aura, m (the panel's slider)
 //     - {t: 4.0, stiffness: 500}      # ... and the mapping's stiffness, N/m
+//     - {t: 4.5, layout: tip}         # ... and the satellite layout (cube26, rings, fibonacci, surface, tip)
+//     - {t: 4.5, margin: 0.0002}      # ... and the field margin, m
+//     - {t: 5.0, profile: desktop}    # the device profile (touch, omni, desktop, premium15_6dof)
+//     - {t: 5.0, latency: 0.02}       # the channels' one-way latency, s
+//     - {t: 5.0, passivity: on}       # the passivity controller, on or off
 //
 // Times are seconds since the window's first frame, ≥ 0, in any order (played sorted, file
 // order among equal times). Pixels are the camera view's, so a script does not depend on the
@@ -52,7 +57,12 @@ enum class ScriptAction {
   kMotionScale,
   kForceScale,
   kAura,
-  kStiffness
+  kStiffness,
+  kLayout,
+  kMargin,
+  kProfile,
+  kLatency,
+  kPassivity
 };
 
 struct ScriptEvent {
@@ -61,8 +71,9 @@ struct ScriptEvent {
   int u = 0, v = 0;       ///< move, click: the camera view's pixel (column, row)
   int button = 0;         ///< click, press, release: 0 left, 1 right
   double scroll = 0.0;    ///< scroll: notches
-  double value = 0.0;     ///< motion_scale, force_scale: the scale; aura (m), stiffness (N/m)
-  std::string name;       ///< key_*: the key's name; support: the model's name
+  double value = 0.0;     ///< motion_scale, force_scale: the scale; aura, margin (m), stiffness (N/m), latency (s)
+  bool on = false;        ///< passivity: on
+  std::string name;       ///< key_*: the key's name; support, plot: the model's; layout, profile: theirs
   sim::InputPlace place;  ///< where the event stands in its file
 };
 
@@ -74,8 +85,10 @@ struct LiveScript {
 
 /// Reads a script (see the file comment). Throws sim::ConfigError naming the file, the line and
 /// the key for anything else: a missing or unknown key, none or two actions in one event, a
-/// negative time, a pixel that is not two integers, an unknown button or key name. Model names
-/// are checked by the window against the scenario's models (ScriptEvent::place says where).
+/// negative time, a pixel that is not two integers, an unknown button, key, layout or device
+/// profile name, a number out of its range (not finite included; latency beyond
+/// sim::LiveConfig's max_latency_s), passivity not on or off. Model names are checked by the
+/// window against the scenario's models (ScriptEvent::place says where).
 LiveScript LoadLiveScript(const std::filesystem::path& file);
 
 /// Whether `name` is a key a script may name.
@@ -92,6 +105,11 @@ struct ScriptInput {
   std::vector<std::string> plots;                   ///< models whose plotting is toggled in this frame, in order
   std::optional<double> motion_scale, force_scale;  ///< asked for in this frame (the last one of each)
   std::optional<double> aura_m, stiffness_N_per_m;  ///< asked for in this frame (the last one of each)
+  std::optional<std::string> layout;                ///< asked for in this frame (the last one)
+  std::optional<double> margin_m;                   ///< asked for in this frame (the last one)
+  std::optional<std::string> profile;               ///< asked for in this frame (the last one)
+  std::optional<double> latency_s;                  ///< asked for in this frame (the last one)
+  std::optional<bool> passivity;                    ///< asked for in this frame (the last one)
   bool KeyDown(const std::string& name) const;
 };
 

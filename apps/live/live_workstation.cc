@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <ostream>
+#include <span>
 
 #include <fmt/format.h>
 #include <imgui.h>
 
+#include "haptics/device_profile.h"
 #include "haptics/satellite_layout.h"
 #include "perception/pinhole_camera.h"
 
@@ -56,6 +58,12 @@ struct LiveWorkstation::State {
   double motion_scale = 1.0, force_scale = 1.0;  // the link's, as last asked
   float motion_slider = 1.0f, force_slider = 1.0f;
   float aura_slider_mm = 2.0f, stiffness_slider = 350.0f;  // the models', as last asked
+  float margin_slider_mm = 0.0f;
+  sim::LiveModelParameters models_asked;  // the models' parameters as last asked
+  int profile_choice = 0;                 // index into haptics::DeviceProfiles(), as last asked
+  std::string profile_refused;            // why the last profile change was refused ("" none)
+  float latency_slider_ms = 0.0f;
+  bool passivity = false;
   // The mouse master's hand in D and the linear map of tool motion in W to handle motion in D.
   Vec3 hand_D = Vec3::Zero();
   haptics::Mat3 D_per_W = haptics::Mat3::Identity();
@@ -100,8 +108,16 @@ LiveWorkstation::LiveWorkstation(LiveWindow& window, const WorkstationLayout& la
   s.force_scale = session.config().link.mapping.force_scale;
   s.motion_slider = static_cast<float>(s.motion_scale);
   s.force_slider = static_cast<float>(s.force_scale);
-  s.aura_slider_mm = static_cast<float>(session.aura_m() * 1e3);
-  s.stiffness_slider = static_cast<float>(session.stiffness_N_per_m());
+  s.models_asked = session.model_parameters();
+  s.aura_slider_mm = static_cast<float>(s.models_asked.aura_m * 1e3);
+  s.stiffness_slider = static_cast<float>(s.models_asked.stiffness_N_per_m);
+  s.margin_slider_mm = static_cast<float>(s.models_asked.margin_m * 1e3);
+  const std::span<const haptics::DeviceProfile> profiles = haptics::DeviceProfiles();
+  for (std::size_t i = 0; i < profiles.size(); ++i) {
+    if (profiles[i].name == session.profile().name) s.profile_choice = static_cast<int>(i);
+  }
+  s.latency_slider_ms = static_cast<float>(session.latency_s() * 1e3);
+  s.passivity = session.passivity();
   s.latest = session.MakeTick();
   s.satellites = session.MakeSatellites();
   s.orbit.target_W = start;
@@ -166,23 +182,80 @@ void LiveWorkstation::SetScales(double motion_scale, double force_scale) {
                   motion_scale, force_scale));
 }
 
-void LiveWorkstation::SetModelParameters(double aura_m, double stiffness_N_per_m) {
+void LiveWorkstation::SetModelParameters(const sim::LiveModelParameters& p) {
   State& s = *state_;
   const auto started = Clock::now();
+  const auto show = [&s](const sim::LiveModelParameters& m) {
+    s.aura_slider_mm = static_cast<float>(m.aura_m * 1e3);
+    s.stiffness_slider = static_cast<float>(m.stiffness_N_per_m);
+    s.margin_slider_mm = static_cast<float>(m.margin_m * 1e3);
+  };
   try {
-    session_.RequestModelParameters(aura_m, stiffness_N_per_m);
+    session_.RequestModelParameters(p);
   } catch (const std::invalid_argument& e) {
     Say(std::string("models not rebuilt: ") + e.what());
-    s.aura_slider_mm = static_cast<float>(session_.aura_m() * 1e3);
-    s.stiffness_slider = static_cast<float>(session_.stiffness_N_per_m());
+    show(s.models_asked);
     return;
   }
-  s.aura_slider_mm = static_cast<float>(aura_m * 1e3);
-  s.stiffness_slider = static_cast<float>(stiffness_N_per_m);
+  s.models_asked = p;
+  show(p);
   Say(fmt::format(
-      "force models rebuilt in {:.0f} ms with aura {:g} mm, stiffness {:g} N/m: the loop takes them at "
-      "its next tick",
-      std::chrono::duration<double>(Clock::now() - started).count() * 1e3, aura_m * 1e3, stiffness_N_per_m));
+      "force models rebuilt in {:.0f} ms with layout {}, aura {:g} mm, margin {:g} mm, stiffness {:g} N/m: the "
+      "loop takes them at its next tick",
+      std::chrono::duration<double>(Clock::now() - started).count() * 1e3, haptics::ToString(p.layout), p.aura_m * 1e3,
+      p.margin_m * 1e3, p.stiffness_N_per_m));
+}
+
+void LiveWorkstation::SetProfile(const std::string& name) {
+  State& s = *state_;
+  const haptics::DeviceProfile& now = session_.profile();
+  const haptics::DeviceProfile& start = session_.config().device.profile;
+  const auto keep = [&] {
+    for (std::size_t i = 0; i < haptics::DeviceProfiles().size(); ++i) {
+      if (haptics::DeviceProfiles()[i].name == now.name) s.profile_choice = static_cast<int>(i);
+    }
+  };
+  std::string why;
+  try {
+    const haptics::DeviceProfile& p = haptics::FindDeviceProfile(name);
+    if (config_.real_device && p.max_force_N > start.max_force_N) {
+      why = fmt::format(
+          "a network device is connected, started as {} (max {:g} N): a profile allowing more force ({}, {:g} N) is "
+          "refused while it runs (restart with --profile {})",
+          start.name, start.max_force_N, p.name, p.max_force_N, p.name);
+    } else {
+      why = session_.RequestProfile(name);
+    }
+  } catch (const std::invalid_argument& e) {
+    why = e.what();
+  }
+  if (!why.empty()) {
+    s.profile_refused = "profile " + name + " refused: " + why;
+    Say(s.profile_refused);
+    keep();
+    return;
+  }
+  s.profile_refused.clear();
+  Say(fmt::format("device profile {} (max {:g} N) from the next tick", name,
+                  haptics::FindDeviceProfile(name).max_force_N));
+}
+
+void LiveWorkstation::SetLatency(double latency_s) {
+  State& s = *state_;
+  if (!session_.RequestLatency(latency_s)) {
+    Say(fmt::format("latency {:g} ms refused: in [0, {:g}] ms", latency_s * 1e3, session_.max_latency_s() * 1e3));
+    s.latency_slider_ms = static_cast<float>(session_.latency_s() * 1e3);
+    return;
+  }
+  s.latency_slider_ms = static_cast<float>(latency_s * 1e3);
+  Say(fmt::format("latency {:g} ms (one way) from the next tick, a tick per tick", latency_s * 1e3));
+}
+
+void LiveWorkstation::SetPassivity(bool on) {
+  state_->passivity = on;
+  session_.RequestPassivity(on);
+  Say(fmt::format("passivity controller {} from the next tick, ramped over {} ms", on ? "on" : "off",
+                  sim::LiveSession::kPassivityRampTicks));
 }
 
 void LiveWorkstation::Say(const std::string& line) {
@@ -214,6 +287,18 @@ bool LiveWorkstation::Frame(bool force, cv::Mat* screenshot) {
   window_.BeginFrame();
   ApplyInput(t, dt);
   ImGui::NewFrame();
+  // A profile change the loop refused when it came to take it (the force grew since it was asked).
+  sim::LiveSession::ProfileRefusal refused;
+  if (session_.TakeProfileRefusal(refused)) {
+    s.profile_refused = fmt::format(
+        "profile {} refused by the loop: the force command ({:.2f} N) was beyond {:.2f} N, the smaller of the two "
+        "profiles' max force, when it came to take it; ease off the contact first",
+        refused.profile, refused.command_N, refused.max_force_N);
+    Say(s.profile_refused);
+    for (std::size_t i = 0; i < haptics::DeviceProfiles().size(); ++i) {
+      if (haptics::DeviceProfiles()[i].name == session_.profile().name) s.profile_choice = static_cast<int>(i);
+    }
+  }
   MoveMaster(dt);
   DrawView();
   DrawPlot();
@@ -254,10 +339,17 @@ void LiveWorkstation::ApplyInput(double t_s, double dt_s) {
     if (in.motion_scale || in.force_scale) {
       SetScales(in.motion_scale.value_or(s.motion_scale), in.force_scale.value_or(s.force_scale));
     }
-    if (in.aura_m || in.stiffness_N_per_m) {
-      SetModelParameters(in.aura_m.value_or(session_.aura_m()),
-                         in.stiffness_N_per_m.value_or(session_.stiffness_N_per_m()));
+    if (in.aura_m || in.stiffness_N_per_m || in.layout || in.margin_m) {
+      sim::LiveModelParameters p = s.models_asked;
+      p.aura_m = in.aura_m.value_or(p.aura_m);
+      p.stiffness_N_per_m = in.stiffness_N_per_m.value_or(p.stiffness_N_per_m);
+      p.margin_m = in.margin_m.value_or(p.margin_m);
+      if (in.layout) p.layout = *haptics::ParseLayoutKind(*in.layout);  // checked when the script was loaded
+      SetModelParameters(p);
     }
+    if (in.profile) SetProfile(*in.profile);
+    if (in.latency_s) SetLatency(*in.latency_s);
+    if (in.passivity) SetPassivity(*in.passivity);
   } else {
     const bool keys = !io.WantCaptureKeyboard;
     s.clutch = keys && window_.KeyHeld(GlfwKey("space"));
@@ -354,7 +446,7 @@ void LiveWorkstation::DrawView() {
   const float shaft_px = static_cast<float>(std::max(2.0, 2.0 * scenario_.tool.radius_m / m_per_px));
   if (tip_px && up_px) draw->AddLine(At(*tip_px), At(*up_px), IM_COL32(170, 175, 185, 230), shaft_px);
   const Vec3 F = s.latest.results[s.support].force_W;
-  const double max_N = session_.config().device.profile.max_force_N;
+  const double max_N = session_.profile().max_force_N;
   if (tip_px) {
     draw->AddCircleFilled(At(*tip_px), 0.5f * shaft_px + 2.0f, ForceColour(F.norm(), max_N));
     if (F.norm() > 1e-3) {
@@ -481,7 +573,6 @@ void LiveWorkstation::DrawPlot() {
 
 void LiveWorkstation::DrawPanels() {
   State& s = *state_;
-  const sim::LiveConfig& config = session_.config();
   ImGui::SetNextWindowPos(ImVec2(static_cast<float>(layout_.view_width), 0));
   ImGui::SetNextWindowSize(
       ImVec2(static_cast<float>(layout_.panel_width), static_cast<float>(layout_.window_height())));
@@ -511,22 +602,79 @@ void LiveWorkstation::DrawPanels() {
     // The aura and stiffness rebuild the models on release (this thread) and the loop swaps them in.
     ImGui::SetNextItemWidth(200);
     ImGui::SliderFloat("aura (mm)", &s.aura_slider_mm, 0.25f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
-    if (ImGui::IsItemDeactivatedAfterEdit()) SetModelParameters(s.aura_slider_mm * 1e-3, session_.stiffness_N_per_m());
+    if (ImGui::IsItemDeactivatedAfterEdit()) {
+      sim::LiveModelParameters p = s.models_asked;
+      p.aura_m = s.aura_slider_mm * 1e-3;
+      SetModelParameters(p);
+    }
     ImGui::SetNextItemWidth(200);
     ImGui::SliderFloat("stiffness (N/m)", &s.stiffness_slider, 10.0f, 5000.0f, "%.0f", ImGuiSliderFlags_Logarithmic);
-    if (ImGui::IsItemDeactivatedAfterEdit()) SetModelParameters(session_.aura_m(), s.stiffness_slider);
-    const haptics::HapticsConfig& h = scenario_.haptics;
-    ImGui::Text("layout %s, margin %.2f mm; models now: aura %.2f mm, %.0f N/m",
-                std::string(haptics::ToString(h.layout.kind)).c_str(), h.margin_m * 1e3, session_.aura_m() * 1e3,
-                session_.stiffness_N_per_m());
-    ImGui::Text("mapping (as the scenario's) %s", h.mapping.Describe().c_str());
-    ImGui::Text("device profile %s (max %.2f N), passivity controller %s", config.device.profile.name.c_str(),
-                config.device.profile.max_force_N, config.link.passivity.controller_enabled ? "on" : "off");
-    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-    ImGui::TextWrapped(
-        "layout, margin, profile and passivity are fixed for the run (the device is built once; set them by the "
-        "scenario and the flags)");
-    ImGui::PopStyleColor();
+    if (ImGui::IsItemDeactivatedAfterEdit()) {
+      sim::LiveModelParameters p = s.models_asked;
+      p.stiffness_N_per_m = s.stiffness_slider;
+      SetModelParameters(p);
+    }
+    // The layout and margin rebuild the models the same way (the layout at once, the margin on release).
+    static constexpr haptics::LayoutKind kLayouts[] = {haptics::LayoutKind::kCube26, haptics::LayoutKind::kRings,
+                                                       haptics::LayoutKind::kFibonacci, haptics::LayoutKind::kSurface,
+                                                       haptics::LayoutKind::kTip};
+    ImGui::SetNextItemWidth(200);
+    const std::string layout_now(haptics::ToString(s.models_asked.layout));
+    if (ImGui::BeginCombo("layout", layout_now.c_str())) {
+      for (const haptics::LayoutKind kind : kLayouts) {
+        const std::string name(haptics::ToString(kind));
+        if (ImGui::Selectable(name.c_str(), kind == s.models_asked.layout) && kind != s.models_asked.layout) {
+          sim::LiveModelParameters p = s.models_asked;
+          p.layout = kind;
+          SetModelParameters(p);
+        }
+      }
+      ImGui::EndCombo();
+    }
+    ImGui::SetNextItemWidth(200);
+    ImGui::SliderFloat("margin (mm)", &s.margin_slider_mm, 0.0f,
+                       static_cast<float>(sim::LiveSession::kMaxMargin_m * 1e3), "%.2f");
+    if (ImGui::IsItemDeactivatedAfterEdit()) {
+      sim::LiveModelParameters p = s.models_asked;
+      p.margin_m = s.margin_slider_mm * 1e-3;
+      SetModelParameters(p);
+    }
+    const sim::LiveModelParameters now = session_.model_parameters();
+    ImGui::Text("models now: %s, aura %.2f mm, margin %.2f mm, %.0f N/m",
+                std::string(haptics::ToString(now.layout)).c_str(), now.aura_m * 1e3, now.margin_m * 1e3,
+                now.stiffness_N_per_m);
+    ImGui::Text("mapping (as the scenario's) %s", scenario_.haptics.mapping.Describe().c_str());
+    // The device profile, latency and passivity controller: the loop takes them at its next tick.
+    const std::span<const haptics::DeviceProfile> profiles = haptics::DeviceProfiles();
+    ImGui::SetNextItemWidth(200);
+    if (ImGui::BeginCombo("device profile", profiles[static_cast<std::size_t>(s.profile_choice)].name.c_str())) {
+      for (std::size_t i = 0; i < profiles.size(); ++i) {
+        const std::string label = fmt::format("{} (max {:g} N)", profiles[i].name, profiles[i].max_force_N);
+        if (ImGui::Selectable(label.c_str(), static_cast<int>(i) == s.profile_choice) &&
+            static_cast<int>(i) != s.profile_choice) {
+          s.profile_choice = static_cast<int>(i);
+          SetProfile(profiles[i].name);
+        }
+      }
+      ImGui::EndCombo();
+    }
+    if (!s.profile_refused.empty()) {
+      ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 120, 100, 255));
+      ImGui::TextWrapped("%s", s.profile_refused.c_str());
+      ImGui::PopStyleColor();
+    }
+    ImGui::SetNextItemWidth(200);
+    ImGui::SliderFloat("latency (ms, one way)", &s.latency_slider_ms, 0.0f,
+                       static_cast<float>(session_.max_latency_s() * 1e3), "%.0f");
+    if (ImGui::IsItemDeactivatedAfterEdit()) SetLatency(std::round(s.latency_slider_ms) * 1e-3);
+    bool passivity = s.passivity;
+    if (ImGui::Checkbox("passivity controller", &passivity)) SetPassivity(passivity);
+    const sim::LiveDeviceTick& link = s.latest.device;
+    ImGui::Text(
+        "now: %s, max %.2f N; latency %d ms%s; passivity %s (weight %.2f, damping %.2f N s/m)",
+        session_.profile().name.c_str(), link.max_force_N, link.latency_ticks,
+        link.latency_ticks != link.latency_target_ticks ? fmt::format(" -> {}", link.latency_target_ticks).c_str() : "",
+        link.passivity ? "on" : "off", link.passivity_weight, link.passivity_alpha);
   }
   if (ImGui::CollapsingHeader("Device", ImGuiTreeNodeFlags_DefaultOpen)) {
     const sim::LiveDeviceTick& d = s.latest.device;

@@ -44,6 +44,9 @@ struct WorkstationConfig {
   double key_speed_m_per_s = 5e-3;     ///< tool speed with page up/down held, m/s
   double scene_period_s = 0.05;        ///< a 3D frame asked for at most this often, s
   std::string master;                  ///< the Device panel's name of the master; empty: mouse or network
+  /// The master is a real device on the network (--device network): a profile allowing more
+  /// force than the run started with is refused while it runs.
+  bool real_device = false;
 };
 
 /// The window's layout: the view at the window's origin, 1:1; the plot below it; the panels right of
@@ -87,7 +90,10 @@ class LiveWorkstation final : public sim::LiveTickSink {
   void DrawScene();
   void SwitchSupport(std::size_t model);
   void SetScales(double motion_scale, double force_scale);
-  void SetModelParameters(double aura_m, double stiffness_N_per_m);
+  void SetModelParameters(const sim::LiveModelParameters& p);
+  void SetProfile(const std::string& name);
+  void SetLatency(double latency_s);
+  void SetPassivity(bool on);
   void Say(const std::string& line);
 
   LiveWindow& window_;

@@ -113,12 +113,13 @@ set_tests_properties(cli.serve.loopback_round_trip cli.serve.sigint_writes_the_r
 
 # live: the window under Xvfb (xvfb-run from scripts/setup.sh; no display needed), driven by
 # scripts: the nerve's region tinted after a click on its pixel, the force arrow once the tool is
-# near the marked nerve, the docs' demo script, the reference network device moving the tool, and bad input (scripts, flags, a display that
+# near the marked nerve, the docs' demo script, the reference network device moving the tool, the
+# layout, margin, profile, latency and passivity changed while running, and bad input (scripts, flags, a display that
 # cannot open) exiting 2. Mesa's and X11's own allocations under a window are not hapnav's: the
 # asan stage leaves the window's cases out (docs/testing.md).
 find_program(HAPNAV_XVFB_RUN xvfb-run REQUIRED)
 set(live_cases click_tints_the_nerve force_arrow_near_the_marked_nerve docs_demo_plays network_device_moves_the_tool
-    replay_plays_a_recorded_hand
+    replay_plays_a_recorded_hand parameters_change_while_running
     bad_input_exits_2 help_documents_flags)
 foreach(case ${live_cases})
   add_test(NAME cli.live.${case}

@@ -8,6 +8,7 @@ scripts/device_client.py) moving the tool instead of the mouse.
 
 usage: live_cli_test.py HAPNAV SCENARIOS_DIR DOCS_DIR DEVICE_CLIENT CASE
 """
+import csv
 import json
 import os
 import re
@@ -230,6 +231,63 @@ def replay_plays_a_recorded_hand(hapnav, scenarios, docs, client, tmp):
     serve_cli_test.check_recording_tables(rec)
 
 
+def parameters_change_while_running(hapnav, scenarios, docs, client, tmp):
+    """A script changes the satellite layout, the margin, the device profile, the latency and the
+    passivity controller while the tool rests on the marked nerve: each is said, taken by the loop
+    and kept in summary.json, and every force sent is finite and within its tick's profile."""
+    scenario = os.path.join(scenarios, "facial_nerve_head_on.yaml")
+    # Down 6.5 mm onto the marked nerve (13 notches of 0.5 mm), then the changes.
+    events = "events:\n  - {t: 0.2, move: [320, 240]}\n" + "".join(
+        f"  - {{t: {0.3 + 0.05 * i:.2f}, scroll: 1}}\n" for i in range(13)) + (
+        "  - {t: 1.2, layout: tip}\n  - {t: 1.2, margin: 0.0002}\n  - {t: 1.4, profile: desktop}\n"
+        "  - {t: 1.6, latency: 0.02}\n  - {t: 1.8, passivity: on}\n  - {t: 2.1, latency: 0}\n"
+        "  - {t: 2.3, layout: cube26}\n")
+    rec = os.path.join(tmp, "rec")
+    r, _ = live(hapnav, scenario, tmp, events, 2.8, "--record", rec, "--no-3d")
+    for line in ["layout tip, aura 2 mm, margin 0.2 mm", "layout cube26, aura 2 mm, margin 0.2 mm",
+                 "device profile desktop (max 7.9 N) from the next tick", "latency 20 ms (one way) from the next tick",
+                 "latency 0 ms (one way)", "passivity controller on from the next tick"]:
+        check(line in r.stdout, f"no {line!r} in {r.stdout}")
+    check("link changed at" in r.stderr, f"the loop's change not said: {r.stderr}")
+    with open(os.path.join(rec, "summary.json")) as f:
+        live_summary = json.load(f)["live"]
+    models = live_summary["model_changes"]
+    check(len(models) == 2 and models[0]["layout"] == "tip" and models[0]["margin_m"] == 0.0002
+          and models[1]["layout"] == "cube26" and models[1]["margin_m"] == 0.0002
+          and 0 < models[0]["t_s"] < models[1]["t_s"] < 2.8, f"summary.json's model_changes: {models}")
+    links = live_summary["link_changes"]
+    times = [c["t_s"] for c in links]
+    check(len(links) >= 4 and times == sorted(times) and 0 < times[0] and times[-1] < 2.8, f"link_changes: {links}")
+    check(any(c["latency_s"] == 0.02 for c in links), f"no 20 ms latency in {links}")
+    last = links[-1]
+    check(last["profile"] == "desktop" and last["max_force_N"] == 7.9 and last["latency_s"] == 0
+          and last["passivity"], f"the last link change: {last}")
+    check(live_summary["profile_refusals"] == 0, f"refusals: {live_summary['profile_refusals']}")
+    # device.csv: every force sent finite and within the bound of its tick's profile — touch's
+    # 3.3 N until the first change to desktop's 7.9 N (its t is the first tick with it), the CSV's
+    # rounding aside (1e-9 N).
+    desktop_from = min(c["t_s"] for c in links if c["profile"] == "desktop")
+    with open(os.path.join(rec, "device.csv")) as f:
+        rows = list(csv.DictReader(f))
+    check(len(rows) == 2800, f"device.csv has {len(rows)} rows")
+    largest = 0.0
+    for row in rows:
+        force = np.array([float(row[k]) for k in ("fx", "fy", "fz")])
+        bound = 7.9 if float(row["t"]) >= desktop_from - 1e-9 else 3.3
+        check(np.all(np.isfinite(force)) and np.linalg.norm(force) <= bound + 1e-9, f"force {force} at t {row['t']}")
+        largest = max(largest, np.linalg.norm(force))
+    check(largest > 0.05, f"no force sent: {largest}")
+    # With a network device a profile allowing more force than it started with is refused, in the
+    # panel and on stdout; one as strong is taken.
+    script = write(tmp, "network.yaml", "events:\n  - {t: 0.2, profile: desktop}\n  - {t: 0.4, profile: omni}\n")
+    r = run(hapnav, "live", scenario, "--device", "network", "--port", "0", "--script", script, "--exit-after", "1",
+            "--no-3d")
+    check(r.returncode == 0, f"live --device network: exit {r.returncode}: {r.stderr}")
+    check("profile desktop refused: a network device is connected, started as touch (max 3.3 N)" in r.stdout,
+          f"no refusal: {r.stdout}")
+    check("device profile omni (max 3.3 N) from the next tick" in r.stdout, f"omni not taken: {r.stdout}")
+
+
 def one_line_exit_2(r, what, needle):
     check(r.returncode == 2, f"{what}: exit {r.returncode}, expected 2: {r.stderr}")
     lines = r.stderr.strip().splitlines()
@@ -252,6 +310,13 @@ def bad_input_exits_2(hapnav, scenarios, docs, client, tmp):
         ("events: 3\n", 1, "expected a list"),
         ("event: []\n", 1, "events"),
         ("events:\n  - {t: 1, support: sum}\n  - {t: 2, support: nonsense}\n", 3, "nonsense"),
+        ("events:\n  - {t: 1, layout: hexagon}\n", 2, "unknown layout 'hexagon'"),
+        ("events:\n  - {t: 1, margin: -0.1}\n", 2, "margin: must be in [0, 0.005]"),
+        ("events:\n  - {t: 1, margin: .inf}\n", 2, "margin: must be a finite number"),
+        ("events:\n  - {t: 1, profile: phantom}\n", 2, "unknown device profile 'phantom'"),
+        ("events:\n  - {t: 1, latency: 1}\n", 2, "latency: must be in [0, 0.2]"),
+        ("events:\n  - {t: 1, latency: -0.02}\n", 2, "latency: must be in [0, 0.2]"),
+        ("events:\n  - {t: 1, passivity: yes}\n", 2, "passivity: expected on or off"),
     ]
     for text, line, needle in bad_scripts:
         path = write(tmp, "bad.yaml", text)
@@ -281,8 +346,8 @@ def help_documents_flags(hapnav, scenarios, docs, client, tmp):
 
 
 CASES = {f.__name__: f for f in [click_tints_the_nerve, force_arrow_near_the_marked_nerve, docs_demo_plays,
-                                  network_device_moves_the_tool, replay_plays_a_recorded_hand, bad_input_exits_2,
-                                  help_documents_flags]}
+                                  network_device_moves_the_tool, replay_plays_a_recorded_hand,
+                                  parameters_change_while_running, bad_input_exits_2, help_documents_flags]}
 
 
 def main():

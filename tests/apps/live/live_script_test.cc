@@ -65,20 +65,30 @@ TEST(LiveScript, BadEventsNameTheFileLineAndKey) {
     const char* text;
     const char* needle;
   };
-  for (const Case& c : {Case{"events:\n  - {click: [1, 2]}\n", "_script.yaml:2:"},
-                        Case{"events:\n  - {t: 1, move: [1, 2], click: [1, 2]}\n", "one action per event"},
-                        Case{"events:\n  - {t: 1, key: hyper}\n", "events[0].key: unknown key 'hyper'"},
-                        Case{"events:\n  - {t: 1, press: middle}\n", "expected left or right"},
-                        Case{"events:\n  - {t: -0.1, move: [1, 2]}\n", "events[0].t: must be >= 0"},
-                        Case{"events:\n  - {t: .nan, move: [1, 2]}\n", "events[0].t"},
-                        Case{"events:\n  - {t: 1}\n", "expected one action"},
-                        Case{"events:\n  - {t: 1, move: [1, 2], at: 3}\n", "unknown key"},
-                        Case{"events:\n  - {t: 1, move: [1, 2]}\nspeed: 2\n", "_script.yaml:3:"},
-                        Case{"events:\n  - {t: 1, motion_scale: 0}\n", "events[0].motion_scale: must be in (0, 1]"},
-                        Case{"events:\n  - {t: 1, force_scale: 101}\n", "events[0].force_scale: must be in [0, 100]"},
-                        Case{"events:\n  - {t: 1, aura: 0}\n", "events[0].aura: must be in (0, 0.01]"},
-                        Case{"events:\n  - {t: 1, stiffness: 20000}\n", "events[0].stiffness: must be in (0, 10000]"},
-                        Case{"event: []\n", "events: missing"}}) {
+  for (const Case& c :
+       {Case{"events:\n  - {click: [1, 2]}\n", "_script.yaml:2:"},
+        Case{"events:\n  - {t: 1, move: [1, 2], click: [1, 2]}\n", "one action per event"},
+        Case{"events:\n  - {t: 1, key: hyper}\n", "events[0].key: unknown key 'hyper'"},
+        Case{"events:\n  - {t: 1, press: middle}\n", "expected left or right"},
+        Case{"events:\n  - {t: -0.1, move: [1, 2]}\n", "events[0].t: must be >= 0"},
+        Case{"events:\n  - {t: .nan, move: [1, 2]}\n", "events[0].t"},
+        Case{"events:\n  - {t: 1}\n", "expected one action"},
+        Case{"events:\n  - {t: 1, move: [1, 2], at: 3}\n", "unknown key"},
+        Case{"events:\n  - {t: 1, move: [1, 2]}\nspeed: 2\n", "_script.yaml:3:"},
+        Case{"events:\n  - {t: 1, motion_scale: 0}\n", "events[0].motion_scale: must be in (0, 1]"},
+        Case{"events:\n  - {t: 1, force_scale: 101}\n", "events[0].force_scale: must be in [0, 100]"},
+        Case{"events:\n  - {t: 1, aura: 0}\n", "events[0].aura: must be in (0, 0.01]"},
+        Case{"events:\n  - {t: 1, stiffness: 20000}\n", "events[0].stiffness: must be in (0, 10000]"},
+        Case{"events:\n  - {t: 1, layout: hexagon}\n", "events[0].layout: unknown layout 'hexagon'"},
+        Case{"events:\n  - {t: 1, margin: -0.0001}\n", "events[0].margin: must be in [0, 0.005]"},
+        Case{"events:\n  - {t: 1, margin: .inf}\n", "events[0].margin: must be a finite number"},
+        Case{"events:\n  - {t: 1, profile: phantom}\n", "events[0].profile: FindDeviceProfile: unknown"},
+        Case{"events:\n  - {t: 1, latency: 0.5}\n", "events[0].latency: must be in [0, 0.2]"},
+        Case{"events:\n  - {t: 1, latency: -0.01}\n", "events[0].latency: must be in [0, 0.2]"},
+        Case{"events:\n  - {t: 1, latency: .nan}\n", "events[0].latency: must be a finite number"},
+        Case{"events:\n  - {t: 1, passivity: maybe}\n", "events[0].passivity: expected on or off"},
+        Case{"events:\n  - {t: 1, passivity: on, latency: 0}\n", "one action per event"},
+        Case{"event: []\n", "events: missing"}}) {
     const std::string message = ErrorOf(c.text);
     EXPECT_NE(message.find("script.yaml:"), std::string::npos) << c.text << " -> " << message;
     EXPECT_NE(message.find(c.needle), std::string::npos) << c.text << " -> " << message;
@@ -154,6 +164,37 @@ TEST(ScriptPlayer, HeldKeysAndButtonsStayUntilReleased) {
   EXPECT_EQ(models.stiffness_N_per_m, 500.0);
   EXPECT_FALSE(p.Advance(4.1).aura_m.has_value());
   EXPECT_FALSE(p.Advance(4.2).stiffness_N_per_m.has_value());
+}
+
+TEST(ScriptPlayer, PlaysTheLayoutMarginProfileLatencyAndPassivityEvents) {
+  const LiveScript s = Load(
+      "events:\n"
+      "  - {t: 1, layout: tip}\n"
+      "  - {t: 1, margin: 0.0002}\n"
+      "  - {t: 2, profile: desktop}\n"
+      "  - {t: 2, latency: 0.02}\n"
+      "  - {t: 2, passivity: on}\n"
+      "  - {t: 3, passivity: off}\n");
+  ASSERT_EQ(s.events.size(), 6u);
+  EXPECT_EQ(s.events[0].action, ScriptAction::kLayout);
+  EXPECT_EQ(s.events[4].action, ScriptAction::kPassivity);
+  EXPECT_TRUE(s.events[4].on);
+  EXPECT_FALSE(s.events[5].on);
+  ScriptPlayer p(s);
+  EXPECT_FALSE(p.Advance(0.5).layout.has_value());
+  const ScriptInput& models = p.Advance(1.0);
+  EXPECT_EQ(models.layout, "tip");
+  EXPECT_EQ(models.margin_m, 0.0002);
+  const ScriptInput& link = p.Advance(2.0);
+  EXPECT_FALSE(link.layout.has_value());
+  EXPECT_EQ(link.profile, "desktop");
+  EXPECT_EQ(link.latency_s, 0.02);
+  EXPECT_EQ(link.passivity, true);
+  const ScriptInput& off = p.Advance(3.0);
+  EXPECT_FALSE(off.profile.has_value());
+  EXPECT_FALSE(off.latency_s.has_value());
+  EXPECT_EQ(off.passivity, false);
+  EXPECT_TRUE(p.finished());
 }
 
 }  // namespace
