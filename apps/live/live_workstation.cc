@@ -236,6 +236,9 @@ void LiveWorkstation::SetProfile(const std::string& name) {
     return;
   }
   s.profile_refused.clear();
+  for (std::size_t i = 0; i < haptics::DeviceProfiles().size(); ++i) {
+    if (haptics::DeviceProfiles()[i].name == name) s.profile_choice = static_cast<int>(i);
+  }
   Say(fmt::format("device profile {} (max {:g} N) from the next tick", name,
                   haptics::FindDeviceProfile(name).max_force_N));
 }
@@ -248,7 +251,7 @@ void LiveWorkstation::SetLatency(double latency_s) {
     return;
   }
   s.latency_slider_ms = static_cast<float>(latency_s * 1e3);
-  Say(fmt::format("latency {:g} ms (one way) from the next tick, a tick per tick", latency_s * 1e3));
+  Say(fmt::format("latency {:g} ms (one way) from the next tick, a tick at a time", latency_s * 1e3));
 }
 
 void LiveWorkstation::SetPassivity(bool on) {
@@ -671,10 +674,11 @@ void LiveWorkstation::DrawPanels() {
     if (ImGui::Checkbox("passivity controller", &passivity)) SetPassivity(passivity);
     const sim::LiveDeviceTick& link = s.latest.device;
     ImGui::Text(
-        "now: %s, max %.2f N; latency %d ms%s; passivity %s (weight %.2f, damping %.2f N s/m)",
-        session_.profile().name.c_str(), link.max_force_N, link.latency_ticks,
-        link.latency_ticks != link.latency_target_ticks ? fmt::format(" -> {}", link.latency_target_ticks).c_str() : "",
-        link.passivity ? "on" : "off", link.passivity_weight, link.passivity_alpha);
+        "now: %s, max %.2f N; latency %d ms%s", session_.profile().name.c_str(), link.max_force_N, link.latency_ticks,
+        link.latency_ticks != link.latency_target_ticks ? fmt::format(" -> {}", link.latency_target_ticks).c_str()
+                                                        : "");
+    ImGui::Text("passivity controller %s: weight %.2f, damping %.2f N s/m", link.passivity ? "on" : "off",
+                link.passivity_weight, link.passivity_alpha);
   }
   if (ImGui::CollapsingHeader("Device", ImGuiTreeNodeFlags_DefaultOpen)) {
     const sim::LiveDeviceTick& d = s.latest.device;

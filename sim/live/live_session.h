@@ -12,8 +12,8 @@
 //     (RequestSupport), the teleoperation scales (RequestScales), a set of force models rebuilt
 //     with another aura, stiffness, layout or margin (RequestModelParameters: a pointer swapped,
 //     nothing built or freed here), another device profile (RequestProfile: its force bound, taken
-//     only when it leaves this tick's force as it is), the channels' latency (RequestLatency: a
-//     tick per tick, in rings sized at the start) and the passivity controller
+//     only when it leaves this tick's force as it is), the channels' latency (RequestLatency:
+//     stepped a tick at a time, in rings sized at the start) and the passivity controller
 //     (RequestPassivity: ramped in or out); the field's marked state is published back after
 //     step 4 (IsMarked);
 //  1. device.Step(F_D of tick k − 1): the force goes to the device; the newest valid state is taken;
@@ -265,9 +265,10 @@ class LiveSession {
   /// The one-way latency RequestLatency may ask for, s: LiveConfig::max_latency_s in ticks.
   double max_latency_s() const noexcept;
   /// While running, from any thread: both channels' one-way latency L = `latency_s` rounded up to
-  /// ticks (TeleopChannelConfig), reached from the next tick on one tick per tick
-  /// (TeleopLink::SetLatency): going up the slave and the force hold for as many ticks, going
-  /// down the stream plays at most two ticks a tick, so neither the target nor the force jumps.
+  /// ticks (TeleopChannelConfig), reached from the next tick on (TeleopLink::SetLatency): going up
+  /// a tick per tick, the slave and the force hold for as many ticks; going down a tick every
+  /// other tick, the stream plays at twice its pace, at most two ticks a tick, for twice as many;
+  /// so neither the target nor the force jumps.
   /// False (nothing asked) unless finite and in [0, max_latency_s()].
   bool RequestLatency(double latency_s) noexcept;
   /// The latency the channels are at (or moving to) as of the last tick, s.

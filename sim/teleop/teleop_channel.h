@@ -24,10 +24,13 @@
 // arrived by n + L + J, so its slot (n mod (L + J + 1)) is free again by the time tick
 // n + L + J + 1 sends; Send first settles arrivals up to the tick before, so this holds even when
 // Receive is not called every tick. A latency changed while running (SetLatency, up to
-// max_latency_ticks, for which the ring is sized at construction) moves one tick per Send toward
-// the new value, so the delivered stream neither jumps nor stalls for longer than the change:
-// going down, packets sent one tick apart arrive in the same tick (the newest delivered, at most
-// two ticks of the stream a tick); going up, every other tick brings none (the receiver holds).
+// max_latency_ticks, for which the ring is sized at construction) moves toward the new value so
+// that the delivered stream neither jumps nor stalls for longer than the change: going up a tick
+// per Send — every other tick brings no packet (the receiver holds), ΔL ticks of holding in all;
+// going down a tick every other Send — two packets sent a tick apart arrive in the same tick (the
+// newer delivered), so the stream plays at twice its pace, at most two of its ticks a tick, for
+// 2·ΔL ticks. (Down a tick per Send would have every packet of the change arrive at one tick: a
+// jump of ΔL ticks of the stream.)
 // Send and Receive allocate nothing and throw nothing; each
 // costs O(L + J) (a scan of the ring). Deterministic: the same config (seed included) and the
 // same calls give the same deliveries. Not thread-safe (lockstep use, docs/design.md §2).
@@ -132,8 +135,8 @@ class TeleopChannel {
   /// next Send or Receive. noexcept, no allocation.
   const Message& Receive(std::int64_t tick) noexcept;
 
-  /// The latency L from the next Send on, moving one tick per Send from the current one to
-  /// `ticks` (see the file comment); packets in flight keep their arrival. False (nothing
+  /// The latency L from the next Send on, moving from the current one to `ticks`, up a tick per
+  /// Send, down a tick every other Send (see the file comment); packets in flight keep their arrival. False (nothing
   /// changes) unless 0 ≤ ticks ≤ max(the configured L, max_latency_ticks). noexcept, no allocation.
   bool SetLatency(int ticks) noexcept;
 
@@ -163,6 +166,7 @@ class TeleopChannel {
   TeleopChannelConfig config_;
   int latency_ = 0;
   int latency_target_ = 0;
+  bool down_phase_ = false;  // going down: the first of the two packets at each latency
   int max_latency_ = 0;
   int jitter_ = 0;
   SplitMix64 rng_;
@@ -217,8 +221,14 @@ bool TeleopChannel<Message>::Send(std::int64_t tick, const Message& message) noe
   slot.seq = tick;
   slot.arrival = tick + latency_ + extra;
   slot.occupied = true;
-  // A latency being changed moves one tick per packet.
-  latency_ += latency_ < latency_target_ ? 1 : (latency_ > latency_target_ ? -1 : 0);
+  // A latency being changed moves up a tick a packet (every other tick brings none), down a tick
+  // every other packet (two packets a tick arrive): the stream holds or plays at twice its pace.
+  if (latency_ < latency_target_) {
+    ++latency_;
+  } else if (latency_ > latency_target_) {
+    down_phase_ = !down_phase_;
+    if (!down_phase_) --latency_;
+  }
   return true;
 }
 

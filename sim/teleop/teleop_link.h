@@ -105,9 +105,9 @@ class TeleopLink {
     config_.mapping.force_scale = force_scale;
   }
 
-  /// Both channels' latency L from the next Step on (TeleopChannel::SetLatency: one tick per
-  /// tick toward `ticks`, so the target and the force neither jump nor skip more than a tick of
-  /// the stream). False (nothing changes) unless both channels take it: 0 ≤ ticks ≤ each one's
+  /// Both channels' latency L from the next Step on (TeleopChannel::SetLatency: up a tick per
+  /// tick, down a tick every other tick, toward `ticks`, so the target and the force hold, or play
+  /// at most two ticks of their stream a tick: neither jumps). False (nothing changes) unless both channels take it: 0 ≤ ticks ≤ each one's
   /// max_latency_ticks (or its configured L).
   bool SetLatency(int ticks) noexcept {
     if (ticks < 0 || ticks > pose_channel_.max_latency_ticks() || ticks > force_channel_.max_latency_ticks()) {

@@ -447,7 +447,7 @@ TEST(LiveSession, ProfileLatencyAndPassivityReachTheLoopWithoutAJump) {
   // 20 ticks of the stream.
   ASSERT_TRUE(session.RequestLatency(0.0));
   Vec3 target = tick.record.target_W;
-  for (int i = 1; i <= 30; ++i) {
+  for (int i = 1; i <= 50; ++i) {  // 20 to 0 a tick every other tick: 40 ticks
     device.Send(moved_D + Vec3(0, 1e-5 * i, 0));
     session.Tick(++k, 0, 0, tick);
     EXPECT_LE((tick.record.target_W - target).norm(), 2 * 0.2 * 1e-5 + 1e-12) << i;
@@ -455,7 +455,7 @@ TEST(LiveSession, ProfileLatencyAndPassivityReachTheLoopWithoutAJump) {
     target = tick.record.target_W;
   }
   EXPECT_EQ(tick.device.latency_ticks, 0);
-  const Vec3 last_D = moved_D + Vec3(0, 3e-4, 0);
+  const Vec3 last_D = moved_D + Vec3(0, 5e-4, 0);
   HoldAndWatch(session, device, tick, k, last_D, 400);
   const double delta2 = HoldAndWatch(session, device, tick, k, last_D, 100);
 

@@ -287,7 +287,7 @@ TEST(TeleopChannel, ValidateNamesTheBadField) {
   expect_field(c, "max_latency_ticks + jitter");
 }
 
-TEST(TeleopChannel, ALatencyChangedWhileRunningMovesATickPerTickWithoutSkippingOrStalling) {
+TEST(TeleopChannel, ALatencyChangedWhileRunningNeitherSkipsNorStalls) {
   TeleopChannelConfig c;
   c.max_latency_ticks = 30;
   ForceChannel channel(c);
@@ -302,7 +302,10 @@ TEST(TeleopChannel, ALatencyChangedWhileRunningMovesATickPerTickWithoutSkippingO
     ++n;
     return channel.held_sent_tick();
   };
-  for (int i = 0; i < 10; ++i) EXPECT_EQ(step(), n - 1);
+  for (int i = 0; i < 10; ++i) {
+    const std::int64_t now = step();
+    EXPECT_EQ(now, n - 1);
+  }
   // Up to 20 ticks: a packet every other tick at most 1 newer than the last (the receiver holds in
   // between: never a gap in the stream), until the delay is 20, after 20 packets.
   ASSERT_TRUE(channel.SetLatency(20));
@@ -315,7 +318,8 @@ TEST(TeleopChannel, ALatencyChangedWhileRunningMovesATickPerTickWithoutSkippingO
   }
   EXPECT_EQ(channel.latency_ticks(), 20);
   EXPECT_EQ(n - 1 - channel.held_sent_tick(), 20);
-  // Down to 5: at most two ticks of the stream a tick (one packet of two dropped), never back.
+  // Down to 5, a tick every other packet: at least one and at most two ticks of the stream a tick
+  // (of two packets arriving together the older dropped), until the delay is 5, after 30 packets.
   ASSERT_TRUE(channel.SetLatency(5));
   EXPECT_EQ(channel.latency_target_ticks(), 5);
   for (int i = 0; i < 40; ++i) {
