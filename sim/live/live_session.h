@@ -68,7 +68,10 @@ namespace hapnav::sim {
 
 struct LiveConfig {
   NetworkDeviceConfig device;  ///< its period_s must be the slave world's step (1 ms)
-  TeleopLinkConfig link;       ///< mapping: motion scale (the study's 1:5 is 0.2), force scale; channels ideal
+  /// mapping: motion scale (the study's 1:5 is 0.2), force scale; channels ideal (their rings
+  /// sized for max_latency_s); a passivity damping bound of +∞ (the default) becomes the device
+  /// profile's max_damping_N_s_per_m, and follows RequestProfile.
+  TeleopLinkConfig link;
   /// The model whose force goes to the device; none: the scenario's first (Scenario::models, all
   /// eight when it lists none). Must be one of the scenario's models.
   std::optional<haptics::ForceModelKind> support;

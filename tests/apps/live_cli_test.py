@@ -102,7 +102,8 @@ def click_tints_the_nerve(hapnav, scenarios, docs, client, tmp):
                    "  - {t: 0.6, aura: 0.0025}\n  - {t: 0.6, stiffness: 500}\n", 1.5, "--record", rec)
     check("motion scale 0.5, force scale 1 from the next tick" in r.stdout, f"no scales line: {r.stdout}")
     # The models rebuilt while running: said, taken by the loop, and kept in summary.json.
-    check("force models rebuilt in" in r.stdout and "aura 2.5 mm, stiffness 500 N/m" in r.stdout,
+    check("force models rebuilt in" in r.stdout
+          and "layout cube26, aura 2.5 mm, margin 0 mm, stiffness 500 N/m" in r.stdout,
           f"no rebuild line: {r.stdout}")
     with open(os.path.join(rec, "summary.json")) as f:
         changes = json.load(f)["live"]["model_changes"]
