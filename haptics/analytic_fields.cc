@@ -113,6 +113,7 @@ UnionField::UnionField(std::vector<std::shared_ptr<const DistanceField>> members
   for (std::size_t i = 0; i < members_.size(); ++i) {
     if (!members_[i]) Fail("UnionField", "member " + std::to_string(i) + " is null");
     lipschitz_ = std::max(lipschitz_, members_[i]->lipschitz_bound());
+    level_tolerance_m_ = std::max(level_tolerance_m_, members_[i]->level_tolerance_m());
   }
 }
 

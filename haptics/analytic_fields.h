@@ -95,6 +95,8 @@ class UnionField final : public DistanceField {
   FieldSample Evaluate(const Vec3& p_W) const noexcept override;
   /// The largest member bound (a minimum of L-Lipschitz functions is L-Lipschitz).
   double lipschitz_bound() const noexcept override { return lipschitz_; }
+  /// The largest member tolerance.
+  double level_tolerance_m() const noexcept override { return level_tolerance_m_; }
   /// The members, in order.
   int part_count() const noexcept override { return static_cast<int>(members_.size()); }
   const DistanceField& part(int k) const noexcept override { return *members_[k]; }
@@ -103,6 +105,7 @@ class UnionField final : public DistanceField {
  private:
   std::vector<std::shared_ptr<const DistanceField>> members_;
   double lipschitz_ = 1.0;
+  double level_tolerance_m_ = 0.0;
 };
 
 }  // namespace hapnav::haptics

@@ -49,6 +49,14 @@ class DistanceField {
   /// sampled field's box φ is a lower bound ≥ its padding instead, which no force rule needs to
   /// link to the inside).
   virtual double lipschitz_bound() const noexcept { return 1.0; }
+  /// How far (m) a level set of φ may lie from where the field's normals put it: 0 for a field
+  /// whose normal is φ's own gradient (an exact distance). A sampled field's normals come from
+  /// smoothed samples while φ keeps the terraces of its voxel staircase, so a ray can graze a
+  /// terrace within this distance of a level without reaching it while the normal says it meets
+  /// the level at an angle. The stalk march (haptics/stalk_march.h) reads such a near touch as a
+  /// touch, ramped out over this distance, so that the reading does not jump where a terrace
+  /// first reaches the level.
+  virtual double level_tolerance_m() const noexcept { return 0.0; }
   /// A field that is a union — φ the pointwise minimum over parts — lists its parts, so that a
   /// caller minimising φ over many points (ToolSurfaceDistance) can bound and skip each part on
   /// its own, with that part's Lipschitz bound. Every field is one part of itself by default;

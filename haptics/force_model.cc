@@ -349,7 +349,8 @@ void ForceModel::MarchStalks(const Pose& X_WT, const DistanceField& field, std::
   if (aura > 0.0) {
     for (std::size_t k = 0; k < active; ++k) {
       if (!direct_[k].stalk) continue;
-      marches_[k].Begin(X_WT * satellites_.points[active_[k]].root_T, direct_[k].s_W, aura, margin_m_);
+      marches_[k].Begin(X_WT * satellites_.points[active_[k]].root_T, direct_[k].s_W, aura, margin_m_,
+                        field.level_tolerance_m());
       marching_[marching++] = k;
     }
   }

@@ -42,6 +42,7 @@ class MovingField final : public DistanceField {
   static constexpr int kChunk = 16;
   /// The inner field's (a rigid motion keeps distances).
   double lipschitz_bound() const noexcept override { return inner_->lipschitz_bound(); }
+  double level_tolerance_m() const noexcept override { return inner_->level_tolerance_m(); }
 
  private:
   std::shared_ptr<const DistanceField> inner_;

@@ -6,7 +6,9 @@
 
 namespace hapnav::haptics {
 
-void StalkMarch::Begin(const Vec3& root_W, const Vec3& s_W, double aura_m, double margin_m) noexcept {
+void StalkMarch::Begin(const Vec3& root_W, const Vec3& s_W, double aura_m, double margin_m,
+                       double level_tolerance_m) noexcept {
+  level_tolerance_m_ = level_tolerance_m;
   root_W_ = root_W;
   s_W_ = s_W;
   aura_m_ = aura_m;
@@ -19,9 +21,14 @@ void StalkMarch::Begin(const Vec3& root_W, const Vec3& s_W, double aura_m, doubl
 }
 
 void StalkMarch::FinishAt(double t_hit, const FieldSample& at) noexcept {
+  const double v = std::max(0.0, aura_m_ - t_hit) * std::max(0.0, -at.normal_W.dot(s_W_));
+  if (near_m_ > v) {
+    FinishNear();
+    return;
+  }
   crossing_t_m_ = t_hit;
   normal_W_ = at.normal_W;
-  Finish(std::max(0.0, aura_m_ - t_hit) * std::max(0.0, -at.normal_W.dot(s_W_)));
+  Finish(v);
 }
 
 void StalkMarch::Feed(const FieldSample& q) noexcept {
@@ -47,6 +54,8 @@ void StalkMarch::Feed(const FieldSample& q) noexcept {
       last_normal_W_ = q.normal_W;
       bracketed_ = false;
       kept_side_ = 0;
+      near_m_ = 0.0;
+      NoteNear(0.0, gap_, q.normal_W);
       Advance();
       return;
     }
@@ -59,6 +68,7 @@ void StalkMarch::Feed(const FieldSample& q) noexcept {
         return;
       }
       if (gap_ > 0.0) {
+        if (!bracketed_) NoteNear(t_, gap_, q.normal_W);
         if (bracketed_ && kept_side_ == +1) gap_in_ *= 0.5;
         t_out_ = t_, gap_out_ = gap_;
         kept_side_ = -1;
@@ -85,7 +95,7 @@ void StalkMarch::FinishGrazing() noexcept {
   // (t_earlier_, gap_earlier_).
   const double u1 = t_before_ - t_, u2 = t_earlier_ - t_;
   if (!(gap_ > 0.0) || step_ < 2 || !(u1 < 0.0) || !(u2 < u1)) {
-    Finish(0.0);
+    FinishNear();
     return;
   }
   const double d1 = (gap_before_ - gap_) / u1, d2 = (gap_earlier_ - gap_) / u2;  // B + A u
@@ -94,25 +104,30 @@ void StalkMarch::FinishGrazing() noexcept {
   if (A > 0.0) {
     const double disc = B * B - 4.0 * A * gap_;
     if (!(B < 0.0) || !(disc >= 0.0)) {
-      Finish(0.0);  // the parabola turns back above the level: a miss
+      FinishNear();  // the parabola turns back above the level: a miss
       return;
     }
     t_hit = t_ + (-B - std::sqrt(disc)) / (2.0 * A);
   } else {
     if (!(B < 0.0)) {
-      Finish(0.0);
+      FinishNear();
       return;
     }
     t_hit = t_ - gap_ / B;  // still closing in without turning: the secant's root
   }
   const double cos_hit = -(B + 2.0 * A * (t_hit - t_));
   if (!(t_hit < aura_m_) || !(cos_hit > 0.0)) {
-    Finish(0.0);
+    FinishNear();
+    return;
+  }
+  const double v = (aura_m_ - t_hit) * std::min(1.0, cos_hit);
+  if (near_m_ > v) {
+    FinishNear();
     return;
   }
   crossing_t_m_ = t_hit;
   normal_W_ = last_normal_W_;
-  Finish((aura_m_ - t_hit) * std::min(1.0, cos_hit));
+  Finish(v);
 }
 
 void StalkMarch::Advance() noexcept {
@@ -128,8 +143,13 @@ void StalkMarch::Advance() noexcept {
     // above the level the ray passes the region and reads nothing (a tangent-plane extrapolation
     // would report hits on rays that miss a convex region by a few µm); if it reaches the level,
     // its first root is the crossing. Both readings go to zero as the ray turns tangent, so the
-    // reading stays continuous from hit to miss.
-    FinishGrazing();
+    // reading stays continuous from hit to miss. On a sampled field the near touch takes that
+    // role (the header): a parabola through three readings of a terrace extrapolates noise.
+    if (level_tolerance_m_ > 0.0) {
+      FinishNear();
+    } else {
+      FinishGrazing();
+    }
     return;
   }
   if (!bracketed_) {
@@ -138,7 +158,7 @@ void StalkMarch::Advance() noexcept {
     // turns away while the gap still shrinks (trilinear voxel normals tilt near curved
     // surfaces) gets a plain sphere-tracing step instead, which cannot overshoot.
     if (cos_in_ <= 0.0 && (step_ == 0 || gap_ >= gap_before_)) {
-      Finish(0.0);
+      FinishNear();
       return;
     }
     double advance = cos_in_ > 0.0 ? gap_ / std::max(cos_in_, kMinCosine) : gap_;
@@ -153,7 +173,7 @@ void StalkMarch::Advance() noexcept {
     t_before_ = t_;
     t_ += advance;
     if (t_ >= aura_m_ + kHitTolerance_m) {  // the crossing lies beyond the satellite
-      Finish(0.0);
+      FinishNear();
       return;
     }
   } else {

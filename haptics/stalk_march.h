@@ -22,11 +22,20 @@ namespace hapnav::haptics {
 ///    surface and no longer closes in (past its closest approach, exact for convex regions) or
 ///    passes the satellite. Once a step lands inside, the crossing is bracketed and found by
 ///    Illinois regula falsi. After kTraceSteps steps a bracket gives its interpolated crossing;
-///    a march still closing in (grazing incidence) fits the parabola through its last three
-///    readings: a minimum above the level is a miss (reads 0: a ray that passes a convex region,
-///    however closely, feels nothing), else its first root is the crossing. The reading then
-///    goes to zero continuously as the ray turns tangent, from either side.
-///    x = (δ − t_hit)·max(0, −n_hit·s), normal n_hit.
+///    a march still closing in (grazing incidence) on a field whose level tolerance is 0 (an
+///    exact distance) fits the parabola through its last three readings: a minimum above the
+///    level is a miss (reads 0: a ray that passes a convex region, however closely, feels
+///    nothing), else its first root is the crossing. The reading then goes to zero continuously
+///    as the ray turns tangent, from either side. x = (δ − t_hit)·max(0, −n_hit·s), normal n_hit.
+///  - the near touch, on a sampled field with level tolerance ε > 0
+///    (DistanceField::level_tolerance_m): each outside reading before the crossing, at t with
+///    gap g = φ − m < ε and normal n, reads (δ − t)·max(0, −n·s)·(1 − g/ε), and the march reads
+///    the largest of these and of its crossing's reading (with that reading's normal), also
+///    where it finds no crossing; such a march does not fit the grazing parabola, whose three
+///    readings on a voxel staircase's terraces extrapolate noise. A ray grazing a terrace that
+///    comes within g of the level while the smoothed normal meets it at an angle thus reads
+///    the crossing it would have at g = 0, less a share g/ε, instead of jumping from 0 to the full
+///    reading where the terrace first reaches the level. Exact fields have ε = 0: no near touch.
 /// Units: metres; frames: world (s unit, in W). noexcept, allocation free.
 ///
 /// Use: Begin(); then, while !done(), read the field at pending_W() and Feed() the sample.
@@ -39,9 +48,22 @@ class StalkMarch {
   /// Smallest cosine of incidence a plane step divides by: a step is at most 1/kMinCosine
   /// sphere-tracing steps.
   static constexpr double kMinCosine = 0.25;
+  // Takes an outside reading (gap > 0 at t, normal n) into the near-touch reading.
+  void NoteNear(double t, double gap, const Vec3& n) noexcept {
+    if (!(gap < level_tolerance_m_)) return;
+    const double v = (aura_m_ - t) * std::max(0.0, -n.dot(s_W_)) * (1.0 - gap / level_tolerance_m_);
+    if (v > near_m_) near_m_ = v, near_normal_W_ = n;
+  }
+  // Ends the march with the near-touch reading (0 when there is none).
+  void FinishNear() noexcept {
+    if (near_m_ > 0.0) normal_W_ = near_normal_W_;
+    Finish(near_m_);
+  }
 
-  /// Starts the march of the stalk from root_W along unit s_W, aura δ = aura_m > 0, margin m.
-  void Begin(const Vec3& root_W, const Vec3& s_W, double aura_m, double margin_m) noexcept;
+  /// Starts the march of the stalk from root_W along unit s_W, aura δ = aura_m > 0, margin m, on a
+  /// field with level tolerance ε = level_tolerance_m ≥ 0 (the near touch; 0: none).
+  void Begin(const Vec3& root_W, const Vec3& s_W, double aura_m, double margin_m,
+             double level_tolerance_m = 0.0) noexcept;
   /// Takes the field's reading at pending_W(). Only while !done().
   void Feed(const FieldSample& sample) noexcept;
 
@@ -73,8 +95,9 @@ class StalkMarch {
   double BracketCrossing() const noexcept { return t_out_ + gap_out_ * (t_in_ - t_out_) / (gap_out_ - gap_in_); }
   // The reading at a crossing t_hit with the field sample there.
   void FinishAt(double t_hit, const FieldSample& at) noexcept;
-  // The end of a march still closing in after kTraceSteps: the parabola through the last three
-  // readings decides hit (its first root) or miss (its minimum above the level).
+  // The end of a march still closing in after kTraceSteps on an exact field: the parabola through
+  // the last three readings decides hit (its first root) or miss (its minimum above the level),
+  // the near touch taken where it reads more.
   void FinishGrazing() noexcept;
 
   Vec3 root_W_ = Vec3::Zero();
@@ -83,6 +106,7 @@ class StalkMarch {
   Vec3 root_normal_W_ = Vec3::Zero();
   double aura_m_ = 0.0;
   double margin_m_ = 0.0;
+  double level_tolerance_m_ = 0.0;
   Phase phase_ = Phase::kDone;
   Vec3 pending_W_ = Vec3::Zero();
   double reading_m_ = 0.0;
@@ -99,7 +123,9 @@ class StalkMarch {
   double t_out_ = 0.0, gap_out_ = 0.0;  // the bracket: φ − m > 0 at t_out, < 0 at t_in
   double t_in_ = 0.0, gap_in_ = 0.0;
   bool bracketed_ = false;
-  int kept_side_ = 0;  // Illinois: which end stayed put in the last step (+1 outside, −1 inside)
+  double near_m_ = 0.0;                // the near-touch reading: max over outside readings (see Begin)
+  Vec3 near_normal_W_ = Vec3::Zero();  // the normal there
+  int kept_side_ = 0;                  // Illinois: which end stayed put in the last step (+1 outside, −1 inside)
 };
 
 }  // namespace hapnav::haptics

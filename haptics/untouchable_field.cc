@@ -22,6 +22,7 @@ int UntouchableField::AddObject(std::shared_ptr<const DistanceField> field, std:
   slot_of_.push_back(-1);
   marked_.push_back(-1);  // capacity for every object marked at once
   lipschitz_ = std::max(lipschitz_, fields_.back()->lipschitz_bound());
+  level_tolerance_m_ = std::max(level_tolerance_m_, fields_.back()->level_tolerance_m());
   return static_cast<int>(fields_.size()) - 1;
 }
 

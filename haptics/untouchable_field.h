@@ -58,6 +58,8 @@ class UntouchableField final : public DistanceField {
   static constexpr int kChunk = 16;
   /// The largest bound of any object added (marked or not), so marking never loosens it.
   double lipschitz_bound() const noexcept override { return lipschitz_; }
+  /// The largest tolerance of any object added (marked or not).
+  double level_tolerance_m() const noexcept override { return level_tolerance_m_; }
   /// The marked objects' fields, in marking order (U is their union; none when nothing is marked).
   int part_count() const noexcept override { return marked_count_; }
   const DistanceField& part(int k) const noexcept override { return *fields_[marked_[k]]; }
@@ -66,6 +68,7 @@ class UntouchableField final : public DistanceField {
   void CheckIndex(const char* function, int index) const;
 
   double lipschitz_ = 1.0;
+  double level_tolerance_m_ = 0.0;
   std::vector<std::shared_ptr<const DistanceField>> fields_;
   std::vector<std::string> names_;
   std::vector<int> slot_of_;  // position in marked_, −1 when unmarked

@@ -254,6 +254,7 @@ VoxelDistanceField VoxelDistanceField::Build(const char* function, const LabelVo
 
   field.lipschitz_ = QuantisedLipschitzBound(std::move(phi), d, field.bricks_.phi_step_m(), metric_spacing);
 
+  field.level_tolerance_m_ = kLevelToleranceInSpacings * h_min;
   field.spacing_m_ = geometry.spacing();
   field.padding_m_ = options.padding_m;
   field.b_ = affine.col(3) - field.origin_index_.cast<double>();

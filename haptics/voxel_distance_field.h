@@ -137,6 +137,9 @@ class VoxelDistanceField final : public DistanceField {
   /// that interpolant, so culling by φ(ref) − L·|p − ref| stays exact. Computed once at
   /// construction.
   double lipschitz_bound() const noexcept override { return lipschitz_; }
+  /// kLevelToleranceInSpacings of the finest spacing (see DistanceField::level_tolerance_m).
+  double level_tolerance_m() const noexcept override { return level_tolerance_m_; }
+  static constexpr double kLevelToleranceInSpacings = 0.1;
 
   /// Number of samples per axis of the sample box.
   const Index3& sample_dims() const { return dims_; }
@@ -197,6 +200,7 @@ class VoxelDistanceField final : public DistanceField {
   Vec3 spacing_m_ = Vec3::Ones();
   double padding_m_ = 0.0;
   double cell_diagonal_m_ = 0.0;  // |metric spacing|
+  double level_tolerance_m_ = 0.0;
   double lipschitz_ = 1.0;
   double zero_level_offset_m_ = 0.0;
   Mat3 A_ = Mat3::Identity();              // world → index, linear part

@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -33,20 +34,10 @@ struct Approach {
   RunMetrics metrics;
 };
 
-Approach RunApproach(RegionShape shape, double voxel_m, int smoothing, ForceModelKind kind) {
-  RegionConfig o;
-  o.shape = shape;
-  o.voxelised = voxel_m > 0.0;
-  o.voxel_size_m = voxel_m > 0.0 ? voxel_m : kVoxel;
-  o.padding_m = 3 * mm;
-  o.smoothing_passes = smoothing;
-  const Region region = MakeRegion(o);
-  const HapticsConfig config = PaperConfig();
-  ForceModel model = MakeForceModel(kind, config);
-  const std::vector<Vec3> path = sim::DefaultPath(shape, config.tool);
-  const Vec3 axis = sim::DefaultToolAxis(shape).normalized();
-  const Mat3 R_WT = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), axis).toRotationMatrix();
-  // 5 µm steps (the curve command's 5 mm/s at 1 kHz).
+// The tool moved straight from `start` to `end` (tool axis `axis`) in 5 µm steps (the curve
+// command's 5 mm/s at 1 kHz).
+RunMetrics RunPath(const Region& region, ForceModel& model, const std::vector<Vec3>& path, const Vec3& axis) {
+  const Mat3 R_WT = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), axis.normalized()).toRotationMatrix();
   std::vector<RunSample> samples;
   for (std::size_t leg = 0; leg + 1 < path.size(); ++leg) {
     const int steps = static_cast<int>(std::ceil((path[leg + 1] - path[leg]).norm() / 5e-6));
@@ -57,8 +48,21 @@ Approach RunApproach(RegionShape shape, double voxel_m, int smoothing, ForceMode
       samples.push_back(RunSample{double(samples.size()) * 1e-3, tip, r.force_W, 0.0, R_WT});
     }
   }
+  return ComputeRunMetrics(samples);
+}
+
+Approach RunApproach(RegionShape shape, double voxel_m, int smoothing, ForceModelKind kind) {
+  RegionConfig o;
+  o.shape = shape;
+  o.voxelised = voxel_m > 0.0;
+  o.voxel_size_m = voxel_m > 0.0 ? voxel_m : kVoxel;
+  o.padding_m = 3 * mm;
+  o.smoothing_passes = smoothing;
+  const Region region = MakeRegion(o);
+  const HapticsConfig config = PaperConfig();
+  ForceModel model = MakeForceModel(kind, config);
   Approach out;
-  out.metrics = ComputeRunMetrics(samples);
+  out.metrics = RunPath(region, model, sim::DefaultPath(shape, config.tool), sim::DefaultToolAxis(shape));
   return out;
 }
 
@@ -112,6 +116,56 @@ TEST(DirectionStability, TheContinuousAuraIsSteadyOnEveryVoxelRegionIncludingThe
                      std::to_string(smoothing));
         ExpectSteady(shape, voxel, smoothing, ForceModelKind::kContinuousAura);
       }
+    }
+  }
+}
+
+// Off the sphere's axis (the tool axis vertical, 0.7–2.5 mm from the centre line): a satellite's
+// stalk grazes the sphere, and on a voxel staircase it grazes terraces of φ, within a few µm of
+// the level while the smoothed normal meets it at 20–30°. The near touch (StalkMarch,
+// DistanceField::level_tolerance_m) keeps those readings from jumping as a terrace reaches the
+// level (before it: 0.54–5.8 N/mm at 0.25 mm voxels, 1.0–5.1 N/mm at 0.1 mm). Bounds, at the
+// shared default of one smoothing pass:
+//  - magnitude: |F| = min(max_i|f_i|, |Σf_i|) changes by at most k·L per mm where every reading
+//    it takes is L-Lipschitz along the path (L the field's bound, ≤ 2.07 here: k·L ≤ 0.73 N/mm);
+//  - direction: off the axis, satellites enter the aura one by one while the net force is small,
+//    and Σf turns by the angle between their normals — the max-normal rule itself does this on
+//    the exact sphere (49–172 °/mm on these paths). The voxel normals move those onsets but do
+//    not add switches of their own: the stated bound is twice the exact field's jitter on the
+//    same path;
+//  - the whole step: |ΔF| ≤ |Δ|F|| + |F|·Δθ, so jump ≤ k·L + peak·(jitter bound in rad/mm).
+TEST(DirectionStability, MaxNormalOffTheSpheresAxisOnVoxelsTurnsNoMoreThanTwiceAsFastAsOnTheExactSphere) {
+  const HapticsConfig config = PaperConfig();
+  const Vec3 axis = Vec3::UnitZ();
+  for (const Vec3& offset : {Vec3(2 * mm, 0.5 * mm, 0), Vec3(1 * mm, 0, 0), Vec3(1.5 * mm, 1 * mm, 0),
+                             Vec3(2.5 * mm, 0, 0), Vec3(0.7 * mm, 0.7 * mm, 0)}) {
+    const std::vector<Vec3> path = {offset + Vec3(0, 0, 8 * mm), offset + Vec3(0, 0, -1 * mm)};
+    RegionConfig exact_config;
+    exact_config.shape = RegionShape::kSphere;
+    exact_config.voxelised = false;
+    const Region exact = MakeRegion(exact_config);
+    ForceModel exact_model = MakeForceModel(ForceModelKind::kMaxNormal, config);
+    const RunMetrics on_exact = RunPath(exact, exact_model, path, axis);
+    for (double voxel : {0.1 * mm, 0.25 * mm}) {
+      RegionConfig o;
+      o.shape = RegionShape::kSphere;
+      o.voxelised = true;
+      o.voxel_size_m = voxel;
+      o.padding_m = 3 * mm;
+      o.smoothing_passes = 1;
+      const Region region = MakeRegion(o);
+      ForceModel model = MakeForceModel(ForceModelKind::kMaxNormal, config);
+      const RunMetrics m = RunPath(region, model, path, axis);
+      const double L = region.field->lipschitz_bound();
+      const double jitter_bound = 2.0 * on_exact.jitter_deg_per_mm;
+      const double jump_bound = kStiffness * mm * L + m.peak_N * jitter_bound * std::numbers::pi / 180.0;
+      SCOPED_TRACE(testing::Message() << "offset " << offset.transpose() / mm << " mm, voxel " << voxel / mm
+                                      << " mm: jitter " << m.jitter_deg_per_mm << " deg/mm (exact "
+                                      << on_exact.jitter_deg_per_mm << "), jump " << m.jump_N_per_mm << " N/mm (exact "
+                                      << on_exact.jump_N_per_mm << ", bound " << jump_bound << ")");
+      EXPECT_GT(m.peak_N, 0.1);
+      EXPECT_LE(m.jitter_deg_per_mm, jitter_bound);
+      EXPECT_LE(m.jump_N_per_mm, jump_bound);
     }
   }
 }
