@@ -169,6 +169,7 @@ int Live(const LiveCommandFlags& flags) {
     scene =
         std::make_unique<SceneView>(view.tissue.objects, session->world().model, session->world().slave->config().X_WB,
                                     scenario.tool, layout.scene_size, layout.scene_size);
+    for (const std::string& w : scene->warnings()) std::cerr << kCommand << ": warning: " << w << '\n';
   }
   WorkstationConfig look;
   look.frame_period_s = 1.0 / flags.fps;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <exception>
 
+#include <fmt/format.h>
+
 #include "haptics/triangle_mesh.h"
 
 namespace hapnav::apps {
@@ -17,32 +19,33 @@ using haptics::Vec3;
 
 constexpr double kMaxPitch = 1.5;
 
-// One drawn part of the arm: a collision geometry of a link.
-struct Part {
-  int link;
-  Pose X_LO;  // the mesh's frame in the link frame
-};
-
-// The mesh of a URDF geometry in a frame O, with O's pose in the geometry's frame; false for a
-// mesh file (not drawn).
-bool GeometryMesh(const sim::RobotGeometry& g, haptics::TriangleMesh* mesh, Pose* X_GO) {
-  *X_GO = Pose::Identity();
+// A URDF geometry as a part of `link` (its mesh in O and O in the link frame). A mesh file goes
+// through the loader the physics uses; LoadGeometryMesh throws MeshLoadError when it cannot read it.
+ArmPart MakePart(int link, bool visual, const sim::RobotGeometry& g) {
+  ArmPart part;
+  part.link = link;
+  part.visual = visual;
+  part.kind = g.kind;
+  Pose X_GO = Pose::Identity();
   switch (g.kind) {
     case sim::RobotGeometry::kBox:
-      *mesh = haptics::MakeBoxMesh(0.5 * g.size);
-      return true;
+      part.mesh = haptics::MakeBoxMesh(0.5 * g.size);
+      break;
     case sim::RobotGeometry::kCylinder:
       // MakeCylinderMesh runs from z = 0 to the length; URDF's cylinder is centred.
-      *mesh = haptics::MakeCylinderMesh(g.size.x(), g.size.y(), 24);
-      X_GO->translation() = Vec3(0, 0, -0.5 * g.size.y());
-      return true;
+      part.mesh = haptics::MakeCylinderMesh(g.size.x(), g.size.y(), 24);
+      X_GO.translation() = Vec3(0, 0, -0.5 * g.size.y());
+      break;
     case sim::RobotGeometry::kSphere:
-      *mesh = haptics::MakeUvSphereMesh(g.size.x(), 16, 8);
-      return true;
+      part.mesh = haptics::MakeUvSphereMesh(g.size.x(), 16, 8);
+      break;
     case sim::RobotGeometry::kMesh:
-      return false;
+      part.mesh_file = g.mesh_path;
+      part.mesh = sim::LoadGeometryMesh(g).mesh;
+      break;
   }
-  return false;
+  part.X_LO = g.X_LG * X_GO;
+  return part;
 }
 
 }  // namespace
@@ -72,9 +75,41 @@ void OrbitCamera::Pan(double dx_px, double dy_px, int height) {
 void OrbitCamera::Zoom(double notches) { distance_m = std::clamp(distance_m * std::pow(0.85, notches), 0.005, 2.0); }
 
 SceneView::SceneView(std::vector<perception::RenderObject> tissue, sim::RobotModel model, const Pose& X_WB,
-                     const haptics::ToolShape& tool, int width, int height)
-    : tissue_(std::move(tissue)), model_(std::move(model)), X_WB_(X_WB), tool_(tool), width_(width), height_(height) {
+                     const haptics::ToolShape& tool, int width, int height, bool idle)
+    : tissue_(std::move(tissue)),
+      model_(std::move(model)),
+      X_WB_(X_WB),
+      tool_(tool),
+      width_(width),
+      height_(height),
+      idle_(idle) {
+  for (std::size_t l = 0; l < model_.links.size(); ++l) {
+    const sim::RobotLink& link = model_.links[l];
+    const bool visual = !link.visuals.empty();
+    for (const sim::RobotGeometry& g : visual ? link.visuals : link.collisions) {
+      try {
+        parts_.push_back(MakePart(static_cast<int>(l), visual, g));
+      } catch (const sim::MeshLoadError& e) {
+        // The view goes on without it; the run has already read every mesh its physics uses.
+        warnings_.push_back(fmt::format("link '{}' <{}>: {} (not drawn in the 3D view)", link.name,
+                                        visual ? "visual" : "collision", e.what()));
+      }
+    }
+  }
   thread_ = std::thread([this] { Run(); });
+}
+
+std::vector<Pose> SceneView::PartPoses(const std::vector<double>& q) const {
+  std::vector<Pose> X_WL, X_WO;
+  PartPoses(q, &X_WL, &X_WO);
+  return X_WO;
+}
+
+void SceneView::PartPoses(const std::vector<double>& q, std::vector<Pose>* X_WL, std::vector<Pose>* X_WO) const {
+  sim::LinkPoses(model_, q, X_WL);
+  X_WO->resize(parts_.size());
+  for (std::size_t p = 0; p < parts_.size(); ++p)
+    (*X_WO)[p] = X_WB_ * (*X_WL)[static_cast<std::size_t>(parts_[p].link)] * parts_[p].X_LO;
 }
 
 SceneView::~SceneView() {
@@ -117,26 +152,23 @@ std::int64_t SceneView::frames() const {
 void SceneView::Run() {
   // The view yields to the 1 kHz loop (and to everything else): SCHED_IDLE runs it only on a core
   // nothing else wants; on two cores the scheduler would otherwise share them evenly with the loop.
-  sched_param idle{};
-  idle.sched_priority = 0;
-  pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle);
+  if (idle_) {
+    sched_param idle{};
+    idle.sched_priority = 0;
+    pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle);
+  }
   try {
     perception::OffscreenRenderer renderer(width_, height_);
     // The scene: the tissue (ids 1..N), then the arm's parts, then the tool.
     std::vector<perception::RenderObject> scene = tissue_;
     const std::size_t tissues = scene.size();
-    std::vector<Part> parts;
-    for (std::size_t l = 0; l < model_.links.size(); ++l) {
-      for (const sim::RobotGeometry& g : model_.links[l].collisions) {
-        perception::RenderObject o;
-        Pose X_GO;
-        if (!GeometryMesh(g, &o.mesh, &X_GO)) continue;
-        o.albedo = Eigen::Vector3f(0.55f, 0.57f, 0.62f);
-        o.object_id = static_cast<std::uint16_t>(scene.size() + 1);
-        o.material.specular = 0.3f;
-        parts.push_back(Part{static_cast<int>(l), g.X_LG * X_GO});
-        scene.push_back(std::move(o));
-      }
+    for (const ArmPart& part : parts_) {
+      perception::RenderObject o;
+      o.mesh = part.mesh;
+      o.albedo = Eigen::Vector3f(0.55f, 0.57f, 0.62f);
+      o.object_id = static_cast<std::uint16_t>(scene.size() + 1);
+      o.material.specular = 0.3f;
+      scene.push_back(std::move(o));
     }
     perception::RenderObject tool;
     tool.mesh = haptics::MakeCylinderMesh(tool_.radius_m, tool_.length_m, 24);
@@ -150,7 +182,7 @@ void SceneView::Run() {
     perception::LightConfig light;
     light.ambient = 0.35f;
     std::vector<bool> tinted_now(tissues, false);
-    std::vector<Pose> X_WL;
+    std::vector<Pose> X_WL, X_WO;
     perception::RenderedView view;
     while (true) {
       Job job;
@@ -172,11 +204,9 @@ void SceneView::Run() {
         renderer.SetObjects(scene);
       }
       if (job.q.size() == model_.joints.size()) {
-        sim::LinkPoses(model_, job.q, &X_WL);
-        for (std::size_t p = 0; p < parts.size(); ++p) {
-          renderer.SetObjectPose(static_cast<std::uint16_t>(tissues + p + 1),
-                                 X_WB_ * X_WL[static_cast<std::size_t>(parts[p].link)] * parts[p].X_LO);
-        }
+        PartPoses(job.q, &X_WL, &X_WO);
+        for (std::size_t p = 0; p < parts_.size(); ++p)
+          renderer.SetObjectPose(static_cast<std::uint16_t>(tissues + p + 1), X_WO[p]);
       }
       renderer.SetObjectPose(tool_id, job.X_WT);
       renderer.RenderInto(job.camera, light, view);

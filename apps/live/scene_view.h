@@ -1,7 +1,8 @@
 #pragma once
 // The live window's free 3D view (docs/live.md "The 3D view"): the tissue as the microscope sees
-// it (its untouchable objects tinted), the slave arm's links (their URDF collision boxes,
-// cylinders and spheres) at the joint positions of the latest tick, and the tool — drawn by the
+// it (its untouchable objects tinted), the slave arm's links (their URDF visual geometries, or
+// their collision ones for a link without a visual: boxes, cylinders, spheres and mesh files) at
+// the joint positions of the latest tick, and the tool — drawn by the
 // offscreen renderer (perception/offscreen_renderer.h, EGL) on a thread of its own, so that its
 // context never meets the window's and a slow frame never holds up the window. The window asks
 // for frames (Request: the latest wins) and takes them when they are ready (TakeFrame).
@@ -11,6 +12,7 @@
 
 #include <condition_variable>
 #include <cstdint>
+#include <filesystem>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -43,13 +45,26 @@ struct OrbitCamera {
   void Zoom(double notches);
 };
 
+/// One drawn part of the arm: a URDF geometry of a link as a triangle mesh in a frame O fixed to
+/// the link.
+struct ArmPart {
+  int link = -1;        ///< index into RobotModel::links
+  bool visual = false;  ///< a <visual> geometry; false: a <collision> one (the link has no visual)
+  sim::RobotGeometry::Kind kind = sim::RobotGeometry::kBox;
+  std::filesystem::path mesh_file;                 ///< kMesh: the file drawn
+  haptics::TriangleMesh mesh;                      ///< in O, metres
+  haptics::Pose X_LO = haptics::Pose::Identity();  ///< O in the link frame
+};
+
 class SceneView {
  public:
-  /// What the view draws: the tissue (object ids 1..N), the robot `model` placed at X_WB, the
-  /// tool. Starts the rendering thread, which makes the renderer (width × height); if it cannot
-  /// (no EGL), error() says why and no frame ever comes.
+  /// What the view draws: the tissue (object ids 1..N), the robot `model` placed at X_WB (its
+  /// parts(), built here, before the thread starts), the tool. Starts the rendering thread, which
+  /// makes the renderer (width × height); if it cannot (no EGL), error() says why and no frame
+  /// ever comes. The thread runs SCHED_IDLE, on a core nothing else wants, unless `idle` is false
+  /// (a test that wants its frame on a loaded machine).
   SceneView(std::vector<perception::RenderObject> tissue, sim::RobotModel model, const haptics::Pose& X_WB,
-            const haptics::ToolShape& tool, int width, int height);
+            const haptics::ToolShape& tool, int width, int height, bool idle = true);
   /// Stops the thread and joins it.
   ~SceneView();
   SceneView(const SceneView&) = delete;
@@ -66,6 +81,21 @@ class SceneView {
   std::string error() const;
   std::int64_t frames() const;
 
+  /// The arm's parts, in the order drawn: per link (model.links order) its <visual> geometries,
+  /// or its <collision> ones when it has no <visual>; boxes, cylinders and spheres as meshes,
+  /// mesh files through sim::LoadGeometryMesh (the one reading BulletRobot hulls: <mesh scale>
+  /// applied, the file's coordinates taken as metres), every triangle of the file drawn (no
+  /// decimation: the renderer has no triangle budget, and the view's thread is the only one that
+  /// pays). Fixed at construction.
+  const std::vector<ArmPart>& parts() const { return parts_; }
+  /// One line per mesh file left out because it cannot be read ("link 'L' <visual>: " and
+  /// LoadMesh's message, which names the file). The run itself loads the collision meshes before
+  /// it starts and refuses an unreadable one, so these are <visual> meshes.
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  /// The world pose of each part's frame O (parts() order) with the arm at joint positions `q`
+  /// (model.joints order): X_WB · X_WL(q) · X_LO. Throws as sim::LinkPoses.
+  std::vector<haptics::Pose> PartPoses(const std::vector<double>& q) const;
+
  private:
   struct Job {
     perception::PinholeCamera camera;
@@ -75,11 +105,17 @@ class SceneView {
   };
   void Run();
 
+  void PartPoses(const std::vector<double>& q, std::vector<haptics::Pose>* X_WL,
+                 std::vector<haptics::Pose>* X_WO) const;
+
   std::vector<perception::RenderObject> tissue_;
   sim::RobotModel model_;
   haptics::Pose X_WB_;
   haptics::ToolShape tool_;
   int width_, height_;
+  bool idle_;
+  std::vector<ArmPart> parts_;  // immutable once built: read by both threads without the lock
+  std::vector<std::string> warnings_;
   mutable std::mutex mutex_;  // guards everything below (the window's thread and the view's)
   std::condition_variable wake_;
   std::optional<Job> job_;

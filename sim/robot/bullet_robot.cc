@@ -200,9 +200,7 @@ btCollisionShape* BulletRobot::MakeShape(const RobotGeometry& g) {
       shape = std::make_unique<btSphereShape>(btScalar(g.size.x()));
       break;
     case RobotGeometry::kMesh: {
-      MeshLoadConfig options;
-      options.scale = g.mesh_scale;
-      const LoadedMesh loaded = LoadMesh(g.mesh_path, options);
+      const LoadedMesh loaded = LoadGeometryMesh(g);
       auto hull = std::make_unique<btConvexHullShape>();
       for (const Vec3& v : loaded.mesh.vertices) hull->addPoint(ToBt(v), false);
       hull->optimizeConvexHull();

@@ -13,7 +13,7 @@
 //
 // Collision: per link a btCompoundShape holding one child per <collision> geometry at its origin:
 // box → btBoxShape, cylinder → btCylinderShapeZ (URDF cylinders run along z), sphere →
-// btSphereShape, mesh → btConvexHullShape of the mesh's vertices (sim::LoadMesh, scaled):
+// btSphereShape, mesh → btConvexHullShape of the mesh's vertices (sim::LoadGeometryMesh, scaled):
 // **link meshes become their convex hulls**. Bullet's default margin (0.04 m) is larger than a
 // nerve (docs/design.md §12): every shape gets kCollisionMarginM = 0.1 mm. A convex hull's margin lies
 // outside its vertices (the hull grows by 0.1 mm); box and cylinder keep their extents (Bullet

@@ -308,6 +308,14 @@ int RobotModel::FindJoint(const std::string& joint_name) const {
   return -1;
 }
 
+LoadedMesh LoadGeometryMesh(const RobotGeometry& g) {
+  if (g.kind != RobotGeometry::kMesh)
+    throw std::invalid_argument(fmt::format("LoadGeometryMesh: the geometry is not a mesh (kind {})", int(g.kind)));
+  MeshLoadConfig options;
+  options.scale = g.mesh_scale;
+  return LoadMesh(g.mesh_path, options);
+}
+
 RobotModel LoadRobotModel(const fs::path& urdf, const std::vector<fs::path>& package_search_path) {
   const Context cx{urdf, package_search_path};
   if (const auto problem = InputFileProblem(urdf)) cx.Fail(*problem == "no such file" ? "file not found" : *problem);

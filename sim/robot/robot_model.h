@@ -9,6 +9,7 @@
 
 #include "haptics/geometry_types.h"
 #include "sim/common/input_error.h"
+#include "sim/io/mesh_loader.h"
 
 namespace hapnav::sim {
 
@@ -110,6 +111,15 @@ inline constexpr double kInertiaTriangleTolerance = 1e-3;
 /// loads (tests/sim/robot/robot_model_test.cc loads a 30 000-link chain).
 RobotModel LoadRobotModel(const std::filesystem::path& urdf,
                           const std::vector<std::filesystem::path>& package_search_path = {});
+
+/// The triangles of a kMesh geometry in its frame G, metres: `g.mesh_path` through sim::LoadMesh
+/// with `g.mesh_scale` (URDF's <mesh scale>) as MeshLoadConfig::scale and nothing else. URDF
+/// meshes are in metres, so the scale is the file's unit: a file in millimetres needs
+/// scale="0.001 0.001 0.001". The one reading of a URDF mesh: BulletRobot hulls these vertices,
+/// the scenario check loads the collision meshes through it and the live 3D view draws these
+/// triangles. Throws MeshLoadError naming the file when it cannot be read (sim/io/mesh_loader.h),
+/// std::invalid_argument when `g` is not a kMesh.
+LoadedMesh LoadGeometryMesh(const RobotGeometry& g);
 
 /// Forward kinematics: X_WL for every link (indexed like model.links), the root at identity.
 /// `q` has one entry per joint (model.joints order): rad for revolute/continuous, m for

@@ -45,10 +45,8 @@ void CheckRobotMeshes(const Scenario& s, const RobotModel& robot) {
   for (const RobotLink& link : robot.links) {
     for (const RobotGeometry& g : link.collisions) {
       if (g.kind != RobotGeometry::kMesh) continue;
-      MeshLoadConfig options;
-      options.scale = g.mesh_scale;
       try {
-        LoadMesh(g.mesh_path, options);
+        LoadGeometryMesh(g);
       } catch (const InputError& e) {
         throw ConfigError(s.robot.urdf_at, fmt::format("link '{}' <collision>: {}", link.name, e.what()));
       }

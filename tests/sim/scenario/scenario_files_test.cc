@@ -78,6 +78,31 @@ TEST_F(ScenarioFilesTest, AFileThatFailsToLoadIsReportedAtItsKey) {
       << volume;
 }
 
+// The run reads every collision mesh before it starts (the physics hulls them) and refuses one
+// it cannot read at the robot's key; a visual mesh only has to exist (the live 3D view leaves out
+// one it cannot read, apps/live/scene_view.h).
+TEST_F(ScenarioFilesTest, AnUnreadableCollisionMeshIsRefusedAndAnUnreadableVisualMeshIsNot) {
+  const std::string file = (dir_ / "s.yaml").string();
+  const auto write_arm = [&](const std::string& geometry) {
+    std::ofstream(dir_ / "arm.urdf")
+        << "<robot name=\"arm\"><link name=\"base\"/><joint name=\"j\" type=\"fixed\"><parent link=\"base\"/>"
+           "<child link=\"tool\"/></joint><link name=\"tool\">"
+        << geometry << "</link></robot>\n";
+  };
+  // nerve.stl holds "not a model": an existing file that is no mesh.
+  write_arm("<collision><geometry><mesh filename=\"nerve.stl\"/></geometry></collision>");
+  const RobotModel collision = LoadScenarioRobot(scenario_);
+  const std::string refused = ErrorOf([&] { CheckRobotMeshes(scenario_, collision); });
+  EXPECT_EQ(refused.rfind(file + ":" + At("arm.urdf") + ": world.robot.urdf: link 'tool' <collision>: LoadMesh: " +
+                              (dir_ / "nerve.stl").string() + ": ",
+                          0),
+            0u)
+      << refused;
+  write_arm("<visual><geometry><mesh filename=\"nerve.stl\"/></geometry></visual>");
+  const RobotModel visual = LoadScenarioRobot(scenario_);
+  EXPECT_EQ(ErrorOf([&] { CheckRobotMeshes(scenario_, visual); }), "(no error)");
+}
+
 TEST_F(ScenarioFilesTest, NamesMatchByTheRuleAndThoseThatMatchNothingAreReportedAtTheirEntry) {
   const std::string file = (dir_ / "s.yaml").string();
   const std::vector<std::string> labels = ScenarioLabelNames(scenario_, nullptr, nullptr);
