@@ -170,5 +170,53 @@ TEST(DirectionStability, MaxNormalOffTheSpheresAxisOnVoxelsTurnsNoMoreThanTwiceA
   }
 }
 
+// The gap and the corner have medial planes, where max_normal's satellites switch sides and its
+// metrics are large on the exact field itself (the gap's net force falls steeply as the two
+// nerves' contributions cancel; the corner's direction turns with the side that dominates). On
+// the voxel fields the same switches happen where the voxel readings put them. Bounds, at 0.1 and
+// 0.25 mm voxels:
+//  - jitter ≤ max(20 °/mm, twice the exact field's on the same path) — the switches move, they
+//    are not multiplied (stated, as off the sphere's axis);
+//  - jump ≤ the exact field's + 2·k·L: each of the two opposed objects' contributions changes by
+//    at most k·L per mm on the voxel field (L its Lipschitz bound), so the net limit |Σf| and the
+//    largest |f_i| move by at most that much more than on the exact field, once per object.
+TEST(DirectionStability, MaxNormalOnTheVoxelGapAndCornerIsNoLessSteadyThanTheMedialPlanesAllow) {
+  const HapticsConfig config = PaperConfig();
+  for (RegionShape shape : {RegionShape::kGap, RegionShape::kCorner}) {
+    const std::vector<Vec3> path = sim::DefaultPath(shape, config.tool);
+    const Vec3 axis = sim::DefaultToolAxis(shape);
+    RegionConfig exact_config;
+    exact_config.shape = shape;
+    exact_config.voxelised = false;
+    const Region exact = MakeRegion(exact_config);
+    ForceModel exact_model = MakeForceModel(ForceModelKind::kMaxNormal, config);
+    const RunMetrics on_exact = RunPath(exact, exact_model, path, axis);
+    for (double voxel : {0.1 * mm, 0.25 * mm}) {
+      for (int smoothing : {0, 1}) {
+        RegionConfig o;
+        o.shape = shape;
+        o.voxelised = true;
+        o.voxel_size_m = voxel;
+        o.padding_m = 3 * mm;
+        o.smoothing_passes = smoothing;
+        const Region region = MakeRegion(o);
+        ForceModel model = MakeForceModel(ForceModelKind::kMaxNormal, config);
+        const RunMetrics m = RunPath(region, model, path, axis);
+        const double L = region.field->lipschitz_bound();
+        const double jitter_bound = std::max(kJitterBound_deg_per_mm, 2.0 * on_exact.jitter_deg_per_mm);
+        const double jump_bound = on_exact.jump_N_per_mm + 2.0 * kStiffness * mm * L;
+        SCOPED_TRACE(testing::Message() << ToString(shape) << " at " << voxel / mm << " mm, smoothing " << smoothing
+                                        << ": jitter " << m.jitter_deg_per_mm << " deg/mm (exact "
+                                        << on_exact.jitter_deg_per_mm << "), jump " << m.jump_N_per_mm
+                                        << " N/mm (exact " << on_exact.jump_N_per_mm << ", bound " << jump_bound
+                                        << ")");
+        EXPECT_GT(m.peak_N, 0.1);
+        EXPECT_LE(m.jitter_deg_per_mm, jitter_bound);
+        EXPECT_LE(m.jump_N_per_mm, jump_bound);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hapnav::haptics::stability
