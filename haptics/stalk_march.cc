@@ -95,7 +95,7 @@ void StalkMarch::FinishGrazing() noexcept {
   // (t_earlier_, gap_earlier_).
   const double u1 = t_before_ - t_, u2 = t_earlier_ - t_;
   if (!(gap_ > 0.0) || step_ < 2 || !(u1 < 0.0) || !(u2 < u1)) {
-    FinishNear();
+    Finish(0.0);
     return;
   }
   const double d1 = (gap_before_ - gap_) / u1, d2 = (gap_earlier_ - gap_) / u2;  // B + A u
@@ -104,30 +104,25 @@ void StalkMarch::FinishGrazing() noexcept {
   if (A > 0.0) {
     const double disc = B * B - 4.0 * A * gap_;
     if (!(B < 0.0) || !(disc >= 0.0)) {
-      FinishNear();  // the parabola turns back above the level: a miss
+      Finish(0.0);  // the parabola turns back above the level: a miss
       return;
     }
     t_hit = t_ + (-B - std::sqrt(disc)) / (2.0 * A);
   } else {
     if (!(B < 0.0)) {
-      FinishNear();
+      Finish(0.0);
       return;
     }
     t_hit = t_ - gap_ / B;  // still closing in without turning: the secant's root
   }
   const double cos_hit = -(B + 2.0 * A * (t_hit - t_));
   if (!(t_hit < aura_m_) || !(cos_hit > 0.0)) {
-    FinishNear();
-    return;
-  }
-  const double v = (aura_m_ - t_hit) * std::min(1.0, cos_hit);
-  if (near_m_ > v) {
-    FinishNear();
+    Finish(0.0);
     return;
   }
   crossing_t_m_ = t_hit;
   normal_W_ = last_normal_W_;
-  Finish(v);
+  Finish((aura_m_ - t_hit) * std::min(1.0, cos_hit));
 }
 
 void StalkMarch::Advance() noexcept {

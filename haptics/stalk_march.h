@@ -95,9 +95,9 @@ class StalkMarch {
   double BracketCrossing() const noexcept { return t_out_ + gap_out_ * (t_in_ - t_out_) / (gap_out_ - gap_in_); }
   // The reading at a crossing t_hit with the field sample there.
   void FinishAt(double t_hit, const FieldSample& at) noexcept;
-  // The end of a march still closing in after kTraceSteps on an exact field: the parabola through
-  // the last three readings decides hit (its first root) or miss (its minimum above the level),
-  // the near touch taken where it reads more.
+  // The end of a march still closing in after kTraceSteps on an exact field (no near touch): the
+  // parabola through the last three readings decides hit (its first root) or miss (its minimum
+  // above the level).
   void FinishGrazing() noexcept;
 
   Vec3 root_W_ = Vec3::Zero();

@@ -207,6 +207,13 @@ def network_device_moves_the_tool(hapnav, scenarios, docs, client, tmp):
     check(arrow >= 20, f"the force arrow has {arrow} pixels")
 
 
+def down_onto_the_nerve(notch_s):
+    """The start of a script: the pointer to the view's centre, then down 6.5 mm onto the marked
+    nerve, 13 wheel notches of 0.5 mm, one every notch_s seconds from 0.3 s."""
+    return "events:\n  - {t: 0.2, move: [320, 240]}\n" + "".join(
+        f"  - {{t: {0.3 + notch_s * i:.2f}, scroll: 1}}\n" for i in range(13))
+
+
 def replay_plays_a_recorded_hand(hapnav, scenarios, docs, client, tmp):
     """A scripted mouse run recorded, then replayed as the master in the window (--device
     replay:DIR): the tool's path comes back (the check and its tolerance are serve's,
@@ -214,10 +221,9 @@ def replay_plays_a_recorded_hand(hapnav, scenarios, docs, client, tmp):
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import serve_cli_test
     scenario = os.path.join(scenarios, "facial_nerve_head_on.yaml")
-    # Down 6.5 mm onto the marked nerve (13 notches of 0.5 mm), a drag of 30 px sideways, then
-    # the clutch held while the wheel lifts the hand 2 mm (the slave holds).
-    events = "events:\n  - {t: 0.2, move: [320, 240]}\n" + "".join(
-        f"  - {{t: {0.3 + 0.08 * i:.2f}, scroll: 1}}\n" for i in range(13)) + (
+    # Down onto the marked nerve, a drag of 30 px sideways, then the clutch held while the wheel
+    # lifts the hand 2 mm (the slave holds).
+    events = down_onto_the_nerve(0.08) + (
         "  - {t: 1.6, press: right}\n  - {t: 1.7, move: [335, 240]}\n  - {t: 1.8, move: [350, 240]}\n"
         "  - {t: 1.9, release: right}\n  - {t: 2.1, key_down: space}\n  - {t: 2.2, scroll: -4}\n"
         "  - {t: 2.5, key_up: space}\n")
@@ -237,9 +243,8 @@ def parameters_change_while_running(hapnav, scenarios, docs, client, tmp):
     passivity controller while the tool rests on the marked nerve: each is said, taken by the loop
     and kept in summary.json, and every force sent is finite and within its tick's profile."""
     scenario = os.path.join(scenarios, "facial_nerve_head_on.yaml")
-    # Down 6.5 mm onto the marked nerve (13 notches of 0.5 mm), then the changes.
-    events = "events:\n  - {t: 0.2, move: [320, 240]}\n" + "".join(
-        f"  - {{t: {0.3 + 0.05 * i:.2f}, scroll: 1}}\n" for i in range(13)) + (
+    # Down onto the marked nerve, then the changes.
+    events = down_onto_the_nerve(0.05) + (
         "  - {t: 1.2, layout: tip}\n  - {t: 1.2, margin: 0.0002}\n  - {t: 1.4, profile: desktop}\n"
         "  - {t: 1.6, latency: 0.02}\n  - {t: 1.8, passivity: on}\n  - {t: 2.1, latency: 0}\n"
         "  - {t: 2.3, layout: cube26}\n")

@@ -23,9 +23,10 @@ struct MarchRun {
   double furthest_t = 0.0;  // the furthest point along the stalk the march read
 };
 
-MarchRun MarchToEnd(const DistanceField& field, const Vec3& root, const Vec3& s, double aura, double margin) {
+MarchRun MarchToEnd(const DistanceField& field, const Vec3& root, const Vec3& s, double aura, double margin,
+                    double level_tolerance = 0.0) {
   StalkMarch march;
-  march.Begin(root, s, aura, margin);
+  march.Begin(root, s, aura, margin, level_tolerance);
   MarchRun run;
   while (!march.done()) {
     run.furthest_t = std::max(run.furthest_t, (march.pending_W() - root).dot(s));
@@ -189,6 +190,91 @@ TEST(StalkMarch, ANearTangentRayIsAHitOnlyWhereItReachesTheLevel) {
       EXPECT_LE(run.reading, aura * cos_max);
     }
   }
+}
+
+// The near touch with a level tolerance ε, on the exact ball (its normals are φ's gradient, so
+// the bounds below are exact). Stalks along +x pass the ball at lateral offsets b around R:
+//  - b ≥ R + ε: every reading has gap ≥ ε, so there is no near touch: 0, as without ε;
+//  - every near reading lies inside the level sphere of radius R + m + ε, after the ray's entry
+//    t_ε into it, where (δ − t)·cos(t) is largest: along a ray the incidence on concentric
+//    spheres, u/√(b² + u²) with u the distance to the closest approach, falls with t. So every
+//    reading is at most max(0, (δ − t_ε)·cos_ε), the raised level's exact crossing reading: a near
+//    reading exactly (up to rounding, 1e-15 m), a crossing reading within the first test's
+//    (1 + δ/R)·2·kTol/cos of its own exact value, which is no larger;
+//  - a crossing found with and without ε reads at least what it read without (the near touch
+//    only adds a larger candidate; the steps are the same), and a miss of the exact ball still
+//    reads 0 without ε.
+// Whether a miss within ε reads more than 0 depends on where the march's steps land (a
+// tangent-plane step may pass the whole window), so that is not asserted here; the direction
+// suite measures its effect on voxel fields.
+TEST(StalkMarch, TheNearTouchReadsARayWithinTheLevelToleranceAndIsBoundedByTheRaisedLevel) {
+  const double R = 1e-3, m = 0.0, aura = 2e-3, eps = 50e-6;
+  const SphereField ball(Vec3::Zero(), R);
+  const Vec3 s = Vec3::UnitX();
+  for (double offset_um : {-200.0, -20.0, -5.0, -1.0, 0.5, 5.0, 20.0, 40.0, 50.0, 60.0, 100.0}) {
+    const double b = R + offset_um * 1e-6;
+    SCOPED_TRACE(testing::Message() << "offset from the level " << offset_um << " um");
+    const Vec3 root(-2.2e-3, b, 0.0);
+    const MarchRun with_eps = MarchToEnd(ball, root, s, aura, m, eps);
+    const MarchRun without = MarchToEnd(ball, root, s, aura, m);
+    if (offset_um >= eps * 1e6) {
+      EXPECT_EQ(with_eps.reading, 0.0);
+      continue;
+    }
+    const double raised_level = R + m + eps, level = R + m;
+    const double chord_raised = std::sqrt(raised_level * raised_level - b * b);
+    const double raised_reading = std::max(0.0, (aura - (2.2e-3 - chord_raised)) * chord_raised / raised_level);
+    const double slack =
+        std::isnan(with_eps.t_hit) ? 1e-15 : (1.0 + aura / R) * 2.0 * kTol / (std::sqrt(level * level - b * b) / level);
+    EXPECT_LE(with_eps.reading, raised_reading + slack);
+    if (!std::isnan(without.t_hit) && !std::isnan(with_eps.t_hit)) {
+      EXPECT_GE(with_eps.reading, without.reading);
+    }
+    if (offset_um > 0.0) {
+      EXPECT_EQ(without.reading, 0.0);  // the exact miss, as before
+    }
+  }
+}
+
+// A terrace: φ = m + g everywhere, with a normal that meets the stalk at incidence c = 0.3 — what
+// a ray grazing a voxel staircase's terrace sees (φ flat, the smoothed normal tilted). The march
+// never closes in, so it reads its near touch: the largest (δ − t)·c·(1 − g/ε) over its
+// readings, at the root (t = 0): δ·c·(1 − g/ε) for g < ε, exactly (one product of doubles), and 0
+// from g = ε on, as without ε. As g → 0 it tends to δ·c, the root-in-the-band reading of the
+// same terrace at g = 0 (m − φ(root) + δ·|n·s|), so nothing jumps where the terrace reaches the
+// level.
+class TerraceField final : public DistanceField {
+ public:
+  TerraceField(double phi_m, const Vec3& normal_W) : phi_m_(phi_m), normal_W_(normal_W) {}
+  FieldSample Evaluate(const Vec3& /*p_W*/) const noexcept override { return {phi_m_, normal_W_, true}; }
+
+ private:
+  double phi_m_;
+  Vec3 normal_W_;
+};
+
+TEST(StalkMarch, TheNearTouchOfATerraceFallsLinearlyToZeroAtTheToleranceAndMeetsTheTouchingReading) {
+  const double m = 0.1e-3, aura = 2e-3, eps = 20e-6, c = 0.3;
+  const Vec3 s = Vec3::UnitX();
+  const Vec3 n(-c, std::sqrt(1.0 - c * c), 0.0);  // −n·s = c
+  const Vec3 root(0.0, 0.0, 0.0);
+  for (double share : {1e-3, 0.1, 0.5, 0.9, 1.01, 1.5}) {  // 1e-3·ε = 20 nm: above kTol, not a hit
+    SCOPED_TRACE(testing::Message() << "gap " << share << " of the tolerance");
+    const TerraceField terrace(m + share * eps, n);
+    const MarchRun with_eps = MarchToEnd(terrace, root, s, aura, m, eps);
+    EXPECT_EQ(MarchToEnd(terrace, root, s, aura, m).reading, 0.0);
+    if (share >= 1.0) {
+      EXPECT_EQ(with_eps.reading, 0.0);
+      continue;
+    }
+    // The gap (m + share·ε) − m is off by an ulp of m (1.4e-20 m), so the reading by less than
+    // δ·c·1.4e-20/ε ≈ 4e-19 m.
+    EXPECT_NEAR(with_eps.reading, aura * c * (1.0 - share), 1e-18);
+    EXPECT_TRUE(with_eps.normal.isApprox(n));
+  }
+  const TerraceField touching(m, n);
+  const MarchRun at_level = MarchToEnd(touching, root, s, aura, m, eps);
+  EXPECT_NEAR(at_level.reading, aura * c, 1e-18);
 }
 
 }  // namespace

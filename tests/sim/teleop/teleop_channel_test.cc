@@ -310,24 +310,23 @@ TEST(TeleopChannel, ALatencyChangedWhileRunningNeitherSkipsNorStalls) {
   // between: never a gap in the stream), until the delay is 20, after 20 packets.
   ASSERT_TRUE(channel.SetLatency(20));
   std::int64_t held = channel.held_sent_tick();
-  for (int i = 0; i < 60; ++i) {
-    const std::int64_t now = step();
-    EXPECT_GE(now - held, 0) << i;
-    EXPECT_LE(now - held, 1) << i;
-    held = now;
-  }
+  // `ticks` steps, each advancing the held packet by `least` to `most` ticks of the stream.
+  auto expect_stream_advances = [&](int ticks, std::int64_t least, std::int64_t most) {
+    for (int i = 0; i < ticks; ++i) {
+      const std::int64_t now = step();
+      EXPECT_GE(now - held, least) << i;
+      EXPECT_LE(now - held, most) << i;
+      held = now;
+    }
+  };
+  expect_stream_advances(60, 0, 1);
   EXPECT_EQ(channel.latency_ticks(), 20);
   EXPECT_EQ(n - 1 - channel.held_sent_tick(), 20);
   // Down to 5, a tick every other packet: at least one and at most two ticks of the stream a tick
   // (of two packets arriving together the older dropped), until the delay is 5, after 30 packets.
   ASSERT_TRUE(channel.SetLatency(5));
   EXPECT_EQ(channel.latency_target_ticks(), 5);
-  for (int i = 0; i < 40; ++i) {
-    const std::int64_t now = step();
-    EXPECT_GE(now - held, 1) << i;
-    EXPECT_LE(now - held, 2) << i;
-    held = now;
-  }
+  expect_stream_advances(40, 1, 2);
   EXPECT_EQ(channel.latency_ticks(), 5);
   EXPECT_EQ(n - 1 - channel.held_sent_tick(), 5);
   // Up to the most the ring holds, then down to none: every packet accounted for.
