@@ -195,32 +195,50 @@ def check_replay(rec, rep, what):
     # client's phase, plus the replay loop's lateness (a late tick reads a newer state), plus a
     # period per period the loop skipped, plus the replay client's own lateness in sending, which
     # the 2-core test machine under ctest -j2 keeps within 5 ms. So W = 2T + max late + skipped·T +
-    # 5 ms, and the replayed tip at tick k is where the recorded tip was within W of k: at most the
-    # recorded tip's travel over W around k, plus its largest travel in one tick (the arm's
-    # response to a target that arrived a tick apart).
+    # 5 ms: n = W / T ticks, or more where a tick read a row further from its own (measured below).
     late = max(float(r["late"]) for r in read_csv(os.path.join(rep, "device.csv")))
     window = 2 * PERIOD + late + live["loop"]["skipped_periods"] * PERIOD + 5e-3
-    n = math.ceil(window / PERIOD)
+    # Every state the replay's loop read is a recorded row's: row j read at tick k (of equal rows,
+    # the nearest), |j − k| + 2 the window it shows (the phase, and the arm's tick apart).
+    state = lambda r: tuple(r[c] for c in ("px", "py", "pz", "qx", "qy", "qz", "qw", "vx", "vy", "vz", "clutch"))
+    rows = {}
+    for j, r in enumerate(read_csv(os.path.join(rec, "device.csv"))):
+        rows.setdefault(state(r), []).append(j)
+    shift = 0
+    for k, r in enumerate(read_csv(os.path.join(rep, "device.csv"))):
+        check(state(r) in rows, f"{what}: tick {k + 1} read a state that is in no recorded row")
+        shift = max(shift, min(abs(j - k) for j in rows[state(r)]))
+    n = max(math.ceil(window / PERIOD), shift + 2)
+    window = n * PERIOD
     # The recorded clutch came back: pressed on the replay's ticks within the window of its press
     # and of its release.
     ca = sum(int(r["clutch"]) for r in read_csv(os.path.join(rec, "device.csv")))
     cb = sum(int(r["clutch"]) for r in read_csv(os.path.join(rep, "device.csv")))
     check(ca > 100 and abs(ca - cb) <= 2 * n, f"{what}: clutch ticks {cb}, recorded {ca} (window {n} ticks)")
-    tip = lambda r: (float(r["tip_x"]), float(r["tip_y"]), float(r["tip_z"]))
-    ta, tb = [tip(r) for r in a], [tip(r) for r in b]
+    # The tip: a replay that reads row k + s at tick k puts the tip where the recorded one was at
+    # k + s, while s holds. Where s changes (a stall, the phases), the slave's target jumps by
+    # at most the recorded target's travel over the window, and the tracking controller passes
+    # that difference on to the tip, decaying, without amplifying it. So the replayed tip at tick
+    # k is within the recorded tip's travel over the window around k, plus the recorded target's
+    # travel over it, plus the tip's largest travel in one tick (its response to a target that
+    # arrived a tick apart).
+    point = lambda r, name: (float(r[name + "_x"]), float(r[name + "_y"]), float(r[name + "_z"]))
+    ta, tb, ga = [point(r, "tip") for r in a], [point(r, "tip") for r in b], [point(r, "target") for r in a]
+    travel = lambda x, k: max(math.dist(x[j], x[k]) for j in range(max(0, k - n), min(len(x), k + n + 1)))
     step = max(math.dist(ta[k], ta[k + 1]) for k in range(len(ta) - 1))
     worst = 0.0
     for k in range(len(ta)):
-        travel = max(math.dist(ta[j], ta[k]) for j in range(max(0, k - n), min(len(ta), k + n + 1)))
+        tip_travel, target_travel = travel(ta, k), travel(ga, k)
         err = math.dist(tb[k], ta[k])
         worst = max(worst, err)
-        check(err <= travel + step, f"{what}: tick {k + 1}: the tip {err * 1e3:.4f} mm from the recorded, more than "
-                                    f"its travel over {window * 1e3:.1f} ms ({travel * 1e3:.4f} mm) + one tick's "
-                                    f"({step * 1e3:.4f} mm)")
+        check(err <= tip_travel + target_travel + step,
+              f"{what}: tick {k + 1}: the tip {err * 1e3:.4f} mm from the recorded, more than its travel over "
+              f"{window * 1e3:.1f} ms ({tip_travel * 1e3:.4f} mm) + its target's ({target_travel * 1e3:.4f} mm) "
+              f"+ one tick's ({step * 1e3:.4f} mm)")
     moved = max(math.dist(t, ta[0]) for t in ta)
     check(moved > 5e-3, f"{what}: the recorded tip moved only {moved} m")
     print(f"{what}: the replayed tip at most {worst * 1e3:.4f} mm from the recorded (window {window * 1e3:.1f} ms, "
-          f"the tip moved {moved * 1e3:.2f} mm)")
+          f"rows read at most {shift} ticks off, the tip moved {moved * 1e3:.2f} mm)")
 
 
 def replay_reproduces_the_tool_path(hapnav, scenarios, client, tmp):
