@@ -21,6 +21,8 @@ using haptics::Vec3;
 using Clock = std::chrono::steady_clock;
 
 constexpr std::size_t kMessages = 8;
+// How long a screenshot waits for the 3D view to draw the latest tick (llvmpipe takes 10–50 ms a frame).
+constexpr double kScreenshotSceneTimeout_s = 10.0;
 constexpr ImGuiWindowFlags kFixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                     ImGuiWindowFlags_NoSavedSettings;
 
@@ -306,7 +308,7 @@ bool LiveWorkstation::Frame(bool force, cv::Mat* screenshot) {
   DrawView();
   DrawPlot();
   DrawPanels();
-  DrawScene();
+  DrawScene(screenshot != nullptr);
   window_.Render();
   if (screenshot) *screenshot = window_.ReadPixels();
   window_.Present();
@@ -460,21 +462,15 @@ void LiveWorkstation::DrawView() {
   draw->PopClipRect();
 }
 
-void LiveWorkstation::DrawScene() {
+void LiveWorkstation::DrawScene(bool wait_for_newest) {
   if (!scene_) return;
   State& s = *state_;
   const int n = layout_.scene_size;
   const float x0 = static_cast<float>(layout_.view_width + layout_.panel_width);
-  cv::Mat rgb;
-  perception::PinholeCamera camera;
-  if (scene_->TakeFrame(&rgb, &camera)) {
-    scene_texture_.Upload(rgb);
-    s.scene_camera = camera;
-    s.have_scene = true;
-  }
   // The next frame, at most every scene_period_s, of the latest tick.
   const Clock::time_point now = Clock::now();
-  if (s.have_tick && std::chrono::duration<double>(now - s.last_scene_request).count() >= config_.scene_period_s) {
+  if (s.have_tick && (wait_for_newest ||
+                      std::chrono::duration<double>(now - s.last_scene_request).count() >= config_.scene_period_s)) {
     s.last_scene_request = now;
     std::vector<bool> tinted(view_.tissue.objects.size(), false);
     for (std::size_t f = 0; f < s.tissue_fields.size(); ++f) {
@@ -486,6 +482,17 @@ void LiveWorkstation::DrawScene() {
     X_WT.linear() = s.latest.record.R_WT;
     X_WT.translation() = s.latest.record.tip_W;
     scene_->Request(s.orbit.Camera(n, n), s.latest.record.q, X_WT, tinted);
+  }
+  // A screenshot shows the view of the latest tick: drawn now, however busy the machine.
+  if (wait_for_newest && !scene_->WaitForNewest(kScreenshotSceneTimeout_s) && scene_->error().empty())
+    Say("the 3D view drew no frame of the last tick within " + fmt::format("{:.0f}", kScreenshotSceneTimeout_s) +
+        " s; the screenshot shows the one before");
+  cv::Mat rgb;
+  perception::PinholeCamera camera;
+  if (scene_->TakeFrame(&rgb, &camera)) {
+    scene_texture_.Upload(rgb);
+    s.scene_camera = camera;
+    s.have_scene = true;
   }
   ImDrawList* draw = ImGui::GetBackgroundDrawList();
   const ImVec2 lo(x0, 0), hi(x0 + static_cast<float>(n), static_cast<float>(n));

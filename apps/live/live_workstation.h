@@ -87,7 +87,8 @@ class LiveWorkstation final : public sim::LiveTickSink {
   void DrawView();
   void DrawPlot();
   void DrawPanels();
-  void DrawScene();
+  /// The 3D view; with `wait_for_newest` (a screenshot), of the latest tick, waited for.
+  void DrawScene(bool wait_for_newest);
   void SwitchSupport(std::size_t model);
   void SetScales(double motion_scale, double force_scale);
   void SetModelParameters(const sim::LiveModelParameters& p);

@@ -4,6 +4,7 @@
 #include <sched.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <exception>
 
@@ -125,9 +126,20 @@ void SceneView::Request(const perception::PinholeCamera& camera, const std::vect
                         const std::vector<bool>& tinted) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    job_ = Job{camera, q, X_WT, tinted};
+    job_ = Job{camera, q, X_WT, tinted, ++requested_};
   }
   wake_.notify_all();
+}
+
+bool SceneView::WaitForNewest(double timeout_s) {
+  sched_param normal{};
+  normal.sched_priority = 0;
+  pthread_setschedparam(thread_.native_handle(), SCHED_OTHER, &normal);
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (requested_ == 0) return false;
+  return drawn_.wait_for(lock, std::chrono::duration<double>(timeout_s), [this] {
+    return drawn_request_ == requested_ || !error_.empty();
+  }) && error_.empty();
 }
 
 bool SceneView::TakeFrame(cv::Mat* rgb, perception::PinholeCamera* camera) {
@@ -215,10 +227,13 @@ void SceneView::Run() {
       frame_camera_ = job.camera;
       fresh_ = true;
       ++frames_;
+      drawn_request_ = job.id;
+      drawn_.notify_all();
     }
   } catch (const std::exception& e) {
     std::lock_guard<std::mutex> lock(mutex_);
     error_ = e.what();
+    drawn_.notify_all();
   }
 }
 

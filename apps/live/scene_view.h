@@ -77,6 +77,11 @@ class SceneView {
                const std::vector<bool>& tinted);
   /// The newest frame (RGB8) and its camera, once per frame drawn; false when none is new.
   bool TakeFrame(cv::Mat* rgb, perception::PinholeCamera* camera);
+  /// For a last frame that must show the view (a screenshot, once the loop has ended): raises the
+  /// thread from SCHED_IDLE to normal priority, which a loaded machine would otherwise never give
+  /// it, and waits until the newest Request is drawn, at most `timeout_s`. False when it was not
+  /// (no request, a timeout, or error()).
+  bool WaitForNewest(double timeout_s);
   /// Why the view draws nothing ("" while it works).
   std::string error() const;
   std::int64_t frames() const;
@@ -102,6 +107,7 @@ class SceneView {
     std::vector<double> q;
     haptics::Pose X_WT = haptics::Pose::Identity();
     std::vector<bool> tinted;
+    std::int64_t id = 0;  // its Request's count
   };
   void Run();
 
@@ -118,7 +124,9 @@ class SceneView {
   std::vector<std::string> warnings_;
   mutable std::mutex mutex_;  // guards everything below (the window's thread and the view's)
   std::condition_variable wake_;
+  std::condition_variable drawn_;  // signalled by the view's thread after each frame
   std::optional<Job> job_;
+  std::int64_t requested_ = 0, drawn_request_ = 0;  // Request's count, and that of the job drawn last
   cv::Mat frame_;
   perception::PinholeCamera frame_camera_;
   bool fresh_ = false, stop_ = false;

@@ -346,5 +346,27 @@ TEST(SceneViewRealArm, DrawsTheKukaVisualMeshesAsTheLoaderReadsThem) {
   }
 }
 
+// A screenshot's wait: nothing to wait for before a request; after two, the thread (SCHED_IDLE
+// until the wait raises it, which under ctest -j2 may not run it for minutes) draws the newest.
+TEST_F(GeneratedArm, WaitForNewestDrawsTheLatestRequestEvenFromAnIdleThread) {
+  const sim::RobotModel model = sim::LoadRobotModel(dir_ / "arm.urdf");
+  constexpr int kSize = 32;
+  SceneView view({}, model, Base(), haptics::ToolShape{}, kSize, kSize, /*idle=*/true);
+  EXPECT_FALSE(view.WaitForNewest(0.0));
+  const std::vector<double> q = {0.7, 0, 0};
+  OrbitCamera orbit;
+  orbit.distance_m = 0.35;
+  view.Request(orbit.Camera(kSize, kSize), q, Pose::Identity(), {});
+  orbit.distance_m = 0.5;
+  const perception::PinholeCamera newest = orbit.Camera(kSize, kSize);
+  view.Request(newest, q, Pose::Identity(), {});
+  ASSERT_TRUE(view.WaitForNewest(120.0)) << view.error();
+  cv::Mat rgb;
+  perception::PinholeCamera got;
+  ASSERT_TRUE(view.TakeFrame(&rgb, &got));
+  EXPECT_TRUE(got.X_WC.isApprox(newest.X_WC, 0.0)) << "the frame is not of the newest request";
+  EXPECT_GE(view.frames(), 1);
+}
+
 }  // namespace
 }  // namespace hapnav::apps
