@@ -48,18 +48,6 @@ class StalkMarch {
   /// Smallest cosine of incidence a plane step divides by: a step is at most 1/kMinCosine
   /// sphere-tracing steps.
   static constexpr double kMinCosine = 0.25;
-  // Takes an outside reading (gap > 0 at t, normal n) into the near-touch reading.
-  void NoteNear(double t, double gap, const Vec3& n) noexcept {
-    if (!(gap < level_tolerance_m_)) return;
-    const double v = (aura_m_ - t) * std::max(0.0, -n.dot(s_W_)) * (1.0 - gap / level_tolerance_m_);
-    if (v > near_m_) near_m_ = v, near_normal_W_ = n;
-  }
-  // Ends the march with the near-touch reading (0 when there is none).
-  void FinishNear() noexcept {
-    if (near_m_ > 0.0) normal_W_ = near_normal_W_;
-    Finish(near_m_);
-  }
-
   /// Starts the march of the stalk from root_W along unit s_W, aura δ = aura_m > 0, margin m, on a
   /// field with level tolerance ε = level_tolerance_m ≥ 0 (the near touch; 0: none).
   void Begin(const Vec3& root_W, const Vec3& s_W, double aura_m, double margin_m,
@@ -91,6 +79,18 @@ class StalkMarch {
     reading_m_ = reading_m;
     phase_ = Phase::kDone;
   }
+  // Takes an outside reading (gap > 0 at t, normal n) into the near-touch reading.
+  void NoteNear(double t, double gap, const Vec3& n) noexcept {
+    if (!(gap < level_tolerance_m_)) return;
+    const double v = (aura_m_ - t) * std::max(0.0, -n.dot(s_W_)) * (1.0 - gap / level_tolerance_m_);
+    if (v > near_m_) near_m_ = v, near_normal_W_ = n;
+  }
+  // Ends the march with the near-touch reading (0 when there is none).
+  void FinishNear() noexcept {
+    if (near_m_ > 0.0) normal_W_ = near_normal_W_;
+    Finish(near_m_);
+  }
+
   // The regula falsi point of the bracket [t_out, t_in] (Illinois-weighted gaps).
   double BracketCrossing() const noexcept { return t_out_ + gap_out_ * (t_in_ - t_out_) / (gap_out_ - gap_in_); }
   // The reading at a crossing t_hit with the field sample there.
