@@ -64,7 +64,10 @@ target_include_directories(hapnav_sim_io_tests SYSTEM BEFORE PRIVATE ${HAPNAV_NI
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 target_include_directories(hapnav_sim_io_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(hapnav_sim_io_tests PRIVATE ${OpenCV_LIBS})
-hapnav_add_test_folder(hapnav_stability_tests stability hapnav_sim)
+# Under asan, the stability suite leaves out the 0.1 mm plane and oblique wall (each field ~0.75 GB
+# while it is built; the compact regions cover 0.1 mm there).
+hapnav_add_test_folder(hapnav_stability_tests stability hapnav_sim
+  ASAN_SKIP "DirectionStability.MaxNormalIsSteadyOnVoxelPlanesAndObliqueWallsAtATenthOfAMillimetre")
 # The live window's script format, display state and 3D camera (no window opens).
 hapnav_add_test_folder(hapnav_apps_live_tests apps/live hapnav_live_window)
 # Under asan, the integration suite leaves out the study's outcome statistics (the study runner

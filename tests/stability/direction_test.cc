@@ -107,6 +107,18 @@ TEST(DirectionStability, MaxNormalIsSteadyOnCompactVoxelRegionsAtATenthOfAMillim
   }
 }
 
+// The plane and the oblique wall at 0.1 mm: their sample boxes hold 16–18 M samples (about 0.75 GB
+// while the field is built, 20 s each on the 2-core machine), so the asan stage leaves this out
+// (tests/CMakeLists.txt); the compact regions above cover 0.1 mm there.
+TEST(DirectionStability, MaxNormalIsSteadyOnVoxelPlanesAndObliqueWallsAtATenthOfAMillimetre) {
+  for (RegionShape shape : {RegionShape::kPlane, RegionShape::kOblique}) {
+    for (int smoothing : {0, 1}) {
+      SCOPED_TRACE(std::string(ToString(shape)) + ", smoothing " + std::to_string(smoothing));
+      ExpectSteady(shape, 0.1 * mm, smoothing, ForceModelKind::kMaxNormal);
+    }
+  }
+}
+
 TEST(DirectionStability, TheContinuousAuraIsSteadyOnEveryVoxelRegionIncludingTheGapAndTheCorner) {
   for (double voxel : {0.25 * mm, 1 * mm}) {
     for (RegionShape shape : {RegionShape::kPlane, RegionShape::kOblique, RegionShape::kSphere, RegionShape::kCylinder,
