@@ -130,6 +130,8 @@ ForceModel::ForceModel(const ToolShape& tool, double aura_m, MappingFunction map
   surface_.emplace(tool);
   nearest_.resize(kMaxContinuousObjects);
   window_.resize(surface_->points_T().size());
+  query_W_.resize(window_.size());
+  reading_.resize(window_.size());
 }
 
 namespace {
@@ -159,14 +161,17 @@ ForceResult ForceModel::EvaluateContinuousAura(const Pose& X_WT, const DistanceF
     // The normal blended over the sample points within the window of the minimum (the minimum's
     // own point has weight 1; the window holds every sample point, so nothing is dropped).
     const std::size_t in_window = surface_->PointsBelow(X_WT, part, q.phi_m + kContinuousAuraBlend_m, window_);
+    // Their normals as one batch (EvaluateMany reads bit for bit as one at a time).
+    for (std::size_t i = 0; i < in_window; ++i) query_W_[i] = X_WT * window_[i].p_T;
+    part.EvaluateMany(query_W_.data(), static_cast<int>(in_window), reading_.data());
     Vec3 blended = Vec3::Zero(), at_W = Vec3::Zero();
     double weights = 0.0;
     for (std::size_t i = 0; i < in_window; ++i) {
       const ToolSurfaceDistance::PointReading& p = window_[i];
       const double closeness = std::max(0.0, 1.0 - (p.phi_m - q.phi_m) / kContinuousAuraBlend_m);
       const double w = closeness * closeness;
-      const Vec3 p_W = X_WT * p.p_T;
-      blended += w * FacingNormal(part.Evaluate(p_W).normal_W, R_WT * p.n_T);
+      const Vec3& p_W = query_W_[i];
+      blended += w * FacingNormal(reading_[i].normal_W, R_WT * p.n_T);
       at_W += w * p_W;
       weights += w;
     }

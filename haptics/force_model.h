@@ -243,7 +243,7 @@ class ForceModel {
   const DistanceField* entry_field_ = nullptr;
   std::vector<std::size_t> marching_;
   // Scratch of Evaluate: the points of one batch of field readings and what they read (one per
-  // satellite or cluster centre).
+  // satellite or cluster centre; for kContinuousAura, per point of an object's window).
   std::vector<Vec3> query_W_;
   std::vector<FieldSample> reading_;
   std::vector<double> query_phi_;
