@@ -86,16 +86,36 @@ SceneView::SceneView(std::vector<perception::RenderObject> tissue, sim::RobotMod
       idle_(idle) {
   for (std::size_t l = 0; l < model_.links.size(); ++l) {
     const sim::RobotLink& link = model_.links[l];
+    // Its <visual> geometries; where one cannot be read, the link is drawn from its <collision>
+    // ones instead (which the run has already read for its physics), so it does not vanish.
     const bool visual = !link.visuals.empty();
-    for (const sim::RobotGeometry& g : visual ? link.visuals : link.collisions) {
-      try {
-        parts_.push_back(MakePart(static_cast<int>(l), visual, g));
-      } catch (const sim::MeshLoadError& e) {
-        // The view goes on without it; the run has already read every mesh its physics uses.
-        warnings_.push_back(fmt::format("link '{}' <{}>: {} (not drawn in the 3D view)", link.name,
-                                        visual ? "visual" : "collision", e.what()));
+    const std::size_t first = parts_.size();
+    // Each geometry of the kind asked for, and the messages of those that cannot be read.
+    const auto add = [&](bool as_visual, std::vector<std::string>* unread) {
+      for (const sim::RobotGeometry& g : as_visual ? link.visuals : link.collisions) {
+        try {
+          parts_.push_back(MakePart(static_cast<int>(l), as_visual, g));
+        } catch (const sim::MeshLoadError& e) {
+          unread->push_back(e.what());
+        }
       }
+    };
+    std::vector<std::string> unread, unread_collision;
+    add(visual, &unread);
+    if (unread.empty()) continue;
+    const bool fall_back = visual && !link.collisions.empty();
+    if (fall_back) {
+      parts_.resize(first);
+      add(false, &unread_collision);
     }
+    const char* kind = visual ? "visual" : "collision";
+    for (const std::string& why : unread) {
+      warnings_.push_back(fmt::format(
+          "link '{}' <{}>: {} ({})", link.name, kind, why,
+          fall_back ? "the 3D view draws the link's <collision> geometry instead" : "not drawn in the 3D view"));
+    }
+    for (const std::string& why : unread_collision)
+      warnings_.push_back(fmt::format("link '{}' <collision>: {} (not drawn in the 3D view)", link.name, why));
   }
   thread_ = std::thread([this] { Run(); });
 }

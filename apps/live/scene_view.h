@@ -87,15 +87,17 @@ class SceneView {
   std::int64_t frames() const;
 
   /// The arm's parts, in the order drawn: per link (model.links order) its <visual> geometries,
-  /// or its <collision> ones when it has no <visual>; boxes, cylinders and spheres as meshes,
+  /// or its <collision> ones when it has none or one cannot be read (warnings()); boxes, cylinders and spheres as meshes,
   /// mesh files through sim::LoadGeometryMesh (the one reading BulletRobot hulls: <mesh scale>
   /// applied, the file's coordinates taken as metres), every triangle of the file drawn (no
   /// decimation: the renderer has no triangle budget, and the view's thread is the only one that
   /// pays). Fixed at construction.
   const std::vector<ArmPart>& parts() const { return parts_; }
-  /// One line per mesh file left out because it cannot be read ("link 'L' <visual>: " and
-  /// LoadMesh's message, which names the file). The run itself loads the collision meshes before
-  /// it starts and refuses an unreadable one, so these are <visual> meshes.
+  /// One line per mesh file that cannot be read ("link 'L' <visual>: ", LoadMesh's message, which
+  /// names the file, and what the view does instead). A link with an unreadable <visual> mesh is
+  /// drawn from its <collision> geometries (all of them, in place of all its visuals), or not at
+  /// all when it has none. The run itself loads the collision meshes before it starts and refuses
+  /// an unreadable one.
   const std::vector<std::string>& warnings() const { return warnings_; }
   /// The world pose of each part's frame O (parts() order) with the arm at joint positions `q`
   /// (model.joints order): X_WB · X_WL(q) · X_LO. Throws as sim::LinkPoses.

@@ -71,7 +71,10 @@ TEST(OrbitCamera, PanMovesTheTargetWithThePointer) {
 //  - `housing` (revolute joint j1 about z): a visual STL in millimetres with scale 0.001 at an
 //    origin off the link's, and a collision box elsewhere (drawn: the visual mesh only);
 //  - `tip` (fixed): a collision OBJ in metres and no visual (drawn: the collision mesh);
-//  - `broken` (fixed): a visual mesh file that is not a mesh (left out, one warning).
+//  - `broken` (fixed): a visual mesh file that is not a mesh and no collision (left out, one
+//    warning);
+//  - `patched` (fixed): the same unreadable visual beside a collision box (drawn: the collision
+//    box instead, one warning that says so).
 class GeneratedArm : public ::testing::Test {
  protected:
   // The housing's mesh: a box x ∈ [0, 40], y ∈ [−5, 5], z ∈ [−10, 20] mm, integers (exact in
@@ -126,6 +129,11 @@ class GeneratedArm : public ::testing::Test {
          << "<origin xyz=\"0 0.05 0\"/></joint>\n"
          << "<link name=\"broken\">" << inertial
          << "<visual><geometry><mesh filename=\"broken.stl\"/></geometry></visual></link>\n"
+         << "<joint name=\"j4\" type=\"fixed\"><parent link=\"housing\"/><child link=\"patched\"/>"
+         << "<origin xyz=\"0 -0.05 0\"/></joint>\n"
+         << "<link name=\"patched\">" << inertial
+         << "<visual><geometry><mesh filename=\"broken.stl\"/></geometry></visual>"
+         << "<collision><geometry><box size=\"0.005 0.005 0.005\"/></geometry></collision></link>\n"
          << "</robot>\n";
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -182,12 +190,16 @@ TEST_F(GeneratedArm, DrawsTheVisualMeshScaledAtItsLinkPoseAndTheCollisionWhereNo
   const sim::RobotModel model = sim::LoadRobotModel(dir_ / "arm.urdf");
   const SceneView view({}, model, Base(), haptics::ToolShape{}, 32, 32, /*idle=*/false);
   // base: its collision box; housing: its visual mesh (not its collision box); tip: its collision
-  // OBJ; broken: nothing, said once with the file's name.
-  ASSERT_EQ(view.parts().size(), 3u);
+  // OBJ; broken: nothing, said once with the file's name; patched: its collision box, said once.
+  ASSERT_EQ(view.parts().size(), 4u);
   const ArmPart* base = FindPart(view, model, "base");
   const ArmPart* housing = FindPart(view, model, "housing");
   const ArmPart* tip = FindPart(view, model, "tip");
-  ASSERT_TRUE(base && housing && tip);
+  const ArmPart* patched = FindPart(view, model, "patched");
+  ASSERT_TRUE(base && housing && tip && patched);
+  EXPECT_FALSE(patched->visual);
+  EXPECT_EQ(patched->kind, sim::RobotGeometry::kBox);
+  EXPECT_EQ(FindPart(view, model, "broken"), nullptr);
   EXPECT_FALSE(base->visual);
   EXPECT_EQ(base->kind, sim::RobotGeometry::kBox);
   EXPECT_TRUE(housing->visual);
@@ -199,16 +211,19 @@ TEST_F(GeneratedArm, DrawsTheVisualMeshScaledAtItsLinkPoseAndTheCollisionWhereNo
   EXPECT_FALSE(tip->visual);
   EXPECT_EQ(tip->kind, sim::RobotGeometry::kMesh);
   EXPECT_EQ(tip->mesh.triangles.size(), haptics::MakeBoxMesh(kTipHalf).triangles.size());
-  ASSERT_EQ(view.warnings().size(), 1u);
+  ASSERT_EQ(view.warnings().size(), 2u);
   EXPECT_NE(view.warnings()[0].find("link 'broken' <visual>"), std::string::npos) << view.warnings()[0];
   EXPECT_NE(view.warnings()[0].find((dir_ / "broken.stl").string()), std::string::npos) << view.warnings()[0];
+  EXPECT_NE(view.warnings()[0].find("not drawn"), std::string::npos) << view.warnings()[0];
+  EXPECT_NE(view.warnings()[1].find("link 'patched' <visual>"), std::string::npos) << view.warnings()[1];
+  EXPECT_NE(view.warnings()[1].find("<collision> geometry instead"), std::string::npos) << view.warnings()[1];
 
   // Where the view puts the housing's triangles at q = (0.7): the corners the URDF's numbers give.
   // The file's corners are integers in mm, exact in float; scaling, the origin and three poses are
   // each a few double roundings of coordinates below 0.5 m (≈ 1e-16 m each), and welding keeps
   // exactly equal corners: 1e-12 m bounds it all with room.
   constexpr double kTol_m = 1e-12;
-  const std::vector<double> q = {0.7, 0, 0};
+  const std::vector<double> q = {0.7, 0, 0, 0};
   const std::vector<Pose> X_WO = view.PartPoses(q);
   ASSERT_EQ(X_WO.size(), view.parts().size());
   const std::size_t h = static_cast<std::size_t>(housing - view.parts().data());
@@ -226,7 +241,7 @@ TEST_F(GeneratedArm, AnOffscreenFrameShowsTheMeshWhereItIsAndNothingWhereNoPartI
   constexpr int kSize = 160;
   // Not SCHED_IDLE: under ctest -j2 an idle thread might wait for a free core for minutes.
   SceneView view({}, model, Base(), haptics::ToolShape{}, kSize, kSize, /*idle=*/false);
-  const std::vector<double> q = {0.7, 0, 0};
+  const std::vector<double> q = {0.7, 0, 0, 0};
   const std::vector<Vec3> corners = HousingCorners_W(model, q);
   Vec3 centre_W = Vec3::Zero();
   for (const Vec3& c : corners) centre_W += c / 8.0;
@@ -353,7 +368,7 @@ TEST_F(GeneratedArm, WaitForNewestDrawsTheLatestRequestEvenFromAnIdleThread) {
   constexpr int kSize = 32;
   SceneView view({}, model, Base(), haptics::ToolShape{}, kSize, kSize, /*idle=*/true);
   EXPECT_FALSE(view.WaitForNewest(0.0));
-  const std::vector<double> q = {0.7, 0, 0};
+  const std::vector<double> q = {0.7, 0, 0, 0};
   OrbitCamera orbit;
   orbit.distance_m = 0.35;
   view.Request(orbit.Camera(kSize, kSize), q, Pose::Identity(), {});
