@@ -296,6 +296,12 @@ void RegionLabeler::MarkBoundaries(const cv::Mat& lab, const cv::Mat& depth_m) {
 // One stage of step 3: breadth-first waves from the labelled pixels into pending ones.
 // kStage 0: through non-separating edges; 1: through edges depth does not separate; 2: any edge.
 // Returns the number of pixels labelled.
+//
+// A pixel joins in wave t when a neighbour it may join through (the stage's edge test) was
+// labelled in wave t − 1, so t is its breadth-first distance from the labelled pixels over such
+// edges, and it chooses among exactly those neighbours. Pixels are therefore queued only through
+// edges they may join through: every queued pixel joins in its wave (the same waves and choices as
+// queueing every unlabelled neighbour, without the entries that would find no neighbour).
 template <int kStage>
 int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, cv::Mat& labels) {
   const int width = labels.cols;
@@ -307,19 +313,52 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
   auto lab_row = [&](int y) { return lab_image.ptr<std::uint8_t>(y); };
   auto z_row = [&](int y) { return depth_m.ptr<float>(y); };
 
-  // Seeds: pending pixels with a labelled 4-neighbour; pending keeps the still unlabelled ones.
+  // The four neighbours of p (left, right, up, down), their colours and depths. One outside the
+  // image is replaced by p itself, which is unlabelled while p is a seed or in a wave and labelled
+  // when its neighbours are queued, so it is never chosen nor queued.
+  struct Around {
+    int q[4];
+    const std::uint8_t* c[4];
+    float z[4];
+  };
+  auto around = [&](int p) {
+    const int y = row_of(p);
+    const int x = p - y * width;
+    const std::uint8_t* c_p = lab_row(y) + 3 * x;
+    const float* z_here = z_row(y);
+    const float z_p = z_here[x];
+    const bool l = x > 0, r = x + 1 < width, u = y > 0, d = y + 1 < height;
+    return Around{
+        {l ? p - 1 : p, r ? p + 1 : p, u ? p - width : p, d ? p + width : p},
+        {l ? c_p - 3 : c_p, r ? c_p + 3 : c_p, u ? lab_row(y - 1) + 3 * x : c_p, d ? lab_row(y + 1) + 3 * x : c_p},
+        {l ? z_here[x - 1] : z_p, r ? z_here[x + 1] : z_p, u ? z_row(y - 1)[x] : z_p, d ? z_row(y + 1)[x] : z_p}};
+  };
+  // The stage's edge test between p (its state byte, depth z_p) and its neighbour k (depth z_q).
+  auto crossable = [&](unsigned state_p, float z_p, int k, float z_q) {
+    if constexpr (kStage == 0) {
+      return ((state_p >> k) & 1u) == 0;  // step 1's answer without creases (bit k: neighbour k)
+    } else if constexpr (kStage == 1) {
+      return !edge_.DepthSeparated(z_p, z_q);
+    } else {
+      return true;
+    }
+  };
+  auto z_of = [&](int p) {
+    const int y = row_of(p);
+    return z_row(y)[p - y * width];
+  };
+
+  // Seeds: pending pixels with a labelled neighbour they may join; pending keeps the unlabelled.
   wave_.clear();
   std::size_t keep = 0;
   for (const int p : pending_) {
     if (state[p] & kLabelled) continue;
     pending_[keep++] = p;
-    const int y = row_of(p);
-    const int x = p - y * width;
-    // A neighbour outside the image is replaced by p itself, which is unlabelled.
-    const int touches = (state[x > 0 ? p - 1 : p] | state[x + 1 < width ? p + 1 : p] | state[y > 0 ? p - width : p] |
-                         state[y + 1 < height ? p + width : p]) &
-                        kLabelled;
-    if (touches) {
+    const Around n = around(p);
+    const float z_p = kStage == 1 ? z_of(p) : 0.0f;
+    bool seed = false;
+    for (int k = 0; k < 4; ++k) seed = seed || ((state[n.q[k]] & kLabelled) && crossable(state[p], z_p, k, n.z[k]));
+    if (seed) {
       wave_.push_back(p);
       state[p] |= kQueued;
     }
@@ -330,70 +369,58 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
   while (!wave_.empty()) {
     assigned_.clear();
     for (const int p : wave_) {
-      state[p] &= static_cast<std::uint8_t>(~kQueued);
+      const Around n = around(p);
       const int y = row_of(p);
       const int x = p - y * width;
-      const std::uint8_t* c_row = lab_row(y);
-      const float* z_here = z_row(y);
-      const std::uint8_t* c_p = c_row + 3 * x;
-      const float z_p = z_here[x];
+      const std::uint8_t* c_p = lab_row(y) + 3 * x;
+      const float z_p = z_row(y)[x];
       int best_label = 0;
       if constexpr (kStage < 2) {
         // Nearest in ΔE, compared as the exact integer 2601·ΔE² (< 3.7e8); the first of equal
-        // candidates wins. A neighbour outside the image is replaced by p itself, which is
-        // unlabelled (it is in the wave).
-        const int qs[4] = {x > 0 ? p - 1 : p, x + 1 < width ? p + 1 : p, y > 0 ? p - width : p,
-                           y + 1 < height ? p + width : p};
-        const std::uint8_t* cs[4] = {x > 0 ? c_p - 3 : c_p, x + 1 < width ? c_p + 3 : c_p,
-                                     y > 0 ? lab_row(y - 1) + 3 * x : c_p,
-                                     y + 1 < height ? lab_row(y + 1) + 3 * x : c_p};
-        const float zs[4] = {x > 0 ? z_here[x - 1] : z_p, x + 1 < width ? z_here[x + 1] : z_p,
-                             y > 0 ? z_row(y - 1)[x] : z_p, y + 1 < height ? z_row(y + 1)[x] : z_p};
+        // candidates wins.
         std::int32_t best_scaled = std::numeric_limits<std::int32_t>::max();
         int best = -1;
-        const unsigned separated = state[p];
+        const unsigned state_p = state[p];
         for (int k = 0; k < 4; ++k) {
-          bool ok = (state[qs[k]] & kLabelled) != 0;
-          // Stage 0: the edge rule's answer without creases, kept by step 1 (bit k: neighbour k).
-          if constexpr (kStage == 0) {
-            ok = ok & !((separated >> k) & 1u);
-          } else {
-            ok = ok & !edge_.DepthSeparated(z_p, zs[k]);
-          }
-          if (!ok) continue;
-          const std::int32_t scaled = ScaledDeltaE2(c_p, cs[k]);
+          if (!((state[n.q[k]] & kLabelled) && crossable(state_p, z_p, k, n.z[k]))) continue;
+          const std::int32_t scaled = ScaledDeltaE2(c_p, n.c[k]);
           if (scaled < best_scaled) {
             best_scaled = scaled;
             best = k;
           }
         }
-        if (best >= 0) best_label = lab[qs[best]];
+        if (best >= 0) best_label = lab[n.q[best]];
       } else {
         // Nearest in depth, in units of the depth tolerance, with ΔE breaking ties (its share
         // below 0.35).
         double best_cost = std::numeric_limits<double>::infinity();
-        auto consider = [&](int l, const std::uint8_t* c_q, float z_q) {
-          if (l == 0) return;
+        for (int k = 0; k < 4; ++k) {
+          const int l = lab[n.q[k]];
+          if (l == 0) continue;
+          const float z_q = n.z[k];
           const double cost =
-              static_cast<double>(ScaledDeltaE2(c_p, c_q)) * 1e-9 +
+              static_cast<double>(ScaledDeltaE2(c_p, n.c[k])) * 1e-9 +
               std::fabs(static_cast<double>(z_p) - z_q) / std::max(edge_.DepthTolerance(std::min(z_p, z_q)), 1e-12);
           if (cost < best_cost) {
             best_cost = cost;
             best_label = l;
           }
-        };
-        if (x > 0) consider(lab[p - 1], c_p - 3, z_here[x - 1]);
-        if (x + 1 < width) consider(lab[p + 1], c_p + 3, z_here[x + 1]);
-        if (y > 0) consider(lab[p - width], lab_row(y - 1) + 3 * x, z_row(y - 1)[x]);
-        if (y + 1 < height) consider(lab[p + width], lab_row(y + 1) + 3 * x, z_row(y + 1)[x]);
+        }
       }
-      if (best_label != 0) assigned_.emplace_back(p, best_label);
+      if (best_label != 0) {
+        assigned_.emplace_back(p, best_label);
+      } else {
+        state[p] &= static_cast<std::uint8_t>(~kQueued);  // never: a queued pixel has a neighbour to join
+      }
     }
 
-    // Apply the whole wave first, then queue the neighbours still unlabelled.
+    // Apply the whole wave, and queue the unlabelled neighbours that may join through the edge.
+    // A pixel of this wave not applied yet is still queued, so it is not queued again.
+    next_wave_.clear();
     for (const auto& [p, l] : assigned_) {
       lab[p] = l;
-      state[p] |= kLabelled;
+      const unsigned state_p = (state[p] & ~kQueued) | kLabelled;
+      state[p] = static_cast<std::uint8_t>(state_p);
       const int y = row_of(p);
       const int x = p - y * width;
       ++area_[static_cast<std::size_t>(l)];
@@ -402,20 +429,14 @@ int RegionLabeler::Propagate(const cv::Mat& lab_image, const cv::Mat& depth_m, c
       box.x1 = std::max(box.x1, x);
       box.y0 = std::min(box.y0, y);
       box.y1 = std::max(box.y1, y);
-    }
-    next_wave_.clear();
-    for (const auto& [p, l] : assigned_) {
-      const int y = row_of(p);
-      const int x = p - y * width;
-      auto enqueue = [&](int q) {
-        if ((state[q] & (kLabelled | kQueued | kSurface)) != kSurface) return;
+      const Around n = around(p);
+      const float z_p = kStage == 1 ? z_row(y)[x] : 0.0f;
+      for (int k = 0; k < 4; ++k) {
+        const int q = n.q[k];
+        if ((state[q] & (kLabelled | kQueued | kSurface)) != kSurface || !crossable(state_p, z_p, k, n.z[k])) continue;
         state[q] |= kQueued;
         next_wave_.push_back(q);
-      };
-      if (x > 0) enqueue(p - 1);
-      if (x + 1 < width) enqueue(p + 1);
-      if (y > 0) enqueue(p - width);
-      if (y + 1 < height) enqueue(p + width);
+      }
     }
     labelled += static_cast<int>(assigned_.size());
     std::swap(wave_, next_wave_);
