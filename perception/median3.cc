@@ -33,21 +33,64 @@ inline std::uint8_t Median9(const std::uint8_t* up, const std::uint8_t* cur, con
   return Median3(max_lo, Median3(mid[0], mid[1], mid[2]), min_hi);
 }
 
-// Columns 1..n−2 in chunks of kChunk with a fixed trip count, so that the vectorised loop has no
-// scalar tail (a tail of up to 31 pixels costs as much as the rest of a 640-pixel row); the last
-// chunk is moved back to end at n − 2 and recomputes a few pixels instead.
+// Columns 1..n−2 in segments of up to kSegment. Each column of a segment and its two neighbours
+// is first sorted once (the same lo ≤ mid ≤ hi as Median9's) into a buffer, then read by the
+// three medians that contain it — a segment apart, so that the sorted columns are long written
+// when the medians load them. Both loops run in pieces of kChunk with a fixed trip count, so that
+// the vectorised loops have no scalar tail; the last piece is moved back and recomputes a few
+// columns instead.
 constexpr int kChunk = 32;
+constexpr int kSegment = 16 * kChunk;
 
 HAPNAV_VECTOR_CLONES
-void InteriorRow(const std::uint8_t* __restrict up, const std::uint8_t* __restrict cur,
-                 const std::uint8_t* __restrict down, int n, std::uint8_t* __restrict out) {
+void SortColumns(const std::uint8_t* __restrict up, const std::uint8_t* __restrict cur,
+                 const std::uint8_t* __restrict down, int n, std::uint8_t* __restrict lo, std::uint8_t* __restrict mid,
+                 std::uint8_t* __restrict hi) {
+  for (int start = 0; start < n; start += kChunk) {
+    const int s = std::min(start, n - kChunk);
+    for (int k = 0; k < kChunk; ++k) {
+      std::uint8_t a = up[s + k], b = cur[s + k], c = down[s + k];
+      Sort2(a, b);
+      Sort2(b, c);
+      Sort2(a, b);
+      lo[s + k] = a;
+      mid[s + k] = b;
+      hi[s + k] = c;
+    }
+  }
+}
+
+// out[x] for x < n from the sorted columns x, x + 1, x + 2.
+HAPNAV_VECTOR_CLONES
+void MediansOfSorted(const std::uint8_t* __restrict lo, const std::uint8_t* __restrict mid,
+                     const std::uint8_t* __restrict hi, int n, std::uint8_t* __restrict out) {
+  for (int start = 0; start < n; start += kChunk) {
+    const int s = std::min(start, n - kChunk);
+    for (int k = 0; k < kChunk; ++k) {
+      const int x = s + k;
+      // By value: std::max's reference result would make GCC see a gather.
+      const std::uint8_t l0 = lo[x], l1 = lo[x + 1], l2 = lo[x + 2];
+      const std::uint8_t h0 = hi[x], h1 = hi[x + 1], h2 = hi[x + 2];
+      const std::uint8_t max_lo = std::max(std::max(l0, l1), l2);
+      const std::uint8_t min_hi = std::min(std::min(h0, h1), h2);
+      out[x] = Median3(max_lo, Median3(mid[x], mid[x + 1], mid[x + 2]), min_hi);
+    }
+  }
+}
+
+void InteriorRow(const std::uint8_t* up, const std::uint8_t* cur, const std::uint8_t* down, int n, std::uint8_t* out) {
   if (n - 2 < kChunk) {
     for (int x = 1; x + 1 < n; ++x) out[x] = Median9(up, cur, down, x - 1, x, x + 1);
     return;
   }
-  for (int start = 1; start + 1 < n; start += kChunk) {
-    const int s = std::min(start, n - 1 - kChunk);
-    for (int k = 0; k < kChunk; ++k) out[s + k] = Median9(up, cur, down, s + k - 1, s + k, s + k + 1);
+  std::uint8_t lo[kSegment + 2], mid[kSegment + 2], hi[kSegment + 2];
+  for (int first = 1; first + 1 < n; first += kSegment) {
+    // Outputs first … first + count − 1, at least kChunk of them (the last segment moved back).
+    const int count = std::min(kSegment, n - 1 - first);
+    const int s = count < kChunk ? n - 1 - kChunk : first;
+    const int m = std::max(count, kChunk);
+    SortColumns(up + s - 1, cur + s - 1, down + s - 1, m + 2, lo, mid, hi);
+    MediansOfSorted(lo, mid, hi, m, out + s);
   }
 }
 
