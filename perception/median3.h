@@ -6,8 +6,9 @@
 // Method: the three pixels of each column are sorted (lo ≤ mid ≤ hi); the median of the nine is
 // then med3(max of the three lo, med3 of the three mid, min of the three hi), the classic
 // reduction of the median of nine after sorting columns (tests/perception/median3_test.cc checks
-// it against cv::medianBlur on random planes). Only integer min and max, no branch: GCC
-// vectorises the loop 32 pixels at a time under AVX2.
+// it against cv::medianBlur on random planes). Each column is sorted once per row, into a buffer
+// that the three medians containing it read. Only integer min and max, no branch: GCC vectorises
+// both loops 32 pixels at a time under AVX2.
 
 #include <cstdint>
 

@@ -31,10 +31,27 @@ cv::Mat Median(const cv::Mat& plane) {
 int Differences(const cv::Mat& a, const cv::Mat& b) { return cv::countNonZero(cv::Mat(a != b).reshape(1)); }
 
 TEST(Median3, EqualsOpenCvsMedianBlurWithItsReplicatedBorder) {
-  // Random planes (every pixel's window a different multiset) and sizes with 1- and 2-pixel sides.
+  // Random planes (every pixel's window a different multiset) and sizes with 1- and 2-pixel sides,
+  // and widths around the kernel's 32-pixel pieces and 512-pixel segments (a last segment shorter
+  // than a piece is moved back).
   unsigned seed = 1;
-  for (const auto& [rows, cols] :
-       std::vector<std::pair<int, int>>{{1, 1}, {1, 9}, {9, 1}, {2, 2}, {3, 40}, {37, 23}, {64, 97}}) {
+  for (const auto& [rows, cols] : std::vector<std::pair<int, int>>{{1, 1},
+                                                                   {1, 9},
+                                                                   {9, 1},
+                                                                   {2, 2},
+                                                                   {3, 40},
+                                                                   {37, 23},
+                                                                   {64, 97},
+                                                                   {3, 33},
+                                                                   {3, 34},
+                                                                   {3, 35},
+                                                                   {4, 513},
+                                                                   {4, 514},
+                                                                   {4, 515},
+                                                                   {4, 530},
+                                                                   {4, 547},
+                                                                   {3, 1027},
+                                                                   {5, 1301}}) {
     const cv::Mat plane = RandomImage(rows, cols, CV_8UC1, seed++);
     cv::Mat expected;
     cv::medianBlur(plane, expected, 3);
