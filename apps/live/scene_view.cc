@@ -46,6 +46,7 @@ ArmPart MakePart(int link, bool visual, const sim::RobotGeometry& g) {
       break;
   }
   part.X_LO = g.X_LG * X_GO;
+  if (g.colour_rgb) part.albedo = g.colour_rgb->cast<float>();
   return part;
 }
 
@@ -197,7 +198,7 @@ void SceneView::Run() {
     for (const ArmPart& part : parts_) {
       perception::RenderObject o;
       o.mesh = part.mesh;
-      o.albedo = Eigen::Vector3f(0.55f, 0.57f, 0.62f);
+      o.albedo = part.albedo;
       o.object_id = static_cast<std::uint16_t>(scene.size() + 1);
       o.material.specular = 0.3f;
       scene.push_back(std::move(o));

@@ -54,6 +54,9 @@ struct ArmPart {
   std::filesystem::path mesh_file;                 ///< kMesh: the file drawn
   haptics::TriangleMesh mesh;                      ///< in O, metres
   haptics::Pose X_LO = haptics::Pose::Identity();  ///< O in the link frame
+  /// Its colour (rgb in [0, 1]): the visual's URDF material colour, or kArmGrey without one.
+  Eigen::Vector3f albedo = kArmGrey;
+  static inline const Eigen::Vector3f kArmGrey{0.55f, 0.57f, 0.62f};
 };
 
 class SceneView {

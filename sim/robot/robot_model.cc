@@ -165,6 +165,28 @@ void ReadInertial(const Context& cx, const urdf::Link& l, bool is_root, RobotLin
   }
 }
 
+// A visual's material colour, rgb. urdfdom drops a material whose <color> it cannot read (not four
+// numbers in [0, 1]) or whose name no robot-level material defines, keeping only the name; it
+// leaves a material without <color> at (0, 0, 0, 1): with a texture that is no colour, without one
+// the file gave black (a material needs one or the other).
+std::optional<Vec3> VisualColour(const Context& cx, const urdf::Visual& v, const std::string& where,
+                                 std::vector<std::string>& warnings) {
+  const urdf::Material* material = v.material.get();
+  if (material == nullptr) {
+    if (!v.material_name.empty()) {
+      warnings.push_back(
+          fmt::format("{}: {}: material '{}' is undefined or its <color> unreadable (rgba: four "
+                      "numbers in [0, 1]): drawn grey",
+                      cx.urdf.string(), where, v.material_name));
+    }
+    return std::nullopt;
+  }
+  const urdf::Color& c = material->color;
+  if (!material->texture_filename.empty() && c.r == 0.0f && c.g == 0.0f && c.b == 0.0f && c.a == 1.0f)
+    return std::nullopt;
+  return Vec3(c.r, c.g, c.b);
+}
+
 RobotJoint ToJoint(const Context& cx, const urdf::Joint& j) {
   RobotJoint out;
   out.name = j.name;
@@ -251,9 +273,12 @@ void AddTree(const Context& cx, const urdf::Link& root, RobotModel& model) {
       if (c && c->geometry)
         link.collisions.push_back(
             ToGeometry(cx, *c->geometry, c->origin, fmt::format("link '{}' <collision>", l.name)));
-    for (const auto& v : l.visual_array)
-      if (v && v->geometry)
-        link.visuals.push_back(ToGeometry(cx, *v->geometry, v->origin, fmt::format("link '{}' <visual>", l.name)));
+    for (const auto& v : l.visual_array) {
+      if (!v || !v->geometry) continue;
+      const std::string where = fmt::format("link '{}' <visual>", l.name);
+      RobotGeometry& g = link.visuals.emplace_back(ToGeometry(cx, *v->geometry, v->origin, where));
+      g.colour_rgb = VisualColour(cx, *v, where, warnings);
+    }
     // Children pushed last-first, so that the first child's subtree comes next.
     for (auto j = l.child_joints.rbegin(); j != l.child_joints.rend(); ++j) {
       const urdf::Link* child = nullptr;

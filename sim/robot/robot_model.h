@@ -3,6 +3,7 @@
 // kinematics. SI units (m, kg, rad); frames as in docs/design.md §3: X_PJ is the pose of frame J in P.
 
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,6 +36,11 @@ struct RobotGeometry {
   std::filesystem::path mesh_path;  ///< kMesh: resolved, existing file (absolute or as found)
   Vec3 mesh_scale = Vec3::Ones();   ///< kMesh: per-axis scale from <mesh scale>
   Pose X_LG = Pose::Identity();     ///< the geometry's <origin> in the link frame L
+  /// A <visual>'s <material> colour (rgb of its <color rgba>, each in [0, 1] as urdfdom requires;
+  /// alpha is not kept), inline or the robot-level material it names; empty without one (no
+  /// material, a texture only, or a material urdfdom could not read or find, which
+  /// RobotModel::warnings reports). Drawing only.
+  std::optional<Vec3> colour_rgb;
 };
 
 struct RobotLink {

@@ -69,7 +69,8 @@ TEST(OrbitCamera, PanMovesTheTargetWithThePointer) {
 // A small arm written in a temporary folder, its files meant to exercise each way a link is drawn:
 //  - `base`: a collision box and no visual (drawn: the collision box);
 //  - `housing` (revolute joint j1 about z): a visual STL in millimetres with scale 0.001 at an
-//    origin off the link's, and a collision box elsewhere (drawn: the visual mesh only);
+//    origin off the link's, coloured by its material, and a collision box elsewhere (drawn: the
+//    visual mesh only, in its colour);
 //  - `tip` (fixed): a collision OBJ in metres and no visual (drawn: the collision mesh);
 //  - `broken` (fixed): a visual mesh file that is not a mesh and no collision (left out, one
 //    warning);
@@ -118,7 +119,8 @@ class GeneratedArm : public ::testing::Test {
             "velocity=\"1\"/></joint>\n"
          << "<link name=\"housing\">" << inertial << "<visual><origin xyz=\"" << kVisualXyz.transpose()
          << "\" rpy=\"0 0 " << kVisualYaw << "\"/><geometry><mesh filename=\"housing_mm.stl\" scale=\"" << kScale << ' '
-         << kScale << ' ' << kScale << "\"/></geometry></visual>"
+         << kScale << ' ' << kScale << "\"/></geometry><material name=\"copper\"><color rgba=\"0.75 0.375 0.25 1\"/>"
+         << "</material></visual>"
          << "<collision><origin xyz=\"" << kCollisionXyz.transpose()
          << "\"/><geometry><box size=\"0.01 0.01 0.01\"/></geometry></collision></link>\n"
          << "<joint name=\"j2\" type=\"fixed\"><parent link=\"housing\"/><child link=\"tip\"/>"
@@ -204,6 +206,9 @@ TEST_F(GeneratedArm, DrawsTheVisualMeshScaledAtItsLinkPoseAndTheCollisionWhereNo
   EXPECT_EQ(base->kind, sim::RobotGeometry::kBox);
   EXPECT_TRUE(housing->visual);
   EXPECT_EQ(housing->kind, sim::RobotGeometry::kMesh);
+  // Its material's colour (exact in float: multiples of 1/8); every other part the default grey.
+  EXPECT_EQ(housing->albedo, Eigen::Vector3f(0.75f, 0.375f, 0.25f));
+  for (const ArmPart* p : {base, tip, patched}) EXPECT_EQ(p->albedo, ArmPart::kArmGrey);
   EXPECT_EQ(housing->mesh_file.filename(), "housing_mm.stl");
   // The STL's 12 facets, their 36 corners welded into the box's 8.
   EXPECT_EQ(housing->mesh.triangles.size(), 12u);
@@ -264,7 +269,8 @@ TEST_F(GeneratedArm, AnOffscreenFrameShowsTheMeshWhereItIsAndNothingWhereNoPartI
   ASSERT_EQ(rgb.rows, kSize);
   ASSERT_EQ(rgb.type(), CV_8UC3);
 
-  // An arm pixel has at least ambient × albedo = 0.35 × 0.55 of full scale in red (≈ 49 levels),
+  // An arm pixel has at least ambient × albedo = 0.35 × 0.55 of full scale in red (≈ 49 levels;
+  // the grey's red is 0.55, the housing's material 0.75),
   // the background 0.05 (≈ 13): the midpoint, 31, tells them apart.
   constexpr int kArm = 31;
   const auto is_arm = [&](int u, int v) { return rgb.at<cv::Vec3b>(v, u)[0] >= kArm; };

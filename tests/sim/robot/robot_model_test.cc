@@ -267,6 +267,67 @@ TEST(RobotModel, TriangleInequalityHoldsWithinTheRoundingTolerance) {
             std::string::npos);
 }
 
+// Visual materials: a robot-level material named by a visual, an inline colour, an explicit black,
+// a texture alone (no colour), a colour outside [0, 1] and a NaN one (each warned, no colour), a
+// name no material defines (warned), no material. The
+// file's decimal digits go through urdfdom's float: 1e-7 relative covers the rounding.
+TEST(RobotModel, VisualMaterialColoursAreReadAndOutOfRangeOnesWarned) {
+  const fs::path path = fs::path(::testing::TempDir()) / "materials.urdf";
+  const auto box = [](const std::string& material) {
+    return "<visual><geometry><box size=\"0.01 0.01 0.01\"/></geometry>" + material + "</visual>";
+  };
+  std::ofstream(path) << "<robot name=\"materials\">"
+                      << "<material name=\"orange\"><color rgba=\"1 0.423529 0.039216 1\"/></material>"
+                      << "<link name=\"named\">" << box("<material name=\"orange\"/>") << "</link>"
+                      << "<link name=\"inline\">"
+                      << box("<material name=\"steel\"><color rgba=\"0.2 0.3 0.4 0.5\"/></material>") << "</link>"
+                      << "<link name=\"black\">" << box("<material name=\"black\"><color rgba=\"0 0 0 1\"/></material>")
+                      << "</link>"
+                      << "<link name=\"textured\">"
+                      << box("<material name=\"skin\"><texture filename=\"skin.png\"/></material>") << "</link>"
+                      << "<link name=\"bright\">"
+                      << box("<material name=\"bright\"><color rgba=\"1.5 0 0 1\"/></material>") << "</link>"
+                      << "<link name=\"nan\">" << box("<material name=\"nan\"><color rgba=\"nan 0 0 1\"/></material>")
+                      << "</link>"
+                      << "<link name=\"undefined\">" << box("<material name=\"nowhere\"/>") << "</link>"
+                      << "<link name=\"plain\">" << box("") << "</link>"
+                      << "<joint name=\"j1\" type=\"fixed\"><parent link=\"named\"/><child link=\"inline\"/></joint>"
+                      << "<joint name=\"j2\" type=\"fixed\"><parent link=\"named\"/><child link=\"black\"/></joint>"
+                      << "<joint name=\"j3\" type=\"fixed\"><parent link=\"named\"/><child link=\"textured\"/></joint>"
+                      << "<joint name=\"j4\" type=\"fixed\"><parent link=\"named\"/><child link=\"bright\"/></joint>"
+                      << "<joint name=\"j5\" type=\"fixed\"><parent link=\"named\"/><child link=\"plain\"/></joint>"
+                      << "<joint name=\"j6\" type=\"fixed\"><parent link=\"named\"/><child link=\"nan\"/></joint>"
+                      << "<joint name=\"j7\" type=\"fixed\"><parent link=\"named\"/><child link=\"undefined\"/>"
+                      << "</joint>"
+                      << "</robot>\n";
+  const RobotModel m = LoadRobotModel(path);
+  const auto colour = [&](const std::string& link) {
+    const RobotLink& l = m.links[static_cast<std::size_t>(m.FindLink(link))];
+    EXPECT_EQ(l.visuals.size(), 1u) << link;
+    return l.visuals.at(0).colour_rgb;
+  };
+  ASSERT_TRUE(colour("named").has_value());
+  EXPECT_TRUE(colour("named")->isApprox(Vec3(1, 0.423529, 0.039216), 1e-7)) << colour("named")->transpose();
+  ASSERT_TRUE(colour("inline").has_value());
+  EXPECT_TRUE(colour("inline")->isApprox(Vec3(0.2, 0.3, 0.4), 1e-7)) << colour("inline")->transpose();
+  ASSERT_TRUE(colour("black").has_value());
+  EXPECT_EQ(*colour("black"), Vec3::Zero());
+  EXPECT_FALSE(colour("textured").has_value());
+  EXPECT_FALSE(colour("bright").has_value());
+  EXPECT_FALSE(colour("plain").has_value());
+  EXPECT_FALSE(colour("nan").has_value());
+  EXPECT_FALSE(colour("undefined").has_value());
+  // One warning for each of bright, nan and undefined, naming the link and the material.
+  ASSERT_EQ(m.warnings.size(), 3u);
+  for (const std::string name : {"bright", "nan", "undefined"}) {
+    bool said = false;
+    for (const std::string& w : m.warnings)
+      said = said || w.find("link '" + name + "' <visual>: material") != std::string::npos;
+    EXPECT_TRUE(said) << name;
+  }
+  for (const std::string& w : m.warnings) EXPECT_NE(w.find("drawn grey"), std::string::npos) << w;
+}
+
 TEST(RobotModel, RealKukaIiwaLoadsWithSevenRevoluteJointsAndMeshes) {
   const fs::path urdf = fs::path(HAPNAV_REAL_DATA_DIR) / "kuka_iiwa/model.urdf";
   if (!fs::exists(urdf)) GTEST_SKIP() << "real data absent: " << urdf << " (../shared/data/real not checked out)";
