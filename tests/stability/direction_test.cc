@@ -146,6 +146,9 @@ TEST(DirectionStability, TheContinuousAuraIsSteadyOnEveryVoxelRegionIncludingThe
 //    not add switches of their own: the stated bound is twice the exact field's jitter on the
 //    same path;
 //  - the whole step: |ΔF| ≤ |Δ|F|| + |F|·Δθ, so jump ≤ k·L + peak·(jitter bound in rad/mm).
+//  At 0.1, 0.25 and 0.5 mm voxels. At 1 mm, a third of the sphere's radius, two of the five paths
+//  turn faster than that (212 and 151 °/mm against 80 and 49 on the exact sphere; their jumps stay
+//  within the bound): not asserted (docs/force-models.md).
 TEST(DirectionStability, MaxNormalOffTheSpheresAxisOnVoxelsTurnsNoMoreThanTwiceAsFastAsOnTheExactSphere) {
   const HapticsConfig config = PaperConfig();
   const Vec3 axis = Vec3::UnitZ();
@@ -158,7 +161,7 @@ TEST(DirectionStability, MaxNormalOffTheSpheresAxisOnVoxelsTurnsNoMoreThanTwiceA
     const Region exact = MakeRegion(exact_config);
     ForceModel exact_model = MakeForceModel(ForceModelKind::kMaxNormal, config);
     const RunMetrics on_exact = RunPath(exact, exact_model, path, axis);
-    for (double voxel : {0.1 * mm, 0.25 * mm}) {
+    for (double voxel : {0.1 * mm, 0.25 * mm, 0.5 * mm}) {
       RegionConfig o;
       o.shape = RegionShape::kSphere;
       o.voxelised = true;
