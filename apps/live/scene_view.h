@@ -49,7 +49,7 @@ struct OrbitCamera {
 /// the link.
 struct ArmPart {
   int link = -1;        ///< index into RobotModel::links
-  bool visual = false;  ///< a <visual> geometry; false: a <collision> one (the link has no visual)
+  bool visual = false;  ///< a <visual> geometry; false: a <collision> one (no visual, or one unreadable)
   sim::RobotGeometry::Kind kind = sim::RobotGeometry::kBox;
   std::filesystem::path mesh_file;                 ///< kMesh: the file drawn
   haptics::TriangleMesh mesh;                      ///< in O, metres
