@@ -179,13 +179,13 @@ int Live(const LiveCommandFlags& flags) {
                           script ? &*script : nullptr, std::cout, look);
   std::cout << fmt::format(
                    "{}: a {}x{} window; the camera view '{}' ({}x{} px) at its origin; {} on udp {}:{}; support "
-                   "model {}{}\n",
+                   "model {}{}{}\n",
                    kCommand, layout.window_width(), layout.window_height(), camera.name, layout.view_width,
                    layout.view_height,
                    mouse  ? "the mouse master"
                    : hand ? "replaying the hand of " + hand->file.string()
                           : std::string("listening for a network device"),
-                   live.host, session->port(), haptics::ToString(session->support()),
+                   live.host, session->port(), haptics::ToString(session->support()), LinkAtStart(config),
                    script ? ", playing " + flags.script : std::string())
             << std::flush;
 

@@ -38,6 +38,14 @@ void AddLiveFlags(CLI::App& cmd, LiveFlags& f, const std::string& exit_after_hel
                  "SCHED_FIFO priority of the loop thread, 1-99 (needs CAP_SYS_NICE; refused: normal scheduling, "
                  "said in summary.json); 0: normal scheduling")
       ->capture_default_str();
+  cmd.add_option("--latency", f.latency_s,
+                 fmt::format("one-way latency of both teleoperation channels from the start, s (0 to {:g}; a script or "
+                             "the window's slider changes it while running)",
+                             sim::LiveConfig{}.max_latency_s))
+      ->capture_default_str();
+  cmd.add_flag("--passivity", f.passivity,
+               "start with the passivity controller on (Hannaford & Ryu's, its damping bounded by the device profile; "
+               "docs/live.md)");
 }
 
 sim::LiveConfig LiveConfigFrom(const LiveFlags& f, const sim::Scenario& scenario) {
@@ -57,6 +65,12 @@ sim::LiveConfig LiveConfigFrom(const LiveFlags& f, const sim::Scenario& scenario
     throw UsageError(fmt::format("--rt-priority: must be in [0, 99] (0: normal scheduling), got {}", f.rt_priority));
   }
   sim::LiveConfig c;
+  if (!(f.latency_s >= 0 && f.latency_s <= c.max_latency_s)) {
+    throw UsageError(
+        fmt::format("--latency: must be in [0, {:g}] (the one-way latency, s), got {}", c.max_latency_s, f.latency_s));
+  }
+  c.link.master_to_slave.latency_s = c.link.slave_to_master.latency_s = f.latency_s;
+  c.link.passivity.controller_enabled = f.passivity;
   c.device.host = f.host;
   c.device.port = f.port;
   try {
@@ -90,6 +104,14 @@ sim::LiveConfig LiveConfigFrom(const LiveFlags& f, const sim::Scenario& scenario
     c.support = *kind;
   }
   return c;
+}
+
+std::string LinkAtStart(const sim::LiveConfig& config) {
+  std::string out;
+  if (config.link.master_to_slave.latency_s > 0)
+    out += fmt::format(", latency {:g} ms one way", config.link.master_to_slave.latency_s * 1e3);
+  if (config.link.passivity.controller_enabled) out += ", passivity controller on";
+  return out;
 }
 
 DeviceChoice ParseDeviceFlag(const std::string& value, bool mouse_allowed) {

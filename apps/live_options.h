@@ -31,6 +31,8 @@ struct LiveFlags {
   double watchdog_ramp_s = 0.05;
   double enable_ramp_s = 0.1;
   int rt_priority = 0;
+  double latency_s = 0.0;  ///< both teleoperation channels' one-way latency at the start, s
+  bool passivity = false;  ///< the passivity controller on from the start
 };
 
 /// Adds the flags of LiveFlags to `cmd`; `exit_after_help` says what --exit-after ends.
@@ -39,6 +41,10 @@ void AddLiveFlags(CLI::App& cmd, LiveFlags& f, const std::string& exit_after_hel
 /// The session's config from the flags, checked against `scenario` (--support one of its models).
 /// Throws UsageError naming the flag and the value.
 sim::LiveConfig LiveConfigFrom(const LiveFlags& f, const sim::Scenario& scenario);
+
+/// What the start line says of the link when --latency or --passivity changed it: ", latency N ms
+/// one way" and/or ", passivity controller on"; "" for the ideal link without the controller.
+std::string LinkAtStart(const sim::LiveConfig& config);
 
 /// The master `--device` names: the live window's mouse, a network device, or a recording's hand
 /// played back ("replay:DIR", sim/live/replay_master.h).

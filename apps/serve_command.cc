@@ -61,11 +61,12 @@ int Serve(const ServeFlags& flags) {
   std::cout << fmt::format(
                    "{}: listening on udp {}:{} (device profile {}, forces clamped to {:g} N; watchdog {:g} ms, ramp "
                    "{:g} ms); the handle at D's origin holds the tool tip at {} m (W), motion scale {:g}; the "
-                   "scenario's last waypoint {} m is the handle at {} m (D); support model {}\n",
+                   "scenario's last waypoint {} m is the handle at {} m (D); support model {}{}\n",
                    kCommand, live.host, session->port(), config.device.profile.name, config.device.profile.max_force_N,
                    config.device.watchdog.timeout_s * 1e3, config.device.watchdog.ramp_s * 1e3,
                    Point(session->start_tip_W()), config.link.mapping.motion_scale, Point(traj.points_W.back()),
-                   Point(session->DevicePointFor(traj.points_W.back())), haptics::ToString(session->support()))
+                   Point(session->DevicePointFor(traj.points_W.back())), haptics::ToString(session->support()),
+                   LinkAtStart(config))
             << std::flush;
   // A replay's client starts last, so its clock starts at the loop's first tick (replay_master.h).
   std::optional<sim::ReplayMaster> replay;

@@ -17,6 +17,10 @@ void WriteLiveSummary(const LiveResult& r, const LiveConfig& config, int port, s
   out << "    \"support_model\": " << JsonString(std::string(haptics::ToString(r.support))) << ",\n";
   out << "    \"motion_scale\": " << JsonNumber(config.link.mapping.motion_scale) << ",\n";
   out << "    \"force_scale\": " << JsonNumber(config.link.mapping.force_scale) << ",\n";
+  // The link the run started with (link_changes says what changed while running).
+  const TeleopChannelConfig& m2s = config.link.master_to_slave;
+  out << "    \"latency_s\": " << JsonNumber(m2s.LatencyTicks() * m2s.period_s) << ",\n";
+  out << "    \"passivity\": " << (config.link.passivity.controller_enabled ? "true" : "false") << ",\n";
   out << "    \"dropped_records\": " << r.dropped_records << ",\n";
   out << "    \"master_energy_J\": " << JsonNumber(r.master_energy_J) << ",\n";
   out << "    \"loop\": {\"period_s\": " << JsonNumber(t.period_s) << ", \"ticks\": " << t.ticks

@@ -100,7 +100,7 @@ set_tests_properties(cli.study.same_bytes_twice PROPERTIES COST 30)
 # watchdog, malformed datagrams), SIGINT, --help and bad input. The round trips measure real time:
 # the asan stage, several times slower, leaves them out (docs/testing.md).
 set(serve_cases loopback_round_trip sigint_writes_the_recording replay_reproduces_the_tool_path
-    bad_input_exits_2_and_writes_nothing
+    starts_with_latency_and_passivity bad_input_exits_2_and_writes_nothing
     help_documents_flags)
 foreach(case ${serve_cases})
   add_test(NAME cli.serve.${case}
@@ -109,7 +109,7 @@ foreach(case ${serve_cases})
   set_tests_properties(cli.serve.${case} PROPERTIES LABELS cli TIMEOUT 300)
 endforeach()
 set_tests_properties(cli.serve.loopback_round_trip cli.serve.sigint_writes_the_recording cli.serve.replay_reproduces_the_tool_path
-                     PROPERTIES LABELS "cli;asan_skip")
+                     cli.serve.starts_with_latency_and_passivity PROPERTIES LABELS "cli;asan_skip")
 
 # live: the window under Xvfb (xvfb-run from scripts/setup.sh; no display needed), driven by
 # scripts: the nerve's region tinted after a click on its pixel, the force arrow once the tool is

@@ -347,7 +347,7 @@ def help_documents_flags(hapnav, scenarios, docs, client, tmp):
     r = run(hapnav, "live", "--help")
     check(r.returncode == 0, r.stderr)
     for flag in ["--script", "--screenshot", "--exit-after", "--device", "--camera", "--fps", "--hand-stiffness", "--no-3d",
-                 "--support", "--motion-scale", "--port"]:
+                 "--support", "--motion-scale", "--port", "--latency", "--passivity"]:
         check(flag in r.stdout, f"--help does not document {flag}")
 
 

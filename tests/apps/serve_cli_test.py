@@ -161,12 +161,13 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
-def record_a_hand(hapnav, scenarios, client, rec, seconds=3.0):
-    """A recording of `serve` driven by the reference client from timed points: down onto the
-    facial nerve (the scenario's last waypoint, 33.75 mm in D) in 1.35 s, held, 10 mm sideways,
-    then the clutch from 2.2 s while the hand lifts 13.75 mm (the slave holds)."""
-    p, port, end_D, _ = start_serve(hapnav, os.path.join(scenarios, BUNDLED), "--port", "0", "--exit-after",
-                                    str(seconds), "--record", rec)
+def record_a_hand(hapnav, scenarios, client, rec, seconds=3.0, *serve_args):
+    """A recording of `serve` (with `serve_args`) driven by the reference client from timed
+    points: down onto the facial nerve (the scenario's last waypoint, 33.75 mm in D) in 1.35 s,
+    held, 10 mm sideways, then the clutch from 2.2 s while the hand lifts 13.75 mm (the slave
+    holds)."""
+    p, port, end_D, start = start_serve(hapnav, os.path.join(scenarios, BUNDLED), "--port", "0", "--exit-after",
+                                        str(seconds), "--record", rec, *serve_args)
     points = rec + ".points.csv"
     z = end_D[2]
     with open(points, "w") as f:
@@ -176,7 +177,41 @@ def record_a_hand(hapnav, scenarios, client, rec, seconds=3.0):
     check(c.returncode == 0, "device_client.py failed: " + c.stderr)
     out, err = p.communicate(timeout=60)
     check(p.returncode == 0, f"hapnav serve exited {p.returncode}: {err}")
-    return out + err
+    return start + out + err
+
+
+def starts_with_latency_and_passivity(hapnav, scenarios, client, tmp):
+    """--latency and --passivity set the link from the first tick: said on the start line and in
+    summary.json, nothing changed while running, and the slave's target follows the handle exactly
+    L ticks later. The mapping is a similarity (the target's displacement is the motion scale
+    times the handle's, in length), so before the clutch |g_k − g_0| = s·|h_(k−L) − h_0| holds to
+    the CSVs' rounding at L = 20 ticks and at no other lag; without the flags, at lag 0."""
+    def lag_of(rec):
+        dev, ticks = read_csv(os.path.join(rec, "device.csv")), read_csv(os.path.join(rec, "ticks.csv"))
+        with open(os.path.join(rec, "summary.json")) as f:
+            live = json.load(f)["live"]
+        s = live["motion_scale"]
+        h = [[float(r["p" + a]) for a in "xyz"] for r in dev]
+        g = [[float(r["target_" + a]) for a in "xyz"] for r in ticks]
+        end = next(k for k, r in enumerate(dev) if int(r["clutch"]))
+        errs = {lag: max(abs(math.dist(g[k], g[0]) - s * math.dist(h[k - lag], h[0])) for k in range(lag + 1, end))
+                for lag in range(0, 41)}
+        return min(errs, key=errs.get), errs, live
+    rec = os.path.join(tmp, "rec")
+    out = record_a_hand(hapnav, scenarios, client, rec, 3.0, "--latency", "0.02", "--passivity")
+    check("support model max_normal, latency 20 ms one way, passivity controller on" in out, f"start line: {out}")
+    lag, errs, live = lag_of(rec)
+    check(live["latency_s"] == 0.02 and live["passivity"] is True and live["link_changes"] == [],
+          f"summary.json: latency {live['latency_s']}, passivity {live['passivity']}, changes {live['link_changes']}")
+    # The CSVs carry 9–10 significant digits of positions below 0.1 m: 1e-9 m bounds their rounding,
+    # while a lag one tick off misses by the hand's travel in a tick (tens of µm here).
+    check(lag == 20 and errs[20] <= 1e-9 < min(errs[19], errs[21]), f"target lag {lag} ticks, errors {errs[lag]:.3g} m "
+          f"(19: {errs[19]:.3g}, 21: {errs[21]:.3g})")
+    plain = os.path.join(tmp, "plain")
+    record_a_hand(hapnav, scenarios, client, plain, 3.0)
+    lag, errs, live = lag_of(plain)
+    check(live["latency_s"] == 0 and live["passivity"] is False and lag == 0 and errs[0] <= 1e-9,
+          f"without the flags: lag {lag}, error {errs[lag]:.3g} m, summary {live['latency_s']} {live['passivity']}")
 
 
 def check_replay(rec, rep, what):
@@ -308,6 +343,9 @@ def bad_input_exits_2_and_writes_nothing(hapnav, scenarios, client, tmp):
         (["--host", "192.0.2.1"], "--host: cannot bind UDP 192.0.2.1:47011"),  # TEST-NET-1: no local address
         (["--watchdog-timeout", "0"], "--watchdog-timeout"),
         (["--rt-priority", "100"], "--rt-priority"),
+        (["--latency", "0.5"], "--latency: must be in [0, 0.2] (the one-way latency, s), got 0.5"),
+        (["--latency", "-0.001"], "--latency: must be in [0, 0.2]"),
+        (["--latency", "nan"], "--latency: must be in [0, 0.2]"),
         (["--port", str(busy)], f"--port: cannot bind UDP 127.0.0.1:{busy}"),
         (["--device", "mouse"], "--device: expected network or replay:DIR, got 'mouse'"),
         (["--device", "replay:"], "--device: replay: needs a recording's directory"),
@@ -341,7 +379,8 @@ def help_documents_flags(hapnav, scenarios, client, tmp):
     r = subprocess.run([hapnav, "serve", "--help"], capture_output=True, text=True, timeout=60)
     check(r.returncode == 0, "serve --help failed")
     for flag in ["--port", "--host", "--exit-after", "--record", "--profile", "--support", "--motion-scale",
-                 "--watchdog-timeout", "--watchdog-ramp", "--rt-priority", "--device", "replay:DIR", "docs/device.md",
+                 "--watchdog-timeout", "--watchdog-ramp", "--rt-priority", "--latency", "--passivity", "--device",
+                 "replay:DIR", "docs/device.md",
                  "device_client.py"]:
         check(flag in r.stdout, "serve --help lacks " + flag)
     r = subprocess.run([sys.executable, client, "--help"], capture_output=True, text=True, timeout=60)
