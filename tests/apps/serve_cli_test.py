@@ -193,7 +193,10 @@ def starts_with_latency_and_passivity(hapnav, scenarios, client, tmp):
         s = live["motion_scale"]
         h = [[float(r["p" + a]) for a in "xyz"] for r in dev]
         g = [[float(r["target_" + a]) for a in "xyz"] for r in ticks]
-        end = next(k for k, r in enumerate(dev) if int(r["clutch"]))
+        # Up to the clutch, or to a watchdog trip on a machine too busy for the client's 1 kHz
+        # (the readings then hold, and the recovery may re-anchor the mapping).
+        end = next(k for k, r in enumerate(dev) if int(r["clutch"]) or r["state"] in ("RAMPING", "FAULT"))
+        check(end > 500, f"{rec}: only {end} ticks before the clutch or a watchdog trip")
         errs = {lag: max(abs(math.dist(g[k], g[0]) - s * math.dist(h[k - lag], h[0])) for k in range(lag + 1, end))
                 for lag in range(0, 41)}
         return min(errs, key=errs.get), errs, live
