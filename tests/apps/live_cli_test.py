@@ -292,6 +292,16 @@ def parameters_change_while_running(hapnav, scenarios, docs, client, tmp):
     check("profile desktop refused: a network device is connected, started as touch (max 3.3 N)" in r.stdout,
           f"no refusal: {r.stdout}")
     check("device profile omni (max 3.3 N) from the next tick" in r.stdout, f"omni not taken: {r.stdout}")
+    # Started with a latency and the controller on (--latency, --passivity): said, kept in
+    # summary.json, nothing changed while running; the panel starts from them.
+    rec = os.path.join(tmp, "started")
+    r = run(hapnav, "live", scenario, "--latency", "0.05", "--passivity", "--exit-after", "1", "--no-3d", "--record", rec)
+    check(r.returncode == 0 and "latency 50 ms one way, passivity controller on" in r.stdout,
+          f"live --latency --passivity: exit {r.returncode}: {r.stdout} {r.stderr}")
+    with open(os.path.join(rec, "summary.json")) as f:
+        started = json.load(f)["live"]
+    check(started["latency_s"] == 0.05 and started["passivity"] is True and started["link_changes"] == [],
+          f"summary.json: {started['latency_s']} {started['passivity']} {started['link_changes']}")
 
 
 def one_line_exit_2(r, what, needle):
@@ -333,7 +343,8 @@ def bad_input_exits_2(hapnav, scenarios, docs, client, tmp):
                          (["--screenshot", os.path.join(tmp, "no", "such", "shot.png")], "--screenshot"),
                          (["--fps", "0"], "--fps"),
                          (["--script", os.path.join(tmp, "missing.yaml")], "missing.yaml"),
-                         (["--camera", "endoscope"], "--camera")]:
+                         (["--camera", "endoscope"], "--camera"),
+                         (["--latency", "0.3"], "--latency: must be in [0, 0.2]")]:
         r = run(hapnav, "live", scenario, *args, "--exit-after", "1")
         one_line_exit_2(r, " ".join(args), needle)
     # A display that cannot open (none at :999, whatever xvfb-run started).
