@@ -149,6 +149,9 @@ ForceResult ForceModel::EvaluateContinuousAura(const Pose& X_WT, const DistanceF
   const double reach = margin_m_ + satellites_.aura_m;
   int dropped = 0;
   const std::size_t n = surface_->NearestPerPart(X_WT, field, reach, nearest_, &dropped);
+  surface_minimum_valid_ = n > 0 && dropped == 0;
+  surface_minimum_m_ = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < n; ++j) surface_minimum_m_ = std::min(surface_minimum_m_, nearest_[j].phi_m);
   const Mat3 R_WT = X_WT.linear();
   const Vec3 p_WTo = X_WT.translation();
   Vec3 sum = Vec3::Zero(), torque = Vec3::Zero();
@@ -207,6 +210,7 @@ ForceResult ForceModel::EvaluateContinuousAura(const Pose& X_WT, const DistanceF
 
 ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) noexcept {
   ForceResult out;
+  surface_minimum_valid_ = false;
   if (!FinitePose(X_WT)) {
     out.fault = true;
     return out;

@@ -191,6 +191,14 @@ class ForceModel {
   /// Per-satellite states of the last Evaluate, same order as satellites().points (the positions
   /// of satellites the culling skipped are filled in here, O(N)).
   std::span<const SatelliteState> satellite_states() const;
+  /// kContinuousAura: the least φ over its tool-surface sample at the last Evaluate (m), when some
+  /// object of the field came within the reach m + δ and none was left out. Each object's minimum
+  /// there is ToolSurfaceDistance's exact one, so this is ToolSurfaceDistance::operator() of the
+  /// same tool, pose and field, to the bit (a reader of both, the scenario run, reads it once).
+  /// Otherwise, and for the other kinds: none.
+  std::optional<double> last_surface_minimum_m() const noexcept {
+    return surface_minimum_valid_ ? std::optional<double>(surface_minimum_m_) : std::nullopt;
+  }
 
  private:
   // Evaluate for kContinuousAura.
@@ -260,6 +268,8 @@ class ForceModel {
   std::optional<ToolSurfaceDistance> surface_;
   std::vector<ToolSurfaceDistance::PartNearest> nearest_;
   std::vector<ToolSurfaceDistance::PointReading> window_;  // one object's points near its minimum
+  double surface_minimum_m_ = 0.0;                         // last_surface_minimum_m()
+  bool surface_minimum_valid_ = false;
 };
 
 /// What every model of a comparison shares: the tool, the main layout, the mapping and margin.

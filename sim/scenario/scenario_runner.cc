@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -89,6 +90,14 @@ RunOutput RunTicks(const Scenario& s, TickSink* sink, bool hold, const std::func
   std::vector<haptics::UnfeltContactRule> unfelt_rules;
   for (const haptics::ForceModel& m : models) unfelt_rules.push_back(haptics::UnfeltContactRule::For(m));
   const haptics::ToolSurfaceDistance tool_distance(s.tool);
+  // A continuous_aura model on the same tool has found the tool-surface minimum whenever an object
+  // is within its reach: the tool distance is then read from it (the same value, to the bit).
+  std::optional<std::size_t> surface_minimum_from;
+  for (std::size_t i = 0; i < kinds.size() && !surface_minimum_from; ++i) {
+    if (kinds[i] == ForceModelKind::kContinuousAura && model_config.tool.kind == s.tool.kind &&
+        model_config.tool.radius_m == s.tool.radius_m && model_config.tool.length_m == s.tool.length_m)
+      surface_minimum_from = i;
+  }
 
   const Vec3& axis = traj.tool_axis_W;
   const InputPlace first_at = traj.point_at.empty() ? traj.at : traj.point_at.front();
@@ -145,7 +154,13 @@ RunOutput RunTicks(const Scenario& s, TickSink* sink, bool hold, const std::func
     rec.tip_W = X_WT.translation();
     rec.R_WT = X_WT.linear();
     rec.tracking_error_m = (rec.tip_W - target).norm();
-    rec.tool_distance_m = tool_distance(X_WT, w.field);
+    for (std::size_t i = 0; i < models.size(); ++i) {
+      results[i] =
+          reads_from[i] == i ? models[i].Evaluate(X_WT, w.field) : models[i].FromReadings(results[reads_from[i]]);
+    }
+    const std::optional<double> surface_minimum =
+        surface_minimum_from ? models[*surface_minimum_from].last_surface_minimum_m() : std::nullopt;
+    rec.tool_distance_m = surface_minimum ? *surface_minimum : tool_distance(X_WT, w.field);
     for (int id = 0; id < slave.tissue_count(); ++id)
       rec.penetration_m[static_cast<std::size_t>(id)] = slave.CurrentPenetration(id);
     if (k == ik_missed_tick) ik_missed_q = rec.q;
@@ -157,8 +172,6 @@ RunOutput RunTicks(const Scenario& s, TickSink* sink, bool hold, const std::func
     sample.R_WT = rec.R_WT;
     sample.tool_distance_m = rec.tool_distance_m;
     for (std::size_t i = 0; i < models.size(); ++i) {
-      results[i] =
-          reads_from[i] == i ? models[i].Evaluate(X_WT, w.field) : models[i].FromReadings(results[reads_from[i]]);
       sample.force_W = results[i].force_W;
       metrics[i].Add(sample);
       out.models[i].max_contacts = std::max(out.models[i].max_contacts, results[i].contacts);

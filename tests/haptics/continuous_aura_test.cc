@@ -5,11 +5,13 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
 #include "haptics/analytic_fields.h"
 #include "haptics/force_model.h"
+#include "haptics/region_library.h"
 #include "haptics/tool_surface_distance.h"
 
 namespace hapnav::haptics {
@@ -109,6 +111,48 @@ TEST(ContinuousAura, OpposedObjectsFadeToZeroAtTheCentre) {
   const ForceResult off = model.Evaluate(TipAt(Vec3(e, 0, 0)), gap);
   EXPECT_NEAR(off.force_W.x(), -2.0 * k * e, 1e-3 * 2.0 * k * e);
   EXPECT_NEAR(off.force_W.norm(), 2.0 * k * e, 1e-3 * 2.0 * k * e);
+}
+
+// What the scenario run reads as the tool distance when it has a continuous_aura model: the
+// model's least φ over the tool sample, which must be ToolSurfaceDistance's to the bit wherever it
+// is given (an object within m + δ), and given nowhere else. Down between the voxelised gap's two
+// nerves, and off to the side of the exact one, from far (no object within reach) to inside.
+TEST(ContinuousAura, ItsSurfaceMinimumIsTheToolDistanceToTheBitWhereAnObjectIsWithinReach) {
+  HapticsConfig config;
+  const ToolSurfaceDistance tool_distance(config.tool);
+  const double reach = config.margin_m + config.layout.aura_m;
+  RegionConfig voxel;
+  voxel.shape = RegionShape::kGap;
+  RegionConfig exact = voxel;
+  exact.voxelised = false;
+  for (const RegionConfig& o : {voxel, exact}) {
+    const Region gap = MakeRegion(o);
+    ForceModel model = MakeForceModel(ForceModelKind::kContinuousAura, config);
+    int given = 0, none = 0;
+    for (const Vec3& at : {Vec3(0, 0, 8 * mm), Vec3(0, 0, 3 * mm), Vec3(0, 0, 1 * mm), Vec3(0, 0.3 * mm, 0.2 * mm),
+                           Vec3(0.5 * mm, 0.8 * mm, -0.5 * mm), Vec3(0, 1.6 * mm, -1 * mm), Vec3(0, -1.2 * mm, 0)}) {
+      const Pose X = TipAt(at);
+      model.Evaluate(X, *gap.field);
+      const double d = tool_distance(X, *gap.field);
+      if (const std::optional<double> m = model.last_surface_minimum_m()) {
+        EXPECT_EQ(*m, d) << "at " << at.transpose() / mm << " mm, voxelised " << o.voxelised;
+        ++given;
+      } else {
+        EXPECT_GE(d, reach) << "at " << at.transpose() / mm << " mm, voxelised " << o.voxelised;
+        ++none;
+      }
+    }
+    EXPECT_GE(given, 4);
+    EXPECT_GE(none, 1);
+    // A non-finite pose forgets it; the other kinds never give one.
+    Pose bad = Pose::Identity();
+    bad.translation().x() = std::nan("");
+    model.Evaluate(bad, *gap.field);
+    EXPECT_FALSE(model.last_surface_minimum_m().has_value());
+    ForceModel max_normal = MakeForceModel(ForceModelKind::kMaxNormal, config);
+    max_normal.Evaluate(TipAt(Vec3(0, 0, 0.2 * mm)), *gap.field);
+    EXPECT_FALSE(max_normal.last_surface_minimum_m().has_value());
+  }
 }
 
 TEST(ContinuousAura, RejectsABadAuraOrMarginAndFaultsOnANonFinitePose) {
