@@ -108,8 +108,10 @@ sim::LiveConfig LiveConfigFrom(const LiveFlags& f, const sim::Scenario& scenario
 
 std::string LinkAtStart(const sim::LiveConfig& config) {
   std::string out;
-  if (config.link.master_to_slave.latency_s > 0)
-    out += fmt::format(", latency {:g} ms one way", config.link.master_to_slave.latency_s * 1e3);
+  // The latency the channels run, in whole ticks (summary.json's live.latency_s).
+  const sim::TeleopChannelConfig& m2s = config.link.master_to_slave;
+  if (const int ticks = m2s.LatencyTicks(); ticks > 0)
+    out += fmt::format(", latency {:g} ms one way", ticks * m2s.period_s * 1e3);
   if (config.link.passivity.controller_enabled) out += ", passivity controller on";
   return out;
 }
