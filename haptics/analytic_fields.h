@@ -24,7 +24,11 @@ class PlaneField final : public DistanceField {
   const Vec3& point_W() const { return point_W_; }
   const Vec3& normal_W() const { return normal_W_; }
 
+  /// Never changes: its own shape number, fixed in the world.
+  FieldState state() const noexcept override { return {shape_.value(), Pose::Identity()}; }
+
  private:
+  ShapeNumber shape_;
   Vec3 point_W_;
   Vec3 normal_W_;
 };
@@ -38,7 +42,11 @@ class SphereField final : public DistanceField {
   const Vec3& centre_W() const { return centre_W_; }
   double radius_m() const { return radius_m_; }
 
+  /// Never changes: its own shape number, fixed in the world.
+  FieldState state() const noexcept override { return {shape_.value(), Pose::Identity()}; }
+
  private:
+  ShapeNumber shape_;
   Vec3 centre_W_;
   double radius_m_;
 };
@@ -57,7 +65,11 @@ class CapsuleField final : public DistanceField {
   const Vec3& b_W() const { return b_W_; }
   double radius_m() const { return radius_m_; }
 
+  /// Never changes: its own shape number, fixed in the world.
+  FieldState state() const noexcept override { return {shape_.value(), Pose::Identity()}; }
+
  private:
+  ShapeNumber shape_;
   Vec3 a_W_;
   Vec3 b_W_;
   double radius_m_;
@@ -79,7 +91,11 @@ class BoxField final : public DistanceField {
   const Pose& X_WB() const { return X_WB_; }
   const Vec3& half_extents_m() const { return half_extents_m_; }
 
+  /// Never changes: its own shape number, fixed in the world.
+  FieldState state() const noexcept override { return {shape_.value(), Pose::Identity()}; }
+
  private:
+  ShapeNumber shape_;
   Pose X_WB_;
   Pose X_BW_;
   Vec3 half_extents_m_;

@@ -1,6 +1,9 @@
 #pragma once
 // The signed-distance interface every force model reads (docs/design.md §4, §5).
 
+#include <limits>
+
+#include "haptics/field_state.h"
 #include "haptics/geometry_types.h"
 
 namespace hapnav::haptics {
@@ -63,6 +66,14 @@ class DistanceField {
   /// an empty union has no part. part(k) for 0 ≤ k < part_count().
   virtual int part_count() const noexcept { return 1; }
   virtual const DistanceField& part(int /*k*/) const noexcept { return *this; }
+  /// How φ changes between calls (FieldState): a fixed shape and its frame, or shape 0 (the
+  /// default) when nothing may be carried from one call to the next. Fields that never change
+  /// report a ShapeNumber of theirs and the identity frame; a moving field its inner shape and
+  /// its pose. noexcept, allocation free.
+  virtual FieldState state() const noexcept { return {}; }
+  /// Outside its samples φ reads a lower bound that is ≥ this (m): a sampled field's padding;
+  /// +∞ for a field whose φ is exact everywhere. A minimum of φ below it is a minimum of samples.
+  virtual double lower_bound_floor_m() const noexcept { return std::numeric_limits<double>::infinity(); }
 };
 
 }  // namespace hapnav::haptics

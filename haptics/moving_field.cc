@@ -60,4 +60,10 @@ void MovingField::PhiMany(const Vec3* p_W, int n, double* phi_m) const noexcept 
   }
 }
 
+FieldState MovingField::state() const noexcept {
+  const FieldState inner = inner_->state();
+  if (inner.shape == 0) return {};
+  return {inner.shape, X_WO_ * inner.X_WO};
+}
+
 }  // namespace hapnav::haptics

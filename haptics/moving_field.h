@@ -43,6 +43,10 @@ class MovingField final : public DistanceField {
   /// The inner field's (a rigid motion keeps distances).
   double lipschitz_bound() const noexcept override { return inner_->lipschitz_bound(); }
   double level_tolerance_m() const noexcept override { return inner_->level_tolerance_m(); }
+  /// The inner field's shape, seen through X_WO (and the inner field's own frame, if it has one);
+  /// shape 0 when the inner field reports none. Moving O changes the frame, not the shape.
+  FieldState state() const noexcept override;
+  double lower_bound_floor_m() const noexcept override { return inner_->lower_bound_floor_m(); }
 
  private:
   std::shared_ptr<const DistanceField> inner_;

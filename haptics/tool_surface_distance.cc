@@ -70,6 +70,7 @@ ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
   batch_index_.resize(point_bound_.size());
   batch_W_.resize(std::max(point_bound_.size(), ref_count));
   batch_phi_.resize(batch_W_.size());
+  carried_ = CarriedBounds(points_T_, cluster_begin_);
   // The coarse-to-fine tree: a complete binary tree stored heap-style, each node halving its
   // range of clusters; a node's reference is the middle one of its range.
   std::size_t capacity = 1;
@@ -107,18 +108,24 @@ void ToolSurfaceDistance::ReadReferences(const Pose& X_WT, const DistanceField& 
 }
 
 double ToolSurfaceDistance::MinOverPart(const Pose& X_WT, const DistanceField& part, const double* phi_ref, double best,
-                                        const ClusterPoint** argmin) const {
-  auto take = [&](const ClusterPoint& p) {
-    const double phi = part.Phi(X_WT * p.p_T);
+                                        const ClusterPoint** argmin, CarriedBounds::Part* keep) const {
+  std::size_t found = CarriedBounds::kNone;  // the point of the minimum, for keep's seed
+  auto take = [&](std::size_t i) {
+    const double phi = part.Phi(X_WT * cluster_points_[i].p_T);
+    if (keep) keep->KeepReading(i, phi);
     if (phi < best) {
       best = phi;
-      if (argmin) *argmin = &p;
+      found = i;
+      if (argmin) *argmin = &cluster_points_[i];
     }
   };
   const double lipschitz = part.lipschitz_bound();
   const std::size_t refs = refs_T_.size();
   for (std::size_t r = 0; r < refs; ++r) {
     cluster_low_[r] = phi_ref[r] - lipschitz * cover_[r];
+    if (keep) {
+      for (std::size_t i = cluster_begin_[r]; i < cluster_begin_[r + 1]; ++i) keep->KeepBound(i, cluster_low_[r]);
+    }
     // Insertion by increasing bound; ties keep the axis order.
     std::size_t at = r;
     while (at > 0 && cluster_low_[cluster_order_[at - 1]] > cluster_low_[r]) {
@@ -136,10 +143,11 @@ double ToolSurfaceDistance::MinOverPart(const Pose& X_WT, const DistanceField& p
     std::size_t seed = 0;
     for (std::size_t i = 0; i < count; ++i) {
       point_bound_[i] = Bound(cluster_points_[begin + i], r, lipschitz, phi_ref);
+      if (keep) keep->KeepBound(begin + i, point_bound_[i]);
       if (point_bound_[i] < point_bound_[seed]) seed = i;
     }
     if (count == 0 || !(point_bound_[seed] < best)) continue;
-    take(cluster_points_[begin + seed]);
+    take(begin + seed);
     // The rest as one batch: a point the one-by-one order would skip (its bound ≥ a minimum
     // found meanwhile) reads φ ≥ that bound, so it never wins; the result is the same.
     std::size_t batch = 0;
@@ -150,17 +158,64 @@ double ToolSurfaceDistance::MinOverPart(const Pose& X_WT, const DistanceField& p
     }
     part.PhiMany(batch_W_.data(), static_cast<int>(batch), batch_phi_.data());
     for (std::size_t b = 0; b < batch; ++b) {
+      const std::size_t i = begin + batch_index_[b];
+      if (keep) keep->KeepReading(i, batch_phi_[b]);
       if (batch_phi_[b] < best) {
         best = batch_phi_[b];
-        if (argmin) *argmin = &cluster_points_[begin + batch_index_[b]];
+        found = i;
+        if (argmin) *argmin = &cluster_points_[i];
       }
     }
+  }
+  if (keep) {
+    for (std::size_t r = 0; r < refs; ++r) keep->Refresh(r, cluster_begin_[r], cluster_begin_[r + 1]);
+    if (found != CarriedBounds::kNone) keep->seed = found;
+    keep->fresh = false;
   }
   return best;
 }
 
-double ToolSurfaceDistance::operator()(const Pose& X_WT, const DistanceField& field) const {
-  if (!X_WT.matrix().allFinite()) return std::numeric_limits<double>::quiet_NaN();
+double ToolSurfaceDistance::CarriedMinOverPart(const Pose& X_WT, const DistanceField& part, CarriedBounds::Part& mem,
+                                               double best, std::size_t* argmin, bool* tied) const {
+  std::size_t found = CarriedBounds::kNone;
+  int ties = 0;  // points reading the minimum so far, after the first
+  auto consider = [&](std::size_t i, double phi) {
+    mem.KeepReading(i, phi);
+    if (phi < best) {
+      best = phi;
+      found = i;
+      ties = 0;
+    } else if (phi == best && found != CarriedBounds::kNone) {
+      ++ties;
+    }
+  };
+  const std::size_t seed = mem.seed;
+  if (seed != CarriedBounds::kNone && mem.stamp[seed] <= mem.Threshold(best))
+    consider(seed, part.Phi(X_WT * cluster_points_[seed].p_T));
+  const std::size_t clusters = cluster_begin_.size() - 1;
+  for (std::size_t r = 0; r < clusters; ++r) {
+    const double threshold = mem.Threshold(best);
+    if (mem.least[r] > threshold) continue;
+    const std::size_t begin = cluster_begin_[r], end = cluster_begin_[r + 1];
+    std::size_t batch = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      // The seed was read above if it could win (and its stamp is now its reading).
+      if (i == seed || mem.stamp[i] > threshold) continue;
+      batch_index_[batch] = i;
+      batch_W_[batch++] = X_WT * cluster_points_[i].p_T;
+    }
+    part.PhiMany(batch_W_.data(), static_cast<int>(batch), batch_phi_.data());
+    for (std::size_t b = 0; b < batch; ++b) consider(batch_index_[b], batch_phi_[b]);
+    mem.Refresh(r, begin, end);
+  }
+  if (found != CarriedBounds::kNone) mem.seed = found;
+  *argmin = found;
+  *tied = ties > 0;
+  return best;
+}
+
+double ToolSurfaceDistance::ReferenceMinimum(const Pose& X_WT, const DistanceField& field,
+                                             CarriedBounds::Part* const* mem) const {
   const std::size_t refs = refs_T_.size();
   const int parts = field.part_count();
   const int sorted = std::min(parts, kSortedParts);
@@ -185,9 +240,11 @@ double ToolSurfaceDistance::operator()(const Pose& X_WT, const DistanceField& fi
   }
   double best = std::numeric_limits<double>::infinity();
   for (int n = 0; n < sorted; ++n) {
-    if (!(part_low[n] < best)) break;  // this part and every later one
     const int k = part_order[n];
-    best = MinOverPart(X_WT, field.part(k), &phi_ref_[static_cast<std::size_t>(k) * refs], best);
+    // From the first part whose bound is not below the minimum on, no part reads below it; one
+    // with a memory still leaves its cluster bounds there.
+    if (!(part_low[n] < best) && mem[k] == nullptr) break;
+    best = MinOverPart(X_WT, field.part(k), &phi_ref_[static_cast<std::size_t>(k) * refs], best, nullptr, mem[k]);
   }
   // Parts beyond the kept ones, in their order (their references overwrite the first slot).
   for (int k = sorted; k < parts; ++k) {
@@ -198,6 +255,46 @@ double ToolSurfaceDistance::operator()(const Pose& X_WT, const DistanceField& fi
   return best;
 }
 
+double ToolSurfaceDistance::operator()(const Pose& X_WT, const DistanceField& field) const {
+  if (!X_WT.matrix().allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  const int parts = field.part_count();
+  std::array<CarriedBounds::Part*, kSortedParts> mem{};
+  bool carried = parts <= CarriedBounds::kSlots;
+  for (int k = 0; k < parts && carried; ++k) {
+    mem[k] = carried_.Advance(field.part(k), X_WT);
+    carried = mem[k] != nullptr && !mem[k]->fresh;
+  }
+  if (!carried) return ReferenceMinimum(X_WT, field, mem.data());
+  // Parts by increasing carried bound at their last minimum: the nearest sets a low minimum first.
+  std::array<int, CarriedBounds::kSlots> order{};
+  std::array<double, CarriedBounds::kSlots> low{};
+  double floor = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < parts; ++k) {
+    const CarriedBounds::Part& m = *mem[k];
+    const double l = m.seed == CarriedBounds::kNone ? -std::numeric_limits<double>::infinity()
+                                                    : m.stamp[m.seed] - m.lipschitz * m.budget_m;
+    int at = k;
+    while (at > 0 && low[at - 1] > l) {
+      low[at] = low[at - 1];
+      order[at] = order[at - 1];
+      --at;
+    }
+    low[at] = l;
+    order[at] = k;
+    floor = std::min(floor, field.part(k).lower_bound_floor_m());
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (int n = 0; n < parts; ++n) {
+    const int k = order[n];
+    std::size_t argmin = CarriedBounds::kNone;
+    bool tied = false;
+    best = CarriedMinOverPart(X_WT, field.part(k), *mem[k], best, &argmin, &tied);
+  }
+  // A minimum at or above a floor may rest on a lower bound a skipped point beats: by references.
+  if (!(best < floor)) return ReferenceMinimum(X_WT, field, mem.data());
+  return best;
+}
+
 std::size_t ToolSurfaceDistance::NearestPerPart(const Pose& X_WT, const DistanceField& field, double below_m,
                                                 std::span<PartNearest> out, int* dropped) const {
   if (dropped) *dropped = 0;
@@ -205,9 +302,23 @@ std::size_t ToolSurfaceDistance::NearestPerPart(const Pose& X_WT, const Distance
   std::size_t n = 0;
   for (int k = 0; k < field.part_count(); ++k) {
     const DistanceField& part = field.part(k);
-    ReadReferences(X_WT, part, phi_ref_.data());
+    CarriedBounds::Part* mem = carried_.Advance(part, X_WT);
     const ClusterPoint* nearest = nullptr;
-    const double phi = MinOverPart(X_WT, part, phi_ref_.data(), below_m, &nearest);
+    double phi = below_m;
+    bool by_references = true;
+    if (mem != nullptr && !mem->fresh && below_m < part.lower_bound_floor_m()) {
+      std::size_t argmin = CarriedBounds::kNone;
+      bool tied = false;
+      phi = CarriedMinOverPart(X_WT, part, *mem, below_m, &argmin, &tied);
+      // A tie is decided by the reading order, which is the reference pass's.
+      by_references = tied;
+      if (argmin != CarriedBounds::kNone) nearest = &cluster_points_[argmin];
+    }
+    if (by_references) {
+      nearest = nullptr;
+      ReadReferences(X_WT, part, phi_ref_.data());
+      phi = MinOverPart(X_WT, part, phi_ref_.data(), below_m, &nearest, mem);
+    }
     if (nearest == nullptr) continue;
     if (n == out.size()) {
       if (dropped) ++*dropped;
@@ -222,19 +333,44 @@ std::size_t ToolSurfaceDistance::PointsBelow(const Pose& X_WT, const DistanceFie
                                              std::span<PointReading> out, int* dropped) const {
   if (dropped) *dropped = 0;
   if (!X_WT.matrix().allFinite()) return 0;
-  ReadReferences(X_WT, part, phi_ref_.data());
+  CarriedBounds::Part* mem = carried_.Advance(part, X_WT);
+  const bool carried = mem != nullptr && !mem->fresh && below_m < part.lower_bound_floor_m();
   const double lipschitz = part.lipschitz_bound();
+  if (!carried) ReadReferences(X_WT, part, phi_ref_.data());
   std::size_t n = 0;
   for (std::size_t r = 0; r + 1 < cluster_begin_.size(); ++r) {
-    if (!(phi_ref_[r] - lipschitz * cover_[r] < below_m)) continue;
+    const std::size_t begin = cluster_begin_[r], end = cluster_begin_[r + 1];
+    // Which points may read below below_m: by their carried stamps, or by the references (then
+    // their bounds are kept for the next call).
     std::size_t batch = 0;
-    for (std::size_t i = cluster_begin_[r]; i < cluster_begin_[r + 1]; ++i) {
-      if (!(Bound(cluster_points_[i], r, lipschitz, phi_ref_.data()) < below_m)) continue;
-      batch_index_[batch] = i;
-      batch_W_[batch++] = X_WT * cluster_points_[i].p_T;
+    if (carried) {
+      const double threshold = mem->Threshold(below_m);
+      if (mem->least[r] > threshold) continue;
+      for (std::size_t i = begin; i < end; ++i) {
+        if (mem->stamp[i] > threshold) continue;
+        batch_index_[batch] = i;
+        batch_W_[batch++] = X_WT * cluster_points_[i].p_T;
+      }
+    } else {
+      const double low = phi_ref_[r] - lipschitz * cover_[r];
+      if (mem) {
+        for (std::size_t i = begin; i < end; ++i) mem->KeepBound(i, low);
+      }
+      if (!(low < below_m)) {
+        if (mem) mem->Refresh(r, begin, end);
+        continue;
+      }
+      for (std::size_t i = begin; i < end; ++i) {
+        const double bound = Bound(cluster_points_[i], r, lipschitz, phi_ref_.data());
+        if (mem) mem->KeepBound(i, bound);
+        if (!(bound < below_m)) continue;
+        batch_index_[batch] = i;
+        batch_W_[batch++] = X_WT * cluster_points_[i].p_T;
+      }
     }
     part.PhiMany(batch_W_.data(), static_cast<int>(batch), batch_phi_.data());
     for (std::size_t b = 0; b < batch; ++b) {
+      if (mem) mem->KeepReading(batch_index_[b], batch_phi_[b]);
       if (!(batch_phi_[b] < below_m)) continue;
       if (n == out.size()) {
         if (dropped) ++*dropped;
@@ -243,7 +379,9 @@ std::size_t ToolSurfaceDistance::PointsBelow(const Pose& X_WT, const DistanceFie
       const ClusterPoint& p = cluster_points_[batch_index_[b]];
       out[n++] = PointReading{p.p_T, p.n_T, batch_phi_[b]};
     }
+    if (mem) mem->Refresh(r, begin, end);
   }
+  if (mem) mem->fresh = false;
   return n;
 }
 

@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "haptics/carried_bounds.h"
 #include "haptics/distance_field.h"
 #include "haptics/tool_shape.h"
 
@@ -31,6 +32,16 @@ namespace hapnav::haptics {
 /// below the minimum gives the brute-force minimum over the sample wherever the Lipschitz bounds
 /// hold — inside every field's sample box; beyond a sampled field's padding φ is a lower bound
 /// there (DistanceField's contract), and so is the result.
+///
+/// Carried bounds (haptics/carried_bounds.h): for parts with a shape number (DistanceField::state)
+/// the bound at every point is also kept from call to call, less the Lipschitz bound times how far
+/// the point can have moved in the part's frame since, and a point is read only where that bound
+/// too is below the minimum. A tool that moves a few µm a tick re-reads the few points near its
+/// minimum instead of a cluster. The result is the same brute-force minimum, to the bit: the carried
+/// pass is used where the minimum lies below every part's lower_bound_floor_m (where every skipped
+/// point's bound holds) and, for NearestPerPart, where one point alone reads the minimum (so the
+/// reading order, which decides ties, cannot matter); elsewhere, and for a part first seen or
+/// without a shape number, the reference pass above runs and leaves its bounds for the next call.
 /// Keeps scratch buffers sized at construction, so calls do not allocate; not thread-safe.
 class ToolSurfaceDistance {
  public:
@@ -94,8 +105,19 @@ class ToolSurfaceDistance {
   // min(best, min of φ of `part` over the sample), reading only the points whose bound is
   // below the running minimum; phi_ref holds the part's reference readings. *argmin (when given)
   // is set to the point each time the minimum drops below best.
+  // keep (when given) is left with a bound at every point: the readings, each read point's
+  // reference bound, and a skipped cluster's cluster bound.
   double MinOverPart(const Pose& X_WT, const DistanceField& part, const double* phi_ref, double best,
-                     const ClusterPoint** argmin = nullptr) const;
+                     const ClusterPoint** argmin = nullptr, CarriedBounds::Part* keep = nullptr) const;
+  // The same minimum from the carried bounds of `mem` alone (no reference readings): its seed
+  // first, then every point whose stamp is below the threshold, a cluster at a time (skipping the
+  // clusters whose least stamp is above it). *argmin: the point of the minimum (CarriedBounds::kNone
+  // when none reads below best); *tied: another point read the same value.
+  double CarriedMinOverPart(const Pose& X_WT, const DistanceField& part, CarriedBounds::Part& mem, double best,
+                            std::size_t* argmin, bool* tied) const;
+  // operator() by references, part by part (mem[k]: the memory to leave part k's bounds in, or
+  // null; for k < kSortedParts).
+  double ReferenceMinimum(const Pose& X_WT, const DistanceField& field, CarriedBounds::Part* const* mem) const;
 
   std::vector<Vec3> points_T_;
   std::vector<Vec3> normals_T_;               // outward unit normal at each point of points_T_
@@ -120,6 +142,7 @@ class ToolSurfaceDistance {
   mutable std::vector<std::size_t> batch_index_;
   mutable std::vector<Vec3> batch_W_;
   mutable std::vector<double> batch_phi_;
+  mutable CarriedBounds carried_;
 };
 
 }  // namespace hapnav::haptics

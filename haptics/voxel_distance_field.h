@@ -140,6 +140,10 @@ class VoxelDistanceField final : public DistanceField {
   /// kLevelToleranceInSpacings of the finest spacing (see DistanceField::level_tolerance_m).
   double level_tolerance_m() const noexcept override { return level_tolerance_m_; }
   static constexpr double kLevelToleranceInSpacings = 0.1;
+  /// Never changes after construction: its own shape number, fixed in the world.
+  FieldState state() const noexcept override { return {shape_.value(), Pose::Identity()}; }
+  /// The padding: outside the band φ reads max(padding, …) (above).
+  double lower_bound_floor_m() const noexcept override { return padding_m_; }
 
   /// Number of samples per axis of the sample box.
   const Index3& sample_dims() const { return dims_; }
@@ -202,6 +206,7 @@ class VoxelDistanceField final : public DistanceField {
   double cell_diagonal_m_ = 0.0;  // |metric spacing|
   double level_tolerance_m_ = 0.0;
   double lipschitz_ = 1.0;
+  ShapeNumber shape_;
   double zero_level_offset_m_ = 0.0;
   Mat3 A_ = Mat3::Identity();              // world → index, linear part
   Vec3 b_ = Vec3::Zero();                  // world → sample-box-relative index, offset
