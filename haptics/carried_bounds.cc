@@ -19,14 +19,14 @@ void CarriedBounds::Part::Refresh(std::size_t c, std::size_t begin, std::size_t 
   least[c] = m;
 }
 
-CarriedBounds::CarriedBounds(std::span<const Vec3> points_T, std::span<const std::size_t> cluster_begin) {
+CarriedBounds::CarriedBounds(std::span<const Vec3> points_T, std::span<const std::size_t> cluster_begin, int slots) {
   // A sphere holding the sample: its box's centre and the farthest point from it.
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const Vec3& p : points_T) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   if (!points_T.empty()) centre_T_ = 0.5 * (lo + hi);
   for (const Vec3& p : points_T) radius_m_ = std::max(radius_m_, (p - centre_T_).norm());
   const std::size_t clusters = cluster_begin.empty() ? 0 : cluster_begin.size() - 1;
-  slots_.resize(kSlots);
+  slots_.resize(static_cast<std::size_t>(std::max(1, slots)));
   for (Part& s : slots_) {
     s.stamp.assign(points_T.size(), -std::numeric_limits<double>::infinity());
     s.least.assign(clusters, -std::numeric_limits<double>::infinity());

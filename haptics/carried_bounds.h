@@ -31,7 +31,7 @@ namespace hapnav::haptics {
 /// the allowance. A tool moving a few µm a tick re-reads only the points within that motion of
 /// the minimum.
 ///
-/// The memory holds kSlots parts; a part not held gets the least recently used slot, fresh (every
+/// The memory holds kSlots parts (or as many as constructed with); a part not held gets the least recently used slot, fresh (every
 /// stamp −∞: the caller fills it by its cold pass). Sized at construction; Advance, Keep and
 /// Refresh allocate nothing. Not thread-safe.
 class CarriedBounds {
@@ -68,8 +68,8 @@ class CarriedBounds {
   };
 
   /// `points_T`: the sample in the tool frame; `cluster_begin`: cluster c is points
-  /// [cluster_begin[c], cluster_begin[c + 1]).
-  CarriedBounds(std::span<const Vec3> points_T, std::span<const std::size_t> cluster_begin);
+  /// [cluster_begin[c], cluster_begin[c + 1]) (empty: no clusters); `slots` parts held (≥ 1).
+  CarriedBounds(std::span<const Vec3> points_T, std::span<const std::size_t> cluster_begin, int slots = kSlots);
   CarriedBounds() = default;
 
   /// The memory of `part` with the tool at X_WT, its budget advanced by the motion since its last

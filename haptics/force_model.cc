@@ -108,6 +108,18 @@ ForceModel::ForceModel(ForceModelKind kind, SatelliteSet satellites, MappingFunc
       }
     }
   }
+  if (!references_T_.empty()) {
+    std::vector<Vec3> points_T;
+    points_T.reserve(satellites_.points.size());
+    for (const Satellite& s : satellites_.points) points_T.push_back(s.p_T);
+    carried_ = CarriedBounds(points_T, {}, 1);
+    cluster_stamp_.assign(clusters_.size(), -std::numeric_limits<double>::infinity());
+    cluster_least_.assign(clusters_.size(), -std::numeric_limits<double>::infinity());
+    cluster_of_.assign(satellites_.points.size(), 0);
+    for (std::size_t c = 0; c < clusters_.size(); ++c) {
+      for (std::size_t k = clusters_.begin[c]; k < clusters_.begin[c + 1]; ++k) cluster_of_[clusters_.order[k]] = c;
+    }
+  }
   const std::size_t batch = std::max(satellites_.points.size(), clusters_.size());
   query_W_.resize(batch);
   reading_.resize(batch);
@@ -222,38 +234,81 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
   }
   // In passes over the satellites the culling keeps (active_), so that the field readings of
   // different satellites, which do not depend on each other, are taken as one batch each.
-  const std::size_t active = CullSatellites(X_WT, field, &out);
-  ReadDirect(X_WT, field, active, &out);
+  CarriedBounds::Part* carried = CarriedFor(X_WT, field);
+  const std::size_t active = CullSatellites(X_WT, field, carried, &out);
+  ReadDirect(X_WT, field, active, carried, &out);
   MarchStalks(X_WT, field, active, &out);
   CombineReadings(X_WT, active, &out);
   Aggregate(&out);
   return out;
 }
 
-std::size_t ForceModel::CullSatellites(const Pose& X_WT, const DistanceField& field, ForceResult* out) noexcept {
+CarriedBounds::Part* ForceModel::CarriedFor(const Pose& X_WT, const DistanceField& field) noexcept {
+  if (references_T_.empty()) return nullptr;
+  CarriedBounds::Part* carried = carried_.Advance(field, X_WT);
+  if (carried == nullptr) return nullptr;
+  if (carried->fresh) {
+    std::fill(cluster_stamp_.begin(), cluster_stamp_.end(), -std::numeric_limits<double>::infinity());
+    std::fill(cluster_least_.begin(), cluster_least_.end(), -std::numeric_limits<double>::infinity());
+    carried->fresh = false;
+  }
+  // Below the floor every reading is the interpolant's, whose Lipschitz bound the stamps use.
+  if (!(margin_m_ + carried->lipschitz * satellites_.aura_m < field.lower_bound_floor_m())) return nullptr;
+  return carried;
+}
+
+std::size_t ForceModel::CullSatellites(const Pose& X_WT, const DistanceField& field, CarriedBounds::Part* carried,
+                                       ForceResult* out) noexcept {
   const double aura = satellites_.aura_m;
+  const std::size_t refs = references_T_.size();
+  const double cull_at = margin_m_ + aura;
+  const double lipschitz = field.lipschitz_bound();
+  const bool clustered = clusters_.size() > 0;
+  // Carried bounds: a stamp at or above `silent` bounds φ at or above m + L·δ (CarriedFor).
+  const double silent =
+      carried ? carried->Threshold(margin_m_ + carried->lipschitz * aura) : std::numeric_limits<double>::infinity();
+  auto cluster_silent = [&](std::size_t c) { return cluster_stamp_[c] >= silent || cluster_least_[c] >= silent; };
+  auto satellite_silent = [&](std::size_t i) {
+    return carried->stamp[i] >= silent || (clustered && cluster_stamp_[cluster_of_[i]] >= silent);
+  };
+  // A bound from this update's readings, kept as a stamp of every member of cluster c.
+  auto keep_cluster = [&](std::size_t c, double bound) {
+    const double a = bound - (CarriedBounds::kRelativeSlack * std::abs(bound) + CarriedBounds::kAbsoluteSlack_m) +
+                     carried->lipschitz * carried->budget_m;
+    if (a > cluster_stamp_[c]) cluster_stamp_[c] = a;
+  };
+  // The references are read unless the carried bounds leave every satellite out.
+  bool need_references = carried == nullptr;
+  if (!need_references) {
+    if (clustered) {
+      for (std::size_t c = 0; c < clusters_.size() && !need_references; ++c) need_references = !cluster_silent(c);
+    } else {
+      for (std::size_t i = 0; i < satellites_.points.size() && !need_references; ++i)
+        need_references = !satellite_silent(i);
+    }
+  }
   // Culling: φ is L-Lipschitz (L = field.lipschitz_bound()), so φ(p_i) ≥ φ(ref) − L·|p_i − ref|
   // for every reference point on the tool axis. A satellite whose bound reaches m + δ can neither
   // touch nor need its stalk.
   // The readings of each stage are independent of each other and taken as one batch.
   std::array<double, kMaxReferences> phi_ref{};
   std::array<Vec3, kMaxReferences> ref_W;
-  const std::size_t refs = references_T_.size();
-  for (std::size_t r = 0; r < refs; ++r) ref_W[r] = X_WT * references_T_[r];
-  field.PhiMany(ref_W.data(), static_cast<int>(refs), phi_ref.data());
-  out->field_queries += static_cast<int>(refs);
-  const double cull_at = margin_m_ + aura;
-  const double lipschitz = field.lipschitz_bound();
-  const bool clustered = clusters_.size() > 0;
+  if (need_references) {
+    for (std::size_t r = 0; r < refs; ++r) ref_W[r] = X_WT * references_T_[r];
+    field.PhiMany(ref_W.data(), static_cast<int>(refs), phi_ref.data());
+    out->field_queries += static_cast<int>(refs);
+  }
   if (clustered) {
     std::fill(in_live_cluster_.begin(), in_live_cluster_.end(), std::uint8_t{0});
     // Clusters the references rule out need no reading of their own: each member's bound from
     // the references is at least the cluster's, so the members would be culled below anyway.
     std::size_t to_read = 0;
     for (std::size_t c = 0; c < clusters_.size(); ++c) {
+      if (carried && cluster_silent(c)) continue;
       double bound = -std::numeric_limits<double>::infinity();
       for (std::size_t r = 0; r < refs; ++r)
         bound = std::max(bound, phi_ref[r] - lipschitz * cluster_reach_[c * refs + r]);
+      if (carried && refs > 0) keep_cluster(c, bound);
       if (refs > 0 && bound >= cull_at) continue;
       query_W_[to_read] = X_WT * clusters_.centres_T[c];
       cluster_read_[to_read++] = c;
@@ -262,11 +317,12 @@ std::size_t ForceModel::CullSatellites(const Pose& X_WT, const DistanceField& fi
     out->field_queries += static_cast<int>(to_read);
     for (std::size_t j = 0; j < to_read; ++j) {
       const std::size_t c = cluster_read_[j];
-      if (query_phi_[j] - lipschitz * clusters_.radii_m[c] >= cull_at) continue;
+      const double bound = query_phi_[j] - lipschitz * clusters_.radii_m[c];
+      if (carried) keep_cluster(c, bound);
+      if (bound >= cull_at) continue;
       in_live_cluster_[c] = 1;
     }
   }
-
   // The work comes in passes over the satellites that survive the culling (active_), so that the
   // field readings of different satellites, which do not depend on each other, follow one another
   // and overlap in the processor; each satellite's arithmetic is the same as in one pass.
@@ -284,8 +340,10 @@ std::size_t ForceModel::CullSatellites(const Pose& X_WT, const DistanceField& fi
     // A satellite that remembers its entry side is read wherever it is (haptics/entry_side.h).
     const bool remembered = entry_[i].active();
     if (refs > 0 && !remembered) {
+      if (carried && satellite_silent(i)) return;
       double bound = -std::numeric_limits<double>::infinity();
       for (std::size_t r = 0; r < refs; ++r) bound = std::max(bound, phi_ref[r] - lipschitz * reach_[i * refs + r]);
+      if (carried) carried->KeepReading(i, bound);
       if (bound >= cull_at) return;
     }
     active_[active++] = i;
@@ -322,7 +380,7 @@ std::span<const SatelliteState> ForceModel::satellite_states() const {
 }
 
 void ForceModel::ReadDirect(const Pose& X_WT, const DistanceField& field, std::size_t active,
-                            ForceResult* out) noexcept {
+                            CarriedBounds::Part* carried, ForceResult* out) noexcept {
   const Mat3 R_WT = X_WT.linear();
   const double aura = satellites_.aura_m;
   const double lipschitz = field.lipschitz_bound();
@@ -340,6 +398,7 @@ void ForceModel::ReadDirect(const Pose& X_WT, const DistanceField& field, std::s
     d.c = d.n.dot(d.s_W);
     states_[i].in_bounds = at.in_bounds;
     if (!at.in_bounds) ++out->out_of_bounds;
+    if (carried) carried->KeepReading(i, at.phi_m);
     // Thin-structure rule (see the header): read the stalk too where the direct reading may be
     // short — inside the region, or with the region behind the satellite.
     // Outside with the region behind: the stalk lies within δ of the satellite, so it can meet the
@@ -347,6 +406,17 @@ void ForceModel::ReadDirect(const Pose& X_WT, const DistanceField& field, std::s
     // be exact only for convex regions, and a voxel staircase is not convex).
     const bool stalk_may_hit = d.c > 0.0 && d.x > -lipschitz * aura;
     d.stalk = d.x > 0.0 || stalk_may_hit || entry_[i].active();
+  }
+  // The live clusters' least member stamps, tightened by this update's bounds and readings (a
+  // stamp only grows, so elsewhere the least held stays a bound).
+  if (carried) {
+    for (std::size_t c = 0; c < clusters_.size(); ++c) {
+      if (!in_live_cluster_[c]) continue;
+      double least = std::numeric_limits<double>::infinity();
+      for (std::size_t k = clusters_.begin[c]; k < clusters_.begin[c + 1]; ++k)
+        least = std::min(least, carried->stamp[clusters_.order[k]]);
+      cluster_least_[c] = least;
+    }
   }
 }
 

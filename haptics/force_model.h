@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "haptics/carried_bounds.h"
 #include "haptics/culling_clusters.h"
 #include "haptics/distance_field.h"
 #include "haptics/entry_side.h"
@@ -65,7 +66,7 @@ struct ForceResult {
   double net_force_N = 0.0;            ///< |Σ f_i|
   bool opposed = false;                ///< |Σf_i| < max_i|f_i|: contributions oppose (tool between regions)
   int crossed = 0;                     ///< satellites handled by the thin-structure rule
-  int out_of_bounds = 0;               ///< satellites that read a field's lower bound
+  int out_of_bounds = 0;               ///< satellites read that read a field's lower bound
   bool fault = false;                  ///< a non-finite pose or reading: the force was set to zero
   int field_queries = 0;               ///< distance-field evaluations this update took
   Vec3 sum_force_W = Vec3::Zero();     ///< Σf_i before the model's scaling, N (ForceModel::FromReadings)
@@ -120,6 +121,13 @@ struct ForceResult {
 ///    bound from each reference to the cluster's farthest member) is skipped without reading its
 ///    centre: far from the region an update costs its reference readings only. Either way a
 ///    culled satellite is one whose reading would add nothing.
+///  - Carried culling (exact): on a field with a shape number (DistanceField::state; a union of
+///    marked objects has one while they share a frame) every bound and direct reading of an update
+///    is kept for the next (haptics/carried_bounds.h), less L times how far the satellites can have
+///    moved since. A satellite (or a whole cluster) whose carried bound reaches m + L·δ reads
+///    φ ≥ m + L·δ: no force and no stalk, so it is left out, and an update whose satellites are all
+///    left out reads no reference. The forces, contacts and entry sides are those of the culling
+///    above, to the bit; `out_of_bounds` and `field_queries` count only the satellites read.
 ///  - Point shells (kSurfaceSum, kSurfaceMean): each point p_i of the tool's surface, with inward
 ///    normal −s_i, reads VPS's tangent-plane force (McNeely et al. 1999, §4): the plane
 ///    perpendicular to −s_i through the region's surface point nearest p_i, q_i = p_i − φ(p_i)·n_i;
@@ -210,8 +218,20 @@ class ForceModel {
   // marches those stalks in lockstep; CombineReadings takes each satellite's reading (direct,
   // stalk, entry side, or VPS's tangent plane), maps it through g and sums forces and torques into
   // `out` for Aggregate.
-  std::size_t CullSatellites(const Pose& X_WT, const DistanceField& field, ForceResult* out) noexcept;
-  void ReadDirect(const Pose& X_WT, const DistanceField& field, std::size_t active, ForceResult* out) noexcept;
+  // `carried` (CarriedFor; null: none) adds the satellites' carried bounds: a satellite whose
+  // bound reaches m + L·δ is left out without the references being read (see CarriedFor), and
+  // every bound and direct reading of this update is kept there.
+  std::size_t CullSatellites(const Pose& X_WT, const DistanceField& field, CarriedBounds::Part* carried,
+                             ForceResult* out) noexcept;
+  void ReadDirect(const Pose& X_WT, const DistanceField& field, std::size_t active, CarriedBounds::Part* carried,
+                  ForceResult* out) noexcept;
+  // The satellites' carried bounds on `field` at X_WT (haptics/carried_bounds.h), or null where
+  // nothing may be carried: a field without a shape number, a set too small for culling, or a
+  // silent level m + L·δ not below the field's floor. A satellite whose carried bound reaches that
+  // level reads φ ≥ m + L·δ: x = m − φ ≤ −L·δ, so it gives no force and needs no stalk (both need
+  // x > −L·δ): leaving it out changes no sum, contact count or entry side, and the update is the
+  // one the references alone give, to the bit.
+  CarriedBounds::Part* CarriedFor(const Pose& X_WT, const DistanceField& field) noexcept;
   void MarchStalks(const Pose& X_WT, const DistanceField& field, std::size_t active, ForceResult* out) noexcept;
   void CombineReadings(const Pose& X_WT, std::size_t active, ForceResult* out) noexcept;
   // The model's scaling of out->sum_force_W / sum_torque_W (given contacts and
@@ -263,6 +283,12 @@ class ForceModel {
   std::vector<double> cluster_reach_;
   std::vector<std::size_t> cluster_read_;      // scratch: the clusters whose centre is read
   std::vector<std::uint8_t> in_live_cluster_;  // scratch: per cluster, not ruled out
+  // The satellites' carried bounds (one field at a time), and per cluster a carried bound of every
+  // member (from the references or the centre) and the least of its members' own, as stamps.
+  CarriedBounds carried_;
+  std::vector<double> cluster_stamp_;
+  std::vector<double> cluster_least_;
+  std::vector<std::size_t> cluster_of_;  // per satellite, its cluster
   // kContinuousAura: the tool's surface sample and the per-object nearest points of an update.
   static constexpr std::size_t kMaxContinuousObjects = 256;
   std::optional<ToolSurfaceDistance> surface_;

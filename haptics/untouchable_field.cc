@@ -17,12 +17,15 @@ int UntouchableField::AddObject(std::shared_ptr<const DistanceField> field, std:
   names_.reserve(n);
   slot_of_.reserve(n);
   marked_.reserve(n);
+  added_shape_.reserve(n);
+  added_shape_.push_back(field->state().shape);
   fields_.push_back(std::move(field));
   names_.push_back(std::move(name));
   slot_of_.push_back(-1);
   marked_.push_back(-1);  // capacity for every object marked at once
   lipschitz_ = std::max(lipschitz_, fields_.back()->lipschitz_bound());
   level_tolerance_m_ = std::max(level_tolerance_m_, fields_.back()->level_tolerance_m());
+  revision_.Renew();
   return static_cast<int>(fields_.size()) - 1;
 }
 
@@ -38,6 +41,7 @@ void UntouchableField::Mark(int index) {
   if (slot_of_[index] >= 0) return;
   slot_of_[index] = marked_count_;
   marked_[marked_count_++] = index;
+  revision_.Renew();
 }
 
 void UntouchableField::Release(int index) {
@@ -48,6 +52,7 @@ void UntouchableField::Release(int index) {
   marked_[slot] = last;
   slot_of_[last] = slot;
   slot_of_[index] = -1;
+  revision_.Renew();
 }
 
 bool UntouchableField::Toggle(int index) {
@@ -171,6 +176,23 @@ void UntouchableField::PhiMany(const Vec3* p_W, int n, double* phi_m) const noex
       }
     }
   }
+}
+
+FieldState UntouchableField::state() const noexcept {
+  if (marked_count_ == 0) return {revision_.value(), Pose::Identity()};
+  const FieldState first = fields_[marked_[0]]->state();
+  for (int k = 0; k < marked_count_; ++k) {
+    const int index = marked_[k];
+    const FieldState s = k == 0 ? first : fields_[index]->state();
+    if (s.shape == 0 || s.shape != added_shape_[index] || !(s.X_WO.matrix() == first.X_WO.matrix())) return {};
+  }
+  return {revision_.value(), first.X_WO};
+}
+
+double UntouchableField::lower_bound_floor_m() const noexcept {
+  double floor = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < marked_count_; ++k) floor = std::min(floor, fields_[marked_[k]]->lower_bound_floor_m());
+  return floor;
 }
 
 }  // namespace hapnav::haptics

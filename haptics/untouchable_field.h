@@ -2,6 +2,7 @@
 // The untouchable region U as a set of per-object fields, each marked or not (docs/design.md §4, §5;
 // paper §2: one click on a region marks its object untouchable, a second click releases it).
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,6 +64,14 @@ class UntouchableField final : public DistanceField {
   /// The marked objects' fields, in marking order (U is their union; none when nothing is marked).
   int part_count() const noexcept override { return marked_count_; }
   const DistanceField& part(int k) const noexcept override { return *fields_[marked_[k]]; }
+  /// A shape number of its own, new at every AddObject / Mark / Release that changes the marks,
+  /// seen through the marked objects' common frame: while every marked object keeps the shape it
+  /// had when added and all sit at the same X_WO, U is that union of fixed shapes moved by X_WO.
+  /// Otherwise (an object without a shape, or objects moving apart) none. Nothing marked: the
+  /// empty region, fixed in the world. O(marked count), allocation free.
+  FieldState state() const noexcept override;
+  /// The least floor of the marked objects (+∞ with none marked).
+  double lower_bound_floor_m() const noexcept override;
 
  private:
   void CheckIndex(const char* function, int index) const;
@@ -74,6 +83,8 @@ class UntouchableField final : public DistanceField {
   std::vector<int> slot_of_;  // position in marked_, −1 when unmarked
   std::vector<int> marked_;   // marked_[0 .. marked_count_) are the marked indices; size = object count
   int marked_count_ = 0;
+  std::vector<std::uint64_t> added_shape_;  // each object's FieldState::shape when added
+  ShapeNumber revision_;                    // renewed whenever the marks change
 };
 
 }  // namespace hapnav::haptics

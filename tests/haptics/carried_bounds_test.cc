@@ -1,6 +1,6 @@
-// ToolSurfaceDistance's carried bounds (haptics/carried_bounds.h): a tool walking in small steps,
-// with jumps, tilts, moving tissue and marks changing under it, reads exactly what a tool distance
-// without memory reads, bit for bit, while reading far fewer points.
+// Carried bounds (haptics/carried_bounds.h), in ToolSurfaceDistance and in the satellite models'
+// culling: a tool walking in small steps, with jumps, tilts, moving tissue and marks changing under
+// it, reads exactly what a reader without memory reads, bit for bit, while reading far fewer points.
 
 #include "haptics/carried_bounds.h"
 
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "haptics/analytic_fields.h"
+#include "haptics/force_model.h"
 #include "haptics/moving_field.h"
 #include "haptics/region_library.h"
 #include "haptics/tool_surface_distance.h"
@@ -236,7 +237,17 @@ TEST(CarriedBounds, ShapeNumbersFollowTheFieldsContent) {
   EXPECT_TRUE(mover.state().X_WO.isApprox(X_WO, 0.0));
   const MovingField of_opaque(std::make_shared<ReadingCounter>(inner, true));
   EXPECT_EQ(of_opaque.state().shape, 0u);
-  EXPECT_EQ(UntouchableField().state().shape, 0u);  // marks change it: it reports none
+  // A union of marked objects: the empty region is a shape of its own; a mark makes a new one,
+  // seen through the objects' frame; an object without a shape leaves it none.
+  UntouchableField marks;
+  const std::uint64_t empty = marks.state().shape;
+  EXPECT_NE(empty, 0u);
+  marks.Mark(marks.AddObject(std::make_shared<MovingField>(mover), "moving"));
+  EXPECT_NE(marks.state().shape, 0u);
+  EXPECT_NE(marks.state().shape, empty);
+  EXPECT_TRUE(marks.state().X_WO.isApprox(X_WO, 0.0));
+  marks.Mark(marks.AddObject(std::make_shared<ReadingCounter>(inner, true), "opaque"));
+  EXPECT_EQ(marks.state().shape, 0u);
 
   ShapeNumber n;
   const std::uint64_t first = n.value();
@@ -261,6 +272,105 @@ TEST(CarriedBounds, MoreObjectsThanSlotsStillReadTheSame) {
     for (std::size_t j = 0; j < n; ++j) {
       ASSERT_EQ(a[j].phi_m, b[j].phi_m) << step;
       ASSERT_EQ(a[j].p_T, b[j].p_T) << step;
+    }
+  }
+}
+
+// The satellite models: a model reading a field that carries nothing (opaque) and one reading the
+// same field as it is give the same update, bit for bit, on a walk into and along voxel regions —
+// every output a run writes (force, torque, contacts, opposed, crossed) and each satellite's
+// penetration and force — with the objects pulsing together (the union keeps one frame, so its
+// bounds are carried) or apart (it reports no shape: nothing is carried), and a mark released and
+// set again. A satellite the carried bounds leave out reads φ ≥ m + L·δ, which gives no force and
+// no stalk in the model without memory either.
+TEST(CarriedBounds, SatelliteModelsWalkingOverVoxelRegionsGiveTheUpdateOfModelsWithoutMemory) {
+  struct Case {
+    RegionShape shape;
+    double voxel_m;
+    bool apart;  // the objects pulse out of step
+  };
+  for (const Case& c : {Case{RegionShape::kGap, 0.25 * mm, false}, Case{RegionShape::kCorner, 0.5 * mm, false},
+                        Case{RegionShape::kGap, 0.5 * mm, true}, Case{RegionShape::kOblique, 0.25 * mm, false}}) {
+    RegionConfig o;
+    o.shape = c.shape;
+    o.voxel_size_m = c.voxel_m;
+    o.smoothing_passes = 1;
+    // Room for the aura models' silent level m + L·δ (L ≤ √3 + the quantisation's share) below the
+    // padding, where bounds are carried (ForceModel::CarriedFor).
+    o.padding_m = 4 * mm;
+    const Region region = MakeRegion(o);
+    // The region's objects, each carried by a moving frame, in a union of their own.
+    auto field = std::make_shared<UntouchableField>();
+    std::vector<std::shared_ptr<MovingField>> movers;
+    for (int k = 0; k < region.field->part_count(); ++k) {
+      movers.push_back(
+          std::make_shared<MovingField>(std::shared_ptr<const DistanceField>(region.field, &region.field->part(k))));
+      field->Mark(field->AddObject(movers.back(), "object"));
+    }
+    const ReadingCounter carried_field(field, false), reference_field(field, true);
+    for (const ForceModelKind kind : {ForceModelKind::kMaxNormal, ForceModelKind::kSum, ForceModelKind::kSurfaceSum}) {
+      for (const LayoutKind layout : {LayoutKind::kCube26, LayoutKind::kFibonacci}) {
+        if (kind == ForceModelKind::kSurfaceSum && layout == LayoutKind::kFibonacci) continue;  // the shell has none
+        SCOPED_TRACE(std::string(ToString(c.shape)) + " " + std::to_string(c.voxel_m / mm) + " mm" +
+                     (c.apart ? " apart " : " ") + std::string(ToString(kind)) + " " + std::string(ToString(layout)));
+        HapticsConfig config;
+        config.tool = Cylinder();
+        config.layout.kind = layout;
+        config.layout.count = layout == LayoutKind::kFibonacci ? 128 : 26;
+        config.pointshell_spacing_m = c.voxel_m;
+        ForceModel with_memory = MakeForceModel(kind, config), without = MakeForceModel(kind, config);
+        const long reads_before = carried_field.reads(), reference_before = reference_field.reads();
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        // Off the gap's centre line, so that the tool's side meets a nerve.
+        Vec3 tip(0.2 * mm, 1.2 * mm, 4.5 * mm);
+        int in_contact = 0;
+        for (int step = 0; step < 1500; ++step) {
+          const double t = 1e-3 * step;
+          // Down at 3–7 µm a tick from 4.5 mm above to 0.5 mm into the region (the satellites
+          // crossing m + L·δ on the way), then sliding along x.
+          const double speed = (5 + 2 * std::sin(5.0 * t)) * 1e-6;
+          tip += step < 1000 ? Vec3(0.2 * speed * u(rng), 0.2 * speed * u(rng), -speed)
+                             : Vec3(speed, 0.2 * speed * u(rng), 0.1 * speed * u(rng));
+          tip.z() = std::max(tip.z(), -0.5 * mm);
+          Pose X_WT = Pose::Identity();
+          X_WT.linear() = Eigen::AngleAxisd(0.3 * std::sin(0.9 * t), Vec3::UnitX()).toRotationMatrix();
+          X_WT.translation() = tip;
+          for (std::size_t k = 0; k < movers.size(); ++k) {
+            const double phase = c.apart ? 1.3 * static_cast<double>(k) : 0.0;
+            Pose X_WO = Pose::Identity();
+            X_WO.translation() = Vec3(0, 0.05 * mm * std::sin(6.0 * t + phase), 0.05 * mm * std::cos(6.0 * t + phase));
+            movers[k]->set_X_WO(X_WO);
+          }
+          if (step == 500 || step == 650) field->Toggle(0);
+          const ForceResult a = with_memory.Evaluate(X_WT, carried_field);
+          const ForceResult b = without.Evaluate(X_WT, reference_field);
+          ASSERT_EQ(a.force_W, b.force_W) << "step " << step;
+          ASSERT_EQ(a.torque_W, b.torque_W) << "step " << step;
+          ASSERT_EQ(a.sum_force_W, b.sum_force_W) << "step " << step;
+          ASSERT_EQ(a.contacts, b.contacts) << "step " << step;
+          ASSERT_EQ(a.crossed, b.crossed) << "step " << step;
+          ASSERT_EQ(a.opposed, b.opposed) << "step " << step;
+          ASSERT_EQ(a.fault, b.fault) << "step " << step;
+          const std::span<const SatelliteState> sa = with_memory.satellite_states(), sb = without.satellite_states();
+          for (std::size_t i = 0; i < sa.size(); ++i) {
+            ASSERT_EQ(sa[i].penetration_m, sb[i].penetration_m) << "step " << step << " satellite " << i;
+            ASSERT_EQ(sa[i].force_W, sb[i].force_W) << "step " << step << " satellite " << i;
+          }
+          if (a.contacts > 0) ++in_contact;
+        }
+        EXPECT_GT(in_contact, 300);  // the walk reaches the region and stays in it
+        const long carried_reads = carried_field.reads() - reads_before;
+        const long reference_reads = reference_field.reads() - reference_before;
+        // Never more readings. The point shell (no aura: a point is silent once its bound is
+        // above 0) leaves out most of what the references read when the union has one frame;
+        // out of step it has none, but for the ticks with one object marked. An aura model's
+        // satellites stand δ out, within m + L·δ of these small regions for most of the walk.
+        EXPECT_LE(carried_reads, reference_reads);
+        if (kind == ForceModelKind::kSurfaceSum && !c.apart) {
+          EXPECT_LT(carried_reads * 2, reference_reads) << carried_reads << " vs " << reference_reads;
+        }
+      }
     }
   }
 }
