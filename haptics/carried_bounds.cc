@@ -34,6 +34,7 @@ CarriedBounds::CarriedBounds(std::span<const Vec3> points_T, std::span<const std
 }
 
 CarriedBounds::Part* CarriedBounds::Advance(const DistanceField& part, const Pose& X_WT) noexcept {
+  if (!X_WT.matrix().allFinite()) return nullptr;
   const FieldState state = part.state();
   if (state.shape == 0 || !state.X_WO.matrix().allFinite()) return nullptr;
   const Pose X_OT = state.X_WO.inverse(Eigen::Isometry) * X_WT;

@@ -74,7 +74,7 @@ class CarriedBounds {
 
   /// The memory of `part` with the tool at X_WT, its budget advanced by the motion since its last
   /// call (a fresh slot when the part is not held; `fresh` says so). nullptr when the part's state
-  /// has no shape number (nothing may be carried) or X_WO is not finite.
+  /// has no shape number (nothing may be carried), or X_WT or X_WO is not finite.
   Part* Advance(const DistanceField& part, const Pose& X_WT) noexcept;
 
  private:

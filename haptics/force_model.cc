@@ -175,10 +175,10 @@ ForceResult ForceModel::EvaluateContinuousAura(const Pose& X_WT, const DistanceF
     const DistanceField& part = field.part(q.part);
     // The normal blended over the sample points within the window of the minimum (the minimum's
     // own point has weight 1; the window holds every sample point, so nothing is dropped).
-    const std::size_t in_window = surface_->PointsBelow(X_WT, part, q.phi_m + kContinuousAuraBlend_m, window_);
-    // Their normals as one batch (EvaluateMany reads bit for bit as one at a time).
+    // Read with their normals (EvaluateMany reads bit for bit as one at a time).
+    const std::size_t in_window =
+        surface_->PointsBelow(X_WT, part, q.phi_m + kContinuousAuraBlend_m, window_, nullptr, reading_);
     for (std::size_t i = 0; i < in_window; ++i) query_W_[i] = X_WT * window_[i].p_T;
-    part.EvaluateMany(query_W_.data(), static_cast<int>(in_window), reading_.data());
     Vec3 blended = Vec3::Zero(), at_W = Vec3::Zero();
     double weights = 0.0;
     for (std::size_t i = 0; i < in_window; ++i) {

@@ -70,6 +70,7 @@ ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
   batch_index_.resize(point_bound_.size());
   batch_W_.resize(std::max(point_bound_.size(), ref_count));
   batch_phi_.resize(batch_W_.size());
+  batch_sample_.resize(batch_W_.size());
   carried_ = CarriedBounds(points_T_, cluster_begin_);
   // The coarse-to-fine tree: a complete binary tree stored heap-style, each node halving its
   // range of clusters; a node's reference is the middle one of its range.
@@ -124,7 +125,7 @@ double ToolSurfaceDistance::MinOverPart(const Pose& X_WT, const DistanceField& p
   for (std::size_t r = 0; r < refs; ++r) {
     cluster_low_[r] = phi_ref[r] - lipschitz * cover_[r];
     if (keep) {
-      for (std::size_t i = cluster_begin_[r]; i < cluster_begin_[r + 1]; ++i) keep->KeepBound(i, cluster_low_[r]);
+      for (std::size_t i = cluster_begin_[r]; i < cluster_begin_[r + 1]; ++i) keep->KeepReading(i, cluster_low_[r]);
     }
     // Insertion by increasing bound; ties keep the axis order.
     std::size_t at = r;
@@ -143,7 +144,7 @@ double ToolSurfaceDistance::MinOverPart(const Pose& X_WT, const DistanceField& p
     std::size_t seed = 0;
     for (std::size_t i = 0; i < count; ++i) {
       point_bound_[i] = Bound(cluster_points_[begin + i], r, lipschitz, phi_ref);
-      if (keep) keep->KeepBound(begin + i, point_bound_[i]);
+      if (keep) keep->KeepReading(begin + i, point_bound_[i]);
       if (point_bound_[i] < point_bound_[seed]) seed = i;
     }
     if (count == 0 || !(point_bound_[seed] < best)) continue;
@@ -330,7 +331,9 @@ std::size_t ToolSurfaceDistance::NearestPerPart(const Pose& X_WT, const Distance
 }
 
 std::size_t ToolSurfaceDistance::PointsBelow(const Pose& X_WT, const DistanceField& part, double below_m,
-                                             std::span<PointReading> out, int* dropped) const {
+                                             std::span<PointReading> out, int* dropped,
+                                             std::span<FieldSample> samples) const {
+  const bool with_normals = !samples.empty();
   if (dropped) *dropped = 0;
   if (!X_WT.matrix().allFinite()) return 0;
   CarriedBounds::Part* mem = carried_.Advance(part, X_WT);
@@ -354,7 +357,7 @@ std::size_t ToolSurfaceDistance::PointsBelow(const Pose& X_WT, const DistanceFie
     } else {
       const double low = phi_ref_[r] - lipschitz * cover_[r];
       if (mem) {
-        for (std::size_t i = begin; i < end; ++i) mem->KeepBound(i, low);
+        for (std::size_t i = begin; i < end; ++i) mem->KeepReading(i, low);
       }
       if (!(low < below_m)) {
         if (mem) mem->Refresh(r, begin, end);
@@ -362,21 +365,27 @@ std::size_t ToolSurfaceDistance::PointsBelow(const Pose& X_WT, const DistanceFie
       }
       for (std::size_t i = begin; i < end; ++i) {
         const double bound = Bound(cluster_points_[i], r, lipschitz, phi_ref_.data());
-        if (mem) mem->KeepBound(i, bound);
+        if (mem) mem->KeepReading(i, bound);
         if (!(bound < below_m)) continue;
         batch_index_[batch] = i;
         batch_W_[batch++] = X_WT * cluster_points_[i].p_T;
       }
     }
-    part.PhiMany(batch_W_.data(), static_cast<int>(batch), batch_phi_.data());
+    if (with_normals) {
+      part.EvaluateMany(batch_W_.data(), static_cast<int>(batch), batch_sample_.data());
+      for (std::size_t b = 0; b < batch; ++b) batch_phi_[b] = batch_sample_[b].phi_m;
+    } else {
+      part.PhiMany(batch_W_.data(), static_cast<int>(batch), batch_phi_.data());
+    }
     for (std::size_t b = 0; b < batch; ++b) {
       if (mem) mem->KeepReading(batch_index_[b], batch_phi_[b]);
       if (!(batch_phi_[b] < below_m)) continue;
-      if (n == out.size()) {
+      if (n == out.size() || (with_normals && n == samples.size())) {
         if (dropped) ++*dropped;
         continue;
       }
       const ClusterPoint& p = cluster_points_[batch_index_[b]];
+      if (with_normals) samples[n] = batch_sample_[b];
       out[n++] = PointReading{p.p_T, p.n_T, batch_phi_[b]};
     }
     if (mem) mem->Refresh(r, begin, end);
@@ -386,6 +395,30 @@ std::size_t ToolSurfaceDistance::PointsBelow(const Pose& X_WT, const DistanceFie
 }
 
 double ToolSurfaceDistance::Depth(const Pose& X_WT, const DistanceField& field) const {
+  // Only points that may lie inside (φ < 0) matter.
+  CarriedBounds::Part* mem = carried_.Advance(field, X_WT);
+  if (mem != nullptr && !mem->fresh && 0.0 < field.lower_bound_floor_m()) {
+    // By the carried bounds alone: the points whose bound is below the least φ so far (and 0).
+    double best = 0.0;
+    for (std::size_t r = 0; r + 1 < cluster_begin_.size(); ++r) {
+      const double threshold = mem->Threshold(best);
+      if (mem->least[r] > threshold) continue;
+      const std::size_t begin = cluster_begin_[r], end = cluster_begin_[r + 1];
+      std::size_t batch = 0;
+      for (std::size_t i = begin; i < end; ++i) {
+        if (mem->stamp[i] > threshold) continue;
+        batch_index_[batch] = i;
+        batch_W_[batch++] = X_WT * cluster_points_[i].p_T;
+      }
+      field.PhiMany(batch_W_.data(), static_cast<int>(batch), batch_phi_.data());
+      for (std::size_t b = 0; b < batch; ++b) {
+        mem->KeepReading(batch_index_[b], batch_phi_[b]);
+        best = std::min(best, batch_phi_[b]);
+      }
+      mem->Refresh(r, begin, end);
+    }
+    return best < 0.0 ? -best : 0.0;
+  }
   const double lipschitz = field.lipschitz_bound();
   const std::size_t refs = refs_T_.size();
   std::fill(have_ref_.begin(), have_ref_.end(), 0);
@@ -396,7 +429,12 @@ double ToolSurfaceDistance::Depth(const Pose& X_WT, const DistanceField& field) 
     }
     return phi_ref_[r];
   };
-  double best = 0.0;  // only points that may lie inside (φ < 0) matter
+  // A bound of every point of clusters [first, last), kept for the next call.
+  auto keep = [&](std::size_t first, std::size_t last, double bound) {
+    if (mem == nullptr) return;
+    for (std::size_t i = cluster_begin_[first]; i < cluster_begin_[last]; ++i) mem->KeepReading(i, bound);
+  };
+  double best = 0.0;
   // Depth-first over the tree; a node whose bound is ≥ 0 holds no point inside.
   std::array<std::size_t, 64> stack{};
   std::size_t top = 0;
@@ -404,7 +442,11 @@ double ToolSurfaceDistance::Depth(const Pose& X_WT, const DistanceField& field) 
   while (top > 0) {
     const std::size_t k = stack[--top];
     const Node& node = nodes_[k];
-    if (node.first >= node.last || phi_ref(node.ref) >= lipschitz * node.radius) continue;
+    if (node.first >= node.last) continue;
+    if (phi_ref(node.ref) >= lipschitz * node.radius) {
+      keep(node.first, node.last, phi_ref_[node.ref] - lipschitz * node.radius);
+      continue;
+    }
     if (node.last - node.first > 1) {
       stack[top++] = 2 * k + 2;
       stack[top++] = 2 * k + 1;
@@ -414,15 +456,28 @@ double ToolSurfaceDistance::Depth(const Pose& X_WT, const DistanceField& field) 
     const std::size_t r = node.first;
     phi_ref(r > 0 ? r - 1 : r);
     phi_ref(r + 1 < refs ? r + 1 : r);
-    if (!(phi_ref_[r] - lipschitz * cover_[r] < best)) continue;
+    const double low = phi_ref_[r] - lipschitz * cover_[r];
+    keep(r, r + 1, low);
+    if (!(low < best)) continue;
     // As one batch (see MinOverPart: the minimum is the same).
     std::size_t batch = 0;
     for (std::size_t i = cluster_begin_[r]; i < cluster_begin_[r + 1]; ++i) {
-      if (!(Bound(cluster_points_[i], r, lipschitz, phi_ref_.data()) < best)) continue;
+      const double bound = Bound(cluster_points_[i], r, lipschitz, phi_ref_.data());
+      if (mem) mem->KeepReading(i, bound);
+      if (!(bound < best)) continue;
+      batch_index_[batch] = i;
       batch_W_[batch++] = X_WT * cluster_points_[i].p_T;
     }
     field.PhiMany(batch_W_.data(), static_cast<int>(batch), batch_phi_.data());
-    for (std::size_t b = 0; b < batch; ++b) best = std::min(best, batch_phi_[b]);
+    for (std::size_t b = 0; b < batch; ++b) {
+      if (mem) mem->KeepReading(batch_index_[b], batch_phi_[b]);
+      best = std::min(best, batch_phi_[b]);
+    }
+  }
+  if (mem) {
+    for (std::size_t r = 0; r + 1 < cluster_begin_.size(); ++r)
+      mem->Refresh(r, cluster_begin_[r], cluster_begin_[r + 1]);
+    mem->fresh = false;
   }
   return best < 0.0 ? -best : 0.0;
 }

@@ -79,9 +79,11 @@ class ToolSurfaceDistance {
   /// Every point of the sample where φ of `part` (one field, not a union) is below `below_m`, with
   /// its φ, in the reading order (the same culling: a point is skipped only when its bound is not
   /// below below_m). Fills out[0, n) and returns n; points beyond out.size() are left out and
-  /// counted in *dropped (when given). Allocates nothing.
+  /// counted in *dropped (when given). With `samples` (as long as `out`), the points are read
+  /// with their normals (EvaluateMany, the same φ to the bit) and samples[i] is out[i]'s reading.
+  /// Allocates nothing.
   std::size_t PointsBelow(const Pose& X_WT, const DistanceField& part, double below_m, std::span<PointReading> out,
-                          int* dropped = nullptr) const;
+                          int* dropped = nullptr, std::span<FieldSample> samples = {}) const;
   /// The surface sample, in the tool frame T.
   const std::vector<Vec3>& points_T() const { return points_T_; }
 
@@ -142,6 +144,7 @@ class ToolSurfaceDistance {
   mutable std::vector<std::size_t> batch_index_;
   mutable std::vector<Vec3> batch_W_;
   mutable std::vector<double> batch_phi_;
+  mutable std::vector<FieldSample> batch_sample_;  // PointsBelow's readings with their normals
   mutable CarriedBounds carried_;
 };
 

@@ -96,7 +96,8 @@ struct TwinFields {
   }
 };
 
-// Every query of a tool distance with memory equals the same query of one without, bit for bit,
+// Every query of a tool distance with memory (its minimum, the nearest point and window per object,
+// the depth) equals the same query of one without, bit for bit,
 // on a walk over `fields`: steps of 1–8 µm (a tool at 1–8 mm/s in a 1 kHz tick) with a slow tilt,
 // a jump of 1.5 mm every 700 steps, the movers pulsing (0.3 mm, 0.02 rad), and object 1 released
 // over steps [900, 1400).
@@ -131,6 +132,10 @@ void Walk(TwinFields& fields, double below_m) {
 
     const double a = carried(X_WT, fields.carried), b = reference(X_WT, fields.reference);
     ASSERT_EQ(a, b);
+    // The contact monitor's depth, of the union and of each object.
+    ASSERT_EQ(carried.Depth(X_WT, fields.carried), reference.Depth(X_WT, fields.reference));
+    for (std::size_t k = 0; k < fields.carried_parts.size(); ++k)
+      ASSERT_EQ(carried.Depth(X_WT, *fields.carried_parts[k]), reference.Depth(X_WT, *fields.reference_parts[k]));
     int dropped_a = 0, dropped_b = 0;
     const std::size_t na = carried.NearestPerPart(X_WT, fields.carried, below_m, near_a, &dropped_a);
     const std::size_t nb = reference.NearestPerPart(X_WT, fields.reference, below_m, near_b, &dropped_b);
@@ -192,7 +197,9 @@ TEST(CarriedBounds, AToolWalkingOverExactAndVoxelObjectsReadsWhatAToolWithoutMem
   fields.Add(std::make_shared<SphereField>(Vec3(0, -3 * mm, 1 * mm), 0.8 * mm));
   Walk(fields, 2 * mm);
   const long carried_reads = fields.Reads(fields.carried_parts), reference_reads = fields.Reads(fields.reference_parts);
-  EXPECT_LT(carried_reads * 4, reference_reads) << carried_reads << " vs " << reference_reads;
+  // Smaller objects than the nerves above: the depth's tree already rules out more of the sample
+  // by its references, so the memory saves less there; a third is still a loose bound.
+  EXPECT_LT(carried_reads * 3, reference_reads) << carried_reads << " vs " << reference_reads;
 }
 
 // A flat-ended tool standing square on a plane: every point of its bottom disc reads the same φ,
