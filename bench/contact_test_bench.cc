@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "bench/tool_sway.h"
 #include "haptics/connected_objects.h"
 #include "haptics/force_model.h"
 #include "haptics/untouchable_field.h"
@@ -112,8 +113,10 @@ void BM_SatelliteForceUpdate(benchmark::State& state) {
   FieldScene& scene = state.range(0) == 0 ? raw : smoothed;
   Pose X = ToolPose();
   haptics::ForceResult last;
+  const double z0 = X.translation().z();
+  long k = 0;
   for (auto _ : state) {
-    X.translation().z() += 1e-15;
+    X.translation().z() = z0 + bench::ToolSway(k++);
     last = scene.model.Evaluate(X, scene.field);
     benchmark::DoNotOptimize(last);
   }

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "bench/tool_sway.h"
 #include "haptics/force_model.h"
 #include "haptics/region_library.h"
 
@@ -46,9 +47,10 @@ void BM_ForceUpdate(benchmark::State& state) {
   const bool contact = state.range(3) != 0;
   X.translation() = Vec3(0.1e-3, 0.05e-3, contact ? 0.5e-3 : 3e-3);
   ForceResult last;
+  const double z0 = X.translation().z();
+  long k = 0;
   for (auto _ : state) {
-    // Tiny motion each update so that nothing is hoisted out of the loop.
-    X.translation().z() += 1e-12;
+    X.translation().z() = z0 + bench::ToolSway(k++);
     last = model.Evaluate(X, *nerve.field);
     benchmark::DoNotOptimize(last);
   }

@@ -5,14 +5,6 @@
 
 namespace hapnav::haptics {
 
-void CarriedBounds::Part::KeepReading(std::size_t i, double phi_m) noexcept {
-  if (std::isfinite(phi_m)) {
-    KeepBound(i, phi_m - (kRelativeSlack * std::abs(phi_m) + kAbsoluteSlack_m));
-  } else if (phi_m > 0.0) {
-    stamp[i] = phi_m;  // +∞: the empty region stays empty while the shape stays
-  }
-}
-
 void CarriedBounds::Part::Refresh(std::size_t c, std::size_t begin, std::size_t end) noexcept {
   double m = std::numeric_limits<double>::infinity();
   for (std::size_t i = begin; i < end; ++i) m = std::min(m, stamp[i]);

@@ -2,6 +2,7 @@
 // Lower bounds of φ at the tool's surface sample, carried from one call to the next, part by part
 // (ToolSurfaceDistance; docs/benchmarks.md "Carried bounds").
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -61,8 +62,14 @@ class CarriedBounds {
       const double a = bound_m + lipschitz * budget_m;
       if (a > stamp[i]) stamp[i] = a;
     }
-    /// Keeps a reading φ_i, less its rounding allowance.
-    void KeepReading(std::size_t i, double phi_m) noexcept;
+    /// Keeps a reading φ_i (or a bound computed from readings), less its rounding allowance.
+    void KeepReading(std::size_t i, double phi_m) noexcept {
+      if (std::isfinite(phi_m)) {
+        KeepBound(i, phi_m - (kRelativeSlack * std::abs(phi_m) + kAbsoluteSlack_m));
+      } else if (phi_m > 0.0) {
+        stamp[i] = phi_m;  // +∞: the empty region stays empty while the shape stays
+      }
+    }
     /// Recomputes `least` of cluster c, points [begin, end).
     void Refresh(std::size_t c, std::size_t begin, std::size_t end) noexcept;
   };

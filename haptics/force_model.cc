@@ -245,6 +245,9 @@ ForceResult ForceModel::Evaluate(const Pose& X_WT, const DistanceField& field) n
 
 CarriedBounds::Part* ForceModel::CarriedFor(const Pose& X_WT, const DistanceField& field) noexcept {
   if (references_T_.empty()) return nullptr;
+  // Below the floor every reading is the interpolant's, whose Lipschitz bound the stamps use.
+  // (Skipping Advance here is safe: the next one bounds the motion since the last.)
+  if (!(margin_m_ + field.lipschitz_bound() * satellites_.aura_m < field.lower_bound_floor_m())) return nullptr;
   CarriedBounds::Part* carried = carried_.Advance(field, X_WT);
   if (carried == nullptr) return nullptr;
   if (carried->fresh) {
@@ -252,8 +255,6 @@ CarriedBounds::Part* ForceModel::CarriedFor(const Pose& X_WT, const DistanceFiel
     std::fill(cluster_least_.begin(), cluster_least_.end(), -std::numeric_limits<double>::infinity());
     carried->fresh = false;
   }
-  // Below the floor every reading is the interpolant's, whose Lipschitz bound the stamps use.
-  if (!(margin_m_ + carried->lipschitz * satellites_.aura_m < field.lower_bound_floor_m())) return nullptr;
   return carried;
 }
 
@@ -336,14 +337,15 @@ std::size_t ForceModel::CullSatellites(const Pose& X_WT, const DistanceField& fi
     st.force_W.setZero();
   }
   std::size_t active = 0;
+  const bool carry = carried != nullptr;
   auto consider = [&](std::size_t i) {
     // A satellite that remembers its entry side is read wherever it is (haptics/entry_side.h).
     const bool remembered = entry_[i].active();
     if (refs > 0 && !remembered) {
-      if (carried && satellite_silent(i)) return;
+      if (carry && satellite_silent(i)) return;
       double bound = -std::numeric_limits<double>::infinity();
       for (std::size_t r = 0; r < refs; ++r) bound = std::max(bound, phi_ref[r] - lipschitz * reach_[i * refs + r]);
-      if (carried) carried->KeepReading(i, bound);
+      if (carry) carried->KeepReading(i, bound);
       if (bound >= cull_at) return;
     }
     active_[active++] = i;

@@ -133,9 +133,9 @@ endif()
 # fresh clone (no Testing/Temporary/CTestCostData.txt yet) does not know; a long test started
 # last is the tail of the whole run. Seconds on the 2-core machine, release build.
 set(HAPNAV_LONG_TESTS
-  StudyOutcomeTest.HapticSupportCutsErrorsSignificantly 50
-  DirectionStability.MaxNormalIsSteadyOnVoxelPlanesAndObliqueWallsAtATenthOfAMillimetre 37
-  DirectionStability.MaxNormalOnTheVoxelGapAndCornerIsNoLessSteadyThanTheMedialPlanesAllow 16)
+  StudyOutcomeTest.HapticSupportCutsErrorsSignificantly 60
+  DirectionStability.MaxNormalIsSteadyOnVoxelPlanesAndObliqueWallsAtATenthOfAMillimetre 43
+  DirectionStability.MaxNormalOnTheVoxelGapAndCornerIsNoLessSteadyThanTheMedialPlanesAllow 18)
 # Discovered gtest names exist only once ctest has read the discovery scripts; this script,
 # appended after them, sets their cost (set_tests_properties of a name ctest does not define is
 # ignored there).
