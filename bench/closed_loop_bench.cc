@@ -54,30 +54,57 @@ double ProcessCpuSeconds() {
 // The run's 1 kHz loop alone, without setup and metrics: CPU time from the first progress report
 // (after n/100 ticks) to the last (tick n), per tick. Reported as manual time; x_real_time is
 // 1 ms over it.
+// The second argument, 1, streams the run (RunScenario with a sink that keeps nothing, as
+// `hapnav run` streams to ticks.csv): the loop without the held form's per-tick copies, whose
+// allocations and page faults vary with the machine's memory state.
+class DiscardTicks final : public sim::TickSink {
+ public:
+  void Begin(const sim::RunOutput&) override {}
+  void Tick(const sim::TickRecord& tick, std::span<const haptics::ForceResult> results) override {
+    ticks_ += 1;
+    benchmark::DoNotOptimize(tick.tool_distance_m + results.front().force_W.x());
+  }
+  long ticks() const { return ticks_; }
+
+ private:
+  long ticks_ = 0;
+};
+
 void BM_ScenarioTickLoop(benchmark::State& state) {
   sim::Scenario s = sim::LoadScenario(kScenario);
   if (state.range(0) == 1) s.models = {haptics::ForceModelKind::kMaxNormal};
+  const bool streamed = state.range(1) == 1;
   double per_tick = 0.0;
   for (auto _ : state) {
     double first_t = -1.0, first_fraction = 0.0, last_t = 0.0;
-    const sim::RunOutput out = sim::RunScenario(s, [&](double fraction) {
+    auto progress = [&](double fraction) {
       const double now = ProcessCpuSeconds();
       if (first_t < 0) first_t = now, first_fraction = fraction;
       last_t = now;
-    });
+    };
+    DiscardTicks sink;
+    const sim::RunOutput out = streamed ? sim::RunScenario(s, sink, progress) : sim::RunScenario(s, progress);
+    const double run_ticks = streamed ? static_cast<double>(sink.ticks()) : static_cast<double>(out.ticks.size());
     // The fractions are of the most ticks the run may take (the hold may end sooner).
     const double most =
         std::max(1.0, std::round((s.duration_s > 0 ? s.duration_s : sim::TrajectoryEnd(s.trajectory) + s.max_hold_s) /
                                  sim::SlaveWorld::kStepS));
-    const double ticks = static_cast<double>(out.ticks.size()) - first_fraction * most;
+    const double ticks = run_ticks - first_fraction * most;
     per_tick = (last_t - first_t) / ticks;
     state.SetIterationTime(per_tick);
   }
   state.counters["x_real_time"] = sim::SlaveWorld::kStepS / per_tick;
   state.SetLabel(std::string(state.range(0) == 1 ? "max_normal only" : "the scenario's models") +
-                 ", CPU time per tick of the run's loop");
+                 (streamed ? ", streamed" : ", held") + ", CPU time per tick of the run's loop");
 }
-BENCHMARK(BM_ScenarioTickLoop)->Arg(0)->Arg(1)->UseManualTime()->Unit(benchmark::kMicrosecond)->Iterations(3);
+BENCHMARK(BM_ScenarioTickLoop)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(3);
 
 // The same world as the run builds (arm, tool, satellites, the six tissue meshes), stepped by
 // Bullet alone: joint control and one stepSimulation per tick, no contact monitor, no haptics.
