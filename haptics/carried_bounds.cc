@@ -47,6 +47,10 @@ CarriedBounds::Part* CarriedBounds::Advance(const DistanceField& part, const Pos
   for (Part& s : slots_) {
     if (s.last_use < slot->last_use) slot = &s;
   }
+  // A slot read within the last 2 × slots calls stays: more parts than slots, read in turn, would
+  // otherwise evict each other at every call (each eviction clears a slot), so the parts beyond
+  // the slots go without memory instead.
+  if (slot->shape != 0 && clock_ - slot->last_use < 2 * slots_.size()) return nullptr;
   slot->shape = state.shape;
   slot->fresh = true;
   slot->lipschitz = part.lipschitz_bound();

@@ -32,8 +32,10 @@ namespace hapnav::haptics {
 /// the allowance. A tool moving a few µm a tick re-reads only the points within that motion of
 /// the minimum.
 ///
-/// The memory holds kSlots parts (or as many as constructed with); a part not held gets the least recently used slot, fresh (every
-/// stamp −∞: the caller fills it by its cold pass). Sized at construction; Advance, Keep and
+/// The memory holds kSlots parts (or as many as constructed with); a part not held gets the least
+/// recently used slot, fresh (every stamp −∞: the caller fills it by its cold pass), unless that
+/// slot was read within the last 2 × slots calls: then the part goes without memory (more parts
+/// than slots, read in turn, keep the first ones' bounds instead of evicting each other). Sized at construction; Advance, Keep and
 /// Refresh allocate nothing. Not thread-safe.
 class CarriedBounds {
  public:
@@ -81,7 +83,8 @@ class CarriedBounds {
 
   /// The memory of `part` with the tool at X_WT, its budget advanced by the motion since its last
   /// call (a fresh slot when the part is not held; `fresh` says so). nullptr when the part's state
-  /// has no shape number (nothing may be carried), or X_WT or X_WO is not finite.
+  /// has no shape number (nothing may be carried), X_WT or X_WO is not finite, or no slot may be
+  /// taken (above).
   Part* Advance(const DistanceField& part, const Pose& X_WT) noexcept;
 
  private:

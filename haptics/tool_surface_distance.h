@@ -54,7 +54,9 @@ class ToolSurfaceDistance {
   /// cannot be inside (Lipschitz bound ≥ 0) are skipped. The references are read coarse to fine:
   /// a binary tree over the clusters, each node read at one of its references and bounding all
   /// of its points (φ ≥ φ(ref) − L·radius), so a tool far from the region is out after one
-  /// reading, and one near it reads only the references of the clusters that may be inside.
+  /// reading, and one near it reads only the references of the clusters that may be inside. With
+  /// carried bounds (above) only the points whose bound is below 0 and the least φ so far are read
+  /// (the same depth to the bit; the tree pass runs for a field first seen and leaves its bounds).
   double Depth(const Pose& X_WT, const DistanceField& field) const;
   /// Where the tool's surface comes nearest one part of a union field (DistanceField::part).
   struct PartNearest {
