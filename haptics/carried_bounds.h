@@ -59,18 +59,18 @@ class CarriedBounds {
 
     /// best + L·B: points with a stamp above it cannot read below best.
     double Threshold(double best) const noexcept { return best + lipschitz * budget_m; }
-    /// Keeps b ≤ φ_i now as point i's stamp if it is above the one held (both are bounds).
-    void KeepBound(std::size_t i, double bound_m) noexcept {
-      const double a = bound_m + lipschitz * budget_m;
-      if (a > stamp[i]) stamp[i] = a;
+    /// The stamp of a reading φ (or of a bound computed from readings) taken now: φ less its
+    /// rounding allowance, plus L·B. +∞ (the empty region) stays +∞; NaN gives −∞ (nothing known).
+    double StampOf(double phi_m) const noexcept {
+      if (std::isfinite(phi_m))
+        return phi_m - (kRelativeSlack * std::abs(phi_m) + kAbsoluteSlack_m) + lipschitz * budget_m;
+      return phi_m > 0.0 ? phi_m : -std::numeric_limits<double>::infinity();
     }
-    /// Keeps a reading φ_i (or a bound computed from readings), less its rounding allowance.
+    /// Keeps a reading φ_i (or a bound computed from readings) as point i's stamp if it is above
+    /// the one held (both are bounds).
     void KeepReading(std::size_t i, double phi_m) noexcept {
-      if (std::isfinite(phi_m)) {
-        KeepBound(i, phi_m - (kRelativeSlack * std::abs(phi_m) + kAbsoluteSlack_m));
-      } else if (phi_m > 0.0) {
-        stamp[i] = phi_m;  // +∞: the empty region stays empty while the shape stays
-      }
+      const double a = StampOf(phi_m);
+      if (a > stamp[i]) stamp[i] = a;
     }
     /// Recomputes `least` of cluster c, points [begin, end).
     void Refresh(std::size_t c, std::size_t begin, std::size_t end) noexcept;

@@ -274,9 +274,7 @@ std::size_t ForceModel::CullSatellites(const Pose& X_WT, const DistanceField& fi
   };
   // A bound from this update's readings, kept as a stamp of every member of cluster c.
   auto keep_cluster = [&](std::size_t c, double bound) {
-    const double a = bound - (CarriedBounds::kRelativeSlack * std::abs(bound) + CarriedBounds::kAbsoluteSlack_m) +
-                     carried->lipschitz * carried->budget_m;
-    if (a > cluster_stamp_[c]) cluster_stamp_[c] = a;
+    cluster_stamp_[c] = std::max(cluster_stamp_[c], carried->StampOf(bound));
   };
   // The references are read unless the carried bounds leave every satellite out.
   bool need_references = carried == nullptr;

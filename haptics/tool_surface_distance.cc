@@ -14,6 +14,20 @@ constexpr int kSurfacePoints = 2000;
 constexpr int kRimPoints = 64;
 constexpr int kMaxReferencePoints = 16;
 
+// Inserts `value` (for part k) into low[0, count) kept increasing, with order[] alongside; ties keep
+// the earlier part first.
+template <std::size_t N>
+void InsertByLow(std::array<double, N>& low, std::array<int, N>& order, int count, double value, int k) {
+  int at = count;
+  while (at > 0 && low[at - 1] > value) {
+    low[at] = low[at - 1];
+    order[at] = order[at - 1];
+    --at;
+  }
+  low[at] = value;
+  order[at] = k;
+}
+
 }  // namespace
 
 ToolSurfaceDistance::ToolSurfaceDistance(const ToolShape& tool) {
@@ -210,8 +224,8 @@ double ToolSurfaceDistance::CarriedMinOverPart(const Pose& X_WT, const DistanceF
     mem.Refresh(r, begin, end);
   }
   if (found != CarriedBounds::kNone) mem.seed = found;
-  *argmin = found;
-  *tied = ties > 0;
+  if (argmin) *argmin = found;
+  if (tied) *tied = ties > 0;
   return best;
 }
 
@@ -230,14 +244,7 @@ double ToolSurfaceDistance::ReferenceMinimum(const Pose& X_WT, const DistanceFie
     const double lipschitz = part.lipschitz_bound();
     double low = std::numeric_limits<double>::infinity();
     for (std::size_t r = 0; r < refs; ++r) low = std::min(low, phi_ref[r] - lipschitz * cover_[r]);
-    int at = k;
-    while (at > 0 && part_low[at - 1] > low) {
-      part_low[at] = part_low[at - 1];
-      part_order[at] = part_order[at - 1];
-      --at;
-    }
-    part_low[at] = low;
-    part_order[at] = k;
+    InsertByLow(part_low, part_order, k, low, k);
   }
   double best = std::numeric_limits<double>::infinity();
   for (int n = 0; n < sorted; ++n) {
@@ -274,22 +281,13 @@ double ToolSurfaceDistance::operator()(const Pose& X_WT, const DistanceField& fi
     const CarriedBounds::Part& m = *mem[k];
     const double l = m.seed == CarriedBounds::kNone ? -std::numeric_limits<double>::infinity()
                                                     : m.stamp[m.seed] - m.lipschitz * m.budget_m;
-    int at = k;
-    while (at > 0 && low[at - 1] > l) {
-      low[at] = low[at - 1];
-      order[at] = order[at - 1];
-      --at;
-    }
-    low[at] = l;
-    order[at] = k;
+    InsertByLow(low, order, k, l, k);
     floor = std::min(floor, field.part(k).lower_bound_floor_m());
   }
   double best = std::numeric_limits<double>::infinity();
   for (int n = 0; n < parts; ++n) {
     const int k = order[n];
-    std::size_t argmin = CarriedBounds::kNone;
-    bool tied = false;
-    best = CarriedMinOverPart(X_WT, field.part(k), *mem[k], best, &argmin, &tied);
+    best = CarriedMinOverPart(X_WT, field.part(k), *mem[k], best, nullptr, nullptr);
   }
   // A minimum at or above a floor may rest on a lower bound a skipped point beats: by references.
   if (!(best < floor)) return ReferenceMinimum(X_WT, field, mem.data());

@@ -115,8 +115,9 @@ class ToolSurfaceDistance {
                      const ClusterPoint** argmin = nullptr, CarriedBounds::Part* keep = nullptr) const;
   // The same minimum from the carried bounds of `mem` alone (no reference readings): its seed
   // first, then every point whose stamp is below the threshold, a cluster at a time (skipping the
-  // clusters whose least stamp is above it). *argmin: the point of the minimum (CarriedBounds::kNone
-  // when none reads below best); *tied: another point read the same value.
+  // clusters whose least stamp is above it). *argmin (when given): the point of the minimum
+  // (CarriedBounds::kNone when none reads below best); *tied (when given): another point read the
+  // same value.
   double CarriedMinOverPart(const Pose& X_WT, const DistanceField& part, CarriedBounds::Part& mem, double best,
                             std::size_t* argmin, bool* tied) const;
   // operator() by references, part by part (mem[k]: the memory to leave part k's bounds in, or
